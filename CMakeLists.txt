@@ -1,0 +1,88 @@
+cmake_minimum_required(VERSION 3.20)
+project(solidkit VERSION 0.1.0 LANGUAGES CXX)
+
+# ---- options (DESIGN.md §8) -------------------------------------------------
+option(SOLIDKIT_WERROR "Treat warnings in solidkit's own targets as errors" OFF)
+option(SOLIDKIT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(SOLIDKIT_TESTS "Build the test suite" ON)
+option(SOLIDKIT_BENCH "Build the benchmark helpers in bench/" OFF)
+option(SOLIDKIT_FUZZ "Build the libFuzzer targets in tests/fuzz (needs clang)" OFF)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+# ---- dependencies, all from Debian packages installed by scripts/setup ------
+find_package(OpenMesh REQUIRED)          # libopenmesh-dev: target OpenMeshCore
+find_package(TinyGLTF REQUIRED)          # libtinygltf-dev: target TinyGLTF::TinyGLTF
+find_package(CLI11 REQUIRED)             # libcli11-dev
+find_package(nlohmann_json 3 REQUIRED)   # nlohmann-json3-dev
+find_package(Threads REQUIRED)
+
+# Warnings and sanitizers apply to solidkit's own targets only.
+add_library(solidkit_flags INTERFACE)
+target_compile_options(solidkit_flags INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+if(SOLIDKIT_WERROR)
+  target_compile_options(solidkit_flags INTERFACE -Werror)
+endif()
+if(SOLIDKIT_SANITIZE)
+  target_compile_options(solidkit_flags INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
+                                                  -fno-sanitize-recover=undefined)
+  target_link_options(solidkit_flags INTERFACE -fsanitize=address,undefined)
+endif()
+
+# ---- src/core: the geometry; C++20 and the standard library only -------------
+add_library(solidkit_core STATIC
+  src/core/mesh.cpp
+  src/core/topology.cpp
+  src/core/triangulate.cpp
+)
+target_include_directories(solidkit_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(solidkit_core PRIVATE solidkit_flags)
+
+# ---- src/io: the only code that sees OpenMesh or tinygltf --------------------
+add_library(solidkit_io STATIC
+  src/io/mesh_io.cpp
+  src/io/polygons.cpp
+  src/io/obj_reader.cpp
+  src/io/off_reader.cpp
+  src/io/ply_reader.cpp
+  src/io/stl_reader.cpp
+  src/io/openmesh_io.cpp
+  src/io/writers.cpp
+  src/io/gltf_io.cpp
+  src/io/json.cpp
+)
+target_link_libraries(solidkit_io PUBLIC solidkit_core nlohmann_json::nlohmann_json
+                                  PRIVATE solidkit_flags OpenMeshCore TinyGLTF::TinyGLTF)
+# OpenMesh's headers warn under -Wconversion/-Wshadow; they are third-party.
+get_target_property(_om_inc OpenMeshCore INTERFACE_INCLUDE_DIRECTORIES)
+target_include_directories(solidkit_io SYSTEM PRIVATE ${_om_inc})
+target_compile_definitions(solidkit_io PRIVATE _USE_MATH_DEFINES)
+
+# ---- cli: the solidkit executable --------------------------------------------
+add_executable(solidkit
+  cli/main.cpp
+  cli/command.cpp
+  cli/cmd_info.cpp
+  cli/cmd_convert.cpp
+)
+target_link_libraries(solidkit PRIVATE solidkit_io solidkit_core solidkit_flags CLI11::CLI11)
+target_compile_definitions(solidkit PRIVATE SOLIDKIT_VERSION="${PROJECT_VERSION}")
+
+include(GNUInstallDirs)
+install(TARGETS solidkit RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+if(SOLIDKIT_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(SOLIDKIT_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()
+if(SOLIDKIT_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,96 @@
+// solidkit info: counts, bounds, attributes and topology facts of a mesh.
+#include <memory>
+
+#include "command.h"
+#include "core/tolerance.h"
+#include "core/topology.h"
+
+namespace solidkit::cli {
+namespace {
+
+struct InfoOptions {
+    InputOptions input;
+    double weld_rel = kDefaultRelTol;
+};
+
+io::Json topologyJson(const TopologySummary& s) {
+    return io::Json{{"closed", s.edges.closed},
+                    {"consistently_oriented", s.edges.consistently_oriented},
+                    {"edges", s.edges.edges},
+                    {"boundary_edges", s.edges.boundary_edges},
+                    {"nonmanifold_edges", s.edges.nonmanifold_edges},
+                    {"misoriented_edges", s.edges.misoriented_edges},
+                    {"degenerate_triangles", s.edges.degenerate_triangles},
+                    {"components", s.components}};
+}
+
+int runInfo(const InfoOptions& options) {
+    const io::ReadResult read = readInput(options.input);
+    const Mesh& mesh = read.mesh;
+    const io::ReadReport& report = read.report;
+    const Aabb box = bounds(mesh);
+    const double tol = absoluteTolerance(box, options.weld_rel);
+    const Weld weld = weldPositions(mesh.positions, tol);
+
+    std::vector<uint32_t> all(mesh.triangles.size());
+    for (size_t i = 0; i < all.size(); ++i) all[i] = static_cast<uint32_t>(i);
+    const TopologySummary whole = summarizeTopology(mesh, weld, tol, all);
+
+    io::Json out;
+    out["solidkit"] = header("info");
+    out["input"] = inputJson(options.input, report);
+    out["vertices"] = mesh.positions.size();
+    out["file_vertices"] = report.file_vertices;
+    out["triangles"] = mesh.triangles.size();
+    out["polygons"] = report.polygons;
+    out["polygons_triangulated"] = report.polygons_triangulated;
+    out["nonconvex_polygons"] = report.nonconvex_polygons;
+    out["bad_polygons"] = report.bad_polygons;
+    out["seam_vertices"] = report.seam_vertices;
+    out["positions_unique"] = whole.positions_unique;
+    out["bounds"] = io::toJson(box);
+    out["attributes"] = io::Json{{"uvs", mesh.hasUvs()},
+                                 {"normals", mesh.hasNormals()},
+                                 {"skin", mesh.hasSkin()},
+                                 {"joints", mesh.joint_names.size()},
+                                 {"parts", mesh.parts.size()}};
+    out["weld"] = io::Json{{"tolerance_rel", options.weld_rel}, {"tolerance", tol}, {"merged_vertices", weld.merged}};
+    const io::Json topology = topologyJson(whole);
+    for (auto it = topology.begin(); it != topology.end(); ++it) out[it.key()] = it.value();
+
+    io::Json parts = io::Json::array();
+    if (!mesh.parts.empty()) {
+        std::vector<std::vector<uint32_t>> members(mesh.parts.size());
+        for (size_t t = 0; t < mesh.triangle_parts.size(); ++t) members[mesh.triangle_parts[t]].push_back(static_cast<uint32_t>(t));
+        for (size_t p = 0; p < mesh.parts.size(); ++p) {
+            Aabb part_box;
+            for (uint32_t t : members[p])
+                for (uint32_t v : mesh.triangles[t]) part_box.grow(mesh.positions[v]);
+            io::Json part{{"name", mesh.parts[p].name}, {"triangles", members[p].size()}, {"bounds", io::toJson(part_box)}};
+            const io::Json facts = topologyJson(summarizeTopology(mesh, weld, tol, members[p]));
+            for (auto it = facts.begin(); it != facts.end(); ++it) part[it.key()] = it.value();
+            parts.push_back(std::move(part));
+        }
+    }
+    out["parts"] = std::move(parts);
+    out["warnings"] = report.warnings;
+    printWarnings(report.warnings);
+    printJson(out);
+    return kExitOk;
+}
+
+}  // namespace
+
+void registerInfo(CLI::App& app, Action& action) {
+    auto options = std::make_shared<InfoOptions>();
+    CLI::App* cmd = app.add_subcommand("info", "Counts, bounds, attributes and topology of a mesh, as JSON");
+    addInputOptions(*cmd, options->input);
+    cmd->add_option("--weld-tolerance", options->weld_rel,
+                    "weld positions closer than this fraction of the bounding-box diagonal before judging topology")
+        ->check(CLI::Range(0.0, 1.0))
+        ->capture_default_str();
+    cmd->footer(helpFooter("solidkit info bunny.ply | jq '.closed, .boundary_edges'"));
+    cmd->callback([options, &action] { action = [options] { return runInfo(*options); }; });
+}
+
+}  // namespace solidkit::cli

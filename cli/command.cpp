@@ -1,0 +1,67 @@
+#include "command.h"
+
+#include <iostream>
+
+namespace solidkit::cli {
+
+int exitCodeFor(Errc code) {
+    switch (code) {
+        case Errc::Usage: return kExitUsage;
+        case Errc::InvalidInput: return kExitInvalidInput;
+        case Errc::Geometry: return kExitGeometry;
+        case Errc::OutputFailed: return kExitOutputFailed;
+        case Errc::Internal: return kExitInternal;
+    }
+    return kExitInternal;
+}
+
+std::string exitCodesHelp() {
+    return "Exit codes: 0 ok, 1 a requested check does not hold, 2 usage, 3 input unreadable or invalid,\n"
+           "            4 geometry failure, 5 output unwritable, 70 internal error.";
+}
+
+std::string helpFooter(std::string_view example) {
+    return "\nExample:\n  " + std::string(example) + "\n\n" + exitCodesHelp() + "\n";
+}
+
+std::vector<std::string> formatNames() {
+    std::vector<std::string> names;
+    for (std::string_view n : io::allFormatNames()) names.emplace_back(n);
+    return names;
+}
+
+void addInputOptions(CLI::App& command, InputOptions& input) {
+    command.add_option("INPUT", input.path, "mesh file (obj, off, ply, stl, gltf, glb), or - for stdin")->required();
+    command.add_option("--format", input.format, "input format when the extension does not tell (required for stdin)")
+        ->check(CLI::IsMember(formatNames(), CLI::ignore_case));
+}
+
+io::ReadResult readInput(const InputOptions& input) {
+    io::ReadOptions options;
+    if (!input.format.empty()) options.format = io::parseFormat(input.format);
+    return io::readMesh(input.path, options);
+}
+
+io::Json header(std::string_view command) {
+    return io::Json{{"version", SOLIDKIT_VERSION}, {"command", command}};
+}
+
+io::Json inputJson(const InputOptions& input, const io::ReadReport& report) {
+    return io::Json{{"path", input.path},
+                    {"format", io::formatName(report.format)},
+                    {"encoding", report.encoding},
+                    {"reader", report.reader}};
+}
+
+void printJson(const io::Json& value) {
+    std::cout << io::dumpJson(value);
+    std::cout.flush();
+}
+
+void warn(std::string_view message) { std::cerr << "solidkit: warning: " << message << '\n'; }
+
+void printWarnings(const std::vector<std::string>& warnings) {
+    for (const std::string& w : warnings) warn(w);
+}
+
+}  // namespace solidkit::cli

@@ -1,0 +1,61 @@
+// What every solidkit subcommand shares: exit codes, the input options, JSON
+// output with the `solidkit` header, warnings on stderr.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+#include <functional>
+#include <string>
+#include <string_view>
+
+#include "core/error.h"
+#include "io/json.h"
+#include "io/mesh_io.h"
+
+namespace solidkit::cli {
+
+// Exit statuses, the same for every command (DESIGN.md §4).
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitCheckFailed = 1;  // a requested check does not hold
+inline constexpr int kExitUsage = 2;
+inline constexpr int kExitInvalidInput = 3;
+inline constexpr int kExitGeometry = 4;
+inline constexpr int kExitOutputFailed = 5;
+inline constexpr int kExitInternal = 70;
+
+int exitCodeFor(Errc code);
+
+// The exit-code table, for --help footers.
+std::string exitCodesHelp();
+
+// The action a subcommand leaves behind once its options are parsed.
+using Action = std::function<int()>;
+
+// INPUT and --format, as every command that reads a mesh takes them.
+struct InputOptions {
+    std::string path;
+    std::string format;  // empty: from the extension
+};
+void addInputOptions(CLI::App& command, InputOptions& input);
+// Format names for CLI11's IsMember.
+std::vector<std::string> formatNames();
+io::ReadResult readInput(const InputOptions& input);
+
+// Footer of a subcommand's --help: an example and the exit codes.
+std::string helpFooter(std::string_view example);
+
+// {"version": ..., "command": ...}
+io::Json header(std::string_view command);
+
+// JSON description of what was read: path, format, encoding, reader.
+io::Json inputJson(const InputOptions& input, const io::ReadReport& report);
+
+void printJson(const io::Json& value);
+void warn(std::string_view message);
+void printWarnings(const std::vector<std::string>& warnings);
+
+// Subcommands; each adds itself to `app` and sets `action` when chosen.
+void registerInfo(CLI::App& app, Action& action);
+void registerConvert(CLI::App& app, Action& action);
+
+}  // namespace solidkit::cli

@@ -1,0 +1,44 @@
+// solidkit errors: one exception type with a code, for failures a user can cause.
+//
+// The core throws; only cli/main.cpp catches and maps the code to an exit status
+// (DESIGN.md §4, §6). Messages state the fact and the fix.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+#include <string_view>
+
+namespace solidkit {
+
+enum class Errc {
+    Usage,            // the request itself is malformed (bad option value)          -> exit 2
+    InvalidInput,     // a file cannot be read, parsed, or holds invalid data         -> exit 3
+    Geometry,         // valid input, but the operation is impossible on it           -> exit 4
+    OutputFailed,     // the output cannot be written                                 -> exit 5
+    Internal,         // a broken invariant: a bug in solidkit                        -> exit 70
+};
+
+// Human name of an error class ("invalid input", ...), for logs and JSON.
+std::string_view errcName(Errc code);
+
+class Error : public std::runtime_error {
+public:
+    Error(Errc code, const std::string& message) : std::runtime_error(message), code_(code) {}
+    Errc code() const noexcept { return code_; }
+
+private:
+    Errc code_;
+};
+
+inline std::string_view errcName(Errc code) {
+    switch (code) {
+        case Errc::Usage: return "usage";
+        case Errc::InvalidInput: return "invalid input";
+        case Errc::Geometry: return "geometry";
+        case Errc::OutputFailed: return "output failed";
+        case Errc::Internal: return "internal";
+    }
+    return "internal";
+}
+
+}  // namespace solidkit

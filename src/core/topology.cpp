@@ -1,0 +1,209 @@
+// Welding and edge incidence.
+//
+// Weld: positions are bucketed in a hash grid whose cell is the tolerance; each
+// vertex, in index order, looks in the 27 cells around it for an earlier
+// representative within tolerance and joins the first (lowest index) it finds,
+// or becomes a representative itself. Cell coordinates are taken relative to the
+// box corner so they stay small whatever the origin.
+//
+// Edges: each triangle contributes its three corner pairs (after welding); pairs
+// of equal corners are dropped. Undirected edges are counted by sorting the
+// packed (min, max, direction) keys, which is deterministic and cache friendly.
+#include "core/topology.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <unordered_map>
+
+namespace solidkit {
+namespace {
+
+struct CellKey {
+    int64_t x, y, z;
+    bool operator==(const CellKey&) const = default;
+};
+struct CellHash {
+    size_t operator()(const CellKey& k) const noexcept {
+        uint64_t h = static_cast<uint64_t>(k.x) * 0x9E3779B97F4A7C15ull;
+        h ^= static_cast<uint64_t>(k.y) * 0xC2B2AE3D27D4EB4Full + (h << 6) + (h >> 2);
+        h ^= static_cast<uint64_t>(k.z) * 0x165667B19E3779F9ull + (h << 6) + (h >> 2);
+        return static_cast<size_t>(h);
+    }
+};
+
+// Exact position key: +0 and -0 compare equal.
+struct ExactKey {
+    double x, y, z;
+    bool operator==(const ExactKey& o) const { return x == o.x && y == o.y && z == o.z; }
+};
+struct ExactHash {
+    size_t operator()(const ExactKey& k) const noexcept {
+        auto bits = [](double v) {
+            v = v == 0 ? 0.0 : v;
+            uint64_t b;
+            static_assert(sizeof b == sizeof v);
+            __builtin_memcpy(&b, &v, sizeof b);
+            return b;
+        };
+        return CellHash{}({static_cast<int64_t>(bits(k.x)), static_cast<int64_t>(bits(k.y)),
+                           static_cast<int64_t>(bits(k.z))});
+    }
+};
+
+Weld weldExact(std::span<const Vec3> positions) {
+    Weld weld;
+    weld.representative.resize(positions.size());
+    std::unordered_map<ExactKey, uint32_t, ExactHash> seen;
+    seen.reserve(positions.size());
+    for (size_t i = 0; i < positions.size(); ++i) {
+        const Vec3 p = positions[i];
+        auto [it, inserted] = seen.emplace(ExactKey{p.x, p.y, p.z}, static_cast<uint32_t>(i));
+        weld.representative[i] = it->second;
+        if (!inserted) ++weld.merged;
+    }
+    return weld;
+}
+
+}  // namespace
+
+Weld weldPositions(std::span<const Vec3> positions, double abs_tol) {
+    Aabb box;
+    for (const Vec3& p : positions) box.grow(p);
+    // Beyond ~1e15 cells per axis the grid coordinates lose integer precision;
+    // such a tolerance is below the spacing of doubles anyway.
+    if (!(abs_tol > 0) || box.empty() || box.diagonal() / abs_tol > 1e15) return weldExact(positions);
+
+    Weld weld;
+    weld.representative.resize(positions.size());
+    std::unordered_multimap<CellKey, uint32_t, CellHash> grid;
+    grid.reserve(positions.size());
+    const double inv = 1.0 / abs_tol;
+    const double tol2 = abs_tol * abs_tol;
+    for (size_t i = 0; i < positions.size(); ++i) {
+        const Vec3 p = positions[i];
+        const CellKey c{static_cast<int64_t>(std::floor((p.x - box.lo.x) * inv)),
+                        static_cast<int64_t>(std::floor((p.y - box.lo.y) * inv)),
+                        static_cast<int64_t>(std::floor((p.z - box.lo.z) * inv))};
+        uint32_t best = static_cast<uint32_t>(i);
+        for (int64_t dx = -1; dx <= 1; ++dx)
+            for (int64_t dy = -1; dy <= 1; ++dy)
+                for (int64_t dz = -1; dz <= 1; ++dz) {
+                    auto [lo, hi] = grid.equal_range({c.x + dx, c.y + dy, c.z + dz});
+                    for (auto it = lo; it != hi; ++it)
+                        if (it->second < best && lengthSquared(positions[it->second] - p) < tol2) best = it->second;
+                }
+        weld.representative[i] = best;
+        if (best != i)
+            ++weld.merged;
+        else
+            grid.emplace(c, static_cast<uint32_t>(i));
+    }
+    return weld;
+}
+
+size_t countDistinctReferencedPositions(std::span<const Vec3> positions, std::span<const Triangle> triangles) {
+    std::vector<char> used(positions.size(), 0);
+    for (const Triangle& t : triangles)
+        for (uint32_t v : t) used[v] = 1;
+    std::vector<Vec3> referenced;
+    for (size_t i = 0; i < positions.size(); ++i)
+        if (used[i]) referenced.push_back(positions[i]);
+    const Weld exact = weldPositions(referenced, 0.0);
+    return referenced.size() - exact.merged;
+}
+
+EdgeFacts analyzeEdges(std::span<const Triangle> triangles, const Weld& weld) {
+    EdgeFacts facts;
+    // key = (min << 33) | (max << 1) | forward, forward meaning min -> max.
+    std::vector<uint64_t> keys;
+    keys.reserve(triangles.size() * 3);
+    for (const Triangle& t : triangles) {
+        const uint32_t v[3] = {weld.representative[t[0]], weld.representative[t[1]], weld.representative[t[2]]};
+        if (v[0] == v[1] || v[1] == v[2] || v[2] == v[0]) ++facts.degenerate_triangles;
+        for (int k = 0; k < 3; ++k) {
+            const uint32_t a = v[k], b = v[(k + 1) % 3];
+            if (a == b) continue;
+            const uint64_t lo = std::min(a, b), hi = std::max(a, b);
+            keys.push_back((lo << 33) | (hi << 1) | (a < b ? 1u : 0u));
+        }
+    }
+    std::sort(keys.begin(), keys.end());
+    for (size_t i = 0; i < keys.size();) {
+        const uint64_t edge = keys[i] >> 1;
+        size_t forward = 0, backward = 0;
+        for (; i < keys.size() && (keys[i] >> 1) == edge; ++i) ((keys[i] & 1) ? forward : backward) += 1;
+        const size_t uses = forward + backward;
+        ++facts.edges;
+        if (uses == 1) ++facts.boundary_edges;
+        if (uses >= 3) ++facts.nonmanifold_edges;
+        if (forward > 1 || backward > 1) ++facts.misoriented_edges;
+    }
+    facts.closed = !triangles.empty() && facts.edges > 0 && facts.boundary_edges == 0 && facts.nonmanifold_edges == 0;
+    facts.consistently_oriented = facts.misoriented_edges == 0;
+    return facts;
+}
+
+Components connectedComponents(std::span<const Triangle> triangles, const Weld& weld) {
+    std::vector<uint32_t> parent(weld.representative.size());
+    std::iota(parent.begin(), parent.end(), 0u);
+    auto find = [&parent](uint32_t x) {
+        while (parent[x] != x) x = parent[x] = parent[parent[x]];
+        return x;
+    };
+    auto unite = [&](uint32_t a, uint32_t b) {
+        a = find(a);
+        b = find(b);
+        if (a != b) parent[std::max(a, b)] = std::min(a, b);
+    };
+    for (const Triangle& t : triangles) {
+        unite(weld.representative[t[0]], weld.representative[t[1]]);
+        unite(weld.representative[t[1]], weld.representative[t[2]]);
+    }
+    Components out;
+    out.triangle_component.resize(triangles.size());
+    std::unordered_map<uint32_t, uint32_t> label;
+    for (size_t i = 0; i < triangles.size(); ++i) {
+        const uint32_t root = find(weld.representative[triangles[i][0]]);
+        auto [it, inserted] = label.emplace(root, static_cast<uint32_t>(label.size()));
+        out.triangle_component[i] = it->second;
+    }
+    out.count = label.size();
+    return out;
+}
+
+}  // namespace solidkit
+
+namespace solidkit {
+
+TopologySummary summarizeTopology(const Mesh& mesh, double rel_tol) {
+    const double tol = absoluteTolerance(bounds(mesh), rel_tol);
+    const Weld weld = weldPositions(mesh.positions, tol);
+    TopologySummary s;
+    s.weld_tolerance = tol;
+    s.welded_vertices = weld.merged;
+    s.positions_unique = countDistinctReferencedPositions(mesh.positions, mesh.triangles);
+    s.edges = analyzeEdges(mesh.triangles, weld);
+    s.components = connectedComponents(mesh.triangles, weld).count;
+    return s;
+}
+
+TopologySummary summarizeTopology(const Mesh& mesh, const Weld& weld, double weld_tolerance,
+                                  std::span<const uint32_t> subset) {
+    std::vector<Triangle> triangles;
+    triangles.reserve(subset.size());
+    for (uint32_t t : subset) triangles.push_back(mesh.triangles[t]);
+    TopologySummary s;
+    s.weld_tolerance = weld_tolerance;
+    std::vector<char> used(mesh.positions.size(), 0);
+    for (const Triangle& t : triangles)
+        for (uint32_t v : t) used[v] = 1;
+    for (size_t i = 0; i < used.size(); ++i)
+        if (used[i] && weld.representative[i] != i) ++s.welded_vertices;
+    s.positions_unique = countDistinctReferencedPositions(mesh.positions, triangles);
+    s.edges = analyzeEdges(triangles, weld);
+    s.components = connectedComponents(triangles, weld).count;
+    return s;
+}
+
+}  // namespace solidkit

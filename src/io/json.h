@@ -1,0 +1,22 @@
+// JSON for solidkit's machine-readable output (nlohmann::json, insertion-ordered).
+// Doubles are written in their shortest round-trip form, so a value read back
+// is the same double; non-finite values become null.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "core/math.h"
+
+namespace solidkit::io {
+
+using Json = nlohmann::ordered_json;
+
+Json toJson(Vec3 v);
+// {"min": [...], "max": [...], "size": [...], "diagonal": d}; nulls for an empty box.
+Json toJson(const Aabb& box);
+
+// Pretty-printed with two-space indent and a final newline; deterministic.
+std::string dumpJson(const Json& value);
+
+}  // namespace solidkit::io

@@ -1,0 +1,194 @@
+// Mesh file dispatch: format detection, whole-file reads (files and stdin),
+// and atomic writes (temporary file in the target folder, then rename).
+#include "io/mesh_io.h"
+
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <array>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <iostream>
+#include <random>
+#include <system_error>
+
+#include "core/error.h"
+#include "io/readers.h"
+
+namespace solidkit::io {
+namespace {
+
+constexpr std::array<std::string_view, 6> kFormatNames = {"obj", "off", "ply", "stl", "gltf", "glb"};
+
+std::string lower(std::string_view s) {
+    std::string out(s);
+    std::transform(out.begin(), out.end(), out.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    return out;
+}
+
+std::string knownFormats() {
+    std::string s;
+    for (auto n : kFormatNames) s += (s.empty() ? "" : ", ") + std::string(n);
+    return s;
+}
+
+std::string readStream(std::istream& in) {
+    std::string bytes;
+    char buffer[1 << 16];
+    while (in.read(buffer, sizeof buffer) || in.gcount() > 0) bytes.append(buffer, static_cast<size_t>(in.gcount()));
+    return bytes;
+}
+
+std::string readWholeFile(const std::string& path) {
+    std::error_code ec;
+    const std::filesystem::file_status st = std::filesystem::status(path, ec);
+    if (ec || !std::filesystem::exists(st))
+        detail::fail(path, "no such file", "check the path");
+    if (std::filesystem::is_directory(st)) detail::fail(path, "is a directory, not a mesh file", "name a file inside it");
+    std::ifstream in(path, std::ios::binary);
+    if (!in) detail::fail(path, std::string("cannot be opened (") + std::strerror(errno) + ")", "check its permissions");
+    std::string bytes = readStream(in);
+    if (in.bad()) detail::fail(path, "read error", "check the file system");
+    return bytes;
+}
+
+}  // namespace
+
+std::string_view formatName(Format format) { return kFormatNames[static_cast<size_t>(format)]; }
+
+std::vector<std::string_view> allFormatNames() { return {kFormatNames.begin(), kFormatNames.end()}; }
+
+std::optional<Format> parseFormat(std::string_view name) {
+    std::string n = lower(name);
+    if (!n.empty() && n[0] == '.') n.erase(0, 1);
+    for (size_t i = 0; i < kFormatNames.size(); ++i)
+        if (n == kFormatNames[i]) return static_cast<Format>(i);
+    return std::nullopt;
+}
+
+std::optional<Format> formatFromPath(const std::filesystem::path& path) {
+    const std::string ext = path.extension().string();
+    if (ext.empty()) return std::nullopt;
+    return parseFormat(ext);
+}
+
+ReadResult readMeshFromMemory(std::string_view bytes, Format format, const std::string& display_name,
+                              const std::filesystem::path& base_dir) {
+    if (bytes.empty()) detail::fail(display_name, "is empty", "pass a non-empty mesh file");
+    ReadResult result;
+    switch (format) {
+        case Format::Obj: result = detail::readObj(bytes, display_name); break;
+        case Format::Off: result = detail::readOff(bytes, display_name); break;
+        case Format::Ply: result = detail::readPly(bytes, display_name); break;
+        case Format::Stl: result = detail::readStl(bytes, display_name); break;
+        case Format::Gltf:
+        case Format::Glb: result = detail::readGltf(bytes, format, display_name, base_dir); break;
+    }
+    result.report.format = format;
+    detail::validateRead(result.mesh, display_name);
+    return result;
+}
+
+ReadResult readMesh(const std::string& path, const ReadOptions& options) {
+    if (path == "-") {
+        if (!options.format)
+            throw Error(Errc::Usage, "-: reading stdin needs --format (one of " + knownFormats() + ")");
+        const std::string bytes = readStream(std::cin);
+        return readMeshFromMemory(bytes, *options.format, "<stdin>", std::filesystem::current_path());
+    }
+    std::optional<Format> format = options.format ? options.format : formatFromPath(path);
+    if (!format) {
+        const std::string ext = std::filesystem::path(path).extension().string();
+        detail::fail(path,
+                     ext.empty() ? "has no extension to tell its format"
+                                 : "has an unknown extension '" + ext + "'",
+                     "pass --format (one of " + knownFormats() + ")");
+    }
+    const std::string bytes = readWholeFile(path);
+    return readMeshFromMemory(bytes, *format, path, std::filesystem::path(path).parent_path());
+}
+
+std::string encodeMesh(const Mesh& mesh, Format format, const WriteOptions& options, WriteReport& report) {
+    report.format = format;
+    return detail::writeMeshFile(mesh, format, options, report);
+}
+
+WriteReport writeMesh(const Mesh& mesh, const std::string& path, const WriteOptions& options) {
+    std::optional<Format> format = options.format;
+    if (!format && path != "-") format = formatFromPath(path);
+    if (!format)
+        throw Error(Errc::Usage, path + ": cannot tell the output format from the name; pass --output-format (one of " +
+                                     knownFormats() + ")");
+    WriteReport report;
+    const std::string bytes = encodeMesh(mesh, *format, options, report);
+    writeFileAtomically(path, bytes);
+    return report;
+}
+
+void writeFileAtomically(const std::string& path, std::string_view bytes) {
+    if (path == "-") {
+        std::cout.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+        std::cout.flush();
+        if (!std::cout) throw Error(Errc::OutputFailed, "<stdout>: write failed; check the pipe");
+        return;
+    }
+    namespace fs = std::filesystem;
+    const fs::path target(path);
+    std::error_code ec;
+    if (fs::is_directory(target, ec))
+        throw Error(Errc::OutputFailed, path + ": is a directory; name an output file");
+    const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
+    if (!fs::is_directory(dir, ec))
+        throw Error(Errc::OutputFailed, path + ": folder " + dir.string() + " does not exist; create it first");
+
+    // note: the temporary lives in the target's folder so that rename() is atomic.
+    std::string tmpl = (dir / ("." + target.filename().string() + ".tmp-XXXXXX")).string();
+    std::vector<char> name(tmpl.begin(), tmpl.end());
+    name.push_back('\0');
+    const int fd = ::mkstemp(name.data());
+    if (fd < 0)
+        throw Error(Errc::OutputFailed, path + ": cannot create a file in " + dir.string() + " (" +
+                                            std::strerror(errno) + "); check the folder's permissions");
+    const std::string tmp(name.data());
+    size_t written = 0;
+    while (written < bytes.size()) {
+        const ssize_t n = ::write(fd, bytes.data() + written, bytes.size() - written);
+        if (n < 0 && errno == EINTR) continue;
+        if (n <= 0) {
+            const int err = errno;
+            ::close(fd);
+            ::unlink(tmp.c_str());
+            throw Error(Errc::OutputFailed, path + ": write failed (" + std::strerror(err) + "); check free space");
+        }
+        written += static_cast<size_t>(n);
+    }
+    // mkstemp creates 0600; give the file the permissions a plain create would.
+    const mode_t mask = ::umask(0);
+    ::umask(mask);
+    ::fchmod(fd, 0666 & ~mask);
+    if (::close(fd) != 0 || ::rename(tmp.c_str(), path.c_str()) != 0) {
+        const int err = errno;
+        ::unlink(tmp.c_str());
+        throw Error(Errc::OutputFailed, path + ": cannot be written (" + std::strerror(err) + ")");
+    }
+}
+
+namespace detail {
+
+void fail(const std::string& name, const std::string& fact, const std::string& fix) {
+    throw Error(Errc::InvalidInput, name + ": " + fact + (fix.empty() ? "" : "; " + fix));
+}
+
+void validateRead(const Mesh& mesh, const std::string& name) {
+    for (size_t i = 0; i < mesh.positions.size(); ++i)
+        if (!isFinite(mesh.positions[i]))
+            fail(name, "vertex " + std::to_string(i + 1) + " has a NaN or infinite coordinate",
+                 "fix or remove that vertex");
+    if (auto problem = findInvariantViolation(mesh)) throw Error(Errc::Internal, name + ": reader produced " + *problem);
+}
+
+}  // namespace detail
+}  // namespace solidkit::io

@@ -1,0 +1,100 @@
+// solidkit mesh files: read any supported format into a Mesh, write a Mesh out.
+//
+// Which code reads what (README "Formats" has the reasons):
+//   OBJ, OFF, ASCII PLY, ASCII STL, binary PLY with double properties
+//       solidkit's own parsers (std::from_chars): OpenMesh 9 parses these as float32.
+//   binary STL, binary PLY with float32 positions
+//       OpenMesh, through an importer that keeps every face (exact: the file is float32).
+//   glTF, GLB
+//       tinygltf.
+// Writers: OpenMesh for OBJ/OFF/PLY/STL (through an exporter, 17 significant
+// digits), tinygltf for glTF/GLB.
+//
+// Every read validates at the edge: a file that cannot be read, parsed, or that
+// holds non-finite coordinates or out-of-range indices throws
+// Error{Errc::InvalidInput} with a message naming the file, the line or
+// accessor, the fact and the fix.
+#pragma once
+
+#include <cstddef>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "core/mesh.h"
+
+namespace solidkit::io {
+
+enum class Format { Obj, Off, Ply, Stl, Gltf, Glb };
+
+// "obj", "off", "ply", "stl", "gltf", "glb".
+std::string_view formatName(Format format);
+// Format for a name or extension ("obj", ".OBJ", "glb"); nullopt if unknown.
+std::optional<Format> parseFormat(std::string_view name);
+// Format from a path's extension, or nullopt (no or unknown extension).
+std::optional<Format> formatFromPath(const std::filesystem::path& path);
+// Every format name, in the order of Format.
+std::vector<std::string_view> allFormatNames();
+
+struct ReadOptions {
+    std::optional<Format> format;  // overrides the extension; required for "-" (stdin)
+};
+
+struct ReadReport {
+    Format format = Format::Obj;
+    std::string encoding;        // "ascii", "binary_little_endian", "binary_big_endian", "binary",
+                                 // "gltf_embedded", "gltf_external", "glb"
+    std::string reader;          // "solidkit", "openmesh" or "tinygltf"
+    size_t file_vertices = 0;    // vertex records in the file (OBJ `v` lines, PLY/OFF vertices, glTF
+                                 // accessor elements summed over primitives)
+    size_t polygons = 0;         // faces in the file before triangulation (triangles count as one)
+    size_t polygons_triangulated = 0;  // faces with more than three corners, split into triangles
+    size_t nonconvex_polygons = 0;     // of those, the ones that needed ear clipping
+    size_t bad_polygons = 0;           // self-intersecting or zero-area polygons, fanned
+    size_t seam_vertices = 0;          // vertices added because one position carries several
+                                       // UV/normal combinations (OBJ)
+    std::vector<std::string> warnings; // things the user should know; nothing fatal
+};
+
+struct ReadResult {
+    Mesh mesh;
+    ReadReport report;
+};
+
+// Reads `path` ("-" is stdin). Throws Error{InvalidInput} for unreadable or
+// invalid input (missing file, directory, empty, unknown format, malformed data)
+// and Error{Usage} when the format cannot be determined.
+ReadResult readMesh(const std::string& path, const ReadOptions& options = {});
+
+// Reads a mesh held in memory. `display_name` names it in messages; `base_dir`
+// resolves a glTF's external buffers (empty: external buffers are an error).
+ReadResult readMeshFromMemory(std::string_view bytes, Format format, const std::string& display_name,
+                              const std::filesystem::path& base_dir = {});
+
+struct WriteOptions {
+    std::optional<Format> format;  // overrides the extension; required for "-" (stdout)
+    bool binary = true;            // PLY and STL: binary (default) or ASCII
+};
+
+struct WriteReport {
+    Format format = Format::Obj;
+    std::string encoding;               // as in ReadReport
+    std::vector<std::string> dropped;   // mesh contents the format cannot hold ("uvs", "parts", ...)
+    std::vector<std::string> warnings;  // precision loss and similar
+};
+
+// Encodes `mesh` in `format` into bytes (what writeMesh writes).
+std::string encodeMesh(const Mesh& mesh, Format format, const WriteOptions& options, WriteReport& report);
+
+// Writes `mesh` to `path` ("-" is stdout): the bytes go to a temporary file in
+// the target folder, which is renamed into place, so a failure leaves no partial
+// file. Throws Error{OutputFailed} when the file cannot be written and
+// Error{Usage} when the format cannot be determined.
+WriteReport writeMesh(const Mesh& mesh, const std::string& path, const WriteOptions& options = {});
+
+// Writes `bytes` to `path` ("-" is stdout) atomically, as writeMesh does.
+void writeFileAtomically(const std::string& path, std::string_view bytes);
+
+}  // namespace solidkit::io

@@ -1,0 +1,127 @@
+// OFF reader (Geomview Object File Format): solidkit's own, because OpenMesh 9
+// parses OFF coordinates as float32.
+//
+// Header keyword `OFF` with the optional prefixes `ST`, `C`, `N`, `4`, `n` (the
+// extra per-vertex values are skipped), then `nv nf ne` (on the header line or
+// the next), then nv vertex lines and nf face lines `k i0 .. ik-1 [colour]`.
+// `#` starts a comment. Indices are 0-based. Binary OFF is refused with a
+// message (no tool in the corpus writes it).
+#include <cmath>
+
+#include "core/error.h"
+#include "io/polygons.h"
+#include "io/readers.h"
+#include "io/text_scan.h"
+
+namespace solidkit::io::detail {
+namespace {
+
+// Next line that has something other than blanks and comments, without the comment.
+std::string_view nextContentLine(LineCursor& cursor) {
+    while (!cursor.atEnd()) {
+        std::string_view line = cursor.next();
+        const size_t hash = line.find('#');
+        if (hash != std::string_view::npos) line = line.substr(0, hash);
+        if (!Tokens(line).empty()) return line;
+    }
+    return {};
+}
+
+}  // namespace
+
+ReadResult readOff(std::string_view bytes, const std::string& name) {
+    LineCursor cursor(bytes);
+    auto lineError = [&](const std::string& fact, const std::string& fix) -> void {
+        fail(name, "line " + std::to_string(cursor.lineNumber()) + ": " + fact, fix);
+    };
+
+    std::string_view line = nextContentLine(cursor);
+    Tokens header(line);
+    std::string_view keyword = header.next();
+    const bool has_keyword = keyword.size() >= 3 && keyword.substr(keyword.size() - 3) == "OFF";
+    if (!has_keyword) {
+        int64_t probe = 0;
+        if (!parseInteger(keyword, probe))
+            fail(name, "does not start with an OFF header (found " + quoted(keyword) + ")",
+                 "is this an OFF file? The first line should be 'OFF'");
+    }
+    if (has_keyword && keyword.find('4') != std::string_view::npos)
+        fail(name, "is a 4-dimensional OFF (" + quoted(keyword) + ")", "solidkit reads 3D meshes only");
+    if (has_keyword && keyword.substr(0, keyword.size() - 3).find('n') != std::string_view::npos)
+        fail(name, "is an n-dimensional OFF (" + quoted(keyword) + ")", "solidkit reads 3D meshes only");
+
+    // The counts follow the keyword on the same line, or on the next content line.
+    Tokens counts = has_keyword ? header : Tokens(line);
+    if (has_keyword) {
+        std::string_view after = header.next();
+        if (after == "BINARY") fail(name, "is a binary OFF", "convert it to ASCII OFF, or to PLY");
+        if (after.empty()) {
+            line = nextContentLine(cursor);
+            counts = Tokens(line);
+        } else {
+            counts = Tokens(std::string_view(after.data(), static_cast<size_t>(line.data() + line.size() - after.data())));
+        }
+    }
+    int64_t nv = -1, nf = -1;
+    if (!parseInteger(counts.next(), nv) || !parseInteger(counts.next(), nf) || nv < 0 || nf < 0)
+        lineError("expected the counts 'vertices faces edges'", "check the header");
+    // Reject counts the file cannot hold before allocating for them (4 bytes per vertex is a floor).
+    if (static_cast<uint64_t>(nv) > bytes.size() || static_cast<uint64_t>(nf) > bytes.size())
+        lineError("declares " + std::to_string(nv) + " vertices and " + std::to_string(nf) + " faces, more than the file holds",
+                  "the file is truncated or its header is wrong");
+
+    ReadResult result;
+    result.report.reader = "solidkit";
+    result.report.encoding = "ascii";
+    Mesh& mesh = result.mesh;
+    mesh.positions.reserve(static_cast<size_t>(nv));
+    for (int64_t i = 0; i < nv; ++i) {
+        line = nextContentLine(cursor);
+        if (line.empty())
+            fail(name, "ends after " + std::to_string(i) + " of " + std::to_string(nv) + " vertices",
+                 "the file is truncated or its header is wrong");
+        Tokens tokens(line);
+        Vec3 p;
+        for (int k = 0; k < 3; ++k) {
+            const std::string_view t = tokens.next();
+            double value = 0;
+            if (t.empty()) lineError("vertex has fewer than 3 coordinates", "give x y z");
+            if (!parseDouble(t, value)) lineError("vertex has " + quoted(t) + ", not a number", "fix the line");
+            if (!std::isfinite(value)) lineError("vertex has a NaN or infinite coordinate", "fix or remove that vertex");
+            p[k] = value;
+        }
+        mesh.positions.push_back(p);
+    }
+    result.report.file_vertices = mesh.positions.size();
+
+    PolygonSoup soup;
+    soup.corners.reserve(static_cast<size_t>(nf) * 3);
+    soup.offsets.reserve(static_cast<size_t>(nf) + 1);
+    for (int64_t f = 0; f < nf; ++f) {
+        line = nextContentLine(cursor);
+        if (line.empty())
+            fail(name, "ends after " + std::to_string(f) + " of " + std::to_string(nf) + " faces",
+                 "the file is truncated or its header is wrong");
+        Tokens tokens(line);
+        int64_t k = 0;
+        const std::string_view kt = tokens.next();
+        if (!parseInteger(kt, k)) lineError("face starts with " + quoted(kt) + ", not a corner count", "fix the line");
+        if (k < 3) lineError("face has " + std::to_string(k) + " corners", "a face needs at least three");
+        for (int64_t c = 0; c < k; ++c) {
+            const std::string_view t = tokens.next();
+            int64_t v = 0;
+            if (t.empty()) lineError("face declares " + std::to_string(k) + " corners but lists " + std::to_string(c), "fix the line");
+            if (!parseInteger(t, v)) lineError("face has " + quoted(t) + ", not a vertex index", "fix the line");
+            if (v < 0 || v >= nv)
+                lineError("face indexes vertex " + std::to_string(v) + " but the file has " + std::to_string(nv) +
+                              " (0-based)",
+                          "fix the index");
+            soup.addCorner(static_cast<uint32_t>(v));
+        }
+        soup.endFace();
+    }
+    triangulateInto(soup, {}, mesh, result.report);
+    return result;
+}
+
+}  // namespace solidkit::io::detail

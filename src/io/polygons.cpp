@@ -1,0 +1,31 @@
+#include "io/polygons.h"
+
+#include "core/triangulate.h"
+
+namespace solidkit::io::detail {
+
+void triangulateInto(const PolygonSoup& soup, std::span<const uint32_t> face_parts, Mesh& mesh, ReadReport& report) {
+    const size_t faces = soup.faces();
+    mesh.triangles.reserve(mesh.triangles.size() + soup.corners.size() - 2 * faces);
+    std::vector<Vec3> corners;
+    report.polygons += faces;
+    for (size_t f = 0; f < faces; ++f) {
+        const uint32_t* c = soup.corners.data() + soup.offsets[f];
+        const size_t k = soup.offsets[f + 1] - soup.offsets[f];
+        const size_t before = mesh.triangles.size();
+        if (k == 3) {
+            mesh.triangles.push_back({c[0], c[1], c[2]});
+        } else {
+            corners.resize(k);
+            for (size_t i = 0; i < k; ++i) corners[i] = mesh.positions[c[i]];
+            const PolygonTriangulation tri = triangulatePolygon(corners);
+            ++report.polygons_triangulated;
+            if (!tri.convex) ++report.nonconvex_polygons;
+            if (tri.fallback_fan) ++report.bad_polygons;
+            for (const Triangle& t : tri.triangles) mesh.triangles.push_back({c[t[0]], c[t[1]], c[t[2]]});
+        }
+        if (!face_parts.empty()) mesh.triangle_parts.insert(mesh.triangle_parts.end(), mesh.triangles.size() - before, face_parts[f]);
+    }
+}
+
+}  // namespace solidkit::io::detail

@@ -1,0 +1,40 @@
+// Internal to src/io: one function per reader and writer, dispatched by mesh_io.cpp.
+// Each reader gets the whole file in memory and throws Error{InvalidInput}
+// naming `name` (the file as the user gave it) on malformed data.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <string_view>
+
+#include "io/mesh_io.h"
+
+namespace solidkit::io::detail {
+
+ReadResult readObj(std::string_view bytes, const std::string& name);
+ReadResult readOff(std::string_view bytes, const std::string& name);
+ReadResult readPly(std::string_view bytes, const std::string& name);
+ReadResult readStl(std::string_view bytes, const std::string& name);
+ReadResult readGltf(std::string_view bytes, Format format, const std::string& name,
+                    const std::filesystem::path& base_dir);
+
+// OpenMesh-backed: binary STL and float32 binary PLY (openmesh_io.cpp).
+ReadResult readWithOpenMesh(std::string_view bytes, Format format, const std::string& name);
+
+// Writers: writers.cpp for OBJ, OFF, PLY and ASCII STL (OpenMesh's round them to
+// float32), OpenMesh for binary STL, tinygltf for glTF/GLB. writeMeshFile dispatches.
+std::string writeMeshFile(const Mesh& mesh, Format format, const WriteOptions& options, WriteReport& report);
+std::string writeWithOpenMesh(const Mesh& mesh, Format format, const WriteOptions& options, WriteReport& report);
+std::string writeGltf(const Mesh& mesh, Format format, WriteReport& report);
+
+// True when some coordinate of `mesh` changes in a float32 round trip.
+bool roundsInFloat32(const Mesh& mesh);
+
+// Throws Error{InvalidInput} "<name>: <fact>; <fix>" — the message form of DESIGN.md §4.
+[[noreturn]] void fail(const std::string& name, const std::string& fact, const std::string& fix);
+
+// Checks the invariants readers promise (finite positions, indices in range) and
+// throws Error{InvalidInput} naming `name` when one is broken.
+void validateRead(const Mesh& mesh, const std::string& name);
+
+}  // namespace solidkit::io::detail

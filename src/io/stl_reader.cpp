@@ -1,0 +1,153 @@
+// STL reader. Binary STL holds float32, which OpenMesh reads exactly, so binary
+// files go to OpenMesh (through an importer that keeps every face); ASCII STL
+// carries decimal text, which OpenMesh would round to float32, so it is parsed
+// here with std::from_chars.
+//
+// Binary or ASCII: a file whose size is exactly 84 + 50 × (the triangle count at
+// byte 80) is binary, even when it starts with "solid" (many exporters write
+// that); otherwise a file starting with "solid" is ASCII; anything else is a
+// truncated or padded binary file, reported as such.
+//
+// STL has no shared vertices: every corner is written out. Corners with exactly
+// the same coordinates (bit for bit) become one vertex, which loses nothing; each
+// `solid NAME ... endsolid` block of an ASCII file becomes a part.
+#include <cstring>
+#include <unordered_map>
+
+#include "core/error.h"
+#include "io/readers.h"
+#include "io/text_scan.h"
+
+namespace solidkit::io::detail {
+namespace {
+
+struct BitKey {
+    uint64_t x, y, z;
+    bool operator==(const BitKey&) const = default;
+};
+struct BitHash {
+    size_t operator()(const BitKey& k) const noexcept {
+        uint64_t h = k.x * 0x9E3779B97F4A7C15ull;
+        h ^= k.y * 0xC2B2AE3D27D4EB4Full + (h << 6) + (h >> 2);
+        h ^= k.z * 0x165667B19E3779F9ull + (h << 6) + (h >> 2);
+        return static_cast<size_t>(h);
+    }
+};
+
+uint64_t bitsOf(double v) {
+    uint64_t b;
+    std::memcpy(&b, &v, sizeof b);
+    return b;
+}
+
+class CornerMerger {
+public:
+    explicit CornerMerger(Mesh& mesh) : mesh_(mesh) {}
+    uint32_t add(Vec3 p) {
+        auto [it, inserted] = index_.emplace(BitKey{bitsOf(p.x), bitsOf(p.y), bitsOf(p.z)},
+                                             static_cast<uint32_t>(mesh_.positions.size()));
+        if (inserted) mesh_.positions.push_back(p);
+        return it->second;
+    }
+
+private:
+    Mesh& mesh_;
+    std::unordered_map<BitKey, uint32_t, BitHash> index_;
+};
+
+ReadResult readAsciiStl(std::string_view bytes, const std::string& name) {
+    ReadResult result;
+    result.report.reader = "solidkit";
+    result.report.encoding = "ascii";
+    Mesh& mesh = result.mesh;
+    CornerMerger merger(mesh);
+    LineCursor cursor(bytes);
+    auto lineError = [&](const std::string& fact, const std::string& fix) {
+        fail(name, "line " + std::to_string(cursor.lineNumber()) + ": " + fact, fix);
+    };
+
+    std::vector<std::string> solids;
+    bool in_solid = false, in_facet = false;
+    uint32_t corner[3] = {0, 0, 0};
+    int corners = 0;
+    size_t corner_count = 0;
+    while (!cursor.atEnd()) {
+        Tokens tokens(cursor.next());
+        const std::string_view keyword = tokens.next();
+        if (keyword.empty()) continue;
+        if (keyword == "vertex") {
+            if (!in_facet) lineError("'vertex' outside a facet", "check the file");
+            if (corners == 3) lineError("facet has more than three vertices", "STL facets are triangles");
+            Vec3 p;
+            for (int k = 0; k < 3; ++k) {
+                const std::string_view t = tokens.next();
+                double v = 0;
+                if (!parseDouble(t, v)) lineError("vertex has " + quoted(t) + ", not a number", "give x y z");
+                if (!std::isfinite(v)) lineError("vertex has a NaN or infinite coordinate", "fix the facet");
+                p[k] = v;
+            }
+            corner[corners++] = merger.add(p);
+            ++corner_count;
+        } else if (keyword == "facet") {
+            if (!in_solid) lineError("'facet' outside a solid", "check the file");
+            in_facet = true;
+            corners = 0;
+        } else if (keyword == "endfacet") {
+            if (corners != 3) lineError("facet has " + std::to_string(corners) + " vertices", "STL facets have three");
+            mesh.triangles.push_back({corner[0], corner[1], corner[2]});
+            mesh.triangle_parts.push_back(static_cast<uint32_t>(solids.size() - 1));
+            in_facet = false;
+        } else if (keyword == "solid") {
+            if (in_solid) lineError("'solid' inside another solid", "close it with 'endsolid' first");
+            solids.emplace_back(tokens.rest());
+            in_solid = true;
+        } else if (keyword == "endsolid") {
+            if (in_facet) lineError("'endsolid' inside a facet", "the facet is not closed");
+            in_solid = false;
+        } else if (keyword == "outer" || keyword == "endloop") {
+            // loop markers carry nothing
+        } else {
+            lineError("unexpected " + quoted(keyword), "is this an ASCII STL file?");
+        }
+    }
+    if (in_facet) fail(name, "ends inside a facet", "the file is truncated");
+    if (solids.empty()) fail(name, "has no 'solid'", "is this an STL file?");
+    result.report.file_vertices = corner_count;
+    result.report.polygons = mesh.triangles.size();
+    if (solids.size() > 1) {
+        for (size_t i = 0; i < solids.size(); ++i)
+            mesh.parts.push_back(Part{solids[i].empty() ? "solid" + std::to_string(i) : solids[i]});
+    } else {
+        mesh.triangle_parts.clear();
+    }
+    return result;
+}
+
+}  // namespace
+
+ReadResult readStl(std::string_view bytes, const std::string& name) {
+    const bool starts_solid = bytes.size() >= 5 && bytes.substr(0, 5) == "solid";
+    if (bytes.size() >= 84) {
+        uint32_t n = 0;
+        std::memcpy(&n, bytes.data() + 80, 4);  // little-endian on every platform solidkit builds for
+        if (84 + 50ull * n == bytes.size()) {
+            ReadResult result = readWithOpenMesh(bytes, Format::Stl, name);
+            if (result.mesh.triangles.size() != n)
+                fail(name, "OpenMesh read " + std::to_string(result.mesh.triangles.size()) + " of the " +
+                               std::to_string(n) + " triangles the header declares",
+                     "the file may be corrupt");
+            result.report.file_vertices = 3ull * n;
+            return result;
+        }
+        if (!starts_solid)
+            fail(name,
+                 "binary STL header declares " + std::to_string(n) + " triangles (" + std::to_string(84 + 50ull * n) +
+                     " bytes) but the file has " + std::to_string(bytes.size()) + " bytes",
+                 "the file is truncated or corrupt");
+    }
+    if (!starts_solid) fail(name, "is too short for a binary STL (" + std::to_string(bytes.size()) + " bytes) and is not ASCII STL",
+                            "the file is truncated or not STL");
+    return readAsciiStl(bytes, name);
+}
+
+}  // namespace solidkit::io::detail
