@@ -9,9 +9,16 @@ add_executable(solidkit_core_tests
 target_link_libraries(solidkit_core_tests PRIVATE solidkit_core solidkit_flags GTest::gtest_main)
 
 add_executable(solidkit_io_tests
+  io/io_test_util.cpp
   io/obj_test.cpp
-  io/gltf_test.cpp
+  io/formats_test.cpp
+  io/files_test.cpp
+  io/roundtrip_test.cpp
+  io/corpus_test.cpp
 )
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/io/gltf_test.cpp)  # TEMPORARY while it is written
+  target_sources(solidkit_io_tests PRIVATE io/gltf_test.cpp)
+endif()
 target_link_libraries(solidkit_io_tests PRIVATE solidkit_io solidkit_flags GTest::gtest_main nlohmann_json::nlohmann_json)
 target_compile_definitions(solidkit_io_tests PRIVATE SOLIDKIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 

@@ -1,14 +1,16 @@
 // solidkit mesh files: read any supported format into a Mesh, write a Mesh out.
 //
 // Which code reads what (README "Formats" has the reasons):
-//   OBJ, OFF, ASCII PLY, ASCII STL, binary PLY with double properties
-//       solidkit's own parsers (std::from_chars): OpenMesh 9 parses these as float32.
-//   binary STL, binary PLY with float32 positions
+//   OBJ, OFF, ASCII PLY, STL, binary PLY with double properties
+//       solidkit's own parsers (std::from_chars): OpenMesh 9 parses text and PLY
+//       doubles as float32, and its binary STL reader drops degenerate triangles.
+//   binary PLY with float32 positions
 //       OpenMesh, through an importer that keeps every face (exact: the file is float32).
 //   glTF, GLB
 //       tinygltf.
-// Writers: OpenMesh for OBJ/OFF/PLY/STL (through an exporter, 17 significant
-// digits), tinygltf for glTF/GLB.
+// Writers: solidkit's own for OBJ, OFF, PLY and ASCII STL (shortest round-trip
+// digits; OpenMesh 9's writers print float32 values), OpenMesh for binary STL
+// (float32 by definition), tinygltf for glTF/GLB.
 //
 // Every read validates at the edge: a file that cannot be read, parsed, or that
 // holds non-finite coordinates or out-of-range indices throws

@@ -1,11 +1,10 @@
-// OpenMesh bridge: the readers OpenMesh is exact for (binary STL, float32 binary
-// PLY) and the writers for OBJ, OFF, PLY and STL.
+// OpenMesh bridge: the reader OpenMesh is exact for (float32 binary PLY) and the
+// writer it is exact for (binary STL, which is float32 by definition).
 //
 // note: read through an importer, not read_mesh(TriMesh&): a TriMesh refuses
 // non-manifold faces ("complex edge") and the file's own face count would be
 // lost silently. The importer below takes every vertex and face as the file has
-// them. Writing goes through an exporter over solidkit::Mesh for the same
-// reason, with 17 significant digits (OpenMesh's default of 6 moves vertices).
+// them. Writing goes through an exporter over solidkit::Mesh for the same reason.
 // OpenMesh types live and die inside this file.
 #include <OpenMesh/Core/IO/IOManager.hh>
 #include <OpenMesh/Core/IO/exporter/BaseExporter.hh>
@@ -215,7 +214,7 @@ void quietOnce() { static QuietOpenMesh quiet; }
 
 ReadResult readWithOpenMesh(std::string_view bytes, Format format, const std::string& name) {
     quietOnce();
-    const char* ext = format == Format::Stl ? ".stl" : ".ply";
+    const char* ext = format == Format::Stl ? ".stl" : ".ply";  // solidkit routes only PLY here today
     CollectingImporter importer;
     std::istringstream in{std::string(bytes), std::ios::in | std::ios::binary};
     OpenMesh::IO::Options options = OpenMesh::IO::Options::Binary;

@@ -4,6 +4,7 @@
 //  - solidkit's own parser otherwise: ASCII bodies (OpenMesh rounds their text to
 //    float32) and binary bodies with double coordinates (OpenMesh reads
 //    `property double` as float32 too).
+// ASCII values are rounded to their declared type (a `property float` is float32).
 // The own parser reads any element layout: the `vertex` element's x y z (and nx
 // ny nz, u v / s t / texture_u texture_v when present), the `face` element's
 // vertex_indices / vertex_index list; every other element and property is
@@ -159,7 +160,12 @@ public:
         : p_(body.data()), end_(body.data() + body.size()), encoding_(encoding), name_(name) {}
 
     double read(Scalar type, const char* what) {
-        if (encoding_ == Encoding::Ascii) return readText(what);
+        if (encoding_ == Encoding::Ascii) {
+            // note: PLY is typed; the text of a `property float` is the float32
+            // it was printed from, so it is rounded to float32 as declared.
+            const double v = readText(what);
+            return type == Scalar::F32 ? static_cast<double>(static_cast<float>(v)) : v;
+        }
         const size_t n = sizeOf(type);
         if (static_cast<size_t>(end_ - p_) < n)
             fail(name_, std::string("body ends inside ") + what, "the file is truncated");

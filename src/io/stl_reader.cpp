@@ -1,7 +1,10 @@
-// STL reader. Binary STL holds float32, which OpenMesh reads exactly, so binary
-// files go to OpenMesh (through an importer that keeps every face); ASCII STL
-// carries decimal text, which OpenMesh would round to float32, so it is parsed
-// here with std::from_chars.
+// STL reader: solidkit's own, for both encodings.
+//
+// note: measured with Debian's OpenMesh 9.0, even through an importer: its
+// binary STL reader drops every triangle with two equal corners (a file of 2
+// triangles, one degenerate, reads as 1), and its ASCII reader rounds the text
+// to float32. Neither is lossless, so both are read here; binary records are
+// float32 and widen to double exactly, ASCII numbers go through std::from_chars.
 //
 // Binary or ASCII: a file whose size is exactly 84 + 50 × (the triangle count at
 // byte 80) is binary, even when it starts with "solid" (many exporters write
@@ -123,6 +126,32 @@ ReadResult readAsciiStl(std::string_view bytes, const std::string& name) {
     return result;
 }
 
+ReadResult readBinaryStl(std::string_view bytes, uint32_t count, const std::string& name) {
+    ReadResult result;
+    result.report.reader = "solidkit";
+    result.report.encoding = "binary";
+    result.report.file_vertices = 3ull * count;
+    result.report.polygons = count;
+    Mesh& mesh = result.mesh;
+    mesh.triangles.reserve(count);
+    mesh.positions.reserve(count / 2 + 3);  // closed meshes have about half as many vertices as triangles
+    CornerMerger merger(mesh);
+    const char* record = bytes.data() + 84;
+    for (uint32_t t = 0; t < count; ++t, record += 50) {
+        float c[9];
+        std::memcpy(c, record + 12, sizeof c);  // skip the facet normal; the attribute count is ignored
+        Triangle tri;
+        for (int k = 0; k < 3; ++k) {
+            const Vec3 p{c[3 * k], c[3 * k + 1], c[3 * k + 2]};
+            if (!isFinite(p))
+                fail(name, "triangle " + std::to_string(t) + " has a NaN or infinite coordinate", "fix or remove that facet");
+            tri[k] = merger.add(p);
+        }
+        mesh.triangles.push_back(tri);
+    }
+    return result;
+}
+
 }  // namespace
 
 ReadResult readStl(std::string_view bytes, const std::string& name) {
@@ -130,15 +159,7 @@ ReadResult readStl(std::string_view bytes, const std::string& name) {
     if (bytes.size() >= 84) {
         uint32_t n = 0;
         std::memcpy(&n, bytes.data() + 80, 4);  // little-endian on every platform solidkit builds for
-        if (84 + 50ull * n == bytes.size()) {
-            ReadResult result = readWithOpenMesh(bytes, Format::Stl, name);
-            if (result.mesh.triangles.size() != n)
-                fail(name, "OpenMesh read " + std::to_string(result.mesh.triangles.size()) + " of the " +
-                               std::to_string(n) + " triangles the header declares",
-                     "the file may be corrupt");
-            result.report.file_vertices = 3ull * n;
-            return result;
-        }
+        if (84 + 50ull * n == bytes.size()) return readBinaryStl(bytes, n, name);
         if (!starts_solid)
             fail(name,
                  "binary STL header declares " + std::to_string(n) + " triangles (" + std::to_string(84 + 50ull * n) +

@@ -1,0 +1,37 @@
+// Helpers shared by the I/O tests.
+#pragma once
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
+
+#include "core/error.h"
+#include "io/mesh_io.h"
+
+namespace solidkit::test {
+
+inline io::ReadResult readString(const std::string& text, io::Format format, const std::string& name = "test") {
+    return io::readMeshFromMemory(text, format, name);
+}
+
+// Runs `f`, expects a solidkit::Error of `code` whose message contains `needle`.
+template <class F>
+void expectError(F&& f, Errc code, const std::string& needle) {
+    try {
+        f();
+        ADD_FAILURE() << "expected an error containing '" << needle << "'";
+    } catch (const Error& e) {
+        EXPECT_EQ(e.code(), code) << e.what();
+        EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << "message: " << e.what();
+    }
+}
+
+inline std::filesystem::path corpusDir() {
+    return std::filesystem::path(SOLIDKIT_SOURCE_DIR) / ".." / "shared" / "corpus";
+}
+
+// A fresh empty folder under the system temporary directory.
+std::filesystem::path makeTempDir();
+
+}  // namespace solidkit::test
