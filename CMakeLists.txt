@@ -28,7 +28,12 @@ target_compile_options(solidkit_flags INTERFACE -Wall -Wextra -Wpedantic -Wshado
 if(SOLIDKIT_WERROR)
   target_compile_options(solidkit_flags INTERFACE -Werror)
 endif()
-if(SOLIDKIT_SANITIZE)
+if(SOLIDKIT_FUZZ)
+  # Every solidkit target gets coverage instrumentation and the sanitizers;
+  # the fuzz executables add libFuzzer's main (tests/fuzz/CMakeLists.txt).
+  target_compile_options(solidkit_flags INTERFACE -fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)
+  target_link_options(solidkit_flags INTERFACE -fsanitize=address,undefined)
+elseif(SOLIDKIT_SANITIZE)
   target_compile_options(solidkit_flags INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
                                                   -fno-sanitize-recover=undefined)
   target_link_options(solidkit_flags INTERFACE -fsanitize=address,undefined)

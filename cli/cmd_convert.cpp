@@ -1,4 +1,5 @@
 // solidkit convert: any supported mesh format to any other.
+#include <filesystem>
 #include <memory>
 
 #include "command.h"
@@ -20,6 +21,10 @@ int runConvert(const ConvertOptions& options) {
     if (!write.format)
         throw Error(Errc::Usage, options.output + ": cannot tell the output format from the name; pass --output-format");
     write.binary = !options.ascii;
+    std::error_code ec;
+    if (options.output != "-" && options.input.path != "-" &&
+        std::filesystem::equivalent(options.input.path, options.output, ec))
+        throw Error(Errc::Usage, options.output + ": is the input file; write the conversion to another file");
 
     const io::ReadResult read = readInput(options.input);
     printWarnings(read.report.warnings);

@@ -15,13 +15,23 @@ add_executable(solidkit_io_tests
   io/files_test.cpp
   io/roundtrip_test.cpp
   io/corpus_test.cpp
+  io/gltf_test.cpp
 )
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/io/gltf_test.cpp)  # TEMPORARY while it is written
-  target_sources(solidkit_io_tests PRIVATE io/gltf_test.cpp)
-endif()
 target_link_libraries(solidkit_io_tests PRIVATE solidkit_io solidkit_flags GTest::gtest_main nlohmann_json::nlohmann_json)
 target_compile_definitions(solidkit_io_tests PRIVATE SOLIDKIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 include(GoogleTest)
 gtest_discover_tests(solidkit_core_tests DISCOVERY_TIMEOUT 60)
 gtest_discover_tests(solidkit_io_tests DISCOVERY_TIMEOUT 60)
+
+add_executable(solidkit_cli_tests cli/cli_test.cpp)
+target_link_libraries(solidkit_cli_tests PRIVATE solidkit_flags GTest::gtest_main nlohmann_json::nlohmann_json)
+target_compile_definitions(solidkit_cli_tests PRIVATE SOLIDKIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                                      SOLIDKIT_BINARY="$<TARGET_FILE:solidkit>")
+add_dependencies(solidkit_cli_tests solidkit)
+gtest_discover_tests(solidkit_cli_tests DISCOVERY_TIMEOUT 60)
+
+# The core depends on nothing: no OpenMesh, tinygltf, CLI11 or TetGen header may
+# appear under src/core (DESIGN.md §1).
+add_test(NAME layering.core_includes_no_third_party
+         COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_layering.cmake)

@@ -96,7 +96,9 @@ void append(Mesh& mesh, const Mesh& other) {
     // Parts: a mesh without part ids is one unnamed part.
     const bool either_has_parts = !mesh.parts.empty() || !other.parts.empty();
     if (either_has_parts) {
-        if (mesh.parts.empty()) mesh.parts.push_back(Part{});
+        // An empty mesh takes `other`'s parts as they are; otherwise a mesh
+        // without part ids becomes one unnamed part first.
+        if (mesh.parts.empty() && !mesh.triangles.empty()) mesh.parts.push_back(Part{});
         if (mesh.triangle_parts.empty()) mesh.triangle_parts.assign(mesh.triangles.size(), 0);
         const auto part_base = static_cast<uint32_t>(mesh.parts.size());
         if (other.parts.empty()) {

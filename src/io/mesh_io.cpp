@@ -108,7 +108,8 @@ ReadResult readMesh(const std::string& path, const ReadOptions& options) {
                      "pass --format (one of " + knownFormats() + ")");
     }
     const std::string bytes = readWholeFile(path);
-    return readMeshFromMemory(bytes, *format, path, std::filesystem::path(path).parent_path());
+    const std::filesystem::path dir = std::filesystem::path(path).parent_path();
+    return readMeshFromMemory(bytes, *format, path, dir.empty() ? std::filesystem::path(".") : dir);
 }
 
 std::string encodeMesh(const Mesh& mesh, Format format, const WriteOptions& options, WriteReport& report) {

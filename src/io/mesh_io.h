@@ -1,11 +1,10 @@
 // solidkit mesh files: read any supported format into a Mesh, write a Mesh out.
 //
-// Which code reads what (README "Formats" has the reasons):
-//   OBJ, OFF, ASCII PLY, STL, binary PLY with double properties
+// Which code reads what (README "Formats" has the measurements behind it):
+//   OBJ, OFF, PLY, STL
 //       solidkit's own parsers (std::from_chars): OpenMesh 9 parses text and PLY
-//       doubles as float32, and its binary STL reader drops degenerate triangles.
-//   binary PLY with float32 positions
-//       OpenMesh, through an importer that keeps every face (exact: the file is float32).
+//       doubles as float32, drops degenerate binary STL triangles, and its PLY
+//       reader can hang on a malformed header.
 //   glTF, GLB
 //       tinygltf.
 // Writers: solidkit's own for OBJ, OFF, PLY and ASCII STL (shortest round-trip
@@ -48,7 +47,7 @@ struct ReadReport {
     Format format = Format::Obj;
     std::string encoding;        // "ascii", "binary_little_endian", "binary_big_endian", "binary",
                                  // "gltf_embedded", "gltf_external", "glb"
-    std::string reader;          // "solidkit", "openmesh" or "tinygltf"
+    std::string reader;          // "solidkit" or "tinygltf"
     size_t file_vertices = 0;    // vertex records in the file (OBJ `v` lines, PLY/OFF vertices, glTF
                                  // accessor elements summed over primitives)
     size_t polygons = 0;         // faces in the file before triangulation (triangles count as one)

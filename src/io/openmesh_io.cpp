@@ -1,19 +1,16 @@
-// OpenMesh bridge: the reader OpenMesh is exact for (float32 binary PLY) and the
-// writer it is exact for (binary STL, which is float32 by definition).
+// OpenMesh bridge: the binary STL writer, the one OpenMesh module that is both
+// exact (binary STL is float32 by definition) and robust for solidkit's use.
 //
-// note: read through an importer, not read_mesh(TriMesh&): a TriMesh refuses
-// non-manifold faces ("complex edge") and the file's own face count would be
-// lost silently. The importer below takes every vertex and face as the file has
-// them. Writing goes through an exporter over solidkit::Mesh for the same reason.
-// OpenMesh types live and die inside this file.
+// note: writing goes through an exporter over solidkit::Mesh, not through an
+// OpenMesh TriMesh: a TriMesh refuses non-manifold faces ("complex edge") and
+// would drop them silently. OpenMesh types live and die inside this file.
+// Why OpenMesh reads nothing in solidkit: README, "Formats".
 #include <OpenMesh/Core/IO/IOManager.hh>
 #include <OpenMesh/Core/IO/exporter/BaseExporter.hh>
-#include <OpenMesh/Core/IO/importer/BaseImporter.hh>
 
 #include <sstream>
 
 #include "core/error.h"
-#include "io/polygons.h"
 #include "io/readers.h"
 
 namespace solidkit::io::detail {
@@ -32,84 +29,6 @@ using OpenMesh::Vec4f;
 using OpenMesh::Vec4uc;
 using OpenMesh::Vec4ui;
 using StatusInfo = OpenMesh::Attributes::StatusInfo;
-
-// Collects what a reader module finds, unchanged.
-class CollectingImporter final : public OpenMesh::IO::BaseImporter {
-public:
-    std::vector<Vec3> positions;
-    std::vector<Vec3> normals;                 // empty unless the file has them
-    std::vector<std::array<double, 2>> uvs;    // empty unless the file has them
-    PolygonSoup soup;
-
-    VertexHandle add_vertex(const Vec3f& p) override { return add_vertex(Vec3d(p[0], p[1], p[2])); }
-    VertexHandle add_vertex(const Vec3d& p) override {
-        positions.push_back({p[0], p[1], p[2]});
-        return VertexHandle(static_cast<int>(positions.size() - 1));
-    }
-    VertexHandle add_vertex() override { return add_vertex(Vec3d(0, 0, 0)); }
-    HalfedgeHandle add_edge(VertexHandle, VertexHandle) override { return HalfedgeHandle(); }
-    FaceHandle add_face(const VHandles& indices) override {
-        for (const VertexHandle& v : indices) {
-            if (!v.is_valid() || static_cast<size_t>(v.idx()) >= positions.size()) {
-                bad_index = true;
-                return FaceHandle();
-            }
-            soup.addCorner(static_cast<uint32_t>(v.idx()));
-        }
-        soup.endFace();
-        return FaceHandle(static_cast<int>(soup.faces() - 1));
-    }
-    FaceHandle add_face(HalfedgeHandle) override { return FaceHandle(); }
-    void add_face_texcoords(FaceHandle, VertexHandle, const std::vector<Vec2f>&) override {}
-    void add_face_texcoords(FaceHandle, VertexHandle, const std::vector<Vec3f>&) override {}
-    void set_face_texindex(FaceHandle, int) override {}
-    void set_point(VertexHandle v, const Vec3f& p) override {
-        if (v.is_valid() && static_cast<size_t>(v.idx()) < positions.size()) positions[v.idx()] = {p[0], p[1], p[2]};
-    }
-    void set_halfedge(VertexHandle, HalfedgeHandle) override {}
-    void set_normal(VertexHandle v, const Vec3f& n) override { set_normal(v, Vec3d(n[0], n[1], n[2])); }
-    void set_normal(VertexHandle v, const Vec3d& n) override {
-        if (!v.is_valid() || static_cast<size_t>(v.idx()) >= positions.size()) return;
-        normals.resize(positions.size());
-        normals[v.idx()] = {n[0], n[1], n[2]};
-    }
-    void set_color(VertexHandle, const Vec3uc&) override {}
-    void set_color(VertexHandle, const Vec4uc&) override {}
-    void set_color(VertexHandle, const Vec3f&) override {}
-    void set_color(VertexHandle, const Vec4f&) override {}
-    void set_texcoord(VertexHandle v, const Vec2f& t) override {
-        if (!v.is_valid() || static_cast<size_t>(v.idx()) >= positions.size()) return;
-        uvs.resize(positions.size());
-        // note: PLY's v axis points up, solidkit's (glTF's) down.
-        uvs[v.idx()] = {t[0], 1.0 - static_cast<double>(t[1])};
-    }
-    void set_status(VertexHandle, const StatusInfo&) override {}
-    void set_next(HalfedgeHandle, HalfedgeHandle) override {}
-    void set_face(HalfedgeHandle, FaceHandle) override {}
-    void request_face_texcoords2D() override {}
-    void set_texcoord(HalfedgeHandle, const Vec2f&) override {}
-    void set_texcoord(VertexHandle, const Vec3f&) override {}
-    void set_texcoord(HalfedgeHandle, const Vec3f&) override {}
-    void set_status(HalfedgeHandle, const StatusInfo&) override {}
-    void set_color(EdgeHandle, const Vec3uc&) override {}
-    void set_color(EdgeHandle, const Vec4uc&) override {}
-    void set_color(EdgeHandle, const Vec3f&) override {}
-    void set_color(EdgeHandle, const Vec4f&) override {}
-    void set_status(EdgeHandle, const StatusInfo&) override {}
-    void set_normal(FaceHandle, const Vec3f&) override {}
-    void set_normal(FaceHandle, const Vec3d&) override {}
-    void set_color(FaceHandle, const Vec3uc&) override {}
-    void set_color(FaceHandle, const Vec4uc&) override {}
-    void set_color(FaceHandle, const Vec3f&) override {}
-    void set_color(FaceHandle, const Vec4f&) override {}
-    void set_status(FaceHandle, const StatusInfo&) override {}
-    void add_texture_information(int, std::string) override {}
-    size_t n_vertices() const override { return positions.size(); }
-    size_t n_faces() const override { return soup.faces(); }
-    size_t n_edges() const override { return 0; }
-
-    bool bad_index = false;
-};
 
 // Presents a solidkit::Mesh to OpenMesh's writer modules.
 class MeshExporter final : public OpenMesh::IO::BaseExporter {
@@ -211,38 +130,6 @@ struct QuietOpenMesh {
 void quietOnce() { static QuietOpenMesh quiet; }
 
 }  // namespace
-
-ReadResult readWithOpenMesh(std::string_view bytes, Format format, const std::string& name) {
-    quietOnce();
-    const char* ext = format == Format::Stl ? ".stl" : ".ply";  // solidkit routes only PLY here today
-    CollectingImporter importer;
-    std::istringstream in{std::string(bytes), std::ios::in | std::ios::binary};
-    OpenMesh::IO::Options options = OpenMesh::IO::Options::Binary;
-    if (format == Format::Ply) {
-        options += OpenMesh::IO::Options::VertexNormal;
-        options += OpenMesh::IO::Options::VertexTexCoord;
-    }
-    if (!OpenMesh::IO::IOManager().read(in, ext, importer, options) || importer.bad_index)
-        fail(name, std::string("OpenMesh could not read this binary ") + (format == Format::Stl ? "STL" : "PLY") +
-                       " (truncated or malformed)",
-             "check that the file is complete");
-    ReadResult result;
-    result.report.reader = "openmesh";
-    result.report.encoding = "binary";
-    result.report.file_vertices = importer.positions.size();
-    const size_t n = importer.positions.size();
-    result.mesh.positions = std::move(importer.positions);
-    if (!importer.normals.empty()) {
-        importer.normals.resize(n);
-        result.mesh.normals = std::move(importer.normals);
-    }
-    if (!importer.uvs.empty()) {
-        importer.uvs.resize(n);
-        result.mesh.uvs = std::move(importer.uvs);
-    }
-    triangulateInto(importer.soup, {}, result.mesh, result.report);
-    return result;
-}
 
 std::string writeWithOpenMesh(const Mesh& mesh, Format format, const WriteOptions&, WriteReport& report) {
     if (format != Format::Stl) throw Error(Errc::Internal, "OpenMesh writes binary STL only in solidkit");

@@ -1,11 +1,13 @@
-// PLY reader (Turk 1994). The header is parsed here; the body goes to
-//  - OpenMesh when it is binary and x, y, z are float32 (exact: the file holds
-//    float32), through the importer that keeps every face;
-//  - solidkit's own parser otherwise: ASCII bodies (OpenMesh rounds their text to
-//    float32) and binary bodies with double coordinates (OpenMesh reads
-//    `property double` as float32 too).
+// PLY reader (Turk 1994): solidkit's own, for ASCII and both binary byte orders.
+//
+// note: OpenMesh 9 reads `property double` and ASCII text as float32, and, fed
+// through an importer, fuzzing found headers on which its reader never returns
+// (element counts in the billions with no properties: can_u_read loops). It is
+// exact for float32 binary bodies, but a reader that can hang on bad input is
+// not one solidkit can ship, so every PLY is read here.
+//
 // ASCII values are rounded to their declared type (a `property float` is float32).
-// The own parser reads any element layout: the `vertex` element's x y z (and nx
+// The parser reads any element layout: the `vertex` element's x y z (and nx
 // ny nz, u v / s t / texture_u texture_v when present), the `face` element's
 // vertex_indices / vertex_index list; every other element and property is
 // skipped by its declared size. Counts are checked against the bytes left before
@@ -68,6 +70,12 @@ struct Header {
     size_t body_offset = 0;
 };
 
+bool isPrintableName(std::string_view s) {
+    for (unsigned char c : s)
+        if (c <= 32 || c >= 127) return false;
+    return !s.empty();
+}
+
 Header parseHeader(std::string_view bytes, const std::string& name) {
     LineCursor cursor(bytes);
     auto lineError = [&](const std::string& fact, const std::string& fix) {
@@ -89,11 +97,14 @@ Header parseHeader(std::string_view bytes, const std::string& name) {
             else if (f == "binary_little_endian") header.encoding = Encoding::BinaryLE;
             else if (f == "binary_big_endian") header.encoding = Encoding::BinaryBE;
             else lineError("unknown format " + quoted(f), "use ascii, binary_little_endian or binary_big_endian");
+            const std::string_view version = tokens.next();
+            if (version != "1.0") lineError("unknown PLY version " + quoted(version), "solidkit reads PLY 1.0");
             have_format = true;
         } else if (keyword == "element") {
             Element e;
             e.name = std::string(tokens.next());
             if (!parseInteger(tokens.next(), e.count)) lineError("element '" + e.name + "' has no valid count", "fix the header");
+            if (!isPrintableName(e.name)) lineError("element name " + quoted(std::string_view(e.name)) + " is not printable", "fix the header");
             header.elements.push_back(std::move(e));
         } else if (keyword == "property") {
             if (header.elements.empty()) lineError("property before any element", "fix the header");
@@ -112,11 +123,12 @@ Header parseHeader(std::string_view bytes, const std::string& name) {
                 p.type = *st;
             }
             p.name = std::string(tokens.next());
-            if (p.name.empty()) lineError("property has no name", "fix the header");
+            if (p.name.empty() || !isPrintableName(p.name)) lineError("property has no printable name", "fix the header");
             header.elements.back().properties.push_back(std::move(p));
         } else {
             lineError("unknown header keyword " + quoted(keyword), "fix the header");
         }
+        if (!tokens.empty()) lineError("unexpected text after " + quoted(keyword), "fix the header");
     }
     if (!have_format) fail(name, "header has no 'format' line", "fix the header");
     header.body_offset = static_cast<size_t>(cursor.position() - bytes.data());
@@ -283,27 +295,10 @@ ReadResult readPlyBody(std::string_view bytes, const Header& header, const std::
     return result;
 }
 
-bool floatPositions(const Header& header) {
-    for (const Element& e : header.elements) {
-        if (e.name != "vertex") continue;
-        const VertexLayout l = layoutOf(e);
-        if (l.x < 0 || l.y < 0 || l.z < 0) return false;
-        return e.properties[l.x].type == Scalar::F32 && e.properties[l.y].type == Scalar::F32 &&
-               e.properties[l.z].type == Scalar::F32;
-    }
-    return false;
-}
-
 }  // namespace
 
 ReadResult readPly(std::string_view bytes, const std::string& name) {
-    const Header header = parseHeader(bytes, name);
-    if (header.encoding != Encoding::Ascii && floatPositions(header)) {
-        ReadResult result = readWithOpenMesh(bytes, Format::Ply, name);
-        result.report.encoding = header.encoding == Encoding::BinaryLE ? "binary_little_endian" : "binary_big_endian";
-        return result;
-    }
-    return readPlyBody(bytes, header, name);
+    return readPlyBody(bytes, parseHeader(bytes, name), name);
 }
 
 }  // namespace solidkit::io::detail

@@ -6,6 +6,7 @@ namespace solidkit::io::detail {
 
 void triangulateInto(const PolygonSoup& soup, std::span<const uint32_t> face_parts, Mesh& mesh, ReadReport& report) {
     const size_t faces = soup.faces();
+    // note: every face has three or more corners (the readers check), so this cannot underflow.
     mesh.triangles.reserve(mesh.triangles.size() + soup.corners.size() - 2 * faces);
     std::vector<Vec3> corners;
     report.polygons += faces;

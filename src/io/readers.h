@@ -18,9 +18,6 @@ ReadResult readStl(std::string_view bytes, const std::string& name);
 ReadResult readGltf(std::string_view bytes, Format format, const std::string& name,
                     const std::filesystem::path& base_dir);
 
-// OpenMesh-backed: float32 binary PLY (openmesh_io.cpp).
-ReadResult readWithOpenMesh(std::string_view bytes, Format format, const std::string& name);
-
 // Writers: writers.cpp for OBJ, OFF, PLY and ASCII STL (OpenMesh's round them to
 // float32), OpenMesh for binary STL, tinygltf for glTF/GLB. writeMeshFile dispatches.
 std::string writeMeshFile(const Mesh& mesh, Format format, const WriteOptions& options, WriteReport& report);

@@ -67,3 +67,24 @@ TEST(Mesh, QuaternionToMatrixIsARotation) {
 
 }  // namespace
 }  // namespace solidkit
+
+namespace solidkit {
+namespace {
+
+// Appending into an empty mesh takes the other's parts unchanged (no unnamed
+// empty part in front).
+TEST(Mesh, AppendIntoEmptyMeshKeepsParts) {
+    Mesh part;
+    part.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+    part.triangles = {{0, 1, 2}};
+    part.parts = {{"only"}};
+    part.triangle_parts = {0};
+    Mesh all;
+    append(all, part);
+    ASSERT_EQ(all.parts.size(), 1u);
+    EXPECT_EQ(all.parts[0].name, "only");
+    EXPECT_EQ(all.triangle_parts, (std::vector<uint32_t>{0}));
+}
+
+}  // namespace
+}  // namespace solidkit

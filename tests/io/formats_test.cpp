@@ -84,18 +84,17 @@ TEST(PlyReader, AsciiAndBinaryDoublesAreExact) {
     }
 }
 
-TEST(PlyReader, Float32BinaryGoesThroughOpenMeshAndKeepsEveryFace) {
+TEST(PlyReader, Float32BinaryKeepsEveryFace) {
     std::string bin = "ply\nformat binary_little_endian 1.0\nelement vertex 5\nproperty float x\nproperty float y\n"
                       "property float z\nelement face 4\nproperty list uchar int vertex_indices\nend_header\n";
     const float c[15] = {0, 0, 0, 1, 0, 0, 0, 1, 0, 0, -1, 0, 0, 0, 1};
     for (float f : c) put(bin, f);
-    // Three faces on edge (0,1): non-manifold, which a TriMesh would refuse.
+    // Three faces on edge (0,1): non-manifold, which an OpenMesh TriMesh would refuse.
     for (const auto& f : {std::array<int32_t, 3>{0, 1, 2}, {1, 0, 3}, {0, 1, 4}, {2, 3, 4}}) {
         put(bin, uint8_t{3});
         for (int32_t i : f) put(bin, i);
     }
     const auto r = readString(bin, Format::Ply);
-    EXPECT_EQ(r.report.reader, "openmesh");
     EXPECT_EQ(r.mesh.triangles.size(), 4u);
     EXPECT_EQ(r.mesh.positions.size(), 5u);
     EXPECT_EQ(r.mesh.triangles[2], (Triangle{0, 1, 4}));

@@ -1,0 +1,13 @@
+# libFuzzer targets, one per reader. Configure a separate build with clang:
+#   CC=clang CXX=clang++ cmake -S . -B build-fuzz -DSOLIDKIT_FUZZ=ON -DSOLIDKIT_TESTS=OFF
+# and run e.g. build-fuzz/tests/fuzz/fuzz_obj -max_total_time=60 tests/fuzz/seeds/obj
+if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  message(FATAL_ERROR "SOLIDKIT_FUZZ needs clang (libFuzzer): configure with CXX=clang++")
+endif()
+foreach(format IN ITEMS Obj Off Ply Stl Gltf Glb)
+  string(TOLOWER ${format} name)
+  add_executable(fuzz_${name} fuzz_read.cpp)
+  target_compile_definitions(fuzz_${name} PRIVATE SOLIDKIT_FUZZ_FORMAT=${format})
+  target_link_libraries(fuzz_${name} PRIVATE solidkit_io solidkit_flags)
+  target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
+endforeach()
