@@ -1,4 +1,5 @@
 // solidkit info: counts, bounds, attributes and topology facts of a mesh.
+#include <algorithm>
 #include <memory>
 
 #include "command.h"
@@ -48,6 +49,10 @@ int runInfo(const InfoOptions& options) {
     out["bad_polygons"] = report.bad_polygons;
     out["seam_vertices"] = report.seam_vertices;
     out["positions_unique"] = whole.positions_unique;
+    std::vector<char> used(mesh.positions.size(), 0);
+    for (const Triangle& t : mesh.triangles)
+        for (uint32_t v : t) used[v] = 1;
+    out["unreferenced_vertices"] = static_cast<size_t>(std::count(used.begin(), used.end(), 0));
     out["bounds"] = io::toJson(box);
     out["attributes"] = io::Json{{"uvs", mesh.hasUvs()},
                                  {"normals", mesh.hasNormals()},

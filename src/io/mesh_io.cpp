@@ -50,8 +50,12 @@ std::string readWholeFile(const std::string& path) {
     if (std::filesystem::is_directory(st)) detail::fail(path, "is a directory, not a mesh file", "name a file inside it");
     std::ifstream in(path, std::ios::binary);
     if (!in) detail::fail(path, std::string("cannot be opened (") + std::strerror(errno) + ")", "check its permissions");
-    std::string bytes = readStream(in);
-    if (in.bad()) detail::fail(path, "read error", "check the file system");
+    // One read into a buffer of the file's size; streams (pipes, /dev/stdin) grow instead.
+    const auto size = std::filesystem::is_regular_file(st) ? std::filesystem::file_size(path, ec) : 0;
+    if (ec || size == 0) return readStream(in);
+    std::string bytes(size, '\0');
+    in.read(bytes.data(), static_cast<std::streamsize>(size));
+    if (in.bad() || static_cast<uintmax_t>(in.gcount()) != size) detail::fail(path, "read error", "check the file system");
     return bytes;
 }
 
@@ -146,7 +150,9 @@ void writeFileAtomically(const std::string& path, std::string_view bytes) {
         throw Error(Errc::OutputFailed, path + ": folder " + dir.string() + " does not exist; create it first");
 
     // note: the temporary lives in the target's folder so that rename() is atomic.
-    std::string tmpl = (dir / ("." + target.filename().string() + ".tmp-XXXXXX")).string();
+    std::string leaf = ".";  // note: built by append, not operator+, which trips GCC 12's -Wrestrict at -O3
+    leaf.append(target.filename().string()).append(".tmp-XXXXXX");
+    const std::string tmpl = (dir / leaf).string();
     std::vector<char> name(tmpl.begin(), tmpl.end());
     name.push_back('\0');
     const int fd = ::mkstemp(name.data());

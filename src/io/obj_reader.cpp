@@ -23,12 +23,13 @@ namespace solidkit::io::detail {
 namespace {
 
 struct Corner {
-    int64_t v, vt, vn;  // 0-based; -1 when absent
+    int32_t v, vt, vn;  // 0-based; -1 when absent (12 bytes: large files hold one per face corner)
 };
 
 struct CornerHash {
     size_t operator()(const Corner& c) const noexcept {
-        return static_cast<size_t>(c.v * 0x9E3779B97F4A7C15ll ^ (c.vt + 1) * 0xC2B2AE3D27D4EB4Fll ^ (c.vn + 1) * 0x165667B1ll);
+        return static_cast<size_t>(int64_t{c.v} * 0x9E3779B97F4A7C15ll ^ int64_t{c.vt + 1} * 0xC2B2AE3D27D4EB4Fll ^
+                                   int64_t{c.vn + 1} * 0x165667B1ll);
     }
 };
 struct CornerEq {
@@ -106,15 +107,16 @@ private:
     }
 
     // Resolves a 1-based or negative OBJ index against `count` elements so far.
-    int64_t resolve(std::string_view token, size_t count, const char* what) {
-        int64_t i = 0;
-        if (!parseInteger(token, i)) lineError(std::string("face has ") + quoted(token) + ", not an index", "fix the line");
+    int32_t resolve(std::string_view token, size_t count, const char* what) {
+        int32_t i = 0;
+        if (!parseInteger(token, i))
+            lineError(std::string("face has ") + quoted(token) + ", not an index (or one past 2^31)", "fix the line");
         if (i == 0) lineError(std::string("face has ") + what + " index 0", "OBJ indices start at 1 (or are negative)");
         if (i < 0) {
-            if (static_cast<uint64_t>(-i) > count)
+            if (static_cast<uint64_t>(-static_cast<int64_t>(i)) > count)
                 lineError(std::string("face's relative ") + what + " index " + std::to_string(i) + " reaches before the first " + what,
                           "only " + std::to_string(count) + " are defined above this line");
-            return static_cast<int64_t>(count) + i;
+            return static_cast<int32_t>(static_cast<int64_t>(count) + i);
         }
         return i - 1;  // forward references are checked once the file is read
     }
@@ -155,7 +157,7 @@ private:
     }
 
     void checkForwardReferences() {
-        auto check = [&](int64_t max, size_t count, const char* what, auto member) {
+        auto check = [&](int32_t max, size_t count, const char* what, auto member) {
             if (max < static_cast<int64_t>(count)) return;
             for (size_t f = 0, begin = 0; f < face_ends_.size(); begin = face_ends_[f++])
                 for (size_t i = begin; i < face_ends_[f]; ++i)
@@ -263,7 +265,7 @@ private:
     static constexpr uint32_t kNoPart = UINT32_MAX;
     uint32_t current_part_ = kNoPart;
     bool has_attributes_ = false;
-    int64_t max_vertex_ = -1, max_vt_ = -1, max_vn_ = -1;
+    int32_t max_vertex_ = -1, max_vt_ = -1, max_vn_ = -1;
     size_t unknown_statements_ = 0;
 };
 

@@ -45,7 +45,7 @@ uint64_t bitsOf(double v) {
 
 class CornerMerger {
 public:
-    explicit CornerMerger(Mesh& mesh) : mesh_(mesh) {}
+    CornerMerger(Mesh& mesh, size_t expected_vertices) : mesh_(mesh) { index_.reserve(expected_vertices); }
     uint32_t add(Vec3 p) {
         auto [it, inserted] = index_.emplace(BitKey{bitsOf(p.x), bitsOf(p.y), bitsOf(p.z)},
                                              static_cast<uint32_t>(mesh_.positions.size()));
@@ -63,7 +63,7 @@ ReadResult readAsciiStl(std::string_view bytes, const std::string& name) {
     result.report.reader = "solidkit";
     result.report.encoding = "ascii";
     Mesh& mesh = result.mesh;
-    CornerMerger merger(mesh);
+    CornerMerger merger(mesh, bytes.size() / 500);  // an ASCII facet is ~250 bytes, a closed mesh has ~1 vertex per 2 facets
     LineCursor cursor(bytes);
     auto lineError = [&](const std::string& fact, const std::string& fix) {
         fail(name, "line " + std::to_string(cursor.lineNumber()) + ": " + fact, fix);
@@ -135,7 +135,7 @@ ReadResult readBinaryStl(std::string_view bytes, uint32_t count, const std::stri
     Mesh& mesh = result.mesh;
     mesh.triangles.reserve(count);
     mesh.positions.reserve(count / 2 + 3);  // closed meshes have about half as many vertices as triangles
-    CornerMerger merger(mesh);
+    CornerMerger merger(mesh, count / 2 + 3);
     const char* record = bytes.data() + 84;
     for (uint32_t t = 0; t < count; ++t, record += 50) {
         float c[9];

@@ -92,6 +92,7 @@ TEST_F(Cli, InfoReportsCountsAndTopology) {
     EXPECT_EQ(j["solidkit"]["command"], "info");
     EXPECT_TRUE(j["solidkit"].contains("version"));
     EXPECT_EQ(j["vertices"], 8);
+    EXPECT_EQ(j["unreferenced_vertices"], 0);
     EXPECT_EQ(j["triangles"], 12);
     EXPECT_EQ(j["polygons"], 6);
     EXPECT_EQ(j["polygons_triangulated"], 6);
@@ -120,6 +121,16 @@ TEST_F(Cli, StdinNeedsFormatAndWorksWithIt) {
     const Result r = run("info - --format obj", cube.string());
     ASSERT_EQ(r.status, 0) << r.err;
     EXPECT_EQ(r.json()["triangles"], 12);
+}
+
+// Vertices no face uses (a point cloud, or stray OBJ `v` lines) are kept and counted.
+TEST_F(Cli, InfoCountsUnreferencedVertices) {
+    const fs::path p = file("stray.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 9 9 9\nf 1 2 3\n");
+    const auto j = run("info " + quote(p.string())).json();
+    EXPECT_EQ(j["vertices"], 4);
+    EXPECT_EQ(j["unreferenced_vertices"], 1);
+    EXPECT_EQ(j["positions_unique"], 3);
+    EXPECT_EQ(j["bounds"]["max"][0], 9.0);
 }
 
 // Every bad input: exit 3, one "solidkit: error: FILE: fact; fix" line, no crash.

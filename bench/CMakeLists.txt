@@ -1,0 +1,10 @@
+# bench/: read-throughput benchmark against OpenMesh (here) and trimesh
+# (trimesh_read.py). Built only with -DSOLIDKIT_BENCH=ON; never part of the tests.
+# Driver: bench/read_throughput.sh.
+add_executable(solidkit_read_bench read_bench.cpp)
+target_link_libraries(solidkit_read_bench PRIVATE solidkit_io solidkit_core solidkit_flags OpenMeshCore
+                                                  nlohmann_json::nlohmann_json)
+# OpenMesh's headers warn under -Wconversion/-Wshadow; they are third-party.
+get_target_property(_bench_om_inc OpenMeshCore INTERFACE_INCLUDE_DIRECTORIES)
+target_include_directories(solidkit_read_bench SYSTEM PRIVATE ${_bench_om_inc})
+target_compile_definitions(solidkit_read_bench PRIVATE _USE_MATH_DEFINES)
