@@ -6,6 +6,7 @@ option(SOLIDKIT_WERROR "Treat warnings in solidkit's own targets as errors" OFF)
 option(SOLIDKIT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(SOLIDKIT_TESTS "Build the test suite" ON)
 option(SOLIDKIT_BENCH "Build the benchmark helpers in bench/" OFF)
+option(SOLIDKIT_TETGEN "Build the TetGen cross-check (massprops --verify tetgen; TetGen is AGPL-3.0)" ON)
 option(SOLIDKIT_FUZZ "Build the libFuzzer targets in tests/fuzz (needs clang)" OFF)
 
 set(CMAKE_CXX_STANDARD 20)
@@ -44,6 +45,8 @@ add_library(solidkit_core STATIC
   src/core/mesh.cpp
   src/core/topology.cpp
   src/core/triangulate.cpp
+  src/core/mass.cpp
+  src/core/symmetric_eigen.cpp
 )
 target_include_directories(solidkit_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(solidkit_core PRIVATE solidkit_flags)
@@ -68,14 +71,29 @@ get_target_property(_om_inc OpenMeshCore INTERFACE_INCLUDE_DIRECTORIES)
 target_include_directories(solidkit_io SYSTEM PRIVATE ${_om_inc})
 target_compile_definitions(solidkit_io PRIVATE _USE_MATH_DEFINES)
 
+# ---- src/verify: the TetGen cross-check; the only code that includes tetgen.h --
+if(SOLIDKIT_TETGEN)
+  # libtet1.5-dev ships no CMake config: find the header and the library.
+  find_path(TETGEN_INCLUDE_DIR tetgen.h REQUIRED)
+  find_library(TETGEN_LIBRARY NAMES tet REQUIRED)
+  add_library(solidkit_verify STATIC src/verify/tetgen_volume.cpp)
+  target_link_libraries(solidkit_verify PUBLIC solidkit_core PRIVATE solidkit_flags ${TETGEN_LIBRARY})
+  target_include_directories(solidkit_verify SYSTEM PRIVATE ${TETGEN_INCLUDE_DIR})
+endif()
+
 # ---- cli: the solidkit executable --------------------------------------------
 add_executable(solidkit
   cli/main.cpp
   cli/command.cpp
   cli/cmd_info.cpp
   cli/cmd_convert.cpp
+  cli/cmd_massprops.cpp
 )
 target_link_libraries(solidkit PRIVATE solidkit_io solidkit_core solidkit_flags CLI11::CLI11)
+if(SOLIDKIT_TETGEN)
+  target_link_libraries(solidkit PRIVATE solidkit_verify)
+  target_compile_definitions(solidkit PRIVATE SOLIDKIT_HAVE_TETGEN=1)
+endif()
 target_compile_definitions(solidkit PRIVATE SOLIDKIT_VERSION="${PROJECT_VERSION}")
 
 include(GNUInstallDirs)

@@ -57,5 +57,6 @@ void printWarnings(const std::vector<std::string>& warnings);
 // Subcommands; each adds itself to `app` and sets `action` when chosen.
 void registerInfo(CLI::App& app, Action& action);
 void registerConvert(CLI::App& app, Action& action);
+void registerMassprops(CLI::App& app, Action& action);
 
 }  // namespace solidkit::cli

@@ -28,6 +28,7 @@ int main(int argc, char** argv) {
     Action action;
     registerInfo(app, action);
     registerConvert(app, action);
+    registerMassprops(app, action);
 
     try {
         app.parse(argc, argv);

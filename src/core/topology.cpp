@@ -207,3 +207,67 @@ TopologySummary summarizeTopology(const Mesh& mesh, const Weld& weld, double wel
 }
 
 }  // namespace solidkit
+
+namespace solidkit {
+
+size_t countFlippedTriangles(std::span<const Triangle> triangles, const Weld& weld) {
+    // key = (min << 33) | (max << 1) | forward, then the triangle index.
+    struct Use {
+        uint64_t key;
+        uint32_t triangle;
+    };
+    std::vector<Use> uses;
+    uses.reserve(triangles.size() * 3);
+    for (size_t t = 0; t < triangles.size(); ++t) {
+        const uint32_t v[3] = {weld.representative[triangles[t][0]], weld.representative[triangles[t][1]],
+                               weld.representative[triangles[t][2]]};
+        for (int k = 0; k < 3; ++k) {
+            const uint32_t a = v[k], b = v[(k + 1) % 3];
+            if (a == b) continue;
+            const uint64_t lo = std::min(a, b), hi = std::max(a, b);
+            uses.push_back({(lo << 33) | (hi << 1) | (a < b ? 1u : 0u), static_cast<uint32_t>(t)});
+        }
+    }
+    std::sort(uses.begin(), uses.end(), [](const Use& x, const Use& y) {
+        return x.key != y.key ? x.key < y.key : x.triangle < y.triangle;
+    });
+    // Neighbours across manifold edges; `same` when both use the edge in one direction.
+    struct Link {
+        uint32_t other;
+        bool same;
+    };
+    std::vector<std::vector<Link>> links(triangles.size());
+    for (size_t i = 0; i < uses.size();) {
+        size_t j = i;
+        while (j < uses.size() && (uses[j].key >> 1) == (uses[i].key >> 1)) ++j;
+        if (j - i == 2 && uses[i].triangle != uses[i + 1].triangle) {
+            const bool same = (uses[i].key & 1) == (uses[i + 1].key & 1);
+            links[uses[i].triangle].push_back({uses[i + 1].triangle, same});
+            links[uses[i + 1].triangle].push_back({uses[i].triangle, same});
+        }
+        i = j;
+    }
+    std::vector<int8_t> parity(triangles.size(), -1);
+    std::vector<uint32_t> stack;
+    size_t flipped = 0;
+    for (size_t seed = 0; seed < triangles.size(); ++seed) {
+        if (parity[seed] >= 0) continue;
+        size_t count[2] = {0, 0};
+        parity[seed] = 0;
+        stack.push_back(static_cast<uint32_t>(seed));
+        while (!stack.empty()) {
+            const uint32_t t = stack.back();
+            stack.pop_back();
+            ++count[parity[t]];
+            for (const Link& l : links[t]) {
+                if (parity[l.other] >= 0) continue;  // note: conflicting cycles (Möbius) keep the first label
+                parity[l.other] = static_cast<int8_t>(l.same ? 1 - parity[t] : parity[t]);
+                stack.push_back(l.other);
+            }
+        }
+        flipped += std::min(count[0], count[1]);
+    }
+    return flipped;
+}
+
+}  // namespace solidkit

@@ -82,3 +82,14 @@ TopologySummary summarizeTopology(const Mesh& mesh, const Weld& weld, double wel
                                   std::span<const uint32_t> subset);
 
 }  // namespace solidkit
+
+namespace solidkit {
+
+// Triangles wound against their neighbours: orientation is propagated across
+// every edge shared by exactly two triangles, and in each connected piece the
+// smaller of the two orientation classes counts as flipped. 0 for a
+// consistently oriented mesh; k when k triangles of a closed surface are flipped
+// (and k is less than half of it).
+size_t countFlippedTriangles(std::span<const Triangle> triangles, const Weld& weld);
+
+}  // namespace solidkit

@@ -13,6 +13,8 @@ namespace solidkit::io {
 using Json = nlohmann::ordered_json;
 
 Json toJson(Vec3 v);
+Json toJson(const Mat3& m);  // [[row 0], [row 1], [row 2]]
+Json toJson(Quat q);         // [x, y, z, w]
 // {"min": [...], "max": [...], "size": [...], "diagonal": d}; nulls for an empty box.
 Json toJson(const Aabb& box);
 

@@ -1,0 +1,229 @@
+// solidkit massprops: volume, centre of mass, inertia and principal frame of the
+// solid a closed mesh bounds, optionally cross-checked with TetGen.
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <optional>
+
+#include "command.h"
+#include "core/mass.h"
+#include "core/tolerance.h"
+#include "core/topology.h"
+#ifdef SOLIDKIT_HAVE_TETGEN
+#include "verify/tetgen_volume.h"
+#endif
+
+namespace solidkit::cli {
+namespace {
+
+// Agreement the TetGen cross-check must reach (relative; the centre of mass
+// relative to the bounding-box diagonal). When TetGen keeps the surface as given,
+// its tetrahedra tile the same polyhedron and the routes differ by rounding only
+// (measured on the corpus: below 2e-15). When it has to add Steiner points on the
+// boundary, the boundary moves slightly (measured: up to 2.2e-6 on Fox.glb).
+constexpr double kVerifyTolerancePreserved = 1e-9;
+constexpr double kVerifyToleranceSteiner = 1e-5;
+
+struct MasspropsOptions {
+    InputOptions input;
+    std::optional<double> density;
+    std::optional<double> mass;
+    std::string verify;  // "" or "tetgen"
+    bool per_part = false;
+    bool allow_open = false;
+    double weld_rel = kDefaultRelTol;
+    double verify_timeout_s = 60;
+};
+
+io::Json propertiesJson(const MassProperties& p) {
+    const PrincipalFrame frame = principalFrame(p.inertia);
+    return io::Json{{"volume", p.volume},
+                    {"area", p.area},
+                    {"density", p.density},
+                    {"mass", p.mass},
+                    {"center_of_mass", io::toJson(p.center_of_mass)},
+                    {"inertia", io::toJson(p.inertia)},
+                    {"covariance", io::toJson(p.covariance)},
+                    {"principal_moments", io::toJson(frame.moments)},
+                    {"principal_axes", io::Json{{"matrix", io::toJson(frame.axes)}, {"quaternion", io::toJson(frame.rotation)}}}};
+}
+
+// The facts the result depends on; throws Error{Geometry} unless the surface is
+// closed and consistently oriented or --allow-open was given.
+io::Json surfaceFacts(const Mesh& mesh, std::span<const uint32_t> subset, const Weld& weld, double tol,
+                      const std::string& what, bool allow_open, std::vector<std::string>& warnings) {
+    const TopologySummary s = summarizeTopology(mesh, weld, tol, subset);
+    std::vector<Triangle> triangles;
+    for (uint32_t t : subset) triangles.push_back(mesh.triangles[t]);
+    const size_t flipped = countFlippedTriangles(triangles, weld);
+    const bool solid = s.edges.closed && s.edges.consistently_oriented;
+    if (!solid) {
+        const std::string counts = std::to_string(s.edges.boundary_edges) + " boundary edges, " +
+                                   std::to_string(s.edges.nonmanifold_edges) + " non-manifold edges, " +
+                                   std::to_string(flipped) + " flipped triangles";
+        if (!allow_open)
+            throw Error(Errc::Geometry, what + ": not a closed, consistently oriented surface (" + counts +
+                                            "); mass properties need a solid: close the holes and fix the winding, "
+                                            "or pass --allow-open to compute anyway");
+        warnings.push_back(what + ": not a closed, consistently oriented surface (" + counts +
+                           "); computed anyway (--allow-open): the result is not a solid's");
+    }
+    return io::Json{{"closed", s.edges.closed},
+                    {"consistently_oriented", s.edges.consistently_oriented},
+                    {"boundary_edges", s.edges.boundary_edges},
+                    {"nonmanifold_edges", s.edges.nonmanifold_edges},
+                    {"flipped_triangles", flipped}};
+}
+
+double relativeDifference(double a, double b) {
+    const double scale = std::max(std::fabs(a), std::fabs(b));
+    return scale > 0 ? std::fabs(a - b) / scale : 0.0;
+}
+
+double frobenius(const Mat3& m) {
+    double s = 0;
+    for (const auto& row : m.m)
+        for (double x : row) s += x * x;
+    return std::sqrt(s);
+}
+
+int runMassprops(const MasspropsOptions& options) {
+    const io::ReadResult read = readInput(options.input);
+    const Mesh& mesh = read.mesh;
+    if (mesh.triangles.empty())
+        throw Error(Errc::Geometry, options.input.path + ": has no triangles; mass properties need a closed surface");
+    std::vector<std::string> warnings = read.report.warnings;
+    const Aabb box = bounds(mesh);
+    const double tol = absoluteTolerance(box, options.weld_rel);
+    const Weld weld = weldPositions(mesh.positions, tol);
+
+    std::vector<uint32_t> all(mesh.triangles.size());
+    for (size_t i = 0; i < all.size(); ++i) all[i] = static_cast<uint32_t>(i);
+
+    // Density-1 properties first: --mass fixes the density from the volume.
+    auto withDensity = [&](double volume) {
+        if (options.mass) return *options.mass / volume;
+        return options.density.value_or(1.0);
+    };
+
+    io::Json out;
+    out["solidkit"] = header("massprops");
+    out["input"] = inputJson(options.input, read.report);
+    out["units"] = "lengths in mesh units; mass = density × volume; inertia and covariance in mass × length² "
+                   "(kg·m² for a density in kg/m³ and a mesh in metres)";
+    MassProperties result;
+    io::Json facts;
+    bool outward = true;
+    if (options.per_part && mesh.hasParts()) {
+        std::vector<std::vector<uint32_t>> members(mesh.parts.size());
+        for (size_t t = 0; t < mesh.triangle_parts.size(); ++t) members[mesh.triangle_parts[t]].push_back(static_cast<uint32_t>(t));
+        std::vector<SolidMass> parts;
+        io::Json parts_json = io::Json::array();
+        double total_volume = 0;
+        for (size_t p = 0; p < members.size(); ++p) {
+            if (members[p].empty()) continue;
+            const std::string what = options.input.path + ": part '" + mesh.parts[p].name + "'";
+            io::Json part_facts = surfaceFacts(mesh, members[p], weld, tol, what, options.allow_open, warnings);
+            std::vector<Triangle> triangles;
+            for (uint32_t t : members[p]) triangles.push_back(mesh.triangles[t]);
+            SolidMass solid = solidMassProperties(mesh.positions, triangles, 1.0);
+            total_volume += solid.properties.volume;
+            part_facts["outward"] = solid.outward;
+            if (!solid.outward) warnings.push_back(what + ": inside-out (negative signed volume); reported with the orientation reversed");
+            parts.push_back(solid);
+            parts_json.push_back(io::Json{{"name", mesh.parts[p].name}, {"triangles", members[p].size()}, {"facts", part_facts}});
+        }
+        const double density = withDensity(total_volume);
+        std::vector<MassProperties> scaled;
+        for (size_t i = 0; i < parts.size(); ++i) {
+            VolumeIntegrals vi{parts[i].properties.volume, 0, parts[i].properties.center_of_mass, parts[i].properties.covariance};
+            scaled.push_back(massProperties(vi, parts[i].properties.area, density));
+            io::Json body = propertiesJson(scaled.back());
+            for (auto it = body.begin(); it != body.end(); ++it) parts_json[i][it.key()] = it.value();
+        }
+        result = combine(scaled);  // parallel-axis sums of the parts, not a recomputation
+        facts = surfaceFacts(mesh, all, weld, tol, options.input.path, true, warnings);
+        for (const SolidMass& s : parts) outward = outward && s.outward;
+        out["parts"] = std::move(parts_json);
+    } else {
+        facts = surfaceFacts(mesh, all, weld, tol, options.input.path, options.allow_open, warnings);
+        const SolidMass solid = solidMassProperties(mesh.positions, mesh.triangles, 1.0);
+        outward = solid.outward;
+        if (!outward)
+            warnings.push_back(options.input.path + ": the surface is inside-out (negative signed volume); "
+                               "properties are given with the orientation reversed");
+        VolumeIntegrals vi{solid.properties.volume, 0, solid.properties.center_of_mass, solid.properties.covariance};
+        result = massProperties(vi, solid.properties.area, withDensity(solid.properties.volume));
+    }
+    facts["outward"] = outward;
+    io::Json body = propertiesJson(result);
+    for (auto it = body.begin(); it != body.end(); ++it) out[it.key()] = it.value();
+    for (auto it = facts.begin(); it != facts.end(); ++it) out[it.key()] = it.value();
+
+    int status = kExitOk;
+    if (options.verify == "tetgen") {
+#ifdef SOLIDKIT_HAVE_TETGEN
+        const verify::TetgenVolume tet = verify::tetgenVolume(mesh, {tol, options.verify_timeout_s});
+        const double tolerance = tet.surface_preserved ? kVerifyTolerancePreserved : kVerifyToleranceSteiner;
+        VolumeIntegrals vi = tet.integrals;
+        if (vi.volume < 0) vi = reversed(vi);
+        const MassProperties ref = massProperties(vi, result.area, result.density);
+        const double diag = box.diagonal();
+        Mat3 diff;
+        for (int i = 0; i < 3; ++i)
+            for (int j = 0; j < 3; ++j) diff[i][j] = ref.inertia[i][j] - result.inertia[i][j];
+        const double d_volume = relativeDifference(ref.volume, result.volume);
+        const double d_com = length(ref.center_of_mass - result.center_of_mass) / diag;
+        const double d_inertia = frobenius(diff) / std::max(frobenius(result.inertia), frobenius(ref.inertia));
+        const bool agrees = d_volume <= tolerance && d_com <= tolerance && d_inertia <= tolerance;
+        out["verify"] = io::Json{{"method", "tetgen"},
+                                 {"tetrahedra", tet.tetrahedra},
+                                 {"steiner_points", tet.steiner_points},
+                                 {"surface_preserved", tet.surface_preserved},
+                                 {"volume", ref.volume},
+                                 {"center_of_mass", io::toJson(ref.center_of_mass)},
+                                 {"inertia", io::toJson(ref.inertia)},
+                                 {"relative_difference",
+                                  io::Json{{"volume", d_volume}, {"center_of_mass", d_com}, {"inertia", d_inertia}}},
+                                 {"tolerance", tolerance},
+                                 {"agrees", agrees}};
+        if (!agrees) {
+            char buf[160];
+            std::snprintf(buf, sizeof buf, "TetGen's integrals disagree with the surface integrals beyond %g relative", tolerance);
+            warnings.push_back(buf);
+            status = kExitCheckFailed;
+        }
+#else
+        throw Error(Errc::Usage, "this solidkit was built without TetGen (SOLIDKIT_TETGEN=OFF); --verify tetgen is unavailable");
+#endif
+    }
+    out["warnings"] = warnings;
+    printWarnings(warnings);
+    printJson(out);
+    return status;
+}
+
+}  // namespace
+
+void registerMassprops(CLI::App& app, Action& action) {
+    auto options = std::make_shared<MasspropsOptions>();
+    CLI::App* cmd = app.add_subcommand("massprops", "Volume, centre of mass, inertia tensor and principal axes of a closed mesh");
+    addInputOptions(*cmd, options->input);
+    auto* density = cmd->add_option("--density", options->density, "mass per unit volume (default 1)")->check(CLI::PositiveNumber);
+    auto* mass = cmd->add_option("--mass", options->mass, "total mass; the density follows from the volume")->check(CLI::PositiveNumber);
+    density->excludes(mass);
+    cmd->add_option("--verify", options->verify, "cross-check the integrals with an independent method")
+        ->check(CLI::IsMember({"tetgen"}));
+    cmd->add_flag("--per-part", options->per_part, "properties of each part (glTF node, OBJ object) and their parallel-axis combination");
+    cmd->add_flag("--allow-open", options->allow_open, "compute even when the surface is open or inconsistently wound (flagged)");
+    cmd->add_option("--verify-timeout", options->verify_timeout_s, "seconds each TetGen run may take")
+        ->check(CLI::PositiveNumber)
+        ->capture_default_str();
+    cmd->add_option("--weld-tolerance", options->weld_rel, "weld positions closer than this fraction of the bounding-box diagonal")
+        ->check(CLI::Range(0.0, 1.0))
+        ->capture_default_str();
+    cmd->footer(helpFooter("solidkit massprops part.stl --density 7850 --verify tetgen | jq .mass"));
+    cmd->callback([options, &action] { action = [options] { return runMassprops(*options); }; });
+}
+
+}  // namespace solidkit::cli
