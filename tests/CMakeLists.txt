@@ -5,8 +5,10 @@ add_executable(solidkit_core_tests
   core/triangulate_test.cpp
   core/topology_test.cpp
   core/mesh_test.cpp
+  core/mass_test.cpp
 )
 target_link_libraries(solidkit_core_tests PRIVATE solidkit_core solidkit_flags GTest::gtest_main)
+target_include_directories(solidkit_core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 
 add_executable(solidkit_io_tests
   io/io_test_util.cpp
@@ -20,9 +22,20 @@ add_executable(solidkit_io_tests
 target_link_libraries(solidkit_io_tests PRIVATE solidkit_io solidkit_flags GTest::gtest_main nlohmann_json::nlohmann_json)
 target_compile_definitions(solidkit_io_tests PRIVATE SOLIDKIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
+if(SOLIDKIT_TETGEN)
+  add_executable(solidkit_verify_tests verify/tetgen_test.cpp io/io_test_util.cpp)
+  target_link_libraries(solidkit_verify_tests PRIVATE solidkit_verify solidkit_io solidkit_flags GTest::gtest_main
+                                                      nlohmann_json::nlohmann_json)
+  target_include_directories(solidkit_verify_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(solidkit_verify_tests PRIVATE SOLIDKIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()
+
 include(GoogleTest)
 gtest_discover_tests(solidkit_core_tests DISCOVERY_TIMEOUT 60)
 gtest_discover_tests(solidkit_io_tests DISCOVERY_TIMEOUT 60)
+if(SOLIDKIT_TETGEN)
+  gtest_discover_tests(solidkit_verify_tests DISCOVERY_TIMEOUT 60)
+endif()
 
 add_executable(solidkit_cli_tests cli/cli_test.cpp)
 target_link_libraries(solidkit_cli_tests PRIVATE solidkit_flags GTest::gtest_main nlohmann_json::nlohmann_json)

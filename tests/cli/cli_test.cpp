@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <iterator>
 #include <sstream>
 
 namespace {
@@ -68,7 +69,7 @@ TEST_F(Cli, VersionAndHelp) {
     const Result v = run("--version");
     EXPECT_EQ(v.status, 0);
     EXPECT_NE(v.out.find("solidkit"), std::string::npos);
-    for (const char* command : {"info", "convert"}) {
+    for (const char* command : {"info", "convert", "massprops"}) {
         const Result h = run(std::string(command) + " --help");
         EXPECT_EQ(h.status, 0) << command;
         EXPECT_NE(h.out.find("Example:"), std::string::npos) << command;
@@ -231,6 +232,138 @@ TEST_F(Cli, OutputIsByteIdenticalAcrossRuns) {
         EXPECT_EQ(slurp(a), slurp(b)) << ext;
     }
     EXPECT_EQ(run("info " + quote(data("spot.obj"))).out, run("info " + quote(data("spot.obj"))).out);
+}
+
+}  // namespace
+
+namespace {
+
+// ---- massprops ----------------------------------------------------------------
+
+const char* kCubeObj = "v 0 0 0\nv 2 0 0\nv 0 2 0\nv 2 2 0\nv 0 0 2\nv 2 0 2\nv 0 2 2\nv 2 2 2\n"
+                       "f 1 3 4 2\nf 5 6 8 7\nf 1 2 6 5\nf 3 7 8 4\nf 1 5 7 3\nf 2 4 8 6\n";
+
+TEST_F(Cli, MasspropsOfACubeMatchesTheFormulas) {
+    const fs::path cube = file("cube2.obj", kCubeObj);
+    const Result r = run("massprops " + quote(cube.string()) + " --density 3");
+    ASSERT_EQ(r.status, 0) << r.err;
+    const auto j = r.json();
+    EXPECT_EQ(j["solidkit"]["command"], "massprops");
+    EXPECT_DOUBLE_EQ(j["volume"].get<double>(), 8.0);
+    EXPECT_DOUBLE_EQ(j["mass"].get<double>(), 24.0);
+    EXPECT_DOUBLE_EQ(j["area"].get<double>(), 24.0);
+    for (int k = 0; k < 3; ++k) EXPECT_DOUBLE_EQ(j["center_of_mass"][k].get<double>(), 1.0);
+    // m (b² + c²) / 12 = 24 · 8 / 12 = 16 on the diagonal.
+    EXPECT_NEAR(j["inertia"][0][0].get<double>(), 16.0, 1e-12);
+    EXPECT_NEAR(j["inertia"][0][1].get<double>(), 0.0, 1e-12);
+    EXPECT_NEAR(j["principal_moments"][2].get<double>(), 16.0, 1e-12);
+    EXPECT_EQ(j["principal_axes"]["quaternion"].size(), 4u);
+    EXPECT_EQ(j["closed"], true);
+    EXPECT_EQ(j["outward"], true);
+}
+
+TEST_F(Cli, MasspropsMassSetsTheDensityAndExcludesDensity) {
+    const fs::path cube = file("cube2.obj", kCubeObj);
+    const auto j = run("massprops " + quote(cube.string()) + " --mass 2").json();
+    EXPECT_DOUBLE_EQ(j["density"].get<double>(), 0.25);
+    EXPECT_EQ(run("massprops " + quote(cube.string()) + " --mass 2 --density 1").status, 2);
+    EXPECT_EQ(run("massprops " + quote(cube.string()) + " --density -1").status, 2);
+}
+
+TEST_F(Cli, MasspropsRefusesOpenSurfacesUnlessAllowed) {
+    std::string open = kCubeObj;
+    open.resize(open.rfind("f 2 4 8 6\n"));  // drop the last face: 4 boundary edges
+    const fs::path p = file("open.obj", open);
+    Result r = run("massprops " + quote(p.string()));
+    EXPECT_EQ(r.status, 4);
+    EXPECT_NE(r.err.find("4 boundary edges, 0 non-manifold edges, 0 flipped triangles"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("--allow-open"), std::string::npos);
+    r = run("massprops " + quote(p.string()) + " --allow-open");
+    EXPECT_EQ(r.status, 0) << r.err;
+    EXPECT_EQ(r.json()["closed"], false);
+    EXPECT_NE(r.err.find("solidkit: warning:"), std::string::npos);
+}
+
+TEST_F(Cli, MasspropsCountsFlippedTriangles) {
+    std::string flipped = kCubeObj;
+    flipped.replace(flipped.find("f 1 3 4 2"), 9, "f 2 4 3 1");  // one quad reversed: two triangles
+    const Result r = run("massprops " + quote(file("flipped.obj", flipped).string()));
+    EXPECT_EQ(r.status, 4);
+    EXPECT_NE(r.err.find("2 flipped triangles"), std::string::npos) << r.err;
+}
+
+TEST_F(Cli, MasspropsReversesAnInsideOutMeshWithAWarning) {
+    std::string inside_out;
+    std::istringstream lines(kCubeObj);
+    for (std::string line; std::getline(lines, line);) {
+        if (line[0] == 'f') {
+            std::istringstream t(line.substr(2));
+            std::vector<std::string> c{std::istream_iterator<std::string>(t), {}};
+            line = "f " + c[3] + " " + c[2] + " " + c[1] + " " + c[0];
+        }
+        inside_out += line + "\n";
+    }
+    const Result r = run("massprops " + quote(file("inside_out.obj", inside_out).string()));
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_DOUBLE_EQ(r.json()["volume"].get<double>(), 8.0);
+    EXPECT_EQ(r.json()["outward"], false);
+    EXPECT_NE(r.err.find("inside-out"), std::string::npos);
+}
+
+TEST_F(Cli, MasspropsOfFlatOrEmptyInputIsAGeometryError) {
+    const fs::path flat = file("flat.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\nf 4 3 2 1\n");
+    Result r = run("massprops " + quote(flat.string()));
+    EXPECT_EQ(r.status, 4);
+    EXPECT_NE(r.err.find("encloses no volume"), std::string::npos) << r.err;
+    r = run("massprops " + quote(file("cloud.obj", "v 0 0 0\nv 1 0 0\n").string()));
+    EXPECT_EQ(r.status, 4);
+    EXPECT_NE(r.err.find("no triangles"), std::string::npos) << r.err;
+}
+
+TEST_F(Cli, MasspropsPerPartCombinesByParallelAxis) {
+    const std::string two = std::string("o a\n") + kCubeObj +
+                            "o b\nv 10 0 0\nv 11 0 0\nv 10 1 0\nv 11 1 0\nv 10 0 1\nv 11 0 1\nv 10 1 1\nv 11 1 1\n"
+                            "f 9 11 12 10\nf 13 14 16 15\nf 9 10 14 13\nf 11 15 16 12\nf 9 13 15 11\nf 10 12 16 14\n";
+    const fs::path p = file("two.obj", two);
+    const Result r = run("massprops " + quote(p.string()) + " --per-part");
+    ASSERT_EQ(r.status, 0) << r.err;
+    const auto j = r.json();
+    ASSERT_EQ(j["parts"].size(), 2u);
+    EXPECT_EQ(j["parts"][1]["name"], "b");
+    EXPECT_DOUBLE_EQ(j["parts"][1]["volume"].get<double>(), 1.0);
+    EXPECT_DOUBLE_EQ(j["volume"].get<double>(), 9.0);
+    EXPECT_NEAR(j["center_of_mass"][0].get<double>(), (8 * 1.0 + 1 * 10.5) / 9, 1e-12);
+    // The whole mesh integrated at once is the same body.
+    const auto whole = run("massprops " + quote(p.string())).json();
+    for (int a = 0; a < 3; ++a)
+        for (int b = 0; b < 3; ++b)
+            EXPECT_NEAR(j["inertia"][a][b].get<double>(), whole["inertia"][a][b].get<double>(), 1e-10);
+}
+
+TEST_F(Cli, MasspropsVerifyTetgen) {
+    const fs::path cube = file("cube2.obj", kCubeObj);
+    Result r = run("massprops " + quote(cube.string()) + " --verify tetgen");
+    ASSERT_EQ(r.status, 0) << r.err;
+    const auto v = r.json()["verify"];
+    EXPECT_EQ(v["method"], "tetgen");
+    EXPECT_EQ(v["agrees"], true);
+    EXPECT_DOUBLE_EQ(v["volume"].get<double>(), 8.0);
+    EXPECT_LE(v["relative_difference"]["inertia"].get<double>(), 1e-12);
+    EXPECT_EQ(run("massprops " + quote(cube.string()) + " --verify magic").status, 2);
+    // Two interpenetrating cubes: closed and oriented, but self-intersecting.
+    const std::string overlap = std::string(kCubeObj) +
+                                "v 1 1 1\nv 3 1 1\nv 1 3 1\nv 3 3 1\nv 1 1 3\nv 3 1 3\nv 1 3 3\nv 3 3 3\n"
+                                "f 9 11 12 10\nf 13 14 16 15\nf 9 10 14 13\nf 11 15 16 12\nf 9 13 15 11\nf 10 12 16 14\n";
+    r = run("massprops " + quote(file("overlap.obj", overlap).string()) + " --verify tetgen");
+    EXPECT_EQ(r.status, 4);
+    EXPECT_NE(r.err.find("self-intersection"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("among them"), std::string::npos) << r.err;
+}
+
+// The TetGen child's crash output never reaches the user; the answer is the same every run.
+TEST_F(Cli, MasspropsIsDeterministic) {
+    const std::string spot = data("spot.obj");
+    EXPECT_EQ(run("massprops " + quote(spot) + " --verify tetgen").out, run("massprops " + quote(spot) + " --verify tetgen").out);
 }
 
 }  // namespace
