@@ -42,6 +42,9 @@ target_link_libraries(solidkit_cli_tests PRIVATE solidkit_flags GTest::gtest_mai
 target_compile_definitions(solidkit_cli_tests PRIVATE SOLIDKIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                       SOLIDKIT_BINARY="$<TARGET_FILE:solidkit>")
 add_dependencies(solidkit_cli_tests solidkit)
+if(SOLIDKIT_TETGEN)
+  target_compile_definitions(solidkit_cli_tests PRIVATE SOLIDKIT_HAVE_TETGEN=1)
+endif()
 gtest_discover_tests(solidkit_cli_tests DISCOVERY_TIMEOUT 60)
 
 # The core depends on nothing: no OpenMesh, tinygltf, CLI11 or TetGen header may

@@ -341,6 +341,9 @@ TEST_F(Cli, MasspropsPerPartCombinesByParallelAxis) {
 }
 
 TEST_F(Cli, MasspropsVerifyTetgen) {
+#ifndef SOLIDKIT_HAVE_TETGEN
+    GTEST_SKIP() << "built without TetGen (SOLIDKIT_TETGEN=OFF)";
+#endif
     const fs::path cube = file("cube2.obj", kCubeObj);
     Result r = run("massprops " + quote(cube.string()) + " --verify tetgen");
     ASSERT_EQ(r.status, 0) << r.err;
@@ -362,6 +365,9 @@ TEST_F(Cli, MasspropsVerifyTetgen) {
 
 // The TetGen child's crash output never reaches the user; the answer is the same every run.
 TEST_F(Cli, MasspropsIsDeterministic) {
+#ifndef SOLIDKIT_HAVE_TETGEN
+    GTEST_SKIP() << "built without TetGen (SOLIDKIT_TETGEN=OFF)";
+#endif
     const std::string spot = data("spot.obj");
     EXPECT_EQ(run("massprops " + quote(spot) + " --verify tetgen").out, run("massprops " + quote(spot) + " --verify tetgen").out);
 }
