@@ -64,9 +64,8 @@ int runInfo(const InfoOptions& options) {
     for (auto it = topology.begin(); it != topology.end(); ++it) out[it.key()] = it.value();
 
     io::Json parts = io::Json::array();
-    if (!mesh.parts.empty()) {
-        std::vector<std::vector<uint32_t>> members(mesh.parts.size());
-        for (size_t t = 0; t < mesh.triangle_parts.size(); ++t) members[mesh.triangle_parts[t]].push_back(static_cast<uint32_t>(t));
+    if (mesh.hasParts()) {
+        const std::vector<std::vector<uint32_t>> members = trianglesByPart(mesh);
         for (size_t p = 0; p < mesh.parts.size(); ++p) {
             Aabb part_box;
             for (uint32_t t : members[p])

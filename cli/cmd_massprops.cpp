@@ -115,8 +115,7 @@ int runMassprops(const MasspropsOptions& options) {
     io::Json facts;
     bool outward = true;
     if (options.per_part && mesh.hasParts()) {
-        std::vector<std::vector<uint32_t>> members(mesh.parts.size());
-        for (size_t t = 0; t < mesh.triangle_parts.size(); ++t) members[mesh.triangle_parts[t]].push_back(static_cast<uint32_t>(t));
+        const std::vector<std::vector<uint32_t>> members = trianglesByPart(mesh);
         std::vector<SolidMass> parts;
         io::Json parts_json = io::Json::array();
         double total_volume = 0;

@@ -42,14 +42,10 @@ std::optional<std::string> findInvariantViolation(const Mesh& mesh) {
     return std::nullopt;
 }
 
-std::vector<size_t> trianglesPerPart(const Mesh& mesh) {
-    std::vector<size_t> counts(std::max<size_t>(1, mesh.parts.size()), 0);
-    if (mesh.triangle_parts.empty()) {
-        counts[0] = mesh.triangles.size();
-        return counts;
-    }
-    for (uint32_t p : mesh.triangle_parts) ++counts[p];
-    return counts;
+std::vector<std::vector<uint32_t>> trianglesByPart(const Mesh& mesh) {
+    std::vector<std::vector<uint32_t>> members(mesh.triangle_parts.empty() ? 0 : mesh.parts.size());
+    for (size_t t = 0; t < mesh.triangle_parts.size(); ++t) members[mesh.triangle_parts[t]].push_back(static_cast<uint32_t>(t));
+    return members;
 }
 
 namespace {

@@ -54,9 +54,9 @@ Aabb bounds(const Mesh& mesh);
 // a part id past `parts`, a joint index past `joint_names`, a non-finite value.
 std::optional<std::string> findInvariantViolation(const Mesh& mesh);
 
-// Number of triangles in each part (size == max(1, parts.size())); a mesh
-// without part ids counts as one part.
-std::vector<size_t> trianglesPerPart(const Mesh& mesh);
+// The triangle indices of each part, in order (size == parts.size(); empty
+// when the mesh has no part ids).
+std::vector<std::vector<uint32_t>> trianglesByPart(const Mesh& mesh);
 
 // Appends `other` to `mesh`, re-indexing its triangles and parts. Attributes
 // present in only one of the two are filled with zeros for the other's vertices;

@@ -53,7 +53,7 @@ TEST(Mesh, AppendMergesPartsAttributesAndJoints) {
     ASSERT_EQ(a.parts.size(), 2u);
     EXPECT_EQ(a.parts[1].name, "leg");
     EXPECT_EQ(a.triangle_parts, (std::vector<uint32_t>{0, 1}));
-    EXPECT_EQ(trianglesPerPart(a), (std::vector<size_t>{1, 1}));
+    EXPECT_EQ(trianglesByPart(a), (std::vector<std::vector<uint32_t>>{{0}, {1}}));
 }
 
 TEST(Mesh, QuaternionToMatrixIsARotation) {

@@ -80,14 +80,7 @@ std::vector<std::string> corpusFiles() {
     return files;
 }
 
-std::string testName(const ::testing::TestParamInfo<std::string>& info) {
-    std::string s = info.param;
-    for (char& c : s)
-        if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
-    return s;
-}
-
-INSTANTIATE_TEST_SUITE_P(SharedCorpus, Corpus, ::testing::ValuesIn(corpusFiles()), testName);
+INSTANTIATE_TEST_SUITE_P(SharedCorpus, Corpus, ::testing::ValuesIn(corpusFiles()), test::paramName);
 
 }  // namespace
 }  // namespace solidkit

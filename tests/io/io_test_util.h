@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cctype>
 #include <filesystem>
 #include <string>
 
@@ -29,6 +30,14 @@ void expectError(F&& f, Errc code, const std::string& needle) {
 
 inline std::filesystem::path corpusDir() {
     return std::filesystem::path(SOLIDKIT_SOURCE_DIR) / ".." / "shared" / "corpus";
+}
+
+// A GoogleTest parameter name for a file name: every non-alphanumeric character becomes '_'.
+inline std::string paramName(const ::testing::TestParamInfo<std::string>& info) {
+    std::string s = info.param;
+    for (char& c : s)
+        if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+    return s;
 }
 
 // A fresh empty folder under the system temporary directory.

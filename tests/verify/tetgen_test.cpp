@@ -99,14 +99,7 @@ std::vector<std::string> closedCorpusMeshes() {
     return files;
 }
 
-std::string testName(const ::testing::TestParamInfo<std::string>& info) {
-    std::string s = info.param;
-    for (char& c : s)
-        if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
-    return s;
-}
-
-INSTANTIATE_TEST_SUITE_P(SharedCorpus, TetgenCorpus, ::testing::ValuesIn(closedCorpusMeshes()), testName);
+INSTANTIATE_TEST_SUITE_P(SharedCorpus, TetgenCorpus, ::testing::ValuesIn(closedCorpusMeshes()), test::paramName);
 
 }  // namespace
 }  // namespace solidkit
