@@ -8,3 +8,8 @@ target_link_libraries(solidkit_read_bench PRIVATE solidkit_io solidkit_core soli
 get_target_property(_bench_om_inc OpenMeshCore INTERFACE_INCLUDE_DIRECTORIES)
 target_include_directories(solidkit_read_bench SYSTEM PRIVATE ${_bench_om_inc})
 target_compile_definitions(solidkit_read_bench PRIVATE _USE_MATH_DEFINES)
+
+# Mass properties against trimesh (massprops_trimesh.py); driver: bench/massprops.sh.
+add_executable(solidkit_massprops_bench massprops_bench.cpp)
+target_link_libraries(solidkit_massprops_bench PRIVATE solidkit_io solidkit_core solidkit_flags
+                                                       nlohmann_json::nlohmann_json)

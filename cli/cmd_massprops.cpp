@@ -50,12 +50,15 @@ io::Json propertiesJson(const MassProperties& p) {
 
 // The facts the result depends on; throws Error{Geometry} unless the surface is
 // closed and consistently oriented or --allow-open was given.
-io::Json surfaceFacts(const Mesh& mesh, std::span<const uint32_t> subset, const Weld& weld, double tol,
-                      const std::string& what, bool allow_open, std::vector<std::string>& warnings) {
-    const TopologySummary s = summarizeTopology(mesh, weld, tol, subset);
+io::Json surfaceFacts(const Mesh& mesh, std::span<const uint32_t> subset, const Weld& weld, const std::string& what,
+                      bool allow_open, std::vector<std::string>& warnings) {
     std::vector<Triangle> triangles;
+    triangles.reserve(subset.size());
     for (uint32_t t : subset) triangles.push_back(mesh.triangles[t]);
-    const size_t flipped = countFlippedTriangles(triangles, weld);
+    TopologySummary s;
+    s.edges = analyzeEdges(triangles, weld);
+    // Flipped triangles are counted only for the message: a consistent surface has none.
+    const size_t flipped = s.edges.consistently_oriented ? 0 : countFlippedTriangles(triangles, weld);
     const bool solid = s.edges.closed && s.edges.consistently_oriented;
     if (!solid) {
         const std::string counts = std::to_string(s.edges.boundary_edges) + " boundary edges, " +
@@ -122,7 +125,7 @@ int runMassprops(const MasspropsOptions& options) {
         for (size_t p = 0; p < members.size(); ++p) {
             if (members[p].empty()) continue;
             const std::string what = options.input.path + ": part '" + mesh.parts[p].name + "'";
-            io::Json part_facts = surfaceFacts(mesh, members[p], weld, tol, what, options.allow_open, warnings);
+            io::Json part_facts = surfaceFacts(mesh, members[p], weld, what, options.allow_open, warnings);
             std::vector<Triangle> triangles;
             for (uint32_t t : members[p]) triangles.push_back(mesh.triangles[t]);
             SolidMass solid = solidMassProperties(mesh.positions, triangles, 1.0);
@@ -141,11 +144,11 @@ int runMassprops(const MasspropsOptions& options) {
             for (auto it = body.begin(); it != body.end(); ++it) parts_json[i][it.key()] = it.value();
         }
         result = combine(scaled);  // parallel-axis sums of the parts, not a recomputation
-        facts = surfaceFacts(mesh, all, weld, tol, options.input.path, true, warnings);
+        facts = surfaceFacts(mesh, all, weld, options.input.path, true, warnings);
         for (const SolidMass& s : parts) outward = outward && s.outward;
         out["parts"] = std::move(parts_json);
     } else {
-        facts = surfaceFacts(mesh, all, weld, tol, options.input.path, options.allow_open, warnings);
+        facts = surfaceFacts(mesh, all, weld, options.input.path, options.allow_open, warnings);
         const SolidMass solid = solidMassProperties(mesh.positions, mesh.triangles, 1.0);
         outward = solid.outward;
         if (!outward)

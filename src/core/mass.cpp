@@ -6,8 +6,8 @@
 // 2. For each triangle, the tetrahedron (r, a, b, c) has signed volume
 //    d/6 with d = u · (v × w), first moment d/24 (u + v + w) and second moment
 //    d/120 (u uᵀ + v vᵀ + w wᵀ + s sᵀ), s = u + v + w.
-// 3. The ten sums are compensated (Neumaier), so millions of small signed terms
-//    add up to full double precision.
+// 3. The sums are compensated (Neumaier) over blocks of 64 triangles, so
+//    millions of small signed terms add up to nearly full double precision.
 // 4. c = r + M₁/V; the covariance about c is C_r - V (c - r)(c - r)ᵀ; the
 //    inertia is trace(C)·I - C; the principal frame is its eigen-decomposition.
 #include "core/mass.h"
@@ -15,6 +15,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 #include "core/error.h"
 #include "core/summation.h"
@@ -29,24 +30,40 @@ VolumeIntegrals integrateVolume(std::span<const Vec3> positions, std::span<const
     if (box.empty()) return {};
     const Vec3 r = (box.lo + box.hi) * 0.5;
 
-    CompensatedSum vol, abs_vol, m1[3], m2[6];  // m2: xx yy zz xy xz yz
+    // Ten sums: volume, |volume|, first moments x y z, second moments xx yy zz xy xz yz.
+    // note: terms are added plainly within blocks of kBlock triangles and the
+    // block sums compensated: the error stays at the level of a block's rounding
+    // (kBlock ulps at worst), at a fraction of the cost of compensating each term.
+    constexpr size_t kBlock = 64;
+    CompensatedSum total[11];
+    double block[11] = {};
+    size_t in_block = 0;
     for (const Triangle& t : triangles) {
         const Vec3 u = positions[t[0]] - r, v = positions[t[1]] - r, w = positions[t[2]] - r;
         const double d = dot(u, cross(v, w));
-        if (d == 0) continue;
         const Vec3 s = u + v + w;
-        vol.add(d / 6);
-        abs_vol.add(std::fabs(d) / 6);
-        for (int k = 0; k < 3; ++k) m1[k].add(d / 24 * s[k]);
-        auto outer = [&](int i, int j) { return u[i] * u[j] + v[i] * v[j] + w[i] * w[j] + s[i] * s[j]; };
         const double f = d / 120;
-        m2[0].add(f * outer(0, 0));
-        m2[1].add(f * outer(1, 1));
-        m2[2].add(f * outer(2, 2));
-        m2[3].add(f * outer(0, 1));
-        m2[4].add(f * outer(0, 2));
-        m2[5].add(f * outer(1, 2));
+        block[0] += d / 6;
+        block[1] += std::fabs(d) / 6;
+        block[2] += d / 24 * s.x;
+        block[3] += d / 24 * s.y;
+        block[4] += d / 24 * s.z;
+        block[5] += f * (u.x * u.x + v.x * v.x + w.x * w.x + s.x * s.x);
+        block[6] += f * (u.y * u.y + v.y * v.y + w.y * w.y + s.y * s.y);
+        block[7] += f * (u.z * u.z + v.z * v.z + w.z * w.z + s.z * s.z);
+        block[8] += f * (u.x * u.y + v.x * v.y + w.x * w.y + s.x * s.y);
+        block[9] += f * (u.x * u.z + v.x * v.z + w.x * w.z + s.x * s.z);
+        block[10] += f * (u.y * u.z + v.y * v.z + w.y * w.z + s.y * s.z);
+        if (++in_block == kBlock) {
+            for (int k = 0; k < 11; ++k) total[k].add(std::exchange(block[k], 0.0));
+            in_block = 0;
+        }
     }
+    for (int k = 0; k < 11; ++k) total[k].add(block[k]);
+    CompensatedSum& vol = total[0];
+    CompensatedSum& abs_vol = total[1];
+    CompensatedSum* m1 = total + 2;
+    CompensatedSum* m2 = total + 5;
     RawMoments moments;
     moments.reference = r;
     moments.volume = vol.value();

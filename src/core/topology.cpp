@@ -1,8 +1,9 @@
 // Welding and edge incidence.
 //
-// Weld: positions are bucketed in a hash grid whose cell is the tolerance; each
-// vertex, in index order, looks in the 27 cells around it for an earlier
-// representative within tolerance and joins the first (lowest index) it finds,
+// Weld: positions are bucketed in a hash grid (open addressing) whose cells are a
+// few tolerances wide; each vertex, in index order, looks in its cell (and in a
+// neighbour only when it lies within the tolerance of that side) for an earlier
+// representative within tolerance and joins the lowest-indexed one it finds,
 // or becomes a representative itself. Cell coordinates are taken relative to the
 // box corner so they stay small whatever the origin.
 //
@@ -12,6 +13,7 @@
 #include "core/topology.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numeric>
 #include <unordered_map>
@@ -28,6 +30,10 @@ struct CellHash {
         uint64_t h = static_cast<uint64_t>(k.x) * 0x9E3779B97F4A7C15ull;
         h ^= static_cast<uint64_t>(k.y) * 0xC2B2AE3D27D4EB4Full + (h << 6) + (h >> 2);
         h ^= static_cast<uint64_t>(k.z) * 0x165667B19E3779F9ull + (h << 6) + (h >> 2);
+        // Final avalanche, so the low bits an open-addressing table uses depend on every input bit.
+        h ^= h >> 32;
+        h *= 0xD6E8FEB86659FD93ull;
+        h ^= h >> 32;
         return static_cast<size_t>(h);
     }
 };
@@ -74,30 +80,61 @@ Weld weldPositions(std::span<const Vec3> positions, double abs_tol) {
     // such a tolerance is below the spacing of doubles anyway.
     if (!(abs_tol > 0) || box.empty() || box.diagonal() / abs_tol > 1e15) return weldExact(positions);
 
-    Weld weld;
-    weld.representative.resize(positions.size());
-    std::unordered_multimap<CellKey, uint32_t, CellHash> grid;
-    grid.reserve(positions.size());
-    const double inv = 1.0 / abs_tol;
+    const size_t n = positions.size();
+    // note: cells are up to 64 tolerances wide, so that a point needs to look into a
+    // neighbouring cell only when it lies within the tolerance of that side
+    // (rarely); they never grow past the mesh's own spacing, so a large tolerance
+    // cannot pile every point into one cell.
+    const double spacing = box.diagonal() / (8 * std::sqrt(static_cast<double>(n)));
+    const double cell = std::max(abs_tol, std::min(64 * abs_tol, spacing));
+    const double inv = 1.0 / cell;
     const double tol2 = abs_tol * abs_tol;
-    for (size_t i = 0; i < positions.size(); ++i) {
+    constexpr uint32_t kNone = UINT32_MAX;
+
+    // Open-addressing table: cell -> most recent representative in it; `next`
+    // chains the earlier representatives of the same cell.
+    size_t capacity = 16;
+    while (capacity < 2 * n) capacity *= 2;
+    struct Slot {
+        CellKey key;
+        uint32_t head = kNone;
+    };
+    std::vector<Slot> table(capacity);
+    std::vector<uint32_t> next(n, kNone);
+    const auto slotOf = [&](const CellKey& key) -> Slot& {
+        size_t h = CellHash{}(key) & (capacity - 1);
+        while (table[h].head != kNone && !(table[h].key == key)) h = (h + 1) & (capacity - 1);
+        return table[h];
+    };
+
+    Weld weld;
+    weld.representative.resize(n);
+    for (size_t i = 0; i < n; ++i) {
         const Vec3 p = positions[i];
-        const CellKey c{static_cast<int64_t>(std::floor((p.x - box.lo.x) * inv)),
-                        static_cast<int64_t>(std::floor((p.y - box.lo.y) * inv)),
-                        static_cast<int64_t>(std::floor((p.z - box.lo.z) * inv))};
+        int64_t c[3], from[3], to[3];
+        for (int k = 0; k < 3; ++k) {
+            const double t = (p[k] - box.lo[k]) * inv;
+            c[k] = static_cast<int64_t>(std::floor(t));
+            const double offset = (t - static_cast<double>(c[k])) * cell;  // distance from the cell's low side
+            // A small margin covers the rounding of `offset`.
+            from[k] = offset < abs_tol * (1 + 1e-6) ? -1 : 0;
+            to[k] = cell - offset < abs_tol * (1 + 1e-6) ? 1 : 0;
+        }
         uint32_t best = static_cast<uint32_t>(i);
-        for (int64_t dx = -1; dx <= 1; ++dx)
-            for (int64_t dy = -1; dy <= 1; ++dy)
-                for (int64_t dz = -1; dz <= 1; ++dz) {
-                    auto [lo, hi] = grid.equal_range({c.x + dx, c.y + dy, c.z + dz});
-                    for (auto it = lo; it != hi; ++it)
-                        if (it->second < best && lengthSquared(positions[it->second] - p) < tol2) best = it->second;
-                }
+        for (int64_t dx = from[0]; dx <= to[0]; ++dx)
+            for (int64_t dy = from[1]; dy <= to[1]; ++dy)
+                for (int64_t dz = from[2]; dz <= to[2]; ++dz)
+                    for (uint32_t r = slotOf({c[0] + dx, c[1] + dy, c[2] + dz}).head; r != kNone; r = next[r])
+                        if (r < best && lengthSquared(positions[r] - p) < tol2) best = r;
         weld.representative[i] = best;
-        if (best != i)
+        if (best != i) {
             ++weld.merged;
-        else
-            grid.emplace(c, static_cast<uint32_t>(i));
+        } else {
+            Slot& slot = slotOf({c[0], c[1], c[2]});
+            slot.key = {c[0], c[1], c[2]};
+            next[i] = slot.head;
+            slot.head = static_cast<uint32_t>(i);
+        }
     }
     return weld;
 }
@@ -236,16 +273,26 @@ size_t countFlippedTriangles(std::span<const Triangle> triangles, const Weld& we
         uint32_t other;
         bool same;
     };
-    std::vector<std::vector<Link>> links(triangles.size());
+    // Adjacency in compressed rows: links of triangle t are links[first[t] .. first[t+1]).
+    std::vector<std::array<Link, 2>> pairs;
+    std::vector<uint32_t> first(triangles.size() + 1, 0);
     for (size_t i = 0; i < uses.size();) {
         size_t j = i;
         while (j < uses.size() && (uses[j].key >> 1) == (uses[i].key >> 1)) ++j;
         if (j - i == 2 && uses[i].triangle != uses[i + 1].triangle) {
             const bool same = (uses[i].key & 1) == (uses[i + 1].key & 1);
-            links[uses[i].triangle].push_back({uses[i + 1].triangle, same});
-            links[uses[i + 1].triangle].push_back({uses[i].triangle, same});
+            pairs.push_back({Link{uses[i].triangle, same}, Link{uses[i + 1].triangle, same}});
+            ++first[uses[i].triangle + 1];
+            ++first[uses[i + 1].triangle + 1];
         }
         i = j;
+    }
+    for (size_t t = 0; t < triangles.size(); ++t) first[t + 1] += first[t];
+    std::vector<Link> links(first.back());
+    std::vector<uint32_t> fill(first.begin(), first.end() - 1);
+    for (const auto& [a, b] : pairs) {
+        links[fill[a.other]++] = {b.other, a.same};
+        links[fill[b.other]++] = {a.other, a.same};
     }
     std::vector<int8_t> parity(triangles.size(), -1);
     std::vector<uint32_t> stack;
@@ -259,7 +306,8 @@ size_t countFlippedTriangles(std::span<const Triangle> triangles, const Weld& we
             const uint32_t t = stack.back();
             stack.pop_back();
             ++count[parity[t]];
-            for (const Link& l : links[t]) {
+            for (uint32_t k = first[t]; k < first[t + 1]; ++k) {
+                const Link& l = links[k];
                 if (parity[l.other] >= 0) continue;  // note: conflicting cycles (Möbius) keep the first label
                 parity[l.other] = static_cast<int8_t>(l.same ? 1 - parity[t] : parity[t]);
                 stack.push_back(l.other);
