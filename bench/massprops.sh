@@ -299,7 +299,7 @@ if sk and tm and "error" not in sk and "error" not in tm:
         cli.get("whole_median_s"), tm.get("whole_median_s"))
     print(f"| in the whole: weld of coincident positions (`weldPositions`) | {secs(sk.get('weld_median_s'))} | "
           "not done | |")
-    print(f"| in the whole: closed and oriented? (`summarizeTopology` + `countFlippedTriangles`) | "
+    print(f"| in the whole: closed and oriented? (`analyzeEdges`; `countFlippedTriangles` only when inconsistent) | "
           f"{secs(sk.get('topology_median_s'))} | not done | |")
     print(f"| in the whole: process start-up and `import trimesh` | n/a | {secs(tm.get('whole_import_median_s'))} | |")
     print(f"| compute / read | {sk['compute_median_s'] / sk['read_median_s']:.2f} | "

@@ -12,8 +12,9 @@
 // (c) checks, to explain the rest of the whole command: the closedness and
 //     orientation facts `solidkit massprops` establishes before it integrates,
 //     called as cli/cmd_massprops.cpp calls them (weld: weldPositions at 1e-9 of
-//     the bounding-box diagonal; topology: summarizeTopology over all triangles +
-//     countFlippedTriangles). A mirror of that command's path, not the command.
+//     the bounding-box diagonal; topology: analyzeEdges over all triangles, and
+//     countFlippedTriangles only when they are inconsistent). A mirror of that
+//     command's path, not the command.
 // Each is run once untimed (warm-up: page cache, allocator), then N times timed
 // (default 5); medians are reported. Output: one JSON line on stdout; its
 // top-level "volume", "center_mass" [3] and "inertia" [[3x3]] (density 1, about
@@ -145,8 +146,6 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "solidkit_massprops_bench: %s: checks ...\n", file.c_str());
         const solidkit::Aabb box = solidkit::bounds(mesh);
         const double tol = solidkit::absoluteTolerance(box, solidkit::kDefaultRelTol);
-        std::vector<uint32_t> all(mesh.triangles.size());
-        for (size_t i = 0; i < all.size(); ++i) all[i] = static_cast<uint32_t>(i);
         std::vector<double> weld_s, topology_s;
         bool closed = false;
         size_t flipped = 0;
@@ -154,10 +153,10 @@ int main(int argc, char** argv) {
             const auto t0 = Clock::now();
             const solidkit::Weld weld = solidkit::weldPositions(mesh.positions, tol);
             const auto t1 = Clock::now();
-            const solidkit::TopologySummary summary = solidkit::summarizeTopology(mesh, weld, tol, all);
-            flipped = solidkit::countFlippedTriangles(mesh.triangles, weld);
+            const solidkit::EdgeFacts edges = solidkit::analyzeEdges(mesh.triangles, weld);
+            flipped = edges.consistently_oriented ? 0 : solidkit::countFlippedTriangles(mesh.triangles, weld);
             const auto t2 = Clock::now();
-            closed = summary.edges.closed && summary.edges.consistently_oriented;
+            closed = edges.closed && edges.consistently_oriented;
             if (i == 0) continue;
             weld_s.push_back(seconds(t0, t1));
             topology_s.push_back(seconds(t1, t2));
