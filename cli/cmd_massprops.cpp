@@ -104,7 +104,7 @@ int runMassprops(const MasspropsOptions& options) {
     for (size_t i = 0; i < all.size(); ++i) all[i] = static_cast<uint32_t>(i);
 
     // Density-1 properties first: --mass fixes the density from the volume.
-    auto withDensity = [&](double volume) {
+    auto densityFor = [&](double volume) {
         if (options.mass) return *options.mass / volume;
         return options.density.value_or(1.0);
     };
@@ -135,27 +135,36 @@ int runMassprops(const MasspropsOptions& options) {
             parts.push_back(solid);
             parts_json.push_back(io::Json{{"name", mesh.parts[p].name}, {"triangles", members[p].size()}, {"facts", part_facts}});
         }
-        const double density = withDensity(total_volume);
+        const double density = densityFor(total_volume);
         std::vector<MassProperties> scaled;
         for (size_t i = 0; i < parts.size(); ++i) {
-            VolumeIntegrals vi{parts[i].properties.volume, 0, parts[i].properties.center_of_mass, parts[i].properties.covariance};
-            scaled.push_back(massProperties(vi, parts[i].properties.area, density));
+            scaled.push_back(withDensity(parts[i].properties, density));
             io::Json body = propertiesJson(scaled.back());
             for (auto it = body.begin(); it != body.end(); ++it) parts_json[i][it.key()] = it.value();
         }
         result = combine(scaled);  // parallel-axis sums of the parts, not a recomputation
-        facts = surfaceFacts(mesh, all, weld, options.input.path, true, warnings);
+        // The whole body's facts are those of its parts together.
+        facts = io::Json{{"closed", true}, {"consistently_oriented", true}, {"boundary_edges", 0},
+                         {"nonmanifold_edges", 0}, {"flipped_triangles", 0}};
+        for (const io::Json& part : parts_json) {
+            const io::Json& f = part["facts"];
+            facts["closed"] = facts["closed"].get<bool>() && f["closed"].get<bool>();
+            facts["consistently_oriented"] = facts["consistently_oriented"].get<bool>() && f["consistently_oriented"].get<bool>();
+            for (const char* count : {"boundary_edges", "nonmanifold_edges", "flipped_triangles"})
+                facts[count] = facts[count].get<size_t>() + f[count].get<size_t>();
+        }
         for (const SolidMass& s : parts) outward = outward && s.outward;
         out["parts"] = std::move(parts_json);
     } else {
+        if (options.per_part)
+            warnings.push_back(options.input.path + ": has no parts; --per-part reports the whole mesh as one");
         facts = surfaceFacts(mesh, all, weld, options.input.path, options.allow_open, warnings);
         const SolidMass solid = solidMassProperties(mesh.positions, mesh.triangles, 1.0);
         outward = solid.outward;
         if (!outward)
             warnings.push_back(options.input.path + ": the surface is inside-out (negative signed volume); "
                                "properties are given with the orientation reversed");
-        VolumeIntegrals vi{solid.properties.volume, 0, solid.properties.center_of_mass, solid.properties.covariance};
-        result = massProperties(vi, solid.properties.area, withDensity(solid.properties.volume));
+        result = withDensity(solid.properties, densityFor(solid.properties.volume));
     }
     facts["outward"] = outward;
     io::Json body = propertiesJson(result);

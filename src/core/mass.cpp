@@ -30,13 +30,15 @@ VolumeIntegrals integrateVolume(std::span<const Vec3> positions, std::span<const
     if (box.empty()) return {};
     const Vec3 r = (box.lo + box.hi) * 0.5;
 
-    // Ten sums: volume, |volume|, first moments x y z, second moments xx yy zz xy xz yz.
+    // Twelve sums: volume, |volume|, first moments x y z, second moments xx yy zz xy
+    // xz yz, and the surface area (one pass over the triangles serves both).
     // note: terms are added plainly within blocks of kBlock triangles and the
     // block sums compensated: the error stays at the level of a block's rounding
     // (kBlock ulps at worst), at a fraction of the cost of compensating each term.
     constexpr size_t kBlock = 64;
-    CompensatedSum total[11];
-    double block[11] = {};
+    constexpr int kSums = 12;
+    CompensatedSum total[kSums];
+    double block[kSums] = {};
     size_t in_block = 0;
     for (const Triangle& t : triangles) {
         const Vec3 u = positions[t[0]] - r, v = positions[t[1]] - r, w = positions[t[2]] - r;
@@ -54,12 +56,13 @@ VolumeIntegrals integrateVolume(std::span<const Vec3> positions, std::span<const
         block[8] += f * (u.x * u.y + v.x * v.y + w.x * w.y + s.x * s.y);
         block[9] += f * (u.x * u.z + v.x * v.z + w.x * w.z + s.x * s.z);
         block[10] += f * (u.y * u.z + v.y * v.z + w.y * w.z + s.y * s.z);
+        block[11] += 0.5 * length(cross(v - u, w - u));
         if (++in_block == kBlock) {
-            for (int k = 0; k < 11; ++k) total[k].add(std::exchange(block[k], 0.0));
+            for (int k = 0; k < kSums; ++k) total[k].add(std::exchange(block[k], 0.0));
             in_block = 0;
         }
     }
-    for (int k = 0; k < 11; ++k) total[k].add(block[k]);
+    for (int k = 0; k < kSums; ++k) total[k].add(block[k]);
     CompensatedSum& vol = total[0];
     CompensatedSum& abs_vol = total[1];
     CompensatedSum* m1 = total + 2;
@@ -71,6 +74,7 @@ VolumeIntegrals integrateVolume(std::span<const Vec3> positions, std::span<const
     for (int k = 0; k < 6; ++k) moments.second[k] = m2[k].value();
     VolumeIntegrals out = integralsFromMoments(moments);
     out.unsigned_sum = abs_vol.value();
+    out.area = total[11].value();
     return out;
 }
 
@@ -167,8 +171,21 @@ SolidMass solidMassProperties(std::span<const Vec3> positions, std::span<const T
     SolidMass out;
     out.outward = integrals.volume > 0;
     if (!out.outward) integrals = reversed(integrals);
-    out.properties = massProperties(integrals, surfaceArea(positions, triangles), density);
+    out.properties = massProperties(integrals, integrals.area, density);
     return out;
+}
+
+MassProperties withDensity(const MassProperties& p, double density) {
+    MassProperties r = p;
+    const double k = p.density != 0 ? density / p.density : 0.0;
+    r.density = density;
+    r.mass = density * p.volume;
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) {
+            r.covariance[i][j] *= k;
+            r.inertia[i][j] *= k;
+        }
+    return r;
 }
 
 MassProperties combine(std::span<const MassProperties> parts) {

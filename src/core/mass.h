@@ -16,6 +16,7 @@ namespace solidkit {
 struct VolumeIntegrals {
     double volume = 0;     // signed: negative when the surface faces inward
     double unsigned_sum = 0;  // Σ |signed tetrahedron volume|: the scale of the cancellation in `volume`
+    double area = 0;          // surface area of the triangles (integrateVolume computes it in the same pass)
     Vec3 center_of_mass;   // undefined (zero) when volume == 0
     Mat3 covariance;       // ∫ (x - c)(x - c)ᵀ dV about the centre of mass
 };
@@ -90,6 +91,9 @@ SolidMass solidMassProperties(std::span<const Vec3> positions, std::span<const T
 
 // Scales density-1 integrals to `density`.
 MassProperties massProperties(const VolumeIntegrals& integrals, double area, double density);
+
+// The same body at another density: mass, covariance and inertia scale with it.
+MassProperties withDensity(const MassProperties& p, double density);
 
 // The body made of all `parts`: masses and first moments add, and each part's
 // covariance is moved to the combined centre of mass by the parallel-axis rule

@@ -283,3 +283,20 @@ TEST(Mass, QuaternionFromRotationRoundTrips) {
 
 }  // namespace
 }  // namespace solidkit
+
+namespace solidkit {
+namespace {
+
+TEST(Mass, WithDensityScalesMassAndInertiaOnly) {
+    const Mesh m = shapes::box({0, 0, 0}, {1, 2, 3});
+    const MassProperties one = solidMassProperties(m.positions, m.triangles, 1.0).properties;
+    const MassProperties direct = solidMassProperties(m.positions, m.triangles, 7.5).properties;
+    const MassProperties scaled = withDensity(one, 7.5);
+    EXPECT_DOUBLE_EQ(scaled.mass, direct.mass);
+    EXPECT_EQ(scaled.volume, one.volume);
+    EXPECT_DOUBLE_EQ(scaled.area, 22.0);
+    for (int i = 0; i < 3; ++i) EXPECT_DOUBLE_EQ(scaled.inertia[i][i], direct.inertia[i][i]);
+}
+
+}  // namespace
+}  // namespace solidkit
