@@ -29,12 +29,7 @@
 set -euo pipefail
 
 here=$(cd "$(dirname "$0")" && pwd)
-repo=$(cd "$here/.." && pwd)
-corpus="$repo/../shared/corpus"
-peers="$repo/../shared/bench"
-venv="${PEERS_VENV:-${XDG_CACHE_HOME:-$HOME/.cache}/solidkit-peers}"
-build="$repo/build-bench"
-jobs="${JOBS:-2}"
+source "$here/lib.sh"   # repo, corpus, peers, venv, build, jobs; bench_build, bench_peers, busy_cores
 repeat=5
 whole_repeat=5
 offsets="1e3 1e4 1e6"
@@ -56,28 +51,10 @@ say() { echo "massprops: $*" >&2; }
 src="$corpus/spot_loop4.ply.xz"
 [ -f "$src" ] || { say "missing $src (the shared corpus sits beside the repository)"; exit 3; }
 
-# ---- build -------------------------------------------------------------------
-generator=()
-if [ ! -f "$build/CMakeCache.txt" ] && command -v ninja >/dev/null; then generator=(-G Ninja); fi
-say "building in $build (Release, -j$jobs)"
-build_log="${TMPDIR:-/tmp}/solidkit-massprops-bench-build.log"
-if ! { cmake -S "$repo" -B "$build" "${generator[@]}" -DCMAKE_BUILD_TYPE=Release -DSOLIDKIT_BENCH=ON \
-             -DSOLIDKIT_TESTS=OFF -DSOLIDKIT_SANITIZE=OFF &&
-       cmake --build "$build" -j"$jobs" --target solidkit solidkit_massprops_bench; } >"$build_log" 2>&1; then
-  grep -m 5 -E 'error|FAILED' "$build_log" >&2 || tail -n 20 "$build_log" >&2
-  say "build failed (full log: $build_log)"
-  exit 3
-fi
-solidkit="$build/solidkit"
+# ---- build and peers ------------------------------------------------------------
+bench_build solidkit-massprops-bench-build.log solidkit_massprops_bench
 bench="$build/bench/solidkit_massprops_bench"
-
-# ---- peers -------------------------------------------------------------------
-if ! "$venv/bin/python" -c 'import trimesh' >/dev/null 2>&1; then
-  say "no trimesh in $venv: running ../shared/bench/setup.sh (needs root and PyPI)"
-  bash "$peers/setup.sh" >&2 || true
-fi
-py="$venv/bin/python"
-"$py" -c 'import trimesh' || { say "trimesh is still not importable from $py"; exit 3; }
+bench_peers
 
 # ---- inputs --------------------------------------------------------------------
 scratch="${SCRATCH:-$(mktemp -d "${TMPDIR:-/tmp}/solidkit-massprops-bench.XXXXXX")}"
@@ -138,14 +115,6 @@ PY
 # Other work on this machine (colleagues' compiles) skews the timings. Before each
 # timed block, wait up to IDLE_WAIT_S seconds for less than half a core to be busy
 # over 2 s (the rule of read_throughput.sh), and record how busy it was.
-cpu_sample() {  # busy and total jiffies, summed over all CPUs
-  awk '/^cpu / { print $2 + $3 + $4 + $7 + $8, $2 + $3 + $4 + $5 + $6 + $7 + $8; exit }' /proc/stat
-}
-busy_cores() {
-  local before after
-  before=$(cpu_sample); sleep 2; after=$(cpu_sample)
-  echo "$before $after" | awk -v n="$(nproc)" '{ printf "%.2f", ($4 > $2) ? n * ($3 - $1) / ($4 - $2) : 0 }'
-}
 wait_idle() {  # wait_idle LABEL; sets $busy and records it
   local until=$(( $(date +%s) + ${IDLE_WAIT_S:-120} ))
   while :; do

@@ -32,24 +32,15 @@ import subprocess
 import sys
 import time
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from trimesh_read import time_loads  # noqa: E402  (the same timed load as the read benchmark)
+
 WHOLE = ("import sys, trimesh; m = trimesh.load(sys.argv[1], process=False, force='mesh'); "
          "p = m.mass_properties; print(repr(float(p.volume)))")
 
 
 def log(msg):
     print(f"massprops_trimesh: {msg}", file=sys.stderr, flush=True)
-
-
-def time_reads(trimesh, path, repeat):
-    mesh = trimesh.load(path, process=False, force="mesh")
-    times = []
-    for _ in range(repeat):
-        del mesh
-        gc.collect()
-        start = time.perf_counter()
-        mesh = trimesh.load(path, process=False, force="mesh")
-        times.append(time.perf_counter() - start)
-    return mesh, times
 
 
 def time_compute(trimesh, np, vertices, faces, repeat):
@@ -96,7 +87,7 @@ def main():
     line = {"file": os.path.basename(args.file), "tool": "trimesh"}
     try:
         log(f"{args.file}: read ...")
-        mesh, read_s = time_reads(trimesh, args.file, args.repeat)
+        mesh, read_s = time_loads(trimesh, args.file, args.repeat)
         vertices = np.asarray(mesh.vertices, dtype=np.float64)
         faces = np.asarray(mesh.faces)
         del mesh

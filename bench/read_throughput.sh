@@ -16,12 +16,7 @@
 set -euo pipefail
 
 here=$(cd "$(dirname "$0")" && pwd)
-repo=$(cd "$here/.." && pwd)
-corpus="$repo/../shared/corpus"
-peers="$repo/../shared/bench"
-venv="${PEERS_VENV:-${XDG_CACHE_HOME:-$HOME/.cache}/solidkit-peers}"
-build="$repo/build-bench"
-jobs="${JOBS:-2}"
+source "$here/lib.sh"   # repo, corpus, peers, venv, build, jobs; bench_build, bench_peers, busy_cores
 repeat=5
 trimesh_repeat=3
 
@@ -39,28 +34,10 @@ say() { echo "read_throughput: $*" >&2; }
 src="$corpus/spot_loop4.ply.xz"
 [ -f "$src" ] || { say "missing $src (the shared corpus sits beside the repository)"; exit 3; }
 
-# ---- build -------------------------------------------------------------------
-generator=()
-if [ ! -f "$build/CMakeCache.txt" ] && command -v ninja >/dev/null; then generator=(-G Ninja); fi
-say "building in $build (Release, -j$jobs)"
-build_log="${TMPDIR:-/tmp}/solidkit-read-bench-build.log"
-if ! { cmake -S "$repo" -B "$build" "${generator[@]}" -DCMAKE_BUILD_TYPE=Release -DSOLIDKIT_BENCH=ON \
-             -DSOLIDKIT_TESTS=OFF -DSOLIDKIT_SANITIZE=OFF &&
-       cmake --build "$build" -j"$jobs" --target solidkit solidkit_read_bench; } >"$build_log" 2>&1; then
-  grep -m 5 -E 'error|FAILED' "$build_log" >&2 || tail -n 20 "$build_log" >&2
-  say "build failed (full log: $build_log)"
-  exit 3
-fi
-solidkit="$build/solidkit"
+# ---- build and peers ------------------------------------------------------------
+bench_build solidkit-read-bench-build.log solidkit_read_bench
 bench="$build/bench/solidkit_read_bench"
-
-# ---- peers -------------------------------------------------------------------
-if ! "$venv/bin/python" -c 'import trimesh' >/dev/null 2>&1; then
-  say "no trimesh in $venv: running ../shared/bench/setup.sh (needs root and PyPI)"
-  bash "$peers/setup.sh" >&2 || true
-fi
-py="$venv/bin/python"
-"$py" -c 'import trimesh' || { say "trimesh is still not importable from $py"; exit 3; }
+bench_peers
 
 # ---- inputs --------------------------------------------------------------------
 scratch="${SCRATCH:-$(mktemp -d "${TMPDIR:-/tmp}/solidkit-read-bench.XXXXXX")}"
@@ -91,13 +68,6 @@ convert spot.glb "GLB"
 # file, wait up to IDLE_WAIT_S (default 120) seconds for the CPUs to be idle (less
 # than half a core busy over 2 s), and record how busy they were. The three
 # readers of one file run back to back, so a row's ratios share the conditions.
-busy_cores() {  # CPU time used by everything, in cores, over 2 seconds
-  local a b
-  a=($(head -n 1 /proc/stat)); sleep 2; b=($(head -n 1 /proc/stat))
-  awk -v u1="$(( a[1] + a[2] + a[3] + a[6] + a[7] ))" -v t1="$(( a[1] + a[2] + a[3] + a[4] + a[5] + a[6] + a[7] ))" \
-      -v u2="$(( b[1] + b[2] + b[3] + b[6] + b[7] ))" -v t2="$(( b[1] + b[2] + b[3] + b[4] + b[5] + b[6] + b[7] ))" \
-      -v n="$(nproc)" 'BEGIN { printf "%.2f", (t2 > t1) ? n * (u2 - u1) / (t2 - t1) : 0 }'
-}
 wait_idle() {  # sets $busy
   local until=$(( $(date +%s) + ${IDLE_WAIT_S:-120} ))
   while :; do

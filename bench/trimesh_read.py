@@ -20,8 +20,9 @@ import time
 
 
 def time_loads(trimesh, path, repeat):
+    """One warm-up load, then `repeat` timed loads; returns (last mesh, seconds per load)."""
     mesh = trimesh.load(path, process=False, force="mesh")
-    triangles, vertices = len(mesh.faces), len(mesh.vertices)
+    triangles = len(mesh.faces)
     times = []
     for _ in range(repeat):
         del mesh
@@ -31,7 +32,7 @@ def time_loads(trimesh, path, repeat):
         times.append(time.perf_counter() - start)
         if len(mesh.faces) != triangles:
             raise RuntimeError("triangle count changed between loads")
-    return vertices, triangles, times
+    return mesh, times
 
 
 def main():
@@ -48,7 +49,8 @@ def main():
         line = {"file": os.path.basename(path), "format": ext, "bytes": size, "repeat": args.repeat}
         print(f"trimesh_read: {path} ...", file=sys.stderr, flush=True)
         try:
-            vertices, triangles, times = time_loads(trimesh, path, args.repeat)
+            mesh, times = time_loads(trimesh, path, args.repeat)
+            vertices, triangles = len(mesh.vertices), len(mesh.faces)
             med = statistics.median(times)
             line["trimesh"] = {"reader": "trimesh", "vertices": vertices, "triangles": triangles,
                                "median_s": med, "times_s": times,
