@@ -46,6 +46,7 @@ add_library(solidkit_core STATIC
   src/core/topology.cpp
   src/core/triangulate.cpp
   src/core/mass.cpp
+  src/core/predicates.cpp
   src/core/symmetric_eigen.cpp
 )
 target_include_directories(solidkit_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
