@@ -930,8 +930,9 @@ private:
         return p;
     }
 
-    // One joint node per name (no transform) and one skin over them, with identity
-    // inverse bind matrices: the mesh is stored in its bind pose.
+    // One joint node per name (no transform) under a common "skeleton" root (the
+    // specification requires joints to share a root), and one skin over them, with
+    // identity inverse bind matrices: the mesh is stored in its bind pose.
     void addSkin(std::vector<int>& scene_nodes) {
         std::vector<std::string> names = mesh_.joint_names;
         if (names.empty()) {
@@ -942,12 +943,18 @@ private:
             for (uint32_t k = 0; k <= top; ++k) names.push_back("joint" + std::to_string(k));
         }
         tinygltf::Skin skin;
+        tinygltf::Node root;
+        root.name = "skeleton";
+        model_.nodes.push_back(std::move(root));
+        const int root_index = static_cast<int>(model_.nodes.size() - 1);
+        scene_nodes.push_back(root_index);
+        skin.skeleton = root_index;
         for (const std::string& name : names) {
             tinygltf::Node joint;
             joint.name = name;
             model_.nodes.push_back(std::move(joint));
             skin.joints.push_back(static_cast<int>(model_.nodes.size() - 1));
-            scene_nodes.push_back(skin.joints.back());
+            model_.nodes[static_cast<size_t>(root_index)].children.push_back(skin.joints.back());
         }
         std::vector<float> matrices(names.size() * 16, 0.0f);
         for (size_t j = 0; j < names.size(); ++j)

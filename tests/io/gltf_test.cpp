@@ -730,12 +730,17 @@ TEST(Gltf, WrittenFileFollowsTheSchema) {
     ASSERT_EQ(doc["buffers"].size(), 1u);
     EXPECT_TRUE(doc["buffers"][0]["uri"].get<std::string>().starts_with("data:application/octet-stream;base64,"));
     EXPECT_EQ(doc["buffers"][0]["byteLength"].get<size_t>() % 4, 0u);
-    ASSERT_EQ(doc["nodes"].size(), 4u);  // two parts, two joints
+    // Two parts, a skeleton root (glTF-Validator's SKIN_NO_COMMON_ROOT: joints must
+    // share a root), and two joints under it.
+    ASSERT_EQ(doc["nodes"].size(), 5u);
     EXPECT_EQ(doc["nodes"][0]["name"], "left");
     EXPECT_EQ(doc["nodes"][1]["name"], "right");
-    EXPECT_EQ(doc["nodes"][2]["name"], "root");
+    EXPECT_EQ(doc["nodes"][2]["name"], "skeleton");
+    EXPECT_EQ(doc["nodes"][2]["children"], json({3, 4}));
+    EXPECT_EQ(doc["nodes"][3]["name"], "root");
     ASSERT_EQ(doc["skins"].size(), 1u);
-    EXPECT_EQ(doc["skins"][0]["joints"], json({2, 3}));
+    EXPECT_EQ(doc["skins"][0]["joints"], json({3, 4}));
+    EXPECT_EQ(doc["skins"][0]["skeleton"], 2);
     for (const json& mesh : doc["meshes"]) {
         ASSERT_EQ(mesh["primitives"].size(), 1u);
         const json& p = mesh["primitives"][0];
