@@ -47,6 +47,7 @@ add_library(solidkit_core STATIC
   src/core/triangulate.cpp
   src/core/mass.cpp
   src/core/predicates.cpp
+  src/core/hull.cpp
   src/core/symmetric_eigen.cpp
 )
 target_include_directories(solidkit_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)

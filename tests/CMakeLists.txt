@@ -7,6 +7,7 @@ add_executable(solidkit_core_tests
   core/mesh_test.cpp
   core/mass_test.cpp
   core/predicates_test.cpp
+  core/hull_test.cpp
 )
 target_link_libraries(solidkit_core_tests PRIVATE solidkit_core solidkit_flags GTest::gtest_main)
 target_include_directories(solidkit_core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
