@@ -89,10 +89,7 @@ void registerInfo(CLI::App& app, Action& action) {
     auto options = std::make_shared<InfoOptions>();
     CLI::App* cmd = app.add_subcommand("info", "Counts, bounds, attributes and topology of a mesh, as JSON");
     addInputOptions(*cmd, options->input);
-    cmd->add_option("--weld-tolerance", options->weld_rel,
-                    "weld positions closer than this fraction of the bounding-box diagonal before judging topology")
-        ->check(CLI::Range(0.0, 1.0))
-        ->capture_default_str();
+    addWeldToleranceOption(*cmd, options->weld_rel);
     cmd->footer(helpFooter("solidkit info bunny.ply | jq '.closed, .boundary_edges'"));
     cmd->callback([options, &action] { action = [options] { return runInfo(*options); }; });
 }

@@ -230,9 +230,7 @@ void registerMassprops(CLI::App& app, Action& action) {
     cmd->add_option("--verify-timeout", options->verify_timeout_s, "seconds each TetGen run may take")
         ->check(CLI::PositiveNumber)
         ->capture_default_str();
-    cmd->add_option("--weld-tolerance", options->weld_rel, "weld positions closer than this fraction of the bounding-box diagonal")
-        ->check(CLI::Range(0.0, 1.0))
-        ->capture_default_str();
+    addWeldToleranceOption(*cmd, options->weld_rel);
     cmd->footer(helpFooter("solidkit massprops part.stl --density 7850 --verify tetgen | jq .mass"));
     cmd->callback([options, &action] { action = [options] { return runMassprops(*options); }; });
 }

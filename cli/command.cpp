@@ -36,6 +36,13 @@ void addInputOptions(CLI::App& command, InputOptions& input) {
         ->check(CLI::IsMember(formatNames(), CLI::ignore_case));
 }
 
+void addWeldToleranceOption(CLI::App& command, double& weld_rel) {
+    command.add_option("--weld-tolerance", weld_rel,
+                       "weld positions closer than this fraction of the bounding-box diagonal before judging topology")
+        ->check(CLI::Range(0.0, 1.0))
+        ->capture_default_str();
+}
+
 io::ReadResult readInput(const InputOptions& input) {
     io::ReadOptions options;
     if (!input.format.empty()) options.format = io::parseFormat(input.format);

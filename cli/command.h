@@ -37,6 +37,10 @@ struct InputOptions {
     std::string format;  // empty: from the extension
 };
 void addInputOptions(CLI::App& command, InputOptions& input);
+// --weld-tolerance REL: the fraction of the bounding-box diagonal under which
+// positions are welded before topology is judged (every command that judges it).
+void addWeldToleranceOption(CLI::App& command, double& weld_rel);
+
 // Format names for CLI11's IsMember.
 std::vector<std::string> formatNames();
 io::ReadResult readInput(const InputOptions& input);

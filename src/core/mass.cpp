@@ -106,15 +106,6 @@ VolumeIntegrals integralsFromMoments(const RawMoments& m) {
     return out;
 }
 
-double surfaceArea(std::span<const Vec3> positions, std::span<const Triangle> triangles) {
-    CompensatedSum area;
-    for (const Triangle& t : triangles) {
-        const Vec3 a = positions[t[0]];
-        area.add(0.5 * length(cross(positions[t[1]] - a, positions[t[2]] - a)));
-    }
-    return area.value();
-}
-
 Mat3 inertiaFromCovariance(const Mat3& c) {
     const double tr = c[0][0] + c[1][1] + c[2][2];
     Mat3 inertia;

@@ -43,9 +43,6 @@ struct RawMoments {
 // C = C_r - V (c - r)(c - r)ᵀ). Zero volume gives zero integrals.
 VolumeIntegrals integralsFromMoments(const RawMoments& moments);
 
-// Sum of triangle areas.
-double surfaceArea(std::span<const Vec3> positions, std::span<const Triangle> triangles);
-
 // Inertia tensor about the centre of mass from the covariance: trace(C)·I - C.
 Mat3 inertiaFromCovariance(const Mat3& covariance);
 
