@@ -284,6 +284,14 @@ TEST_F(Cli, MasspropsRefusesOpenSurfacesUnlessAllowed) {
     EXPECT_NE(r.err.find("solidkit: warning:"), std::string::npos);
 }
 
+// A fin on one edge of the cube: that edge has three triangles.
+TEST_F(Cli, MasspropsRefusesNonManifoldSurfaces) {
+    const std::string fin = std::string(kCubeObj) + "v 1 -3 0\nf 1 2 9\n";
+    const Result r = run("massprops " + quote(file("fin.obj", fin).string()));
+    EXPECT_EQ(r.status, 4);
+    EXPECT_NE(r.err.find("1 non-manifold edges"), std::string::npos) << r.err;
+}
+
 TEST_F(Cli, MasspropsCountsFlippedTriangles) {
     std::string flipped = kCubeObj;
     flipped.replace(flipped.find("f 1 3 4 2"), 9, "f 2 4 3 1");  // one quad reversed: two triangles
