@@ -48,6 +48,7 @@ add_library(solidkit_core STATIC
   src/core/mass.cpp
   src/core/predicates.cpp
   src/core/hull.cpp
+  src/core/convex.cpp
   src/core/symmetric_eigen.cpp
 )
 target_include_directories(solidkit_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
@@ -61,6 +62,7 @@ add_library(solidkit_io STATIC
   src/io/off_reader.cpp
   src/io/ply_reader.cpp
   src/io/stl_reader.cpp
+  src/io/xyz_reader.cpp
   src/io/openmesh_io.cpp
   src/io/writers.cpp
   src/io/gltf_io.cpp
@@ -90,6 +92,7 @@ add_executable(solidkit
   cli/cmd_info.cpp
   cli/cmd_convert.cpp
   cli/cmd_massprops.cpp
+  cli/cmd_hull.cpp
 )
 target_link_libraries(solidkit PRIVATE solidkit_io solidkit_core solidkit_flags CLI11::CLI11)
 if(SOLIDKIT_TETGEN)

@@ -13,3 +13,9 @@ target_compile_definitions(solidkit_read_bench PRIVATE _USE_MATH_DEFINES)
 add_executable(solidkit_massprops_bench massprops_bench.cpp)
 target_link_libraries(solidkit_massprops_bench PRIVATE solidkit_io solidkit_core solidkit_flags
                                                        nlohmann_json::nlohmann_json)
+
+# Convex hull against Qhull, scipy and manifold3d (../shared/bench/peer_hull.py);
+# driver: bench/hull.sh.
+add_executable(solidkit_hull_bench hull_bench.cpp)
+target_link_libraries(solidkit_hull_bench PRIVATE solidkit_io solidkit_core solidkit_flags
+                                                  nlohmann_json::nlohmann_json)

@@ -35,6 +35,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "bench_util.h"
 #include "core/mass.h"
 #include "core/mesh.h"
 #include "core/tolerance.h"
@@ -43,16 +44,10 @@
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
+using solidkit::bench::Clock;
+using solidkit::bench::median;
+using solidkit::bench::seconds;
 using Json = nlohmann::ordered_json;
-
-double seconds(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); }
-
-double median(std::vector<double> v) {
-    std::sort(v.begin(), v.end());
-    const size_t n = v.size();
-    return n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
 
 Json vec(solidkit::Vec3 v) { return Json::array({v.x, v.y, v.z}); }
 
@@ -87,25 +82,11 @@ int usage(int status) {
 }  // namespace
 
 int main(int argc, char** argv) {
-    std::string file;
-    int repeat = 5;
-    for (int i = 1; i < argc; ++i) {
-        const std::string arg = argv[i];
-        if (arg == "--repeat" && i + 1 < argc) {
-            repeat = std::atoi(argv[++i]);
-            if (repeat < 1) return usage(2);
-        } else if (arg == "-h" || arg == "--help") {
-            return usage(0);
-        } else if (!arg.empty() && arg[0] == '-') {
-            return usage(2);
-        } else if (file.empty()) {
-            file = arg;
-        } else {
-            return usage(2);
-        }
-    }
-    if (file.empty()) return usage(2);
-
+    solidkit::bench::Args args;
+    if (!solidkit::bench::parseArgs(argc, argv, false, args)) return usage(2);
+    if (args.help) return usage(0);
+    const std::string& file = args.file;
+    const int repeat = args.repeat > 0 ? args.repeat : 5;
     try {
         std::error_code ec;
         const uintmax_t bytes = std::filesystem::file_size(file, ec);

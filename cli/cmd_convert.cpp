@@ -16,10 +16,7 @@ struct ConvertOptions {
 
 int runConvert(const ConvertOptions& options) {
     io::WriteOptions write;
-    if (!options.output_format.empty()) write.format = io::parseFormat(options.output_format);
-    if (!write.format && options.output != "-") write.format = io::formatFromPath(options.output);
-    if (!write.format)
-        throw Error(Errc::Usage, options.output + ": cannot tell the output format from the name; pass --output-format");
+    write.format = resolveOutputFormat(options.output, options.output_format);
     write.binary = !options.ascii;
     std::error_code ec;
     if (options.output != "-" && options.input.path != "-" &&

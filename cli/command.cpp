@@ -31,7 +31,7 @@ std::vector<std::string> formatNames() {
 }
 
 void addInputOptions(CLI::App& command, InputOptions& input) {
-    command.add_option("INPUT", input.path, "mesh file (obj, off, ply, stl, gltf, glb), or - for stdin")->required();
+    command.add_option("INPUT", input.path, "mesh or point file (obj, off, ply, stl, gltf, glb, xyz), or - for stdin")->required();
     command.add_option("--format", input.format, "input format when the extension does not tell (required for stdin)")
         ->check(CLI::IsMember(formatNames(), CLI::ignore_case));
 }
@@ -41,6 +41,14 @@ void addWeldToleranceOption(CLI::App& command, double& weld_rel) {
                        "weld positions closer than this fraction of the bounding-box diagonal before judging topology")
         ->check(CLI::Range(0.0, 1.0))
         ->capture_default_str();
+}
+
+io::Format resolveOutputFormat(const std::string& output, const std::string& output_format) {
+    std::optional<io::Format> format;
+    if (!output_format.empty()) format = io::parseFormat(output_format);
+    if (!format && output != "-") format = io::formatFromPath(output);
+    if (!format) throw Error(Errc::Usage, output + ": cannot tell the output format from the name; pass --output-format");
+    return *format;
 }
 
 io::ReadResult readInput(const InputOptions& input) {

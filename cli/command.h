@@ -41,6 +41,10 @@ void addInputOptions(CLI::App& command, InputOptions& input);
 // positions are welded before topology is judged (every command that judges it).
 void addWeldToleranceOption(CLI::App& command, double& weld_rel);
 
+// The output format: --output-format when given, else the output's extension.
+// Throws Error{Usage} when neither tells (always the case for "-" without the option).
+io::Format resolveOutputFormat(const std::string& output, const std::string& output_format);
+
 // Format names for CLI11's IsMember.
 std::vector<std::string> formatNames();
 io::ReadResult readInput(const InputOptions& input);
@@ -62,5 +66,6 @@ void printWarnings(const std::vector<std::string>& warnings);
 void registerInfo(CLI::App& app, Action& action);
 void registerConvert(CLI::App& app, Action& action);
 void registerMassprops(CLI::App& app, Action& action);
+void registerHull(CLI::App& app, Action& action);
 
 }  // namespace solidkit::cli

@@ -29,6 +29,7 @@ int main(int argc, char** argv) {
     registerInfo(app, action);
     registerConvert(app, action);
     registerMassprops(app, action);
+    registerHull(app, action);
 
     try {
         app.parse(argc, argv);

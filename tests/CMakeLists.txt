@@ -8,6 +8,7 @@ add_executable(solidkit_core_tests
   core/mass_test.cpp
   core/predicates_test.cpp
   core/hull_test.cpp
+  core/convex_test.cpp
 )
 target_link_libraries(solidkit_core_tests PRIVATE solidkit_core solidkit_flags GTest::gtest_main)
 target_include_directories(solidkit_core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
@@ -20,6 +21,8 @@ add_executable(solidkit_io_tests
   io/roundtrip_test.cpp
   io/corpus_test.cpp
   io/gltf_test.cpp
+  io/xyz_test.cpp
+  io/polygon_write_test.cpp
 )
 target_link_libraries(solidkit_io_tests PRIVATE solidkit_io solidkit_flags GTest::gtest_main nlohmann_json::nlohmann_json)
 target_compile_definitions(solidkit_io_tests PRIVATE SOLIDKIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -39,7 +42,7 @@ if(SOLIDKIT_TETGEN)
   gtest_discover_tests(solidkit_verify_tests DISCOVERY_TIMEOUT 60)
 endif()
 
-add_executable(solidkit_cli_tests cli/cli_test.cpp)
+add_executable(solidkit_cli_tests cli/cli_test.cpp cli/hull_cli_test.cpp)
 target_link_libraries(solidkit_cli_tests PRIVATE solidkit_flags GTest::gtest_main nlohmann_json::nlohmann_json)
 target_compile_definitions(solidkit_cli_tests PRIVATE SOLIDKIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                       SOLIDKIT_BINARY="$<TARGET_FILE:solidkit>")

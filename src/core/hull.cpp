@@ -2,7 +2,8 @@
 // & Huhdanpaa 1996, "The Quickhull algorithm for convex hulls"; talk slides 25-29).
 //
 // 1. Start from a tetrahedron of extreme points, chosen by floating-point
-//    distances but accepted only when exact orient3d says it is not flat.
+//    distances but accepted only when exact orient3d says it is not flat (and
+//    refused when it is flatter than the tolerance).
 // 2. Give every other point to the first face it is strictly above (exact
 //    orient3d > 0); points above no face are inside and are dropped.
 // 3. Repeatedly take a face's farthest outside point p; the faces p sees
@@ -12,14 +13,19 @@
 // 4. Faces coplanar with p are not seen, so p never becomes a corner of a flat
 //    fan: points on faces and edges, duplicates and coplanar clusters stay out.
 // Exact predicates make every visibility decision consistent with every other,
-// so the horizon is always one simple loop and the hull stays closed and convex
-// (the failure mode slide 29 warns about cannot happen).
+// so the visible faces are always a disk, the horizon one simple loop, and the
+// hull stays closed and convex (the failure mode slide 29 warns about cannot
+// happen).
+//
+// Then convexHull merges exactly coplanar neighbours into polygons (their
+// boundary loop), drops vertices where fewer than three planes meet, and sorts
+// the result into a canonical order.
 #include "core/hull.h"
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <string>
-#include <unordered_map>
 
 #include "core/error.h"
 #include "core/predicates.h"
@@ -29,53 +35,73 @@ namespace {
 
 constexpr uint32_t kNone = UINT32_MAX;
 
+std::string lengthText(double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.3g", v);
+    return buf;
+}
+
+// Shewchuk's error bound for a 3x3 determinant of rounded coordinate differences
+// expanded by cofactors, errboundA = (7 + 56ε)ε × permanent, ε = 2⁻⁵³ (the filter
+// of orient3d in predicates.cpp, applied here to the face's cached cofactors).
+constexpr double kEps = 0x1p-53;
+constexpr double kOrientBound = (7 + 56 * kEps) * kEps;
+
 struct Face {
     uint32_t v[3];
     uint32_t neighbour[3];  // across edge v[i] -> v[(i + 1) % 3]
+    Vec3 normal;            // (v1 - v0) × (v2 - v0) in floating point
+    Vec3 permanent;         // the same products in absolute value, summed: the error bound's scale
     bool alive = true;
+    uint32_t farthest = kNone;      // the outside point highest above this face
+    double farthest_height = 0;
     std::vector<uint32_t> outside;  // points strictly above this face
 };
 
 class Builder {
 public:
-    explicit Builder(std::span<const Vec3> points) : p_(points) {}
+    Builder(std::span<const Vec3> points, double rel_tol) : p_(points), rel_tol_(rel_tol) {}
 
-    HullResult run() {
+    HullTriangulation run() {
         seed();
-        std::vector<uint32_t> pending;
-        for (uint32_t f = 0; f < faces_.size(); ++f)
-            if (!faces_[f].outside.empty()) pending.push_back(f);
-        while (!pending.empty()) {
-            const uint32_t f = pending.back();
-            pending.pop_back();
+        for (uint32_t f = 0; f < 4; ++f)
+            if (!faces_[f].outside.empty()) pending_.push_back(f);
+        while (!pending_.empty()) {
+            const uint32_t f = pending_.back();
+            pending_.pop_back();
             if (!faces_[f].alive || faces_[f].outside.empty()) continue;
-            for (uint32_t g : addPoint(f))
-                if (!faces_[g].outside.empty()) pending.push_back(g);
+            addPoint(f);
+            for (uint32_t g : created_)
+                if (!faces_[g].outside.empty()) pending_.push_back(g);
         }
-        HullResult r;
-        std::vector<char> corner(p_.size(), 0);
-        for (const Face& f : faces_)
-            if (f.alive) {
-                r.triangles.push_back({f.v[0], f.v[1], f.v[2]});
-                for (uint32_t v : f.v) corner[v] = 1;
-            }
-        for (uint32_t i = 0; i < p_.size(); ++i)
-            if (corner[i]) r.vertices.push_back(i);
-        return r;
+        return collect();
     }
 
 private:
     int orient(const Face& f, uint32_t q) const { return orient3d(p_[f.v[0]], p_[f.v[1]], p_[f.v[2]], p_[q]); }
 
-    // Floating-point height of q above f, only to rank candidates.
-    double height(const Face& f, uint32_t q) const {
-        const Vec3 a = p_[f.v[0]];
-        return dot(cross(p_[f.v[1]] - a, p_[f.v[2]] - a), p_[q] - a);
+    // The exact sign of orient3d(f, q), from the face's cached cofactors when the
+    // floating-point value is beyond its error bound (almost always), else from
+    // the exact predicate. `height` is the floating-point value, which ranks the
+    // points above one face.
+    int side(const Face& f, uint32_t q, double& height) const {
+        const Vec3 w = p_[q] - p_[f.v[0]];
+        height = dot(f.normal, w);
+        const double bound =
+            kOrientBound * (std::fabs(w.x) * f.permanent.x + std::fabs(w.y) * f.permanent.y + std::fabs(w.z) * f.permanent.z);
+        if (height > bound) return 1;
+        if (height < -bound) return -1;
+        return orient(f, q);
     }
 
     void seed() {
         const size_t n = p_.size();
         if (n < 4) throw Error(Errc::Geometry, "a 3D hull needs at least four points, got " + std::to_string(n));
+        Aabb box;
+        for (const Vec3& q : p_) box.grow(q);
+        const double tol = rel_tol_ * box.diagonal();
+        const std::string within = " within " + lengthText(tol) + " (" + lengthText(rel_tol_) + " of the bounding-box diagonal)";
+
         uint32_t a = 0;
         for (uint32_t i = 1; i < n; ++i)
             if (p_[i].x < p_[a].x || (p_[i].x == p_[a].x && (p_[i].y < p_[a].y || (p_[i].y == p_[a].y && p_[i].z < p_[a].z)))) a = i;
@@ -85,36 +111,44 @@ private:
             const double d = lengthSquared(p_[i] - p_[a]);
             if (d > best) best = d, b = i;
         }
-        if (p_[b] == p_[a]) throw Error(Errc::Geometry, "all points are coincident; a hull needs points spanning 3D");
+        if (p_[b] == p_[a] || !(std::sqrt(best) > tol))
+            throw Error(Errc::Geometry, "all points are coincident" + within + "; a hull needs points spanning 3D");
         // c: not on the line ab (exactly), the farthest such in floating point.
+        const Vec3 ab = p_[b] - p_[a];
         uint32_t c = kNone;
         best = -1;
         for (uint32_t i = 0; i < n; ++i) {
-            if (!offLine(a, b, i)) continue;
-            const double d = lengthSquared(cross(p_[b] - p_[a], p_[i] - p_[a]));
-            if (d > best) best = d, c = i;
+            const double d = lengthSquared(cross(ab, p_[i] - p_[a]));
+            if (d > best && offLine(a, b, i)) best = d, c = i;
         }
-        if (c == kNone) throw Error(Errc::Geometry, "all points are collinear; a hull needs points spanning 3D");
+        if (c == kNone || !(std::sqrt(best) / length(ab) > tol))
+            throw Error(Errc::Geometry, "all points are collinear" + within + "; a hull needs points spanning 3D");
+        const Vec3 normal = cross(ab, p_[c] - p_[a]);
         uint32_t d = kNone;
         best = -1;
         for (uint32_t i = 0; i < n; ++i) {
-            if (orient3d(p_[a], p_[b], p_[c], p_[i]) == 0) continue;
-            const double h = std::fabs(dot(cross(p_[b] - p_[a], p_[c] - p_[a]), p_[i] - p_[a]));
-            if (h > best) best = h, d = i;
+            const double h = std::fabs(dot(normal, p_[i] - p_[a]));
+            if (h > best && orient3d(p_[a], p_[b], p_[c], p_[i]) != 0) best = h, d = i;
         }
-        if (d == kNone) throw Error(Errc::Geometry, "all points are coplanar; a hull needs points spanning 3D");
+        if (d == kNone || !(best / length(normal) > tol))
+            throw Error(Errc::Geometry, "all points are coplanar" + within + "; a hull needs points spanning 3D");
         if (orient3d(p_[a], p_[b], p_[c], p_[d]) > 0) std::swap(b, c);  // d below (a, b, c): faces point outward
-        // Faces of the tetrahedron, each counter-clockwise from outside.
-        faces_.resize(4);
+
+        // The tetrahedron's faces, counter-clockwise from outside, and their
+        // neighbours across each edge.
         const uint32_t tri[4][3] = {{a, b, c}, {a, d, b}, {b, d, c}, {c, d, a}};
-        for (int f = 0; f < 4; ++f)
-            for (int k = 0; k < 3; ++k) faces_[f].v[k] = tri[f][k];
-        linkAll({0, 1, 2, 3});
-        std::vector<uint32_t> all;
-        all.reserve(n);
+        const uint32_t adj[4][3] = {{1, 2, 3}, {3, 2, 0}, {1, 3, 0}, {2, 1, 0}};
+        for (int f = 0; f < 4; ++f) {
+            const uint32_t id = newFace(tri[f][0], tri[f][1], tri[f][2]);
+            for (int k = 0; k < 3; ++k) faces_[id].neighbour[k] = adj[f][k];
+        }
+        fan_.assign(n, kNone);
+        created_ = {0, 1, 2, 3};
+        std::vector<uint32_t> rest;
+        rest.reserve(n);
         for (uint32_t i = 0; i < n; ++i)
-            if (i != a && i != b && i != c && i != d) all.push_back(i);
-        assign(all, {0, 1, 2, 3});
+            if (i != a && i != b && i != c && i != d) rest.push_back(i);
+        assign(rest);
     }
 
     bool offLine(uint32_t a, uint32_t b, uint32_t q) const {
@@ -123,108 +157,284 @@ private:
                orient2d(pa.x, pa.z, pb.x, pb.z, pq.x, pq.z) != 0;
     }
 
-    // Sets the neighbours among `ids` by matching each directed edge with its reverse.
-    void linkAll(const std::vector<uint32_t>& ids) {
-        std::unordered_map<uint64_t, std::pair<uint32_t, int>> edges;
-        for (uint32_t f : ids)
-            for (int k = 0; k < 3; ++k)
-                edges[(uint64_t{faces_[f].v[k]} << 32) | faces_[f].v[(k + 1) % 3]] = {f, k};
-        for (uint32_t f : ids)
-            for (int k = 0; k < 3; ++k) {
-                const auto it = edges.find((uint64_t{faces_[f].v[(k + 1) % 3]} << 32) | faces_[f].v[k]);
-                faces_[f].neighbour[k] = it->second.first;
+    // A face (a, b, c), in a recycled slot when one is free (its outside list
+    // keeps its capacity, which saves most allocations on large inputs).
+    uint32_t newFace(uint32_t a, uint32_t b, uint32_t c) {
+        uint32_t id;
+        if (!free_.empty()) {
+            id = free_.back();
+            free_.pop_back();
+        } else {
+            id = static_cast<uint32_t>(faces_.size());
+            faces_.emplace_back();
+            mark_.push_back(0);
+        }
+        Face& f = faces_[id];
+        f.v[0] = a, f.v[1] = b, f.v[2] = c;
+        const Vec3 u = p_[b] - p_[a], w = p_[c] - p_[a];
+        f.normal = cross(u, w);
+        f.permanent = {std::fabs(u.y * w.z) + std::fabs(u.z * w.y), std::fabs(u.z * w.x) + std::fabs(u.x * w.z),
+                       std::fabs(u.x * w.y) + std::fabs(u.y * w.x)};
+        f.alive = true;
+        f.farthest = kNone;
+        f.farthest_height = 0;
+        return id;
+    }
+
+    // Each candidate goes to the first face of created_ it is strictly above.
+    void assign(const std::vector<uint32_t>& candidates) {
+        for (uint32_t q : candidates)
+            for (uint32_t id : created_) {
+                Face& f = faces_[id];
+                double h;
+                if (side(f, q, h) <= 0) continue;
+                f.outside.push_back(q);
+                // Ties go to the lowest index, so a repeated corner enters as its first copy
+                // (copies always share an outside list: every test treats them alike).
+                if (f.farthest == kNone || h > f.farthest_height || (h == f.farthest_height && q < f.farthest))
+                    f.farthest = q, f.farthest_height = h;
+                break;
             }
     }
 
-    void assign(const std::vector<uint32_t>& candidates, const std::vector<uint32_t>& targets) {
-        for (uint32_t q : candidates)
-            for (uint32_t f : targets)
-                if (orient(faces_[f], q) > 0) {
-                    faces_[f].outside.push_back(q);
-                    break;
+    // Adds the farthest outside point of face `start`; the new faces are created_.
+    void addPoint(uint32_t start) {
+        const uint32_t q = faces_[start].farthest;
+        // Visible faces, grown from `start` across neighbours q is strictly above.
+        // mark_: 2·epoch for visible, 2·epoch + 1 for tested and not visible.
+        ++epoch_;
+        const uint32_t kVisible = 2 * epoch_, kHidden = 2 * epoch_ + 1;
+        visible_.assign(1, start);
+        mark_[start] = kVisible;
+        for (size_t i = 0; i < visible_.size(); ++i)
+            for (uint32_t g : faces_[visible_[i]].neighbour) {
+                if (mark_[g] == kVisible || mark_[g] == kHidden) continue;
+                double h;
+                if (side(faces_[g], q, h) > 0) {
+                    mark_[g] = kVisible;
+                    visible_.push_back(g);
+                } else {
+                    mark_[g] = kHidden;
                 }
-    }
-
-    // Adds the farthest outside point of face `start`; returns the new faces.
-    std::vector<uint32_t> addPoint(uint32_t start) {
-        Face& s = faces_[start];
-        uint32_t q = s.outside[0];
-        double best = height(s, q);
-        for (uint32_t c : s.outside) {
-            const double h = height(s, c);
-            if (h > best || (h == best && c < q)) best = h, q = c;
-        }
-        // Visible faces: grown from `start` across neighbours that q is strictly above.
-        std::vector<uint32_t> visible{start};
-        std::vector<char>& seen = mark_;
-        seen.resize(faces_.size(), 0);
-        seen[start] = 1;
-        for (size_t i = 0; i < visible.size(); ++i)
-            for (uint32_t g : faces_[visible[i]].neighbour)
-                if (!seen[g]) {
-                    seen[g] = 1;
-                    if (orient(faces_[g], q) > 0) visible.push_back(g);
-                    else seen[g] = 2;  // seen and not visible
-                }
-        // Horizon edges (a -> b as they run in the visible face) and the face beyond.
-        struct Edge {
-            uint32_t a, b, beyond;
-        };
-        std::vector<Edge> horizon;
-        for (uint32_t f : visible)
+            }
+        // Horizon edges a -> b (as they run in the visible face) and the face beyond.
+        horizon_.clear();
+        for (uint32_t f : visible_)
             for (int k = 0; k < 3; ++k) {
                 const uint32_t g = faces_[f].neighbour[k];
-                if (seen[g] == 2) horizon.push_back({faces_[f].v[k], faces_[f].v[(k + 1) % 3], g});
+                if (mark_[g] == kHidden) horizon_.push_back({faces_[f].v[k], faces_[f].v[(k + 1) % 3], g});
             }
-        std::vector<uint32_t> orphans;
-        for (uint32_t f : visible) {
-            faces_[f].alive = false;
-            for (uint32_t c : faces_[f].outside)
-                if (c != q) orphans.push_back(c);
-            faces_[f].outside.clear();
-            faces_[f].outside.shrink_to_fit();
+        orphans_.clear();
+        for (uint32_t f : visible_) {
+            Face& dead = faces_[f];
+            dead.alive = false;
+            for (uint32_t c : dead.outside)
+                if (c != q) orphans_.push_back(c);
+            dead.outside.clear();
+            free_.push_back(f);
         }
-        for (uint32_t f : visible) seen[f] = 0;
-        for (const Edge& e : horizon) seen[e.beyond] = 0;
-
         // The fan: one face (a, b, q) per horizon edge, linked to the face beyond
-        // and to its two fan neighbours.
-        std::vector<uint32_t> created;
-        std::unordered_map<uint32_t, uint32_t> starting_at;  // horizon vertex a -> new face (a, b, q)
-        for (const Edge& e : horizon) {
-            Face f;
-            f.v[0] = e.a, f.v[1] = e.b, f.v[2] = q;
-            f.neighbour[0] = e.beyond;
-            faces_.push_back(std::move(f));
-            const auto id = static_cast<uint32_t>(faces_.size() - 1);
-            created.push_back(id);
-            starting_at[e.a] = id;
+        // and, through fan_ (horizon vertex -> the new face starting there), to
+        // its two fan neighbours.
+        created_.clear();
+        for (const HorizonEdge& e : horizon_) {
+            const uint32_t id = newFace(e.a, e.b, q);
+            faces_[id].neighbour[0] = e.beyond;
             Face& beyond = faces_[e.beyond];
             for (int k = 0; k < 3; ++k)
                 if (beyond.v[k] == e.b && beyond.v[(k + 1) % 3] == e.a) beyond.neighbour[k] = id;
+            fan_[e.a] = id;
+            created_.push_back(id);
         }
-        for (uint32_t id : created) {
-            Face& f = faces_[id];
-            const uint32_t next = starting_at.at(f.v[1]);  // (b, c, q): shares edge b-q
-            f.neighbour[1] = next;
-            faces_[next].neighbour[2] = id;                 // its edge q -> b
+        for (uint32_t id : created_) {
+            const uint32_t next = fan_[faces_[id].v[1]];  // (b, c, q) shares edge b-q
+            assert(next != kNone);
+            faces_[id].neighbour[1] = next;
+            faces_[next].neighbour[2] = id;
         }
-        mark_.resize(faces_.size(), 0);
-        assign(orphans, created);
-        return created;
+        assign(orphans_);
+    }
+
+    HullTriangulation collect() const {
+        std::vector<uint32_t> index(faces_.size(), kNone);
+        HullTriangulation r;
+        for (uint32_t f = 0; f < faces_.size(); ++f)
+            if (faces_[f].alive) {
+                index[f] = static_cast<uint32_t>(r.triangles.size());
+                r.triangles.push_back({faces_[f].v[0], faces_[f].v[1], faces_[f].v[2]});
+            }
+        r.neighbours.reserve(r.triangles.size());
+        for (const Face& f : faces_)
+            if (f.alive) r.neighbours.push_back({index[f.neighbour[0]], index[f.neighbour[1]], index[f.neighbour[2]]});
+        return r;
+    }
+
+    struct HorizonEdge {
+        uint32_t a, b, beyond;
+    };
+
+    std::span<const Vec3> p_;
+    double rel_tol_;
+    std::vector<Face> faces_;
+    std::vector<uint32_t> mark_;
+    uint32_t epoch_ = 0;
+    std::vector<uint32_t> free_, pending_, visible_, created_, orphans_, fan_;
+    std::vector<HorizonEdge> horizon_;
+};
+
+bool lexLess(Vec3 a, Vec3 b) {
+    if (a.x != b.x) return a.x < b.x;
+    if (a.y != b.y) return a.y < b.y;
+    return a.z < b.z;
+}
+
+// Coplanar groups of hull triangles -> convex polygon faces over input indices.
+class Merger {
+public:
+    Merger(std::span<const Vec3> points, const HullTriangulation& hull) : p_(points), h_(hull) {}
+
+    ConvexHull run() {
+        groupCoplanar();
+        traceLoops();
+        return canonical();
+    }
+
+private:
+    // Triangle u's vertex opposite the edge it shares with t lies in t's plane.
+    bool coplanar(uint32_t t, uint32_t u) const {
+        const Triangle& a = h_.triangles[t];
+        const Triangle& b = h_.triangles[u];
+        for (uint32_t v : b)
+            if (v != a[0] && v != a[1] && v != a[2]) return orient3d(p_[a[0]], p_[a[1]], p_[a[2]], p_[v]) == 0;
+        return true;
+    }
+
+    void groupCoplanar() {
+        const size_t n = h_.triangles.size();
+        group_.assign(n, kNone);
+        std::vector<uint32_t> stack;
+        for (uint32_t t = 0; t < n; ++t) {
+            if (group_[t] != kNone) continue;
+            const uint32_t g = groups_++;
+            group_[t] = g;
+            stack.assign(1, t);
+            while (!stack.empty()) {
+                const uint32_t s = stack.back();
+                stack.pop_back();
+                for (uint32_t u : h_.neighbours[s])
+                    if (group_[u] == kNone && coplanar(s, u)) group_[u] = g, stack.push_back(u);
+            }
+        }
+    }
+
+    // Each group's boundary half-edges form one loop (a convex face of the hull);
+    // loops_ holds them over input indices, in group order.
+    void traceLoops() {
+        // Triangles by group (counting sort).
+        std::vector<uint32_t> start(groups_ + 1, 0), order(h_.triangles.size());
+        for (uint32_t g : group_) ++start[g + 1];
+        for (uint32_t g = 0; g < groups_; ++g) start[g + 1] += start[g];
+        std::vector<uint32_t> fill(start.begin(), start.end() - 1);
+        for (uint32_t t = 0; t < group_.size(); ++t) order[fill[group_[t]]++] = t;
+
+        std::vector<uint32_t> next(p_.size(), kNone);
+        std::vector<uint32_t> stamp(p_.size(), kNone);
+        planes_at_.assign(p_.size(), 0);
+        loops_.face_offsets.assign(1, 0);
+        for (uint32_t g = 0; g < groups_; ++g) {
+            uint32_t first = kNone, edges = 0;
+            for (uint32_t i = start[g]; i < start[g + 1]; ++i) {
+                const uint32_t t = order[i];
+                for (int k = 0; k < 3; ++k)
+                    if (group_[h_.neighbours[t][k]] != g) {
+                        const uint32_t a = h_.triangles[t][k], b = h_.triangles[t][(k + 1) % 3];
+                        next[a] = b, stamp[a] = g, ++edges;
+                        if (first == kNone) first = a;
+                    }
+            }
+            uint32_t v = first, count = 0;
+            do {
+                assert(stamp[v] == g);
+                loops_.corners.push_back(v);
+                ++planes_at_[v];
+                v = next[v];
+                ++count;
+            } while (v != first && count <= edges);
+            assert(count == edges && v == first);  // one simple loop
+            loops_.face_offsets.push_back(static_cast<uint32_t>(loops_.corners.size()));
+        }
+    }
+
+    // Corners (three or more planes) in input order; faces rotated to start at
+    // their lexicographically smallest corner (so that fanning them depends on
+    // the geometry only) and ordered by their first two corners.
+    ConvexHull canonical() const {
+        ConvexHull r;
+        std::vector<uint32_t> index(p_.size(), kNone);
+        for (uint32_t i = 0; i < p_.size(); ++i)
+            if (planes_at_[i] >= 3) {
+                index[i] = static_cast<uint32_t>(r.source.size());
+                r.source.push_back(i);
+            }
+        // The loops without their non-corners, each rotated to its smallest corner.
+        PolygonMesh faces;
+        faces.corners.reserve(loops_.corners.size());
+        for (size_t f = 0; f < loops_.faceCount(); ++f) {
+            const size_t begin = faces.corners.size();
+            for (uint32_t v : loops_.face(f))
+                if (index[v] != kNone) faces.corners.push_back(v);
+            const auto first = faces.corners.begin() + static_cast<std::ptrdiff_t>(begin);
+            assert(faces.corners.end() - first >= 3);
+            std::rotate(first, std::min_element(first, faces.corners.end(), [&](uint32_t a, uint32_t b) { return lexLess(p_[a], p_[b]); }),
+                        faces.corners.end());
+            faces.face_offsets.push_back(static_cast<uint32_t>(faces.corners.size()));
+        }
+        // Faces by (first corner, second corner) in output numbering: a counting
+        // sort by the first, then each run by the second (no two faces share both).
+        const size_t nv = r.source.size();
+        std::vector<uint32_t> run(nv + 1, 0), order(faces.faceCount());
+        for (size_t f = 0; f < faces.faceCount(); ++f) ++run[index[faces.face(f)[0]] + 1];
+        for (size_t v = 0; v < nv; ++v) run[v + 1] += run[v];
+        {
+            std::vector<uint32_t> fill(run.begin(), run.end() - 1);
+            for (uint32_t f = 0; f < faces.faceCount(); ++f) order[fill[index[faces.face(f)[0]]]++] = f;
+        }
+        for (size_t v = 0; v < nv; ++v)
+            std::sort(order.begin() + run[v], order.begin() + run[v + 1],
+                      [&](uint32_t a, uint32_t b) { return index[faces.face(a)[1]] < index[faces.face(b)[1]]; });
+        PolygonMesh& m = r.polyhedron.boundary;
+        m.positions.reserve(r.source.size());
+        for (uint32_t i : r.source) m.positions.push_back(p_[i]);
+        m.corners.reserve(faces.corners.size());
+        m.face_offsets.reserve(order.size() + 1);
+        for (uint32_t f : order) {
+            for (uint32_t v : faces.face(f)) m.corners.push_back(index[v]);
+            m.face_offsets.push_back(static_cast<uint32_t>(m.corners.size()));
+        }
+        r.polyhedron.planes.reserve(m.faceCount());
+        for (size_t f = 0; f < m.faceCount(); ++f) r.polyhedron.planes.push_back(facePlane(m.positions, m.face(f)));
+        return r;
     }
 
     std::span<const Vec3> p_;
-    std::vector<Face> faces_;
-    std::vector<char> mark_;
+    const HullTriangulation& h_;
+    std::vector<uint32_t> group_;
+    uint32_t groups_ = 0;
+    PolygonMesh loops_;               // positions unused: corners are input indices
+    std::vector<uint32_t> planes_at_;  // per input point: the faces whose loop passes through it
 };
 
 }  // namespace
 
-HullResult convexHull(std::span<const Vec3> points) {
+HullTriangulation triangulatedHull(std::span<const Vec3> points, const HullOptions& options) {
     for (const Vec3& p : points)
         if (!isFinite(p)) throw Error(Errc::Geometry, "a point is not finite; the hull needs finite coordinates");
-    return Builder(points).run();
+    return Builder(points, options.rel_tol).run();
+}
+
+ConvexHull convexHull(std::span<const Vec3> points, const HullOptions& options) {
+    const HullTriangulation hull = triangulatedHull(points, options);
+    return Merger(points, hull).run();
 }
 
 }  // namespace solidkit

@@ -46,6 +46,25 @@ struct Mesh {
     bool hasParts() const { return !triangle_parts.empty(); }
 };
 
+// Convex (or any simple) polygon faces over shared positions: what a convex
+// polyhedron's faces are and what polygon-capable formats (OBJ, OFF, PLY) write.
+// Face f is corners[face_offsets[f] .. face_offsets[f + 1]), counter-clockwise
+// seen from outside; face_offsets has faceCount() + 1 entries and starts at 0.
+struct PolygonMesh {
+    std::vector<Vec3> positions;
+    std::vector<uint32_t> corners;
+    std::vector<uint32_t> face_offsets{0};
+
+    size_t faceCount() const { return face_offsets.size() - 1; }
+    std::span<const uint32_t> face(size_t f) const {
+        return {corners.data() + face_offsets[f], corners.data() + face_offsets[f + 1]};
+    }
+    void addFace(std::span<const uint32_t> face) {
+        corners.insert(corners.end(), face.begin(), face.end());
+        face_offsets.push_back(static_cast<uint32_t>(corners.size()));
+    }
+};
+
 // Bounding box of the positions (all of them, referenced by a triangle or not).
 Aabb bounds(const Mesh& mesh);
 

@@ -21,7 +21,7 @@
 namespace solidkit::io {
 namespace {
 
-constexpr std::array<std::string_view, 6> kFormatNames = {"obj", "off", "ply", "stl", "gltf", "glb"};
+constexpr std::array<std::string_view, 7> kFormatNames = {"obj", "off", "ply", "stl", "gltf", "glb", "xyz"};
 
 std::string lower(std::string_view s) {
     std::string out(s);
@@ -59,6 +59,15 @@ std::string readWholeFile(const std::string& path) {
     return bytes;
 }
 
+Format outputFormat(const std::string& path, const WriteOptions& options) {
+    std::optional<Format> format = options.format;
+    if (!format && path != "-") format = formatFromPath(path);
+    if (!format)
+        throw Error(Errc::Usage, path + ": cannot tell the output format from the name; pass --output-format (one of " +
+                                     knownFormats() + ")");
+    return *format;
+}
+
 }  // namespace
 
 std::string_view formatName(Format format) { return kFormatNames[static_cast<size_t>(format)]; }
@@ -90,6 +99,7 @@ ReadResult readMeshFromMemory(std::string_view bytes, Format format, const std::
         case Format::Stl: result = detail::readStl(bytes, display_name); break;
         case Format::Gltf:
         case Format::Glb: result = detail::readGltf(bytes, format, display_name, base_dir); break;
+        case Format::Xyz: result = detail::readXyz(bytes, display_name); break;
     }
     result.report.format = format;
     detail::validateRead(result.mesh, display_name);
@@ -122,13 +132,21 @@ std::string encodeMesh(const Mesh& mesh, Format format, const WriteOptions& opti
 }
 
 WriteReport writeMesh(const Mesh& mesh, const std::string& path, const WriteOptions& options) {
-    std::optional<Format> format = options.format;
-    if (!format && path != "-") format = formatFromPath(path);
-    if (!format)
-        throw Error(Errc::Usage, path + ": cannot tell the output format from the name; pass --output-format (one of " +
-                                     knownFormats() + ")");
     WriteReport report;
-    const std::string bytes = encodeMesh(mesh, *format, options, report);
+    writeFileAtomically(path, encodeMesh(mesh, outputFormat(path, options), options, report));
+    return report;
+}
+
+std::string encodePolygonMesh(const PolygonMesh& mesh, Format format, const WriteOptions& options, WriteReport& report) {
+    report.format = format;
+    return detail::writePolygonMeshFile(mesh, format, options, report, "");
+}
+
+WriteReport writePolygonMesh(const PolygonMesh& mesh, const std::string& path, const WriteOptions& options) {
+    WriteReport report;
+    report.format = outputFormat(path, options);
+    const std::string bytes =
+        detail::writePolygonMeshFile(mesh, report.format, options, report, path == "-" ? "<stdout>" : path);
     writeFileAtomically(path, bytes);
     return report;
 }

@@ -7,9 +7,11 @@
 //       reader can hang on a malformed header.
 //   glTF, GLB
 //       tinygltf.
-// Writers: solidkit's own for OBJ, OFF, PLY and ASCII STL (shortest round-trip
-// digits; OpenMesh 9's writers print float32 values), OpenMesh for binary STL
-// (float32 by definition), tinygltf for glTF/GLB.
+//   XYZ
+//       solidkit's own: a point cloud, one `x y z` line per point.
+// Writers: solidkit's own for OBJ, OFF, PLY, ASCII STL and XYZ (shortest
+// round-trip digits; OpenMesh 9's writers print float32 values), OpenMesh for
+// binary STL (float32 by definition), tinygltf for glTF/GLB.
 //
 // Every read validates at the edge: a file that cannot be read, parsed, or that
 // holds non-finite coordinates or out-of-range indices throws
@@ -28,9 +30,9 @@
 
 namespace solidkit::io {
 
-enum class Format { Obj, Off, Ply, Stl, Gltf, Glb };
+enum class Format { Obj, Off, Ply, Stl, Gltf, Glb, Xyz };
 
-// "obj", "off", "ply", "stl", "gltf", "glb".
+// "obj", "off", "ply", "stl", "gltf", "glb", "xyz".
 std::string_view formatName(Format format);
 // Format for a name or extension ("obj", ".OBJ", "glb"); nullopt if unknown.
 std::optional<Format> parseFormat(std::string_view name);
@@ -94,6 +96,19 @@ std::string encodeMesh(const Mesh& mesh, Format format, const WriteOptions& opti
 // file. Throws Error{OutputFailed} when the file cannot be written and
 // Error{Usage} when the format cannot be determined.
 WriteReport writeMesh(const Mesh& mesh, const std::string& path, const WriteOptions& options = {});
+
+// Polygon faces (a convex polyhedron's, say) written as polygons, not fans.
+// OBJ (`f` lines), OFF and PLY hold them; PLY's face list is `list uchar uint
+// vertex_indices`, or `list uint uint` when a face has more than 255 corners.
+// Vertex sections, precision and headers are those of encodeMesh. XYZ writes the
+// positions and reports "faces" in `dropped` when there are any. STL, glTF and
+// GLB hold triangles only: Error{Usage}. Every face has at least three corners
+// (a precondition, asserted).
+std::string encodePolygonMesh(const PolygonMesh& mesh, Format format, const WriteOptions& options, WriteReport& report);
+
+// Writes `mesh` to `path` ("-" is stdout) as encodePolygonMesh encodes it,
+// atomically and with the format resolved as writeMesh does.
+WriteReport writePolygonMesh(const PolygonMesh& mesh, const std::string& path, const WriteOptions& options = {});
 
 // Writes `bytes` to `path` ("-" is stdout) atomically, as writeMesh does.
 void writeFileAtomically(const std::string& path, std::string_view bytes);

@@ -15,12 +15,17 @@ ReadResult readObj(std::string_view bytes, const std::string& name);
 ReadResult readOff(std::string_view bytes, const std::string& name);
 ReadResult readPly(std::string_view bytes, const std::string& name);
 ReadResult readStl(std::string_view bytes, const std::string& name);
+ReadResult readXyz(std::string_view bytes, const std::string& name);
 ReadResult readGltf(std::string_view bytes, Format format, const std::string& name,
                     const std::filesystem::path& base_dir);
 
-// Writers: writers.cpp for OBJ, OFF, PLY and ASCII STL (OpenMesh's round them to
-// float32), OpenMesh for binary STL, tinygltf for glTF/GLB. writeMeshFile dispatches.
+// Writers: writers.cpp for OBJ, OFF, PLY, ASCII STL and XYZ (OpenMesh's round them
+// to float32), OpenMesh for binary STL, tinygltf for glTF/GLB. writeMeshFile dispatches.
 std::string writeMeshFile(const Mesh& mesh, Format format, const WriteOptions& options, WriteReport& report);
+// Polygon faces, for OBJ, OFF, PLY and XYZ; any other format throws Error{Usage},
+// whose message starts with `name` when it is not empty.
+std::string writePolygonMeshFile(const PolygonMesh& mesh, Format format, const WriteOptions& options,
+                                 WriteReport& report, const std::string& name);
 std::string writeWithOpenMesh(const Mesh& mesh, Format format, const WriteOptions& options, WriteReport& report);
 std::string writeGltf(const Mesh& mesh, Format format, WriteReport& report);
 

@@ -1,4 +1,5 @@
-// Text and binary writers for OBJ, OFF, PLY and ASCII STL: solidkit's own.
+// Text and binary writers for OBJ, OFF, PLY, ASCII STL and XYZ: solidkit's own.
+// OBJ, OFF and PLY also write polygon faces (PolygonMesh) through the same code.
 //
 // note: measured with Debian's OpenMesh 9.0 through an exporter that reports
 // double points (is_point_double) and a precision of 17: its OBJ and OFF writers
@@ -10,9 +11,12 @@
 //
 // Numbers are written with std::to_chars in the shortest form that reads back as
 // the same double. Output depends on nothing but the mesh: no dates, no paths.
+#include <algorithm>
 #include <bit>
+#include <cassert>
 #include <charconv>
 #include <cstring>
+#include <span>
 
 #include "core/error.h"
 #include "io/readers.h"
@@ -72,27 +76,79 @@ void noteDropped(const Mesh& mesh, WriteReport& report, bool uvs, bool normals, 
     if (mesh.hasSkin()) report.dropped.push_back("skin (joints, weights)");
 }
 
-std::string writeObj(const Mesh& mesh, WriteReport& report) {
-    noteDropped(mesh, report, true, true, true);
+// What a file's vertex section holds: a Mesh's positions and attributes, or a
+// PolygonMesh's positions alone. Attribute spans are empty or one per position.
+struct Vertices {
+    std::span<const Vec3> positions;
+    std::span<const std::array<double, 2>> uvs;
+    std::span<const Vec3> normals;
+};
+
+Vertices verticesOf(const Mesh& mesh) { return {mesh.positions, mesh.uvs, mesh.normals}; }
+
+// The faces a writer emits: a Mesh's triangles or a PolygonMesh's polygons, so
+// that OBJ, OFF and PLY have one face writer each for both.
+class Faces {
+public:
+    explicit Faces(const std::vector<Triangle>& triangles) : triangles_(&triangles) {}
+    explicit Faces(const PolygonMesh& polygons) : polygons_(&polygons) {
+        for (size_t f = 0; f < polygons.faceCount(); ++f) {
+            // A face needs three corners; writing fewer would make a file no reader accepts.
+            assert(polygons.face(f).size() >= 3);
+            max_corners_ = std::max(max_corners_, polygons.face(f).size());
+        }
+    }
+
+    size_t size() const { return triangles_ ? triangles_->size() : polygons_->faceCount(); }
+    size_t corners() const { return triangles_ ? 3 * triangles_->size() : polygons_->corners.size(); }
+    size_t maxCorners() const { return max_corners_; }
+    std::span<const uint32_t> operator[](size_t f) const {
+        return triangles_ ? std::span<const uint32_t>((*triangles_)[f]) : polygons_->face(f);
+    }
+
+private:
+    const std::vector<Triangle>* triangles_ = nullptr;
+    const PolygonMesh* polygons_ = nullptr;
+    size_t max_corners_ = 3;
+};
+
+// One `PREFIXx y z` line per vector: OBJ's `v` and `vn` lines, OFF's vertex section, XYZ.
+void positionLines(Out& out, std::span<const Vec3> positions, std::string_view prefix) {
+    for (const Vec3& p : positions) out.text(prefix).number(p.x).ch(' ').number(p.y).ch(' ').number(p.z).ch('\n');
+}
+
+// One `k i0 .. ik-1` line per face (0-based): OFF's and ASCII PLY's face sections.
+void countedFaceLines(Out& out, const Faces& faces) {
+    for (size_t f = 0; f < faces.size(); ++f) {
+        const std::span<const uint32_t> face = faces[f];
+        out.integer(face.size());
+        for (uint32_t v : face) out.ch(' ').integer(v);
+        out.ch('\n');
+    }
+}
+
+// `face_parts` (one part id per face, or empty) and `parts` name the `o` blocks.
+std::string encodeObj(const Vertices& vertices, const Faces& faces, std::span<const uint32_t> face_parts,
+                      std::span<const Part> parts, WriteReport& report) {
     report.encoding = "ascii";
     Out out;
-    out.reserve(mesh.positions.size() * 60 + mesh.triangles.size() * 24);
+    out.reserve(vertices.positions.size() * 60 + faces.corners() * 8);
     out.text("# solidkit\n");
-    for (const Vec3& p : mesh.positions) out.text("v ").number(p.x).ch(' ').number(p.y).ch(' ').number(p.z).ch('\n');
+    positionLines(out, vertices.positions, "v ");
     // note: OBJ's v axis points up, solidkit's (glTF's) down.
-    for (const auto& uv : mesh.uvs) out.text("vt ").number(uv[0]).ch(' ').number(1.0 - uv[1]).ch('\n');
-    for (const Vec3& n : mesh.normals) out.text("vn ").number(n.x).ch(' ').number(n.y).ch(' ').number(n.z).ch('\n');
-    const bool uv = mesh.hasUvs(), normal = mesh.hasNormals();
+    for (const auto& uv : vertices.uvs) out.text("vt ").number(uv[0]).ch(' ').number(1.0 - uv[1]).ch('\n');
+    positionLines(out, vertices.normals, "vn ");
+    const bool uv = !vertices.uvs.empty(), normal = !vertices.normals.empty();
     uint32_t part = UINT32_MAX;
-    for (size_t t = 0; t < mesh.triangles.size(); ++t) {
-        // A part starts wherever the part id changes, so triangle order is kept.
-        if (mesh.hasParts() && mesh.triangle_parts[t] != part) {
-            part = mesh.triangle_parts[t];
-            const std::string& name = mesh.parts[part].name;
+    for (size_t f = 0; f < faces.size(); ++f) {
+        // A part starts wherever the part id changes, so face order is kept.
+        if (!face_parts.empty() && face_parts[f] != part) {
+            part = face_parts[f];
+            const std::string& name = parts[part].name;
             out.text("o ").text(name.empty() ? "part" + std::to_string(part) : lineSafe(name)).ch('\n');
         }
         out.ch('f');
-        for (uint32_t v : mesh.triangles[t]) {
+        for (uint32_t v : faces[f]) {
             out.ch(' ').integer(v + 1ull);
             if (uv || normal) {
                 out.ch('/');
@@ -105,52 +161,87 @@ std::string writeObj(const Mesh& mesh, WriteReport& report) {
     return out.take();
 }
 
-std::string writeOff(const Mesh& mesh, WriteReport& report) {
-    noteDropped(mesh, report, false, false, false);
+std::string encodeOff(const Vertices& vertices, const Faces& faces, WriteReport& report) {
     report.encoding = "ascii";
     Out out;
-    out.reserve(mesh.positions.size() * 60 + mesh.triangles.size() * 24);
-    out.text("OFF\n").integer(mesh.positions.size()).ch(' ').integer(mesh.triangles.size()).text(" 0\n");
-    for (const Vec3& p : mesh.positions) out.number(p.x).ch(' ').number(p.y).ch(' ').number(p.z).ch('\n');
-    for (const Triangle& t : mesh.triangles) out.text("3 ").integer(t[0]).ch(' ').integer(t[1]).ch(' ').integer(t[2]).ch('\n');
+    out.reserve(vertices.positions.size() * 60 + faces.corners() * 8);
+    out.text("OFF\n").integer(vertices.positions.size()).ch(' ').integer(faces.size()).text(" 0\n");
+    positionLines(out, vertices.positions, "");
+    countedFaceLines(out, faces);
     return out.take();
 }
 
-std::string writePly(const Mesh& mesh, bool binary, WriteReport& report) {
-    noteDropped(mesh, report, true, true, false);
+std::string encodePly(const Vertices& vertices, const Faces& faces, bool binary, WriteReport& report) {
     report.encoding = binary ? "binary_little_endian" : "ascii";
-    const bool uv = mesh.hasUvs(), normal = mesh.hasNormals();
+    const bool uv = !vertices.uvs.empty(), normal = !vertices.normals.empty();
+    // A uchar count is what every PLY reader expects; only a face too large for it
+    // (a hull's cap on a dense circle) makes the count a uint.
+    const bool wide_count = faces.maxCorners() > UINT8_MAX;
     Out out;
-    out.reserve(mesh.positions.size() * (binary ? 64 : 80) + mesh.triangles.size() * 24 + 512);
+    out.reserve(vertices.positions.size() * (binary ? 64 : 80) + faces.corners() * 8 + 512);
     out.text("ply\nformat ").text(binary ? "binary_little_endian" : "ascii").text(" 1.0\ncomment solidkit\n");
-    out.text("element vertex ").integer(mesh.positions.size()).ch('\n');
+    out.text("element vertex ").integer(vertices.positions.size()).ch('\n');
     out.text("property double x\nproperty double y\nproperty double z\n");
     if (normal) out.text("property double nx\nproperty double ny\nproperty double nz\n");
     if (uv) out.text("property double u\nproperty double v\n");
-    out.text("element face ").integer(mesh.triangles.size()).ch('\n');
-    out.text("property list uchar uint vertex_indices\nend_header\n");
-    for (size_t i = 0; i < mesh.positions.size(); ++i) {
+    out.text("element face ").integer(faces.size()).ch('\n');
+    out.text(wide_count ? "property list uint uint vertex_indices\n" : "property list uchar uint vertex_indices\n");
+    out.text("end_header\n");
+    for (size_t i = 0; i < vertices.positions.size(); ++i) {
         double row[8];
         size_t k = 0;
-        const Vec3 p = mesh.positions[i];
+        const Vec3 p = vertices.positions[i];
         row[k++] = p.x, row[k++] = p.y, row[k++] = p.z;
-        if (normal) row[k++] = mesh.normals[i].x, row[k++] = mesh.normals[i].y, row[k++] = mesh.normals[i].z;
+        if (normal) row[k++] = vertices.normals[i].x, row[k++] = vertices.normals[i].y, row[k++] = vertices.normals[i].z;
         // note: PLY's v axis points up, solidkit's (glTF's) down.
-        if (uv) row[k++] = mesh.uvs[i][0], row[k++] = 1.0 - mesh.uvs[i][1];
+        if (uv) row[k++] = vertices.uvs[i][0], row[k++] = 1.0 - vertices.uvs[i][1];
         for (size_t j = 0; j < k; ++j) {
             if (binary) out.raw(row[j]);
             else (j ? out.ch(' ') : out).number(row[j]);
         }
         if (!binary) out.ch('\n');
     }
-    for (const Triangle& t : mesh.triangles) {
-        if (binary) {
-            out.raw(static_cast<uint8_t>(3)).raw(t[0]).raw(t[1]).raw(t[2]);
-        } else {
-            out.text("3 ").integer(t[0]).ch(' ').integer(t[1]).ch(' ').integer(t[2]).ch('\n');
-        }
+    if (!binary) {
+        countedFaceLines(out, faces);
+        return out.take();
+    }
+    for (size_t f = 0; f < faces.size(); ++f) {
+        const std::span<const uint32_t> face = faces[f];
+        if (wide_count) out.raw(static_cast<uint32_t>(face.size()));
+        else out.raw(static_cast<uint8_t>(face.size()));
+        for (uint32_t v : face) out.raw(v);
     }
     return out.take();
+}
+
+// No header or comment line: many XYZ readers take every line as a point.
+std::string encodeXyz(std::span<const Vec3> positions, WriteReport& report) {
+    report.encoding = "ascii";
+    Out out;
+    out.reserve(positions.size() * 60);
+    positionLines(out, positions, "");
+    return out.take();
+}
+
+std::string writeObj(const Mesh& mesh, WriteReport& report) {
+    noteDropped(mesh, report, true, true, true);
+    return encodeObj(verticesOf(mesh), Faces(mesh.triangles), mesh.triangle_parts, mesh.parts, report);
+}
+
+std::string writeOff(const Mesh& mesh, WriteReport& report) {
+    noteDropped(mesh, report, false, false, false);
+    return encodeOff(verticesOf(mesh), Faces(mesh.triangles), report);
+}
+
+std::string writePly(const Mesh& mesh, bool binary, WriteReport& report) {
+    noteDropped(mesh, report, true, true, false);
+    return encodePly(verticesOf(mesh), Faces(mesh.triangles), binary, report);
+}
+
+std::string writeXyz(const Mesh& mesh, WriteReport& report) {
+    if (!mesh.triangles.empty()) report.dropped.push_back("triangles");
+    noteDropped(mesh, report, false, false, false);
+    return encodeXyz(mesh.positions, report);
 }
 
 std::string writeAsciiStl(const Mesh& mesh, WriteReport& report) {
@@ -198,8 +289,29 @@ std::string writeMeshFile(const Mesh& mesh, Format format, const WriteOptions& o
             return writeAsciiStl(mesh, report);
         case Format::Gltf:
         case Format::Glb: return writeGltf(mesh, format, report);
+        case Format::Xyz: return writeXyz(mesh, report);
     }
     throw Error(Errc::Internal, "unknown output format");
+}
+
+std::string writePolygonMeshFile(const PolygonMesh& mesh, Format format, const WriteOptions& options,
+                                 WriteReport& report, const std::string& name) {
+    const Vertices vertices{mesh.positions, {}, {}};
+    const char* triangles_only = nullptr;
+    switch (format) {
+        case Format::Obj: return encodeObj(vertices, Faces(mesh), {}, {}, report);
+        case Format::Off: return encodeOff(vertices, Faces(mesh), report);
+        case Format::Ply: return encodePly(vertices, Faces(mesh), options.binary, report);
+        case Format::Xyz:
+            if (mesh.faceCount() > 0) report.dropped.push_back("faces");
+            return encodeXyz(mesh.positions, report);
+        case Format::Stl: triangles_only = "STL"; break;
+        case Format::Gltf: triangles_only = "glTF"; break;
+        case Format::Glb: triangles_only = "GLB"; break;
+    }
+    if (!triangles_only) throw Error(Errc::Internal, "unknown output format");
+    throw Error(Errc::Usage, (name.empty() ? "" : name + ": ") + triangles_only +
+                                 " holds triangles only; write OBJ, OFF or PLY for polygon faces, or leave out --polygons");
 }
 
 }  // namespace solidkit::io::detail

@@ -11,65 +11,15 @@
 #include <iterator>
 #include <sstream>
 
+#include "cli_fixture.h"
+
 namespace {
-
-namespace fs = std::filesystem;
-
-struct Result {
-    int status = -1;
-    std::string out, err;
-    nlohmann::json json() const { return nlohmann::json::parse(out); }
-};
-
-class Cli : public ::testing::Test {
-protected:
-    void SetUp() override {
-        std::string tmpl = (fs::temp_directory_path() / "solidkit-cli-XXXXXX").string();
-        ASSERT_NE(mkdtemp(tmpl.data()), nullptr);
-        dir_ = tmpl;
-    }
-    void TearDown() override { fs::remove_all(dir_); }
-
-    static std::string quote(const std::string& s) {
-        std::string q = "'";
-        for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-        return q + "'";
-    }
-
-    // Runs `solidkit ARGS` (ARGS already shell-quoted where needed).
-    Result run(const std::string& args, const std::string& stdin_path = "") const {
-        const fs::path out = dir_ / "stdout", err = dir_ / "stderr";
-        std::string cmd = quote(SOLIDKIT_BINARY) + " " + args + " >" + quote(out.string()) + " 2>" + quote(err.string());
-        cmd += stdin_path.empty() ? " </dev/null" : " <" + quote(stdin_path);
-        const int raw = std::system(cmd.c_str());
-        Result r;
-        r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-        r.out = slurp(out);
-        r.err = slurp(err);
-        return r;
-    }
-
-    static std::string slurp(const fs::path& p) {
-        std::ifstream in(p, std::ios::binary);
-        std::ostringstream s;
-        s << in.rdbuf();
-        return s.str();
-    }
-    fs::path file(const std::string& name, const std::string& bytes) const {
-        const fs::path p = dir_ / name;
-        std::ofstream(p, std::ios::binary) << bytes;
-        return p;
-    }
-    static std::string data(const std::string& name) { return (fs::path(SOLIDKIT_SOURCE_DIR) / "data" / name).string(); }
-
-    fs::path dir_;
-};
 
 TEST_F(Cli, VersionAndHelp) {
     const Result v = run("--version");
     EXPECT_EQ(v.status, 0);
     EXPECT_NE(v.out.find("solidkit"), std::string::npos);
-    for (const char* command : {"info", "convert", "massprops"}) {
+    for (const char* command : {"info", "convert", "massprops", "hull"}) {
         const Result h = run(std::string(command) + " --help");
         EXPECT_EQ(h.status, 0) << command;
         EXPECT_NE(h.out.find("Example:"), std::string::npos) << command;
@@ -83,7 +33,7 @@ TEST_F(Cli, UsageErrorsExitTwo) {
     const Result r = run("info " + quote(data("cube.obj")) + " --no-such-option");
     EXPECT_EQ(r.status, 2);
     EXPECT_EQ(r.err.rfind("solidkit: error: ", 0), 0u) << r.err;
-    EXPECT_EQ(run("info " + quote(data("cube.obj")) + " --format xyz").status, 2);
+    EXPECT_EQ(run("info " + quote(data("cube.obj")) + " --format xyzw").status, 2);
 }
 
 TEST_F(Cli, InfoReportsCountsAndTopology) {

@@ -4,7 +4,7 @@
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "SOLIDKIT_FUZZ needs clang (libFuzzer): configure with CXX=clang++")
 endif()
-foreach(format IN ITEMS Obj Off Ply Stl Gltf Glb)
+foreach(format IN ITEMS Obj Off Ply Stl Gltf Glb Xyz)
   string(TOLOWER ${format} name)
   add_executable(fuzz_${name} fuzz_read.cpp)
   target_compile_definitions(fuzz_${name} PRIVATE SOLIDKIT_FUZZ_FORMAT=${format})

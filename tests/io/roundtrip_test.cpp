@@ -101,7 +101,7 @@ TEST(RoundTrip, UvsAndNormalsSurviveObjPlyAndGltf) {
 TEST(RoundTrip, PointCloudSurvivesFormatsThatHoldPoints) {
     Mesh cloud;
     for (int i = 0; i < 5; ++i) cloud.positions.push_back({0.5 * i, -1.0 * i, 3.0});
-    for (Format f : {Format::Obj, Format::Off, Format::Ply}) {
+    for (Format f : {Format::Obj, Format::Off, Format::Ply, Format::Xyz}) {
         const Mesh back = through(cloud, f, true);
         EXPECT_EQ(back.positions, cloud.positions) << io::formatName(f);
         EXPECT_TRUE(back.triangles.empty());

@@ -1,0 +1,66 @@
+// Test fixture for the solidkit binary: runs it through the shell with files in
+// a fresh temporary folder, and captures status, stdout and stderr.
+#pragma once
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+namespace fs = std::filesystem;
+
+struct Result {
+    int status = -1;
+    std::string out, err;
+    nlohmann::json json() const { return nlohmann::json::parse(out); }
+};
+
+class Cli : public ::testing::Test {
+protected:
+    void SetUp() override {
+        std::string tmpl = (fs::temp_directory_path() / "solidkit-cli-XXXXXX").string();
+        ASSERT_NE(mkdtemp(tmpl.data()), nullptr);
+        dir_ = tmpl;
+    }
+    void TearDown() override { fs::remove_all(dir_); }
+
+    static std::string quote(const std::string& s) {
+        std::string q = "'";
+        for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+        return q + "'";
+    }
+
+    // Runs `solidkit ARGS` (ARGS already shell-quoted where needed).
+    Result run(const std::string& args, const std::string& stdin_path = "") const {
+        const fs::path out = dir_ / "stdout", err = dir_ / "stderr";
+        std::string cmd = quote(SOLIDKIT_BINARY) + " " + args + " >" + quote(out.string()) + " 2>" + quote(err.string());
+        cmd += stdin_path.empty() ? " </dev/null" : " <" + quote(stdin_path);
+        const int raw = std::system(cmd.c_str());
+        Result r;
+        r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+        r.out = slurp(out);
+        r.err = slurp(err);
+        return r;
+    }
+
+    static std::string slurp(const fs::path& p) {
+        std::ifstream in(p, std::ios::binary);
+        std::ostringstream s;
+        s << in.rdbuf();
+        return s.str();
+    }
+    fs::path file(const std::string& name, const std::string& bytes) const {
+        const fs::path p = dir_ / name;
+        std::ofstream(p, std::ios::binary) << bytes;
+        return p;
+    }
+    static std::string data(const std::string& name) { return (fs::path(SOLIDKIT_SOURCE_DIR) / "data" / name).string(); }
+
+    fs::path dir_;
+};
+
