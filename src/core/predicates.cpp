@@ -95,7 +95,80 @@ int sign(const Expansion& e) {
 
 int signOf(double x) { return x > 0 ? 1 : (x < 0 ? -1 : 0); }
 
+// A short expansion held inline: the exact path without allocation for the
+// common case where every coordinate difference is itself exact (a single double).
+struct ShortExpansion {
+    double c[32];
+    int n = 0;
+};
+
+// r = e + b exactly (Grow-Expansion with zero elimination); r must not alias e.
+void growInto(const ShortExpansion& e, double b, ShortExpansion& r) {
+    r.n = 0;
+    double q = b;
+    for (int i = 0; i < e.n; ++i) {
+        double s, err;
+        twoSum(q, e.c[i], s, err);
+        if (err != 0) r.c[r.n++] = err;
+        q = s;
+    }
+    if (q != 0) r.c[r.n++] = q;
+}
+
+// e += f, exactly.
+void addInto(ShortExpansion& e, const ShortExpansion& f) {
+    ShortExpansion t;
+    for (int i = 0; i < f.n; ++i) {
+        growInto(e, f.c[i], t);
+        e = t;
+    }
+}
+
+// a·b - c·d exactly, as an expansion of up to four components.
+ShortExpansion crossTerm(double a, double b, double c, double d) {
+    double p, pe, q, qe;
+    twoProduct(a, b, p, pe);
+    twoProduct(c, d, q, qe);
+    ShortExpansion r, t;
+    for (double x : {pe, p, -qe, -q}) {
+        growInto(r, x, t);
+        r = t;
+    }
+    return r;
+}
+
+// e·w exactly (each component's product is two doubles).
+ShortExpansion scaled(const ShortExpansion& e, double w) {
+    ShortExpansion r, t;
+    for (int i = 0; i < e.n; ++i) {
+        double p, err;
+        twoProduct(e.c[i], w, p, err);
+        growInto(r, err, t);
+        growInto(t, p, r);
+    }
+    return r;
+}
+
+int orient3dShort(const double u[3], const double v[3], const double w[3]) {
+    ShortExpansion det = scaled(crossTerm(u[1], v[2], u[2], v[1]), w[0]);
+    addInto(det, scaled(crossTerm(u[2], v[0], u[0], v[2]), w[1]));
+    addInto(det, scaled(crossTerm(u[0], v[1], u[1], v[0]), w[2]));
+    return det.n == 0 ? 0 : (det.c[det.n - 1] > 0 ? 1 : -1);
+}
+
 int orient3dExact(Vec3 a, Vec3 b, Vec3 c, Vec3 p) {
+    {
+        double u[3], v[3], w[3];
+        bool exact = true;
+        for (int k = 0; k < 3 && exact; ++k) {
+            double e1, e2, e3;
+            twoSum(b[k], -a[k], u[k], e1);
+            twoSum(c[k], -a[k], v[k], e2);
+            twoSum(p[k], -a[k], w[k], e3);
+            exact = e1 == 0 && e2 == 0 && e3 == 0;
+        }
+        if (exact) return orient3dShort(u, v, w);
+    }
     Expansion u[3], v[3], w[3];
     for (int k = 0; k < 3; ++k) {
         u[k] = difference(b[k], a[k]);
