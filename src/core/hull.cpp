@@ -47,15 +47,23 @@ std::string lengthText(double v) {
 constexpr double kEps = 0x1p-53;
 constexpr double kOrientBound = (7 + 56 * kEps) * kEps;
 
+// An outside point with its coordinates: conflict lists are read in order, so
+// the points' positions stream from them instead of being gathered by index.
+struct Candidate {
+    Vec3 p;
+    uint32_t index;
+};
+
 struct Face {
     uint32_t v[3];
     uint32_t neighbour[3];  // across edge v[i] -> v[(i + 1) % 3]
     Vec3 normal;            // (v1 - v0) × (v2 - v0) in floating point
     Vec3 permanent;         // the same products in absolute value, summed: the error bound's scale
     bool alive = true;
+    Vec3 origin;            // the position of v[0]
     uint32_t farthest = kNone;      // the outside point highest above this face
     double farthest_height = 0;
-    std::vector<uint32_t> outside;  // points strictly above this face
+    std::vector<Candidate> outside;  // points strictly above this face
 };
 
 class Builder {
@@ -78,14 +86,14 @@ public:
     }
 
 private:
-    int orient(const Face& f, uint32_t q) const { return orient3d(p_[f.v[0]], p_[f.v[1]], p_[f.v[2]], p_[q]); }
+    int orient(const Face& f, Vec3 q) const { return orient3d(p_[f.v[0]], p_[f.v[1]], p_[f.v[2]], q); }
 
     // The exact sign of orient3d(f, q), from the face's cached cofactors when the
     // floating-point value is beyond its error bound (almost always), else from
     // the exact predicate. `height` is the floating-point value, which ranks the
     // points above one face.
-    int side(const Face& f, uint32_t q, double& height) const {
-        const Vec3 w = p_[q] - p_[f.v[0]];
+    int side(const Face& f, Vec3 q, double& height) const {
+        const Vec3 w = q - f.origin;
         height = dot(f.normal, w);
         const double bound =
             kOrientBound * (std::fabs(w.x) * f.permanent.x + std::fabs(w.y) * f.permanent.y + std::fabs(w.z) * f.permanent.z);
@@ -97,14 +105,16 @@ private:
     void seed() {
         const size_t n = p_.size();
         if (n < 4) throw Error(Errc::Geometry, "a 3D hull needs at least four points, got " + std::to_string(n));
+        // One pass: the bounding box and a, the lowest point (lexicographically).
         Aabb box;
-        for (const Vec3& q : p_) box.grow(q);
+        uint32_t a = 0;
+        for (uint32_t i = 0; i < n; ++i) {
+            const Vec3 q = p_[i];
+            box.grow(q);
+            if (q.x < p_[a].x || (q.x == p_[a].x && (q.y < p_[a].y || (q.y == p_[a].y && q.z < p_[a].z)))) a = i;
+        }
         const double tol = rel_tol_ * box.diagonal();
         const std::string within = " within " + lengthText(tol) + " (" + lengthText(rel_tol_) + " of the bounding-box diagonal)";
-
-        uint32_t a = 0;
-        for (uint32_t i = 1; i < n; ++i)
-            if (p_[i].x < p_[a].x || (p_[i].x == p_[a].x && (p_[i].y < p_[a].y || (p_[i].y == p_[a].y && p_[i].z < p_[a].z)))) a = i;
         uint32_t b = a;
         double best = -1;
         for (uint32_t i = 0; i < n; ++i) {
@@ -144,11 +154,8 @@ private:
         }
         fan_.assign(n, kNone);
         created_ = {0, 1, 2, 3};
-        std::vector<uint32_t> rest;
-        rest.reserve(n);
         for (uint32_t i = 0; i < n; ++i)
-            if (i != a && i != b && i != c && i != d) rest.push_back(i);
-        assign(rest);
+            if (i != a && i != b && i != c && i != d) assign({p_[i], i});
     }
 
     bool offLine(uint32_t a, uint32_t b, uint32_t q) const {
@@ -172,6 +179,7 @@ private:
         Face& f = faces_[id];
         f.v[0] = a, f.v[1] = b, f.v[2] = c;
         const Vec3 u = p_[b] - p_[a], w = p_[c] - p_[a];
+        f.origin = p_[a];
         f.normal = cross(u, w);
         f.permanent = {std::fabs(u.y * w.z) + std::fabs(u.z * w.y), std::fabs(u.z * w.x) + std::fabs(u.x * w.z),
                        std::fabs(u.x * w.y) + std::fabs(u.y * w.x)};
@@ -181,25 +189,25 @@ private:
         return id;
     }
 
-    // Each candidate goes to the first face of created_ it is strictly above.
-    void assign(const std::vector<uint32_t>& candidates) {
-        for (uint32_t q : candidates)
-            for (uint32_t id : created_) {
-                Face& f = faces_[id];
-                double h;
-                if (side(f, q, h) <= 0) continue;
-                f.outside.push_back(q);
-                // Ties go to the lowest index, so a repeated corner enters as its first copy
-                // (copies always share an outside list: every test treats them alike).
-                if (f.farthest == kNone || h > f.farthest_height || (h == f.farthest_height && q < f.farthest))
-                    f.farthest = q, f.farthest_height = h;
-                break;
-            }
+    // The candidate goes to the first face of created_ it is strictly above.
+    void assign(const Candidate& q) {
+        for (uint32_t id : created_) {
+            Face& f = faces_[id];
+            double h;
+            if (side(f, q.p, h) <= 0) continue;
+            f.outside.push_back(q);
+            // Ties go to the lowest index, so a repeated corner enters as its first copy
+            // (copies always share an outside list: every test treats them alike).
+            if (f.farthest == kNone || h > f.farthest_height || (h == f.farthest_height && q.index < f.farthest))
+                f.farthest = q.index, f.farthest_height = h;
+            return;
+        }
     }
 
     // Adds the farthest outside point of face `start`; the new faces are created_.
     void addPoint(uint32_t start) {
         const uint32_t q = faces_[start].farthest;
+        const Vec3 apex = p_[q];
         // Visible faces, grown from `start` across neighbours q is strictly above.
         // mark_: 2·epoch for visible, 2·epoch + 1 for tested and not visible.
         ++epoch_;
@@ -210,7 +218,7 @@ private:
             for (uint32_t g : faces_[visible_[i]].neighbour) {
                 if (mark_[g] == kVisible || mark_[g] == kHidden) continue;
                 double h;
-                if (side(faces_[g], q, h) > 0) {
+                if (side(faces_[g], apex, h) > 0) {
                     mark_[g] = kVisible;
                     visible_.push_back(g);
                 } else {
@@ -224,15 +232,7 @@ private:
                 const uint32_t g = faces_[f].neighbour[k];
                 if (mark_[g] == kHidden) horizon_.push_back({faces_[f].v[k], faces_[f].v[(k + 1) % 3], g});
             }
-        orphans_.clear();
-        for (uint32_t f : visible_) {
-            Face& dead = faces_[f];
-            dead.alive = false;
-            for (uint32_t c : dead.outside)
-                if (c != q) orphans_.push_back(c);
-            dead.outside.clear();
-            free_.push_back(f);
-        }
+        for (uint32_t f : visible_) faces_[f].alive = false;
         // The fan: one face (a, b, q) per horizon edge, linked to the face beyond
         // and, through fan_ (horizon vertex -> the new face starting there), to
         // its two fan neighbours.
@@ -252,7 +252,15 @@ private:
             faces_[id].neighbour[1] = next;
             faces_[next].neighbour[2] = id;
         }
-        assign(orphans_);
+        // The removed faces' points go to the new faces; only then are the removed
+        // slots free (so no list is copied to a side buffer on the way).
+        for (uint32_t f : visible_) {
+            std::vector<Candidate>& out = faces_[f].outside;
+            for (const Candidate& c : out)
+                if (c.index != q) assign(c);
+            out.clear();
+            free_.push_back(f);
+        }
     }
 
     HullTriangulation collect() const {
@@ -278,7 +286,7 @@ private:
     std::vector<Face> faces_;
     std::vector<uint32_t> mark_;
     uint32_t epoch_ = 0;
-    std::vector<uint32_t> free_, pending_, visible_, created_, orphans_, fan_;
+    std::vector<uint32_t> free_, pending_, visible_, created_, fan_;
     std::vector<HorizonEdge> horizon_;
 };
 
