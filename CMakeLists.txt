@@ -49,6 +49,9 @@ add_library(solidkit_core STATIC
   src/core/predicates.cpp
   src/core/hull.cpp
   src/core/convex.cpp
+  src/core/bvh.cpp
+  src/core/raycast.cpp
+  src/core/winding.cpp
   src/core/symmetric_eigen.cpp
 )
 target_include_directories(solidkit_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)

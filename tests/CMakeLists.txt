@@ -9,6 +9,8 @@ add_executable(solidkit_core_tests
   core/predicates_test.cpp
   core/hull_test.cpp
   core/convex_test.cpp
+  core/raycast_test.cpp
+  core/winding_test.cpp
 )
 target_link_libraries(solidkit_core_tests PRIVATE solidkit_core solidkit_flags GTest::gtest_main)
 target_include_directories(solidkit_core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -1,0 +1,241 @@
+// BVH traversal (nearest child first, the interval shrinking as hits are found)
+// and the watertight ray-triangle test in double precision.
+#include "core/raycast.h"
+
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+
+namespace solidkit {
+namespace {
+
+// The per-ray part of Woop et al.'s test: the dominant axis kz, the other two
+// (swapped when the direction points down kz, to keep the winding), the shear.
+struct Sheared {
+    int kx, ky, kz;
+    double sx, sy, sz;
+
+    explicit Sheared(Vec3 d) {
+        assert(d.x != 0 || d.y != 0 || d.z != 0);
+        const double ax = std::fabs(d.x), ay = std::fabs(d.y), az = std::fabs(d.z);
+        kz = ax >= ay && ax >= az ? 0 : (ay >= az ? 1 : 2);
+        kx = (kz + 1) % 3;
+        ky = (kx + 1) % 3;
+        if (d[kz] < 0) std::swap(kx, ky);
+        sx = d[kx] / d[kz];
+        sy = d[ky] / d[kz];
+        sz = 1.0 / d[kz];
+    }
+};
+
+bool lexLess2(double ax, double ay, double bx, double by) { return ax < bx || (ax == bx && ay < by); }
+
+struct Candidate {
+    double t, u, v;
+    bool positive;  // det > 0: the sheared triangle is clockwise
+};
+
+// The watertight test. Edge functions: U for the edge b -> c, V for c -> a,
+// W for a -> b, each computed from its two sheared endpoints only. An exactly
+// zero edge function is kept only by the triangle that owns the edge under the
+// infinitesimal shift (-η, ε); see raycast.h.
+bool intersect(const Sheared& s, Vec3 o, Vec3 a, Vec3 b, Vec3 c, double t_min, double t_max, Candidate& out) {
+    const Vec3 A = a - o, B = b - o, C = c - o;
+    const double ax = A[s.kx] - s.sx * A[s.kz], ay = A[s.ky] - s.sy * A[s.kz];
+    const double bx = B[s.kx] - s.sx * B[s.kz], by = B[s.ky] - s.sy * B[s.kz];
+    const double cx = C[s.kx] - s.sx * C[s.kz], cy = C[s.ky] - s.sy * C[s.kz];
+    const double U = cx * by - cy * bx;
+    const double V = ax * cy - ay * cx;
+    const double W = bx * ay - by * ax;
+    if ((U < 0 || V < 0 || W < 0) && (U > 0 || V > 0 || W > 0)) return false;
+    const double det = U + V + W;
+    if (det == 0) return false;  // the triangle is edge-on to the ray
+    const bool positive = det > 0;
+    // Ownership of an edge the ray passes through exactly: the triangle on the
+    // side the shift points to. For edge p -> q that side is the right one when
+    // p precedes q lexicographically (x, then y) and det > 0 (clockwise), and so on.
+    if (U == 0 && lexLess2(bx, by, cx, cy) != positive) return false;
+    if (V == 0 && lexLess2(cx, cy, ax, ay) != positive) return false;
+    if (W == 0 && lexLess2(ax, ay, bx, by) != positive) return false;
+    const double az = s.sz * A[s.kz], bz = s.sz * B[s.kz], cz = s.sz * C[s.kz];
+    const double t = (U * az + V * bz + W * cz) / det;
+    if (!(t >= t_min && t <= t_max)) return false;
+    out = {t, V / det, W / det, positive};
+    return true;
+}
+
+RayHit makeHit(const Candidate& c, uint32_t triangle, Vec3 a, Vec3 b, Vec3 cc, Vec3 direction) {
+    RayHit h;
+    h.t = c.t;
+    h.triangle = triangle;
+    h.u = c.u;
+    h.v = c.v;
+    h.normal = normalized(cross(b - a, cc - a));
+    h.front = dot(h.normal, direction) < 0;
+    return h;
+}
+
+Vec3 inverse(Vec3 d) { return {1.0 / d.x, 1.0 / d.y, 1.0 / d.z}; }
+
+}  // namespace
+
+RayTracer::RayTracer(std::span<const Vec3> positions, std::span<const Triangle> triangles, const BvhOptions& options) {
+    std::vector<Aabb> boxes(triangles.size());
+    for (size_t t = 0; t < triangles.size(); ++t)
+        for (uint32_t v : triangles[t]) boxes[t].grow(positions[v]);
+    bvh_ = buildBvh(boxes, options);
+    tri_.reserve(triangles.size());
+    for (uint32_t t : bvh_.order) {
+        const Triangle& tr = triangles[t];
+        tri_.push_back({positions[tr[0]], positions[tr[1]], positions[tr[2]], t});
+    }
+    // Leaves now index tri_ directly: order[i] is tri_[i].index.
+}
+
+namespace {
+
+// Nodes still to visit, with the parameter where the ray enters them; 64
+// entries on the stack, more (a degenerate, very deep tree) spill to the heap.
+class NodeStack {
+public:
+    void push(uint32_t node, double t) {
+        if (top_ < kLocal) {
+            local_[top_++] = {node, t};
+        } else {
+            spill_.push_back({node, t});
+        }
+    }
+    bool pop(uint32_t& node, double& t) {
+        Entry e;
+        if (!spill_.empty()) {
+            e = spill_.back();
+            spill_.pop_back();
+        } else if (top_ > 0) {
+            e = local_[--top_];
+        } else {
+            return false;
+        }
+        node = e.node, t = e.t;
+        return true;
+    }
+
+private:
+    struct Entry {
+        uint32_t node;
+        double t;
+    };
+    static constexpr int kLocal = 64;
+    Entry local_[kLocal];
+    int top_ = 0;
+    std::vector<Entry> spill_;
+};
+
+}  // namespace
+
+// Visits the leaves' triangles the ray may hit in [t_min, t_max], nearer child
+// first; t_max may shrink while it runs (closest hit). visit(i) gets an index
+// into tri_ and returns false to stop.
+template <class Visit>
+void RayTracer::traverse(const Ray& ray, double& t_max, Visit&& visit) const {
+    if (bvh_.nodes.empty()) return;
+    const Vec3 inv = inverse(ray.direction);
+    double t0 = ray.t_min, t1 = t_max;
+    if (!rayBox(bvh_.nodes[0].box, ray.origin, inv, t0, t1)) return;
+    NodeStack stack;
+    uint32_t node = 0;
+    double entry = t0;
+    for (;;) {
+        if (entry <= t_max) {
+            const BvhNode& n = bvh_.nodes[node];
+            if (n.leaf()) {
+                for (uint32_t i = n.start; i < n.start + n.count; ++i)
+                    if (!visit(i)) return;
+            } else {
+                const uint32_t l = n.start, r = n.start + 1;
+                double l0 = ray.t_min, l1 = t_max, r0 = ray.t_min, r1 = t_max;
+                const bool hl = rayBox(bvh_.nodes[l].box, ray.origin, inv, l0, l1);
+                const bool hr = rayBox(bvh_.nodes[r].box, ray.origin, inv, r0, r1);
+                if (hl && hr) {
+                    if (l0 <= r0) {
+                        stack.push(r, r0);
+                        node = l, entry = l0;
+                    } else {
+                        stack.push(l, l0);
+                        node = r, entry = r0;
+                    }
+                    continue;
+                }
+                if (hl || hr) {
+                    node = hl ? l : r;
+                    entry = hl ? l0 : r0;
+                    continue;
+                }
+            }
+        }
+        if (!stack.pop(node, entry)) return;
+    }
+}
+
+std::optional<RayHit> RayTracer::closest(const Ray& ray) const {
+    const Sheared s(ray.direction);
+    double t_max = ray.t_max;
+    Candidate best{};
+    uint32_t best_i = UINT32_MAX;
+    traverse(ray, t_max, [&](uint32_t i) {
+        const Packed& p = tri_[i];
+        Candidate c;
+        if (intersect(s, ray.origin, p.a, p.b, p.c, ray.t_min, t_max, c) &&
+            (best_i == UINT32_MAX || c.t < best.t || (c.t == best.t && p.index < tri_[best_i].index))) {
+            best = c, best_i = i, t_max = c.t;
+        }
+        return true;
+    });
+    if (best_i == UINT32_MAX) return std::nullopt;
+    const Packed& p = tri_[best_i];
+    return makeHit(best, p.index, p.a, p.b, p.c, ray.direction);
+}
+
+bool RayTracer::any(const Ray& ray) const {
+    const Sheared s(ray.direction);
+    double t_max = ray.t_max;
+    bool hit = false;
+    traverse(ray, t_max, [&](uint32_t i) {
+        const Packed& p = tri_[i];
+        Candidate c;
+        hit = intersect(s, ray.origin, p.a, p.b, p.c, ray.t_min, t_max, c);
+        return !hit;
+    });
+    return hit;
+}
+
+std::vector<RayHit> RayTracer::all(const Ray& ray) const {
+    const Sheared s(ray.direction);
+    double t_max = ray.t_max;
+    std::vector<RayHit> hits;
+    traverse(ray, t_max, [&](uint32_t i) {
+        const Packed& p = tri_[i];
+        Candidate c;
+        if (intersect(s, ray.origin, p.a, p.b, p.c, ray.t_min, t_max, c))
+            hits.push_back(makeHit(c, p.index, p.a, p.b, p.c, ray.direction));
+        return true;
+    });
+    std::sort(hits.begin(), hits.end(), [](const RayHit& a, const RayHit& b) {
+        return a.t != b.t ? a.t < b.t : a.triangle < b.triangle;
+    });
+    return hits;
+}
+
+size_t RayTracer::count(const Ray& ray) const {
+    const Sheared s(ray.direction);
+    double t_max = ray.t_max;
+    size_t n = 0;
+    traverse(ray, t_max, [&](uint32_t i) {
+        const Packed& p = tri_[i];
+        Candidate c;
+        n += intersect(s, ray.origin, p.a, p.b, p.c, ray.t_min, t_max, c);
+        return true;
+    });
+    return n;
+}
+
+}  // namespace solidkit

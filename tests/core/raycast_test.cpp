@@ -1,0 +1,234 @@
+// BVH structure, ray queries against brute force with an independent
+// intersector (Möller-Trumbore), and watertightness: rays aimed exactly at the
+// vertices and edge midpoints of closed meshes never slip through and are never
+// counted twice.
+#include "core/raycast.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <limits>
+#include <random>
+
+#include "support/shapes.h"
+
+namespace solidkit {
+namespace {
+
+using namespace shapes;
+
+TEST(Bvh, EveryPrimitiveOnceAndEveryBoxContained) {
+    std::mt19937_64 rng(3);
+    std::uniform_real_distribution<double> u(-10, 10), s(0, 0.5);
+    for (int trial = 0; trial < 20; ++trial) {
+        std::vector<Aabb> boxes(1 + trial * 97);
+        for (Aabb& b : boxes) {
+            const Vec3 c{u(rng), u(rng), trial % 4 == 0 ? 0.0 : u(rng)};  // some sets are flat
+            b.grow(c - Vec3{s(rng), s(rng), s(rng)});
+            b.grow(c + Vec3{s(rng), s(rng), s(rng)});
+        }
+        if (trial == 5) std::fill(boxes.begin(), boxes.end(), boxes[0]);  // coincident centroids
+        const Bvh bvh = buildBvh(boxes);
+        std::vector<int> seen(boxes.size(), 0);
+        for (uint32_t p : bvh.order) ++seen[p];
+        EXPECT_TRUE(std::all_of(seen.begin(), seen.end(), [](int k) { return k == 1; })) << trial;
+        auto inside = [](const Aabb& outer, const Aabb& inner) {
+            return outer.lo.x <= inner.lo.x && outer.lo.y <= inner.lo.y && outer.lo.z <= inner.lo.z &&
+                   inner.hi.x <= outer.hi.x && inner.hi.y <= outer.hi.y && inner.hi.z <= outer.hi.z;
+        };
+        size_t in_leaves = 0;
+        for (const BvhNode& n : bvh.nodes) {
+            if (n.leaf()) {
+                in_leaves += n.count;
+                for (uint32_t i = n.start; i < n.start + n.count; ++i) EXPECT_TRUE(inside(n.box, boxes[bvh.order[i]]));
+            } else {
+                ASSERT_LT(n.start + 1, bvh.nodes.size());
+                EXPECT_TRUE(inside(n.box, bvh.nodes[n.start].box) && inside(n.box, bvh.nodes[n.start + 1].box));
+            }
+        }
+        EXPECT_EQ(in_leaves, boxes.size()) << trial;
+    }
+    EXPECT_TRUE(buildBvh({}).nodes.empty());
+}
+
+TEST(Raycast, OneTriangleBarycentricsNormalAndSide) {
+    const std::vector<Vec3> p{{0, 0, 0}, {2, 0, 0}, {0, 2, 0}};
+    const std::vector<Triangle> t{{0, 1, 2}};
+    const RayTracer tracer(p, t);
+    const auto down = tracer.closest({{0.5, 0.25, 3}, {0, 0, -1}});
+    ASSERT_TRUE(down);
+    EXPECT_EQ(down->t, 3.0);
+    EXPECT_EQ(down->u, 0.25);  // point = (1 - u - v)·a + u·b + v·c = (2u, 2v, 0)
+    EXPECT_EQ(down->v, 0.125);
+    EXPECT_EQ(down->normal, (Vec3{0, 0, 1}));
+    EXPECT_TRUE(down->front);
+    const auto up = tracer.closest({{0.5, 0.25, -1}, {0, 0, 2}});
+    ASSERT_TRUE(up);
+    EXPECT_EQ(up->t, 0.5);  // t is in lengths of the direction
+    EXPECT_FALSE(up->front);
+    EXPECT_FALSE(tracer.closest({{0.5, 0.25, 3}, {0, 0, -1}, 0, 2.5}));  // stops short
+    EXPECT_FALSE(tracer.closest({{0.5, 0.25, 3}, {0, 0, -1}, 3.5}));     // starts past it
+    EXPECT_FALSE(tracer.closest({{1.5, 1.5, 3}, {0, 0, -1}}));           // beside the hypotenuse
+    EXPECT_FALSE(tracer.closest({{0.5, 0.25, 3}, {1, 0, 0}}));           // parallel
+    EXPECT_TRUE(tracer.any({{0.5, 0.25, 3}, {0, 0, -1}}));
+    EXPECT_EQ(tracer.count({{0.5, 0.25, 3}, {0, 0, -1}}), 1u);
+}
+
+// Möller-Trumbore, written independently of the watertight test; `margin` > 0
+// says how far the hit is from the triangle's edges in barycentric terms.
+bool mollerTrumbore(Vec3 o, Vec3 d, Vec3 a, Vec3 b, Vec3 c, double& t, double& margin) {
+    const Vec3 e1 = b - a, e2 = c - a, pv = cross(d, e2);
+    const double det = dot(e1, pv);
+    if (std::fabs(det) < 1e-300) return false;
+    const Vec3 tv = o - a;
+    const double u = dot(tv, pv) / det;
+    const Vec3 qv = cross(tv, e1);
+    const double v = dot(d, qv) / det;
+    t = dot(e2, qv) / det;
+    margin = std::min({u, v, 1 - u - v});
+    return margin >= 0;
+}
+
+struct Soup {
+    std::vector<Vec3> p;
+    std::vector<Triangle> t;
+};
+
+Soup randomSoup(std::mt19937_64& rng, int n) {
+    std::uniform_real_distribution<double> u(-1, 1), s(0.05, 0.4);
+    Soup soup;
+    for (int i = 0; i < n; ++i) {
+        const Vec3 c{u(rng), u(rng), u(rng)};
+        const auto base = static_cast<uint32_t>(soup.p.size());
+        for (int k = 0; k < 3; ++k) soup.p.push_back(c + Vec3{u(rng), u(rng), u(rng)} * s(rng));
+        soup.t.push_back({base, base + 1, base + 2});
+    }
+    return soup;
+}
+
+// Closest, any, all and count equal testing every triangle, on random soups and
+// rays; rays that pass within 1e-9 (barycentric) of an edge are left out of the
+// comparison, since there the two intersectors may legitimately differ.
+TEST(Raycast, QueriesEqualBruteForce) {
+    std::mt19937_64 rng(11);
+    std::uniform_real_distribution<double> u(-1.5, 1.5);
+    size_t compared = 0, hits = 0;
+    for (int trial = 0; trial < 20; ++trial) {
+        const Soup soup = randomSoup(rng, 50 + 40 * trial);
+        const RayTracer tracer(soup.p, soup.t);
+        for (int r = 0; r < 500; ++r) {
+            Ray ray{{u(rng), u(rng), u(rng)}, normalized(Vec3{u(rng), u(rng), u(rng)})};
+            if (r % 3 == 0) ray.t_max = 1.0;
+            std::vector<std::pair<double, uint32_t>> expected;
+            bool ambiguous = false;
+            for (uint32_t t = 0; t < soup.t.size(); ++t) {
+                double th = std::numeric_limits<double>::infinity(), margin = -1;
+                const Triangle& tr = soup.t[t];
+                const bool hit = mollerTrumbore(ray.origin, ray.direction, soup.p[tr[0]], soup.p[tr[1]], soup.p[tr[2]], th, margin);
+                if (std::fabs(margin) < 1e-9 || std::fabs(th - ray.t_min) < 1e-9 || std::fabs(th - ray.t_max) < 1e-9) ambiguous = true;
+                if (hit && th >= ray.t_min && th <= ray.t_max) expected.push_back({th, t});
+            }
+            if (ambiguous) continue;
+            ++compared;
+            std::sort(expected.begin(), expected.end());
+            const std::vector<RayHit> all = tracer.all(ray);
+            ASSERT_EQ(all.size(), expected.size()) << "trial " << trial << " ray " << r;
+            for (size_t i = 0; i < all.size(); ++i) {
+                EXPECT_EQ(all[i].triangle, expected[i].second);
+                EXPECT_NEAR(all[i].t, expected[i].first, 1e-12);
+            }
+            EXPECT_EQ(tracer.count(ray), expected.size());
+            EXPECT_EQ(tracer.any(ray), !expected.empty());
+            const auto closest = tracer.closest(ray);
+            ASSERT_EQ(closest.has_value(), !expected.empty());
+            if (closest) {
+                ++hits;
+                EXPECT_EQ(closest->triangle, expected[0].second);
+                EXPECT_EQ(closest->t, all[0].t);
+            }
+        }
+    }
+    EXPECT_GT(compared, 9000u);
+    EXPECT_GT(hits, 1000u);
+}
+
+// The closed meshes of the watertightness tests, in several placements.
+std::vector<Mesh> closedMeshes() {
+    std::vector<Mesh> meshes{box({-1, -2, -0.5}, {1, 2, 0.5}), uvSphere(1.0, 24, 12), prism(1.0, 2.0, 7), regularTetrahedron(2.0)};
+    Mesh far = uvSphere(3.0, 16, 9);
+    transform(far, Mat3::identity(), {1e3, -2e3, 5e2});
+    meshes.push_back(far);
+    return meshes;
+}
+
+Vec3 centroid(const Mesh& m) {
+    Vec3 c;
+    for (const Vec3& p : m.positions) c += p;
+    return c / static_cast<double>(m.positions.size());
+}
+
+// Rays from outside through a vertex or an edge midpoint, towards a point
+// inside (these shapes are convex): exactly two crossings, and the first hit no
+// later than the target. Rays from inside towards the same targets: exactly one
+// crossing, and a back face first.
+TEST(Raycast, WatertightAtVerticesAndEdges) {
+    std::mt19937_64 rng(5);
+    std::uniform_real_distribution<double> u(-1, 1), w(0.05, 0.95);
+    size_t rays = 0;
+    for (const Mesh& m : closedMeshes()) {
+        const RayTracer tracer(m.positions, m.triangles);
+        std::vector<Vec3> targets = m.positions;
+        for (const Triangle& t : m.triangles)
+            for (int k = 0; k < 3; ++k) targets.push_back((m.positions[t[k]] + m.positions[t[(k + 1) % 3]]) * 0.5);
+        const Vec3 c = centroid(m);
+        Aabb box;
+        for (const Vec3& p : m.positions) box.grow(p);
+        const double size = box.diagonal();
+        for (const Vec3& target : targets)
+            for (int r = 0; r < 12; ++r) {
+                // An interior point near the centre, and an origin beyond the target on its line.
+                const Vec3 inner = c + Vec3{u(rng), u(rng), u(rng)} * (0.05 * size);
+                const Vec3 origin = target + (target - inner) * (0.5 + 2 * w(rng));
+                const Ray in{origin, target - origin};
+                ++rays;
+                const std::vector<RayHit> hits = tracer.all(in);
+                ASSERT_EQ(hits.size(), 2u) << "through " << target.x << ' ' << target.y << ' ' << target.z;
+                EXPECT_TRUE(hits[0].front);
+                EXPECT_FALSE(hits[1].front);
+                EXPECT_LE(hits[0].t, 1 + 1e-9);
+                const Ray out{inner, target - inner};
+                const std::vector<RayHit> exits = tracer.all(out);
+                ASSERT_EQ(exits.size(), 1u);
+                EXPECT_FALSE(exits[0].front);
+                const auto first = tracer.closest(out);
+                ASSERT_TRUE(first);
+                EXPECT_FALSE(first->front);
+                EXPECT_NEAR(first->t, 1.0, 1e-9);
+            }
+    }
+    EXPECT_GT(rays, 10000u);
+}
+
+// Axis-aligned rays exactly along a box's faces' grid lines meet edges and
+// vertices with exactly zero edge functions: still two crossings per ray.
+TEST(Raycast, ExactlyThroughEdgesOfAGrid) {
+    const Mesh m = box({0, 0, 0}, {4, 4, 4});
+    const RayTracer tracer(m.positions, m.triangles);
+    for (int i = 0; i <= 8; ++i)
+        for (int j = 0; j <= 8; ++j) {
+            const double a = i * 0.5, b = j * 0.5;
+            for (const Ray& ray : {Ray{{a, b, -1}, {0, 0, 1}}, Ray{{a, -1, b}, {0, 1, 0}}, Ray{{-1, a, b}, {1, 0, 0}},
+                                   Ray{{a, b, 5}, {0, 0, -1}}, Ray{{a, b, -1}, {1e-3, 2e-3, 1}}}) {
+                const size_t n = tracer.count(ray);
+                const bool interior = a > 0 && a < 4 && b > 0 && b < 4;
+                if (interior) {
+                    EXPECT_EQ(n, 2u) << a << ' ' << b;
+                } else {
+                    EXPECT_TRUE(n == 0 || n == 2) << a << ' ' << b << ": " << n;  // along the box's side: parity kept
+                }
+            }
+        }
+}
+
+}  // namespace
+}  // namespace solidkit
