@@ -18,9 +18,10 @@ double halfArea(const Aabb& b) {
     return e.x * e.y + e.y * e.z + e.z * e.x;
 }
 
-Aabb merged(Aabb a, const Aabb& b) {
-    if (!b.empty()) a.grow(b.lo), a.grow(b.hi);
-    return a;
+// a grows to hold b; an empty b (lo = +inf, hi = -inf) changes nothing.
+inline void expand(Aabb& a, const Aabb& b) {
+    a.lo = min(a.lo, b.lo);
+    a.hi = max(a.hi, b.hi);
 }
 
 Vec3 centre(const Aabb& b) { return (b.lo + b.hi) * 0.5; }
@@ -32,6 +33,7 @@ struct Bin {
 
 struct Task {
     uint32_t node, begin, end;
+    Aabb box, cbox;  // of the primitives' boxes, and of their centroids
 };
 
 }  // namespace
@@ -41,25 +43,27 @@ Bvh buildBvh(std::span<const Aabb> boxes, const BvhOptions& options) {
     const auto n = static_cast<uint32_t>(boxes.size());
     if (n == 0) return bvh;
     bvh.order.resize(n);
+    // The primitives' boxes and centroids, permuted along with `order` so that
+    // every pass over a node reads memory in sequence.
+    std::vector<Aabb> box_of(boxes.begin(), boxes.end());
     std::vector<Vec3> centroid(n);
     for (uint32_t i = 0; i < n; ++i) bvh.order[i] = i, centroid[i] = centre(boxes[i]);
     const uint32_t bins = std::max<uint32_t>(2, options.bins);
-    std::vector<Bin> bin(bins);
+    std::vector<Bin> bin(3 * bins);
     std::vector<Aabb> right_box(bins);
     std::vector<uint32_t> right_count(bins);
 
+    Task root{0, 0, n, {}, {}};
+    for (uint32_t i = 0; i < n; ++i) expand(root.box, box_of[i]), root.cbox.grow(centroid[i]);
     bvh.nodes.reserve(2 * n / std::max<uint32_t>(1, options.max_leaf) + 1);
     bvh.nodes.emplace_back();
-    std::vector<Task> stack{{0, 0, n}};
+    std::vector<Task> stack{root};
     while (!stack.empty()) {
         const Task task = stack.back();
         stack.pop_back();
-        Aabb box, cbox;
-        for (uint32_t i = task.begin; i < task.end; ++i) {
-            box = merged(box, boxes[bvh.order[i]]);
-            cbox.grow(centroid[bvh.order[i]]);
-        }
-        bvh.nodes[task.node].box = box;
+        const Aabb& box = task.box;
+        const Aabb& cbox = task.cbox;
+        bvh.nodes[task.node].setBox(box);
         const uint32_t count = task.end - task.begin;
         auto makeLeaf = [&] {
             bvh.nodes[task.node].start = task.begin;
@@ -69,36 +73,38 @@ Bvh buildBvh(std::span<const Aabb> boxes, const BvhOptions& options) {
             makeLeaf();
             continue;
         }
-        // The best binned split over the three axes.
+        // Bin the centroids on all three axes in one pass, then sweep each axis.
+        const Vec3 extent = cbox.extent();
+        Vec3 scale;
+        for (int axis = 0; axis < 3; ++axis) scale[axis] = extent[axis] > 0 ? bins / extent[axis] : 0;
+        auto binOf = [&](double c, int axis) {
+            return std::min(static_cast<uint32_t>((c - cbox.lo[axis]) * scale[axis]), bins - 1);
+        };
+        std::fill(bin.begin(), bin.end(), Bin{});
+        for (uint32_t i = task.begin; i < task.end; ++i)
+            for (int axis = 0; axis < 3; ++axis) {
+                Bin& b = bin[axis * bins + binOf(centroid[i][axis], axis)];
+                expand(b.box, box_of[i]);
+                ++b.count;
+            }
         double best_cost = kInf;
         int best_axis = -1;
         uint32_t best_bin = 0;
-        const Vec3 extent = cbox.extent();
         for (int axis = 0; axis < 3; ++axis) {
             if (!(extent[axis] > 0)) continue;
-            const double scale = bins / extent[axis];
-            auto binOf = [&](uint32_t p) {
-                const auto b = static_cast<uint32_t>((centroid[p][axis] - cbox.lo[axis]) * scale);
-                return std::min(b, bins - 1);
-            };
-            std::fill(bin.begin(), bin.end(), Bin{});
-            for (uint32_t i = task.begin; i < task.end; ++i) {
-                Bin& b = bin[binOf(bvh.order[i])];
-                b.box = merged(b.box, boxes[bvh.order[i]]);
-                ++b.count;
-            }
+            const Bin* axis_bins = bin.data() + axis * bins;
             Aabb acc;
             uint32_t acc_count = 0;
             for (uint32_t b = bins; b-- > 1;) {
-                acc = merged(acc, bin[b].box);
-                acc_count += bin[b].count;
+                expand(acc, axis_bins[b].box);
+                acc_count += axis_bins[b].count;
                 right_box[b] = acc, right_count[b] = acc_count;
             }
             acc = Aabb{};
             acc_count = 0;
             for (uint32_t b = 1; b < bins; ++b) {  // split between bin b - 1 and bin b
-                acc = merged(acc, bin[b - 1].box);
-                acc_count += bin[b - 1].count;
+                expand(acc, axis_bins[b - 1].box);
+                acc_count += axis_bins[b - 1].count;
                 if (acc_count == 0 || right_count[b] == 0) continue;
                 const double cost = halfArea(acc) * acc_count + halfArea(right_box[b]) * right_count[b];
                 if (cost < best_cost) best_cost = cost, best_axis = axis, best_bin = b;
@@ -110,37 +116,34 @@ Bvh buildBvh(std::span<const Aabb> boxes, const BvhOptions& options) {
             makeLeaf();  // coincident centroids, or splitting does not pay
             continue;
         }
-        const double scale = bins / extent[best_axis];
-        const auto mid_it = std::partition(bvh.order.begin() + task.begin, bvh.order.begin() + task.end, [&](uint32_t p) {
-            const auto b = std::min(static_cast<uint32_t>((centroid[p][best_axis] - cbox.lo[best_axis]) * scale), bins - 1);
-            return b < best_bin;
-        });
-        const auto mid = static_cast<uint32_t>(mid_it - bvh.order.begin());
+        // Partition in place (order, boxes and centroids together), growing the
+        // children's boxes on the way.
+        Task left{0, task.begin, 0, {}, {}}, right{0, 0, task.end, {}, {}};
+        uint32_t lo = task.begin, hi = task.end;
+        while (lo < hi) {
+            if (binOf(centroid[lo][best_axis], best_axis) < best_bin) {
+                expand(left.box, box_of[lo]), left.cbox.grow(centroid[lo]);
+                ++lo;
+            } else {
+                --hi;
+                std::swap(bvh.order[lo], bvh.order[hi]);
+                std::swap(box_of[lo], box_of[hi]);
+                std::swap(centroid[lo], centroid[hi]);
+                expand(right.box, box_of[hi]), right.cbox.grow(centroid[hi]);
+            }
+        }
+        left.end = right.begin = lo;
         // The two children sit next to each other: start and start + 1.
         const auto first = static_cast<uint32_t>(bvh.nodes.size());
         bvh.nodes.emplace_back();
         bvh.nodes.emplace_back();
         bvh.nodes[task.node].start = first;
         bvh.nodes[task.node].count = 0;
-        stack.push_back({first + 1, mid, task.end});
-        stack.push_back({first, task.begin, mid});
+        left.node = first, right.node = first + 1;
+        stack.push_back(right);
+        stack.push_back(left);
     }
     return bvh;
-}
-
-bool rayBox(const Aabb& box, Vec3 origin, Vec3 inverse, double& t0, double& t1) {
-    constexpr double kGamma3 = 3 * 0x1p-53 / (1 - 3 * 0x1p-53);
-    for (int k = 0; k < 3; ++k) {
-        double near = (box.lo[k] - origin[k]) * inverse[k];
-        double far = (box.hi[k] - origin[k]) * inverse[k];
-        if (near > far) std::swap(near, far);
-        far *= 1 + 2 * kGamma3;
-        // NaN (0 · inf, a ray in the slab's plane) leaves the interval as it is.
-        if (near > t0) t0 = near;
-        if (far < t1) t1 = far;
-        if (!(t0 <= t1)) return false;
-    }
-    return true;
 }
 
 }  // namespace solidkit

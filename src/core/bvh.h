@@ -3,7 +3,9 @@
 // walk instead of testing every triangle.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
+#include <limits>
 #include <span>
 #include <vector>
 
@@ -11,11 +13,22 @@
 
 namespace solidkit {
 
+// 32 bytes: the box is kept in float, rounded outward, so a node still
+// contains everything under it; two nodes share a cache line.
 struct BvhNode {
-    Aabb box;
+    float lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
     uint32_t start = 0;  // leaf: first index into Bvh::order; inner: index of the first child (the second is start + 1)
     uint32_t count = 0;  // leaf: how many primitives (> 0); inner: 0
     bool leaf() const { return count > 0; }
+    Aabb box() const { return {{lo[0], lo[1], lo[2]}, {hi[0], hi[1], hi[2]}}; }
+    void setBox(const Aabb& b) {
+        for (int k = 0; k < 3; ++k) {
+            lo[k] = static_cast<float>(b.lo[k]);
+            if (lo[k] > b.lo[k]) lo[k] = std::nextafter(lo[k], -std::numeric_limits<float>::infinity());
+            hi[k] = static_cast<float>(b.hi[k]);
+            if (hi[k] < b.hi[k]) hi[k] = std::nextafter(hi[k], std::numeric_limits<float>::infinity());
+        }
+    }
 };
 
 struct BvhOptions {
@@ -37,10 +50,29 @@ struct Bvh {
 // it holds at most max_leaf. Deterministic: the same boxes give the same tree.
 Bvh buildBvh(std::span<const Aabb> boxes, const BvhOptions& options = {});
 
-// The ray's entry and exit parameters for a box, [t0, t1] clipped to the given
-// interval: false when it misses. `inverse` is 1 / direction per axis (±inf
+// The ray's entry and exit parameters for a node's box, [t0, t1] clipped to the
+// given interval: false when it misses. `inverse` is 1 / direction per axis (±inf
 // for a zero component). The exit is widened by 1 + 2γ₃ (Ize 2013, "Robust BVH
 // ray traversal") so that rounding never culls a box the ray touches.
-bool rayBox(const Aabb& box, Vec3 origin, Vec3 inverse, double& t0, double& t1);
+inline bool rayBox(const BvhNode& box, Vec3 origin, Vec3 inverse, double& t0, double& t1) {
+    constexpr double kWiden = 1 + 2 * (3 * 0x1p-53 / (1 - 3 * 0x1p-53));  // 1 + 2γ₃
+    // For each axis the slab's near side is lo when the direction is positive.
+    // NaN (0 · inf: the origin in a slab's plane, parallel to it) compares false
+    // and leaves the interval as it is.
+    const bool nx = inverse.x < 0, ny = inverse.y < 0, nz = inverse.z < 0;
+    const double ex = (double(nx ? box.hi[0] : box.lo[0]) - origin.x) * inverse.x;
+    const double ey = (double(ny ? box.hi[1] : box.lo[1]) - origin.y) * inverse.y;
+    const double ez = (double(nz ? box.hi[2] : box.lo[2]) - origin.z) * inverse.z;
+    const double fx = (double(nx ? box.lo[0] : box.hi[0]) - origin.x) * inverse.x * kWiden;
+    const double fy = (double(ny ? box.lo[1] : box.hi[1]) - origin.y) * inverse.y * kWiden;
+    const double fz = (double(nz ? box.lo[2] : box.hi[2]) - origin.z) * inverse.z * kWiden;
+    if (ex > t0) t0 = ex;
+    if (ey > t0) t0 = ey;
+    if (ez > t0) t0 = ez;
+    if (fx < t1) t1 = fx;
+    if (fy < t1) t1 = fy;
+    if (fz < t1) t1 = fz;
+    return t0 <= t1;
+}
 
 }  // namespace solidkit

@@ -140,7 +140,7 @@ void RayTracer::traverse(const Ray& ray, double& t_max, Visit&& visit) const {
     if (bvh_.nodes.empty()) return;
     const Vec3 inv = inverse(ray.direction);
     double t0 = ray.t_min, t1 = t_max;
-    if (!rayBox(bvh_.nodes[0].box, ray.origin, inv, t0, t1)) return;
+    if (!rayBox(bvh_.nodes[0], ray.origin, inv, t0, t1)) return;
     NodeStack stack;
     uint32_t node = 0;
     double entry = t0;
@@ -153,8 +153,8 @@ void RayTracer::traverse(const Ray& ray, double& t_max, Visit&& visit) const {
             } else {
                 const uint32_t l = n.start, r = n.start + 1;
                 double l0 = ray.t_min, l1 = t_max, r0 = ray.t_min, r1 = t_max;
-                const bool hl = rayBox(bvh_.nodes[l].box, ray.origin, inv, l0, l1);
-                const bool hr = rayBox(bvh_.nodes[r].box, ray.origin, inv, r0, r1);
+                const bool hl = rayBox(bvh_.nodes[l], ray.origin, inv, l0, l1);
+                const bool hr = rayBox(bvh_.nodes[r], ray.origin, inv, r0, r1);
                 if (hl && hr) {
                     if (l0 <= r0) {
                         stack.push(r, r0);

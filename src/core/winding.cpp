@@ -158,7 +158,7 @@ double WindingNumber::distance(Vec3 q, double limit) const {
     if (bvh_.nodes.empty()) return kInf;
     double best = limit == kInf ? kInf : limit * limit * (1 + 1e-12) + 1e-300;
     bool found = false;
-    std::vector<std::pair<double, uint32_t>> stack{{boxSquaredDistance(bvh_.nodes[0].box, q), 0}};
+    std::vector<std::pair<double, uint32_t>> stack{{boxSquaredDistance(bvh_.nodes[0].box(), q), 0}};
     while (!stack.empty()) {
         const auto [bd, i] = stack.back();
         stack.pop_back();
@@ -171,7 +171,7 @@ double WindingNumber::distance(Vec3 q, double limit) const {
             }
             continue;
         }
-        const double dl = boxSquaredDistance(bvh_.nodes[n.start].box, q), dr = boxSquaredDistance(bvh_.nodes[n.start + 1].box, q);
+        const double dl = boxSquaredDistance(bvh_.nodes[n.start].box(), q), dr = boxSquaredDistance(bvh_.nodes[n.start + 1].box(), q);
         // The nearer child is popped first.
         if (dl <= dr) {
             stack.push_back({dr, n.start + 1});

@@ -40,10 +40,10 @@ TEST(Bvh, EveryPrimitiveOnceAndEveryBoxContained) {
         for (const BvhNode& n : bvh.nodes) {
             if (n.leaf()) {
                 in_leaves += n.count;
-                for (uint32_t i = n.start; i < n.start + n.count; ++i) EXPECT_TRUE(inside(n.box, boxes[bvh.order[i]]));
+                for (uint32_t i = n.start; i < n.start + n.count; ++i) EXPECT_TRUE(inside(n.box(), boxes[bvh.order[i]]));
             } else {
                 ASSERT_LT(n.start + 1, bvh.nodes.size());
-                EXPECT_TRUE(inside(n.box, bvh.nodes[n.start].box) && inside(n.box, bvh.nodes[n.start + 1].box));
+                EXPECT_TRUE(inside(n.box(), bvh.nodes[n.start].box()) && inside(n.box(), bvh.nodes[n.start + 1].box()));
             }
         }
         EXPECT_EQ(in_leaves, boxes.size()) << trial;
