@@ -52,10 +52,20 @@ add_library(solidkit_core STATIC
   src/core/bvh.cpp
   src/core/raycast.cpp
   src/core/winding.cpp
+  src/core/parallel.cpp
   src/core/symmetric_eigen.cpp
 )
 target_include_directories(solidkit_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(solidkit_core PRIVATE solidkit_flags)
+# Threads: OpenMP (GCC's libgomp; clang needs libomp-dev, which scripts/setup
+# installs), used only inside src/core/parallel.cpp. Without it the same code runs
+# on one thread.
+find_package(OpenMP)
+if(OpenMP_CXX_FOUND)
+  target_link_libraries(solidkit_core PUBLIC OpenMP::OpenMP_CXX)
+else()
+  message(WARNING "OpenMP not found: solidkit will run its parallel loops on one thread")
+endif()
 
 # ---- src/io: the only code that sees OpenMesh or tinygltf --------------------
 add_library(solidkit_io STATIC
@@ -66,6 +76,7 @@ add_library(solidkit_io STATIC
   src/io/ply_reader.cpp
   src/io/stl_reader.cpp
   src/io/xyz_reader.cpp
+  src/io/records.cpp
   src/io/openmesh_io.cpp
   src/io/writers.cpp
   src/io/gltf_io.cpp
@@ -96,6 +107,9 @@ add_executable(solidkit
   cli/cmd_convert.cpp
   cli/cmd_massprops.cpp
   cli/cmd_hull.cpp
+  cli/cmd_raycast.cpp
+  cli/cmd_inside.cpp
+  cli/query_output.cpp
 )
 target_link_libraries(solidkit PRIVATE solidkit_io solidkit_core solidkit_flags CLI11::CLI11)
 if(SOLIDKIT_TETGEN)

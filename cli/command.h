@@ -67,5 +67,7 @@ void registerInfo(CLI::App& app, Action& action);
 void registerConvert(CLI::App& app, Action& action);
 void registerMassprops(CLI::App& app, Action& action);
 void registerHull(CLI::App& app, Action& action);
+void registerRaycast(CLI::App& app, Action& action);
+void registerInside(CLI::App& app, Action& action);
 
 }  // namespace solidkit::cli

@@ -30,6 +30,8 @@ int main(int argc, char** argv) {
     registerConvert(app, action);
     registerMassprops(app, action);
     registerHull(app, action);
+    registerRaycast(app, action);
+    registerInside(app, action);
 
     try {
         app.parse(argc, argv);

@@ -135,7 +135,9 @@ double WindingNumber::at(Vec3 q) const {
         const Dipole& d = dipole_[i];
         const Vec3 r = d.centre - q;
         const double dist = length(r);
-        if (dist > beta_ * d.radius && dist > 0) {
+        // Leaves (at most a few triangles) are always summed exactly: as cheap as
+        // their expansion, and exact.
+        if (!n.leaf() && dist > beta_ * d.radius) {
             // The patch's solid angle ∫ (y - q)·n / |y - q|³ dA, expanded about the
             // centre: f(r)·N + J(r) : M, f(r) = r / |r|³, J = I / |r|³ - 3 r rᵀ / |r|⁵.
             const double inv3 = 1 / (dist * dist * dist), inv5 = inv3 / (dist * dist);

@@ -19,7 +19,8 @@ struct WindingOptions {
     // area-weighted normal at its area-weighted centre, and the first moment of
     // the normals about it) when the point is farther than beta × the node's
     // radius from that centre; larger is more accurate and slower, infinity is
-    // exact (every triangle's solid angle). Barill et al. use 2.
+    // exact (every triangle's solid angle). Barill et al. use 2. Leaves are
+    // always summed exactly.
     double beta = 2.0;
 };
 

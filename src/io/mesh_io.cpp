@@ -1,4 +1,5 @@
-// Mesh file dispatch: format detection, whole-file reads (files and stdin),
+// Mesh file dispatch: format detection, whole-file reads (files and stdin; the
+// record readers of records.cpp share them),
 // and atomic writes (temporary file in the target folder, then rename).
 #include "io/mesh_io.h"
 
@@ -42,12 +43,15 @@ std::string readStream(std::istream& in) {
     return bytes;
 }
 
-std::string readWholeFile(const std::string& path) {
+}  // namespace
+
+std::string detail::readInput(const std::string& path) {
+    if (path == "-") return readStream(std::cin);
     std::error_code ec;
     const std::filesystem::file_status st = std::filesystem::status(path, ec);
     if (ec || !std::filesystem::exists(st))
         detail::fail(path, "no such file", "check the path");
-    if (std::filesystem::is_directory(st)) detail::fail(path, "is a directory, not a mesh file", "name a file inside it");
+    if (std::filesystem::is_directory(st)) detail::fail(path, "is a directory, not a file", "name a file inside it");
     std::ifstream in(path, std::ios::binary);
     if (!in) detail::fail(path, std::string("cannot be opened (") + std::strerror(errno) + ")", "check its permissions");
     // One read into a buffer of the file's size; streams (pipes, /dev/stdin) grow instead.
@@ -58,6 +62,8 @@ std::string readWholeFile(const std::string& path) {
     if (in.bad() || static_cast<uintmax_t>(in.gcount()) != size) detail::fail(path, "read error", "check the file system");
     return bytes;
 }
+
+namespace {
 
 Format outputFormat(const std::string& path, const WriteOptions& options) {
     std::optional<Format> format = options.format;
@@ -110,7 +116,7 @@ ReadResult readMesh(const std::string& path, const ReadOptions& options) {
     if (path == "-") {
         if (!options.format)
             throw Error(Errc::Usage, "-: reading stdin needs --format (one of " + knownFormats() + ")");
-        const std::string bytes = readStream(std::cin);
+        const std::string bytes = detail::readInput("-");
         return readMeshFromMemory(bytes, *options.format, "<stdin>", std::filesystem::current_path());
     }
     std::optional<Format> format = options.format ? options.format : formatFromPath(path);
@@ -121,7 +127,7 @@ ReadResult readMesh(const std::string& path, const ReadOptions& options) {
                                  : "has an unknown extension '" + ext + "'",
                      "pass --format (one of " + knownFormats() + ")");
     }
-    const std::string bytes = readWholeFile(path);
+    const std::string bytes = detail::readInput(path);
     const std::filesystem::path dir = std::filesystem::path(path).parent_path();
     return readMeshFromMemory(bytes, *format, path, dir.empty() ? std::filesystem::path(".") : dir);
 }

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "io/mesh_io.h"
 
@@ -16,6 +17,9 @@ ReadResult readOff(std::string_view bytes, const std::string& name);
 ReadResult readPly(std::string_view bytes, const std::string& name);
 ReadResult readStl(std::string_view bytes, const std::string& name);
 ReadResult readXyz(std::string_view bytes, const std::string& name);
+// The points of an XYZ text (readXyz's lines and errors), none for a text with no
+// point lines; also the text format of parsePoints (records.h).
+std::vector<Vec3> scanXyzPoints(std::string_view bytes, const std::string& name);
 ReadResult readGltf(std::string_view bytes, Format format, const std::string& name,
                     const std::filesystem::path& base_dir);
 
@@ -31,6 +35,10 @@ std::string writeGltf(const Mesh& mesh, Format format, WriteReport& report);
 
 // True when some coordinate of `mesh` changes in a float32 round trip.
 bool roundsInFloat32(const Mesh& mesh);
+
+// The whole of `path` ("-" is stdin) in memory; Error{InvalidInput} naming the
+// path when it is missing, a directory or unreadable.
+std::string readInput(const std::string& path);
 
 // Throws Error{InvalidInput} "<name>: <fact>; <fix>" — the message form of DESIGN.md §4.
 [[noreturn]] void fail(const std::string& name, const std::string& fact, const std::string& fix);

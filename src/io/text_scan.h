@@ -10,6 +10,8 @@
 #include <string_view>
 #include <system_error>
 
+#include "io/readers.h"
+
 namespace solidkit::io::detail {
 
 inline bool isBlank(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; }
@@ -98,5 +100,64 @@ inline std::string quoted(std::string_view token) {
         if (static_cast<unsigned char>(c) < 32 || static_cast<unsigned char>(c) > 126) c = '?';
     return "'" + s + (token.size() > kMax ? "...'" : "'");
 }
+
+// True when parseDouble refused `token` only because it is outside the range of
+// a double ("1e999"); parseDouble refuses "abc" too, and only messages tell them apart.
+inline bool outOfRange(std::string_view token) {
+    const char* b = token.data();
+    const char* e = b + token.size();
+    if (b < e && *b == '+') ++b;
+    double ignored = 0;
+    const auto [ptr, ec] = std::from_chars(b, e, ignored);
+    return ec == std::errc::result_out_of_range && ptr == e;
+}
+
+// A token parseDouble refused, for messages: "'abc', not a number" or
+// "'1e999', outside the range of a double".
+inline std::string notANumber(std::string_view token) {
+    return quoted(token) + (outOfRange(token) ? ", outside the range of a double" : ", not a number");
+}
+
+// The records of a text of whitespace-separated numbers, one record a line (XYZ
+// points, rays): blank lines and lines whose first non-blank character is '#'
+// are skipped, CRLF is accepted. Keeps the first Max tokens of a line and counts
+// all of them; errors name the line: "<name>: line N: <fact>; <fix>".
+template <size_t Max>
+class NumberLines {
+public:
+    NumberLines(std::string_view text, const std::string& name) : cursor_(text), name_(name) {}
+
+    // Moves to the next record line; false at the end of the text.
+    bool next() {
+        while (!cursor_.atEnd()) {
+            Tokens tokens(cursor_.next());
+            count_ = 0;
+            for (std::string_view t = tokens.next(); !t.empty(); t = tokens.next()) {
+                if (count_ < Max) token_[count_] = t;
+                ++count_;
+            }
+            if (count_ > 0 && token_[0][0] != '#') return true;
+        }
+        return false;
+    }
+    size_t count() const { return count_; }                      // tokens on the line, all of them
+    std::string_view token(size_t k) const { return token_[k]; }  // k < Max and k < count()
+    // Token k as a double (NaN and infinity included); a token that is not a
+    // number is an error "<what> has 'x', not a number".
+    double number(size_t k, std::string_view what) const {
+        double value = 0;
+        if (!parseDouble(token_[k], value)) fail(std::string(what) + " has " + notANumber(token_[k]), "fix the line");
+        return value;
+    }
+    [[noreturn]] void fail(const std::string& fact, const std::string& fix) const {
+        detail::fail(name_, "line " + std::to_string(cursor_.lineNumber()) + ": " + fact, fix);
+    }
+
+private:
+    LineCursor cursor_;
+    const std::string& name_;
+    std::string_view token_[Max];
+    size_t count_ = 0;
+};
 
 }  // namespace solidkit::io::detail

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <random>
 
@@ -150,6 +151,38 @@ TEST(Raycast, QueriesEqualBruteForce) {
     }
     EXPECT_GT(compared, 9000u);
     EXPECT_GT(hits, 1000u);
+}
+
+// Triangles at exponentially growing distances, binned in two halves of the
+// extent, make a very deep tree (each level peels off the farthest one or two),
+// deeper than the traversal's 64-entry stack: the rest must spill, not be lost.
+TEST(Raycast, DeepTreesSpillTheStack) {
+    std::vector<Vec3> p;
+    std::vector<Triangle> t;
+    for (int i = 0; i < 300; ++i) {
+        const double x = std::ldexp(1.0, i / 2) * (i % 2 ? 1.5 : 1.0);
+        const auto base = static_cast<uint32_t>(p.size());
+        p.push_back({x, -1, -1}), p.push_back({x, 1, -1}), p.push_back({x, 0, 1});
+        t.push_back({base, base + 1, base + 2});
+    }
+    const RayTracer tracer(p, t, BvhOptions{1, 2, 1.0});
+    size_t depth = 0;
+    {
+        std::vector<std::pair<uint32_t, size_t>> stack{{0, 1}};
+        while (!stack.empty()) {
+            const auto [n, d] = stack.back();
+            stack.pop_back();
+            depth = std::max(depth, d);
+            if (!tracer.bvh().nodes[n].leaf()) stack.push_back({tracer.bvh().nodes[n].start, d + 1}), stack.push_back({tracer.bvh().nodes[n].start + 1, d + 1});
+        }
+    }
+    EXPECT_GT(depth, 64u);
+    const Ray along{{0, 0.1, 0}, {1, 0, 0}};
+    EXPECT_EQ(tracer.count(along), 300u);
+    const Ray back{{std::ldexp(1.0, 152), 0.1, 0}, {-1, 0, 0}};  // t differs for the farthest few
+    const auto first = tracer.closest(back);
+    ASSERT_TRUE(first);
+    EXPECT_EQ(first->triangle, 299u);
 }
 
 // The closed meshes of the watertightness tests, in several placements.

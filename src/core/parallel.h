@@ -1,0 +1,20 @@
+// Data parallelism for the core: the one place that knows about threads
+// (OpenMP inside parallel.cpp; DESIGN.md §1 allows the threading library to the
+// core, never in a header).
+#pragma once
+
+#include <cstddef>
+#include <functional>
+
+namespace solidkit {
+
+// Calls body(begin, end) on consecutive chunks of [0, n), at most `chunk` items
+// each, on up to `threads` threads (0: one per core). Every index is in exactly
+// one chunk. Results must go to per-index slots, so that they never depend on
+// the thread count or the schedule; body must not throw.
+void parallelChunks(size_t n, size_t chunk, int threads, const std::function<void(size_t begin, size_t end)>& body);
+
+// The number of threads `threads` stands for (0: one per core; always >= 1).
+int resolveThreads(int threads);
+
+}  // namespace solidkit

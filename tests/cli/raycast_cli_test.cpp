@@ -1,0 +1,152 @@
+// `solidkit raycast` and `solidkit inside` end to end: the per-ray and
+// per-point records, every query mode and output format, identical bytes for any
+// thread count, and bad records refused with the line named.
+#include <cmath>
+#include <cstring>
+#include <random>
+#include <sstream>
+#include <vector>
+
+#include "cli_fixture.h"
+
+namespace {
+
+std::vector<nlohmann::json> lines(const std::string& ndjson) {
+    std::vector<nlohmann::json> out;
+    std::istringstream in(ndjson);
+    for (std::string line; std::getline(in, line);)
+        if (!line.empty()) out.push_back(nlohmann::json::parse(line));
+    return out;
+}
+
+// Against the unit cube of data/cube.obj: one ray in through x = 0, one that
+// misses, one from the centre.
+const char* kRays = "# origin direction\n-1 0.5 0.25 1 0 0\n-1 2 0.5 1 0 0\n0.5 0.5 0.5 0 0 2\n";
+
+TEST_F(Cli, RaycastClosestGivesTheHitRecord) {
+    const Result r = run("raycast " + quote(data("cube.obj")) + " --rays - -q", file("rays.txt", kRays).string());
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_TRUE(r.err.empty()) << r.err;  // -q: no summary
+    const auto j = lines(r.out);
+    ASSERT_EQ(j.size(), 3u);
+    EXPECT_EQ(j[0]["hit"], true);
+    EXPECT_EQ(j[0]["t"], 1.0);
+    EXPECT_EQ(j[0]["point"], (std::vector<double>{0, 0.5, 0.25}));
+    EXPECT_EQ(j[0]["normal"], (std::vector<double>{-1, 0, 0}));
+    EXPECT_EQ(j[0]["front"], true);
+    const double u = j[0]["uv"][0], v = j[0]["uv"][1];
+    EXPECT_TRUE(u >= 0 && v >= 0 && u + v <= 1);
+    EXPECT_EQ(j[1], nlohmann::json({{"hit", false}}));
+    EXPECT_EQ(j[2]["t"], 0.25);  // t in lengths of the direction (2)
+    EXPECT_EQ(j[2]["front"], false);  // from inside: a back face (slide 15)
+}
+
+TEST_F(Cli, RaycastAnyAllCountAndFormats) {
+    const fs::path rays = file("rays.txt", kRays);
+    const std::string base = "raycast " + quote(data("cube.obj")) + " --rays " + quote(rays.string()) + " -q ";
+    const Result any = run(base + "--any");
+    ASSERT_EQ(any.status, 0) << any.err;
+    EXPECT_EQ(any.out, "{\"hit\":true}\n{\"hit\":false}\n{\"hit\":true}\n");
+    const Result count = run(base + "--count --output-format text");
+    EXPECT_EQ(count.out, "2\n0\n1\n");
+    const Result all = run(base + "--all");
+    const auto j = lines(all.out);
+    ASSERT_EQ(j[0]["hits"].size(), 2u);
+    EXPECT_EQ(j[0]["hits"][0]["t"], 1.0);
+    EXPECT_EQ(j[0]["hits"][1]["t"], 2.0);
+    EXPECT_EQ(j[0]["hits"][1]["front"], false);
+    EXPECT_TRUE(j[1]["hits"].empty());
+    const Result text = run(base + "--output-format text");
+    EXPECT_EQ(text.out.substr(0, 2), "1 ");
+    EXPECT_NE(text.out.find("\ninf\n"), std::string::npos) << text.out;
+    const Result f32 = run(base + "--output-format f32");
+    EXPECT_EQ(f32.out.size(), 3u * 16);
+    float t0;
+    std::memcpy(&t0, f32.out.data(), 4);
+    EXPECT_EQ(t0, 1.0f);
+    EXPECT_EQ(run(base + "--all --output-format f32").status, 2);
+    EXPECT_EQ(run(base + "--any --count").status, 2);
+    const Result stats = run(base + "--stats");
+    const auto s = lines(stats.out);
+    ASSERT_EQ(s.size(), 4u);
+    EXPECT_EQ(s[3]["stats"]["rays"], 3);
+    EXPECT_EQ(s[3]["stats"]["hits"], 2);
+}
+
+TEST_F(Cli, RaycastIsTheSameOnAnyThreadCount) {
+    std::mt19937_64 rng(4);
+    std::uniform_real_distribution<double> u(-1, 1);
+    std::ostringstream rays;
+    rays.precision(17);
+    for (int i = 0; i < 20000; ++i) rays << u(rng) * 2 << ' ' << u(rng) * 2 << ' ' << 3 << ' ' << u(rng) * 0.3 << ' ' << u(rng) * 0.3 << " -1\n";
+    const fs::path path = file("rays.txt", rays.str());
+    const std::string base = "raycast " + quote(data("spot.obj")) + " --rays " + quote(path.string()) + " -q ";
+    const Result one = run(base + "--threads 1"), two = run(base + "--threads 2"), three = run(base + "--threads 3");
+    ASSERT_EQ(one.status, 0) << one.err;
+    EXPECT_EQ(one.out, two.out);
+    EXPECT_EQ(one.out, three.out);
+    EXPECT_NE(one.out.find("\"hit\":true"), std::string::npos);
+    const Result c1 = run(base + "--count --threads 1"), c2 = run(base + "--count --threads 2");
+    EXPECT_EQ(c1.out, c2.out);
+}
+
+TEST_F(Cli, RaycastRefusesBadRaysNamingTheLine) {
+    const std::string mesh = quote(data("cube.obj"));
+    const Result zero = run("raycast " + mesh + " --rays " + quote(file("z.txt", "0 0 0 1 0 0\n0 0 0 0 0 0\n").string()));
+    EXPECT_EQ(zero.status, 3);
+    EXPECT_NE(zero.err.find("line 2"), std::string::npos) << zero.err;
+    const Result nan = run("raycast " + mesh + " --rays " + quote(file("n.txt", "nan 0 0 1 0 0\n").string()));
+    EXPECT_EQ(nan.status, 3);
+    EXPECT_NE(nan.err.find("line 1"), std::string::npos) << nan.err;
+    const Result empty = run("raycast " + mesh + " --rays " + quote(file("e.txt", "").string()) + " -q");
+    EXPECT_EQ(empty.status, 0) << empty.err;
+    EXPECT_TRUE(empty.out.empty());
+    EXPECT_EQ(run("raycast - --format obj --rays -").status, 2);
+    const Result missing = run("raycast " + mesh + " --rays " + quote((dir_ / "absent.txt").string()));
+    EXPECT_EQ(missing.status, 3);
+}
+
+const char* kPoints = "0.5 0.5 0.5\n2 0.5 0.5\n1 0.5 0.5\n0.999 0.2 0.3\n";
+
+TEST_F(Cli, InsideByWindingAndByRay) {
+    const fs::path pts = file("p.xyz", kPoints);
+    for (const char* method : {"winding", "ray"}) {
+        const Result r = run("inside " + quote(data("cube.obj")) + " --points " + quote(pts.string()) + " --method " + method);
+        ASSERT_EQ(r.status, 0) << method << ": " << r.err;
+        const auto j = lines(r.out);
+        ASSERT_EQ(j.size(), 4u);
+        EXPECT_EQ(j[0]["inside"], true) << method;
+        EXPECT_NEAR(j[0]["winding"].get<double>(), 1.0, 1e-9) << method;
+        EXPECT_EQ(j[0]["on_surface"], false);
+        EXPECT_EQ(j[1]["inside"], false) << method;
+        EXPECT_NEAR(j[1]["winding"].get<double>(), 0.0, 1e-9) << method;
+        EXPECT_EQ(j[2]["on_surface"], true) << method;  // on the face x = 1
+        EXPECT_EQ(j[3]["inside"], true) << method;
+        EXPECT_EQ(j[3]["on_surface"], false) << method;
+    }
+}
+
+// An open box (the top face removed): --method ray refuses it, the winding number
+// at the centre is 1 - (solid angle of the hole) / 4π = 5/6.
+TEST_F(Cli, InsideOnAnOpenMesh) {
+    const fs::path open = file("open.obj",
+                               "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nv 0 0 1\nv 1 0 1\nv 0 1 1\nv 1 1 1\n"
+                               "f 1 3 4 2\nf 1 2 6 5\nf 3 7 8 4\nf 1 5 7 3\nf 2 4 8 6\n");
+    const fs::path pts = file("c.xyz", "0.5 0.5 0.5\n");
+    const Result w = run("inside " + quote(open.string()) + " --points " + quote(pts.string()));
+    ASSERT_EQ(w.status, 0) << w.err;
+    EXPECT_NEAR(lines(w.out)[0]["winding"].get<double>(), 5.0 / 6.0, 1e-12);
+    const Result ray = run("inside " + quote(open.string()) + " --points " + quote(pts.string()) + " --method ray");
+    EXPECT_EQ(ray.status, 4);
+    EXPECT_NE(ray.err.find("boundary edges"), std::string::npos) << ray.err;
+    const Result text = run("inside " + quote(data("cube.obj")) + " --points - --output-format text", pts.string());
+    std::istringstream fields(text.out);
+    int inside = -1, on_surface = -1;
+    double winding = 0;
+    fields >> inside >> winding >> on_surface;
+    EXPECT_EQ(inside, 1);
+    EXPECT_NEAR(winding, 1.0, 1e-12);
+    EXPECT_EQ(on_surface, 0);
+}
+
+}  // namespace
