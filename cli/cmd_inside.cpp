@@ -27,11 +27,6 @@ struct InsideOptions {
 
 constexpr size_t kChunk = 2048;
 
-// The ray test's direction: fixed (the answer must not depend on anything but
-// the input), and off every axis and diagonal so that axis-aligned meshes are
-// not met edge-on.
-constexpr Vec3 kProbe{0.8017837257372732, 0.5345224838248488, 0.2672612419124244};  // (3, 2, 1) / √14
-
 struct Verdict {
     bool inside;
     double winding;
@@ -75,14 +70,9 @@ int runInside(const InsideOptions& options) {
             Verdict& v = verdicts[i];
             v.on_surface = winding.distance(p, tolerance) <= tolerance;
             if (by_ray) {
-                // Slide 18: inside when the first hit is a back face. The winding
-                // number is the signed count of crossings along the same ray.
-                const Ray ray{p, kProbe};
-                const auto first = tracer->closest(ray);
-                v.inside = first && !first->front;
-                long w = 0;
-                for (const RayHit& h : tracer->all(ray)) w += h.front ? -1 : 1;
-                v.winding = static_cast<double>(w);
+                const RayContainment c = containsByRay(*tracer, p);
+                v.inside = c.inside;
+                v.winding = static_cast<double>(c.winding);
             } else {
                 v.winding = winding.at(p);
                 v.inside = v.winding > 0.5;

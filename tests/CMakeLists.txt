@@ -26,6 +26,7 @@ add_executable(solidkit_io_tests
   io/xyz_test.cpp
   io/polygon_write_test.cpp
   io/records_test.cpp
+  io/raycast_corpus_test.cpp
 )
 target_link_libraries(solidkit_io_tests PRIVATE solidkit_io solidkit_flags GTest::gtest_main nlohmann_json::nlohmann_json)
 target_compile_definitions(solidkit_io_tests PRIVATE SOLIDKIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

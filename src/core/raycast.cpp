@@ -238,4 +238,13 @@ size_t RayTracer::count(const Ray& ray) const {
     return n;
 }
 
+RayContainment containsByRay(const RayTracer& tracer, Vec3 p) {
+    const Ray ray{p, kContainmentProbe};
+    RayContainment r;
+    const std::vector<RayHit> hits = tracer.all(ray);
+    r.inside = !hits.empty() && !hits.front().front;
+    for (const RayHit& h : hits) r.winding += h.front ? -1 : 1;
+    return r;
+}
+
 }  // namespace solidkit

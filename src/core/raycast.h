@@ -24,6 +24,20 @@
 
 namespace solidkit {
 
+class RayTracer;
+
+// Slide 18's containment test for a closed, consistently oriented mesh: a ray
+// from p in the fixed direction kContainmentProbe; p is inside when its first
+// hit is a back face. The signed count of crossings along the same ray (back
+// faces +1, front faces -1) is the winding number of p.
+struct RayContainment {
+    bool inside = false;
+    long winding = 0;
+};
+// (3, 2, 1) / √14: off every axis and diagonal, so axis-aligned meshes are not met edge-on.
+inline constexpr Vec3 kContainmentProbe{0.8017837257372732, 0.5345224838248488, 0.2672612419124244};
+RayContainment containsByRay(const RayTracer& tracer, Vec3 p);
+
 class RayTracer {
 public:
     // Builds the hierarchy over `triangles` (indices into `positions`).

@@ -4,6 +4,8 @@
 // form); and distances to a box.
 #include "core/winding.h"
 
+#include "core/raycast.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -75,6 +77,27 @@ TEST(Winding, ClassifiesPointsInAndAroundAnalyticSolids) {
             EXPECT_NEAR(w, truth > 0 ? 1.0 : 0.0, 1e-9) << s.name << " at " << p.x << ' ' << p.y << ' ' << p.z;
             EXPECT_NEAR(wf, w, 0.05) << s.name;          // the far field's error at beta = 2 (measured: up to 0.042)
             EXPECT_EQ(wf > 0.5, truth > 0) << s.name;    // and the classification it gives
+        }
+        EXPECT_GT(checked, 2500) << s.name;
+    }
+}
+
+// Slide 18's ray test on the same solids: the first hit is a back face exactly
+// for the points inside, and the signed crossing count is 1 inside, 0 outside.
+TEST(Winding, RayContainmentAgreesOnClosedSolids) {
+    std::mt19937_64 rng(9);
+    std::uniform_real_distribution<double> u(-3.2, 3.2);
+    for (const Solid& s : solids()) {
+        const RayTracer tracer(s.mesh.positions, s.mesh.triangles);
+        int checked = 0;
+        for (int i = 0; i < 3000; ++i) {
+            const Vec3 p{u(rng), u(rng), u(rng)};
+            const int truth = s.classify(p);
+            if (truth == 0) continue;
+            ++checked;
+            const RayContainment c = containsByRay(tracer, p);
+            EXPECT_EQ(c.inside, truth > 0) << s.name << " at " << p.x << ' ' << p.y << ' ' << p.z;
+            EXPECT_EQ(c.winding, truth > 0 ? 1 : 0) << s.name;
         }
         EXPECT_GT(checked, 2500) << s.name;
     }
