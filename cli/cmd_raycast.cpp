@@ -22,6 +22,7 @@ struct RaycastOptions {
     std::string output_format = "ndjson";
     bool any = false, all = false, count = false, closest = false;
     int threads = 0;
+    std::string bvh = "sah";
     bool stats = false;
     bool quiet = false;
 };
@@ -119,7 +120,9 @@ int runRaycast(const RaycastOptions& options) {
 
     using Clock = std::chrono::steady_clock;
     const auto t0 = Clock::now();
-    const RayTracer tracer(read.mesh.positions, read.mesh.triangles);
+    BvhOptions bvh_options;
+    bvh_options.spatial_splits = options.bvh == "sbvh";
+    const RayTracer tracer(read.mesh.positions, read.mesh.triangles, bvh_options);
     const auto t1 = Clock::now();
     const size_t chunks = (rays.size() + kChunk - 1) / kChunk;
     std::vector<OutputBuffer> parts(chunks);
@@ -176,6 +179,11 @@ void registerRaycast(CLI::App& app, Action& action) {
         for (CLI::Option* b : {closest, any, all, count})
             if (a != b) a->excludes(b);
     addQueryOutputOptions(*cmd, {"ndjson", "text", "f32"}, options->output, options->output_format, options->threads);
+    cmd->add_option("--bvh", options->bvh,
+                    "sah (default: binned surface area heuristic) or sbvh (spatial splits: slower to build, "
+                    "fewer tests on long thin triangles)")
+        ->check(CLI::IsMember({"sah", "sbvh"}))
+        ->capture_default_str();
     cmd->add_flag("--stats", options->stats,
                   "a JSON line of counts and timings instead of the summary on stderr: the last line of the output, "
                   "or stdout with -o FILE");

@@ -1,5 +1,5 @@
 // Binned SAH construction (Wald 2007), iteratively with an explicit stack, and
-// the robust slab test of Ize (2013).
+// its spatial-split variant (Stich et al. 2009).
 #include "core/bvh.h"
 
 #include <algorithm>
@@ -142,6 +142,233 @@ Bvh buildBvh(std::span<const Aabb> boxes, const BvhOptions& options) {
         left.node = first, right.node = first + 1;
         stack.push_back(right);
         stack.push_back(left);
+    }
+    return bvh;
+}
+
+namespace {
+
+struct Ref {
+    Aabb box;  // of the piece of the triangle this reference stands for
+    uint32_t tri;
+};
+
+// A bound of triangle (a, b, c) ∩ `box` for a box that differs from the
+// triangle's own bound on `axis` only: the triangle clipped to the slab
+// box.lo[axis] <= x[axis] <= box.hi[axis] (Sutherland-Hodgman against those two
+// planes), bounded, intersected with `box`, and widened by 1e-12 of the
+// triangle's size so that the pieces of a triangle always cover it despite
+// rounding. Empty when nothing is left.
+Aabb clippedBox(Vec3 a, Vec3 b, Vec3 c, const Aabb& box, int axis) {
+    Vec3 buf[2][5] = {{a, b, c}};
+    int n = 3, cur = 0;
+    for (int side = 0; side < 2 && n > 0; ++side) {
+        const double plane = side == 0 ? box.lo[axis] : box.hi[axis];
+        const Vec3* poly = buf[cur];
+        Vec3* out = buf[1 - cur];
+        int m = 0;
+        for (int i = 0; i < n; ++i) {
+            const Vec3 p = poly[i], q = poly[(i + 1) % n];
+            const bool ip = side == 0 ? p[axis] >= plane : p[axis] <= plane;
+            const bool iq = side == 0 ? q[axis] >= plane : q[axis] <= plane;
+            if (ip) out[m++] = p;
+            if (ip != iq) {
+                Vec3 x = p + (q - p) * ((plane - p[axis]) / (q[axis] - p[axis]));
+                x[axis] = plane;
+                out[m++] = x;
+            }
+        }
+        n = m;
+        cur = 1 - cur;
+    }
+    Aabb out;
+    for (int i = 0; i < n; ++i) out.grow(buf[cur][i]);
+    if (out.empty()) return out;
+    Aabb whole;
+    whole.grow(a), whole.grow(b), whole.grow(c);
+    const Vec3 e = whole.extent();
+    const double pad = 1e-12 * std::max({e.x, e.y, e.z});
+    const Vec3 p3{pad, pad, pad};
+    out.lo = max(out.lo, box.lo) - p3;
+    out.hi = min(out.hi, box.hi) + p3;
+    if (!(out.lo.x <= out.hi.x && out.lo.y <= out.hi.y && out.lo.z <= out.hi.z)) return Aabb{};
+    return out;
+}
+
+Aabb overlap(const Aabb& a, const Aabb& b) {
+    Aabb o;
+    o.lo = max(a.lo, b.lo);
+    o.hi = min(a.hi, b.hi);
+    return o;
+}
+
+struct SpatialTask {
+    uint32_t node;
+    std::vector<Ref> refs;
+};
+
+}  // namespace
+
+Bvh buildSpatialBvh(std::span<const Vec3> positions, std::span<const std::array<uint32_t, 3>> triangles,
+                    const BvhOptions& options) {
+    Bvh bvh;
+    if (triangles.empty()) return bvh;
+    const uint32_t bins = std::max<uint32_t>(2, options.bins);
+    std::vector<Ref> root(triangles.size());
+    Aabb root_box;
+    for (uint32_t t = 0; t < triangles.size(); ++t) {
+        for (uint32_t v : triangles[t]) root[t].box.grow(positions[v]);
+        root[t].tri = t;
+        expand(root_box, root[t].box);
+    }
+    const double min_overlap = options.spatial_alpha * halfArea(root_box);
+    auto budget = static_cast<long long>(options.max_duplication * static_cast<double>(triangles.size()));
+    auto corner = [&](uint32_t t, int k) { return positions[triangles[t][static_cast<size_t>(k)]]; };
+
+    std::vector<Bin> bin(3 * bins);
+    std::vector<Aabb> right_box(bins);
+    std::vector<uint32_t> right_count(bins);
+    std::vector<Aabb> sbox(bins);
+    std::vector<uint32_t> enter(bins), leave(bins);
+    bvh.nodes.emplace_back();
+    std::vector<SpatialTask> stack;
+    stack.push_back({0, std::move(root)});
+    while (!stack.empty()) {
+        SpatialTask task = std::move(stack.back());
+        stack.pop_back();
+        std::vector<Ref>& refs = task.refs;
+        Aabb box, cbox;
+        for (const Ref& r : refs) expand(box, r.box), cbox.grow(centre(r.box));
+        bvh.nodes[task.node].setBox(box);
+        const auto count = static_cast<uint32_t>(refs.size());
+        auto makeLeaf = [&] {
+            bvh.nodes[task.node].start = static_cast<uint32_t>(bvh.order.size());
+            bvh.nodes[task.node].count = count;
+            for (const Ref& r : refs) bvh.order.push_back(r.tri);
+        };
+        if (count == 1) {
+            makeLeaf();
+            continue;
+        }
+        // 1. The best object split (binned centroids), remembering its children's boxes.
+        const Vec3 cext = cbox.extent();
+        double best_cost = kInf;
+        int best_axis = -1;
+        uint32_t best_bin = 0;
+        Aabb best_left, best_right;
+        for (int axis = 0; axis < 3; ++axis) {
+            if (!(cext[axis] > 0)) continue;
+            const double scale = bins / cext[axis];
+            Bin* b = bin.data() + axis * bins;
+            std::fill(b, b + bins, Bin{});
+            for (const Ref& r : refs) {
+                Bin& x = b[std::min(static_cast<uint32_t>((centre(r.box)[axis] - cbox.lo[axis]) * scale), bins - 1)];
+                expand(x.box, r.box);
+                ++x.count;
+            }
+            Aabb acc;
+            uint32_t n = 0;
+            for (uint32_t k = bins; k-- > 1;) expand(acc, b[k].box), n += b[k].count, right_box[k] = acc, right_count[k] = n;
+            acc = Aabb{};
+            n = 0;
+            for (uint32_t k = 1; k < bins; ++k) {
+                expand(acc, b[k - 1].box);
+                n += b[k - 1].count;
+                if (n == 0 || right_count[k] == 0) continue;
+                const double cost = halfArea(acc) * n + halfArea(right_box[k]) * right_count[k];
+                if (cost < best_cost) best_cost = cost, best_axis = axis, best_bin = k, best_left = acc, best_right = right_box[k];
+            }
+        }
+        // 2. The best spatial split, where the object split's children overlap.
+        double spatial_cost = kInf;
+        int spatial_axis = -1;
+        double spatial_plane = 0;
+        const Vec3 ext = box.extent();
+        if (budget > 0 && (best_axis < 0 || halfArea(overlap(best_left, best_right)) > min_overlap)) {
+            // Along the node's longest axis only: a third of the clipping, for
+            // nearly all of the benefit (the longest axis cuts the largest areas).
+            const int longest = ext.x >= ext.y && ext.x >= ext.z ? 0 : (ext.y >= ext.z ? 1 : 2);
+            for (int axis = longest; axis == longest; ++axis) {
+                if (!(ext[axis] > 0)) continue;
+                const double width = ext[axis] / bins;
+                auto binOf = [&](double x) {
+                    return std::min(static_cast<uint32_t>(std::max(0.0, (x - box.lo[axis]) / width)), bins - 1);
+                };
+                std::fill(sbox.begin(), sbox.end(), Aabb{});
+                std::fill(enter.begin(), enter.end(), 0);
+                std::fill(leave.begin(), leave.end(), 0);
+                for (const Ref& r : refs) {
+                    const uint32_t first = binOf(r.box.lo[axis]), last = binOf(r.box.hi[axis]);
+                    ++enter[first], ++leave[last];
+                    for (uint32_t k = first; k <= last; ++k) {
+                        Aabb slab = r.box;
+                        slab.lo[axis] = std::max(r.box.lo[axis], box.lo[axis] + width * k);
+                        slab.hi[axis] = std::min(r.box.hi[axis], k + 1 == bins ? box.hi[axis] : box.lo[axis] + width * (k + 1));
+                        expand(sbox[k], first == last ? r.box : clippedBox(corner(r.tri, 0), corner(r.tri, 1), corner(r.tri, 2), slab, axis));
+                    }
+                }
+                Aabb acc;
+                uint32_t n = 0;
+                for (uint32_t k = bins; k-- > 1;) expand(acc, sbox[k]), n += leave[k], right_box[k] = acc, right_count[k] = n;
+                acc = Aabb{};
+                n = 0;
+                for (uint32_t k = 1; k < bins; ++k) {
+                    expand(acc, sbox[k - 1]);
+                    n += enter[k - 1];
+                    if (n == 0 || right_count[k] == 0) continue;
+                    const double cost = halfArea(acc) * n + halfArea(right_box[k]) * right_count[k];
+                    if (cost < spatial_cost) spatial_cost = cost, spatial_axis = axis, spatial_plane = box.lo[axis] + width * k;
+                }
+            }
+        }
+        const double area = halfArea(box);
+        const double best = std::min(best_cost, spatial_cost);
+        const double split_cost = options.traversal_cost + (area > 0 ? best / area : 0);
+        if ((best_axis < 0 && spatial_axis < 0) || (count <= options.max_leaf && split_cost >= count)) {
+            makeLeaf();
+            continue;
+        }
+        std::vector<Ref> left, right;
+        if (spatial_axis >= 0 && spatial_cost < best_cost) {
+            const int axis = spatial_axis;
+            for (const Ref& r : refs) {
+                if (r.box.hi[axis] <= spatial_plane) {
+                    left.push_back(r);
+                } else if (r.box.lo[axis] >= spatial_plane) {
+                    right.push_back(r);
+                } else {  // straddles: a piece on each side
+                    Aabb l = r.box, h = r.box;
+                    l.hi[axis] = spatial_plane;
+                    h.lo[axis] = spatial_plane;
+                    const Aabb lb = clippedBox(corner(r.tri, 0), corner(r.tri, 1), corner(r.tri, 2), l, axis);
+                    const Aabb hb = clippedBox(corner(r.tri, 0), corner(r.tri, 1), corner(r.tri, 2), h, axis);
+                    if (!lb.empty()) left.push_back({lb, r.tri});
+                    if (!hb.empty()) right.push_back({hb, r.tri});
+                    if (!lb.empty() && !hb.empty()) --budget;
+                }
+            }
+        }
+        if (left.empty() || right.empty()) {  // the object split (also when a spatial one came out one-sided)
+            left.clear(), right.clear();
+            if (best_axis < 0) {
+                makeLeaf();
+                continue;
+            }
+            const double scale = bins / cext[best_axis];
+            for (const Ref& r : refs) {
+                const auto k = std::min(static_cast<uint32_t>((centre(r.box)[best_axis] - cbox.lo[best_axis]) * scale), bins - 1);
+                (k < best_bin ? left : right).push_back(r);
+            }
+        }
+        const auto first = static_cast<uint32_t>(bvh.nodes.size());
+        bvh.nodes.emplace_back();
+        bvh.nodes.emplace_back();
+        bvh.nodes[task.node].start = first;
+        bvh.nodes[task.node].count = 0;
+        refs.clear();
+        refs.shrink_to_fit();
+        stack.push_back({first + 1, std::move(right)});
+        stack.push_back({first, std::move(left)});
     }
     return bvh;
 }

@@ -3,6 +3,7 @@
 // walk instead of testing every triangle.
 #pragma once
 
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -35,6 +36,14 @@ struct BvhOptions {
     uint32_t max_leaf = 4;            // a node with more primitives is always split (when its centroids differ)
     uint32_t bins = 32;               // binned surface area heuristic: candidate planes per axis
     double traversal_cost = 1.0;      // SAH cost of visiting a node, relative to testing one primitive
+    // RayTracer: build with buildSpatialBvh (the SBVH) instead of buildBvh.
+    bool spatial_splits = false;
+    // buildSpatialBvh only: spatial splits are tried where the two children of
+    // the best object split overlap by more than spatial_alpha × the root's
+    // surface area, and stop once the duplicated references reach
+    // max_duplication × the number of triangles.
+    double spatial_alpha = 1e-5;
+    double max_duplication = 1.0;
 };
 
 struct Bvh {
@@ -49,6 +58,16 @@ struct Bvh {
 // a node stays a leaf when that is no cheaper than testing its primitives and
 // it holds at most max_leaf. Deterministic: the same boxes give the same tree.
 Bvh buildBvh(std::span<const Aabb> boxes, const BvhOptions& options = {});
+
+// A BVH over triangles with spatial splits (Stich, Friedrich and Dietrich 2009,
+// "Spatial splits in bounding volume hierarchies", the SBVH): where the best
+// object split leaves children that overlap, split space instead, clipping the
+// triangles that straddle the plane into both children. Long thin triangles no
+// longer inflate every box around them. `order` then names some triangles more
+// than once (once per leaf a piece of them is in); a leaf's box bounds the
+// pieces of its triangles, not necessarily the whole triangles. Deterministic.
+Bvh buildSpatialBvh(std::span<const Vec3> positions, std::span<const std::array<uint32_t, 3>> triangles,
+                    const BvhOptions& options = {});
 
 // The ray's entry and exit parameters for a node's box, [t0, t1] clipped to the
 // given interval: false when it misses. `inverse` is 1 / direction per axis (±inf

@@ -80,10 +80,15 @@ Vec3 inverse(Vec3 d) { return {1.0 / d.x, 1.0 / d.y, 1.0 / d.z}; }
 }  // namespace
 
 RayTracer::RayTracer(std::span<const Vec3> positions, std::span<const Triangle> triangles, const BvhOptions& options) {
-    std::vector<Aabb> boxes(triangles.size());
-    for (size_t t = 0; t < triangles.size(); ++t)
-        for (uint32_t v : triangles[t]) boxes[t].grow(positions[v]);
-    bvh_ = buildBvh(boxes, options);
+    if (options.spatial_splits) {
+        bvh_ = buildSpatialBvh(positions, triangles, options);
+    } else {
+        std::vector<Aabb> boxes(triangles.size());
+        for (size_t t = 0; t < triangles.size(); ++t)
+            for (uint32_t v : triangles[t]) boxes[t].grow(positions[v]);
+        bvh_ = buildBvh(boxes, options);
+    }
+    spatial_ = options.spatial_splits;
     tri_.reserve(triangles.size());
     for (uint32_t t : bvh_.order) {
         const Triangle& tr = triangles[t];
@@ -222,10 +227,15 @@ std::vector<RayHit> RayTracer::all(const Ray& ray) const {
     std::sort(hits.begin(), hits.end(), [](const RayHit& a, const RayHit& b) {
         return a.t != b.t ? a.t < b.t : a.triangle < b.triangle;
     });
+    // With spatial splits a triangle sits in every leaf a piece of it is in: once each.
+    if (spatial_)
+        hits.erase(std::unique(hits.begin(), hits.end(), [](const RayHit& a, const RayHit& b) { return a.triangle == b.triangle; }),
+                   hits.end());
     return hits;
 }
 
 size_t RayTracer::count(const Ray& ray) const {
+    if (spatial_) return all(ray).size();  // pieces of one triangle in several leaves count once
     const Sheared s(ray.direction);
     double t_max = ray.t_max;
     size_t n = 0;

@@ -40,8 +40,9 @@ RayContainment containsByRay(const RayTracer& tracer, Vec3 p);
 
 class RayTracer {
 public:
-    // Builds the hierarchy over `triangles` (indices into `positions`).
-    // Degenerate triangles are kept (they are never hit).
+    // Builds the hierarchy over `triangles` (indices into `positions`): binned
+    // SAH, or the SBVH with options.spatial_splits. Degenerate triangles are
+    // kept (they are never hit).
     RayTracer(std::span<const Vec3> positions, std::span<const Triangle> triangles, const BvhOptions& options = {});
 
     // The nearest hit with t in [t_min, t_max]; on equal t, the lowest triangle index.
@@ -66,6 +67,7 @@ private:
 
     std::vector<Packed> tri_;
     Bvh bvh_;
+    bool spatial_ = false;
 };
 
 }  // namespace solidkit

@@ -88,6 +88,10 @@ TEST_F(Cli, RaycastIsTheSameOnAnyThreadCount) {
     EXPECT_NE(one.out.find("\"hit\":true"), std::string::npos);
     const Result c1 = run(base + "--count --threads 1"), c2 = run(base + "--count --threads 2");
     EXPECT_EQ(c1.out, c2.out);
+    // The spatial-split hierarchy changes the work, never the answers.
+    EXPECT_EQ(run(base + "--bvh sbvh").out, one.out);
+    EXPECT_EQ(run(base + "--bvh sbvh --count").out, c1.out);
+    EXPECT_EQ(run(base + "--bvh sbvh --all").out, run(base + "--all").out);
 }
 
 TEST_F(Cli, RaycastRefusesBadRaysNamingTheLine) {

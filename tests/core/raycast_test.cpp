@@ -52,6 +52,49 @@ TEST(Bvh, EveryPrimitiveOnceAndEveryBoxContained) {
     EXPECT_TRUE(buildBvh({}).nodes.empty());
 }
 
+// SAH cost of a hierarchy relative to its root: Σ inner area × traversal cost +
+// Σ leaf area × primitives, over the root's area.
+double sahCost(const Bvh& bvh) {
+    auto area = [](const Aabb& b) {
+        const Vec3 e = b.extent();
+        return e.x * e.y + e.y * e.z + e.z * e.x;
+    };
+    const double root = area(bvh.nodes[0].box());
+    double cost = 0;
+    for (size_t i = 0; i < bvh.nodes.size(); ++i) {
+        const BvhNode& n = bvh.nodes[i];
+        cost += area(n.box()) * (n.leaf() ? n.count : 1.0);
+    }
+    return cost / root;
+}
+
+// Long thin triangles across a box: their boxes overlap whatever the object
+// split, so splitting space must give a cheaper tree, and every triangle must
+// still be referenced.
+TEST(Bvh, SpatialSplitsCutLongTriangles) {
+    std::mt19937_64 rng(12);
+    std::uniform_real_distribution<double> u(0, 1);
+    std::vector<Vec3> p;
+    std::vector<Triangle> t;
+    for (int i = 0; i < 400; ++i) {
+        const Vec3 a{u(rng), u(rng), u(rng)}, b{1 - a.x, 1 - a.y, u(rng)};
+        const auto base = static_cast<uint32_t>(p.size());
+        p.push_back(a), p.push_back(b), p.push_back(a + Vec3{0.01, 0, 0.01});
+        t.push_back({base, base + 1, base + 2});
+    }
+    std::vector<Aabb> boxes(t.size());
+    for (size_t i = 0; i < t.size(); ++i)
+        for (uint32_t v : t[i]) boxes[i].grow(p[v]);
+    const Bvh plain = buildBvh(boxes);
+    const Bvh spatial = buildSpatialBvh(p, t);
+    EXPECT_LT(sahCost(spatial), 0.95 * sahCost(plain)) << sahCost(spatial) << " vs " << sahCost(plain);  // measured: 214 vs 242
+    std::vector<int> seen(t.size(), 0);
+    for (uint32_t i : spatial.order) ++seen[i];
+    EXPECT_TRUE(std::all_of(seen.begin(), seen.end(), [](int k) { return k >= 1; }));
+    EXPECT_GT(spatial.order.size(), t.size());       // some were split
+    EXPECT_LE(spatial.order.size(), 2 * t.size());   // within max_duplication
+}
+
 TEST(Raycast, OneTriangleBarycentricsNormalAndSide) {
     const std::vector<Vec3> p{{0, 0, 0}, {2, 0, 0}, {0, 2, 0}};
     const std::vector<Triangle> t{{0, 1, 2}};
@@ -116,7 +159,9 @@ TEST(Raycast, QueriesEqualBruteForce) {
     size_t compared = 0, hits = 0;
     for (int trial = 0; trial < 20; ++trial) {
         const Soup soup = randomSoup(rng, 50 + 40 * trial);
-        const RayTracer tracer(soup.p, soup.t);
+        BvhOptions options;
+        options.spatial_splits = trial % 2 == 1;  // every other soup through the SBVH
+        const RayTracer tracer(soup.p, soup.t, options);
         for (int r = 0; r < 500; ++r) {
             Ray ray{{u(rng), u(rng), u(rng)}, normalized(Vec3{u(rng), u(rng), u(rng)})};
             if (r % 3 == 0) ray.t_max = 1.0;
@@ -208,8 +253,11 @@ TEST(Raycast, WatertightAtVerticesAndEdges) {
     std::mt19937_64 rng(5);
     std::uniform_real_distribution<double> u(-1, 1), w(0.05, 0.95);
     size_t rays = 0;
-    for (const Mesh& m : closedMeshes()) {
-        const RayTracer tracer(m.positions, m.triangles);
+    for (const Mesh& m : closedMeshes())
+      for (const bool spatial : {false, true}) {
+        BvhOptions options;
+        options.spatial_splits = spatial;
+        const RayTracer tracer(m.positions, m.triangles, options);
         std::vector<Vec3> targets = m.positions;
         for (const Triangle& t : m.triangles)
             for (int k = 0; k < 3; ++k) targets.push_back((m.positions[t[k]] + m.positions[t[(k + 1) % 3]]) * 0.5);
@@ -238,15 +286,17 @@ TEST(Raycast, WatertightAtVerticesAndEdges) {
                 EXPECT_FALSE(first->front);
                 EXPECT_NEAR(first->t, 1.0, 1e-9);
             }
-    }
-    EXPECT_GT(rays, 10000u);
+      }
+    EXPECT_GT(rays, 20000u);
 }
 
 // Axis-aligned rays exactly along a box's faces' grid lines meet edges and
 // vertices with exactly zero edge functions: still two crossings per ray.
 TEST(Raycast, ExactlyThroughEdgesOfAGrid) {
     const Mesh m = box({0, 0, 0}, {4, 4, 4});
-    const RayTracer tracer(m.positions, m.triangles);
+    BvhOptions spatial;
+    spatial.spatial_splits = true;
+    for (const RayTracer& tracer : {RayTracer(m.positions, m.triangles), RayTracer(m.positions, m.triangles, spatial)})
     for (int i = 0; i <= 8; ++i)
         for (int j = 0; j <= 8; ++j) {
             const double a = i * 0.5, b = j * 0.5;
