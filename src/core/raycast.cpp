@@ -95,6 +95,65 @@ RayTracer::RayTracer(std::span<const Vec3> positions, std::span<const Triangle> 
         tri_.push_back({positions[tr[0]], positions[tr[1]], positions[tr[2]], t});
     }
     // Leaves now index tri_ directly: order[i] is tri_[i].index.
+    collapse();
+}
+
+void RayTracer::collapse() {
+    if (bvh_.nodes.empty()) return;
+    const auto& nodes = bvh_.nodes;
+    auto leafRef = [&](uint32_t b) {
+        leaves_.push_back({nodes[b].start, nodes[b].count});
+        return ~static_cast<int32_t>(leaves_.size() - 1);
+    };
+    struct Task {
+        uint32_t binary, parent;
+        int slot;
+    };
+    std::vector<Task> tasks;
+    // A Node4 for binary inner node b: its two children, then repeatedly the
+    // inner child of largest surface area replaced by its two, up to four.
+    auto makeWide = [&](uint32_t b) {
+        uint32_t kids[4] = {nodes[b].start, nodes[b].start + 1, 0, 0};
+        int n = 2;
+        while (n < 4) {
+            int best = -1;
+            double best_area = -1;
+            for (int k = 0; k < n; ++k) {
+                if (nodes[kids[k]].leaf()) continue;
+                const Vec3 e = nodes[kids[k]].box().extent();
+                const double area = e.x * e.y + e.y * e.z + e.z * e.x;
+                if (area > best_area) best_area = area, best = k;
+            }
+            if (best < 0) break;
+            const uint32_t inner = kids[best];
+            kids[best] = nodes[inner].start;
+            kids[n++] = nodes[inner].start + 1;
+        }
+        const auto id = static_cast<uint32_t>(wide_.size());
+        Node4& w = wide_.emplace_back();
+        for (int k = 0; k < 4; ++k) {
+            for (int a = 0; a < 3; ++a) {
+                w.lo[a][k] = k < n ? nodes[kids[k]].lo[a] : std::numeric_limits<float>::infinity();
+                w.hi[a][k] = k < n ? nodes[kids[k]].hi[a] : -std::numeric_limits<float>::infinity();
+            }
+            w.child[k] = 0;  // unused slots: their empty boxes are never entered
+        }
+        for (int k = 0; k < n; ++k) {
+            if (nodes[kids[k]].leaf()) {
+                wide_[id].child[k] = leafRef(kids[k]);
+            } else {
+                tasks.push_back({kids[k], id, k});
+            }
+        }
+        return static_cast<int32_t>(id);
+    };
+    root_ = nodes[0].leaf() ? leafRef(0) : makeWide(0);
+    while (!tasks.empty()) {
+        const Task t = tasks.back();
+        tasks.pop_back();
+        const int32_t id = makeWide(t.binary);
+        wide_[t.parent].child[t.slot] = id;
+    }
 }
 
 namespace {
@@ -142,42 +201,65 @@ private:
 // into tri_ and returns false to stop.
 template <class Visit>
 void RayTracer::traverse(const Ray& ray, double& t_max, Visit&& visit) const {
-    if (bvh_.nodes.empty()) return;
-    const Vec3 inv = inverse(ray.direction);
-    double t0 = ray.t_min, t1 = t_max;
-    if (!rayBox(bvh_.nodes[0], ray.origin, inv, t0, t1)) return;
+    if (tri_.empty()) return;
+    constexpr double kWiden = 1 + 2 * (3 * 0x1p-53 / (1 - 3 * 0x1p-53));  // 1 + 2γ₃ (Ize 2013)
+    const Vec3 inv = inverse(ray.direction), o = ray.origin;
+    const bool negative[3] = {inv.x < 0, inv.y < 0, inv.z < 0};
     NodeStack stack;
-    uint32_t node = 0;
-    double entry = t0;
+    int32_t node = root_;
+    double entry = ray.t_min;
     for (;;) {
         if (entry <= t_max) {
-            const BvhNode& n = bvh_.nodes[node];
-            if (n.leaf()) {
-                for (uint32_t i = n.start; i < n.start + n.count; ++i)
+            if (node < 0) {
+                const Leaf& leaf = leaves_[static_cast<size_t>(~node)];
+                for (uint32_t i = leaf.start; i < leaf.start + leaf.count; ++i)
                     if (!visit(i)) return;
             } else {
-                const uint32_t l = n.start, r = n.start + 1;
-                double l0 = ray.t_min, l1 = t_max, r0 = ray.t_min, r1 = t_max;
-                const bool hl = rayBox(bvh_.nodes[l], ray.origin, inv, l0, l1);
-                const bool hr = rayBox(bvh_.nodes[r], ray.origin, inv, r0, r1);
-                if (hl && hr) {
-                    if (l0 <= r0) {
-                        stack.push(r, r0);
-                        node = l, entry = l0;
-                    } else {
-                        stack.push(l, l0);
-                        node = r, entry = r0;
-                    }
-                    continue;
+                // The four children's slabs. NaN (0 · inf: the origin in a slab's
+                // plane, the ray parallel to it) compares false and leaves the
+                // interval as it is; each exit is widened by 1 + 2γ₃; empty slots
+                // (lo = +inf, hi = -inf) are never entered.
+                const Node4& w = wide_[static_cast<size_t>(node)];
+                double t0[4], t1[4];
+                const float* nx = negative[0] ? w.hi[0] : w.lo[0];
+                const float* fx = negative[0] ? w.lo[0] : w.hi[0];
+                const float* ny = negative[1] ? w.hi[1] : w.lo[1];
+                const float* fy = negative[1] ? w.lo[1] : w.hi[1];
+                const float* nz = negative[2] ? w.hi[2] : w.lo[2];
+                const float* fz = negative[2] ? w.lo[2] : w.hi[2];
+                for (int k = 0; k < 4; ++k) {
+                    double a = ray.t_min, b = t_max;
+                    const double ex = (double(nx[k]) - o.x) * inv.x, ey = (double(ny[k]) - o.y) * inv.y;
+                    const double ez = (double(nz[k]) - o.z) * inv.z;
+                    const double gx = (double(fx[k]) - o.x) * inv.x * kWiden, gy = (double(fy[k]) - o.y) * inv.y * kWiden;
+                    const double gz = (double(fz[k]) - o.z) * inv.z * kWiden;
+                    a = ex > a ? ex : a;
+                    a = ey > a ? ey : a;
+                    a = ez > a ? ez : a;
+                    b = gx < b ? gx : b;
+                    b = gy < b ? gy : b;
+                    b = gz < b ? gz : b;
+                    t0[k] = a, t1[k] = b;
                 }
-                if (hl || hr) {
-                    node = hl ? l : r;
-                    entry = hl ? l0 : r0;
+                // The children entered, nearest first (insertion sort of up to four).
+                int order[4], hits = 0;
+                for (int k = 0; k < 4; ++k) {
+                    if (!(t0[k] <= t1[k])) continue;
+                    int j = hits++;
+                    while (j > 0 && t0[order[j - 1]] > t0[k]) order[j] = order[j - 1], --j;
+                    order[j] = k;
+                }
+                if (hits > 0) {
+                    for (int j = hits - 1; j > 0; --j) stack.push(static_cast<uint32_t>(w.child[order[j]]), t0[order[j]]);
+                    node = w.child[order[0]];
+                    entry = t0[order[0]];
                     continue;
                 }
             }
         }
-        if (!stack.pop(node, entry)) return;
+        uint32_t next;
+        if (!stack.pop(next, entry)) return;
+        node = static_cast<int32_t>(next);
     }
 }
 

@@ -62,12 +62,26 @@ private:
         Vec3 a, b, c;
         uint32_t index;
     };
+    // The binary BVH collapsed to four children per node (each node absorbs its
+    // largest children's children): half the depth, so half the dependent memory
+    // reads per ray, with the four boxes side by side.
+    struct alignas(64) Node4 {
+        float lo[3][4], hi[3][4];  // per axis, per child: float boxes rounded outward; unused slots empty
+        int32_t child[4];          // >= 0: a Node4; < 0: the leaf ~child (an index into leaves_)
+    };
+    struct Leaf {
+        uint32_t start, count;  // triangles tri_[start, start + count)
+    };
+    void collapse();
     template <class Visit>
     void traverse(const Ray& ray, double& t_max, Visit&& visit) const;
 
     std::vector<Packed> tri_;
     Bvh bvh_;
     bool spatial_ = false;
+    std::vector<Node4> wide_;
+    std::vector<Leaf> leaves_;
+    int32_t root_ = 0;  // as Node4::child; meaningless without triangles
 };
 
 }  // namespace solidkit
