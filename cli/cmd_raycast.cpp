@@ -3,6 +3,8 @@
 #include <chrono>
 #include <cmath>
 #include <memory>
+#include <optional>
+#include <vector>
 
 #include "command.h"
 #include "core/parallel.h"
@@ -44,64 +46,79 @@ void hitText(OutputBuffer& out, const Ray& ray, const RayHit& h) {
     out.number(h.normal.z).text(h.front ? " 1" : " 0");
 }
 
-// One ray's result in the output format; returns whether it hit.
-bool answer(const RayTracer& tracer, const Ray& ray, Query query, io::RecordFormat format, OutputBuffer& out) {
-    const bool ndjson = format == io::RecordFormat::Ndjson, text = format == io::RecordFormat::Text;
-    switch (query) {
-        case Query::Closest: {
-            const auto hit = tracer.closest(ray);
-            if (ndjson) {
-                if (hit) {
-                    out.text("{\"hit\":true,");
-                    hitJson(out, ray, *hit);
-                    out.text("}\n");
+// What the rays found, one slot per ray in input order (only the query's array is used).
+struct Results {
+    std::vector<std::optional<RayHit>> closest;
+    std::vector<uint32_t> n;  // --any: 0 or 1; --count: crossings
+    std::vector<std::vector<RayHit>> all;
+
+    Results(Query query, size_t rays) {
+        if (query == Query::Closest) closest.resize(rays);
+        else if (query == Query::All) all.resize(rays);
+        else n.resize(rays);
+    }
+    // Traces ray i; returns whether it hit.
+    bool trace(const RayTracer& tracer, const Ray& ray, Query query, size_t i) {
+        switch (query) {
+            case Query::Closest: return (closest[i] = tracer.closest(ray)).has_value();
+            case Query::Any: return (n[i] = tracer.any(ray) ? 1 : 0) != 0;
+            case Query::All: return !(all[i] = tracer.all(ray)).empty();
+            case Query::Count: return (n[i] = static_cast<uint32_t>(tracer.count(ray))) != 0;
+        }
+        return false;
+    }
+    // Ray i's record in the output format.
+    void format(const Ray& ray, Query query, size_t i, io::RecordFormat format, OutputBuffer& out) const {
+        const bool ndjson = format == io::RecordFormat::Ndjson, text = format == io::RecordFormat::Text;
+        switch (query) {
+            case Query::Closest: {
+                const std::optional<RayHit>& hit = closest[i];
+                if (ndjson) {
+                    if (hit) {
+                        out.text("{\"hit\":true,");
+                        hitJson(out, ray, *hit);
+                        out.text("}\n");
+                    } else {
+                        out.text("{\"hit\":false}\n");
+                    }
+                } else if (text) {
+                    if (hit) hitText(out, ray, *hit);
+                    else out.text("inf");
+                    out.text("\n");
                 } else {
-                    out.text("{\"hit\":false}\n");
+                    out.raw<float>(hit ? static_cast<float>(hit->t) : INFINITY).raw<uint32_t>(hit ? hit->triangle : UINT32_MAX);
+                    out.raw<float>(hit ? static_cast<float>(hit->u) : 0.0f).raw<float>(hit ? static_cast<float>(hit->v) : 0.0f);
                 }
-            } else if (text) {
-                if (hit) hitText(out, ray, *hit);
-                else out.text("inf");
-                out.text("\n");
-            } else {
-                out.raw<float>(hit ? static_cast<float>(hit->t) : INFINITY).raw<uint32_t>(hit ? hit->triangle : UINT32_MAX);
-                out.raw<float>(hit ? static_cast<float>(hit->u) : 0.0f).raw<float>(hit ? static_cast<float>(hit->v) : 0.0f);
+                return;
             }
-            return hit.has_value();
-        }
-        case Query::Any: {
-            const bool hit = tracer.any(ray);
-            if (ndjson) out.text(hit ? "{\"hit\":true}\n" : "{\"hit\":false}\n");
-            else if (text) out.text(hit ? "1\n" : "0\n");
-            else out.raw<uint32_t>(hit ? 1 : 0);
-            return hit;
-        }
-        case Query::All: {
-            const std::vector<RayHit> hits = tracer.all(ray);
-            if (ndjson) {
-                out.text("{\"hits\":[");
-                for (size_t i = 0; i < hits.size(); ++i) {
-                    out.text(i ? ",{" : "{");
-                    hitJson(out, ray, hits[i]);
-                    out.text("}");
+            case Query::Any:
+                if (ndjson) out.text(n[i] ? "{\"hit\":true}\n" : "{\"hit\":false}\n");
+                else if (text) out.text(n[i] ? "1\n" : "0\n");
+                else out.raw<uint32_t>(n[i]);
+                return;
+            case Query::All:
+                if (ndjson) {
+                    out.text("{\"hits\":[");
+                    for (size_t k = 0; k < all[i].size(); ++k) {
+                        out.text(k ? ",{" : "{");
+                        hitJson(out, ray, all[i][k]);
+                        out.text("}");
+                    }
+                    out.text("]}\n");
+                } else {
+                    out.integer(all[i].size());
+                    for (const RayHit& h : all[i]) out.text(" ").number(h.t).text(" ").integer(h.triangle);
+                    out.text("\n");
                 }
-                out.text("]}\n");
-            } else {
-                out.integer(hits.size());
-                for (const RayHit& h : hits) out.text(" ").number(h.t).text(" ").integer(h.triangle);
-                out.text("\n");
-            }
-            return !hits.empty();
-        }
-        case Query::Count: {
-            const size_t n = tracer.count(ray);
-            if (ndjson) out.text("{\"count\":").integer(n).text("}\n");
-            else if (text) out.integer(n).text("\n");
-            else out.raw<uint32_t>(static_cast<uint32_t>(n));
-            return n > 0;
+                return;
+            case Query::Count:
+                if (ndjson) out.text("{\"count\":").integer(n[i]).text("}\n");
+                else if (text) out.integer(n[i]).text("\n");
+                else out.raw<uint32_t>(n[i]);
+                return;
         }
     }
-    return false;
-}
+};
 
 int runRaycast(const RaycastOptions& options) {
     const Query query = options.any ? Query::Any : options.all ? Query::All : options.count ? Query::Count : Query::Closest;
@@ -124,14 +141,19 @@ int runRaycast(const RaycastOptions& options) {
     bvh_options.spatial_splits = options.bvh == "sbvh";
     const RayTracer tracer(read.mesh.positions, read.mesh.triangles, bvh_options);
     const auto t1 = Clock::now();
+    // Trace, then write the records (both in parallel chunks, each chunk's
+    // records in its own buffer, joined in order).
     const size_t chunks = (rays.size() + kChunk - 1) / kChunk;
-    std::vector<OutputBuffer> parts(chunks);
+    Results results(query, rays.size());
     std::vector<size_t> hits(chunks, 0);
     parallelChunks(rays.size(), kChunk, options.threads, [&](size_t begin, size_t end) {
-        const size_t c = begin / kChunk;
-        for (size_t i = begin; i < end; ++i) hits[c] += answer(tracer, rays[i], query, *out_format, parts[c]);
+        for (size_t i = begin; i < end; ++i) hits[begin / kChunk] += results.trace(tracer, rays[i], query, i);
     });
     const auto t2 = Clock::now();
+    std::vector<OutputBuffer> parts(chunks);
+    parallelChunks(rays.size(), kChunk, options.threads, [&](size_t begin, size_t end) {
+        for (size_t i = begin; i < end; ++i) results.format(rays[i], query, i, *out_format, parts[begin / kChunk]);
+    });
     OutputBuffer all;
     size_t hit_total = 0;
     for (size_t c = 0; c < chunks; ++c) all.append(parts[c]), hit_total += hits[c];
