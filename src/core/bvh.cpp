@@ -2,6 +2,8 @@
 // its spatial-split variant (Stich et al. 2009).
 #include "core/bvh.h"
 
+#include "core/parallel.h"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -38,6 +40,126 @@ struct Task {
 
 }  // namespace
 
+namespace {
+
+using NodeVector = std::vector<BvhNode>;
+
+// Splits nodes of one hierarchy. The primitives' order, boxes and centroids are
+// shared arrays permuted in place; tasks own disjoint ranges of them, so
+// builders may run on different subtrees at once. Each builder has its own bins.
+class BinnedBuilder {
+public:
+    BinnedBuilder(std::vector<uint32_t>& order, std::vector<Aabb>& box_of, std::vector<Vec3>& centroid, const BvhOptions& options)
+        : order_(order), box_of_(box_of), centroid_(centroid), options_(options), bins_(std::max<uint32_t>(2, options.bins)),
+          bin_(3 * bins_), right_box_(bins_), right_count_(bins_) {}
+
+    // Sets task's node (in `nodes`) to a leaf, or splits it: appends its two
+    // children (adjacent) to `nodes` and returns true with their tasks.
+    bool step(const Task& task, NodeVector& nodes, Task& left, Task& right) {
+        const Aabb& box = task.box;
+        const Aabb& cbox = task.cbox;
+        nodes[task.node].setBox(box);
+        const uint32_t count = task.end - task.begin;
+        auto makeLeaf = [&] {
+            nodes[task.node].start = task.begin;
+            nodes[task.node].count = count;
+            return false;
+        };
+        if (count == 1) return makeLeaf();
+        // Bin the centroids on all three axes in one pass, then sweep each axis.
+        const Vec3 extent = cbox.extent();
+        Vec3 scale;
+        for (int axis = 0; axis < 3; ++axis) scale[axis] = extent[axis] > 0 ? bins_ / extent[axis] : 0;
+        auto binOf = [&](double c, int axis) { return std::min(static_cast<uint32_t>((c - cbox.lo[axis]) * scale[axis]), bins_ - 1); };
+        std::fill(bin_.begin(), bin_.end(), Bin{});
+        for (uint32_t i = task.begin; i < task.end; ++i)
+            for (int axis = 0; axis < 3; ++axis) {
+                Bin& b = bin_[axis * bins_ + binOf(centroid_[i][axis], axis)];
+                expand(b.box, box_of_[i]);
+                ++b.count;
+            }
+        double best_cost = kInf;
+        int best_axis = -1;
+        uint32_t best_bin = 0;
+        for (int axis = 0; axis < 3; ++axis) {
+            if (!(extent[axis] > 0)) continue;
+            const Bin* axis_bins = bin_.data() + axis * bins_;
+            Aabb acc;
+            uint32_t acc_count = 0;
+            for (uint32_t b = bins_; b-- > 1;) {
+                expand(acc, axis_bins[b].box);
+                acc_count += axis_bins[b].count;
+                right_box_[b] = acc, right_count_[b] = acc_count;
+            }
+            acc = Aabb{};
+            acc_count = 0;
+            for (uint32_t b = 1; b < bins_; ++b) {  // split between bin b - 1 and bin b
+                expand(acc, axis_bins[b - 1].box);
+                acc_count += axis_bins[b - 1].count;
+                if (acc_count == 0 || right_count_[b] == 0) continue;
+                const double cost = halfArea(acc) * acc_count + halfArea(right_box_[b]) * right_count_[b];
+                if (cost < best_cost) best_cost = cost, best_axis = axis, best_bin = b;
+            }
+        }
+        const double area = halfArea(box);
+        const double split_cost = options_.traversal_cost + (area > 0 ? best_cost / area : 0);
+        if (best_axis < 0 || (count <= options_.max_leaf && split_cost >= count)) return makeLeaf();
+        // Partition in place (order, boxes and centroids together), growing the
+        // children's boxes on the way.
+        left = Task{0, task.begin, 0, {}, {}};
+        right = Task{0, 0, task.end, {}, {}};
+        uint32_t lo = task.begin, hi = task.end;
+        while (lo < hi) {
+            if (binOf(centroid_[lo][best_axis], best_axis) < best_bin) {
+                expand(left.box, box_of_[lo]), left.cbox.grow(centroid_[lo]);
+                ++lo;
+            } else {
+                --hi;
+                std::swap(order_[lo], order_[hi]);
+                std::swap(box_of_[lo], box_of_[hi]);
+                std::swap(centroid_[lo], centroid_[hi]);
+                expand(right.box, box_of_[hi]), right.cbox.grow(centroid_[hi]);
+            }
+        }
+        left.end = right.begin = lo;
+        const auto first = static_cast<uint32_t>(nodes.size());
+        nodes.emplace_back();
+        nodes.emplace_back();
+        nodes[task.node].start = first;
+        nodes[task.node].count = 0;
+        left.node = first, right.node = first + 1;
+        return true;
+    }
+
+    // The whole subtree of `task`, depth first, into `nodes`.
+    void subtree(const Task& task, NodeVector& nodes) {
+        std::vector<Task> stack{task};
+        while (!stack.empty()) {
+            const Task t = stack.back();
+            stack.pop_back();
+            Task l, r;
+            if (step(t, nodes, l, r)) stack.push_back(r), stack.push_back(l);
+        }
+    }
+
+private:
+    std::vector<uint32_t>& order_;
+    std::vector<Aabb>& box_of_;
+    std::vector<Vec3>& centroid_;
+    const BvhOptions& options_;
+    uint32_t bins_;
+    std::vector<Bin> bin_;
+    std::vector<Aabb> right_box_;
+    std::vector<uint32_t> right_count_;
+};
+
+// Subtrees the top of the tree is cut into before they are built in parallel:
+// a constant, so that the tree is the same for any number of threads.
+constexpr size_t kSubtrees = 16;
+constexpr uint32_t kParallelMin = 4096;  // smaller nodes are not worth a task of their own
+
+}  // namespace
+
 Bvh buildBvh(std::span<const Aabb> boxes, const BvhOptions& options) {
     Bvh bvh;
     const auto n = static_cast<uint32_t>(boxes.size());
@@ -48,100 +170,52 @@ Bvh buildBvh(std::span<const Aabb> boxes, const BvhOptions& options) {
     std::vector<Aabb> box_of(boxes.begin(), boxes.end());
     std::vector<Vec3> centroid(n);
     for (uint32_t i = 0; i < n; ++i) bvh.order[i] = i, centroid[i] = centre(boxes[i]);
-    const uint32_t bins = std::max<uint32_t>(2, options.bins);
-    std::vector<Bin> bin(3 * bins);
-    std::vector<Aabb> right_box(bins);
-    std::vector<uint32_t> right_count(bins);
-
     Task root{0, 0, n, {}, {}};
     for (uint32_t i = 0; i < n; ++i) expand(root.box, box_of[i]), root.cbox.grow(centroid[i]);
     bvh.nodes.reserve(2 * n / std::max<uint32_t>(1, options.max_leaf) + 1);
     bvh.nodes.emplace_back();
-    std::vector<Task> stack{root};
-    while (!stack.empty()) {
-        const Task task = stack.back();
-        stack.pop_back();
-        const Aabb& box = task.box;
-        const Aabb& cbox = task.cbox;
-        bvh.nodes[task.node].setBox(box);
-        const uint32_t count = task.end - task.begin;
-        auto makeLeaf = [&] {
-            bvh.nodes[task.node].start = task.begin;
-            bvh.nodes[task.node].count = count;
+
+    // 1. The top, serially: split the largest open node (the first of equals)
+    //    until there are kSubtrees or none is large.
+    BinnedBuilder top(bvh.order, box_of, centroid, options);
+    std::vector<Task> open{root};
+    for (;;) {
+        size_t largest = 0;
+        for (size_t i = 1; i < open.size(); ++i)
+            if (open[i].end - open[i].begin > open[largest].end - open[largest].begin) largest = i;
+        if (open.size() >= kSubtrees || open[largest].end - open[largest].begin < kParallelMin) break;
+        const Task t = open[largest];
+        open.erase(open.begin() + static_cast<std::ptrdiff_t>(largest));
+        Task l, r;
+        if (top.step(t, bvh.nodes, l, r)) {
+            open.insert(open.begin() + static_cast<std::ptrdiff_t>(largest), {l, r});
+        } else if (open.empty()) {
+            return bvh;  // the root is a leaf
+        }
+    }
+    // 2. Each open node's subtree into a node array of its own, in parallel
+    //    (their primitive ranges are disjoint).
+    std::vector<NodeVector> local(open.size());
+    parallelChunks(open.size(), 1, options.threads, [&](size_t begin, size_t end) {
+        BinnedBuilder builder(bvh.order, box_of, centroid, options);
+        for (size_t i = begin; i < end; ++i) {
+            Task t = open[i];
+            t.node = 0;
+            local[i].emplace_back();
+            builder.subtree(t, local[i]);
+        }
+    });
+    // 3. Stitch them in, in the order of `open`: a subtree's root replaces its
+    //    placeholder, the rest is appended with its child indices moved.
+    for (size_t i = 0; i < open.size(); ++i) {
+        const NodeVector& sub = local[i];
+        const auto offset = static_cast<uint32_t>(bvh.nodes.size()) - 1;  // local index k >= 1 lands at offset + k
+        auto moved = [&](BvhNode node) {
+            if (!node.leaf()) node.start += offset;
+            return node;
         };
-        if (count == 1) {
-            makeLeaf();
-            continue;
-        }
-        // Bin the centroids on all three axes in one pass, then sweep each axis.
-        const Vec3 extent = cbox.extent();
-        Vec3 scale;
-        for (int axis = 0; axis < 3; ++axis) scale[axis] = extent[axis] > 0 ? bins / extent[axis] : 0;
-        auto binOf = [&](double c, int axis) {
-            return std::min(static_cast<uint32_t>((c - cbox.lo[axis]) * scale[axis]), bins - 1);
-        };
-        std::fill(bin.begin(), bin.end(), Bin{});
-        for (uint32_t i = task.begin; i < task.end; ++i)
-            for (int axis = 0; axis < 3; ++axis) {
-                Bin& b = bin[axis * bins + binOf(centroid[i][axis], axis)];
-                expand(b.box, box_of[i]);
-                ++b.count;
-            }
-        double best_cost = kInf;
-        int best_axis = -1;
-        uint32_t best_bin = 0;
-        for (int axis = 0; axis < 3; ++axis) {
-            if (!(extent[axis] > 0)) continue;
-            const Bin* axis_bins = bin.data() + axis * bins;
-            Aabb acc;
-            uint32_t acc_count = 0;
-            for (uint32_t b = bins; b-- > 1;) {
-                expand(acc, axis_bins[b].box);
-                acc_count += axis_bins[b].count;
-                right_box[b] = acc, right_count[b] = acc_count;
-            }
-            acc = Aabb{};
-            acc_count = 0;
-            for (uint32_t b = 1; b < bins; ++b) {  // split between bin b - 1 and bin b
-                expand(acc, axis_bins[b - 1].box);
-                acc_count += axis_bins[b - 1].count;
-                if (acc_count == 0 || right_count[b] == 0) continue;
-                const double cost = halfArea(acc) * acc_count + halfArea(right_box[b]) * right_count[b];
-                if (cost < best_cost) best_cost = cost, best_axis = axis, best_bin = b;
-            }
-        }
-        const double area = halfArea(box);
-        const double split_cost = options.traversal_cost + (area > 0 ? best_cost / area : 0);
-        if (best_axis < 0 || (count <= options.max_leaf && split_cost >= count)) {
-            makeLeaf();  // coincident centroids, or splitting does not pay
-            continue;
-        }
-        // Partition in place (order, boxes and centroids together), growing the
-        // children's boxes on the way.
-        Task left{0, task.begin, 0, {}, {}}, right{0, 0, task.end, {}, {}};
-        uint32_t lo = task.begin, hi = task.end;
-        while (lo < hi) {
-            if (binOf(centroid[lo][best_axis], best_axis) < best_bin) {
-                expand(left.box, box_of[lo]), left.cbox.grow(centroid[lo]);
-                ++lo;
-            } else {
-                --hi;
-                std::swap(bvh.order[lo], bvh.order[hi]);
-                std::swap(box_of[lo], box_of[hi]);
-                std::swap(centroid[lo], centroid[hi]);
-                expand(right.box, box_of[hi]), right.cbox.grow(centroid[hi]);
-            }
-        }
-        left.end = right.begin = lo;
-        // The two children sit next to each other: start and start + 1.
-        const auto first = static_cast<uint32_t>(bvh.nodes.size());
-        bvh.nodes.emplace_back();
-        bvh.nodes.emplace_back();
-        bvh.nodes[task.node].start = first;
-        bvh.nodes[task.node].count = 0;
-        left.node = first, right.node = first + 1;
-        stack.push_back(right);
-        stack.push_back(left);
+        bvh.nodes[open[i].node] = moved(sub[0]);
+        for (size_t k = 1; k < sub.size(); ++k) bvh.nodes.push_back(moved(sub[k]));
     }
     return bvh;
 }

@@ -36,6 +36,9 @@ struct BvhOptions {
     uint32_t max_leaf = 4;            // a node with more primitives is always split (when its centroids differ)
     uint32_t bins = 32;               // binned surface area heuristic: candidate planes per axis
     double traversal_cost = 1.0;      // SAH cost of visiting a node, relative to testing one primitive
+    // buildBvh builds the subtrees below its top levels on this many threads
+    // (0: one per core); the tree is the same for any number.
+    int threads = 0;
     // RayTracer: build with buildSpatialBvh (the SBVH) instead of buildBvh.
     bool spatial_splits = false;
     // buildSpatialBvh only: spatial splits are tried where the two children of
@@ -56,7 +59,9 @@ struct Bvh {
 // the bin boundary, on the axis of largest centroid extent or any other, that
 // minimises traversal_cost + (area_left·n_left + area_right·n_right) / area;
 // a node stays a leaf when that is no cheaper than testing its primitives and
-// it holds at most max_leaf. Deterministic: the same boxes give the same tree.
+// it holds at most max_leaf. The top is split serially into up to 16 subtrees,
+// which are built in parallel. Deterministic: the same boxes give the same tree,
+// whatever the number of threads.
 Bvh buildBvh(std::span<const Aabb> boxes, const BvhOptions& options = {});
 
 // A BVH over triangles with spatial splits (Stich, Friedrich and Dietrich 2009,

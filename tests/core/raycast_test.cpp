@@ -52,6 +52,31 @@ TEST(Bvh, EveryPrimitiveOnceAndEveryBoxContained) {
     EXPECT_TRUE(buildBvh({}).nodes.empty());
 }
 
+// Large enough to be cut into subtrees built in parallel: the same tree on one
+// thread and on three.
+TEST(Bvh, SameTreeOnAnyNumberOfThreads) {
+    std::mt19937_64 rng(6);
+    std::uniform_real_distribution<double> u(-1, 1);
+    std::vector<Aabb> boxes(100000);
+    for (Aabb& b : boxes) {
+        const Vec3 c{u(rng), u(rng), u(rng)};
+        b.grow(c - Vec3{0.01, 0.01, 0.01});
+        b.grow(c + Vec3{0.01, 0.02, 0.005});
+    }
+    BvhOptions one, three;
+    one.threads = 1;
+    three.threads = 3;
+    const Bvh a = buildBvh(boxes, one), b = buildBvh(boxes, three);
+    EXPECT_EQ(a.order, b.order);
+    ASSERT_EQ(a.nodes.size(), b.nodes.size());
+    for (size_t i = 0; i < a.nodes.size(); ++i) {
+        EXPECT_EQ(a.nodes[i].start, b.nodes[i].start);
+        EXPECT_EQ(a.nodes[i].count, b.nodes[i].count);
+        EXPECT_EQ(a.nodes[i].box().lo, b.nodes[i].box().lo);
+        EXPECT_EQ(a.nodes[i].box().hi, b.nodes[i].box().hi);
+    }
+}
+
 // SAH cost of a hierarchy relative to its root: Σ inner area × traversal cost +
 // Σ leaf area × primitives, over the root's area.
 double sahCost(const Bvh& bvh) {
