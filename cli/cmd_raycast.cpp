@@ -139,6 +139,7 @@ int runRaycast(const RaycastOptions& options) {
     const auto t0 = Clock::now();
     BvhOptions bvh_options;
     bvh_options.spatial_splits = options.bvh == "sbvh";
+    bvh_options.threads = options.threads;
     const RayTracer tracer(read.mesh.positions, read.mesh.triangles, bvh_options);
     const auto t1 = Clock::now();
     // Trace, then write the records (both in parallel chunks, each chunk's
