@@ -2,6 +2,8 @@
 // and the watertight ray-triangle test in double precision.
 #include "core/raycast.h"
 
+#include "core/small_stack.h"
+
 #include <algorithm>
 #include <cassert>
 #include <cmath>
@@ -158,41 +160,12 @@ void RayTracer::collapse() {
 
 namespace {
 
-// Nodes still to visit, with the parameter where the ray enters them; 64
-// entries on the stack, more (a degenerate, very deep tree) spill to the heap.
-class NodeStack {
-public:
-    void push(uint32_t node, double t) {
-        if (top_ < kLocal) {
-            local_[top_++] = {node, t};
-        } else {
-            spill_.push_back({node, t});
-        }
-    }
-    bool pop(uint32_t& node, double& t) {
-        Entry e;
-        if (!spill_.empty()) {
-            e = spill_.back();
-            spill_.pop_back();
-        } else if (top_ > 0) {
-            e = local_[--top_];
-        } else {
-            return false;
-        }
-        node = e.node, t = e.t;
-        return true;
-    }
-
-private:
-    struct Entry {
-        uint32_t node;
-        double t;
-    };
-    static constexpr int kLocal = 64;
-    Entry local_[kLocal];
-    int top_ = 0;
-    std::vector<Entry> spill_;
+// A node still to visit and the parameter where the ray enters it.
+struct Pending {
+    uint32_t node;
+    double t;
 };
+using NodeStack = SmallStack<Pending, 64>;
 
 }  // namespace
 
@@ -250,16 +223,17 @@ void RayTracer::traverse(const Ray& ray, double& t_max, Visit&& visit) const {
                     order[j] = k;
                 }
                 if (hits > 0) {
-                    for (int j = hits - 1; j > 0; --j) stack.push(static_cast<uint32_t>(w.child[order[j]]), t0[order[j]]);
+                    for (int j = hits - 1; j > 0; --j) stack.push({static_cast<uint32_t>(w.child[order[j]]), t0[order[j]]});
                     node = w.child[order[0]];
                     entry = t0[order[0]];
                     continue;
                 }
             }
         }
-        uint32_t next;
-        if (!stack.pop(next, entry)) return;
-        node = static_cast<int32_t>(next);
+        Pending next;
+        if (!stack.pop(next)) return;
+        node = static_cast<int32_t>(next.node);
+        entry = next.t;
     }
 }
 

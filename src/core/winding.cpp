@@ -3,6 +3,8 @@
 // distance by the same hierarchy (Ericson's closest point on a triangle).
 #include "core/winding.h"
 
+#include "core/small_stack.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -127,10 +129,9 @@ WindingNumber::WindingNumber(std::span<const Vec3> positions, std::span<const Tr
 double WindingNumber::at(Vec3 q) const {
     if (bvh_.nodes.empty()) return 0;
     double sum = 0;  // of solid angles
-    std::vector<uint32_t> stack{0};
-    while (!stack.empty()) {
-        const uint32_t i = stack.back();
-        stack.pop_back();
+    SmallStack<uint32_t, 64> stack;
+    stack.push(0);
+    for (uint32_t i; stack.pop(i);) {
         const BvhNode& n = bvh_.nodes[i];
         const Dipole& d = dipole_[i];
         const Vec3 r = d.centre - q;
@@ -149,8 +150,8 @@ double WindingNumber::at(Vec3 q) const {
         } else if (n.leaf()) {
             for (uint32_t k = n.start; k < n.start + n.count; ++k) sum += solidAngle(tri_[k].a - q, tri_[k].b - q, tri_[k].c - q);
         } else {
-            stack.push_back(n.start + 1);
-            stack.push_back(n.start);
+            stack.push(n.start + 1);
+            stack.push(n.start);
         }
     }
     return sum / (4 * std::numbers::pi);
@@ -160,10 +161,15 @@ double WindingNumber::distance(Vec3 q, double limit) const {
     if (bvh_.nodes.empty()) return kInf;
     double best = limit == kInf ? kInf : limit * limit * (1 + 1e-12) + 1e-300;
     bool found = false;
-    std::vector<std::pair<double, uint32_t>> stack{{boxSquaredDistance(bvh_.nodes[0].box(), q), 0}};
-    while (!stack.empty()) {
-        const auto [bd, i] = stack.back();
-        stack.pop_back();
+    struct Near {  // a node and the squared distance to its box (trivial: the stack's slots stay uninitialised)
+        double d;
+        uint32_t node;
+    };
+    SmallStack<Near, 64> stack;
+    stack.push({boxSquaredDistance(bvh_.nodes[0].box(), q), 0});
+    for (Near top; stack.pop(top);) {
+        const double bd = top.d;
+        const uint32_t i = top.node;
         if (bd > best) continue;
         const BvhNode& n = bvh_.nodes[i];
         if (n.leaf()) {
@@ -176,11 +182,11 @@ double WindingNumber::distance(Vec3 q, double limit) const {
         const double dl = boxSquaredDistance(bvh_.nodes[n.start].box(), q), dr = boxSquaredDistance(bvh_.nodes[n.start + 1].box(), q);
         // The nearer child is popped first.
         if (dl <= dr) {
-            stack.push_back({dr, n.start + 1});
-            stack.push_back({dl, n.start});
+            stack.push({dr, n.start + 1});
+            stack.push({dl, n.start});
         } else {
-            stack.push_back({dl, n.start});
-            stack.push_back({dr, n.start + 1});
+            stack.push({dl, n.start});
+            stack.push({dr, n.start + 1});
         }
     }
     return found ? std::sqrt(best) : (limit == kInf ? kInf : std::nextafter(limit, kInf));
