@@ -6,7 +6,7 @@
 #
 # Inputs: 1e4, 1e5 and 1e6 points in a ball and on a sphere surface (every point
 # extreme), from ../shared/bench/gen.py (made in $PEERS_DATA, default
-# /tmp/peers-data, when missing), and the vertices of every corpus mesh
+# ${TMPDIR:-/tmp}/peers-data, when missing), and the vertices of every corpus mesh
 # (../shared/corpus, converted to OBJ by `solidkit convert`: shortest exact digits,
 # so every peer reads the same doubles). --quick: 1e4 and 1e5 only, no corpus.
 # Per input, waiting for an idle machine first, peer_hull.py runs
@@ -39,7 +39,7 @@ bench_build solidkit-hull-bench-build.log solidkit_hull_bench
 bench="$build/bench/solidkit_hull_bench"
 bench_peers
 
-data="${PEERS_DATA:-/tmp/peers-data}"
+data="${PEERS_DATA:-${TMPDIR:-/tmp}/peers-data}"
 if [ ! -f "$data/sphere_1e6.xyz" ]; then
   say "generating the synthetic inputs in $data (../shared/bench/gen.py)"
   "$py" "$peers/gen.py" "$data" >&2
