@@ -60,24 +60,34 @@ std::vector<Solid> solids() {
     };
 }
 
+// Calls check(p, truth) for 3000 seeded points in [-3.2, 3.2]³ that `s` classifies
+// surely (truth ±1); returns how many.
+template <class Check>
+int forClassifiedPoints(const Solid& s, std::mt19937_64& rng, Check&& check) {
+    std::uniform_real_distribution<double> u(-3.2, 3.2);
+    int checked = 0;
+    for (int i = 0; i < 3000; ++i) {
+        const Vec3 p{u(rng), u(rng), u(rng)};
+        const int truth = s.classify(p);
+        if (truth == 0) continue;
+        ++checked;
+        check(p, truth);
+    }
+    return checked;
+}
+
 // The outward torus mesh above winds (u, v) so that its normals point out.
 TEST(Winding, ClassifiesPointsInAndAroundAnalyticSolids) {
     std::mt19937_64 rng(8);
-    std::uniform_real_distribution<double> u(-3.2, 3.2);
     for (const Solid& s : solids()) {
         const WindingNumber fast(s.mesh.positions, s.mesh.triangles);
         const WindingNumber exact(s.mesh.positions, s.mesh.triangles, {std::numeric_limits<double>::infinity()});
-        int checked = 0;
-        for (int i = 0; i < 3000; ++i) {
-            const Vec3 p{u(rng), u(rng), u(rng)};
-            const int truth = s.classify(p);
-            if (truth == 0) continue;
-            ++checked;
+        const int checked = forClassifiedPoints(s, rng, [&](Vec3 p, int truth) {
             const double w = exact.at(p), wf = fast.at(p);
             EXPECT_NEAR(w, truth > 0 ? 1.0 : 0.0, 1e-9) << s.name << " at " << p.x << ' ' << p.y << ' ' << p.z;
             EXPECT_NEAR(wf, w, 0.05) << s.name;          // the far field's error at beta = 2 (measured: up to 0.042)
             EXPECT_EQ(wf > 0.5, truth > 0) << s.name;    // and the classification it gives
-        }
+        });
         EXPECT_GT(checked, 2500) << s.name;
     }
 }
@@ -86,19 +96,13 @@ TEST(Winding, ClassifiesPointsInAndAroundAnalyticSolids) {
 // for the points inside, and the signed crossing count is 1 inside, 0 outside.
 TEST(Winding, RayContainmentAgreesOnClosedSolids) {
     std::mt19937_64 rng(9);
-    std::uniform_real_distribution<double> u(-3.2, 3.2);
     for (const Solid& s : solids()) {
         const RayTracer tracer(s.mesh.positions, s.mesh.triangles);
-        int checked = 0;
-        for (int i = 0; i < 3000; ++i) {
-            const Vec3 p{u(rng), u(rng), u(rng)};
-            const int truth = s.classify(p);
-            if (truth == 0) continue;
-            ++checked;
+        const int checked = forClassifiedPoints(s, rng, [&](Vec3 p, int truth) {
             const RayContainment c = containsByRay(tracer, p);
             EXPECT_EQ(c.inside, truth > 0) << s.name << " at " << p.x << ' ' << p.y << ' ' << p.z;
             EXPECT_EQ(c.winding, truth > 0 ? 1 : 0) << s.name;
-        }
+        });
         EXPECT_GT(checked, 2500) << s.name;
     }
 }
