@@ -57,15 +57,37 @@ struct Results {
         else if (query == Query::All) all.resize(rays);
         else n.resize(rays);
     }
-    // Traces ray i; returns whether it hit.
-    bool trace(const RayTracer& tracer, const Ray& ray, Query query, size_t i) {
+    // Traces rays [begin, end) in one batch; returns how many hit.
+    size_t trace(const RayTracer& tracer, std::span<const Ray> rays, Query query, size_t begin, size_t end) {
+        const std::span<const Ray> batch = rays.subspan(begin, end - begin);
+        size_t hits = 0;
         switch (query) {
-            case Query::Closest: return (closest[i] = tracer.closest(ray)).has_value();
-            case Query::Any: return (n[i] = tracer.any(ray) ? 1 : 0) != 0;
-            case Query::All: return !(all[i] = tracer.all(ray)).empty();
-            case Query::Count: return (n[i] = static_cast<uint32_t>(tracer.count(ray))) != 0;
+            case Query::Closest: {
+                const std::span<std::optional<RayHit>> out(closest.data() + begin, end - begin);
+                tracer.closest(batch, out);
+                for (const auto& h : out) hits += h.has_value();
+                return hits;
+            }
+            case Query::Any: {
+                std::vector<uint8_t> hit(end - begin);
+                tracer.any(batch, hit);
+                for (size_t i = begin; i < end; ++i) hits += n[i] = hit[i - begin];
+                return hits;
+            }
+            case Query::All: {
+                const std::span<std::vector<RayHit>> out(all.data() + begin, end - begin);
+                tracer.all(batch, out);
+                for (const auto& h : out) hits += !h.empty();
+                return hits;
+            }
+            case Query::Count: {
+                const std::span<uint32_t> out(n.data() + begin, end - begin);
+                tracer.count(batch, out);
+                for (uint32_t c : out) hits += c != 0;
+                return hits;
+            }
         }
-        return false;
+        return 0;
     }
     // Ray i's record in the output format.
     void format(const Ray& ray, Query query, size_t i, io::RecordFormat format, OutputBuffer& out) const {
@@ -148,7 +170,7 @@ int runRaycast(const RaycastOptions& options) {
     Results results(query, rays.size());
     std::vector<size_t> hits(chunks, 0);
     parallelChunks(rays.size(), kChunk, options.threads, [&](size_t begin, size_t end) {
-        for (size_t i = begin; i < end; ++i) hits[begin / kChunk] += results.trace(tracer, rays[i], query, i);
+        hits[begin / kChunk] = results.trace(tracer, rays, query, begin, end);
     });
     const auto t2 = Clock::now();
     std::vector<OutputBuffer> parts(chunks);

@@ -14,6 +14,7 @@
 // both or neither, which keeps inside/outside parity).
 #pragma once
 
+#include <cstdint>
 #include <optional>
 #include <span>
 #include <vector>
@@ -54,34 +55,59 @@ public:
     // How many triangles the ray crosses in [t_min, t_max] (all().size()).
     size_t count(const Ray& ray) const;
 
+    // The same queries for many rays at once, out[i] for rays[i] (out has
+    // rays.size() slots). The answers are the single-ray ones; batches are
+    // faster because several rays walk the tree interleaved, each one's next
+    // node fetched while the others work.
+    void closest(std::span<const Ray> rays, std::span<std::optional<RayHit>> out) const;
+    void any(std::span<const Ray> rays, std::span<uint8_t> out) const;
+    void all(std::span<const Ray> rays, std::span<std::vector<RayHit>> out) const;
+    void count(std::span<const Ray> rays, std::span<uint32_t> out) const;
+
     const Bvh& bvh() const { return bvh_; }
-    size_t triangleCount() const { return tri_.size(); }
+    size_t triangleCount() const { return triangle_count_; }
 
 private:
-    struct Packed {  // a triangle's corners, in BVH order
+    // A triangle's corners in BVH order, and its index in the input. Corners
+    // are kept in float when every one is exactly a float (a float32 file or
+    // a float-exact OBJ): half the memory per ray, and the test, run in double
+    // on the converted corners, is the same to the bit. Otherwise in double.
+    struct FloatCorners {
+        float p[9];
+        uint32_t index;
+    };
+    struct DoubleCorners {
         Vec3 a, b, c;
         uint32_t index;
     };
-    // The binary BVH collapsed to four children per node (each node absorbs its
-    // largest children's children): half the depth, so half the dependent memory
-    // reads per ray, with the four boxes side by side.
-    struct alignas(64) Node4 {
-        float lo[3][4], hi[3][4];  // per axis, per child: float boxes rounded outward; unused slots empty
-        int32_t child[4];          // >= 0: a Node4; < 0: the leaf ~child (an index into leaves_)
+    // The binary BVH collapsed to eight children per node: each node absorbs
+    // its largest children's children, which cuts the nodes a ray visits (and
+    // the dependent memory reads) by more than half. A leaf child is named in
+    // its parent, with its triangle range, so a leaf costs no read of its own.
+    static constexpr int kWide = 8;
+    struct alignas(64) Node {
+        float lo[3][kWide], hi[3][kWide];  // per axis, per child: float boxes rounded outward
+        int32_t child[kWide];              // >= 0: a node; < 0: a leaf, its triangles from ~child on
+        uint16_t count[kWide];             // a leaf's number of triangles
+        uint32_t valid;                    // bit k: slot k is used
     };
-    struct Leaf {
-        uint32_t start, count;  // triangles tri_[start, start + count)
-    };
+    struct Walk;
+    template <int Lanes, class Query>
+    void run(std::span<const Ray> rays, Query& query) const;
+    template <class Query>
+    bool step(Walk& walk, Query& query, int lane) const;
+    void prefetch(const Walk& walk) const;
+    void corners(uint32_t i, Vec3& a, Vec3& b, Vec3& c) const;
+    uint32_t inputIndex(uint32_t i) const { return float_corners_ ? float_tri_[i].index : double_tri_[i].index; }
     void collapse();
-    template <class Visit>
-    void traverse(const Ray& ray, double& t_max, Visit&& visit) const;
 
-    std::vector<Packed> tri_;
+    bool float_corners_ = true;
+    std::vector<FloatCorners> float_tri_;
+    std::vector<DoubleCorners> double_tri_;
+    size_t triangle_count_ = 0;
     Bvh bvh_;
     bool spatial_ = false;
-    std::vector<Node4> wide_;
-    std::vector<Leaf> leaves_;
-    int32_t root_ = 0;  // as Node4::child; meaningless without triangles
+    std::vector<Node> nodes_;  // nodes_[0] is the root
 };
 
 }  // namespace solidkit

@@ -30,6 +30,11 @@ public:
         return true;
     }
 
+    void clear() {
+        top_ = 0;
+        spill_.clear();
+    }
+
 private:
     T local_[N];
     size_t top_ = 0;

@@ -223,6 +223,107 @@ TEST(Raycast, QueriesEqualBruteForce) {
     EXPECT_GT(hits, 1000u);
 }
 
+// The batch queries (rays walked interleaved) against brute force, on soups
+// stored in float (coordinates exactly floats) and in double, with the rays the
+// float box test must widen for: origins that are not floats, directions with
+// exact zeros or components 2^-60 of the largest, direction lengths from 2^-500
+// to 2^500, and intervals that are empty or end before the soup.
+TEST(Raycast, BatchesEqualBruteForce) {
+    std::mt19937_64 rng(23);
+    std::uniform_real_distribution<double> u(-1.5, 1.5);
+    size_t compared = 0, hits = 0;
+    for (int trial = 0; trial < 8; ++trial) {
+        Soup soup = randomSoup(rng, 300);
+        if (trial % 2 == 0)
+            for (Vec3& p : soup.p) p = {static_cast<float>(p.x), static_cast<float>(p.y), static_cast<float>(p.z)};
+        const RayTracer tracer(soup.p, soup.t);
+        std::vector<Ray> rays;
+        for (int r = 0; r < 2000; ++r) {
+            Vec3 d{u(rng), u(rng), u(rng)};
+            const int kind = r % 5;
+            if (kind == 1) d[r % 3] = 0;                                  // exactly parallel to a plane
+            if (kind == 2) d[r % 3] = std::ldexp(d[r % 3], -60);         // almost parallel
+            if (kind == 3) d = d * std::ldexp(1.0, (r % 2 ? 500 : -500));  // t in tiny or huge units
+            Ray ray{{u(rng), u(rng), u(rng)}, d};
+            if (r % 7 == 0) ray.t_max = std::ldexp(1.0, kind == 3 ? (r % 2 ? -500 : 500) : 0);
+            if (r % 11 == 0) ray.t_min = 2 * ray.t_max;  // empty
+            rays.push_back(ray);
+        }
+        std::vector<std::optional<RayHit>> closest(rays.size());
+        std::vector<uint8_t> any(rays.size());
+        std::vector<uint32_t> count(rays.size());
+        std::vector<std::vector<RayHit>> all(rays.size());
+        tracer.closest(rays, closest);
+        tracer.any(rays, any);
+        tracer.count(rays, count);
+        tracer.all(rays, all);
+        for (size_t r = 0; r < rays.size(); ++r) {
+            const Ray& ray = rays[r];
+            std::vector<std::pair<double, uint32_t>> expected;
+            bool ambiguous = false;
+            for (uint32_t t = 0; t < soup.t.size(); ++t) {
+                double th = std::numeric_limits<double>::infinity(), margin = -1;
+                const Triangle& tr = soup.t[t];
+                const bool hit = mollerTrumbore(ray.origin, ray.direction, soup.p[tr[0]], soup.p[tr[1]], soup.p[tr[2]], th, margin);
+                const double tol = 1e-9 * std::max(std::fabs(th), 1e-300);
+                if (std::fabs(margin) < 1e-9 || std::fabs(th - ray.t_min) < tol || std::fabs(th - ray.t_max) < tol) ambiguous = true;
+                if (hit && th >= ray.t_min && th <= ray.t_max) expected.push_back({th, t});
+            }
+            if (ambiguous) continue;
+            ++compared;
+            std::sort(expected.begin(), expected.end());
+            ASSERT_EQ(count[r], expected.size()) << "trial " << trial << " ray " << r;
+            ASSERT_EQ(all[r].size(), expected.size());
+            for (size_t i = 0; i < expected.size(); ++i) EXPECT_EQ(all[r][i].triangle, expected[i].second);
+            EXPECT_EQ(any[r] != 0, !expected.empty());
+            ASSERT_EQ(closest[r].has_value(), !expected.empty());
+            if (closest[r]) {
+                ++hits;
+                EXPECT_EQ(closest[r]->triangle, expected[0].second);
+                EXPECT_EQ(closest[r]->t, all[r][0].t);
+                const auto single = tracer.closest(ray);
+                ASSERT_TRUE(single);
+                EXPECT_EQ(single->t, closest[r]->t);
+            }
+        }
+    }
+    EXPECT_GT(compared, 12000u);
+    EXPECT_GT(hits, 2000u);
+}
+
+// Ray origins that float cannot hold: one beyond its range (every box is
+// entered), and one that rounding to float moves away from a triangle by more
+// than the ray's whole interval.
+TEST(Raycast, OriginsThatFloatCannotHold) {
+    const Mesh m = box({-1, -1, -1}, {1, 1, 1});
+    const RayTracer tracer(m.positions, m.triangles);
+    EXPECT_EQ(tracer.count(Ray{{1e39, 0.25, 0.5}, {-1, 0, 0}}), 2u);
+    EXPECT_EQ(tracer.count(Ray{{-1e39, 0.25, 0.5}, {-1, 0, 0}}), 0u);
+    // A triangle in the plane x = 1000, where floats are 2^-14 apart. The
+    // origin 3.1e-5 in front of it rounds to 1000 + 2^-14: from there the
+    // plane is 6.1e-5 away, beyond t_max = 4e-5. The exact ray hits at 3.1e-5.
+    const std::vector<Vec3> p{{1000, 0, 0}, {1000, 1, 0}, {1000, 0, 1}};
+    const std::vector<Triangle> t{{0, 1, 2}};
+    const RayTracer wall(p, t);
+    Ray close{{1000 + 3.1e-5, 0.25, 0.25}, {-1, 0, 0}};
+    close.t_max = 4e-5;
+    const auto hit = wall.closest(close);
+    ASSERT_TRUE(hit);
+    EXPECT_NEAR(hit->t, 3.1e-5, 1e-12);
+}
+
+// A leaf with more triangles than a node's 16-bit count holds (70,000 copies
+// of one triangle, one centroid: the build cannot split them) is sliced.
+TEST(Raycast, LeavesLongerThanANodeSlotHolds) {
+    std::vector<Vec3> p{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+    std::vector<Triangle> t(70000, Triangle{0, 1, 2});
+    const RayTracer tracer(p, t);
+    EXPECT_EQ(tracer.count(Ray{{0.25, 0.25, 1}, {0, 0, -1}}), 70000u);
+    const auto hit = tracer.closest(Ray{{0.25, 0.25, 1}, {0, 0, -1}});
+    ASSERT_TRUE(hit);
+    EXPECT_EQ(hit->triangle, 0u);  // equal t: the lowest index
+}
+
 // Triangles at exponentially growing distances, binned in two halves of the
 // extent, make a very deep tree (each level peels off the farthest one or two),
 // deeper than the traversal's 64-entry stack: the rest must spill, not be lost.
