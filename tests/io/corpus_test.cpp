@@ -8,6 +8,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "core/solid_check.h"
 #include "core/tolerance.h"
 #include "core/topology.h"
 #include "io_test_util.h"
@@ -59,6 +60,13 @@ TEST_P(Corpus, MatchesReferenceFacts) {
     EXPECT_EQ(topo.edges.consistently_oriented, (*entry)["consistently_oriented"].get<bool>());
     EXPECT_EQ(topo.edges.boundary_edges, (*entry)["boundary_edges"].get<size_t>());
     EXPECT_EQ(topo.edges.nonmanifold_edges, (*entry)["nonmanifold_edges"].get<size_t>());
+
+    // The solid checks count the same edges as trimesh, at the same weld.
+    const SolidCheck solid = checkSolid(mesh, {topo.weld_tolerance, 10});
+    EXPECT_EQ(solid.closed(), (*entry)["closed"].get<bool>());
+    EXPECT_EQ(solid.oriented(), (*entry)["consistently_oriented"].get<bool>());
+    EXPECT_EQ(solid.boundary_edges.count, (*entry)["boundary_edges"].get<size_t>());
+    EXPECT_EQ(solid.nonmanifold_edges.count, (*entry)["nonmanifold_edges"].get<size_t>());
 
     // Surface area is independent of indexing: a cheap check that every
     // coordinate (and glTF node transform) arrived right.

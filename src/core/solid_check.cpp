@@ -1,0 +1,222 @@
+// The solid checks over sorted edge uses: each triangle contributes its three
+// corner pairs (after welding), sorted by undirected edge, so each edge's uses
+// are adjacent and every count is one pass. Fans around a vertex come from a
+// union-find over triangle corners: two corners at a vertex are joined when
+// their triangles share an edge at that vertex.
+#include "core/solid_check.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include "core/mass.h"
+
+namespace solidkit {
+namespace {
+
+class UnionFind {
+public:
+    explicit UnionFind(size_t n) : parent_(n) { std::iota(parent_.begin(), parent_.end(), 0u); }
+    uint32_t find(uint32_t x) {
+        while (parent_[x] != x) x = parent_[x] = parent_[parent_[x]];
+        return x;
+    }
+    void unite(uint32_t a, uint32_t b) {
+        a = find(a);
+        b = find(b);
+        if (a != b) parent_[std::max(a, b)] = std::min(a, b);
+    }
+
+private:
+    std::vector<uint32_t> parent_;
+};
+
+template <class Example>
+void note(Finding<Example>& finding, const Example& example, size_t max_examples) {
+    if (finding.examples.size() < max_examples) finding.examples.push_back(example);
+    ++finding.count;
+}
+
+// One use of an edge by a triangle: the edge's welded ends (lo < hi), whether
+// the triangle runs lo -> hi, and which corners of the triangle are lo and hi.
+struct Use {
+    uint32_t lo, hi;
+    uint32_t triangle;
+    uint8_t lo_corner, hi_corner;
+    bool forward;
+};
+
+}  // namespace
+
+SolidCheck checkSolid(const Mesh& mesh, const SolidCheckOptions& options) {
+    const std::vector<Triangle>& triangles = mesh.triangles;
+    const size_t k_max = options.max_examples;
+    SolidCheck out;
+    out.weld_tolerance = options.weld_tolerance;
+    const Weld weld = weldPositions(mesh.positions, options.weld_tolerance);
+    out.welded_vertices = weld.merged;
+    auto welded = [&](size_t t) {
+        const Triangle& tr = triangles[t];
+        return Triangle{weld.representative[tr[0]], weld.representative[tr[1]], weld.representative[tr[2]]};
+    };
+
+    // Degenerate triangles: two corners welded, or the height over the longest
+    // edge (twice the area over its length) within the tolerance.
+    for (size_t t = 0; t < triangles.size(); ++t) {
+        const Triangle v = welded(t);
+        bool degenerate = v[0] == v[1] || v[1] == v[2] || v[2] == v[0];
+        if (!degenerate) {
+            const Vec3 a = mesh.positions[triangles[t][0]], b = mesh.positions[triangles[t][1]], c = mesh.positions[triangles[t][2]];
+            const double longest = std::max({length(b - a), length(c - b), length(a - c)});
+            degenerate = length(cross(b - a, c - a)) <= options.weld_tolerance * longest;
+        }
+        if (degenerate) note(out.degenerate_triangles, static_cast<uint32_t>(t), k_max);
+    }
+
+    std::vector<Use> uses;
+    uses.reserve(triangles.size() * 3);
+    for (size_t t = 0; t < triangles.size(); ++t) {
+        const Triangle v = welded(t);
+        for (uint8_t k = 0; k < 3; ++k) {
+            const auto n = static_cast<uint8_t>((k + 1) % 3);
+            if (v[k] == v[n]) continue;  // between welded corners: not an edge
+            const bool forward = v[k] < v[n];
+            uses.push_back({std::min(v[k], v[n]), std::max(v[k], v[n]), static_cast<uint32_t>(t), forward ? k : n,
+                            forward ? n : k, forward});
+        }
+    }
+    std::sort(uses.begin(), uses.end(), [](const Use& a, const Use& b) {
+        return a.lo != b.lo ? a.lo < b.lo : a.hi != b.hi ? a.hi < b.hi : a.triangle < b.triangle;
+    });
+
+    const Components components = connectedComponents(triangles, weld);
+    out.components.resize(components.count);
+    std::vector<char> open(components.count, 0), misoriented(components.count, 0);
+    UnionFind corners(triangles.size() * 3);
+    UnionFind boundary(mesh.positions.size());
+    for (size_t i = 0; i < uses.size();) {
+        size_t j = i;
+        size_t forward = 0;
+        for (; j < uses.size() && uses[j].lo == uses[i].lo && uses[j].hi == uses[i].hi; ++j) forward += uses[j].forward;
+        const size_t count = j - i, backward = count - forward;
+        const EdgeRef edge{uses[i].lo, uses[i].hi};
+        const uint32_t component = components.triangle_component[uses[i].triangle];
+        ++out.components[component].edges;
+        if (count == 1) {
+            note(out.boundary_edges, edge, k_max);
+            boundary.unite(edge[0], edge[1]);
+        }
+        if (count >= 3) note(out.nonmanifold_edges, edge, k_max);
+        if (count != 2) open[component] = 1;
+        if (forward > 1 || backward > 1) {
+            note(out.misoriented_edges, edge, k_max);
+            misoriented[component] = 1;
+        }
+        for (size_t u = i + 1; u < j; ++u) {
+            corners.unite(3 * uses[i].triangle + uses[i].lo_corner, 3 * uses[u].triangle + uses[u].lo_corner);
+            corners.unite(3 * uses[i].triangle + uses[i].hi_corner, 3 * uses[u].triangle + uses[u].hi_corner);
+        }
+        i = j;
+    }
+
+    // Holes: connected pieces of the boundary edges.
+    {
+        std::vector<char> on_boundary(mesh.positions.size(), 0);
+        for (size_t i = 0; i < uses.size();) {
+            size_t j = i;
+            while (j < uses.size() && uses[j].lo == uses[i].lo && uses[j].hi == uses[i].hi) ++j;
+            if (j - i == 1) on_boundary[uses[i].lo] = 1;
+            i = j;
+        }
+        std::vector<uint32_t> holes;
+        for (size_t v = 0; v < on_boundary.size(); ++v)
+            if (on_boundary[v]) holes.push_back(boundary.find(static_cast<uint32_t>(v)));
+        std::sort(holes.begin(), holes.end());
+        out.holes = static_cast<size_t>(std::unique(holes.begin(), holes.end()) - holes.begin());
+    }
+
+    // Fans: corners at one welded vertex (a degenerate triangle's corners at
+    // one vertex are one corner), then the distinct fans of each vertex.
+    struct CornerAt {
+        uint32_t vertex, fan;
+    };
+    std::vector<CornerAt> at;
+    at.reserve(triangles.size() * 3);
+    for (size_t t = 0; t < triangles.size(); ++t) {
+        const Triangle v = welded(t);
+        for (int k = 0; k < 3; ++k)
+            for (int m = 0; m < k; ++m)
+                if (v[k] == v[m]) corners.unite(static_cast<uint32_t>(3 * t + k), static_cast<uint32_t>(3 * t + m));
+    }
+    for (size_t t = 0; t < triangles.size(); ++t) {
+        const Triangle v = welded(t);
+        for (int k = 0; k < 3; ++k) at.push_back({v[k], corners.find(static_cast<uint32_t>(3 * t + k))});
+    }
+    std::sort(at.begin(), at.end(), [](const CornerAt& a, const CornerAt& b) {
+        return a.vertex != b.vertex ? a.vertex < b.vertex : a.fan < b.fan;
+    });
+    for (size_t i = 0; i < at.size();) {
+        size_t j = i, fans = 0;
+        for (; j < at.size() && at[j].vertex == at[i].vertex; ++j) fans += j == i || at[j].fan != at[j - 1].fan;
+        if (fans > 1) note(out.nonmanifold_vertices, at[i].vertex, k_max);
+        i = j;
+    }
+
+    // Duplicates: the same three welded vertices, in either winding.
+    {
+        struct Key {
+            Triangle sorted;
+            uint32_t triangle;
+        };
+        std::vector<Key> keys;
+        keys.reserve(triangles.size());
+        for (size_t t = 0; t < triangles.size(); ++t) {
+            Triangle v = welded(t);
+            if (v[0] == v[1] || v[1] == v[2] || v[2] == v[0]) continue;  // degenerate: counted as such
+            std::sort(v.begin(), v.end());
+            keys.push_back({v, static_cast<uint32_t>(t)});
+        }
+        std::sort(keys.begin(), keys.end(), [](const Key& a, const Key& b) {
+            return a.sorted != b.sorted ? a.sorted < b.sorted : a.triangle < b.triangle;
+        });
+        for (size_t i = 0; i < keys.size();) {
+            size_t j = i + 1;
+            for (; j < keys.size() && keys[j].sorted == keys[i].sorted; ++j)
+                note(out.duplicate_triangles, TrianglePair{keys[j].triangle, keys[i].triangle}, k_max);
+            i = j;
+        }
+        std::sort(out.duplicate_triangles.examples.begin(), out.duplicate_triangles.examples.end());
+    }
+
+    // Per component: counts, closedness, orientation, volume, Euler characteristic.
+    std::vector<std::vector<Triangle>> members(components.count);
+    for (size_t t = 0; t < triangles.size(); ++t) members[components.triangle_component[t]].push_back(triangles[t]);
+    {
+        std::vector<std::pair<uint32_t, uint32_t>> vertex_of;  // (component, welded vertex)
+        for (size_t t = 0; t < triangles.size(); ++t)
+            for (uint32_t v : welded(t)) vertex_of.push_back({components.triangle_component[t], v});
+        std::sort(vertex_of.begin(), vertex_of.end());
+        vertex_of.erase(std::unique(vertex_of.begin(), vertex_of.end()), vertex_of.end());
+        for (const auto& [component, v] : vertex_of) ++out.components[component].vertices;
+    }
+    for (size_t c = 0; c < components.count; ++c) {
+        ComponentCheck& k = out.components[c];
+        k.triangles = members[c].size();
+        k.closed = !open[c];
+        k.oriented = !misoriented[c];
+        k.volume = integrateVolume(mesh.positions, members[c]).volume;
+        k.euler = static_cast<long>(k.vertices) - static_cast<long>(k.edges) + static_cast<long>(k.triangles);
+        if (k.closed && k.oriented) {
+            k.genus = (2 - k.euler) / 2;
+            if (k.volume < 0) note(out.inward_components, static_cast<uint32_t>(c), k_max);
+        }
+    }
+
+    // Boundary edges that only the weld closed.
+    const Weld exact = weldPositions(mesh.positions, 0);
+    const size_t exact_boundary = analyzeEdges(triangles, exact).boundary_edges;
+    out.edges_closed_by_weld = exact_boundary > out.boundary_edges.count ? exact_boundary - out.boundary_edges.count : 0;
+    return out;
+}
+
+}  // namespace solidkit

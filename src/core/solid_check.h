@@ -1,0 +1,77 @@
+// Is this mesh a solid? (talk slides 16-18): the combinatorial defects that
+// make volume, containment and ray parity untrustworthy, each counted and
+// located so a person can find the spot.
+//
+// Everything is judged on the welded mesh (topology.h): vertices closer than
+// the weld tolerance are one vertex. Edges and vertices in the results are
+// named by their welded representative (the lowest-indexed input vertex of its
+// cluster), triangles by their input index.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "core/mesh.h"
+#include "core/topology.h"
+
+namespace solidkit {
+
+// A count and the first few instances (in a fixed order: by lowest index).
+template <class Example>
+struct Finding {
+    size_t count = 0;
+    std::vector<Example> examples;
+};
+
+using EdgeRef = std::array<uint32_t, 2>;  // welded vertices, the lower first
+using TrianglePair = std::array<uint32_t, 2>;
+
+// One connected component (triangles joined through shared welded vertices).
+struct ComponentCheck {
+    size_t triangles = 0;
+    size_t vertices = 0;  // distinct welded vertices
+    size_t edges = 0;     // distinct edges
+    bool closed = false;  // every edge used by exactly two of its triangles
+    bool oriented = false;  // every two-triangle edge used once in each direction
+    // Signed volume of the component's triangles (integrateVolume): positive
+    // when a closed, oriented component faces outward.
+    double volume = 0;
+    long euler = 0;  // V - E + F
+    long genus = -1; // (2 - χ) / 2 for closed, oriented components; -1 otherwise
+};
+
+struct SolidCheckOptions {
+    double weld_tolerance = 0;  // mesh units (absoluteTolerance of the relative one)
+    size_t max_examples = 10;   // per finding
+};
+
+struct SolidCheck {
+    double weld_tolerance = 0;
+    size_t welded_vertices = 0;  // input vertices merged onto another by the weld
+
+    Finding<EdgeRef> boundary_edges;        // used by one triangle
+    size_t holes = 0;                       // connected pieces of the boundary edges
+    Finding<EdgeRef> nonmanifold_edges;     // used by three or more triangles
+    Finding<uint32_t> nonmanifold_vertices; // triangles around them form two or more fans (bow-ties)
+    Finding<EdgeRef> misoriented_edges;     // used twice in one direction: neighbours wound against each other
+    Finding<uint32_t> degenerate_triangles; // two corners welded, or all three on a line within the tolerance
+    Finding<TrianglePair> duplicate_triangles;  // (later, earlier) on the same three welded vertices
+    Finding<uint32_t> inward_components;    // closed, oriented components of negative volume (index into components)
+    // Boundary edges the weld closed: edges used once when only exactly equal
+    // positions are joined, and no longer boundary at the weld tolerance.
+    size_t edges_closed_by_weld = 0;
+
+    std::vector<ComponentCheck> components;  // numbered as connectedComponents
+
+    bool closed() const { return !components.empty() && boundary_edges.count == 0 && nonmanifold_edges.count == 0; }
+    bool manifold() const { return nonmanifold_edges.count == 0 && nonmanifold_vertices.count == 0; }
+    bool oriented() const { return misoriented_edges.count == 0; }
+    bool outward() const { return inward_components.count == 0; }
+};
+
+// Runs every check on `mesh`'s triangles.
+SolidCheck checkSolid(const Mesh& mesh, const SolidCheckOptions& options);
+
+}  // namespace solidkit
