@@ -212,6 +212,11 @@ SolidCheck checkSolid(const Mesh& mesh, const SolidCheckOptions& options) {
         }
     }
 
+    if (options.self_intersections) {
+        out.self_intersections = findSelfIntersections(mesh, weld, k_max, options.threads);
+        out.self_intersections_checked = true;
+    }
+
     // Boundary edges that only the weld closed.
     const Weld exact = weldPositions(mesh.positions, 0);
     const size_t exact_boundary = analyzeEdges(triangles, exact).boundary_edges;

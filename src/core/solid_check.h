@@ -45,6 +45,8 @@ struct ComponentCheck {
 struct SolidCheckOptions {
     double weld_tolerance = 0;  // mesh units (absoluteTolerance of the relative one)
     size_t max_examples = 10;   // per finding
+    bool self_intersections = true;  // the pass that costs most; off: not checked
+    int threads = 0;                 // for it: 0 is one per core; the result is the same on any count
 };
 
 struct SolidCheck {
@@ -59,6 +61,10 @@ struct SolidCheck {
     Finding<uint32_t> degenerate_triangles; // two corners welded, or all three on a line within the tolerance
     Finding<TrianglePair> duplicate_triangles;  // (later, earlier) on the same three welded vertices
     Finding<uint32_t> inward_components;    // closed, oriented components of negative volume (index into components)
+    // Pairs of triangles that intersect other than in the corners and edges
+    // they share (trianglesIntersect, intersect.h); (lower, higher) index.
+    Finding<TrianglePair> self_intersections;
+    bool self_intersections_checked = false;
     // Boundary edges the weld closed: edges used once when only exactly equal
     // positions are joined, and no longer boundary at the weld tolerance.
     size_t edges_closed_by_weld = 0;
@@ -69,9 +75,15 @@ struct SolidCheck {
     bool manifold() const { return nonmanifold_edges.count == 0 && nonmanifold_vertices.count == 0; }
     bool oriented() const { return misoriented_edges.count == 0; }
     bool outward() const { return inward_components.count == 0; }
+    // Closed, manifold, oriented, outward and (when checked) free of self-intersections.
+    bool solid() const { return closed() && manifold() && oriented() && outward() && self_intersections.count == 0; }
 };
 
 // Runs every check on `mesh`'s triangles.
 SolidCheck checkSolid(const Mesh& mesh, const SolidCheckOptions& options);
+
+// The self-intersection pass alone, on the triangles welded by `weld`:
+// degenerate triangles (welded corners, or exactly collinear) are skipped.
+Finding<TrianglePair> findSelfIntersections(const Mesh& mesh, const Weld& weld, size_t max_examples, int threads = 0);
 
 }  // namespace solidkit

@@ -67,6 +67,10 @@ TEST_P(Corpus, MatchesReferenceFacts) {
     EXPECT_EQ(solid.oriented(), (*entry)["consistently_oriented"].get<bool>());
     EXPECT_EQ(solid.boundary_edges.count, (*entry)["boundary_edges"].get<size_t>());
     EXPECT_EQ(solid.nonmanifold_edges.count, (*entry)["nonmanifold_edges"].get<size_t>());
+    // Self-intersections against TetGen's -d verdict, where it gave one.
+    if (entry->contains("self_intersecting") && !(*entry)["self_intersecting"].is_null()) {
+        EXPECT_EQ(solid.self_intersections.count > 0, (*entry)["self_intersecting"].get<bool>());
+    }
 
     // Surface area is independent of indexing: a cheap check that every
     // coordinate (and glTF node transform) arrived right.
