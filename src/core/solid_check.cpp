@@ -8,8 +8,11 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <span>
 
+#include "core/bvh.h"
 #include "core/mass.h"
+#include "core/small_stack.h"
 
 namespace solidkit {
 namespace {
@@ -45,6 +48,54 @@ struct Use {
     uint8_t lo_corner, hi_corner;
     bool forward;
 };
+
+// T-junctions among the boundary edges: a BVH over the edges' boxes grown by
+// the tolerance, queried with every boundary vertex.
+Finding<TJunction> findTJunctions(const Mesh& mesh, std::span<const EdgeRef> edges, double tol, size_t max_examples) {
+    Finding<TJunction> out;
+    if (edges.empty()) return out;
+    const Vec3 grow{tol, tol, tol};
+    std::vector<Aabb> boxes(edges.size());
+    std::vector<uint32_t> vertices;
+    for (size_t e = 0; e < edges.size(); ++e) {
+        boxes[e].grow(mesh.positions[edges[e][0]] - grow), boxes[e].grow(mesh.positions[edges[e][0]] + grow);
+        boxes[e].grow(mesh.positions[edges[e][1]] - grow), boxes[e].grow(mesh.positions[edges[e][1]] + grow);
+        vertices.push_back(edges[e][0]), vertices.push_back(edges[e][1]);
+    }
+    std::sort(vertices.begin(), vertices.end());
+    vertices.erase(std::unique(vertices.begin(), vertices.end()), vertices.end());
+    const Bvh bvh = buildBvh(boxes);
+    std::vector<TJunction> found;
+    for (uint32_t v : vertices) {
+        const Vec3 p = mesh.positions[v];
+        SmallStack<uint32_t, 64> stack;
+        stack.push(0);
+        uint32_t n = 0;
+        while (stack.pop(n)) {
+            const BvhNode& node = bvh.nodes[n];
+            if (p.x < node.lo[0] || p.x > node.hi[0] || p.y < node.lo[1] || p.y > node.hi[1] || p.z < node.lo[2] || p.z > node.hi[2])
+                continue;
+            if (!node.leaf()) {
+                stack.push(node.start), stack.push(node.start + 1);
+                continue;
+            }
+            for (uint32_t i = node.start; i < node.start + node.count; ++i) {
+                const EdgeRef& e = edges[bvh.order[i]];
+                if (e[0] == v || e[1] == v) continue;
+                const Vec3 a = mesh.positions[e[0]], b = mesh.positions[e[1]];
+                if (length(p - a) <= tol || length(p - b) <= tol) continue;
+                const Vec3 d = b - a;
+                const double s = dot(p - a, d) / dot(d, d);
+                if (s <= 0 || s >= 1) continue;
+                if (length(p - (a + d * s)) <= tol) found.push_back({v, e[0], e[1]});
+            }
+        }
+    }
+    std::sort(found.begin(), found.end());
+    out.count = found.size();
+    out.examples.assign(found.begin(), found.begin() + static_cast<std::ptrdiff_t>(std::min(max_examples, found.size())));
+    return out;
+}
 
 }  // namespace
 
@@ -94,6 +145,7 @@ SolidCheck checkSolid(const Mesh& mesh, const SolidCheckOptions& options) {
     std::vector<char> open(components.count, 0), misoriented(components.count, 0);
     UnionFind corners(triangles.size() * 3);
     UnionFind boundary(mesh.positions.size());
+    std::vector<EdgeRef> boundary_list;
     for (size_t i = 0; i < uses.size();) {
         size_t j = i;
         size_t forward = 0;
@@ -105,6 +157,7 @@ SolidCheck checkSolid(const Mesh& mesh, const SolidCheckOptions& options) {
         if (count == 1) {
             note(out.boundary_edges, edge, k_max);
             boundary.unite(edge[0], edge[1]);
+            boundary_list.push_back(edge);
         }
         if (count >= 3) note(out.nonmanifold_edges, edge, k_max);
         if (count != 2) open[component] = 1;
@@ -211,6 +264,8 @@ SolidCheck checkSolid(const Mesh& mesh, const SolidCheckOptions& options) {
             if (k.volume < 0) note(out.inward_components, static_cast<uint32_t>(c), k_max);
         }
     }
+
+    out.t_junctions = findTJunctions(mesh, boundary_list, options.weld_tolerance, k_max);
 
     if (options.self_intersections) {
         out.self_intersections = findSelfIntersections(mesh, weld, k_max, options.threads);

@@ -27,6 +27,8 @@ struct Finding {
 
 using EdgeRef = std::array<uint32_t, 2>;  // welded vertices, the lower first
 using TrianglePair = std::array<uint32_t, 2>;
+// A vertex on the inside of a boundary edge it is not an end of: {vertex, edge's lower end, edge's higher end}.
+using TJunction = std::array<uint32_t, 3>;
 
 // One connected component (triangles joined through shared welded vertices).
 struct ComponentCheck {
@@ -61,6 +63,11 @@ struct SolidCheck {
     Finding<uint32_t> degenerate_triangles; // two corners welded, or all three on a line within the tolerance
     Finding<TrianglePair> duplicate_triangles;  // (later, earlier) on the same three welded vertices
     Finding<uint32_t> inward_components;    // closed, oriented components of negative volume (index into components)
+    // Boundary vertices within the weld tolerance of a boundary edge's inside
+    // (farther than the tolerance from both its ends): the unsplit edge of a
+    // T, which leaves a crack the weld cannot close. Only boundary vertices
+    // and edges can form one: the edge of a T is used by one triangle.
+    Finding<TJunction> t_junctions;
     // Pairs of triangles that intersect other than in the corners and edges
     // they share (trianglesIntersect, intersect.h); (lower, higher) index.
     Finding<TrianglePair> self_intersections;

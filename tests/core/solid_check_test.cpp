@@ -167,6 +167,26 @@ TEST(SolidCheck, EdgesOnlyTheWeldCloses) {
     EXPECT_EQ(strict.edges_closed_by_weld, 0u);
 }
 
+TEST(SolidCheck, TJunctions) {
+    // Triangle A's edge 0-1 is split on the other side by vertex 3 at its
+    // middle, which A does not have.
+    Mesh m;
+    m.positions = {{0, 0, 0}, {2, 0, 0}, {1, 1, 0}, {1, 0, 0}, {1, -1, 0}};
+    m.triangles = {{0, 1, 2}, {0, 4, 3}, {3, 4, 1}};
+    SolidCheck c = check(m);
+    EXPECT_EQ(c.t_junctions.count, 1u);
+    EXPECT_EQ(c.t_junctions.examples, (std::vector<TJunction>{{3, 0, 1}}));
+    // Vertex 3 moved 1e-3 off the edge: a gap, not a T.
+    m.positions[3].y = -1e-3;
+    c = check(m);
+    EXPECT_EQ(c.t_junctions.count, 0u);
+    // Within the tolerance of the edge it still is one.
+    m.positions[3].y = -1e-12;
+    EXPECT_EQ(check(m, 1e-9).t_junctions.count, 1u);
+    // Closed meshes have none.
+    EXPECT_EQ(check(uvSphere(1, 12, 6)).t_junctions.count, 0u);
+}
+
 TEST(SolidCheck, EveryDefectAtOnce) {
     // Three components: a cube with a hole and a flipped triangle; an
     // inside-out cube; a cube with a bow-tie partner.
@@ -179,17 +199,28 @@ TEST(SolidCheck, EveryDefectAtOnce) {
     append(m, box({10, 0, 0}, {11, 1, 1}));
     append(m, box({11, 1, 1}, {12, 2, 2}));
     m.triangles.push_back(m.triangles.back());
+    // A T-junction (as in TJunctions) and two interpenetrating cubes.
+    Mesh t;
+    t.positions = {{20, 0, 0}, {22, 0, 0}, {21, 1, 0}, {21, 0, 0}, {21, -1, 0}};
+    t.triangles = {{0, 1, 2}, {0, 4, 3}, {3, 4, 1}};
+    append(m, t);
+    append(m, box({30, 0, 0}, {31, 1, 1}));
+    append(m, box({30.5, 0.5, 0.5}, {31.5, 1.5, 1.5}));
     const SolidCheck c = check(m);
-    EXPECT_EQ(c.components.size(), 3u);
-    EXPECT_EQ(c.boundary_edges.count, 3u);
-    EXPECT_EQ(c.holes, 1u);
+    EXPECT_EQ(c.components.size(), 6u);
+    EXPECT_EQ(c.boundary_edges.count, 3u + 7u);  // the hole's 3; the T's outline (5) and both sides of its split edge (2)
+    EXPECT_EQ(c.holes, 2u);
+    EXPECT_EQ(c.t_junctions.count, 1u);
+    EXPECT_GT(c.self_intersections.count, 0u);
     EXPECT_EQ(c.misoriented_edges.count, 6u);  // the flipped triangle's 3 and the duplicate's 3
     EXPECT_EQ(c.inward_components.count, 1u);
     EXPECT_EQ(c.inward_components.examples, std::vector<uint32_t>{1});
-    EXPECT_EQ(c.nonmanifold_vertices.count, 1u);
+    // The bow-tie's vertex, and the two ends of the T's split edge: there the
+    // unsplit triangle and the split pair meet at the vertex only.
+    EXPECT_EQ(c.nonmanifold_vertices.count, 3u);
     EXPECT_EQ(c.duplicate_triangles.count, 1u);
     EXPECT_EQ(c.nonmanifold_edges.count, 3u);  // the duplicate's edges are used three times
-    EXPECT_FALSE(c.closed() || c.manifold() || c.oriented() || c.outward());
+    EXPECT_FALSE(c.closed() || c.manifold() || c.oriented() || c.outward() || c.solid());
 }
 
 }  // namespace
