@@ -45,6 +45,7 @@ add_library(solidkit_core STATIC
   src/core/mesh.cpp
   src/core/intersect.cpp
   src/core/self_intersections.cpp
+  src/core/repair.cpp
   src/core/solid_check.cpp
   src/core/topology.cpp
   src/core/triangulate.cpp
@@ -111,6 +112,7 @@ add_executable(solidkit
   cli/cmd_massprops.cpp
   cli/cmd_hull.cpp
   cli/cmd_raycast.cpp
+  cli/cmd_check.cpp
   cli/cmd_inside.cpp
   cli/query_output.cpp
 )

@@ -69,5 +69,6 @@ void registerMassprops(CLI::App& app, Action& action);
 void registerHull(CLI::App& app, Action& action);
 void registerRaycast(CLI::App& app, Action& action);
 void registerInside(CLI::App& app, Action& action);
+void registerCheck(CLI::App& app, Action& action);
 
 }  // namespace solidkit::cli

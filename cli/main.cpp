@@ -32,6 +32,7 @@ int main(int argc, char** argv) {
     registerHull(app, action);
     registerRaycast(app, action);
     registerInside(app, action);
+    registerCheck(app, action);
 
     try {
         app.parse(argc, argv);

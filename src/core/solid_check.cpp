@@ -99,6 +99,11 @@ Finding<TJunction> findTJunctions(const Mesh& mesh, std::span<const EdgeRef> edg
 
 }  // namespace
 
+bool degenerateTriangle(Vec3 a, Vec3 b, Vec3 c, double tol) {
+    const double longest = std::max({length(b - a), length(c - b), length(a - c)});
+    return longest == 0 || length(cross(b - a, c - a)) <= tol * longest;
+}
+
 SolidCheck checkSolid(const Mesh& mesh, const SolidCheckOptions& options) {
     const std::vector<Triangle>& triangles = mesh.triangles;
     const size_t k_max = options.max_examples;
@@ -116,11 +121,8 @@ SolidCheck checkSolid(const Mesh& mesh, const SolidCheckOptions& options) {
     for (size_t t = 0; t < triangles.size(); ++t) {
         const Triangle v = welded(t);
         bool degenerate = v[0] == v[1] || v[1] == v[2] || v[2] == v[0];
-        if (!degenerate) {
-            const Vec3 a = mesh.positions[triangles[t][0]], b = mesh.positions[triangles[t][1]], c = mesh.positions[triangles[t][2]];
-            const double longest = std::max({length(b - a), length(c - b), length(a - c)});
-            degenerate = length(cross(b - a, c - a)) <= options.weld_tolerance * longest;
-        }
+        degenerate = degenerate || degenerateTriangle(mesh.positions[triangles[t][0]], mesh.positions[triangles[t][1]],
+                                                      mesh.positions[triangles[t][2]], options.weld_tolerance);
         if (degenerate) note(out.degenerate_triangles, static_cast<uint32_t>(t), k_max);
     }
 

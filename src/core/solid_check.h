@@ -86,6 +86,10 @@ struct SolidCheck {
     bool solid() const { return closed() && manifold() && oriented() && outward() && self_intersections.count == 0; }
 };
 
+// What the checks call degenerate: two corners the same (after welding), or
+// the triangle's height over its longest edge within `tol`.
+bool degenerateTriangle(Vec3 a, Vec3 b, Vec3 c, double tol);
+
 // Runs every check on `mesh`'s triangles.
 SolidCheck checkSolid(const Mesh& mesh, const SolidCheckOptions& options);
 
