@@ -19,3 +19,9 @@ target_link_libraries(solidkit_massprops_bench PRIVATE solidkit_io solidkit_core
 add_executable(solidkit_hull_bench hull_bench.cpp)
 target_link_libraries(solidkit_hull_bench PRIVATE solidkit_io solidkit_core solidkit_flags
                                                   nlohmann_json::nlohmann_json)
+
+# Solid checks against trimesh's is_watertight / is_winding_consistent
+# (check_trimesh.py); driver: bench/check.sh.
+add_executable(solidkit_check_bench check_bench.cpp)
+target_link_libraries(solidkit_check_bench PRIVATE solidkit_io solidkit_core solidkit_flags
+                                                   nlohmann_json::nlohmann_json)

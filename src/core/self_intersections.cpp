@@ -53,7 +53,9 @@ public:
             const auto& v = ids_[t];
             usable_[t] = v[0] != v[1] && v[1] != v[2] && v[2] != v[0] && !collinear(corners_[t][0], corners_[t][1], corners_[t][2]);
         }
-        bvh_ = buildBvh(boxes_);
+        BvhOptions options;
+        options.bins = 8;  // a coarser build than for rays: pair culling needs tight boxes less
+        bvh_ = buildBvh(boxes_, options);
     }
 
     bool empty() const { return bvh_.nodes.empty(); }

@@ -1,6 +1,7 @@
 // The solid checks over sorted edge uses: each triangle contributes its three
-// corner pairs (after welding), sorted by undirected edge, so each edge's uses
-// are adjacent and every count is one pass. Fans around a vertex come from a
+// corner pairs (after welding), grouped by undirected edge (a counting sort by
+// the lower vertex), so each edge's uses are adjacent and every count is one
+// pass. Fans around a vertex come from a
 // union-find over triangle corners: two corners at a vertex are joined when
 // their triangles share an edge at that vertex.
 #include "core/solid_check.h"
@@ -33,6 +34,31 @@ public:
 private:
     std::vector<uint32_t> parent_;
 };
+
+// `items` sorted by key(item) (below `buckets`), then by `less` within a key,
+// stably: a counting sort on the key, then each key's short run sorted on its
+// own. O(n + buckets) for the per-vertex groupings here, whose runs are a
+// vertex's few edges.
+template <class T, class Key, class Less>
+std::vector<T> bucketSorted(const std::vector<T>& items, size_t buckets, Key key, Less less) {
+    std::vector<size_t> start(buckets + 1, 0);
+    for (const T& x : items) ++start[key(x) + 1];
+    for (size_t b = 0; b < buckets; ++b) start[b + 1] += start[b];
+    std::vector<T> out(items.size());
+    std::vector<size_t> fill(start.begin(), start.end() - 1);
+    for (const T& x : items) out[fill[key(x)]++] = x;
+    for (size_t b = 0; b < buckets; ++b) {
+        const auto first = out.begin() + static_cast<std::ptrdiff_t>(start[b]);
+        const auto last = out.begin() + static_cast<std::ptrdiff_t>(start[b + 1]);
+        if (last - first > 32) {
+            std::stable_sort(first, last, less);
+        } else {
+            for (auto i = first + (first != last); i < last; ++i)  // insertion sort: stable, no allocation
+                for (auto j = i; j != first && less(*j, *(j - 1)); --j) std::iter_swap(j, j - 1);
+        }
+    }
+    return out;
+}
 
 template <class Example>
 void note(Finding<Example>& finding, const Example& example, size_t max_examples) {
@@ -138,9 +164,9 @@ SolidCheck checkSolid(const Mesh& mesh, const SolidCheckOptions& options) {
                             forward ? n : k, forward});
         }
     }
-    std::sort(uses.begin(), uses.end(), [](const Use& a, const Use& b) {
-        return a.lo != b.lo ? a.lo < b.lo : a.hi != b.hi ? a.hi < b.hi : a.triangle < b.triangle;
-    });
+    // By edge, and in triangle order within one (the order they were made in).
+    uses = bucketSorted(uses, mesh.positions.size(), [](const Use& u) { return u.lo; },
+                        [](const Use& a, const Use& b) { return a.hi < b.hi; });
 
     const Components components = connectedComponents(triangles, weld);
     out.components.resize(components.count);
@@ -190,31 +216,26 @@ SolidCheck checkSolid(const Mesh& mesh, const SolidCheckOptions& options) {
         out.holes = static_cast<size_t>(std::unique(holes.begin(), holes.end()) - holes.begin());
     }
 
-    // Fans: corners at one welded vertex (a degenerate triangle's corners at
-    // one vertex are one corner), then the distinct fans of each vertex.
-    struct CornerAt {
-        uint32_t vertex, fan;
-    };
-    std::vector<CornerAt> at;
-    at.reserve(triangles.size() * 3);
+    // Fans: the corner classes at each welded vertex (a degenerate triangle's
+    // corners at one vertex are one corner). Every class lies at one vertex,
+    // so a vertex's fans are the class roots among its corners.
     for (size_t t = 0; t < triangles.size(); ++t) {
         const Triangle v = welded(t);
         for (int k = 0; k < 3; ++k)
             for (int m = 0; m < k; ++m)
                 if (v[k] == v[m]) corners.unite(static_cast<uint32_t>(3 * t + k), static_cast<uint32_t>(3 * t + m));
     }
-    for (size_t t = 0; t < triangles.size(); ++t) {
-        const Triangle v = welded(t);
-        for (int k = 0; k < 3; ++k) at.push_back({v[k], corners.find(static_cast<uint32_t>(3 * t + k))});
-    }
-    std::sort(at.begin(), at.end(), [](const CornerAt& a, const CornerAt& b) {
-        return a.vertex != b.vertex ? a.vertex < b.vertex : a.fan < b.fan;
-    });
-    for (size_t i = 0; i < at.size();) {
-        size_t j = i, fans = 0;
-        for (; j < at.size() && at[j].vertex == at[i].vertex; ++j) fans += j == i || at[j].fan != at[j - 1].fan;
-        if (fans > 1) note(out.nonmanifold_vertices, at[i].vertex, k_max);
-        i = j;
+    {
+        std::vector<uint32_t> fans(mesh.positions.size(), 0);
+        for (size_t t = 0; t < triangles.size(); ++t) {
+            const Triangle v = welded(t);
+            for (int k = 0; k < 3; ++k) {
+                const auto c = static_cast<uint32_t>(3 * t + k);
+                fans[v[k]] += corners.find(c) == c;
+            }
+        }
+        for (size_t v = 0; v < fans.size(); ++v)
+            if (fans[v] > 1) note(out.nonmanifold_vertices, static_cast<uint32_t>(v), k_max);
     }
 
     // Duplicates: the same three welded vertices, in either winding.
@@ -231,8 +252,8 @@ SolidCheck checkSolid(const Mesh& mesh, const SolidCheckOptions& options) {
             std::sort(v.begin(), v.end());
             keys.push_back({v, static_cast<uint32_t>(t)});
         }
-        std::sort(keys.begin(), keys.end(), [](const Key& a, const Key& b) {
-            return a.sorted != b.sorted ? a.sorted < b.sorted : a.triangle < b.triangle;
+        keys = bucketSorted(keys, mesh.positions.size(), [](const Key& k) { return k.sorted[0]; }, [](const Key& a, const Key& b) {
+            return a.sorted[1] != b.sorted[1] ? a.sorted[1] < b.sorted[1] : a.sorted[2] < b.sorted[2];
         });
         for (size_t i = 0; i < keys.size();) {
             size_t j = i + 1;
@@ -247,12 +268,11 @@ SolidCheck checkSolid(const Mesh& mesh, const SolidCheckOptions& options) {
     std::vector<std::vector<Triangle>> members(components.count);
     for (size_t t = 0; t < triangles.size(); ++t) members[components.triangle_component[t]].push_back(triangles[t]);
     {
-        std::vector<std::pair<uint32_t, uint32_t>> vertex_of;  // (component, welded vertex)
+        // Components meet in no vertex, so each used vertex counts for the one it is in.
+        std::vector<char> counted(mesh.positions.size(), 0);
         for (size_t t = 0; t < triangles.size(); ++t)
-            for (uint32_t v : welded(t)) vertex_of.push_back({components.triangle_component[t], v});
-        std::sort(vertex_of.begin(), vertex_of.end());
-        vertex_of.erase(std::unique(vertex_of.begin(), vertex_of.end()), vertex_of.end());
-        for (const auto& [component, v] : vertex_of) ++out.components[component].vertices;
+            for (uint32_t v : welded(t))
+                if (!counted[v]) counted[v] = 1, ++out.components[components.triangle_component[t]].vertices;
     }
     for (size_t c = 0; c < components.count; ++c) {
         ComponentCheck& k = out.components[c];
@@ -275,9 +295,15 @@ SolidCheck checkSolid(const Mesh& mesh, const SolidCheckOptions& options) {
     }
 
     // Boundary edges that only the weld closed.
-    const Weld exact = weldPositions(mesh.positions, 0);
-    const size_t exact_boundary = analyzeEdges(triangles, exact).boundary_edges;
-    out.edges_closed_by_weld = exact_boundary > out.boundary_edges.count ? exact_boundary - out.boundary_edges.count : 0;
+    // (Nothing to count when the weld only joined exactly equal positions.)
+    bool inexact = false;
+    for (size_t v = 0; v < mesh.positions.size() && !inexact; ++v)
+        inexact = mesh.positions[weld.representative[v]] != mesh.positions[v];
+    if (inexact) {
+        const Weld exact = weldPositions(mesh.positions, 0);
+        const size_t exact_boundary = analyzeEdges(triangles, exact).boundary_edges;
+        out.edges_closed_by_weld = exact_boundary > out.boundary_edges.count ? exact_boundary - out.boundary_edges.count : 0;
+    }
     return out;
 }
 
