@@ -156,6 +156,7 @@ int runCheck(const CheckCommandOptions& options) {
     out["checks"] = reportJson(mesh, c);
     out["components"] = componentsJson(c, options.max_examples);
     out["verdicts"] = verdictsJson(c, c.self_intersections_checked);
+    out["solid"] = out["verdicts"]["solid"];
     out["required"] = required;
     out["passed"] = passed;
 

@@ -36,6 +36,7 @@ TEST_F(Cli, CheckPassesASolidCube) {
     const nlohmann::json j = r.json();
     EXPECT_EQ(j["solidkit"]["command"], "check");
     EXPECT_TRUE(j["passed"].get<bool>());
+    EXPECT_TRUE(j["solid"].get<bool>());
     EXPECT_EQ(j["required"], std::vector<std::string>{"solid"});
     for (const auto& [name, verdict] : j["verdicts"].items()) EXPECT_TRUE(verdict.get<bool>()) << name;
     EXPECT_EQ(j["components"]["count"], 1);
