@@ -43,9 +43,11 @@ endif()
 # ---- src/core: the geometry; C++20 and the standard library only -------------
 add_library(solidkit_core STATIC
   src/core/mesh.cpp
+  src/core/distance.cpp
   src/core/intersect.cpp
   src/core/self_intersections.cpp
   src/core/repair.cpp
+  src/core/simplify_hull.cpp
   src/core/solid_check.cpp
   src/core/topology.cpp
   src/core/triangulate.cpp

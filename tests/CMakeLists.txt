@@ -5,6 +5,7 @@ add_executable(solidkit_core_tests
   core/triangulate_test.cpp
   core/intersect_test.cpp
   core/repair_test.cpp
+  core/simplify_hull_test.cpp
   core/solid_check_test.cpp
   core/topology_test.cpp
   core/mesh_test.cpp

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <limits>
 
+#include "core/distance.h"
 #include "core/summation.h"
 
 namespace solidkit {
@@ -92,6 +93,20 @@ double maxPlaneDistance(const ConvexPolyhedron& c, Vec3 p) {
     double worst = -kInf;
     for (const Plane& plane : c.planes) worst = std::max(worst, plane.signedDistance(p));
     return worst;
+}
+
+double distanceToConvex(const ConvexPolyhedron& c, Vec3 p) {
+    double best = kInf;
+    bool outside = false;
+    for (size_t f = 0; f < c.planes.size(); ++f) {
+        if (!(c.planes[f].signedDistance(p) > 0)) continue;
+        outside = true;
+        const std::span<const uint32_t> face = c.boundary.face(f);
+        const Vec3 a = c.boundary.positions[face[0]];
+        for (size_t k = 1; k + 1 < face.size(); ++k)
+            best = std::min(best, pointTriangleDistanceSquared(p, a, c.boundary.positions[face[k]], c.boundary.positions[face[k + 1]]));
+    }
+    return outside ? std::sqrt(best) : 0.0;
 }
 
 bool contains(const ConvexPolyhedron& c, Vec3 p, double tolerance) {

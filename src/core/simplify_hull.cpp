@@ -1,0 +1,340 @@
+// Greedy hull growth with lazy distances: a candidate's distance outside the
+// growing hull only shrinks as the hull grows, so the last value computed is
+// an upper bound. The candidate with the largest bound is re-evaluated; when it
+// is still at least the next bound, it is the farthest. Each accepted step
+// rebuilds the hull of the chosen points exactly (convexHull), which keeps the
+// counts the budget is checked on (corners, merged planes) exact too.
+#include "core/simplify_hull.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+#include "core/error.h"
+#include "core/predicates.h"
+
+namespace solidkit {
+namespace {
+
+// Candidates skipped in a row (each would break a limit) before the growth
+// ends: a later one might still fit, but rarely does once the budget binds,
+// and trying every one costs a hull per candidate.
+constexpr int kMaxSkips = 64;
+
+size_t maxCornersPerFace(const ConvexPolyhedron& c) {
+    size_t most = 0;
+    for (size_t f = 0; f < c.boundary.faceCount(); ++f) most = std::max(most, c.boundary.face(f).size());
+    return most;
+}
+
+struct Counts {
+    size_t vertices = 0, planes = 0, faces_per_vertex = 0;
+};
+
+bool within(const Counts& c, const HullBudget& b) {
+    return (b.max_vertices == 0 || c.vertices <= b.max_vertices) && (b.max_planes == 0 || c.planes <= b.max_planes) &&
+           (b.max_faces_per_vertex == 0 || c.faces_per_vertex <= b.max_faces_per_vertex);
+}
+
+Counts primalCounts(const ConvexPolyhedron& c) { return {c.vertices().size(), c.faceCount(), maxFacesPerVertex(c)}; }
+// The solid a dual hull stands for: a corner per dual face, a plane per dual corner.
+Counts dualCounts(const ConvexPolyhedron& d) { return {d.faceCount(), d.vertices().size(), maxCornersPerFace(d)}; }
+
+// The extreme tetrahedron of q (3D, not flat): the lexicographically lowest
+// point, the farthest from it, the farthest from their line, the farthest
+// from their plane; ties to the lowest index.
+std::array<uint32_t, 4> extremeTetrahedron(std::span<const Vec3> q) {
+    auto argmax = [&](auto score) {
+        uint32_t best = 0;
+        double best_score = -1;
+        for (uint32_t i = 0; i < q.size(); ++i) {
+            const double s = score(q[i]);
+            if (s > best_score) best_score = s, best = i;
+        }
+        return best;
+    };
+    uint32_t a = 0;
+    for (uint32_t i = 1; i < q.size(); ++i)
+        if (q[i].x < q[a].x || (q[i].x == q[a].x && (q[i].y < q[a].y || (q[i].y == q[a].y && q[i].z < q[a].z)))) a = i;
+    const uint32_t b = argmax([&](Vec3 p) { return lengthSquared(p - q[a]); });
+    const Vec3 ab = q[b] - q[a];
+    const uint32_t c = argmax([&](Vec3 p) { return lengthSquared(cross(ab, p - q[a])); });
+    const Vec3 n = cross(ab, q[c] - q[a]);
+    const uint32_t d = argmax([&](Vec3 p) { return std::fabs(dot(n, p - q[a])); });
+    return {a, b, c, d};
+}
+
+// The hull of a growing subset of the candidates q, and the candidates not yet
+// in it, in a heap by the bound of their distance outside.
+class GrowingHull {
+public:
+    GrowingHull(std::span<const Vec3> q, std::span<const uint32_t> start) : q_(q), chosen_(start.begin(), start.end()) {
+        taken_.assign(q.size(), 0);
+        for (uint32_t i : start) taken_[i] = 1;
+        hull_ = build(chosen_);
+        for (uint32_t i = 0; i < q.size(); ++i) {
+            if (taken_[i]) continue;
+            const double d = maxPlaneDistance(hull_.polyhedron, q[i]);
+            if (d > 0) heap_.push_back({d, i});
+        }
+        std::make_heap(heap_.begin(), heap_.end(), less);
+    }
+
+    // The candidate farthest outside the hull, off the heap; false when none is outside.
+    bool farthest(uint32_t& index, double& distance) {
+        while (!heap_.empty()) {
+            std::pop_heap(heap_.begin(), heap_.end(), less);
+            const Entry e = heap_.back();
+            heap_.pop_back();
+            if (taken_[e.index]) continue;
+            const double now = maxPlaneDistance(hull_.polyhedron, q_[e.index]);
+            if (!(now > 0)) continue;  // inside for good: the hull only grows
+            if (!heap_.empty() && now < heap_.front().bound) {
+                heap_.push_back({now, e.index});
+                std::push_heap(heap_.begin(), heap_.end(), less);
+                continue;
+            }
+            index = e.index, distance = now;
+            return true;
+        }
+        return false;
+    }
+    // Puts a candidate farthest() returned back (it stays a candidate).
+    void putBack(uint32_t index, double distance) {
+        heap_.push_back({distance, index});
+        std::push_heap(heap_.begin(), heap_.end(), less);
+    }
+
+    ConvexHull with(uint32_t index) const {
+        std::vector<uint32_t> c = chosen_;
+        c.push_back(index);
+        return build(c);
+    }
+    void accept(uint32_t index, ConvexHull hull) {
+        chosen_.push_back(index);
+        taken_[index] = 1;
+        hull_ = std::move(hull);
+    }
+    // The candidates still outside (or not yet known to be inside).
+    template <class F>
+    void forEachCandidate(F f) const {
+        for (const Entry& e : heap_)
+            if (!taken_[e.index]) f(e.index);
+    }
+
+    const ConvexHull& hull() const { return hull_; }
+    const std::vector<uint32_t>& chosen() const { return chosen_; }
+
+private:
+    struct Entry {
+        double bound;
+        uint32_t index;
+    };
+    // Max-heap on the bound; on equal bounds the lower index comes first.
+    static bool less(const Entry& a, const Entry& b) { return a.bound < b.bound || (a.bound == b.bound && a.index > b.index); }
+
+    ConvexHull build(const std::vector<uint32_t>& indices) const {
+        std::vector<Vec3> points;
+        points.reserve(indices.size());
+        for (uint32_t i : indices) points.push_back(q_[i]);
+        return convexHull(points);
+    }
+
+    std::span<const Vec3> q_;
+    std::vector<uint32_t> chosen_;
+    std::vector<char> taken_;
+    ConvexHull hull_;
+    std::vector<Entry> heap_;
+};
+
+SimplifiedHull innerHull(const ConvexHull& full, const HullBudget& budget) {
+    const std::vector<Vec3>& q = full.polyhedron.vertices();
+    const std::array<uint32_t, 4> start = extremeTetrahedron(q);
+    GrowingHull grow(q, start);
+    if (!within(primalCounts(grow.hull().polyhedron), budget))
+        throw Error(Errc::Geometry, "no tetrahedron meets the budget");
+    uint32_t i = 0;
+    double d = 0;
+    int skips = 0;
+    while (skips < kMaxSkips && grow.farthest(i, d)) {
+        if (budget.max_error > 0 && d <= budget.max_error) {
+            // The plane distance is a lower bound of the Euclidean one: stop
+            // only when every corner left is within the error.
+            double worst = distanceToConvex(grow.hull().polyhedron, q[i]);
+            grow.forEachCandidate([&](uint32_t k) { worst = std::max(worst, distanceToConvex(grow.hull().polyhedron, q[k])); });
+            if (worst <= budget.max_error) break;
+        }
+        ConvexHull trial = grow.with(i);
+        const Counts counts = primalCounts(trial.polyhedron);
+        if (budget.max_vertices != 0 && counts.vertices > budget.max_vertices) break;  // the vertex budget is spent
+        if (!within(counts, budget)) {  // this corner breaks another limit: try the next
+            ++skips;
+            continue;
+        }
+        skips = 0;
+        grow.accept(i, std::move(trial));
+    }
+    SimplifiedHull out;
+    out.polyhedron = grow.hull().polyhedron;
+    for (uint32_t s : grow.hull().source) out.vertex_source.push_back(full.source[grow.chosen()[s]]);
+    return out;
+}
+
+// A face of the hull d that the origin is not strictly below, decided exactly
+// (the faces' corners are strictly convex, so the first three span the plane);
+// -1 when the origin is strictly inside.
+int faceNotBelowOrigin(const ConvexPolyhedron& d) {
+    for (size_t f = 0; f < d.boundary.faceCount(); ++f) {
+        const std::span<const uint32_t> face = d.boundary.face(f);
+        const std::vector<Vec3>& p = d.boundary.positions;
+        if (orient3d(p[face[0]], p[face[1]], p[face[2]], Vec3{0, 0, 0}) >= 0) return static_cast<int>(f);
+    }
+    return -1;
+}
+
+// The solid bounded by the full hull's planes that the dual hull d's corners
+// stand for: its polar dual about the origin, moved to c, with each face's
+// plane the full hull's own (so that containment is the full hull's).
+ConvexPolyhedron primalOf(const ConvexHull& d, const std::vector<uint32_t>& chosen, const ConvexHull& full, Vec3 c,
+                          std::vector<uint32_t>& plane_source) {
+    ConvexPolyhedron out = polarDual(d.polyhedron, Vec3{0, 0, 0});
+    for (Vec3& v : out.boundary.positions) v += c;
+    plane_source.clear();
+    for (uint32_t u = 0; u < out.planes.size(); ++u) {
+        const uint32_t j = chosen[d.source[u]];
+        out.planes[u] = full.polyhedron.planes[j];
+        plane_source.push_back(j);
+    }
+    return out;
+}
+
+SimplifiedHull outerHull(const ConvexHull& full, const HullBudget& budget) {
+    const ConvexPolyhedron& h = full.polyhedron;
+    // The dual points about the corners' centroid, strictly inside, summed in
+    // lexicographic order so that it does not depend on the input's order.
+    std::vector<Vec3> corners = h.vertices();
+    std::sort(corners.begin(), corners.end(), [](Vec3 a, Vec3 b) {
+        return a.x != b.x ? a.x < b.x : a.y != b.y ? a.y < b.y : a.z < b.z;
+    });
+    Vec3 c{};
+    for (const Vec3& v : corners) c += v;
+    c = c * (1.0 / static_cast<double>(corners.size()));
+    std::vector<Vec3> q;
+    for (const Plane& p : h.planes) q.push_back(p.n * (1.0 / -(dot(p.n, c) + p.d)));
+
+    const std::array<uint32_t, 4> start = extremeTetrahedron(q);
+    GrowingHull grow(q, start);
+    // Until the chosen planes enclose c (the dual hull encloses the origin),
+    // the solid is unbounded: add, for a face of the dual hull that the
+    // origin is not below, the dual point farthest above it. One exists,
+    // since all the dual points together enclose the origin.
+    for (int f = faceNotBelowOrigin(grow.hull().polyhedron); f >= 0; f = faceNotBelowOrigin(grow.hull().polyhedron)) {
+        const ConvexPolyhedron& d = grow.hull().polyhedron;
+        uint32_t best = UINT32_MAX;
+        double best_d = 0;
+        for (uint32_t k = 0; k < q.size(); ++k) {
+            const double s = d.planes[static_cast<size_t>(f)].signedDistance(q[k]);
+            if (s > best_d) best_d = s, best = k;
+        }
+        if (best == UINT32_MAX) throw Error(Errc::Internal, "simplify-hull: the dual points do not enclose the interior point");
+        grow.accept(best, grow.with(best));
+    }
+    if (!within(dualCounts(grow.hull().polyhedron), budget))
+        throw Error(Errc::Geometry, "the fewest of the hull's planes that enclose it (" +
+                                        std::to_string(grow.hull().polyhedron.vertices().size()) + ") break the budget");
+    std::vector<uint32_t> plane_source;
+    auto errorOf = [&](const ConvexHull& d) {
+        const ConvexPolyhedron r = primalOf(d, grow.chosen(), full, c, plane_source);
+        double worst = 0;
+        for (const Vec3& v : r.vertices()) worst = std::max(worst, distanceToConvex(h, v));
+        return worst;
+    };
+    uint32_t i = 0;
+    double dist = 0;
+    int skips = 0;
+    while (skips < kMaxSkips && !(budget.max_error > 0 && errorOf(grow.hull()) <= budget.max_error) && grow.farthest(i, dist)) {
+        ConvexHull trial = grow.with(i);
+        if (!within(dualCounts(trial.polyhedron), budget)) {  // breaks a limit: try the next plane
+            ++skips;
+            continue;
+        }
+        skips = 0;
+        grow.accept(i, std::move(trial));
+    }
+    SimplifiedHull out;
+    out.polyhedron = primalOf(grow.hull(), grow.chosen(), full, c, out.plane_source);
+    return out;
+}
+
+}  // namespace
+
+ConvexPolyhedron polarDual(const ConvexPolyhedron& p, Vec3 center) {
+    ConvexPolyhedron out;
+    for (const Plane& plane : p.planes) out.boundary.positions.push_back(center + plane.n * (1.0 / -plane.signedDistance(center)));
+    // Around each corner u: (face, corner before u, corner after u).
+    struct Around {
+        uint32_t face, pred, succ;
+    };
+    std::vector<std::vector<Around>> around(p.vertices().size());
+    for (uint32_t f = 0; f < p.boundary.faceCount(); ++f) {
+        const std::span<const uint32_t> face = p.boundary.face(f);
+        for (size_t k = 0; k < face.size(); ++k)
+            around[face[k]].push_back({f, face[(k + face.size() - 1) % face.size()], face[(k + 1) % face.size()]});
+    }
+    for (uint32_t u = 0; u < around.size(); ++u) {
+        const std::vector<Around>& ring = around[u];
+        if (ring.empty()) continue;  // not a corner of any face
+        std::vector<uint32_t> polygon;
+        Around at = ring[0];
+        for (size_t step = 0; step < ring.size(); ++step) {
+            polygon.push_back(at.face);
+            // Across the edge u -> succ lies the face where succ comes before u.
+            const auto next = std::find_if(ring.begin(), ring.end(), [&](const Around& a) { return a.pred == at.succ; });
+            if (next == ring.end()) throw Error(Errc::Internal, "polarDual: the faces around a corner do not close");
+            at = *next;
+        }
+        // The polar plane of corner u: (u - center)·(x - center) = 1.
+        const Vec3 r = p.vertices()[u] - center;
+        const double len = length(r);
+        Plane plane{r * (1.0 / len), 0};
+        plane.d = -dot(plane.n, center) - 1.0 / len;
+        // Counter-clockwise seen from outside: Newell's normal along the plane's.
+        Vec3 normal{};
+        for (size_t k = 0; k < polygon.size(); ++k)
+            normal += cross(out.boundary.positions[polygon[k]], out.boundary.positions[polygon[(k + 1) % polygon.size()]]);
+        if (dot(normal, plane.n) < 0) std::reverse(polygon.begin(), polygon.end());
+        out.boundary.addFace(polygon);
+        out.planes.push_back(plane);
+    }
+    return out;
+}
+
+size_t maxFacesPerVertex(const ConvexPolyhedron& c) {
+    std::vector<size_t> faces(c.vertices().size(), 0);
+    for (uint32_t v : c.boundary.corners) ++faces[v];
+    return faces.empty() ? 0 : *std::max_element(faces.begin(), faces.end());
+}
+
+SimplifiedHull simplifyHull(const ConvexHull& full, SimplifyMode mode, const HullBudget& budget) {
+    if (budget.max_error == 0 && within(primalCounts(full.polyhedron), budget)) {
+        SimplifiedHull out;
+        out.polyhedron = full.polyhedron;
+        out.unchanged = true;
+        if (mode == SimplifyMode::Inner) {
+            out.vertex_source = full.source;
+        } else {
+            for (uint32_t f = 0; f < full.polyhedron.faceCount(); ++f) out.plane_source.push_back(f);
+        }
+        return out;
+    }
+    return mode == SimplifyMode::Inner ? innerHull(full, budget) : outerHull(full, budget);
+}
+
+HullDistances hullDistances(const ConvexPolyhedron& result, const ConvexPolyhedron& full) {
+    HullDistances d;
+    for (const Vec3& v : full.vertices()) d.full_to_result = std::max(d.full_to_result, distanceToConvex(result, v));
+    for (const Vec3& v : result.vertices()) d.result_to_full = std::max(d.result_to_full, distanceToConvex(full, v));
+    return d;
+}
+
+}  // namespace solidkit

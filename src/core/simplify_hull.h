@@ -1,0 +1,75 @@
+// Convex hulls within a budget (talk slides 30-31; NOTES.md items 18-19):
+// physics engines cap the corners and planes of a collision hull, and the
+// full hull of a scanned mesh has thousands.
+//
+// Inner (slide 30): grow the hull greedily from the extreme tetrahedron of the
+// full hull's corners, each step adding the corner farthest outside the
+// current hull (the largest distance above one of its planes), until the
+// budget is spent or every corner is within the error asked. The result's
+// corners are input points, and it lies inside the full hull.
+//
+// Outer (slide 31, the plane budget through the dual): the full hull's planes
+// (n, d) become dual points n / h about an interior point c, h = -(n·c + d)
+// the plane's distance from c; the same greedy runs on those, and the dual
+// hull of the chosen ones, turned back, is the solid bounded by the chosen
+// planes only. Each is a plane of the full hull, so the result contains every
+// input point the full hull contains: containment is by construction, not by
+// a tolerance. Its corners are where three or more chosen planes meet.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "core/convex.h"
+#include "core/hull.h"
+
+namespace solidkit {
+
+struct HullBudget {
+    size_t max_vertices = 0;          // corners of the result; 0: no limit
+    size_t max_planes = 0;            // faces (planes) of the result; 0: no limit
+    size_t max_faces_per_vertex = 0;  // planes meeting at one corner; 0: no limit
+    double max_error = 0;             // mesh units: stop once the result is this close to the full hull; 0: never early
+};
+
+enum class SimplifyMode { Inner, Outer };
+
+struct SimplifiedHull {
+    ConvexPolyhedron polyhedron;
+    std::vector<uint32_t> vertex_source;  // inner: each corner's index in the points; outer: empty
+    std::vector<uint32_t> plane_source;   // outer: each face's index among the full hull's faces; inner: empty
+    bool unchanged = false;               // the full hull met the budget and is the result
+};
+
+// The hull of a point set within `budget`, from its full hull (convexHull).
+// Every limit holds for the result: a step that would break one is not taken.
+// In inner mode the vertex budget ends the growth; the other limits skip that
+// corner or plane and try the next, and 64 skips in a row end it. A full hull
+// that already meets the count limits is returned unchanged, unless an error
+// budget asks for the smallest hull within it. Throws Error{Geometry} when the
+// budget is too small for a bounded outer hull (the chosen planes must enclose
+// c) or for any inner one (a tetrahedron breaks a limit).
+SimplifiedHull simplifyHull(const ConvexHull& full, SimplifyMode mode, const HullBudget& budget);
+
+// The two one-sided Hausdorff distances between convex solids. Each is a
+// maximum of a convex function over a convex solid, so it is reached at a
+// corner: the largest distanceToConvex of one's corners to the other.
+struct HullDistances {
+    double full_to_result = 0;  // how far the full hull reaches outside the result (inner: the error)
+    double result_to_full = 0;  // how far the result reaches outside the full hull (outer: the error)
+};
+HullDistances hullDistances(const ConvexPolyhedron& result, const ConvexPolyhedron& full);
+
+// The polar dual of p about a point strictly inside it: a corner
+// center + n / h for each face (n, d), h = -(n·center + d) its distance from
+// the center, and a face for each corner u, through the corners of the faces
+// around u, in the plane (u - center)·(x - center) = 1. The dual of the dual is
+// p again (up to rounding). Faces are counter-clockwise from outside.
+ConvexPolyhedron polarDual(const ConvexPolyhedron& p, Vec3 center);
+
+// The most planes that meet at one corner of c.
+size_t maxFacesPerVertex(const ConvexPolyhedron& c);
+
+}  // namespace solidkit
