@@ -116,6 +116,7 @@ add_executable(solidkit
   cli/cmd_raycast.cpp
   cli/cmd_check.cpp
   cli/cmd_inside.cpp
+  cli/cmd_simplify_hull.cpp
   cli/query_output.cpp
 )
 target_link_libraries(solidkit PRIVATE solidkit_io solidkit_core solidkit_flags CLI11::CLI11)

@@ -70,5 +70,6 @@ void registerHull(CLI::App& app, Action& action);
 void registerRaycast(CLI::App& app, Action& action);
 void registerInside(CLI::App& app, Action& action);
 void registerCheck(CLI::App& app, Action& action);
+void registerSimplifyHull(CLI::App& app, Action& action);
 
 }  // namespace solidkit::cli

@@ -33,6 +33,7 @@ int main(int argc, char** argv) {
     registerRaycast(app, action);
     registerInside(app, action);
     registerCheck(app, action);
+    registerSimplifyHull(app, action);
 
     try {
         app.parse(argc, argv);

@@ -242,24 +242,44 @@ SimplifiedHull outerHull(const ConvexHull& full, const HullBudget& budget) {
     if (!within(dualCounts(grow.hull().polyhedron), budget))
         throw Error(Errc::Geometry, "the fewest of the hull's planes that enclose it (" +
                                         std::to_string(grow.hull().polyhedron.vertices().size()) + ") break the budget");
+    // Then cut the worst corner: the corner of the current solid farthest
+    // above a plane of the full hull, by the plane it is farthest above (the
+    // primal reading of the dual's farthest point, aimed at the error). A
+    // plane whose cut would break a limit is set aside, and the next best one
+    // for the worst corner that still has one is tried.
+    std::vector<char> banned(q.size(), 0);
     std::vector<uint32_t> plane_source;
-    auto errorOf = [&](const ConvexHull& d) {
-        const ConvexPolyhedron r = primalOf(d, grow.chosen(), full, c, plane_source);
-        double worst = 0;
-        for (const Vec3& v : r.vertices()) worst = std::max(worst, distanceToConvex(h, v));
-        return worst;
-    };
-    uint32_t i = 0;
-    double dist = 0;
     int skips = 0;
-    while (skips < kMaxSkips && !(budget.max_error > 0 && errorOf(grow.hull()) <= budget.max_error) && grow.farthest(i, dist)) {
-        ConvexHull trial = grow.with(i);
-        if (!within(dualCounts(trial.polyhedron), budget)) {  // breaks a limit: try the next plane
+    while (skips < kMaxSkips) {
+        const ConvexPolyhedron r = primalOf(grow.hull(), grow.chosen(), full, c, plane_source);
+        if (budget.max_error > 0) {
+            double worst = 0;
+            for (const Vec3& v : r.vertices()) worst = std::max(worst, distanceToConvex(h, v));
+            if (worst <= budget.max_error) break;
+        }
+        // Each corner's best plane not chosen or set aside; the corners by that distance.
+        struct Cut {
+            double distance;
+            uint32_t plane;
+        };
+        Cut best{0, UINT32_MAX};
+        for (const Vec3& v : r.vertices()) {
+            for (uint32_t j = 0; j < h.planes.size(); ++j) {
+                if (banned[j]) continue;
+                const double s = h.planes[j].signedDistance(v);
+                if (s > best.distance) best = {s, j};
+            }
+        }
+        if (best.plane == UINT32_MAX) break;  // no corner outside the full hull: it is the full hull
+        ConvexHull trial = grow.with(best.plane);
+        if (!within(dualCounts(trial.polyhedron), budget)) {
+            banned[best.plane] = 1;
             ++skips;
             continue;
         }
         skips = 0;
-        grow.accept(i, std::move(trial));
+        grow.accept(best.plane, std::move(trial));
+        banned[best.plane] = 1;  // chosen
     }
     SimplifiedHull out;
     out.polyhedron = primalOf(grow.hull(), grow.chosen(), full, c, out.plane_source);

@@ -10,11 +10,15 @@
 //
 // Outer (slide 31, the plane budget through the dual): the full hull's planes
 // (n, d) become dual points n / h about an interior point c, h = -(n·c + d)
-// the plane's distance from c; the same greedy runs on those, and the dual
-// hull of the chosen ones, turned back, is the solid bounded by the chosen
-// planes only. Each is a plane of the full hull, so the result contains every
-// input point the full hull contains: containment is by construction, not by
-// a tolerance. Its corners are where three or more chosen planes meet.
+// the plane's distance from c, and a set of chosen planes is the hull of their
+// dual points; turned back (polarDual), that is the solid the chosen planes
+// bound. The choice starts from the dual points' extreme tetrahedron, adds
+// dual points until their hull encloses the origin (the solid is bounded),
+// then cuts the worst corner each step: the corner of the current solid
+// farthest above a plane of the full hull, by that plane. Every plane is one
+// of the full hull's, so the result contains every input point the full hull
+// contains: containment is by construction, not by a tolerance. Its corners
+// are where three or more chosen planes meet.
 #pragma once
 
 #include <cstddef>
