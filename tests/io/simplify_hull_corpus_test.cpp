@@ -1,0 +1,64 @@
+// Budgeted hulls of real meshes (data/ and ../shared/corpus): at 8, 16, 32
+// and 64 vertices the budget holds, inner corners are input points and inner
+// volume grows with the budget, outer results contain every input point and
+// shrink with the budget, and the PhysX GPU limits hold together.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <set>
+#include <tuple>
+
+#include "core/simplify_hull.h"
+#include "core/tolerance.h"
+#include "io_test_util.h"
+
+namespace solidkit {
+namespace {
+
+namespace fs = std::filesystem;
+
+class SimplifyHullOnMeshes : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(SimplifyHullOnMeshes, BudgetsHoldAndContainmentIsExact) {
+    const fs::path path = GetParam() == "spot.obj" ? fs::path(SOLIDKIT_SOURCE_DIR) / "data" / "spot.obj" : test::corpusDir() / GetParam();
+    if (!fs::exists(path)) GTEST_SKIP() << path << " is absent (the shared corpus sits beside the repository)";
+    const Mesh mesh = io::readMesh(path.string()).mesh;
+    const ConvexHull full = convexHull(mesh.positions);
+    const double tol = absoluteTolerance(bounds(mesh));
+    std::set<std::tuple<double, double, double>> inputs;
+    for (const Vec3& p : mesh.positions) inputs.insert({p.x, p.y, p.z});
+    double inner_volume = 0, outer_volume = INFINITY;
+    for (size_t n : {8, 16, 32, 64}) {
+        const HullBudget budget{n, 0, 0, 0};
+        const SimplifiedHull inner = simplifyHull(full, SimplifyMode::Inner, budget);
+        EXPECT_LE(inner.polyhedron.vertices().size(), n);
+        if (full.polyhedron.vertices().size() > n) {
+            EXPECT_EQ(inner.polyhedron.vertices().size(), n);
+        }
+        for (const Vec3& v : inner.polyhedron.vertices()) EXPECT_TRUE(inputs.count({v.x, v.y, v.z})) << n;
+        EXPECT_GE(volume(inner.polyhedron), inner_volume * (1 - 1e-12));
+        inner_volume = volume(inner.polyhedron);
+
+        const SimplifiedHull outer = simplifyHull(full, SimplifyMode::Outer, budget);
+        EXPECT_LE(outer.polyhedron.vertices().size(), n);
+        EXPECT_LE(maxOutsideDistance(outer.polyhedron, mesh.positions), tol) << n;
+        EXPECT_LE(volume(outer.polyhedron), outer_volume * (1 + 1e-12));
+        outer_volume = volume(outer.polyhedron);
+        EXPECT_GE(outer_volume, volume(full.polyhedron) * (1 - 1e-12));
+    }
+    for (SimplifyMode mode : {SimplifyMode::Inner, SimplifyMode::Outer}) {
+        const SimplifiedHull s = simplifyHull(full, mode, HullBudget{64, 64, 32, 0});
+        EXPECT_LE(s.polyhedron.vertices().size(), 64u);
+        EXPECT_LE(s.polyhedron.faceCount(), 64u);
+        EXPECT_LE(maxFacesPerVertex(s.polyhedron), 32u);
+    }
+}
+
+INSTANTIATE_TEST_SUITE_P(Meshes, SimplifyHullOnMeshes,
+                         ::testing::Values("spot.obj", "armadillo.off", "bun_zipper.ply", "fandisk.off", "Fox.glb",
+                                           "mengerSponge3.glb", "1002_tray_bottom.STL", "couplingdown.off",
+                                           "featuretype.STL", "teapot.obj", "rabbit.obj", "CesiumMan.glb"),
+                         test::paramName);
+
+}  // namespace
+}  // namespace solidkit
