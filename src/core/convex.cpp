@@ -96,17 +96,18 @@ double maxPlaneDistance(const ConvexPolyhedron& c, Vec3 p) {
 }
 
 double distanceToConvex(const ConvexPolyhedron& c, Vec3 p) {
+    if (!(maxPlaneDistance(c, p) > 0)) return 0.0;
+    // Every face, not only those p is above: a point on one face (its
+    // distance there 0) can be above a neighbour by a rounding error, and the
+    // neighbour alone would give the distance to the wrong face.
     double best = kInf;
-    bool outside = false;
     for (size_t f = 0; f < c.planes.size(); ++f) {
-        if (!(c.planes[f].signedDistance(p) > 0)) continue;
-        outside = true;
         const std::span<const uint32_t> face = c.boundary.face(f);
         const Vec3 a = c.boundary.positions[face[0]];
         for (size_t k = 1; k + 1 < face.size(); ++k)
             best = std::min(best, pointTriangleDistanceSquared(p, a, c.boundary.positions[face[k]], c.boundary.positions[face[k + 1]]));
     }
-    return outside ? std::sqrt(best) : 0.0;
+    return std::sqrt(best);
 }
 
 bool contains(const ConvexPolyhedron& c, Vec3 p, double tolerance) {

@@ -81,9 +81,8 @@ std::optional<SegmentClip> clipSegment(const ConvexPolyhedron& c, Vec3 a, Vec3 b
 // above. The faces must be a closed polyhedron sharing corners (convexHull's).
 double maxOutsideDistance(const ConvexPolyhedron& c, std::span<const Vec3> points);
 
-// Euclidean distance from p to the solid c: 0 inside (no plane below p by more
-// than 0), else the distance to the nearest face, among the faces p is above
-// (the nearest point of a convex solid lies on a face whose plane p is above).
+// Euclidean distance from p to the solid c: 0 when no plane has p above it,
+// else the distance to the nearest face.
 double distanceToConvex(const ConvexPolyhedron& c, Vec3 p);
 
 }  // namespace solidkit

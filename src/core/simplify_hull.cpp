@@ -1,6 +1,6 @@
-// Greedy hull growth with lazy distances: a candidate's distance outside the
-// growing hull only shrinks as the hull grows, so the last value computed is
-// an upper bound. The candidate with the largest bound is re-evaluated; when it
+// Greedy hull growth with lazy distances: a candidate's (Euclidean) distance
+// outside the growing hull only shrinks as the hull grows, so the last value
+// computed is an upper bound. The candidate with the largest bound is re-evaluated; when it
 // is still at least the next bound, it is the farthest. Each accepted step
 // rebuilds the hull of the chosen points exactly (convexHull), which keeps the
 // counts the budget is checked on (corners, merged planes) exact too.
@@ -65,7 +65,7 @@ std::array<uint32_t, 4> extremeTetrahedron(std::span<const Vec3> q) {
 }
 
 // The hull of a growing subset of the candidates q, and the candidates not yet
-// in it, in a heap by the bound of their distance outside.
+// in it, in a heap by the bound of their distance outside (distanceToConvex).
 class GrowingHull {
 public:
     GrowingHull(std::span<const Vec3> q, std::span<const uint32_t> start) : q_(q), chosen_(start.begin(), start.end()) {
@@ -74,7 +74,7 @@ public:
         hull_ = build(chosen_);
         for (uint32_t i = 0; i < q.size(); ++i) {
             if (taken_[i]) continue;
-            const double d = maxPlaneDistance(hull_.polyhedron, q[i]);
+            const double d = distanceToConvex(hull_.polyhedron, q[i]);
             if (d > 0) heap_.push_back({d, i});
         }
         std::make_heap(heap_.begin(), heap_.end(), less);
@@ -87,7 +87,7 @@ public:
             const Entry e = heap_.back();
             heap_.pop_back();
             if (taken_[e.index]) continue;
-            const double now = maxPlaneDistance(hull_.polyhedron, q_[e.index]);
+            const double now = distanceToConvex(hull_.polyhedron, q_[e.index]);
             if (!(now > 0)) continue;  // inside for good: the hull only grows
             if (!heap_.empty() && now < heap_.front().bound) {
                 heap_.push_back({now, e.index});
@@ -115,13 +115,6 @@ public:
         taken_[index] = 1;
         hull_ = std::move(hull);
     }
-    // The candidates still outside (or not yet known to be inside).
-    template <class F>
-    void forEachCandidate(F f) const {
-        for (const Entry& e : heap_)
-            if (!taken_[e.index]) f(e.index);
-    }
-
     const ConvexHull& hull() const { return hull_; }
     const std::vector<uint32_t>& chosen() const { return chosen_; }
 
@@ -157,13 +150,7 @@ SimplifiedHull innerHull(const ConvexHull& full, const HullBudget& budget) {
     double d = 0;
     int skips = 0;
     while (skips < kMaxSkips && grow.farthest(i, d)) {
-        if (budget.max_error > 0 && d <= budget.max_error) {
-            // The plane distance is a lower bound of the Euclidean one: stop
-            // only when every corner left is within the error.
-            double worst = distanceToConvex(grow.hull().polyhedron, q[i]);
-            grow.forEachCandidate([&](uint32_t k) { worst = std::max(worst, distanceToConvex(grow.hull().polyhedron, q[k])); });
-            if (worst <= budget.max_error) break;
-        }
+        if (budget.max_error > 0 && d <= budget.max_error) break;  // the farthest corner left is within it
         ConvexHull trial = grow.with(i);
         const Counts counts = primalCounts(trial.polyhedron);
         if (budget.max_vertices != 0 && counts.vertices > budget.max_vertices) break;  // the vertex budget is spent

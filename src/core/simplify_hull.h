@@ -4,7 +4,7 @@
 //
 // Inner (slide 30): grow the hull greedily from the extreme tetrahedron of the
 // full hull's corners, each step adding the corner farthest outside the
-// current hull (the largest distance above one of its planes), until the
+// current hull (Euclidean distance: the error that corner leaves), until the
 // budget is spent or every corner is within the error asked. The result's
 // corners are input points, and it lies inside the full hull.
 //
