@@ -8,6 +8,7 @@
 #include <set>
 #include <tuple>
 
+#include "core/distance.h"
 #include "core/simplify_hull.h"
 #include "core/tolerance.h"
 #include "io_test_util.h"
@@ -32,6 +33,20 @@ TEST_P(SimplifyHullOnMeshes, BudgetsHoldAndContainmentIsExact) {
         const HullBudget budget{n, 0, 0, 0};
         const SimplifiedHull inner = simplifyHull(full, SimplifyMode::Inner, budget);
         EXPECT_LE(inner.polyhedron.vertices().size(), n);
+        // The reported error against the nearest of all the result's
+        // triangles, for every full-hull corner outside it.
+        {
+            const std::vector<Triangle> tris = triangulateFaces(inner.polyhedron.boundary);
+            const std::vector<Vec3>& rv = inner.polyhedron.vertices();
+            double brute = 0;
+            for (const Vec3& p : full.polyhedron.vertices()) {
+                if (!(maxPlaneDistance(inner.polyhedron, p) > 0)) continue;
+                double nearest = INFINITY;
+                for (const Triangle& t : tris) nearest = std::min(nearest, pointTriangleDistanceSquared(p, rv[t[0]], rv[t[1]], rv[t[2]]));
+                brute = std::max(brute, std::sqrt(nearest));
+            }
+            EXPECT_DOUBLE_EQ(hullDistances(inner.polyhedron, full.polyhedron).full_to_result, brute) << n;
+        }
         if (full.polyhedron.vertices().size() > n) {
             EXPECT_EQ(inner.polyhedron.vertices().size(), n);
         }
