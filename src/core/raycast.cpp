@@ -475,29 +475,42 @@ void RayTracer::run(std::span<const Ray> rays, Query& query) const {
     }
 }
 
+// What every query keeps for each lane: its ray and the ray's shear, and the
+// watertight test of a triangle against it.
+struct RayTracer::Lanes {
+    const RayTracer& tracer;
+    std::span<const Ray> rays;
+    const Ray* ray[kLanes] = {};
+    Sheared shear[kLanes] = {};
+
+    void begin(int lane, size_t i) {
+        ray[lane] = &rays[i];
+        shear[lane] = Sheared(rays[i].direction);
+    }
+    // Whether the lane's ray hits triangle i (its corners into a, b, c) with t in [t_min, t_max].
+    bool hit(int lane, uint32_t i, double t_max, Candidate& out, Vec3& a, Vec3& b, Vec3& c) const {
+        tracer.corners(i, a, b, c);
+        return intersect(shear[lane], ray[lane]->origin, a, b, c, ray[lane]->t_min, t_max, out);
+    }
+};
+
 void RayTracer::closest(std::span<const Ray> rays, std::span<std::optional<RayHit>> out) const {
-    struct Query {
-        const RayTracer& tracer;
-        std::span<const Ray> rays;
+    struct Query : Lanes {
         std::span<std::optional<RayHit>> out;
-        const Ray* ray[kLanes] = {};
-        Sheared shear[kLanes] = {};
         Candidate best[kLanes] = {};
         uint32_t best_i[kLanes] = {};
 
         void start(int lane, size_t i) {
-            ray[lane] = &rays[i];
-            shear[lane] = Sheared(rays[i].direction);
+            begin(lane, i);
             best_i[lane] = UINT32_MAX;
         }
         bool visit(int lane, uint32_t i, double& t_max) {
             Vec3 a, b, c;
-            tracer.corners(i, a, b, c);
-            Candidate hit;
-            if (intersect(shear[lane], ray[lane]->origin, a, b, c, ray[lane]->t_min, t_max, hit) &&
-                (best_i[lane] == UINT32_MAX || hit.t < best[lane].t ||
-                 (hit.t == best[lane].t && tracer.inputIndex(i) < tracer.inputIndex(best_i[lane])))) {
-                best[lane] = hit, best_i[lane] = i, t_max = hit.t;
+            Candidate h;
+            if (hit(lane, i, t_max, h, a, b, c) &&
+                (best_i[lane] == UINT32_MAX || h.t < best[lane].t ||
+                 (h.t == best[lane].t && tracer.inputIndex(i) < tracer.inputIndex(best_i[lane])))) {
+                best[lane] = h, best_i[lane] = i, t_max = h.t;
             }
             return true;
         }
@@ -510,57 +523,44 @@ void RayTracer::closest(std::span<const Ray> rays, std::span<std::optional<RayHi
             tracer.corners(best_i[lane], a, b, c);
             out[i] = makeHit(best[lane], tracer.inputIndex(best_i[lane]), a, b, c, rays[i].direction);
         }
-    } query{*this, rays, out};
+    } query{{*this, rays}, out};
     rays.size() == 1 ? run<1>(rays, query) : run<kLanes>(rays, query);
 }
 
 void RayTracer::any(std::span<const Ray> rays, std::span<uint8_t> out) const {
-    struct Query {
-        const RayTracer& tracer;
-        std::span<const Ray> rays;
+    struct Query : Lanes {
         std::span<uint8_t> out;
-        const Ray* ray[kLanes] = {};
-        Sheared shear[kLanes] = {};
-        bool hit[kLanes] = {};
+        bool found[kLanes] = {};
 
         void start(int lane, size_t i) {
-            ray[lane] = &rays[i];
-            shear[lane] = Sheared(rays[i].direction);
-            hit[lane] = false;
+            begin(lane, i);
+            found[lane] = false;
         }
         bool visit(int lane, uint32_t i, double& t_max) {
             Vec3 a, b, c;
-            tracer.corners(i, a, b, c);
-            Candidate candidate;
-            hit[lane] = intersect(shear[lane], ray[lane]->origin, a, b, c, ray[lane]->t_min, t_max, candidate);
-            return !hit[lane];
+            Candidate h;
+            found[lane] = hit(lane, i, t_max, h, a, b, c);
+            return !found[lane];
         }
-        void finish(int lane, size_t i) { out[i] = hit[lane]; }
-    } query{*this, rays, out};
+        void finish(int lane, size_t i) { out[i] = found[lane]; }
+    } query{{*this, rays}, out};
     rays.size() == 1 ? run<1>(rays, query) : run<kLanes>(rays, query);
 }
 
 void RayTracer::all(std::span<const Ray> rays, std::span<std::vector<RayHit>> out) const {
-    struct Query {
-        const RayTracer& tracer;
-        std::span<const Ray> rays;
+    struct Query : Lanes {
         std::span<std::vector<RayHit>> out;
-        const Ray* ray[kLanes] = {};
-        Sheared shear[kLanes] = {};
         size_t slot[kLanes] = {};
 
         void start(int lane, size_t i) {
-            ray[lane] = &rays[i];
-            shear[lane] = Sheared(rays[i].direction);
+            begin(lane, i);
             slot[lane] = i;
             out[i].clear();
         }
         bool visit(int lane, uint32_t i, double& t_max) {
             Vec3 a, b, c;
-            tracer.corners(i, a, b, c);
-            Candidate hit;
-            if (intersect(shear[lane], ray[lane]->origin, a, b, c, ray[lane]->t_min, t_max, hit))
-                out[slot[lane]].push_back(makeHit(hit, tracer.inputIndex(i), a, b, c, ray[lane]->direction));
+            Candidate h;
+            if (hit(lane, i, t_max, h, a, b, c)) out[slot[lane]].push_back(makeHit(h, tracer.inputIndex(i), a, b, c, ray[lane]->direction));
             return true;
         }
         void finish(int, size_t i) {
@@ -574,7 +574,7 @@ void RayTracer::all(std::span<const Ray> rays, std::span<std::vector<RayHit>> ou
                                        [](const RayHit& p, const RayHit& q) { return p.triangle == q.triangle; }),
                            hits.end());
         }
-    } query{*this, rays, out};
+    } query{{*this, rays}, out};
     rays.size() == 1 ? run<1>(rays, query) : run<kLanes>(rays, query);
 }
 
@@ -587,28 +587,22 @@ void RayTracer::count(std::span<const Ray> rays, std::span<uint32_t> out) const 
         }
         return;
     }
-    struct Query {
-        const RayTracer& tracer;
-        std::span<const Ray> rays;
+    struct Query : Lanes {
         std::span<uint32_t> out;
-        const Ray* ray[kLanes] = {};
-        Sheared shear[kLanes] = {};
         uint32_t n[kLanes] = {};
 
         void start(int lane, size_t i) {
-            ray[lane] = &rays[i];
-            shear[lane] = Sheared(rays[i].direction);
+            begin(lane, i);
             n[lane] = 0;
         }
         bool visit(int lane, uint32_t i, double& t_max) {
             Vec3 a, b, c;
-            tracer.corners(i, a, b, c);
-            Candidate hit;
-            n[lane] += intersect(shear[lane], ray[lane]->origin, a, b, c, ray[lane]->t_min, t_max, hit);
+            Candidate h;
+            n[lane] += hit(lane, i, t_max, h, a, b, c);
             return true;
         }
         void finish(int lane, size_t i) { out[i] = n[lane]; }
-    } query{*this, rays, out};
+    } query{{*this, rays}, out};
     rays.size() == 1 ? run<1>(rays, query) : run<kLanes>(rays, query);
 }
 

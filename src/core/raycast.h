@@ -92,6 +92,7 @@ private:
         uint32_t valid;                    // bit k: slot k is used
     };
     struct Walk;
+    struct Lanes;
     template <int Lanes, class Query>
     void run(std::span<const Ray> rays, Query& query) const;
     template <class Query>

@@ -1,8 +1,8 @@
 // Repair in the order each step needs the last: weld (so coincident corners
 // are one vertex), drop degenerate and duplicate triangles (so every edge
-// counts its real uses), orient each piece joined by two-triangle edges
-// (breadth first from its lowest triangle; the smaller class is flipped), then
-// turn closed, consistently oriented components of negative volume outward.
+// counts its real uses), orient each piece joined by two-triangle edges (the
+// smaller orientation class is flipped), then turn closed, consistently
+// oriented components of negative volume outward.
 #include "core/repair.h"
 
 #include <algorithm>
@@ -16,27 +16,6 @@
 
 namespace solidkit {
 namespace {
-
-struct Use {
-    uint64_t key;  // (lo << 32) | hi
-    uint32_t triangle;
-    bool forward;  // the triangle runs lo -> hi
-};
-
-std::vector<Use> edgeUses(std::span<const Triangle> triangles) {
-    std::vector<Use> uses;
-    uses.reserve(triangles.size() * 3);
-    for (size_t t = 0; t < triangles.size(); ++t)
-        for (int k = 0; k < 3; ++k) {
-            const uint32_t a = triangles[t][k], b = triangles[t][(k + 1) % 3];
-            const uint64_t lo = std::min(a, b), hi = std::max(a, b);
-            uses.push_back({(lo << 32) | hi, static_cast<uint32_t>(t), a < b});
-        }
-    std::sort(uses.begin(), uses.end(), [](const Use& x, const Use& y) {
-        return x.key != y.key ? x.key < y.key : x.triangle < y.triangle;
-    });
-    return uses;
-}
 
 void reverse(Triangle& t) { std::swap(t[1], t[2]); }
 
@@ -94,64 +73,30 @@ RepairResult repairMesh(const Mesh& mesh, double weld_tolerance) {
     }
     for (size_t v = 0; v < mesh.positions.size(); ++v) report.vertices_welded += weld.representative[v] != v;
 
-    // Orientation across two-triangle edges: links (other triangle, same direction).
+    // Orientation across two-triangle edges (orientationClasses): in each
+    // orientable piece the smaller class is flipped; on a tie, the one without
+    // the piece's lowest triangle.
     const size_t n = kept.size();
-    std::vector<std::vector<std::pair<uint32_t, bool>>> links(n);
-    {
-        const std::vector<Use> uses = edgeUses(kept);
-        for (size_t i = 0; i < uses.size();) {
-            size_t j = i;
-            while (j < uses.size() && uses[j].key == uses[i].key) ++j;
-            if (j - i == 2 && uses[i].triangle != uses[i + 1].triangle) {
-                const bool same = uses[i].forward == uses[i + 1].forward;
-                links[uses[i].triangle].push_back({uses[i + 1].triangle, same});
-                links[uses[i + 1].triangle].push_back({uses[i].triangle, same});
-            }
-            i = j;
-        }
-    }
+    Weld identity;
+    identity.representative.resize(result.mesh.positions.size());
+    std::iota(identity.representative.begin(), identity.representative.end(), 0u);
     std::vector<char> flipped(n, 0);
     auto flip = [&](uint32_t t) {
         reverse(kept[t]);
         flipped[t] ^= 1;
     };
-    std::vector<int8_t> parity(n, -1);
-    std::vector<uint32_t> piece;
-    for (size_t seed = 0; seed < n; ++seed) {
-        if (parity[seed] >= 0) continue;
-        piece.clear();
-        parity[seed] = 0;
-        piece.push_back(static_cast<uint32_t>(seed));
-        bool orientable = true;
-        size_t ones = 0;
-        for (size_t head = 0; head < piece.size(); ++head) {
-            const uint32_t t = piece[head];
-            ones += parity[t] == 1;
-            for (const auto& [other, same] : links[t]) {
-                const int8_t want = static_cast<int8_t>(same ? 1 - parity[t] : parity[t]);
-                if (parity[other] < 0) {
-                    parity[other] = want;
-                    piece.push_back(other);
-                } else if (parity[other] != want) {
-                    orientable = false;
-                }
-            }
+    {
+        const OrientationClasses classes = orientationClasses(kept, identity);
+        for (const OrientationClasses::Piece& p : classes.pieces) report.nonorientable_pieces += !p.orientable;
+        for (uint32_t t = 0; t < n; ++t) {
+            const OrientationClasses::Piece& p = classes.pieces[classes.piece[t]];
+            const int8_t flipped_class = p.flipped * 2 <= p.triangles ? 1 : 0;
+            if (p.orientable && classes.parity[t] == flipped_class) flip(t);
         }
-        if (!orientable) {
-            ++report.nonorientable_pieces;
-            continue;
-        }
-        // Flip the smaller class; on a tie, the one without the seed.
-        const int8_t flipped_class = ones * 2 <= piece.size() ? 1 : 0;
-        for (uint32_t t : piece)
-            if (parity[t] == flipped_class) flip(t);
     }
 
     // Closed, consistently oriented components facing inward: reversed.
     {
-        Weld identity;
-        identity.representative.resize(result.mesh.positions.size());
-        std::iota(identity.representative.begin(), identity.representative.end(), 0u);
         const Components components = connectedComponents(kept, identity);
         std::vector<std::vector<Triangle>> members(components.count);
         std::vector<std::vector<uint32_t>> member_index(components.count);

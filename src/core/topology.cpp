@@ -247,7 +247,7 @@ TopologySummary summarizeTopology(const Mesh& mesh, const Weld& weld, double wel
 
 namespace solidkit {
 
-size_t countFlippedTriangles(std::span<const Triangle> triangles, const Weld& weld) {
+OrientationClasses orientationClasses(std::span<const Triangle> triangles, const Weld& weld) {
     // key = (min << 33) | (max << 1) | forward, then the triangle index.
     struct Use {
         uint64_t key;
@@ -294,27 +294,41 @@ size_t countFlippedTriangles(std::span<const Triangle> triangles, const Weld& we
         links[fill[a.other]++] = {b.other, a.same};
         links[fill[b.other]++] = {a.other, a.same};
     }
-    std::vector<int8_t> parity(triangles.size(), -1);
+    OrientationClasses out;
+    out.parity.assign(triangles.size(), -1);
+    out.piece.assign(triangles.size(), 0);
     std::vector<uint32_t> stack;
-    size_t flipped = 0;
     for (size_t seed = 0; seed < triangles.size(); ++seed) {
-        if (parity[seed] >= 0) continue;
-        size_t count[2] = {0, 0};
-        parity[seed] = 0;
+        if (out.parity[seed] >= 0) continue;
+        const auto piece = static_cast<uint32_t>(out.pieces.size());
+        OrientationClasses::Piece facts;
+        out.parity[seed] = 0;
         stack.push_back(static_cast<uint32_t>(seed));
         while (!stack.empty()) {
             const uint32_t t = stack.back();
             stack.pop_back();
-            ++count[parity[t]];
+            out.piece[t] = piece;
+            ++facts.triangles;
+            facts.flipped += out.parity[t] == 1;
             for (uint32_t k = first[t]; k < first[t + 1]; ++k) {
                 const Link& l = links[k];
-                if (parity[l.other] >= 0) continue;  // note: conflicting cycles (Möbius) keep the first label
-                parity[l.other] = static_cast<int8_t>(l.same ? 1 - parity[t] : parity[t]);
+                const auto want = static_cast<int8_t>(l.same ? 1 - out.parity[t] : out.parity[t]);
+                if (out.parity[l.other] >= 0) {
+                    facts.orientable = facts.orientable && out.parity[l.other] == want;  // a Möbius cycle keeps the first label
+                    continue;
+                }
+                out.parity[l.other] = want;
                 stack.push_back(l.other);
             }
         }
-        flipped += std::min(count[0], count[1]);
+        out.pieces.push_back(facts);
     }
+    return out;
+}
+
+size_t countFlippedTriangles(std::span<const Triangle> triangles, const Weld& weld) {
+    size_t flipped = 0;
+    for (const OrientationClasses::Piece& p : orientationClasses(triangles, weld).pieces) flipped += std::min(p.flipped, p.triangles - p.flipped);
     return flipped;
 }
 

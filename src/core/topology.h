@@ -92,4 +92,21 @@ namespace solidkit {
 // (and k is less than half of it).
 size_t countFlippedTriangles(std::span<const Triangle> triangles, const Weld& weld);
 
+// The orientation classes behind it: triangles joined across edges used by
+// exactly two of them form pieces; parity[t] is 1 when t is wound against its
+// piece's lowest triangle. A piece is not orientable when a cycle of
+// neighbours disagrees with itself (a Möbius band); its labels are then the
+// first ones the walk gave.
+struct OrientationClasses {
+    struct Piece {
+        size_t triangles = 0;
+        size_t flipped = 0;  // with parity 1
+        bool orientable = true;
+    };
+    std::vector<int8_t> parity;   // per triangle, 0 or 1
+    std::vector<uint32_t> piece;  // per triangle
+    std::vector<Piece> pieces;
+};
+OrientationClasses orientationClasses(std::span<const Triangle> triangles, const Weld& weld);
+
 }  // namespace solidkit
