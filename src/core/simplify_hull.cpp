@@ -99,12 +99,6 @@ public:
         }
         return false;
     }
-    // Puts a candidate farthest() returned back (it stays a candidate).
-    void putBack(uint32_t index, double distance) {
-        heap_.push_back({distance, index});
-        std::push_heap(heap_.begin(), heap_.end(), less);
-    }
-
     ConvexHull with(uint32_t index) const {
         std::vector<uint32_t> c = chosen_;
         c.push_back(index);
