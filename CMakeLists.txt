@@ -115,6 +115,7 @@ add_executable(solidkit
   cli/cmd_hull.cpp
   cli/cmd_raycast.cpp
   cli/cmd_check.cpp
+  cli/convex_output.cpp
   cli/cmd_inside.cpp
   cli/cmd_simplify_hull.cpp
   cli/query_output.cpp

@@ -3,6 +3,7 @@
 #include <memory>
 
 #include "command.h"
+#include "convex_output.h"
 #include "core/hull.h"
 #include "core/tolerance.h"
 
@@ -26,13 +27,7 @@ io::Json planeJson(const Plane& p) { return io::Json::array({p.n.x + 0.0, p.n.y 
 int runHull(const HullCommandOptions& options) {
     std::optional<io::WriteOptions> write;
     if (!options.output.empty()) {
-        write.emplace();
-        write->format = resolveOutputFormat(options.output, options.output_format);
-        write->binary = !options.ascii;
-        const io::Format f = *write->format;
-        if (options.polygons && f != io::Format::Obj && f != io::Format::Off && f != io::Format::Ply)
-            throw Error(Errc::Usage, options.output + ": " + std::string(io::formatName(f)) +
-                                         " holds triangles only; write OBJ, OFF or PLY for polygon faces, or leave out --polygons");
+        write = convexWriteOptions(options.output, options.output_format, options.ascii, options.polygons);
         if (options.output == "-" && options.details)
             throw Error(Errc::Usage, "-o - and --json both write to stdout; write the hull to a file to get the report too");
     }
@@ -40,14 +35,7 @@ int runHull(const HullCommandOptions& options) {
     const io::ReadResult read = readInput(options.input);
     printWarnings(read.report.warnings);
     const std::vector<Vec3>& points = read.mesh.positions;
-    const ConvexHull hull = [&] {
-        try {
-            return convexHull(points, HullOptions{options.rel_tol});
-        } catch (const Error& e) {
-            if (e.code() != Errc::Geometry) throw;
-            throw Error(Errc::Geometry, options.input.path + ": " + e.what());
-        }
-    }();
+    const ConvexHull hull = namingGeometryErrors(options.input.path, [&] { return convexHull(points, HullOptions{options.rel_tol}); });
     const ConvexPolyhedron& c = hull.polyhedron;
 
     // The verification pass: no input point may be above a face plane by more
@@ -63,25 +51,13 @@ int runHull(const HullCommandOptions& options) {
 
     const std::vector<Triangle> triangles = triangulateFaces(c.boundary);
     io::WriteReport written;
-    if (write) {
-        if (options.polygons) {
-            written = io::writePolygonMesh(c.boundary, options.output, *write);
-        } else {
-            Mesh mesh;
-            mesh.positions = c.vertices();
-            mesh.triangles = triangles;
-            written = io::writeMesh(mesh, options.output, *write);
-        }
-        printWarnings(written.warnings);
-    }
+    if (write) written = writeConvex(c, options.output, *write, options.polygons);
     if (options.output == "-") return kExitOk;  // the mesh went to stdout; the report stays off it
 
     io::Json out;
     out["solidkit"] = header("hull");
     out["input"] = inputJson(options.input, read.report);
-    out["output"] = write ? io::Json{{"path", options.output}, {"format", io::formatName(written.format)},
-                                     {"encoding", written.encoding}, {"faces", options.polygons ? "polygons" : "triangles"}}
-                          : io::Json(nullptr);
+    out["output"] = write ? convexOutputJson(options.output, written, options.polygons) : io::Json(nullptr);
     out["points"] = points.size();
     out["vertices"] = c.vertices().size();
     out["faces"] = options.polygons ? c.faceCount() : triangles.size();

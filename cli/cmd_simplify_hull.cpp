@@ -5,6 +5,7 @@
 #include <optional>
 
 #include "command.h"
+#include "convex_output.h"
 #include "core/simplify_hull.h"
 #include "core/tolerance.h"
 
@@ -59,13 +60,7 @@ int runSimplifyHull(const SimplifyCommandOptions& options) {
     const bool planes_only = options.max_planes && !options.max_vertices && options.preset.empty();
     const SimplifyMode mode = options.mode == "outer" || (options.mode.empty() && planes_only) ? SimplifyMode::Outer : SimplifyMode::Inner;
 
-    io::WriteOptions write;
-    write.format = resolveOutputFormat(options.output, options.output_format);
-    write.binary = !options.ascii;
-    const io::Format f = *write.format;
-    if (options.polygons && f != io::Format::Obj && f != io::Format::Off && f != io::Format::Ply)
-        throw Error(Errc::Usage, options.output + ": " + std::string(io::formatName(f)) +
-                                     " holds triangles only; write OBJ, OFF or PLY for polygon faces, or leave out --polygons");
+    const io::WriteOptions write = convexWriteOptions(options.output, options.output_format, options.ascii, options.polygons);
 
     const io::ReadResult read = readInput(options.input);
     printWarnings(read.report.warnings);
@@ -76,16 +71,8 @@ int runSimplifyHull(const SimplifyCommandOptions& options) {
     const double tolerance = absoluteTolerance(box);
     if (options.max_error_rel) budget.max_error = *options.max_error_rel * diag;
 
-    auto geometry = [&](auto&& run) {
-        try {
-            return run();
-        } catch (const Error& e) {
-            if (e.code() != Errc::Geometry) throw;
-            throw Error(Errc::Geometry, options.input.path + ": " + e.what());
-        }
-    };
-    const ConvexHull full = geometry([&] { return convexHull(points); });
-    const SimplifiedHull result = geometry([&] { return simplifyHull(full, mode, budget); });
+    const ConvexHull full = namingGeometryErrors(options.input.path, [&] { return convexHull(points); });
+    const SimplifiedHull result = namingGeometryErrors(options.input.path, [&] { return simplifyHull(full, mode, budget); });
     const ConvexPolyhedron& c = result.polyhedron;
 
     // Verification: the limits hold, and in outer mode every input point is
@@ -100,24 +87,13 @@ int runSimplifyHull(const SimplifyCommandOptions& options) {
                                         " outside the outer hull; please report this input");
     const HullDistances d = hullDistances(c, full.polyhedron);
 
-    io::WriteReport written;
-    const std::vector<Triangle> triangles = triangulateFaces(c.boundary);
-    if (options.polygons) {
-        written = io::writePolygonMesh(c.boundary, options.output, write);
-    } else {
-        Mesh mesh;
-        mesh.positions = c.vertices();
-        mesh.triangles = triangles;
-        written = io::writeMesh(mesh, options.output, write);
-    }
-    printWarnings(written.warnings);
+    const io::WriteReport written = writeConvex(c, options.output, write, options.polygons);
     if (options.output == "-") return kExitOk;  // the mesh went to stdout; the report stays off it
 
     io::Json out;
     out["solidkit"] = header("simplify-hull");
     out["input"] = inputJson(options.input, read.report);
-    out["output"] = io::Json{{"path", options.output}, {"format", io::formatName(written.format)},
-                             {"encoding", written.encoding}, {"faces", options.polygons ? "polygons" : "triangles"}};
+    out["output"] = convexOutputJson(options.output, written, options.polygons);
     out["mode"] = mode == SimplifyMode::Inner ? "inner" : "outer";
     out["budget"] = io::Json{{"max_vertices", budget.max_vertices ? io::Json(budget.max_vertices) : io::Json(nullptr)},
                              {"max_planes", budget.max_planes ? io::Json(budget.max_planes) : io::Json(nullptr)},
@@ -129,7 +105,7 @@ int runSimplifyHull(const SimplifyCommandOptions& options) {
     out["vertices"] = c.vertices().size();
     out["planes"] = c.faceCount();
     out["max_faces_per_vertex"] = per_vertex;
-    out["triangles"] = triangles.size();
+    out["triangles"] = c.boundary.corners.size() - 2 * c.faceCount();  // a fan per face
     out["volume"] = volume(c);
     out["full_hull"] = io::Json{{"vertices", full.polyhedron.vertices().size()}, {"planes", full.polyhedron.faceCount()},
                                 {"volume", volume(full.polyhedron)}};

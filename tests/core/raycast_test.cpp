@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <random>
 
 #include "support/shapes.h"
@@ -175,6 +176,25 @@ Soup randomSoup(std::mt19937_64& rng, int n) {
     return soup;
 }
 
+// Every triangle of the soup the ray hits in [t_min, t_max], by t, tested with
+// Möller-Trumbore; nullopt when the ray passes within 1e-9 (barycentric) of an
+// edge, or a triangle's t is within t_margin(t) of an end of the interval:
+// there the two intersectors may legitimately differ.
+template <class Margin>
+std::optional<std::vector<std::pair<double, uint32_t>>> bruteForceHits(const Soup& soup, const Ray& ray, Margin t_margin) {
+    std::vector<std::pair<double, uint32_t>> hits;
+    for (uint32_t t = 0; t < soup.t.size(); ++t) {
+        double th = std::numeric_limits<double>::infinity(), margin = -1;
+        const Triangle& tr = soup.t[t];
+        const bool hit = mollerTrumbore(ray.origin, ray.direction, soup.p[tr[0]], soup.p[tr[1]], soup.p[tr[2]], th, margin);
+        const double tol = t_margin(th);
+        if (std::fabs(margin) < 1e-9 || std::fabs(th - ray.t_min) < tol || std::fabs(th - ray.t_max) < tol) return std::nullopt;
+        if (hit && th >= ray.t_min && th <= ray.t_max) hits.push_back({th, t});
+    }
+    std::sort(hits.begin(), hits.end());
+    return hits;
+}
+
 // Closest, any, all and count equal testing every triangle, on random soups and
 // rays; rays that pass within 1e-9 (barycentric) of an edge are left out of the
 // comparison, since there the two intersectors may legitimately differ.
@@ -190,18 +210,10 @@ TEST(Raycast, QueriesEqualBruteForce) {
         for (int r = 0; r < 500; ++r) {
             Ray ray{{u(rng), u(rng), u(rng)}, normalized(Vec3{u(rng), u(rng), u(rng)})};
             if (r % 3 == 0) ray.t_max = 1.0;
-            std::vector<std::pair<double, uint32_t>> expected;
-            bool ambiguous = false;
-            for (uint32_t t = 0; t < soup.t.size(); ++t) {
-                double th = std::numeric_limits<double>::infinity(), margin = -1;
-                const Triangle& tr = soup.t[t];
-                const bool hit = mollerTrumbore(ray.origin, ray.direction, soup.p[tr[0]], soup.p[tr[1]], soup.p[tr[2]], th, margin);
-                if (std::fabs(margin) < 1e-9 || std::fabs(th - ray.t_min) < 1e-9 || std::fabs(th - ray.t_max) < 1e-9) ambiguous = true;
-                if (hit && th >= ray.t_min && th <= ray.t_max) expected.push_back({th, t});
-            }
-            if (ambiguous) continue;
+            std::optional<std::vector<std::pair<double, uint32_t>>> brute = bruteForceHits(soup, ray, [](double) { return 1e-9; });
+            if (!brute) continue;
+            const std::vector<std::pair<double, uint32_t>>& expected = *brute;
             ++compared;
-            std::sort(expected.begin(), expected.end());
             const std::vector<RayHit> all = tracer.all(ray);
             ASSERT_EQ(all.size(), expected.size()) << "trial " << trial << " ray " << r;
             for (size_t i = 0; i < all.size(); ++i) {
@@ -259,19 +271,12 @@ TEST(Raycast, BatchesEqualBruteForce) {
         tracer.all(rays, all);
         for (size_t r = 0; r < rays.size(); ++r) {
             const Ray& ray = rays[r];
-            std::vector<std::pair<double, uint32_t>> expected;
-            bool ambiguous = false;
-            for (uint32_t t = 0; t < soup.t.size(); ++t) {
-                double th = std::numeric_limits<double>::infinity(), margin = -1;
-                const Triangle& tr = soup.t[t];
-                const bool hit = mollerTrumbore(ray.origin, ray.direction, soup.p[tr[0]], soup.p[tr[1]], soup.p[tr[2]], th, margin);
-                const double tol = 1e-9 * std::max(std::fabs(th), 1e-300);
-                if (std::fabs(margin) < 1e-9 || std::fabs(th - ray.t_min) < tol || std::fabs(th - ray.t_max) < tol) ambiguous = true;
-                if (hit && th >= ray.t_min && th <= ray.t_max) expected.push_back({th, t});
-            }
-            if (ambiguous) continue;
+            // t is in direction lengths from 2^-500 to 2^500 here: a relative margin.
+            std::optional<std::vector<std::pair<double, uint32_t>>> brute =
+                bruteForceHits(soup, ray, [](double th) { return 1e-9 * std::max(std::fabs(th), 1e-300); });
+            if (!brute) continue;
+            const std::vector<std::pair<double, uint32_t>>& expected = *brute;
             ++compared;
-            std::sort(expected.begin(), expected.end());
             ASSERT_EQ(count[r], expected.size()) << "trial " << trial << " ray " << r;
             ASSERT_EQ(all[r].size(), expected.size());
             for (size_t i = 0; i < expected.size(); ++i) EXPECT_EQ(all[r][i].triangle, expected[i].second);

@@ -1,0 +1,35 @@
+// What hull and simplify-hull share: writing a convex polyhedron as triangles
+// or as its convex polygon faces, and naming the input in geometry errors.
+#pragma once
+
+#include <string>
+
+#include "command.h"
+#include "core/convex.h"
+
+namespace solidkit::cli {
+
+// The write options for -o OUTPUT: the format resolved as every command does,
+// binary unless `ascii`; refuses --polygons (Errc::Usage) for a format that
+// holds triangles only.
+io::WriteOptions convexWriteOptions(const std::string& output, const std::string& output_format, bool ascii, bool polygons);
+
+// Writes c to `output`: its faces as polygons, or fanned into triangles
+// (triangulateFaces). Warnings go to stderr.
+io::WriteReport writeConvex(const ConvexPolyhedron& c, const std::string& output, const io::WriteOptions& options, bool polygons);
+
+// {"path", "format", "encoding", "faces": "polygons" | "triangles"}.
+io::Json convexOutputJson(const std::string& output, const io::WriteReport& written, bool polygons);
+
+// run(), with a geometry error's message prefixed by the input's path.
+template <class Run>
+auto namingGeometryErrors(const std::string& path, Run&& run) {
+    try {
+        return run();
+    } catch (const Error& e) {
+        if (e.code() != Errc::Geometry) throw;
+        throw Error(Errc::Geometry, path + ": " + e.what());
+    }
+}
+
+}  // namespace solidkit::cli
