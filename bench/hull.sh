@@ -29,8 +29,8 @@ while [ $# -gt 0 ]; do
   case "$1" in
     --repeat) repeat="$2"; shift 2 ;;
     --quick) quick=1; shift ;;
-    -h|--help) sed -n "2,/^set -euo/{/^#/p}" "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
-    *) echo "hull.sh: unknown argument $1 (try --help)" >&2; exit 2 ;;
+    -h|--help) bench_help ;;
+    *) bench_unknown "$1" ;;
   esac
 done
 say() { echo "hull: $*" >&2; }

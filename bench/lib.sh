@@ -1,6 +1,7 @@
 # Shared by the bench/ drivers (source it after setting `here` to bench/ and
 # defining `say`): repository paths, the Release build in build-bench/, the peer
-# venv, and the machine-load probe the drivers wait on before timing.
+# venv, the machine-load probe the drivers wait on before timing, and their
+# --help and unknown-argument messages.
 
 repo=$(cd "$here/.." && pwd)
 corpus="$repo/../shared/corpus"
@@ -43,4 +44,16 @@ busy_cores() {
   awk -v u1="$(( a[1] + a[2] + a[3] + a[6] + a[7] ))" -v t1="$(( a[1] + a[2] + a[3] + a[4] + a[5] + a[6] + a[7] ))" \
       -v u2="$(( b[1] + b[2] + b[3] + b[6] + b[7] ))" -v t2="$(( b[1] + b[2] + b[3] + b[4] + b[5] + b[6] + b[7] ))" \
       -v n="$(nproc)" 'BEGIN { printf "%.2f", (t2 > t1) ? n * (u2 - u1) / (t2 - t1) : 0 }'
+}
+
+# bench_help: prints the driver's header comment (its usage) and exits 0.
+bench_help() {
+  sed -n "2,/^set -euo/{/^#/p}" "$0" | sed 's/^# \{0,1\}//'
+  exit 0
+}
+
+# bench_unknown ARG: the usage error for an argument the driver does not take (exit 2).
+bench_unknown() {
+  echo "$(basename "$0"): unknown argument $1 (try --help)" >&2
+  exit 2
 }

@@ -41,8 +41,8 @@ while [ $# -gt 0 ]; do
     --whole-repeat) whole_repeat="$2"; shift 2 ;;
     --offsets) offsets="$2"; shift 2 ;;
     --no-reference) reference=0; shift ;;
-    -h|--help) sed -n "2,/^set -euo/{/^#/p}" "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
-    *) echo "massprops.sh: unknown argument $1 (try --help)" >&2; exit 2 ;;
+    -h|--help) bench_help ;;
+    *) bench_unknown "$1" ;;
   esac
 done
 

@@ -18,8 +18,8 @@ budgets=8,16,32,64
 while [ $# -gt 0 ]; do
   case "$1" in
     --budgets) budgets="$2"; shift 2 ;;
-    -h|--help) sed -n "2,/^set -euo/{/^#/p}" "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
-    *) echo "simplify_hull.sh: unknown argument $1 (try --help)" >&2; exit 2 ;;
+    -h|--help) bench_help ;;
+    *) bench_unknown "$1" ;;
   esac
 done
 say() { echo "simplify_hull: $*" >&2; }
