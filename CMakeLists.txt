@@ -76,6 +76,7 @@ endif()
 # ---- src/io: the only code that sees OpenMesh or tinygltf --------------------
 add_library(solidkit_io STATIC
   src/io/mesh_io.cpp
+  src/io/file_guard.cpp
   src/io/polygons.cpp
   src/io/obj_reader.cpp
   src/io/off_reader.cpp

@@ -42,21 +42,21 @@ bool holds(const SolidCheck& c, std::string_view property) {
 }
 
 std::vector<std::string> parseRequire(const CheckCommandOptions& options) {
+    std::string known;
+    for (const char* p : kProperties) known += std::string(known.empty() ? "" : ", ") + p;
     std::vector<std::string> names;
     std::stringstream list(options.require);
     for (std::string name; std::getline(list, name, ',');) {
         if (name.empty()) continue;
         if (std::find_if(std::begin(kProperties), std::end(kProperties), [&](const char* p) { return name == p; }) ==
             std::end(kProperties)) {
-            std::string known;
-            for (const char* p : kProperties) known += std::string(known.empty() ? "" : ", ") + p;
             throw Error(Errc::Usage, "--require " + name + ": not a property; use a comma-separated list of " + known);
         }
         if (options.skip_self_intersections && (name == "solid" || name == "self_intersection_free"))
-            throw Error(Errc::Usage, "--require " + name + " needs the self-intersection pass; leave out --no-self-intersections");
+            throw Error(Errc::Usage, "--require " + name + ": needs the self-intersection pass; leave out --no-self-intersections");
         if (std::find(names.begin(), names.end(), name) == names.end()) names.push_back(name);
     }
-    if (names.empty()) throw Error(Errc::Usage, "--require: give at least one property");
+    if (names.empty()) throw Error(Errc::Usage, "--require: no property given; use a comma-separated list of " + known);
     return names;
 }
 

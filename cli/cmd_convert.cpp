@@ -1,5 +1,4 @@
 // solidkit convert: any supported mesh format to any other.
-#include <filesystem>
 #include <memory>
 
 #include "command.h"
@@ -18,11 +17,7 @@ int runConvert(const ConvertOptions& options) {
     io::WriteOptions write;
     write.format = resolveOutputFormat(options.output, options.output_format);
     write.binary = !options.ascii;
-    std::error_code ec;
-    if (options.output != "-" && options.input.path != "-" &&
-        std::filesystem::equivalent(options.input.path, options.output, ec))
-        throw Error(Errc::Usage, options.output + ": is the input file; write the conversion to another file");
-
+    // note: an output that is the input is refused by the one write path (io/file_guard.h).
     const io::ReadResult read = readInput(options.input);
     printWarnings(read.report.warnings);
     const io::WriteReport written = io::writeMesh(read.mesh, options.output, write);

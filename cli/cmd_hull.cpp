@@ -29,7 +29,7 @@ int runHull(const HullCommandOptions& options) {
     if (!options.output.empty()) {
         write = convexWriteOptions(options.output, options.output_format, options.ascii, options.polygons);
         if (options.output == "-" && options.details)
-            throw Error(Errc::Usage, "-o - and --json both write to stdout; write the hull to a file to get the report too");
+            throw Error(Errc::Usage, "-o -: --json writes the report to stdout too; write the hull to a file to get both");
     }
 
     const io::ReadResult read = readInput(options.input);

@@ -146,11 +146,11 @@ int runRaycast(const RaycastOptions& options) {
     const Query query = options.any ? Query::Any : options.all ? Query::All : options.count ? Query::Count : Query::Closest;
     const auto out_format = io::parseRecordFormat(options.output_format);
     if (!out_format || *out_format == io::RecordFormat::F64)
-        throw Error(Errc::Usage, "--output-format " + options.output_format + ": use ndjson, text or f32");
+        throw Error(Errc::Usage, "--output-format " + options.output_format + ": not a raycast output format; use ndjson, text or f32");
     if (*out_format == io::RecordFormat::F32 && query == Query::All)
-        throw Error(Errc::Usage, "--all lists a variable number of hits per ray; use --output-format ndjson or text");
+        throw Error(Errc::Usage, "--all: lists a variable number of hits per ray, which f32 records cannot hold; use --output-format ndjson or text");
     if (options.input.path == "-" && options.rays == "-")
-        throw Error(Errc::Usage, "the mesh and the rays cannot both come from stdin; give one of them as a file");
+        throw Error(Errc::Usage, "-: the mesh and the rays cannot both come from stdin; give one of them as a file");
     const io::RecordFormat in_format = resolveRecordFormat(options.rays, options.rays_format);
 
     const io::ReadResult read = readInput(options.input);

@@ -68,10 +68,7 @@ io::Json inputJson(const InputOptions& input, const io::ReadReport& report) {
                     {"reader", report.reader}};
 }
 
-void printJson(const io::Json& value) {
-    std::cout << io::dumpJson(value);
-    std::cout.flush();
-}
+void printJson(const io::Json& value) { io::writeStdout(io::dumpJson(value)); }
 
 void warn(std::string_view message) { std::cerr << "solidkit: warning: " << message << '\n'; }
 

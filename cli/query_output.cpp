@@ -5,7 +5,6 @@
 #include <charconv>
 #include <cstring>
 #include <filesystem>
-#include <iostream>
 
 #include "core/error.h"
 #include "io/mesh_io.h"
@@ -79,13 +78,7 @@ template OutputBuffer& OutputBuffer::raw<float>(float);
 template OutputBuffer& OutputBuffer::raw<uint32_t>(uint32_t);
 
 void writeOutput(const std::string& path, std::string_view bytes) {
-    if (path.empty() || path == "-") {
-        std::cout.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-        std::cout.flush();
-        if (!std::cout) throw Error(Errc::OutputFailed, "<stdout>: cannot write the results");
-        return;
-    }
-    io::writeFileAtomically(path, bytes);
+    io::writeFileAtomically(path.empty() ? "-" : path, bytes);
 }
 
 }  // namespace solidkit::cli

@@ -104,7 +104,8 @@ private:
 
     void seed() {
         const size_t n = p_.size();
-        if (n < 4) throw Error(Errc::Geometry, "a 3D hull needs at least four points, got " + std::to_string(n));
+        if (n < 4) throw Error(Errc::Geometry, "a 3D hull needs at least four points, got " + std::to_string(n) +
+                                                    "; give at least four points that are not all on one plane");
         // One pass: the bounding box and a, the lowest point (lexicographically).
         Aabb box;
         uint32_t a = 0;

@@ -3,6 +3,7 @@
 // and atomic writes (temporary file in the target folder, then rename).
 #include "io/mesh_io.h"
 
+#include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -17,6 +18,7 @@
 #include <system_error>
 
 #include "core/error.h"
+#include "io/file_guard.h"
 #include "io/readers.h"
 
 namespace solidkit::io {
@@ -46,7 +48,10 @@ std::string readStream(std::istream& in) {
 }  // namespace
 
 std::string detail::readInput(const std::string& path) {
-    if (path == "-") return readStream(std::cin);
+    if (path == "-") {
+        rememberInput("-");
+        return readStream(std::cin);
+    }
     std::error_code ec;
     const std::filesystem::file_status st = std::filesystem::status(path, ec);
     if (ec || !std::filesystem::exists(st))
@@ -56,10 +61,12 @@ std::string detail::readInput(const std::string& path) {
     if (!in) detail::fail(path, std::string("cannot be opened (") + std::strerror(errno) + ")", "check its permissions");
     // One read into a buffer of the file's size; streams (pipes, /dev/stdin) grow instead.
     const auto size = std::filesystem::is_regular_file(st) ? std::filesystem::file_size(path, ec) : 0;
+    rememberInput(path);
     if (ec || size == 0) return readStream(in);
     std::string bytes(size, '\0');
     in.read(bytes.data(), static_cast<std::streamsize>(size));
     if (in.bad() || static_cast<uintmax_t>(in.gcount()) != size) detail::fail(path, "read error", "check the file system");
+    rememberInput(path);
     return bytes;
 }
 
@@ -115,7 +122,7 @@ ReadResult readMeshFromMemory(std::string_view bytes, Format format, const std::
 ReadResult readMesh(const std::string& path, const ReadOptions& options) {
     if (path == "-") {
         if (!options.format)
-            throw Error(Errc::Usage, "-: reading stdin needs --format (one of " + knownFormats() + ")");
+            throw Error(Errc::Usage, "-: stdin has no name to tell its format; pass --format (one of " + knownFormats() + ")");
         const std::string bytes = detail::readInput("-");
         return readMeshFromMemory(bytes, *options.format, "<stdin>", std::filesystem::current_path());
     }
@@ -157,13 +164,37 @@ WriteReport writePolygonMesh(const PolygonMesh& mesh, const std::string& path, c
     return report;
 }
 
+void writeStdout(std::string_view bytes) {
+    std::cout.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+    std::cout.flush();
+    if (!std::cout)
+        throw Error(Errc::OutputFailed, "<stdout>: write failed; check that the disk has space and the pipe is open");
+}
+
+namespace {
+
+// Flushes a file's data to the disk: an output must survive a crash right after
+// the command exits 0 (the rename alone can reach the disk before the data).
+bool syncFile(int fd) {
+    while (::fsync(fd) != 0)
+        if (errno != EINTR) return errno == EINVAL;  // EINVAL: a file system that cannot sync (never a loss)
+    return true;
+}
+
+// Makes the rename itself durable. Best effort: some file systems refuse to
+// sync a folder, and the data is already on disk.
+void syncFolder(const std::filesystem::path& dir) {
+    const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    if (fd < 0) return;
+    (void)syncFile(fd);
+    ::close(fd);
+}
+
+}  // namespace
+
 void writeFileAtomically(const std::string& path, std::string_view bytes) {
-    if (path == "-") {
-        std::cout.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-        std::cout.flush();
-        if (!std::cout) throw Error(Errc::OutputFailed, "<stdout>: write failed; check the pipe");
-        return;
-    }
+    if (path == "-") return writeStdout(bytes);
+    refuseInputOverwrite(path);
     namespace fs = std::filesystem;
     const fs::path target(path);
     std::error_code ec;
@@ -184,27 +215,30 @@ void writeFileAtomically(const std::string& path, std::string_view bytes) {
         throw Error(Errc::OutputFailed, path + ": cannot create a file in " + dir.string() + " (" +
                                             std::strerror(errno) + "); check the folder's permissions");
     const std::string tmp(name.data());
+    const auto abandon = [&](const std::string& fact, const std::string& fix) {
+        const int err = errno;
+        ::close(fd);
+        ::unlink(tmp.c_str());
+        throw Error(Errc::OutputFailed, path + ": " + fact + " (" + std::strerror(err) + "); " + fix);
+    };
     size_t written = 0;
     while (written < bytes.size()) {
         const ssize_t n = ::write(fd, bytes.data() + written, bytes.size() - written);
         if (n < 0 && errno == EINTR) continue;
-        if (n <= 0) {
-            const int err = errno;
-            ::close(fd);
-            ::unlink(tmp.c_str());
-            throw Error(Errc::OutputFailed, path + ": write failed (" + std::strerror(err) + "); check free space");
-        }
+        if (n <= 0) abandon("write failed", "check free space");
         written += static_cast<size_t>(n);
     }
     // mkstemp creates 0600; give the file the permissions a plain create would.
     const mode_t mask = ::umask(0);
     ::umask(mask);
     ::fchmod(fd, 0666 & ~mask);
+    if (!syncFile(fd)) abandon("cannot be flushed to disk", "check the disk");
     if (::close(fd) != 0 || ::rename(tmp.c_str(), path.c_str()) != 0) {
         const int err = errno;
         ::unlink(tmp.c_str());
-        throw Error(Errc::OutputFailed, path + ": cannot be written (" + std::strerror(err) + ")");
+        throw Error(Errc::OutputFailed, path + ": cannot be written (" + std::strerror(err) + "); check the folder's permissions and free space");
     }
+    syncFolder(dir);
 }
 
 namespace detail {

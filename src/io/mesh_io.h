@@ -110,7 +110,17 @@ std::string encodePolygonMesh(const PolygonMesh& mesh, Format format, const Writ
 // atomically and with the format resolved as writeMesh does.
 WriteReport writePolygonMesh(const PolygonMesh& mesh, const std::string& path, const WriteOptions& options = {});
 
-// Writes `bytes` to `path` ("-" is stdout) atomically, as writeMesh does.
+// Writes `bytes` to `path` ("-" is stdout): the one path every output of
+// solidkit takes. Refuses (Error{Usage}, nothing touched) a path that names a
+// file this process has read (file_guard.h). The bytes go to a temporary file
+// in the target folder, are flushed to disk (fsync), and the file is renamed
+// into place and the folder synced, so a failure leaves no partial file and a
+// crash after return cannot leave an empty one. Error{OutputFailed} when the
+// file cannot be written.
 void writeFileAtomically(const std::string& path, std::string_view bytes);
+
+// Writes `bytes` to stdout and flushes; Error{OutputFailed} when that fails
+// (a full disk, a closed pipe).
+void writeStdout(std::string_view bytes);
 
 }  // namespace solidkit::io

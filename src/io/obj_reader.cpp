@@ -157,7 +157,7 @@ private:
     }
 
     void checkForwardReferences() {
-        auto check = [&](int32_t max, size_t count, const char* what, auto member) {
+        auto check = [&](int32_t max, size_t count, const char* what, const char* plural, auto member) {
             if (max < static_cast<int64_t>(count)) return;
             for (size_t f = 0, begin = 0; f < face_ends_.size(); begin = face_ends_[f++])
                 for (size_t i = begin; i < face_ends_[f]; ++i)
@@ -165,12 +165,12 @@ private:
                         line_ = face_lines_[f];
                         lineError(std::string("face indexes ") + what + " " + std::to_string(corners_[i].*member + 1) +
                                       " but the file defines " + std::to_string(count),
-                                  "fix the index or add the missing " + std::string(what) + "s");
+                                  "fix the index or add the missing " + std::string(plural));
                     }
         };
-        check(max_vertex_, positions_.size(), "vertex", &Corner::v);
-        check(max_vt_, uvs_.size(), "texture coordinate", &Corner::vt);
-        check(max_vn_, normals_.size(), "normal", &Corner::vn);
+        check(max_vertex_, positions_.size(), "vertex", "vertices", &Corner::v);
+        check(max_vt_, uvs_.size(), "texture coordinate", "texture coordinates", &Corner::vt);
+        check(max_vn_, normals_.size(), "normal", "normals", &Corner::vn);
     }
 
     ReadResult finish() {

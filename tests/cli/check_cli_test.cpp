@@ -66,8 +66,8 @@ TEST_F(Cli, CheckLocatesAHoleAndFailsOnlyWhatIsRequired) {
 }
 
 TEST_F(Cli, CheckFindsTheCorpusSelfIntersections) {
-    const std::string rabbit = (fs::path(SOLIDKIT_SOURCE_DIR) / ".." / "shared" / "corpus" / "rabbit.obj").string();
-    if (!fs::exists(rabbit)) GTEST_SKIP() << "no ../shared/corpus";
+    const std::string rabbit = (fs::path(SOLIDKIT_SOURCE_DIR) / "tests" / "corpus" / "rabbit.obj").string();
+    ASSERT_TRUE(fs::exists(rabbit)) << rabbit << " is missing from the repository";
     const Result r = run("check " + quote(rabbit));
     ASSERT_EQ(r.status, 1) << r.err;
     const nlohmann::json j = r.json();

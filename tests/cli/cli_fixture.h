@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <regex>
 #include <sstream>
 #include <string>
 
@@ -36,16 +37,36 @@ protected:
     }
 
     // Runs `solidkit ARGS` (ARGS already shell-quoted where needed).
-    Result run(const std::string& args, const std::string& stdin_path = "") const {
+    // With `stdout_path` (say /dev/full) the output goes there and Result::out is empty.
+    Result run(const std::string& args, const std::string& stdin_path = "", const std::string& stdout_path = "") const {
         const fs::path out = dir_ / "stdout", err = dir_ / "stderr";
-        std::string cmd = quote(SOLIDKIT_BINARY) + " " + args + " >" + quote(out.string()) + " 2>" + quote(err.string());
+        fs::remove(out);
+        std::string cmd = quote(SOLIDKIT_BINARY) + " " + args + " >" + quote(stdout_path.empty() ? out.string() : stdout_path) +
+                          " 2>" + quote(err.string());
         cmd += stdin_path.empty() ? " </dev/null" : " <" + quote(stdin_path);
         const int raw = std::system(cmd.c_str());
         Result r;
         r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
         r.out = slurp(out);
         r.err = slurp(err);
+        expectErrorForm(r, args);
         return r;
+    }
+
+    // Every failure any CLI test reaches prints exactly one error line in the
+    // form of DESIGN.md §4, `solidkit: error: <subject>: <fact>; <fix>`, where
+    // the subject is a file, an option or the command line.
+    static void expectErrorForm(const Result& r, const std::string& args) {
+        if (r.status == 0 || r.status == 1) return;
+        static const std::regex form(R"(solidkit: error: [^ :][^:]*: [^;]+; .+)");
+        std::istringstream lines(r.err);
+        int errors = 0;
+        for (std::string line; std::getline(lines, line);) {
+            if (line.rfind("solidkit: error: ", 0) != 0) continue;
+            ++errors;
+            EXPECT_TRUE(std::regex_match(line, form)) << "solidkit " << args << "\n  prints: " << line;
+        }
+        EXPECT_EQ(errors, 1) << "solidkit " << args << " exits " << r.status << " with stderr:\n" << r.err;
     }
 
     static std::string slurp(const fs::path& p) {

@@ -1,4 +1,4 @@
-// Every mesh of ../shared/corpus read and checked against corpus.json, whose
+// Every mesh of tests/corpus read and checked against corpus.json, whose
 // facts come from trimesh and TetGen, not from solidkit (its `note` says how
 // each is counted: triangles after fan triangulation, distinct positions, and
 // topology after welding at 1e-9 of the bounding-box diagonal).
@@ -34,7 +34,7 @@ size_t distinctPositions(const Mesh& mesh, io::Format format) {
 class Corpus : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(Corpus, MatchesReferenceFacts) {
-    if (!fs::exists(test::corpusDir() / "corpus.json")) GTEST_SKIP() << "no corpus at " << test::corpusDir();
+    ASSERT_TRUE(fs::exists(test::corpusDir() / "corpus.json")) << "no corpus at " << test::corpusDir();
     const nlohmann::json facts = loadCorpusFacts();
     const nlohmann::json* entry = nullptr;
     for (const auto& m : facts["meshes"])

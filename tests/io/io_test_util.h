@@ -28,9 +28,10 @@ void expectError(F&& f, Errc code, const std::string& needle) {
     }
 }
 
-inline std::filesystem::path corpusDir() {
-    return std::filesystem::path(SOLIDKIT_SOURCE_DIR) / ".." / "shared" / "corpus";
-}
+// The repository's copy of the real-mesh corpus (tests/corpus/README.md: sources,
+// licences, how corpus.json's reference facts were computed). A test that needs
+// it fails when it is missing: a checkout without it tests nothing real.
+inline std::filesystem::path corpusDir() { return std::filesystem::path(SOLIDKIT_SOURCE_DIR) / "tests" / "corpus"; }
 
 // A GoogleTest parameter name for a file name: every non-alphanumeric character becomes '_'.
 inline std::string paramName(const ::testing::TestParamInfo<std::string>& info) {

@@ -1,4 +1,4 @@
-// Ray queries on real meshes (data/ and ../shared/corpus): closest hits and
+// Ray queries on real meshes (data/ and tests/corpus): closest hits and
 // crossing counts equal testing every triangle with an independent intersector;
 // rays aimed exactly at vertices never slip through; rays from inside a closed
 // mesh meet a back face first and cross the surface an odd number of times.
@@ -43,7 +43,7 @@ fs::path meshPath(const std::string& name) {
 
 TEST_P(RaycastOnMeshes, AgreesWithBruteForceAndIsWatertight) {
     const fs::path path = meshPath(GetParam());
-    if (!fs::exists(path)) GTEST_SKIP() << path << " is absent (the shared corpus sits beside the repository)";
+    ASSERT_TRUE(fs::exists(path)) << path << " is missing from the repository";
     const Mesh mesh = io::readMesh(path.string()).mesh;
     const RayTracer tracer(mesh.positions, mesh.triangles);
     Aabb box = bounds(mesh);

@@ -61,7 +61,7 @@ class TetgenCorpus : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(TetgenCorpus, AgreesOrNamesTheSelfIntersection) {
     std::ifstream in(test::corpusDir() / "corpus.json");
-    if (!in) GTEST_SKIP() << "no corpus at " << test::corpusDir();
+    ASSERT_TRUE(in) << "no corpus at " << test::corpusDir();
     const nlohmann::json facts = nlohmann::json::parse(in);
     for (const auto& entry : facts["meshes"]) {
         if (entry["file"] != GetParam()) continue;
