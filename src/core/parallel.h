@@ -11,7 +11,10 @@ namespace solidkit {
 // Calls body(begin, end) on consecutive chunks of [0, n), at most `chunk` items
 // each, on up to `threads` threads (0: one per core). Every index is in exactly
 // one chunk. Results must go to per-index slots, so that they never depend on
-// the thread count or the schedule; body must not throw.
+// the thread count or the schedule.
+// Throws: when body throws, the exception of the lowest-numbered chunk that
+// threw is rethrown here after the loop (whatever the thread count); chunks
+// after that one may or may not have run, every chunk before it has run fully.
 void parallelChunks(size_t n, size_t chunk, int threads, const std::function<void(size_t begin, size_t end)>& body);
 
 // The number of threads `threads` stands for (0: one per core; always >= 1).
