@@ -2,12 +2,14 @@
 // its spatial-split variant (Stich et al. 2009).
 #include "core/bvh.h"
 
+#include "core/error.h"
 #include "core/parallel.h"
 
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <limits>
+#include <string>
 
 namespace solidkit {
 namespace {
@@ -162,6 +164,8 @@ constexpr uint32_t kParallelMin = 4096;  // smaller nodes are not worth a task o
 
 Bvh buildBvh(std::span<const Aabb> boxes, const BvhOptions& options) {
     Bvh bvh;
+    if (boxes.size() >= UINT32_MAX)
+        throw Error(Errc::Geometry, std::to_string(boxes.size()) + " primitives: more than a tree's 32-bit indices hold; split the input");
     const auto n = static_cast<uint32_t>(boxes.size());
     if (n == 0) return bvh;
     bvh.order.resize(n);
@@ -290,9 +294,11 @@ Bvh buildSpatialBvh(std::span<const Vec3> positions, std::span<const std::array<
     const uint32_t bins = std::max<uint32_t>(2, options.bins);
     std::vector<Ref> root(triangles.size());
     Aabb root_box;
-    for (uint32_t t = 0; t < triangles.size(); ++t) {
+    if (triangles.size() >= UINT32_MAX)
+        throw Error(Errc::Geometry, std::to_string(triangles.size()) + " triangles: more than a tree's 32-bit indices hold; split the mesh");
+    for (size_t t = 0; t < triangles.size(); ++t) {
         for (uint32_t v : triangles[t]) root[t].box.grow(positions[v]);
-        root[t].tri = t;
+        root[t].tri = static_cast<uint32_t>(t);
         expand(root_box, root[t].box);
     }
     const double min_overlap = options.spatial_alpha * halfArea(root_box);

@@ -45,7 +45,7 @@ Vec3 cornerCentroid(const ConvexPolyhedron& c) {
 // `entry` is the face that last raised t0 (UINT32_MAX if none did).
 bool clipLine(const ConvexPolyhedron& c, Vec3 origin, Vec3 direction, double& t0, double& t1, uint32_t& entry) {
     entry = UINT32_MAX;
-    for (uint32_t f = 0; f < c.planes.size(); ++f) {
+    for (size_t f = 0; f < c.planes.size(); ++f) {
         const Plane& p = c.planes[f];
         const double dist = p.signedDistance(origin);
         const double denom = dot(p.n, direction);
@@ -55,7 +55,7 @@ bool clipLine(const ConvexPolyhedron& c, Vec3 origin, Vec3 direction, double& t0
         }
         const double t = -dist / denom;
         if (denom < 0) {  // front-facing: entering
-            if (t > t0) t0 = t, entry = f;
+            if (t > t0) t0 = t, entry = static_cast<uint32_t>(f);
         } else if (t < t1) {
             t1 = t;
         }
@@ -139,9 +139,9 @@ uint32_t support(const ConvexPolyhedron& c, Vec3 direction) {
     assert(!v.empty());
     uint32_t best = 0;
     double top = dot(v[0], direction);
-    for (uint32_t i = 1; i < v.size(); ++i) {
+    for (size_t i = 1; i < v.size(); ++i) {
         const double h = dot(v[i], direction);
-        if (h > top) top = h, best = i;
+        if (h > top) top = h, best = static_cast<uint32_t>(i);
     }
     return best;
 }
@@ -178,13 +178,13 @@ double maxOutsideDistance(const ConvexPolyhedron& c, std::span<const Vec3> point
     for (size_t v = 0; v < m.positions.size(); ++v) at_start[v + 1] += at_start[v];
     {
         std::vector<uint32_t> fill(at_start.begin(), at_start.end() - 1);
-        for (uint32_t f = 0; f < nf; ++f)
-            for (uint32_t v : m.face(f)) at[fill[v]++] = f;
+        for (size_t f = 0; f < nf; ++f)
+            for (uint32_t v : m.face(f)) at[fill[v]++] = static_cast<uint32_t>(f);
     }
     // Height of the centre below each plane, and the inscribed radius about it.
     std::vector<double> depth(nf);
     double inscribed = kInf;
-    for (uint32_t f = 0; f < nf; ++f) {
+    for (size_t f = 0; f < nf; ++f) {
         depth[f] = -c.planes[f].signedDistance(centre);
         inscribed = std::min(inscribed, depth[f]);
     }
@@ -204,10 +204,10 @@ double maxOutsideDistance(const ConvexPolyhedron& c, std::span<const Vec3> point
         return (side * cells + bin(u)) * cells + bin(w);
     };
     std::vector<uint32_t> start_face(6 * cells * cells, UINT32_MAX);
-    for (uint32_t f = 0; f < nf; ++f) {
+    for (size_t f = 0; f < nf; ++f) {
         Vec3 mid;
         for (uint32_t v : m.face(f)) mid += m.positions[v];
-        start_face[cell(mid / static_cast<double>(m.face(f).size()) - centre)] = f;
+        start_face[cell(mid / static_cast<double>(m.face(f).size()) - centre)] = static_cast<uint32_t>(f);
     }
     // Cells no face centre fell in borrow the nearest filled cell of their row
     // (rows with none borrow from any face: the walk is only longer).
@@ -223,17 +223,18 @@ double maxOutsideDistance(const ConvexPolyhedron& c, std::span<const Vec3> point
     // The points outside the inscribed ball (the others are inside), visited cell
     // by cell so that consecutive walks touch nearby faces.
     std::vector<uint32_t> cell_of(points.size(), UINT32_MAX), by_cell(start_face.size() + 1, 0);
-    for (uint32_t i = 0; i < points.size(); ++i) {
+    for (size_t i = 0; i < points.size(); ++i) {
         const Vec3 d = points[i] - centre;
         if (!(lengthSquared(d) < inscribed * inscribed)) cell_of[i] = cell(d), ++by_cell[cell_of[i] + 1];
     }
     for (size_t k = 0; k + 1 < by_cell.size(); ++k) by_cell[k + 1] += by_cell[k];
-    std::vector<uint32_t> visit(by_cell.back());
-    for (uint32_t i = 0; i < points.size(); ++i)
+    std::vector<size_t> visit(by_cell.back());
+    for (size_t i = 0; i < points.size(); ++i)
         if (cell_of[i] != UINT32_MAX) visit[by_cell[cell_of[i]]++] = i;
     double worst = 0;
-    std::vector<uint32_t> stamp(nf, UINT32_MAX), queue;
-    for (const uint32_t i : visit) {
+    std::vector<size_t> stamp(nf, SIZE_MAX);  // the point that last visited each face
+    std::vector<uint32_t> queue;
+    for (const size_t i : visit) {
         const Vec3 d = points[i] - centre;
         uint32_t face = start_face[cell_of[i]];
         double best = dot(c.planes[face].n, d) / depth[face];

@@ -103,7 +103,7 @@ private:
     }
 
     void seed() {
-        const size_t n = p_.size();
+        const auto n = static_cast<uint32_t>(p_.size());  // below 2^31: checked in triangulatedHull
         if (n < 4) throw Error(Errc::Geometry, "a 3D hull needs at least four points, got " + std::to_string(n));
         // One pass: the bounding box and a, the lowest point (lexicographically).
         Aabb box;
@@ -266,7 +266,7 @@ private:
     HullTriangulation collect() const {
         std::vector<uint32_t> index(faces_.size(), kNone);
         HullTriangulation r;
-        for (uint32_t f = 0; f < faces_.size(); ++f)
+        for (size_t f = 0; f < faces_.size(); ++f)
             if (faces_[f].alive) {
                 index[f] = static_cast<uint32_t>(r.triangles.size());
                 r.triangles.push_back({faces_[f].v[0], faces_[f].v[1], faces_[f].v[2]});
@@ -321,11 +321,11 @@ private:
         const size_t n = h_.triangles.size();
         group_.assign(n, kNone);
         std::vector<uint32_t> stack;
-        for (uint32_t t = 0; t < n; ++t) {
+        for (size_t t = 0; t < n; ++t) {
             if (group_[t] != kNone) continue;
             const uint32_t g = groups_++;
             group_[t] = g;
-            stack.assign(1, t);
+            stack.assign(1, static_cast<uint32_t>(t));
             while (!stack.empty()) {
                 const uint32_t s = stack.back();
                 stack.pop_back();
@@ -343,7 +343,7 @@ private:
         for (uint32_t g : group_) ++start[g + 1];
         for (uint32_t g = 0; g < groups_; ++g) start[g + 1] += start[g];
         std::vector<uint32_t> fill(start.begin(), start.end() - 1);
-        for (uint32_t t = 0; t < group_.size(); ++t) order[fill[group_[t]]++] = t;
+        for (size_t t = 0; t < group_.size(); ++t) order[fill[group_[t]]++] = static_cast<uint32_t>(t);
 
         std::vector<uint32_t> next(p_.size(), kNone);
         std::vector<uint32_t> stamp(p_.size(), kNone);
@@ -379,10 +379,10 @@ private:
     ConvexHull canonical() const {
         ConvexHull r;
         std::vector<uint32_t> index(p_.size(), kNone);
-        for (uint32_t i = 0; i < p_.size(); ++i)
+        for (size_t i = 0; i < p_.size(); ++i)
             if (planes_at_[i] >= 3) {
                 index[i] = static_cast<uint32_t>(r.source.size());
-                r.source.push_back(i);
+                r.source.push_back(static_cast<uint32_t>(i));
             }
         // The loops without their non-corners, each rotated to its smallest corner.
         PolygonMesh faces;
@@ -405,7 +405,7 @@ private:
         for (size_t v = 0; v < nv; ++v) run[v + 1] += run[v];
         {
             std::vector<uint32_t> fill(run.begin(), run.end() - 1);
-            for (uint32_t f = 0; f < faces.faceCount(); ++f) order[fill[index[faces.face(f)[0]]]++] = f;
+            for (size_t f = 0; f < faces.faceCount(); ++f) order[fill[index[faces.face(f)[0]]]++] = static_cast<uint32_t>(f);
         }
         for (size_t v = 0; v < nv; ++v)
             std::sort(order.begin() + run[v], order.begin() + run[v + 1],
@@ -435,6 +435,10 @@ private:
 }  // namespace
 
 HullTriangulation triangulatedHull(std::span<const Vec3> points, const HullOptions& options) {
+    // note: point ids and the up to 2n - 4 triangle ids are uint32 below, UINT32_MAX meaning none.
+    if (points.size() > (size_t{1} << 31))
+        throw Error(Errc::Geometry, std::to_string(points.size()) +
+                                        " points: the hull takes at most 2^31; thin the points (e.g. weld or sample them) first");
     for (const Vec3& p : points)
         if (!isFinite(p)) throw Error(Errc::Geometry, "a point is not finite; the hull needs finite coordinates");
     return Builder(points, options.rel_tol).run();

@@ -81,14 +81,14 @@ RepairResult repairMesh(const Mesh& mesh, double weld_tolerance) {
     identity.representative.resize(result.mesh.positions.size());
     std::iota(identity.representative.begin(), identity.representative.end(), 0u);
     std::vector<char> flipped(n, 0);
-    auto flip = [&](uint32_t t) {
+    auto flip = [&](size_t t) {
         reverse(kept[t]);
         flipped[t] ^= 1;
     };
     {
         const OrientationClasses classes = orientationClasses(kept, identity);
         for (const OrientationClasses::Piece& p : classes.pieces) report.nonorientable_pieces += !p.orientable;
-        for (uint32_t t = 0; t < n; ++t) {
+        for (size_t t = 0; t < n; ++t) {
             const OrientationClasses::Piece& p = classes.pieces[classes.piece[t]];
             const int8_t flipped_class = p.flipped * 2 <= p.triangles ? 1 : 0;
             if (p.orientable && classes.parity[t] == flipped_class) flip(t);

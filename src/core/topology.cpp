@@ -8,8 +8,11 @@
 // box corner so they stay small whatever the origin.
 //
 // Edges: each triangle contributes its three corner pairs (after welding); pairs
-// of equal corners are dropped. Undirected edges are counted by sorting the
-// packed (min, max, direction) keys, which is deterministic and cache friendly.
+// of equal corners are dropped. Undirected edges are counted by sorting one
+// 64-bit key per corner pair: the rank of the pair (min, max) among all pairs of
+// distinct uint32 ids in lexicographic order (fewer than 2^63 of them), shifted
+// left once to carry the direction. Deterministic, cache friendly, and exact for
+// every uint32 id.
 #include "core/topology.h"
 
 #include <algorithm>
@@ -69,6 +72,20 @@ Weld weldExact(std::span<const Vec3> positions) {
         if (!inserted) ++weld.merged;
     }
     return weld;
+}
+
+// Sort key of the corner pair a -> b (a != b): edgeKey(a, b) >> 1 is the rank of
+// (min, max) in lexicographic order among all pairs lo < hi of uint32 values, so
+// keys sort by min, then max; the low bit is 1 when a < b.
+// note: the rank is sum_{k<lo} (2^32 - 1 - k) + (hi - lo - 1)
+//   = lo * (2^33 - 1 - lo) / 2 + hi - lo - 1; one of the two factors is even
+// (they add up to an odd number), so halving it first keeps the product, which
+// is below 2^63, exact in 64 bits.
+uint64_t edgeKey(uint32_t a, uint32_t b) {
+    const uint64_t lo = std::min(a, b), hi = std::max(a, b);
+    const uint64_t other = (uint64_t{1} << 33) - 1 - lo;
+    const uint64_t before = (lo % 2 == 0) ? (lo / 2) * other : lo * (other / 2);
+    return ((before + (hi - lo - 1)) << 1) | (a < b ? 1u : 0u);
 }
 
 }  // namespace
@@ -152,7 +169,7 @@ size_t countDistinctReferencedPositions(std::span<const Vec3> positions, std::sp
 
 EdgeFacts analyzeEdges(std::span<const Triangle> triangles, const Weld& weld) {
     EdgeFacts facts;
-    // key = (min << 33) | (max << 1) | forward, forward meaning min -> max.
+    // key: edgeKey, forward meaning min -> max.
     std::vector<uint64_t> keys;
     keys.reserve(triangles.size() * 3);
     for (const Triangle& t : triangles) {
@@ -161,8 +178,7 @@ EdgeFacts analyzeEdges(std::span<const Triangle> triangles, const Weld& weld) {
         for (int k = 0; k < 3; ++k) {
             const uint32_t a = v[k], b = v[(k + 1) % 3];
             if (a == b) continue;
-            const uint64_t lo = std::min(a, b), hi = std::max(a, b);
-            keys.push_back((lo << 33) | (hi << 1) | (a < b ? 1u : 0u));
+            keys.push_back(edgeKey(a, b));
         }
     }
     std::sort(keys.begin(), keys.end());
@@ -248,7 +264,7 @@ TopologySummary summarizeTopology(const Mesh& mesh, const Weld& weld, double wel
 namespace solidkit {
 
 OrientationClasses orientationClasses(std::span<const Triangle> triangles, const Weld& weld) {
-    // key = (min << 33) | (max << 1) | forward, then the triangle index.
+    // key = edgeKey (the pair's rank, then the direction), then the triangle index.
     struct Use {
         uint64_t key;
         uint32_t triangle;
@@ -261,8 +277,7 @@ OrientationClasses orientationClasses(std::span<const Triangle> triangles, const
         for (int k = 0; k < 3; ++k) {
             const uint32_t a = v[k], b = v[(k + 1) % 3];
             if (a == b) continue;
-            const uint64_t lo = std::min(a, b), hi = std::max(a, b);
-            uses.push_back({(lo << 33) | (hi << 1) | (a < b ? 1u : 0u), static_cast<uint32_t>(t)});
+            uses.push_back({edgeKey(a, b), static_cast<uint32_t>(t)});
         }
     }
     std::sort(uses.begin(), uses.end(), [](const Use& x, const Use& y) {

@@ -3,7 +3,9 @@
 
 #include <gtest/gtest.h>
 
+#include <map>
 #include <random>
+#include <utility>
 
 namespace solidkit {
 namespace {
@@ -122,6 +124,87 @@ TEST(Topology, PointCloudHasNoEdgesAndIsNotClosed) {
     EXPECT_FALSE(s.edges.closed);
     EXPECT_EQ(s.edges.edges, 0u);
     EXPECT_EQ(s.components, 0u);
+}
+
+// Edge keys must be exact for every uint32 vertex id. The welded ids are what the
+// edge index sees, so a weld whose representatives lie at and above 2^31 tests
+// the keys without 2^31 positions in memory. (The old key (lo << 33) | ... lost
+// bit 31 of lo: edge (2^31 + 1, 2^31 + 2) became edge (1, 2^31 + 2).)
+Weld weldOnto(std::vector<uint32_t> ids) {
+    Weld w;
+    w.representative = std::move(ids);
+    return w;
+}
+
+// A tetrahedron, outward: closed, oriented, 6 edges.
+const std::vector<Triangle> kTetrahedron = {{0, 2, 1}, {0, 1, 3}, {1, 2, 3}, {0, 3, 2}};
+
+TEST(Topology, EdgeKeysKeepEveryBitOfHighVertexIds) {
+    constexpr uint32_t kHalf = 1u << 31;
+    const std::vector<std::vector<uint32_t>> id_sets = {
+        {1, 2, kHalf + 1, kHalf + 2},              // collides under lo << 33
+        {0, kHalf, kHalf + 1, UINT32_MAX},         // 0 and 2^31 both as the lower end
+        {kHalf, kHalf + 1, UINT32_MAX - 1, UINT32_MAX},
+        {UINT32_MAX - 3, UINT32_MAX - 2, UINT32_MAX - 1, UINT32_MAX},
+    };
+    for (const auto& ids : id_sets) {
+        const EdgeFacts e = analyzeEdges(kTetrahedron, weldOnto(ids));
+        EXPECT_EQ(e.edges, 6u) << ids[0] << " " << ids[1] << " " << ids[2] << " " << ids[3];
+        EXPECT_EQ(e.boundary_edges, 0u);
+        EXPECT_EQ(e.nonmanifold_edges, 0u);
+        EXPECT_EQ(e.misoriented_edges, 0u);
+        EXPECT_TRUE(e.closed);
+        EXPECT_TRUE(e.consistently_oriented);
+        EXPECT_EQ(countFlippedTriangles(kTetrahedron, weldOnto(ids)), 0u);
+    }
+    // One triangle flipped: found on high ids as on low ones.
+    std::vector<Triangle> flipped = kTetrahedron;
+    std::swap(flipped[2][0], flipped[2][1]);
+    const Weld high = weldOnto({1, 2, kHalf + 1, kHalf + 2});
+    EXPECT_EQ(analyzeEdges(flipped, high).misoriented_edges, 3u);
+    EXPECT_EQ(countFlippedTriangles(flipped, high), 1u);
+}
+
+// Random triangles over ids spread across the whole uint32 range (and packed
+// near 2^31 and 2^32, where the old key collided): edge counts match a
+// brute-force map of (min, max) -> (forward, backward) uses.
+TEST(Topology, EdgeFactsMatchBruteForceOverTheWholeIdRange) {
+    constexpr uint32_t kSeed = 12;
+    std::mt19937 rng(kSeed);
+    for (int round = 0; round < 50; ++round) {
+        std::vector<uint32_t> ids(40);
+        for (size_t i = 0; i < ids.size(); ++i) {
+            const uint32_t base = i % 3 == 0 ? 0u : i % 3 == 1 ? (1u << 31) : UINT32_MAX - 64;
+            ids[i] = round % 2 == 0 ? base + static_cast<uint32_t>(rng() % 64) : static_cast<uint32_t>(rng());
+        }
+        std::vector<Triangle> triangles(200);
+        for (Triangle& t : triangles)
+            for (uint32_t& v : t) v = static_cast<uint32_t>(rng() % ids.size());
+        std::map<std::pair<uint32_t, uint32_t>, std::pair<size_t, size_t>> uses;
+        size_t degenerate = 0;
+        for (const Triangle& t : triangles) {
+            const uint32_t v[3] = {ids[t[0]], ids[t[1]], ids[t[2]]};
+            if (v[0] == v[1] || v[1] == v[2] || v[2] == v[0]) ++degenerate;
+            for (int k = 0; k < 3; ++k) {
+                const uint32_t a = v[k], b = v[(k + 1) % 3];
+                if (a == b) continue;
+                auto& u = uses[{std::min(a, b), std::max(a, b)}];
+                (a < b ? u.first : u.second) += 1;
+            }
+        }
+        size_t boundary = 0, nonmanifold = 0, misoriented = 0;
+        for (const auto& [edge, u] : uses) {
+            boundary += u.first + u.second == 1;
+            nonmanifold += u.first + u.second >= 3;
+            misoriented += u.first > 1 || u.second > 1;
+        }
+        const EdgeFacts e = analyzeEdges(triangles, weldOnto(ids));
+        ASSERT_EQ(e.edges, uses.size()) << "seed " << kSeed << ", round " << round;
+        ASSERT_EQ(e.boundary_edges, boundary) << "seed " << kSeed << ", round " << round;
+        ASSERT_EQ(e.nonmanifold_edges, nonmanifold) << "seed " << kSeed << ", round " << round;
+        ASSERT_EQ(e.misoriented_edges, misoriented) << "seed " << kSeed << ", round " << round;
+        ASSERT_EQ(e.degenerate_triangles, degenerate) << "seed " << kSeed << ", round " << round;
+    }
 }
 
 }  // namespace
