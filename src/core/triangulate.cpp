@@ -3,24 +3,35 @@
 // 1. Newell's method gives the polygon's normal even for non-convex or slightly
 //    non-planar polygons; the corners are projected on the plane of the two
 //    axes most orthogonal to it, oriented so the polygon winds counter-clockwise.
-// 2. A convex polygon (every corner turns left) is fanned from corner 0: the
-//    common case, and the same triangles every other tool makes.
-// 3. Otherwise ears are clipped: a convex corner whose triangle contains no other
+//    The projection only drops and negates coordinates, so it is exact.
+// 2. Convexity, exactly: every turn, by orient2d, is left or straight (never
+//    back), and the direction turns once around in all. The turns are counted
+//    by how often the edge direction passes the +x direction counter-clockwise;
+//    with every turn below a half turn that needs only the signs of the edge
+//    vectors, which floating-point subtraction gets exactly. A corner-by-corner
+//    test alone passes a pentagram, which turns left everywhere but twice around.
+// 3. A convex polygon is fanned from corner 0: the common case, and the same
+//    triangles every other tool makes.
+// 4. Otherwise, if two edges cross (exact orient2d, O(n^2)), the polygon is bad;
+//    if not, ears are clipped: a convex corner whose triangle contains no other
 //    remaining corner is cut off, until three corners remain. O(n^2) per polygon.
-// 4. If no ear exists (self-intersecting or zero-area polygon) the remainder is
-//    fanned and the result says so.
+// 5. A bad polygon (self-intersecting, zero-area, or with no ear left) is fanned
+//    and the result says so.
 #include "core/triangulate.h"
 
 #include <cmath>
+
+#include "core/predicates.h"
 
 namespace solidkit {
 namespace {
 
 struct P2 {
     double x, y;
+    bool operator==(const P2&) const = default;
 };
 
-double orient(P2 a, P2 b, P2 c) { return (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x); }
+int orient(P2 a, P2 b, P2 c) { return orient2d(a.x, a.y, b.x, b.y, c.x, c.y); }
 
 bool insideOrOnTriangle(P2 p, P2 a, P2 b, P2 c) {
     return orient(a, b, p) >= 0 && orient(b, c, p) >= 0 && orient(c, a, p) >= 0;
@@ -41,6 +52,55 @@ void fan(std::vector<uint32_t>& ring, std::vector<Triangle>& out) {
     for (size_t i = 1; i + 1 < ring.size(); ++i) out.push_back({ring[0], ring[i], ring[i + 1]});
 }
 
+int signOf(double v) { return (v > 0) - (v < 0); }
+
+// The direction of b - a lies in the upper half turn [0, π) (from +x, counter-clockwise).
+bool upper(P2 a, P2 b) { return b.y > a.y || (b.y == a.y && b.x > a.x); }
+
+// Convex in the sense of step 2: no right turn, no turning back, one turn in all.
+bool isConvex(const std::vector<P2>& p) {
+    // Corners equal to their predecessor add no edge.
+    std::vector<P2> q;
+    q.reserve(p.size());
+    for (size_t i = 0; i < p.size(); ++i)
+        if (!(p[i] == p[(i + p.size() - 1) % p.size()])) q.push_back(p[i]);
+    const size_t k = q.size();
+    if (k < 3) return false;
+    long turns = 0;
+    for (size_t i = 0; i < k; ++i) {
+        const P2 a = q[i], b = q[(i + 1) % k], c = q[(i + 2) % k];
+        const int s = orient(a, b, c);
+        if (s < 0) return false;
+        if (s == 0) {  // straight on, or back along the same line
+            if (signOf(b.x - a.x) != signOf(c.x - b.x) || signOf(b.y - a.y) != signOf(c.y - b.y)) return false;
+            continue;
+        }
+        if (!upper(a, b) && upper(b, c)) ++turns;
+    }
+    return turns == 1;
+}
+
+// Segments ab and cd cross at a point inside both (not at an end, not along a line).
+bool properlyCross(P2 a, P2 b, P2 c, P2 d) {
+    const int abc = orient(a, b, c), abd = orient(a, b, d);
+    if (abc == 0 || abd == 0 || abc == abd) return false;
+    const int cda = orient(c, d, a), cdb = orient(c, d, b);
+    return cda != 0 && cdb != 0 && cda != cdb;
+}
+
+bool hasCrossingEdges(const std::vector<P2>& p) {
+    const size_t n = p.size();
+    for (size_t i = 0; i < n; ++i) {
+        const P2 a = p[i], b = p[(i + 1) % n];
+        // Edges i and i + 1 share a corner; so do edge 0 and edge n - 1.
+        for (size_t j = i + 2; j < n; ++j) {
+            if (i == 0 && j == n - 1) continue;
+            if (properlyCross(a, b, p[j], p[(j + 1) % n])) return true;
+        }
+    }
+    return false;
+}
+
 }  // namespace
 
 PolygonTriangulation triangulatePolygon(std::span<const Vec3> corners) {
@@ -53,14 +113,18 @@ PolygonTriangulation triangulatePolygon(std::span<const Vec3> corners) {
         result.triangles.push_back({0, 1, 2});
         return result;
     }
+    auto bad = [&] {
+        result.path = TriangulationPath::BadPolygonFan;
+        result.convex = false;
+        result.fallback_fan = true;
+        result.triangles.clear();
+        fan(ring, result.triangles);
+        return result;
+    };
 
     const Vec3 normal = newellNormal(corners);
     const double ax = std::fabs(normal.x), ay = std::fabs(normal.y), az = std::fabs(normal.z);
-    if (!(ax > 0 || ay > 0 || az > 0)) {
-        result.fallback_fan = true;
-        fan(ring, result.triangles);
-        return result;
-    }
+    if (!(ax > 0 || ay > 0 || az > 0)) return bad();
     // Drop the dominant axis; flip one axis so the projection winds counter-clockwise.
     std::vector<P2> p(n);
     for (size_t i = 0; i < n; ++i) {
@@ -73,14 +137,14 @@ PolygonTriangulation triangulatePolygon(std::span<const Vec3> corners) {
             p[i] = {c.z, normal.y > 0 ? c.x : -c.x};
     }
 
-    bool convex = true;
-    for (size_t i = 0; i < n && convex; ++i)
-        convex = orient(p[i], p[(i + 1) % n], p[(i + 2) % n]) >= 0;
-    if (convex) {
+    if (isConvex(p)) {
+        result.path = TriangulationPath::ConvexFan;
         fan(ring, result.triangles);
         return result;
     }
+    if (hasCrossingEdges(p)) return bad();
 
+    result.path = TriangulationPath::EarClipping;
     result.convex = false;
     result.triangles.reserve(n - 2);
     size_t guard = 0;  // corners inspected since the last ear was cut
@@ -93,9 +157,7 @@ PolygonTriangulation triangulatePolygon(std::span<const Vec3> corners) {
             const uint32_t q = ring[j];
             if (q == a || q == b || q == c) continue;
             // Corners coinciding with the ear's corners do not block it.
-            if ((p[q].x == p[a].x && p[q].y == p[a].y) || (p[q].x == p[b].x && p[q].y == p[b].y) ||
-                (p[q].x == p[c].x && p[q].y == p[c].y))
-                continue;
+            if (p[q] == p[a] || p[q] == p[b] || p[q] == p[c]) continue;
             ear = !insideOrOnTriangle(p[q], p[a], p[b], p[c]);
         }
         if (ear) {
@@ -105,7 +167,8 @@ PolygonTriangulation triangulatePolygon(std::span<const Vec3> corners) {
             if (i >= ring.size()) i = 0;
             continue;
         }
-        if (++guard > k) {  // no ear left: self-intersecting or degenerate remainder
+        if (++guard > k) {  // no ear left: the ears cut so far stay, the remainder is fanned
+            result.path = TriangulationPath::BadPolygonFan;
             result.fallback_fan = true;
             fan(ring, result.triangles);
             return result;
