@@ -1,8 +1,11 @@
 // solidkit inside: is each point inside the mesh? By the generalized winding
 // number (any mesh, soups included) or by slide 18's ray test (closed meshes).
 #include <memory>
+#include <utility>
+#include <vector>
 
 #include "command.h"
+#include "core/mass.h"
 #include "core/parallel.h"
 #include "core/raycast.h"
 #include "core/tolerance.h"
@@ -48,20 +51,42 @@ int runInside(const InsideOptions& options) {
     const std::vector<Vec3> points = io::parsePoints(io::readAllBytes(options.points), in_format, options.points);
     const double tolerance = absoluteTolerance(bounds(mesh), options.surface_rel);
 
-    if (by_ray) {
-        const Weld weld = weldPositions(mesh.positions, absoluteTolerance(bounds(mesh), options.weld_rel));
-        const EdgeFacts e = analyzeEdges(mesh.triangles, weld);
-        if (mesh.triangles.empty() || !e.closed || !e.consistently_oriented)
-            throw Error(Errc::Geometry, options.input.path + ": --method ray needs a closed, consistently oriented mesh (" +
-                                            std::to_string(e.boundary_edges) + " boundary edges, " +
-                                            std::to_string(e.nonmanifold_edges) + " non-manifold edges" +
-                                            (e.consistently_oriented ? "" : ", inconsistent orientation") +
-                                            "); use --method winding, which works on any mesh");
+    // Both methods judge the surface after the weld (DESIGN.md §5).
+    const Weld weld = weldPositions(mesh.positions, absoluteTolerance(bounds(mesh), options.weld_rel));
+    const EdgeFacts e = analyzeEdges(mesh.triangles, weld);
+    const bool solid = !mesh.triangles.empty() && e.closed && e.consistently_oriented;
+    if (by_ray && !solid)
+        throw Error(Errc::Geometry, options.input.path + ": --method ray needs a closed, consistently oriented mesh (" +
+                                        std::to_string(e.boundary_edges) + " boundary edges, " +
+                                        std::to_string(e.nonmanifold_edges) + " non-manifold edges" +
+                                        (e.consistently_oriented ? "" : ", inconsistent orientation") +
+                                        "); use --method winding, which works on any mesh");
+    // The welded triangles (corners replaced by their representatives, collapsed
+    // ones dropped) are what was judged closed, so the ray traces them: a ray must
+    // not slip through a crack the weld closed.
+    std::vector<Triangle> welded;
+    bool inward = false;
+    if (solid) {
+        welded.reserve(mesh.triangles.size());
+        for (const Triangle& t : mesh.triangles) {
+            const Triangle w{weld.representative[t[0]], weld.representative[t[1]], weld.representative[t[2]]};
+            if (w[0] != w[1] && w[1] != w[2] && w[2] != w[0]) welded.push_back(w);
+        }
+        // note: a closed, consistent surface facing inward has winding number -1
+        // inside; both methods turn it outward (as massprops does), so that
+        // `inside` and `winding` agree and do not depend on the method.
+        inward = integrateVolume(mesh.positions, welded).volume < 0;
+        if (inward) {
+            for (Triangle& t : welded) std::swap(t[1], t[2]);
+            warn(options.input.path + ": the closed surface faces inward (negative signed volume, winding number -1 "
+                                      "inside); points are classified against it turned outward (solidkit check --fix "
+                                      "writes it outward)");
+        }
     }
     // Both methods measure the distance to the surface (for on_surface) with the winding hierarchy.
     const WindingNumber winding(mesh.positions, mesh.triangles);
     std::unique_ptr<RayTracer> tracer;
-    if (by_ray) tracer = std::make_unique<RayTracer>(mesh.positions, mesh.triangles);
+    if (by_ray) tracer = std::make_unique<RayTracer>(mesh.positions, welded);
 
     std::vector<Verdict> verdicts(points.size());
     parallelChunks(points.size(), kChunk, options.threads, [&](size_t begin, size_t end) {
@@ -74,7 +99,7 @@ int runInside(const InsideOptions& options) {
                 v.inside = c.inside;
                 v.winding = static_cast<double>(c.winding);
             } else {
-                v.winding = winding.at(p);
+                v.winding = inward ? 0.0 - winding.at(p) : winding.at(p);  // 0 - 0 is +0, not -0
                 v.inside = v.winding > 0.5;
             }
         }

@@ -153,4 +153,75 @@ TEST_F(Cli, InsideOnAnOpenMesh) {
     EXPECT_EQ(on_surface, 0);
 }
 
+// The unit cube of data/cube.obj with every face reversed: closed, consistent,
+// facing inward. Both methods orient it outward and say so, so that `inside`
+// never contradicts `winding` on the same line.
+TEST_F(Cli, InsideOnAnInsideOutMesh) {
+    const fs::path inverted = file("inverted.obj",
+                                   "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nv 0 0 1\nv 1 0 1\nv 0 1 1\nv 1 1 1\n"
+                                   "f 2 4 3 1\nf 7 8 6 5\nf 5 6 2 1\nf 4 8 7 3\nf 3 7 5 1\nf 6 8 4 2\n");
+    const fs::path pts = file("p.xyz", kPoints);
+    for (const char* method : {"ray", "winding"}) {
+        const Result r = run("inside " + quote(inverted.string()) + " --points " + quote(pts.string()) + " --method " + method);
+        ASSERT_EQ(r.status, 0) << method << ": " << r.err;
+        EXPECT_NE(r.err.find("faces inward"), std::string::npos) << method << ": " << r.err;
+        const auto j = lines(r.out);
+        ASSERT_EQ(j.size(), 4u);
+        for (size_t i = 0; i < j.size(); ++i)
+            EXPECT_EQ(j[i]["inside"].get<bool>(), j[i]["winding"].get<double>() > 0.5) << method << ", point " << i;
+        EXPECT_EQ(j[0]["inside"], true) << method;
+        EXPECT_NEAR(j[0]["winding"].get<double>(), 1.0, 1e-9) << method;
+        EXPECT_EQ(j[1]["inside"], false) << method;
+        EXPECT_NEAR(j[1]["winding"].get<double>(), 0.0, 1e-9) << method;
+        EXPECT_EQ(j[3]["inside"], true) << method;
+    }
+    // An outward mesh gets no such warning.
+    const Result outward = run("inside " + quote(data("cube.obj")) + " --points " + quote(pts.string()) + " --method ray");
+    EXPECT_EQ(outward.err.find("faces inward"), std::string::npos) << outward.err;
+}
+
+// An ASCII STL cube [-1, 1]^3 whose face x = 1 is split along its diagonal from
+// (1, -1, -1) to (1, 1, 1), and whose two triangles there write the diagonal's
+// corners with the last of eleven digits changed, each moved 1e-10 away from the
+// other triangle: a crack 2.8e-10 wide, which the weld (3.5e-9 here) closes. The
+// probe ray from (0, -1/3, 0) leaves the cube at (1, 1/3, 1/3) on that diagonal,
+// through the crack. Traced on the triangles as written it escapes (winding 0);
+// traced on the welded mesh, which is what was judged closed, it crosses the face.
+TEST_F(Cli, InsideByRayTracesTheWeldedMesh) {
+    struct Tri {
+        const char* a;
+        const char* b;
+        const char* c;
+    };
+    const std::vector<Tri> tris = {
+        // x = 1, split along the diagonal; A on the side y > z, B on the side y < z.
+        {"1 -0.9999999999 -1.0000000001", "1 1 -1", "1 1.0000000001 0.9999999999"},  // A, corners moved by (0, +, -)
+        {"1 -1.0000000001 -0.9999999999", "1 0.9999999999 1.0000000001", "1 -1 1"},  // B, corners moved by (0, -, +)
+        {"-1 -1 -1", "-1 -1 1", "-1 1 1"}, {"-1 -1 -1", "-1 1 1", "-1 1 -1"},            // x = -1
+        {"-1 1 -1", "-1 1 1", "1 1 1"}, {"-1 1 -1", "1 1 1", "1 1 -1"},                  // y = 1
+        {"-1 -1 -1", "1 -1 -1", "1 -1 1"}, {"-1 -1 -1", "1 -1 1", "-1 -1 1"},            // y = -1
+        {"-1 -1 1", "1 -1 1", "1 1 1"}, {"-1 -1 1", "1 1 1", "-1 1 1"},                  // z = 1
+        {"-1 -1 -1", "-1 1 -1", "1 1 -1"}, {"-1 -1 -1", "1 1 -1", "1 -1 -1"},            // z = -1
+    };
+    std::string stl = "solid crack\n";
+    for (const Tri& t : tris)
+        stl += std::string("facet normal 0 0 0\nouter loop\nvertex ") + t.a + "\nvertex " + t.b + "\nvertex " + t.c +
+               "\nendloop\nendfacet\n";
+    stl += "endsolid crack\n";
+    const fs::path mesh = file("crack.stl", stl);
+    const fs::path pts = file("p.xyz", "0 -0.33333333333333331 0\n0 0 0\n3 0 0\n");
+    const Result r = run("inside " + quote(mesh.string()) + " --points " + quote(pts.string()) + " --method ray");
+    ASSERT_EQ(r.status, 0) << r.err;
+    const auto j = lines(r.out);
+    ASSERT_EQ(j.size(), 3u);
+    EXPECT_EQ(j[0]["inside"], true) << r.out;
+    EXPECT_EQ(j[0]["winding"], 1) << r.out;
+    EXPECT_EQ(j[1]["inside"], true);
+    EXPECT_EQ(j[2]["inside"], false);
+    // The winding number agrees (it sums solid angles; a crack that thin changes it by ~1e-10).
+    const Result w = run("inside " + quote(mesh.string()) + " --points " + quote(pts.string()));
+    ASSERT_EQ(w.status, 0) << w.err;
+    EXPECT_EQ(lines(w.out)[0]["inside"], true);
+}
+
 }  // namespace
