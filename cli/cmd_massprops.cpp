@@ -4,6 +4,8 @@
 #include <cstdio>
 #include <memory>
 #include <optional>
+#include <string>
+#include <vector>
 
 #include "command.h"
 #include "core/mass.h"
@@ -61,13 +63,30 @@ io::Json surfaceFacts(const Mesh& mesh, std::span<const uint32_t> subset, const 
     const size_t flipped = s.edges.consistently_oriented ? 0 : countFlippedTriangles(triangles, weld);
     const bool solid = s.edges.closed && s.edges.consistently_oriented;
     if (!solid) {
-        const std::string counts = std::to_string(s.edges.boundary_edges) + " boundary edges, " +
-                                   std::to_string(s.edges.nonmanifold_edges) + " non-manifold edges, " +
-                                   std::to_string(flipped) + " flipped triangles";
+        // One message from the facts: the counts, and a fix for each count that is not zero.
+        std::string counts = std::to_string(s.edges.boundary_edges) + " boundary edges, " +
+                             std::to_string(s.edges.nonmanifold_edges) + " non-manifold edges, " +
+                             std::to_string(flipped) + " flipped triangles";
+        std::vector<std::string> fixes;
+        if (s.edges.boundary_edges > 0) fixes.push_back("close the holes");
+        if (s.edges.nonmanifold_edges > 0)
+            fixes.push_back("separate the surfaces that meet at the non-manifold edges (each edge of a solid has two triangles)");
+        if (flipped > 0) {
+            fixes.push_back("fix the winding of the flipped triangles (solidkit check --fix does)");
+        } else if (!s.edges.consistently_oriented && s.edges.nonmanifold_edges == 0) {
+            // Misoriented edges that no flipped triangle explains: a surface that cannot be oriented.
+            counts += ", " + std::to_string(s.edges.misoriented_edges) + " edges used twice in one direction";
+            fixes.push_back("make the surface orientable (it is one-sided)");
+        }
+        auto join = [](const std::vector<std::string>& parts, const char* last) {
+            std::string out;
+            for (size_t i = 0; i < parts.size(); ++i) out += (i == 0 ? "" : i + 1 == parts.size() ? last : ", ") + parts[i];
+            return out;
+        };
         if (!allow_open)
             throw Error(Errc::Geometry, what + ": not a closed, consistently oriented surface (" + counts +
-                                            "); mass properties need a solid: close the holes and fix the winding, "
-                                            "or pass --allow-open to compute anyway");
+                                            "); mass properties need a solid: " + join(fixes, " and ") +
+                                            ", or pass --allow-open to compute anyway");
         warnings.push_back(what + ": not a closed, consistently oriented surface (" + counts +
                            "); computed anyway (--allow-open): the result is not a solid's");
     }

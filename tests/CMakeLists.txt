@@ -53,7 +53,8 @@ if(SOLIDKIT_TETGEN)
   gtest_discover_tests(solidkit_verify_tests DISCOVERY_TIMEOUT 60)
 endif()
 
-add_executable(solidkit_cli_tests cli/cli_test.cpp cli/hull_cli_test.cpp cli/raycast_cli_test.cpp cli/check_cli_test.cpp cli/simplify_hull_cli_test.cpp)
+add_executable(solidkit_cli_tests cli/cli_test.cpp cli/hull_cli_test.cpp cli/raycast_cli_test.cpp cli/check_cli_test.cpp
+                                 cli/simplify_hull_cli_test.cpp cli/massprops_cli_test.cpp)
 target_link_libraries(solidkit_cli_tests PRIVATE solidkit_flags GTest::gtest_main nlohmann_json::nlohmann_json)
 target_compile_definitions(solidkit_cli_tests PRIVATE SOLIDKIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                       SOLIDKIT_BINARY="$<TARGET_FILE:solidkit>")

@@ -1,0 +1,71 @@
+// `solidkit massprops` on surfaces that are not solids: the message names what
+// is wrong (boundary edges, non-manifold edges, flipped triangles) and offers the
+// fix for each of those, and only those.
+#include <string>
+
+#include "cli_fixture.h"
+
+namespace {
+
+// Two unit cubes, [0,1]^3 and [1,2]x[1,2]x[0,1], outward, meeting along the edge
+// x = y = 1 (corners 4 and 8 of the first, shared by index): each is closed and
+// consistently oriented; their common edge has four triangles. No hole, no flip.
+std::string twoCubesOnAnEdge(bool with_hole = false) {
+    std::string s = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nv 0 0 1\nv 1 0 1\nv 0 1 1\nv 1 1 1\n"
+                    "v 2 1 0\nv 1 2 0\nv 2 2 0\nv 2 1 1\nv 1 2 1\nv 2 2 1\n"
+                    "f 1 3 4 2\nf 5 6 8 7\nf 1 2 6 5\nf 3 7 8 4\nf 1 5 7 3\nf 2 4 8 6\n";
+    // The second cube: corners (x, y, z) -> 4 = (1,1,0), 9 = (2,1,0), 10 = (1,2,0), 11 = (2,2,0),
+    // 8 = (1,1,1), 12 = (2,1,1), 13 = (1,2,1), 14 = (2,2,1); same windings as the first.
+    s += "f 4 10 11 9\nf 8 12 14 13\nf 4 9 12 8\nf 10 13 14 11\nf 4 8 13 10\n";
+    if (!with_hole) s += "f 9 11 14 12\n";
+    return s;
+}
+
+constexpr const char* kCube =
+    "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nv 0 0 1\nv 1 0 1\nv 0 1 1\nv 1 1 1\n"
+    "f 1 3 4 2\nf 5 6 8 7\nf 1 2 6 5\nf 3 7 8 4\nf 1 5 7 3\nf 2 4 8 6\n";
+
+bool has(const std::string& text, const char* needle) { return text.find(needle) != std::string::npos; }
+
+TEST_F(Cli, MasspropsOnANonManifoldSolidNamesOnlyTheNonManifoldEdge) {
+    const Result r = run("massprops " + quote(file("two.obj", twoCubesOnAnEdge()).string()));
+    EXPECT_EQ(r.status, 4);
+    EXPECT_TRUE(has(r.err, "0 boundary edges, 1 non-manifold edges, 0 flipped triangles")) << r.err;
+    EXPECT_TRUE(has(r.err, "separate the surfaces that meet at the non-manifold edges")) << r.err;
+    EXPECT_FALSE(has(r.err, "hole")) << r.err;
+    EXPECT_FALSE(has(r.err, "winding")) << r.err;
+    EXPECT_TRUE(has(r.err, "two.obj: ")) << r.err;
+    EXPECT_TRUE(has(r.err, "--allow-open")) << r.err;
+}
+
+TEST_F(Cli, MasspropsOnAnOpenSurfaceNamesOnlyTheHoles) {
+    std::string open = kCube;
+    open.resize(open.rfind("f 2 4 8 6\n"));
+    const Result r = run("massprops " + quote(file("open.obj", open).string()));
+    EXPECT_EQ(r.status, 4);
+    EXPECT_TRUE(has(r.err, "close the holes")) << r.err;
+    EXPECT_FALSE(has(r.err, "winding")) << r.err;
+    EXPECT_FALSE(has(r.err, "separate")) << r.err;
+}
+
+TEST_F(Cli, MasspropsOnFlippedTrianglesNamesOnlyTheWinding) {
+    std::string flipped = kCube;
+    flipped.replace(flipped.find("f 1 3 4 2"), 9, "f 2 4 3 1");
+    const Result r = run("massprops " + quote(file("flipped.obj", flipped).string()));
+    EXPECT_EQ(r.status, 4);
+    EXPECT_TRUE(has(r.err, "2 flipped triangles")) << r.err;
+    EXPECT_TRUE(has(r.err, "fix the winding")) << r.err;
+    EXPECT_FALSE(has(r.err, "hole")) << r.err;
+    EXPECT_FALSE(has(r.err, "separate")) << r.err;
+}
+
+// Both faults at once: both fixes, in one message.
+TEST_F(Cli, MasspropsNamesEveryFaultThereIs) {
+    const Result r = run("massprops " + quote(file("two_open.obj", twoCubesOnAnEdge(true)).string()));
+    EXPECT_EQ(r.status, 4);
+    EXPECT_TRUE(has(r.err, "4 boundary edges, 1 non-manifold edges, 0 flipped triangles")) << r.err;
+    EXPECT_TRUE(has(r.err, "close the holes and separate the surfaces")) << r.err;
+    EXPECT_FALSE(has(r.err, "winding")) << r.err;
+}
+
+}  // namespace
