@@ -26,6 +26,12 @@ find_package(Threads REQUIRED)
 # Warnings and sanitizers apply to solidkit's own targets only.
 add_library(solidkit_flags INTERFACE)
 target_compile_options(solidkit_flags INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+# Products rounded one at a time, whatever the compiler and target: GCC contracts
+# a*b - c*d into a fused multiply-add by default for C++ where the target has FMA
+# (arm64, -march=native), and the ray-triangle test is watertight only because
+# neighbouring triangles' edge functions are exact negations of each other
+# (raycast.cpp; tests/core/fp_contract_test.cpp fails when they contract).
+target_compile_options(solidkit_flags INTERFACE -ffp-contract=off)
 if(SOLIDKIT_WERROR)
   target_compile_options(solidkit_flags INTERFACE -Werror)
 endif()

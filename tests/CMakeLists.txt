@@ -16,6 +16,7 @@ add_executable(solidkit_core_tests
   core/raycast_test.cpp
   core/winding_test.cpp
   core/parallel_test.cpp
+  core/fp_contract_test.cpp
 )
 target_link_libraries(solidkit_core_tests PRIVATE solidkit_core solidkit_flags GTest::gtest_main)
 target_include_directories(solidkit_core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
