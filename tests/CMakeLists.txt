@@ -15,6 +15,8 @@ add_executable(solidkit_core_tests
   core/convex_test.cpp
   core/raycast_test.cpp
   core/winding_test.cpp
+  core/parallel_test.cpp
+  core/fp_contract_test.cpp
 )
 target_link_libraries(solidkit_core_tests PRIVATE solidkit_core solidkit_flags GTest::gtest_main)
 target_include_directories(solidkit_core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
@@ -32,6 +34,7 @@ add_executable(solidkit_io_tests
   io/records_test.cpp
   io/raycast_corpus_test.cpp
   io/simplify_hull_corpus_test.cpp
+  io/triangulation_report_test.cpp
 )
 target_link_libraries(solidkit_io_tests PRIVATE solidkit_io solidkit_flags GTest::gtest_main nlohmann_json::nlohmann_json)
 target_compile_definitions(solidkit_io_tests PRIVATE SOLIDKIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -51,8 +54,16 @@ if(SOLIDKIT_TETGEN)
   gtest_discover_tests(solidkit_verify_tests DISCOVERY_TIMEOUT 60)
 endif()
 
-add_executable(solidkit_cli_tests cli/cli_test.cpp cli/hull_cli_test.cpp cli/raycast_cli_test.cpp cli/check_cli_test.cpp cli/simplify_hull_cli_test.cpp
-                                  cli/contract_cli_test.cpp cli/regressions_cli_test.cpp)
+add_executable(solidkit_cli_tests
+  cli/cli_test.cpp
+  cli/hull_cli_test.cpp
+  cli/raycast_cli_test.cpp
+  cli/check_cli_test.cpp
+  cli/simplify_hull_cli_test.cpp
+  cli/massprops_cli_test.cpp
+  cli/contract_cli_test.cpp
+  cli/regressions_cli_test.cpp
+)
 target_link_libraries(solidkit_cli_tests PRIVATE solidkit_flags GTest::gtest_main nlohmann_json::nlohmann_json)
 target_compile_definitions(solidkit_cli_tests PRIVATE SOLIDKIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                       SOLIDKIT_BINARY="$<TARGET_FILE:solidkit>")
