@@ -68,23 +68,33 @@ int runSimplifyHull(const SimplifyCommandOptions& options) {
     Aabb box;
     for (const Vec3& p : points) box.grow(p);
     const double diag = box.diagonal();
-    const double tolerance = absoluteTolerance(box);
     if (options.max_error_rel) budget.max_error = *options.max_error_rel * diag;
 
     const ConvexHull full = namingGeometryErrors(options.input.path, [&] { return convexHull(points); });
-    const SimplifiedHull result = namingGeometryErrors(options.input.path, [&] { return simplifyHull(full, mode, budget); });
+    SimplifyOptions simplify;
+    // Binary STL, glTF and GLB store float32: outer corners are pushed past that rounding.
+    simplify.float32_corners = (*write.format == io::Format::Stl && write.binary) || *write.format == io::Format::Gltf ||
+                               *write.format == io::Format::Glb;
+    const SimplifiedHull result = namingGeometryErrors(options.input.path, [&] { return simplifyHull(full, mode, budget, simplify); });
     const ConvexPolyhedron& c = result.polyhedron;
 
     // Verification: the limits hold, and in outer mode every input point is
-    // inside (the planes are the full hull's). A failure is solidkit's bug.
+    // inside what is written: the exact hull of the written corners (the
+    // copied planes would prove nothing). It is enough to test the full
+    // hull's corners, which are input points whose exact hull holds every
+    // other. A failure is solidkit's bug.
     const size_t per_vertex = maxFacesPerVertex(c);
     if ((budget.max_vertices && c.vertices().size() > budget.max_vertices) || (budget.max_planes && c.faceCount() > budget.max_planes) ||
         (budget.max_faces_per_vertex && per_vertex > budget.max_faces_per_vertex))
         throw Error(Errc::Internal, options.input.path + ": the simplified hull breaks its budget; please report this input");
-    const double outside = maxOutsideDistance(c, points);
-    if (mode == SimplifyMode::Outer && !(outside <= tolerance))
-        throw Error(Errc::Internal, options.input.path + ": an input point is " + std::to_string(outside) +
-                                        " outside the outer hull; please report this input");
+    if (mode == SimplifyMode::Outer) {
+        const ConvexHull written = convexHull(c.vertices());
+        if (countOutside(written.polyhedron, full.polyhedron.vertices()) > 0) {
+            throw Error(Errc::Internal, options.input.path + ": an input point is " +
+                                            std::to_string(maxOutsideDistance(written.polyhedron, points)) +
+                                            " outside the written outer hull; please report this input");
+        }
+    }
     const HullDistances d = hullDistances(c, full.polyhedron);
 
     const io::WriteReport written = writeConvex(c, options.output, write, options.polygons);
@@ -109,7 +119,9 @@ int runSimplifyHull(const SimplifyCommandOptions& options) {
     out["volume"] = volume(c);
     out["full_hull"] = io::Json{{"vertices", full.polyhedron.vertices().size()}, {"planes", full.polyhedron.faceCount()},
                                 {"volume", volume(full.polyhedron)}};
-    out["max_outside_distance"] = distanceJson(mode == SimplifyMode::Outer ? 0.0 : d.full_to_result, diag);
+    out["max_outside_distance"] = distanceJson(mode == SimplifyMode::Outer ? 0.0 : d.full_to_result, diag);  // outer: proved 0 above
+    if (mode == SimplifyMode::Outer)
+        out["corners"] = io::Json{{"merged", result.corners_merged}, {"max_push", distanceJson(result.max_corner_push, diag)}};
     out["hausdorff"] = io::Json{{"full_to_result", distanceJson(d.full_to_result, diag)},
                                 {"result_to_full", distanceJson(d.result_to_full, diag)}};
     if (options.details) {

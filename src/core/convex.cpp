@@ -10,6 +10,7 @@
 #include <limits>
 
 #include "core/distance.h"
+#include "core/predicates.h"
 #include "core/summation.h"
 
 namespace solidkit {
@@ -166,6 +167,20 @@ std::optional<SegmentClip> clipSegment(const ConvexPolyhedron& c, Vec3 a, Vec3 b
     uint32_t entry;
     if (!clipLine(c, a, b - a, t0, t1, entry)) return std::nullopt;
     return SegmentClip{t0, t1};
+}
+
+size_t countOutside(const ConvexPolyhedron& c, std::span<const Vec3> points) {
+    const std::vector<Vec3>& v = c.vertices();
+    size_t outside = 0;
+    for (const Vec3& p : points)
+        for (size_t f = 0; f < c.boundary.faceCount(); ++f) {
+            const std::span<const uint32_t> face = c.boundary.face(f);
+            if (orient3d(v[face[0]], v[face[1]], v[face[2]], p) > 0) {
+                ++outside;
+                break;
+            }
+        }
+    return outside;
 }
 
 double maxOutsideDistance(const ConvexPolyhedron& c, std::span<const Vec3> points) {

@@ -81,6 +81,13 @@ std::optional<SegmentClip> clipSegment(const ConvexPolyhedron& c, Vec3 a, Vec3 b
 // above. The faces must be a closed polyhedron sharing corners (convexHull's).
 double maxOutsideDistance(const ConvexPolyhedron& c, std::span<const Vec3> points);
 
+// How many of `points` are strictly outside c, decided exactly: above the
+// plane through the first three corners of some face (orient3d > 0). The
+// faces must be strictly convex, counter-clockwise from outside, so that those
+// corners span the face's plane (convexHull's are). 0 proves that every point
+// is inside c or on its boundary.
+size_t countOutside(const ConvexPolyhedron& c, std::span<const Vec3> points);
+
 // Euclidean distance from p to the solid c: 0 when no plane has p above it,
 // else the distance to the nearest face.
 double distanceToConvex(const ConvexPolyhedron& c, Vec3 p);

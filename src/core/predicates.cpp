@@ -12,7 +12,11 @@
 // Only the rare near-degenerate input pays for step 2.
 #include "core/predicates.h"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <initializer_list>
+#include <limits>
 #include <vector>
 
 namespace solidkit {
@@ -205,6 +209,198 @@ int orient2d(double ax, double ay, double bx, double by, double cx, double cy) {
     if (det > bound || -det > bound) return signOf(det);
     const Expansion ux = difference(bx, ax), uy = difference(by, ay), vx = difference(cx, ax), vy = difference(cy, ay);
     return sign(sum(product(ux, vy), negate(product(uy, vx))));
+}
+
+}  // namespace solidkit
+
+// ---- Meets of planes given by three points (simplify-hull's exact corners) ----
+//
+// Plane i through a, b, c is N·x = e with N = (b - a) × (c - a), e = N·a, so
+// orient3d(a, b, c, x) = N·x - e. Three planes meet at X = num / den,
+// den = N0·(N1 × N2), num = e0 (N1 × N2) + e1 (N2 × N0) + e2 (N0 × N1)
+// (Cramer), and a fourth plane's side there is sign(N3·num - e3 den)·sign(den):
+// degree 9. An interval evaluation (each operation rounded outward by one ulp)
+// decides when it excludes zero; otherwise expansions, compressed after each
+// operation (Shewchuk's Compress) so that they stay a few components long.
+namespace solidkit {
+namespace {
+
+struct Interval {
+    double lo = 0, hi = 0;
+};
+
+double down(double x) { return std::nextafter(x, -std::numeric_limits<double>::infinity()); }
+double up(double x) { return std::nextafter(x, std::numeric_limits<double>::infinity()); }
+
+Interval operator+(Interval a, Interval b) { return {down(a.lo + b.lo), up(a.hi + b.hi)}; }
+Interval operator-(Interval a, Interval b) { return {down(a.lo - b.hi), up(a.hi - b.lo)}; }
+Interval operator*(Interval a, Interval b) {
+    const double p[4] = {a.lo * b.lo, a.lo * b.hi, a.hi * b.lo, a.hi * b.hi};
+    return {down(std::min(std::min(p[0], p[1]), std::min(p[2], p[3]))), up(std::max(std::max(p[0], p[1]), std::max(p[2], p[3])))};
+}
+// The sign the interval proves, or 2 when it straddles zero.
+int intervalSign(Interval a) { return a.lo > 0 ? 1 : (a.hi < 0 ? -1 : 2); }
+
+// Shewchuk's Compress: the same value in (nearly) as few components as possible.
+Expansion compress(const Expansion& e) {
+    if (e.size() < 2) return e;
+    std::vector<double> g(e.size());
+    size_t bottom = e.size() - 1;
+    double q = e.back();
+    for (size_t i = e.size() - 1; i-- > 0;) {
+        double s, err;
+        twoSum(q, e[i], s, err);
+        if (err != 0) {
+            g[bottom--] = s;
+            q = err;
+        } else {
+            q = s;
+        }
+    }
+    g[bottom] = q;
+    Expansion h;
+    for (size_t i = bottom + 1; i < g.size(); ++i) {
+        double s, err;
+        twoSum(g[i], q, s, err);
+        if (err != 0) h.push_back(err);
+        q = s;
+    }
+    if (q != 0) h.push_back(q);
+    return h;
+}
+
+Expansion add(const Expansion& a, const Expansion& b) { return compress(sum(a, b)); }
+Expansion sub(const Expansion& a, const Expansion& b) { return compress(sum(a, negate(b))); }
+Expansion mul(const Expansion& a, const Expansion& b) { return compress(product(a, b)); }
+
+// The value to about one ulp (the components are non-overlapping, smallest first).
+double estimate(const Expansion& e) {
+    double s = 0;
+    for (double x : e) s += x;
+    return s;
+}
+
+template <class T>
+struct V3 {
+    T x, y, z;
+};
+
+template <class T, class Add, class Sub, class Mul>
+struct Ops {
+    Add add;
+    Sub sub;
+    Mul mul;
+    V3<T> cross(const V3<T>& u, const V3<T>& v) const {
+        return {sub(mul(u.y, v.z), mul(u.z, v.y)), sub(mul(u.z, v.x), mul(u.x, v.z)), sub(mul(u.x, v.y), mul(u.y, v.x))};
+    }
+    T dot(const V3<T>& u, const V3<T>& v) const { return add(add(mul(u.x, v.x), mul(u.y, v.y)), mul(u.z, v.z)); }
+    V3<T> scale(const V3<T>& u, const T& s) const { return {mul(u.x, s), mul(u.y, s), mul(u.z, s)}; }
+    V3<T> plus(const V3<T>& u, const V3<T>& v) const { return {add(u.x, v.x), add(u.y, v.y), add(u.z, v.z)}; }
+};
+
+// N and e of a plane, in the arithmetic T.
+template <class T, class O>
+void planeOf(const O& o, const PointPlane& p, T (*lift)(double), V3<T>& n, T& e) {
+    const V3<T> a{lift(p.a.x), lift(p.a.y), lift(p.a.z)};
+    const V3<T> u{o.sub(lift(p.b.x), a.x), o.sub(lift(p.b.y), a.y), o.sub(lift(p.b.z), a.z)};
+    const V3<T> v{o.sub(lift(p.c.x), a.x), o.sub(lift(p.c.y), a.y), o.sub(lift(p.c.z), a.z)};
+    n = o.cross(u, v);
+    e = o.dot(n, a);
+}
+
+// den and num of the meet of three planes.
+template <class T, class O>
+void meetOf(const O& o, const V3<T> n[3], const T e[3], T& den, V3<T>& num) {
+    const V3<T> c12 = o.cross(n[1], n[2]), c20 = o.cross(n[2], n[0]), c01 = o.cross(n[0], n[1]);
+    den = o.dot(n[0], c12);
+    num = o.plus(o.plus(o.scale(c12, e[0]), o.scale(c20, e[1])), o.scale(c01, e[2]));
+}
+
+Interval liftInterval(double x) { return {x, x}; }
+Expansion liftExpansion(double x) { return x == 0 ? Expansion{} : Expansion{x}; }
+
+const auto kIntervalOps = Ops<Interval, Interval (*)(Interval, Interval), Interval (*)(Interval, Interval), Interval (*)(Interval, Interval)>{
+    [](Interval a, Interval b) { return a + b; }, [](Interval a, Interval b) { return a - b; }, [](Interval a, Interval b) { return a * b; }};
+const auto kExactOps = Ops<Expansion, Expansion (*)(const Expansion&, const Expansion&), Expansion (*)(const Expansion&, const Expansion&),
+                           Expansion (*)(const Expansion&, const Expansion&)>{add, sub, mul};
+
+// The planes scaled by one power of two, exactly, bringing the largest
+// coordinate to about 2^100; `exponent` is the shift applied.
+std::array<PointPlane, 4> scaledPlanes(std::initializer_list<const PointPlane*> planes, int& exponent) {
+    double largest = 0;
+    for (const PointPlane* p : planes)
+        for (const Vec3& v : {p->a, p->b, p->c})
+            for (int k = 0; k < 3; ++k) largest = std::max(largest, std::fabs(v[k]));
+    exponent = largest > 0 ? 100 - std::ilogb(largest) : 0;
+    std::array<PointPlane, 4> out{};
+    size_t i = 0;
+    for (const PointPlane* p : planes) {
+        PointPlane s = *p;
+        for (Vec3* v : {&s.a, &s.b, &s.c})
+            for (int k = 0; k < 3; ++k) (*v)[k] = std::ldexp((*v)[k], exponent);
+        out[i++] = s;
+    }
+    return out;
+}
+
+}  // namespace
+
+int planeSideAtMeet(const PointPlane& q0, const PointPlane& q1, const PointPlane& q2, const PointPlane& p) {
+    int exponent = 0;
+    const std::array<PointPlane, 4> s = scaledPlanes({&q0, &q1, &q2, &p}, exponent);
+    {
+        const auto& o = kIntervalOps;
+        V3<Interval> n[4];
+        Interval e[4], den;
+        V3<Interval> num;
+        for (int i = 0; i < 4; ++i) planeOf<Interval>(o, s[static_cast<size_t>(i)], liftInterval, n[i], e[i]);
+        meetOf<Interval>(o, n, e, den, num);
+        const int sd = intervalSign(den), sv = intervalSign(o.sub(o.dot(n[3], num), o.mul(e[3], den)));
+        if (sd != 2 && sv != 2) return sd * sv;
+    }
+    const auto& o = kExactOps;
+    V3<Expansion> n[4];
+    Expansion e[4], den;
+    V3<Expansion> num;
+    for (int i = 0; i < 4; ++i) planeOf<Expansion>(o, s[static_cast<size_t>(i)], liftExpansion, n[i], e[i]);
+    meetOf<Expansion>(o, n, e, den, num);
+    return sign(den) * sign(o.sub(o.dot(n[3], num), o.mul(e[3], den)));
+}
+
+bool planesMeetInOnePoint(const PointPlane& q0, const PointPlane& q1, const PointPlane& q2) {
+    int exponent = 0;
+    const std::array<PointPlane, 4> s = scaledPlanes({&q0, &q1, &q2}, exponent);
+    {
+        const auto& o = kIntervalOps;
+        V3<Interval> n[3];
+        Interval e[3];
+        for (int i = 0; i < 3; ++i) planeOf<Interval>(o, s[static_cast<size_t>(i)], liftInterval, n[i], e[i]);
+        const int sd = intervalSign(o.dot(n[0], o.cross(n[1], n[2])));
+        if (sd != 2) return true;
+    }
+    const auto& o = kExactOps;
+    V3<Expansion> n[3];
+    Expansion e[3];
+    for (int i = 0; i < 3; ++i) planeOf<Expansion>(o, s[static_cast<size_t>(i)], liftExpansion, n[i], e[i]);
+    return sign(o.dot(n[0], o.cross(n[1], n[2]))) != 0;
+}
+
+bool planeMeet(const PointPlane& q0, const PointPlane& q1, const PointPlane& q2, Vec3& meet) {
+    int exponent = 0;
+    const std::array<PointPlane, 4> s = scaledPlanes({&q0, &q1, &q2}, exponent);
+    const auto& o = kExactOps;
+    V3<Expansion> n[3];
+    Expansion e[3], den;
+    V3<Expansion> num;
+    for (int i = 0; i < 3; ++i) planeOf<Expansion>(o, s[static_cast<size_t>(i)], liftExpansion, n[i], e[i]);
+    meetOf<Expansion>(o, n, e, den, num);
+    if (sign(den) == 0) return false;
+    // Three roundings (two estimates and the quotient), each within an ulp;
+    // the scaled coordinates come back by the same power of two.
+    const double d = estimate(den);
+    meet = {std::ldexp(estimate(num.x) / d, -exponent), std::ldexp(estimate(num.y) / d, -exponent),
+            std::ldexp(estimate(num.z) / d, -exponent)};
+    return true;
 }
 
 }  // namespace solidkit

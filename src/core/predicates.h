@@ -21,3 +21,35 @@ int orient3d(Vec3 a, Vec3 b, Vec3 c, Vec3 p);
 int orient2d(double ax, double ay, double bx, double by, double cx, double cy);
 
 }  // namespace solidkit
+
+// ---- Meets of planes given by three points (simplify-hull's exact corners) ----
+namespace solidkit {
+
+// The plane through a, b, c; its positive side is where orient3d(a, b, c, ·) > 0
+// (where the counter-clockwise normal of a, b, c points). a, b, c must not be collinear.
+struct PointPlane {
+    Vec3 a, b, c;
+};
+
+// Sign of orient3d(p.a, p.b, p.c, X) at the point X where q0, q1 and q2 meet,
+// decided exactly: +1 above p, -1 below, 0 when the four planes pass through
+// one point. Returns 0 as well when q0, q1, q2 do not meet in one point (their
+// normals are dependent; planeMeet says which). The decision is a polynomial
+// of degree 9 in the coordinates: an interval filter settles it, else exact
+// expansion arithmetic, both on the points scaled by one power of two (exact)
+// that brings the largest coordinate to about 2^100: products of degree 9 then
+// neither overflow nor underflow while every nonzero coordinate is more than
+// about 1e-50 times the largest (a tinier one may lose its last bits).
+int planeSideAtMeet(const PointPlane& q0, const PointPlane& q1, const PointPlane& q2, const PointPlane& p);
+
+// True when q0, q1, q2 meet in exactly one point (their normals are
+// independent), decided exactly.
+bool planesMeetInOnePoint(const PointPlane& q0, const PointPlane& q1, const PointPlane& q2);
+
+// The point where q0, q1, q2 meet, computed exactly and rounded: each
+// coordinate within a few units in the last place of the exact one (three
+// roundings). False (and
+// `meet` untouched) when their normals are dependent (no single point).
+bool planeMeet(const PointPlane& q0, const PointPlane& q1, const PointPlane& q2, Vec3& meet);
+
+}  // namespace solidkit

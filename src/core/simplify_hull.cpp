@@ -9,9 +9,13 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
+#include <map>
 
 #include "core/error.h"
 #include "core/predicates.h"
+#include "core/solid_check.h"
+#include "core/tolerance.h"
 
 namespace solidkit {
 namespace {
@@ -20,12 +24,6 @@ namespace {
 // ends: a later one might still fit, but rarely does once the budget binds,
 // and trying every one costs a hull per candidate.
 constexpr int kMaxSkips = 64;
-
-size_t maxCornersPerFace(const ConvexPolyhedron& c) {
-    size_t most = 0;
-    for (size_t f = 0; f < c.boundary.faceCount(); ++f) most = std::max(most, c.boundary.face(f).size());
-    return most;
-}
 
 struct Counts {
     size_t vertices = 0, planes = 0, faces_per_vertex = 0;
@@ -37,8 +35,6 @@ bool within(const Counts& c, const HullBudget& b) {
 }
 
 Counts primalCounts(const ConvexPolyhedron& c) { return {c.vertices().size(), c.faceCount(), maxFacesPerVertex(c)}; }
-// The solid a dual hull stands for: a corner per dual face, a plane per dual corner.
-Counts dualCounts(const ConvexPolyhedron& d) { return {d.faceCount(), d.vertices().size(), maxCornersPerFace(d)}; }
 
 // The extreme tetrahedron of q (3D, not flat): the lexicographically lowest
 // point, the farthest from it, the farthest from their line, the farthest
@@ -189,8 +185,230 @@ ConvexPolyhedron primalOf(const ConvexHull& d, const std::vector<uint32_t>& chos
     return out;
 }
 
-SimplifiedHull outerHull(const ConvexHull& full, const HullBudget& budget) {
+// The full hull's planes, exactly: each through the first three corners of
+// its face (strictly convex, so not collinear; counter-clockwise from
+// outside, so orient3d is positive outside).
+std::vector<PointPlane> exactPlanes(const ConvexPolyhedron& h) {
+    std::vector<PointPlane> out;
+    out.reserve(h.faceCount());
+    for (size_t f = 0; f < h.faceCount(); ++f) {
+        const std::span<const uint32_t> face = h.boundary.face(f);
+        out.push_back({h.boundary.positions[face[0]], h.boundary.positions[face[1]], h.boundary.positions[face[2]]});
+    }
+    return out;
+}
+
+class UnionFind {
+public:
+    explicit UnionFind(size_t n) : parent_(n) {
+        for (size_t i = 0; i < n; ++i) parent_[i] = static_cast<uint32_t>(i);
+    }
+    uint32_t find(uint32_t i) {
+        while (parent_[i] != i) i = parent_[i] = parent_[parent_[i]];
+        return i;
+    }
+    void unite(uint32_t a, uint32_t b) {
+        a = find(a), b = find(b);
+        if (a != b) parent_[std::max(a, b)] = std::min(a, b);
+    }
+
+private:
+    std::vector<uint32_t> parent_;
+};
+
+// The solid that the chosen planes bound, read off the dual hull with its
+// corners merged exactly. The polar dual gives a corner per dual face and a
+// face per dual point; the dual hull is exact on the rounded dual points, so
+// four planes through one point (whose dual points are coplanar only before
+// rounding) come out as two or more corners a rounding apart. Neighbouring
+// corners are one when every plane of one passes exactly through the meet of
+// three planes of the other. Faces left with fewer than three corners (a plane
+// that only touches the solid) are dropped, and then corners on fewer than
+// three faces (on an edge) are dropped from their faces.
+struct ExactSolid {
+    std::vector<std::array<uint32_t, 3>> corner_planes;  // three full-hull faces that meet at each corner
+    std::vector<std::vector<uint32_t>> faces;            // corners, counter-clockwise from outside
+    std::vector<uint32_t> face_plane;                    // each face's full-hull face
+    std::vector<Vec3> meet;                              // each corner: the exact meet of its three planes, rounded
+    size_t merged = 0;                                   // corners of the dual reading merged onto another
+};
+
+// Exact meets of three planes (rounded), by their sorted full-hull faces:
+// most corners outlive a step, so each is computed once.
+class MeetCache {
+public:
+    explicit MeetCache(const std::vector<PointPlane>& planes) : planes_(planes) {}
+    Vec3 operator()(std::array<uint32_t, 3> t) {
+        std::sort(t.begin(), t.end());
+        const auto it = cache_.find(t);
+        if (it != cache_.end()) return it->second;
+        Vec3 x;
+        if (!planeMeet(planes_[t[0]], planes_[t[1]], planes_[t[2]], x)) throw Error(Errc::Internal, "simplify-hull: a corner's planes do not meet");
+        cache_.emplace(t, x);
+        return x;
+    }
+
+private:
+    const std::vector<PointPlane>& planes_;
+    std::map<std::array<uint32_t, 3>, Vec3> cache_;
+};
+
+ExactSolid exactSolid(const ConvexHull& d, const std::vector<uint32_t>& chosen, const std::vector<PointPlane>& planes, MeetCache& meets) {
+    const ConvexPolyhedron p = polarDual(d.polyhedron, Vec3{0, 0, 0});
+    const size_t n = d.polyhedron.faceCount();
+    if (p.faceCount() != d.polyhedron.vertices().size()) throw Error(Errc::Internal, "simplify-hull: a dual point is on no dual face");
+    std::vector<std::vector<uint32_t>> at(n);  // the full-hull faces through each corner of the dual reading
+    std::vector<std::array<uint32_t, 3>> triple(n);
+    for (size_t a = 0; a < n; ++a) {
+        for (uint32_t v : d.polyhedron.boundary.face(a)) at[a].push_back(chosen[d.source[v]]);
+        const std::vector<uint32_t>& w = at[a];
+        bool found = false;
+        for (size_t i = 0; i < w.size() && !found; ++i)
+            for (size_t j = i + 1; j < w.size() && !found; ++j)
+                for (size_t k = j + 1; k < w.size() && !found; ++k)
+                    if (planesMeetInOnePoint(planes[w[i]], planes[w[j]], planes[w[k]])) triple[a] = {w[i], w[j], w[k]}, found = true;
+        if (!found) throw Error(Errc::Internal, "simplify-hull: the planes at a corner do not meet in one point");
+    }
+    auto same = [&](uint32_t a, uint32_t b) {
+        const std::array<uint32_t, 3>& t = triple[a];
+        for (uint32_t w : at[b]) {
+            if (w == t[0] || w == t[1] || w == t[2]) continue;
+            if (planeSideAtMeet(planes[t[0]], planes[t[1]], planes[t[2]], planes[w]) != 0) return false;
+        }
+        return true;
+    };
+    UnionFind uf(n);
+    for (size_t f = 0; f < p.faceCount(); ++f) {
+        const std::span<const uint32_t> face = p.boundary.face(f);
+        for (size_t k = 0; k < face.size(); ++k) {
+            const uint32_t a = face[k], b = face[(k + 1) % face.size()];
+            if (a < b && uf.find(a) != uf.find(b) && same(a, b)) uf.unite(a, b);
+        }
+    }
+    // Faces over the merged corners (consecutive repeats folded).
+    std::vector<std::vector<uint32_t>> faces;
+    std::vector<uint32_t> face_plane;
+    for (size_t f = 0; f < p.faceCount(); ++f) {
+        std::vector<uint32_t> ring;
+        for (uint32_t a : p.boundary.face(f)) {
+            const uint32_t r = uf.find(a);
+            if (ring.empty() || ring.back() != r) ring.push_back(r);
+        }
+        while (ring.size() > 1 && ring.front() == ring.back()) ring.pop_back();
+        faces.push_back(std::move(ring));
+        face_plane.push_back(chosen[d.source[f]]);
+    }
+    // Drop faces of fewer than three corners, then corners on fewer than three
+    // faces, until neither is left.
+    std::vector<uint32_t> on(n);
+    for (bool changed = true; changed;) {
+        changed = false;
+        std::fill(on.begin(), on.end(), 0);
+        for (const std::vector<uint32_t>& f : faces)
+            if (f.size() >= 3)
+                for (uint32_t a : f) ++on[a];
+        for (std::vector<uint32_t>& f : faces) {
+            if (f.size() < 3) continue;
+            const size_t before = f.size();
+            std::erase_if(f, [&](uint32_t a) { return on[a] < 3; });
+            changed = changed || f.size() != before;
+        }
+    }
+    ExactSolid out;
+    std::vector<uint32_t> id(n, UINT32_MAX);
+    for (size_t f = 0; f < faces.size(); ++f) {
+        if (faces[f].size() < 3) continue;
+        std::vector<uint32_t> face;
+        for (uint32_t a : faces[f]) {
+            if (id[a] == UINT32_MAX) {
+                id[a] = static_cast<uint32_t>(out.corner_planes.size());
+                out.corner_planes.push_back(triple[a]);
+            }
+            face.push_back(id[a]);
+        }
+        std::vector<uint32_t> sorted = face;
+        std::sort(sorted.begin(), sorted.end());
+        if (std::adjacent_find(sorted.begin(), sorted.end()) != sorted.end())
+            throw Error(Errc::Internal, "simplify-hull: a face passes twice through one corner");
+        out.faces.push_back(std::move(face));
+        out.face_plane.push_back(face_plane[f]);
+    }
+    out.merged = n - out.corner_planes.size();
+    for (const std::array<uint32_t, 3>& t : out.corner_planes) out.meet.push_back(meets(t));
+    return out;
+}
+
+Counts exactCounts(const ExactSolid& s) {
+    std::vector<size_t> faces(s.corner_planes.size(), 0);
+    for (const std::vector<uint32_t>& f : s.faces)
+        for (uint32_t a : f) ++faces[a];
+    return {s.corner_planes.size(), s.faces.size(), faces.empty() ? 0 : *std::max_element(faces.begin(), faces.end())};
+}
+
+// note: through a volatile float. GCC 12.2 at -O2 (its SLP vectorizer) drops
+// the float conversion of x and y in
+// `if (float32) v = Vec3{toFloat32(v.x), toFloat32(v.y), toFloat32(v.z)}`
+// and converts only z (seen in the assembly; -fno-tree-slp-vectorize or -O1
+// round all three); a test here checks that the corners are float32 values.
+// True when the solid has a sliver that `solidkit check` would reject: two
+// corners within its weld tolerance (kDefaultRelTol of the solid's own
+// bounding-box diagonal, doubled for margin), or a triangle of a face, fanned
+// as triangulateFaces fans it, that degenerateTriangle calls degenerate there.
+// Planes that are distinct but nearly through one point (fandisk: two edges
+// of the full hull that pass 3e-16 apart) or nearly coplanar make them; the
+// corners are exact, but such a cut is set aside like one that breaks a limit.
+bool hasSliver(const ExactSolid& s) {
+    Aabb box;
+    for (const Vec3& v : s.meet) box.grow(v);
+    const double tol = 2 * absoluteTolerance(box);
+    for (size_t i = 0; i < s.meet.size(); ++i)
+        for (size_t j = i + 1; j < s.meet.size(); ++j)
+            if (!(length(s.meet[i] - s.meet[j]) > tol)) return true;
+    PolygonMesh m;
+    m.positions = s.meet;
+    for (const std::vector<uint32_t>& f : s.faces) m.addFace(f);
+    for (const Triangle& t : triangulateFaces(m))
+        if (degenerateTriangle(m.positions[t[0]], m.positions[t[1]], m.positions[t[2]], tol)) return true;
+    return false;
+}
+
+double toFloat32(double x) {
+    volatile float f = static_cast<float>(x);
+    return static_cast<double>(f);
+}
+
+// The written corner for the exact meet x: x rounded, then moved out along
+// x - c (c strictly inside, so every plane through x rises along it) by a
+// doubling step until it is strictly above every plane of its faces, decided
+// exactly; a float32 corner is rounded to float32 before each test.
+Vec3 pushedCorner(Vec3 x, Vec3 c, std::span<const uint32_t> corner_faces, const std::vector<PointPlane>& planes,
+                  const ConvexPolyhedron& h, bool float32) {
+    const Vec3 dir = x - c;
+    double rise = std::numeric_limits<double>::infinity();  // the least height gained per unit of t
+    for (uint32_t j : corner_faces) rise = std::min(rise, dot(h.planes[j].n, dir));
+    // A corner at the origin has no ulp of its own: the interior point's coordinates give the scale.
+    const double scale = std::max({std::fabs(x.x), std::fabs(x.y), std::fabs(x.z), std::fabs(c.x), std::fabs(c.y), std::fabs(c.z)});
+    const double ulp = (float32 ? 0x1p-24 : 0x1p-53) * scale;
+    auto round = [&](Vec3 v) { return float32 ? Vec3{toFloat32(v.x), toFloat32(v.y), toFloat32(v.z)} : v; };
+    auto above = [&](Vec3 y) {
+        for (uint32_t j : corner_faces)
+            if (orient3d(planes[j].a, planes[j].b, planes[j].c, y) <= 0) return false;
+        return true;
+    };
+    Vec3 y = round(x);
+    if (above(y)) return y;
+    double t = rise > 0 && ulp > 0 ? ulp / rise : 0x1p-52;
+    for (int step = 0; step < 80; ++step, t *= 2) {
+        y = round(x + dir * t);
+        if (above(y)) return y;
+    }
+    throw Error(Errc::Internal, "simplify-hull: a corner cannot be moved outside its planes");
+}
+
+SimplifiedHull outerHull(const ConvexHull& full, const HullBudget& budget, const SimplifyOptions& options) {
     const ConvexPolyhedron& h = full.polyhedron;
+    const std::vector<PointPlane> planes = exactPlanes(h);
+    MeetCache meets(planes);
     // The dual points about the corners' centroid, strictly inside, summed in
     // lexicographic order so that it does not depend on the input's order.
     std::vector<Vec3> corners = h.vertices();
@@ -220,7 +438,7 @@ SimplifiedHull outerHull(const ConvexHull& full, const HullBudget& budget) {
         if (best == UINT32_MAX) throw Error(Errc::Internal, "simplify-hull: the dual points do not enclose the interior point");
         grow.accept(best, grow.with(best));
     }
-    if (!within(dualCounts(grow.hull().polyhedron), budget))
+    if (!within(exactCounts(exactSolid(grow.hull(), grow.chosen(), planes, meets)), budget))
         throw Error(Errc::Geometry, "the fewest of the hull's planes that enclose it (" +
                                         std::to_string(grow.hull().polyhedron.vertices().size()) + ") break the budget");
     // Then cut the worst corner: the corner of the current solid farthest
@@ -229,6 +447,7 @@ SimplifiedHull outerHull(const ConvexHull& full, const HullBudget& budget) {
     // plane whose cut would break a limit is set aside, and the next best one
     // for the worst corner that still has one is tried.
     std::vector<char> banned(q.size(), 0);
+    size_t sliver_cuts = 0;
     std::vector<uint32_t> plane_source;
     int skips = 0;
     while (skips < kMaxSkips) {
@@ -253,7 +472,12 @@ SimplifiedHull outerHull(const ConvexHull& full, const HullBudget& budget) {
         }
         if (best.plane == UINT32_MAX) break;  // no corner outside the full hull: it is the full hull
         ConvexHull trial = grow.with(best.plane);
-        if (!within(dualCounts(trial.polyhedron), budget)) {
+        std::vector<uint32_t> trial_chosen = grow.chosen();
+        trial_chosen.push_back(best.plane);
+        const ExactSolid trial_solid = exactSolid(trial, trial_chosen, planes, meets);
+        const bool fits = within(exactCounts(trial_solid), budget);
+        if (!fits || hasSliver(trial_solid)) {
+            if (fits) ++sliver_cuts;
             banned[best.plane] = 1;
             ++skips;
             continue;
@@ -262,8 +486,24 @@ SimplifiedHull outerHull(const ConvexHull& full, const HullBudget& budget) {
         grow.accept(best.plane, std::move(trial));
         banned[best.plane] = 1;  // chosen
     }
+    const ExactSolid solid = exactSolid(grow.hull(), grow.chosen(), planes, meets);
+    std::vector<std::vector<uint32_t>> corner_faces(solid.corner_planes.size());
+    for (size_t f = 0; f < solid.faces.size(); ++f)
+        for (uint32_t a : solid.faces[f]) corner_faces[a].push_back(solid.face_plane[f]);
     SimplifiedHull out;
-    out.polyhedron = primalOf(grow.hull(), grow.chosen(), full, c, out.plane_source);
+    out.corners_merged = solid.merged;
+    out.sliver_cuts = sliver_cuts;
+    for (size_t a = 0; a < solid.corner_planes.size(); ++a) {
+        const Vec3 x = solid.meet[a];
+        const Vec3 y = pushedCorner(x, c, corner_faces[a], planes, h, options.float32_corners);
+        out.max_corner_push = std::max(out.max_corner_push, length(y - x));
+        out.polyhedron.boundary.positions.push_back(y);
+    }
+    for (size_t f = 0; f < solid.faces.size(); ++f) {
+        out.polyhedron.boundary.addFace(solid.faces[f]);
+        out.polyhedron.planes.push_back(h.planes[solid.face_plane[f]]);
+        out.plane_source.push_back(solid.face_plane[f]);
+    }
     return out;
 }
 
@@ -316,7 +556,7 @@ size_t maxFacesPerVertex(const ConvexPolyhedron& c) {
     return faces.empty() ? 0 : *std::max_element(faces.begin(), faces.end());
 }
 
-SimplifiedHull simplifyHull(const ConvexHull& full, SimplifyMode mode, const HullBudget& budget) {
+SimplifiedHull simplifyHull(const ConvexHull& full, SimplifyMode mode, const HullBudget& budget, const SimplifyOptions& options) {
     if (budget.max_error == 0 && within(primalCounts(full.polyhedron), budget)) {
         SimplifiedHull out;
         out.polyhedron = full.polyhedron;
@@ -328,7 +568,7 @@ SimplifiedHull simplifyHull(const ConvexHull& full, SimplifyMode mode, const Hul
         }
         return out;
     }
-    return mode == SimplifyMode::Inner ? innerHull(full, budget) : outerHull(full, budget);
+    return mode == SimplifyMode::Inner ? innerHull(full, budget) : outerHull(full, budget, options);
 }
 
 HullDistances hullDistances(const ConvexPolyhedron& result, const ConvexPolyhedron& full) {

@@ -16,9 +16,27 @@
 // dual points until their hull encloses the origin (the solid is bounded),
 // then cuts the worst corner each step: the corner of the current solid
 // farthest above a plane of the full hull, by that plane. Every plane is one
-// of the full hull's, so the result contains every input point the full hull
-// contains: containment is by construction, not by a tolerance. Its corners
-// are where three or more chosen planes meet.
+// of the full hull's, so the solid contains every input point the full hull
+// contains. Its corners are where three or more chosen planes meet, each
+// computed once: neighbouring corners of the dual reading are one corner when
+// every plane of one passes exactly through the other (planeSideAtMeet == 0:
+// four or more planes through one point, whose rounded dual points the dual
+// hull splits into nearly coplanar triangles), the corner is the exact meet of
+// three of its planes rounded to a double (planeMeet), and the budget is
+// counted on these merged corners. Planes that are distinct but pass within
+// a rounding of one point (or nearly coplanar ones) give exact corners that
+// `check` cannot tell apart: a cut that would leave such a sliver (corners or
+// a fan triangle within the check's weld tolerance) is set aside like one
+// that breaks a limit.
+//
+// Decision on rounding: a rounded corner may lie below one of its planes,
+// which would move a face inward past the input points on it. Each written
+// corner is therefore pushed outward, away from the interior point c, until
+// it is strictly above every plane of its faces, decided exactly (orient3d on
+// the plane's three full-hull corners); then every triangle the faces are
+// split into lies above its face's plane, and the written solid contains the
+// exact one. The command verifies this on what it writes: the exact convex
+// hull of the written corners, every input point tested exactly.
 #pragma once
 
 #include <cstddef>
@@ -28,6 +46,7 @@
 
 #include "core/convex.h"
 #include "core/hull.h"
+#include "core/predicates.h"
 
 namespace solidkit {
 
@@ -45,6 +64,15 @@ struct SimplifiedHull {
     std::vector<uint32_t> vertex_source;  // inner: each corner's index in the points; outer: empty
     std::vector<uint32_t> plane_source;   // outer: each face's index among the full hull's faces; inner: empty
     bool unchanged = false;               // the full hull met the budget and is the result
+    size_t corners_merged = 0;            // outer: corners of the dual reading that were one point with another
+    double max_corner_push = 0;           // outer: mesh units, the most a written corner moved out from its exact meet
+    size_t sliver_cuts = 0;               // outer: cuts within the limits set aside because they would leave a sliver
+};
+
+struct SimplifyOptions {
+    // Outer corners are pushed past float32 rounding (and are float32 values),
+    // for formats that store float32 (binary STL, glTF, GLB).
+    bool float32_corners = false;
 };
 
 // The hull of a point set within `budget`, from its full hull (convexHull).
@@ -55,7 +83,8 @@ struct SimplifiedHull {
 // budget asks for the smallest hull within it. Throws Error{Geometry} when the
 // budget is too small for a bounded outer hull (the chosen planes must enclose
 // c) or for any inner one (a tetrahedron breaks a limit).
-SimplifiedHull simplifyHull(const ConvexHull& full, SimplifyMode mode, const HullBudget& budget);
+SimplifiedHull simplifyHull(const ConvexHull& full, SimplifyMode mode, const HullBudget& budget,
+                            const SimplifyOptions& options = {});
 
 // The two one-sided Hausdorff distances between convex solids. Each is a
 // maximum of a convex function over a convex solid, so it is reached at a

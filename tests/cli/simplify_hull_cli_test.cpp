@@ -37,6 +37,30 @@ TEST_F(Cli, SimplifyHullInnerAndOuterOnSpot) {
     EXPECT_EQ(run("check " + quote(outer.string()) + " --require closed,manifold,oriented,outward").status, 0);
 }
 
+// What outer mode writes is a solid that `check` accepts: no corners a
+// rounding apart (fandisk's planes meet four at a point), no degenerate
+// triangles. Binary STL (float32) as well as OBJ.
+TEST_F(Cli, SimplifyHullOuterWritesASolid) {
+    const std::string fandisk = (fs::path(SOLIDKIT_SOURCE_DIR) / ".." / "shared" / "corpus" / "fandisk.off").string();
+    if (!fs::exists(fandisk)) GTEST_SKIP() << "no ../shared/corpus";
+    for (const char* name : {"out.obj", "out.stl"}) {
+        for (const char* n : {"32", "64"}) {
+            const fs::path out = dir_ / name;
+            const Result r = run("simplify-hull " + quote(fandisk) + " --mode outer --max-vertices " + n + " -o " + quote(out.string()));
+            ASSERT_EQ(r.status, 0) << r.err;
+            EXPECT_EQ(r.json()["max_outside_distance"]["absolute"], 0.0);
+            const Result c = run("check " + quote(out.string()) + " --require solid,no_degenerate_triangles");
+            EXPECT_EQ(c.status, 0) << name << " at " << n << " vertices: " << c.out;
+            EXPECT_EQ(c.json()["checks"]["coincident_vertices"]["welded"], 0) << name << " at " << n;
+        }
+    }
+    const fs::path spot = dir_ / "spot.obj";
+    for (const char* n : {"8", "16", "32", "64"}) {
+        ASSERT_EQ(run("simplify-hull " + quote(data("spot.obj")) + " --mode outer --max-vertices " + n + " -o " + quote(spot.string())).status, 0);
+        EXPECT_EQ(run("check " + quote(spot.string()) + " --require solid,no_degenerate_triangles").status, 0) << n;
+    }
+}
+
 TEST_F(Cli, SimplifyHullPresetsAndPlaneBudgets) {
     const fs::path out = dir_ / "h.obj";
     for (const char* mode : {"inner", "outer"}) {

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <random>
 
+#include "core/predicates.h"
 #include "core/tolerance.h"
 
 namespace solidkit {
@@ -56,7 +57,6 @@ TEST(SimplifyHull, InnerBudgetsHoldAndCornersAreInputPoints) {
 TEST(SimplifyHull, OuterResultsContainEveryPoint) {
     const std::vector<Vec3> points = sphereCloud(3000, 2, 0.7);
     const ConvexHull full = convexHull(points);
-    const double tol = absoluteTolerance([&] { Aabb b; for (const Vec3& v : points) b.grow(v); return b; }());
     double last_volume = INFINITY;
     for (size_t n : {8, 16, 32, 64}) {
         HullBudget budget;
@@ -64,7 +64,8 @@ TEST(SimplifyHull, OuterResultsContainEveryPoint) {
         const SimplifiedHull s = simplifyHull(full, SimplifyMode::Outer, budget);
         EXPECT_LE(s.polyhedron.vertices().size(), n);
         EXPECT_GE(s.polyhedron.vertices().size(), n - 3) << "the budget is spent, up to a step";
-        EXPECT_LE(maxOutsideDistance(s.polyhedron, points), tol);
+        // Against the exact hull of the corners as they are written, not the copied planes.
+        EXPECT_EQ(countOutside(convexHull(s.polyhedron.vertices()).polyhedron, points), 0u) << n;
         // Every plane is one of the full hull's.
         for (size_t f = 0; f < s.plane_source.size(); ++f) {
             EXPECT_EQ(s.polyhedron.planes[f].n, full.polyhedron.planes[s.plane_source[f]].n);
@@ -78,6 +79,94 @@ TEST(SimplifyHull, OuterResultsContainEveryPoint) {
         EXPECT_LE(d.full_to_result, 1e-9 * diagonal(points));
         EXPECT_GT(d.result_to_full, 0);
     }
+}
+
+// A frustum whose four side planes meet at one apex, off every axis (dyadic
+// coordinates, so the top corners halve exactly and the sides are planar):
+// at a budget of five corners the top plane goes, and the apex must be one
+// corner where four planes meet, not two corners a rounding apart (the dual
+// points of the four sides are coplanar only before rounding).
+TEST(SimplifyHull, OuterMergesCornersWhereFourPlanesMeet) {
+    const Vec3 apex{0.125, 0.25, 2};
+    const std::vector<Vec3> base = {{-1, -1, 0}, {1.5, -1, 0}, {1, 1.25, 0}, {-1.25, 1, 0}};
+    std::vector<Vec3> points = base;
+    for (const Vec3& b : base) points.push_back((b + apex) * 0.5);
+    const ConvexHull full = convexHull(points);
+    ASSERT_EQ(full.polyhedron.faceCount(), 6u);
+    const SimplifiedHull s = simplifyHull(full, SimplifyMode::Outer, HullBudget{5, 0, 0, 0});
+    ASSERT_EQ(s.polyhedron.vertices().size(), 5u);
+    EXPECT_EQ(s.polyhedron.faceCount(), 5u);
+    EXPECT_EQ(maxFacesPerVertex(s.polyhedron), 4u);
+    double nearest = INFINITY;
+    for (const Vec3& v : s.polyhedron.vertices()) nearest = std::min(nearest, length(v - apex));
+    EXPECT_LE(nearest, 1e-15);
+    EXPECT_GE(s.corners_merged, 1u);
+    EXPECT_EQ(countOutside(convexHull(s.polyhedron.vertices()).polyhedron, points), 0u);
+}
+
+// Written corners are strictly above every plane of their faces (exactly), so
+// rounding moves no face inward; with float32 corners the same holds for the
+// float32 values, which are what a binary STL stores.
+TEST(SimplifyHull, OuterCornersArePushedPastTheirRounding) {
+    const std::vector<Vec3> points = sphereCloud(2000, 7, 0.8);
+    const ConvexHull full = convexHull(points);
+    for (bool float32 : {false, true}) {
+        SimplifyOptions options;
+        options.float32_corners = float32;
+        const SimplifiedHull s = simplifyHull(full, SimplifyMode::Outer, HullBudget{32, 0, 0, 0}, options);
+        const ConvexPolyhedron& c = s.polyhedron;
+        for (size_t f = 0; f < c.faceCount(); ++f) {
+            const std::span<const uint32_t> plane_face = full.polyhedron.boundary.face(s.plane_source[f]);
+            const std::vector<Vec3>& fp = full.polyhedron.vertices();
+            for (uint32_t v : c.boundary.face(f)) {
+                EXPECT_GT(orient3d(fp[plane_face[0]], fp[plane_face[1]], fp[plane_face[2]], c.vertices()[v]), 0) << float32 << " face " << f;
+                if (float32) {
+                    for (int k = 0; k < 3; ++k) EXPECT_EQ(c.vertices()[v][k], static_cast<double>(static_cast<float>(c.vertices()[v][k])));
+                }
+            }
+        }
+        EXPECT_GT(s.max_corner_push, 0.0);
+        EXPECT_LT(s.max_corner_push, float32 ? 1e-5 : 1e-13);
+        EXPECT_EQ(countOutside(convexHull(c.vertices()).polyhedron, points), 0u) << float32;
+    }
+}
+
+// planeSideAtMeet against orient3d: planes through one double point P meet
+// exactly at P, so the side of a fourth plane there is orient3d at P. Planes
+// through P itself (side 0, only the exact path can tell) and planes one ulp
+// off it, on coordinates that are not dyadic.
+TEST(PlaneMeet, SideAtMeetMatchesOrient3dAtACommonPoint) {
+    std::mt19937_64 rng(11);
+    std::uniform_real_distribution<double> u(-1, 1);
+    auto rv = [&] { return Vec3{u(rng), u(rng), u(rng)}; };
+    int zeros = 0, nonzeros = 0;
+    for (int trial = 0; trial < 300; ++trial) {
+        const Vec3 p = rv() * 10.0;
+        auto through = [&] { return PointPlane{p, p + rv(), p + rv()}; };
+        const PointPlane q0 = through(), q1 = through(), q2 = through();
+        ASSERT_TRUE(planesMeetInOnePoint(q0, q1, q2)) << "seed 11, trial " << trial;
+        Vec3 m;
+        ASSERT_TRUE(planeMeet(q0, q1, q2, m));
+        for (int k = 0; k < 3; ++k) EXPECT_NEAR(m[k], p[k], 8 * std::ldexp(1.0, std::ilogb(std::fabs(p[k])) - 52)) << trial;
+        PointPlane w = through();
+        if (trial % 2 == 1) w.a.x = std::nextafter(w.a.x, trial % 4 == 1 ? 1e300 : -1e300);
+        const int side = planeSideAtMeet(q0, q1, q2, w);
+        EXPECT_EQ(side, orient3d(w.a, w.b, w.c, p)) << "seed 11, trial " << trial;
+        (side == 0 ? zeros : nonzeros)++;
+    }
+    EXPECT_GT(zeros, 100);
+    EXPECT_GT(nonzeros, 100);
+    // Dependent normals: three planes through one line.
+    const Vec3 a{0.1, 0.2, 0.3}, b{0.7, -0.4, 0.9};
+    EXPECT_FALSE(planesMeetInOnePoint({a, b, {1, 2, 3}}, {a, b, {-2, 0.5, 1}}, {a, b, {0.3, 0.3, -7}}));
+    Vec3 m{9, 9, 9};
+    EXPECT_FALSE(planeMeet({a, b, {1, 2, 3}}, {a, b, {-2, 0.5, 1}}, {a, b, {0.3, 0.3, -7}}, m));
+    EXPECT_EQ(m, (Vec3{9, 9, 9}));
+    // Far from the origin and large: scaled by a power of two inside, no overflow.
+    const Vec3 far{3e40, -1e41, 7e40};
+    const PointPlane f0{far, far + Vec3{1e40, 0, 0}, far + Vec3{0, 1e40, 0}}, f1{far, far + Vec3{0, 1e40, 0}, far + Vec3{0, 0, 1e40}},
+        f2{far, far + Vec3{0, 0, 1e40}, far + Vec3{1e40, 0, 0}}, f3{far, far + Vec3{1e40, 2e40, 0}, far + Vec3{0, 3e40, 1e40}};
+    EXPECT_EQ(planeSideAtMeet(f0, f1, f2, f3), 0);
 }
 
 TEST(SimplifyHull, PlaneBudgetsAndEnginePresetsHold) {
