@@ -86,6 +86,7 @@ add_library(solidkit_io STATIC
   src/io/openmesh_io.cpp
   src/io/writers.cpp
   src/io/gltf_io.cpp
+  src/io/gltf_json.cpp
   src/io/json.cpp
 )
 target_link_libraries(solidkit_io PUBLIC solidkit_core nlohmann_json::nlohmann_json

@@ -27,6 +27,7 @@ add_executable(solidkit_io_tests
   io/roundtrip_test.cpp
   io/corpus_test.cpp
   io/gltf_test.cpp
+  io/gltf_untrusted_test.cpp
   io/xyz_test.cpp
   io/polygon_write_test.cpp
   io/records_test.cpp

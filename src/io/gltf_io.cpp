@@ -24,6 +24,7 @@
 
 #include "core/error.h"
 #include "core/mesh.h"
+#include "io/gltf_json.h"
 #include "io/readers.h"
 
 namespace solidkit::io::detail {
@@ -43,10 +44,6 @@ constexpr int kModePoints = TINYGLTF_MODE_POINTS;
 constexpr int kModeTriangles = TINYGLTF_MODE_TRIANGLES;
 constexpr int kModeStrip = TINYGLTF_MODE_TRIANGLE_STRIP;
 constexpr int kModeFan = TINYGLTF_MODE_TRIANGLE_FAN;
-
-// An accessor without a bufferView is all zeros of any length the file claims;
-// this bounds what such a claim may allocate.
-constexpr size_t kMaxZeroElements = size_t{1} << 26;
 
 const std::string kCorruptFix = "the file is corrupt or truncated; export it again";
 
@@ -126,14 +123,19 @@ bool looksLikeJson(std::string_view bytes) {
     return first != std::string_view::npos && bytes[first] == '{';
 }
 
-// Parses the document and loads its buffers; throws Error{InvalidInput} with
-// tinygltf's reason and a fix. Sets `binary` to whether it was a GLB container.
+// Checks the JSON (checkGltfJson: glTF 1.0, required extensions, wrong types),
+// then parses the document and loads its buffers; throws Error{InvalidInput} with
+// tinygltf's reason and a fix. Sets `binary` to whether it was a GLB container and
+// adds the JSON check's warnings to `warnings`.
 tinygltf::Model loadModel(std::string_view bytes, Format format, const std::string& name,
-                          const std::filesystem::path& base_dir, bool& binary) {
+                          const std::filesystem::path& base_dir, bool& binary, std::vector<std::string>& warnings) {
     if (bytes.size() > std::numeric_limits<unsigned int>::max())
         fail(name, "is larger than 4 GiB", "glTF and GLB files are limited to 4 GiB");
     // note: the content decides, not the extension: a .gltf may hold a GLB and a .glb JSON.
     binary = isGlbContainer(bytes) || (format == Format::Glb && !looksLikeJson(bytes));
+    GltfJsonCheck check = checkGltfJson(bytes, binary, name);
+    warnings = std::move(check.warnings);
+    if (!check.stripped.empty()) bytes = check.stripped;
 
     FileAccess access;
     if (!base_dir.empty()) {
@@ -278,28 +280,26 @@ bool hasMeshoptExtension(const tinygltf::ExtensionMap& extensions) {
 // ---------------------------------------------------------------------------
 // The reader.
 
-// Whether a required extension can be honoured: KHR_mesh_quantization is decoded,
-// and the others listed change only how a surface looks, never its geometry.
-bool isSupportedRequiredExtension(const std::string& ext) {
-    static constexpr std::string_view kLookOnly[] = {"KHR_materials_",   "KHR_texture_transform", "KHR_texture_basisu",
-                                                     "EXT_texture_webp", "EXT_texture_avif",      "KHR_lights_punctual"};
-    if (ext == "KHR_mesh_quantization") return true;
-    return std::any_of(std::begin(kLookOnly), std::end(kLookOnly),
-                       [&](std::string_view prefix) { return std::string_view(ext).starts_with(prefix); });
-}
-
 struct Instance {
     int node = 0;
     int mesh = 0;
     Affine world;
 };
 
+// The bytes of all of a model's buffers (the BIN chunk, data: URIs, external files).
+size_t bufferBytes(const tinygltf::Model& model) {
+    size_t total = 0;
+    for (const tinygltf::Buffer& b : model.buffers) total += b.data.size();
+    return total;
+}
+
 class GltfReader {
 public:
-    GltfReader(const tinygltf::Model& model, const std::string& name) : model_(model), name_(name) {}
+    GltfReader(const tinygltf::Model& model, const std::string& name, const GltfLimits& limits, bool binary)
+        : model_(model), name_(name), binary_(binary), limits_(limits),
+          budget_total_(bufferBytes(model) + limits.extra_numbers), budget_left_(budget_total_) {}
 
     ReadResult read() {
-        checkExtensions();
         ReadResult result;
         Mesh& mesh = result.mesh;
         for (const Instance& instance : collectInstances()) {
@@ -329,11 +329,31 @@ public:
 private:
     [[noreturn]] void corrupt(const std::string& fact) const { fail(name_, fact, kCorruptFix); }
 
-    void checkExtensions() const {
-        for (const std::string& ext : model_.extensionsRequired)
-            if (!isSupportedRequiredExtension(ext))
-                fail(name_, "requires the glTF extension " + ext + ", which solidkit does not decode",
-                     "write the file again without " + ext + " (glTF-Transform, gltfpack or Blender can)");
+    // Charges `numbers` decoded (or copied) numbers to the file's budget
+    // (GltfLimits::extra_numbers), before they are allocated.
+    void charge(size_t numbers, const std::string& what) {
+        if (numbers <= budget_left_) {
+            budget_left_ -= numbers;
+            return;
+        }
+        fail(name_,
+             what + " would take what solidkit decodes from this file past " + std::to_string(budget_total_) +
+                 " numbers (the " + std::to_string(budget_total_ - limits_.extra_numbers) +
+                 " bytes of its buffers plus " + std::to_string(limits_.extra_numbers) +
+                 " for zero-filled accessors and instanced meshes)",
+             "the file is corrupt, or expands to more geometry than solidkit reads from a file of its size; "
+             "instance the meshes less, or store the geometry itself");
+    }
+
+    // Adds `count` to the running total of vertices or triangles, which must stay
+    // below GltfLimits::max_elements (solidkit's 32-bit indices).
+    void countElements(size_t& total, size_t count, const char* what, const std::string& where) const {
+        if (count >= limits_.max_elements - total)
+            fail(name_,
+                 where + " takes the " + what + " of the scene to " + std::to_string(total) + " + " +
+                     std::to_string(count) + ", past solidkit's limit of " + std::to_string(limits_.max_elements - 1),
+                 "split the scene into smaller files");
+        total += count;
     }
 
     // The default scene's (node, mesh) pairs, depth first, children in file order.
@@ -415,7 +435,7 @@ private:
     }
 
     // Joint names of a node's skin: the joint nodes' names, "node<N>" where unnamed.
-    std::vector<std::string> jointNames(const tinygltf::Node& node, int index) const {
+    std::vector<std::string> jointNames(const tinygltf::Node& node, int index) {
         if (node.skin < 0) return {};
         if (static_cast<size_t>(node.skin) >= model_.skins.size())
             corrupt("node " + std::to_string(index) + " refers to skin " + std::to_string(node.skin) +
@@ -424,6 +444,8 @@ private:
         if (skin.joints.size() > std::numeric_limits<uint16_t>::max())
             fail(name_, "skin " + std::to_string(node.skin) + " has " + std::to_string(skin.joints.size()) + " joints",
                  "solidkit keeps at most 65535 joints per mesh");
+        charge(skin.joints.size(), "the joint names of skin " + std::to_string(node.skin) + " for node " +
+                                       std::to_string(index));
         std::vector<std::string> names;
         for (int j : skin.joints) {
             if (j < 0 || static_cast<size_t>(j) >= model_.nodes.size())
@@ -471,7 +493,7 @@ private:
         if (primitive.extensions.count("KHR_draco_mesh_compression") > 0 &&
             (position_it == primitive.attributes.end() || accessorHasNoData(position_it->second)))
             fail(name_, where + " is compressed with KHR_draco_mesh_compression, which solidkit does not decode",
-                 "write the file again without KHR_draco_mesh_compression (glTF-Transform, gltfpack or Blender can)");
+                 decompressFix(binary_));
         if (position_it == primitive.attributes.end()) {
             ++positionless_primitives_;
             return {};
@@ -479,6 +501,7 @@ private:
 
         const Elements positions = decode(position_it->second, Semantic::Position, "POSITION of " + where);
         const size_t n = positions.count;
+        countElements(total_vertices_, n, "vertices", where);
         report_.file_vertices += n;
         const Affine& world = instance.world;
         const bool identity = world.isIdentity();
@@ -529,6 +552,7 @@ private:
             for (size_t k = 0; k < n; ++k) order[k] = static_cast<uint32_t>(k);
         }
         if (mode != kModePoints) buildTriangles(mode, order, where, determinant(world.linear) < 0, out);
+        countElements(total_triangles_, out.triangles.size(), "triangles", where);
         return out;
     }
 
@@ -615,7 +639,7 @@ private:
         const tinygltf::Buffer& buffer = model_.buffers[static_cast<size_t>(view.buffer)];
         if (hasMeshoptExtension(view.extensions) && hasMeshoptExtension(buffer.extensions))
             fail(name_, label + ": bufferView " + std::to_string(index) + " is meshopt-compressed (EXT_meshopt_compression)",
-                 "write the file again without EXT_meshopt_compression (gltfpack -noq, glTF-Transform or Blender can)");
+                 decompressFix(binary_));
         const size_t size = buffer.data.size();
         if (view.byteOffset > size || view.byteLength > size - view.byteOffset)
             corrupt(label + ": bufferView " + std::to_string(index) + " spans bytes " + std::to_string(view.byteOffset) +
@@ -671,7 +695,7 @@ private:
     }
 
     // Accessor `index` decoded: bounds-checked, strided, normalised, sparse applied.
-    Elements decode(int index, Semantic semantic, const std::string& what) const {
+    Elements decode(int index, Semantic semantic, const std::string& what) {
         const std::string label = "accessor " + std::to_string(index) + " (" + what + ")";
         if (index < 0 || static_cast<size_t>(index) >= model_.accessors.size())
             corrupt(label + " does not exist (the file has " + std::to_string(model_.accessors.size()) + " accessors)");
@@ -683,6 +707,11 @@ private:
         const auto components = static_cast<size_t>(out.components);
         const auto size = static_cast<size_t>(componentSize(a.componentType));
         const size_t element = size * components;
+        // note: charged whether the bytes are in the file or not: zeros, sparse
+        // bases and a mesh instanced again allocate as much as stored data.
+        if (a.count > std::numeric_limits<size_t>::max() / components)
+            corrupt(label + " claims " + std::to_string(a.count) + " elements");
+        charge(a.count * components, label + ": its " + std::to_string(a.count) + " elements");
 
         if (a.bufferView >= 0) {
             const ViewBytes view = viewBytes(a.bufferView, label);
@@ -703,8 +732,6 @@ private:
                 for (size_t c = 0; c < components; ++c)
                     out.values[i * components + c] = readComponent(p + c * size, a.componentType, a.normalized);
         } else {
-            if (a.count > kMaxZeroElements)
-                corrupt(label + " claims " + std::to_string(a.count) + " elements without a bufferView");
             out.values.assign(a.count * components, 0.0);  // the specification's zeros
         }
         if (a.sparse.isSparse) applySparse(a, label, out);
@@ -748,6 +775,12 @@ private:
 
     const tinygltf::Model& model_;
     const std::string& name_;
+    const bool binary_;
+    const GltfLimits limits_;
+    const size_t budget_total_;
+    size_t budget_left_;
+    size_t total_vertices_ = 0;
+    size_t total_triangles_ = 0;
     ReadReport report_;
     size_t line_primitives_ = 0;
     size_t positionless_primitives_ = 0;
@@ -777,9 +810,41 @@ bool checkFloat(double v, const char* what, size_t vertex) {
     return static_cast<double>(static_cast<float>(v)) == v;
 }
 
+// The normals to write: glTF requires unit length (glTF-Validator's
+// ACCESSOR_VECTOR3_NON_UNIT). Each normal more than 1e-6 off unit length is
+// normalised, with a warning counting those more than 0.1% off; a zero-length or
+// non-finite normal has no direction, and then the mesh's normals are dropped
+// (`dropped`, and a warning naming the first). Empty when none are written.
+std::vector<Vec3> unitNormals(const Mesh& mesh, WriteReport& report) {
+    if (!mesh.hasNormals()) return {};
+    std::vector<Vec3> out(mesh.normals);
+    size_t bad = 0, first_bad = 0, rescaled = 0;
+    for (size_t i = 0; i < out.size(); ++i) {
+        const double len = length(out[i]);
+        if (!(len > 1e-30) || !std::isfinite(len)) {
+            if (bad++ == 0) first_bad = i;
+            continue;
+        }
+        if (std::fabs(len - 1) <= 1e-6) continue;
+        if (std::fabs(len - 1) > 1e-3) ++rescaled;
+        out[i] = out[i] / len;
+    }
+    if (bad > 0) {
+        report.dropped.push_back("normals");
+        report.warnings.push_back(std::to_string(bad) + " normal(s) are zero-length or not finite (the first at vertex " +
+                                  std::to_string(first_bad) +
+                                  "); glTF normals must be unit vectors, so no normals were written");
+        return {};
+    }
+    if (rescaled > 0)
+        report.warnings.push_back(std::to_string(rescaled) +
+                                  " normal(s) were not of unit length and were normalised, as glTF requires");
+    return out;
+}
+
 class GltfWriter {
 public:
-    explicit GltfWriter(const Mesh& mesh) : mesh_(mesh) {
+    GltfWriter(const Mesh& mesh, const std::vector<Vec3>& normals) : mesh_(mesh), normals_(normals) {
         model_.asset.version = "2.0";
         model_.asset.generator = "solidkit";
         model_.buffers.emplace_back();
@@ -808,8 +873,8 @@ public:
         for (const Triangle& t : mesh_.triangles)
             for (uint32_t v : t) used[v] = true;
         std::vector<uint32_t> loose;
-        for (uint32_t v = 0; v < n; ++v)
-            if (!used[v]) loose.push_back(v);
+        for (size_t v = 0; v < n; ++v)
+            if (!used[v]) loose.push_back(static_cast<uint32_t>(v));
 
         std::vector<int> scene_nodes;
         for (size_t p = 0; p < part_triangles.size(); ++p) {
@@ -846,10 +911,10 @@ private:
         for (const Triangle& t : triangles)
             for (uint32_t v : t) local[v] = 0;
         std::vector<uint32_t> vertices;
-        for (uint32_t v = 0; v < local.size(); ++v)
+        for (size_t v = 0; v < local.size(); ++v)
             if (local[v] == 0) {
                 local[v] = static_cast<uint32_t>(vertices.size());
-                vertices.push_back(v);
+                vertices.push_back(static_cast<uint32_t>(v));
             }
         std::vector<uint32_t> indices;
         indices.reserve(triangles.size() * 3);
@@ -891,11 +956,11 @@ private:
         model_.accessors.back().minValues = lo;  // required for POSITION
         model_.accessors.back().maxValues = hi;
 
-        if (mesh_.hasNormals()) {
+        if (!normals_.empty()) {
             std::vector<float> v(k * 3);
             for (size_t i = 0; i < k; ++i)
                 for (int c = 0; c < 3; ++c)
-                    v[i * 3 + static_cast<size_t>(c)] = static_cast<float>(mesh_.normals[vertices[i]][c]);
+                    v[i * 3 + static_cast<size_t>(c)] = static_cast<float>(normals_[vertices[i]][c]);
             p.attributes["NORMAL"] = addAccessor(v.data(), v.size() * 4, kFloat, TINYGLTF_TYPE_VEC3, k, kTargetVertices);
         }
         if (mesh_.hasUvs()) {
@@ -987,15 +1052,19 @@ private:
     }
 
     const Mesh& mesh_;
+    const std::vector<Vec3>& normals_;
     tinygltf::Model model_;
 };
 
 }  // namespace
 
-ReadResult readGltf(std::string_view bytes, Format format, const std::string& name, const std::filesystem::path& base_dir) {
+ReadResult readGltfWithLimits(std::string_view bytes, Format format, const std::string& name,
+                              const std::filesystem::path& base_dir, const GltfLimits& limits) {
     bool binary = false;
-    const tinygltf::Model model = loadModel(bytes, format, name, base_dir, binary);
-    ReadResult result = GltfReader(model, name).read();
+    std::vector<std::string> warnings;
+    const tinygltf::Model model = loadModel(bytes, format, name, base_dir, binary, warnings);
+    ReadResult result = GltfReader(model, name, limits, binary).read();
+    result.report.warnings.insert(result.report.warnings.begin(), warnings.begin(), warnings.end());
     if (binary) {
         result.report.encoding = "glb";
     } else {
@@ -1006,6 +1075,10 @@ ReadResult readGltf(std::string_view bytes, Format format, const std::string& na
     return result;
 }
 
+ReadResult readGltf(std::string_view bytes, Format format, const std::string& name, const std::filesystem::path& base_dir) {
+    return readGltfWithLimits(bytes, format, name, base_dir, GltfLimits{});
+}
+
 std::string writeGltf(const Mesh& mesh, Format format, WriteReport& report) {
     const bool binary = format == Format::Glb;
     report.encoding = binary ? "glb" : "gltf_embedded";
@@ -1014,13 +1087,12 @@ std::string writeGltf(const Mesh& mesh, Format format, WriteReport& report) {
         for (int c = 0; c < 3; ++c) exact = checkFloat(mesh.positions[i][c], "a coordinate", i) && exact;
     for (size_t i = 0; i < mesh.uvs.size(); ++i)
         for (double v : mesh.uvs[i]) checkFloat(v, "a texture coordinate", i);
-    for (size_t i = 0; i < mesh.normals.size(); ++i)
-        for (int c = 0; c < 3; ++c) checkFloat(mesh.normals[i][c], "a normal", i);
     for (size_t i = 0; i < mesh.weights.size(); ++i)
         for (double v : mesh.weights[i]) checkFloat(v, "a skin weight", i);
     if (!exact) report.warnings.push_back("glTF stores float32: coordinates are rounded");
 
-    const tinygltf::Model model = GltfWriter(mesh).build(report);
+    const std::vector<Vec3> normals = unitNormals(mesh, report);
+    const tinygltf::Model model = GltfWriter(mesh, normals).build(report);
     std::ostringstream out;
     tinygltf::TinyGLTF writer;
     // note: .gltf is indented for people who read it; GLB's JSON chunk is compact.

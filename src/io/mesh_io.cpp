@@ -132,18 +132,51 @@ ReadResult readMesh(const std::string& path, const ReadOptions& options) {
     return readMeshFromMemory(bytes, *format, path, dir.empty() ? std::filesystem::path(".") : dir);
 }
 
-std::string encodeMesh(const Mesh& mesh, Format format, const WriteOptions& options, WriteReport& report) {
+namespace {
+
+// "STL output", for messages about an output that has no name yet.
+std::string outputLabel(Format format) {
+    static constexpr std::array<std::string_view, 7> kLabels = {"OBJ", "OFF", "PLY", "STL", "glTF", "GLB", "XYZ"};
+    return std::string(kLabels[static_cast<size_t>(format)]) + " output";
+}
+
+std::string outputName(const std::string& path) { return path == "-" ? "<stdout>" : path; }
+
+// Whatever solidkit writes, solidkit reads back: a mesh without vertices makes a
+// file no reader accepts (an empty XYZ, a glTF scene of nothing), and STL holds
+// triangles only. Refused with Error{Geometry} before anything is written.
+// note: OBJ, OFF, PLY and XYZ write the vertices of a mesh without triangles, and
+// glTF/GLB a POINTS primitive; every reader gives those points back.
+void checkSomethingToWrite(size_t vertices, size_t faces, Format format, const std::string& name) {
+    if (vertices == 0)
+        throw Error(Errc::Geometry, name + ": nothing to write: the mesh has no vertices; the input holds no "
+                                           "triangles or points (only lines, or an empty scene)");
+    if (faces == 0 && format == Format::Stl)
+        throw Error(Errc::Geometry, name + ": nothing to write: the mesh has no triangles and STL holds triangles "
+                                           "only; write OBJ, OFF, PLY, glTF or XYZ for points");
+}
+
+std::string encodeNamed(const Mesh& mesh, Format format, const WriteOptions& options, WriteReport& report,
+                        const std::string& name) {
+    checkSomethingToWrite(mesh.positions.size(), mesh.triangles.size(), format, name);
     report.format = format;
     return detail::writeMeshFile(mesh, format, options, report);
 }
 
+}  // namespace
+
+std::string encodeMesh(const Mesh& mesh, Format format, const WriteOptions& options, WriteReport& report) {
+    return encodeNamed(mesh, format, options, report, outputLabel(format));
+}
+
 WriteReport writeMesh(const Mesh& mesh, const std::string& path, const WriteOptions& options) {
     WriteReport report;
-    writeFileAtomically(path, encodeMesh(mesh, outputFormat(path, options), options, report));
+    writeFileAtomically(path, encodeNamed(mesh, outputFormat(path, options), options, report, outputName(path)));
     return report;
 }
 
 std::string encodePolygonMesh(const PolygonMesh& mesh, Format format, const WriteOptions& options, WriteReport& report) {
+    checkSomethingToWrite(mesh.positions.size(), 1, format, outputLabel(format));
     report.format = format;
     return detail::writePolygonMeshFile(mesh, format, options, report, "");
 }
@@ -151,8 +184,8 @@ std::string encodePolygonMesh(const PolygonMesh& mesh, Format format, const Writ
 WriteReport writePolygonMesh(const PolygonMesh& mesh, const std::string& path, const WriteOptions& options) {
     WriteReport report;
     report.format = outputFormat(path, options);
-    const std::string bytes =
-        detail::writePolygonMeshFile(mesh, report.format, options, report, path == "-" ? "<stdout>" : path);
+    checkSomethingToWrite(mesh.positions.size(), 1, report.format, outputName(path));
+    const std::string bytes = detail::writePolygonMeshFile(mesh, report.format, options, report, outputName(path));
     writeFileAtomically(path, bytes);
     return report;
 }
