@@ -842,9 +842,29 @@ std::vector<Vec3> unitNormals(const Mesh& mesh, WriteReport& report) {
     return out;
 }
 
+// The skin weights to write: glTF requires each vertex's weights to sum to one
+// (glTF-Validator's ACCESSOR_WEIGHTS_NON_NORMALIZED; some exporters leave them
+// short). A set whose sum is positive and more than 1e-6 off one is divided by
+// it, with a warning counting them; other sets are written as they are.
+std::vector<std::array<double, 4>> normalisedWeights(const Mesh& mesh, WriteReport& report) {
+    std::vector<std::array<double, 4>> out(mesh.weights);
+    size_t rescaled = 0;
+    for (std::array<double, 4>& w : out) {
+        const double sum = w[0] + w[1] + w[2] + w[3];
+        if (!(sum > 0) || std::fabs(sum - 1) <= 1e-6) continue;
+        for (double& v : w) v /= sum;
+        ++rescaled;
+    }
+    if (rescaled > 0)
+        report.warnings.push_back(std::to_string(rescaled) +
+                                  " vertex skin weight set(s) did not sum to one and were normalised, as glTF requires");
+    return out;
+}
+
 class GltfWriter {
 public:
-    GltfWriter(const Mesh& mesh, const std::vector<Vec3>& normals) : mesh_(mesh), normals_(normals) {
+    GltfWriter(const Mesh& mesh, const std::vector<Vec3>& normals, const std::vector<std::array<double, 4>>& weights)
+        : mesh_(mesh), normals_(normals), weights_(weights) {
         model_.asset.version = "2.0";
         model_.asset.generator = "solidkit";
         model_.buffers.emplace_back();
@@ -975,7 +995,7 @@ private:
             for (size_t i = 0; i < k; ++i)
                 for (size_t c = 0; c < 4; ++c) {
                     j[i * 4 + c] = mesh_.joints[vertices[i]][c];
-                    w[i * 4 + c] = static_cast<float>(mesh_.weights[vertices[i]][c]);
+                    w[i * 4 + c] = static_cast<float>(weights_[vertices[i]][c]);
                 }
             p.attributes["JOINTS_0"] =
                 addAccessor(j.data(), j.size() * 2, kUnsignedShort, TINYGLTF_TYPE_VEC4, k, kTargetVertices);
@@ -1053,6 +1073,7 @@ private:
 
     const Mesh& mesh_;
     const std::vector<Vec3>& normals_;
+    const std::vector<std::array<double, 4>>& weights_;
     tinygltf::Model model_;
 };
 
@@ -1092,7 +1113,9 @@ std::string writeGltf(const Mesh& mesh, Format format, WriteReport& report) {
     if (!exact) report.warnings.push_back("glTF stores float32: coordinates are rounded");
 
     const std::vector<Vec3> normals = unitNormals(mesh, report);
-    const tinygltf::Model model = GltfWriter(mesh, normals).build(report);
+    const std::vector<std::array<double, 4>> weights = mesh.hasSkin() ? normalisedWeights(mesh, report)
+                                                                      : std::vector<std::array<double, 4>>{};
+    const tinygltf::Model model = GltfWriter(mesh, normals, weights).build(report);
     std::ostringstream out;
     tinygltf::TinyGLTF writer;
     // note: .gltf is indented for people who read it; GLB's JSON chunk is compact.

@@ -149,8 +149,8 @@ std::string outputName(const std::string& path) { return path == "-" ? "<stdout>
 // glTF/GLB a POINTS primitive; every reader gives those points back.
 void checkSomethingToWrite(size_t vertices, size_t faces, Format format, const std::string& name) {
     if (vertices == 0)
-        throw Error(Errc::Geometry, name + ": nothing to write: the mesh has no vertices; the input holds no "
-                                           "triangles or points (only lines, or an empty scene)");
+        throw Error(Errc::Geometry, name + ": nothing to write: the mesh has no vertices; give an input that holds "
+                                           "triangles or points (solidkit skips lines and empty scenes)");
     if (faces == 0 && format == Format::Stl)
         throw Error(Errc::Geometry, name + ": nothing to write: the mesh has no triangles and STL holds triangles "
                                            "only; write OBJ, OFF, PLY, glTF or XYZ for points");

@@ -333,4 +333,25 @@ TEST(GltfUntrusted, WrittenNormalsAreUnitOrAbsent) {
     }
 }
 
+// glTF requires skin weights that sum to one; CesiumMan's sample file has 210
+// vertices whose weights do not, and today they are copied as they are.
+TEST(GltfUntrusted, WrittenSkinWeightsSumToOne) {
+    Mesh m;
+    m.positions = kTriangle;
+    m.triangles = {{0, 1, 2}};
+    m.joints = {{0, 1, 0, 0}, {0, 1, 0, 0}, {0, 0, 0, 0}};
+    m.weights = {{0.5, 0.25, 0, 0}, {0.75, 0.25, 0, 0}, {0, 0, 0, 0}};
+    m.joint_names = {"a", "b"};
+    WriteReport w;
+    const std::string bytes = solidkit::io::encodeMesh(m, Format::Glb, {}, w);
+    EXPECT_EQ(w.warnings, (std::vector<std::string>{"1 vertex skin weight set(s) did not sum to one and were normalised, "
+                                                    "as glTF requires"}));
+    const ReadResult r = solidkit::io::readMeshFromMemory(bytes, Format::Glb, "w.glb");
+    ASSERT_EQ(r.mesh.weights.size(), 3u);
+    EXPECT_NEAR(r.mesh.weights[0][0], 2.0 / 3, 1e-7);
+    EXPECT_NEAR(r.mesh.weights[0][1], 1.0 / 3, 1e-7);
+    EXPECT_EQ(r.mesh.weights[1], (std::array<double, 4>{0.75, 0.25, 0, 0}));
+    EXPECT_EQ(r.mesh.weights[2], (std::array<double, 4>{0, 0, 0, 0}));  // no joint to give the weight to
+}
+
 }  // namespace

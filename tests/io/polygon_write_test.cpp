@@ -151,6 +151,34 @@ TEST(PolygonWriter, TriangleOnlyFormatsRefuse) {
     fs::remove_all(dir);
 }
 
+// A polygon mesh without vertices is nothing to write, in every format, and no
+// file is created; with vertices and no faces, OBJ, OFF, PLY and XYZ write the
+// points and read them back.
+TEST(PolygonWriter, NothingToWriteIsAGeometryErrorInEveryFormat) {
+    const PolygonMesh empty;
+    const fs::path dir = test::makeTempDir();
+    for (Format f : {Format::Obj, Format::Off, Format::Ply, Format::Stl, Format::Gltf, Format::Glb, Format::Xyz}) {
+        io::WriteReport report;
+        expectError([&] { io::encodePolygonMesh(empty, f, {}, report); }, Errc::Geometry,
+                    "nothing to write: the mesh has no vertices");
+        const std::string path = (dir / ("hull." + std::string(io::formatName(f)))).string();
+        expectError([&] { io::writePolygonMesh(empty, path); }, Errc::Geometry,
+                    path + ": nothing to write: the mesh has no vertices");
+    }
+    EXPECT_TRUE(fs::is_empty(dir));
+    PolygonMesh points;
+    points.positions = {{0, 0, 0}, {1, 0.5, 0}};
+    for (Format f : {Format::Obj, Format::Off, Format::Ply, Format::Xyz})
+        for (bool binary : {false, true}) {
+            io::WriteReport report;
+            const std::string bytes = io::encodePolygonMesh(points, f, options(binary), report);
+            const io::ReadResult back = io::readMeshFromMemory(bytes, f, "points");
+            EXPECT_EQ(back.mesh.positions, points.positions) << io::formatName(f);
+            EXPECT_TRUE(back.mesh.triangles.empty()) << io::formatName(f);
+        }
+    fs::remove_all(dir);
+}
+
 TEST(PolygonWriter, WritesFilesAtomicallyWithTheFormatFromTheName) {
     const PolygonMesh m = cubeAndPrism();
     const fs::path dir = test::makeTempDir();

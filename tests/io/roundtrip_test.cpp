@@ -108,6 +108,48 @@ TEST(RoundTrip, PointCloudSurvivesFormatsThatHoldPoints) {
     }
 }
 
+// Whatever solidkit writes, solidkit reads back (README "What every writer
+// refuses"). A mesh without vertices (a glTF of lines only, an empty scene) is
+// nothing to write in any format; a mesh of points alone is written by every
+// format that holds points and read back as the same points, and refused by STL.
+// Both refusals come before any file exists. Today an empty mesh is written as a
+// glTF with "scenes":[null] and an empty XYZ, which solidkit refuses to read, and
+// a point cloud as an STL of no triangles, which reads back as nothing.
+TEST(RoundTrip, EveryFormatReadsBackWhatItWritesOrRefuses) {
+    const Mesh empty;
+    Mesh points;
+    points.positions = {{0.5, -1, 3}, {1, 2, 0.25}, {-4, 0, 8}};
+    constexpr Format kEvery[] = {Format::Obj, Format::Off, Format::Ply, Format::Stl,
+                                 Format::Gltf, Format::Glb, Format::Xyz};
+    const std::filesystem::path dir = test::makeTempDir();
+    for (Format f : kEvery)
+        for (bool binary : {true, false}) {
+            const std::string what = std::string(io::formatName(f)) + (binary ? " (binary)" : " (ascii)");
+            io::WriteOptions options;
+            options.binary = binary;
+            io::WriteReport report;
+            test::expectError([&] { io::encodeMesh(empty, f, options, report); }, Errc::Geometry,
+                              "output: nothing to write: the mesh has no vertices; give an input that holds "
+                              "triangles or points");
+            const std::string path = (dir / ("out." + std::string(io::formatName(f)))).string();
+            test::expectError([&] { io::writeMesh(empty, path, options); }, Errc::Geometry,
+                              path + ": nothing to write: the mesh has no vertices");
+            if (f == Format::Stl) {
+                test::expectError([&] { io::writeMesh(points, path, options); }, Errc::Geometry,
+                                  path + ": nothing to write: the mesh has no triangles and STL holds triangles only; "
+                                         "write OBJ, OFF, PLY, glTF or XYZ for points");
+                continue;
+            }
+            io::writeMesh(points, path, options);
+            const io::ReadResult back = io::readMesh(path);
+            EXPECT_EQ(back.mesh.positions, points.positions) << what;
+            EXPECT_TRUE(back.mesh.triangles.empty()) << what;
+            std::filesystem::remove(path);
+        }
+    EXPECT_TRUE(std::filesystem::is_empty(dir));  // no refused output left a file, not even a temporary
+    std::filesystem::remove_all(dir);
+}
+
 TEST(RoundTrip, OutputIsDeterministic) {
     const Mesh m = sample(doubleCoord);
     for (Format f : kAll) {

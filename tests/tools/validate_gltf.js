@@ -7,7 +7,8 @@ const validator = require(path.join(process.argv[2], 'node_modules', 'gltf-valid
 
 async function main() {
   let failed = 0;
-  for (const file of process.argv.slice(3)) {
+  const files = process.argv.slice(3);
+  for (const file of files) {
     const report = await validator.validateBytes(new Uint8Array(fs.readFileSync(file)), {
       uri: file,
       externalResourceFunction: (uri) => Promise.resolve(new Uint8Array(fs.readFileSync(path.join(path.dirname(file), uri)))),
@@ -18,6 +19,7 @@ async function main() {
       console.log(`  ${m.severity === 0 ? 'error' : 'warning'} ${m.code} ${m.pointer || ''}: ${m.message}`);
     if (issues.numErrors > 0) failed += 1;
   }
+  console.log(`${files.length} files validated, ${failed} with errors`);
   process.exit(failed > 0 ? 1 : 0);
 }
 main().catch((e) => { console.error(String(e)); process.exit(2); });
