@@ -28,6 +28,7 @@ add_executable(solidkit_io_tests
   io/corpus_test.cpp
   io/gltf_test.cpp
   io/xyz_test.cpp
+  io/read_edge_test.cpp
   io/polygon_write_test.cpp
   io/records_test.cpp
   io/raycast_corpus_test.cpp

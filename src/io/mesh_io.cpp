@@ -10,6 +10,8 @@
 #include <algorithm>
 #include <array>
 #include <cerrno>
+#include <charconv>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
@@ -17,6 +19,7 @@
 #include <random>
 #include <system_error>
 
+#include "core/coordinate_range.h"
 #include "core/error.h"
 #include "io/file_guard.h"
 #include "io/readers.h"
@@ -47,27 +50,88 @@ std::string readStream(std::istream& in) {
 
 }  // namespace
 
+namespace {
+
+// An input opened for reading after its path was checked; `size` is known for
+// regular files only (pipes and devices grow as they are read).
+struct OpenInput {
+    std::ifstream in;
+    std::optional<uintmax_t> size;
+};
+
+// Why `path` cannot be opened, as a message fact and fix, from the error of stat().
+[[noreturn]] void failPath(const std::string& path, const std::error_code& ec) {
+    namespace fs = std::filesystem;
+    if (ec.value() == ELOOP)
+        detail::fail(path, "is a loop of symbolic links (too many levels of symbolic links)",
+                     "point the link at a real file");
+    if (ec.value() == EACCES)
+        detail::fail(path, "cannot be reached (permission denied on a folder of its path)",
+                     "check the folders' permissions");
+    if (ec.value() == ENAMETOOLONG) detail::fail(path, "is too long a path", "shorten it");
+    std::error_code link_ec;
+    if (fs::is_symlink(fs::symlink_status(path, link_ec))) {
+        const fs::path target = fs::read_symlink(path, link_ec);
+        detail::fail(path, "is a symbolic link to '" + target.string() + "', which does not exist",
+                     "fix the link or name the file itself");
+    }
+    if (!ec || ec.value() == ENOENT || ec.value() == ENOTDIR) detail::fail(path, "no such file", "check the path");
+    detail::fail(path, "cannot be opened (" + ec.message() + ")", "check the path and its permissions");
+}
+
+OpenInput openInput(const std::string& path) {
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    const fs::file_status st = fs::status(path, ec);
+    if (ec || !fs::exists(st)) failPath(path, ec);
+    if (fs::is_directory(st)) detail::fail(path, "is a directory, not a file", "name a file inside it");
+    OpenInput input{std::ifstream(path, std::ios::binary), std::nullopt};
+    if (!input.in) detail::fail(path, std::string("cannot be opened (") + std::strerror(errno) + ")", "check its permissions");
+    if (fs::is_regular_file(st)) {
+        const uintmax_t size = fs::file_size(path, ec);
+        if (!ec) input.size = size;
+    }
+    rememberInput(path);
+    return input;
+}
+
+// Appends up to `limit` bytes of `in` to `bytes`; false when `in` failed (not at its end).
+bool appendFrom(std::istream& in, std::string& bytes, uintmax_t limit) {
+    char buffer[1 << 16];
+    while (limit > 0) {
+        in.read(buffer, static_cast<std::streamsize>(std::min<uintmax_t>(sizeof buffer, limit)));
+        const auto got = static_cast<size_t>(in.gcount());
+        if (got == 0) break;
+        bytes.append(buffer, got);
+        limit -= got;
+    }
+    return !in.bad();
+}
+
+// The rest of `input` after the `bytes` already read from it.
+std::string readRest(OpenInput& input, std::string bytes, const std::string& path) {
+    // One read into a buffer of the file's size; streams (pipes, /dev/stdin) grow instead.
+    if (input.size && *input.size > bytes.size()) {
+        const size_t have = bytes.size();
+        bytes.resize(static_cast<size_t>(*input.size));
+        input.in.read(bytes.data() + have, static_cast<std::streamsize>(*input.size - have));
+        if (input.in.bad() || static_cast<uintmax_t>(input.in.gcount()) != *input.size - have)
+            detail::fail(path, "read error (the file changed or shrank while it was read)", "check the file system");
+    }
+    if (!appendFrom(input.in, bytes, UINTMAX_MAX)) detail::fail(path, "read error", "check the file system");
+    rememberInput(path);
+    return bytes;
+}
+
+}  // namespace
+
 std::string detail::readInput(const std::string& path) {
     if (path == "-") {
         rememberInput("-");
         return readStream(std::cin);
     }
-    std::error_code ec;
-    const std::filesystem::file_status st = std::filesystem::status(path, ec);
-    if (ec || !std::filesystem::exists(st))
-        detail::fail(path, "no such file", "check the path");
-    if (std::filesystem::is_directory(st)) detail::fail(path, "is a directory, not a file", "name a file inside it");
-    std::ifstream in(path, std::ios::binary);
-    if (!in) detail::fail(path, std::string("cannot be opened (") + std::strerror(errno) + ")", "check its permissions");
-    // One read into a buffer of the file's size; streams (pipes, /dev/stdin) grow instead.
-    const auto size = std::filesystem::is_regular_file(st) ? std::filesystem::file_size(path, ec) : 0;
-    rememberInput(path);
-    if (ec || size == 0) return readStream(in);
-    std::string bytes(size, '\0');
-    in.read(bytes.data(), static_cast<std::streamsize>(size));
-    if (in.bad() || static_cast<uintmax_t>(in.gcount()) != size) detail::fail(path, "read error", "check the file system");
-    rememberInput(path);
-    return bytes;
+    OpenInput input = openInput(path);
+    return readRest(input, {}, path);
 }
 
 namespace {
@@ -134,7 +198,16 @@ ReadResult readMesh(const std::string& path, const ReadOptions& options) {
                                  : "has an unknown extension '" + ext + "'",
                      "pass --format (one of " + knownFormats() + ")");
     }
-    const std::string bytes = detail::readInput(path);
+    OpenInput input = openInput(path);
+    std::string bytes;
+    // note: a binary STL's size follows from its first 84 bytes; a file that
+    // disagrees (200 MB of zeros declaring no triangles) is refused before the
+    // rest of it is read into memory.
+    if (*format == Format::Stl && input.size && *input.size > 0) {
+        if (!appendFrom(input.in, bytes, detail::kStlHeadBytes)) detail::fail(path, "read error", "check the file system");
+        detail::checkStlSize(bytes, *input.size, path);
+    }
+    bytes = readRest(input, std::move(bytes), path);
     const std::filesystem::path dir = std::filesystem::path(path).parent_path();
     return readMeshFromMemory(bytes, *format, path, dir.empty() ? std::filesystem::path(".") : dir);
 }
@@ -243,15 +316,42 @@ void writeFileAtomically(const std::string& path, std::string_view bytes) {
 
 namespace detail {
 
+namespace {
+
+std::string shortestText(double v) {
+    char buf[32];
+    const auto r = std::to_chars(buf, buf + sizeof buf, v);
+    return std::string(buf, r.ptr);
+}
+
+}  // namespace
+
 void fail(const std::string& name, const std::string& fact, const std::string& fix) {
     throw Error(Errc::InvalidInput, name + ": " + fact + (fix.empty() ? "" : "; " + fix));
 }
 
 void validateRead(const Mesh& mesh, const std::string& name) {
-    for (size_t i = 0; i < mesh.positions.size(); ++i)
-        if (!isFinite(mesh.positions[i]))
+    checkIndexLimit(mesh.positions.size(), "vertices", name);
+    checkIndexLimit(mesh.triangles.size(), "triangles", name);
+    for (size_t i = 0; i < mesh.positions.size(); ++i) {
+        const Vec3& p = mesh.positions[i];
+        if (!isFinite(p))
             fail(name, "vertex " + std::to_string(i + 1) + " has a NaN or infinite coordinate",
                  "fix or remove that vertex");
+        for (int k = 0; k < 3; ++k) {
+            if (inCoordinateRange(p[k])) continue;
+            const std::string value = shortestText(p[k]);
+            if (std::fabs(p[k]) > kMaxCoordinate)
+                fail(name,
+                     "vertex " + std::to_string(i + 1) + " has coordinate " + value +
+                         ", outside the range solidkit computes exactly (|x| <= 1e100)",
+                     "rescale the mesh");
+            fail(name,
+                 "vertex " + std::to_string(i + 1) + " has coordinate " + value +
+                     ", below the smallest nonzero magnitude solidkit computes exactly (1e-80)",
+                 "rescale the mesh, or round such coordinates to 0");
+        }
+    }
     if (auto problem = findInvariantViolation(mesh)) throw Error(Errc::Internal, name + ": reader produced " + *problem);
 }
 

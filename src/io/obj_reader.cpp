@@ -6,7 +6,10 @@
 //  - `f` with `v`, `v/vt`, `v//vn`, `v/vt/vn` corners, 1-based or negative
 //    (relative to the elements defined so far) indices;
 //  - `o NAME` / `g NAME` start parts (a part exists once it has a face);
-//  - other statements (`usemtl`, `mtllib`, `s`, `l`, `p`, ...) are skipped.
+//  - `f` lines with one or two corners (points and line segments, which some
+//    exporters write instead of `p` and `l`), `l` and `p` lines are skipped and
+//    counted in one warning each: solidkit reads surfaces;
+//  - other statements (`usemtl`, `mtllib`, `s`, ...) are skipped.
 // Mesh vertex i is the file's i-th `v`, so point clouds and indices survive; where
 // one position is used with several UV/normal combinations (seams), extra vertices
 // are appended. Polygons are triangulated after the whole file is read.
@@ -41,7 +44,7 @@ public:
     explicit ObjParser(const std::string& name) : name_(name) {}
 
     ReadResult parse(std::string_view bytes) {
-        LineCursor cursor(bytes);
+        LineCursor cursor(textOf(bytes, name_));
         while (!cursor.atEnd()) {
             const std::string_view line = cursor.next();
             line_ = cursor.lineNumber();
@@ -49,6 +52,7 @@ public:
             const std::string_view keyword = tokens.next();
             if (keyword.empty() || keyword[0] == '#') continue;
             if (keyword == "v") {
+                checkCount(positions_.size(), "vertices");
                 positions_.push_back(readVec3(tokens, "vertex"));
             } else if (keyword == "f") {
                 readFace(tokens);
@@ -57,13 +61,19 @@ public:
                 readNumber(tokens.next(), u, "texture coordinate");
                 const std::string_view tv = tokens.next();
                 if (!tv.empty()) readNumber(tv, v, "texture coordinate");
+                checkCount(uvs_.size(), "texture coordinates");
                 uvs_.push_back({u, v});
             } else if (keyword == "vn") {
+                checkCount(normals_.size(), "normals");
                 normals_.push_back(readVec3(tokens, "normal"));
             } else if (keyword == "o" || keyword == "g") {
                 std::string part(tokens.rest());
                 pending_part_ = part.empty() ? std::string(keyword == "o" ? "object" : "group") : part;
                 has_pending_part_ = true;
+            } else if (keyword == "l") {
+                ++line_statements_;
+            } else if (keyword == "p") {
+                ++point_statements_;
             } else if (!isKnownStatement(keyword)) {
                 if (!isPrintable(keyword))
                     fail(name_, "line " + std::to_string(line_) + " is not OBJ text (" + quoted(keyword) + ")",
@@ -76,7 +86,7 @@ public:
 
 private:
     static bool isKnownStatement(std::string_view k) {
-        return k == "usemtl" || k == "mtllib" || k == "s" || k == "l" || k == "p" || k == "vp" || k == "cstype" ||
+        return k == "usemtl" || k == "mtllib" || k == "s" || k == "vp" || k == "cstype" ||
                k == "deg" || k == "curv" || k == "curv2" || k == "surf" || k == "parm" || k == "trim" || k == "hole" ||
                k == "end" || k == "mg" || k == "lod" || k == "bevel" || k == "c_interp" || k == "d_interp" ||
                k == "usemap" || k == "maplib" || k == "shadow_obj" || k == "trace_obj" || k == "ctech" || k == "stech";
@@ -90,6 +100,10 @@ private:
     [[noreturn]] void lineError(const std::string& fact, const std::string& fix) {
         fail(name_, "line " + std::to_string(line_) + ": " + fact, fix);
     }
+
+    // Before adding one more element to `count` of them: OBJ indices are int32_t
+    // here, and mesh indices uint32_t.
+    void checkCount(size_t count, std::string_view what) { checkIndexLimit(count + 1, what, name_); }
 
     void readNumber(std::string_view token, double& out, const char* what) {
         if (token.empty()) lineError(std::string(what) + " has too few numbers", "give x y z");
@@ -122,7 +136,7 @@ private:
     }
 
     void readFace(Tokens& tokens) {
-        size_t corners = 0;
+        const size_t first = corners_.size();
         for (std::string_view token = tokens.next(); !token.empty(); token = tokens.next()) {
             Corner c{-1, -1, -1};
             const size_t s1 = token.find('/');
@@ -134,17 +148,25 @@ private:
                 if (!vt.empty()) c.vt = resolve(vt, uvs_.size(), "texture coordinate");
                 if (s2 != std::string_view::npos && s2 + 1 < rest.size())
                     c.vn = resolve(rest.substr(s2 + 1), normals_.size(), "normal");
-                has_attributes_ = has_attributes_ || c.vt >= 0 || c.vn >= 0;
             }
+            corners_.push_back(c);
+        }
+        const size_t corners = corners_.size() - first;
+        if (corners < 3) {
+            // note: a point or a line segment, as `p` and `l` would write it (or
+            // nothing at all): no surface to read, so it is skipped and counted, as
+            // assimp and trimesh skip it, not an error.
+            ++short_faces_[corners];
+            corners_.resize(first);
+            return;
+        }
+        for (size_t i = first; i < corners_.size(); ++i) {
+            const Corner& c = corners_[i];
+            has_attributes_ = has_attributes_ || c.vt >= 0 || c.vn >= 0;
             max_vertex_ = std::max(max_vertex_, c.v);
             max_vt_ = std::max(max_vt_, c.vt);
             max_vn_ = std::max(max_vn_, c.vn);
-            corners_.push_back(c);
-            ++corners;
         }
-        if (corners < 3)
-            lineError("face has " + std::to_string(corners) + " corner" + (corners == 1 ? "" : "s"),
-                      "a face needs at least three");
         face_ends_.push_back(corners_.size());
         face_lines_.push_back(line_);
         if (has_pending_part_) {
@@ -181,6 +203,18 @@ private:
         result.report.file_vertices = positions_.size();
         if (unknown_statements_ > 0)
             result.report.warnings.push_back(std::to_string(unknown_statements_) + " unrecognised OBJ statement(s) skipped");
+        // note: one warning per kind, with the count: a scene can hold thousands.
+        auto skipped = [&](size_t count, const char* kind, const char* one, const char* many) {
+            if (count == 0) return;
+            std::string w = "skipped " + std::to_string(count) + " " + kind + " line" + (count == 1 ? "" : "s");
+            if (*one) w += std::string(" (") + (count == 1 ? one : many) + "): solidkit reads surfaces";
+            result.report.warnings.push_back(std::move(w));
+        };
+        skipped(short_faces_[2], "two-corner `f`", "a line segment", "line segments");
+        skipped(short_faces_[1], "one-corner `f`", "a point", "points");
+        skipped(short_faces_[0], "empty `f`", "", "");
+        skipped(line_statements_, "`l`", "a polyline", "polylines");
+        skipped(point_statements_, "`p`", "points", "points");
         Mesh& mesh = result.mesh;
         mesh.positions = std::move(positions_);
 
@@ -267,6 +301,8 @@ private:
     bool has_attributes_ = false;
     int32_t max_vertex_ = -1, max_vt_ = -1, max_vn_ = -1;
     size_t unknown_statements_ = 0;
+    size_t short_faces_[3] = {0, 0, 0};  // `f` lines of 0, 1 and 2 corners, skipped
+    size_t line_statements_ = 0, point_statements_ = 0;
 };
 
 }  // namespace

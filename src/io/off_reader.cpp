@@ -5,7 +5,11 @@
 // extra per-vertex values are skipped), then `nv nf ne` (on the header line or
 // the next), then nv vertex lines and nf face lines `k i0 .. ik-1 [colour]`.
 // `#` starts a comment. Indices are 0-based. Binary OFF is refused with a
-// message (no tool in the corpus writes it).
+// message (no tool in the corpus writes it). Before anything is allocated, the
+// counts together are checked against the bytes after them (a vertex is at least
+// three values, a face one, each value a digit and a separator). Faces of fewer
+// than three corners (points, line segments) are skipped with a warning.
+#include <algorithm>
 #include <cmath>
 
 #include "core/error.h"
@@ -29,7 +33,8 @@ std::string_view nextContentLine(LineCursor& cursor) {
 
 }  // namespace
 
-ReadResult readOff(std::string_view bytes, const std::string& name) {
+ReadResult readOff(std::string_view file, const std::string& name) {
+    const std::string_view bytes = textOf(file, name);
     LineCursor cursor(bytes);
     auto lineError = [&](const std::string& fact, const std::string& fix) -> void {
         fail(name, "line " + std::to_string(cursor.lineNumber()) + ": " + fact, fix);
@@ -65,9 +70,18 @@ ReadResult readOff(std::string_view bytes, const std::string& name) {
     int64_t nv = -1, nf = -1;
     if (!parseInteger(counts.next(), nv) || !parseInteger(counts.next(), nf) || nv < 0 || nf < 0)
         lineError("expected the counts 'vertices faces edges'", "check the header");
-    // Reject counts the file cannot hold before allocating for them (4 bytes per vertex is a floor).
-    if (static_cast<uint64_t>(nv) > bytes.size() || static_cast<uint64_t>(nf) > bytes.size())
-        lineError("declares " + std::to_string(nv) + " vertices and " + std::to_string(nf) + " faces, more than the file holds",
+    checkIndexLimit(static_cast<uint64_t>(nv), "vertices", name);
+    checkIndexLimit(static_cast<uint64_t>(nf), "faces", name);
+    // Reject counts the file cannot hold before allocating for them: every value
+    // takes a digit and a separator (the file's last value may lack the
+    // separator), a vertex three values, a face its corner count at least.
+    // note: the counts are at most 2^31 - 1, so these sums cannot overflow.
+    const uint64_t left = static_cast<uint64_t>(bytes.data() + bytes.size() - cursor.position());
+    const uint64_t need = 6 * static_cast<uint64_t>(nv) + 2 * static_cast<uint64_t>(nf);
+    if (need > left + 1)
+        lineError("declares " + std::to_string(nv) + " vertices and " + std::to_string(nf) +
+                      " faces, more than the file holds: they need at least " + std::to_string(need - 1) +
+                      " bytes of text (6 a vertex, 2 a face), and " + std::to_string(left) + " follow",
                   "the file is truncated or its header is wrong");
 
     ReadResult result;
@@ -95,8 +109,10 @@ ReadResult readOff(std::string_view bytes, const std::string& name) {
     result.report.file_vertices = mesh.positions.size();
 
     PolygonSoup soup;
-    soup.corners.reserve(static_cast<size_t>(nf) * 3);
+    // note: a face "3 a b c" takes 8 bytes of text and 12 here: bounded by the file.
+    soup.corners.reserve(std::min(static_cast<size_t>(nf) * 3, static_cast<size_t>(left / 2)));
     soup.offsets.reserve(static_cast<size_t>(nf) + 1);
+    size_t short_faces = 0;
     for (int64_t f = 0; f < nf; ++f) {
         line = nextContentLine(cursor);
         if (line.empty())
@@ -106,7 +122,8 @@ ReadResult readOff(std::string_view bytes, const std::string& name) {
         int64_t k = 0;
         const std::string_view kt = tokens.next();
         if (!parseInteger(kt, k)) lineError("face starts with " + quoted(kt) + ", not a corner count", "fix the line");
-        if (k < 3) lineError("face has " + std::to_string(k) + " corners", "a face needs at least three");
+        if (k < 0) lineError("face has " + std::to_string(k) + " corners", "give a corner count of three or more");
+        const size_t first = soup.corners.size();
         for (int64_t c = 0; c < k; ++c) {
             const std::string_view t = tokens.next();
             int64_t v = 0;
@@ -118,8 +135,19 @@ ReadResult readOff(std::string_view bytes, const std::string& name) {
                           "fix the index");
             soup.addCorner(static_cast<uint32_t>(v));
         }
+        if (k < 3) {
+            // note: a point or a line segment, not a surface: skipped and counted,
+            // as OBJ's one- and two-corner `f` lines are.
+            soup.corners.resize(first);
+            ++short_faces;
+            continue;
+        }
         soup.endFace();
     }
+    if (short_faces > 0)
+        result.report.warnings.push_back("skipped " + std::to_string(short_faces) + " face" +
+                                         (short_faces == 1 ? "" : "s") +
+                                         " with fewer than three corners (points or line segments): solidkit reads surfaces");
     triangulateInto(soup, {}, mesh, result.report);
     return result;
 }

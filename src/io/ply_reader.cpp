@@ -10,10 +10,15 @@
 // The parser reads any element layout: the `vertex` element's x y z (and nx
 // ny nz, u v / s t / texture_u texture_v when present), the `face` element's
 // vertex_indices / vertex_index list; every other element and property is
-// skipped by its declared size. Counts are checked against the bytes left before
-// anything is allocated, so a lying header is an error, not an allocation.
+// skipped by its declared size. Before anything is allocated, the counts are
+// checked together against the bytes of the body (every row at its smallest: the
+// fixed sizes and list counts in binary, two bytes a value in ASCII), so a lying
+// header is an error naming the bytes it lacks, not an allocation. Header lines
+// that start with no keyword, and faces of fewer than three corners, are skipped
+// with a warning.
 #include <algorithm>
 #include <bit>
+#include <charconv>
 #include <cmath>
 #include <cstring>
 
@@ -68,7 +73,16 @@ struct Header {
     Encoding encoding = Encoding::Ascii;
     std::vector<Element> elements;
     size_t body_offset = 0;
+    size_t foreign_lines = 0;        // header lines that start with no PLY keyword, skipped
+    size_t first_foreign_line = 0;   // 1-based
+    std::string first_foreign_text;  // that line, quoted
 };
+
+std::string shortestText(double v) {
+    char buf[32];
+    const auto r = std::to_chars(buf, buf + sizeof buf, v);
+    return std::string(buf, r.ptr);
+}
 
 bool isPrintableName(std::string_view s) {
     for (unsigned char c : s)
@@ -87,7 +101,8 @@ Header parseHeader(std::string_view bytes, const std::string& name) {
     bool have_format = false;
     while (true) {
         if (cursor.atEnd()) fail(name, "header has no 'end_header'", "the file is truncated or not PLY");
-        Tokens tokens(cursor.next());
+        const std::string_view line = cursor.next();
+        Tokens tokens(line);
         const std::string_view keyword = tokens.next();
         if (keyword == "end_header") break;
         if (keyword.empty() || keyword == "comment" || keyword == "obj_info") continue;
@@ -126,7 +141,13 @@ Header parseHeader(std::string_view bytes, const std::string& name) {
             if (p.name.empty() || !isPrintableName(p.name)) lineError("property has no printable name", "fix the header");
             header.elements.back().properties.push_back(std::move(p));
         } else {
-            lineError("unknown header keyword " + quoted(keyword), "fix the header");
+            // note: not a keyword (Blender 2.47 wrote "Created by Blender" without
+            // `comment`): skipped with a warning, as assimp and trimesh do.
+            if (header.foreign_lines++ == 0) {
+                header.first_foreign_line = cursor.lineNumber();
+                header.first_foreign_text = quoted(Tokens(line).rest());
+            }
+            continue;
         }
         if (!tokens.empty()) lineError("unexpected text after " + quoted(keyword), "fix the header");
     }
@@ -165,51 +186,117 @@ int faceListOf(const Element& face) {
     return -1;
 }
 
+// The fewest bytes a row of `element` can take: in binary, each fixed property's
+// size and each list's count (an empty list); in ASCII, two a value (a digit and
+// a separator).
+uint64_t minRowBytes(const Element& element, Encoding encoding) {
+    uint64_t n = 0;
+    for (const Property& p : element.properties)
+        n += encoding == Encoding::Ascii ? 2 : sizeOf(p.is_list ? p.count_type : p.type);
+    return n;
+}
+
+bool hasList(const Element& element) {
+    return std::any_of(element.properties.begin(), element.properties.end(), [](const Property& p) { return p.is_list; });
+}
+
+// Refuses, before anything is allocated, a header whose elements cannot be
+// limited by the file: more than kMaxMeshElements vertices or faces, rows with
+// no properties, or rows that, all of them together at their smallest, need more
+// bytes than the body has.
+void checkHeaderAgainstBody(const Header& header, std::string_view bytes, const std::string& name) {
+    for (const Element& e : header.elements) {
+        if (e.count > 0 && e.properties.empty())
+            fail(name, "element '" + e.name + "' has rows but no properties", "fix the header");
+        if (e.name == "vertex") checkIndexLimit(e.count, "vertices", name);
+        if (e.name == "face") checkIndexLimit(e.count, "faces", name);
+    }
+    const bool ascii = header.encoding == Encoding::Ascii;
+    const uint64_t body = bytes.size() - header.body_offset;
+    uint64_t need = 0;
+    bool exact = !ascii;
+    std::string terms;
+    for (const Element& e : header.elements) {
+        if (e.count == 0) continue;
+        const uint64_t row = minRowBytes(e, header.encoding);
+        if (e.count > (UINT64_MAX - need) / row)
+            fail(name,
+                 "header declares " + std::to_string(e.count) + " '" + e.name + "' rows of at least " +
+                     std::to_string(row) + " bytes, more than any file holds",
+                 "the header is wrong");
+        need += e.count * row;
+        exact = exact && !hasList(e);
+        terms += ascii ? (terms.empty() ? "" : ", ") + std::to_string(e.count) + " '" + e.name + "' rows of " +
+                             std::to_string(row / 2) + (row == 2 ? " value" : " values")
+                       : " + " + std::to_string(e.count) + " × " + std::to_string(row);
+    }
+    // note: the last ASCII value of a file may end it without a separator.
+    if (need <= body + (ascii ? 1 : 0)) return;
+    if (ascii)
+        fail(name,
+             "has " + std::to_string(body) + " bytes after its header, fewer than the " + std::to_string(need - 1) +
+                 " its header needs at least (" + terms + ", a digit and a separator a value)",
+             "the file is truncated, or its header is wrong");
+    fail(name,
+         "ends after " + std::to_string(bytes.size()) + " bytes, " + (exact ? "" : "at least ") +
+             std::to_string(need - body) + " bytes short of the " + std::to_string(header.body_offset) + terms +
+             " its header declares" + (exact ? "" : " (every list empty)"),
+         "the file is truncated");
+}
+
 // Values of one body, ASCII or binary, read in declaration order.
 class BodyReader {
 public:
     BodyReader(std::string_view body, Encoding encoding, const std::string& name)
         : p_(body.data()), end_(body.data() + body.size()), encoding_(encoding), name_(name) {}
 
-    double read(Scalar type, const char* what) {
+    // The next value as `type`; false at the end of the body (in binary, fewer
+    // than sizeOf(type) bytes left). An ASCII token that is not a number is an
+    // error naming `where()`, the row.
+    template <class Where>
+    bool read(Scalar type, const Where& where, double& out) {
         if (encoding_ == Encoding::Ascii) {
+            if (!readText(where, out)) return false;
             // note: PLY is typed; the text of a `property float` is the float32
             // it was printed from, so it is rounded to float32 as declared.
-            const double v = readText(what);
-            return type == Scalar::F32 ? static_cast<double>(static_cast<float>(v)) : v;
+            if (type == Scalar::F32) out = static_cast<double>(static_cast<float>(out));
+            return true;
         }
         const size_t n = sizeOf(type);
-        if (static_cast<size_t>(end_ - p_) < n)
-            fail(name_, std::string("body ends inside ") + what, "the file is truncated");
+        if (remaining() < n) return false;
         unsigned char b[8];
         std::memcpy(b, p_, n);
         p_ += n;
         if ((encoding_ == Encoding::BinaryBE) == (std::endian::native == std::endian::little)) std::reverse(b, b + n);
         switch (type) {
-            case Scalar::I8: return static_cast<int8_t>(b[0]);
-            case Scalar::U8: return b[0];
-            case Scalar::I16: { int16_t v; std::memcpy(&v, b, 2); return v; }
-            case Scalar::U16: { uint16_t v; std::memcpy(&v, b, 2); return v; }
-            case Scalar::I32: { int32_t v; std::memcpy(&v, b, 4); return v; }
-            case Scalar::U32: { uint32_t v; std::memcpy(&v, b, 4); return v; }
-            case Scalar::F32: { float v; std::memcpy(&v, b, 4); return v; }
-            case Scalar::F64: { double v; std::memcpy(&v, b, 8); return v; }
+            case Scalar::I8: out = static_cast<int8_t>(b[0]); break;
+            case Scalar::U8: out = b[0]; break;
+            case Scalar::I16: { int16_t v; std::memcpy(&v, b, 2); out = v; break; }
+            case Scalar::U16: { uint16_t v; std::memcpy(&v, b, 2); out = v; break; }
+            case Scalar::I32: { int32_t v; std::memcpy(&v, b, 4); out = v; break; }
+            case Scalar::U32: { uint32_t v; std::memcpy(&v, b, 4); out = v; break; }
+            case Scalar::F32: { float v; std::memcpy(&v, b, 4); out = v; break; }
+            case Scalar::F64: { double v; std::memcpy(&v, b, 8); out = v; break; }
         }
-        return 0;
+        return true;
     }
 
     size_t remaining() const { return static_cast<size_t>(end_ - p_); }
+    // True when only blanks and line ends are left.
+    bool onlyBlanksLeft() const {
+        return std::all_of(p_, end_, [](char c) { return isBlank(c) || c == '\n'; });
+    }
 
 private:
-    double readText(const char* what) {
+    template <class Where>
+    bool readText(const Where& where, double& out) {
         while (p_ < end_ && (isBlank(*p_) || *p_ == '\n')) ++p_;
         const char* start = p_;
         while (p_ < end_ && !isBlank(*p_) && *p_ != '\n') ++p_;
         const std::string_view token(start, static_cast<size_t>(p_ - start));
-        if (token.empty()) fail(name_, std::string("body ends inside ") + what, "the file is truncated");
-        double v = 0;
-        if (!parseDouble(token, v)) fail(name_, std::string(what) + " has " + quoted(token) + ", not a number", "fix the body");
-        return v;
+        if (token.empty()) return false;
+        if (!parseDouble(token, out)) fail(name_, where() + " has " + notANumber(token), "fix the body");
+        return true;
     }
 
     const char* p_;
@@ -219,26 +306,28 @@ private:
 };
 
 ReadResult readPlyBody(std::string_view bytes, const Header& header, const std::string& name) {
+    checkHeaderAgainstBody(header, bytes, name);
     ReadResult result;
     result.report.reader = "solidkit";
     result.report.encoding = header.encoding == Encoding::Ascii ? "ascii"
                              : header.encoding == Encoding::BinaryLE ? "binary_little_endian" : "binary_big_endian";
+    if (header.foreign_lines > 0)
+        result.report.warnings.push_back(
+            "skipped " + std::to_string(header.foreign_lines) + " PLY header line" +
+            (header.foreign_lines == 1 ? " that starts" : "s that start") + " with no PLY keyword (first: line " +
+            std::to_string(header.first_foreign_line) + ", " + header.first_foreign_text + ")");
     Mesh& mesh = result.mesh;
     PolygonSoup soup;
     BodyReader body(bytes.substr(header.body_offset), header.encoding, name);
-    const size_t min_row = header.encoding == Encoding::Ascii ? 2 : 1;  // a value and a separator, or a byte
+    const bool binary = header.encoding != Encoding::Ascii;
 
     uint64_t vertex_count = 0;
     for (const Element& e : header.elements)
         if (e.name == "vertex") vertex_count = e.count;
+    size_t short_faces = 0;
 
-    for (const Element& element : header.elements) {
-        if (element.count > 0 && element.properties.empty())
-            fail(name, "element '" + element.name + "' has rows but no properties", "fix the header");
-        if (element.count > body.remaining() / min_row)
-            fail(name, "element '" + element.name + "' declares " + std::to_string(element.count) +
-                           " rows, more than the file holds",
-                 "the file is truncated or its header is wrong");
+    for (size_t ei = 0; ei < header.elements.size(); ++ei) {
+        const Element& element = header.elements[ei];
         const bool is_vertex = element.name == "vertex";
         const bool is_face = element.name == "face";
         const VertexLayout layout = is_vertex ? layoutOf(element) : VertexLayout{};
@@ -246,6 +335,7 @@ ReadResult readPlyBody(std::string_view bytes, const Header& header, const std::
         if (is_vertex) {
             if (layout.x < 0 || layout.y < 0 || layout.z < 0)
                 fail(name, "vertex element lacks x, y or z", "fix the header");
+            // note: checkHeaderAgainstBody bounded every count by the bytes of the body.
             mesh.positions.reserve(element.count);
             if (layout.nx >= 0 && layout.ny >= 0 && layout.nz >= 0) mesh.normals.reserve(element.count);
             if (layout.u >= 0 && layout.v >= 0) mesh.uvs.reserve(element.count);
@@ -254,30 +344,63 @@ ReadResult readPlyBody(std::string_view bytes, const Header& header, const std::
 
         std::vector<double> row(element.properties.size());
         for (uint64_t r = 0; r < element.count; ++r) {
+            auto where = [&] { return element.name + " " + std::to_string(r); };
+            // A body that ends here: in binary, at least `missing` bytes of the
+            // current value and list, and the rest of the rows at their smallest.
+            auto truncated = [&](uint64_t missing, size_t next_property) {
+                if (!binary)
+                    fail(name,
+                         "ends inside " + where() + " (its header declares " + std::to_string(element.count) + " '" +
+                             element.name + "' rows)",
+                         "the file is truncated");
+                for (size_t k = next_property; k < element.properties.size(); ++k) {
+                    const Property& q = element.properties[k];
+                    missing += sizeOf(q.is_list ? q.count_type : q.type);
+                }
+                missing += (element.count - r - 1) * minRowBytes(element, header.encoding);
+                for (size_t later = ei + 1; later < header.elements.size(); ++later)
+                    missing += header.elements[later].count * minRowBytes(header.elements[later], header.encoding);
+                fail(name,
+                     "ends after " + std::to_string(bytes.size()) + " bytes, inside " + where() + " of " +
+                         std::to_string(element.count) + ": at least " + std::to_string(missing) +
+                         " bytes short of what its header declares",
+                     "the file is truncated");
+            };
             for (size_t k = 0; k < element.properties.size(); ++k) {
                 const Property& p = element.properties[k];
                 if (!p.is_list) {
-                    row[k] = body.read(p.type, element.name.c_str());
+                    if (!body.read(p.type, where, row[k])) truncated(sizeOf(p.type) - body.remaining(), k + 1);
                     continue;
                 }
-                const double n = body.read(p.count_type, "a list length");
-                if (!(n >= 0) || n != std::floor(n) || n > static_cast<double>(body.remaining()))
-                    fail(name, element.name + " " + std::to_string(r) + " has an invalid list length", "the file is corrupt");
+                double n = 0;
+                if (!body.read(p.count_type, where, n)) truncated(sizeOf(p.count_type) - body.remaining(), k + 1);
+                if (!(n >= 0) || n != std::floor(n))
+                    fail(name, where() + ": list '" + p.name + "' has length " + shortestText(n) + ", not a count",
+                         "the body does not match the header");
+                if (n > static_cast<double>(body.remaining()))
+                    truncated(static_cast<uint64_t>(n) * sizeOf(p.type) - body.remaining(), k + 1);
                 const auto count = static_cast<size_t>(n);
                 const bool corners = is_face && static_cast<int>(k) == list;
-                if (corners && count < 3)
-                    fail(name, "face " + std::to_string(r) + " has " + std::to_string(count) + " corners",
-                         "a face needs at least three");
+                const size_t first = soup.corners.size();
                 for (size_t i = 0; i < count; ++i) {
-                    const double v = body.read(p.type, "a face");
+                    double v = 0;
+                    if (!body.read(p.type, where, v)) truncated((count - i) * sizeOf(p.type) - body.remaining(), k + 1);
                     if (!corners) continue;
                     if (!(v >= 0) || v != std::floor(v) || v >= static_cast<double>(vertex_count))
-                        fail(name, "face " + std::to_string(r) + " indexes vertex " + std::to_string(static_cast<long long>(v)) +
+                        fail(name, "face " + std::to_string(r) + " indexes vertex " + shortestText(v) +
                                        " but the file has " + std::to_string(vertex_count),
                              "fix the index");
                     soup.addCorner(static_cast<uint32_t>(v));
                 }
-                if (corners) soup.endFace();
+                if (!corners) continue;
+                if (count < 3) {
+                    // note: a point or a line segment, not a surface: skipped and
+                    // counted, as OBJ's one- and two-corner `f` lines are.
+                    soup.corners.resize(first);
+                    ++short_faces;
+                } else {
+                    soup.endFace();
+                }
             }
             if (is_vertex) {
                 const Vec3 p{row[layout.x], row[layout.y], row[layout.z]};
@@ -290,6 +413,13 @@ ReadResult readPlyBody(std::string_view bytes, const Header& header, const std::
             }
         }
     }
+    if (short_faces > 0)
+        result.report.warnings.push_back("skipped " + std::to_string(short_faces) + " face" +
+                                         (short_faces == 1 ? "" : "s") +
+                                         " with fewer than three corners (points or line segments): solidkit reads surfaces");
+    if (binary ? body.remaining() > 0 : !body.onlyBlanksLeft())
+        result.report.warnings.push_back(std::to_string(body.remaining()) +
+                                         " bytes after the last element its header declares were ignored");
     result.report.file_vertices = mesh.positions.size();
     triangulateInto(soup, {}, mesh, result.report);
     return result;
@@ -298,7 +428,10 @@ ReadResult readPlyBody(std::string_view bytes, const Header& header, const std::
 }  // namespace
 
 ReadResult readPly(std::string_view bytes, const std::string& name) {
-    return readPlyBody(bytes, parseHeader(bytes, name), name);
+    // note: the header is text; a UTF-8 byte-order mark before it is dropped, and
+    // the body offset is counted from what follows it.
+    const std::string_view text = textOf(bytes, name);
+    return readPlyBody(text, parseHeader(text, name), name);
 }
 
 }  // namespace solidkit::io::detail

@@ -3,6 +3,7 @@
 // naming `name` (the file as the user gave it) on malformed data.
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
 #include <string>
 #include <string_view>
@@ -16,6 +17,14 @@ ReadResult readObj(std::string_view bytes, const std::string& name);
 ReadResult readOff(std::string_view bytes, const std::string& name);
 ReadResult readPly(std::string_view bytes, const std::string& name);
 ReadResult readStl(std::string_view bytes, const std::string& name);
+// How many first bytes of an STL file checkStlSize looks at (and readStl decides by).
+inline constexpr size_t kStlHeadBytes = 512;
+// Checks, from the first bytes of an STL file (at least kStlHeadBytes of them, or
+// the whole file) and its size, that the file is ASCII STL or a binary STL of
+// exactly the size its triangle count declares; throws Error{InvalidInput}
+// naming the declared and the actual size otherwise. readMesh calls it before
+// reading the rest of a file, readStl on every file.
+void checkStlSize(std::string_view head, uint64_t file_size, const std::string& name);
 ReadResult readXyz(std::string_view bytes, const std::string& name);
 // The points of an XYZ text (readXyz's lines and errors), none for a text with no
 // point lines; also the text format of parsePoints (records.h).
@@ -43,8 +52,30 @@ std::string readInput(const std::string& path);
 // Throws Error{InvalidInput} "<name>: <fact>; <fix>" — the message form of DESIGN.md §4.
 [[noreturn]] void fail(const std::string& name, const std::string& fact, const std::string& fix);
 
-// Checks the invariants readers promise (finite positions, indices in range) and
-// throws Error{InvalidInput} naming `name` when one is broken.
+// Checks the invariants readers promise (finite positions inside the coordinate
+// range of core/coordinate_range.h, at most kMaxMeshElements vertices and
+// triangles, indices in range) and throws Error{InvalidInput} naming `name` when
+// one is broken.
 void validateRead(const Mesh& mesh, const std::string& name);
+
+// The most vertices, and the most triangles, a mesh solidkit reads may have:
+// 2^31 - 1. Indices are uint32_t, and the bit left over keeps signed index
+// arithmetic (OBJ's relative indices, differences of indices) and "one past the
+// last" sentinels from overflowing.
+inline constexpr uint64_t kMaxMeshElements = (uint64_t{1} << 31) - 1;
+
+// Throws Error{InvalidInput} "<name>: has <count> <what>, more than the 2147483647
+// solidkit's 32-bit indices allow; split the mesh into smaller files" when
+// `count` > kMaxMeshElements. `what` is plural ("vertices", "triangles"). Every
+// reader calls it on a count from a header before allocating for it, and on the
+// counts it builds up where no header states them; validateRead calls it on the
+// mesh read.
+inline void checkIndexLimit(uint64_t count, std::string_view what, const std::string& name) {
+    if (count > kMaxMeshElements)
+        fail(name,
+             "has " + std::to_string(count) + " " + std::string(what) + ", more than the " +
+                 std::to_string(kMaxMeshElements) + " solidkit's 32-bit indices allow",
+             "split the mesh into smaller files");
+}
 
 }  // namespace solidkit::io::detail

@@ -263,8 +263,8 @@ template <class Record, size_t N>
 std::vector<Record> parseRecords(std::string_view bytes, RecordFormat format, const std::string& name,
                                  const Codec<Record, N>& codec) {
     switch (format) {
-        case RecordFormat::Text: return codec.text(bytes, name);
-        case RecordFormat::Ndjson: return ndjsonRecords<Record>(bytes, name, codec.ndjson);
+        case RecordFormat::Text: return codec.text(detail::textOf(bytes, name), name);
+        case RecordFormat::Ndjson: return ndjsonRecords<Record>(detail::textOf(bytes, name), name, codec.ndjson);
         case RecordFormat::F32: return binaryRecords<float>(bytes, name, codec);
         case RecordFormat::F64: return binaryRecords<double>(bytes, name, codec);
     }

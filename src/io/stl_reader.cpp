@@ -8,12 +8,15 @@
 //
 // Binary or ASCII: a file whose size is exactly 84 + 50 × (the triangle count at
 // byte 80) is binary, even when it starts with "solid" (many exporters write
-// that); otherwise a file starting with "solid" is ASCII; anything else is a
-// truncated or padded binary file, reported as such.
+// that); otherwise a file starting with "solid" whose first 512 bytes are text
+// is ASCII; anything else is a truncated or padded binary file, reported with
+// the size its header declares (readMesh checks this from the first bytes,
+// before reading the rest of a large file).
 //
 // STL has no shared vertices: every corner is written out. Corners with exactly
 // the same coordinates (bit for bit) become one vertex, which loses nothing; each
 // `solid NAME ... endsolid` block of an ASCII file becomes a part.
+#include <algorithm>
 #include <cstring>
 #include <unordered_map>
 
@@ -45,16 +48,24 @@ uint64_t bitsOf(double v) {
 
 class CornerMerger {
 public:
-    CornerMerger(Mesh& mesh, size_t expected_vertices) : mesh_(mesh) { index_.reserve(expected_vertices); }
+    CornerMerger(Mesh& mesh, size_t expected_vertices, const std::string& name) : mesh_(mesh), name_(name) {
+        index_.reserve(expected_vertices);
+    }
     uint32_t add(Vec3 p) {
         auto [it, inserted] = index_.emplace(BitKey{bitsOf(p.x), bitsOf(p.y), bitsOf(p.z)},
                                              static_cast<uint32_t>(mesh_.positions.size()));
-        if (inserted) mesh_.positions.push_back(p);
+        if (inserted) {
+            // note: up to three vertices a triangle: a count of triangles under the
+            // limit does not bound the vertices.
+            if (mesh_.positions.size() == kMaxMeshElements) checkIndexLimit(kMaxMeshElements + 1, "vertices", name_);
+            mesh_.positions.push_back(p);
+        }
         return it->second;
     }
 
 private:
     Mesh& mesh_;
+    const std::string& name_;
     std::unordered_map<BitKey, uint32_t, BitHash> index_;
 };
 
@@ -63,7 +74,7 @@ ReadResult readAsciiStl(std::string_view bytes, const std::string& name) {
     result.report.reader = "solidkit";
     result.report.encoding = "ascii";
     Mesh& mesh = result.mesh;
-    CornerMerger merger(mesh, bytes.size() / 500);  // an ASCII facet is ~250 bytes, a closed mesh has ~1 vertex per 2 facets
+    CornerMerger merger(mesh, bytes.size() / 500, name);  // an ASCII facet is ~250 bytes, a closed mesh has ~1 vertex per 2 facets
     LineCursor cursor(bytes);
     auto lineError = [&](const std::string& fact, const std::string& fix) {
         fail(name, "line " + std::to_string(cursor.lineNumber()) + ": " + fact, fix);
@@ -97,6 +108,7 @@ ReadResult readAsciiStl(std::string_view bytes, const std::string& name) {
             corners = 0;
         } else if (keyword == "endfacet") {
             if (corners != 3) lineError("facet has " + std::to_string(corners) + " vertices", "STL facets have three");
+            if (mesh.triangles.size() == kMaxMeshElements) checkIndexLimit(kMaxMeshElements + 1, "triangles", name);
             mesh.triangles.push_back({corner[0], corner[1], corner[2]});
             mesh.triangle_parts.push_back(static_cast<uint32_t>(solids.size() - 1));
             in_facet = false;
@@ -135,7 +147,7 @@ ReadResult readBinaryStl(std::string_view bytes, uint32_t count, const std::stri
     Mesh& mesh = result.mesh;
     mesh.triangles.reserve(count);
     mesh.positions.reserve(count / 2 + 3);  // closed meshes have about half as many vertices as triangles
-    CornerMerger merger(mesh, count / 2 + 3);
+    CornerMerger merger(mesh, count / 2 + 3, name);
     const char* record = bytes.data() + 84;
     for (uint32_t t = 0; t < count; ++t, record += 50) {
         float c[9];
@@ -154,21 +166,59 @@ ReadResult readBinaryStl(std::string_view bytes, uint32_t count, const std::stri
 
 }  // namespace
 
-ReadResult readStl(std::string_view bytes, const std::string& name) {
-    const bool starts_solid = bytes.size() >= 5 && bytes.substr(0, 5) == "solid";
-    if (bytes.size() >= 84) {
-        uint32_t n = 0;
-        std::memcpy(&n, bytes.data() + 80, 4);  // little-endian on every platform solidkit builds for
-        if (84 + 50ull * n == bytes.size()) return readBinaryStl(bytes, n, name);
-        if (!starts_solid)
-            fail(name,
-                 "binary STL header declares " + std::to_string(n) + " triangles (" + std::to_string(84 + 50ull * n) +
-                     " bytes) but the file has " + std::to_string(bytes.size()) + " bytes",
-                 "the file is truncated or corrupt");
+namespace {
+
+// A head that has a byte no text has (a control character other than blanks and
+// line ends): binary STL, whatever its first five bytes say.
+bool hasBinaryBytes(std::string_view head) {
+    return std::any_of(head.begin(), head.end(), [](char ch) {
+        const auto c = static_cast<unsigned char>(ch);
+        return (c < 32 && !isBlank(ch) && c != '\n') || c == 127;
+    });
+}
+
+enum class StlKind { Binary, Ascii };
+
+// What readStl reads a file as, from its first kStlHeadBytes bytes (`head`) and
+// its size; throws for a file that is neither (see the top of this file).
+StlKind classify(std::string_view head, uint64_t size, const std::string& name) {
+    head = head.substr(0, kStlHeadBytes);
+    uint32_t n = 0;
+    if (size >= 84 && head.size() >= 84) {
+        std::memcpy(&n, head.data() + 80, 4);  // little-endian on every platform solidkit builds for
+        if (84 + 50ull * n == size) return StlKind::Binary;
     }
-    if (!starts_solid) fail(name, "is too short for a binary STL (" + std::to_string(bytes.size()) + " bytes) and is not ASCII STL",
-                            "the file is truncated or not STL");
-    return readAsciiStl(bytes, name);
+    const std::string_view text = textOf(head, name);  // refuses UTF-16 and UTF-32
+    const bool ascii = text.substr(0, 5) == "solid" && !hasBinaryBytes(text);
+    if (ascii) return StlKind::Ascii;
+    if (size < 84)
+        fail(name, "is too short for a binary STL (" + std::to_string(size) + " bytes) and is not ASCII STL",
+             "the file is truncated or not STL");
+    const uint64_t declared = 84 + 50ull * n;
+    const std::string header = "the 84 + 50 × " + std::to_string(n) + " its header declares";
+    if (size < declared)
+        fail(name,
+             "ends after " + std::to_string(size) + " bytes, " + std::to_string(declared - size) + " bytes short of " +
+                 header,
+             "the file is truncated");
+    fail(name,
+         "has " + std::to_string(size) + " bytes, " + std::to_string(size - declared) + " more than " + header +
+             " (" + std::to_string(declared) + ")",
+         "the file is corrupt or not a binary STL");
+}
+
+}  // namespace
+
+void checkStlSize(std::string_view head, uint64_t file_size, const std::string& name) { classify(head, file_size, name); }
+
+ReadResult readStl(std::string_view bytes, const std::string& name) {
+    if (classify(bytes, bytes.size(), name) == StlKind::Binary) {
+        uint32_t n = 0;
+        std::memcpy(&n, bytes.data() + 80, 4);
+        checkIndexLimit(n, "triangles", name);
+        return readBinaryStl(bytes, n, name);
+    }
+    return readAsciiStl(textOf(bytes, name), name);
 }
 
 }  // namespace solidkit::io::detail

@@ -3,6 +3,7 @@
 // locale-independent, and several times faster than iostreams.
 #pragma once
 
+#include <algorithm>
 #include <charconv>
 #include <cstdint>
 #include <cstring>
@@ -15,6 +16,49 @@
 namespace solidkit::io::detail {
 
 inline bool isBlank(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; }
+
+// The encoding of a text in UTF-16 or UTF-32 ("UTF-16 little-endian", ...), told
+// by its byte-order mark or, without one, by NUL bytes between ASCII characters
+// in its first 64 bytes (two characters at least); empty for any other bytes
+// (ASCII, UTF-8, binary).
+inline std::string wideTextEncoding(std::string_view bytes) {
+    auto starts = [&](std::string_view mark) { return bytes.substr(0, mark.size()) == mark; };
+    using namespace std::string_view_literals;
+    if (starts("\xFF\xFE\0\0"sv)) return "UTF-32 little-endian";
+    if (starts("\0\0\xFE\xFF"sv)) return "UTF-32 big-endian";
+    if (starts("\xFF\xFE"sv)) return "UTF-16 little-endian";
+    if (starts("\xFE\xFF"sv)) return "UTF-16 big-endian";
+    // Without a mark: every character ASCII and not NUL, every other byte NUL.
+    auto pattern = [&](size_t width, size_t at) {
+        const size_t n = std::min<size_t>(bytes.size(), 64) / width * width;
+        if (n < 2 * width) return false;
+        for (size_t i = 0; i < n; ++i) {
+            const auto c = static_cast<unsigned char>(bytes[i]);
+            if (i % width == at ? (c == 0 || c > 127) : c != 0) return false;
+        }
+        return true;
+    };
+    if (pattern(4, 0)) return "UTF-32 little-endian";
+    if (pattern(4, 3)) return "UTF-32 big-endian";
+    if (pattern(2, 0)) return "UTF-16 little-endian";
+    if (pattern(2, 1)) return "UTF-16 big-endian";
+    return {};
+}
+
+// The text of a text-format file, ready to scan: a UTF-8 byte-order mark is
+// dropped (Windows tools write one, and it would glue itself to the first
+// keyword); UTF-16 and UTF-32 text is an error "<name>: is UTF-16 text
+// (little-endian); save it as UTF-8 or ASCII". Every text reader (OBJ, OFF, the
+// PLY header, ASCII STL, XYZ, ray and point records) starts here.
+inline std::string_view textOf(std::string_view bytes, const std::string& name) {
+    if (const std::string wide = wideTextEncoding(bytes); !wide.empty()) {
+        const size_t space = wide.find(' ');
+        fail(name, "is " + wide.substr(0, space) + " text (" + wide.substr(space + 1) + ")",
+             "save it as UTF-8 or ASCII");
+    }
+    if (bytes.substr(0, 3) == "\xEF\xBB\xBF") bytes.remove_prefix(3);
+    return bytes;
+}
 
 // Line-by-line cursor over a buffer; lines end at '\n' (a trailing '\r' is blank).
 class LineCursor {

@@ -17,7 +17,7 @@
 namespace solidkit::io::detail {
 
 std::vector<Vec3> scanXyzPoints(std::string_view bytes, const std::string& name) {
-    NumberLines<3> lines(bytes, name);
+    NumberLines<3> lines(textOf(bytes, name), name);
     std::vector<Vec3> points;
     while (lines.next()) {
         const size_t found = lines.count();
@@ -32,6 +32,7 @@ std::vector<Vec3> scanXyzPoints(std::string_view bytes, const std::string& name)
                 lines.fail("point has a NaN or infinite value " + quoted(lines.token(static_cast<size_t>(k))),
                            "fix or remove that line");
         }
+        checkIndexLimit(points.size() + 1, "points", name);
         points.push_back(p);
     }
     return points;

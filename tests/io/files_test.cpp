@@ -3,6 +3,7 @@
 
 #include <fstream>
 
+#include "io/records.h"
 #include "io_test_util.h"
 
 namespace solidkit {
@@ -27,6 +28,39 @@ TEST(Files, MissingDirectoryEmptyAndUnknown) {
     io::ReadOptions as_obj;
     as_obj.format = io::Format::Obj;
     EXPECT_EQ(io::readMesh((dir / "noext").string(), as_obj).mesh.positions.size(), 1u);
+    fs::remove_all(dir);
+}
+
+// Each path problem says what it is: a loop of links is not a missing file.
+TEST(Files, SymbolicLinkLoopsAndBrokenLinksAreNamed) {
+    const fs::path dir = test::makeTempDir();
+    fs::create_symlink("b.obj", dir / "a.obj");
+    fs::create_symlink("a.obj", dir / "b.obj");
+    const std::string loop = (dir / "a.obj").string();
+    expectError([&] { io::readMesh(loop); }, Errc::InvalidInput,
+                loop + ": is a loop of symbolic links (too many levels of symbolic links); point the link at a real file");
+    expectError([&] { io::readAllBytes(loop); }, Errc::InvalidInput, loop + ": is a loop of symbolic links");
+    fs::create_symlink("gone.obj", dir / "broken.obj");
+    const std::string broken = (dir / "broken.obj").string();
+    expectError([&] { io::readMesh(broken); }, Errc::InvalidInput,
+                broken + ": is a symbolic link to 'gone.obj', which does not exist; fix the link or name the file itself");
+    writeText(dir / "real.obj", "v 0 0 0\n");
+    fs::create_symlink("real.obj", dir / "link.obj");
+    EXPECT_EQ(io::readMesh((dir / "link.obj").string()).mesh.positions.size(), 1u);
+    fs::remove_all(dir);
+}
+
+// A binary STL's size follows from its first 84 bytes: a file of 1 GiB of zeros
+// (sparse: it takes no disk) declaring no triangles is refused from them, and
+// the message tells both sizes.
+TEST(Files, OversizedBinaryStlIsRefusedFromItsHeader) {
+    const fs::path dir = test::makeTempDir();
+    const fs::path big = dir / "zeros.stl";
+    writeText(big, "");
+    fs::resize_file(big, uintmax_t{1} << 30);
+    expectError([&] { io::readMesh(big.string()); }, Errc::InvalidInput,
+                big.string() + ": has 1073741824 bytes, 1073741740 more than the 84 + 50 × 0 its header declares (84); "
+                               "the file is corrupt or not a binary STL");
     fs::remove_all(dir);
 }
 

@@ -40,13 +40,101 @@ TEST(OffReader, CountsOnTheHeaderLineAndColourVertices) {
 TEST(OffReader, Errors) {
     expectError([] { readString("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 3\n", Format::Off, "t.off"); }, Errc::InvalidInput,
                 "t.off: line 6: face indexes vertex 3");
-    expectError([] { readString("OFF\n3 1 0\n0 0 0\n1 0 0\n", Format::Off); }, Errc::InvalidInput, "ends after 2 of 3 vertices");
-    expectError([] { readString("OFF\n3000000000 1 0\n", Format::Off); }, Errc::InvalidInput, "more than the file holds");
+    // Long enough for its counts (3 x 6 + 2 bytes), but two comment lines hold them.
+    expectError([] { readString("OFF\n3 1 0\n0 0 0\n1 0 0\n# padding padding\n", Format::Off); }, Errc::InvalidInput,
+                "ends after 2 of 3 vertices");
+    expectError([] { readString("OFF\n3 1 0\n0 0 0\n1 0 0\n", Format::Off); }, Errc::InvalidInput, "more than the file holds");
+    expectError([] { readString("OFF\n3000000000 1 0\n", Format::Off); }, Errc::InvalidInput,
+                "has 3000000000 vertices, more than the 2147483647 solidkit's 32-bit indices allow");
     expectError([] { readString("PLY\n", Format::Off); }, Errc::InvalidInput, "OFF header");
     expectError([] { readString("OFF\n1 0 0\nnan 0 0\n", Format::Off); }, Errc::InvalidInput, "NaN");
 }
 
+// Faces of one or two corners (points, line segments) and empty ones are
+// skipped with one warning; every triangle is kept.
+TEST(OffReader, FacesOfFewerThanThreeCornersAreSkippedWithAWarning) {
+    const auto r = readString("OFF\n4 5 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n2 0 1\n3 0 1 2\n1 3\n0\n3 0 1 3\n", Format::Off);
+    EXPECT_EQ(r.mesh.triangles, (std::vector<Triangle>{{0, 1, 2}, {0, 1, 3}}));
+    EXPECT_EQ(r.report.warnings,
+              (std::vector<std::string>{
+                  "skipped 3 faces with fewer than three corners (points or line segments): solidkit reads surfaces"}));
+    expectError([] { readString("OFF\n2 1 0\n0 0 0\n1 0 0\n2 0 5\n", Format::Off); }, Errc::InvalidInput,
+                "face indexes vertex 5 but the file has 2");
+}
+
 // ---- PLY --------------------------------------------------------------------
+
+// Blender 2.47 wrote "Created by Blender" without `comment`: warned and skipped,
+// as assimp and trimesh do.
+TEST(PlyReader, HeaderLinesThatAreNotKeywordsAreSkippedWithAWarning) {
+    const auto r = readString("ply\nformat ascii 1.0\nCreated by Blender\nelement vertex 3\nproperty float x\n"
+                              "property float y\nproperty float z\nby hand, too\nelement face 1\n"
+                              "property list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n",
+                              Format::Ply);
+    EXPECT_EQ(r.mesh.positions.size(), 3u);
+    EXPECT_EQ(r.mesh.triangles.size(), 1u);
+    EXPECT_EQ(r.report.warnings, (std::vector<std::string>{"skipped 2 PLY header lines that start with no PLY keyword "
+                                                           "(first: line 3, 'Created by Blender')"}));
+}
+
+TEST(PlyReader, FacesOfFewerThanThreeCornersAreSkippedWithAWarning) {
+    const auto r = readString("ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+                              "property float z\nelement face 3\nproperty list uchar int vertex_indices\nend_header\n"
+                              "0 0 0\n1 0 0\n0 1 0\n2 0 1\n3 0 1 2\n0\n",
+                              Format::Ply);
+    EXPECT_EQ(r.mesh.triangles, (std::vector<Triangle>{{0, 1, 2}}));
+    EXPECT_EQ(r.report.warnings,
+              (std::vector<std::string>{
+                  "skipped 2 faces with fewer than three corners (points or line segments): solidkit reads surfaces"}));
+}
+
+// A binary body that ends early says how many bytes are missing, not what the
+// misaligned bytes decode to (pond.0.ply of assimp's test models, 69 bytes short,
+// read as "vertex 714 has a NaN coordinate").
+TEST(PlyReader, TruncatedBinaryBodySaysHowManyBytesAreMissing) {
+    // Rows of 3 floats and a uchar: 13 bytes; 4 rows are 52 bytes.
+    const std::string head = "ply\nformat binary_little_endian 1.0\nelement vertex 4\nproperty float x\n"
+                             "property float y\nproperty float z\nproperty uchar red\nend_header\n";
+    expectError([&] { readString(head + std::string(47, '\0'), Format::Ply, "cut.ply"); }, Errc::InvalidInput,
+                "cut.ply: ends after " + std::to_string(head.size() + 47) + " bytes, 5 bytes short of the " +
+                    std::to_string(head.size()) + " + 4 × 13 its header declares; the file is truncated");
+    // Lists: two triangles of a uchar count and three uint indices, 13 bytes
+    // each; the second has 7 of them: 2 bytes of its second index and all of its
+    // third are missing.
+    std::string bin = "ply\nformat binary_big_endian 1.0\nelement vertex 3\nproperty uchar x\nproperty uchar y\n"
+                      "property uchar z\nelement face 2\nproperty list uchar uint vertex_indices\nend_header\n";
+    bin += std::string("\0\0\0\1\0\0\0\1\0", 9);
+    bin += std::string("\3\0\0\0\0\0\0\0\1\0\0\0\2", 13);
+    bin += std::string("\3\0\0\0\2\0\0", 7);
+    expectError([&] { readString(bin, Format::Ply, "lists.ply"); }, Errc::InvalidInput,
+                "lists.ply: ends after " + std::to_string(bin.size()) +
+                    " bytes, inside face 1 of 2: at least 6 bytes short of what its header declares; the file is "
+                    "truncated");
+}
+
+TEST(PlyReader, ListLengthThatIsNotACountIsNamed) {
+    // The header declares a list the rows do not have (assimp's issue623.ply).
+    expectError([] { readString("ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\n"
+                                "property float z\nproperty list uchar uint vertex_indices\nend_header\n"
+                                "0 0 0\n1.5 0 0 0 0 0\n", Format::Ply, "l.ply"); },
+                Errc::InvalidInput,
+                "l.ply: vertex 0: list 'vertex_indices' has length 1.5, not a count; the body does not match the header");
+}
+
+TEST(PlyReader, BytesAfterTheLastElementAreReported) {
+    std::string bin = "ply\nformat binary_little_endian 1.0\nelement vertex 1\nproperty uchar x\nproperty uchar y\n"
+                      "property uchar z\nend_header\n";
+    bin += std::string("\1\2\3junk", 7);
+    const auto r = readString(bin, Format::Ply);
+    EXPECT_EQ(r.mesh.positions, (std::vector<Vec3>{{1, 2, 3}}));
+    EXPECT_EQ(r.report.warnings,
+              (std::vector<std::string>{"4 bytes after the last element its header declares were ignored"}));
+    // Blank lines after an ASCII body are no data.
+    EXPECT_TRUE(readString("ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
+                           "property float z\nend_header\n1 2 3\n\n\r\n",
+                           Format::Ply)
+                    .report.warnings.empty());
+}
 
 // OpenMesh reads `property double` as float32; the own parser keeps doubles.
 TEST(PlyReader, AsciiAndBinaryDoublesAreExact) {
@@ -111,13 +199,19 @@ TEST(PlyReader, PointCloud) {
 TEST(PlyReader, Errors) {
     const std::string head = "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty double x\nproperty double y\n"
                              "property double z\nelement face 1\nproperty list uchar uint vertex_indices\nend_header\n";
+    // 3 rows of 3 doubles (72 bytes) and a face of at least its uchar count: 73 bytes, 40 there.
     expectError([&] { readString(head + std::string(40, '\0'), Format::Ply, "cut.ply"); }, Errc::InvalidInput,
-                "cut.ply: body ends inside vertex");
+                "cut.ply: ends after " + std::to_string(head.size() + 40) + " bytes, at least 33 bytes short of the " +
+                    std::to_string(head.size()) + " + 3 × 24 + 1 × 1 its header declares (every list empty); the file is "
+                    "truncated");
     expectError([] { readString("ply\nformat ascii 1.0\nelement vertex 1\n", Format::Ply); }, Errc::InvalidInput,
                 "no 'end_header'");
     expectError([] { readString("ply\nformat ascii 1.0\nelement vertex 99999999999\nproperty float x\nproperty float y\n"
                                 "property float z\nend_header\n0 0 0\n", Format::Ply); },
-                Errc::InvalidInput, "more than the file holds");
+                Errc::InvalidInput, "has 99999999999 vertices, more than the 2147483647");
+    expectError([] { readString("ply\nformat ascii 1.0\nelement vertex 9999\nproperty float x\nproperty float y\n"
+                                "property float z\nend_header\n0 0 0\n", Format::Ply); },
+                Errc::InvalidInput, "has 6 bytes after its header, fewer than the 59993 its header needs at least");
     expectError([] { readString("ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
                                 "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n"
                                 "0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n", Format::Ply); },
@@ -176,11 +270,27 @@ TEST(StlReader, AsciiKeepsDoublesAndSolidsBecomeParts) {
     EXPECT_EQ(r.mesh.triangle_parts, (std::vector<uint32_t>{0, 1}));
 }
 
+// A truncated binary STL whose header starts with "solid" is binary, not ASCII:
+// its first bytes are not text.
+TEST(StlReader, TruncatedOrPaddedBinarySaysWhatTheHeaderDeclares) {
+    std::string cut = binaryStl({{0, 0, 0, 1, 0, 0, 0, 1, 0}, {0, 0, 0, 1, 0, 0, 0, 1, 0}}, "solid but binary");
+    cut.resize(cut.size() - 30);
+    expectError([&] { readString(cut, Format::Stl, "cut.stl"); }, Errc::InvalidInput,
+                "cut.stl: ends after 154 bytes, 30 bytes short of the 84 + 50 × 2 its header declares; the file is "
+                "truncated");
+    std::string padded = binaryStl({{0, 0, 0, 1, 0, 0, 0, 1, 0}});
+    padded += std::string(1000, '\0');
+    expectError([&] { readString(padded, Format::Stl, "pad.stl"); }, Errc::InvalidInput,
+                "pad.stl: has 1134 bytes, 1000 more than the 84 + 50 × 1 its header declares (134); the file is "
+                "corrupt or not a binary STL");
+}
+
 TEST(StlReader, Errors) {
     std::string cut = binaryStl({{0, 0, 0, 1, 0, 0, 0, 1, 0}, {0, 0, 0, 1, 0, 0, 0, 1, 0}});
     cut.resize(cut.size() - 7);
     expectError([&] { readString(cut, Format::Stl, "cut.stl"); }, Errc::InvalidInput,
-                "cut.stl: binary STL header declares 2 triangles (184 bytes) but the file has 177 bytes");
+                "cut.stl: ends after 177 bytes, 7 bytes short of the 84 + 50 × 2 its header declares; the file is "
+                "truncated");
     expectError([] { readString("solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\n", Format::Stl); },
                 Errc::InvalidInput, "ends inside a facet");
     expectError([] { readString("solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 nan\n", Format::Stl); },

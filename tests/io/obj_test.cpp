@@ -12,10 +12,11 @@ using test::readString;
 
 // OpenMesh would round this to 1000000.125; the file's digits must survive.
 TEST(ObjReader, KeepsFullDoublePrecision) {
-    const auto r = readString("v 1000000.1234567891 -0.1 1e-300\nv 0 0 0\nv 1 1 1\nf 1 2 3\n", Format::Obj);
+    // note: 1.2345678901234567e-80 is near the smallest magnitude read (core/coordinate_range.h).
+    const auto r = readString("v 1000000.1234567891 -0.1 1.2345678901234567e-80\nv 0 0 0\nv 1 1 1\nf 1 2 3\n", Format::Obj);
     EXPECT_EQ(r.mesh.positions[0].x, 1000000.1234567891);
     EXPECT_EQ(r.mesh.positions[0].y, -0.1);
-    EXPECT_EQ(r.mesh.positions[0].z, 1e-300);
+    EXPECT_EQ(r.mesh.positions[0].z, 1.2345678901234567e-80);
 }
 
 TEST(ObjReader, PointCloudHasVerticesOnly) {
@@ -114,8 +115,38 @@ TEST(ObjReader, GarbageIsRejected) {
     expectError([] { readString("v 1 2 x\n", Format::Obj); }, Errc::InvalidInput, "'x', not a number");
 }
 
-TEST(ObjReader, TwoCornerFaceIsAnError) {
-    expectError([] { readString("v 0 0 0\nv 1 0 0\nf 1 2\n", Format::Obj); }, Errc::InvalidInput, "face has 2 corners");
+// Some exporters write line segments as two-corner `f` lines (a 125k-triangle game
+// scene had 201): they are skipped with one warning that counts them, and every
+// triangle is kept. One-corner and empty `f` lines (points, nothing) likewise.
+TEST(ObjReader, TwoCornerFacesAreSkippedWithOneCountingWarning) {
+    const auto r = readString("v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\n"
+                              "f 1 2\nf 1 2 3\nf 2 3\nf 1 2 4\nf 3/1 4\nvt 0 0\nf 1 3 4\n",
+                              Format::Obj);
+    EXPECT_EQ(r.mesh.triangles, (std::vector<Triangle>{{0, 1, 2}, {0, 1, 3}, {0, 2, 3}}));
+    EXPECT_EQ(r.report.polygons, 3u);
+    EXPECT_EQ(r.report.warnings,
+              (std::vector<std::string>{"skipped 3 two-corner `f` lines (line segments): solidkit reads surfaces"}));
+}
+
+TEST(ObjReader, PointAndLineStatementsAreCountedInWarnings) {
+    const auto r = readString("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1\nf\nf 2\nl 1 2 3\np 1\np 2 3\nf 1 2 3\nf 1 2\n",
+                              Format::Obj);
+    EXPECT_EQ(r.mesh.triangles.size(), 1u);
+    EXPECT_EQ(r.report.warnings,
+              (std::vector<std::string>{"skipped 1 two-corner `f` line (a line segment): solidkit reads surfaces",
+                                        "skipped 2 one-corner `f` lines (points): solidkit reads surfaces",
+                                        "skipped 1 empty `f` line",
+                                        "skipped 1 `l` line (a polyline): solidkit reads surfaces",
+                                        "skipped 2 `p` lines (points): solidkit reads surfaces"}));
+}
+
+// A skipped line neither starts the pending part nor escapes index checks.
+TEST(ObjReader, SkippedFacesStartNoPartAndKeepIndexChecks) {
+    const auto r = readString("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\no edge\nf 1 2\n", Format::Obj);
+    EXPECT_TRUE(r.mesh.parts.empty());
+    expectError([] { readString("v 0 0 0\nv 1 0 0\nf 1 x\n", Format::Obj); }, Errc::InvalidInput,
+                "line 3: face has 'x', not an index");
+    expectError([] { readString("v 0 0 0\nf 0 1\n", Format::Obj); }, Errc::InvalidInput, "index 0");
 }
 
 }  // namespace

@@ -19,9 +19,9 @@ std::string encode(const Mesh& mesh, io::WriteReport* report = nullptr) {
 }
 
 TEST(XyzReader, ReadsPointsAtFullPrecision) {
-    const auto r = readString("1000000.1234567891 0.1 1e-300\n-0.0 +2 -3.5e2\n", Format::Xyz);
+    const auto r = readString("1000000.1234567891 0.1 1.2345678901234567e-80\n-0.0 +2 -3.5e2\n", Format::Xyz);
     ASSERT_EQ(r.mesh.positions.size(), 2u);
-    EXPECT_EQ(r.mesh.positions[0], (Vec3{1000000.1234567891, 0.1, 1e-300}));
+    EXPECT_EQ(r.mesh.positions[0], (Vec3{1000000.1234567891, 0.1, 1.2345678901234567e-80}));
     EXPECT_EQ(r.mesh.positions[1], (Vec3{0.0, 2.0, -350.0}));
     EXPECT_TRUE(std::signbit(r.mesh.positions[1].x));  // the file's "-0.0" is kept as read
     EXPECT_TRUE(r.mesh.triangles.empty());
@@ -82,13 +82,16 @@ TEST(XyzReader, NoPointsIsAnError) {
 
 TEST(XyzWriter, RoundTripsAwkwardDoublesExactly) {
     Mesh cloud;
-    cloud.positions = {{1e-300, 0.1, 1000000.1234567891}, {-0.0, 4.9e-324, -1.7976931348623157e308},
+    cloud.positions = {{1e-300, 4.9e-324, -1.7976931348623157e308}};
+    EXPECT_EQ(encode(cloud), "1e-300 5e-324 -1.7976931348623157e+308\n");  // shortest round-trip digits
+    // Read back, within the coordinate range the readers accept (core/coordinate_range.h).
+    cloud.positions = {{1.2345678901234567e-80, 0.1, 1000000.1234567891}, {-0.0, -1e-80, -1e100},
                        {0.30000000000000004, -2.5, 123456789012345678.0}};
     io::WriteReport report;
     const std::string bytes = encode(cloud, &report);
     EXPECT_EQ(report.encoding, "ascii");
     EXPECT_TRUE(report.dropped.empty());
-    EXPECT_EQ(bytes.substr(0, bytes.find('\n')), "1e-300 0.1 1000000.1234567891");  // shortest round-trip digits
+    EXPECT_EQ(bytes.substr(0, bytes.find('\n')), "1.2345678901234567e-80 0.1 1000000.1234567891");
     const auto back = io::readMeshFromMemory(bytes, Format::Xyz, "back.xyz");
     EXPECT_EQ(back.mesh.positions, cloud.positions);
     // Like every solidkit text writer, -0 is written as 0 (equal as a double; the sign is not kept).
