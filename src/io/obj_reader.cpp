@@ -167,6 +167,8 @@ private:
             max_vt_ = std::max(max_vt_, c.vt);
             max_vn_ = std::max(max_vn_, c.vn);
         }
+        // note: bounds the part ids (uint32_t, one part at most a face) too.
+        checkIndexLimit(face_ends_.size() + 1, "faces", name_);
         face_ends_.push_back(corners_.size());
         face_lines_.push_back(line_);
         if (has_pending_part_) {
@@ -270,6 +272,7 @@ private:
                 } else {
                     auto [it, inserted] = extra.emplace(c, static_cast<uint32_t>(mesh.positions.size()));
                     if (inserted) {
+                        checkIndexLimit(mesh.positions.size() + 1, "vertices (seam copies included)", name_);
                         mesh.positions.push_back(mesh.positions[c.v]);
                         if (with_uv) mesh.uvs.push_back({0.0, 0.0});
                         if (with_normal) mesh.normals.push_back(Vec3{});

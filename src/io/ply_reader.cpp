@@ -377,8 +377,12 @@ ReadResult readPlyBody(std::string_view bytes, const Header& header, const std::
                 if (!(n >= 0) || n != std::floor(n))
                     fail(name, where() + ": list '" + p.name + "' has length " + shortestText(n) + ", not a count",
                          "the body does not match the header");
-                if (n > static_cast<double>(body.remaining()))
+                if (n > static_cast<double>(body.remaining())) {
+                    if (n >= 0x1p53)  // a double count: no file holds that many, and no uint64_t product either
+                        fail(name, where() + ": list '" + p.name + "' has length " + shortestText(n) + ", more than any file holds",
+                             "the body does not match the header");
                     truncated(static_cast<uint64_t>(n) * sizeOf(p.type) - body.remaining(), k + 1);
+                }
                 const auto count = static_cast<size_t>(n);
                 const bool corners = is_face && static_cast<int>(k) == list;
                 const size_t first = soup.corners.size();

@@ -114,6 +114,7 @@ ReadResult readAsciiStl(std::string_view bytes, const std::string& name) {
             in_facet = false;
         } else if (keyword == "solid") {
             if (in_solid) lineError("'solid' inside another solid", "close it with 'endsolid' first");
+            checkIndexLimit(solids.size() + 1, "solids", name);  // part ids are uint32_t
             solids.emplace_back(tokens.rest());
             in_solid = true;
         } else if (keyword == "endsolid") {
