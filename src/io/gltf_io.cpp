@@ -1,12 +1,14 @@
 // glTF 2.0 and GLB through tinygltf, which parses and serialises; the geometry is ours.
 // (glTF 2.0 specification, sections Scenes, Meshes, Accessors, Skins.)
 //
-// Reading: 1. tinygltf loads the JSON or GLB and its buffers (data: URIs, the BIN
-// chunk, files under base_dir only); images are never decoded. 2. Required
-// extensions must be decodable (KHR_mesh_quantization) or look-only; Draco and
-// meshopt are refused. 3. The default scene's trees are walked, transforms (matrix,
-// or T * R * S) composed in double; each (node, mesh) pair becomes one Part.
-// 4. Accessors are decoded here: bounds-checked, strided, normalised, sparse applied.
+// Reading: 1. The JSON is checked first (gltf_json.cpp): glTF 1.0, required
+// extensions solidkit cannot decode (Draco, meshopt) and wrong JSON types on the
+// geometry path are refused. 2. tinygltf loads the JSON or GLB and its buffers
+// (data: URIs, the BIN chunk, files under base_dir only); images are never
+// decoded. 3. The default scene's trees are walked, transforms (matrix, or
+// T * R * S) composed in double; each (node, mesh) pair becomes one Part.
+// 4. Accessors are decoded here: bounds-checked, strided, normalised, sparse
+// applied, each charged to one per-file budget (GltfLimits) before it is allocated.
 // 5. Strips and fans become triangles in the specification's order; a mirroring
 // transform flips the winding; normals use the inverse transpose.
 // Writing: one node, mesh and TRIANGLES primitive per part, float32 attributes in one
@@ -707,11 +709,11 @@ private:
         const auto components = static_cast<size_t>(out.components);
         const auto size = static_cast<size_t>(componentSize(a.componentType));
         const size_t element = size * components;
-        // note: charged whether the bytes are in the file or not: zeros, sparse
-        // bases and a mesh instanced again allocate as much as stored data.
         if (a.count > std::numeric_limits<size_t>::max() / components)
             corrupt(label + " claims " + std::to_string(a.count) + " elements");
-        charge(a.count * components, label + ": its " + std::to_string(a.count) + " elements");
+        // note: charged whether the bytes are in the file or not: zeros, sparse
+        // bases and a mesh instanced again allocate as much as stored data.
+        const std::string charged = label + ": its " + std::to_string(a.count) + " elements";
 
         if (a.bufferView >= 0) {
             const ViewBytes view = viewBytes(a.bufferView, label);
@@ -726,12 +728,14 @@ private:
                         " bytes, " + std::to_string(stride) + " apart from byte " + std::to_string(a.byteOffset) +
                         ", do not fit in bufferView " + std::to_string(a.bufferView) + " of " +
                         std::to_string(view.length) + " bytes");
+            charge(a.count * components, charged);
             out.values.resize(a.count * components);
             const unsigned char* p = view.data + a.byteOffset;
             for (size_t i = 0; i < a.count; ++i, p += stride)
                 for (size_t c = 0; c < components; ++c)
                     out.values[i * components + c] = readComponent(p + c * size, a.componentType, a.normalized);
         } else {
+            charge(a.count * components, charged);
             out.values.assign(a.count * components, 0.0);  // the specification's zeros
         }
         if (a.sparse.isSparse) applySparse(a, label, out);
