@@ -64,7 +64,9 @@ public:
     bool integer(const json& v, const std::string& path) {
         // note: tinygltf reads integers as int and skips 1.0; a larger one would wrap.
         if (!expect(v.is_number_integer(), v, path, "an integer")) return false;
-        if (v.is_number_unsigned() ? v.get<uint64_t>() > uint64_t{INT32_MAX} : v.get<int64_t>() < INT32_MIN) {
+        const bool fits = v.is_number_unsigned() ? v.get<uint64_t>() <= uint64_t{INT32_MAX}
+                                                 : v.get<int64_t>() >= INT32_MIN && v.get<int64_t>() <= INT32_MAX;
+        if (!fits) {
             report_(path + ": is " + v.dump() + ", beyond the range of a 32-bit integer");
             return false;
         }
@@ -259,7 +261,7 @@ void checkVersion(const json& root, const std::string& name) {
         const std::string v = version->get<std::string>();
         const std::string major = v.substr(0, v.find('.'));
         if (major == "0" || major == "1") refuseVersion1(name, "is glTF " + v + " (asset.version)");
-        if (major != "2") fail(name, "is glTF " + v + " (asset.version), not 2.x", "solidkit reads glTF 2.0");
+        if (major != "2") fail(name, "has asset.version \"" + v + "\", not 2.x", "solidkit reads glTF 2.0");
         return;
     }
     if (version && version->is_number() && version->get<double>() < 2)

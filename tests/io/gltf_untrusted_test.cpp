@@ -102,10 +102,13 @@ TEST(GltfUntrusted, Gltf10IsRefused) {
     const std::string message = invalidInput([&] { readGlb(glb(bin.dump(), 1)); });
     EXPECT_TRUE(contains(message, "GLB version 1")) << message;
     EXPECT_TRUE(contains(message, kVersion1)) << message;
-    // glTF 2.0 proper still reads, and so does a 2.x minor version.
+    // glTF 2.0 proper still reads, and so does a 2.x minor version; a later major is refused.
     Doc two = triangleDoc();
     two.j["asset"]["version"] = "2.1";
     EXPECT_EQ(read(two.gltf()).mesh.triangles.size(), 1u);
+    two.j["asset"]["version"] = "3.0";
+    const std::string later = invalidInput([&] { read(two.gltf()); });
+    EXPECT_EQ(later, "test.gltf: has asset.version \"3.0\", not 2.x; solidkit reads glTF 2.0");
 }
 
 // One wrong type at a time on the geometry path, each named by its JSON path.
