@@ -17,7 +17,8 @@ namespace solidkit::io::detail {
 // first problem:
 //   1. glTF 1.0: a GLB header of version 1, `asset.version` "1.x" (or the number
 //      1), or no `asset.version` with a top-level `version`, a string `scene` or
-//      dictionary-style (object) top-level collections;
+//      dictionary-style (object) top-level collections; a GLB version other than
+//      2 and an asset.version whose major is not 2 are refused too;
 //   2. `extensionsRequired` naming an extension solidkit does not decode
 //      (KHR_mesh_quantization is decoded; material, texture and light
 //      extensions do not change geometry and are accepted);
