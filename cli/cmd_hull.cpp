@@ -35,7 +35,7 @@ int runHull(const HullCommandOptions& options) {
     const io::ReadResult read = readInput(options.input);
     printWarnings(read.report.warnings);
     const std::vector<Vec3>& points = read.mesh.positions;
-    const ConvexHull hull = namingGeometryErrors(options.input.path, [&] { return convexHull(points, HullOptions{options.rel_tol}); });
+    const ConvexHull hull = convexHull(points, HullOptions{options.rel_tol});
     const ConvexPolyhedron& c = hull.polyhedron;
 
     // The verification pass: no input point may be above a face plane by more

@@ -51,7 +51,17 @@ io::Format resolveOutputFormat(const std::string& output, const std::string& out
     return *format;
 }
 
+namespace {
+std::string& subject() {
+    static std::string s;
+    return s;
+}
+}  // namespace
+
+const std::string& errorSubject() { return subject(); }
+
 io::ReadResult readInput(const InputOptions& input) {
+    subject() = input.path == "-" ? "<stdin>" : input.path;
     io::ReadOptions options;
     if (!input.format.empty()) options.format = io::parseFormat(input.format);
     return io::readMesh(input.path, options);

@@ -47,7 +47,15 @@ io::Format resolveOutputFormat(const std::string& output, const std::string& out
 
 // Format names for CLI11's IsMember.
 std::vector<std::string> formatNames();
+// Reads the command's input mesh, and makes its path the subject of the errors
+// the core raises about it (errorSubject).
 io::ReadResult readInput(const InputOptions& input);
+
+// The path of the input the command read ("<stdin>" for -), empty before any:
+// main.cpp puts it before a geometry or internal error's message, which the
+// core writes without a file name (it knows none), so that every error names
+// its file (`<file>: <fact>; <fix>`) without each command wrapping its calls.
+const std::string& errorSubject();
 
 // Footer of a subcommand's --help: an example and the exit codes.
 std::string helpFooter(std::string_view example);

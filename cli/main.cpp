@@ -38,6 +38,20 @@ std::string unknownCommand(CLI::App& app, int argc, char** argv) {
     return std::string(argv[1]) + ": unknown command; the commands are " + list + " (see solidkit --help)";
 }
 
+// A geometry or internal error from the core names no file (the core knows
+// none): put the input's path before it, once.
+std::string withSubject(const solidkit::Error& e) {
+    const std::string& subject = solidkit::cli::errorSubject();
+    const std::string message = e.what();
+    const bool from_core = e.code() == solidkit::Errc::Geometry || e.code() == solidkit::Errc::Internal;
+    std::string out = message;
+    if (from_core && !subject.empty() && message.rfind(subject + ":", 0) != 0 && message.rfind(subject + " ", 0) != 0)
+        out = subject + ": " + message;
+    if (e.code() == solidkit::Errc::Internal && out.find("; ") == std::string::npos)
+        out += "; this is a bug in solidkit: please report it with the input";
+    return out;
+}
+
 // The report is the product: stdout that cannot take it (a full disk, a closed
 // file) is a failed run, whatever the command returned. The one place every
 // command's exit passes through.
@@ -94,7 +108,7 @@ int main(int argc, char** argv) {
     try {
         return finish(action ? action() : kExitUsage);
     } catch (const solidkit::Error& e) {
-        return finish(fail(exitCodeFor(e.code()), e.what()));
+        return finish(fail(exitCodeFor(e.code()), withSubject(e)));
     } catch (const std::bad_alloc&) {
         return fail(kExitInternal, "<memory>: out of memory; free memory or process a smaller input");
     } catch (const std::exception& e) {

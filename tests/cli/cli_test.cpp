@@ -98,10 +98,10 @@ TEST_F(Cli, BadInputExitsThreeWithTheFileNamed) {
         {"garbage.obj", std::string("\x89PNG\r\n\x1a\n\0\0", 10), "not OBJ text"},
         {"past.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n", "line 4"},
         {"nan.obj", "v 0 0 0\nv nan 1 0\n", "line 2"},
-        {"cut.stl", truncated_stl, "declares 5 triangles"},
+        {"cut.stl", truncated_stl, "250 bytes short of the 84 + 50 × 5 its header declares"},
         {"cut.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 2\nproperty double x\nproperty double y\n"
                     "property double z\nend_header\n\x01\x02",
-         "body ends"},
+         "46 bytes short"},
         {"cut.glb", truncated_glb, "cut.glb"},
         {"nobuffer.gltf",
          R"({"asset":{"version":"2.0"},"buffers":[{"uri":"missing.bin","byteLength":36}],)"

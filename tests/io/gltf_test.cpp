@@ -640,7 +640,7 @@ TEST(Gltf, OutputIsDeterministic) {
 // every node transform in place; skinned meshes keep their joints.
 TEST(Gltf, CorpusMatchesReferenceFacts) {
     const std::filesystem::path corpus = solidkit::test::corpusDir();
-    if (!std::filesystem::exists(corpus / "corpus.json")) GTEST_SKIP() << "no corpus at " << corpus;
+    ASSERT_TRUE(std::filesystem::exists(corpus / "corpus.json")) << "no corpus at " << corpus;
     std::ifstream in(corpus / "corpus.json");
     const json facts = json::parse(in);
     const std::vector<std::pair<std::string, size_t>> files = {{"CesiumMan.glb", 19},   {"Fox.glb", 24},

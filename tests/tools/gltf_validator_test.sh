@@ -4,18 +4,19 @@
 # corpus mesh, every OBJ/OFF/PLY/STL/glTF/GLB of Debian's assimp-testmodels that
 # solidkit reads (exit 0; each to .glb), and a hand-made OBJ whose normals are
 # zero or not unit length. A conversion that fails is a failure too.
-# Skips (exit 77) when scripts/setup has not installed the validator; the
-# assimp part is skipped, with a message, when the package is absent.
+# Fails when the validator is not installed (scripts/setup installs it, so a
+# missing one is a broken set-up, not a reason to pass); the assimp part is
+# skipped, with a message, when that package is absent.
 # Usage: gltf_validator_test.sh SOLIDKIT_BINARY REPOSITORY_ROOT
 set -euo pipefail
 solidkit="$1"
 root="$2"
 tools="$root/.tools"
-corpus="$root/../shared/corpus"          # the corpus meshes (switch here when they move)
+corpus="$root/tests/corpus"             # the repository's copy of the corpus
 assimp_models="/usr/share/assimp/models"  # Debian's assimp-testmodels
 if [ ! -f "$tools/node_modules/gltf-validator/package.json" ] || ! command -v node >/dev/null; then
-  echo "skipped: glTF-Validator is not installed (scripts/setup puts it in .tools/)"
-  exit 77
+  echo "FAIL: glTF-Validator is not installed; run scripts/setup (it puts it in .tools/)"
+  exit 1
 fi
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
@@ -62,7 +63,6 @@ if [ -d "$corpus" ]; then
       *.obj | *.off | *.ply | *.stl | *.gltf | *.glb) ;;
       *.xz)
         # The large corpus mesh is xz-compressed; its name keeps the real extension.
-        command -v xz >/dev/null || continue
         xz -dc "$input" >"$work/$(basename "${input%.xz}")"
         input="$work/$(basename "${input%.xz}")"
         ;;
@@ -72,7 +72,8 @@ if [ -d "$corpus" ]; then
     convert "$input" "$work/$n-$(basename "${input%.*}").glb"
   done
 else
-  echo "note: no corpus at $corpus; its meshes are not validated"
+  echo "FAIL: no corpus at $corpus (a checkout without it tests nothing real)"
+  exit 1
 fi
 
 if [ -d "$assimp_models" ]; then
