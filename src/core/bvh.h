@@ -61,7 +61,8 @@ struct Bvh {
 // a node stays a leaf when that is no cheaper than testing its primitives and
 // it holds at most max_leaf. The top is split serially into up to 16 subtrees,
 // which are built in parallel. Deterministic: the same boxes give the same tree,
-// whatever the number of threads.
+// whatever the number of threads. Throws Error{Geometry} for 2^32 - 1 boxes or
+// more (the tree's indices are 32-bit).
 Bvh buildBvh(std::span<const Aabb> boxes, const BvhOptions& options = {});
 
 // A BVH over triangles with spatial splits (Stich, Friedrich and Dietrich 2009,
@@ -71,6 +72,7 @@ Bvh buildBvh(std::span<const Aabb> boxes, const BvhOptions& options = {});
 // longer inflate every box around them. `order` then names some triangles more
 // than once (once per leaf a piece of them is in); a leaf's box bounds the
 // pieces of its triangles, not necessarily the whole triangles. Deterministic.
+// Throws Error{Geometry} for 2^32 - 1 triangles or more.
 Bvh buildSpatialBvh(std::span<const Vec3> positions, std::span<const std::array<uint32_t, 3>> triangles,
                     const BvhOptions& options = {});
 

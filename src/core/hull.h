@@ -37,6 +37,7 @@ struct HullTriangulation {
 // coincident, all collinear or all coplanar. The test is made on the starting
 // simplex, whose vertices are extreme points: the two farthest apart found from
 // the lowest point, the farthest from their line, the farthest from their plane.
+// Also Error{Geometry} for more than 2^31 points (corner indices are 32-bit).
 HullTriangulation triangulatedHull(std::span<const Vec3> points, const HullOptions& options = {});
 
 struct ConvexHull {

@@ -26,6 +26,7 @@
 
 #include "core/error.h"
 #include "core/mesh.h"
+#include "io/file_guard.h"
 #include "io/gltf_json.h"
 #include "io/readers.h"
 
@@ -87,6 +88,7 @@ bool readWholeFile(std::vector<unsigned char>* out, std::string* err, const std:
         *err = "read error";
         return false;
     }
+    rememberInput(path);  // an external buffer is an input too: no output may replace it
     return true;
 }
 

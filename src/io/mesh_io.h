@@ -54,7 +54,7 @@ struct ReadReport {
                                  // accessor elements summed over primitives)
     size_t polygons = 0;         // faces in the file before triangulation (triangles count as one)
     size_t polygons_triangulated = 0;  // faces with more than three corners, split into triangles
-    size_t nonconvex_polygons = 0;     // of those, the ones that needed ear clipping
+    size_t nonconvex_polygons = 0;     // of those, the ones that are not convex (ear-clipped, or bad)
     size_t bad_polygons = 0;           // self-intersecting or zero-area polygons, fanned
     size_t seam_vertices = 0;          // vertices added because one position carries several
                                        // UV/normal combinations (OBJ)
@@ -88,13 +88,16 @@ struct WriteReport {
     std::vector<std::string> warnings;  // precision loss and similar
 };
 
-// Encodes `mesh` in `format` into bytes (what writeMesh writes).
+// Encodes `mesh` in `format` into bytes (what writeMesh writes). Whatever it
+// encodes, readMesh reads back. Throws Error{Geometry} ("nothing to write")
+// when the mesh has no vertices, or, for STL (triangles only), no triangles.
 std::string encodeMesh(const Mesh& mesh, Format format, const WriteOptions& options, WriteReport& report);
 
 // Writes `mesh` to `path` ("-" is stdout): the bytes go to a temporary file in
 // the target folder, which is renamed into place, so a failure leaves no partial
-// file. Throws Error{OutputFailed} when the file cannot be written and
-// Error{Usage} when the format cannot be determined.
+// file. Throws Error{OutputFailed} when the file cannot be written,
+// Error{Usage} when the format cannot be determined or `path` is an input
+// (writeFileAtomically), and encodeMesh's Error{Geometry} before any file is made.
 WriteReport writeMesh(const Mesh& mesh, const std::string& path, const WriteOptions& options = {});
 
 // Polygon faces (a convex polyhedron's, say) written as polygons, not fans.

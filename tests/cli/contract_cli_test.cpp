@@ -78,6 +78,13 @@ TEST_F(Contract, NoCommandOverwritesItsRecords) {
     expectRefused("inside " + p("m.obj") + " --points - -o " + p("m.obj"), "m.obj", (dir_ / "p.txt").string());
 }
 
+// A glTF's external buffer is an input too.
+TEST_F(Contract, GltfBuffersAreInputs) {
+    for (const char* f : {"TestScene.gltf", "TestScene.bin"})
+        fs::copy_file(fs::path(SOLIDKIT_SOURCE_DIR) / "tests" / "corpus" / f, dir_ / f);
+    expectRefused("convert " + p("TestScene.gltf") + " -o " + p("TestScene.bin") + " --output-format glb", "TestScene.bin");
+}
+
 // Stdin redirected from a file is that file: the output may not replace it.
 TEST_F(Contract, StdinFromAFileIsAnInput) {
     expectRefused("hull - --format obj -o " + p("m.obj"), "m.obj", (dir_ / "m.obj").string());
