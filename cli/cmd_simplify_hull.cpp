@@ -43,20 +43,20 @@ int runSimplifyHull(const SimplifyCommandOptions& options) {
     HullBudget budget;
     if (!options.preset.empty()) budget = presetBudget(options.preset);
     if (options.max_vertices) {
-        if (*options.max_vertices < 4) throw Error(Errc::Usage, "--max-vertices " + std::to_string(*options.max_vertices) + ": a hull has at least 4 vertices");
+        if (*options.max_vertices < 4) throw Error(Errc::Usage, "--max-vertices " + std::to_string(*options.max_vertices) + ": a hull has at least 4 vertices; give 4 or more");
         budget.max_vertices = tighter(budget.max_vertices, *options.max_vertices);
     }
     if (options.max_planes) {
-        if (*options.max_planes < 4) throw Error(Errc::Usage, "--max-planes " + std::to_string(*options.max_planes) + ": a hull has at least 4 planes");
+        if (*options.max_planes < 4) throw Error(Errc::Usage, "--max-planes " + std::to_string(*options.max_planes) + ": a hull has at least 4 planes; give 4 or more");
         budget.max_planes = tighter(budget.max_planes, *options.max_planes);
     }
     if (options.max_faces_per_vertex) {
         if (*options.max_faces_per_vertex < 3)
-            throw Error(Errc::Usage, "--max-faces-per-vertex " + std::to_string(*options.max_faces_per_vertex) + ": at least 3 planes meet at a corner");
+            throw Error(Errc::Usage, "--max-faces-per-vertex " + std::to_string(*options.max_faces_per_vertex) + ": at least 3 planes meet at a corner; give 3 or more");
         budget.max_faces_per_vertex = tighter(budget.max_faces_per_vertex, *options.max_faces_per_vertex);
     }
     if (budget.max_vertices == 0 && budget.max_planes == 0 && budget.max_faces_per_vertex == 0 && !options.max_error_rel)
-        throw Error(Errc::Usage, "no budget: give --max-vertices, --max-planes, --max-error or --preset");
+        throw Error(Errc::Usage, "simplify-hull: no budget given; give --max-vertices, --max-planes, --max-error or --preset");
     const bool planes_only = options.max_planes && !options.max_vertices && options.preset.empty();
     const SimplifyMode mode = options.mode == "outer" || (options.mode.empty() && planes_only) ? SimplifyMode::Outer : SimplifyMode::Inner;
 
@@ -121,7 +121,9 @@ int runSimplifyHull(const SimplifyCommandOptions& options) {
                                 {"volume", volume(full.polyhedron)}};
     out["max_outside_distance"] = distanceJson(mode == SimplifyMode::Outer ? 0.0 : d.full_to_result, diag);  // outer: proved 0 above
     if (mode == SimplifyMode::Outer)
-        out["corners"] = io::Json{{"merged", result.corners_merged}, {"max_push", distanceJson(result.max_corner_push, diag)}};
+        out["corners"] = io::Json{{"merged", result.corners_merged},
+                                  {"max_push", distanceJson(result.max_corner_push, diag)},
+                                  {"sliver_cuts", result.sliver_cuts}};
     out["hausdorff"] = io::Json{{"full_to_result", distanceJson(d.full_to_result, diag)},
                                 {"result_to_full", distanceJson(d.result_to_full, diag)}};
     if (options.details) {

@@ -243,7 +243,7 @@ public:
         const auto it = cache_.find(t);
         if (it != cache_.end()) return it->second;
         Vec3 x;
-        if (!planeMeet(planes_[t[0]], planes_[t[1]], planes_[t[2]], x)) throw Error(Errc::Internal, "simplify-hull: a corner's planes do not meet");
+        if (!planeMeet(planes_[t[0]], planes_[t[1]], planes_[t[2]], x)) throw Error(Errc::Internal, "simplify-hull: a corner's planes do not meet; please report this input");
         cache_.emplace(t, x);
         return x;
     }
@@ -256,7 +256,7 @@ private:
 ExactSolid exactSolid(const ConvexHull& d, const std::vector<uint32_t>& chosen, const std::vector<PointPlane>& planes, MeetCache& meets) {
     const ConvexPolyhedron p = polarDual(d.polyhedron, Vec3{0, 0, 0});
     const size_t n = d.polyhedron.faceCount();
-    if (p.faceCount() != d.polyhedron.vertices().size()) throw Error(Errc::Internal, "simplify-hull: a dual point is on no dual face");
+    if (p.faceCount() != d.polyhedron.vertices().size()) throw Error(Errc::Internal, "simplify-hull: a dual point is on no dual face; please report this input");
     std::vector<std::vector<uint32_t>> at(n);  // the full-hull faces through each corner of the dual reading
     std::vector<std::array<uint32_t, 3>> triple(n);
     for (size_t a = 0; a < n; ++a) {
@@ -267,7 +267,7 @@ ExactSolid exactSolid(const ConvexHull& d, const std::vector<uint32_t>& chosen, 
             for (size_t j = i + 1; j < w.size() && !found; ++j)
                 for (size_t k = j + 1; k < w.size() && !found; ++k)
                     if (planesMeetInOnePoint(planes[w[i]], planes[w[j]], planes[w[k]])) triple[a] = {w[i], w[j], w[k]}, found = true;
-        if (!found) throw Error(Errc::Internal, "simplify-hull: the planes at a corner do not meet in one point");
+        if (!found) throw Error(Errc::Internal, "simplify-hull: the planes at a corner do not meet in one point; please report this input");
     }
     auto same = [&](uint32_t a, uint32_t b) {
         const std::array<uint32_t, 3>& t = triple[a];
@@ -329,7 +329,7 @@ ExactSolid exactSolid(const ConvexHull& d, const std::vector<uint32_t>& chosen, 
         std::vector<uint32_t> sorted = face;
         std::sort(sorted.begin(), sorted.end());
         if (std::adjacent_find(sorted.begin(), sorted.end()) != sorted.end())
-            throw Error(Errc::Internal, "simplify-hull: a face passes twice through one corner");
+            throw Error(Errc::Internal, "simplify-hull: a face passes twice through one corner; please report this input");
         out.faces.push_back(std::move(face));
         out.face_plane.push_back(face_plane[f]);
     }
@@ -377,10 +377,13 @@ double toFloat32(double x) {
     return static_cast<double>(f);
 }
 
-// The written corner for the exact meet x: x rounded, then moved out along
-// x - c (c strictly inside, so every plane through x rises along it) by a
-// doubling step until it is strictly above every plane of its faces, decided
-// exactly; a float32 corner is rounded to float32 before each test.
+// The written corner for the exact meet x: x rounded, kept when it is on or
+// above every plane of its faces (decided exactly: then every triangle of a
+// face lies on or above that face's plane, and no input point, on or below
+// every plane, can be outside), else moved out along x - c (c strictly
+// inside, so every plane through x rises along it) by a doubling step until it
+// is strictly above them; a float32 corner is rounded to float32 before each
+// test.
 Vec3 pushedCorner(Vec3 x, Vec3 c, std::span<const uint32_t> corner_faces, const std::vector<PointPlane>& planes,
                   const ConvexPolyhedron& h, bool float32) {
     const Vec3 dir = x - c;
@@ -390,19 +393,19 @@ Vec3 pushedCorner(Vec3 x, Vec3 c, std::span<const uint32_t> corner_faces, const 
     const double scale = std::max({std::fabs(x.x), std::fabs(x.y), std::fabs(x.z), std::fabs(c.x), std::fabs(c.y), std::fabs(c.z)});
     const double ulp = (float32 ? 0x1p-24 : 0x1p-53) * scale;
     auto round = [&](Vec3 v) { return float32 ? Vec3{toFloat32(v.x), toFloat32(v.y), toFloat32(v.z)} : v; };
-    auto above = [&](Vec3 y) {
+    auto above = [&](Vec3 y, int least) {
         for (uint32_t j : corner_faces)
-            if (orient3d(planes[j].a, planes[j].b, planes[j].c, y) <= 0) return false;
+            if (orient3d(planes[j].a, planes[j].b, planes[j].c, y) < least) return false;
         return true;
     };
     Vec3 y = round(x);
-    if (above(y)) return y;
+    if (above(y, 0)) return y;
     double t = rise > 0 && ulp > 0 ? ulp / rise : 0x1p-52;
     for (int step = 0; step < 80; ++step, t *= 2) {
         y = round(x + dir * t);
-        if (above(y)) return y;
+        if (above(y, 1)) return y;
     }
-    throw Error(Errc::Internal, "simplify-hull: a corner cannot be moved outside its planes");
+    throw Error(Errc::Internal, "simplify-hull: a corner cannot be moved outside its planes; please report this input");
 }
 
 SimplifiedHull outerHull(const ConvexHull& full, const HullBudget& budget, const SimplifyOptions& options) {
@@ -556,6 +559,31 @@ size_t maxFacesPerVertex(const ConvexPolyhedron& c) {
     return faces.empty() ? 0 : *std::max_element(faces.begin(), faces.end());
 }
 
+namespace {
+
+// The full hull returned as the outer result, for a float32 format: its
+// corners (input points) rounded to float32 and pushed out where the
+// rounding moved one below a plane of its faces, as outerHull's are.
+void pushFloat32Corners(const ConvexPolyhedron& h, SimplifiedHull& out) {
+    const std::vector<PointPlane> planes = exactPlanes(h);
+    std::vector<std::vector<uint32_t>> corner_faces(h.vertices().size());
+    for (uint32_t f = 0; f < h.faceCount(); ++f)
+        for (uint32_t v : h.boundary.face(f)) corner_faces[v].push_back(f);
+    std::vector<Vec3> sorted = h.vertices();  // summed in lexicographic order, as outerHull's centroid
+    std::sort(sorted.begin(), sorted.end(), [](Vec3 a, Vec3 b) { return a.x != b.x ? a.x < b.x : a.y != b.y ? a.y < b.y : a.z < b.z; });
+    Vec3 c;
+    for (const Vec3& v : sorted) c += v;
+    c = c * (1.0 / static_cast<double>(sorted.size()));
+    std::vector<Vec3>& positions = out.polyhedron.boundary.positions;
+    for (size_t v = 0; v < positions.size(); ++v) {
+        const Vec3 y = pushedCorner(positions[v], c, corner_faces[v], planes, h, true);
+        out.max_corner_push = std::max(out.max_corner_push, length(y - positions[v]));
+        positions[v] = y;
+    }
+}
+
+}  // namespace
+
 SimplifiedHull simplifyHull(const ConvexHull& full, SimplifyMode mode, const HullBudget& budget, const SimplifyOptions& options) {
     if (budget.max_error == 0 && within(primalCounts(full.polyhedron), budget)) {
         SimplifiedHull out;
@@ -565,6 +593,7 @@ SimplifiedHull simplifyHull(const ConvexHull& full, SimplifyMode mode, const Hul
             out.vertex_source = full.source;
         } else {
             for (uint32_t f = 0; f < full.polyhedron.faceCount(); ++f) out.plane_source.push_back(f);
+            if (options.float32_corners) pushFloat32Corners(full.polyhedron, out);
         }
         return out;
     }

@@ -30,12 +30,12 @@
 // that breaks a limit.
 //
 // Decision on rounding: a rounded corner may lie below one of its planes,
-// which would move a face inward past the input points on it. Each written
-// corner is therefore pushed outward, away from the interior point c, until
-// it is strictly above every plane of its faces, decided exactly (orient3d on
-// the plane's three full-hull corners); then every triangle the faces are
-// split into lies above its face's plane, and the written solid contains the
-// exact one. The command verifies this on what it writes: the exact convex
+// which would move a face inward past the input points on it. A written
+// corner is therefore kept only where it is on or above every plane of its
+// faces, decided exactly (orient3d on the plane's three full-hull corners),
+// and is otherwise pushed outward, away from the interior point c, until it
+// is strictly above them; then every triangle the faces are split into lies
+// on or above its face's plane, and the written solid contains the exact one. The command verifies this on what it writes: the exact convex
 // hull of the written corners, every input point tested exactly.
 #pragma once
 

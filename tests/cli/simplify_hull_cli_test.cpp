@@ -41,8 +41,8 @@ TEST_F(Cli, SimplifyHullInnerAndOuterOnSpot) {
 // rounding apart (fandisk's planes meet four at a point), no degenerate
 // triangles. Binary STL (float32) as well as OBJ.
 TEST_F(Cli, SimplifyHullOuterWritesASolid) {
-    const std::string fandisk = (fs::path(SOLIDKIT_SOURCE_DIR) / ".." / "shared" / "corpus" / "fandisk.off").string();
-    if (!fs::exists(fandisk)) GTEST_SKIP() << "no ../shared/corpus";
+    const std::string fandisk = (fs::path(SOLIDKIT_SOURCE_DIR) / "tests" / "corpus" / "fandisk.off").string();
+    ASSERT_TRUE(fs::exists(fandisk)) << fandisk << " is missing (the corpus is part of the repository)";
     for (const char* name : {"out.obj", "out.stl"}) {
         for (const char* n : {"32", "64"}) {
             const fs::path out = dir_ / name;

@@ -104,9 +104,10 @@ TEST(SimplifyHull, OuterMergesCornersWhereFourPlanesMeet) {
     EXPECT_EQ(countOutside(convexHull(s.polyhedron.vertices()).polyhedron, points), 0u);
 }
 
-// Written corners are strictly above every plane of their faces (exactly), so
+// Written corners are on or above every plane of their faces (exactly), so
 // rounding moves no face inward; with float32 corners the same holds for the
-// float32 values, which are what a binary STL stores.
+// float32 values, which are what a binary STL stores. A full hull returned
+// unchanged for a float32 format gets the same treatment.
 TEST(SimplifyHull, OuterCornersArePushedPastTheirRounding) {
     const std::vector<Vec3> points = sphereCloud(2000, 7, 0.8);
     const ConvexHull full = convexHull(points);
@@ -119,7 +120,7 @@ TEST(SimplifyHull, OuterCornersArePushedPastTheirRounding) {
             const std::span<const uint32_t> plane_face = full.polyhedron.boundary.face(s.plane_source[f]);
             const std::vector<Vec3>& fp = full.polyhedron.vertices();
             for (uint32_t v : c.boundary.face(f)) {
-                EXPECT_GT(orient3d(fp[plane_face[0]], fp[plane_face[1]], fp[plane_face[2]], c.vertices()[v]), 0) << float32 << " face " << f;
+                EXPECT_GE(orient3d(fp[plane_face[0]], fp[plane_face[1]], fp[plane_face[2]], c.vertices()[v]), 0) << float32 << " face " << f;
                 if (float32) {
                     for (int k = 0; k < 3; ++k) EXPECT_EQ(c.vertices()[v][k], static_cast<double>(static_cast<float>(c.vertices()[v][k])));
                 }
@@ -129,6 +130,14 @@ TEST(SimplifyHull, OuterCornersArePushedPastTheirRounding) {
         EXPECT_LT(s.max_corner_push, float32 ? 1e-5 : 1e-13);
         EXPECT_EQ(countOutside(convexHull(c.vertices()).polyhedron, points), 0u) << float32;
     }
+    SimplifyOptions options;
+    options.float32_corners = true;
+    const SimplifiedHull u = simplifyHull(full, SimplifyMode::Outer, HullBudget{100000, 0, 0, 0}, options);
+    ASSERT_TRUE(u.unchanged);
+    for (const Vec3& v : u.polyhedron.vertices())
+        for (int k = 0; k < 3; ++k) EXPECT_EQ(v[k], static_cast<double>(static_cast<float>(v[k])));
+    EXPECT_GT(u.max_corner_push, 0.0);
+    EXPECT_EQ(countOutside(convexHull(u.polyhedron.vertices()).polyhedron, points), 0u);
 }
 
 // planeSideAtMeet against orient3d: planes through one double point P meet

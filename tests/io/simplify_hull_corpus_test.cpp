@@ -53,7 +53,7 @@ Mesh writtenAndReadBack(const ConvexPolyhedron& c, const fs::path& path) {
 
 TEST_P(SimplifyHullOnMeshes, WrittenOuterHullIsASolidContainingEveryPoint) {
     const fs::path path = GetParam() == "spot.obj" ? fs::path(SOLIDKIT_SOURCE_DIR) / "data" / "spot.obj" : test::corpusDir() / GetParam();
-    if (!fs::exists(path)) GTEST_SKIP() << path << " is absent (the shared corpus sits beside the repository)";
+    ASSERT_TRUE(fs::exists(path)) << path << " is missing (the corpus is part of the repository)";
     const Mesh mesh = io::readMesh(path.string()).mesh;
     const ConvexHull full = convexHull(mesh.positions);
     const fs::path dir = test::makeTempDir();
@@ -79,7 +79,7 @@ TEST_P(SimplifyHullOnMeshes, WrittenOuterHullIsASolidContainingEveryPoint) {
 
 TEST_P(SimplifyHullOnMeshes, BudgetsHold) {
     const fs::path path = GetParam() == "spot.obj" ? fs::path(SOLIDKIT_SOURCE_DIR) / "data" / "spot.obj" : test::corpusDir() / GetParam();
-    if (!fs::exists(path)) GTEST_SKIP() << path << " is absent (the shared corpus sits beside the repository)";
+    ASSERT_TRUE(fs::exists(path)) << path << " is missing (the corpus is part of the repository)";
     const Mesh mesh = io::readMesh(path.string()).mesh;
     const ConvexHull full = convexHull(mesh.positions);
     std::set<std::tuple<double, double, double>> inputs;
