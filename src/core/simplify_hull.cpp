@@ -567,8 +567,8 @@ namespace {
 void pushFloat32Corners(const ConvexPolyhedron& h, SimplifiedHull& out) {
     const std::vector<PointPlane> planes = exactPlanes(h);
     std::vector<std::vector<uint32_t>> corner_faces(h.vertices().size());
-    for (uint32_t f = 0; f < h.faceCount(); ++f)
-        for (uint32_t v : h.boundary.face(f)) corner_faces[v].push_back(f);
+    for (size_t f = 0; f < h.faceCount(); ++f)
+        for (uint32_t v : h.boundary.face(f)) corner_faces[v].push_back(static_cast<uint32_t>(f));
     std::vector<Vec3> sorted = h.vertices();  // summed in lexicographic order, as outerHull's centroid
     std::sort(sorted.begin(), sorted.end(), [](Vec3 a, Vec3 b) { return a.x != b.x ? a.x < b.x : a.y != b.y ? a.y < b.y : a.z < b.z; });
     Vec3 c;
