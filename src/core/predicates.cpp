@@ -325,13 +325,20 @@ const auto kExactOps = Ops<Expansion, Expansion (*)(const Expansion&, const Expa
                            Expansion (*)(const Expansion&, const Expansion&)>{add, sub, mul};
 
 // The planes scaled by one power of two, exactly, bringing the largest
-// coordinate to about 2^100; `exponent` is the shift applied.
-std::array<PointPlane, 4> scaledPlanes(std::initializer_list<const PointPlane*> planes, int& exponent) {
-    double largest = 0;
+// coordinate to about 2^100; `exponent` is the shift applied. `exact` is false
+// when the smallest nonzero coordinate is so much smaller (below about 2^-60
+// after scaling, 2^-160 of the largest) that the lowest bits of a product of
+// nine could underflow: then the expansion path is not exact.
+std::array<PointPlane, 4> scaledPlanes(std::initializer_list<const PointPlane*> planes, int& exponent, bool& exact) {
+    double largest = 0, smallest = std::numeric_limits<double>::infinity();
     for (const PointPlane* p : planes)
         for (const Vec3& v : {p->a, p->b, p->c})
-            for (int k = 0; k < 3; ++k) largest = std::max(largest, std::fabs(v[k]));
+            for (int k = 0; k < 3; ++k) {
+                largest = std::max(largest, std::fabs(v[k]));
+                if (v[k] != 0) smallest = std::min(smallest, std::fabs(v[k]));
+            }
     exponent = largest > 0 ? 100 - std::ilogb(largest) : 0;
+    exact = largest == 0 || std::ilogb(smallest) + exponent >= -60;
     std::array<PointPlane, 4> out{};
     size_t i = 0;
     for (const PointPlane* p : planes) {
@@ -347,7 +354,8 @@ std::array<PointPlane, 4> scaledPlanes(std::initializer_list<const PointPlane*> 
 
 int planeSideAtMeet(const PointPlane& q0, const PointPlane& q1, const PointPlane& q2, const PointPlane& p) {
     int exponent = 0;
-    const std::array<PointPlane, 4> s = scaledPlanes({&q0, &q1, &q2, &p}, exponent);
+    bool exact = true;
+    const std::array<PointPlane, 4> s = scaledPlanes({&q0, &q1, &q2, &p}, exponent, exact);
     {
         const auto& o = kIntervalOps;
         V3<Interval> n[4];
@@ -357,6 +365,7 @@ int planeSideAtMeet(const PointPlane& q0, const PointPlane& q1, const PointPlane
         meetOf<Interval>(o, n, e, den, num);
         const int sd = intervalSign(den), sv = intervalSign(o.sub(o.dot(n[3], num), o.mul(e[3], den)));
         if (sd != 2 && sv != 2) return sd * sv;
+        if (!exact) return 1;  // undecidable here: "not through one point", the answer that merges nothing
     }
     const auto& o = kExactOps;
     V3<Expansion> n[4];
@@ -369,7 +378,8 @@ int planeSideAtMeet(const PointPlane& q0, const PointPlane& q1, const PointPlane
 
 bool planesMeetInOnePoint(const PointPlane& q0, const PointPlane& q1, const PointPlane& q2) {
     int exponent = 0;
-    const std::array<PointPlane, 4> s = scaledPlanes({&q0, &q1, &q2}, exponent);
+    bool exact = true;
+    const std::array<PointPlane, 4> s = scaledPlanes({&q0, &q1, &q2}, exponent, exact);
     {
         const auto& o = kIntervalOps;
         V3<Interval> n[3];
@@ -377,6 +387,7 @@ bool planesMeetInOnePoint(const PointPlane& q0, const PointPlane& q1, const Poin
         for (int i = 0; i < 3; ++i) planeOf<Interval>(o, s[static_cast<size_t>(i)], liftInterval, n[i], e[i]);
         const int sd = intervalSign(o.dot(n[0], o.cross(n[1], n[2])));
         if (sd != 2) return true;
+        if (!exact) return false;  // undecidable here: not known to meet in one point
     }
     const auto& o = kExactOps;
     V3<Expansion> n[3];
@@ -387,7 +398,8 @@ bool planesMeetInOnePoint(const PointPlane& q0, const PointPlane& q1, const Poin
 
 bool planeMeet(const PointPlane& q0, const PointPlane& q1, const PointPlane& q2, Vec3& meet) {
     int exponent = 0;
-    const std::array<PointPlane, 4> s = scaledPlanes({&q0, &q1, &q2}, exponent);
+    bool exact = true;  // past the exact range the rounded meet is still within a few ulps of the largest terms
+    const std::array<PointPlane, 4> s = scaledPlanes({&q0, &q1, &q2}, exponent, exact);
     const auto& o = kExactOps;
     V3<Expansion> n[3];
     Expansion e[3], den;

@@ -38,12 +38,16 @@ struct PointPlane {
 // of degree 9 in the coordinates: an interval filter settles it, else exact
 // expansion arithmetic, both on the points scaled by one power of two (exact)
 // that brings the largest coordinate to about 2^100: products of degree 9 then
-// neither overflow nor underflow while every nonzero coordinate is more than
-// about 1e-50 times the largest (a tinier one may lose its last bits).
+// neither overflow nor underflow while every nonzero coordinate of the twelve
+// points is more than 2^-160 (about 1e-48) times the largest. Past that (the
+// accepted coordinate range, 1e-80 to 1e100, is wider) an input the filter
+// cannot decide gets +1, "not through one point", the answer that merges no
+// corners in simplify-hull.
 int planeSideAtMeet(const PointPlane& q0, const PointPlane& q1, const PointPlane& q2, const PointPlane& p);
 
 // True when q0, q1, q2 meet in exactly one point (their normals are
-// independent), decided exactly.
+// independent), decided exactly within planeSideAtMeet's range; past it an
+// input the filter cannot decide gets false.
 bool planesMeetInOnePoint(const PointPlane& q0, const PointPlane& q1, const PointPlane& q2);
 
 // The point where q0, q1, q2 meet, computed exactly and rounded: each
