@@ -70,12 +70,12 @@ int runSimplifyHull(const SimplifyCommandOptions& options) {
     const double diag = box.diagonal();
     if (options.max_error_rel) budget.max_error = *options.max_error_rel * diag;
 
-    const ConvexHull full = namingGeometryErrors(options.input.path, [&] { return convexHull(points); });
+    const ConvexHull full = convexHull(points);
     SimplifyOptions simplify;
     // Binary STL, glTF and GLB store float32: outer corners are pushed past that rounding.
     simplify.float32_corners = (*write.format == io::Format::Stl && write.binary) || *write.format == io::Format::Gltf ||
                                *write.format == io::Format::Glb;
-    const SimplifiedHull result = namingGeometryErrors(options.input.path, [&] { return simplifyHull(full, mode, budget, simplify); });
+    const SimplifiedHull result = simplifyHull(full, mode, budget, simplify);
     const ConvexPolyhedron& c = result.polyhedron;
 
     // Verification: the limits hold, and in outer mode every input point is

@@ -1,5 +1,5 @@
 // What hull and simplify-hull share: writing a convex polyhedron as triangles
-// or as its convex polygon faces, and naming the input in geometry errors.
+// or as its convex polygon faces. (Errors name the input in main.cpp, for every command.)
 #pragma once
 
 #include <string>
@@ -20,16 +20,5 @@ io::WriteReport writeConvex(const ConvexPolyhedron& c, const std::string& output
 
 // {"path", "format", "encoding", "faces": "polygons" | "triangles"}.
 io::Json convexOutputJson(const std::string& output, const io::WriteReport& written, bool polygons);
-
-// run(), with a geometry error's message prefixed by the input's path.
-template <class Run>
-auto namingGeometryErrors(const std::string& path, Run&& run) {
-    try {
-        return run();
-    } catch (const Error& e) {
-        if (e.code() != Errc::Geometry) throw;
-        throw Error(Errc::Geometry, path + ": " + e.what());
-    }
-}
 
 }  // namespace solidkit::cli

@@ -7,6 +7,7 @@
 #include "core/simplify_hull.h"
 
 #include <algorithm>
+#include <cassert>
 #include <array>
 #include <cmath>
 #include <limits>
@@ -19,6 +20,13 @@
 
 namespace solidkit {
 namespace {
+
+// A count of hull corners or planes as a 32-bit index bound: they come from a
+// convexHull, which refuses more than 2^31 points, so the cast never narrows.
+uint32_t hullIndexCount(size_t n) {
+    assert(n < (size_t{1} << 31));
+    return static_cast<uint32_t>(n);
+}
 
 // Candidates skipped in a row (each would break a limit) before the growth
 // ends: a later one might still fit, but rarely does once the budget binds,
@@ -40,17 +48,18 @@ Counts primalCounts(const ConvexPolyhedron& c) { return {c.vertices().size(), c.
 // point, the farthest from it, the farthest from their line, the farthest
 // from their plane; ties to the lowest index.
 std::array<uint32_t, 4> extremeTetrahedron(std::span<const Vec3> q) {
+    const uint32_t n = hullIndexCount(q.size());
     auto argmax = [&](auto score) {
         uint32_t best = 0;
         double best_score = -1;
-        for (uint32_t i = 0; i < q.size(); ++i) {
+        for (uint32_t i = 0; i < n; ++i) {
             const double s = score(q[i]);
             if (s > best_score) best_score = s, best = i;
         }
         return best;
     };
     uint32_t a = 0;
-    for (uint32_t i = 1; i < q.size(); ++i)
+    for (uint32_t i = 1; i < n; ++i)
         if (q[i].x < q[a].x || (q[i].x == q[a].x && (q[i].y < q[a].y || (q[i].y == q[a].y && q[i].z < q[a].z)))) a = i;
     const uint32_t b = argmax([&](Vec3 p) { return lengthSquared(p - q[a]); });
     const Vec3 ab = q[b] - q[a];
@@ -68,7 +77,7 @@ public:
         taken_.assign(q.size(), 0);
         for (uint32_t i : start) taken_[i] = 1;
         hull_ = build(chosen_);
-        for (uint32_t i = 0; i < q.size(); ++i) {
+        for (uint32_t i = 0, n = hullIndexCount(q.size()); i < n; ++i) {
             if (taken_[i]) continue;
             const double d = distanceToConvex(hull_.polyhedron, q[i]);
             if (d > 0) heap_.push_back({d, i});
@@ -177,7 +186,7 @@ ConvexPolyhedron primalOf(const ConvexHull& d, const std::vector<uint32_t>& chos
     ConvexPolyhedron out = polarDual(d.polyhedron, Vec3{0, 0, 0});
     for (Vec3& v : out.boundary.positions) v += c;
     plane_source.clear();
-    for (uint32_t u = 0; u < out.planes.size(); ++u) {
+    for (size_t u = 0; u < out.planes.size(); ++u) {
         const uint32_t j = chosen[d.source[u]];
         out.planes[u] = full.polyhedron.planes[j];
         plane_source.push_back(j);
@@ -434,7 +443,7 @@ SimplifiedHull outerHull(const ConvexHull& full, const HullBudget& budget, const
         const ConvexPolyhedron& d = grow.hull().polyhedron;
         uint32_t best = UINT32_MAX;
         double best_d = 0;
-        for (uint32_t k = 0; k < q.size(); ++k) {
+        for (uint32_t k = 0, n = hullIndexCount(q.size()); k < n; ++k) {
             const double s = d.planes[static_cast<size_t>(f)].signedDistance(q[k]);
             if (s > best_d) best_d = s, best = k;
         }
@@ -467,7 +476,7 @@ SimplifiedHull outerHull(const ConvexHull& full, const HullBudget& budget, const
         };
         Cut best{0, UINT32_MAX};
         for (const Vec3& v : r.vertices()) {
-            for (uint32_t j = 0; j < h.planes.size(); ++j) {
+            for (uint32_t j = 0, m = hullIndexCount(h.planes.size()); j < m; ++j) {
                 if (banned[j]) continue;
                 const double s = h.planes[j].signedDistance(v);
                 if (s > best.distance) best = {s, j};
@@ -520,12 +529,12 @@ ConvexPolyhedron polarDual(const ConvexPolyhedron& p, Vec3 center) {
         uint32_t face, pred, succ;
     };
     std::vector<std::vector<Around>> around(p.vertices().size());
-    for (uint32_t f = 0; f < p.boundary.faceCount(); ++f) {
+    for (uint32_t f = 0, n = hullIndexCount(p.boundary.faceCount()); f < n; ++f) {
         const std::span<const uint32_t> face = p.boundary.face(f);
         for (size_t k = 0; k < face.size(); ++k)
             around[face[k]].push_back({f, face[(k + face.size() - 1) % face.size()], face[(k + 1) % face.size()]});
     }
-    for (uint32_t u = 0; u < around.size(); ++u) {
+    for (uint32_t u = 0, n = hullIndexCount(around.size()); u < n; ++u) {
         const std::vector<Around>& ring = around[u];
         if (ring.empty()) continue;  // not a corner of any face
         std::vector<uint32_t> polygon;

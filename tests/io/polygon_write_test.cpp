@@ -21,11 +21,12 @@ void addFace(PolygonMesh& m, std::initializer_list<uint32_t> corners) {
     m.addFace(face);
 }
 
-// Unit cube, six outward quads, with a coordinate that float32 would round.
+// Unit cube, six outward quads, with coordinates that float32 would round (1e-70,
+// inside the range solidkit reads back, needs all its digits too).
 PolygonMesh cube() {
     PolygonMesh m;
     for (int i = 0; i < 8; ++i)
-        m.positions.push_back({(i & 1) ? 1000000.1234567891 : 0.1, (i & 2) ? 1.0 : 0.0, (i & 4) ? 1.0 : -1e-300});
+        m.positions.push_back({(i & 1) ? 1000000.1234567891 : 0.1, (i & 2) ? 1.0 : 0.0, (i & 4) ? 1.0 : -1e-70});
     addFace(m, {0, 2, 3, 1});
     addFace(m, {4, 5, 7, 6});
     addFace(m, {0, 1, 5, 4});
