@@ -234,13 +234,13 @@ void checkHeaderAgainstBody(const Header& header, std::string_view bytes, const 
     if (need <= body + (ascii ? 1 : 0)) return;
     if (ascii)
         fail(name,
-             "has " + std::to_string(body) + " bytes after its header, fewer than the " + std::to_string(need - 1) +
-                 " its header needs at least (" + terms + ", a digit and a separator a value)",
+             "header declares more than the file holds: " + terms + " need at least " + std::to_string(need - 1) +
+                 " bytes of text (a digit and a separator a value), and " + std::to_string(body) + " follow the header",
              "the file is truncated, or its header is wrong");
     fail(name,
-         "ends after " + std::to_string(bytes.size()) + " bytes, " + (exact ? "" : "at least ") +
-             std::to_string(need - body) + " bytes short of the " + std::to_string(header.body_offset) + terms +
-             " its header declares" + (exact ? "" : " (every list empty)"),
+         "header declares more than the file holds: the file ends after " + std::to_string(bytes.size()) + " bytes, " +
+             (exact ? "" : "at least ") + std::to_string(need - body) + " bytes short of the " +
+             std::to_string(header.body_offset) + terms + " it declares" + (exact ? "" : " (every list empty)"),
          "the file is truncated");
 }
 

@@ -196,15 +196,14 @@ StlKind classify(std::string_view head, uint64_t size, const std::string& name) 
         fail(name, "is too short for a binary STL (" + std::to_string(size) + " bytes) and is not ASCII STL",
              "the file is truncated or not STL");
     const uint64_t declared = 84 + 50ull * n;
-    const std::string header = "the 84 + 50 × " + std::to_string(n) + " its header declares";
     if (size < declared)
         fail(name,
-             "ends after " + std::to_string(size) + " bytes, " + std::to_string(declared - size) + " bytes short of " +
-                 header,
+             "ends after " + std::to_string(size) + " bytes, " + std::to_string(declared - size) +
+                 " bytes short of the 84 + 50 × " + std::to_string(n) + " its header declares",
              "the file is truncated");
     fail(name,
-         "has " + std::to_string(size) + " bytes, " + std::to_string(size - declared) + " more than " + header +
-             " (" + std::to_string(declared) + ")",
+         "has " + std::to_string(size) + " bytes, but its header declares " + std::to_string(n) + " triangle" +
+             (n == 1 ? "" : "s") + ": 84 + 50 × " + std::to_string(n) + " = " + std::to_string(declared) + " bytes",
          "the file is corrupt or not a binary STL");
 }
 

@@ -3,6 +3,7 @@
 
 #include <fstream>
 
+#include "io/file_guard.h"
 #include "io/records.h"
 #include "io_test_util.h"
 
@@ -47,6 +48,7 @@ TEST(Files, SymbolicLinkLoopsAndBrokenLinksAreNamed) {
     writeText(dir / "real.obj", "v 0 0 0\n");
     fs::create_symlink("real.obj", dir / "link.obj");
     EXPECT_EQ(io::readMesh((dir / "link.obj").string()).mesh.positions.size(), 1u);
+    io::forgetInputs();  // the files go; a later test's file may get their inode
     fs::remove_all(dir);
 }
 
@@ -59,8 +61,9 @@ TEST(Files, OversizedBinaryStlIsRefusedFromItsHeader) {
     writeText(big, "");
     fs::resize_file(big, uintmax_t{1} << 30);
     expectError([&] { io::readMesh(big.string()); }, Errc::InvalidInput,
-                big.string() + ": has 1073741824 bytes, 1073741740 more than the 84 + 50 × 0 its header declares (84); "
-                               "the file is corrupt or not a binary STL");
+                big.string() + ": has 1073741824 bytes, but its header declares 0 triangles: 84 + 50 × 0 = 84 "
+                               "bytes; the file is corrupt or not a binary STL");
+    io::forgetInputs();
     fs::remove_all(dir);
 }
 
@@ -74,6 +77,9 @@ TEST(Files, UppercaseExtensionsWork) {
 // A failed write leaves neither a partial file nor a temporary behind, and an
 // existing file keeps its old contents.
 TEST(Files, WritesAreAtomic) {
+    // note: the tests before read files and deleted them; out.obj may get one of
+    // their inodes, which the input guard (file_guard.h) still remembers.
+    io::forgetInputs();
     const fs::path dir = test::makeTempDir();
     const fs::path out = dir / "out.obj";
     writeText(out, "old");

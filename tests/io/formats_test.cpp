@@ -96,8 +96,9 @@ TEST(PlyReader, TruncatedBinaryBodySaysHowManyBytesAreMissing) {
     const std::string head = "ply\nformat binary_little_endian 1.0\nelement vertex 4\nproperty float x\n"
                              "property float y\nproperty float z\nproperty uchar red\nend_header\n";
     expectError([&] { readString(head + std::string(47, '\0'), Format::Ply, "cut.ply"); }, Errc::InvalidInput,
-                "cut.ply: ends after " + std::to_string(head.size() + 47) + " bytes, 5 bytes short of the " +
-                    std::to_string(head.size()) + " + 4 × 13 its header declares; the file is truncated");
+                "cut.ply: header declares more than the file holds: the file ends after " +
+                    std::to_string(head.size() + 47) + " bytes, 5 bytes short of the " + std::to_string(head.size()) +
+                    " + 4 × 13 it declares; the file is truncated");
     // Lists: two triangles of a uchar count and three uint indices, 13 bytes
     // each; the second has 7 of them: 2 bytes of its second index and all of its
     // third are missing.
@@ -201,8 +202,9 @@ TEST(PlyReader, Errors) {
                              "property double z\nelement face 1\nproperty list uchar uint vertex_indices\nend_header\n";
     // 3 rows of 3 doubles (72 bytes) and a face of at least its uchar count: 73 bytes, 40 there.
     expectError([&] { readString(head + std::string(40, '\0'), Format::Ply, "cut.ply"); }, Errc::InvalidInput,
-                "cut.ply: ends after " + std::to_string(head.size() + 40) + " bytes, at least 33 bytes short of the " +
-                    std::to_string(head.size()) + " + 3 × 24 + 1 × 1 its header declares (every list empty); the file is "
+                "cut.ply: header declares more than the file holds: the file ends after " +
+                    std::to_string(head.size() + 40) + " bytes, at least 33 bytes short of the " +
+                    std::to_string(head.size()) + " + 3 × 24 + 1 × 1 it declares (every list empty); the file is "
                     "truncated");
     expectError([] { readString("ply\nformat ascii 1.0\nelement vertex 1\n", Format::Ply); }, Errc::InvalidInput,
                 "no 'end_header'");
@@ -211,7 +213,7 @@ TEST(PlyReader, Errors) {
                 Errc::InvalidInput, "has 99999999999 vertices, more than the 2147483647");
     expectError([] { readString("ply\nformat ascii 1.0\nelement vertex 9999\nproperty float x\nproperty float y\n"
                                 "property float z\nend_header\n0 0 0\n", Format::Ply); },
-                Errc::InvalidInput, "has 6 bytes after its header, fewer than the 59993 its header needs at least");
+                Errc::InvalidInput, "need at least 59993 bytes of text (a digit and a separator a value), and 6 follow");
     expectError([] { readString("ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
                                 "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n"
                                 "0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n", Format::Ply); },
@@ -281,8 +283,8 @@ TEST(StlReader, TruncatedOrPaddedBinarySaysWhatTheHeaderDeclares) {
     std::string padded = binaryStl({{0, 0, 0, 1, 0, 0, 0, 1, 0}});
     padded += std::string(1000, '\0');
     expectError([&] { readString(padded, Format::Stl, "pad.stl"); }, Errc::InvalidInput,
-                "pad.stl: has 1134 bytes, 1000 more than the 84 + 50 × 1 its header declares (134); the file is "
-                "corrupt or not a binary STL");
+                "pad.stl: has 1134 bytes, but its header declares 1 triangle: 84 + 50 × 1 = 134 bytes; the file "
+                "is corrupt or not a binary STL");
 }
 
 TEST(StlReader, Errors) {

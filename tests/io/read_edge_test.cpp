@@ -178,18 +178,19 @@ TEST(ReadEdge, PlyCountsAreCheckedTogetherAgainstTheSmallestRows) {
                              "property list uchar int vertex_indices\nend_header\n";
     const std::string body(60, '\0');
     expectError([&] { readString(head + body, Format::Ply, "c.ply"); }, Errc::InvalidInput,
-                "c.ply: ends after " + std::to_string(head.size() + 60) + " bytes, at least 8 bytes short of the " +
-                    std::to_string(head.size()) + " + 4 × 12 + 20 × 1 its header declares (every list empty); the "
-                    "file is truncated");
+                "c.ply: header declares more than the file holds: the file ends after " +
+                    std::to_string(head.size() + 60) + " bytes, at least 8 bytes short of the " +
+                    std::to_string(head.size()) + " + 4 × 12 + 20 × 1 it declares (every list empty); the file is "
+                    "truncated");
     // ASCII: two bytes a value at least. 3 vertex rows of 3 values and 2 face
     // rows of (at least) 1 need 22 bytes, 21 without the last separator.
     const std::string ascii = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
                               "property float z\nelement face 2\nproperty list uchar int vertex_indices\nend_header\n"
                               "0 0 0 1 0 0 0 1 0 3\n";
     expectError([&] { readString(ascii, Format::Ply, "a.ply"); }, Errc::InvalidInput,
-                "a.ply: has 20 bytes after its header, fewer than the 21 its header needs at least (3 'vertex' rows of "
-                "3 values, 2 'face' rows of 1 value, a digit and a separator a value); the file is truncated, or its "
-                "header is wrong");
+                "a.ply: header declares more than the file holds: 3 'vertex' rows of 3 values, 2 'face' rows of 1 "
+                "value need at least 21 bytes of text (a digit and a separator a value), and 20 follow the header; "
+                "the file is truncated, or its header is wrong");
 }
 
 // A 1 MB file whose header declares a billion rows is refused from the header.
@@ -199,8 +200,9 @@ TEST(ReadEdge, AMegabyteNeverAllocatesGigabytes) {
     const size_t header = ply.size();
     ply.resize(1 << 20, '\0');
     expectError([&] { readString(ply, Format::Ply, "m.ply"); }, Errc::InvalidInput,
-                "m.ply: ends after 1048576 bytes, " + std::to_string(24000000000ull - (1048576 - header)) +
-                    " bytes short of the " + std::to_string(header) + " + 1000000000 × 24 its header declares");
+                "m.ply: header declares more than the file holds: the file ends after 1048576 bytes, " +
+                    std::to_string(24000000000ull - (1048576 - header)) + " bytes short of the " +
+                    std::to_string(header) + " + 1000000000 × 24 it declares");
     std::string off = "OFF\n300000000 300000000 0\n";
     off.resize(1 << 20, ' ');
     expectError([&] { readString(off, Format::Off, "m.off"); }, Errc::InvalidInput,
