@@ -1,5 +1,7 @@
 #include "io/polygons.h"
 
+#include <string>
+
 #include "core/triangulate.h"
 
 namespace solidkit::io::detail {
@@ -10,6 +12,7 @@ void triangulateInto(const PolygonSoup& soup, std::span<const uint32_t> face_par
     mesh.triangles.reserve(mesh.triangles.size() + soup.corners.size() - 2 * faces);
     std::vector<Vec3> corners;
     report.polygons += faces;
+    size_t bad = 0;
     for (size_t f = 0; f < faces; ++f) {
         const uint32_t* c = soup.corners.data() + soup.offsets[f];
         const size_t k = soup.offsets[f + 1] - soup.offsets[f];
@@ -22,11 +25,17 @@ void triangulateInto(const PolygonSoup& soup, std::span<const uint32_t> face_par
             const PolygonTriangulation tri = triangulatePolygon(corners);
             ++report.polygons_triangulated;
             if (!tri.convex) ++report.nonconvex_polygons;
-            if (tri.fallback_fan) ++report.bad_polygons;
+            if (tri.fallback_fan) ++bad;
             for (const Triangle& t : tri.triangles) mesh.triangles.push_back({c[t[0]], c[t[1]], c[t[2]]});
         }
         if (!face_parts.empty()) mesh.triangle_parts.insert(mesh.triangle_parts.end(), mesh.triangles.size() - before, face_parts[f]);
     }
+    report.bad_polygons += bad;
+    if (bad > 0)
+        report.warnings.push_back("fanned " + std::to_string(bad) + " self-intersecting or zero-area polygon" +
+                                  (bad == 1 ? "" : "s") +
+                                  " into triangles that overlap or have no area (bad_polygons); fix " +
+                                  (bad == 1 ? "that face" : "those faces") + " in the source");
 }
 
 }  // namespace solidkit::io::detail

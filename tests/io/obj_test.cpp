@@ -140,6 +140,18 @@ TEST(ObjReader, PointAndLineStatementsAreCountedInWarnings) {
                                         "skipped 2 `p` lines (points): solidkit reads surfaces"}));
 }
 
+// A self-intersecting face (a pentagram {5/2}) is fanned, counted and warned of.
+TEST(ObjReader, SelfIntersectingPolygonIsCountedAndWarned) {
+    const auto r = readString("v 1 0 0\nv 0.309 0.951 0\nv -0.809 0.588 0\nv -0.809 -0.588 0\nv 0.309 -0.951 0\n"
+                              "f 1 3 5 2 4\nf 1 2 3\n",
+                              Format::Obj);
+    EXPECT_EQ(r.mesh.triangles.size(), 4u);
+    EXPECT_EQ(r.report.bad_polygons, 1u);
+    EXPECT_EQ(r.report.warnings,
+              (std::vector<std::string>{"fanned 1 self-intersecting or zero-area polygon into triangles that overlap or "
+                                        "have no area (bad_polygons); fix that face in the source"}));
+}
+
 // A skipped line neither starts the pending part nor escapes index checks.
 TEST(ObjReader, SkippedFacesStartNoPartAndKeepIndexChecks) {
     const auto r = readString("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\no edge\nf 1 2\n", Format::Obj);
