@@ -48,18 +48,18 @@ Counts primalCounts(const ConvexPolyhedron& c) { return {c.vertices().size(), c.
 // point, the farthest from it, the farthest from their line, the farthest
 // from their plane; ties to the lowest index.
 std::array<uint32_t, 4> extremeTetrahedron(std::span<const Vec3> q) {
-    const uint32_t n = hullIndexCount(q.size());
+    const uint32_t count = hullIndexCount(q.size());
     auto argmax = [&](auto score) {
         uint32_t best = 0;
         double best_score = -1;
-        for (uint32_t i = 0; i < n; ++i) {
+        for (uint32_t i = 0; i < count; ++i) {
             const double s = score(q[i]);
             if (s > best_score) best_score = s, best = i;
         }
         return best;
     };
     uint32_t a = 0;
-    for (uint32_t i = 1; i < n; ++i)
+    for (uint32_t i = 1; i < count; ++i)
         if (q[i].x < q[a].x || (q[i].x == q[a].x && (q[i].y < q[a].y || (q[i].y == q[a].y && q[i].z < q[a].z)))) a = i;
     const uint32_t b = argmax([&](Vec3 p) { return lengthSquared(p - q[a]); });
     const Vec3 ab = q[b] - q[a];
