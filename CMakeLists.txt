@@ -32,6 +32,15 @@ target_compile_options(solidkit_flags INTERFACE -Wall -Wextra -Wpedantic -Wshado
 # neighbouring triangles' edge functions are exact negations of each other
 # (raycast.cpp; tests/core/fp_contract_test.cpp fails when they contract).
 target_compile_options(solidkit_flags INTERFACE -ffp-contract=off)
+# GCC 12's SLP vectorizer miscompiles a double -> float -> double round trip of
+# neighbouring values at -O2: in Vec3{toF(v.x), toF(v.y), toF(v.z)} only z comes
+# back rounded (seen in Debian's GCC 12.2; tests/core/float_rounding_test.cpp
+# fails with it). solidkit rounds to float32 exactly where a format stores
+# float32 (binary STL, glTF) and where the ray tracer keeps float corners, so it
+# builds without that pass.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  target_compile_options(solidkit_flags INTERFACE -fno-tree-slp-vectorize)
+endif()
 if(SOLIDKIT_WERROR)
   target_compile_options(solidkit_flags INTERFACE -Werror)
 endif()

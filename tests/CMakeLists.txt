@@ -3,6 +3,7 @@ find_package(GTest REQUIRED)
 # One executable per layer; each test file is one GoogleTest suite.
 add_executable(solidkit_core_tests
   core/triangulate_test.cpp
+  core/float_rounding_test.cpp
   core/intersect_test.cpp
   core/repair_test.cpp
   core/simplify_hull_test.cpp
