@@ -17,6 +17,7 @@
 #include <nlohmann/json.hpp>
 #include <type_traits>
 
+#include "core/coordinate_range.h"
 #include "core/error.h"
 #include "io/readers.h"
 #include "io/text_scan.h"
@@ -78,8 +79,15 @@ Ray checkedRay(const Ray& ray, const Where& at) {
     return ray;
 }
 
+// Query points meet the mesh in the exact predicates (the winding number's
+// orient3d), so they get the mesh's coordinate range (core/coordinate_range.h).
 Vec3 checkedPoint(Vec3 p, const Where& at) {
     if (!isFinite(p)) at.fail("the point has a NaN or infinite coordinate", "give finite coordinates");
+    for (double x : {p.x, p.y, p.z})
+        if (!inCoordinateRange(x))
+            at.fail("the point has coordinate " + shortest(x) +
+                        ", outside the range solidkit computes exactly (0, or magnitudes 1e-80 to 1e100)",
+                    "rescale the points and the mesh together, or round such coordinates to 0");
     return p;
 }
 
@@ -238,7 +246,15 @@ struct Codec {
 };
 
 constexpr Codec<Ray, 6> kRays{textRays, jsonRay, binaryRay, "ox oy oz dx dy dz"};
-constexpr Codec<Vec3, 3> kPoints{detail::scanXyzPoints, jsonPoint, binaryPoint, "x y z"};
+// Text points are XYZ lines, read by the XYZ reader; then each gets checkedPoint
+// (named by its number: the reader keeps no line numbers).
+std::vector<Vec3> textPoints(std::string_view bytes, const std::string& name) {
+    std::vector<Vec3> points = detail::scanXyzPoints(bytes, name);
+    for (size_t i = 0; i < points.size(); ++i) checkedPoint(points[i], Where{name, "point", i + 1});
+    return points;
+}
+
+constexpr Codec<Vec3, 3> kPoints{textPoints, jsonPoint, binaryPoint, "x y z"};
 
 template <class T, class Record, size_t N>
 std::vector<Record> binaryRecords(std::string_view bytes, const std::string& name, const Codec<Record, N>& codec) {

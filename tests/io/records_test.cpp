@@ -1,5 +1,6 @@
 // Ray and point record streams (records.h): every format's valid forms, exact
 // numbers, every error with its line or record, and empty inputs.
+#include "core/coordinate_range.h"
 #include "io/records.h"
 
 #include <gtest/gtest.h>
@@ -74,6 +75,15 @@ const std::vector<double> kAwkward = {
     0.1, 0.30000000000000004, 1000000.1234567891, 1e-300, 4.9406564584124654e-324, 2.2250738585072014e-308,
     2.2250738585072009e-308, 1.7976931348623157e308, -0.0, 9007199254740993.0, 123456789012345678901234567890.0,
     -2.5e-7, 1.0 / 3.0, 6.02214076e23};
+
+// The awkward doubles a query point may hold: those inside the range the exact
+// predicates compute with (core/coordinate_range.h); points outside it are refused.
+std::vector<double> awkwardPointCoordinates() {
+    std::vector<double> in;
+    for (double v : kAwkward)
+        if (inCoordinateRange(v)) in.push_back(v);
+    return in;
+}
 
 // ---------------------------------------------------------------------------
 // Format names.
@@ -370,31 +380,33 @@ TEST(Records, EmptyInputsGiveNoRecords) {
 // Points.
 
 TEST(Points, TextIsXyz) {
-    const auto points = parsePoints("# cloud\r\n1000000.1234567891 0.1 1e-300\r\n\n  -0.0\t+2 -3.5e2", Text, "p");
+    const auto points = parsePoints("# cloud\r\n1000000.1234567891 0.1 1.2345678901234567e-80\r\n\n  -0.0\t+2 -3.5e2", Text, "p");
     ASSERT_EQ(points.size(), 2u);
-    EXPECT_EQ(points[0], (Vec3{1000000.1234567891, 0.1, 1e-300}));
+    EXPECT_EQ(points[0], (Vec3{1000000.1234567891, 0.1, 1.2345678901234567e-80}));
     EXPECT_EQ(points[1], (Vec3{0.0, 2.0, -350.0}));
     EXPECT_TRUE(std::signbit(points[1].x));
+    const std::vector<double> values = awkwardPointCoordinates();
     std::string text;
-    for (double v : kAwkward) text += shortest(v) + " " + shortest(-v) + " 1\n";
+    for (double v : values) text += shortest(v) + " " + shortest(-v) + " 1\n";
     const auto awkward = parsePoints(text, Text, "p");
-    ASSERT_EQ(awkward.size(), kAwkward.size());
+    ASSERT_EQ(awkward.size(), values.size());
     for (size_t i = 0; i < awkward.size(); ++i) {
-        expectSameBits(awkward[i].x, kAwkward[i]);
-        expectSameBits(awkward[i].y, -kAwkward[i]);
+        expectSameBits(awkward[i].x, values[i]);
+        expectSameBits(awkward[i].y, -values[i]);
     }
 }
 
 TEST(Points, NdjsonForms) {
-    const auto points = parsePoints("[1, 2, 3]\r\n\n{\"point\": [-1, 0.5, 1e300]}\n", Ndjson, "p");
+    const auto points = parsePoints("[1, 2, 3]\r\n\n{\"point\": [-1, 0.5, 1e90]}\n", Ndjson, "p");
     ASSERT_EQ(points.size(), 2u);
     EXPECT_EQ(points[0], (Vec3{1, 2, 3}));
-    EXPECT_EQ(points[1], (Vec3{-1, 0.5, 1e300}));
+    EXPECT_EQ(points[1], (Vec3{-1, 0.5, 1e90}));
+    const std::vector<double> values = awkwardPointCoordinates();
     std::string text;
-    for (double v : kAwkward) text += "[" + jsonNumberText(v) + ", 0, 0]\n";
+    for (double v : values) text += "[" + jsonNumberText(v) + ", 0, 0]\n";
     const auto awkward = parsePoints(text, Ndjson, "p");
-    ASSERT_EQ(awkward.size(), kAwkward.size());
-    for (size_t i = 0; i < awkward.size(); ++i) expectSameBits(awkward[i].x, kAwkward[i]);
+    ASSERT_EQ(awkward.size(), values.size());
+    for (size_t i = 0; i < awkward.size(); ++i) expectSameBits(awkward[i].x, values[i]);
 }
 
 TEST(Points, TextAndNdjsonErrorsNameTheLine) {
@@ -430,9 +442,10 @@ TEST(Points, BinaryRecords) {
     ASSERT_EQ(p32.size(), 2u);
     for (size_t i = 0; i < 2; ++i)
         for (int k = 0; k < 3; ++k) expectSameBits(p32[i][k], static_cast<double>(f[3 * i + static_cast<size_t>(k)]));
-    const std::vector<double> d(kAwkward.begin(), kAwkward.begin() + 12);
+    const std::vector<double> in_range = awkwardPointCoordinates();
+    const std::vector<double> d(in_range.begin(), in_range.begin() + 9);
     const auto p64 = parsePoints(packed(d), F64, "p");
-    ASSERT_EQ(p64.size(), 4u);
+    ASSERT_EQ(p64.size(), 3u);
     for (size_t i = 0; i < p64.size(); ++i)
         for (int k = 0; k < 3; ++k) expectSameBits(p64[i][k], d[3 * i + static_cast<size_t>(k)]);
 
@@ -443,6 +456,10 @@ TEST(Points, BinaryRecords) {
                 "points: record 2: the point has a NaN or infinite coordinate");
     pointsError(F32, packed(std::vector<float>{-std::numeric_limits<float>::infinity(), 0, 0}),
                 "points: record 1: the point has a NaN or infinite coordinate");
+    // Outside the exact range of the predicates the points meet the mesh in.
+    pointsError(F64, packed(std::vector<double>{0, 0, 0, 1, 1e-300, 1}),
+                "points: record 2: the point has coordinate 1e-300, outside the range solidkit computes exactly");
+    pointsError(Text, "1 2 3\n1e200 0 0\n", "points: point 2: the point has coordinate 1e+200, outside the range");
 }
 
 // ---------------------------------------------------------------------------
