@@ -319,6 +319,8 @@ TEST_F(Cli, MasspropsVerifyTetgen) {
     EXPECT_EQ(r.status, 4);
     EXPECT_NE(r.err.find("self-intersection"), std::string::npos) << r.err;
     EXPECT_NE(r.err.find("among them"), std::string::npos) << r.err;
+    // The message names the file, like every other (TetGen's own knows none).
+    EXPECT_EQ(r.err.rfind("solidkit: error: " + (dir_ / "overlap.obj").string() + ": ", 0), 0u) << r.err;
 }
 
 // The TetGen child's crash output never reaches the user; the answer is the same every run.

@@ -153,7 +153,8 @@ TEST_F(Contract, OutputsAreSyncedBeforeTheRename) {
     for (const std::string& args : {"hull " + p("m.obj") + " -o " + p("out.obj"),
                                     "raycast " + p("m.obj") + " --rays " + p("r.txt") + " -q -o " + p("hits.ndjson")}) {
         const fs::path log = dir_ / "strace.log";
-        const std::string cmd = "strace -f -qq -e trace=fsync,fdatasync,rename,renameat,renameat2 -o " + quote(log.string()) +
+        // note: LeakSanitizer cannot run under ptrace; the sanitizer build turns it off for this run only.
+        const std::string cmd = "ASAN_OPTIONS=detect_leaks=0 strace -f -qq -e trace=fsync,fdatasync,rename,renameat,renameat2 -o " + quote(log.string()) +
                                 " " + quote(SOLIDKIT_BINARY) + " " + args + " >/dev/null 2>&1";
         ASSERT_EQ(std::system(cmd.c_str()), 0) << args;
         std::istringstream lines(slurp(log));

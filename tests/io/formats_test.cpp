@@ -12,12 +12,7 @@ using io::Format;
 using test::expectError;
 using test::readString;
 
-template <class T>
-void put(std::string& s, T v) {
-    char b[sizeof(T)];
-    std::memcpy(b, &v, sizeof(T));
-    s.append(b, sizeof(T));
-}
+using test::put;
 
 // ---- OFF --------------------------------------------------------------------
 

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cctype>
+#include <cstring>
 #include <filesystem>
 #include <string>
 
@@ -26,6 +27,15 @@ void expectError(F&& f, Errc code, const std::string& needle) {
         EXPECT_EQ(e.code(), code) << e.what();
         EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << "message: " << e.what();
     }
+}
+
+// Appends the bytes of `v` as the host stores them (little-endian here), for
+// hand-built binary files.
+template <class T>
+void put(std::string& s, T v) {
+    char b[sizeof(T)];
+    std::memcpy(b, &v, sizeof(T));
+    s.append(b, sizeof(T));
 }
 
 // The repository's copy of the real-mesh corpus (tests/corpus/README.md: sources,

@@ -20,12 +20,7 @@ using io::Format;
 using test::expectError;
 using test::readString;
 
-template <class T>
-void put(std::string& s, T v) {
-    char b[sizeof(T)];
-    std::memcpy(b, &v, sizeof(T));
-    s.append(b, sizeof(T));
-}
+using test::put;
 
 // `text` (ASCII) as UTF-16 or UTF-32 bytes, with or without a byte-order mark.
 std::string wide(const std::string& text, int width, bool big_endian, bool bom) {
