@@ -82,8 +82,12 @@ gtest_discover_tests(solidkit_cli_tests DISCOVERY_TIMEOUT 60)
 add_test(NAME layering.core_includes_no_third_party
          COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_layering.cmake)
 
-# Khronos' glTF-Validator on solidkit's glTF/GLB output (skipped when scripts/setup
+# Khronos' glTF-Validator on solidkit's glTF/GLB output (fails when scripts/setup
 # has not installed it).
 add_test(NAME gltf.khronos_validator
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/gltf_validator_test.sh $<TARGET_FILE:solidkit> ${PROJECT_SOURCE_DIR})
-set_tests_properties(gltf.khronos_validator PROPERTIES SKIP_RETURN_CODE 77)
+
+# scripts/demo, the tour a new user runs, with the built binary.
+if(SOLIDKIT_TETGEN)
+  add_test(NAME demo.tour COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/demo_test.sh $<TARGET_FILE:solidkit> ${PROJECT_SOURCE_DIR})
+endif()
