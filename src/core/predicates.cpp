@@ -350,50 +350,50 @@ std::array<PointPlane, 4> scaledPlanes(std::initializer_list<const PointPlane*> 
     return out;
 }
 
+// The meet of planes s[0..2] (den, and num = den × the meet point) and the
+// value of plane s[3] there, scaled by den: its sign times den's is the side.
+template <class T, class O>
+void sideAtMeet(const O& o, const std::array<PointPlane, 4>& s, T (*lift)(double), T& den, T& side) {
+    V3<T> n[4];
+    T e[4];
+    for (size_t i = 0; i < 4; ++i) planeOf<T>(o, s[i], lift, n[i], e[i]);
+    V3<T> num;
+    meetOf<T>(o, n, e, den, num);
+    side = o.sub(o.dot(n[3], num), o.mul(e[3], den));
+}
+
+// n0 · (n1 × n2) of planes s[0..2]: zero exactly when they do not meet in one point.
+template <class T, class O>
+T normalsTriple(const O& o, const std::array<PointPlane, 4>& s, T (*lift)(double)) {
+    V3<T> n[3];
+    T e[3];
+    for (size_t i = 0; i < 3; ++i) planeOf<T>(o, s[i], lift, n[i], e[i]);
+    return o.dot(n[0], o.cross(n[1], n[2]));
+}
+
 }  // namespace
 
 int planeSideAtMeet(const PointPlane& q0, const PointPlane& q1, const PointPlane& q2, const PointPlane& p) {
     int exponent = 0;
     bool exact = true;
     const std::array<PointPlane, 4> s = scaledPlanes({&q0, &q1, &q2, &p}, exponent, exact);
-    {
-        const auto& o = kIntervalOps;
-        V3<Interval> n[4];
-        Interval e[4], den;
-        V3<Interval> num;
-        for (int i = 0; i < 4; ++i) planeOf<Interval>(o, s[static_cast<size_t>(i)], liftInterval, n[i], e[i]);
-        meetOf<Interval>(o, n, e, den, num);
-        const int sd = intervalSign(den), sv = intervalSign(o.sub(o.dot(n[3], num), o.mul(e[3], den)));
-        if (sd != 2 && sv != 2) return sd * sv;
-        if (!exact) return 1;  // undecidable here: "not through one point", the answer that merges nothing
-    }
-    const auto& o = kExactOps;
-    V3<Expansion> n[4];
-    Expansion e[4], den;
-    V3<Expansion> num;
-    for (int i = 0; i < 4; ++i) planeOf<Expansion>(o, s[static_cast<size_t>(i)], liftExpansion, n[i], e[i]);
-    meetOf<Expansion>(o, n, e, den, num);
-    return sign(den) * sign(o.sub(o.dot(n[3], num), o.mul(e[3], den)));
+    Interval den, side;
+    sideAtMeet(kIntervalOps, s, liftInterval, den, side);
+    const int sd = intervalSign(den), sv = intervalSign(side);
+    if (sd != 2 && sv != 2) return sd * sv;
+    if (!exact) return 1;  // undecidable here: "not through one point", the answer that merges nothing
+    Expansion exact_den, exact_side;
+    sideAtMeet(kExactOps, s, liftExpansion, exact_den, exact_side);
+    return sign(exact_den) * sign(exact_side);
 }
 
 bool planesMeetInOnePoint(const PointPlane& q0, const PointPlane& q1, const PointPlane& q2) {
     int exponent = 0;
     bool exact = true;
     const std::array<PointPlane, 4> s = scaledPlanes({&q0, &q1, &q2}, exponent, exact);
-    {
-        const auto& o = kIntervalOps;
-        V3<Interval> n[3];
-        Interval e[3];
-        for (int i = 0; i < 3; ++i) planeOf<Interval>(o, s[static_cast<size_t>(i)], liftInterval, n[i], e[i]);
-        const int sd = intervalSign(o.dot(n[0], o.cross(n[1], n[2])));
-        if (sd != 2) return true;
-        if (!exact) return false;  // undecidable here: not known to meet in one point
-    }
-    const auto& o = kExactOps;
-    V3<Expansion> n[3];
-    Expansion e[3];
-    for (int i = 0; i < 3; ++i) planeOf<Expansion>(o, s[static_cast<size_t>(i)], liftExpansion, n[i], e[i]);
-    return sign(o.dot(n[0], o.cross(n[1], n[2]))) != 0;
+    if (const int sd = intervalSign(normalsTriple(kIntervalOps, s, liftInterval)); sd != 2) return true;
+    if (!exact) return false;  // undecidable here: not known to meet in one point
+    return sign(normalsTriple(kExactOps, s, liftExpansion)) != 0;
 }
 
 bool planeMeet(const PointPlane& q0, const PointPlane& q1, const PointPlane& q2, Vec3& meet) {
