@@ -266,17 +266,19 @@ TEST(GltfUntrusted, InstancingIsBounded) {
     EXPECT_TRUE(contains(message, "instance the meshes less")) << message;
 }
 
+// triangleDoc's mesh instanced `count` times, each by a root node of its own.
+std::string instances(int count) {
+    Doc d = triangleDoc();
+    std::vector<int> roots = {0};
+    for (int i = 1; i < count; ++i) roots.push_back(d.node({{"mesh", 0}}));
+    d.scene(roots);
+    return d.gltf();
+}
+
 // The budget is the buffers' bytes plus the extra: with no extra, a file's own
 // data still fits, and each instance beyond it is refused. The triangle's buffer
 // is 36 bytes of positions and 6 of indices; one instance decodes 12 numbers.
 TEST(GltfUntrusted, BudgetCountsTheFilesOwnBytes) {
-    auto instances = [](int count) {
-        Doc d = triangleDoc();
-        std::vector<int> roots = {0};
-        for (int i = 1; i < count; ++i) roots.push_back(d.node({{"mesh", 0}}));
-        d.scene(roots);
-        return d.gltf();
-    };
     EXPECT_EQ(readLimited(instances(3), 0).mesh.triangles.size(), 3u);  // 36 numbers <= 42
     const std::string message = invalidInput([&] { readLimited(instances(4), 0); });
     EXPECT_TRUE(contains(message, "past 42 numbers (the 42 bytes of its buffers plus 0")) << message;
@@ -286,13 +288,6 @@ TEST(GltfUntrusted, BudgetCountsTheFilesOwnBytes) {
 // Vertices and triangles of the whole scene stay below the limit (2^31 by
 // default: 32-bit indices); shown here with a limit of 7.
 TEST(GltfUntrusted, VertexAndTriangleCountsAreLimited) {
-    auto instances = [](int count) {
-        Doc d = triangleDoc();
-        std::vector<int> roots = {0};
-        for (int i = 1; i < count; ++i) roots.push_back(d.node({{"mesh", 0}}));
-        d.scene(roots);
-        return d.gltf();
-    };
     EXPECT_EQ(readLimited(instances(2), 1 << 20, 7).mesh.positions.size(), 6u);
     const std::string message = invalidInput([&] { readLimited(instances(3), 1 << 20, 7); });
     EXPECT_TRUE(contains(message, "mesh 0 primitive 0 takes the vertices of the scene to 6 + 3, past solidkit's limit "
