@@ -30,11 +30,11 @@ target_compile_options(solidkit_flags INTERFACE -Wall -Wextra -Wpedantic -Wshado
 # a*b - c*d into a fused multiply-add by default for C++ where the target has FMA
 # (arm64, -march=native), and the ray-triangle test is watertight only because
 # neighbouring triangles' edge functions are exact negations of each other
-# (raycast.cpp; tests/core/fp_contract_test.cpp fails when they contract).
+# (raycast.cpp; tests/core/base/fp_contract_test.cpp fails when they contract).
 target_compile_options(solidkit_flags INTERFACE -ffp-contract=off)
 # GCC 12's SLP vectorizer miscompiles a double -> float -> double round trip of
 # neighbouring values at -O2: in Vec3{toF(v.x), toF(v.y), toF(v.z)} only z comes
-# back rounded (seen in Debian's GCC 12.2; tests/core/float_rounding_test.cpp
+# back rounded (seen in Debian's GCC 12.2; tests/core/base/float_rounding_test.cpp
 # fails with it). solidkit rounds to float32 exactly where a format stores
 # float32 (binary STL, glTF) and where the ray tracer keeps float corners, so it
 # builds without that pass.
@@ -56,37 +56,10 @@ elseif(SOLIDKIT_SANITIZE)
 endif()
 
 # ---- src/core: the geometry; C++20 and the standard library only -------------
-add_library(solidkit_core STATIC
-  src/core/mesh.cpp
-  src/core/distance.cpp
-  src/core/intersect.cpp
-  src/core/self_intersections.cpp
-  src/core/repair.cpp
-  src/core/simplify_hull.cpp
-  src/core/solid_check.cpp
-  src/core/topology.cpp
-  src/core/triangulate.cpp
-  src/core/mass.cpp
-  src/core/predicates.cpp
-  src/core/hull.cpp
-  src/core/convex.cpp
-  src/core/bvh.cpp
-  src/core/raycast.cpp
-  src/core/winding.cpp
-  src/core/parallel.cpp
-  src/core/symmetric_eigen.cpp
-)
-target_include_directories(solidkit_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(solidkit_core PRIVATE solidkit_flags)
-# Threads: OpenMP (GCC's libgomp; clang needs libomp-dev, which scripts/setup
-# installs), used only inside src/core/parallel.cpp. Without it the same code runs
-# on one thread.
-find_package(OpenMP)
-if(OpenMP_CXX_FOUND)
-  target_link_libraries(solidkit_core PUBLIC OpenMP::OpenMP_CXX)
-else()
-  message(WARNING "OpenMP not found: solidkit will run its parallel loops on one thread")
-endif()
+# One static library per folder, each linking only the folders before it
+# (src/core/CMakeLists.txt; tests/check_layering.cmake enforces the order on
+# every include). solidkit_core is all of them, for src/io, src/verify and cli.
+add_subdirectory(src/core)
 
 # ---- src/io: the only code that sees OpenMesh or tinygltf --------------------
 add_library(solidkit_io STATIC

@@ -19,9 +19,9 @@
 #include <vector>
 
 #include "bench_util.h"
-#include "core/solid_check.h"
-#include "core/tolerance.h"
-#include "core/topology.h"
+#include "core/check/solid_check.h"
+#include "core/base/tolerance.h"
+#include "core/mesh/topology.h"
 #include "io/mesh_io.h"
 
 int main(int argc, char** argv) {

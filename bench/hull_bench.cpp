@@ -24,7 +24,7 @@
 #include <nlohmann/json.hpp>
 
 #include "bench_util.h"
-#include "core/hull.h"
+#include "core/convex/hull.h"
 #include "io/mesh_io.h"
 
 namespace {

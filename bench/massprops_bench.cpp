@@ -36,10 +36,10 @@
 #include <nlohmann/json.hpp>
 
 #include "bench_util.h"
-#include "core/mass.h"
-#include "core/mesh.h"
-#include "core/tolerance.h"
-#include "core/topology.h"
+#include "core/mass/mass.h"
+#include "core/mesh/mesh.h"
+#include "core/base/tolerance.h"
+#include "core/mesh/topology.h"
 #include "io/mesh_io.h"
 
 namespace {

@@ -7,9 +7,9 @@
 #include <sstream>
 
 #include "command.h"
-#include "core/repair.h"
-#include "core/solid_check.h"
-#include "core/tolerance.h"
+#include "core/check/repair.h"
+#include "core/check/solid_check.h"
+#include "core/base/tolerance.h"
 
 namespace solidkit::cli {
 namespace {

@@ -4,8 +4,8 @@
 
 #include "command.h"
 #include "convex_output.h"
-#include "core/hull.h"
-#include "core/tolerance.h"
+#include "core/convex/hull.h"
+#include "core/base/tolerance.h"
 
 namespace solidkit::cli {
 namespace {

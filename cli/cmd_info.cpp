@@ -3,8 +3,8 @@
 #include <memory>
 
 #include "command.h"
-#include "core/tolerance.h"
-#include "core/topology.h"
+#include "core/base/tolerance.h"
+#include "core/mesh/topology.h"
 
 namespace solidkit::cli {
 namespace {

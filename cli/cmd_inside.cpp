@@ -5,12 +5,12 @@
 #include <vector>
 
 #include "command.h"
-#include "core/mass.h"
-#include "core/parallel.h"
-#include "core/raycast.h"
-#include "core/tolerance.h"
-#include "core/topology.h"
-#include "core/winding.h"
+#include "core/mass/mass.h"
+#include "core/base/parallel.h"
+#include "core/query/raycast.h"
+#include "core/base/tolerance.h"
+#include "core/mesh/topology.h"
+#include "core/query/winding.h"
 #include "query_output.h"
 
 namespace solidkit::cli {

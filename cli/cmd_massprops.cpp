@@ -8,9 +8,9 @@
 #include <vector>
 
 #include "command.h"
-#include "core/mass.h"
-#include "core/tolerance.h"
-#include "core/topology.h"
+#include "core/mass/mass.h"
+#include "core/base/tolerance.h"
+#include "core/mesh/topology.h"
 #ifdef SOLIDKIT_HAVE_TETGEN
 #include "verify/tetgen_volume.h"
 #endif

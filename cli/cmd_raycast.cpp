@@ -7,8 +7,8 @@
 #include <vector>
 
 #include "command.h"
-#include "core/parallel.h"
-#include "core/raycast.h"
+#include "core/base/parallel.h"
+#include "core/query/raycast.h"
 #include "query_output.h"
 
 namespace solidkit::cli {

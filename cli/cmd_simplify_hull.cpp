@@ -6,8 +6,8 @@
 
 #include "command.h"
 #include "convex_output.h"
-#include "core/simplify_hull.h"
-#include "core/tolerance.h"
+#include "core/convex/simplify_hull.h"
+#include "core/base/tolerance.h"
 
 namespace solidkit::cli {
 namespace {

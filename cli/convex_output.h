@@ -5,7 +5,7 @@
 #include <string>
 
 #include "command.h"
-#include "core/convex.h"
+#include "core/convex/convex.h"
 
 namespace solidkit::cli {
 

@@ -6,7 +6,7 @@
 #include <cstring>
 #include <filesystem>
 
-#include "core/error.h"
+#include "core/base/error.h"
 #include "io/mesh_io.h"
 
 namespace solidkit::cli {

@@ -10,7 +10,7 @@
 #include <string_view>
 #include <vector>
 
-#include "core/math.h"
+#include "core/base/math.h"
 #include "io/records.h"
 
 namespace solidkit::cli {

@@ -2,22 +2,22 @@ find_package(GTest REQUIRED)
 
 # One executable per layer; each test file is one GoogleTest suite.
 add_executable(solidkit_core_tests
-  core/triangulate_test.cpp
-  core/float_rounding_test.cpp
-  core/intersect_test.cpp
-  core/repair_test.cpp
-  core/simplify_hull_test.cpp
-  core/solid_check_test.cpp
-  core/topology_test.cpp
-  core/mesh_test.cpp
-  core/mass_test.cpp
-  core/predicates_test.cpp
-  core/hull_test.cpp
-  core/convex_test.cpp
-  core/raycast_test.cpp
-  core/winding_test.cpp
-  core/parallel_test.cpp
-  core/fp_contract_test.cpp
+  core/mesh/triangulate_test.cpp
+  core/base/float_rounding_test.cpp
+  core/exact/intersect_test.cpp
+  core/check/repair_test.cpp
+  core/convex/simplify_hull_test.cpp
+  core/check/solid_check_test.cpp
+  core/mesh/topology_test.cpp
+  core/mesh/mesh_test.cpp
+  core/mass/mass_test.cpp
+  core/exact/predicates_test.cpp
+  core/convex/hull_test.cpp
+  core/convex/convex_test.cpp
+  core/query/raycast_test.cpp
+  core/query/winding_test.cpp
+  core/base/parallel_test.cpp
+  core/base/fp_contract_test.cpp
 )
 target_link_libraries(solidkit_core_tests PRIVATE solidkit_core solidkit_flags GTest::gtest_main)
 target_include_directories(solidkit_core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
@@ -77,10 +77,16 @@ if(SOLIDKIT_TETGEN)
 endif()
 gtest_discover_tests(solidkit_cli_tests DISCOVERY_TIMEOUT 60)
 
-# The core depends on nothing: no OpenMesh, tinygltf, CLI11 or TetGen header may
-# appear under src/core (DESIGN.md §1).
-add_test(NAME layering.core_includes_no_third_party
+# The layering, read from the includes (check_layering.cmake): the core folders
+# include only the folders above them, the core includes no third-party header
+# and nothing from src/io, src/verify or cli/. The second test runs the same
+# check on a tree with one backward include and must see it named.
+add_test(NAME layering.core_folders
          COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_layering.cmake)
+add_test(NAME layering.backward_include_is_caught
+         COMMAND ${CMAKE_COMMAND} -DROOT=${CMAKE_CURRENT_SOURCE_DIR}/layering/backward -P ${CMAKE_CURRENT_SOURCE_DIR}/check_layering.cmake)
+set_tests_properties(layering.backward_include_is_caught PROPERTIES
+  PASS_REGULAR_EXPRESSION "src/core/base/uses_hull.h: base includes convex, which comes after it")
 
 # Khronos' glTF-Validator on solidkit's glTF/GLB output (fails when scripts/setup
 # has not installed it).

@@ -24,8 +24,8 @@
 #include <limits>
 #include <sstream>
 
-#include "core/error.h"
-#include "core/mesh.h"
+#include "core/base/error.h"
+#include "core/mesh/mesh.h"
 #include "io/file_guard.h"
 #include "io/gltf_json.h"
 #include "io/readers.h"

@@ -20,7 +20,7 @@
 #include <limits>
 #include <nlohmann/json.hpp>
 
-#include "core/error.h"
+#include "core/base/error.h"
 #include "io/readers.h"
 
 namespace solidkit::io::detail {

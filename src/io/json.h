@@ -6,7 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "core/math.h"
+#include "core/base/math.h"
 
 namespace solidkit::io {
 

@@ -19,8 +19,8 @@
 #include <random>
 #include <system_error>
 
-#include "core/coordinate_range.h"
-#include "core/error.h"
+#include "core/base/coordinate_range.h"
+#include "core/base/error.h"
 #include "io/file_guard.h"
 #include "io/readers.h"
 

@@ -26,7 +26,7 @@
 #include <string_view>
 #include <vector>
 
-#include "core/mesh.h"
+#include "core/mesh/mesh.h"
 
 namespace solidkit::io {
 

@@ -17,7 +17,7 @@
 #include <cmath>
 #include <unordered_map>
 
-#include "core/error.h"
+#include "core/base/error.h"
 #include "io/polygons.h"
 #include "io/readers.h"
 #include "io/text_scan.h"

@@ -12,7 +12,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "core/error.h"
+#include "core/base/error.h"
 #include "io/polygons.h"
 #include "io/readers.h"
 #include "io/text_scan.h"

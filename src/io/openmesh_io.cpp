@@ -10,7 +10,7 @@
 
 #include <sstream>
 
-#include "core/error.h"
+#include "core/base/error.h"
 #include "io/readers.h"
 
 namespace solidkit::io::detail {

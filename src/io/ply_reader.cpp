@@ -22,7 +22,7 @@
 #include <cmath>
 #include <cstring>
 
-#include "core/error.h"
+#include "core/base/error.h"
 #include "io/polygons.h"
 #include "io/readers.h"
 #include "io/text_scan.h"

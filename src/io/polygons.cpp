@@ -2,7 +2,7 @@
 
 #include <string>
 
-#include "core/triangulate.h"
+#include "core/mesh/triangulate.h"
 
 namespace solidkit::io::detail {
 

@@ -6,7 +6,7 @@
 #include <span>
 #include <vector>
 
-#include "core/mesh.h"
+#include "core/mesh/mesh.h"
 #include "io/mesh_io.h"
 
 namespace solidkit::io::detail {

@@ -53,7 +53,7 @@ std::string readInput(const std::string& path);
 [[noreturn]] void fail(const std::string& name, const std::string& fact, const std::string& fix);
 
 // Checks the invariants readers promise (finite positions inside the coordinate
-// range of core/coordinate_range.h, at most kMaxMeshElements vertices and
+// range of core/base/coordinate_range.h, at most kMaxMeshElements vertices and
 // triangles, indices in range) and throws Error{InvalidInput} naming `name` when
 // one is broken.
 void validateRead(const Mesh& mesh, const std::string& name);

@@ -17,8 +17,8 @@
 #include <nlohmann/json.hpp>
 #include <type_traits>
 
-#include "core/coordinate_range.h"
-#include "core/error.h"
+#include "core/base/coordinate_range.h"
+#include "core/base/error.h"
 #include "io/readers.h"
 #include "io/text_scan.h"
 
@@ -80,7 +80,7 @@ Ray checkedRay(const Ray& ray, const Where& at) {
 }
 
 // Query points meet the mesh in the exact predicates (the winding number's
-// orient3d), so they get the mesh's coordinate range (core/coordinate_range.h).
+// orient3d), so they get the mesh's coordinate range (core/base/coordinate_range.h).
 Vec3 checkedPoint(Vec3 p, const Where& at) {
     if (!isFinite(p)) at.fail("the point has a NaN or infinite coordinate", "give finite coordinates");
     for (double x : {p.x, p.y, p.z})

@@ -29,8 +29,8 @@
 #include <string_view>
 #include <vector>
 
-#include "core/math.h"
-#include "core/ray.h"
+#include "core/base/math.h"
+#include "core/query/ray.h"
 
 namespace solidkit::io {
 

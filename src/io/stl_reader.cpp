@@ -20,7 +20,7 @@
 #include <cstring>
 #include <unordered_map>
 
-#include "core/error.h"
+#include "core/base/error.h"
 #include "io/readers.h"
 #include "io/text_scan.h"
 

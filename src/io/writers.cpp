@@ -18,7 +18,7 @@
 #include <cstring>
 #include <span>
 
-#include "core/error.h"
+#include "core/base/error.h"
 #include "io/readers.h"
 
 namespace solidkit::io::detail {

@@ -10,7 +10,7 @@
 // The result is a point cloud: positions and no triangles.
 #include <cmath>
 
-#include "core/error.h"
+#include "core/base/error.h"
 #include "io/readers.h"
 #include "io/text_scan.h"
 

@@ -13,7 +13,7 @@
 //    V = det[p1-p0, p2-p0, p3-p0]/6, first moment V·(p0+p1+p2+p3)/4, second
 //    moment V/20·(Σ pᵢpᵢᵀ + (Σ pᵢ)(Σ pᵢ)ᵀ), summed with compensation. These are
 //    formulas of the solid, not of its surface: the check is independent of
-//    core/mass.cpp's signed-tetrahedra fan.
+//    core/mass/mass.cpp's signed-tetrahedra fan.
 // 4. When TetGen reports a self-intersection, run its detector ("d") to list the
 //    intersecting faces, mapped back to the caller's triangle indices.
 #define TETLIBRARY
@@ -34,9 +34,9 @@
 #include <map>
 #include <string>
 
-#include "core/error.h"
-#include "core/summation.h"
-#include "core/topology.h"
+#include "core/base/error.h"
+#include "core/base/summation.h"
+#include "core/mesh/topology.h"
 #include "verify/tetgen_volume.h"
 
 namespace solidkit::verify {

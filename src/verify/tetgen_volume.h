@@ -6,8 +6,8 @@
 #include <cstddef>
 #include <vector>
 
-#include "core/mass.h"
-#include "core/mesh.h"
+#include "core/mass/mass.h"
+#include "core/mesh/mesh.h"
 
 namespace solidkit::verify {
 

@@ -10,7 +10,7 @@
 #include <cstdlib>
 #include <string_view>
 
-#include "core/error.h"
+#include "core/base/error.h"
 #include "io/records.h"
 
 namespace {

@@ -8,9 +8,9 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "core/solid_check.h"
-#include "core/tolerance.h"
-#include "core/topology.h"
+#include "core/check/solid_check.h"
+#include "core/base/tolerance.h"
+#include "core/mesh/topology.h"
 #include "io_test_util.h"
 
 namespace solidkit {

@@ -18,7 +18,7 @@
 #include <tuple>
 #include <vector>
 
-#include "core/error.h"
+#include "core/base/error.h"
 #include "gltf_doc.h"
 #include "io/mesh_io.h"
 #include "io_test_util.h"

@@ -8,7 +8,7 @@
 #include <filesystem>
 #include <string>
 
-#include "core/error.h"
+#include "core/base/error.h"
 #include "io/mesh_io.h"
 
 namespace solidkit::test {

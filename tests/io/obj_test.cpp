@@ -12,7 +12,7 @@ using test::readString;
 
 // OpenMesh would round this to 1000000.125; the file's digits must survive.
 TEST(ObjReader, KeepsFullDoublePrecision) {
-    // note: 1.2345678901234567e-80 is near the smallest magnitude read (core/coordinate_range.h).
+    // note: 1.2345678901234567e-80 is near the smallest magnitude read (core/base/coordinate_range.h).
     const auto r = readString("v 1000000.1234567891 -0.1 1.2345678901234567e-80\nv 0 0 0\nv 1 1 1\nf 1 2 3\n", Format::Obj);
     EXPECT_EQ(r.mesh.positions[0].x, 1000000.1234567891);
     EXPECT_EQ(r.mesh.positions[0].y, -0.1);

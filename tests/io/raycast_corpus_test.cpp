@@ -9,9 +9,9 @@
 #include <limits>
 #include <random>
 
-#include "core/raycast.h"
-#include "core/topology.h"
-#include "core/winding.h"
+#include "core/query/raycast.h"
+#include "core/mesh/topology.h"
+#include "core/query/winding.h"
 #include "io_test_util.h"
 
 namespace solidkit {

@@ -8,7 +8,7 @@
 #include <cstring>
 #include <limits>
 
-#include "core/coordinate_range.h"
+#include "core/base/coordinate_range.h"
 #include "io/records.h"
 #include "io/readers.h"
 #include "io_test_util.h"

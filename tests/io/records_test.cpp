@@ -1,6 +1,6 @@
 // Ray and point record streams (records.h): every format's valid forms, exact
 // numbers, every error with its line or record, and empty inputs.
-#include "core/coordinate_range.h"
+#include "core/base/coordinate_range.h"
 #include "io/records.h"
 
 #include <gtest/gtest.h>
@@ -77,7 +77,7 @@ const std::vector<double> kAwkward = {
     -2.5e-7, 1.0 / 3.0, 6.02214076e23};
 
 // The awkward doubles a query point may hold: those inside the range the exact
-// predicates compute with (core/coordinate_range.h); points outside it are refused.
+// predicates compute with (core/base/coordinate_range.h); points outside it are refused.
 std::vector<double> awkwardPointCoordinates() {
     std::vector<double> in;
     for (double v : kAwkward)

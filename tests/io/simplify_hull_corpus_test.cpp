@@ -12,11 +12,11 @@
 #include <set>
 #include <tuple>
 
-#include "core/distance.h"
-#include "core/predicates.h"
-#include "core/simplify_hull.h"
-#include "core/solid_check.h"
-#include "core/tolerance.h"
+#include "core/spatial/distance.h"
+#include "core/exact/predicates.h"
+#include "core/convex/simplify_hull.h"
+#include "core/check/solid_check.h"
+#include "core/base/tolerance.h"
 #include "io_test_util.h"
 
 namespace solidkit {

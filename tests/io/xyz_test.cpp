@@ -84,7 +84,7 @@ TEST(XyzWriter, RoundTripsAwkwardDoublesExactly) {
     Mesh cloud;
     cloud.positions = {{1e-300, 4.9e-324, -1.7976931348623157e308}};
     EXPECT_EQ(encode(cloud), "1e-300 5e-324 -1.7976931348623157e+308\n");  // shortest round-trip digits
-    // Read back, within the coordinate range the readers accept (core/coordinate_range.h).
+    // Read back, within the coordinate range the readers accept (core/base/coordinate_range.h).
     cloud.positions = {{1.2345678901234567e-80, 0.1, 1000000.1234567891}, {-0.0, -1e-80, -1e100},
                        {0.30000000000000004, -2.5, 123456789012345678.0}};
     io::WriteReport report;

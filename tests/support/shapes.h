@@ -4,7 +4,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "core/mesh.h"
+#include "core/mesh/mesh.h"
 
 namespace solidkit::shapes {
 

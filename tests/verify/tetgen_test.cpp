@@ -9,9 +9,9 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "core/error.h"
-#include "core/tolerance.h"
-#include "core/topology.h"
+#include "core/base/error.h"
+#include "core/base/tolerance.h"
+#include "core/mesh/topology.h"
 #include "io/io_test_util.h"
 #include "io/mesh_io.h"
 #include "support/shapes.h"

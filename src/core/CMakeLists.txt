@@ -1,0 +1,59 @@
+# src/core: one static library per folder, in layer order. A folder may include
+# and link the folders above it, never one below it; tests/check_layering.cmake
+# checks every #include against this order (ctest: layering.core_folders).
+#
+#   base     math, errors, tolerances, summation, threads, hashing, CSR, union-find
+#   exact    exact predicates, triangle-triangle intersection
+#   mesh     Mesh, topology (the weld and the edge index), polygon triangulation
+#   spatial  the triangle tree, point-triangle distance
+#   query    rays, the winding number, containment
+#   mass     mass properties, the symmetric eigensolver
+#   check    the solid check, self-intersections, repair
+#   convex   hull, ConvexPolyhedron, simplify-hull
+#
+# The order is written once more in tests/check_layering.cmake, which reads it
+# from the line below.
+set(SOLIDKIT_CORE_FOLDERS base exact mesh spatial query mass check convex)  # layer order
+
+# solidkit_core_folder(NAME SOURCES... [DEPENDS folder...])
+function(solidkit_core_folder name)
+  cmake_parse_arguments(PARSE_ARGV 1 arg "" "" "SOURCES;DEPENDS")
+  add_library(solidkit_core_${name} STATIC ${arg_SOURCES})
+  target_include_directories(solidkit_core_${name} PUBLIC ${PROJECT_SOURCE_DIR}/src)
+  target_link_libraries(solidkit_core_${name} PRIVATE solidkit_flags)
+  foreach(dep IN LISTS arg_DEPENDS)
+    target_link_libraries(solidkit_core_${name} PUBLIC solidkit_core_${dep})
+  endforeach()
+endfunction()
+
+solidkit_core_folder(base    SOURCES base/parallel.cpp)
+solidkit_core_folder(exact   SOURCES exact/predicates.cpp exact/intersect.cpp
+                             DEPENDS base)
+solidkit_core_folder(mesh    SOURCES mesh/mesh.cpp mesh/topology.cpp mesh/triangulate.cpp
+                             DEPENDS base exact)
+solidkit_core_folder(spatial SOURCES spatial/bvh.cpp spatial/distance.cpp
+                             DEPENDS base)
+solidkit_core_folder(query   SOURCES query/raycast.cpp query/winding.cpp
+                             DEPENDS base mesh spatial)
+solidkit_core_folder(mass    SOURCES mass/mass.cpp mass/symmetric_eigen.cpp
+                             DEPENDS base mesh)
+solidkit_core_folder(check   SOURCES check/solid_check.cpp check/self_intersections.cpp check/repair.cpp
+                             DEPENDS base exact mesh spatial mass)
+solidkit_core_folder(convex  SOURCES convex/hull.cpp convex/convex.cpp convex/simplify_hull.cpp
+                             DEPENDS base exact mesh spatial check)
+
+# Threads: OpenMP (GCC's libgomp; clang needs libomp-dev, which scripts/setup
+# installs), used only inside base/parallel.cpp, so it links PRIVATE there (a
+# static library still passes the link on). Without it the same code runs on one
+# thread.
+find_package(OpenMP)
+if(OpenMP_CXX_FOUND)
+  target_link_libraries(solidkit_core_base PRIVATE OpenMP::OpenMP_CXX)
+else()
+  message(WARNING "OpenMP not found: solidkit will run its parallel loops on one thread")
+endif()
+
+add_library(solidkit_core INTERFACE)
+foreach(folder IN LISTS SOLIDKIT_CORE_FOLDERS)
+  target_link_libraries(solidkit_core INTERFACE solidkit_core_${folder})
+endforeach()

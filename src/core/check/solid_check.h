@@ -1,0 +1,100 @@
+// Is this mesh a solid? (talk slides 16-18): the combinatorial defects that
+// make volume, containment and ray parity untrustworthy, each counted and
+// located so a person can find the spot.
+//
+// Everything is judged on the welded mesh (topology.h): vertices closer than
+// the weld tolerance are one vertex. Edges and vertices in the results are
+// named by their welded representative (the lowest-indexed input vertex of its
+// cluster), triangles by their input index.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "core/mesh/mesh.h"
+#include "core/mesh/topology.h"
+
+namespace solidkit {
+
+// A count and the first few instances (in a fixed order: by lowest index).
+template <class Example>
+struct Finding {
+    size_t count = 0;
+    std::vector<Example> examples;
+};
+
+using EdgeRef = std::array<uint32_t, 2>;  // welded vertices, the lower first
+using TrianglePair = std::array<uint32_t, 2>;
+// A vertex on the inside of a boundary edge it is not an end of: {vertex, edge's lower end, edge's higher end}.
+using TJunction = std::array<uint32_t, 3>;
+
+// One connected component (triangles joined through shared welded vertices).
+struct ComponentCheck {
+    size_t triangles = 0;
+    size_t vertices = 0;  // distinct welded vertices
+    size_t edges = 0;     // distinct edges
+    bool closed = false;  // every edge used by exactly two of its triangles
+    bool oriented = false;  // every two-triangle edge used once in each direction
+    // Signed volume of the component's triangles (integrateVolume): positive
+    // when a closed, oriented component faces outward.
+    double volume = 0;
+    long euler = 0;  // V - E + F
+    long genus = -1; // (2 - χ) / 2 for closed, oriented components; -1 otherwise
+};
+
+struct SolidCheckOptions {
+    double weld_tolerance = 0;  // mesh units (absoluteTolerance of the relative one)
+    size_t max_examples = 10;   // per finding
+    bool self_intersections = true;  // the pass that costs most; off: not checked
+    int threads = 0;                 // for it: 0 is one per core; the result is the same on any count
+};
+
+struct SolidCheck {
+    double weld_tolerance = 0;
+    size_t welded_vertices = 0;  // input vertices merged onto another by the weld
+
+    Finding<EdgeRef> boundary_edges;        // used by one triangle
+    size_t holes = 0;                       // connected pieces of the boundary edges
+    Finding<EdgeRef> nonmanifold_edges;     // used by three or more triangles
+    Finding<uint32_t> nonmanifold_vertices; // triangles around them form two or more fans (bow-ties)
+    Finding<EdgeRef> misoriented_edges;     // used twice in one direction: neighbours wound against each other
+    Finding<uint32_t> degenerate_triangles; // two corners welded, or all three on a line within the tolerance
+    Finding<TrianglePair> duplicate_triangles;  // (later, earlier) on the same three welded vertices
+    Finding<uint32_t> inward_components;    // closed, oriented components of negative volume (index into components)
+    // Boundary vertices within the weld tolerance of a boundary edge's inside
+    // (farther than the tolerance from both its ends): the unsplit edge of a
+    // T, which leaves a crack the weld cannot close. Only boundary vertices
+    // and edges can form one: the edge of a T is used by one triangle.
+    Finding<TJunction> t_junctions;
+    // Pairs of triangles that intersect other than in the corners and edges
+    // they share (trianglesIntersect, intersect.h); (lower, higher) index.
+    Finding<TrianglePair> self_intersections;
+    bool self_intersections_checked = false;
+    // Boundary edges the weld closed: edges used once when only exactly equal
+    // positions are joined, and no longer boundary at the weld tolerance.
+    size_t edges_closed_by_weld = 0;
+
+    std::vector<ComponentCheck> components;  // numbered as connectedComponents
+
+    bool closed() const { return !components.empty() && boundary_edges.count == 0 && nonmanifold_edges.count == 0; }
+    bool manifold() const { return nonmanifold_edges.count == 0 && nonmanifold_vertices.count == 0; }
+    bool oriented() const { return misoriented_edges.count == 0; }
+    bool outward() const { return inward_components.count == 0; }
+    // Closed, manifold, oriented, outward and (when checked) free of self-intersections.
+    bool solid() const { return closed() && manifold() && oriented() && outward() && self_intersections.count == 0; }
+};
+
+// What the checks call degenerate: two corners the same (after welding), or
+// the triangle's height over its longest edge within `tol`.
+bool degenerateTriangle(Vec3 a, Vec3 b, Vec3 c, double tol);
+
+// Runs every check on `mesh`'s triangles.
+SolidCheck checkSolid(const Mesh& mesh, const SolidCheckOptions& options);
+
+// The self-intersection pass alone, on the triangles welded by `weld`:
+// degenerate triangles (welded corners, or exactly collinear) are skipped.
+Finding<TrianglePair> findSelfIntersections(const Mesh& mesh, const Weld& weld, size_t max_examples, int threads = 0);
+
+}  // namespace solidkit

@@ -1,0 +1,57 @@
+// Exact 3D convex hull of a point set (talk slides 25-29; NOTES.md items 10-17).
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "core/convex/convex.h"
+#include "core/mesh/mesh.h"
+#include "core/base/tolerance.h"
+
+namespace solidkit {
+
+struct HullOptions {
+    // Inputs flatter than rel_tol × bounding-box diagonal are refused (see convexHull).
+    double rel_tol = kDefaultRelTol;
+};
+
+// The hull as the construction leaves it: triangles over input indices,
+// counter-clockwise from outside, with their neighbours (neighbours[t][i] is the
+// triangle across edge t[i] -> t[(i + 1) % 3]). Coplanar neighbours are not merged.
+struct HullTriangulation {
+    std::vector<Triangle> triangles;
+    std::vector<std::array<uint32_t, 3>> neighbours;
+};
+
+// Convex hull by incremental construction from an extreme tetrahedron, farthest
+// point first (QuickHull order). Every decision "is this point above this face"
+// is the exact sign of orient3d, so the result is a closed, outward, convex
+// triangulated surface for any finite input: points on a face or an edge,
+// duplicates and coplanar clusters are never added as corners (a point added
+// before its face grew flat around it can remain a vertex of the triangulation;
+// convexHull drops those).
+// Throws Error{Geometry} when the input spans fewer than three dimensions within
+// rel_tol × its bounding-box diagonal, saying which: fewer than four points, all
+// coincident, all collinear or all coplanar. The test is made on the starting
+// simplex, whose vertices are extreme points: the two farthest apart found from
+// the lowest point, the farthest from their line, the farthest from their plane.
+// Also Error{Geometry} for more than 2^31 points (corner indices are 32-bit).
+HullTriangulation triangulatedHull(std::span<const Vec3> points, const HullOptions& options = {});
+
+struct ConvexHull {
+    ConvexPolyhedron polyhedron;   // corners, convex faces (coplanar triangles merged), outward planes
+    std::vector<uint32_t> source;  // source[v]: the input index of polyhedron vertex v (ascending)
+};
+
+// The hull as a convex polyhedron: triangulatedHull, then neighbouring triangles
+// that are exactly coplanar (orient3d == 0) are merged into one convex polygon,
+// and vertices that end up inside a face or on a straight edge (fewer than three
+// distinct planes meet there) are removed. What remains is canonical: the same
+// point set in any order, or translated by an offset that keeps every coordinate
+// exact, gives the same corners and faces. Corners keep the order of the input;
+// where the input repeats a corner, its first occurrence is its source.
+ConvexHull convexHull(std::span<const Vec3> points, const HullOptions& options = {});
+
+}  // namespace solidkit

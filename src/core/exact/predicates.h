@@ -1,0 +1,59 @@
+// Robust geometric predicates: decisions that must be consistent, made exactly.
+//
+// A floating-point evaluation decides when its error bound proves the sign; only
+// near-degenerate inputs fall through to exact expansion arithmetic. The answer
+// is the sign of the exact real-number determinant of the double inputs, so two
+// calls on the same points never contradict each other (talk slides 27, 29).
+#pragma once
+
+#include "core/base/math.h"
+
+namespace solidkit {
+
+// Sign of det[b - a, c - a, p - a] = ((b - a) × (c - a)) · (p - a), computed exactly:
+// +1 when p lies on the side the counter-clockwise normal of (a, b, c) points to,
+// -1 on the other side, 0 when the four points are coplanar (or a, b, c collinear).
+// Inputs must be finite.
+int orient3d(Vec3 a, Vec3 b, Vec3 c, Vec3 p);
+
+// Sign of ((b - a) × (c - a)) · axis_z for the projection on the xy plane, exactly:
+// +1 when (a, b, c) turn counter-clockwise seen from +z, -1 clockwise, 0 collinear.
+int orient2d(double ax, double ay, double bx, double by, double cx, double cy);
+
+}  // namespace solidkit
+
+// ---- Meets of planes given by three points (simplify-hull's exact corners) ----
+namespace solidkit {
+
+// The plane through a, b, c; its positive side is where orient3d(a, b, c, ·) > 0
+// (where the counter-clockwise normal of a, b, c points). a, b, c must not be collinear.
+struct PointPlane {
+    Vec3 a, b, c;
+};
+
+// Sign of orient3d(p.a, p.b, p.c, X) at the point X where q0, q1 and q2 meet,
+// decided exactly: +1 above p, -1 below, 0 when the four planes pass through
+// one point. Returns 0 as well when q0, q1, q2 do not meet in one point (their
+// normals are dependent; planeMeet says which). The decision is a polynomial
+// of degree 9 in the coordinates: an interval filter settles it, else exact
+// expansion arithmetic, both on the points scaled by one power of two (exact)
+// that brings the largest coordinate to about 2^100: products of degree 9 then
+// neither overflow nor underflow while every nonzero coordinate of the twelve
+// points is more than 2^-160 (about 1e-48) times the largest. Past that (the
+// accepted coordinate range, 1e-80 to 1e100, is wider) an input the filter
+// cannot decide gets +1, "not through one point", the answer that merges no
+// corners in simplify-hull.
+int planeSideAtMeet(const PointPlane& q0, const PointPlane& q1, const PointPlane& q2, const PointPlane& p);
+
+// True when q0, q1, q2 meet in exactly one point (their normals are
+// independent), decided exactly within planeSideAtMeet's range; past it an
+// input the filter cannot decide gets false.
+bool planesMeetInOnePoint(const PointPlane& q0, const PointPlane& q1, const PointPlane& q2);
+
+// The point where q0, q1, q2 meet, computed exactly and rounded: each
+// coordinate within a few units in the last place of the exact one (three
+// roundings). False (and
+// `meet` untouched) when their normals are dependent (no single point).
+bool planeMeet(const PointPlane& q0, const PointPlane& q1, const PointPlane& q2, Vec3& meet);
+
+}  // namespace solidkit

@@ -1,0 +1,206 @@
+// Mass properties by signed tetrahedra (talk slides 48-55; NOTES.md 27-30).
+//
+// 1. Pick a reference point r near the mesh (the centre of the used vertices'
+//    bounding box): every term below is computed from u = a - r, v = b - r,
+//    w = c - r, so nothing is lost to a far origin.
+// 2. For each triangle, the tetrahedron (r, a, b, c) has signed volume
+//    d/6 with d = u · (v × w), first moment d/24 (u + v + w) and second moment
+//    d/120 (u uᵀ + v vᵀ + w wᵀ + s sᵀ), s = u + v + w.
+// 3. The sums are compensated (Neumaier) over blocks of 64 triangles, so
+//    millions of small signed terms add up to nearly full double precision.
+// 4. c = r + M₁/V; the covariance about c is C_r - V (c - r)(c - r)ᵀ; the
+//    inertia is trace(C)·I - C; the principal frame is its eigen-decomposition.
+#include "core/mass/mass.h"
+
+#include <array>
+#include <cmath>
+#include <limits>
+#include <utility>
+
+#include "core/base/error.h"
+#include "core/base/summation.h"
+#include "core/mass/symmetric_eigen.h"
+
+namespace solidkit {
+
+VolumeIntegrals integrateVolume(std::span<const Vec3> positions, std::span<const Triangle> triangles) {
+    Aabb box;
+    for (const Triangle& t : triangles)
+        for (uint32_t v : t) box.grow(positions[v]);
+    if (box.empty()) return {};
+    const Vec3 r = (box.lo + box.hi) * 0.5;
+
+    // Twelve sums: volume, |volume|, first moments x y z, second moments xx yy zz xy
+    // xz yz, and the surface area (one pass over the triangles serves both).
+    // note: terms are added plainly within blocks of kBlock triangles and the
+    // block sums compensated: the error stays at the level of a block's rounding
+    // (kBlock ulps at worst), at a fraction of the cost of compensating each term.
+    constexpr size_t kBlock = 64;
+    constexpr int kSums = 12;
+    CompensatedSum total[kSums];
+    double block[kSums] = {};
+    size_t in_block = 0;
+    for (const Triangle& t : triangles) {
+        const Vec3 u = positions[t[0]] - r, v = positions[t[1]] - r, w = positions[t[2]] - r;
+        const double d = dot(u, cross(v, w));
+        const Vec3 s = u + v + w;
+        const double f = d / 120;
+        block[0] += d / 6;
+        block[1] += std::fabs(d) / 6;
+        block[2] += d / 24 * s.x;
+        block[3] += d / 24 * s.y;
+        block[4] += d / 24 * s.z;
+        block[5] += f * (u.x * u.x + v.x * v.x + w.x * w.x + s.x * s.x);
+        block[6] += f * (u.y * u.y + v.y * v.y + w.y * w.y + s.y * s.y);
+        block[7] += f * (u.z * u.z + v.z * v.z + w.z * w.z + s.z * s.z);
+        block[8] += f * (u.x * u.y + v.x * v.y + w.x * w.y + s.x * s.y);
+        block[9] += f * (u.x * u.z + v.x * v.z + w.x * w.z + s.x * s.z);
+        block[10] += f * (u.y * u.z + v.y * v.z + w.y * w.z + s.y * s.z);
+        block[11] += 0.5 * length(cross(v - u, w - u));
+        if (++in_block == kBlock) {
+            for (int k = 0; k < kSums; ++k) total[k].add(std::exchange(block[k], 0.0));
+            in_block = 0;
+        }
+    }
+    for (int k = 0; k < kSums; ++k) total[k].add(block[k]);
+    CompensatedSum& vol = total[0];
+    CompensatedSum& abs_vol = total[1];
+    CompensatedSum* m1 = total + 2;
+    CompensatedSum* m2 = total + 5;
+    RawMoments moments;
+    moments.reference = r;
+    moments.volume = vol.value();
+    moments.first = {m1[0].value(), m1[1].value(), m1[2].value()};
+    for (int k = 0; k < 6; ++k) moments.second[k] = m2[k].value();
+    VolumeIntegrals out = integralsFromMoments(moments);
+    out.unsigned_sum = abs_vol.value();
+    out.area = total[11].value();
+    return out;
+}
+
+bool enclosesNoVolume(const VolumeIntegrals& integrals) {
+    // note: each term carries a relative rounding error of a few ulps; a signed
+    // sum below 64 ulps of the unsigned one is indistinguishable from zero.
+    return !(std::fabs(integrals.volume) > 64 * std::numeric_limits<double>::epsilon() * integrals.unsigned_sum);
+}
+
+VolumeIntegrals reversed(const VolumeIntegrals& integrals) {
+    VolumeIntegrals r = integrals;
+    r.volume = -integrals.volume;
+    for (auto& row : r.covariance.m)
+        for (double& x : row) x = -x;
+    return r;
+}
+
+VolumeIntegrals integralsFromMoments(const RawMoments& m) {
+    VolumeIntegrals out;
+    out.volume = m.volume;
+    if (m.volume == 0) return out;
+    const Vec3 d = m.first / m.volume;
+    out.center_of_mass = m.reference + d;
+    const double V = m.volume;
+    const auto& c = m.second;
+    out.covariance = Mat3{{{{c[0] - V * d.x * d.x, c[3] - V * d.x * d.y, c[4] - V * d.x * d.z},
+                            {c[3] - V * d.x * d.y, c[1] - V * d.y * d.y, c[5] - V * d.y * d.z},
+                            {c[4] - V * d.x * d.z, c[5] - V * d.y * d.z, c[2] - V * d.z * d.z}}}};
+    return out;
+}
+
+Mat3 inertiaFromCovariance(const Mat3& c) {
+    const double tr = c[0][0] + c[1][1] + c[2][2];
+    Mat3 inertia;
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) inertia[i][j] = (i == j ? tr : 0.0) - c[i][j];
+    return inertia;
+}
+
+Quat quaternionFromRotation(const Mat3& m) {
+    // Shepperd: pivot on the largest of w², x², y², z² for stability.
+    const double tr = m[0][0] + m[1][1] + m[2][2];
+    Quat q;
+    if (tr >= m[0][0] && tr >= m[1][1] && tr >= m[2][2]) {
+        const double s = 2 * std::sqrt(1 + tr);
+        q = {(m[2][1] - m[1][2]) / s, (m[0][2] - m[2][0]) / s, (m[1][0] - m[0][1]) / s, s / 4};
+    } else if (m[0][0] >= m[1][1] && m[0][0] >= m[2][2]) {
+        const double s = 2 * std::sqrt(1 + m[0][0] - m[1][1] - m[2][2]);
+        q = {s / 4, (m[0][1] + m[1][0]) / s, (m[0][2] + m[2][0]) / s, (m[2][1] - m[1][2]) / s};
+    } else if (m[1][1] >= m[2][2]) {
+        const double s = 2 * std::sqrt(1 + m[1][1] - m[0][0] - m[2][2]);
+        q = {(m[0][1] + m[1][0]) / s, s / 4, (m[1][2] + m[2][1]) / s, (m[0][2] - m[2][0]) / s};
+    } else {
+        const double s = 2 * std::sqrt(1 + m[2][2] - m[0][0] - m[1][1]);
+        q = {(m[0][2] + m[2][0]) / s, (m[1][2] + m[2][1]) / s, s / 4, (m[1][0] - m[0][1]) / s};
+    }
+    if (q.w < 0) q = {-q.x, -q.y, -q.z, -q.w};
+    const double n = std::sqrt(q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w);
+    return {q.x / n, q.y / n, q.z / n, q.w / n};
+}
+
+PrincipalFrame principalFrame(const Mat3& inertia) {
+    const SymmetricEigen e = symmetricEigen(inertia);
+    return {e.values, e.vectors, quaternionFromRotation(e.vectors)};
+}
+
+MassProperties massProperties(const VolumeIntegrals& integrals, double area, double density) {
+    MassProperties p;
+    p.volume = integrals.volume;
+    p.area = area;
+    p.density = density;
+    p.mass = density * integrals.volume;
+    p.center_of_mass = integrals.center_of_mass;
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) p.covariance[i][j] = density * integrals.covariance[i][j];
+    p.inertia = inertiaFromCovariance(p.covariance);
+    return p;
+}
+
+SolidMass solidMassProperties(std::span<const Vec3> positions, std::span<const Triangle> triangles, double density) {
+    VolumeIntegrals integrals = integrateVolume(positions, triangles);
+    if (enclosesNoVolume(integrals))
+        throw Error(Errc::Geometry, "the surface encloses no volume (it is flat, or folds back onto itself); "
+                                    "mass properties need a solid");
+    SolidMass out;
+    out.outward = integrals.volume > 0;
+    if (!out.outward) integrals = reversed(integrals);
+    out.properties = massProperties(integrals, integrals.area, density);
+    return out;
+}
+
+MassProperties withDensity(const MassProperties& p, double density) {
+    MassProperties r = p;
+    const double k = p.density != 0 ? density / p.density : 0.0;
+    r.density = density;
+    r.mass = density * p.volume;
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) {
+            r.covariance[i][j] *= k;
+            r.inertia[i][j] *= k;
+        }
+    return r;
+}
+
+MassProperties combine(std::span<const MassProperties> parts) {
+    MassProperties total;
+    CompensatedSum mass, volume, area, moment[3];
+    for (const MassProperties& p : parts) {
+        mass.add(p.mass);
+        volume.add(p.volume);
+        area.add(p.area);
+        for (int k = 0; k < 3; ++k) moment[k].add(p.mass * p.center_of_mass[k]);
+    }
+    total.mass = mass.value();
+    total.volume = volume.value();
+    total.area = area.value();
+    total.density = total.volume != 0 ? total.mass / total.volume : 0;
+    if (total.mass == 0) return total;
+    total.center_of_mass = {moment[0].value() / total.mass, moment[1].value() / total.mass, moment[2].value() / total.mass};
+    for (const MassProperties& p : parts) {
+        const Vec3 d = p.center_of_mass - total.center_of_mass;
+        for (int i = 0; i < 3; ++i)
+            for (int j = 0; j < 3; ++j) total.covariance[i][j] += p.covariance[i][j] + p.mass * d[i] * d[j];
+    }
+    total.inertia = inertiaFromCovariance(total.covariance);
+    return total;
+}
+
+}  // namespace solidkit

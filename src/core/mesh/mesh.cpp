@@ -1,0 +1,113 @@
+// Mesh helpers: bounds, invariant checks, part statistics and concatenation.
+#include "core/mesh/mesh.h"
+
+#include <algorithm>
+#include <cmath>
+#include <unordered_map>
+
+namespace solidkit {
+
+Aabb bounds(const Mesh& mesh) {
+    Aabb box;
+    for (const Vec3& p : mesh.positions) box.grow(p);
+    return box;
+}
+
+std::optional<std::string> findInvariantViolation(const Mesh& mesh) {
+    const size_t n = mesh.positions.size();
+    for (size_t i = 0; i < n; ++i)
+        if (!isFinite(mesh.positions[i])) return "position " + std::to_string(i) + " is not finite";
+    for (size_t t = 0; t < mesh.triangles.size(); ++t)
+        for (uint32_t v : mesh.triangles[t])
+            if (v >= n)
+                return "triangle " + std::to_string(t) + " indexes vertex " + std::to_string(v) + " of " +
+                       std::to_string(n);
+    auto sized = [n](size_t s) { return s == 0 || s == n; };
+    if (!sized(mesh.uvs.size())) return "uvs has " + std::to_string(mesh.uvs.size()) + " entries, not " + std::to_string(n);
+    if (!sized(mesh.normals.size()))
+        return "normals has " + std::to_string(mesh.normals.size()) + " entries, not " + std::to_string(n);
+    if (!sized(mesh.joints.size()))
+        return "joints has " + std::to_string(mesh.joints.size()) + " entries, not " + std::to_string(n);
+    if (!sized(mesh.weights.size()))
+        return "weights has " + std::to_string(mesh.weights.size()) + " entries, not " + std::to_string(n);
+    if (!mesh.triangle_parts.empty()) {
+        if (mesh.triangle_parts.size() != mesh.triangles.size()) return "triangle_parts does not match triangles";
+        for (uint32_t p : mesh.triangle_parts)
+            if (p >= mesh.parts.size()) return "part id " + std::to_string(p) + " has no part";
+    }
+    for (const auto& j : mesh.joints)
+        for (uint16_t k : j)
+            if (!mesh.joint_names.empty() && k >= mesh.joint_names.size())
+                return "joint index " + std::to_string(k) + " has no joint name";
+    return std::nullopt;
+}
+
+std::vector<std::vector<uint32_t>> trianglesByPart(const Mesh& mesh) {
+    std::vector<std::vector<uint32_t>> members(mesh.triangle_parts.empty() ? 0 : mesh.parts.size());
+    for (size_t t = 0; t < mesh.triangle_parts.size(); ++t) members[mesh.triangle_parts[t]].push_back(static_cast<uint32_t>(t));
+    return members;
+}
+
+namespace {
+
+template <class T>
+void appendAttribute(std::vector<T>& dst, size_t dst_vertices, const std::vector<T>& src, size_t src_vertices) {
+    if (dst.empty() && src.empty()) return;
+    dst.resize(dst_vertices);  // zero-fills when `mesh` had none
+    if (src.empty())
+        dst.resize(dst_vertices + src_vertices);
+    else
+        dst.insert(dst.end(), src.begin(), src.end());
+}
+
+}  // namespace
+
+void append(Mesh& mesh, const Mesh& other) {
+    const auto base = static_cast<uint32_t>(mesh.positions.size());
+    const size_t other_vertices = other.positions.size();
+
+    // Joint indices of `other` are remapped onto `mesh`'s joint names.
+    std::vector<uint16_t> joint_map(other.joint_names.size());
+    if (!other.joint_names.empty()) {
+        std::unordered_map<std::string, uint16_t> index;
+        for (size_t i = 0; i < mesh.joint_names.size(); ++i) index.emplace(mesh.joint_names[i], static_cast<uint16_t>(i));
+        for (size_t i = 0; i < other.joint_names.size(); ++i) {
+            auto [it, inserted] = index.emplace(other.joint_names[i], static_cast<uint16_t>(mesh.joint_names.size()));
+            if (inserted) mesh.joint_names.push_back(other.joint_names[i]);
+            joint_map[i] = it->second;
+        }
+    }
+    std::vector<std::array<uint16_t, 4>> other_joints = other.joints;
+    if (!joint_map.empty())
+        for (auto& j : other_joints)
+            for (auto& k : j)
+                if (k < joint_map.size()) k = joint_map[k];
+
+    appendAttribute(mesh.uvs, base, other.uvs, other_vertices);
+    appendAttribute(mesh.normals, base, other.normals, other_vertices);
+    appendAttribute(mesh.joints, base, other_joints, other_vertices);
+    appendAttribute(mesh.weights, base, other.weights, other_vertices);
+    mesh.positions.insert(mesh.positions.end(), other.positions.begin(), other.positions.end());
+
+    // Parts: a mesh without part ids is one unnamed part.
+    const bool either_has_parts = !mesh.parts.empty() || !other.parts.empty();
+    if (either_has_parts) {
+        // An empty mesh takes `other`'s parts as they are; otherwise a mesh
+        // without part ids becomes one unnamed part first.
+        if (mesh.parts.empty() && !mesh.triangles.empty()) mesh.parts.push_back(Part{});
+        if (mesh.triangle_parts.empty()) mesh.triangle_parts.assign(mesh.triangles.size(), 0);
+        const auto part_base = static_cast<uint32_t>(mesh.parts.size());
+        if (other.parts.empty()) {
+            mesh.parts.push_back(Part{});
+            mesh.triangle_parts.insert(mesh.triangle_parts.end(), other.triangles.size(), part_base);
+        } else {
+            mesh.parts.insert(mesh.parts.end(), other.parts.begin(), other.parts.end());
+            for (size_t t = 0; t < other.triangles.size(); ++t)
+                mesh.triangle_parts.push_back(part_base + (other.triangle_parts.empty() ? 0 : other.triangle_parts[t]));
+        }
+    }
+    mesh.triangles.reserve(mesh.triangles.size() + other.triangles.size());
+    for (const Triangle& t : other.triangles) mesh.triangles.push_back({t[0] + base, t[1] + base, t[2] + base});
+}
+
+}  // namespace solidkit

@@ -1,0 +1,85 @@
+// solidkit::Mesh: an indexed triangle mesh with the attributes a round trip keeps.
+//
+// Triangles are counter-clockwise seen from outside. Optional per-vertex
+// attributes are either empty or exactly one entry per position. A mesh with
+// positions and no triangles is a point cloud, and valid.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "core/base/math.h"
+
+namespace solidkit {
+
+using Triangle = std::array<uint32_t, 3>;
+
+// A named piece of a mesh: an OBJ object/group, a glTF node's primitive set.
+struct Part {
+    std::string name;
+};
+
+struct Mesh {
+    std::vector<Vec3> positions;
+    std::vector<Triangle> triangles;
+
+    // Per-vertex attributes: empty, or one entry per position.
+    std::vector<std::array<double, 2>> uvs;      // texture coordinates (u, v), glTF convention (v down)
+    std::vector<Vec3> normals;                   // unit vertex normals
+    std::vector<std::array<uint16_t, 4>> joints; // skin: JOINTS_0, indices into joint_names
+    std::vector<std::array<double, 4>> weights;  // skin: WEIGHTS_0
+
+    // Per-triangle part id (index into parts): empty when the mesh is one part.
+    std::vector<uint32_t> triangle_parts;
+    std::vector<Part> parts;
+
+    // Skin joints (bones) by name, in the order JOINTS_0 indexes them.
+    std::vector<std::string> joint_names;
+
+    bool hasUvs() const { return !uvs.empty(); }
+    bool hasNormals() const { return !normals.empty(); }
+    bool hasSkin() const { return !joints.empty() && !weights.empty(); }
+    bool hasParts() const { return !triangle_parts.empty(); }
+};
+
+// Convex (or any simple) polygon faces over shared positions: what a convex
+// polyhedron's faces are and what polygon-capable formats (OBJ, OFF, PLY) write.
+// Face f is corners[face_offsets[f] .. face_offsets[f + 1]), counter-clockwise
+// seen from outside; face_offsets has faceCount() + 1 entries and starts at 0.
+struct PolygonMesh {
+    std::vector<Vec3> positions;
+    std::vector<uint32_t> corners;
+    std::vector<uint32_t> face_offsets{0};
+
+    size_t faceCount() const { return face_offsets.size() - 1; }
+    std::span<const uint32_t> face(size_t f) const {
+        return {corners.data() + face_offsets[f], corners.data() + face_offsets[f + 1]};
+    }
+    void addFace(std::span<const uint32_t> face) {
+        corners.insert(corners.end(), face.begin(), face.end());
+        face_offsets.push_back(static_cast<uint32_t>(corners.size()));
+    }
+};
+
+// Bounding box of the positions (all of them, referenced by a triangle or not).
+Aabb bounds(const Mesh& mesh);
+
+// First structural problem of `mesh`, or nullopt when it is well formed:
+// a triangle index past the positions, an attribute array of the wrong size,
+// a part id past `parts`, a joint index past `joint_names`, a non-finite value.
+std::optional<std::string> findInvariantViolation(const Mesh& mesh);
+
+// The triangle indices of each part, in order (size == parts.size(); empty
+// when the mesh has no part ids).
+std::vector<std::vector<uint32_t>> trianglesByPart(const Mesh& mesh);
+
+// Appends `other` to `mesh`, re-indexing its triangles and parts. Attributes
+// present in only one of the two are filled with zeros for the other's vertices;
+// joint indices are remapped by joint name.
+void append(Mesh& mesh, const Mesh& other);
+
+}  // namespace solidkit

@@ -1,0 +1,456 @@
+// Binned SAH construction (Wald 2007), iteratively with an explicit stack, and
+// its spatial-split variant (Stich et al. 2009).
+#include "core/spatial/bvh.h"
+
+#include "core/base/error.h"
+#include "core/base/parallel.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <string>
+
+namespace solidkit {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+double halfArea(const Aabb& b) {
+    if (b.empty()) return 0;
+    const Vec3 e = b.hi - b.lo;
+    return e.x * e.y + e.y * e.z + e.z * e.x;
+}
+
+// a grows to hold b; an empty b (lo = +inf, hi = -inf) changes nothing.
+inline void expand(Aabb& a, const Aabb& b) {
+    a.lo = min(a.lo, b.lo);
+    a.hi = max(a.hi, b.hi);
+}
+
+Vec3 centre(const Aabb& b) { return (b.lo + b.hi) * 0.5; }
+
+struct Bin {
+    Aabb box;
+    uint32_t count = 0;
+};
+
+struct Task {
+    uint32_t node, begin, end;
+    Aabb box, cbox;  // of the primitives' boxes, and of their centroids
+};
+
+}  // namespace
+
+namespace {
+
+using NodeVector = std::vector<BvhNode>;
+
+// Splits nodes of one hierarchy. The primitives' order, boxes and centroids are
+// shared arrays permuted in place; tasks own disjoint ranges of them, so
+// builders may run on different subtrees at once. Each builder has its own bins.
+class BinnedBuilder {
+public:
+    BinnedBuilder(std::vector<uint32_t>& order, std::vector<Aabb>& box_of, std::vector<Vec3>& centroid, const BvhOptions& options)
+        : order_(order), box_of_(box_of), centroid_(centroid), options_(options), bins_(std::max<uint32_t>(2, options.bins)),
+          bin_(3 * bins_), right_box_(bins_), right_count_(bins_) {}
+
+    // Sets task's node (in `nodes`) to a leaf, or splits it: appends its two
+    // children (adjacent) to `nodes` and returns true with their tasks.
+    bool step(const Task& task, NodeVector& nodes, Task& left, Task& right) {
+        const Aabb& box = task.box;
+        const Aabb& cbox = task.cbox;
+        nodes[task.node].setBox(box);
+        const uint32_t count = task.end - task.begin;
+        auto makeLeaf = [&] {
+            nodes[task.node].start = task.begin;
+            nodes[task.node].count = count;
+            return false;
+        };
+        if (count == 1) return makeLeaf();
+        // Bin the centroids on all three axes in one pass, then sweep each axis.
+        const Vec3 extent = cbox.extent();
+        Vec3 scale;
+        for (int axis = 0; axis < 3; ++axis) scale[axis] = extent[axis] > 0 ? bins_ / extent[axis] : 0;
+        auto binOf = [&](double c, int axis) { return std::min(static_cast<uint32_t>((c - cbox.lo[axis]) * scale[axis]), bins_ - 1); };
+        std::fill(bin_.begin(), bin_.end(), Bin{});
+        for (uint32_t i = task.begin; i < task.end; ++i)
+            for (int axis = 0; axis < 3; ++axis) {
+                Bin& b = bin_[axis * bins_ + binOf(centroid_[i][axis], axis)];
+                expand(b.box, box_of_[i]);
+                ++b.count;
+            }
+        double best_cost = kInf;
+        int best_axis = -1;
+        uint32_t best_bin = 0;
+        for (int axis = 0; axis < 3; ++axis) {
+            if (!(extent[axis] > 0)) continue;
+            const Bin* axis_bins = bin_.data() + axis * bins_;
+            Aabb acc;
+            uint32_t acc_count = 0;
+            for (uint32_t b = bins_; b-- > 1;) {
+                expand(acc, axis_bins[b].box);
+                acc_count += axis_bins[b].count;
+                right_box_[b] = acc, right_count_[b] = acc_count;
+            }
+            acc = Aabb{};
+            acc_count = 0;
+            for (uint32_t b = 1; b < bins_; ++b) {  // split between bin b - 1 and bin b
+                expand(acc, axis_bins[b - 1].box);
+                acc_count += axis_bins[b - 1].count;
+                if (acc_count == 0 || right_count_[b] == 0) continue;
+                const double cost = halfArea(acc) * acc_count + halfArea(right_box_[b]) * right_count_[b];
+                if (cost < best_cost) best_cost = cost, best_axis = axis, best_bin = b;
+            }
+        }
+        const double area = halfArea(box);
+        const double split_cost = options_.traversal_cost + (area > 0 ? best_cost / area : 0);
+        if (best_axis < 0 || (count <= options_.max_leaf && split_cost >= count)) return makeLeaf();
+        // Partition in place (order, boxes and centroids together), growing the
+        // children's boxes on the way.
+        left = Task{0, task.begin, 0, {}, {}};
+        right = Task{0, 0, task.end, {}, {}};
+        uint32_t lo = task.begin, hi = task.end;
+        while (lo < hi) {
+            if (binOf(centroid_[lo][best_axis], best_axis) < best_bin) {
+                expand(left.box, box_of_[lo]), left.cbox.grow(centroid_[lo]);
+                ++lo;
+            } else {
+                --hi;
+                std::swap(order_[lo], order_[hi]);
+                std::swap(box_of_[lo], box_of_[hi]);
+                std::swap(centroid_[lo], centroid_[hi]);
+                expand(right.box, box_of_[hi]), right.cbox.grow(centroid_[hi]);
+            }
+        }
+        left.end = right.begin = lo;
+        const auto first = static_cast<uint32_t>(nodes.size());
+        nodes.emplace_back();
+        nodes.emplace_back();
+        nodes[task.node].start = first;
+        nodes[task.node].count = 0;
+        left.node = first, right.node = first + 1;
+        return true;
+    }
+
+    // The whole subtree of `task`, depth first, into `nodes`.
+    void subtree(const Task& task, NodeVector& nodes) {
+        std::vector<Task> stack{task};
+        while (!stack.empty()) {
+            const Task t = stack.back();
+            stack.pop_back();
+            Task l, r;
+            if (step(t, nodes, l, r)) stack.push_back(r), stack.push_back(l);
+        }
+    }
+
+private:
+    std::vector<uint32_t>& order_;
+    std::vector<Aabb>& box_of_;
+    std::vector<Vec3>& centroid_;
+    const BvhOptions& options_;
+    uint32_t bins_;
+    std::vector<Bin> bin_;
+    std::vector<Aabb> right_box_;
+    std::vector<uint32_t> right_count_;
+};
+
+// Subtrees the top of the tree is cut into before they are built in parallel:
+// a constant, so that the tree is the same for any number of threads.
+constexpr size_t kSubtrees = 16;
+constexpr uint32_t kParallelMin = 4096;  // smaller nodes are not worth a task of their own
+
+}  // namespace
+
+Bvh buildBvh(std::span<const Aabb> boxes, const BvhOptions& options) {
+    Bvh bvh;
+    if (boxes.size() >= UINT32_MAX)
+        throw Error(Errc::Geometry, std::to_string(boxes.size()) + " primitives: more than a tree's 32-bit indices hold; split the input");
+    const auto n = static_cast<uint32_t>(boxes.size());
+    if (n == 0) return bvh;
+    bvh.order.resize(n);
+    // The primitives' boxes and centroids, permuted along with `order` so that
+    // every pass over a node reads memory in sequence.
+    std::vector<Aabb> box_of(boxes.begin(), boxes.end());
+    std::vector<Vec3> centroid(n);
+    for (uint32_t i = 0; i < n; ++i) bvh.order[i] = i, centroid[i] = centre(boxes[i]);
+    Task root{0, 0, n, {}, {}};
+    for (uint32_t i = 0; i < n; ++i) expand(root.box, box_of[i]), root.cbox.grow(centroid[i]);
+    bvh.nodes.reserve(2 * n / std::max<uint32_t>(1, options.max_leaf) + 1);
+    bvh.nodes.emplace_back();
+
+    // 1. The top, serially: split the largest open node (the first of equals)
+    //    until there are kSubtrees or none is large.
+    BinnedBuilder top(bvh.order, box_of, centroid, options);
+    std::vector<Task> open{root};
+    for (;;) {
+        size_t largest = 0;
+        for (size_t i = 1; i < open.size(); ++i)
+            if (open[i].end - open[i].begin > open[largest].end - open[largest].begin) largest = i;
+        if (open.size() >= kSubtrees || open[largest].end - open[largest].begin < kParallelMin) break;
+        const Task t = open[largest];
+        open.erase(open.begin() + static_cast<std::ptrdiff_t>(largest));
+        Task l, r;
+        if (top.step(t, bvh.nodes, l, r)) {
+            open.insert(open.begin() + static_cast<std::ptrdiff_t>(largest), {l, r});
+        } else if (open.empty()) {
+            return bvh;  // the root is a leaf
+        }
+    }
+    // 2. Each open node's subtree into a node array of its own, in parallel
+    //    (their primitive ranges are disjoint).
+    std::vector<NodeVector> local(open.size());
+    parallelChunks(open.size(), 1, options.threads, [&](size_t begin, size_t end) {
+        BinnedBuilder builder(bvh.order, box_of, centroid, options);
+        for (size_t i = begin; i < end; ++i) {
+            Task t = open[i];
+            t.node = 0;
+            local[i].emplace_back();
+            builder.subtree(t, local[i]);
+        }
+    });
+    // 3. Stitch them in, in the order of `open`: a subtree's root replaces its
+    //    placeholder, the rest is appended with its child indices moved.
+    for (size_t i = 0; i < open.size(); ++i) {
+        const NodeVector& sub = local[i];
+        const auto offset = static_cast<uint32_t>(bvh.nodes.size()) - 1;  // local index k >= 1 lands at offset + k
+        auto moved = [&](BvhNode node) {
+            if (!node.leaf()) node.start += offset;
+            return node;
+        };
+        bvh.nodes[open[i].node] = moved(sub[0]);
+        for (size_t k = 1; k < sub.size(); ++k) bvh.nodes.push_back(moved(sub[k]));
+    }
+    return bvh;
+}
+
+namespace {
+
+struct Ref {
+    Aabb box;  // of the piece of the triangle this reference stands for
+    uint32_t tri;
+};
+
+// A bound of triangle (a, b, c) ∩ `box` for a box that differs from the
+// triangle's own bound on `axis` only: the triangle clipped to the slab
+// box.lo[axis] <= x[axis] <= box.hi[axis] (Sutherland-Hodgman against those two
+// planes), bounded, intersected with `box`, and widened by 1e-12 of the
+// triangle's size so that the pieces of a triangle always cover it despite
+// rounding. Empty when nothing is left.
+Aabb clippedBox(Vec3 a, Vec3 b, Vec3 c, const Aabb& box, int axis) {
+    Vec3 buf[2][5] = {{a, b, c}};
+    int n = 3, cur = 0;
+    for (int side = 0; side < 2 && n > 0; ++side) {
+        const double plane = side == 0 ? box.lo[axis] : box.hi[axis];
+        const Vec3* poly = buf[cur];
+        Vec3* out = buf[1 - cur];
+        int m = 0;
+        for (int i = 0; i < n; ++i) {
+            const Vec3 p = poly[i], q = poly[(i + 1) % n];
+            const bool ip = side == 0 ? p[axis] >= plane : p[axis] <= plane;
+            const bool iq = side == 0 ? q[axis] >= plane : q[axis] <= plane;
+            if (ip) out[m++] = p;
+            if (ip != iq) {
+                Vec3 x = p + (q - p) * ((plane - p[axis]) / (q[axis] - p[axis]));
+                x[axis] = plane;
+                out[m++] = x;
+            }
+        }
+        n = m;
+        cur = 1 - cur;
+    }
+    Aabb out;
+    for (int i = 0; i < n; ++i) out.grow(buf[cur][i]);
+    if (out.empty()) return out;
+    Aabb whole;
+    whole.grow(a), whole.grow(b), whole.grow(c);
+    const Vec3 e = whole.extent();
+    const double pad = 1e-12 * std::max({e.x, e.y, e.z});
+    const Vec3 p3{pad, pad, pad};
+    out.lo = max(out.lo, box.lo) - p3;
+    out.hi = min(out.hi, box.hi) + p3;
+    if (!(out.lo.x <= out.hi.x && out.lo.y <= out.hi.y && out.lo.z <= out.hi.z)) return Aabb{};
+    return out;
+}
+
+Aabb overlap(const Aabb& a, const Aabb& b) {
+    Aabb o;
+    o.lo = max(a.lo, b.lo);
+    o.hi = min(a.hi, b.hi);
+    return o;
+}
+
+struct SpatialTask {
+    uint32_t node;
+    std::vector<Ref> refs;
+};
+
+}  // namespace
+
+Bvh buildSpatialBvh(std::span<const Vec3> positions, std::span<const std::array<uint32_t, 3>> triangles,
+                    const BvhOptions& options) {
+    Bvh bvh;
+    if (triangles.empty()) return bvh;
+    const uint32_t bins = std::max<uint32_t>(2, options.bins);
+    std::vector<Ref> root(triangles.size());
+    Aabb root_box;
+    if (triangles.size() >= UINT32_MAX)
+        throw Error(Errc::Geometry, std::to_string(triangles.size()) + " triangles: more than a tree's 32-bit indices hold; split the mesh");
+    for (size_t t = 0; t < triangles.size(); ++t) {
+        for (uint32_t v : triangles[t]) root[t].box.grow(positions[v]);
+        root[t].tri = static_cast<uint32_t>(t);
+        expand(root_box, root[t].box);
+    }
+    const double min_overlap = options.spatial_alpha * halfArea(root_box);
+    auto budget = static_cast<long long>(options.max_duplication * static_cast<double>(triangles.size()));
+    auto corner = [&](uint32_t t, int k) { return positions[triangles[t][static_cast<size_t>(k)]]; };
+
+    std::vector<Bin> bin(3 * bins);
+    std::vector<Aabb> right_box(bins);
+    std::vector<uint32_t> right_count(bins);
+    std::vector<Aabb> sbox(bins);
+    std::vector<uint32_t> enter(bins), leave(bins);
+    bvh.nodes.emplace_back();
+    std::vector<SpatialTask> stack;
+    stack.push_back({0, std::move(root)});
+    while (!stack.empty()) {
+        SpatialTask task = std::move(stack.back());
+        stack.pop_back();
+        std::vector<Ref>& refs = task.refs;
+        Aabb box, cbox;
+        for (const Ref& r : refs) expand(box, r.box), cbox.grow(centre(r.box));
+        bvh.nodes[task.node].setBox(box);
+        const auto count = static_cast<uint32_t>(refs.size());
+        auto makeLeaf = [&] {
+            bvh.nodes[task.node].start = static_cast<uint32_t>(bvh.order.size());
+            bvh.nodes[task.node].count = count;
+            for (const Ref& r : refs) bvh.order.push_back(r.tri);
+        };
+        if (count == 1) {
+            makeLeaf();
+            continue;
+        }
+        // 1. The best object split (binned centroids), remembering its children's boxes.
+        const Vec3 cext = cbox.extent();
+        double best_cost = kInf;
+        int best_axis = -1;
+        uint32_t best_bin = 0;
+        Aabb best_left, best_right;
+        for (int axis = 0; axis < 3; ++axis) {
+            if (!(cext[axis] > 0)) continue;
+            const double scale = bins / cext[axis];
+            Bin* b = bin.data() + axis * bins;
+            std::fill(b, b + bins, Bin{});
+            for (const Ref& r : refs) {
+                Bin& x = b[std::min(static_cast<uint32_t>((centre(r.box)[axis] - cbox.lo[axis]) * scale), bins - 1)];
+                expand(x.box, r.box);
+                ++x.count;
+            }
+            Aabb acc;
+            uint32_t n = 0;
+            for (uint32_t k = bins; k-- > 1;) expand(acc, b[k].box), n += b[k].count, right_box[k] = acc, right_count[k] = n;
+            acc = Aabb{};
+            n = 0;
+            for (uint32_t k = 1; k < bins; ++k) {
+                expand(acc, b[k - 1].box);
+                n += b[k - 1].count;
+                if (n == 0 || right_count[k] == 0) continue;
+                const double cost = halfArea(acc) * n + halfArea(right_box[k]) * right_count[k];
+                if (cost < best_cost) best_cost = cost, best_axis = axis, best_bin = k, best_left = acc, best_right = right_box[k];
+            }
+        }
+        // 2. The best spatial split, where the object split's children overlap.
+        double spatial_cost = kInf;
+        int spatial_axis = -1;
+        double spatial_plane = 0;
+        const Vec3 ext = box.extent();
+        if (budget > 0 && (best_axis < 0 || halfArea(overlap(best_left, best_right)) > min_overlap)) {
+            // Along the node's longest axis only: a third of the clipping, for
+            // nearly all of the benefit (the longest axis cuts the largest areas).
+            const int longest = ext.x >= ext.y && ext.x >= ext.z ? 0 : (ext.y >= ext.z ? 1 : 2);
+            for (int axis = longest; axis == longest; ++axis) {
+                if (!(ext[axis] > 0)) continue;
+                const double width = ext[axis] / bins;
+                auto binOf = [&](double x) {
+                    return std::min(static_cast<uint32_t>(std::max(0.0, (x - box.lo[axis]) / width)), bins - 1);
+                };
+                std::fill(sbox.begin(), sbox.end(), Aabb{});
+                std::fill(enter.begin(), enter.end(), 0);
+                std::fill(leave.begin(), leave.end(), 0);
+                for (const Ref& r : refs) {
+                    const uint32_t first = binOf(r.box.lo[axis]), last = binOf(r.box.hi[axis]);
+                    ++enter[first], ++leave[last];
+                    for (uint32_t k = first; k <= last; ++k) {
+                        Aabb slab = r.box;
+                        slab.lo[axis] = std::max(r.box.lo[axis], box.lo[axis] + width * k);
+                        slab.hi[axis] = std::min(r.box.hi[axis], k + 1 == bins ? box.hi[axis] : box.lo[axis] + width * (k + 1));
+                        expand(sbox[k], first == last ? r.box : clippedBox(corner(r.tri, 0), corner(r.tri, 1), corner(r.tri, 2), slab, axis));
+                    }
+                }
+                Aabb acc;
+                uint32_t n = 0;
+                for (uint32_t k = bins; k-- > 1;) expand(acc, sbox[k]), n += leave[k], right_box[k] = acc, right_count[k] = n;
+                acc = Aabb{};
+                n = 0;
+                for (uint32_t k = 1; k < bins; ++k) {
+                    expand(acc, sbox[k - 1]);
+                    n += enter[k - 1];
+                    if (n == 0 || right_count[k] == 0) continue;
+                    const double cost = halfArea(acc) * n + halfArea(right_box[k]) * right_count[k];
+                    if (cost < spatial_cost) spatial_cost = cost, spatial_axis = axis, spatial_plane = box.lo[axis] + width * k;
+                }
+            }
+        }
+        const double area = halfArea(box);
+        const double best = std::min(best_cost, spatial_cost);
+        const double split_cost = options.traversal_cost + (area > 0 ? best / area : 0);
+        if ((best_axis < 0 && spatial_axis < 0) || (count <= options.max_leaf && split_cost >= count)) {
+            makeLeaf();
+            continue;
+        }
+        std::vector<Ref> left, right;
+        if (spatial_axis >= 0 && spatial_cost < best_cost) {
+            const int axis = spatial_axis;
+            for (const Ref& r : refs) {
+                if (r.box.hi[axis] <= spatial_plane) {
+                    left.push_back(r);
+                } else if (r.box.lo[axis] >= spatial_plane) {
+                    right.push_back(r);
+                } else {  // straddles: a piece on each side
+                    Aabb l = r.box, h = r.box;
+                    l.hi[axis] = spatial_plane;
+                    h.lo[axis] = spatial_plane;
+                    const Aabb lb = clippedBox(corner(r.tri, 0), corner(r.tri, 1), corner(r.tri, 2), l, axis);
+                    const Aabb hb = clippedBox(corner(r.tri, 0), corner(r.tri, 1), corner(r.tri, 2), h, axis);
+                    if (!lb.empty()) left.push_back({lb, r.tri});
+                    if (!hb.empty()) right.push_back({hb, r.tri});
+                    if (!lb.empty() && !hb.empty()) --budget;
+                }
+            }
+        }
+        if (left.empty() || right.empty()) {  // the object split (also when a spatial one came out one-sided)
+            left.clear(), right.clear();
+            if (best_axis < 0) {
+                makeLeaf();
+                continue;
+            }
+            const double scale = bins / cext[best_axis];
+            for (const Ref& r : refs) {
+                const auto k = std::min(static_cast<uint32_t>((centre(r.box)[best_axis] - cbox.lo[best_axis]) * scale), bins - 1);
+                (k < best_bin ? left : right).push_back(r);
+            }
+        }
+        const auto first = static_cast<uint32_t>(bvh.nodes.size());
+        bvh.nodes.emplace_back();
+        bvh.nodes.emplace_back();
+        bvh.nodes[task.node].start = first;
+        bvh.nodes[task.node].count = 0;
+        refs.clear();
+        refs.shrink_to_fit();
+        stack.push_back({first + 1, std::move(right)});
+        stack.push_back({first, std::move(left)});
+    }
+    return bvh;
+}
+
+}  // namespace solidkit

@@ -1,0 +1,104 @@
+// Bounding volume hierarchy over boxes (talk slides 14-18; NOTES.md items 5-9):
+// what ray queries, containment, self-intersection checks and decomposition
+// walk instead of testing every triangle.
+#pragma once
+
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <span>
+#include <vector>
+
+#include "core/base/math.h"
+
+namespace solidkit {
+
+// 32 bytes: the box is kept in float, rounded outward, so a node still
+// contains everything under it; two nodes share a cache line.
+struct BvhNode {
+    float lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
+    uint32_t start = 0;  // leaf: first index into Bvh::order; inner: index of the first child (the second is start + 1)
+    uint32_t count = 0;  // leaf: how many primitives (> 0); inner: 0
+    bool leaf() const { return count > 0; }
+    Aabb box() const { return {{lo[0], lo[1], lo[2]}, {hi[0], hi[1], hi[2]}}; }
+    void setBox(const Aabb& b) {
+        for (int k = 0; k < 3; ++k) {
+            lo[k] = static_cast<float>(b.lo[k]);
+            if (lo[k] > b.lo[k]) lo[k] = std::nextafter(lo[k], -std::numeric_limits<float>::infinity());
+            hi[k] = static_cast<float>(b.hi[k]);
+            if (hi[k] < b.hi[k]) hi[k] = std::nextafter(hi[k], std::numeric_limits<float>::infinity());
+        }
+    }
+};
+
+struct BvhOptions {
+    uint32_t max_leaf = 4;            // a node with more primitives is always split (when its centroids differ)
+    uint32_t bins = 32;               // binned surface area heuristic: candidate planes per axis
+    double traversal_cost = 1.0;      // SAH cost of visiting a node, relative to testing one primitive
+    // buildBvh builds the subtrees below its top levels on this many threads
+    // (0: one per core); the tree is the same for any number.
+    int threads = 0;
+    // RayTracer: build with buildSpatialBvh (the SBVH) instead of buildBvh.
+    bool spatial_splits = false;
+    // buildSpatialBvh only: spatial splits are tried where the two children of
+    // the best object split overlap by more than spatial_alpha × the root's
+    // surface area, and stop once the duplicated references reach
+    // max_duplication × the number of triangles.
+    double spatial_alpha = 1e-5;
+    double max_duplication = 1.0;
+};
+
+struct Bvh {
+    std::vector<BvhNode> nodes;   // nodes[0] is the root (no nodes for no primitives); siblings are adjacent
+    std::vector<uint32_t> order;  // primitive indices, leaf after leaf
+};
+
+// Top-down build with the binned surface area heuristic (Wald 2007, "On fast
+// construction of SAH-based bounding volume hierarchies"): each node is split at
+// the bin boundary, on the axis of largest centroid extent or any other, that
+// minimises traversal_cost + (area_left·n_left + area_right·n_right) / area;
+// a node stays a leaf when that is no cheaper than testing its primitives and
+// it holds at most max_leaf. The top is split serially into up to 16 subtrees,
+// which are built in parallel. Deterministic: the same boxes give the same tree,
+// whatever the number of threads. Throws Error{Geometry} for 2^32 - 1 boxes or
+// more (the tree's indices are 32-bit).
+Bvh buildBvh(std::span<const Aabb> boxes, const BvhOptions& options = {});
+
+// A BVH over triangles with spatial splits (Stich, Friedrich and Dietrich 2009,
+// "Spatial splits in bounding volume hierarchies", the SBVH): where the best
+// object split leaves children that overlap, split space instead, clipping the
+// triangles that straddle the plane into both children. Long thin triangles no
+// longer inflate every box around them. `order` then names some triangles more
+// than once (once per leaf a piece of them is in); a leaf's box bounds the
+// pieces of its triangles, not necessarily the whole triangles. Deterministic.
+// Throws Error{Geometry} for 2^32 - 1 triangles or more.
+Bvh buildSpatialBvh(std::span<const Vec3> positions, std::span<const std::array<uint32_t, 3>> triangles,
+                    const BvhOptions& options = {});
+
+// The ray's entry and exit parameters for a node's box, [t0, t1] clipped to the
+// given interval: false when it misses. `inverse` is 1 / direction per axis (±inf
+// for a zero component). The exit is widened by 1 + 2γ₃ (Ize 2013, "Robust BVH
+// ray traversal") so that rounding never culls a box the ray touches.
+inline bool rayBox(const BvhNode& box, Vec3 origin, Vec3 inverse, double& t0, double& t1) {
+    constexpr double kWiden = 1 + 2 * (3 * 0x1p-53 / (1 - 3 * 0x1p-53));  // 1 + 2γ₃
+    // For each axis the slab's near side is lo when the direction is positive.
+    // NaN (0 · inf: the origin in a slab's plane, parallel to it) compares false
+    // and leaves the interval as it is.
+    const bool nx = inverse.x < 0, ny = inverse.y < 0, nz = inverse.z < 0;
+    const double ex = (double(nx ? box.hi[0] : box.lo[0]) - origin.x) * inverse.x;
+    const double ey = (double(ny ? box.hi[1] : box.lo[1]) - origin.y) * inverse.y;
+    const double ez = (double(nz ? box.hi[2] : box.lo[2]) - origin.z) * inverse.z;
+    const double fx = (double(nx ? box.lo[0] : box.hi[0]) - origin.x) * inverse.x * kWiden;
+    const double fy = (double(ny ? box.lo[1] : box.hi[1]) - origin.y) * inverse.y * kWiden;
+    const double fz = (double(nz ? box.lo[2] : box.hi[2]) - origin.z) * inverse.z * kWiden;
+    if (ex > t0) t0 = ex;
+    if (ey > t0) t0 = ey;
+    if (ez > t0) t0 = ez;
+    if (fx < t1) t1 = fx;
+    if (fy < t1) t1 = fy;
+    if (fz < t1) t1 = fz;
+    return t0 <= t1;
+}
+
+}  // namespace solidkit

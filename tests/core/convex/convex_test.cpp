@@ -1,0 +1,141 @@
+// Convex polyhedron queries on shapes with known answers (an axis-aligned box,
+// a regular octahedron), and the outside-distance walk against brute force.
+#include "core/convex/convex.h"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "core/convex/hull.h"
+
+namespace solidkit {
+namespace {
+
+// The box [0,2] x [0,3] x [0,4] through the hull of its corners.
+ConvexPolyhedron box() {
+    std::vector<Vec3> p;
+    for (int i = 0; i < 8; ++i) p.push_back({2.0 * (i & 1), 3.0 * ((i >> 1) & 1), 4.0 * ((i >> 2) & 1)});
+    return convexHull(p).polyhedron;
+}
+
+TEST(Convex, FacePlanesAreOutwardUnitPlanes) {
+    const ConvexPolyhedron c = box();
+    ASSERT_EQ(c.faceCount(), 6u);
+    for (const Plane& p : c.planes) {
+        EXPECT_DOUBLE_EQ(length(p.n), 1.0);
+        EXPECT_LT(p.signedDistance({1, 1.5, 2}), 0);  // the centre is below every plane
+    }
+    // Newell's normal does not depend on the origin: the same face far away has the same normal.
+    std::vector<Vec3> far{{1e6, 1e6, 1e6}, {1e6 + 1, 1e6, 1e6}, {1e6 + 1, 1e6 + 1, 1e6}, {1e6, 1e6 + 1, 1e6}};
+    const std::vector<uint32_t> quad{0, 1, 2, 3};
+    const Plane p = facePlane(far, quad);
+    EXPECT_EQ(p.n, (Vec3{0, 0, 1}));
+    EXPECT_EQ(p.d, -1e6);
+}
+
+TEST(Convex, VolumeAreaAndContainment) {
+    const ConvexPolyhedron c = box();
+    EXPECT_DOUBLE_EQ(volume(c), 24.0);
+    EXPECT_DOUBLE_EQ(area(c), 2 * (6 + 8 + 12));
+    EXPECT_TRUE(contains(c, {1, 1, 1}));
+    EXPECT_TRUE(contains(c, {2, 3, 4}));    // a corner: on the boundary
+    EXPECT_FALSE(contains(c, {2.001, 1, 1}));
+    EXPECT_TRUE(contains(c, {2.001, 1, 1}, 0.01));
+    EXPECT_FALSE(contains(c, {1, 1, std::nan("")}));
+    EXPECT_DOUBLE_EQ(maxPlaneDistance(c, {1, 1, 5}), 1.0);
+    EXPECT_DOUBLE_EQ(maxPlaneDistance(c, {1, 1.5, 2}), -1.0);
+}
+
+TEST(Convex, SupportPoint) {
+    const ConvexPolyhedron c = box();
+    EXPECT_EQ(c.vertices()[support(c, {1, 1, 1})], (Vec3{2, 3, 4}));
+    EXPECT_EQ(c.vertices()[support(c, {-1, -2, -3})], (Vec3{0, 0, 0}));
+    EXPECT_EQ(c.vertices()[support(c, {1, -0.1, 1})], (Vec3{2, 0, 4}));
+    // A tie (a whole face is farthest) picks the lowest vertex index.
+    const uint32_t s = support(c, {0, 0, 1});
+    for (uint32_t v = 0; v < s; ++v) EXPECT_LT(c.vertices()[v].z, 4.0);
+}
+
+TEST(Convex, RayEntersThroughTheFrontFacingPlane) {
+    const ConvexPolyhedron c = box();
+    const auto hit = raycast(c, {-1, 1, 1}, {1, 0, 0});
+    ASSERT_TRUE(hit);
+    EXPECT_DOUBLE_EQ(hit->t, 1.0);
+    EXPECT_EQ(hit->normal, (Vec3{-1, 0, 0}));
+    EXPECT_FALSE(hit->starts_inside);
+    // A slanted ray: enters the top face at t = 1.
+    const auto top = raycast(c, {1, 1, 5}, {0.5, 0.5, -1});
+    ASSERT_TRUE(top);
+    EXPECT_DOUBLE_EQ(top->t, 1.0);
+    EXPECT_EQ(top->normal, (Vec3{0, 0, 1}));
+    EXPECT_FALSE(raycast(c, {-1, 1, 1}, {-1, 0, 0}));          // pointing away
+    EXPECT_FALSE(raycast(c, {-1, 5, 1}, {1, 0, 0}));           // passes beside
+    EXPECT_FALSE(raycast(c, {-1, 1, 1}, {1, 0, 0}, 0, 0.5));   // stops short
+    EXPECT_FALSE(raycast(c, {1, 1, 6}, {1, 0, 0}));            // parallel, above the top plane
+    const auto inside = raycast(c, {1, 1, 1}, {1, 0, 0});
+    ASSERT_TRUE(inside);
+    EXPECT_TRUE(inside->starts_inside);
+    EXPECT_EQ(inside->t, 0.0);
+    const auto later = raycast(c, {-1, 1, 1}, {1, 0, 0}, 1.5);
+    ASSERT_TRUE(later);  // t_min inside the box
+    EXPECT_TRUE(later->starts_inside);
+    EXPECT_EQ(later->t, 1.5);
+}
+
+TEST(Convex, SegmentClipTrimsBothEnds) {
+    const ConvexPolyhedron c = box();
+    const auto both = clipSegment(c, {-2, 1, 1}, {4, 1, 1});  // enters at x=0 (t=1/3), leaves at x=2 (t=2/3)
+    ASSERT_TRUE(both);
+    EXPECT_DOUBLE_EQ(both->t0, 1.0 / 3);
+    EXPECT_DOUBLE_EQ(both->t1, 2.0 / 3);
+    const auto inner = clipSegment(c, {0.5, 1, 1}, {1.5, 2, 3});
+    ASSERT_TRUE(inner);
+    EXPECT_EQ(inner->t0, 0.0);
+    EXPECT_EQ(inner->t1, 1.0);
+    const auto half = clipSegment(c, {1, 1, 2}, {1, 1, 6});
+    ASSERT_TRUE(half);
+    EXPECT_EQ(half->t0, 0.0);
+    EXPECT_DOUBLE_EQ(half->t1, 0.5);
+    EXPECT_FALSE(clipSegment(c, {3, 0, 0}, {3, 3, 4}));
+    EXPECT_FALSE(clipSegment(c, {-2, 1, 1}, {-1, 1, 1}));  // on the line of a hit, short of the box
+}
+
+// Four faces: the cube map has far more cells than faces (most borrow a start).
+TEST(Convex, OutsideDistanceOfATetrahedron) {
+    const std::vector<Vec3> p{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+    const ConvexPolyhedron c = convexHull(p).polyhedron;
+    EXPECT_EQ(maxOutsideDistance(c, p), 0.0);
+    const std::vector<Vec3> probes{{0.1, 0.1, 0.1}, {-0.5, 0.2, 0.2}, {0.2, -0.25, 0.2}, {0.1, 0.1, -2}};
+    EXPECT_DOUBLE_EQ(maxOutsideDistance(c, probes), 2.0);
+    EXPECT_EQ(maxOutsideDistance(c, {}), 0.0);
+}
+
+// The walk finds exactly the largest plane distance that testing every point
+// against every plane finds, on hulls of random clouds with points inside,
+// just outside and far outside.
+TEST(Convex, OutsideDistanceEqualsBruteForce) {
+    std::mt19937_64 rng(77);
+    std::normal_distribution<double> g;
+    std::uniform_real_distribution<double> u(0, 1);
+    for (int trial = 0; trial < 60; ++trial) {
+        std::vector<Vec3> cloud;
+        const int n = 20 + trial * 10;
+        for (int i = 0; i < n; ++i) cloud.push_back(normalized(Vec3{g(rng), g(rng), g(rng)}) * (trial % 2 ? 1.0 : std::cbrt(u(rng))));
+        const ConvexPolyhedron c = convexHull(cloud).polyhedron;
+        std::vector<Vec3> probes = cloud;
+        for (int i = 0; i < 200; ++i) {
+            const double r = (i % 3 == 0) ? 0.5 : (i % 3 == 1 ? 1.0 + 1e-3 * u(rng) : 1.0 + u(rng));
+            probes.push_back(normalized(Vec3{g(rng), g(rng), g(rng)}) * r);
+        }
+        double brute = 0;
+        for (const Vec3& p : probes) brute = std::max(brute, maxPlaneDistance(c, p));
+        EXPECT_EQ(maxOutsideDistance(c, probes), brute) << "trial " << trial;
+        double inside_only = 0;
+        for (const Vec3& p : cloud) inside_only = std::max(inside_only, maxPlaneDistance(c, p));
+        EXPECT_EQ(maxOutsideDistance(c, cloud), inside_only) << "trial " << trial;
+        EXPECT_LT(inside_only, 1e-15) << "trial " << trial;
+    }
+}
+
+}  // namespace
+}  // namespace solidkit

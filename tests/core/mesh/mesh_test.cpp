@@ -1,0 +1,90 @@
+#include "core/mesh/mesh.h"
+
+#include <gtest/gtest.h>
+
+namespace solidkit {
+namespace {
+
+TEST(Mesh, BoundsOfEmptyMeshIsEmpty) {
+    EXPECT_TRUE(bounds(Mesh{}).empty());
+    EXPECT_EQ(bounds(Mesh{}).diagonal(), 0.0);
+}
+
+TEST(Mesh, InvariantViolationsAreFound) {
+    Mesh m;
+    m.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+    m.triangles = {{0, 1, 2}};
+    EXPECT_FALSE(findInvariantViolation(m).has_value());
+    m.triangles.push_back({0, 1, 3});
+    EXPECT_TRUE(findInvariantViolation(m).has_value());
+    m.triangles.pop_back();
+    m.uvs.resize(2);
+    EXPECT_TRUE(findInvariantViolation(m).has_value());
+}
+
+// append() zero-fills attributes one side lacks, keeps parts apart and remaps
+// joint indices by joint name.
+TEST(Mesh, AppendMergesPartsAttributesAndJoints) {
+    Mesh a;
+    a.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+    a.triangles = {{0, 1, 2}};
+    a.joints = {{0, 0, 0, 0}, {0, 0, 0, 0}, {1, 0, 0, 0}};
+    a.weights = {{1, 0, 0, 0}, {1, 0, 0, 0}, {1, 0, 0, 0}};
+    a.joint_names = {"hip", "knee"};
+    Mesh b;
+    b.positions = {{0, 0, 1}, {1, 0, 1}, {0, 1, 1}};
+    b.triangles = {{0, 2, 1}};
+    b.uvs = {{0, 0}, {1, 0}, {0, 1}};
+    b.joints = {{0, 0, 0, 0}, {1, 0, 0, 0}, {0, 0, 0, 0}};
+    b.weights = {{1, 0, 0, 0}, {1, 0, 0, 0}, {1, 0, 0, 0}};
+    b.joint_names = {"knee", "ankle"};
+    b.parts = {{"leg"}};
+    b.triangle_parts = {0};
+
+    append(a, b);
+    EXPECT_FALSE(findInvariantViolation(a).has_value());
+    EXPECT_EQ(a.triangles[1], (Triangle{3, 5, 4}));
+    ASSERT_EQ(a.uvs.size(), 6u);
+    EXPECT_EQ(a.uvs[0], (std::array<double, 2>{0, 0}));
+    EXPECT_EQ(a.uvs[4], (std::array<double, 2>{1, 0}));
+    EXPECT_EQ(a.joint_names, (std::vector<std::string>{"hip", "knee", "ankle"}));
+    EXPECT_EQ(a.joints[3][0], 1);  // b's "knee" is a's joint 1
+    EXPECT_EQ(a.joints[4][0], 2);  // b's "ankle" is new joint 2
+    ASSERT_EQ(a.parts.size(), 2u);
+    EXPECT_EQ(a.parts[1].name, "leg");
+    EXPECT_EQ(a.triangle_parts, (std::vector<uint32_t>{0, 1}));
+    EXPECT_EQ(trianglesByPart(a), (std::vector<std::vector<uint32_t>>{{0}, {1}}));
+}
+
+TEST(Mesh, QuaternionToMatrixIsARotation) {
+    const double s = std::sqrt(0.5);
+    const Mat3 r = toMatrix(Quat{0, 0, s, s});  // 90 degrees about z
+    const Vec3 x = r * Vec3{1, 0, 0};
+    EXPECT_NEAR(x.x, 0, 1e-15);
+    EXPECT_NEAR(x.y, 1, 1e-15);
+    EXPECT_NEAR(determinant(r), 1, 1e-15);
+}
+
+}  // namespace
+}  // namespace solidkit
+
+namespace solidkit {
+namespace {
+
+// Appending into an empty mesh takes the other's parts unchanged (no unnamed
+// empty part in front).
+TEST(Mesh, AppendIntoEmptyMeshKeepsParts) {
+    Mesh part;
+    part.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+    part.triangles = {{0, 1, 2}};
+    part.parts = {{"only"}};
+    part.triangle_parts = {0};
+    Mesh all;
+    append(all, part);
+    ASSERT_EQ(all.parts.size(), 1u);
+    EXPECT_EQ(all.parts[0].name, "only");
+    EXPECT_EQ(all.triangle_parts, (std::vector<uint32_t>{0}));
+}
+
+}  // namespace
+}  // namespace solidkit

@@ -1,0 +1,205 @@
+// Polygon triangulation: the triangles must tile the polygon exactly (same
+// area, same winding) and never use a diagonal outside a non-convex polygon.
+#include "core/mesh/triangulate.h"
+
+#include "core/exact/predicates.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <optional>
+#include <random>
+
+namespace solidkit {
+namespace {
+
+double signedAreaZ(std::span<const Vec3> c, const std::vector<Triangle>& tris) {
+    double a = 0;
+    for (const Triangle& t : tris) a += 0.5 * cross(c[t[1]] - c[t[0]], c[t[2]] - c[t[0]]).z;
+    return a;
+}
+
+double shoelace(std::span<const Vec3> c) {
+    double a = 0;
+    for (size_t i = 0; i < c.size(); ++i) a += 0.5 * cross(c[i], c[(i + 1) % c.size()]).z;
+    return a;
+}
+
+TEST(Triangulate, TriangleIsItself) {
+    const std::vector<Vec3> c{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+    const auto r = triangulatePolygon(c);
+    ASSERT_EQ(r.triangles.size(), 1u);
+    EXPECT_EQ(r.triangles[0], (Triangle{0, 1, 2}));
+}
+
+// Convex polygons are fanned from corner 0, as every other tool does.
+TEST(Triangulate, ConvexQuadIsFanned) {
+    const std::vector<Vec3> c{{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}};
+    const auto r = triangulatePolygon(c);
+    ASSERT_EQ(r.triangles.size(), 2u);
+    EXPECT_TRUE(r.convex);
+    EXPECT_EQ(r.triangles[0], (Triangle{0, 1, 2}));
+    EXPECT_EQ(r.triangles[1], (Triangle{0, 2, 3}));
+}
+
+// An L-shape whose fan from corner 0 would cross outside: the reflex corner
+// forces ear clipping, and the area must equal the polygon's (3 unit squares).
+TEST(Triangulate, NonConvexLShapeKeepsArea) {
+    const std::vector<Vec3> c{{1, 1, 0}, {2, 1, 0}, {2, 2, 0}, {0, 2, 0}, {0, 0, 0}, {1, 0, 0}};
+    const auto r = triangulatePolygon(c);
+    ASSERT_EQ(r.triangles.size(), 4u);
+    EXPECT_FALSE(r.convex);
+    EXPECT_FALSE(r.fallback_fan);
+    EXPECT_EQ(r.path, TriangulationPath::EarClipping);
+    EXPECT_NEAR(signedAreaZ(c, r.triangles), 3.0, 1e-12);
+    for (const Triangle& t : r.triangles) EXPECT_GT(cross(c[t[1]] - c[t[0]], c[t[2]] - c[t[0]]).z, 0.0);
+}
+
+// Clockwise polygons (seen from +z) keep their clockwise winding.
+TEST(Triangulate, ClockwisePolygonKeepsWinding) {
+    std::vector<Vec3> c{{1, 1, 0}, {2, 1, 0}, {2, 2, 0}, {0, 2, 0}, {0, 0, 0}, {1, 0, 0}};
+    std::reverse(c.begin(), c.end());
+    const auto r = triangulatePolygon(c);
+    EXPECT_NEAR(signedAreaZ(c, r.triangles), -3.0, 1e-12);
+}
+
+// A polygon in a tilted plane (normal mostly along x) is handled in its own plane.
+TEST(Triangulate, PolygonInTiltedPlane) {
+    const std::vector<Vec3> c{{0, 1, 1}, {0, 2, 1}, {0, 2, 2}, {0, 0, 2}, {0, 0, 0}, {0, 1, 0}};
+    const auto r = triangulatePolygon(c);
+    double area = 0;
+    for (const Triangle& t : r.triangles) area += 0.5 * cross(c[t[1]] - c[t[0]], c[t[2]] - c[t[0]]).x;
+    EXPECT_NEAR(area, 3.0, 1e-12);
+}
+
+// Seeded star polygons: random radii around a circle give many reflex corners.
+TEST(Triangulate, RandomStarPolygonsTileExactly) {
+    constexpr unsigned kSeed = 20261212;
+    std::mt19937 rng(kSeed);
+    std::uniform_real_distribution<double> radius(0.2, 1.0);
+    for (int trial = 0; trial < 500; ++trial) {
+        const int n = 4 + trial % 40;
+        std::vector<Vec3> c;
+        for (int i = 0; i < n; ++i) {
+            const double a = 2 * M_PI * i / n, r = radius(rng);
+            c.push_back({r * std::cos(a), r * std::sin(a), 0});
+        }
+        const auto res = triangulatePolygon(c);
+        ASSERT_EQ(res.triangles.size(), static_cast<size_t>(n - 2)) << "seed " << kSeed << " trial " << trial;
+        EXPECT_FALSE(res.fallback_fan) << "seed " << kSeed << " trial " << trial;
+        EXPECT_NE(res.path, TriangulationPath::BadPolygonFan) << "seed " << kSeed << " trial " << trial;
+        EXPECT_NEAR(signedAreaZ(c, res.triangles), shoelace(c), 1e-12) << "seed " << kSeed << " trial " << trial;
+        for (const Triangle& t : res.triangles)
+            EXPECT_GE(cross(c[t[1]] - c[t[0]], c[t[2]] - c[t[0]]).z, 0.0) << "seed " << kSeed << " trial " << trial;
+    }
+}
+
+// A bow-tie (self-intersecting: edge 0-1 crosses edge 2-3 at (0.5, 0.5)) turns
+// both ways, so it is not convex, but ear clipping would cut it without
+// complaint: the crossing makes it a bad polygon, fanned and flagged.
+TEST(Triangulate, SelfIntersectingIsFlagged) {
+    const std::vector<Vec3> c{{0, 0, 0}, {1, 1, 0}, {1, 0, 0}, {0, 1, 0}, {-1, 2, 0}};
+    const auto r = triangulatePolygon(c);
+    EXPECT_EQ(r.triangles.size(), 3u);
+    EXPECT_EQ(r.path, TriangulationPath::BadPolygonFan);
+    EXPECT_TRUE(r.fallback_fan);
+    EXPECT_FALSE(r.convex);
+    EXPECT_EQ(r.triangles[0], (Triangle{0, 1, 2}));  // the fan from corner 0
+    EXPECT_EQ(r.triangles[2], (Triangle{0, 3, 4}));
+}
+
+// The four-corner bow-tie: its two lobes have opposite windings.
+TEST(Triangulate, FourCornerBowTieIsFlagged) {
+    const std::vector<Vec3> c{{0, 0, 0}, {2, 2, 0}, {2, 0, 0}, {0, 2, 0}};
+    const auto r = triangulatePolygon(c);
+    EXPECT_EQ(r.triangles.size(), 2u);
+    EXPECT_EQ(r.path, TriangulationPath::BadPolygonFan);
+    EXPECT_TRUE(r.fallback_fan);
+}
+
+// The pentagram {5/2}: every corner turns left, so a corner-by-corner
+// convexity test passes it, but it turns twice around: self-intersecting.
+std::vector<Vec3> pentagram(double z = 0) {
+    std::vector<Vec3> c;
+    for (int k = 0; k < 5; ++k) {
+        const double a = 2 * M_PI * (2 * k) / 5 + 0.3;
+        c.push_back({std::cos(a), std::sin(a), z});
+    }
+    return c;
+}
+
+TEST(Triangulate, PentagramIsNotConvexAndIsFlagged) {
+    const auto r = triangulatePolygon(pentagram());
+    EXPECT_EQ(r.triangles.size(), 3u);
+    EXPECT_EQ(r.path, TriangulationPath::BadPolygonFan);
+    EXPECT_TRUE(r.fallback_fan);
+    EXPECT_FALSE(r.convex);
+}
+
+// The same star traced the other way (clockwise), and in a tilted plane.
+TEST(Triangulate, PentagramIsFlaggedWhateverItsOrientation) {
+    std::vector<Vec3> c = pentagram();
+    std::reverse(c.begin(), c.end());
+    EXPECT_EQ(triangulatePolygon(c).path, TriangulationPath::BadPolygonFan);
+    for (Vec3& p : c) p = {p.z + 0.25 * p.x, p.x, p.y};  // normal mostly along x
+    EXPECT_EQ(triangulatePolygon(c).path, TriangulationPath::BadPolygonFan);
+}
+
+// A convex polygon traced twice (a square's corners listed twice over): every
+// turn is left, but it turns twice around. Not convex; bad.
+TEST(Triangulate, ConvexPolygonTracedTwiceIsBad) {
+    const std::vector<Vec3> c{{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}};
+    const auto r = triangulatePolygon(c);
+    EXPECT_FALSE(r.convex);
+    EXPECT_NE(r.path, TriangulationPath::ConvexFan);
+}
+
+// The path each kind of polygon takes.
+TEST(Triangulate, PathTaken) {
+    EXPECT_EQ(triangulatePolygon(std::vector<Vec3>{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}).path, TriangulationPath::SingleTriangle);
+    EXPECT_EQ(triangulatePolygon(std::vector<Vec3>{{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}}).path,
+              TriangulationPath::ConvexFan);
+    // A corner on a straight edge does not make a convex polygon non-convex.
+    EXPECT_EQ(triangulatePolygon(std::vector<Vec3>{{0, 0, 0}, {1, 0, 0}, {2, 0, 0}, {2, 1, 0}, {0, 1, 0}}).path,
+              TriangulationPath::ConvexFan);
+    // Nor does a repeated corner.
+    EXPECT_EQ(triangulatePolygon(std::vector<Vec3>{{0, 0, 0}, {1, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}}).path,
+              TriangulationPath::ConvexFan);
+    EXPECT_EQ(triangulatePolygon(std::vector<Vec3>{{1, 1, 0}, {2, 1, 0}, {2, 2, 0}, {0, 2, 0}, {0, 0, 0}, {1, 0, 0}}).path,
+              TriangulationPath::EarClipping);
+}
+
+// A corner that turns right by less than rounding can tell (Kettner et al.,
+// "Classroom examples of robustness problems in geometric computations": p near
+// (0.5, 0.5) on the line through (12, 12) and (24, 24)). Rounded arithmetic calls
+// the quadrilateral convex and fans it; the exact predicate sees the reflex
+// corner and ear-clips, and every triangle keeps the polygon's winding exactly.
+TEST(Triangulate, ReflexCornerBelowRoundingIsSeenExactly) {
+    auto rounded = [](Vec3 a, Vec3 b, Vec3 c) { return (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x); };
+    const Vec3 q{12, 12, 0}, r{24, 24, 0}, w{0, 30, 0};
+    std::optional<Vec3> found;
+    for (int k = 0; k < 256 && !found; ++k)
+        for (int l = 0; l < 256 && !found; ++l) {
+            const Vec3 p{0.5 + k * 0x1p-53, 0.5 + l * 0x1p-53, 0};
+            if (rounded(p, q, r) >= 0 && orient2d(p.x, p.y, q.x, q.y, r.x, r.y) < 0) found = p;
+        }
+    ASSERT_TRUE(found) << "no corner near (0.5, 0.5) that rounding misjudges";
+    const std::vector<Vec3> c{*found, q, r, w};
+    const auto res = triangulatePolygon(c);
+    EXPECT_EQ(res.path, TriangulationPath::EarClipping);
+    ASSERT_EQ(res.triangles.size(), 2u);
+    for (const Triangle& t : res.triangles)
+        EXPECT_GT(orient2d(c[t[0]].x, c[t[0]].y, c[t[1]].x, c[t[1]].y, c[t[2]].x, c[t[2]].y), 0);
+}
+
+TEST(Triangulate, ZeroAreaPolygonIsFannedAndFlagged) {
+    const std::vector<Vec3> c{{0, 0, 0}, {1, 0, 0}, {2, 0, 0}, {3, 0, 0}};
+    const auto r = triangulatePolygon(c);
+    EXPECT_EQ(r.triangles.size(), 2u);
+    EXPECT_TRUE(r.fallback_fan);
+    EXPECT_EQ(r.path, TriangulationPath::BadPolygonFan);
+}
+
+}  // namespace
+}  // namespace solidkit

@@ -1,0 +1,3 @@
+// Fixture: a convex header that includes base (allowed).
+#pragma once
+#include "core/base/math.h"
