@@ -67,6 +67,7 @@ add_executable(solidkit_cli_tests
   cli/contract_cli_test.cpp
   cli/regressions_cli_test.cpp
   cli/assimp_cli_test.cpp
+  cli/docs_cli_test.cpp
 )
 target_link_libraries(solidkit_cli_tests PRIVATE solidkit_flags GTest::gtest_main nlohmann_json::nlohmann_json)
 target_compile_definitions(solidkit_cli_tests PRIVATE SOLIDKIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
