@@ -1,7 +1,7 @@
 cmake_minimum_required(VERSION 3.20)
 project(solidkit VERSION 0.1.0 LANGUAGES CXX)
 
-# ---- options (DESIGN.md §8) -------------------------------------------------
+# ---- options (docs/conventions.md, "Build options") -------------------------
 option(SOLIDKIT_WERROR "Treat warnings in solidkit's own targets as errors" OFF)
 option(SOLIDKIT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(SOLIDKIT_TESTS "Build the test suite" ON)

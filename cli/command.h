@@ -14,7 +14,8 @@
 
 namespace solidkit::cli {
 
-// Exit statuses, the same for every command (DESIGN.md §4).
+// Exit statuses, the same for every command (docs/conventions.md, "Errors and
+// exit codes").
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitCheckFailed = 1;  // a requested check does not hold
 inline constexpr int kExitUsage = 2;

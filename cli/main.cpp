@@ -1,6 +1,7 @@
 // solidkit: the command-line front end. Parses, dispatches, and is the only
 // place that catches: solidkit::Error codes map to the exit statuses of
-// DESIGN.md §4, and anything else is an internal error (70).
+// docs/conventions.md, "Errors and exit codes", and anything else is an
+// internal error (70).
 #include <cerrno>
 #include <clocale>
 #include <cstdio>

@@ -49,7 +49,8 @@ bool roundsInFloat32(const Mesh& mesh);
 // path when it is missing, a directory or unreadable.
 std::string readInput(const std::string& path);
 
-// Throws Error{InvalidInput} "<name>: <fact>; <fix>" — the message form of DESIGN.md §4.
+// Throws Error{InvalidInput} "<name>: <fact>; <fix>" — the message form of
+// docs/conventions.md, "Errors and exit codes".
 [[noreturn]] void fail(const std::string& name, const std::string& fact, const std::string& fix);
 
 // Checks the invariants readers promise (finite positions inside the coordinate

@@ -54,8 +54,9 @@ protected:
     }
 
     // Every failure any CLI test reaches prints exactly one error line in the
-    // form of DESIGN.md §4, `solidkit: error: <subject>: <fact>; <fix>`, where
-    // the subject is a file, an option or the command line.
+    // form of docs/conventions.md, "Errors and exit codes",
+    // `solidkit: error: <subject>: <fact>; <fix>`, where the subject is a file,
+    // an option or the command line.
     static void expectErrorForm(const Result& r, const std::string& args) {
         if (r.status == 0 || r.status == 1) return;
         static const std::regex form(R"(solidkit: error: [^ :][^:]*: [^;]+; .+)");

@@ -1,4 +1,5 @@
-// Mass properties by signed tetrahedra (talk slides 48-55; NOTES.md 27-30).
+// Mass properties by signed tetrahedra (the talk Interaction With 3D Geometry,
+// slides 48-55).
 //
 // 1. Pick a reference point r near the mesh (the centre of the used vertices'
 //    bounding box): every term below is computed from u = a - r, v = b - r,

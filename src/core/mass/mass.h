@@ -1,6 +1,6 @@
 // Mass properties of the solid bounded by a closed triangle mesh: volume,
 // centre of mass, second moment (covariance) and inertia tensor, and the
-// principal frame. Talk slides 41-56; NOTES.md items 24-30.
+// principal frame (the talk Interaction With 3D Geometry, slides 41-56).
 #pragma once
 
 #include <array>

@@ -1,5 +1,5 @@
-// Cyclic Jacobi eigenvalue algorithm for a symmetric 3x3 matrix (Golub & Van
-// Loan, "Matrix Computations", 4th ed., §8.5.2).
+// Cyclic Jacobi eigenvalue algorithm for a symmetric 3x3 matrix (Golub and Van
+// Loan 2013, "Matrix Computations", 4th ed., §8.5.2).
 //
 // 1. Sweep over the three off-diagonal entries; for each non-zero (p, q) compute
 //    the rotation that zeroes it (the stable tangent t = sign(θ)/(|θ| + √(θ²+1))),
