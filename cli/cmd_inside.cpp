@@ -48,7 +48,7 @@ int runInside(const InsideOptions& options) {
     const io::ReadResult read = readInput(options.input);
     printWarnings(read.report.warnings);
     const Mesh& mesh = read.mesh;
-    const std::vector<Vec3> points = io::parsePoints(io::readAllBytes(options.points), in_format, options.points);
+    const std::vector<Vec3> points = io::parsePoints(io::readFileBytes(options.points), in_format, options.points);
     const double tolerance = absoluteTolerance(bounds(mesh), options.surface_rel);
 
     // Both methods judge the surface after the weld (DESIGN.md §5).

@@ -155,7 +155,7 @@ int runRaycast(const RaycastOptions& options) {
 
     const io::ReadResult read = readInput(options.input);
     printWarnings(read.report.warnings);
-    const std::vector<Ray> rays = io::parseRays(io::readAllBytes(options.rays), in_format, options.rays);
+    const std::vector<Ray> rays = io::parseRays(io::readFileBytes(options.rays), in_format, options.rays);
 
     using Clock = std::chrono::steady_clock;
     const auto t0 = Clock::now();

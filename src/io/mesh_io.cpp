@@ -1,6 +1,6 @@
-// Mesh file dispatch: format detection, whole-file reads (files and stdin; the
-// record readers of records.cpp share them),
-// and atomic writes (temporary file in the target folder, then rename).
+// Mesh file dispatch: format detection, whole-file reads (readFileBytes: files
+// and stdin, for meshes and for the record streams of records.h), and atomic
+// writes (temporary file in the target folder, then rename).
 #include "io/mesh_io.h"
 
 #include <fcntl.h>
@@ -125,7 +125,7 @@ std::string readRest(OpenInput& input, std::string bytes, const std::string& pat
 
 }  // namespace
 
-std::string detail::readInput(const std::string& path) {
+std::string readFileBytes(const std::string& path) {
     if (path == "-") {
         rememberInput("-");
         return readStream(std::cin);
@@ -187,7 +187,7 @@ ReadResult readMesh(const std::string& path, const ReadOptions& options) {
     if (path == "-") {
         if (!options.format)
             throw Error(Errc::Usage, "-: stdin has no name to tell its format; pass --format (one of " + knownFormats() + ")");
-        const std::string bytes = detail::readInput("-");
+        const std::string bytes = readFileBytes("-");
         return readMeshFromMemory(bytes, *options.format, "<stdin>", std::filesystem::current_path());
     }
     std::optional<Format> format = options.format ? options.format : formatFromPath(path);

@@ -66,6 +66,11 @@ struct ReadResult {
     ReadReport report;
 };
 
+// The whole of `path` ("-" is stdin) in memory, remembered as an input
+// (file_guard.h). Throws Error{InvalidInput} naming the path when it cannot be
+// read: missing, a directory, a loop or a broken symbolic link, unreadable.
+std::string readFileBytes(const std::string& path);
+
 // Reads `path` ("-" is stdin). Throws Error{InvalidInput} for unreadable or
 // invalid input (missing file, directory, empty, unknown format, malformed data)
 // and Error{Usage} when the format cannot be determined.

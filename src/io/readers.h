@@ -45,10 +45,6 @@ std::string writeGltf(const Mesh& mesh, Format format, WriteReport& report);
 // True when some coordinate of `mesh` changes in a float32 round trip.
 bool roundsInFloat32(const Mesh& mesh);
 
-// The whole of `path` ("-" is stdin) in memory; Error{InvalidInput} naming the
-// path when it is missing, a directory or unreadable.
-std::string readInput(const std::string& path);
-
 // Throws Error{InvalidInput} "<name>: <fact>; <fix>" — the message form of
 // docs/conventions.md, "Errors and exit codes".
 [[noreturn]] void fail(const std::string& name, const std::string& fact, const std::string& fix);

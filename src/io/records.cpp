@@ -314,6 +314,4 @@ std::vector<Vec3> parsePoints(std::string_view bytes, RecordFormat format, const
     return parseRecords(bytes, format, name, kPoints);
 }
 
-std::string readAllBytes(const std::string& path) { return detail::readInput(path); }
-
 }  // namespace solidkit::io

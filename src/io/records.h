@@ -50,8 +50,4 @@ std::vector<Ray> parseRays(std::string_view bytes, RecordFormat format, const st
 // The points of `bytes` in `format`, validated and named as parseRays does.
 std::vector<Vec3> parsePoints(std::string_view bytes, RecordFormat format, const std::string& name);
 
-// The whole of `path` ("-" is stdin) in memory. Throws Error{InvalidInput}
-// naming the path when it cannot be read (missing, a directory, unreadable).
-std::string readAllBytes(const std::string& path);
-
 }  // namespace solidkit::io

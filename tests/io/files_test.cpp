@@ -4,7 +4,6 @@
 #include <fstream>
 
 #include "io/file_guard.h"
-#include "io/records.h"
 #include "io_test_util.h"
 
 namespace solidkit {
@@ -32,6 +31,22 @@ TEST(Files, MissingDirectoryEmptyAndUnknown) {
     fs::remove_all(dir);
 }
 
+// readFileBytes, the bytes of a path as they are (NUL and 0xff included), and
+// its errors.
+TEST(Files, ReadFileBytes) {
+    const fs::path dir = test::makeTempDir();
+    const std::string bytes = std::string("0 0 0 0 0 1\n\0\xff", 14);
+    std::ofstream(dir / "rays.txt", std::ios::binary) << bytes;
+    EXPECT_EQ(io::readFileBytes((dir / "rays.txt").string()), bytes);
+    std::ofstream(dir / "empty.txt", std::ios::binary).flush();
+    EXPECT_EQ(io::readFileBytes((dir / "empty.txt").string()), "");
+    const std::string missing = (dir / "nope.txt").string();
+    expectError([&] { io::readFileBytes(missing); }, Errc::InvalidInput, missing + ": no such file; check the path");
+    expectError([&] { io::readFileBytes(dir.string()); }, Errc::InvalidInput,
+                dir.string() + ": is a directory, not a file");
+    fs::remove_all(dir);
+}
+
 // Each path problem says what it is: a loop of links is not a missing file.
 TEST(Files, SymbolicLinkLoopsAndBrokenLinksAreNamed) {
     const fs::path dir = test::makeTempDir();
@@ -40,7 +55,7 @@ TEST(Files, SymbolicLinkLoopsAndBrokenLinksAreNamed) {
     const std::string loop = (dir / "a.obj").string();
     expectError([&] { io::readMesh(loop); }, Errc::InvalidInput,
                 loop + ": is a loop of symbolic links (too many levels of symbolic links); point the link at a real file");
-    expectError([&] { io::readAllBytes(loop); }, Errc::InvalidInput, loop + ": is a loop of symbolic links");
+    expectError([&] { io::readFileBytes(loop); }, Errc::InvalidInput, loop + ": is a loop of symbolic links");
     fs::create_symlink("gone.obj", dir / "broken.obj");
     const std::string broken = (dir / "broken.obj").string();
     expectError([&] { io::readMesh(broken); }, Errc::InvalidInput,

@@ -9,7 +9,6 @@
 #include <charconv>
 #include <cmath>
 #include <cstdint>
-#include <fstream>
 #include <limits>
 #include <random>
 #include <vector>
@@ -460,24 +459,6 @@ TEST(Points, BinaryRecords) {
     pointsError(F64, packed(std::vector<double>{0, 0, 0, 1, 1e-300, 1}),
                 "points: record 2: the point has coordinate 1e-300, outside the range solidkit computes exactly");
     pointsError(Text, "1 2 3\n1e200 0 0\n", "points: point 2: the point has coordinate 1e+200, outside the range");
-}
-
-// ---------------------------------------------------------------------------
-// readAllBytes.
-
-TEST(Records, ReadAllBytes) {
-    namespace fs = std::filesystem;
-    const fs::path dir = test::makeTempDir();
-    const std::string bytes = std::string("0 0 0 0 0 1\n\0\xff", 14);
-    std::ofstream(dir / "rays.txt", std::ios::binary) << bytes;
-    EXPECT_EQ(io::readAllBytes((dir / "rays.txt").string()), bytes);
-    std::ofstream(dir / "empty.txt", std::ios::binary).flush();
-    EXPECT_EQ(io::readAllBytes((dir / "empty.txt").string()), "");
-    const std::string missing = (dir / "nope.txt").string();
-    expectError([&] { io::readAllBytes(missing); }, Errc::InvalidInput, missing + ": no such file; check the path");
-    expectError([&] { io::readAllBytes(dir.string()); }, Errc::InvalidInput,
-                dir.string() + ": is a directory, not a file");
-    fs::remove_all(dir);
 }
 
 }  // namespace
