@@ -74,7 +74,10 @@ add_library(solidkit_io STATIC
   src/io/records.cpp
   src/io/openmesh_io.cpp
   src/io/writers.cpp
-  src/io/gltf_io.cpp
+  src/io/gltf_file.cpp
+  src/io/gltf_accessors.cpp
+  src/io/gltf_scene.cpp
+  src/io/gltf_writer.cpp
   src/io/gltf_json.cpp
   src/io/json.cpp
 )

@@ -135,7 +135,8 @@ private:
     std::function<void(const std::string&)> report_;
 };
 
-// The members of the geometry path that GltfReader reads (gltf_io.cpp).
+// The members of the geometry path that GltfReader reads (gltf_scene.cpp,
+// gltf_accessors.cpp).
 void checkGeometry(const json& root, Checker& c) {
     c.optional(root, "scene", "", [&](const json& v, const std::string& p) { c.index(v, p); });
     c.objects(root, "scenes", [&](const json& scene, const std::string& path) {

@@ -1,4 +1,4 @@
-// glTF and GLB reading and writing (src/io/gltf_io.cpp), through the public API.
+// glTF and GLB reading and writing (src/io/gltf_*.cpp), through the public API.
 //
 // Documents are built here (gltf_doc.h) as JSON with an embedded base64 buffer, so
 // that each test shows the exact bytes a reader sees; expected positions are worked out by
