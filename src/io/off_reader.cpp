@@ -31,15 +31,23 @@ std::string_view nextContentLine(LineCursor& cursor) {
     return {};
 }
 
-}  // namespace
+// Throws Error{InvalidInput} "<name>: line N: <fact>; <fix>" for the line `cursor` is on.
+[[noreturn]] void lineError(const LineCursor& cursor, const std::string& name, const std::string& fact,
+                            const std::string& fix) {
+    fail(name, "line " + std::to_string(cursor.lineNumber()) + ": " + fact, fix);
+}
 
-ReadResult readOff(std::string_view file, const std::string& name) {
-    const std::string_view bytes = textOf(file, name);
-    LineCursor cursor(bytes);
-    auto lineError = [&](const std::string& fact, const std::string& fix) -> void {
-        fail(name, "line " + std::to_string(cursor.lineNumber()) + ": " + fact, fix);
-    };
+// The header's counts, checked against the bytes that follow them.
+struct OffCounts {
+    int64_t vertices = 0;
+    int64_t faces = 0;
+    uint64_t bytes_left = 0;  // the bytes after the counts' line
+};
 
+// The keyword line and the counts `nv nf ne` (on the keyword's line or the next
+// content line). Refuses binary, 4- and n-dimensional OFF, and counts the rest of
+// the file cannot hold, before anything is allocated for them.
+OffCounts readOffHeader(std::string_view bytes, LineCursor& cursor, const std::string& name) {
     std::string_view line = nextContentLine(cursor);
     Tokens header(line);
     std::string_view keyword = header.next();
@@ -69,7 +77,7 @@ ReadResult readOff(std::string_view file, const std::string& name) {
     }
     int64_t nv = -1, nf = -1;
     if (!parseInteger(counts.next(), nv) || !parseInteger(counts.next(), nf) || nv < 0 || nf < 0)
-        lineError("expected the counts 'vertices faces edges'", "check the header");
+        lineError(cursor, name, "expected the counts 'vertices faces edges'", "check the header");
     checkIndexLimit(static_cast<uint64_t>(nv), "vertices", name);
     checkIndexLimit(static_cast<uint64_t>(nf), "faces", name);
     // Reject counts the file cannot hold before allocating for them: every value
@@ -79,18 +87,19 @@ ReadResult readOff(std::string_view file, const std::string& name) {
     const uint64_t left = static_cast<uint64_t>(bytes.data() + bytes.size() - cursor.position());
     const uint64_t need = 6 * static_cast<uint64_t>(nv) + 2 * static_cast<uint64_t>(nf);
     if (need > left + 1)
-        lineError("declares " + std::to_string(nv) + " vertices and " + std::to_string(nf) +
+        lineError(cursor, name,
+                  "declares " + std::to_string(nv) + " vertices and " + std::to_string(nf) +
                       " faces, more than the file holds: they need at least " + std::to_string(need - 1) +
                       " bytes of text (6 a vertex, 2 a face), and " + std::to_string(left) + " follow",
                   "the file is truncated or its header is wrong");
+    return {nv, nf, left};
+}
 
-    ReadResult result;
-    result.report.reader = "solidkit";
-    result.report.encoding = "ascii";
-    Mesh& mesh = result.mesh;
+// `nv` vertex lines `x y z [...]` into `mesh.positions`.
+void readOffVertices(LineCursor& cursor, int64_t nv, const std::string& name, Mesh& mesh) {
     mesh.positions.reserve(static_cast<size_t>(nv));
     for (int64_t i = 0; i < nv; ++i) {
-        line = nextContentLine(cursor);
+        const std::string_view line = nextContentLine(cursor);
         if (line.empty())
             fail(name, "ends after " + std::to_string(i) + " of " + std::to_string(nv) + " vertices",
                  "the file is truncated or its header is wrong");
@@ -99,38 +108,52 @@ ReadResult readOff(std::string_view file, const std::string& name) {
         for (int k = 0; k < 3; ++k) {
             const std::string_view t = tokens.next();
             double value = 0;
-            if (t.empty()) lineError("vertex has fewer than 3 coordinates", "give x y z");
-            if (!parseDouble(t, value)) lineError("vertex has " + quoted(t) + ", not a number", "fix the line");
-            if (!std::isfinite(value)) lineError("vertex has a NaN or infinite coordinate", "fix or remove that vertex");
+            if (t.empty()) lineError(cursor, name, "vertex has fewer than 3 coordinates", "give x y z");
+            if (!parseDouble(t, value))
+                lineError(cursor, name, "vertex has " + quoted(t) + ", not a number", "fix the line");
+            if (!std::isfinite(value))
+                lineError(cursor, name, "vertex has a NaN or infinite coordinate", "fix or remove that vertex");
             p[k] = value;
         }
         mesh.positions.push_back(p);
     }
-    result.report.file_vertices = mesh.positions.size();
+}
 
-    PolygonSoup soup;
+// The face lines `k i0 .. ik-1 [colour]` into `soup`, each index below the
+// header's `counts.vertices`; returns how many faces had fewer than three corners
+// (skipped).
+size_t readOffFaces(LineCursor& cursor, const OffCounts& counts, const std::string& name, PolygonSoup& soup) {
+    const int64_t nv = counts.vertices, nf = counts.faces;
     // note: a face "3 a b c" takes 8 bytes of text and 12 here: bounded by the file.
-    soup.corners.reserve(std::min(static_cast<size_t>(nf) * 3, static_cast<size_t>(left / 2)));
+    soup.corners.reserve(std::min(static_cast<size_t>(nf) * 3, static_cast<size_t>(counts.bytes_left / 2)));
     soup.offsets.reserve(static_cast<size_t>(nf) + 1);
     size_t short_faces = 0;
     for (int64_t f = 0; f < nf; ++f) {
-        line = nextContentLine(cursor);
+        const std::string_view line = nextContentLine(cursor);
         if (line.empty())
             fail(name, "ends after " + std::to_string(f) + " of " + std::to_string(nf) + " faces",
                  "the file is truncated or its header is wrong");
         Tokens tokens(line);
         int64_t k = 0;
         const std::string_view kt = tokens.next();
-        if (!parseInteger(kt, k)) lineError("face starts with " + quoted(kt) + ", not a corner count", "fix the line");
-        if (k < 0) lineError("face has " + std::to_string(k) + " corners", "give a corner count of three or more");
+        if (!parseInteger(kt, k))
+            lineError(cursor, name, "face starts with " + quoted(kt) + ", not a corner count", "fix the line");
+        if (k < 0)
+            lineError(cursor, name, "face has " + std::to_string(k) + " corners",
+                      "give a corner count of three or more");
         const size_t first = soup.corners.size();
         for (int64_t c = 0; c < k; ++c) {
             const std::string_view t = tokens.next();
             int64_t v = 0;
-            if (t.empty()) lineError("face declares " + std::to_string(k) + " corners but lists " + std::to_string(c), "fix the line");
-            if (!parseInteger(t, v)) lineError("face has " + quoted(t) + ", not a vertex index", "fix the line");
+            if (t.empty())
+                lineError(cursor, name,
+                          "face declares " + std::to_string(k) + " corners but lists " + std::to_string(c),
+                          "fix the line");
+            if (!parseInteger(t, v))
+                lineError(cursor, name, "face has " + quoted(t) + ", not a vertex index", "fix the line");
             if (v < 0 || v >= nv)
-                lineError("face indexes vertex " + std::to_string(v) + " but the file has " + std::to_string(nv) +
+                lineError(cursor, name,
+                          "face indexes vertex " + std::to_string(v) + " but the file has " + std::to_string(nv) +
                               " (0-based)",
                           "fix the index");
             soup.addCorner(static_cast<uint32_t>(v));
@@ -144,6 +167,25 @@ ReadResult readOff(std::string_view file, const std::string& name) {
         }
         soup.endFace();
     }
+    return short_faces;
+}
+
+}  // namespace
+
+ReadResult readOff(std::string_view file, const std::string& name) {
+    const std::string_view bytes = textOf(file, name);
+    LineCursor cursor(bytes);
+    const OffCounts counts = readOffHeader(bytes, cursor, name);
+
+    ReadResult result;
+    result.report.reader = "solidkit";
+    result.report.encoding = "ascii";
+    Mesh& mesh = result.mesh;
+    readOffVertices(cursor, counts.vertices, name, mesh);
+    result.report.file_vertices = mesh.positions.size();
+
+    PolygonSoup soup;
+    const size_t short_faces = readOffFaces(cursor, counts, name, soup);
     if (short_faces > 0)
         result.report.warnings.push_back("skipped " + std::to_string(short_faces) + " face" +
                                          (short_faces == 1 ? "" : "s") +

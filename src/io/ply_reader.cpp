@@ -305,6 +305,46 @@ private:
     const std::string& name_;
 };
 
+// Throws Error{InvalidInput} for a body of `body_bytes` bytes that ends inside
+// row `r` of element `ei`: in ASCII, naming the row; in binary, naming how many
+// bytes at least are missing: `missing` of the current value and list, the
+// properties from `next_property` on, and the rest of the rows at their smallest.
+[[noreturn]] void failTruncated(const Header& header, size_t ei, uint64_t r, uint64_t missing, size_t next_property,
+                                size_t body_bytes, const std::string& name) {
+    const Element& element = header.elements[ei];
+    const std::string where = element.name + " " + std::to_string(r);
+    if (header.encoding == Encoding::Ascii)
+        fail(name,
+             "ends inside " + where + " (its header declares " + std::to_string(element.count) + " '" + element.name +
+                 "' rows)",
+             "the file is truncated");
+    for (size_t k = next_property; k < element.properties.size(); ++k) {
+        const Property& q = element.properties[k];
+        missing += sizeOf(q.is_list ? q.count_type : q.type);
+    }
+    missing += (element.count - r - 1) * minRowBytes(element, header.encoding);
+    for (size_t later = ei + 1; later < header.elements.size(); ++later)
+        missing += header.elements[later].count * minRowBytes(header.elements[later], header.encoding);
+    fail(name,
+         "ends after " + std::to_string(body_bytes) + " bytes, inside " + where + " of " +
+             std::to_string(element.count) + ": at least " + std::to_string(missing) +
+             " bytes short of what its header declares",
+         "the file is truncated");
+}
+
+// Vertex `r`, whose values are `row`, appended to `mesh` with its normal and
+// texture coordinates where the mesh keeps them.
+void appendVertex(const std::vector<double>& row, const VertexLayout& layout, uint64_t r, const std::string& name,
+                  Mesh& mesh) {
+    const Vec3 p{row[layout.x], row[layout.y], row[layout.z]};
+    if (!isFinite(p))
+        fail(name, "vertex " + std::to_string(r) + " has a NaN or infinite coordinate", "fix or remove that vertex");
+    mesh.positions.push_back(p);
+    if (mesh.normals.capacity() > 0) mesh.normals.push_back({row[layout.nx], row[layout.ny], row[layout.nz]});
+    // note: PLY's v axis points up, solidkit's (glTF's) down.
+    if (mesh.uvs.capacity() > 0) mesh.uvs.push_back({row[layout.u], 1.0 - row[layout.v]});
+}
+
 ReadResult readPlyBody(std::string_view bytes, const Header& header, const std::string& name) {
     checkHeaderAgainstBody(header, bytes, name);
     ReadResult result;
@@ -345,26 +385,9 @@ ReadResult readPlyBody(std::string_view bytes, const Header& header, const std::
         std::vector<double> row(element.properties.size());
         for (uint64_t r = 0; r < element.count; ++r) {
             auto where = [&] { return element.name + " " + std::to_string(r); };
-            // A body that ends here: in binary, at least `missing` bytes of the
-            // current value and list, and the rest of the rows at their smallest.
+            // A body that ends here, at least `missing` bytes short of the current value and list.
             auto truncated = [&](uint64_t missing, size_t next_property) {
-                if (!binary)
-                    fail(name,
-                         "ends inside " + where() + " (its header declares " + std::to_string(element.count) + " '" +
-                             element.name + "' rows)",
-                         "the file is truncated");
-                for (size_t k = next_property; k < element.properties.size(); ++k) {
-                    const Property& q = element.properties[k];
-                    missing += sizeOf(q.is_list ? q.count_type : q.type);
-                }
-                missing += (element.count - r - 1) * minRowBytes(element, header.encoding);
-                for (size_t later = ei + 1; later < header.elements.size(); ++later)
-                    missing += header.elements[later].count * minRowBytes(header.elements[later], header.encoding);
-                fail(name,
-                     "ends after " + std::to_string(bytes.size()) + " bytes, inside " + where() + " of " +
-                         std::to_string(element.count) + ": at least " + std::to_string(missing) +
-                         " bytes short of what its header declares",
-                     "the file is truncated");
+                failTruncated(header, ei, r, missing, next_property, bytes.size(), name);
             };
             for (size_t k = 0; k < element.properties.size(); ++k) {
                 const Property& p = element.properties[k];
@@ -406,15 +429,7 @@ ReadResult readPlyBody(std::string_view bytes, const Header& header, const std::
                     soup.endFace();
                 }
             }
-            if (is_vertex) {
-                const Vec3 p{row[layout.x], row[layout.y], row[layout.z]};
-                if (!isFinite(p))
-                    fail(name, "vertex " + std::to_string(r) + " has a NaN or infinite coordinate", "fix or remove that vertex");
-                mesh.positions.push_back(p);
-                if (mesh.normals.capacity() > 0) mesh.normals.push_back({row[layout.nx], row[layout.ny], row[layout.nz]});
-                // note: PLY's v axis points up, solidkit's (glTF's) down.
-                if (mesh.uvs.capacity() > 0) mesh.uvs.push_back({row[layout.u], 1.0 - row[layout.v]});
-            }
+            if (is_vertex) appendVertex(row, layout, r, name, mesh);
         }
     }
     if (short_faces > 0)
