@@ -11,6 +11,7 @@ add_executable(solidkit_core_tests
   core/mesh/topology_test.cpp
   core/mesh/mesh_test.cpp
   core/mass/mass_test.cpp
+  core/mass/symmetric_eigen_test.cpp
   core/exact/predicates_test.cpp
   core/convex/hull_test.cpp
   core/convex/convex_test.cpp

@@ -1,14 +1,19 @@
-// The chunked parallel loop: every index visited once, and an exception thrown
-// by the body (as a failed allocation would) reaches the caller instead of
-// terminating the process from inside the OpenMP region.
+// The chunked parallel loop: every index visited once, in chunks whose
+// boundaries do not depend on the thread count; an exception thrown by the body
+// (as a failed allocation would) reaches the caller instead of terminating the
+// process from inside the OpenMP region; and the thread count 0 stands for.
 #include "core/base/parallel.h"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
+#include <mutex>
 #include <new>
 #include <stdexcept>
 #include <string>
+#include <thread>
+#include <utility>
 #include <vector>
 
 namespace solidkit {
@@ -68,6 +73,78 @@ TEST(ParallelChunks, ChunksBeforeTheFailureRun) {
                  }),
                  std::runtime_error);
     for (size_t i = 0; i < 150; ++i) ASSERT_EQ(done[i].load(), 1) << "chunk " << i;
+}
+
+// The chunks of [0, n) for `chunk`, by definition: [k·chunk, min(n, (k+1)·chunk)).
+std::vector<std::pair<size_t, size_t>> expectedChunks(size_t n, size_t chunk) {
+    std::vector<std::pair<size_t, size_t>> out;
+    for (size_t begin = 0; begin < n; begin += chunk) out.emplace_back(begin, std::min(n, begin + chunk));
+    return out;
+}
+
+// The chunks parallelChunks hands out, in index order (one slot per chunk, so
+// the record does not depend on the schedule).
+std::vector<std::pair<size_t, size_t>> chunksSeen(size_t n, size_t chunk, int threads) {
+    std::mutex mutex;
+    std::vector<std::pair<size_t, size_t>> seen;
+    parallelChunks(n, chunk, threads, [&](size_t begin, size_t end) {
+        const std::lock_guard<std::mutex> lock(mutex);
+        seen.emplace_back(begin, end);
+    });
+    std::sort(seen.begin(), seen.end());
+    return seen;
+}
+
+TEST(ParallelChunks, EmptyRangeCallsNothing) {
+    for (int threads : {1, 4}) {
+        std::atomic<int> calls{0};
+        parallelChunks(0, 16, threads, [&](size_t, size_t) { calls.fetch_add(1); });
+        EXPECT_EQ(calls.load(), 0) << threads << " threads";
+    }
+}
+
+// Fewer items than a chunk, or exactly one chunk's worth: a single call over all of them.
+TEST(ParallelChunks, AtMostOneChunkIsOneCall) {
+    for (int threads : {1, 4}) {
+        EXPECT_EQ(chunksSeen(5, 64, threads), (std::vector<std::pair<size_t, size_t>>{{0, 5}})) << threads;
+        EXPECT_EQ(chunksSeen(64, 64, threads), (std::vector<std::pair<size_t, size_t>>{{0, 64}})) << threads;
+        EXPECT_EQ(chunksSeen(1, 1, threads), (std::vector<std::pair<size_t, size_t>>{{0, 1}})) << threads;
+    }
+}
+
+// The chunk boundaries are those of the definition (consecutive, `chunk` items
+// each, the last one shorter), whatever the thread count.
+TEST(ParallelChunks, ChunkBoundariesDoNotDependOnTheThreads) {
+    for (const auto& [n, chunk] : std::vector<std::pair<size_t, size_t>>{{1000, 1}, {1000, 7}, {1001, 10}, {65, 64}}) {
+        const auto expected = expectedChunks(n, chunk);
+        for (int threads : {1, 2, 3, 8})
+            EXPECT_EQ(chunksSeen(n, chunk, threads), expected) << "n " << n << ", chunk " << chunk << ", " << threads
+                                                               << " threads";
+    }
+}
+
+// A chunk size of 0 still covers every index exactly once.
+TEST(ParallelChunks, ChunkZeroStillVisitsEveryIndexOnce) {
+    std::vector<std::atomic<int>> seen(100);
+    parallelChunks(seen.size(), 0, 4, [&](size_t begin, size_t end) {
+        for (size_t i = begin; i < end; ++i) seen[i].fetch_add(1);
+    });
+    for (size_t i = 0; i < seen.size(); ++i) ASSERT_EQ(seen[i].load(), 1) << "index " << i;
+}
+
+TEST(ResolveThreads, PositiveCountsAreKept) {
+    for (int threads : {1, 2, 3, 64, 1000}) EXPECT_EQ(resolveThreads(threads), threads);
+}
+
+// 0 is one thread per core: at least one, and no more than the machine has.
+TEST(ResolveThreads, ZeroIsOnePerCore) {
+    const int cores = resolveThreads(0);
+    EXPECT_GE(cores, 1);
+    const unsigned hardware = std::thread::hardware_concurrency();
+    if (hardware > 0) {
+        EXPECT_LE(cores, static_cast<int>(hardware));
+    }
+    EXPECT_EQ(resolveThreads(0), cores);
 }
 
 }  // namespace

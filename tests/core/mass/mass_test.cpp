@@ -9,7 +9,6 @@
 #include <random>
 
 #include "core/base/error.h"
-#include "core/mass/symmetric_eigen.h"
 #include "support/shapes.h"
 
 namespace solidkit {
@@ -238,35 +237,6 @@ TEST(Mass, FlatSurfaceIsAGeometryError) {
         solidMassProperties(flat.positions, flat.triangles, 1.0);
     } catch (const Error& e) {
         EXPECT_EQ(e.code(), Errc::Geometry);
-    }
-}
-
-// Equal eigenvalues (a sphere, a cube) must give a rotation, not NaN.
-TEST(SymmetricEigen, DegenerateMomentsGiveARotation) {
-    for (const Mat3& a : {diag(2, 2, 2), diag(1, 3, 3), diag(5, 5, 1), Mat3{}}) {
-        const SymmetricEigen e = symmetricEigen(a);
-        EXPECT_NEAR(determinant(e.vectors), 1.0, 1e-15);
-        const Mat3 vtv = transpose(e.vectors) * e.vectors;
-        expectMatNear(vtv, Mat3::identity(), 1e-15);
-        for (int k = 0; k < 3; ++k) EXPECT_FALSE(std::isnan(e.values[k]));
-    }
-}
-
-TEST(SymmetricEigen, RandomSymmetricMatricesDecomposeExactly) {
-    std::mt19937 rng(2026);
-    std::uniform_real_distribution<double> u(-1, 1);
-    for (int trial = 0; trial < 1000; ++trial) {
-        Mat3 a;
-        for (int i = 0; i < 3; ++i)
-            for (int j = i; j < 3; ++j) a[i][j] = a[j][i] = u(rng) * std::pow(10.0, trial % 7 - 3);
-        const SymmetricEigen e = symmetricEigen(a);
-        EXPECT_LE(e.values[0], e.values[1]);
-        EXPECT_LE(e.values[1], e.values[2]);
-        const Mat3 back = e.vectors * diag(e.values[0], e.values[1], e.values[2]) * transpose(e.vectors);
-        const double scale = std::max({std::fabs(e.values[0]), std::fabs(e.values[2]), 1e-300});
-        for (int i = 0; i < 3; ++i)
-            for (int j = 0; j < 3; ++j) ASSERT_NEAR(back[i][j], a[i][j], 1e-14 * scale) << "trial " << trial;
-        ASSERT_NEAR(determinant(e.vectors), 1.0, 1e-14) << "trial " << trial;
     }
 }
 
