@@ -45,6 +45,7 @@ Mat3 normalMatrix(const Mat3& m) {
     return Mat3{{{{s * c0.x, s * c0.y, s * c0.z}, {s * c1.x, s * c1.y, s * c1.z}, {s * c2.x, s * c2.y, s * c2.z}}}};
 }
 
+// One (node, mesh) pair of the scene, with the node's world transform.
 struct Instance {
     int node = 0;
     int mesh = 0;
