@@ -1,5 +1,5 @@
-// The file contract every command inherits from src/io (README "The command
-// line"): no command may replace a file it read, and what it writes is durable.
+// The file contract every command inherits from src/io (docs/command-line.md):
+// no command may replace a file it read, and what it writes is durable.
 //
 // Every file the process reads through src/io (meshes, ray and point records,
 // glTF buffers, and stdin when it is redirected from a file) is remembered by

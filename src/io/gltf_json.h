@@ -44,7 +44,7 @@ bool isSupportedRequiredExtension(const std::string& extension);
 // EXT_meshopt_compression: decompress it with glTF-Transform.
 std::string decompressFix(bool binary);
 
-// How much a glTF file may make the reader decode (README "glTF and GLB").
+// How much a glTF file may make the reader decode (docs/formats.md, "Limits every reader enforces").
 struct GltfLimits {
     // Numbers decoded beyond the file's buffer bytes: every accessor component
     // decoded (zero-filled accessors, instanced meshes and aliased views included)

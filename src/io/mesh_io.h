@@ -1,6 +1,6 @@
 // solidkit mesh files: read any supported format into a Mesh, write a Mesh out.
 //
-// Which code reads what (README "Formats" has the measurements behind it):
+// Which code reads what (docs/formats.md has the measurements behind it):
 //   OBJ, OFF, PLY, STL
 //       solidkit's own parsers (std::from_chars): OpenMesh 9 parses text and PLY
 //       doubles as float32, drops degenerate binary STL triangles, and its PLY

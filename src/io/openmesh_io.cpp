@@ -4,7 +4,7 @@
 // note: writing goes through an exporter over solidkit::Mesh, not through an
 // OpenMesh TriMesh: a TriMesh refuses non-manifold faces ("complex edge") and
 // would drop them silently. OpenMesh types live and die inside this file.
-// Why OpenMesh reads nothing in solidkit: README, "Formats".
+// Why OpenMesh reads nothing in solidkit: docs/formats.md.
 #include <OpenMesh/Core/IO/IOManager.hh>
 #include <OpenMesh/Core/IO/exporter/BaseExporter.hh>
 

@@ -1,5 +1,4 @@
-// The contract every command inherits from the one output path (README "The
-// command line"): no command replaces a file it read, whatever the spelling of
+// The contract every command inherits from the one output path (docs/command-line.md): no command replaces a file it read, whatever the spelling of
 // the path; a report that cannot be written is exit 5; an unknown command is
 // named. Each case runs every command that writes, so a new command that
 // bypasses the shared path fails here.

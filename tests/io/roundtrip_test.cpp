@@ -108,8 +108,8 @@ TEST(RoundTrip, PointCloudSurvivesFormatsThatHoldPoints) {
     }
 }
 
-// Whatever solidkit writes, solidkit reads back (README "What every writer
-// refuses"). A mesh without vertices (a glTF of lines only, an empty scene) is
+// Whatever solidkit writes, solidkit reads back (docs/convert.md, "What every
+// writer refuses"). A mesh without vertices (a glTF of lines only, an empty scene) is
 // nothing to write in any format; a mesh of points alone is written by every
 // format that holds points and read back as the same points, and refused by STL.
 // Both refusals come before any file exists. Today an empty mesh is written as a

@@ -26,7 +26,7 @@ failed=0
 empty=0
 # convert INPUT OUTPUT [EMPTY_OK]: converts, or reports the failure and counts it.
 # With EMPTY_OK, exit 4 "nothing to write" (a file of lines only, or an empty
-# scene: README "What every writer refuses") is counted apart, not a failure.
+# scene: docs/convert.md, "What every writer refuses") is counted apart, not a failure.
 convert() {
   local rc=0
   "$solidkit" convert "$1" -o "$2" >/dev/null 2>"$work/err" || rc=$?
