@@ -296,6 +296,31 @@ void syncFolder(const std::filesystem::path& dir) {
     ::close(fd);
 }
 
+// Writes into an existing file that is not a regular one (a device such as
+// /dev/null or /dev/stdout, a FIFO, a terminal): there is nothing to replace
+// atomically, and renaming a temporary over it would put a regular file where
+// the device was (as root, over /dev/null itself).
+void writeInPlace(const std::string& path, std::string_view bytes) {
+    const int fd = ::open(path.c_str(), O_WRONLY | O_CLOEXEC | O_NOCTTY);
+    if (fd < 0)
+        throw Error(Errc::OutputFailed, path + ": cannot be opened for writing (" + std::strerror(errno) +
+                                            "); check its permissions");
+    size_t written = 0;
+    while (written < bytes.size()) {
+        const ssize_t n = ::write(fd, bytes.data() + written, bytes.size() - written);
+        if (n < 0 && errno == EINTR) continue;
+        if (n <= 0) {
+            const int err = errno;
+            ::close(fd);
+            throw Error(Errc::OutputFailed, path + ": write failed (" + std::strerror(err) +
+                                                "); check that the device has space and the pipe is open");
+        }
+        written += static_cast<size_t>(n);
+    }
+    if (::close(fd) != 0)
+        throw Error(Errc::OutputFailed, path + ": write failed (" + std::strerror(errno) + "); check the device");
+}
+
 }  // namespace
 
 void writeFileAtomically(const std::string& path, std::string_view bytes) {
@@ -306,6 +331,8 @@ void writeFileAtomically(const std::string& path, std::string_view bytes) {
     std::error_code ec;
     if (fs::is_directory(target, ec))
         throw Error(Errc::OutputFailed, path + ": is a directory; name an output file");
+    struct stat existing {};
+    if (::stat(path.c_str(), &existing) == 0 && !S_ISREG(existing.st_mode)) return writeInPlace(path, bytes);
     const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
     if (!fs::is_directory(dir, ec))
         throw Error(Errc::OutputFailed, path + ": folder " + dir.string() + " does not exist; create it first");

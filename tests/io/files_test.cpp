@@ -1,7 +1,11 @@
 // File-level behaviour: what the path names, atomic writes, and stdin/stdout rules.
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
+
 #include <fstream>
+#include <iterator>
+#include <thread>
 
 #include "io/file_guard.h"
 #include "io_test_util.h"
@@ -115,6 +119,34 @@ TEST(Files, WritesAreAtomic) {
         ++entries;
     }
     EXPECT_EQ(entries, 2u);  // out.obj and the taken.obj folder: no temporaries
+    fs::remove_all(dir);
+}
+
+TEST(Files, AnOutputThatIsNotARegularFileIsWrittenInPlace) {
+    // A FIFO stands for every target that is not a regular file (/dev/null,
+    // /dev/stdout, a terminal): the bytes go into it, and it is still a FIFO
+    // afterwards, not a regular file renamed over it.
+    const fs::path dir = test::makeTempDir();
+    const fs::path fifo = dir / "out.obj";
+    ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+    std::string received;
+    std::thread reader([&] {
+        std::ifstream in(fifo, std::ios::binary);
+        received.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    });
+    const std::string bytes = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
+    io::writeFileAtomically(fifo.string(), bytes);
+    reader.join();
+    EXPECT_EQ(received, bytes);
+    struct stat st {};
+    ASSERT_EQ(::stat(fifo.c_str(), &st), 0);
+    EXPECT_TRUE(S_ISFIFO(st.st_mode));
+    size_t entries = 0;
+    for (const auto& e : fs::directory_iterator(dir)) {
+        (void)e;
+        ++entries;
+    }
+    EXPECT_EQ(entries, 1u);  // no temporary left beside it
     fs::remove_all(dir);
 }
 
