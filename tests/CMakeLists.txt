@@ -12,6 +12,7 @@ add_executable(solidkit_core_tests
   core/mesh/mesh_test.cpp
   core/mass/mass_test.cpp
   core/exact/predicates_test.cpp
+  core/exact/predicates_exact_test.cpp
   core/convex/hull_test.cpp
   core/convex/convex_test.cpp
   core/query/raycast_test.cpp
@@ -20,6 +21,15 @@ add_executable(solidkit_core_tests
   core/base/fp_contract_test.cpp
 )
 target_link_libraries(solidkit_core_tests PRIVATE solidkit_core solidkit_flags GTest::gtest_main)
+# GMP rationals: the exact reference of predicates_exact_test (libgmp-dev, from scripts/setup).
+find_path(GMPXX_INCLUDE_DIR gmpxx.h)
+find_library(GMP_LIBRARY gmp)
+find_library(GMPXX_LIBRARY gmpxx)
+if(NOT GMPXX_INCLUDE_DIR OR NOT GMP_LIBRARY OR NOT GMPXX_LIBRARY)
+  message(FATAL_ERROR "GMP: gmpxx.h, libgmp or libgmpxx not found; run scripts/setup (it installs libgmp-dev)")
+endif()
+target_include_directories(solidkit_core_tests SYSTEM PRIVATE ${GMPXX_INCLUDE_DIR})
+target_link_libraries(solidkit_core_tests PRIVATE ${GMPXX_LIBRARY} ${GMP_LIBRARY})
 target_include_directories(solidkit_core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 
 add_executable(solidkit_io_tests

@@ -9,22 +9,41 @@
 //    two-term sum (TwoDiff), products are exact (TwoProduct through fma), and sums
 //    of expansions stay exact (GrowExpansion); the sign of the result is the sign
 //    of its largest component.
-// Only the rare near-degenerate input pays for step 2.
+// Only the rare near-degenerate input pays for step 2, and it allocates nothing:
+// every expansion lives in a fixed buffer on the stack whose size is the worst
+// case of the quantity it holds (derived where each size is chosen below).
 #include "core/exact/predicates.h"
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cmath>
 #include <initializer_list>
 #include <limits>
-#include <vector>
+#include <utility>
+
+#include "core/base/error.h"
 
 namespace solidkit {
 namespace {
 
 constexpr double kEps = 0x1p-53;  // half an ulp of 1: the unit roundoff of double
 
-using Expansion = std::vector<double>;  // non-overlapping components, increasing magnitude, zeros dropped
+// How often each exact fallback ran (exactFallbackCounts()).
+std::atomic<uint64_t> g_orient2d_exact{0}, g_orient3d_exact{0}, g_orient3d_inexact_differences{0}, g_plane_side_exact{0},
+    g_planes_meet_exact{0};
+void count(std::atomic<uint64_t>& counter) { counter.fetch_add(1, std::memory_order_relaxed); }
+
+// ---- Expansion arithmetic on fixed buffers ----
+//
+// An expansion is a sum of doubles, nonoverlapping (the lowest set bit of each
+// component lies above the highest set bit of the one before it), in increasing
+// magnitude, zeros dropped. Every routine below returns a nonoverlapping
+// expansion when given nonoverlapping ones (Shewchuk's theorems for
+// Grow-Expansion, Scale-Expansion and Compress; TwoSum is exact for all doubles),
+// so its components occupy disjoint ranges of bit positions: no expansion ever
+// has more components than the bit positions its components can occupy. That
+// count, and the growth of each operation, size the buffers.
 
 // a + b = s + e exactly (Knuth's TwoSum).
 inline void twoSum(double a, double b, double& s, double& e) {
@@ -33,133 +52,188 @@ inline void twoSum(double a, double b, double& s, double& e) {
     e = (a - (s - bv)) + (b - bv);
 }
 
-// a * b = p + e exactly.
+// a * b = p + e exactly (when a * b neither overflows nor underflows).
 inline void twoProduct(double a, double b, double& p, double& e) {
     p = a * b;
     e = std::fma(a, b, -p);
 }
 
-Expansion difference(double a, double b) {
-    double s, e;
-    twoSum(a, -b, s, e);
-    Expansion r;
-    if (e != 0) r.push_back(e);
-    if (s != 0) r.push_back(s);
-    return r;
+[[noreturn]] void overflow() {
+    throw Error(Errc::Internal, "exact predicates: an expansion outgrew the bound derived for it");
 }
 
-// e + b, exactly (Grow-Expansion with zero elimination).
-Expansion grow(const Expansion& e, double b) {
-    Expansion r;
-    r.reserve(e.size() + 1);
+// h = e + b exactly (Grow-Expansion with zero elimination); h may be e (each
+// component is written at or below the index it is read from). Returns h's
+// length, at most n + 1; `cap` is h's capacity.
+int grow(const double* e, int n, double b, double* h, int cap) {
+    int k = 0;
     double q = b;
-    for (double x : e) {
+    for (int i = 0; i < n; ++i) {
         double s, err;
-        twoSum(q, x, s, err);
-        if (err != 0) r.push_back(err);
+        twoSum(q, e[i], s, err);
+        if (err != 0) h[k++] = err;
         q = s;
     }
-    if (q != 0) r.push_back(q);
-    return r;
-}
-
-Expansion sum(const Expansion& e, const Expansion& f) {
-    Expansion r = e;
-    for (double x : f) r = grow(r, x);
-    return r;
-}
-
-// e * b, exactly: each component's product is split in two and accumulated.
-Expansion scale(const Expansion& e, double b) {
-    Expansion r;
-    for (double x : e) {
-        double p, err;
-        twoProduct(x, b, p, err);
-        r = grow(grow(r, err), p);
+    if (q != 0) {
+        if (k == cap) overflow();
+        h[k++] = q;
     }
-    return r;
+    return k;
 }
 
-Expansion product(const Expansion& e, const Expansion& f) {
-    Expansion r;
-    for (double x : f) r = sum(r, scale(e, x));
-    return r;
+// h += f exactly, one component at a time (h has length n, capacity cap).
+int addTo(double* h, int n, const double* f, int nf, int cap) {
+    for (int j = 0; j < nf; ++j) n = grow(h, n, f[j], h, cap);
+    return n;
 }
 
-Expansion negate(Expansion e) {
-    for (double& x : e) x = -x;
+// h = e × b exactly: each component's product is two doubles, grown in one by
+// one; h must not be e. At most 2n components.
+int scaleTo(const double* e, int n, double b, double* h, int cap) {
+    int k = 0;
+    for (int i = 0; i < n; ++i) {
+        double p, err;
+        twoProduct(e[i], b, p, err);
+        k = grow(h, k, err, h, cap);
+        k = grow(h, k, p, h, cap);
+    }
+    return k;
+}
+
+// h = e × f exactly: the sum of e × f_j over f's components; `scratch` holds
+// one e × f_j (capacity scratch_cap). At most 2 ne nf components.
+int productTo(const double* e, int ne, const double* f, int nf, double* h, int cap, double* scratch, int scratch_cap) {
+    int k = 0;
+    for (int j = 0; j < nf; ++j) {
+        const int m = scaleTo(e, ne, f[j], scratch, scratch_cap);
+        k = addTo(h, k, scratch, m, cap);
+    }
+    return k;
+}
+
+// Shewchuk's Compress, in place: the same value in (nearly) as few components
+// as possible. Never lengthens.
+int compress(double* e, int n) {
+    if (n < 2) return n;
+    int bottom = n - 1;
+    double q = e[n - 1];
+    for (int i = n - 1; i-- > 0;) {
+        double s, err;
+        twoSum(q, e[i], s, err);
+        if (err != 0) {
+            e[bottom--] = s;
+            q = err;
+        } else {
+            q = s;
+        }
+    }
+    e[bottom] = q;
+    int k = 0;
+    for (int i = bottom + 1; i < n; ++i) {
+        double s, err;
+        twoSum(e[i], q, s, err);
+        if (err != 0) e[k++] = err;
+        q = s;
+    }
+    if (q != 0) e[k++] = q;
+    return k;
+}
+
+// An expansion of at most N components, inline.
+template <int N>
+struct Expansion {
+    static constexpr int kCapacity = N;
+    double c[N];
+    int n = 0;
+
+    Expansion() = default;
+    Expansion(const Expansion& o) : n(o.n) { std::copy(o.c, o.c + o.n, c); }
+    Expansion& operator=(const Expansion& o) {
+        n = o.n;
+        std::copy(o.c, o.c + o.n, c);
+        return *this;
+    }
+    // The sign of the value: that of the largest component, which zero elimination keeps last.
+    int sign() const { return n == 0 ? 0 : (c[n - 1] > 0 ? 1 : -1); }
+    // The value to about one ulp (components are nonoverlapping, smallest first).
+    double estimate() const {
+        double s = 0;
+        for (int i = 0; i < n; ++i) s += c[i];
+        return s;
+    }
+};
+
+template <int N>
+Expansion<N> negated(Expansion<N> e) {
+    for (int i = 0; i < e.n; ++i) e.c[i] = -e.c[i];
     return e;
 }
 
-int sign(const Expansion& e) {
-    // note: zero elimination keeps the largest component last.
-    if (e.empty()) return 0;
-    return e.back() > 0 ? 1 : -1;
+// ---- orient2d and orient3d: buffers sized by the operations' growth ----
+//
+// A difference of two doubles has at most 2 components; a sum of expansions of
+// A and B components at most A + B; e × f at most 2AB. The sizes follow the
+// formula of each predicate, so the types carry them.
+
+// a - b exactly: at most two components.
+Expansion<2> difference(double a, double b) {
+    double s, e;
+    twoSum(a, -b, s, e);
+    Expansion<2> r;
+    if (e != 0) r.c[r.n++] = e;
+    if (s != 0) r.c[r.n++] = s;
+    return r;
+}
+
+template <int A, int B>
+Expansion<A + B> sum(const Expansion<A>& e, const Expansion<B>& f) {
+    Expansion<A + B> r;
+    std::copy(e.c, e.c + e.n, r.c);
+    r.n = addTo(r.c, e.n, f.c, f.n, A + B);
+    return r;
+}
+
+template <int A>
+Expansion<2 * A> scale(const Expansion<A>& e, double b) {
+    Expansion<2 * A> r;
+    r.n = scaleTo(e.c, e.n, b, r.c, 2 * A);
+    return r;
+}
+
+template <int A, int B>
+Expansion<2 * A * B> product(const Expansion<A>& e, const Expansion<B>& f) {
+    Expansion<2 * A * B> r;
+    double scratch[2 * A];
+    r.n = productTo(e.c, e.n, f.c, f.n, r.c, 2 * A * B, scratch, 2 * A);
+    return r;
 }
 
 int signOf(double x) { return x > 0 ? 1 : (x < 0 ? -1 : 0); }
 
-// A short expansion held inline: the exact path without allocation for the
-// common case where every coordinate difference is itself exact (a single double).
-struct ShortExpansion {
-    double c[32];
-    int n = 0;
-};
-
-// r = e + b exactly (Grow-Expansion with zero elimination); r must not alias e.
-void growInto(const ShortExpansion& e, double b, ShortExpansion& r) {
-    r.n = 0;
-    double q = b;
-    for (int i = 0; i < e.n; ++i) {
-        double s, err;
-        twoSum(q, e.c[i], s, err);
-        if (err != 0) r.c[r.n++] = err;
-        q = s;
-    }
-    if (q != 0) r.c[r.n++] = q;
-}
-
-// e += f, exactly.
-void addInto(ShortExpansion& e, const ShortExpansion& f) {
-    ShortExpansion t;
-    for (int i = 0; i < f.n; ++i) {
-        growInto(e, f.c[i], t);
-        e = t;
-    }
-}
-
-// a·b - c·d exactly, as an expansion of up to four components.
-ShortExpansion crossTerm(double a, double b, double c, double d) {
+// a·b - c·d exactly: 2 + 2 = 4 components.
+Expansion<4> crossTerm(double a, double b, double c, double d) {
     double p, pe, q, qe;
     twoProduct(a, b, p, pe);
     twoProduct(c, d, q, qe);
-    ShortExpansion r, t;
-    for (double x : {pe, p, -qe, -q}) {
-        growInto(r, x, t);
-        r = t;
-    }
+    Expansion<4> r;
+    for (double x : {pe, p, -qe, -q}) r.n = grow(r.c, r.n, x, r.c, 4);
     return r;
 }
 
-// e·w exactly (each component's product is two doubles).
-ShortExpansion scaled(const ShortExpansion& e, double w) {
-    ShortExpansion r, t;
-    for (int i = 0; i < e.n; ++i) {
-        double p, err;
-        twoProduct(e.c[i], w, p, err);
-        growInto(r, err, t);
-        growInto(t, p, r);
-    }
-    return r;
-}
-
+// orient3d when every coordinate difference is exact (a single double): each
+// cross term has 4 components, scaled by a difference 8, three of them summed 24.
 int orient3dShort(const double u[3], const double v[3], const double w[3]) {
-    ShortExpansion det = scaled(crossTerm(u[1], v[2], u[2], v[1]), w[0]);
-    addInto(det, scaled(crossTerm(u[2], v[0], u[0], v[2]), w[1]));
-    addInto(det, scaled(crossTerm(u[0], v[1], u[1], v[0]), w[2]));
-    return det.n == 0 ? 0 : (det.c[det.n - 1] > 0 ? 1 : -1);
+    Expansion<24> det;
+    const Expansion<8> terms[3] = {scale(crossTerm(u[1], v[2], u[2], v[1]), w[0]), scale(crossTerm(u[2], v[0], u[0], v[2]), w[1]),
+                                   scale(crossTerm(u[0], v[1], u[1], v[0]), w[2])};
+    for (const Expansion<8>& t : terms) det.n = addTo(det.c, det.n, t.c, t.n, 24);
+    return det.sign();
 }
 
+// orient3d from two-component differences: a product of two differences has
+// 2·2·2 = 8 components, a cross-product coordinate 16, its product with a
+// difference 2·16·2 = 64, and the sum of three 192 (the size Shewchuk's own
+// orient3dexact uses).
 int orient3dExact(Vec3 a, Vec3 b, Vec3 c, Vec3 p) {
     {
         double u[3], v[3], w[3];
@@ -173,17 +247,19 @@ int orient3dExact(Vec3 a, Vec3 b, Vec3 c, Vec3 p) {
         }
         if (exact) return orient3dShort(u, v, w);
     }
-    Expansion u[3], v[3], w[3];
+    count(g_orient3d_inexact_differences);
+    Expansion<2> u[3], v[3], w[3];
     for (int k = 0; k < 3; ++k) {
         u[k] = difference(b[k], a[k]);
         v[k] = difference(c[k], a[k]);
         w[k] = difference(p[k], a[k]);
     }
     // (u × v) · w
-    const Expansion cx = sum(product(u[1], v[2]), negate(product(u[2], v[1])));
-    const Expansion cy = sum(product(u[2], v[0]), negate(product(u[0], v[2])));
-    const Expansion cz = sum(product(u[0], v[1]), negate(product(u[1], v[0])));
-    return sign(sum(sum(product(cx, w[0]), product(cy, w[1])), product(cz, w[2])));
+    const Expansion<16> cx = sum(product(u[1], v[2]), negated(product(u[2], v[1])));
+    const Expansion<16> cy = sum(product(u[2], v[0]), negated(product(u[0], v[2])));
+    const Expansion<16> cz = sum(product(u[0], v[1]), negated(product(u[1], v[0])));
+    const Expansion<192> det = sum(sum(product(cx, w[0]), product(cy, w[1])), product(cz, w[2]));
+    return det.sign();
 }
 
 }  // namespace
@@ -199,16 +275,30 @@ int orient3d(Vec3 a, Vec3 b, Vec3 c, Vec3 p) {
                              (std::fabs(uvz) + std::fabs(uvz2)) * std::fabs(w.z);
     const double bound = (7 + 56 * kEps) * kEps * permanent;
     if (det > bound || -det > bound) return signOf(det);
+    count(g_orient3d_exact);
     return orient3dExact(a, b, c, p);
 }
 
+// The exact fallback: a product of two differences has 8 components, their
+// difference 16.
 int orient2d(double ax, double ay, double bx, double by, double cx, double cy) {
     const double l = (bx - ax) * (cy - ay), r = (by - ay) * (cx - ax);
     const double det = l - r;
     const double bound = (3 + 16 * kEps) * kEps * (std::fabs(l) + std::fabs(r));
     if (det > bound || -det > bound) return signOf(det);
-    const Expansion ux = difference(bx, ax), uy = difference(by, ay), vx = difference(cx, ax), vy = difference(cy, ay);
-    return sign(sum(product(ux, vy), negate(product(uy, vx))));
+    count(g_orient2d_exact);
+    const Expansion<2> ux = difference(bx, ax), uy = difference(by, ay), vx = difference(cx, ax), vy = difference(cy, ay);
+    return sum(product(ux, vy), negated(product(uy, vx))).sign();
+}
+
+ExactFallbackCounts exactFallbackCounts() {
+    ExactFallbackCounts c;
+    c.orient2d = g_orient2d_exact.load(std::memory_order_relaxed);
+    c.orient3d = g_orient3d_exact.load(std::memory_order_relaxed);
+    c.orient3d_inexact_differences = g_orient3d_inexact_differences.load(std::memory_order_relaxed);
+    c.plane_side = g_plane_side_exact.load(std::memory_order_relaxed);
+    c.planes_meet = g_planes_meet_exact.load(std::memory_order_relaxed);
+    return c;
 }
 
 }  // namespace solidkit
@@ -227,57 +317,83 @@ namespace {
 
 struct Interval {
     double lo = 0, hi = 0;
+    static Interval lift(double x) { return {x, x}; }
 };
 
 double down(double x) { return std::nextafter(x, -std::numeric_limits<double>::infinity()); }
 double up(double x) { return std::nextafter(x, std::numeric_limits<double>::infinity()); }
 
-Interval operator+(Interval a, Interval b) { return {down(a.lo + b.lo), up(a.hi + b.hi)}; }
-Interval operator-(Interval a, Interval b) { return {down(a.lo - b.hi), up(a.hi - b.lo)}; }
-Interval operator*(Interval a, Interval b) {
+Interval add(Interval a, Interval b) { return {down(a.lo + b.lo), up(a.hi + b.hi)}; }
+Interval sub(Interval a, Interval b) { return {down(a.lo - b.hi), up(a.hi - b.lo)}; }
+Interval mul(Interval a, Interval b) {
     const double p[4] = {a.lo * b.lo, a.lo * b.hi, a.hi * b.lo, a.hi * b.hi};
     return {down(std::min(std::min(p[0], p[1]), std::min(p[2], p[3]))), up(std::max(std::max(p[0], p[1]), std::max(p[2], p[3])))};
 }
 // The sign the interval proves, or 2 when it straddles zero.
 int intervalSign(Interval a) { return a.lo > 0 ? 1 : (a.hi < 0 ? -1 : 2); }
 
-// Shewchuk's Compress: the same value in (nearly) as few components as possible.
-Expansion compress(const Expansion& e) {
-    if (e.size() < 2) return e;
-    std::vector<double> g(e.size());
-    size_t bottom = e.size() - 1;
-    double q = e.back();
-    for (size_t i = e.size() - 1; i-- > 0;) {
-        double s, err;
-        twoSum(q, e[i], s, err);
-        if (err != 0) {
-            g[bottom--] = s;
-            q = err;
-        } else {
-            q = s;
-        }
+// The exact value of a polynomial of degree D in the (scaled) coordinates, as a
+// compressed expansion. Its buffer holds every component it can have:
+//
+// Magnitude. The coordinates are scaled below 2^101 (scaledPlanes), so a
+// difference is below 2^102, N below 2·2^204 = 2^205, e = N·a below 3·2^306,
+// N1 × N2 below 2^411, den below 3·2^616, num below 3·2^719, and the side
+// below 3·2^926 + 2^926: a quantity of degree D here is a sum of absolute values
+// of monomials below 2^(103 D + 2). Every TwoSum and TwoProduct keeps the sum of
+// the absolute values of the components it outputs within (1 + 2⁻⁵³)² of that of
+// its inputs, so after the few thousand operations of one predicate every
+// component of a degree-D quantity, and of each partial sum on the way to it, is
+// below 2^(103 D + 3): its highest set bit is at most 103 D + 2.
+//
+// Granularity. In the exact range (`exact` from scaledPlanes) every nonzero
+// scaled coordinate is at least 2^-60, so a multiple of its ulp, 2^-112; sums,
+// differences and products of multiples keep being multiples (a rounded sum or
+// product of magnitude at least 2^53 × 2^g is still a multiple of 2^g, a smaller
+// one is exact, and nothing reaches the subnormals), so every component of a
+// degree-D quantity is a multiple of 2^(-112 D). Past the exact range (only
+// planeMeet computes there) a component is still a multiple of 2^-1074, the
+// smallest subnormal.
+//
+// Nonoverlapping components use disjoint bit positions between those two ends:
+// at most (103 D + 2) + 112 D + 1 = 215 D + 3 components in the exact range
+// (1938 for the side, degree 9: 15 KB), at most 103 D + 1077 past it.
+template <int D, bool Wide>
+struct Poly {
+    static constexpr int kCapacity = Wide ? 103 * D + 1077 : 215 * D + 3;
+    Expansion<kCapacity> e;
+    static Poly lift(double x) {
+        Poly r;
+        if (x != 0) r.e.c[r.e.n++] = x;
+        return r;
     }
-    g[bottom] = q;
-    Expansion h;
-    for (size_t i = bottom + 1; i < g.size(); ++i) {
-        double s, err;
-        twoSum(g[i], q, s, err);
-        if (err != 0) h.push_back(err);
-        q = s;
-    }
-    if (q != 0) h.push_back(q);
-    return h;
+    int sign() const { return e.sign(); }
+    double estimate() const { return e.estimate(); }
+};
+
+template <int D, bool W>
+Poly<D, W> add(const Poly<D, W>& a, const Poly<D, W>& b) {
+    Poly<D, W> r = a;
+    r.e.n = compress(r.e.c, addTo(r.e.c, r.e.n, b.e.c, b.e.n, Poly<D, W>::kCapacity));
+    return r;
 }
 
-Expansion add(const Expansion& a, const Expansion& b) { return compress(sum(a, b)); }
-Expansion sub(const Expansion& a, const Expansion& b) { return compress(sum(a, negate(b))); }
-Expansion mul(const Expansion& a, const Expansion& b) { return compress(product(a, b)); }
+template <int D, bool W>
+Poly<D, W> sub(const Poly<D, W>& a, const Poly<D, W>& b) {
+    Poly<D, W> r = a;
+    const Expansion<Poly<D, W>::kCapacity> nb = negated(b.e);
+    r.e.n = compress(r.e.c, addTo(r.e.c, r.e.n, nb.c, nb.n, Poly<D, W>::kCapacity));
+    return r;
+}
 
-// The value to about one ulp (the components are non-overlapping, smallest first).
-double estimate(const Expansion& e) {
-    double s = 0;
-    for (double x : e) s += x;
-    return s;
+// The product's partial sums and each e × f_j are values of degree A + B too,
+// within the same bound.
+template <int A, int B, bool W>
+Poly<A + B, W> mul(const Poly<A, W>& a, const Poly<B, W>& b) {
+    constexpr int kCap = Poly<A + B, W>::kCapacity;
+    Poly<A + B, W> r;
+    double scratch[kCap];
+    r.e.n = compress(r.e.c, productTo(a.e.c, a.e.n, b.e.c, b.e.n, r.e.c, kCap, scratch, kCap));
+    return r;
 }
 
 template <class T>
@@ -285,44 +401,79 @@ struct V3 {
     T x, y, z;
 };
 
-template <class T, class Add, class Sub, class Mul>
-struct Ops {
-    Add add;
-    Sub sub;
-    Mul mul;
-    V3<T> cross(const V3<T>& u, const V3<T>& v) const {
-        return {sub(mul(u.y, v.z), mul(u.z, v.y)), sub(mul(u.z, v.x), mul(u.x, v.z)), sub(mul(u.x, v.y), mul(u.y, v.x))};
-    }
-    T dot(const V3<T>& u, const V3<T>& v) const { return add(add(mul(u.x, v.x), mul(u.y, v.y)), mul(u.z, v.z)); }
-    V3<T> scale(const V3<T>& u, const T& s) const { return {mul(u.x, s), mul(u.y, s), mul(u.z, s)}; }
-    V3<T> plus(const V3<T>& u, const V3<T>& v) const { return {add(u.x, v.x), add(u.y, v.y), add(u.z, v.z)}; }
+template <class A, class B>
+using MulT = decltype(mul(std::declval<const A&>(), std::declval<const B&>()));
+
+template <class A, class B>
+V3<MulT<A, B>> vcross(const V3<A>& u, const V3<B>& v) {
+    return {sub(mul(u.y, v.z), mul(u.z, v.y)), sub(mul(u.z, v.x), mul(u.x, v.z)), sub(mul(u.x, v.y), mul(u.y, v.x))};
+}
+template <class A, class B>
+MulT<A, B> vdot(const V3<A>& u, const V3<B>& v) {
+    return add(add(mul(u.x, v.x), mul(u.y, v.y)), mul(u.z, v.z));
+}
+template <class A, class B>
+V3<MulT<A, B>> vscale(const V3<A>& u, const B& s) {
+    return {mul(u.x, s), mul(u.y, s), mul(u.z, s)};
+}
+template <class T>
+V3<T> vplus(const V3<T>& u, const V3<T>& v) {
+    return {add(u.x, v.x), add(u.y, v.y), add(u.z, v.z)};
+}
+
+// The type of each quantity in the arithmetic T of a lifted coordinate (for
+// expansions, each of its own degree).
+template <class T>
+struct Types {
+    using Normal = MulT<T, T>;           // N: degree 2
+    using Offset = MulT<Normal, T>;      // e: degree 3
+    using Cross = MulT<Normal, Normal>;  // N1 × N2: degree 4
+    using Den = MulT<Normal, Cross>;     // degree 6
+    using Num = MulT<Cross, Offset>;     // degree 7
 };
 
-// N and e of a plane, in the arithmetic T.
-template <class T, class O>
-void planeOf(const O& o, const PointPlane& p, T (*lift)(double), V3<T>& n, T& e) {
-    const V3<T> a{lift(p.a.x), lift(p.a.y), lift(p.a.z)};
-    const V3<T> u{o.sub(lift(p.b.x), a.x), o.sub(lift(p.b.y), a.y), o.sub(lift(p.b.z), a.z)};
-    const V3<T> v{o.sub(lift(p.c.x), a.x), o.sub(lift(p.c.y), a.y), o.sub(lift(p.c.z), a.z)};
-    n = o.cross(u, v);
-    e = o.dot(n, a);
+// N and e of a plane.
+template <class T>
+struct PlaneEq {
+    V3<typename Types<T>::Normal> n;
+    typename Types<T>::Offset e;
+};
+
+template <class T>
+PlaneEq<T> planeOf(const PointPlane& p) {
+    const V3<T> a{T::lift(p.a.x), T::lift(p.a.y), T::lift(p.a.z)};
+    const V3<T> u{sub(T::lift(p.b.x), a.x), sub(T::lift(p.b.y), a.y), sub(T::lift(p.b.z), a.z)};
+    const V3<T> v{sub(T::lift(p.c.x), a.x), sub(T::lift(p.c.y), a.y), sub(T::lift(p.c.z), a.z)};
+    PlaneEq<T> q;
+    q.n = vcross(u, v);
+    q.e = vdot(q.n, a);
+    return q;
 }
 
-// den and num of the meet of three planes.
-template <class T, class O>
-void meetOf(const O& o, const V3<T> n[3], const T e[3], T& den, V3<T>& num) {
-    const V3<T> c12 = o.cross(n[1], n[2]), c20 = o.cross(n[2], n[0]), c01 = o.cross(n[0], n[1]);
-    den = o.dot(n[0], c12);
-    num = o.plus(o.plus(o.scale(c12, e[0]), o.scale(c20, e[1])), o.scale(c01, e[2]));
+// den and num of the meet of three planes (the three cross products one at a
+// time, in the order of the formula).
+template <class T>
+struct Meet {
+    typename Types<T>::Den den;
+    V3<typename Types<T>::Num> num;
+};
+
+template <class T>
+void meetOf(const PlaneEq<T> q[3], Meet<T>& m) {
+    {
+        const V3<typename Types<T>::Cross> c12 = vcross(q[1].n, q[2].n);
+        m.den = vdot(q[0].n, c12);
+        m.num = vscale(c12, q[0].e);
+    }
+    m.num = vplus(m.num, vscale(vcross(q[2].n, q[0].n), q[1].e));
+    m.num = vplus(m.num, vscale(vcross(q[0].n, q[1].n), q[2].e));
 }
 
-Interval liftInterval(double x) { return {x, x}; }
-Expansion liftExpansion(double x) { return x == 0 ? Expansion{} : Expansion{x}; }
-
-const auto kIntervalOps = Ops<Interval, Interval (*)(Interval, Interval), Interval (*)(Interval, Interval), Interval (*)(Interval, Interval)>{
-    [](Interval a, Interval b) { return a + b; }, [](Interval a, Interval b) { return a - b; }, [](Interval a, Interval b) { return a * b; }};
-const auto kExactOps = Ops<Expansion, Expansion (*)(const Expansion&, const Expansion&), Expansion (*)(const Expansion&, const Expansion&),
-                           Expansion (*)(const Expansion&, const Expansion&)>{add, sub, mul};
+int signOf(const Interval& a) { return intervalSign(a); }
+template <int D, bool W>
+int signOf(const Poly<D, W>& a) {
+    return a.sign();
+}
 
 // The planes scaled by one power of two, exactly, bringing the largest
 // coordinate to about 2^100; `exponent` is the shift applied. `exact` is false
@@ -350,25 +501,43 @@ std::array<PointPlane, 4> scaledPlanes(std::initializer_list<const PointPlane*> 
     return out;
 }
 
-// The meet of planes s[0..2] (den, and num = den × the meet point) and the
-// value of plane s[3] there, scaled by den: its sign times den's is the side.
-template <class T, class O>
-void sideAtMeet(const O& o, const std::array<PointPlane, 4>& s, T (*lift)(double), T& den, T& side) {
-    V3<T> n[4];
-    T e[4];
-    for (size_t i = 0; i < 4; ++i) planeOf<T>(o, s[i], lift, n[i], e[i]);
-    V3<T> num;
-    meetOf<T>(o, n, e, den, num);
-    side = o.sub(o.dot(n[3], num), o.mul(e[3], den));
+// The signs of den (the meet of planes s[0..2]) and of plane s[3]'s value there
+// scaled by den: their product is the side (with intervals, 2 when undecided).
+template <class T>
+void sideAtMeet(const std::array<PointPlane, 4>& s, int& den_sign, int& side_sign) {
+    PlaneEq<T> q[4];
+    for (size_t i = 0; i < 4; ++i) q[i] = planeOf<T>(s[i]);
+    Meet<T> m;
+    meetOf<T>(q, m);
+    den_sign = signOf(m.den);
+    side_sign = signOf(sub(vdot(q[3].n, m.num), mul(q[3].e, m.den)));
 }
 
-// n0 · (n1 × n2) of planes s[0..2]: zero exactly when they do not meet in one point.
-template <class T, class O>
-T normalsTriple(const O& o, const std::array<PointPlane, 4>& s, T (*lift)(double)) {
-    V3<T> n[3];
-    T e[3];
-    for (size_t i = 0; i < 3; ++i) planeOf<T>(o, s[i], lift, n[i], e[i]);
-    return o.dot(n[0], o.cross(n[1], n[2]));
+// The sign of n0 · (n1 × n2) of planes s[0..2] (2 when an interval straddles
+// zero): zero exactly when they do not meet in one point.
+template <class T>
+int normalsTriple(const std::array<PointPlane, 4>& s) {
+    PlaneEq<T> q[3];
+    for (size_t i = 0; i < 3; ++i) q[i] = planeOf<T>(s[i]);
+    return signOf(vdot(q[0].n, vcross(q[1].n, q[2].n)));
+}
+
+// The rounded meet of planes s[0..2], scaled back by 2^-exponent; false when
+// they do not meet in one point.
+template <bool Wide>
+bool roundedMeet(const std::array<PointPlane, 4>& s, int exponent, Vec3& meet) {
+    using T = Poly<1, Wide>;
+    PlaneEq<T> q[3];
+    for (size_t i = 0; i < 3; ++i) q[i] = planeOf<T>(s[i]);
+    Meet<T> m;
+    meetOf<T>(q, m);
+    if (m.den.sign() == 0) return false;
+    // Three roundings (two estimates and the quotient), each within an ulp;
+    // the scaled coordinates come back by the same power of two.
+    const double d = m.den.estimate();
+    meet = {std::ldexp(m.num.x.estimate() / d, -exponent), std::ldexp(m.num.y.estimate() / d, -exponent),
+            std::ldexp(m.num.z.estimate() / d, -exponent)};
+    return true;
 }
 
 }  // namespace
@@ -377,42 +546,30 @@ int planeSideAtMeet(const PointPlane& q0, const PointPlane& q1, const PointPlane
     int exponent = 0;
     bool exact = true;
     const std::array<PointPlane, 4> s = scaledPlanes({&q0, &q1, &q2, &p}, exponent, exact);
-    Interval den, side;
-    sideAtMeet(kIntervalOps, s, liftInterval, den, side);
-    const int sd = intervalSign(den), sv = intervalSign(side);
+    int sd = 0, sv = 0;
+    sideAtMeet<Interval>(s, sd, sv);
     if (sd != 2 && sv != 2) return sd * sv;
     if (!exact) return 1;  // undecidable here: "not through one point", the answer that merges nothing
-    Expansion exact_den, exact_side;
-    sideAtMeet(kExactOps, s, liftExpansion, exact_den, exact_side);
-    return sign(exact_den) * sign(exact_side);
+    count(g_plane_side_exact);
+    sideAtMeet<Poly<1, false>>(s, sd, sv);
+    return sd * sv;
 }
 
 bool planesMeetInOnePoint(const PointPlane& q0, const PointPlane& q1, const PointPlane& q2) {
     int exponent = 0;
     bool exact = true;
     const std::array<PointPlane, 4> s = scaledPlanes({&q0, &q1, &q2}, exponent, exact);
-    if (const int sd = intervalSign(normalsTriple(kIntervalOps, s, liftInterval)); sd != 2) return true;
+    if (normalsTriple<Interval>(s) != 2) return true;
     if (!exact) return false;  // undecidable here: not known to meet in one point
-    return sign(normalsTriple(kExactOps, s, liftExpansion)) != 0;
+    count(g_planes_meet_exact);
+    return normalsTriple<Poly<1, false>>(s) != 0;
 }
 
 bool planeMeet(const PointPlane& q0, const PointPlane& q1, const PointPlane& q2, Vec3& meet) {
     int exponent = 0;
     bool exact = true;  // past the exact range the rounded meet is still within a few ulps of the largest terms
     const std::array<PointPlane, 4> s = scaledPlanes({&q0, &q1, &q2}, exponent, exact);
-    const auto& o = kExactOps;
-    V3<Expansion> n[3];
-    Expansion e[3], den;
-    V3<Expansion> num;
-    for (int i = 0; i < 3; ++i) planeOf<Expansion>(o, s[static_cast<size_t>(i)], liftExpansion, n[i], e[i]);
-    meetOf<Expansion>(o, n, e, den, num);
-    if (sign(den) == 0) return false;
-    // Three roundings (two estimates and the quotient), each within an ulp;
-    // the scaled coordinates come back by the same power of two.
-    const double d = estimate(den);
-    meet = {std::ldexp(estimate(num.x) / d, -exponent), std::ldexp(estimate(num.y) / d, -exponent),
-            std::ldexp(estimate(num.z) / d, -exponent)};
-    return true;
+    return exact ? roundedMeet<false>(s, exponent, meet) : roundedMeet<true>(s, exponent, meet);
 }
 
 }  // namespace solidkit

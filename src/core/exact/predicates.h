@@ -3,8 +3,11 @@
 // A floating-point evaluation decides when its error bound proves the sign; only
 // near-degenerate inputs fall through to exact expansion arithmetic. The answer
 // is the sign of the exact real-number determinant of the double inputs, so two
-// calls on the same points never contradict each other (talk slides 27, 29).
+// calls on the same points never contradict each other (the talk Interaction
+// With 3D Geometry, slides 27 and 29).
 #pragma once
+
+#include <cstdint>
 
 #include "core/base/math.h"
 
@@ -19,6 +22,18 @@ int orient3d(Vec3 a, Vec3 b, Vec3 c, Vec3 p);
 // Sign of ((b - a) × (c - a)) · axis_z for the projection on the xy plane, exactly:
 // +1 when (a, b, c) turn counter-clockwise seen from +z, -1 clockwise, 0 collinear.
 int orient2d(double ax, double ay, double bx, double by, double cx, double cy);
+
+// How many calls since the program started needed each exact fallback, the
+// expansion arithmetic that decides what the floating-point filter cannot
+// (relaxed counters: for tests and measurements; no answer depends on them).
+struct ExactFallbackCounts {
+    uint64_t orient2d = 0;
+    uint64_t orient3d = 0;                      // of which ...
+    uint64_t orient3d_inexact_differences = 0;  // ... had a coordinate difference that is not a double
+    uint64_t plane_side = 0;                    // planeSideAtMeet
+    uint64_t planes_meet = 0;                   // planesMeetInOnePoint
+};
+ExactFallbackCounts exactFallbackCounts();
 
 }  // namespace solidkit
 
