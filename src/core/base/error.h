@@ -18,9 +18,6 @@ enum class Errc {
     Internal,         // a broken invariant: a bug in solidkit                        -> exit 70
 };
 
-// Human name of an error class ("invalid input", ...), for logs and JSON.
-std::string_view errcName(Errc code);
-
 class Error : public std::runtime_error {
 public:
     Error(Errc code, const std::string& message) : std::runtime_error(message), code_(code) {}
@@ -29,16 +26,5 @@ public:
 private:
     Errc code_;
 };
-
-inline std::string_view errcName(Errc code) {
-    switch (code) {
-        case Errc::Usage: return "usage";
-        case Errc::InvalidInput: return "invalid input";
-        case Errc::Geometry: return "geometry";
-        case Errc::OutputFailed: return "output failed";
-        case Errc::Internal: return "internal";
-    }
-    return "internal";
-}
 
 }  // namespace solidkit
