@@ -17,6 +17,8 @@ add_executable(solidkit_core_tests
   core/convex/convex_test.cpp
   core/query/raycast_test.cpp
   core/query/winding_test.cpp
+  core/query/batch_test.cpp
+  core/check/solid_surface_test.cpp
   core/base/parallel_test.cpp
   core/base/fp_contract_test.cpp
 )

@@ -33,11 +33,11 @@ solidkit_core_folder(mesh    SOURCES mesh/mesh.cpp mesh/topology.cpp mesh/triang
                              DEPENDS base exact)
 solidkit_core_folder(spatial SOURCES spatial/bvh.cpp spatial/distance.cpp
                              DEPENDS base)
-solidkit_core_folder(query   SOURCES query/raycast.cpp query/winding.cpp
+solidkit_core_folder(query   SOURCES query/raycast.cpp query/winding.cpp query/batch.cpp
                              DEPENDS base mesh spatial)
 solidkit_core_folder(mass    SOURCES mass/mass.cpp mass/symmetric_eigen.cpp
                              DEPENDS base mesh)
-solidkit_core_folder(check   SOURCES check/solid_check.cpp check/self_intersections.cpp check/repair.cpp
+solidkit_core_folder(check   SOURCES check/solid_check.cpp check/self_intersections.cpp check/repair.cpp check/solid_surface.cpp
                              DEPENDS base exact mesh spatial mass)
 solidkit_core_folder(convex  SOURCES convex/hull.cpp convex/convex.cpp convex/simplify_hull.cpp
                              DEPENDS base exact mesh spatial check)

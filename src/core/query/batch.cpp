@@ -1,0 +1,82 @@
+#include "core/query/batch.h"
+
+#include "core/base/parallel.h"
+
+namespace solidkit {
+namespace {
+
+// Rays per chunk of work: small enough to balance two to many cores, large
+// enough that a chunk amortises its bookkeeping.
+constexpr size_t kRayChunk = 4096;
+constexpr size_t kPointChunk = 2048;
+
+// Traces rays [begin, end) in one batch into their slots; returns how many hit.
+size_t traceChunk(const RayTracer& tracer, std::span<const Ray> rays, RayQuery query, size_t begin, size_t end, RayResults& r) {
+    const std::span<const Ray> batch = rays.subspan(begin, end - begin);
+    size_t hits = 0;
+    switch (query) {
+        case RayQuery::Closest: {
+            const std::span<std::optional<RayHit>> out(r.closest.data() + begin, end - begin);
+            tracer.closest(batch, out);
+            for (const auto& h : out) hits += h.has_value();
+            return hits;
+        }
+        case RayQuery::Any: {
+            std::vector<uint8_t> hit(end - begin);
+            tracer.any(batch, hit);
+            for (size_t i = begin; i < end; ++i) hits += r.count[i] = hit[i - begin];
+            return hits;
+        }
+        case RayQuery::All: {
+            const std::span<std::vector<RayHit>> out(r.all.data() + begin, end - begin);
+            tracer.all(batch, out);
+            for (const auto& h : out) hits += !h.empty();
+            return hits;
+        }
+        case RayQuery::Count: {
+            const std::span<uint32_t> out(r.count.data() + begin, end - begin);
+            tracer.count(batch, out);
+            for (uint32_t c : out) hits += c != 0;
+            return hits;
+        }
+    }
+    return 0;
+}
+
+}  // namespace
+
+RayResults traceRays(const RayTracer& tracer, std::span<const Ray> rays, RayQuery query, int threads) {
+    RayResults r;
+    if (query == RayQuery::Closest) r.closest.resize(rays.size());
+    else if (query == RayQuery::All) r.all.resize(rays.size());
+    else r.count.resize(rays.size());
+    std::vector<size_t> hits((rays.size() + kRayChunk - 1) / kRayChunk, 0);
+    parallelChunks(rays.size(), kRayChunk, threads, [&](size_t begin, size_t end) {
+        hits[begin / kRayChunk] = traceChunk(tracer, rays, query, begin, end, r);
+    });
+    for (size_t h : hits) r.hits += h;
+    return r;
+}
+
+std::vector<PointClass> classifyPoints(const Containment& c, std::span<const Vec3> points, int threads) {
+    std::vector<PointClass> out(points.size());
+    parallelChunks(points.size(), kPointChunk, threads, [&](size_t begin, size_t end) {
+        for (size_t i = begin; i < end; ++i) {
+            const Vec3 p = points[i];
+            PointClass& v = out[i];
+            v.on_surface = c.surface.distance(p, c.surface_tolerance) <= c.surface_tolerance;
+            if (c.ray) {
+                const RayContainment r = containsByRay(*c.ray, p);
+                v.inside = r.inside;
+                v.winding = static_cast<double>(r.winding);
+            } else {
+                const double w = c.surface.at(p);
+                v.winding = c.inward ? 0.0 - w : w;  // 0 - 0 is +0, not -0
+                v.inside = v.winding > 0.5;
+            }
+        }
+    });
+    return out;
+}
+
+}  // namespace solidkit
