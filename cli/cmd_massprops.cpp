@@ -8,8 +8,9 @@
 #include <vector>
 
 #include "command.h"
-#include "core/mass/mass.h"
 #include "core/base/tolerance.h"
+#include "core/check/solid_surface.h"
+#include "core/mass/mass.h"
 #include "core/mesh/topology.h"
 #ifdef SOLIDKIT_HAVE_TETGEN
 #include "verify/tetgen_volume.h"
@@ -50,32 +51,29 @@ io::Json propertiesJson(const MassProperties& p) {
                     {"principal_axes", io::Json{{"matrix", io::toJson(frame.axes)}, {"quaternion", io::toJson(frame.rotation)}}}};
 }
 
-// The facts the result depends on; throws Error{Geometry} unless the surface is
-// closed and consistently oriented or --allow-open was given.
+// The solid check's facts the result depends on; throws Error{Geometry} unless
+// the surface is closed and consistently oriented or --allow-open was given.
 io::Json surfaceFacts(const Mesh& mesh, std::span<const uint32_t> subset, const Weld& weld, const std::string& what,
                       bool allow_open, std::vector<std::string>& warnings) {
     std::vector<Triangle> triangles;
     triangles.reserve(subset.size());
     for (uint32_t t : subset) triangles.push_back(mesh.triangles[t]);
-    TopologySummary s;
-    s.edges = analyzeEdges(triangles, weld);
-    // Flipped triangles are counted only for the message: a consistent surface has none.
-    const size_t flipped = s.edges.consistently_oriented ? 0 : countFlippedTriangles(triangles, weld);
-    const bool solid = s.edges.closed && s.edges.consistently_oriented;
-    if (!solid) {
+    const SolidSurface s = solidSurface(mesh.positions, triangles, weld);
+    const EdgeFacts& e = s.edges;
+    const size_t flipped = s.flipped_triangles;
+    if (!s.solid) {
         // One message from the facts: the counts, and a fix for each count that is not zero.
-        std::string counts = std::to_string(s.edges.boundary_edges) + " boundary edges, " +
-                             std::to_string(s.edges.nonmanifold_edges) + " non-manifold edges, " +
-                             std::to_string(flipped) + " flipped triangles";
+        std::string counts = std::to_string(e.boundary_edges) + " boundary edges, " + std::to_string(e.nonmanifold_edges) +
+                             " non-manifold edges, " + std::to_string(flipped) + " flipped triangles";
         std::vector<std::string> fixes;
-        if (s.edges.boundary_edges > 0) fixes.push_back("close the holes");
-        if (s.edges.nonmanifold_edges > 0)
+        if (e.boundary_edges > 0) fixes.push_back("close the holes");
+        if (e.nonmanifold_edges > 0)
             fixes.push_back("separate the surfaces that meet at the non-manifold edges (each edge of a solid has two triangles)");
         if (flipped > 0) {
             fixes.push_back("fix the winding of the flipped triangles (solidkit check --fix does)");
-        } else if (!s.edges.consistently_oriented && s.edges.nonmanifold_edges == 0) {
+        } else if (!e.consistently_oriented && e.nonmanifold_edges == 0) {
             // Misoriented edges that no flipped triangle explains: a surface that cannot be oriented.
-            counts += ", " + std::to_string(s.edges.misoriented_edges) + " edges used twice in one direction";
+            counts += ", " + std::to_string(e.misoriented_edges) + " edges used twice in one direction";
             fixes.push_back("make the surface orientable (it is one-sided)");
         }
         auto join = [](const std::vector<std::string>& parts, const char* last) {
@@ -90,10 +88,10 @@ io::Json surfaceFacts(const Mesh& mesh, std::span<const uint32_t> subset, const 
         warnings.push_back(what + ": not a closed, consistently oriented surface (" + counts +
                            "); computed anyway (--allow-open): the result is not a solid's");
     }
-    return io::Json{{"closed", s.edges.closed},
-                    {"consistently_oriented", s.edges.consistently_oriented},
-                    {"boundary_edges", s.edges.boundary_edges},
-                    {"nonmanifold_edges", s.edges.nonmanifold_edges},
+    return io::Json{{"closed", e.closed},
+                    {"consistently_oriented", e.consistently_oriented},
+                    {"boundary_edges", e.boundary_edges},
+                    {"nonmanifold_edges", e.nonmanifold_edges},
                     {"flipped_triangles", flipped}};
 }
 
@@ -109,6 +107,123 @@ double frobenius(const Mat3& m) {
     return std::sqrt(s);
 }
 
+// The density of the body: --mass fixes it from the density-1 volume.
+double densityFor(const MasspropsOptions& options, double volume) {
+    if (options.mass) return *options.mass / volume;
+    return options.density.value_or(1.0);
+}
+
+// What the report says of the body: its properties and the facts they rest on.
+struct Body {
+    MassProperties properties;
+    io::Json facts;
+    bool outward = true;
+};
+
+// The whole mesh as one body.
+Body wholeBody(const Mesh& mesh, const Weld& weld, const MasspropsOptions& options, std::vector<std::string>& warnings) {
+    const std::string& what = options.input.path;
+    std::vector<uint32_t> all(mesh.triangles.size());
+    for (size_t i = 0; i < all.size(); ++i) all[i] = static_cast<uint32_t>(i);
+    Body body;
+    body.facts = surfaceFacts(mesh, all, weld, what, options.allow_open, warnings);
+    const SolidMass solid = solidMassProperties(mesh.positions, mesh.triangles, 1.0);
+    body.outward = solid.outward;
+    if (!body.outward)
+        warnings.push_back(what + ": the surface is inside-out (negative signed volume); "
+                                  "properties are given with the orientation reversed");
+    body.properties = withDensity(solid.properties, densityFor(options, solid.properties.volume));
+    return body;
+}
+
+// The whole body's facts are those of its parts together.
+io::Json combinedFacts(const io::Json& parts_json) {
+    io::Json facts{{"closed", true}, {"consistently_oriented", true}, {"boundary_edges", 0}, {"nonmanifold_edges", 0},
+                   {"flipped_triangles", 0}};
+    for (const io::Json& part : parts_json) {
+        const io::Json& f = part["facts"];
+        facts["closed"] = facts["closed"].get<bool>() && f["closed"].get<bool>();
+        facts["consistently_oriented"] = facts["consistently_oriented"].get<bool>() && f["consistently_oriented"].get<bool>();
+        for (const char* count : {"boundary_edges", "nonmanifold_edges", "flipped_triangles"})
+            facts[count] = facts[count].get<size_t>() + f[count].get<size_t>();
+    }
+    return facts;
+}
+
+// Each part a body (one density for all, from their total volume), and their
+// parallel-axis combination; `parts_json` gets each part's report.
+Body partsBody(const Mesh& mesh, const Weld& weld, const MasspropsOptions& options, io::Json& parts_json,
+               std::vector<std::string>& warnings) {
+    const std::vector<std::vector<uint32_t>> members = trianglesByPart(mesh);
+    std::vector<SolidMass> parts;
+    parts_json = io::Json::array();
+    double total_volume = 0;
+    for (size_t p = 0; p < members.size(); ++p) {
+        if (members[p].empty()) continue;
+        const std::string what = options.input.path + ": part '" + mesh.parts[p].name + "'";
+        io::Json part_facts = surfaceFacts(mesh, members[p], weld, what, options.allow_open, warnings);
+        std::vector<Triangle> triangles;
+        for (uint32_t t : members[p]) triangles.push_back(mesh.triangles[t]);
+        SolidMass solid = solidMassProperties(mesh.positions, triangles, 1.0);
+        total_volume += solid.properties.volume;
+        part_facts["outward"] = solid.outward;
+        if (!solid.outward) warnings.push_back(what + ": inside-out (negative signed volume); reported with the orientation reversed");
+        parts.push_back(solid);
+        parts_json.push_back(io::Json{{"name", mesh.parts[p].name}, {"triangles", members[p].size()}, {"facts", part_facts}});
+    }
+    const double density = densityFor(options, total_volume);
+    std::vector<MassProperties> scaled;
+    for (size_t i = 0; i < parts.size(); ++i) {
+        scaled.push_back(withDensity(parts[i].properties, density));
+        io::Json body = propertiesJson(scaled.back());
+        for (auto it = body.begin(); it != body.end(); ++it) parts_json[i][it.key()] = it.value();
+    }
+    Body body;
+    body.properties = combine(scaled);  // parallel-axis sums of the parts, not a recomputation
+    body.facts = combinedFacts(parts_json);
+    for (const SolidMass& s : parts) body.outward = body.outward && s.outward;
+    return body;
+}
+
+// --verify tetgen: TetGen's volume integrals against the surface integrals, into
+// out["verify"]; returns the exit status (kExitCheckFailed when they disagree).
+int verifyWithTetgen(const Mesh& mesh, double tol, const Aabb& box, const MassProperties& result,
+                     const MasspropsOptions& options, io::Json& out, std::vector<std::string>& warnings) {
+#ifdef SOLIDKIT_HAVE_TETGEN
+    const verify::TetgenVolume tet = verify::tetgenVolume(mesh, {tol, options.verify_timeout_s});
+    const double tolerance = tet.surface_preserved ? kVerifyTolerancePreserved : kVerifyToleranceSteiner;
+    VolumeIntegrals vi = tet.integrals;
+    if (vi.volume < 0) vi = reversed(vi);
+    const MassProperties ref = massProperties(vi, result.area, result.density);
+    const double diag = box.diagonal();
+    Mat3 diff;
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) diff[i][j] = ref.inertia[i][j] - result.inertia[i][j];
+    const double d_volume = relativeDifference(ref.volume, result.volume);
+    const double d_com = length(ref.center_of_mass - result.center_of_mass) / diag;
+    const double d_inertia = frobenius(diff) / std::max(frobenius(result.inertia), frobenius(ref.inertia));
+    const bool agrees = d_volume <= tolerance && d_com <= tolerance && d_inertia <= tolerance;
+    out["verify"] = io::Json{{"method", "tetgen"},
+                             {"tetrahedra", tet.tetrahedra},
+                             {"steiner_points", tet.steiner_points},
+                             {"surface_preserved", tet.surface_preserved},
+                             {"volume", ref.volume},
+                             {"center_of_mass", io::toJson(ref.center_of_mass)},
+                             {"inertia", io::toJson(ref.inertia)},
+                             {"relative_difference", io::Json{{"volume", d_volume}, {"center_of_mass", d_com}, {"inertia", d_inertia}}},
+                             {"tolerance", tolerance},
+                             {"agrees", agrees}};
+    if (agrees) return kExitOk;
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "TetGen's integrals disagree with the surface integrals beyond %g relative", tolerance);
+    warnings.push_back(buf);
+    return kExitCheckFailed;
+#else
+    (void)mesh, (void)tol, (void)box, (void)result, (void)options, (void)out, (void)warnings;
+    throw Error(Errc::Usage, "this solidkit was built without TetGen (SOLIDKIT_TETGEN=OFF); --verify tetgen is unavailable");
+#endif
+}
+
 int runMassprops(const MasspropsOptions& options) {
     const io::ReadResult read = readInput(options.input);
     const Mesh& mesh = read.mesh;
@@ -119,114 +234,28 @@ int runMassprops(const MasspropsOptions& options) {
     const double tol = absoluteTolerance(box, options.weld_rel);
     const Weld weld = weldPositions(mesh.positions, tol);
 
-    std::vector<uint32_t> all(mesh.triangles.size());
-    for (size_t i = 0; i < all.size(); ++i) all[i] = static_cast<uint32_t>(i);
-
-    // Density-1 properties first: --mass fixes the density from the volume.
-    auto densityFor = [&](double volume) {
-        if (options.mass) return *options.mass / volume;
-        return options.density.value_or(1.0);
-    };
-
     io::Json out;
     out["solidkit"] = header("massprops");
     out["input"] = inputJson(options.input, read.report);
     out["units"] = "lengths in mesh units; mass = density × volume; inertia and covariance in mass × length² "
                    "(kg·m² for a density in kg/m³ and a mesh in metres)";
-    MassProperties result;
-    io::Json facts;
-    bool outward = true;
+    Body body;
     if (options.per_part && mesh.hasParts()) {
-        const std::vector<std::vector<uint32_t>> members = trianglesByPart(mesh);
-        std::vector<SolidMass> parts;
-        io::Json parts_json = io::Json::array();
-        double total_volume = 0;
-        for (size_t p = 0; p < members.size(); ++p) {
-            if (members[p].empty()) continue;
-            const std::string what = options.input.path + ": part '" + mesh.parts[p].name + "'";
-            io::Json part_facts = surfaceFacts(mesh, members[p], weld, what, options.allow_open, warnings);
-            std::vector<Triangle> triangles;
-            for (uint32_t t : members[p]) triangles.push_back(mesh.triangles[t]);
-            SolidMass solid = solidMassProperties(mesh.positions, triangles, 1.0);
-            total_volume += solid.properties.volume;
-            part_facts["outward"] = solid.outward;
-            if (!solid.outward) warnings.push_back(what + ": inside-out (negative signed volume); reported with the orientation reversed");
-            parts.push_back(solid);
-            parts_json.push_back(io::Json{{"name", mesh.parts[p].name}, {"triangles", members[p].size()}, {"facts", part_facts}});
-        }
-        const double density = densityFor(total_volume);
-        std::vector<MassProperties> scaled;
-        for (size_t i = 0; i < parts.size(); ++i) {
-            scaled.push_back(withDensity(parts[i].properties, density));
-            io::Json body = propertiesJson(scaled.back());
-            for (auto it = body.begin(); it != body.end(); ++it) parts_json[i][it.key()] = it.value();
-        }
-        result = combine(scaled);  // parallel-axis sums of the parts, not a recomputation
-        // The whole body's facts are those of its parts together.
-        facts = io::Json{{"closed", true}, {"consistently_oriented", true}, {"boundary_edges", 0},
-                         {"nonmanifold_edges", 0}, {"flipped_triangles", 0}};
-        for (const io::Json& part : parts_json) {
-            const io::Json& f = part["facts"];
-            facts["closed"] = facts["closed"].get<bool>() && f["closed"].get<bool>();
-            facts["consistently_oriented"] = facts["consistently_oriented"].get<bool>() && f["consistently_oriented"].get<bool>();
-            for (const char* count : {"boundary_edges", "nonmanifold_edges", "flipped_triangles"})
-                facts[count] = facts[count].get<size_t>() + f[count].get<size_t>();
-        }
-        for (const SolidMass& s : parts) outward = outward && s.outward;
+        io::Json parts_json;
+        body = partsBody(mesh, weld, options, parts_json, warnings);
         out["parts"] = std::move(parts_json);
     } else {
         if (options.per_part)
             warnings.push_back(options.input.path + ": has no parts; --per-part reports the whole mesh as one");
-        facts = surfaceFacts(mesh, all, weld, options.input.path, options.allow_open, warnings);
-        const SolidMass solid = solidMassProperties(mesh.positions, mesh.triangles, 1.0);
-        outward = solid.outward;
-        if (!outward)
-            warnings.push_back(options.input.path + ": the surface is inside-out (negative signed volume); "
-                               "properties are given with the orientation reversed");
-        result = withDensity(solid.properties, densityFor(solid.properties.volume));
+        body = wholeBody(mesh, weld, options, warnings);
     }
-    facts["outward"] = outward;
-    io::Json body = propertiesJson(result);
-    for (auto it = body.begin(); it != body.end(); ++it) out[it.key()] = it.value();
-    for (auto it = facts.begin(); it != facts.end(); ++it) out[it.key()] = it.value();
+    body.facts["outward"] = body.outward;
+    io::Json properties = propertiesJson(body.properties);
+    for (auto it = properties.begin(); it != properties.end(); ++it) out[it.key()] = it.value();
+    for (auto it = body.facts.begin(); it != body.facts.end(); ++it) out[it.key()] = it.value();
 
     int status = kExitOk;
-    if (options.verify == "tetgen") {
-#ifdef SOLIDKIT_HAVE_TETGEN
-        const verify::TetgenVolume tet = verify::tetgenVolume(mesh, {tol, options.verify_timeout_s});
-        const double tolerance = tet.surface_preserved ? kVerifyTolerancePreserved : kVerifyToleranceSteiner;
-        VolumeIntegrals vi = tet.integrals;
-        if (vi.volume < 0) vi = reversed(vi);
-        const MassProperties ref = massProperties(vi, result.area, result.density);
-        const double diag = box.diagonal();
-        Mat3 diff;
-        for (int i = 0; i < 3; ++i)
-            for (int j = 0; j < 3; ++j) diff[i][j] = ref.inertia[i][j] - result.inertia[i][j];
-        const double d_volume = relativeDifference(ref.volume, result.volume);
-        const double d_com = length(ref.center_of_mass - result.center_of_mass) / diag;
-        const double d_inertia = frobenius(diff) / std::max(frobenius(result.inertia), frobenius(ref.inertia));
-        const bool agrees = d_volume <= tolerance && d_com <= tolerance && d_inertia <= tolerance;
-        out["verify"] = io::Json{{"method", "tetgen"},
-                                 {"tetrahedra", tet.tetrahedra},
-                                 {"steiner_points", tet.steiner_points},
-                                 {"surface_preserved", tet.surface_preserved},
-                                 {"volume", ref.volume},
-                                 {"center_of_mass", io::toJson(ref.center_of_mass)},
-                                 {"inertia", io::toJson(ref.inertia)},
-                                 {"relative_difference",
-                                  io::Json{{"volume", d_volume}, {"center_of_mass", d_com}, {"inertia", d_inertia}}},
-                                 {"tolerance", tolerance},
-                                 {"agrees", agrees}};
-        if (!agrees) {
-            char buf[160];
-            std::snprintf(buf, sizeof buf, "TetGen's integrals disagree with the surface integrals beyond %g relative", tolerance);
-            warnings.push_back(buf);
-            status = kExitCheckFailed;
-        }
-#else
-        throw Error(Errc::Usage, "this solidkit was built without TetGen (SOLIDKIT_TETGEN=OFF); --verify tetgen is unavailable");
-#endif
-    }
+    if (options.verify == "tetgen") status = verifyWithTetgen(mesh, tol, box, body.properties, options, out, warnings);
     out["warnings"] = warnings;
     printWarnings(warnings);
     printJson(out);

@@ -8,13 +8,12 @@
 
 #include "command.h"
 #include "core/base/parallel.h"
+#include "core/query/batch.h"
 #include "core/query/raycast.h"
 #include "query_output.h"
 
 namespace solidkit::cli {
 namespace {
-
-enum class Query { Closest, Any, All, Count };
 
 struct RaycastOptions {
     InputOptions input;
@@ -29,8 +28,8 @@ struct RaycastOptions {
     bool quiet = false;
 };
 
-// Rays per chunk of work: small enough to balance two to many cores, large
-// enough that a chunk's buffer amortises its bookkeeping.
+// Records per chunk of output: small enough to balance two to many cores,
+// large enough that a chunk's buffer amortises its bookkeeping.
 constexpr size_t kChunk = 4096;
 
 void hitJson(OutputBuffer& out, const Ray& ray, const RayHit& h) {
@@ -46,108 +45,69 @@ void hitText(OutputBuffer& out, const Ray& ray, const RayHit& h) {
     out.number(h.normal.z).text(h.front ? " 1" : " 0");
 }
 
-// What the rays found, one slot per ray in input order (only the query's array is used).
-struct Results {
-    std::vector<std::optional<RayHit>> closest;
-    std::vector<uint32_t> n;  // --any: 0 or 1; --count: crossings
-    std::vector<std::vector<RayHit>> all;
-
-    Results(Query query, size_t rays) {
-        if (query == Query::Closest) closest.resize(rays);
-        else if (query == Query::All) all.resize(rays);
-        else n.resize(rays);
-    }
-    // Traces rays [begin, end) in one batch; returns how many hit.
-    size_t trace(const RayTracer& tracer, std::span<const Ray> rays, Query query, size_t begin, size_t end) {
-        const std::span<const Ray> batch = rays.subspan(begin, end - begin);
-        size_t hits = 0;
-        switch (query) {
-            case Query::Closest: {
-                const std::span<std::optional<RayHit>> out(closest.data() + begin, end - begin);
-                tracer.closest(batch, out);
-                for (const auto& h : out) hits += h.has_value();
-                return hits;
-            }
-            case Query::Any: {
-                std::vector<uint8_t> hit(end - begin);
-                tracer.any(batch, hit);
-                for (size_t i = begin; i < end; ++i) hits += n[i] = hit[i - begin];
-                return hits;
-            }
-            case Query::All: {
-                const std::span<std::vector<RayHit>> out(all.data() + begin, end - begin);
-                tracer.all(batch, out);
-                for (const auto& h : out) hits += !h.empty();
-                return hits;
-            }
-            case Query::Count: {
-                const std::span<uint32_t> out(n.data() + begin, end - begin);
-                tracer.count(batch, out);
-                for (uint32_t c : out) hits += c != 0;
-                return hits;
-            }
-        }
-        return 0;
-    }
-    // Ray i's record in the output format.
-    void format(const Ray& ray, Query query, size_t i, io::RecordFormat format, OutputBuffer& out) const {
-        const bool ndjson = format == io::RecordFormat::Ndjson, text = format == io::RecordFormat::Text;
-        switch (query) {
-            case Query::Closest: {
-                const std::optional<RayHit>& hit = closest[i];
-                if (ndjson) {
-                    if (hit) {
-                        out.text("{\"hit\":true,");
-                        hitJson(out, ray, *hit);
-                        out.text("}\n");
-                    } else {
-                        out.text("{\"hit\":false}\n");
-                    }
-                } else if (text) {
-                    if (hit) hitText(out, ray, *hit);
-                    else out.text("inf");
-                    out.text("\n");
+// Ray i's record in the output format (from the query's array of r).
+void formatRecord(const RayResults& r, const Ray& ray, RayQuery query, size_t i, io::RecordFormat format, OutputBuffer& out) {
+    const bool ndjson = format == io::RecordFormat::Ndjson, text = format == io::RecordFormat::Text;
+    switch (query) {
+        case RayQuery::Closest: {
+            const std::optional<RayHit>& hit = r.closest[i];
+            if (ndjson) {
+                if (hit) {
+                    out.text("{\"hit\":true,");
+                    hitJson(out, ray, *hit);
+                    out.text("}\n");
                 } else {
-                    out.raw<float>(hit ? static_cast<float>(hit->t) : INFINITY).raw<uint32_t>(hit ? hit->triangle : UINT32_MAX);
-                    out.raw<float>(hit ? static_cast<float>(hit->u) : 0.0f).raw<float>(hit ? static_cast<float>(hit->v) : 0.0f);
+                    out.text("{\"hit\":false}\n");
                 }
-                return;
+            } else if (text) {
+                if (hit) hitText(out, ray, *hit);
+                else out.text("inf");
+                out.text("\n");
+            } else {
+                out.raw<float>(hit ? static_cast<float>(hit->t) : INFINITY).raw<uint32_t>(hit ? hit->triangle : UINT32_MAX);
+                out.raw<float>(hit ? static_cast<float>(hit->u) : 0.0f).raw<float>(hit ? static_cast<float>(hit->v) : 0.0f);
             }
-            case Query::Any:
-                if (ndjson) out.text(n[i] ? "{\"hit\":true}\n" : "{\"hit\":false}\n");
-                else if (text) out.text(n[i] ? "1\n" : "0\n");
-                else out.raw<uint32_t>(n[i]);
-                return;
-            case Query::All:
-                if (ndjson) {
-                    out.text("{\"hits\":[");
-                    for (size_t k = 0; k < all[i].size(); ++k) {
-                        out.text(k ? ",{" : "{");
-                        hitJson(out, ray, all[i][k]);
-                        out.text("}");
-                    }
-                    out.text("]}\n");
-                } else {
-                    out.integer(all[i].size());
-                    for (const RayHit& h : all[i]) out.text(" ").number(h.t).text(" ").integer(h.triangle);
-                    out.text("\n");
-                }
-                return;
-            case Query::Count:
-                if (ndjson) out.text("{\"count\":").integer(n[i]).text("}\n");
-                else if (text) out.integer(n[i]).text("\n");
-                else out.raw<uint32_t>(n[i]);
-                return;
+            return;
         }
+        case RayQuery::Any:
+            if (ndjson) out.text(r.count[i] ? "{\"hit\":true}\n" : "{\"hit\":false}\n");
+            else if (text) out.text(r.count[i] ? "1\n" : "0\n");
+            else out.raw<uint32_t>(r.count[i]);
+            return;
+        case RayQuery::All: {
+            const std::vector<RayHit>& hits = r.all[i];
+            if (ndjson) {
+                out.text("{\"hits\":[");
+                for (size_t k = 0; k < hits.size(); ++k) {
+                    out.text(k ? ",{" : "{");
+                    hitJson(out, ray, hits[k]);
+                    out.text("}");
+                }
+                out.text("]}\n");
+            } else {
+                out.integer(hits.size());
+                for (const RayHit& h : hits) out.text(" ").number(h.t).text(" ").integer(h.triangle);
+                out.text("\n");
+            }
+            return;
+        }
+        case RayQuery::Count:
+            if (ndjson) out.text("{\"count\":").integer(r.count[i]).text("}\n");
+            else if (text) out.integer(r.count[i]).text("\n");
+            else out.raw<uint32_t>(r.count[i]);
+            return;
     }
-};
+}
 
 int runRaycast(const RaycastOptions& options) {
-    const Query query = options.any ? Query::Any : options.all ? Query::All : options.count ? Query::Count : Query::Closest;
+    const RayQuery query = options.any     ? RayQuery::Any
+                           : options.all   ? RayQuery::All
+                           : options.count ? RayQuery::Count
+                                           : RayQuery::Closest;
     const auto out_format = io::parseRecordFormat(options.output_format);
     if (!out_format || *out_format == io::RecordFormat::F64)
         throw Error(Errc::Usage, "--output-format " + options.output_format + ": not a raycast output format; use ndjson, text or f32");
-    if (*out_format == io::RecordFormat::F32 && query == Query::All)
+    if (*out_format == io::RecordFormat::F32 && query == RayQuery::All)
         throw Error(Errc::Usage, "--all: lists a variable number of hits per ray, which f32 records cannot hold; use --output-format ndjson or text");
     if (options.input.path == "-" && options.rays == "-")
         throw Error(Errc::Usage, "-: the mesh and the rays cannot both come from stdin; give one of them as a file");
@@ -164,22 +124,18 @@ int runRaycast(const RaycastOptions& options) {
     bvh_options.threads = options.threads;
     const RayTracer tracer(read.mesh.positions, read.mesh.triangles, bvh_options);
     const auto t1 = Clock::now();
-    // Trace, then write the records (both in parallel chunks, each chunk's
-    // records in its own buffer, joined in order).
-    const size_t chunks = (rays.size() + kChunk - 1) / kChunk;
-    Results results(query, rays.size());
-    std::vector<size_t> hits(chunks, 0);
-    parallelChunks(rays.size(), kChunk, options.threads, [&](size_t begin, size_t end) {
-        hits[begin / kChunk] = results.trace(tracer, rays, query, begin, end);
-    });
+    // Trace, then write the records (in parallel chunks, each chunk's records
+    // in its own buffer, joined in order).
+    const RayResults results = traceRays(tracer, rays, query, options.threads);
     const auto t2 = Clock::now();
+    const size_t chunks = (rays.size() + kChunk - 1) / kChunk;
     std::vector<OutputBuffer> parts(chunks);
     parallelChunks(rays.size(), kChunk, options.threads, [&](size_t begin, size_t end) {
-        for (size_t i = begin; i < end; ++i) results.format(rays[i], query, i, *out_format, parts[begin / kChunk]);
+        for (size_t i = begin; i < end; ++i) formatRecord(results, rays[i], query, i, *out_format, parts[begin / kChunk]);
     });
     OutputBuffer all;
-    size_t hit_total = 0;
-    for (size_t c = 0; c < chunks; ++c) all.append(parts[c]), hit_total += hits[c];
+    for (size_t c = 0; c < chunks; ++c) all.append(parts[c]);
+    const size_t hit_total = results.hits;
 
     const bool to_file = !options.output.empty() && options.output != "-";
     const double build_s = std::chrono::duration<double>(t1 - t0).count();
