@@ -1,3 +1,7 @@
+// The solid precondition: the edge facts after the weld (analyzeEdges), the
+// flipped triangles when the winding is inconsistent (countFlippedTriangles),
+// and for a solid the welded triangles, turned when their signed volume
+// (integrateVolume) is negative.
 #include "core/check/solid_surface.h"
 
 #include <utility>

@@ -338,12 +338,13 @@ int intervalSign(Interval a) { return a.lo > 0 ? 1 : (a.hi < 0 ? -1 : 2); }
 // Magnitude. The coordinates are scaled below 2^101 (scaledPlanes), so a
 // difference is below 2^102, N below 2·2^204 = 2^205, e = N·a below 3·2^306,
 // N1 × N2 below 2^411, den below 3·2^616, num below 3·2^719, and the side
-// below 3·2^926 + 2^926: a quantity of degree D here is a sum of absolute values
-// of monomials below 2^(103 D + 2). Every TwoSum and TwoProduct keeps the sum of
-// the absolute values of the components it outputs within (1 + 2⁻⁵³)² of that of
-// its inputs, so after the few thousand operations of one predicate every
-// component of a degree-D quantity, and of each partial sum on the way to it, is
-// below 2^(103 D + 3): its highest set bit is at most 103 D + 2.
+// below 9·2^924 + 9·2^922: a quantity of degree D here is a sum of absolute
+// values of monomials below 2^(103 D + 2). Every TwoSum and TwoProduct keeps the
+// sum of the absolute values of the components it outputs within (1 + 2⁻⁵³)² of
+// that of its inputs, a factor that stays below 2 for 2^40 operations (far more
+// than one predicate does), so every component of a degree-D quantity, and of
+// each partial sum on the way to it, is below 2^(103 D + 3): its highest set bit
+// is at most 103 D + 2.
 //
 // Granularity. In the exact range (`exact` from scaledPlanes) every nonzero
 // scaled coordinate is at least 2^-60, so a multiple of its ulp, 2^-112; sums,

@@ -1,3 +1,8 @@
+// Batched queries: the input is cut into fixed chunks (4096 rays, 2048 points),
+// parallelChunks runs them on the threads, and each chunk writes only its own
+// slots (and its own hit count, summed in chunk order afterwards), so no result
+// depends on which thread ran what. A chunk of rays goes to the tracer in one
+// call, which walks several rays through the tree interleaved.
 #include "core/query/batch.h"
 
 #include "core/base/parallel.h"
