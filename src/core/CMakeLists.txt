@@ -31,7 +31,7 @@ solidkit_core_folder(exact   SOURCES exact/predicates.cpp exact/intersect.cpp
                              DEPENDS base)
 solidkit_core_folder(mesh    SOURCES mesh/mesh.cpp mesh/topology.cpp mesh/triangulate.cpp
                              DEPENDS base exact)
-solidkit_core_folder(spatial SOURCES spatial/bvh.cpp spatial/distance.cpp
+solidkit_core_folder(spatial SOURCES spatial/bvh.cpp spatial/distance.cpp spatial/triangle_tree.cpp spatial/wide_tree.cpp
                              DEPENDS base)
 solidkit_core_folder(query   SOURCES query/raycast.cpp query/winding.cpp
                              DEPENDS base mesh spatial)

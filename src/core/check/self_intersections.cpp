@@ -1,25 +1,19 @@
-// Self-intersections: a BVH over the triangles' boxes is walked against
-// itself for pairs of overlapping boxes (each pair of subtrees once), and every
-// candidate pair whose own boxes overlap goes to the exact test
+// Self-intersections: the triangle tree over the triangles' boxes is walked
+// against itself for pairs of overlapping boxes (each pair of subtrees once),
+// and every candidate pair whose own boxes overlap goes to the exact test
 // (trianglesIntersect, intersect.h) on the welded corners. The top of the walk
-// is expanded into independent tasks that run in parallel; the pairs found are
+// is cut into independent tasks that run in parallel; the pairs found are
 // sorted, so the result does not depend on the thread count.
 #include <algorithm>
 
-#include "core/spatial/bvh.h"
-#include "core/exact/intersect.h"
 #include "core/base/parallel.h"
-#include "core/exact/predicates.h"
 #include "core/check/solid_check.h"
+#include "core/exact/intersect.h"
+#include "core/exact/predicates.h"
+#include "core/spatial/triangle_tree.h"
 
 namespace solidkit {
 namespace {
-
-bool overlap(const BvhNode& a, const BvhNode& b) {
-    for (int k = 0; k < 3; ++k)
-        if (a.hi[k] < b.lo[k] || b.hi[k] < a.lo[k]) return false;
-    return true;
-}
 
 bool overlap(const Aabb& a, const Aabb& b) {
     return a.lo.x <= b.hi.x && b.lo.x <= a.hi.x && a.lo.y <= b.hi.y && b.lo.y <= a.hi.y && a.lo.z <= b.hi.z &&
@@ -32,13 +26,10 @@ bool collinear(Vec3 a, Vec3 b, Vec3 c) {
            orient2d(a.z, a.x, b.z, b.x, c.z, c.x) == 0;
 }
 
-struct NodePair {
-    uint32_t a, b;  // a == b: pairs within one subtree
-};
-
-class PairWalk {
+// The welded triangles, their boxes, and the tree over them.
+class WeldedTriangles {
 public:
-    PairWalk(const Mesh& mesh, const Weld& weld) {
+    WeldedTriangles(const Mesh& mesh, const Weld& weld) {
         const size_t n = mesh.triangles.size();
         corners_.resize(n);
         ids_.resize(n);
@@ -55,90 +46,22 @@ public:
         }
         BvhOptions options;
         options.bins = 8;  // a coarser build than for rays: pair culling needs tight boxes less
-        bvh_ = buildBvh(boxes_, options);
+        tree_ = TriangleTree(boxes_, options);
     }
 
-    bool empty() const { return bvh_.nodes.empty(); }
-
-    // Splits the walk from the root into about `want` pending node pairs
-    // (fewer when the tree runs out), level by level.
-    std::vector<NodePair> tasks(size_t want) const {
-        std::vector<NodePair> ready, frontier{{0, 0}}, next, children;
-        while (!frontier.empty() && ready.size() + frontier.size() < want) {
-            next.clear();
-            for (const NodePair p : frontier) {
-                children.clear();
-                if (expand(p, children)) {
-                    next.insert(next.end(), children.begin(), children.end());
-                } else {
-                    ready.push_back(p);
-                }
-            }
-            frontier.swap(next);
-        }
-        ready.insert(ready.end(), frontier.begin(), frontier.end());
-        return ready;
-    }
+    const TriangleTree& tree() const { return tree_; }
 
     // Every intersecting triangle pair under `start`, (lower, higher) index.
-    void walk(NodePair start, std::vector<TrianglePair>& found) const {
-        std::vector<NodePair> stack{start};
-        std::vector<NodePair> children;
-        while (!stack.empty()) {
-            const NodePair p = stack.back();
-            stack.pop_back();
-            children.clear();
-            if (expand(p, children)) {
-                stack.insert(stack.end(), children.begin(), children.end());
-                continue;
-            }
-            leafPairs(p, found);
-        }
+    void walk(TriangleTree::NodePair start, std::vector<TrianglePair>& found) const {
+        tree_.selfPairs(start, [&](uint32_t i, uint32_t j) {
+            const uint32_t s = tree_.primitive(i), t = tree_.primitive(j);
+            if (!usable_[s] || !usable_[t] || !overlap(boxes_[s], boxes_[t])) return;
+            if (trianglesIntersect(corners_[s], ids_[s], corners_[t], ids_[t])) found.push_back({std::min(s, t), std::max(s, t)});
+        });
     }
 
 private:
-    // The node pairs p stands for, or false when p is a pair of leaves (or one
-    // leaf with itself). Pairs whose boxes are apart are dropped.
-    bool expand(NodePair p, std::vector<NodePair>& out) const {
-        const BvhNode& a = bvh_.nodes[p.a];
-        const BvhNode& b = bvh_.nodes[p.b];
-        if (p.a == p.b) {
-            if (a.leaf()) return false;
-            out.push_back({a.start, a.start});
-            out.push_back({a.start + 1, a.start + 1});
-            if (overlap(bvh_.nodes[a.start], bvh_.nodes[a.start + 1])) out.push_back({a.start, a.start + 1});
-            return true;
-        }
-        if (a.leaf() && b.leaf()) return false;
-        // Split the inner node with the larger box (a when b is a leaf).
-        const bool split_a = b.leaf() || (!a.leaf() && volume(a) >= volume(b));
-        const BvhNode& s = split_a ? a : b;
-        for (uint32_t c = s.start; c < s.start + 2; ++c) {
-            const NodePair q = split_a ? NodePair{c, p.b} : NodePair{p.a, c};
-            if (overlap(bvh_.nodes[q.a], bvh_.nodes[q.b])) out.push_back(q);
-        }
-        return true;
-    }
-
-    static double volume(const BvhNode& n) {
-        return (double(n.hi[0]) - n.lo[0]) * (double(n.hi[1]) - n.lo[1]) * (double(n.hi[2]) - n.lo[2]);
-    }
-
-    void leafPairs(NodePair p, std::vector<TrianglePair>& found) const {
-        const BvhNode& a = bvh_.nodes[p.a];
-        const BvhNode& b = bvh_.nodes[p.b];
-        for (uint32_t i = a.start; i < a.start + a.count; ++i) {
-            const uint32_t s = bvh_.order[i];
-            for (uint32_t j = p.a == p.b ? i + 1 : b.start; j < b.start + b.count; ++j) {
-                const uint32_t t = bvh_.order[j];
-                if (!usable_[s] || !usable_[t] || !overlap(boxes_[s], boxes_[t])) continue;
-                if (trianglesIntersect(corners_[s], ids_[s], corners_[t], ids_[t]))
-                    found.push_back({std::min(s, t), std::max(s, t)});
-            }
-        }
-    }
-
-    Bvh bvh_;
+    TriangleTree tree_;
     std::vector<std::array<Vec3, 3>> corners_;
     std::vector<std::array<uint32_t, 3>> ids_;
     std::vector<Aabb> boxes_;
@@ -149,12 +72,12 @@ private:
 
 Finding<TrianglePair> findSelfIntersections(const Mesh& mesh, const Weld& weld, size_t max_examples, int threads) {
     Finding<TrianglePair> out;
-    const PairWalk walk(mesh, weld);
-    if (walk.empty()) return out;
-    const std::vector<NodePair> tasks = walk.tasks(64);
+    const WeldedTriangles welded(mesh, weld);
+    if (welded.tree().empty()) return out;
+    const std::vector<TriangleTree::NodePair> tasks = welded.tree().selfPairTasks(64);
     std::vector<std::vector<TrianglePair>> found(tasks.size());
     parallelChunks(tasks.size(), 1, threads, [&](size_t begin, size_t end) {
-        for (size_t i = begin; i < end; ++i) walk.walk(tasks[i], found[i]);
+        for (size_t i = begin; i < end; ++i) welded.walk(tasks[i], found[i]);
     });
     std::vector<TrianglePair> all;
     for (const auto& f : found) all.insert(all.end(), f.begin(), f.end());

@@ -11,7 +11,7 @@
 #include <numeric>
 #include <span>
 
-#include "core/spatial/bvh.h"
+#include "core/spatial/triangle_tree.h"
 #include "core/mass/mass.h"
 #include "core/base/small_stack.h"
 
@@ -75,8 +75,8 @@ struct Use {
     bool forward;
 };
 
-// T-junctions among the boundary edges: a BVH over the edges' boxes grown by
-// the tolerance, queried with every boundary vertex.
+// T-junctions among the boundary edges: the tree over the edges' boxes grown
+// by the tolerance, queried with every boundary vertex.
 Finding<TJunction> findTJunctions(const Mesh& mesh, std::span<const EdgeRef> edges, double tol, size_t max_examples) {
     Finding<TJunction> out;
     if (edges.empty()) return out;
@@ -90,32 +90,20 @@ Finding<TJunction> findTJunctions(const Mesh& mesh, std::span<const EdgeRef> edg
     }
     std::sort(vertices.begin(), vertices.end());
     vertices.erase(std::unique(vertices.begin(), vertices.end()), vertices.end());
-    const Bvh bvh = buildBvh(boxes);
+    const TriangleTree tree(boxes);
     std::vector<TJunction> found;
     for (uint32_t v : vertices) {
         const Vec3 p = mesh.positions[v];
-        SmallStack<uint32_t, 64> stack;
-        stack.push(0);
-        uint32_t n = 0;
-        while (stack.pop(n)) {
-            const BvhNode& node = bvh.nodes[n];
-            if (p.x < node.lo[0] || p.x > node.hi[0] || p.y < node.lo[1] || p.y > node.hi[1] || p.z < node.lo[2] || p.z > node.hi[2])
-                continue;
-            if (!node.leaf()) {
-                stack.push(node.start), stack.push(node.start + 1);
-                continue;
-            }
-            for (uint32_t i = node.start; i < node.start + node.count; ++i) {
-                const EdgeRef& e = edges[bvh.order[i]];
-                if (e[0] == v || e[1] == v) continue;
-                const Vec3 a = mesh.positions[e[0]], b = mesh.positions[e[1]];
-                if (length(p - a) <= tol || length(p - b) <= tol) continue;
-                const Vec3 d = b - a;
-                const double s = dot(p - a, d) / dot(d, d);
-                if (s <= 0 || s >= 1) continue;
-                if (length(p - (a + d * s)) <= tol) found.push_back({v, e[0], e[1]});
-            }
-        }
+        tree.overlapping(Aabb{p, p}, [&](uint32_t slot) {
+            const EdgeRef& e = edges[tree.primitive(slot)];
+            if (e[0] == v || e[1] == v) return;
+            const Vec3 a = mesh.positions[e[0]], b = mesh.positions[e[1]];
+            if (length(p - a) <= tol || length(p - b) <= tol) return;
+            const Vec3 d = b - a;
+            const double s = dot(p - a, d) / dot(d, d);
+            if (s <= 0 || s >= 1) return;
+            if (length(p - (a + d * s)) <= tol) found.push_back({v, e[0], e[1]});
+        });
     }
     std::sort(found.begin(), found.end());
     out.count = found.size();

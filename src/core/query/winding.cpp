@@ -1,10 +1,10 @@
-// Winding number by a BVH with per-node far-field expansions (to second order,
-// after Barill et al. 2018), exact solid angles near the point; point-to-surface
-// distance by the same hierarchy (Ericson's closest point on a triangle).
+// Winding number by the triangle tree with per-node far-field expansions (to
+// second order, after Barill et al. 2018) attached by node index, exact solid
+// angles near the point; point-to-surface distance by the same tree's nearest
+// query (Ericson's closest point on a triangle).
 #include "core/query/winding.h"
 
 #include "core/spatial/distance.h"
-#include "core/base/small_stack.h"
 
 #include <algorithm>
 #include <cmath>
@@ -33,30 +33,16 @@ void addOuter(Mat3& m, Vec3 a, Vec3 b) {
         for (int j = 0; j < 3; ++j) m[i][j] += a[i] * b[j];
 }
 
-double boxSquaredDistance(const Aabb& box, Vec3 p) {
-    double s = 0;
-    for (int k = 0; k < 3; ++k) {
-        const double d = std::max({box.lo[k] - p[k], 0.0, p[k] - box.hi[k]});
-        s += d * d;
-    }
-    return s;
-}
-
 }  // namespace
 
 WindingNumber::WindingNumber(std::span<const Vec3> positions, std::span<const Triangle> triangles, const WindingOptions& options)
-    : beta_(options.beta) {
-    std::vector<Aabb> boxes(triangles.size());
-    for (size_t t = 0; t < triangles.size(); ++t)
-        for (uint32_t v : triangles[t]) boxes[t].grow(positions[v]);
-    bvh_ = buildBvh(boxes);
+    : tree_(positions, triangles), beta_(options.beta) {
     tri_.reserve(triangles.size());
-    for (uint32_t t : bvh_.order) tri_.push_back({positions[triangles[t][0]], positions[triangles[t][1]], positions[triangles[t][2]]});
-    // Dipoles bottom up: children always come after their parent.
-    dipole_.resize(bvh_.nodes.size());
-    std::vector<double> area(bvh_.nodes.size(), 0);
-    for (size_t i = bvh_.nodes.size(); i-- > 0;) {
-        const BvhNode& n = bvh_.nodes[i];
+    for (uint32_t t : tree_.bvh().order) tri_.push_back({positions[triangles[t][0]], positions[triangles[t][1]], positions[triangles[t][2]]});
+    dipole_.resize(tree_.nodeCount());
+    std::vector<double> area(tree_.nodeCount(), 0);
+    tree_.bottomUp([&](uint32_t i) {
+        const BvhNode& n = tree_.node(i);
         Dipole& d = dipole_[i];
         if (n.leaf()) {
             Vec3 weighted, unweighted;
@@ -92,16 +78,13 @@ WindingNumber::WindingNumber(std::span<const Vec3> positions, std::span<const Tr
             addOuter(d.moment, l.normal, l.centre - d.centre);
             addOuter(d.moment, r.normal, r.centre - d.centre);
         }
-    }
+    });
 }
 
 double WindingNumber::at(Vec3 q) const {
-    if (bvh_.nodes.empty()) return 0;
     double sum = 0;  // of solid angles
-    SmallStack<uint32_t, 64> stack;
-    stack.push(0);
-    for (uint32_t i; stack.pop(i);) {
-        const BvhNode& n = bvh_.nodes[i];
+    tree_.descend([&](uint32_t i) {
+        const BvhNode& n = tree_.node(i);
         const Dipole& d = dipole_[i];
         const Vec3 r = d.centre - q;
         const double dist = length(r);
@@ -116,49 +99,24 @@ double WindingNumber::at(Vec3 q) const {
             for (int a = 0; a < 3; ++a)
                 for (int b = 0; b < 3; ++b) rmr += r[a] * m[a][b] * r[b];
             sum += dot(r, d.normal) * inv3 + (m[0][0] + m[1][1] + m[2][2]) * inv3 - 3 * rmr * inv5;
-        } else if (n.leaf()) {
-            for (uint32_t k = n.start; k < n.start + n.count; ++k) sum += solidAngle(tri_[k].a - q, tri_[k].b - q, tri_[k].c - q);
-        } else {
-            stack.push(n.start + 1);
-            stack.push(n.start);
+            return false;
         }
-    }
+        if (n.leaf()) {
+            for (uint32_t k = n.start; k < n.start + n.count; ++k) sum += solidAngle(tri_[k].a - q, tri_[k].b - q, tri_[k].c - q);
+            return false;
+        }
+        return true;
+    });
     return sum / (4 * std::numbers::pi);
 }
 
 double WindingNumber::distance(Vec3 q, double limit) const {
-    if (bvh_.nodes.empty()) return kInf;
-    double best = limit == kInf ? kInf : limit * limit * (1 + 1e-12) + 1e-300;
-    bool found = false;
-    struct Near {  // a node and the squared distance to its box (trivial: the stack's slots stay uninitialised)
-        double d;
-        uint32_t node;
-    };
-    SmallStack<Near, 64> stack;
-    stack.push({boxSquaredDistance(bvh_.nodes[0].box(), q), 0});
-    for (Near top; stack.pop(top);) {
-        const double bd = top.d;
-        const uint32_t i = top.node;
-        if (bd > best) continue;
-        const BvhNode& n = bvh_.nodes[i];
-        if (n.leaf()) {
-            for (uint32_t k = n.start; k < n.start + n.count; ++k) {
-                const double s = pointTriangleDistanceSquared(q, tri_[k].a, tri_[k].b, tri_[k].c);
-                if (s <= best) best = s, found = true;
-            }
-            continue;
-        }
-        const double dl = boxSquaredDistance(bvh_.nodes[n.start].box(), q), dr = boxSquaredDistance(bvh_.nodes[n.start + 1].box(), q);
-        // The nearer child is popped first.
-        if (dl <= dr) {
-            stack.push({dr, n.start + 1});
-            stack.push({dl, n.start});
-        } else {
-            stack.push({dl, n.start});
-            stack.push({dr, n.start + 1});
-        }
-    }
-    return found ? std::sqrt(best) : (limit == kInf ? kInf : std::nextafter(limit, kInf));
+    if (tree_.empty()) return kInf;
+    const double bound = limit == kInf ? kInf : limit * limit * (1 + 1e-12) + 1e-300;
+    const TriangleTree::Nearest near =
+        tree_.nearest(q, bound, [&](uint32_t k) { return pointTriangleDistanceSquared(q, tri_[k].a, tri_[k].b, tri_[k].c); });
+    if (near.slot != TriangleTree::kNoSlot) return std::sqrt(near.squared);
+    return limit == kInf ? kInf : std::nextafter(limit, kInf);
 }
 
 }  // namespace solidkit

@@ -9,13 +9,13 @@
 #include <span>
 #include <vector>
 
-#include "core/spatial/bvh.h"
 #include "core/mesh/mesh.h"
+#include "core/spatial/triangle_tree.h"
 
 namespace solidkit {
 
 struct WindingOptions {
-    // A BVH node is replaced by its far-field expansion (second order: its
+    // A tree node is replaced by its far-field expansion (second order: its
     // area-weighted normal at its area-weighted centre, and the first moment of
     // the normals about it) when the point is farther than beta × the node's
     // radius from that centre; larger is more accurate and slower, infinity is
@@ -47,9 +47,9 @@ private:
     struct Packed {
         Vec3 a, b, c;
     };
-    std::vector<Packed> tri_;  // in BVH order
-    std::vector<Dipole> dipole_;
-    Bvh bvh_;
+    std::vector<Packed> tri_;     // by slot (tree order)
+    std::vector<Dipole> dipole_;  // by tree node
+    TriangleTree tree_;
     double beta_;
 };
 

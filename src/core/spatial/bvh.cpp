@@ -40,6 +40,50 @@ struct Task {
     Aabb box, cbox;  // of the primitives' boxes, and of their centroids
 };
 
+// The cheapest split found so far: between bin `bin` - 1 and bin `bin` of
+// `axis`, and the two sides' boxes; cost is Σ side area × side count (axis -1:
+// none found).
+struct Split {
+    double cost = kInf;
+    int axis = -1;
+    uint32_t bin = 0;
+    Aabb left, right;
+};
+
+// The binned SAH sweep over one axis' `bins` bins, shared by both builds:
+// bin k's box is box(k); a split between bin k - 1 and bin k has on its left
+// Σ enter(j) for j < k and on its right Σ leave(j) for j >= k (one count per
+// bin for an object split; for a spatial one, the references that start and
+// that end in the bin). Splits with an empty side are skipped; one strictly
+// cheaper than `best` replaces it. `right_box` and `right_count` are scratch
+// of `bins` entries.
+template <class BoxOf, class Enter, class Leave>
+void sweepBins(int axis, uint32_t bins, BoxOf box, Enter enter, Leave leave, std::vector<Aabb>& right_box,
+               std::vector<uint32_t>& right_count, Split& best) {
+    Aabb acc;
+    uint32_t n = 0;
+    for (uint32_t k = bins; k-- > 1;) {
+        expand(acc, box(k));
+        n += leave(k);
+        right_box[k] = acc, right_count[k] = n;
+    }
+    acc = Aabb{};
+    n = 0;
+    for (uint32_t k = 1; k < bins; ++k) {  // split between bin k - 1 and bin k
+        expand(acc, box(k - 1));
+        n += enter(k - 1);
+        if (n == 0 || right_count[k] == 0) continue;
+        const double cost = halfArea(acc) * n + halfArea(right_box[k]) * right_count[k];
+        if (cost < best.cost) best = {cost, axis, k, acc, right_box[k]};
+    }
+}
+
+// The bin of centroid coordinate c on an axis whose centroids start at lo, at
+// `scale` bins per unit.
+inline uint32_t binOf(double c, double lo, double scale, uint32_t bins) {
+    return std::min(static_cast<uint32_t>((c - lo) * scale), bins - 1);
+}
+
 }  // namespace
 
 namespace {
@@ -72,47 +116,34 @@ public:
         const Vec3 extent = cbox.extent();
         Vec3 scale;
         for (int axis = 0; axis < 3; ++axis) scale[axis] = extent[axis] > 0 ? bins_ / extent[axis] : 0;
-        auto binOf = [&](double c, int axis) { return std::min(static_cast<uint32_t>((c - cbox.lo[axis]) * scale[axis]), bins_ - 1); };
+        auto bin = [&](double c, int axis) { return binOf(c, cbox.lo[axis], scale[axis], bins_); };
         std::fill(bin_.begin(), bin_.end(), Bin{});
         for (uint32_t i = task.begin; i < task.end; ++i)
             for (int axis = 0; axis < 3; ++axis) {
-                Bin& b = bin_[axis * bins_ + binOf(centroid_[i][axis], axis)];
+                Bin& b = bin_[axis * bins_ + bin(centroid_[i][axis], axis)];
                 expand(b.box, box_of_[i]);
                 ++b.count;
             }
-        double best_cost = kInf;
-        int best_axis = -1;
-        uint32_t best_bin = 0;
+        Split best;
         for (int axis = 0; axis < 3; ++axis) {
             if (!(extent[axis] > 0)) continue;
             const Bin* axis_bins = bin_.data() + axis * bins_;
-            Aabb acc;
-            uint32_t acc_count = 0;
-            for (uint32_t b = bins_; b-- > 1;) {
-                expand(acc, axis_bins[b].box);
-                acc_count += axis_bins[b].count;
-                right_box_[b] = acc, right_count_[b] = acc_count;
-            }
-            acc = Aabb{};
-            acc_count = 0;
-            for (uint32_t b = 1; b < bins_; ++b) {  // split between bin b - 1 and bin b
-                expand(acc, axis_bins[b - 1].box);
-                acc_count += axis_bins[b - 1].count;
-                if (acc_count == 0 || right_count_[b] == 0) continue;
-                const double cost = halfArea(acc) * acc_count + halfArea(right_box_[b]) * right_count_[b];
-                if (cost < best_cost) best_cost = cost, best_axis = axis, best_bin = b;
-            }
+            auto count_of = [&](uint32_t k) { return axis_bins[k].count; };
+            sweepBins(axis, bins_, [&](uint32_t k) -> const Aabb& { return axis_bins[k].box; }, count_of, count_of, right_box_,
+                      right_count_, best);
         }
         const double area = halfArea(box);
-        const double split_cost = options_.traversal_cost + (area > 0 ? best_cost / area : 0);
-        if (best_axis < 0 || (count <= options_.max_leaf && split_cost >= count)) return makeLeaf();
+        const double split_cost = options_.traversal_cost + (area > 0 ? best.cost / area : 0);
+        if (best.axis < 0 || (count <= options_.max_leaf && split_cost >= count)) return makeLeaf();
+        const int best_axis = best.axis;
+        const uint32_t best_bin = best.bin;
         // Partition in place (order, boxes and centroids together), growing the
         // children's boxes on the way.
         left = Task{0, task.begin, 0, {}, {}};
         right = Task{0, 0, task.end, {}, {}};
         uint32_t lo = task.begin, hi = task.end;
         while (lo < hi) {
-            if (binOf(centroid_[lo][best_axis], best_axis) < best_bin) {
+            if (bin(centroid_[lo][best_axis], best_axis) < best_bin) {
                 expand(left.box, box_of_[lo]), left.cbox.grow(centroid_[lo]);
                 ++lo;
             } else {
@@ -285,172 +316,191 @@ struct SpatialTask {
     std::vector<Ref> refs;
 };
 
+// The SBVH's builder: one node at a time, depth first, each node's references
+// (pieces of triangles) owned by its task.
+class SpatialBuilder {
+public:
+    SpatialBuilder(std::span<const Vec3> positions, std::span<const std::array<uint32_t, 3>> triangles, const BvhOptions& options)
+        : positions_(positions), triangles_(triangles), options_(options), bins_(std::max<uint32_t>(2, options.bins)),
+          bin_(bins_), right_box_(bins_), right_count_(bins_), sbox_(bins_), enter_(bins_), leave_(bins_) {}
+
+    Bvh build() {
+        std::vector<Ref> root = rootRefs();
+        Aabb root_box;
+        for (const Ref& r : root) expand(root_box, r.box);
+        min_overlap_ = options_.spatial_alpha * halfArea(root_box);
+        budget_ = static_cast<long long>(options_.max_duplication * static_cast<double>(triangles_.size()));
+        bvh_.nodes.emplace_back();
+        std::vector<SpatialTask> stack;
+        stack.push_back({0, std::move(root)});
+        while (!stack.empty()) {
+            SpatialTask task = std::move(stack.back());
+            stack.pop_back();
+            std::vector<Ref> left, right;
+            if (!split(task, left, right)) continue;
+            const auto first = static_cast<uint32_t>(bvh_.nodes.size());
+            bvh_.nodes.emplace_back();
+            bvh_.nodes.emplace_back();
+            bvh_.nodes[task.node].start = first;
+            bvh_.nodes[task.node].count = 0;
+            stack.push_back({first + 1, std::move(right)});
+            stack.push_back({first, std::move(left)});
+        }
+        return std::move(bvh_);
+    }
+
+private:
+    Vec3 corner(uint32_t t, int k) const { return positions_[triangles_[t][static_cast<size_t>(k)]]; }
+    Aabb clipped(const Ref& r, const Aabb& slab, int axis) const {
+        return clippedBox(corner(r.tri, 0), corner(r.tri, 1), corner(r.tri, 2), slab, axis);
+    }
+
+    // One reference per triangle, its whole box.
+    std::vector<Ref> rootRefs() const {
+        std::vector<Ref> root(triangles_.size());
+        for (size_t t = 0; t < triangles_.size(); ++t) {
+            for (uint32_t v : triangles_[t]) root[t].box.grow(positions_[v]);
+            root[t].tri = static_cast<uint32_t>(t);
+        }
+        return root;
+    }
+
+    // Sets the task's node box; makes it a leaf (false) or splits its
+    // references into left and right (true).
+    bool split(SpatialTask& task, std::vector<Ref>& left, std::vector<Ref>& right) {
+        std::vector<Ref>& refs = task.refs;
+        Aabb box, cbox;
+        for (const Ref& r : refs) expand(box, r.box), cbox.grow(centre(r.box));
+        bvh_.nodes[task.node].setBox(box);
+        const auto count = static_cast<uint32_t>(refs.size());
+        auto makeLeaf = [&] {
+            bvh_.nodes[task.node].start = static_cast<uint32_t>(bvh_.order.size());
+            bvh_.nodes[task.node].count = count;
+            for (const Ref& r : refs) bvh_.order.push_back(r.tri);
+            return false;
+        };
+        if (count == 1) return makeLeaf();
+        const Split object = objectSplit(refs, cbox);
+        Split spatial;
+        if (budget_ > 0 && (object.axis < 0 || halfArea(overlap(object.left, object.right)) > min_overlap_))
+            spatial = spatialSplit(refs, box);
+        const double area = halfArea(box);
+        const double best = std::min(object.cost, spatial.cost);
+        const double split_cost = options_.traversal_cost + (area > 0 ? best / area : 0);
+        if ((object.axis < 0 && spatial.axis < 0) || (count <= options_.max_leaf && split_cost >= count)) return makeLeaf();
+        if (spatial.axis >= 0 && spatial.cost < object.cost) partitionSpatial(refs, spatial.axis, planeOf(box, spatial), left, right);
+        if (left.empty() || right.empty()) {  // the object split (also when a spatial one came out one-sided)
+            left.clear(), right.clear();
+            if (object.axis < 0) return makeLeaf();
+            partitionObject(refs, cbox, object, left, right);
+        }
+        refs.clear();
+        refs.shrink_to_fit();
+        return true;
+    }
+
+    // The best object split (binned centroids), with its children's boxes.
+    Split objectSplit(const std::vector<Ref>& refs, const Aabb& cbox) {
+        const Vec3 cext = cbox.extent();
+        Split best;
+        for (int axis = 0; axis < 3; ++axis) {
+            if (!(cext[axis] > 0)) continue;
+            const double scale = bins_ / cext[axis];
+            std::fill(bin_.begin(), bin_.end(), Bin{});
+            for (const Ref& r : refs) {
+                Bin& x = bin_[binOf(centre(r.box)[axis], cbox.lo[axis], scale, bins_)];
+                expand(x.box, r.box);
+                ++x.count;
+            }
+            auto count_of = [&](uint32_t k) { return bin_[k].count; };
+            sweepBins(axis, bins_, [&](uint32_t k) -> const Aabb& { return bin_[k].box; }, count_of, count_of, right_box_,
+                      right_count_, best);
+        }
+        return best;
+    }
+
+    // The best spatial split: along the node's longest axis only, a third of
+    // the clipping for nearly all of the benefit (the longest axis cuts the
+    // largest areas). Each reference is clipped into every bin it spans.
+    Split spatialSplit(const std::vector<Ref>& refs, const Aabb& box) {
+        Split best;
+        const Vec3 ext = box.extent();
+        const int axis = ext.x >= ext.y && ext.x >= ext.z ? 0 : (ext.y >= ext.z ? 1 : 2);
+        if (!(ext[axis] > 0)) return best;
+        const double width = ext[axis] / bins_;
+        auto bin = [&](double x) { return std::min(static_cast<uint32_t>(std::max(0.0, (x - box.lo[axis]) / width)), bins_ - 1); };
+        std::fill(sbox_.begin(), sbox_.end(), Aabb{});
+        std::fill(enter_.begin(), enter_.end(), 0);
+        std::fill(leave_.begin(), leave_.end(), 0);
+        for (const Ref& r : refs) {
+            const uint32_t first = bin(r.box.lo[axis]), last = bin(r.box.hi[axis]);
+            ++enter_[first], ++leave_[last];
+            for (uint32_t k = first; k <= last; ++k) {
+                Aabb slab = r.box;
+                slab.lo[axis] = std::max(r.box.lo[axis], box.lo[axis] + width * k);
+                slab.hi[axis] = std::min(r.box.hi[axis], k + 1 == bins_ ? box.hi[axis] : box.lo[axis] + width * (k + 1));
+                expand(sbox_[k], first == last ? r.box : clipped(r, slab, axis));
+            }
+        }
+        sweepBins(
+            axis, bins_, [&](uint32_t k) -> const Aabb& { return sbox_[k]; }, [&](uint32_t k) { return enter_[k]; },
+            [&](uint32_t k) { return leave_[k]; }, right_box_, right_count_, best);
+        return best;
+    }
+
+    double planeOf(const Aabb& box, const Split& spatial) const {
+        return box.lo[spatial.axis] + box.extent()[spatial.axis] / bins_ * spatial.bin;
+    }
+
+    // References wholly on one side go there; one that straddles the plane is
+    // clipped into a piece on each side (counted against the budget).
+    void partitionSpatial(const std::vector<Ref>& refs, int axis, double plane, std::vector<Ref>& left, std::vector<Ref>& right) {
+        for (const Ref& r : refs) {
+            if (r.box.hi[axis] <= plane) {
+                left.push_back(r);
+            } else if (r.box.lo[axis] >= plane) {
+                right.push_back(r);
+            } else {
+                Aabb l = r.box, h = r.box;
+                l.hi[axis] = plane;
+                h.lo[axis] = plane;
+                const Aabb lb = clipped(r, l, axis), hb = clipped(r, h, axis);
+                if (!lb.empty()) left.push_back({lb, r.tri});
+                if (!hb.empty()) right.push_back({hb, r.tri});
+                if (!lb.empty() && !hb.empty()) --budget_;
+            }
+        }
+    }
+
+    void partitionObject(const std::vector<Ref>& refs, const Aabb& cbox, const Split& object, std::vector<Ref>& left,
+                         std::vector<Ref>& right) const {
+        const int axis = object.axis;
+        const double scale = bins_ / cbox.extent()[axis];
+        for (const Ref& r : refs) (binOf(centre(r.box)[axis], cbox.lo[axis], scale, bins_) < object.bin ? left : right).push_back(r);
+    }
+
+    std::span<const Vec3> positions_;
+    std::span<const std::array<uint32_t, 3>> triangles_;
+    const BvhOptions& options_;
+    uint32_t bins_;
+    std::vector<Bin> bin_;
+    std::vector<Aabb> right_box_;
+    std::vector<uint32_t> right_count_;
+    std::vector<Aabb> sbox_;
+    std::vector<uint32_t> enter_, leave_;
+    double min_overlap_ = 0;
+    long long budget_ = 0;
+    Bvh bvh_;
+};
+
 }  // namespace
 
 Bvh buildSpatialBvh(std::span<const Vec3> positions, std::span<const std::array<uint32_t, 3>> triangles,
                     const BvhOptions& options) {
-    Bvh bvh;
-    if (triangles.empty()) return bvh;
-    const uint32_t bins = std::max<uint32_t>(2, options.bins);
-    std::vector<Ref> root(triangles.size());
-    Aabb root_box;
+    if (triangles.empty()) return {};
     if (triangles.size() >= UINT32_MAX)
         throw Error(Errc::Geometry, std::to_string(triangles.size()) + " triangles: more than a tree's 32-bit indices hold; split the mesh");
-    for (size_t t = 0; t < triangles.size(); ++t) {
-        for (uint32_t v : triangles[t]) root[t].box.grow(positions[v]);
-        root[t].tri = static_cast<uint32_t>(t);
-        expand(root_box, root[t].box);
-    }
-    const double min_overlap = options.spatial_alpha * halfArea(root_box);
-    auto budget = static_cast<long long>(options.max_duplication * static_cast<double>(triangles.size()));
-    auto corner = [&](uint32_t t, int k) { return positions[triangles[t][static_cast<size_t>(k)]]; };
-
-    std::vector<Bin> bin(3 * bins);
-    std::vector<Aabb> right_box(bins);
-    std::vector<uint32_t> right_count(bins);
-    std::vector<Aabb> sbox(bins);
-    std::vector<uint32_t> enter(bins), leave(bins);
-    bvh.nodes.emplace_back();
-    std::vector<SpatialTask> stack;
-    stack.push_back({0, std::move(root)});
-    while (!stack.empty()) {
-        SpatialTask task = std::move(stack.back());
-        stack.pop_back();
-        std::vector<Ref>& refs = task.refs;
-        Aabb box, cbox;
-        for (const Ref& r : refs) expand(box, r.box), cbox.grow(centre(r.box));
-        bvh.nodes[task.node].setBox(box);
-        const auto count = static_cast<uint32_t>(refs.size());
-        auto makeLeaf = [&] {
-            bvh.nodes[task.node].start = static_cast<uint32_t>(bvh.order.size());
-            bvh.nodes[task.node].count = count;
-            for (const Ref& r : refs) bvh.order.push_back(r.tri);
-        };
-        if (count == 1) {
-            makeLeaf();
-            continue;
-        }
-        // 1. The best object split (binned centroids), remembering its children's boxes.
-        const Vec3 cext = cbox.extent();
-        double best_cost = kInf;
-        int best_axis = -1;
-        uint32_t best_bin = 0;
-        Aabb best_left, best_right;
-        for (int axis = 0; axis < 3; ++axis) {
-            if (!(cext[axis] > 0)) continue;
-            const double scale = bins / cext[axis];
-            Bin* b = bin.data() + axis * bins;
-            std::fill(b, b + bins, Bin{});
-            for (const Ref& r : refs) {
-                Bin& x = b[std::min(static_cast<uint32_t>((centre(r.box)[axis] - cbox.lo[axis]) * scale), bins - 1)];
-                expand(x.box, r.box);
-                ++x.count;
-            }
-            Aabb acc;
-            uint32_t n = 0;
-            for (uint32_t k = bins; k-- > 1;) expand(acc, b[k].box), n += b[k].count, right_box[k] = acc, right_count[k] = n;
-            acc = Aabb{};
-            n = 0;
-            for (uint32_t k = 1; k < bins; ++k) {
-                expand(acc, b[k - 1].box);
-                n += b[k - 1].count;
-                if (n == 0 || right_count[k] == 0) continue;
-                const double cost = halfArea(acc) * n + halfArea(right_box[k]) * right_count[k];
-                if (cost < best_cost) best_cost = cost, best_axis = axis, best_bin = k, best_left = acc, best_right = right_box[k];
-            }
-        }
-        // 2. The best spatial split, where the object split's children overlap.
-        double spatial_cost = kInf;
-        int spatial_axis = -1;
-        double spatial_plane = 0;
-        const Vec3 ext = box.extent();
-        if (budget > 0 && (best_axis < 0 || halfArea(overlap(best_left, best_right)) > min_overlap)) {
-            // Along the node's longest axis only: a third of the clipping, for
-            // nearly all of the benefit (the longest axis cuts the largest areas).
-            const int longest = ext.x >= ext.y && ext.x >= ext.z ? 0 : (ext.y >= ext.z ? 1 : 2);
-            for (int axis = longest; axis == longest; ++axis) {
-                if (!(ext[axis] > 0)) continue;
-                const double width = ext[axis] / bins;
-                auto binOf = [&](double x) {
-                    return std::min(static_cast<uint32_t>(std::max(0.0, (x - box.lo[axis]) / width)), bins - 1);
-                };
-                std::fill(sbox.begin(), sbox.end(), Aabb{});
-                std::fill(enter.begin(), enter.end(), 0);
-                std::fill(leave.begin(), leave.end(), 0);
-                for (const Ref& r : refs) {
-                    const uint32_t first = binOf(r.box.lo[axis]), last = binOf(r.box.hi[axis]);
-                    ++enter[first], ++leave[last];
-                    for (uint32_t k = first; k <= last; ++k) {
-                        Aabb slab = r.box;
-                        slab.lo[axis] = std::max(r.box.lo[axis], box.lo[axis] + width * k);
-                        slab.hi[axis] = std::min(r.box.hi[axis], k + 1 == bins ? box.hi[axis] : box.lo[axis] + width * (k + 1));
-                        expand(sbox[k], first == last ? r.box : clippedBox(corner(r.tri, 0), corner(r.tri, 1), corner(r.tri, 2), slab, axis));
-                    }
-                }
-                Aabb acc;
-                uint32_t n = 0;
-                for (uint32_t k = bins; k-- > 1;) expand(acc, sbox[k]), n += leave[k], right_box[k] = acc, right_count[k] = n;
-                acc = Aabb{};
-                n = 0;
-                for (uint32_t k = 1; k < bins; ++k) {
-                    expand(acc, sbox[k - 1]);
-                    n += enter[k - 1];
-                    if (n == 0 || right_count[k] == 0) continue;
-                    const double cost = halfArea(acc) * n + halfArea(right_box[k]) * right_count[k];
-                    if (cost < spatial_cost) spatial_cost = cost, spatial_axis = axis, spatial_plane = box.lo[axis] + width * k;
-                }
-            }
-        }
-        const double area = halfArea(box);
-        const double best = std::min(best_cost, spatial_cost);
-        const double split_cost = options.traversal_cost + (area > 0 ? best / area : 0);
-        if ((best_axis < 0 && spatial_axis < 0) || (count <= options.max_leaf && split_cost >= count)) {
-            makeLeaf();
-            continue;
-        }
-        std::vector<Ref> left, right;
-        if (spatial_axis >= 0 && spatial_cost < best_cost) {
-            const int axis = spatial_axis;
-            for (const Ref& r : refs) {
-                if (r.box.hi[axis] <= spatial_plane) {
-                    left.push_back(r);
-                } else if (r.box.lo[axis] >= spatial_plane) {
-                    right.push_back(r);
-                } else {  // straddles: a piece on each side
-                    Aabb l = r.box, h = r.box;
-                    l.hi[axis] = spatial_plane;
-                    h.lo[axis] = spatial_plane;
-                    const Aabb lb = clippedBox(corner(r.tri, 0), corner(r.tri, 1), corner(r.tri, 2), l, axis);
-                    const Aabb hb = clippedBox(corner(r.tri, 0), corner(r.tri, 1), corner(r.tri, 2), h, axis);
-                    if (!lb.empty()) left.push_back({lb, r.tri});
-                    if (!hb.empty()) right.push_back({hb, r.tri});
-                    if (!lb.empty() && !hb.empty()) --budget;
-                }
-            }
-        }
-        if (left.empty() || right.empty()) {  // the object split (also when a spatial one came out one-sided)
-            left.clear(), right.clear();
-            if (best_axis < 0) {
-                makeLeaf();
-                continue;
-            }
-            const double scale = bins / cext[best_axis];
-            for (const Ref& r : refs) {
-                const auto k = std::min(static_cast<uint32_t>((centre(r.box)[best_axis] - cbox.lo[best_axis]) * scale), bins - 1);
-                (k < best_bin ? left : right).push_back(r);
-            }
-        }
-        const auto first = static_cast<uint32_t>(bvh.nodes.size());
-        bvh.nodes.emplace_back();
-        bvh.nodes.emplace_back();
-        bvh.nodes[task.node].start = first;
-        bvh.nodes[task.node].count = 0;
-        refs.clear();
-        refs.shrink_to_fit();
-        stack.push_back({first + 1, std::move(right)});
-        stack.push_back({first, std::move(left)});
-    }
-    return bvh;
+    return SpatialBuilder(positions, triangles, options).build();
 }
 
 }  // namespace solidkit

@@ -1,6 +1,8 @@
-// Bounding volume hierarchy over boxes (talk slides 14-18; NOTES.md items 5-9):
-// what ray queries, containment, self-intersection checks and decomposition
-// walk instead of testing every triangle.
+// Bounding volume hierarchy over boxes (the talk Interaction With 3D Geometry,
+// slides 14-18): its nodes and its two builds. The queries over it are the
+// triangle tree's (triangle_tree.h), which ray queries, containment,
+// self-intersection checks and decomposition walk instead of testing every
+// triangle.
 #pragma once
 
 #include <array>
@@ -39,7 +41,8 @@ struct BvhOptions {
     // buildBvh builds the subtrees below its top levels on this many threads
     // (0: one per core); the tree is the same for any number.
     int threads = 0;
-    // RayTracer: build with buildSpatialBvh (the SBVH) instead of buildBvh.
+    // TriangleTree over triangles (and so RayTracer): build with
+    // buildSpatialBvh (the SBVH) instead of buildBvh.
     bool spatial_splits = false;
     // buildSpatialBvh only: spatial splits are tried where the two children of
     // the best object split overlap by more than spatial_alpha × the root's
@@ -75,30 +78,5 @@ Bvh buildBvh(std::span<const Aabb> boxes, const BvhOptions& options = {});
 // Throws Error{Geometry} for 2^32 - 1 triangles or more.
 Bvh buildSpatialBvh(std::span<const Vec3> positions, std::span<const std::array<uint32_t, 3>> triangles,
                     const BvhOptions& options = {});
-
-// The ray's entry and exit parameters for a node's box, [t0, t1] clipped to the
-// given interval: false when it misses. `inverse` is 1 / direction per axis (±inf
-// for a zero component). The exit is widened by 1 + 2γ₃ (Ize 2013, "Robust BVH
-// ray traversal") so that rounding never culls a box the ray touches.
-inline bool rayBox(const BvhNode& box, Vec3 origin, Vec3 inverse, double& t0, double& t1) {
-    constexpr double kWiden = 1 + 2 * (3 * 0x1p-53 / (1 - 3 * 0x1p-53));  // 1 + 2γ₃
-    // For each axis the slab's near side is lo when the direction is positive.
-    // NaN (0 · inf: the origin in a slab's plane, parallel to it) compares false
-    // and leaves the interval as it is.
-    const bool nx = inverse.x < 0, ny = inverse.y < 0, nz = inverse.z < 0;
-    const double ex = (double(nx ? box.hi[0] : box.lo[0]) - origin.x) * inverse.x;
-    const double ey = (double(ny ? box.hi[1] : box.lo[1]) - origin.y) * inverse.y;
-    const double ez = (double(nz ? box.hi[2] : box.lo[2]) - origin.z) * inverse.z;
-    const double fx = (double(nx ? box.lo[0] : box.hi[0]) - origin.x) * inverse.x * kWiden;
-    const double fy = (double(ny ? box.lo[1] : box.hi[1]) - origin.y) * inverse.y * kWiden;
-    const double fz = (double(nz ? box.lo[2] : box.hi[2]) - origin.z) * inverse.z * kWiden;
-    if (ex > t0) t0 = ex;
-    if (ey > t0) t0 = ey;
-    if (ez > t0) t0 = ez;
-    if (fx < t1) t1 = fx;
-    if (fy < t1) t1 = fy;
-    if (fz < t1) t1 = fz;
-    return t0 <= t1;
-}
 
 }  // namespace solidkit
