@@ -18,6 +18,10 @@ add_executable(solidkit_core_tests
   core/query/winding_test.cpp
   core/base/parallel_test.cpp
   core/base/fp_contract_test.cpp
+  core/spatial/bvh_test.cpp
+  core/spatial/triangle_tree_test.cpp
+  core/spatial/distance_test.cpp
+  core/check/self_intersections_test.cpp
 )
 target_link_libraries(solidkit_core_tests PRIVATE solidkit_core solidkit_flags GTest::gtest_main)
 target_include_directories(solidkit_core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -100,10 +100,13 @@ public:
 
     // ---- visit(uint32_t slot) for every slot of every leaf whose box meets
     // `box` (closed boxes): a superset of the primitives whose boxes meet it.
+    // (With spatial splits a leaf bounds pieces of triangles: then a superset
+    // of the triangles that meet the box, not of those whose boxes do.)
     template <class Visit>
     void overlapping(const Aabb& box, Visit visit) const;
 
-    // ---- Pairs of slots in leaves whose boxes meet: visit(uint32_t i, uint32_t j).
+    // ---- Pairs of slots in leaves whose boxes meet: visit(uint32_t i, uint32_t j)
+    // (for trees over boxes; with spatial splits, as for overlapping()).
     // Within the tree each unordered pair of distinct slots comes at most once;
     // the walk from the root can be cut into independent tasks (selfPairTasks)
     // to run in parallel.

@@ -1,0 +1,99 @@
+// findSelfIntersections: the tree's pair walk must find every intersecting pair
+// that testing all pairs finds (random soups), each once, sorted, the same on
+// any number of threads; constructed cases with counts worked out by hand; and
+// degenerate triangles and welded neighbours are never reported.
+#include "core/check/solid_check.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <random>
+
+#include "core/exact/intersect.h"
+#include "core/mesh/topology.h"
+#include "support/shapes.h"
+
+namespace solidkit {
+namespace {
+
+using namespace shapes;
+
+// n triangles of size ~`size` at random in the unit cube, no shared vertices.
+Mesh randomSoup(std::mt19937_64& rng, int n, double size) {
+    std::uniform_real_distribution<double> u(0, 1), v(-1, 1);
+    Mesh m;
+    for (int i = 0; i < n; ++i) {
+        const Vec3 c{u(rng), u(rng), u(rng)};
+        const auto base = static_cast<uint32_t>(m.positions.size());
+        for (int k = 0; k < 3; ++k) m.positions.push_back(c + Vec3{v(rng), v(rng), v(rng)} * size);
+        m.triangles.push_back({base, base + 1, base + 2});
+    }
+    return m;
+}
+
+std::array<Vec3, 3> corners(const Mesh& m, uint32_t t) {
+    return {m.positions[m.triangles[t][0]], m.positions[m.triangles[t][1]], m.positions[m.triangles[t][2]]};
+}
+
+TEST(SelfIntersections, RandomSoupsEqualEveryPairTested) {
+    std::mt19937_64 rng(9);
+    size_t total = 0;
+    for (int trial = 0; trial < 6; ++trial) {
+        const Mesh m = randomSoup(rng, 150 + 60 * trial, 0.12);
+        const Weld weld = weldPositions(m.positions, 0);
+        std::vector<TrianglePair> expected;
+        for (uint32_t s = 0; s < m.triangles.size(); ++s)
+            for (uint32_t t = s + 1; t < m.triangles.size(); ++t)
+                if (trianglesIntersect(corners(m, s), m.triangles[s], corners(m, t), m.triangles[t])) expected.push_back({s, t});
+        const Finding<TrianglePair> x = findSelfIntersections(m, weld, 1000000);
+        EXPECT_EQ(x.count, expected.size()) << "trial " << trial;
+        EXPECT_EQ(x.examples, expected) << "trial " << trial;
+        // At most max_examples, the first in order.
+        const Finding<TrianglePair> few = findSelfIntersections(m, weld, 5);
+        EXPECT_EQ(few.count, expected.size());
+        EXPECT_EQ(few.examples, std::vector<TrianglePair>(expected.begin(), expected.begin() + std::min<size_t>(5, expected.size())));
+        // Any number of threads.
+        EXPECT_EQ(findSelfIntersections(m, weld, 1000000, 1).examples, expected);
+        EXPECT_EQ(findSelfIntersections(m, weld, 1000000, 3).examples, expected);
+        total += expected.size();
+    }
+    EXPECT_GT(total, 400u);  // measured: 500
+}
+
+// k crossing pairs far apart: exactly k, each pair (2i, 2i + 1).
+TEST(SelfIntersections, SeparateCrossingPairs) {
+    Mesh m;
+    const int k = 50;
+    for (int i = 0; i < k; ++i) {
+        const double x = 10.0 * i;
+        const auto base = static_cast<uint32_t>(m.positions.size());
+        m.positions.insert(m.positions.end(), {{x, 0, 0}, {x + 2, 0, 0}, {x + 1, 2, 0},         // in z = 0
+                                               {x + 1, 1, -1}, {x + 1, 1, 1}, {x + 1, 3, 0}});  // through it, in x = const
+        m.triangles.push_back({base, base + 1, base + 2});
+        m.triangles.push_back({base + 3, base + 4, base + 5});
+    }
+    const Finding<TrianglePair> x = findSelfIntersections(m, weldPositions(m.positions, 0), 1000);
+    ASSERT_EQ(x.count, static_cast<size_t>(k));
+    for (uint32_t i = 0; i < k; ++i) EXPECT_EQ(x.examples[i], (TrianglePair{2 * i, 2 * i + 1}));
+}
+
+// A triangle whose corners weld together, or that is a segment, crosses
+// nothing; neighbours that share a welded edge or vertex do not intersect.
+TEST(SelfIntersections, DegenerateTrianglesAndWeldedNeighbours) {
+    Mesh m;
+    m.positions = {{0, 0, 0}, {2, 0, 0}, {1, 2, 0},     // a triangle in z = 0
+                   {1, 1, -1}, {1, 1, 1}, {1 + 1e-13, 1, 1},  // through it, but two corners weld
+                   {1, 0.5, -1}, {1, 0.5, 1}, {1, 0.5, 0}};   // through it, but a segment
+    m.triangles = {{0, 1, 2}, {3, 4, 5}, {6, 7, 8}};
+    EXPECT_EQ(findSelfIntersections(m, weldPositions(m.positions, 1e-9), 10).count, 0u);
+    // Unwelded, the second one is a sliver across the first.
+    EXPECT_EQ(findSelfIntersections(m, weldPositions(m.positions, 0), 10).examples, (std::vector<TrianglePair>{{0, 1}}));
+    // A closed torus-like grid of many neighbours, and the empty mesh.
+    const Mesh sphere = uvSphere(1, 40, 20);
+    EXPECT_EQ(findSelfIntersections(sphere, weldPositions(sphere.positions, 1e-12), 10).count, 0u);
+    const Mesh empty;
+    EXPECT_EQ(findSelfIntersections(empty, weldPositions(empty.positions, 0), 10).count, 0u);
+}
+
+}  // namespace
+}  // namespace solidkit
