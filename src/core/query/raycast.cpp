@@ -24,12 +24,18 @@ constexpr int kLanes = WideTree::kLanes;
 }  // namespace
 
 // Each lane's ray and its shear, and the watertight test of a slot's triangle
-// against it.
+// against it. The corner arrays are held directly: the tree's walk copies the
+// test into its own state, one load away from the triangles.
 struct RayTracer::Test {
     using Hit = Candidate;
-    const RayTracer& tracer;
+    const FloatCorners* float_tri = nullptr;    // when the corners are floats
+    const DoubleCorners* double_tri = nullptr;  // otherwise
     const Ray* ray[kLanes] = {};
     Sheared shear[kLanes] = {};
+
+    explicit Test(const RayTracer& tracer)
+        : float_tri(tracer.float_corners_ ? tracer.float_tri_.data() : nullptr),
+          double_tri(tracer.float_corners_ ? nullptr : tracer.double_tri_.data()) {}
 
     void begin(int lane, const Ray& r) {
         ray[lane] = &r;
@@ -37,13 +43,18 @@ struct RayTracer::Test {
     }
     bool operator()(int lane, uint32_t slot, double t_max, Candidate& out) const {
         Vec3 a, b, c;
-        tracer.corners(slot, a, b, c);
+        if (float_tri) {
+            const float* p = float_tri[slot].p;
+            a = {p[0], p[1], p[2]}, b = {p[3], p[4], p[5]}, c = {p[6], p[7], p[8]};
+        } else {
+            const DoubleCorners& d = double_tri[slot];
+            a = d.a, b = d.b, c = d.c;
+        }
         return intersectWatertight(shear[lane], ray[lane]->origin, a, b, c, ray[lane]->t_min, t_max, out);
     }
     void prefetchLeaf(uint32_t start, uint32_t count) const {
-        const bool f = tracer.float_corners_;
-        const char* p = f ? reinterpret_cast<const char*>(&tracer.float_tri_[start]) : reinterpret_cast<const char*>(&tracer.double_tri_[start]);
-        const size_t bytes = count * (f ? sizeof(FloatCorners) : sizeof(DoubleCorners));
+        const char* p = float_tri ? reinterpret_cast<const char*>(float_tri + start) : reinterpret_cast<const char*>(double_tri + start);
+        const size_t bytes = count * (float_tri ? sizeof(FloatCorners) : sizeof(DoubleCorners));
         for (size_t k = 0; k < bytes; k += 64) __builtin_prefetch(p + k);
         __builtin_prefetch(p + bytes - 1);
     }
@@ -85,7 +96,7 @@ void RayTracer::corners(uint32_t i, Vec3& a, Vec3& b, Vec3& c) const {
 }
 
 void RayTracer::closest(std::span<const Ray> rays, std::span<std::optional<RayHit>> out) const {
-    Test test{*this};
+    const Test test(*this);
     tree_.closestHits(rays, test, [&](size_t i, uint32_t slot, const Candidate& best) {
         if (slot == TriangleTree::kNoSlot) {
             out[i] = std::nullopt;
@@ -98,13 +109,13 @@ void RayTracer::closest(std::span<const Ray> rays, std::span<std::optional<RayHi
 }
 
 void RayTracer::any(std::span<const Ray> rays, std::span<uint8_t> out) const {
-    Test test{*this};
+    const Test test(*this);
     tree_.anyHits(rays, test, [&](size_t i, bool found) { out[i] = found; });
 }
 
 void RayTracer::all(std::span<const Ray> rays, std::span<std::vector<RayHit>> out) const {
     for (size_t i = 0; i < rays.size(); ++i) out[i].clear();
-    Test test{*this};
+    const Test test(*this);
     tree_.allHits(
         rays, test,
         [&](size_t i, uint32_t slot, const Candidate& h) {
@@ -135,7 +146,7 @@ void RayTracer::count(std::span<const Ray> rays, std::span<uint32_t> out) const 
         return;
     }
     for (size_t i = 0; i < rays.size(); ++i) out[i] = 0;
-    Test test{*this};
+    const Test test(*this);
     tree_.allHits(
         rays, test, [&](size_t i, uint32_t, const Candidate&) { ++out[i]; }, [](size_t) {});
 }

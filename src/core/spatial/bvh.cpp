@@ -41,7 +41,7 @@ struct Task {
 };
 
 // The cheapest split found so far: between bin `bin` - 1 and bin `bin` of
-// `axis`, and the two sides' boxes; cost is Σ side area × side count (axis -1:
+// `axis`, and (where asked for) the two sides' boxes; cost is Σ side area × side count (axis -1:
 // none found).
 struct Split {
     double cost = kInf;
@@ -56,8 +56,8 @@ struct Split {
 // bin for an object split; for a spatial one, the references that start and
 // that end in the bin). Splits with an empty side are skipped; one strictly
 // cheaper than `best` replaces it. `right_box` and `right_count` are scratch
-// of `bins` entries.
-template <class BoxOf, class Enter, class Leave>
+// of `bins` entries. With KeepBoxes the best split's two boxes are kept too.
+template <bool KeepBoxes, class BoxOf, class Enter, class Leave>
 void sweepBins(int axis, uint32_t bins, BoxOf box, Enter enter, Leave leave, std::vector<Aabb>& right_box,
                std::vector<uint32_t>& right_count, Split& best) {
     Aabb acc;
@@ -74,7 +74,9 @@ void sweepBins(int axis, uint32_t bins, BoxOf box, Enter enter, Leave leave, std
         n += enter(k - 1);
         if (n == 0 || right_count[k] == 0) continue;
         const double cost = halfArea(acc) * n + halfArea(right_box[k]) * right_count[k];
-        if (cost < best.cost) best = {cost, axis, k, acc, right_box[k]};
+        if (!(cost < best.cost)) continue;
+        best.cost = cost, best.axis = axis, best.bin = k;
+        if constexpr (KeepBoxes) best.left = acc, best.right = right_box[k];
     }
 }
 
@@ -129,8 +131,8 @@ public:
             if (!(extent[axis] > 0)) continue;
             const Bin* axis_bins = bin_.data() + axis * bins_;
             auto count_of = [&](uint32_t k) { return axis_bins[k].count; };
-            sweepBins(axis, bins_, [&](uint32_t k) -> const Aabb& { return axis_bins[k].box; }, count_of, count_of, right_box_,
-                      right_count_, best);
+            sweepBins<false>(axis, bins_, [&](uint32_t k) -> const Aabb& { return axis_bins[k].box; }, count_of, count_of,
+                             right_box_, right_count_, best);
         }
         const double area = halfArea(box);
         const double split_cost = options_.traversal_cost + (area > 0 ? best.cost / area : 0);
@@ -413,8 +415,8 @@ private:
                 ++x.count;
             }
             auto count_of = [&](uint32_t k) { return bin_[k].count; };
-            sweepBins(axis, bins_, [&](uint32_t k) -> const Aabb& { return bin_[k].box; }, count_of, count_of, right_box_,
-                      right_count_, best);
+            sweepBins<true>(axis, bins_, [&](uint32_t k) -> const Aabb& { return bin_[k].box; }, count_of, count_of, right_box_,
+                            right_count_, best);
         }
         return best;
     }
@@ -442,7 +444,7 @@ private:
                 expand(sbox_[k], first == last ? r.box : clipped(r, slab, axis));
             }
         }
-        sweepBins(
+        sweepBins<false>(
             axis, bins_, [&](uint32_t k) -> const Aabb& { return sbox_[k]; }, [&](uint32_t k) { return enter_[k]; },
             [&](uint32_t k) { return leave_[k]; }, right_box_, right_count_, best);
         return best;

@@ -71,21 +71,23 @@ public:
     //                                                hit with t in [ray.t_min, t_max]
     //   void prefetchLeaf(uint32_t start, uint32_t count) const;  slots soon tested
     // Several rays are walked interleaved (up to WideTree::kLanes); each answer
-    // is the one a lone ray gets.
+    // is the one a lone ray gets. Each query works on its own copy of the test
+    // (the walk's state and the test's per-lane state then sit in one object,
+    // a load fewer per triangle), so the test should be cheap to copy.
     void collapseForRays() { wide_ = WideTree(bvh_); }
 
     // The nearest hit of each ray (on equal t, the lowest primitive index):
     // done(size_t ray, uint32_t slot, const Hit&), slot kNoSlot for none.
     template <class Test, class Done>
-    void closestHits(std::span<const Ray> rays, Test& test, Done done) const;
+    void closestHits(std::span<const Ray> rays, const Test& test, Done done) const;
     // Whether each ray hits anything: done(size_t ray, bool).
     template <class Test, class Done>
-    void anyHits(std::span<const Ray> rays, Test& test, Done done) const;
+    void anyHits(std::span<const Ray> rays, const Test& test, Done done) const;
     // Every hit of each ray, in traversal order (with duplicates(), a primitive
     // once per slot it is hit in): found(size_t ray, uint32_t slot, const Hit&),
     // then done(size_t ray).
     template <class Test, class Found, class Done>
-    void allHits(std::span<const Ray> rays, Test& test, Found found, Done done) const;
+    void allHits(std::span<const Ray> rays, const Test& test, Found found, Done done) const;
 
     // ---- The nearest primitive to q: distance(uint32_t slot) is the squared
     // distance from q to the slot's primitive. Nodes whose boxes are farther
@@ -166,83 +168,77 @@ void TriangleTree::descend(Visit visit) const {
     }
 }
 
-// What each ray query keeps per lane on top of the caller's test.
+// Each ray query is the caller's test with what the query keeps per lane.
 template <class Test, class Done>
-void TriangleTree::closestHits(std::span<const Ray> rays, Test& test, Done done) const {
+void TriangleTree::closestHits(std::span<const Ray> rays, const Test& test, Done done) const {
     using Hit = typename Test::Hit;
-    struct Query {
-        const TriangleTree& tree;
+    struct Query : Test {
+        const TriangleTree& owner;
         std::span<const Ray> rays;
-        Test& test;
         Done& done;
         Hit best[WideTree::kLanes] = {};
         uint32_t best_slot[WideTree::kLanes] = {};
 
         void start(int lane, size_t i) {
-            test.begin(lane, rays[i]);
+            Test::begin(lane, rays[i]);
             best_slot[lane] = kNoSlot;
         }
         bool visit(int lane, uint32_t slot, double& t_max) {
             Hit h;
-            if (test(lane, slot, t_max, h) &&
+            if ((*this)(lane, slot, t_max, h) &&
                 (best_slot[lane] == kNoSlot || h.t < best[lane].t ||
-                 (h.t == best[lane].t && tree.primitive(slot) < tree.primitive(best_slot[lane])))) {
+                 (h.t == best[lane].t && owner.primitive(slot) < owner.primitive(best_slot[lane])))) {
                 best[lane] = h, best_slot[lane] = slot, t_max = h.t;
             }
             return true;
         }
         void finish(int lane, size_t i) { done(i, best_slot[lane], best[lane]); }
-        void prefetchLeaf(uint32_t start, uint32_t count) const { test.prefetchLeaf(start, count); }
-    } query{*this, rays, test, done};
+    } query{{test}, *this, rays, done};
     rays.size() == 1 ? wide_.run<1>(rays, query) : wide_.run<WideTree::kLanes>(rays, query);
 }
 
 template <class Test, class Done>
-void TriangleTree::anyHits(std::span<const Ray> rays, Test& test, Done done) const {
+void TriangleTree::anyHits(std::span<const Ray> rays, const Test& test, Done done) const {
     using Hit = typename Test::Hit;
-    struct Query {
+    struct Query : Test {
         std::span<const Ray> rays;
-        Test& test;
         Done& done;
         bool found[WideTree::kLanes] = {};
 
         void start(int lane, size_t i) {
-            test.begin(lane, rays[i]);
+            Test::begin(lane, rays[i]);
             found[lane] = false;
         }
         bool visit(int lane, uint32_t slot, double& t_max) {
             Hit h;
-            found[lane] = test(lane, slot, t_max, h);
+            found[lane] = (*this)(lane, slot, t_max, h);
             return !found[lane];
         }
         void finish(int lane, size_t i) { done(i, found[lane]); }
-        void prefetchLeaf(uint32_t start, uint32_t count) const { test.prefetchLeaf(start, count); }
-    } query{rays, test, done};
+    } query{{test}, rays, done};
     rays.size() == 1 ? wide_.run<1>(rays, query) : wide_.run<WideTree::kLanes>(rays, query);
 }
 
 template <class Test, class Found, class Done>
-void TriangleTree::allHits(std::span<const Ray> rays, Test& test, Found found, Done done) const {
+void TriangleTree::allHits(std::span<const Ray> rays, const Test& test, Found found, Done done) const {
     using Hit = typename Test::Hit;
-    struct Query {
+    struct Query : Test {
         std::span<const Ray> rays;
-        Test& test;
         Found& found;
         Done& done;
         size_t ray_of[WideTree::kLanes] = {};
 
         void start(int lane, size_t i) {
-            test.begin(lane, rays[i]);
+            Test::begin(lane, rays[i]);
             ray_of[lane] = i;
         }
         bool visit(int lane, uint32_t slot, double& t_max) {
             Hit h;
-            if (test(lane, slot, t_max, h)) found(ray_of[lane], slot, h);
+            if ((*this)(lane, slot, t_max, h)) found(ray_of[lane], slot, h);
             return true;
         }
         void finish(int, size_t i) { done(i); }
-        void prefetchLeaf(uint32_t start, uint32_t count) const { test.prefetchLeaf(start, count); }
-    } query{rays, test, found, done};
+    } query{{test}, rays, found, done};
     rays.size() == 1 ? wide_.run<1>(rays, query) : wide_.run<WideTree::kLanes>(rays, query);
 }
 

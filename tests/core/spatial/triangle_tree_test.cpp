@@ -296,7 +296,7 @@ TEST(TriangleTree, RaysEqualBruteForce) {
                 if (r % 9 == 0) ray.t_min = 0.25;
                 rays.push_back(ray);
             }
-            Moller test{s, tree};
+            const Moller test{s, tree};
             // One ray at a time and in batches (interleaved walks): the same answers.
             for (const size_t batch : {size_t{1}, rays.size()}) {
                 std::vector<std::pair<uint32_t, double>> closest(rays.size());
@@ -358,7 +358,7 @@ TEST(TriangleTree, ClosestTiesGoToTheLowestIndex) {
     uint32_t moved = 0;  // slots whose triangle is not the one of that index
     for (uint32_t slot = 0; slot < tree.slotCount(); ++slot) moved += tree.primitive(slot) != slot;
     EXPECT_GT(moved, 100u);
-    Moller test{s, tree};
+    const Moller test{s, tree};
     const std::vector<Ray> rays{{{0, 0, 1}, {0, 0, -1}}, {{0, 0, -1}, {0, 0, 1}}};
     std::vector<uint32_t> got(rays.size(), UINT32_MAX);
     tree.closestHits(rays, test, [&](size_t i, uint32_t slot, const Hit& h) {
