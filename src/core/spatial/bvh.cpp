@@ -120,12 +120,15 @@ public:
         for (int axis = 0; axis < 3; ++axis) scale[axis] = extent[axis] > 0 ? bins_ / extent[axis] : 0;
         auto bin = [&](double c, int axis) { return binOf(c, cbox.lo[axis], scale[axis], bins_); };
         std::fill(bin_.begin(), bin_.end(), Bin{});
-        for (uint32_t i = task.begin; i < task.end; ++i)
+        const double axis_lo[3] = {cbox.lo.x, cbox.lo.y, cbox.lo.z}, axis_scale[3] = {scale.x, scale.y, scale.z};
+        for (uint32_t i = task.begin; i < task.end; ++i) {
+            const double c[3] = {centroid_[i].x, centroid_[i].y, centroid_[i].z};
             for (int axis = 0; axis < 3; ++axis) {
-                Bin& b = bin_[axis * bins_ + bin(centroid_[i][axis], axis)];
+                Bin& b = bin_[axis * bins_ + binOf(c[axis], axis_lo[axis], axis_scale[axis], bins_)];
                 expand(b.box, box_of_[i]);
                 ++b.count;
             }
+        }
         Split best;
         for (int axis = 0; axis < 3; ++axis) {
             if (!(extent[axis] > 0)) continue;

@@ -64,7 +64,7 @@ public:
     void descend(Visit visit) const;
 
     // ---- Rays, on the eight-wide collapse of the tree (collapseForRays()
-    // first). Test is the per-primitive test:
+    // first; before it no ray hits anything). Test is the per-primitive test:
     //   using Hit = ...;                             a candidate, with a double t
     //   void begin(int lane, const Ray& ray);       the lane's next ray
     //   bool operator()(int lane, uint32_t slot, double t_max, Hit& hit);
