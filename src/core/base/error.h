@@ -1,7 +1,7 @@
 // solidkit errors: one exception type with a code, for failures a user can cause.
 //
 // The core throws; only cli/main.cpp catches and maps the code to an exit status
-// (DESIGN.md §4, §6). Messages state the fact and the fix.
+// (docs/conventions.md, "Errors and exit codes"). Messages state the fact and the fix.
 #pragma once
 
 #include <stdexcept>

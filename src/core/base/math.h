@@ -1,6 +1,6 @@
 // solidkit core math: small double value types and free functions.
 //
-// Conventions (DESIGN.md §2): everything is double; planes are n·x + d = 0
+// Conventions (docs/conventions.md, "Types and conventions"): everything is double; planes are n·x + d = 0
 // with |n| = 1 and the positive side where n points; matrices are row-major.
 // Comparisons are written so that NaN makes them fail.
 #pragma once
@@ -47,6 +47,14 @@ inline Vec3 normalized(Vec3 a) {
     return len > 0 ? a / len : Vec3{};
 }
 inline bool isFinite(Vec3 a) { return std::isfinite(a.x) && std::isfinite(a.y) && std::isfinite(a.z); }
+// Lexicographic order on (x, y, z): the one order on points wherever one is
+// needed (the lowest point of a set, canonical rotations, sums in a fixed
+// order). A strict weak order for points without NaN; -0 and +0 are equal.
+constexpr bool lexLess(Vec3 a, Vec3 b) {
+    if (a.x != b.x) return a.x < b.x;
+    if (a.y != b.y) return a.y < b.y;
+    return a.z < b.z;
+}
 
 // Row-major 3x3 matrix.
 struct Mat3 {

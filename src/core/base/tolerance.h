@@ -1,6 +1,6 @@
-// solidkit tolerances (DESIGN.md §5): one per input, relative to its bounding-box
-// diagonal, passed explicitly. Never derived from the largest coordinate, which
-// moves with the origin.
+// solidkit tolerances (docs/conventions.md, "Tolerances"): one per input,
+// relative to its bounding-box diagonal, passed explicitly. Never derived from
+// the largest coordinate, which moves with the origin.
 #pragma once
 
 #include "core/base/math.h"
