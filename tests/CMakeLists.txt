@@ -9,6 +9,7 @@ add_executable(solidkit_core_tests
   core/convex/simplify_hull_test.cpp
   core/check/solid_check_test.cpp
   core/mesh/topology_test.cpp
+  core/mesh/edge_index_test.cpp
   core/base/union_find_test.cpp
   core/base/csr_test.cpp
   core/base/hash_test.cpp

@@ -29,7 +29,7 @@ endfunction()
 solidkit_core_folder(base    SOURCES base/parallel.cpp)
 solidkit_core_folder(exact   SOURCES exact/predicates.cpp exact/intersect.cpp
                              DEPENDS base)
-solidkit_core_folder(mesh    SOURCES mesh/mesh.cpp mesh/topology.cpp mesh/triangulate.cpp
+solidkit_core_folder(mesh    SOURCES mesh/mesh.cpp mesh/edge_index.cpp mesh/topology.cpp mesh/triangulate.cpp
                              DEPENDS base exact)
 solidkit_core_folder(spatial SOURCES spatial/bvh.cpp spatial/distance.cpp
                              DEPENDS base)

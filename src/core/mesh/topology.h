@@ -2,7 +2,7 @@
 // closedness, orientation consistency and connected components.
 //
 // Topology is judged after welding positions closer than a tolerance
-// (DESIGN.md §5): files repeat a vertex with its last digit changed, and a mesh
+// (docs/conventions.md, "Tolerances"): files repeat a vertex with its last digit changed, and a mesh
 // closed to every eye must not be reported open.
 #pragma once
 
@@ -11,22 +11,31 @@
 #include <span>
 #include <vector>
 
-#include "core/mesh/mesh.h"
 #include "core/base/tolerance.h"
+#include "core/mesh/edge_index.h"
+#include "core/mesh/mesh.h"
 
 namespace solidkit {
 
 struct Weld {
     // representative[i]: the index of the position vertex i was welded onto
-    // (the lowest-indexed vertex of its cluster; representative[r] == r).
+    // (the lowest-indexed vertex of its cluster; representative[r] == r). Every
+    // vertex of a cluster is within the tolerance of its representative.
     std::vector<uint32_t> representative;
     size_t merged = 0;  // vertices mapped onto another one
 };
 
-// Welds positions closer than `abs_tol` (mesh units) to each other. Vertex i is
-// welded onto the first earlier vertex within abs_tol of it, so the result does
-// not depend on anything but the order of the positions. abs_tol == 0 welds
-// exactly equal positions only. Deterministic; O(n) expected (hash grid).
+// Welds positions closer than `abs_tol` (mesh units, strictly closer) to each
+// other. Vertices are taken in index order; vertex i is welded onto the
+// lowest-indexed earlier representative (an earlier vertex not itself welded
+// onto another) closer than abs_tol to it, and becomes a representative when
+// there is none. Welding does not chain: a vertex close only to a vertex that
+// was itself welded away stays apart (at 0, 0.9 and 1.8 with abs_tol 1 the
+// second joins the first, the third stays on its own), and where two
+// representatives are in reach the lower index wins, not the nearer one. So
+// the result depends on nothing but the positions and their order. abs_tol ==
+// 0 welds exactly equal positions only (-0 equals +0), each onto its first
+// occurrence. Deterministic; O(n) expected (hash grid).
 Weld weldPositions(std::span<const Vec3> positions, double abs_tol);
 
 // Number of distinct positions among the vertices that `triangles` reference
@@ -49,6 +58,8 @@ struct EdgeFacts {
 // An empty triangle list is neither closed nor inconsistently oriented
 // (consistently_oriented is true, closed false).
 EdgeFacts analyzeEdges(std::span<const Triangle> triangles, const Weld& weld);
+// The same facts from an edge index already built.
+EdgeFacts analyzeEdges(const EdgeIndex& index);
 
 // Connected components of the triangles, two triangles being connected when
 // they share a welded vertex. Returns the component of each triangle, numbered
@@ -108,5 +119,7 @@ struct OrientationClasses {
     std::vector<Piece> pieces;
 };
 OrientationClasses orientationClasses(std::span<const Triangle> triangles, const Weld& weld);
+// The same classes from an edge index already built.
+OrientationClasses orientationClasses(const EdgeIndex& index);
 
 }  // namespace solidkit

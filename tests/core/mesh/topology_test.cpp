@@ -126,6 +126,25 @@ TEST(Topology, PointCloudHasNoEdgesAndIsNotClosed) {
     EXPECT_EQ(s.components, 0u);
 }
 
+// The vertex a weld picks (topology.h): the lowest-indexed earlier
+// representative closer than the tolerance, without chaining through a vertex
+// that was itself welded away, and not the nearest one.
+TEST(Topology, WeldPicksTheLowestRepresentativeInReachWithoutChaining) {
+    const std::vector<Vec3> chain = {{0, 0, 0}, {0.9, 0, 0}, {1.8, 0, 0}};
+    EXPECT_EQ(weldPositions(chain, 1.0).representative, (std::vector<uint32_t>{0, 0, 2}));
+    // Vertex 2 is nearer to 1 (0.7) than to 0 (0.8); both are representatives: 0 wins.
+    const std::vector<Vec3> two = {{0, 0, 0}, {1.5, 0, 0}, {0.8, 0, 0}};
+    const Weld w = weldPositions(two, 1.0);
+    EXPECT_EQ(w.representative, (std::vector<uint32_t>{0, 1, 0}));
+    EXPECT_EQ(w.merged, 1u);
+    // Strictly closer: at exactly the tolerance, apart.
+    const std::vector<Vec3> edge = {{0, 0, 0}, {0.5, 0, 0}};
+    EXPECT_EQ(weldPositions(edge, 0.5).representative, (std::vector<uint32_t>{0, 1}));
+    // Exact weld: each onto its first occurrence, -0 equal to +0.
+    const std::vector<Vec3> exact = {{1, 2, 3}, {0, -0.0, 0}, {1, 2, 3}, {-0.0, 0, 0}};
+    EXPECT_EQ(weldPositions(exact, 0.0).representative, (std::vector<uint32_t>{0, 1, 0, 1}));
+}
+
 // Edge keys must be exact for every uint32 vertex id. The welded ids are what the
 // edge index sees, so a weld whose representatives lie at and above 2^31 tests
 // the keys without 2^31 positions in memory. (The old key (lo << 33) | ... lost
