@@ -6,12 +6,12 @@
 #include "core/check/repair.h"
 
 #include <algorithm>
-#include <array>
 #include <numeric>
 #include <span>
 
-#include "core/mass/mass.h"
 #include "core/check/solid_check.h"
+#include "core/mass/mass.h"
+#include "core/mesh/edge_index.h"
 #include "core/mesh/topology.h"
 
 namespace solidkit {
@@ -19,74 +19,60 @@ namespace {
 
 void reverse(Triangle& t) { std::swap(t[1], t[2]); }
 
+// The welded triangles that are neither degenerate (degenerateTriangles, the
+// check's own judgement) nor a later duplicate of another kept one.
+std::vector<Triangle> keptTriangles(const Mesh& mesh, const Weld& weld, double weld_tolerance, RepairReport& report) {
+    const EdgeIndex index(mesh.triangles, weld.representative);
+    const std::vector<char> degenerate = degenerateTriangles(mesh, index, weld_tolerance);
+    std::vector<char> keep(mesh.triangles.size(), 1);
+    for (size_t t = 0; t < keep.size(); ++t)
+        if (degenerate[t]) keep[t] = 0, ++report.degenerate_dropped;
+    for (const std::array<uint32_t, 2>& pair : index.duplicatePairs(degenerate)) keep[pair[0]] = 0, ++report.duplicates_dropped;
+    std::vector<Triangle> kept;
+    for (size_t t = 0; t < keep.size(); ++t)
+        if (keep[t]) kept.push_back(index.welded(t));
+    return kept;
+}
+
+// The vertices `kept` still uses, renumbered in input order; `kept` is rewritten onto them.
+std::vector<Vec3> usedPositions(std::span<const Vec3> positions, std::vector<Triangle>& kept) {
+    std::vector<Vec3> out;
+    std::vector<uint32_t> index(positions.size(), UINT32_MAX);
+    for (const Triangle& t : kept)
+        for (uint32_t v : t) index[v] = 0;
+    for (size_t v = 0; v < index.size(); ++v)
+        if (index[v] == 0) {
+            index[v] = static_cast<uint32_t>(out.size());
+            out.push_back(positions[v]);
+        }
+    for (Triangle& t : kept)
+        for (uint32_t& v : t) v = index[v];
+    return out;
+}
+
 }  // namespace
 
 RepairResult repairMesh(const Mesh& mesh, double weld_tolerance) {
     RepairResult result;
     RepairReport& report = result.report;
     const Weld weld = weldPositions(mesh.positions, weld_tolerance);
-
-    // Weld, then keep the triangles that are neither degenerate nor a later duplicate.
-    std::vector<Triangle> kept;
-    {
-        struct Key {
-            Triangle sorted;
-            uint32_t triangle;
-        };
-        std::vector<Key> keys;
-        std::vector<Triangle> welded(mesh.triangles.size());
-        std::vector<char> keep(mesh.triangles.size(), 1);
-        for (size_t t = 0; t < mesh.triangles.size(); ++t) {
-            Triangle& w = welded[t];
-            for (int k = 0; k < 3; ++k) w[k] = weld.representative[mesh.triangles[t][k]];
-            if (w[0] == w[1] || w[1] == w[2] || w[2] == w[0] ||
-                degenerateTriangle(mesh.positions[w[0]], mesh.positions[w[1]], mesh.positions[w[2]], weld_tolerance)) {
-                keep[t] = 0;
-                ++report.degenerate_dropped;
-                continue;
-            }
-            Triangle s = w;
-            std::sort(s.begin(), s.end());
-            keys.push_back({s, static_cast<uint32_t>(t)});
-        }
-        std::sort(keys.begin(), keys.end(), [](const Key& a, const Key& b) {
-            return a.sorted != b.sorted ? a.sorted < b.sorted : a.triangle < b.triangle;
-        });
-        for (size_t i = 1; i < keys.size(); ++i)
-            if (keys[i].sorted == keys[i - 1].sorted) keep[keys[i].triangle] = 0, ++report.duplicates_dropped;
-        for (size_t t = 0; t < welded.size(); ++t)
-            if (keep[t]) kept.push_back(welded[t]);
-    }
-
-    // The vertices still used, renumbered in input order.
-    {
-        std::vector<uint32_t> index(mesh.positions.size(), UINT32_MAX);
-        for (const Triangle& t : kept)
-            for (uint32_t v : t) index[v] = 0;
-        for (size_t v = 0; v < index.size(); ++v)
-            if (index[v] == 0) {
-                index[v] = static_cast<uint32_t>(result.mesh.positions.size());
-                result.mesh.positions.push_back(mesh.positions[v]);
-            }
-        for (Triangle& t : kept)
-            for (uint32_t& v : t) v = index[v];
-    }
+    std::vector<Triangle> kept = keptTriangles(mesh, weld, weld_tolerance, report);
+    result.mesh.positions = usedPositions(mesh.positions, kept);
     for (size_t v = 0; v < mesh.positions.size(); ++v) report.vertices_welded += weld.representative[v] != v;
 
     // Orientation across two-triangle edges (orientationClasses): in each
     // orientable piece the smaller class is flipped; on a tie, the one without
     // the piece's lowest triangle.
     const size_t n = kept.size();
-    Weld identity;
-    identity.representative.resize(result.mesh.positions.size());
-    std::iota(identity.representative.begin(), identity.representative.end(), 0u);
+    std::vector<uint32_t> identity(result.mesh.positions.size());
+    std::iota(identity.begin(), identity.end(), 0u);
     std::vector<char> flipped(n, 0);
     auto flip = [&](size_t t) {
         reverse(kept[t]);
         flipped[t] ^= 1;
     };
     {
-        const OrientationClasses classes = orientationClasses(kept, identity);
+        const OrientationClasses classes = orientationClasses(EdgeIndex(kept, identity));
         for (const OrientationClasses::Piece& p : classes.pieces) report.nonorientable_pieces += !p.orientable;
         for (size_t t = 0; t < n; ++t) {
             const OrientationClasses::Piece& p = classes.pieces[classes.piece[t]];
@@ -95,9 +81,20 @@ RepairResult repairMesh(const Mesh& mesh, double weld_tolerance) {
         }
     }
 
-    // Closed, consistently oriented components facing inward: reversed.
+    // Closed, consistently oriented components facing inward: reversed. One
+    // index of the oriented triangles gives every component's edge facts
+    // (all uses of an edge lie in one component).
     {
-        const Components components = connectedComponents(kept, identity);
+        Weld same;
+        same.representative = identity;
+        const Components components = connectedComponents(kept, same);
+        const EdgeIndex index(kept, identity);
+        std::vector<char> closed_oriented(components.count, 1);
+        for (size_t e = 0; e < index.edges().size(); ++e) {
+            const IndexedEdge& edge = index.edges()[e];
+            if (edge.uses != 2 || edge.misoriented())
+                closed_oriented[components.triangle_component[index.uses(e)[0].triangle]] = 0;
+        }
         std::vector<std::vector<Triangle>> members(components.count);
         std::vector<std::vector<uint32_t>> member_index(components.count);
         for (size_t t = 0; t < n; ++t) {
@@ -105,8 +102,7 @@ RepairResult repairMesh(const Mesh& mesh, double weld_tolerance) {
             member_index[components.triangle_component[t]].push_back(static_cast<uint32_t>(t));
         }
         for (size_t c = 0; c < components.count; ++c) {
-            const EdgeFacts facts = analyzeEdges(members[c], identity);
-            if (!facts.closed || !facts.consistently_oriented) continue;
+            if (!closed_oriented[c]) continue;
             if (integrateVolume(result.mesh.positions, members[c]).volume >= 0) continue;
             for (uint32_t t : member_index[c]) flip(t);
             ++report.components_reversed;

@@ -1,14 +1,15 @@
-// The solid checks over sorted edge uses: each triangle contributes its three
-// corner pairs (after welding), grouped by undirected edge (a counting sort by
-// the lower vertex), so each edge's uses are adjacent and every count is one
-// pass. Fans around a vertex come from a
-// union-find over triangle corners: two corners at a vertex are joined when
-// their triangles share an edge at that vertex.
+// The solid checks, each a pass over the edge index (edge_index.h): the
+// welded triangles' edge uses grouped by edge, so every per-edge count is one
+// pass. In order: degenerate triangles, the edges (boundary, non-manifold,
+// misoriented, per component), holes (connected pieces of the boundary),
+// bow-tie vertices (corner fans), duplicate triangles, the components
+// (volume, Euler characteristic), T-junctions, self-intersections, and the
+// boundary edges only the weld closed. The criteria are those of the talk
+// Interaction With 3D Geometry, slides 16-18.
 #include "core/check/solid_check.h"
 
 #include <algorithm>
 #include <cmath>
-#include <numeric>
 #include <span>
 
 #include "core/spatial/bvh.h"
@@ -18,62 +19,11 @@
 namespace solidkit {
 namespace {
 
-class UnionFind {
-public:
-    explicit UnionFind(size_t n) : parent_(n) { std::iota(parent_.begin(), parent_.end(), 0u); }
-    uint32_t find(uint32_t x) {
-        while (parent_[x] != x) x = parent_[x] = parent_[parent_[x]];
-        return x;
-    }
-    void unite(uint32_t a, uint32_t b) {
-        a = find(a);
-        b = find(b);
-        if (a != b) parent_[std::max(a, b)] = std::min(a, b);
-    }
-
-private:
-    std::vector<uint32_t> parent_;
-};
-
-// `items` sorted by key(item) (below `buckets`), then by `less` within a key,
-// stably: a counting sort on the key, then each key's short run sorted on its
-// own. O(n + buckets) for the per-vertex groupings here, whose runs are a
-// vertex's few edges.
-template <class T, class Key, class Less>
-std::vector<T> bucketSorted(const std::vector<T>& items, size_t buckets, Key key, Less less) {
-    std::vector<size_t> start(buckets + 1, 0);
-    for (const T& x : items) ++start[key(x) + 1];
-    for (size_t b = 0; b < buckets; ++b) start[b + 1] += start[b];
-    std::vector<T> out(items.size());
-    std::vector<size_t> fill(start.begin(), start.end() - 1);
-    for (const T& x : items) out[fill[key(x)]++] = x;
-    for (size_t b = 0; b < buckets; ++b) {
-        const auto first = out.begin() + static_cast<std::ptrdiff_t>(start[b]);
-        const auto last = out.begin() + static_cast<std::ptrdiff_t>(start[b + 1]);
-        if (last - first > 32) {
-            std::stable_sort(first, last, less);
-        } else {
-            for (auto i = first + (first != last); i < last; ++i)  // insertion sort: stable, no allocation
-                for (auto j = i; j != first && less(*j, *(j - 1)); --j) std::iter_swap(j, j - 1);
-        }
-    }
-    return out;
-}
-
 template <class Example>
 void note(Finding<Example>& finding, const Example& example, size_t max_examples) {
     if (finding.examples.size() < max_examples) finding.examples.push_back(example);
     ++finding.count;
 }
-
-// One use of an edge by a triangle: the edge's welded ends (lo < hi), whether
-// the triangle runs lo -> hi, and which corners of the triangle are lo and hi.
-struct Use {
-    uint32_t lo, hi;
-    uint32_t triangle;
-    uint8_t lo_corner, hi_corner;
-    bool forward;
-};
 
 // T-junctions among the boundary edges: a BVH over the edges' boxes grown by
 // the tolerance, queried with every boundary vertex.
@@ -130,155 +80,85 @@ bool degenerateTriangle(Vec3 a, Vec3 b, Vec3 c, double tol) {
     return longest == 0 || length(cross(b - a, c - a)) <= tol * longest;
 }
 
-SolidCheck checkSolid(const Mesh& mesh, const SolidCheckOptions& options) {
-    const std::vector<Triangle>& triangles = mesh.triangles;
-    const size_t k_max = options.max_examples;
-    SolidCheck out;
-    out.weld_tolerance = options.weld_tolerance;
-    const Weld weld = weldPositions(mesh.positions, options.weld_tolerance);
-    out.welded_vertices = weld.merged;
-    auto welded = [&](size_t t) {
-        const Triangle& tr = triangles[t];
-        return Triangle{weld.representative[tr[0]], weld.representative[tr[1]], weld.representative[tr[2]]};
-    };
-
-    // Degenerate triangles: two corners welded, or the height over the longest
-    // edge (twice the area over its length) within the tolerance.
-    for (size_t t = 0; t < triangles.size(); ++t) {
-        const Triangle v = welded(t);
-        bool degenerate = v[0] == v[1] || v[1] == v[2] || v[2] == v[0];
-        degenerate = degenerate || degenerateTriangle(mesh.positions[triangles[t][0]], mesh.positions[triangles[t][1]],
-                                                      mesh.positions[triangles[t][2]], options.weld_tolerance);
-        if (degenerate) note(out.degenerate_triangles, static_cast<uint32_t>(t), k_max);
+std::vector<char> degenerateTriangles(const Mesh& mesh, const EdgeIndex& index, double tol) {
+    std::vector<char> out(index.triangleCount(), 0);
+    for (size_t t = 0; t < out.size(); ++t) {
+        const Triangle& w = index.welded(t);
+        out[t] = index.degenerate(t) ||
+                 degenerateTriangle(mesh.positions[w[0]], mesh.positions[w[1]], mesh.positions[w[2]], tol);
     }
+    return out;
+}
 
-    std::vector<Use> uses;
-    uses.reserve(triangles.size() * 3);
-    for (size_t t = 0; t < triangles.size(); ++t) {
-        const Triangle v = welded(t);
-        for (uint8_t k = 0; k < 3; ++k) {
-            const auto n = static_cast<uint8_t>((k + 1) % 3);
-            if (v[k] == v[n]) continue;  // between welded corners: not an edge
-            const bool forward = v[k] < v[n];
-            uses.push_back({std::min(v[k], v[n]), std::max(v[k], v[n]), static_cast<uint32_t>(t), forward ? k : n,
-                            forward ? n : k, forward});
-        }
-    }
-    // By edge, and in triangle order within one (the order they were made in).
-    uses = bucketSorted(uses, mesh.positions.size(), [](const Use& u) { return u.lo; },
-                        [](const Use& a, const Use& b) { return a.hi < b.hi; });
+namespace {
 
-    const Components components = connectedComponents(triangles, weld);
-    out.components.resize(components.count);
-    std::vector<char> open(components.count, 0), misoriented(components.count, 0);
-    UnionFind corners(triangles.size() * 3);
-    UnionFind boundary(mesh.positions.size());
-    std::vector<EdgeRef> boundary_list;
-    for (size_t i = 0; i < uses.size();) {
-        size_t j = i;
-        size_t forward = 0;
-        for (; j < uses.size() && uses[j].lo == uses[i].lo && uses[j].hi == uses[i].hi; ++j) forward += uses[j].forward;
-        const size_t count = j - i, backward = count - forward;
-        const EdgeRef edge{uses[i].lo, uses[i].hi};
-        const uint32_t component = components.triangle_component[uses[i].triangle];
+void findDegenerate(const Mesh& mesh, const EdgeIndex& index, double tol, size_t k_max, SolidCheck& out) {
+    const std::vector<char> degenerate = degenerateTriangles(mesh, index, tol);
+    for (size_t t = 0; t < degenerate.size(); ++t)
+        if (degenerate[t]) note(out.degenerate_triangles, static_cast<uint32_t>(t), k_max);
+}
+
+// What the edge pass leaves for later passes: per component, whether some
+// edge is not used exactly twice and whether some edge is misoriented; and
+// the boundary edges, in edge order.
+struct EdgeScan {
+    std::vector<char> open, misoriented;
+    std::vector<EdgeRef> boundary;
+};
+
+EdgeScan scanEdges(const EdgeIndex& index, const Components& components, size_t k_max, SolidCheck& out) {
+    EdgeScan scan;
+    scan.open.assign(components.count, 0);
+    scan.misoriented.assign(components.count, 0);
+    for (size_t e = 0; e < index.edges().size(); ++e) {
+        const IndexedEdge& edge = index.edges()[e];
+        const EdgeRef ref{edge.lo, edge.hi};
+        const uint32_t component = components.triangle_component[index.uses(e)[0].triangle];
         ++out.components[component].edges;
-        if (count == 1) {
-            note(out.boundary_edges, edge, k_max);
-            boundary.unite(edge[0], edge[1]);
-            boundary_list.push_back(edge);
+        if (edge.boundary()) {
+            note(out.boundary_edges, ref, k_max);
+            scan.boundary.push_back(ref);
         }
-        if (count >= 3) note(out.nonmanifold_edges, edge, k_max);
-        if (count != 2) open[component] = 1;
-        if (forward > 1 || backward > 1) {
-            note(out.misoriented_edges, edge, k_max);
-            misoriented[component] = 1;
+        if (edge.nonmanifold()) note(out.nonmanifold_edges, ref, k_max);
+        if (edge.uses != 2) scan.open[component] = 1;
+        if (edge.misoriented()) {
+            note(out.misoriented_edges, ref, k_max);
+            scan.misoriented[component] = 1;
         }
-        for (size_t u = i + 1; u < j; ++u) {
-            corners.unite(3 * uses[i].triangle + uses[i].lo_corner, 3 * uses[u].triangle + uses[u].lo_corner);
-            corners.unite(3 * uses[i].triangle + uses[i].hi_corner, 3 * uses[u].triangle + uses[u].hi_corner);
-        }
-        i = j;
     }
+    return scan;
+}
 
-    // Holes: connected pieces of the boundary edges.
-    {
-        std::vector<char> on_boundary(mesh.positions.size(), 0);
-        for (size_t i = 0; i < uses.size();) {
-            size_t j = i;
-            while (j < uses.size() && uses[j].lo == uses[i].lo && uses[j].hi == uses[i].hi) ++j;
-            if (j - i == 1) on_boundary[uses[i].lo] = 1;
-            i = j;
-        }
-        std::vector<uint32_t> holes;
-        for (size_t v = 0; v < on_boundary.size(); ++v)
-            if (on_boundary[v]) holes.push_back(boundary.find(static_cast<uint32_t>(v)));
-        std::sort(holes.begin(), holes.end());
-        out.holes = static_cast<size_t>(std::unique(holes.begin(), holes.end()) - holes.begin());
-    }
+void findNonmanifoldVertices(const EdgeIndex& index, size_t k_max, SolidCheck& out) {
+    const std::vector<uint32_t> fans = index.fanCounts();
+    for (size_t v = 0; v < fans.size(); ++v)
+        if (fans[v] > 1) note(out.nonmanifold_vertices, static_cast<uint32_t>(v), k_max);
+}
 
-    // Fans: the corner classes at each welded vertex (a degenerate triangle's
-    // corners at one vertex are one corner). Every class lies at one vertex,
-    // so a vertex's fans are the class roots among its corners.
-    for (size_t t = 0; t < triangles.size(); ++t) {
-        const Triangle v = welded(t);
-        for (int k = 0; k < 3; ++k)
-            for (int m = 0; m < k; ++m)
-                if (v[k] == v[m]) corners.unite(static_cast<uint32_t>(3 * t + k), static_cast<uint32_t>(3 * t + m));
-    }
-    {
-        std::vector<uint32_t> fans(mesh.positions.size(), 0);
-        for (size_t t = 0; t < triangles.size(); ++t) {
-            const Triangle v = welded(t);
-            for (int k = 0; k < 3; ++k) {
-                const auto c = static_cast<uint32_t>(3 * t + k);
-                fans[v[k]] += corners.find(c) == c;
-            }
-        }
-        for (size_t v = 0; v < fans.size(); ++v)
-            if (fans[v] > 1) note(out.nonmanifold_vertices, static_cast<uint32_t>(v), k_max);
-    }
+// The first examples in the order duplicatePairs gives them, then sorted.
+void findDuplicates(const EdgeIndex& index, size_t k_max, SolidCheck& out) {
+    for (const std::array<uint32_t, 2>& pair : index.duplicatePairs()) note(out.duplicate_triangles, TrianglePair{pair[0], pair[1]}, k_max);
+    std::sort(out.duplicate_triangles.examples.begin(), out.duplicate_triangles.examples.end());
+}
 
-    // Duplicates: the same three welded vertices, in either winding.
-    {
-        struct Key {
-            Triangle sorted;
-            uint32_t triangle;
-        };
-        std::vector<Key> keys;
-        keys.reserve(triangles.size());
-        for (size_t t = 0; t < triangles.size(); ++t) {
-            Triangle v = welded(t);
-            if (v[0] == v[1] || v[1] == v[2] || v[2] == v[0]) continue;  // degenerate: counted as such
-            std::sort(v.begin(), v.end());
-            keys.push_back({v, static_cast<uint32_t>(t)});
-        }
-        keys = bucketSorted(keys, mesh.positions.size(), [](const Key& k) { return k.sorted[0]; }, [](const Key& a, const Key& b) {
-            return a.sorted[1] != b.sorted[1] ? a.sorted[1] < b.sorted[1] : a.sorted[2] < b.sorted[2];
-        });
-        for (size_t i = 0; i < keys.size();) {
-            size_t j = i + 1;
-            for (; j < keys.size() && keys[j].sorted == keys[i].sorted; ++j)
-                note(out.duplicate_triangles, TrianglePair{keys[j].triangle, keys[i].triangle}, k_max);
-            i = j;
-        }
-        std::sort(out.duplicate_triangles.examples.begin(), out.duplicate_triangles.examples.end());
-    }
-
-    // Per component: counts, closedness, orientation, volume, Euler characteristic.
+// Per component: counts, closedness, orientation, volume, Euler characteristic.
+void summarizeComponents(const Mesh& mesh, const EdgeIndex& index, const Components& components, const EdgeScan& scan,
+                         size_t k_max, SolidCheck& out) {
+    const std::vector<Triangle>& triangles = mesh.triangles;
     std::vector<std::vector<Triangle>> members(components.count);
     for (size_t t = 0; t < triangles.size(); ++t) members[components.triangle_component[t]].push_back(triangles[t]);
     {
         // Components meet in no vertex, so each used vertex counts for the one it is in.
         std::vector<char> counted(mesh.positions.size(), 0);
         for (size_t t = 0; t < triangles.size(); ++t)
-            for (uint32_t v : welded(t))
+            for (uint32_t v : index.welded(t))
                 if (!counted[v]) counted[v] = 1, ++out.components[components.triangle_component[t]].vertices;
     }
     for (size_t c = 0; c < components.count; ++c) {
         ComponentCheck& k = out.components[c];
         k.triangles = members[c].size();
-        k.closed = !open[c];
-        k.oriented = !misoriented[c];
+        k.closed = !scan.open[c];
+        k.oriented = !scan.misoriented[c];
         k.volume = integrateVolume(mesh.positions, members[c]).volume;
         k.euler = static_cast<long>(k.vertices) - static_cast<long>(k.edges) + static_cast<long>(k.triangles);
         if (k.closed && k.oriented) {
@@ -286,24 +166,45 @@ SolidCheck checkSolid(const Mesh& mesh, const SolidCheckOptions& options) {
             if (k.volume < 0) note(out.inward_components, static_cast<uint32_t>(c), k_max);
         }
     }
+}
 
-    out.t_junctions = findTJunctions(mesh, boundary_list, options.weld_tolerance, k_max);
+// Boundary edges that only the weld closed: those used once when only
+// exactly equal positions are joined, less those still boundary. Nothing to
+// count when the weld only joined exactly equal positions.
+size_t edgesClosedByWeld(const Mesh& mesh, const Weld& weld, size_t boundary_edges) {
+    bool inexact = false;
+    for (size_t v = 0; v < mesh.positions.size() && !inexact; ++v)
+        inexact = mesh.positions[weld.representative[v]] != mesh.positions[v];
+    if (!inexact) return 0;
+    const Weld exact = weldPositions(mesh.positions, 0);
+    const size_t exact_boundary = analyzeEdges(mesh.triangles, exact).boundary_edges;
+    return exact_boundary > boundary_edges ? exact_boundary - boundary_edges : 0;
+}
 
+}  // namespace
+
+SolidCheck checkSolid(const Mesh& mesh, const SolidCheckOptions& options) {
+    const size_t k_max = options.max_examples;
+    SolidCheck out;
+    out.weld_tolerance = options.weld_tolerance;
+    const Weld weld = weldPositions(mesh.positions, options.weld_tolerance);
+    out.welded_vertices = weld.merged;
+    const EdgeIndex index(mesh.triangles, weld.representative);
+
+    findDegenerate(mesh, index, options.weld_tolerance, k_max, out);
+    const Components components = connectedComponents(mesh.triangles, weld);
+    out.components.resize(components.count);
+    const EdgeScan scan = scanEdges(index, components, k_max, out);
+    out.holes = index.boundaryPieces().count;
+    findNonmanifoldVertices(index, k_max, out);
+    findDuplicates(index, k_max, out);
+    summarizeComponents(mesh, index, components, scan, k_max, out);
+    out.t_junctions = findTJunctions(mesh, scan.boundary, options.weld_tolerance, k_max);
     if (options.self_intersections) {
         out.self_intersections = findSelfIntersections(mesh, weld, k_max, options.threads);
         out.self_intersections_checked = true;
     }
-
-    // Boundary edges that only the weld closed.
-    // (Nothing to count when the weld only joined exactly equal positions.)
-    bool inexact = false;
-    for (size_t v = 0; v < mesh.positions.size() && !inexact; ++v)
-        inexact = mesh.positions[weld.representative[v]] != mesh.positions[v];
-    if (inexact) {
-        const Weld exact = weldPositions(mesh.positions, 0);
-        const size_t exact_boundary = analyzeEdges(triangles, exact).boundary_edges;
-        out.edges_closed_by_weld = exact_boundary > out.boundary_edges.count ? exact_boundary - out.boundary_edges.count : 0;
-    }
+    out.edges_closed_by_weld = edgesClosedByWeld(mesh, weld, out.boundary_edges.count);
     return out;
 }
 

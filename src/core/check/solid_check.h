@@ -1,6 +1,6 @@
-// Is this mesh a solid? (talk slides 16-18): the combinatorial defects that
-// make volume, containment and ray parity untrustworthy, each counted and
-// located so a person can find the spot.
+// Is this mesh a solid? (the talk Interaction With 3D Geometry, slides 16-18):
+// the combinatorial defects that make volume, containment and ray parity
+// untrustworthy, each counted and located so a person can find the spot.
 //
 // Everything is judged on the welded mesh (topology.h): vertices closer than
 // the weld tolerance are one vertex. Edges and vertices in the results are
@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "core/mesh/edge_index.h"
 #include "core/mesh/mesh.h"
 #include "core/mesh/topology.h"
 
@@ -89,6 +90,12 @@ struct SolidCheck {
 // What the checks call degenerate: two corners the same (after welding), or
 // the triangle's height over its longest edge within `tol`.
 bool degenerateTriangle(Vec3 a, Vec3 b, Vec3 c, double tol);
+
+// The triangles `check` and `repair` both call degenerate, judged on the
+// welded mesh: two corners welded together, or degenerateTriangle at `tol` on
+// the positions the weld puts the corners at (their representatives'). One
+// entry per triangle of `index`, which must index mesh.triangles.
+std::vector<char> degenerateTriangles(const Mesh& mesh, const EdgeIndex& index, double tol);
 
 // Runs every check on `mesh`'s triangles.
 SolidCheck checkSolid(const Mesh& mesh, const SolidCheckOptions& options);

@@ -90,3 +90,32 @@ TEST(Repair, WeldsAndDropsWhatTheChecksCallDegenerateOrDuplicate) {
 
 }  // namespace
 }  // namespace solidkit
+
+namespace solidkit {
+namespace {
+
+// check and repair judge a triangle on the positions the weld gives its
+// corners. Corner 3 is welded onto corner 0 (0.09 apart, tolerance 0.1):
+// triangle (1, 2, 3) stands 0.15 above its base as written but only 0.06 on
+// the welded position, so it is degenerate; triangle (1, 2, 5) stands 0.05 as
+// written but 0.14 once corner 5 is welded onto 4, so it is not.
+TEST(Repair, DegenerateOnTheWeldedPositionsForCheckAndRepairAlike) {
+    Mesh m;
+    m.positions = {{0.5, 0.06, 0}, {0, 0, 0}, {1, 0, 0}, {0.5, 0.15, 0},   // the first triangle's
+                   {0.5, 0.14, 1}, {0.5, 0.05, 1}, {0, 0, 1}, {1, 0, 1}};  // the second's, one unit along z
+    m.triangles = {{1, 2, 3}, {6, 7, 5}};
+    const double tol = 0.1;
+    const Weld weld = weldPositions(m.positions, tol);
+    ASSERT_EQ(weld.representative[3], 0u);
+    ASSERT_EQ(weld.representative[5], 4u);
+    const SolidCheck c = checkSolid(m, {tol, 10, false});
+    EXPECT_EQ(c.degenerate_triangles.count, 1u);
+    ASSERT_EQ(c.degenerate_triangles.examples.size(), 1u);
+    EXPECT_EQ(c.degenerate_triangles.examples[0], 0u);
+    const RepairResult r = repairMesh(m, tol);
+    EXPECT_EQ(r.report.degenerate_dropped, 1u);
+    ASSERT_EQ(r.mesh.triangles.size(), 1u);
+}
+
+}  // namespace
+}  // namespace solidkit
