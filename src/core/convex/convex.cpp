@@ -1,7 +1,7 @@
-// Convex polyhedron queries. Plane clipping for rays and segments (slides 22-23:
-// front-facing planes move the entry forward, back-facing ones the exit back),
-// Newell normals for face planes, and a walk over the face graph for the
-// outside-distance check.
+// Convex polyhedron queries. Plane clipping for rays and segments (the talk
+// Interaction With 3D Geometry, slides 22-23: front-facing planes move the
+// entry forward, back-facing ones the exit back), Newell normals for face
+// planes, and a walk over the face graph for the outside-distance check.
 #include "core/convex/convex.h"
 
 #include <algorithm>
@@ -9,20 +9,15 @@
 #include <cmath>
 #include <limits>
 
-#include "core/spatial/distance.h"
-#include "core/exact/predicates.h"
+#include "core/base/csr.h"
 #include "core/base/summation.h"
+#include "core/exact/predicates.h"
+#include "core/spatial/distance.h"
 
 namespace solidkit {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-
-bool lexLess(Vec3 a, Vec3 b) {
-    if (a.x != b.x) return a.x < b.x;
-    if (a.y != b.y) return a.y < b.y;
-    return a.z < b.z;
-}
 
 // Twice the vector area of a polygon (Newell), about its first corner.
 Vec3 newell(std::span<const Vec3> positions, std::span<const uint32_t> face) {
@@ -188,14 +183,10 @@ double maxOutsideDistance(const ConvexPolyhedron& c, std::span<const Vec3> point
     const size_t nf = c.faceCount();
     const Vec3 centre = cornerCentroid(c);
     // Faces sharing a corner (a superset of edge neighbours), as CSR lists per corner.
-    std::vector<uint32_t> at_start(m.positions.size() + 1, 0), at(m.corners.size());
-    for (uint32_t v : m.corners) ++at_start[v + 1];
-    for (size_t v = 0; v < m.positions.size(); ++v) at_start[v + 1] += at_start[v];
-    {
-        std::vector<uint32_t> fill(at_start.begin(), at_start.end() - 1);
+    const Csr<uint32_t> at = buildCsr<uint32_t>(m.positions.size(), [&](auto&& emit) {
         for (size_t f = 0; f < nf; ++f)
-            for (uint32_t v : m.face(f)) at[fill[v]++] = static_cast<uint32_t>(f);
-    }
+            for (uint32_t v : m.face(f)) emit(v, static_cast<uint32_t>(f));
+    });
     // Height of the centre below each plane, and the inscribed radius about it.
     std::vector<double> depth(nf);
     double inscribed = kInf;
@@ -237,15 +228,15 @@ double maxOutsideDistance(const ConvexPolyhedron& c, std::span<const Vec3> point
     }
     // The points outside the inscribed ball (the others are inside), visited cell
     // by cell so that consecutive walks touch nearby faces.
-    std::vector<uint32_t> cell_of(points.size(), UINT32_MAX), by_cell(start_face.size() + 1, 0);
+    std::vector<uint32_t> cell_of(points.size(), UINT32_MAX);
     for (size_t i = 0; i < points.size(); ++i) {
         const Vec3 d = points[i] - centre;
-        if (!(lengthSquared(d) < inscribed * inscribed)) cell_of[i] = cell(d), ++by_cell[cell_of[i] + 1];
+        if (!(lengthSquared(d) < inscribed * inscribed)) cell_of[i] = cell(d);
     }
-    for (size_t k = 0; k + 1 < by_cell.size(); ++k) by_cell[k + 1] += by_cell[k];
-    std::vector<size_t> visit(by_cell.back());
-    for (size_t i = 0; i < points.size(); ++i)
-        if (cell_of[i] != UINT32_MAX) visit[by_cell[cell_of[i]]++] = i;
+    const std::vector<size_t> visit = buildCsr<size_t>(start_face.size(), [&](auto&& emit) {
+        for (size_t i = 0; i < points.size(); ++i)
+            if (cell_of[i] != UINT32_MAX) emit(cell_of[i], i);
+    }).items;
     double worst = 0;
     std::vector<size_t> stamp(nf, SIZE_MAX);  // the point that last visited each face
     std::vector<uint32_t> queue;
@@ -256,8 +247,7 @@ double maxOutsideDistance(const ConvexPolyhedron& c, std::span<const Vec3> point
         for (bool moved = true; moved;) {
             moved = false;
             for (uint32_t v : m.face(face))
-                for (uint32_t k = at_start[v]; k < at_start[v + 1]; ++k) {
-                    const uint32_t g = at[k];
+                for (const uint32_t g : at.row(v)) {
                     const double r = dot(c.planes[g].n, d) / depth[g];
                     if (r > best) best = r, face = g, moved = true;
                 }
@@ -271,8 +261,7 @@ double maxOutsideDistance(const ConvexPolyhedron& c, std::span<const Vec3> point
             const uint32_t f = queue[q];
             worst = std::max(worst, c.planes[f].signedDistance(points[i]));
             for (uint32_t v : m.face(f))
-                for (uint32_t k = at_start[v]; k < at_start[v + 1]; ++k) {
-                    const uint32_t g = at[k];
+                for (const uint32_t g : at.row(v)) {
                     if (stamp[g] != i && c.planes[g].signedDistance(points[i]) > 0) stamp[g] = i, queue.push_back(g);
                 }
         }

@@ -1,10 +1,10 @@
-// Convex polyhedra and their queries (talk slides 21-23; NOTES.md items 6-9):
-// the shape every collision proxy solidkit makes is one of these.
+// Convex polyhedra and their queries (the talk Interaction With 3D Geometry,
+// slides 21-23): the shape every collision proxy solidkit makes is one of these.
 //
-// A ConvexPolyhedron keeps both views (DESIGN.md §2): its corners with convex
-// polygon faces, and one outward plane per face. Queries that decide against
-// planes are floating point; pass a tolerance (mesh units) where "on the
-// boundary" matters.
+// A ConvexPolyhedron keeps both views (docs/conventions.md, "Types and
+// conventions"): its corners with convex polygon faces, and one outward plane
+// per face. Queries that decide against planes are floating point; pass a
+// tolerance (mesh units) where "on the boundary" matters.
 #pragma once
 
 #include <cstdint>

@@ -1,5 +1,6 @@
 // Incremental convex hull with conflict lists, in QuickHull order (Barber, Dobkin
-// & Huhdanpaa 1996, "The Quickhull algorithm for convex hulls"; talk slides 25-29).
+// & Huhdanpaa 1996, "The Quickhull algorithm for convex hulls"; the talk
+// Interaction With 3D Geometry, slides 25-29).
 //
 // 1. Start from a tetrahedron of extreme points, chosen by floating-point
 //    distances but accepted only when exact orient3d says it is not flat (and
@@ -27,6 +28,7 @@
 #include <cmath>
 #include <string>
 
+#include "core/base/csr.h"
 #include "core/base/error.h"
 #include "core/exact/predicates.h"
 
@@ -66,6 +68,19 @@ struct Face {
     std::vector<Candidate> outside;  // points strictly above this face
 };
 
+// note: point ids and the up to 2n - 4 triangle ids are uint32, UINT32_MAX meaning none.
+void checkPointCount(size_t n) {
+    if (n > (size_t{1} << 31))
+        throw Error(Errc::Geometry, std::to_string(n) +
+                                        " points: the hull takes at most 2^31; thin the points (e.g. weld or sample them) first");
+}
+
+// The seed's tests on exact predicates: q off the line ab in some coordinate plane.
+bool offLine(Vec3 pa, Vec3 pb, Vec3 pq) {
+    return orient2d(pa.x, pa.y, pb.x, pb.y, pq.x, pq.y) != 0 || orient2d(pa.y, pa.z, pb.y, pb.z, pq.y, pq.z) != 0 ||
+           orient2d(pa.x, pa.z, pb.x, pb.z, pq.x, pq.z) != 0;
+}
+
 class Builder {
 public:
     Builder(std::span<const Vec3> points, double rel_tol) : p_(points), rel_tol_(rel_tol) {}
@@ -104,45 +119,7 @@ private:
 
     void seed() {
         const auto n = static_cast<uint32_t>(p_.size());  // below 2^31: checked in triangulatedHull
-        if (n < 4) throw Error(Errc::Geometry, "a 3D hull needs at least four points, got " + std::to_string(n) +
-                                                    "; give at least four points that are not all on one plane");
-        // One pass: the bounding box and a, the lowest point (lexicographically).
-        Aabb box;
-        uint32_t a = 0;
-        for (uint32_t i = 0; i < n; ++i) {
-            const Vec3 q = p_[i];
-            box.grow(q);
-            if (q.x < p_[a].x || (q.x == p_[a].x && (q.y < p_[a].y || (q.y == p_[a].y && q.z < p_[a].z)))) a = i;
-        }
-        const double tol = rel_tol_ * box.diagonal();
-        const std::string within = " within " + lengthText(tol) + " (" + lengthText(rel_tol_) + " of the bounding-box diagonal)";
-        uint32_t b = a;
-        double best = -1;
-        for (uint32_t i = 0; i < n; ++i) {
-            const double d = lengthSquared(p_[i] - p_[a]);
-            if (d > best) best = d, b = i;
-        }
-        if (p_[b] == p_[a] || !(std::sqrt(best) > tol))
-            throw Error(Errc::Geometry, "all points are coincident" + within + "; a hull needs points spanning 3D");
-        // c: not on the line ab (exactly), the farthest such in floating point.
-        const Vec3 ab = p_[b] - p_[a];
-        uint32_t c = kNone;
-        best = -1;
-        for (uint32_t i = 0; i < n; ++i) {
-            const double d = lengthSquared(cross(ab, p_[i] - p_[a]));
-            if (d > best && offLine(a, b, i)) best = d, c = i;
-        }
-        if (c == kNone || !(std::sqrt(best) / length(ab) > tol))
-            throw Error(Errc::Geometry, "all points are collinear" + within + "; a hull needs points spanning 3D");
-        const Vec3 normal = cross(ab, p_[c] - p_[a]);
-        uint32_t d = kNone;
-        best = -1;
-        for (uint32_t i = 0; i < n; ++i) {
-            const double h = std::fabs(dot(normal, p_[i] - p_[a]));
-            if (h > best && orient3d(p_[a], p_[b], p_[c], p_[i]) != 0) best = h, d = i;
-        }
-        if (d == kNone || !(best / length(normal) > tol))
-            throw Error(Errc::Geometry, "all points are coplanar" + within + "; a hull needs points spanning 3D");
+        auto [a, b, c, d] = hullSeed(p_, HullOptions{.rel_tol = rel_tol_});
         if (orient3d(p_[a], p_[b], p_[c], p_[d]) > 0) std::swap(b, c);  // d below (a, b, c): faces point outward
 
         // The tetrahedron's faces, counter-clockwise from outside, and their
@@ -157,12 +134,6 @@ private:
         created_ = {0, 1, 2, 3};
         for (uint32_t i = 0; i < n; ++i)
             if (i != a && i != b && i != c && i != d) assign({p_[i], i});
-    }
-
-    bool offLine(uint32_t a, uint32_t b, uint32_t q) const {
-        const Vec3 pa = p_[a], pb = p_[b], pq = p_[q];
-        return orient2d(pa.x, pa.y, pb.x, pb.y, pq.x, pq.y) != 0 || orient2d(pa.y, pa.z, pb.y, pb.z, pq.y, pq.z) != 0 ||
-               orient2d(pa.x, pa.z, pb.x, pb.z, pq.x, pq.z) != 0;
     }
 
     // A face (a, b, c), in a recycled slot when one is free (its outside list
@@ -291,12 +262,6 @@ private:
     std::vector<HorizonEdge> horizon_;
 };
 
-bool lexLess(Vec3 a, Vec3 b) {
-    if (a.x != b.x) return a.x < b.x;
-    if (a.y != b.y) return a.y < b.y;
-    return a.z < b.z;
-}
-
 // Coplanar groups of hull triangles -> convex polygon faces over input indices.
 class Merger {
 public:
@@ -340,11 +305,9 @@ private:
     // loops_ holds them over input indices, in group order.
     void traceLoops() {
         // Triangles by group (counting sort).
-        std::vector<uint32_t> start(groups_ + 1, 0), order(h_.triangles.size());
-        for (uint32_t g : group_) ++start[g + 1];
-        for (uint32_t g = 0; g < groups_; ++g) start[g + 1] += start[g];
-        std::vector<uint32_t> fill(start.begin(), start.end() - 1);
-        for (size_t t = 0; t < group_.size(); ++t) order[fill[group_[t]]++] = static_cast<uint32_t>(t);
+        const Csr<uint32_t> by_group = buildCsr<uint32_t>(groups_, [&](auto&& emit) {
+            for (size_t t = 0; t < group_.size(); ++t) emit(group_[t], static_cast<uint32_t>(t));
+        });
 
         std::vector<uint32_t> next(p_.size(), kNone);
         std::vector<uint32_t> stamp(p_.size(), kNone);
@@ -352,8 +315,7 @@ private:
         loops_.face_offsets.assign(1, 0);
         for (uint32_t g = 0; g < groups_; ++g) {
             uint32_t first = kNone, edges = 0;
-            for (uint32_t i = start[g]; i < start[g + 1]; ++i) {
-                const uint32_t t = order[i];
+            for (const uint32_t t : by_group.row(g)) {
                 for (int k = 0; k < 3; ++k)
                     if (group_[h_.neighbours[t][k]] != g) {
                         const uint32_t a = h_.triangles[t][k], b = h_.triangles[t][(k + 1) % 3];
@@ -401,16 +363,14 @@ private:
         // Faces by (first corner, second corner) in output numbering: a counting
         // sort by the first, then each run by the second (no two faces share both).
         const size_t nv = r.source.size();
-        std::vector<uint32_t> run(nv + 1, 0), order(faces.faceCount());
-        for (size_t f = 0; f < faces.faceCount(); ++f) ++run[index[faces.face(f)[0]] + 1];
-        for (size_t v = 0; v < nv; ++v) run[v + 1] += run[v];
-        {
-            std::vector<uint32_t> fill(run.begin(), run.end() - 1);
-            for (size_t f = 0; f < faces.faceCount(); ++f) order[fill[index[faces.face(f)[0]]]++] = static_cast<uint32_t>(f);
+        Csr<uint32_t> by_first = buildCsr<uint32_t>(nv, [&](auto&& emit) {
+            for (size_t f = 0; f < faces.faceCount(); ++f) emit(index[faces.face(f)[0]], static_cast<uint32_t>(f));
+        });
+        for (size_t v = 0; v < nv; ++v) {
+            const std::span<uint32_t> run = by_first.row(v);
+            std::sort(run.begin(), run.end(), [&](uint32_t a, uint32_t b) { return index[faces.face(a)[1]] < index[faces.face(b)[1]]; });
         }
-        for (size_t v = 0; v < nv; ++v)
-            std::sort(order.begin() + run[v], order.begin() + run[v + 1],
-                      [&](uint32_t a, uint32_t b) { return index[faces.face(a)[1]] < index[faces.face(b)[1]]; });
+        const std::vector<uint32_t>& order = by_first.items;
         PolygonMesh& m = r.polyhedron.boundary;
         m.positions.reserve(r.source.size());
         for (uint32_t i : r.source) m.positions.push_back(p_[i]);
@@ -435,11 +395,53 @@ private:
 
 }  // namespace
 
+std::array<uint32_t, 4> hullSeed(std::span<const Vec3> p, const HullOptions& options) {
+    checkPointCount(p.size());
+    const auto n = static_cast<uint32_t>(p.size());
+    if (n < 4) throw Error(Errc::Geometry, "a 3D hull needs at least four points, got " + std::to_string(n) +
+                                                "; give at least four points that are not all on one plane");
+    // One pass: the bounding box and a, the lowest point (lexicographically).
+    Aabb box;
+    uint32_t a = 0;
+    for (uint32_t i = 0; i < n; ++i) {
+        const Vec3 q = p[i];
+        box.grow(q);
+        if (lexLess(q, p[a])) a = i;
+    }
+    const double tol = options.rel_tol * box.diagonal();
+    const std::string within = " within " + lengthText(tol) + " (" + lengthText(options.rel_tol) + " of the bounding-box diagonal)";
+    uint32_t b = a;
+    double best = -1;
+    for (uint32_t i = 0; i < n; ++i) {
+        const double d = lengthSquared(p[i] - p[a]);
+        if (d > best) best = d, b = i;
+    }
+    if (p[b] == p[a] || !(std::sqrt(best) > tol))
+        throw Error(Errc::Geometry, "all points are coincident" + within + "; a hull needs points spanning 3D");
+    // c: not on the line ab (exactly), the farthest such in floating point.
+    const Vec3 ab = p[b] - p[a];
+    uint32_t c = kNone;
+    best = -1;
+    for (uint32_t i = 0; i < n; ++i) {
+        const double d = lengthSquared(cross(ab, p[i] - p[a]));
+        if (d > best && offLine(p[a], p[b], p[i])) best = d, c = i;
+    }
+    if (c == kNone || !(std::sqrt(best) / length(ab) > tol))
+        throw Error(Errc::Geometry, "all points are collinear" + within + "; a hull needs points spanning 3D");
+    const Vec3 normal = cross(ab, p[c] - p[a]);
+    uint32_t d = kNone;
+    best = -1;
+    for (uint32_t i = 0; i < n; ++i) {
+        const double h = std::fabs(dot(normal, p[i] - p[a]));
+        if (h > best && orient3d(p[a], p[b], p[c], p[i]) != 0) best = h, d = i;
+    }
+    if (d == kNone || !(best / length(normal) > tol))
+        throw Error(Errc::Geometry, "all points are coplanar" + within + "; a hull needs points spanning 3D");
+    return {a, b, c, d};
+}
+
 HullTriangulation triangulatedHull(std::span<const Vec3> points, const HullOptions& options) {
-    // note: point ids and the up to 2n - 4 triangle ids are uint32 below, UINT32_MAX meaning none.
-    if (points.size() > (size_t{1} << 31))
-        throw Error(Errc::Geometry, std::to_string(points.size()) +
-                                        " points: the hull takes at most 2^31; thin the points (e.g. weld or sample them) first");
+    checkPointCount(points.size());
     for (const Vec3& p : points)
         if (!isFinite(p)) throw Error(Errc::Geometry, "a point is not finite; the hull needs finite coordinates");
     return Builder(points, options.rel_tol).run();

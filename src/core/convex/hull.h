@@ -1,4 +1,5 @@
-// Exact 3D convex hull of a point set (talk slides 25-29; NOTES.md items 10-17).
+// Exact 3D convex hull of a point set (the talk Interaction With 3D Geometry,
+// slides 25-29).
 #pragma once
 
 #include <array>
@@ -39,6 +40,18 @@ struct HullTriangulation {
 // the lowest point, the farthest from their line, the farthest from their plane.
 // Also Error{Geometry} for more than 2^31 points (corner indices are 32-bit).
 HullTriangulation triangulatedHull(std::span<const Vec3> points, const HullOptions& options = {});
+
+// The starting simplex triangulatedHull builds on, as indices into `points`:
+// a, the lexicographically lowest point (lexLess); b, the farthest from a; c,
+// the farthest from the line ab among the points exactly off it (orient2d on
+// the three coordinate planes); d, the farthest from the plane abc among the
+// points exactly off it (orient3d != 0). Distances are compared in floating
+// point, ties going to the lowest index. Returned in that order (not
+// oriented: orient3d(a, b, c, d) may have either sign, never 0). Throws
+// Error{Geometry} as triangulatedHull does when the points are fewer than
+// four, or coincident, collinear or coplanar within rel_tol × their
+// bounding-box diagonal.
+std::array<uint32_t, 4> hullSeed(std::span<const Vec3> points, const HullOptions& options = {});
 
 struct ConvexHull {
     ConvexPolyhedron polyhedron;   // corners, convex faces (coplanar triangles merged), outward planes

@@ -14,9 +14,10 @@
 #include <map>
 
 #include "core/base/error.h"
-#include "core/exact/predicates.h"
-#include "core/check/solid_check.h"
 #include "core/base/tolerance.h"
+#include "core/base/union_find.h"
+#include "core/check/solid_check.h"
+#include "core/exact/predicates.h"
 
 namespace solidkit {
 namespace {
@@ -43,31 +44,6 @@ bool within(const Counts& c, const HullBudget& b) {
 }
 
 Counts primalCounts(const ConvexPolyhedron& c) { return {c.vertices().size(), c.faceCount(), maxFacesPerVertex(c)}; }
-
-// The extreme tetrahedron of q (3D, not flat): the lexicographically lowest
-// point, the farthest from it, the farthest from their line, the farthest
-// from their plane; ties to the lowest index.
-std::array<uint32_t, 4> extremeTetrahedron(std::span<const Vec3> q) {
-    const uint32_t count = hullIndexCount(q.size());
-    auto argmax = [&](auto score) {
-        uint32_t best = 0;
-        double best_score = -1;
-        for (uint32_t i = 0; i < count; ++i) {
-            const double s = score(q[i]);
-            if (s > best_score) best_score = s, best = i;
-        }
-        return best;
-    };
-    uint32_t a = 0;
-    for (uint32_t i = 1; i < count; ++i)
-        if (q[i].x < q[a].x || (q[i].x == q[a].x && (q[i].y < q[a].y || (q[i].y == q[a].y && q[i].z < q[a].z)))) a = i;
-    const uint32_t b = argmax([&](Vec3 p) { return lengthSquared(p - q[a]); });
-    const Vec3 ab = q[b] - q[a];
-    const uint32_t c = argmax([&](Vec3 p) { return lengthSquared(cross(ab, p - q[a])); });
-    const Vec3 n = cross(ab, q[c] - q[a]);
-    const uint32_t d = argmax([&](Vec3 p) { return std::fabs(dot(n, p - q[a])); });
-    return {a, b, c, d};
-}
 
 // The hull of a growing subset of the candidates q, and the candidates not yet
 // in it, in a heap by the bound of their distance outside (distanceToConvex).
@@ -141,7 +117,7 @@ private:
 
 SimplifiedHull innerHull(const ConvexHull& full, const HullBudget& budget) {
     const std::vector<Vec3>& q = full.polyhedron.vertices();
-    const std::array<uint32_t, 4> start = extremeTetrahedron(q);
+    const std::array<uint32_t, 4> start = hullSeed(q);
     GrowingHull grow(q, start);
     if (!within(primalCounts(grow.hull().polyhedron), budget))
         throw Error(Errc::Geometry, "no tetrahedron meets the budget");
@@ -206,24 +182,6 @@ std::vector<PointPlane> exactPlanes(const ConvexPolyhedron& h) {
     }
     return out;
 }
-
-class UnionFind {
-public:
-    explicit UnionFind(size_t n) : parent_(n) {
-        for (size_t i = 0; i < n; ++i) parent_[i] = static_cast<uint32_t>(i);
-    }
-    uint32_t find(uint32_t i) {
-        while (parent_[i] != i) i = parent_[i] = parent_[parent_[i]];
-        return i;
-    }
-    void unite(uint32_t a, uint32_t b) {
-        a = find(a), b = find(b);
-        if (a != b) parent_[std::max(a, b)] = std::min(a, b);
-    }
-
-private:
-    std::vector<uint32_t> parent_;
-};
 
 // The solid that the chosen planes bound, read off the dual hull with its
 // corners merged exactly. The polar dual gives a corner per dual face and a
@@ -424,16 +382,14 @@ SimplifiedHull outerHull(const ConvexHull& full, const HullBudget& budget, const
     // The dual points about the corners' centroid, strictly inside, summed in
     // lexicographic order so that it does not depend on the input's order.
     std::vector<Vec3> corners = h.vertices();
-    std::sort(corners.begin(), corners.end(), [](Vec3 a, Vec3 b) {
-        return a.x != b.x ? a.x < b.x : a.y != b.y ? a.y < b.y : a.z < b.z;
-    });
+    std::sort(corners.begin(), corners.end(), lexLess);
     Vec3 c{};
     for (const Vec3& v : corners) c += v;
     c = c * (1.0 / static_cast<double>(corners.size()));
     std::vector<Vec3> q;
     for (const Plane& p : h.planes) q.push_back(p.n * (1.0 / -(dot(p.n, c) + p.d)));
 
-    const std::array<uint32_t, 4> start = extremeTetrahedron(q);
+    const std::array<uint32_t, 4> start = hullSeed(q);
     GrowingHull grow(q, start);
     // Until the chosen planes enclose c (the dual hull encloses the origin),
     // the solid is unbounded: add, for a face of the dual hull that the
@@ -579,7 +535,7 @@ void pushFloat32Corners(const ConvexPolyhedron& h, SimplifiedHull& out) {
     for (size_t f = 0; f < h.faceCount(); ++f)
         for (uint32_t v : h.boundary.face(f)) corner_faces[v].push_back(static_cast<uint32_t>(f));
     std::vector<Vec3> sorted = h.vertices();  // summed in lexicographic order, as outerHull's centroid
-    std::sort(sorted.begin(), sorted.end(), [](Vec3 a, Vec3 b) { return a.x != b.x ? a.x < b.x : a.y != b.y ? a.y < b.y : a.z < b.z; });
+    std::sort(sorted.begin(), sorted.end(), lexLess);
     Vec3 c;
     for (const Vec3& v : sorted) c += v;
     c = c * (1.0 / static_cast<double>(sorted.size()));
@@ -607,6 +563,13 @@ SimplifiedHull simplifyHull(const ConvexHull& full, SimplifyMode mode, const Hul
         return out;
     }
     return mode == SimplifyMode::Inner ? innerHull(full, budget) : outerHull(full, budget, options);
+}
+
+std::optional<HullBudget> engineBudget(std::string_view engine) {
+    if (engine == "physx") return HullBudget{.max_vertices = 255, .max_planes = 255};
+    if (engine == "physx-gpu") return HullBudget{.max_vertices = 64, .max_planes = 64, .max_faces_per_vertex = 32};
+    if (engine == "jolt") return HullBudget{.max_vertices = 256};
+    return std::nullopt;
 }
 
 HullDistances hullDistances(const ConvexPolyhedron& result, const ConvexPolyhedron& full) {

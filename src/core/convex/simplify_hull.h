@@ -1,6 +1,6 @@
-// Convex hulls within a budget (talk slides 30-31; NOTES.md items 18-19):
-// physics engines cap the corners and planes of a collision hull, and the
-// full hull of a scanned mesh has thousands.
+// Convex hulls within a budget (the talk Interaction With 3D Geometry, slides
+// 30-31): physics engines cap the corners and planes of a collision hull, and
+// the full hull of a scanned mesh has thousands.
 //
 // Inner (slide 30): grow the hull greedily from the extreme tetrahedron of the
 // full hull's corners, each step adding the corner farthest outside the
@@ -41,7 +41,9 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <span>
+#include <string_view>
 #include <vector>
 
 #include "core/convex/convex.h"
@@ -56,6 +58,13 @@ struct HullBudget {
     size_t max_faces_per_vertex = 0;  // planes meeting at one corner; 0: no limit
     double max_error = 0;             // mesh units: stop once the result is this close to the full hull; 0: never early
 };
+
+// The limits of a physics engine's convex shape, from the engines'
+// documentation: "physx", PhysX's PxConvexMeshDesc (at most 255 vertices and
+// 255 polygons); "physx-gpu", its GPU-compatible hulls (64 vertices, 64
+// polygons, 32 polygons per vertex); "jolt", Jolt's
+// ConvexHullShape::cMaxPointsInHull (256 points). nullopt for any other name.
+std::optional<HullBudget> engineBudget(std::string_view engine);
 
 enum class SimplifyMode { Inner, Outer };
 

@@ -174,6 +174,17 @@ TEST(Hull, DegenerateInputsSayWhich) {
     EXPECT_NE(message(nan).find("not finite"), std::string::npos);
 }
 
+// The starting simplex, by hand: the lowest point (2), the farthest from it
+// (3, 4 away), the farthest from their line (5 and 7 are both 3 away: the
+// lower index), the farthest off their plane y = 0 (4; 0 and 1 lie on it).
+TEST(Hull, SeedIsTheExtremeTetrahedron) {
+    const std::vector<Vec3> p = {{1, 0, 0}, {0, 0, 1}, {0, 0, 0}, {4, 0, 0}, {1, 2, 0}, {1, 0, 3}, {2, 0, 0}, {1, 0, -3}};
+    EXPECT_EQ(hullSeed(p), (std::array<uint32_t, 4>{2, 3, 5, 4}));
+    // Flat inputs are refused as triangulatedHull refuses them.
+    EXPECT_THROW(hullSeed(std::vector<Vec3>{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}}), Error);
+    EXPECT_THROW(hullSeed(std::vector<Vec3>{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}), Error);
+}
+
 // Slide 29: a fifth point almost on a face of the tetrahedron. Above by a hair it
 // becomes a corner; on the plane exactly it does not; below it is inside.
 TEST(Hull, FifthPointAlmostOnAFace) {

@@ -200,6 +200,19 @@ TEST(SimplifyHull, PlaneBudgetsAndEnginePresetsHold) {
     }
 }
 
+// The engines' documented limits (PhysX PxConvexMeshDesc and its GPU
+// hulls, Jolt's cMaxPointsInHull); an unknown name has none.
+TEST(SimplifyHull, EngineBudgets) {
+    auto same = [](const std::optional<HullBudget>& b, size_t v, size_t p, size_t f) {
+        return b && b->max_vertices == v && b->max_planes == p && b->max_faces_per_vertex == f && b->max_error == 0;
+    };
+    EXPECT_TRUE(same(engineBudget("physx"), 255, 255, 0));
+    EXPECT_TRUE(same(engineBudget("physx-gpu"), 64, 64, 32));
+    EXPECT_TRUE(same(engineBudget("jolt"), 256, 0, 0));
+    EXPECT_FALSE(engineBudget("bullet").has_value());
+    EXPECT_FALSE(engineBudget("").has_value());
+}
+
 TEST(SimplifyHull, ErrorBudgetStopsEarly) {
     const std::vector<Vec3> points = sphereCloud(3000, 4);
     const ConvexHull full = convexHull(points);
