@@ -170,6 +170,16 @@ ConvexPolyhedron primalOf(const ConvexHull& d, const std::vector<uint32_t>& chos
     return out;
 }
 
+// The corners' centroid, strictly inside h, summed in lexicographic order so
+// that it does not depend on the order of the corners.
+Vec3 interiorPoint(const ConvexPolyhedron& h) {
+    std::vector<Vec3> corners = h.vertices();
+    std::sort(corners.begin(), corners.end(), lexLess);
+    Vec3 c{};
+    for (const Vec3& v : corners) c += v;
+    return c * (1.0 / static_cast<double>(corners.size()));
+}
+
 // The full hull's planes, exactly: each through the first three corners of
 // its face (strictly convex, so not collinear; counter-clockwise from
 // outside, so orient3d is positive outside).
@@ -375,26 +385,11 @@ Vec3 pushedCorner(Vec3 x, Vec3 c, std::span<const uint32_t> corner_faces, const 
     throw Error(Errc::Internal, "simplify-hull: a corner cannot be moved outside its planes; please report this input");
 }
 
-SimplifiedHull outerHull(const ConvexHull& full, const HullBudget& budget, const SimplifyOptions& options) {
-    const ConvexPolyhedron& h = full.polyhedron;
-    const std::vector<PointPlane> planes = exactPlanes(h);
-    MeetCache meets(planes);
-    // The dual points about the corners' centroid, strictly inside, summed in
-    // lexicographic order so that it does not depend on the input's order.
-    std::vector<Vec3> corners = h.vertices();
-    std::sort(corners.begin(), corners.end(), lexLess);
-    Vec3 c{};
-    for (const Vec3& v : corners) c += v;
-    c = c * (1.0 / static_cast<double>(corners.size()));
-    std::vector<Vec3> q;
-    for (const Plane& p : h.planes) q.push_back(p.n * (1.0 / -(dot(p.n, c) + p.d)));
-
-    const std::array<uint32_t, 4> start = hullSeed(q);
-    GrowingHull grow(q, start);
-    // Until the chosen planes enclose c (the dual hull encloses the origin),
-    // the solid is unbounded: add, for a face of the dual hull that the
-    // origin is not below, the dual point farthest above it. One exists,
-    // since all the dual points together enclose the origin.
+// Until the chosen planes enclose the interior point (the dual hull encloses
+// the origin), the solid is unbounded: add, for a face of the dual hull that
+// the origin is not below, the dual point farthest above it. One exists,
+// since all the dual points q together enclose the origin.
+void encloseOrigin(GrowingHull& grow, std::span<const Vec3> q) {
     for (int f = faceNotBelowOrigin(grow.hull().polyhedron); f >= 0; f = faceNotBelowOrigin(grow.hull().polyhedron)) {
         const ConvexPolyhedron& d = grow.hull().polyhedron;
         uint32_t best = UINT32_MAX;
@@ -406,6 +401,44 @@ SimplifiedHull outerHull(const ConvexHull& full, const HullBudget& budget, const
         if (best == UINT32_MAX) throw Error(Errc::Internal, "simplify-hull: the dual points do not enclose the interior point");
         grow.accept(best, grow.with(best));
     }
+}
+
+// The outer result as written: each exact corner of `solid` pushed past its
+// rounding (pushedCorner, about the interior point c), each face on its
+// full-hull plane.
+SimplifiedHull writtenSolid(const ExactSolid& solid, Vec3 c, const std::vector<PointPlane>& planes, const ConvexPolyhedron& h,
+                            bool float32) {
+    std::vector<std::vector<uint32_t>> corner_faces(solid.corner_planes.size());
+    for (size_t f = 0; f < solid.faces.size(); ++f)
+        for (uint32_t a : solid.faces[f]) corner_faces[a].push_back(solid.face_plane[f]);
+    SimplifiedHull out;
+    out.corners_merged = solid.merged;
+    for (size_t a = 0; a < solid.corner_planes.size(); ++a) {
+        const Vec3 x = solid.meet[a];
+        const Vec3 y = pushedCorner(x, c, corner_faces[a], planes, h, float32);
+        out.max_corner_push = std::max(out.max_corner_push, length(y - x));
+        out.polyhedron.boundary.positions.push_back(y);
+    }
+    for (size_t f = 0; f < solid.faces.size(); ++f) {
+        out.polyhedron.boundary.addFace(solid.faces[f]);
+        out.polyhedron.planes.push_back(h.planes[solid.face_plane[f]]);
+        out.plane_source.push_back(solid.face_plane[f]);
+    }
+    return out;
+}
+
+SimplifiedHull outerHull(const ConvexHull& full, const HullBudget& budget, const SimplifyOptions& options) {
+    const ConvexPolyhedron& h = full.polyhedron;
+    const std::vector<PointPlane> planes = exactPlanes(h);
+    MeetCache meets(planes);
+    // The dual points about the interior point.
+    const Vec3 c = interiorPoint(h);
+    std::vector<Vec3> q;
+    for (const Plane& p : h.planes) q.push_back(p.n * (1.0 / -(dot(p.n, c) + p.d)));
+
+    const std::array<uint32_t, 4> start = hullSeed(q);
+    GrowingHull grow(q, start);
+    encloseOrigin(grow, q);
     if (!within(exactCounts(exactSolid(grow.hull(), grow.chosen(), planes, meets)), budget))
         throw Error(Errc::Geometry, "the fewest of the hull's planes that enclose it (" +
                                         std::to_string(grow.hull().polyhedron.vertices().size()) + ") break the budget");
@@ -454,24 +487,8 @@ SimplifiedHull outerHull(const ConvexHull& full, const HullBudget& budget, const
         grow.accept(best.plane, std::move(trial));
         banned[best.plane] = 1;  // chosen
     }
-    const ExactSolid solid = exactSolid(grow.hull(), grow.chosen(), planes, meets);
-    std::vector<std::vector<uint32_t>> corner_faces(solid.corner_planes.size());
-    for (size_t f = 0; f < solid.faces.size(); ++f)
-        for (uint32_t a : solid.faces[f]) corner_faces[a].push_back(solid.face_plane[f]);
-    SimplifiedHull out;
-    out.corners_merged = solid.merged;
+    SimplifiedHull out = writtenSolid(exactSolid(grow.hull(), grow.chosen(), planes, meets), c, planes, h, options.float32_corners);
     out.sliver_cuts = sliver_cuts;
-    for (size_t a = 0; a < solid.corner_planes.size(); ++a) {
-        const Vec3 x = solid.meet[a];
-        const Vec3 y = pushedCorner(x, c, corner_faces[a], planes, h, options.float32_corners);
-        out.max_corner_push = std::max(out.max_corner_push, length(y - x));
-        out.polyhedron.boundary.positions.push_back(y);
-    }
-    for (size_t f = 0; f < solid.faces.size(); ++f) {
-        out.polyhedron.boundary.addFace(solid.faces[f]);
-        out.polyhedron.planes.push_back(h.planes[solid.face_plane[f]]);
-        out.plane_source.push_back(solid.face_plane[f]);
-    }
     return out;
 }
 
@@ -534,11 +551,7 @@ void pushFloat32Corners(const ConvexPolyhedron& h, SimplifiedHull& out) {
     std::vector<std::vector<uint32_t>> corner_faces(h.vertices().size());
     for (size_t f = 0; f < h.faceCount(); ++f)
         for (uint32_t v : h.boundary.face(f)) corner_faces[v].push_back(static_cast<uint32_t>(f));
-    std::vector<Vec3> sorted = h.vertices();  // summed in lexicographic order, as outerHull's centroid
-    std::sort(sorted.begin(), sorted.end(), lexLess);
-    Vec3 c;
-    for (const Vec3& v : sorted) c += v;
-    c = c * (1.0 / static_cast<double>(sorted.size()));
+    const Vec3 c = interiorPoint(h);  // as outerHull's
     std::vector<Vec3>& positions = out.polyhedron.boundary.positions;
     for (size_t v = 0; v < positions.size(); ++v) {
         const Vec3 y = pushedCorner(positions[v], c, corner_faces[v], planes, h, true);

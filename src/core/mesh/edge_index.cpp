@@ -1,9 +1,9 @@
 // The edge index as sorted edge uses: each triangle contributes its three
-// corner pairs (after welding), pairs of equal corners dropped. A stable LSD
-// radix sort on (lo, hi), 16 bits a pass (passes whose digit is the same for
-// every use skipped, so ids below 2^16 take two), puts every edge's uses side
-// by side in triangle order, for any uint32 ids; one pass over them makes the
-// edges. Everything asked of the index afterwards (links, pieces, loops,
+// corner pairs (after welding), pairs of equal corners dropped. Sorting them
+// stably by (lo, hi) puts every edge's uses side by side in triangle order:
+// for a weld's ids, a counting sort by lo and then each vertex's short run by
+// hi; for any other uint32 ids, an LSD radix sort, 16 bits a pass. One pass
+// over the sorted uses makes the edges. Everything asked of the index afterwards (links, pieces, loops,
 // fans) is one more pass over the edges. Deterministic.
 #include "core/mesh/edge_index.h"
 
@@ -55,6 +55,16 @@ void sortRun(std::span<T> row, Less less) {
         for (size_t j = i; j > 0 && less(row[j], row[j - 1]); --j) std::swap(row[j], row[j - 1]);
 }
 
+// The same order when every id is below `vertices` (a weld's always are): a
+// counting sort by lo, then each vertex's few uses sorted by hi on their own.
+void sortByLowerEnd(std::vector<Pending>& items, size_t vertices) {
+    Csr<Pending> rows = buildCsr<Pending>(vertices, [&](auto&& emit) {
+        for (const Pending& p : items) emit(p.lo, p);
+    });
+    for (size_t v = 0; v < vertices; ++v) sortRun(rows.row(v), [](const Pending& a, const Pending& b) { return a.hi < b.hi; });
+    items.swap(rows.items);
+}
+
 }  // namespace
 
 void EdgeIndex::requireVertexIds() const {
@@ -83,10 +93,16 @@ EdgeIndex::EdgeIndex(std::span<const Triangle> triangles, std::span<const uint32
                                EdgeUse{static_cast<uint32_t>(t), forward ? k : n, forward ? n : k, forward}});
         }
     }
-    radixSort(pending);
+    if (ids_below_count_) {
+        sortByLowerEnd(pending, vertex_count_);
+    } else {
+        radixSort(pending);
+    }
 
+    uses_.offsets.reserve(pending.size() / 2 + 2);
     uses_.offsets.assign(1, 0);
     uses_.items.reserve(pending.size());
+    edges_.reserve(pending.size() / 2 + 1);
     for (size_t i = 0; i < pending.size();) {
         IndexedEdge e;
         e.lo = pending[i].lo;
