@@ -30,7 +30,7 @@ target_compile_options(solidkit_flags INTERFACE -Wall -Wextra -Wpedantic -Wshado
 # a*b - c*d into a fused multiply-add by default for C++ where the target has FMA
 # (arm64, -march=native), and the ray-triangle test is watertight only because
 # neighbouring triangles' edge functions are exact negations of each other
-# (raycast.cpp; tests/core/base/fp_contract_test.cpp fails when they contract).
+# (src/core/query/watertight.h; tests/core/base/fp_contract_test.cpp fails when they contract).
 target_compile_options(solidkit_flags INTERFACE -ffp-contract=off)
 # GCC 12's SLP vectorizer miscompiles a double -> float -> double round trip of
 # neighbouring values at -O2: in Vec3{toF(v.x), toF(v.y), toF(v.z)} only z comes

@@ -85,7 +85,7 @@ void registerInside(CLI::App& app, Action& action) {
     CLI::App* cmd = app.add_subcommand("inside", "Classify points as inside or outside a mesh (winding number or ray test)");
     addInputOptions(*cmd, options->input);
     addRecordOptions(*cmd, "points", "x y z", options->points, options->points_format);
-    cmd->add_option("--method", options->method, "winding (default: any mesh, soups too) or ray (closed meshes: slide 18)")
+    cmd->add_option("--method", options->method, "winding (default: any mesh, soups too) or ray (closed meshes: the talk's slide 18)")
         ->check(CLI::IsMember({"winding", "ray"}));
     cmd->add_option("--surface-tolerance", options->surface_rel,
                     "points closer to the surface than this fraction of the bounding-box diagonal are on_surface")

@@ -28,12 +28,6 @@ struct SimplifyCommandOptions {
 // Engine limits, from their documentation: PhysX's PxConvexMeshDesc (at most
 // 255 vertices and 255 polygons; GPU-compatible: 64 and 64, and 32 faces per
 // vertex) and Jolt's ConvexHullShape::cMaxPointsInHull (256).
-HullBudget presetBudget(const std::string& name) {
-    if (name == "physx") return {255, 255, 0, 0};
-    if (name == "physx-gpu") return {64, 64, 32, 0};
-    return {256, 0, 0, 0};  // jolt
-}
-
 // The tighter of two limits, 0 meaning none.
 size_t tighter(size_t a, size_t b) { return a == 0 ? b : b == 0 ? a : std::min(a, b); }
 
@@ -41,7 +35,12 @@ io::Json distanceJson(double d, double diag) { return io::Json{{"absolute", d}, 
 
 int runSimplifyHull(const SimplifyCommandOptions& options) {
     HullBudget budget;
-    if (!options.preset.empty()) budget = presetBudget(options.preset);
+    if (!options.preset.empty()) {
+        // note: CLI11 has already checked the name against the presets' list.
+        const std::optional<HullBudget> preset = engineBudget(options.preset);
+        if (!preset) throw Error(Errc::Usage, "--preset " + options.preset + ": not an engine preset; use physx, physx-gpu or jolt");
+        budget = *preset;
+    }
     if (options.max_vertices) {
         if (*options.max_vertices < 4) throw Error(Errc::Usage, "--max-vertices " + std::to_string(*options.max_vertices) + ": a hull has at least 4 vertices; give 4 or more");
         budget.max_vertices = tighter(budget.max_vertices, *options.max_vertices);

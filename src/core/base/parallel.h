@@ -1,6 +1,6 @@
 // Data parallelism for the core: the one place that knows about threads
-// (OpenMP inside parallel.cpp; DESIGN.md §1 allows the threading library to the
-// core, never in a header).
+// (OpenMP inside parallel.cpp; docs/conventions.md, "Layers", allows the
+// threading library to the core, never in a header).
 #pragma once
 
 #include <cstddef>

@@ -1,5 +1,5 @@
 // Watertightness needs products rounded one at a time. The ray-triangle test
-// (raycast.cpp) computes the edge function of edge b -> c as cx*by - cy*bx; the
+// (src/core/query/watertight.h) computes the edge function of edge b -> c as cx*by - cy*bx; the
 // neighbour across that edge computes bx*cy - by*cx for c -> b, and the two are
 // exact negations of each other only when each product is rounded on its own.
 // A compiler that contracts a*b - c*d into fma(a, b, -(c*d)) (GCC does by default
@@ -14,7 +14,7 @@
 
 namespace {
 
-// The edge functions of one triangle of sheared corners, written as raycast.cpp
+// The edge functions of one triangle of sheared corners, written as watertight.h
 // writes them: U for b -> c, V for c -> a, W for a -> b. Not inlined, so that
 // the two triangles' values come from separate evaluations, as in a ray query
 // (inlined into one expression, the compiler may rewrite one as the negation of

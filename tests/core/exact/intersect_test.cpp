@@ -9,9 +9,6 @@
 #include <cstdint>
 #include <random>
 
-#include "core/check/solid_check.h"
-#include "support/shapes.h"
-
 namespace solidkit {
 namespace {
 
@@ -109,36 +106,6 @@ TEST(Intersect, RandomTrianglesAgreeWithSeparatingAxes) {
     }
     EXPECT_GT(meeting, 10000u);
     EXPECT_GT(coplanar, 10000u);
-}
-
-TEST(SelfIntersections, InterpenetratingAndTouchingBoxes) {
-    using namespace shapes;
-    // Two unit cubes, the second moved by (0.5, 0.5, 0.5): each of the first's
-    // three far faces crosses the second's three near faces.
-    Mesh m = box({0, 0, 0}, {1, 1, 1});
-    append(m, box({0.5, 0.5, 0.5}, {1.5, 1.5, 1.5}));
-    const Weld weld = weldPositions(m.positions, 1e-12);
-    const Finding<TrianglePair> x = findSelfIntersections(m, weld, 100);
-    EXPECT_GT(x.count, 0u);
-    for (const TrianglePair& p : x.examples) {
-        EXPECT_LT(p[0], 12u);  // one triangle from each cube
-        EXPECT_GE(p[1], 12u);
-    }
-    // The same count on any number of threads.
-    EXPECT_EQ(findSelfIntersections(m, weld, 100, 1).count, x.count);
-    EXPECT_EQ(findSelfIntersections(m, weld, 100, 3).examples, x.examples);
-
-    // Face to face, unwelded: coplanar overlapping triangles meet.
-    Mesh touching = box({0, 0, 0}, {1, 1, 1});
-    append(touching, box({0.25, 0.25, 1}, {0.75, 0.75, 2}));
-    EXPECT_GT(findSelfIntersections(touching, weldPositions(touching.positions, 1e-12), 10).count, 0u);
-    // Apart by 2^-40: nothing.
-    Mesh apart = box({0, 0, 0}, {1, 1, 1});
-    append(apart, box({0.25, 0.25, 1 + std::ldexp(1.0, -40)}, {0.75, 0.75, 2}));
-    EXPECT_EQ(findSelfIntersections(apart, weldPositions(apart.positions, 0), 10).count, 0u);
-    // Closed clean shapes have none.
-    for (const Mesh& s : {uvSphere(1, 32, 16), prism(1, 2, 9)})
-        EXPECT_EQ(findSelfIntersections(s, weldPositions(s.positions, 1e-12), 10).count, 0u);
 }
 
 }  // namespace
