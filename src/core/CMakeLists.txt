@@ -2,17 +2,21 @@
 # and link the folders above it, never one below it; tests/check_layering.cmake
 # checks every #include against this order (ctest: layering.core_folders).
 #
-#   base     math, errors, tolerances, summation, threads, hashing, CSR, union-find
-#   exact    exact predicates, triangle-triangle intersection
-#   mesh     Mesh, topology (the weld and the edge index), polygon triangulation
-#   spatial  the triangle tree, point-triangle distance
-#   query    rays, the winding number, containment
+#   base     math types and the one lexicographic order, errors, tolerances,
+#            compensated sums, the parallel loop, hash, CSR, union-find
+#   exact    exact predicates (orient2d/3d, plane meets), triangle-triangle intersection
+#   mesh     Mesh, the weld, the one edge index, topology facts, polygon triangulation
+#   spatial  the one triangle tree (binned SAH or SBVH, its 8-wide form for rays)
+#            and its queries (rays, boxes, pairs, nearest point); point-triangle distance
+#   query    the watertight ray-triangle test, RayTracer, the winding number,
+#            batched ray and point queries
 #   mass     mass properties, the symmetric eigensolver
-#   check    the solid check, self-intersections, repair
-#   convex   hull, ConvexPolyhedron, simplify-hull
+#   check    the solid check, the solid surface that massprops and inside require,
+#            self-intersections, repair
+#   convex   hull and its seed, ConvexPolyhedron, simplify-hull and engine budgets
 #
-# The order is written once more in tests/check_layering.cmake, which reads it
-# from the line below.
+# The order is declared once, on the line below; tests/check_layering.cmake
+# reads it from there.
 set(SOLIDKIT_CORE_FOLDERS base exact mesh spatial query mass check convex)  # layer order
 
 # solidkit_core_folder(NAME SOURCES... [DEPENDS folder...])
