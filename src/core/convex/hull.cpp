@@ -177,7 +177,9 @@ private:
     }
 
     // Adds the farthest outside point of face `start`; the new faces are created_.
-    void addPoint(uint32_t start) {
+    // note: kept out of line: inlined into run(), the hot loop below lost about
+    // 10% on a million points in a ball (bench/before_after.py, hull row).
+    [[gnu::noinline]] void addPoint(uint32_t start) {
         const uint32_t q = faces_[start].farthest;
         const Vec3 apex = p_[q];
         // Visible faces, grown from `start` across neighbours q is strictly above.

@@ -234,7 +234,9 @@ int orient3dShort(const double u[3], const double v[3], const double w[3]) {
 // 2·2·2 = 8 components, a cross-product coordinate 16, its product with a
 // difference 2·16·2 = 64, and the sum of three 192 (the size Shewchuk's own
 // orient3dexact uses).
-int orient3dExact(Vec3 a, Vec3 b, Vec3 c, Vec3 p) {
+// note: never inlined, so that its buffers (about 5 KB of stack) stay out of
+// the frame of orient3d's filter, which the hull calls millions of times.
+[[gnu::noinline, gnu::cold]] int orient3dExact(Vec3 a, Vec3 b, Vec3 c, Vec3 p) {
     {
         double u[3], v[3], w[3];
         bool exact = true;
@@ -262,6 +264,13 @@ int orient3dExact(Vec3 a, Vec3 b, Vec3 c, Vec3 p) {
     return det.sign();
 }
 
+// orient2d's exact fallback: a product of two differences has 8 components,
+// their difference 16. Kept out of the filter's frame, as orient3dExact.
+[[gnu::noinline, gnu::cold]] int orient2dExact(double ax, double ay, double bx, double by, double cx, double cy) {
+    const Expansion<2> ux = difference(bx, ax), uy = difference(by, ay), vx = difference(cx, ax), vy = difference(cy, ay);
+    return sum(product(ux, vy), negated(product(uy, vx))).sign();
+}
+
 }  // namespace
 
 int orient3d(Vec3 a, Vec3 b, Vec3 c, Vec3 p) {
@@ -279,16 +288,13 @@ int orient3d(Vec3 a, Vec3 b, Vec3 c, Vec3 p) {
     return orient3dExact(a, b, c, p);
 }
 
-// The exact fallback: a product of two differences has 8 components, their
-// difference 16.
 int orient2d(double ax, double ay, double bx, double by, double cx, double cy) {
     const double l = (bx - ax) * (cy - ay), r = (by - ay) * (cx - ax);
     const double det = l - r;
     const double bound = (3 + 16 * kEps) * kEps * (std::fabs(l) + std::fabs(r));
     if (det > bound || -det > bound) return signOf(det);
     count(g_orient2d_exact);
-    const Expansion<2> ux = difference(bx, ax), uy = difference(by, ay), vx = difference(cx, ax), vy = difference(cy, ay);
-    return sum(product(ux, vy), negated(product(uy, vx))).sign();
+    return orient2dExact(ax, ay, bx, by, cx, cy);
 }
 
 ExactFallbackCounts exactFallbackCounts() {
@@ -504,8 +510,11 @@ std::array<PointPlane, 4> scaledPlanes(std::initializer_list<const PointPlane*> 
 
 // The signs of den (the meet of planes s[0..2]) and of plane s[3]'s value there
 // scaled by den: their product is the side (with intervals, 2 when undecided).
+// note: this and the two below are never inlined: the exact instantiations'
+// buffers (up to about 200 KB of stack) must stay out of the callers' frames,
+// which the interval filter alone usually decides.
 template <class T>
-void sideAtMeet(const std::array<PointPlane, 4>& s, int& den_sign, int& side_sign) {
+[[gnu::noinline]] void sideAtMeet(const std::array<PointPlane, 4>& s, int& den_sign, int& side_sign) {
     PlaneEq<T> q[4];
     for (size_t i = 0; i < 4; ++i) q[i] = planeOf<T>(s[i]);
     Meet<T> m;
@@ -517,7 +526,7 @@ void sideAtMeet(const std::array<PointPlane, 4>& s, int& den_sign, int& side_sig
 // The sign of n0 · (n1 × n2) of planes s[0..2] (2 when an interval straddles
 // zero): zero exactly when they do not meet in one point.
 template <class T>
-int normalsTriple(const std::array<PointPlane, 4>& s) {
+[[gnu::noinline]] int normalsTriple(const std::array<PointPlane, 4>& s) {
     PlaneEq<T> q[3];
     for (size_t i = 0; i < 3; ++i) q[i] = planeOf<T>(s[i]);
     return signOf(vdot(q[0].n, vcross(q[1].n, q[2].n)));
@@ -526,7 +535,7 @@ int normalsTriple(const std::array<PointPlane, 4>& s) {
 // The rounded meet of planes s[0..2], scaled back by 2^-exponent; false when
 // they do not meet in one point.
 template <bool Wide>
-bool roundedMeet(const std::array<PointPlane, 4>& s, int exponent, Vec3& meet) {
+[[gnu::noinline]] bool roundedMeet(const std::array<PointPlane, 4>& s, int exponent, Vec3& meet) {
     using T = Poly<1, Wide>;
     PlaneEq<T> q[3];
     for (size_t i = 0; i < 3; ++i) q[i] = planeOf<T>(s[i]);

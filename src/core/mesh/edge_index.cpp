@@ -55,16 +55,6 @@ void sortRun(std::span<T> row, Less less) {
         for (size_t j = i; j > 0 && less(row[j], row[j - 1]); --j) std::swap(row[j], row[j - 1]);
 }
 
-// The same order when every id is below `vertices` (a weld's always are): a
-// counting sort by lo, then each vertex's few uses sorted by hi on their own.
-void sortByLowerEnd(std::vector<Pending>& items, size_t vertices) {
-    Csr<Pending> rows = buildCsr<Pending>(vertices, [&](auto&& emit) {
-        for (const Pending& p : items) emit(p.lo, p);
-    });
-    for (size_t v = 0; v < vertices; ++v) sortRun(rows.row(v), [](const Pending& a, const Pending& b) { return a.hi < b.hi; });
-    items.swap(rows.items);
-}
-
 }  // namespace
 
 void EdgeIndex::requireVertexIds() const {
@@ -81,21 +71,29 @@ EdgeIndex::EdgeIndex(std::span<const Triangle> triangles, std::span<const uint32
             ids_below_count_ = ids_below_count_ && welded_[t][k] < vertex_count_;
         }
 
-    std::vector<Pending> pending;
-    pending.reserve(3 * welded_.size());
-    for (size_t t = 0; t < welded_.size(); ++t) {
-        const Triangle& v = welded_[t];
-        for (uint8_t k = 0; k < 3; ++k) {
-            const auto n = static_cast<uint8_t>((k + 1) % 3);
-            if (v[k] == v[n]) continue;  // between welded corners: not an edge
-            const bool forward = v[k] < v[n];
-            pending.push_back({std::min(v[k], v[n]), std::max(v[k], v[n]),
-                               EdgeUse{static_cast<uint32_t>(t), forward ? k : n, forward ? n : k, forward}});
+    // Every corner pair of distinct welded ids, emitted in triangle order.
+    const auto forEachUse = [&](auto&& emit) {
+        for (size_t t = 0; t < welded_.size(); ++t) {
+            const Triangle& v = welded_[t];
+            for (uint8_t k = 0; k < 3; ++k) {
+                const auto n = static_cast<uint8_t>((k + 1) % 3);
+                if (v[k] == v[n]) continue;  // between welded corners: not an edge
+                const bool forward = v[k] < v[n];
+                const uint32_t lo = forward ? v[k] : v[n], hi = forward ? v[n] : v[k];
+                emit(lo, Pending{lo, hi, EdgeUse{static_cast<uint32_t>(t), forward ? k : n, forward ? n : k, forward}});
+            }
         }
-    }
+    };
+    std::vector<Pending> pending;
     if (ids_below_count_) {
-        sortByLowerEnd(pending, vertex_count_);
+        // note: the uses go straight into their rows by lo (no list of them first).
+        Csr<Pending> rows = buildCsr<Pending>(vertex_count_, forEachUse);
+        for (size_t v = 0; v < vertex_count_; ++v)
+            sortRun(rows.row(v), [](const Pending& a, const Pending& b) { return a.hi < b.hi; });
+        pending.swap(rows.items);
     } else {
+        pending.reserve(3 * welded_.size());
+        forEachUse([&](uint32_t, const Pending& p) { pending.push_back(p); });
         radixSort(pending);
     }
 
