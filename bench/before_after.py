@@ -23,9 +23,9 @@ Rows (what each bench/ driver times on the solidkit side):
   raycast.sh          `solidkit raycast --threads 1 --stats`: trace time, both ray sets
   simplify_hull.sh    `solidkit simplify-hull --max-vertices 32`, whole process, three meshes
   start-up            `solidkit --version`, whole process
-Each row runs K rounds (default 3); a round runs before then after, each with
---repeat N inside (default 5), and the row reports the median of the round
-medians. after/before > 1 means the new build is slower. No time is asserted:
+Each row runs K rounds (default 4); a round runs both builds, before first in
+even rounds and after first in odd ones, each with --repeat N inside (default
+5), and the row reports the median of the round medians. after/before > 1 means the new build is slower. No time is asserted:
 read the ratios against the spread between rounds (the "spread" column: the
 largest over the smallest round median, worst of the two builds).
 """
@@ -203,7 +203,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("before", help="checkout of the earlier commit")
     ap.add_argument("--repeat", type=int, default=5)
-    ap.add_argument("--rounds", type=int, default=3)
+    ap.add_argument("--rounds", type=int, default=4)
     ap.add_argument("--scratch")
     ap.add_argument("--jobs", type=int, default=int(os.environ.get("JOBS", "2")))
     ap.add_argument("--only", help="comma-separated rows: read,check,massprops,hull,raycast,simplify-hull,start-up")
@@ -222,7 +222,11 @@ def main():
             continue
         say(f"timing {name}")
         for k in range(args.rounds):
-            for side, build_dir in (("before", before_build), ("after", after_build)):
+            # note: the order alternates (before first in even rounds, after first
+            # in odd ones), so that whatever the first run of a pair pays (a cold
+            # cache, a clock ramping up) falls on both builds alike.
+            pair = (("before", before_build), ("after", after_build))
+            for side, build_dir in (pair if k % 2 == 0 else pair[::-1]):
                 for metric, seconds in fn(build_dir).items():
                     results.setdefault(metric, {"before": [], "after": []})[side].append(seconds)
                     log.write(json.dumps({"row": name, "metric": metric, "side": side, "round": k, "s": seconds}) + "\n")

@@ -104,7 +104,7 @@ void RayTracer::closest(std::span<const Ray> rays, std::span<std::optional<RayHi
         }
         Vec3 a, b, c;
         corners(slot, a, b, c);
-        out[i] = makeHit(best, tree_.primitive(slot), a, b, c, rays[i].direction);
+        out[i] = makeHit(best, inputIndex(slot), a, b, c, rays[i].direction);
     });
 }
 
@@ -121,7 +121,7 @@ void RayTracer::all(std::span<const Ray> rays, std::span<std::vector<RayHit>> ou
         [&](size_t i, uint32_t slot, const Candidate& h) {
             Vec3 a, b, c;
             corners(slot, a, b, c);
-            out[i].push_back(makeHit(h, tree_.primitive(slot), a, b, c, rays[i].direction));
+            out[i].push_back(makeHit(h, inputIndex(slot), a, b, c, rays[i].direction));
         },
         [&](size_t i) {
             std::vector<RayHit>& hits = out[i];

@@ -79,6 +79,9 @@ private:
     };
     struct Test;  // the tree's per-triangle test: the watertight one
     void corners(uint32_t slot, Vec3& a, Vec3& b, Vec3& c) const;
+    // The input index of the triangle in `slot` (tree_.primitive(slot)), read
+    // from the corners' record, which a hit has just brought into the cache.
+    uint32_t inputIndex(uint32_t slot) const { return float_corners_ ? float_tri_[slot].index : double_tri_[slot].index; }
 
     bool float_corners_ = true;
     std::vector<FloatCorners> float_tri_;
