@@ -13,6 +13,9 @@ add_executable(solidkit_core_tests
   core/base/union_find_test.cpp
   core/base/csr_test.cpp
   core/base/hash_test.cpp
+  core/base/summation_test.cpp
+  core/base/small_stack_test.cpp
+  core/base/tolerance_test.cpp
   core/mesh/mesh_test.cpp
   core/mass/mass_test.cpp
   core/mass/symmetric_eigen_test.cpp
