@@ -212,8 +212,7 @@ void registerCheck(CLI::App& app, Action& action) {
         ->capture_default_str();
     cmd->add_flag("--no-self-intersections", options->skip_self_intersections,
                   "skip the self-intersection pass (the slowest); then solid and self_intersection_free are null");
-    cmd->add_option("--threads", options->threads, "threads for the self-intersection pass (0: one per core); the report is the same for any")
-        ->capture_default_str();
+    addThreadsOption(*cmd, options->threads, "threads for the self-intersection pass");
     cmd->add_option("--fix", options->fix,
                     "write a repaired mesh: vertices welded, degenerate and duplicate triangles dropped, pieces "
                     "oriented consistently and closed ones outward (a mesh that needs none of it is written unchanged)");

@@ -46,7 +46,7 @@ int runConvert(const ConvertOptions& options) {
 
 void registerConvert(CLI::App& app, Action& action) {
     auto options = std::make_shared<ConvertOptions>();
-    CLI::App* cmd = app.add_subcommand("convert", "Convert a mesh between OBJ, OFF, PLY, STL, glTF and GLB");
+    CLI::App* cmd = app.add_subcommand("convert", "Convert a mesh between OBJ, OFF, PLY, STL, glTF, GLB and XYZ");
     addInputOptions(*cmd, options->input);
     cmd->add_option("-o,--output", options->output, "output file, or - for stdout (needs --output-format)")->required();
     cmd->add_option("--output-format", options->output_format, "output format when the extension does not tell")

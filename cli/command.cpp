@@ -36,6 +36,12 @@ void addInputOptions(CLI::App& command, InputOptions& input) {
         ->check(CLI::IsMember(formatNames(), CLI::ignore_case));
 }
 
+void addThreadsOption(CLI::App& command, int& threads, const std::string& what) {
+    command.add_option("--threads", threads, what + " (0 to 1024; default 0: one per core); the output is the same for any number")
+        ->check(CLI::Range(0, 1024))
+        ->capture_default_str();
+}
+
 void addWeldToleranceOption(CLI::App& command, double& weld_rel) {
     command.add_option("--weld-tolerance", weld_rel,
                        "weld positions closer than this fraction of the bounding-box diagonal before judging topology")

@@ -41,6 +41,9 @@ void addInputOptions(CLI::App& command, InputOptions& input);
 // --weld-tolerance REL: the fraction of the bounding-box diagonal under which
 // positions are welded before topology is judged (every command that judges it).
 void addWeldToleranceOption(CLI::App& command, double& weld_rel);
+// --threads N, 0 to 1024 (0: one per core), for every command that runs threads;
+// `what` says what runs on them.
+void addThreadsOption(CLI::App& command, int& threads, const std::string& what);
 
 // The output format: --output-format when given, else the output's extension.
 // Throws Error{Usage} when neither tells (always the case for "-" without the option).

@@ -6,6 +6,7 @@
 #include <cstring>
 #include <filesystem>
 
+#include "command.h"
 #include "core/base/error.h"
 #include "io/mesh_io.h"
 
@@ -39,8 +40,7 @@ void addQueryOutputOptions(CLI::App& command, const std::vector<std::string>& fo
     command.add_option("--output-format", output_format, names + " (default " + formats.front() + ")")
         ->check(CLI::IsMember(formats, CLI::ignore_case));
     command.add_option("-o,--output", output, "results file (default: stdout)");
-    command.add_option("--threads", threads, "threads (default 0: one per core); the output is the same for any number")
-        ->check(CLI::Range(0, 1024));
+    addThreadsOption(command, threads, "threads");
 }
 
 OutputBuffer& OutputBuffer::number(double v) {

@@ -45,6 +45,16 @@ TEST_F(Cli, CheckPassesASolidCube) {
     EXPECT_EQ(j["checks"]["self_intersections"]["checked"], true);
 }
 
+TEST_F(Cli, CheckTakesThreadsInTheRangeEveryCommandTakes) {
+    // --threads is one option for every command (cli/command.h): 0 to 1024.
+    const std::string cube_path = quote(file("cube.obj", cube().text()).string());
+    for (const char* bad : {"-1", "1025", "5000"}) {
+        const Result r = run("check " + cube_path + " --threads " + bad);
+        EXPECT_EQ(r.status, 2) << bad << ": " << r.err;
+    }
+    EXPECT_EQ(run("check " + cube_path + " --threads 1024").status, 0);
+}
+
 TEST_F(Cli, CheckLocatesAHoleAndFailsOnlyWhatIsRequired) {
     Obj o = cube();
     o.f.erase(o.f.begin());  // triangle (0, 2, 1): a hole at z = 0
