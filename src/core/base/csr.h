@@ -18,9 +18,9 @@
 
 namespace solidkit {
 
-template <class T>
+template <class T, class Offset = size_t>
 struct Csr {
-    std::vector<size_t> offsets{0};  // rows() + 1 entries, offsets[0] == 0
+    std::vector<Offset> offsets{0};  // rows() + 1 entries, offsets[0] == 0
     std::vector<T> items;
 
     size_t rows() const { return offsets.size() - 1; }
@@ -31,9 +31,9 @@ struct Csr {
 
 // Rows 0..rows-1 of what `generate(emit)` emits; every row given to emit must
 // be below `rows`.
-template <class T, class Generate>
-Csr<T> buildCsr(size_t rows, Generate&& generate) {
-    Csr<T> out;
+template <class T, class Offset = size_t, class Generate>
+Csr<T, Offset> buildCsr(size_t rows, Generate&& generate) {
+    Csr<T, Offset> out;
     out.offsets.assign(rows + 1, 0);
     generate([&](size_t row, const T&) {
         assert(row < rows);
@@ -41,7 +41,7 @@ Csr<T> buildCsr(size_t rows, Generate&& generate) {
     });
     for (size_t r = 0; r < rows; ++r) out.offsets[r + 1] += out.offsets[r];
     out.items.resize(out.offsets[rows]);
-    std::vector<size_t> fill(out.offsets.begin(), out.offsets.end() - 1);
+    std::vector<Offset> fill(out.offsets.begin(), out.offsets.end() - 1);
     generate([&](size_t row, const T& item) { out.items[fill[row]++] = item; });
     return out;
 }

@@ -183,7 +183,7 @@ double maxOutsideDistance(const ConvexPolyhedron& c, std::span<const Vec3> point
     const size_t nf = c.faceCount();
     const Vec3 centre = cornerCentroid(c);
     // Faces sharing a corner (a superset of edge neighbours), as CSR lists per corner.
-    const Csr<uint32_t> at = buildCsr<uint32_t>(m.positions.size(), [&](auto&& emit) {
+    const Csr<uint32_t, uint32_t> at = buildCsr<uint32_t, uint32_t>(m.positions.size(), [&](auto&& emit) {
         for (size_t f = 0; f < nf; ++f)
             for (uint32_t v : m.face(f)) emit(v, static_cast<uint32_t>(f));
     });
