@@ -50,10 +50,12 @@ inline bool isFinite(Vec3 a) { return std::isfinite(a.x) && std::isfinite(a.y) &
 // Lexicographic order on (x, y, z): the one order on points wherever one is
 // needed (the lowest point of a set, canonical rotations, sums in a fixed
 // order). A strict weak order for points without NaN; -0 and +0 are equal.
+// note: written as one expression, not as `if (a.x != b.x) return a.x < b.x; ...`
+// (the same answer for every input, NaN included): GCC 12 compiled that form
+// into a loop-carried chain that made the hull seed's lowest-point pass over a
+// million points 8 ms slower (bench/before_after.py, hull row).
 constexpr bool lexLess(Vec3 a, Vec3 b) {
-    if (a.x != b.x) return a.x < b.x;
-    if (a.y != b.y) return a.y < b.y;
-    return a.z < b.z;
+    return a.x < b.x || (a.x == b.x && (a.y < b.y || (a.y == b.y && a.z < b.z)));
 }
 
 // Row-major 3x3 matrix.

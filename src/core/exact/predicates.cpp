@@ -30,7 +30,7 @@ namespace {
 constexpr double kEps = 0x1p-53;  // half an ulp of 1: the unit roundoff of double
 
 // How often each exact fallback ran (exactFallbackCounts()).
-std::atomic<uint64_t> g_orient2d_exact{0}, g_orient3d_exact{0}, g_orient3d_inexact_differences{0}, g_plane_side_exact{0},
+std::atomic<uint64_t> g_orient2d_exact{0}, g_orient3d_exact{0}, g_orient3d_inexact_differences{0}, g_plane_side_exact{0}, g_point_plane_exact{0},
     g_planes_meet_exact{0};
 void count(std::atomic<uint64_t>& counter) { counter.fetch_add(1, std::memory_order_relaxed); }
 
@@ -297,12 +297,66 @@ int orient2d(double ax, double ay, double bx, double by, double cx, double cy) {
     return orient2dExact(ax, ay, bx, by, cx, cy);
 }
 
+namespace {
+
+// n·x + d exactly: three products of two components each and d, grown into one
+// expansion of at most 7 components. Exact while no product underflows (every
+// nonzero |n_i x_i| above about 1e-292), which holds for a unit-size normal and
+// coordinates in the accepted range.
+[[gnu::noinline, gnu::cold]] Expansion<7> planeValueExact(const Plane& plane, Vec3 x) {
+    Expansion<7> r;
+    for (int k = 0; k < 3; ++k) {
+        double p, e;
+        twoProduct(plane.n[k], x[k], p, e);
+        r.n = grow(r.c, r.n, e, r.c, 7);
+        r.n = grow(r.c, r.n, p, r.c, 7);
+    }
+    r.n = grow(r.c, r.n, plane.d, r.c, 7);
+    return r;
+}
+
+// The floating-point n·x + d and a bound on its error: three products and
+// three sums, each rounding by at most kEps of its magnitude, bounded by the
+// sum of the magnitudes (the permanent) times (4 + 16 kEps) kEps (a loose
+// form of Higham's gamma_4).
+double planeValueFiltered(const Plane& plane, Vec3 x, double& bound) {
+    const double px = plane.n.x * x.x, py = plane.n.y * x.y, pz = plane.n.z * x.z;
+    const double value = px + py + pz + plane.d;
+    bound = (4 + 16 * kEps) * kEps * (std::fabs(px) + std::fabs(py) + std::fabs(pz) + std::fabs(plane.d));
+    return value;
+}
+
+}  // namespace
+
+int planeSide(const Plane& plane, Vec3 x) {
+    double bound = 0;
+    const double value = planeValueFiltered(plane, x, bound);
+    if (value > bound || -value > bound) return signOf(value);
+    count(g_point_plane_exact);
+    return planeValueExact(plane, x).sign();
+}
+
+double planeValue(const Plane& plane, Vec3 x) {
+    // Ogita, Rump and Oishi's Dot2 (2005, "Accurate sum and dot product"):
+    // every product and sum error kept and added back once.
+    double sum = plane.d, err = 0;
+    for (int k = 0; k < 3; ++k) {
+        double p, pe, s, se;
+        twoProduct(plane.n[k], x[k], p, pe);
+        twoSum(sum, p, s, se);
+        sum = s;
+        err += pe + se;
+    }
+    return sum + err;
+}
+
 ExactFallbackCounts exactFallbackCounts() {
     ExactFallbackCounts c;
     c.orient2d = g_orient2d_exact.load(std::memory_order_relaxed);
     c.orient3d = g_orient3d_exact.load(std::memory_order_relaxed);
     c.orient3d_inexact_differences = g_orient3d_inexact_differences.load(std::memory_order_relaxed);
     c.plane_side = g_plane_side_exact.load(std::memory_order_relaxed);
+    c.point_plane = g_point_plane_exact.load(std::memory_order_relaxed);
     c.planes_meet = g_planes_meet_exact.load(std::memory_order_relaxed);
     return c;
 }

@@ -23,6 +23,18 @@ int orient3d(Vec3 a, Vec3 b, Vec3 c, Vec3 p);
 // +1 when (a, b, c) turn counter-clockwise seen from +z, -1 clockwise, 0 collinear.
 int orient2d(double ax, double ay, double bx, double by, double cx, double cy);
 
+// Sign of n·x + d for the plane's double coefficients and the point x, computed
+// exactly: +1 above the plane (the side n points to), -1 below, 0 on it. The
+// same point gets the same answer in every call, so a vertex shared by many
+// triangles is on one side for all of them (crop's cut, issue 14). Exact while
+// no product n_i·x_i underflows (nonzero ones above about 1e-292).
+int planeSide(const Plane& plane, Vec3 x);
+
+// n·x + d as accurately as if computed in twice the precision and rounded
+// (Ogita, Rump and Oishi's Dot2): where along an edge it crosses the plane.
+// Not a decision: planeSide decides the side.
+double planeValue(const Plane& plane, Vec3 x);
+
 // How many calls since the program started needed each exact fallback, the
 // expansion arithmetic that decides what the floating-point filter cannot
 // (relaxed counters: for tests and measurements; no answer depends on them).
@@ -30,6 +42,7 @@ struct ExactFallbackCounts {
     uint64_t orient2d = 0;
     uint64_t orient3d = 0;                      // of which ...
     uint64_t orient3d_inexact_differences = 0;  // ... had a coordinate difference that is not a double
+    uint64_t point_plane = 0;                   // planeSide
     uint64_t plane_side = 0;                    // planeSideAtMeet
     uint64_t planes_meet = 0;                   // planesMeetInOnePoint
 };
