@@ -34,6 +34,7 @@ add_executable(solidkit_core_tests
   core/spatial/triangle_tree_test.cpp
   core/spatial/distance_test.cpp
   core/check/self_intersections_test.cpp
+  core/cut/plane_cut_test.cpp
 )
 target_link_libraries(solidkit_core_tests PRIVATE solidkit_core solidkit_flags GTest::gtest_main)
 # GMP rationals: the exact reference of predicates_exact_test (libgmp-dev, from scripts/setup).

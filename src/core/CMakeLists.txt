@@ -14,10 +14,11 @@
 #   check    the solid check, the solid surface that massprops and inside require,
 #            self-intersections, repair
 #   convex   hull and its seed, ConvexPolyhedron, simplify-hull and engine budgets
+#   cut      cutting meshes by planes with closed caps, crops by several planes
 #
 # The order is declared once, on the line below; tests/check_layering.cmake
 # reads it from there.
-set(SOLIDKIT_CORE_FOLDERS base exact mesh spatial query mass check convex)  # layer order
+set(SOLIDKIT_CORE_FOLDERS base exact mesh spatial query mass check convex cut)  # layer order
 
 # solidkit_core_folder(NAME SOURCES... [DEPENDS folder...])
 function(solidkit_core_folder name)
@@ -45,6 +46,8 @@ solidkit_core_folder(check   SOURCES check/solid_check.cpp check/self_intersecti
                              DEPENDS base exact mesh spatial mass)
 solidkit_core_folder(convex  SOURCES convex/hull.cpp convex/convex.cpp convex/simplify_hull.cpp
                              DEPENDS base exact mesh spatial check)
+solidkit_core_folder(cut     SOURCES cut/plane_cut.cpp
+                             DEPENDS base exact mesh convex)
 
 # Threads: OpenMP (GCC's libgomp; clang needs libomp-dev, which scripts/setup
 # installs), used only inside base/parallel.cpp, so it links PRIVATE there (a

@@ -19,8 +19,12 @@
 //    and the result says so.
 #include "core/mesh/triangulate.h"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
+#include <unordered_map>
 
+#include "core/base/summation.h"
 #include "core/exact/predicates.h"
 
 namespace solidkit {
@@ -176,6 +180,357 @@ PolygonTriangulation triangulatePolygon(std::span<const Vec3> corners) {
         i = (i + 1) % k;
     }
     result.triangles.push_back({ring[0], ring[1], ring[2]});
+    return result;
+}
+
+}  // namespace solidkit
+
+// ---- Regions bounded by several loops (triangulateLoops) ----
+namespace solidkit {
+namespace {
+
+constexpr uint32_t kNoNode = std::numeric_limits<uint32_t>::max();
+
+int orient(const Point2& a, const Point2& b, const Point2& c) { return orient2d(a.x, a.y, b.x, b.y, c.x, c.y); }
+
+// Twice the signed area (shoelace about the first corner, compensated).
+double doubleArea(std::span<const Point2> pts, const std::vector<uint32_t>& loop) {
+    CompensatedSum sum;
+    const Point2 o = pts[loop[0]];
+    for (size_t i = 1; i + 1 < loop.size(); ++i) {
+        const Point2 a = pts[loop[i]], b = pts[loop[i + 1]];
+        sum.add((a.x - o.x) * (b.y - o.y));
+        sum.add(-(a.y - o.y) * (b.x - o.x));
+    }
+    return sum.value();
+}
+
+// Even-odd crossing test of q against the loop, exact: a ray from q towards
+// +x crosses an edge when the edge straddles q's height (half-open in y) and
+// q is on the side of it that puts the crossing to q's right (orient2d).
+bool insideLoop(std::span<const Point2> pts, const std::vector<uint32_t>& loop, Point2 q) {
+    bool inside = false;
+    for (size_t i = 0, k = loop.size(); i < k; ++i) {
+        const Point2 a = pts[loop[i]], b = pts[loop[(i + 1) % k]];
+        if ((a.y > q.y) == (b.y > q.y)) continue;
+        const int o = orient(a, b, q);
+        if (b.y > a.y ? o > 0 : o < 0) inside = !inside;
+    }
+    return inside;
+}
+
+// Segment pq properly crosses segment ab (at one point inside both).
+bool crosses(Point2 p, Point2 q, Point2 a, Point2 b) {
+    const int o1 = orient(p, q, a), o2 = orient(p, q, b);
+    if (o1 == 0 || o2 == 0 || o1 == o2) return false;
+    const int o3 = orient(a, b, p), o4 = orient(a, b, q);
+    return o3 != 0 && o4 != 0 && o3 != o4;
+}
+
+// The bridge m-p crosses no edge of the ring or of the holes still to come.
+bool clearBridge(std::span<const Point2> pts, Point2 m, Point2 p, const std::vector<uint32_t>& ring,
+                 std::span<const std::vector<uint32_t>* const> holes) {
+    auto clear = [&](const std::vector<uint32_t>& r) {
+        for (size_t i = 0, k = r.size(); i < k; ++i)
+            if (crosses(m, p, pts[r[i]], pts[r[(i + 1) % k]])) return false;
+        return true;
+    };
+    if (!clear(ring)) return false;
+    for (const std::vector<uint32_t>* h : holes)
+        if (!clear(*h)) return false;
+    return true;
+}
+
+// Eberly's bridge: the ring position of a corner that hole corner m can see.
+size_t bridgeCorner(std::span<const Point2> pts, const std::vector<uint32_t>& ring, Point2 m,
+                    std::span<const std::vector<uint32_t>* const> later_holes) {
+    const size_t k = ring.size();
+    for (size_t i = 0; i < k; ++i)
+        if (pts[ring[i]] == m) return i;  // the hole touches the ring at m
+    // The nearest edge the ray from m towards +x meets (floating point: the
+    // choice only needs to be a visible corner, which is verified exactly below).
+    double best_x = std::numeric_limits<double>::infinity();
+    size_t best = k;
+    for (size_t i = 0; i < k; ++i) {
+        const Point2 a = pts[ring[i]], b = pts[ring[(i + 1) % k]];
+        if ((a.y > m.y) == (b.y > m.y) && !(a.y == m.y || b.y == m.y)) continue;
+        if (a.y == b.y) continue;  // horizontal: its ends are met by their other edges
+        if (std::min(a.y, b.y) > m.y || std::max(a.y, b.y) < m.y) continue;
+        const double x = a.x + (m.y - a.y) * (b.x - a.x) / (b.y - a.y);
+        if (x < m.x || x >= best_x) continue;
+        best_x = x;
+        best = (a.y == m.y) ? i : (b.y == m.y) ? (i + 1) % k : (a.x > b.x ? i : (i + 1) % k);
+    }
+    if (best < k) {
+        // Reflex corners inside the triangle (m, hit, p) can hide p: take the one
+        // at the smallest angle from the ray instead.
+        const Point2 p = pts[ring[best]], hit{best_x, m.y};
+        double best_slope = std::numeric_limits<double>::infinity();
+        size_t hidden = k;
+        for (size_t i = 0; i < k && !(p == hit); ++i) {  // the ray meeting a corner sees it
+            const Point2 r = pts[ring[i]];
+            if (i == best || !(r.x > m.x)) continue;
+            if (orient(pts[ring[(i + k - 1) % k]], r, pts[ring[(i + 1) % k]]) > 0) continue;  // convex
+            const int o1 = orient(m, hit, r), o2 = orient(hit, p, r), o3 = orient(p, m, r);
+            if (!((o1 >= 0 && o2 >= 0 && o3 >= 0) || (o1 <= 0 && o2 <= 0 && o3 <= 0))) continue;
+            const double slope = std::fabs(r.y - m.y) / (r.x - m.x);
+            if (slope < best_slope) best_slope = slope, hidden = i;
+        }
+        if (hidden < k) best = hidden;
+        if (clearBridge(pts, m, pts[ring[best]], ring, later_holes)) return best;
+    }
+    // The ray found no corner that is clearly visible (rounding in the
+    // intersection, collinear corners): the nearest corner whose bridge crosses
+    // nothing, decided exactly.
+    std::vector<size_t> order(k);
+    for (size_t i = 0; i < k; ++i) order[i] = i;
+    auto dist = [&](size_t i) {
+        const Point2 r = pts[ring[i]];
+        return (r.x - m.x) * (r.x - m.x) + (r.y - m.y) * (r.y - m.y);
+    };
+    std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return dist(a) < dist(b); });
+    for (size_t i : order)
+        if (clearBridge(pts, m, pts[ring[i]], ring, later_holes)) return i;
+    return order.empty() ? 0 : order[0];  // none clear: the ear clipping below may fall back to a fan
+}
+
+// A corner that occurs more than once in the ring (an earlier bridge ends
+// there) must be joined at the occurrence whose wedge, the inside of the ring
+// between its two edges there, holds the direction to m; else the new bridge
+// would cross the earlier one.
+size_t bridgeTarget(std::span<const Point2> pts, const std::vector<uint32_t>& ring, Point2 m,
+                    std::span<const std::vector<uint32_t>* const> later_holes) {
+    const size_t chosen = bridgeCorner(pts, ring, m, later_holes);
+    const size_t k = ring.size();
+    const Point2 p = pts[ring[chosen]];
+    auto holds = [&](size_t i) {
+        const Point2 a = pts[ring[(i + k - 1) % k]], b = pts[ring[(i + 1) % k]];
+        const bool convex = orient(a, p, b) > 0;
+        const bool left_in = orient(a, p, m) > 0, left_out = orient(p, b, m) > 0;
+        return convex ? (left_in && left_out) : (left_in || left_out);
+    };
+    if (holds(chosen)) return chosen;
+    for (size_t i = 0; i < k; ++i)
+        if (i != chosen && pts[ring[i]] == p && holds(i)) return i;
+    return chosen;
+}
+
+// Ear clipping of one counter-clockwise ring (corners may repeat: bridges).
+// Returns false when it had to fan the remainder.
+bool clipEars(std::span<const Point2> pts, const std::vector<uint32_t>& input, std::vector<Triangle>& out) {
+    // A corner at the same point as the one after it adds no edge (a bridge to a
+    // corner the hole shares, two cut vertices rounded to one point); it could
+    // never be an ear, so it is dropped first.
+    std::vector<uint32_t> ring;
+    ring.reserve(input.size());
+    for (size_t i = 0; i < input.size(); ++i)
+        if (!(pts[input[i]] == pts[input[(i + 1) % input.size()]])) ring.push_back(input[i]);
+    const size_t k = ring.size();
+    if (k < 3) return true;
+    std::vector<uint32_t> prev(k), next(k);
+    for (size_t i = 0; i < k; ++i) {
+        prev[i] = static_cast<uint32_t>((i + k - 1) % k);
+        next[i] = static_cast<uint32_t>((i + 1) % k);
+    }
+    auto pt = [&](uint32_t node) { return pts[ring[node]]; };
+    std::vector<char> convex(k);
+    auto update = [&](uint32_t node) { convex[node] = orient(pt(prev[node]), pt(node), pt(next[node])) > 0; };
+    for (uint32_t i = 0; i < k; ++i) update(i);
+    // Pass 0 lets no corner lie in the ear or on its sides; when no ear is
+    // left that way (corners on bridges and collinear runs of touching holes),
+    // pass 1 lets corners lie on its sides and blocks only strictly inside.
+    int pass = 0;
+    auto isEar = [&](uint32_t b) {
+        if (!convex[b]) return false;
+        const uint32_t a = prev[b], c = next[b];
+        const Point2 pa = pt(a), pb = pt(b), pc = pt(c);
+        for (uint32_t q = next[c]; q != a; q = next[q]) {
+            if (convex[q]) continue;  // only a reflex (or straight) corner can lie in an ear first
+            const Point2 p = pt(q);
+            if (p == pa || p == pb || p == pc) continue;  // corners coinciding with the ear's do not block it
+            const int o1 = orient(pa, pb, p), o2 = orient(pb, pc, p), o3 = orient(pc, pa, p);
+            if (pass == 0 ? (o1 >= 0 && o2 >= 0 && o3 >= 0) : (o1 > 0 && o2 > 0 && o3 > 0)) return false;
+        }
+        return true;
+    };
+    size_t left = k, guard = 0;
+    uint32_t node = 0;
+    while (left > 3) {
+        if (isEar(node)) {
+            const uint32_t a = prev[node], c = next[node];
+            out.push_back({ring[a], ring[node], ring[c]});
+            next[a] = c;
+            prev[c] = a;
+            --left;
+            update(a);
+            update(c);
+            node = c;
+            guard = 0;
+            pass = 0;
+            continue;
+        }
+        if (++guard > left && pass == 0) {
+            pass = 1;
+            guard = 0;
+            continue;
+        }
+        if (guard > left) {  // no ear left: fan what remains
+            const uint32_t first = node;
+            for (uint32_t q = next[first]; next[q] != first; q = next[q]) out.push_back({ring[first], ring[q], ring[next[q]]});
+            return false;
+        }
+        node = next[node];
+    }
+    out.push_back({ring[prev[node]], ring[node], ring[next[node]]});
+    return true;
+}
+
+// Lawson's flips towards the constrained Delaunay triangulation: an edge
+// inside the region (shared by two triangles; the loops' own edges are used
+// once and never move) is flipped when the far corner of one triangle is
+// inside the other's circumcircle and both new triangles are counter-clockwise
+// (exact orient2d). Ear clipping leaves slivers wherever a loop corner is
+// nearly straight, and a sliver cap triangle lets the cut's rounding (cut
+// vertices within an ulp of the plane, not on it) show as a crossing with the
+// side triangles that hang from the same corners; the flips replace it with
+// triangles to farther corners. The circle test is floating point (it only
+// ranks shapes; validity rests on orient2d), and a flip needs a margin, so
+// the flips stop; a cap of 20 flips per triangle bounds them in any case.
+void delaunayFlips(std::span<const Point2> pts, std::vector<Triangle>& tris, size_t first) {
+    auto key = [](uint32_t a, uint32_t b) { return a < b ? (uint64_t{a} << 32 | b) : (uint64_t{b} << 32 | a); };
+    std::unordered_map<uint64_t, std::array<uint32_t, 2>> owners;  // edge -> up to two triangles (kNoNode: none)
+    auto add = [&](uint32_t t) {
+        for (int k = 0; k < 3; ++k) {
+            auto [it, fresh] = owners.try_emplace(key(tris[t][k], tris[t][(k + 1) % 3]), std::array{t, kNoNode});
+            if (!fresh) it->second[1] = t;
+        }
+    };
+    auto drop = [&](uint32_t t) {
+        for (int k = 0; k < 3; ++k) {
+            auto it = owners.find(key(tris[t][k], tris[t][(k + 1) % 3]));
+            if (it == owners.end()) continue;
+            if (it->second[0] == t) it->second[0] = it->second[1];
+            it->second[1] = kNoNode;
+            if (it->second[0] == kNoNode) owners.erase(it);
+        }
+    };
+    for (size_t t = first; t < tris.size(); ++t) add(static_cast<uint32_t>(t));
+    std::vector<uint64_t> stack;
+    for (const auto& [e, o] : owners)
+        if (o[1] != kNoNode) stack.push_back(e);
+    std::sort(stack.begin(), stack.end());  // a fixed order: the map's is not
+    size_t budget = 20 * (tris.size() - first) + 16;
+    while (!stack.empty() && budget > 0) {
+        const uint64_t e = stack.back();
+        stack.pop_back();
+        const auto it = owners.find(e);
+        if (it == owners.end() || it->second[1] == kNoNode) continue;
+        const uint32_t t1 = it->second[0], t2 = it->second[1];
+        const uint32_t ea = static_cast<uint32_t>(e >> 32), eb = static_cast<uint32_t>(e);
+        // t1 = (a, b, c) with a -> b its edge, t2 = (b, a, d).
+        int k1 = 0;
+        while (k1 < 3 && !((tris[t1][k1] == ea && tris[t1][(k1 + 1) % 3] == eb) || (tris[t1][k1] == eb && tris[t1][(k1 + 1) % 3] == ea))) ++k1;
+        if (k1 == 3) continue;
+        const uint32_t a = tris[t1][k1], b = tris[t1][(k1 + 1) % 3], c = tris[t1][(k1 + 2) % 3];
+        int k2 = 0;
+        while (k2 < 3 && !(tris[t2][k2] == b && tris[t2][(k2 + 1) % 3] == a)) ++k2;
+        if (k2 == 3) continue;  // the two use the edge the same way: overlapping, leave them
+        const uint32_t d = tris[t2][(k2 + 2) % 3];
+        if (d == c) continue;
+        const Point2 pa = pts[a], pb = pts[b], pc = pts[c], pd = pts[d];
+        // In-circle of d against (a, b, c), relative to d.
+        const double adx = pa.x - pd.x, ady = pa.y - pd.y, bdx = pb.x - pd.x, bdy = pb.y - pd.y, cdx = pc.x - pd.x,
+                     cdy = pc.y - pd.y;
+        const double ad = adx * adx + ady * ady, bd = bdx * bdx + bdy * bdy, cd = cdx * cdx + cdy * cdy;
+        const double det = adx * (bdy * cd - bd * cdy) - ady * (bdx * cd - bd * cdx) + ad * (bdx * cdy - bdy * cdx);
+        const double scale = (std::fabs(adx) + std::fabs(ady)) * (std::fabs(bdx) + std::fabs(bdy)) * (std::fabs(cdx) + std::fabs(cdy)) *
+                             (std::fabs(adx) + std::fabs(ady) + std::fabs(bdx) + std::fabs(bdy) + std::fabs(cdx) + std::fabs(cdy));
+        if (!(det > 1e-10 * scale)) continue;
+        if (orient(pa, pd, pc) <= 0 || orient(pd, pb, pc) <= 0) continue;  // not strictly convex: no flip
+        --budget;
+        drop(t1);
+        drop(t2);
+        tris[t1] = {a, d, c};
+        tris[t2] = {d, b, c};
+        add(t1);
+        add(t2);
+        for (const uint64_t f : {key(a, d), key(d, b), key(b, c), key(c, a)}) stack.push_back(f);
+    }
+}
+
+}  // namespace
+
+LoopTriangulation triangulateLoops(std::span<const Point2> points, std::span<const std::vector<uint32_t>> loops) {
+    LoopTriangulation result;
+    const size_t n = loops.size();
+    std::vector<double> area(n);
+    for (size_t i = 0; i < n; ++i) area[i] = loops[i].size() < 3 ? 0.0 : doubleArea(points, loops[i]);
+
+    // Each hole's owner: the smallest counter-clockwise loop containing it.
+    std::vector<std::vector<size_t>> holes_of(n);
+    std::vector<char> owned(n, 0);
+    for (size_t h = 0; h < n; ++h) {
+        if (!(area[h] < 0)) continue;
+        size_t owner = n;
+        for (size_t o = 0; o < n; ++o) {
+            if (!(area[o] > -area[h]) || (owner < n && area[o] >= area[owner])) continue;
+            const std::vector<uint32_t>& outer = loops[o];
+            // A corner of the hole not on the outer loop decides.
+            const auto off = std::find_if(loops[h].begin(), loops[h].end(), [&](uint32_t c) {
+                return std::find(outer.begin(), outer.end(), c) == outer.end();
+            });
+            if (off == loops[h].end() || insideLoop(points, outer, points[*off])) owner = o;
+        }
+        if (owner < n) holes_of[owner].push_back(h), owned[h] = 1;
+    }
+
+    for (size_t o = 0; o < n; ++o) {
+        if (loops[o].size() < 3) continue;
+        if (area[o] < 0) {
+            if (owned[o]) continue;
+            // A negative region on its own: triangulated reversed, then flipped back.
+            std::vector<uint32_t> ring(loops[o].rbegin(), loops[o].rend());
+            const size_t first = result.triangles.size();
+            if (!clipEars(points, ring, result.triangles)) ++result.fallback_fans;
+            delaunayFlips(points, result.triangles, first);
+            for (size_t t = first; t < result.triangles.size(); ++t) std::swap(result.triangles[t][1], result.triangles[t][2]);
+            continue;
+        }
+        std::vector<uint32_t> ring = loops[o];
+        // Holes by their rightmost corner, right to left (Eberly), each bridged in.
+        std::vector<std::pair<size_t, size_t>> order;  // (hole, its rightmost corner's position)
+        for (size_t h : holes_of[o]) {
+            const std::vector<uint32_t>& hole = loops[h];
+            size_t m = 0;
+            for (size_t i = 1; i < hole.size(); ++i) {
+                const Point2 a = points[hole[i]], b = points[hole[m]];
+                if (a.x > b.x || (a.x == b.x && a.y < b.y)) m = i;
+            }
+            order.emplace_back(h, m);
+        }
+        std::stable_sort(order.begin(), order.end(), [&](const auto& a, const auto& b) {
+            return points[loops[a.first][a.second]].x > points[loops[b.first][b.second]].x;
+        });
+        std::vector<const std::vector<uint32_t>*> later;
+        for (const auto& [h, m] : order) later.push_back(&loops[h]);
+        for (size_t j = 0; j < order.size(); ++j) {
+            const auto [h, m] = order[j];
+            const std::vector<uint32_t>& hole = loops[h];
+            const std::span<const std::vector<uint32_t>* const> rest(later.data() + j + 1, later.size() - j - 1);
+            const size_t p = bridgeTarget(points, ring, points[hole[m]], rest);
+            // ring[..p], hole from m around to m, ring[p], ring[p+1..]
+            std::vector<uint32_t> spliced;
+            spliced.reserve(ring.size() + hole.size() + 2);
+            spliced.insert(spliced.end(), ring.begin(), ring.begin() + static_cast<std::ptrdiff_t>(p + 1));
+            for (size_t i = 0; i <= hole.size(); ++i) spliced.push_back(hole[(m + i) % hole.size()]);
+            spliced.push_back(ring[p]);
+            spliced.insert(spliced.end(), ring.begin() + static_cast<std::ptrdiff_t>(p + 1), ring.end());
+            ring = std::move(spliced);
+        }
+        const size_t first = result.triangles.size();
+        if (!clipEars(points, ring, result.triangles)) ++result.fallback_fans;
+        delaunayFlips(points, result.triangles, first);
+    }
     return result;
 }
 

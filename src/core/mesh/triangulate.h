@@ -40,3 +40,39 @@ struct PolygonTriangulation {
 PolygonTriangulation triangulatePolygon(std::span<const Vec3> corners);
 
 }  // namespace solidkit
+
+namespace solidkit {
+
+struct Point2 {
+    double x = 0, y = 0;
+    bool operator==(const Point2&) const = default;
+};
+
+struct LoopTriangulation {
+    std::vector<Triangle> triangles;  // indices into the points
+    size_t fallback_fans = 0;         // polygons (an outer loop with its holes) that had no ear left and were fanned
+};
+
+// Triangulates the region bounded by closed loops of 2D points (crop's caps):
+// each loop is a list of indices into `points`, its last corner joined to its
+// first. The region is the non-zero winding region, counted with sign:
+// - a counter-clockwise loop is an outer boundary; a clockwise one is a hole
+//   of the smallest counter-clockwise loop that contains it (its first corner
+//   not on that loop, by the exact even-odd crossing test), so islands inside
+//   holes inside outer loops nest to any depth;
+// - a clockwise loop inside no counter-clockwise one is triangulated on its
+//   own, clockwise (a negative region: what overlapping loops of a
+//   self-intersecting surface give), so the triangles' signed areas always add
+//   up to the loops' signed areas;
+// - loops of zero area are fanned (their triangles have zero area; they close
+//   the surface they bound).
+// Each outer loop's holes are joined to it by bridges (Eberly's method: from
+// the hole's rightmost corner to a corner of the outer loop it can see along
+// +x), and the one polygon is ear-clipped with exact orient2d; triangles are
+// counter-clockwise for outer loops. Loops may share corners (a cut through a
+// vertex where two loops touch). Lawson's edge flips then bring it towards the
+// constrained Delaunay triangulation (the loops' edges fixed), which replaces
+// the slivers ear clipping leaves at nearly straight corners.
+LoopTriangulation triangulateLoops(std::span<const Point2> points, std::span<const std::vector<uint32_t>> loops);
+
+}  // namespace solidkit

@@ -8,8 +8,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <optional>
 #include <random>
+#include <span>
+#include <vector>
 
 namespace solidkit {
 namespace {
@@ -199,6 +202,115 @@ TEST(Triangulate, ZeroAreaPolygonIsFannedAndFlagged) {
     EXPECT_EQ(r.triangles.size(), 2u);
     EXPECT_TRUE(r.fallback_fan);
     EXPECT_EQ(r.path, TriangulationPath::BadPolygonFan);
+}
+
+}  // namespace
+}  // namespace solidkit
+
+// ---- triangulateLoops: regions with holes and islands ----
+namespace solidkit {
+namespace {
+
+double signedArea(std::span<const Point2> p, const Triangle& t) {
+    const Point2 a = p[t[0]], b = p[t[1]], c = p[t[2]];
+    return 0.5 * ((b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x));
+}
+
+// Square loop of side s centred at (cx, cy): counter-clockwise, or clockwise (a hole).
+std::vector<uint32_t> square(std::vector<Point2>& pts, double cx, double cy, double s, bool ccw) {
+    const uint32_t base = static_cast<uint32_t>(pts.size());
+    const double h = s / 2;
+    pts.insert(pts.end(), {{cx - h, cy - h}, {cx + h, cy - h}, {cx + h, cy + h}, {cx - h, cy + h}});
+    std::vector<uint32_t> loop{base, base + 1, base + 2, base + 3};
+    if (!ccw) std::reverse(loop.begin(), loop.end());
+    return loop;
+}
+
+struct Totals {
+    double area = 0;
+    size_t negative = 0;
+};
+Totals totals(std::span<const Point2> p, const LoopTriangulation& t) {
+    Totals r;
+    for (const Triangle& tri : t.triangles) {
+        const double a = signedArea(p, tri);
+        r.area += a;
+        r.negative += a < 0;
+    }
+    return r;
+}
+
+TEST(TriangulateLoops, SquareWithASquareHole) {
+    std::vector<Point2> pts;
+    const std::vector<std::vector<uint32_t>> loops = {square(pts, 0, 0, 4, true), square(pts, 0.5, 0, 1, false)};
+    const LoopTriangulation t = triangulateLoops(pts, loops);
+    EXPECT_EQ(t.fallback_fans, 0u);
+    EXPECT_EQ(t.triangles.size(), 8u);  // 8 corners, one hole: n + 2h - 2
+    const Totals s = totals(pts, t);
+    EXPECT_DOUBLE_EQ(s.area, 16.0 - 1.0);
+    EXPECT_EQ(s.negative, 0u);
+}
+
+TEST(TriangulateLoops, ManyHolesLikeAMengerSection) {
+    // A 9 x 9 square with the 3 x 3 grid of unit holes of a Menger sponge level-2 face.
+    std::vector<Point2> pts;
+    std::vector<std::vector<uint32_t>> loops = {square(pts, 4.5, 4.5, 9, true)};
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j)
+            if (i != 1 || j != 1) loops.push_back(square(pts, 1.5 + 3 * i, 1.5 + 3 * j, 1, false));
+    loops.push_back(square(pts, 4.5, 4.5, 3, false));
+    const LoopTriangulation t = triangulateLoops(pts, loops);
+    EXPECT_EQ(t.fallback_fans, 0u);
+    const Totals s = totals(pts, t);
+    EXPECT_DOUBLE_EQ(s.area, 81.0 - 8.0 - 9.0);
+    EXPECT_EQ(s.negative, 0u);
+}
+
+TEST(TriangulateLoops, IslandInAHoleInAnOuterLoop) {
+    std::vector<Point2> pts;
+    const std::vector<std::vector<uint32_t>> loops = {square(pts, 0, 0, 10, true), square(pts, 0, 0, 6, false),
+                                                      square(pts, 0, 0, 2, true)};
+    const LoopTriangulation t = triangulateLoops(pts, loops);
+    const Totals s = totals(pts, t);
+    EXPECT_DOUBLE_EQ(s.area, 100.0 - 36.0 + 4.0);
+    EXPECT_EQ(s.negative, 0u);
+}
+
+TEST(TriangulateLoops, LoneClockwiseLoopIsANegativeRegion) {
+    std::vector<Point2> pts;
+    const std::vector<std::vector<uint32_t>> loops = {square(pts, 0, 0, 2, false), square(pts, 5, 0, 2, true)};
+    const LoopTriangulation t = triangulateLoops(pts, loops);
+    const Totals s = totals(pts, t);
+    EXPECT_DOUBLE_EQ(s.area, 0.0);  // -4 + 4: signed areas add up
+    EXPECT_EQ(s.negative, 2u);
+}
+
+TEST(TriangulateLoops, LoopsTouchingAtACorner) {
+    // Two squares sharing corner 2 of the first (a figure eight through one vertex).
+    std::vector<Point2> pts = {{0, 0}, {1, 0}, {1, 1}, {0, 1}, {2, 1}, {2, 2}, {1, 2}};
+    const std::vector<std::vector<uint32_t>> loops = {{0, 1, 2, 3}, {2, 4, 5, 6}};
+    const LoopTriangulation t = triangulateLoops(pts, loops);
+    EXPECT_DOUBLE_EQ(totals(pts, t).area, 2.0);
+    EXPECT_EQ(t.triangles.size(), 4u);
+}
+
+TEST(TriangulateLoops, NearlyStraightCornersGetNoSlivers) {
+    // A convex polygon whose every other corner is pushed out by 1e-9: ear
+    // clipping alone makes slivers there; the flips leave none thinner than
+    // the polygon needs.
+    std::vector<Point2> pts;
+    std::vector<uint32_t> loop;
+    const int n = 200;
+    for (int i = 0; i < n; ++i) {
+        const double a = 2 * std::numbers::pi * i / n, r = (i % 2) ? 1.0 + 1e-9 : 1.0;
+        pts.push_back({r * std::cos(a), r * std::sin(a)});
+        loop.push_back(static_cast<uint32_t>(i));
+    }
+    const LoopTriangulation t = triangulateLoops(pts, std::vector<std::vector<uint32_t>>{loop});
+    ASSERT_EQ(t.triangles.size(), static_cast<size_t>(n - 2));
+    size_t slivers = 0;
+    for (const Triangle& tri : t.triangles) slivers += signedArea(pts, tri) < 1e-6;
+    EXPECT_LE(slivers, 2u);
 }
 
 }  // namespace

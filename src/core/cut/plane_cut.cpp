@@ -1,0 +1,477 @@
+// Cutting a mesh by a plane (plane_cut.h has the rules that make it robust).
+//
+// 1. Every vertex's side, exactly (planeSide), on all cores.
+// 2. Every triangle, in order: wholly on one side (corners on the plane count
+//    for either side), lying in the plane (its exact orientation picks the
+//    side), or split. A split triangle has one corner on each side and one on
+//    the plane (two triangles), or one corner alone on its side (a triangle
+//    there and a quad, cut along its shorter diagonal, on the other). The cut
+//    vertex of an edge is made once, from its lower-numbered end, and shared.
+// 3. The cap: the cut boundary is the algebraic boundary of the below side,
+//    its directed edges in the plane with opposite pairs cancelled; reversed,
+//    those edges are loops around the cap, counter-clockwise seen from +n for
+//    outer boundaries. They are chained into loops (at a corner with several
+//    ways on, the first one clockwise from the way in, which keeps loops that
+//    touch at a corner apart), projected on the plane of the two axes most
+//    orthogonal to n (exact: coordinates dropped, one negated), and
+//    triangulated together (triangulateLoops).
+// 4. Each side is compacted: its vertices in input order, then its cut
+//    vertices in the order they were made, then its cap vertices.
+#include "core/cut/plane_cut.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <unordered_map>
+
+#include "core/base/error.h"
+#include "core/base/parallel.h"
+#include "core/base/summation.h"
+#include "core/exact/predicates.h"
+#include "core/mesh/triangulate.h"
+
+namespace solidkit {
+namespace {
+
+constexpr uint32_t kNone = std::numeric_limits<uint32_t>::max();
+
+// A vertex made where an edge crosses the plane: a + t (b - a), a < b.
+struct CutVertex {
+    uint32_t a, b;
+    double t;
+};
+
+// A triangle of one side, over global vertex ids (input vertices, then cut
+// vertices from `positions.size()` on), with the input triangle it came from.
+struct SideTriangle {
+    Triangle v;
+    uint32_t source;
+};
+
+// The plane's projection: 2D coordinates, counter-clockwise seen from +n.
+struct Projection {
+    int u = 0, v = 1;
+    bool flip = false;  // negate v
+
+    explicit Projection(Vec3 n) {
+        const double ax = std::fabs(n.x), ay = std::fabs(n.y), az = std::fabs(n.z);
+        const int k = (az >= ax && az >= ay) ? 2 : (ax >= ay ? 0 : 1);
+        u = (k + 1) % 3;
+        v = (k + 2) % 3;
+        flip = n[k] < 0;
+    }
+    Point2 operator()(Vec3 p) const { return {p[u], flip ? -p[v] : p[v]}; }
+};
+
+// Orientation of a triangle lying in the plane, seen from +n: +1 when its
+// normal points along +n. Exact: the corners are exactly on the plane, so
+// the projection's orientation is the normal's.
+int inPlaneOrientation(const Projection& proj, Vec3 a, Vec3 b, Vec3 c) {
+    const Point2 pa = proj(a), pb = proj(b), pc = proj(c);
+    return orient2d(pa.x, pa.y, pb.x, pb.y, pc.x, pc.y);
+}
+
+class Cutter {
+public:
+    Cutter(const Mesh& mesh, const Plane& plane, const CutOptions& options)
+        : m_(mesh), plane_(plane), options_(options), proj_(plane.n), n_(static_cast<uint32_t>(mesh.positions.size())) {}
+
+    PlaneCut run() {
+        classifyVertices();
+        splitTriangles();
+        PlaneCut result;
+        result.vertices_on_plane = static_cast<size_t>(std::count(side_.begin(), side_.end(), int8_t{0}));
+        result.edges_cut = cuts_.size();
+        std::vector<Triangle> cap;
+        if (options_.caps) cap = makeCap(result.cap);
+        result.below = buildSide(below_, cap, +1);
+        result.above = buildSide(above_, cap, -1);
+        return result;
+    }
+
+private:
+    void classifyVertices() {
+        side_.resize(n_);
+        parallelChunks(n_, 1 << 15, 0, [&](size_t begin, size_t end) {
+            for (size_t i = begin; i < end; ++i) side_[i] = static_cast<int8_t>(planeSide(plane_, m_.positions[i]));
+        });
+    }
+
+    bool onPlane(uint32_t id) const { return id >= n_ || side_[id] == 0; }
+
+    Vec3 position(uint32_t id) const {
+        if (id < n_) return m_.positions[id];
+        return cut_positions_[id - n_];
+    }
+
+    // The cut vertex of edge (a, b), whose ends are strictly on opposite sides.
+    uint32_t cutVertex(uint32_t a, uint32_t b) {
+        if (a > b) std::swap(a, b);
+        const uint64_t key = (uint64_t{a} << 32) | b;
+        const auto [it, fresh] = cut_of_edge_.try_emplace(key, kNone);
+        if (!fresh) return it->second;
+        const Vec3 pa = m_.positions[a], pb = m_.positions[b];
+        const double va = planeValue(plane_, pa), vb = planeValue(plane_, pb);
+        // va and vb have opposite signs (to rounding): t in [0, 1].
+        double t = (va - vb) != 0 ? va / (va - vb) : 0.5;
+        t = std::clamp(t, 0.0, 1.0);
+        Vec3 p = pa + (pb - pa) * t;
+        // An axis-aligned plane at a representable offset: the cut vertex gets
+        // that coordinate exactly, so box crops have exactly flat caps.
+        if (axis_ >= 0) p[axis_] = axis_value_;
+        for (int k = 0; k < 3; ++k) p[k] = std::clamp(p[k], std::min(pa[k], pb[k]), std::max(pa[k], pb[k]));
+        cuts_.push_back({a, b, t});
+        cut_positions_.push_back(p);
+        it->second = n_ + static_cast<uint32_t>(cuts_.size() - 1);
+        return it->second;
+    }
+
+    void emit(int side, Triangle v, uint32_t source) { (side < 0 ? below_ : above_).push_back({v, source}); }
+
+    void splitTriangles() {
+        // Axis-aligned planes whose offset is a double: see cutVertex.
+        const Vec3 nn = plane_.n;
+        const int zeros = (nn.x == 0) + (nn.y == 0) + (nn.z == 0);
+        if (zeros == 2) {
+            const int k = nn.x != 0 ? 0 : (nn.y != 0 ? 1 : 2);
+            const double c = -plane_.d / nn[k];
+            if (std::isfinite(c) && c * nn[k] == -plane_.d) axis_ = k, axis_value_ = c;
+        }
+        below_.reserve(m_.triangles.size() / 2 + 16);
+        above_.reserve(m_.triangles.size() / 2 + 16);
+        for (uint32_t t = 0; t < m_.triangles.size(); ++t) {
+            const Triangle& tri = m_.triangles[t];
+            const int s[3] = {side_[tri[0]], side_[tri[1]], side_[tri[2]]};
+            const bool has_below = s[0] < 0 || s[1] < 0 || s[2] < 0;
+            const bool has_above = s[0] > 0 || s[1] > 0 || s[2] > 0;
+            if (!has_above && has_below) {
+                emit(-1, tri, t);
+            } else if (has_above && !has_below) {
+                emit(+1, tri, t);
+            } else if (!has_above && !has_below) {
+                // In the plane: a normal along +n bounds the solid below, so the
+                // triangle stays below; a degenerate one (orientation 0) too.
+                const int o = inPlaneOrientation(proj_, m_.positions[tri[0]], m_.positions[tri[1]], m_.positions[tri[2]]);
+                emit(o >= 0 ? -1 : +1, tri, t);
+            } else {
+                split(tri, s, t);
+            }
+        }
+    }
+
+    void split(const Triangle& tri, const int s[3], uint32_t source) {
+        // Rotate so that corner 0 is the odd one: the corner on the plane, or
+        // the corner alone on its side.
+        int r = 0;
+        const bool one_zero = s[0] == 0 || s[1] == 0 || s[2] == 0;
+        for (int k = 0; k < 3; ++k) {
+            if (one_zero ? s[k] == 0 : (s[k] != s[(k + 1) % 3] && s[k] != s[(k + 2) % 3])) r = k;
+        }
+        const uint32_t a = tri[r], b = tri[(r + 1) % 3], c = tri[(r + 2) % 3];
+        const int sb = s[(r + 1) % 3], sc = s[(r + 2) % 3];
+        if (one_zero) {  // a on the plane, b and c on opposite sides
+            const uint32_t m = cutVertex(b, c);
+            emit(sb, {a, b, m}, source);
+            emit(sc, {a, m, c}, source);
+            return;
+        }
+        // a alone on its side; b and c on the other
+        const int sa = s[r];
+        const uint32_t mb = cutVertex(a, b), mc = cutVertex(a, c);
+        emit(sa, {a, mb, mc}, source);
+        // The quad mb, b, c, mc: cut along its shorter diagonal.
+        if (lengthSquared(position(b) - position(mc)) <= lengthSquared(position(c) - position(mb))) {
+            emit(sb, {mb, b, mc}, source);
+            emit(sb, {b, c, mc}, source);
+        } else {
+            emit(sb, {mb, b, c}, source);
+            emit(sb, {mb, c, mc}, source);
+        }
+    }
+
+    // ---- The cap ----
+
+    std::vector<Triangle> makeCap(CapStats& stats) {
+        // The below side's directed edges in the plane, opposite pairs cancelled.
+        std::vector<std::pair<uint64_t, int>> edges;
+        for (const SideTriangle& st : below_)
+            for (int k = 0; k < 3; ++k) {
+                const uint32_t a = st.v[k], b = st.v[(k + 1) % 3];
+                if (!onPlane(a) || !onPlane(b) || a == b) continue;
+                edges.emplace_back(a < b ? (uint64_t{a} << 32 | b) : (uint64_t{b} << 32 | a), a < b ? 1 : -1);
+            }
+        std::sort(edges.begin(), edges.end());
+        // Cap edges: the boundary reversed. net > 0: below has a -> b (a < b), so the cap has b -> a.
+        std::vector<std::array<uint32_t, 2>> cap_edges;
+        for (size_t i = 0; i < edges.size();) {
+            size_t j = i;
+            int net = 0;
+            while (j < edges.size() && edges[j].first == edges[i].first) net += edges[j++].second;
+            const uint32_t lo = static_cast<uint32_t>(edges[i].first >> 32), hi = static_cast<uint32_t>(edges[i].first);
+            for (int c = 0; c < std::abs(net); ++c) cap_edges.push_back(net > 0 ? std::array{hi, lo} : std::array{lo, hi});
+            i = j;
+        }
+        if (cap_edges.empty()) return {};
+
+        // Cap vertices: local numbering for the triangulation.
+        std::unordered_map<uint32_t, uint32_t> local;
+        std::vector<Point2> pts;
+        auto localId = [&](uint32_t id) {
+            const auto [it, fresh] = local.try_emplace(id, static_cast<uint32_t>(cap_global_.size()));
+            if (fresh) {
+                cap_global_.push_back(id);
+                pts.push_back(proj_(position(id)));
+            }
+            return it->second;
+        };
+        std::vector<std::array<uint32_t, 2>> e(cap_edges.size());
+        for (size_t i = 0; i < cap_edges.size(); ++i) e[i] = {localId(cap_edges[i][0]), localId(cap_edges[i][1])};
+        const std::vector<std::vector<uint32_t>> loops = chainLoops(pts, e);
+
+        LoopTriangulation tri = triangulateLoops(pts, loops);
+        stats.loops = loops.size();
+        stats.triangles = tri.triangles.size();
+        CompensatedSum area;
+        for (Triangle& t : tri.triangles) {
+            for (uint32_t& v : t) v = cap_global_[v];
+            area.add(0.5 * length(cross(position(t[1]) - position(t[0]), position(t[2]) - position(t[0]))));
+        }
+        stats.area = area.value();
+        return std::move(tri.triangles);
+    }
+
+    // Chains directed edges (each used once) into closed loops.
+    static std::vector<std::vector<uint32_t>> chainLoops(const std::vector<Point2>& pts,
+                                                         const std::vector<std::array<uint32_t, 2>>& e) {
+        const size_t nv = pts.size();
+        std::vector<uint32_t> start(nv + 1, 0), out(e.size());
+        for (const auto& ed : e) ++start[ed[0] + 1];
+        for (size_t v = 0; v < nv; ++v) start[v + 1] += start[v];
+        {
+            std::vector<uint32_t> fill(start.begin(), start.end() - 1);
+            for (uint32_t i = 0; i < e.size(); ++i) out[fill[e[i][0]]++] = i;
+        }
+        std::vector<char> used(e.size(), 0);
+        std::vector<std::vector<uint32_t>> loops;
+        for (uint32_t first = 0; first < e.size(); ++first) {
+            if (used[first]) continue;
+            std::vector<uint32_t> loop;
+            uint32_t cur = first;
+            used[cur] = 1;
+            const uint32_t origin = e[first][0];
+            loop.push_back(origin);
+            while (true) {
+                const uint32_t from = e[cur][0], v = e[cur][1];
+                if (v == origin) break;
+                loop.push_back(v);
+                uint32_t next = kNone;
+                for (uint32_t k = start[v]; k < start[v + 1]; ++k) {
+                    const uint32_t cand = out[k];
+                    if (used[cand]) continue;
+                    if (next == kNone || clockwiseBefore(pts[v], pts[from], pts[e[cand][1]], pts[e[next][1]])) next = cand;
+                }
+                if (next == kNone) break;  // an open chain (the input is open): ends here
+                used[next] = 1;
+                cur = next;
+            }
+            loops.push_back(std::move(loop));
+        }
+        return loops;
+    }
+
+    // Turning clockwise from the direction v -> back (where the loop came
+    // from), is v -> a met before v -> b? Exact (orient2d, and signs of
+    // coordinate differences for collinear directions); the way straight back
+    // comes last.
+    static bool clockwiseBefore(Point2 v, Point2 back, Point2 a, Point2 b) {
+        auto sgn = [](double x) { return (x > 0) - (x < 0); };  // exact for a difference of doubles
+        auto rank = [&](Point2 w) {  // 0: (0, π) clockwise, 1: π, 2: (π, 2π), 3: 2π (straight back)
+            const int o = orient2d(v.x, v.y, back.x, back.y, w.x, w.y);
+            if (o < 0) return 0;
+            if (o > 0) return 2;
+            const bool same = sgn(back.x - v.x) == sgn(w.x - v.x) && sgn(back.y - v.y) == sgn(w.y - v.y);
+            return same ? 3 : 1;
+        };
+        const int ra = rank(a), rb = rank(b);
+        if (ra != rb) return ra < rb;
+        if (ra == 1 || ra == 3) return false;
+        return orient2d(v.x, v.y, a.x, a.y, b.x, b.y) < 0;  // b clockwise from a: a first
+    }
+
+    // ---- Output ----
+
+    // One side as a mesh: its triangles and, when capped, the cap (facing +n
+    // for below: orientation +1; reversed for above).
+    Mesh buildSide(const std::vector<SideTriangle>& tris, const std::vector<Triangle>& cap, int cap_orientation) {
+        Mesh out;
+        if (tris.empty()) return out;
+        const uint32_t total = n_ + static_cast<uint32_t>(cuts_.size());
+        std::vector<uint32_t> index(total, kNone);
+        for (const SideTriangle& st : tris)
+            for (uint32_t v : st.v) index[v] = 0;
+        const bool separate_cap = !cap.empty() && (m_.hasNormals() || m_.hasUvs());
+        if (!separate_cap)
+            for (const Triangle& t : cap)
+                for (uint32_t v : t) index[v] = 0;
+        uint32_t count = 0;
+        for (uint32_t id = 0; id < total; ++id)
+            if (index[id] == 0) index[id] = count++;
+
+        out.positions.resize(count);
+        const bool normals = m_.hasNormals(), uvs = m_.hasUvs(), skin = m_.hasSkin();
+        if (normals) out.normals.resize(count);
+        if (uvs) out.uvs.resize(count);
+        if (skin) out.joints.resize(count), out.weights.resize(count);
+        out.joint_names = m_.joint_names;
+        for (uint32_t id = 0; id < total; ++id) {
+            const uint32_t o = index[id];
+            if (o == kNone) continue;
+            out.positions[o] = position(id);
+            if (id < n_) {
+                if (normals) out.normals[o] = m_.normals[id];
+                if (uvs) out.uvs[o] = m_.uvs[id];
+                if (skin) out.joints[o] = m_.joints[id], out.weights[o] = m_.weights[id];
+                continue;
+            }
+            const CutVertex& c = cuts_[id - n_];
+            if (normals) out.normals[o] = normalized(m_.normals[c.a] * (1 - c.t) + m_.normals[c.b] * c.t);
+            if (uvs)
+                for (int k = 0; k < 2; ++k) out.uvs[o][k] = m_.uvs[c.a][k] * (1 - c.t) + m_.uvs[c.b][k] * c.t;
+            if (skin) {
+                const uint32_t near = c.t <= 0.5 ? c.a : c.b;
+                out.joints[o] = m_.joints[near];
+                out.weights[o] = m_.weights[near];
+            }
+        }
+
+        // Parts: the input's (or one named "surface"), then the cap's.
+        out.parts = m_.parts.empty() ? std::vector<Part>{Part{"surface"}} : m_.parts;
+        uint32_t cap_part = kNone;
+        for (uint32_t p = 0; p < out.parts.size(); ++p)
+            if (out.parts[p].name == options_.cap_part) cap_part = p;
+        if (!cap.empty() && cap_part == kNone) {
+            cap_part = static_cast<uint32_t>(out.parts.size());
+            out.parts.push_back(Part{options_.cap_part});
+        }
+        out.triangles.reserve(tris.size() + cap.size());
+        out.triangle_parts.reserve(tris.size() + cap.size());
+        for (const SideTriangle& st : tris) {
+            out.triangles.push_back({index[st.v[0]], index[st.v[1]], index[st.v[2]]});
+            out.triangle_parts.push_back(m_.hasParts() ? m_.triangle_parts[st.source] : 0);
+        }
+        if (cap.empty()) {
+            finish(out);
+            return out;
+        }
+
+        // Cap vertices: the same vertices, or, where vertices carry normals or
+        // UVs, copies with the cap's own (normal ±n, UVs by projection).
+        std::unordered_map<uint32_t, uint32_t> cap_index;
+        auto capVertex = [&](uint32_t id) {
+            if (!separate_cap) return index[id];
+            const auto [it, fresh] = cap_index.try_emplace(id, static_cast<uint32_t>(out.positions.size()));
+            if (fresh) {
+                const Vec3 p = position(id);
+                out.positions.push_back(p);
+                if (normals) out.normals.push_back(unit_n_ * static_cast<double>(cap_orientation));
+                if (uvs) out.uvs.push_back({dot(p, frame_u_) / options_.cap_uv_scale, dot(p, frame_v_) / options_.cap_uv_scale});
+                if (skin) {
+                    const uint32_t src = id < n_ ? id : (cuts_[id - n_].t <= 0.5 ? cuts_[id - n_].a : cuts_[id - n_].b);
+                    out.joints.push_back(m_.joints[src]);
+                    out.weights.push_back(m_.weights[src]);
+                }
+            }
+            return it->second;
+        };
+        if (separate_cap) setFrame();
+        for (const uint32_t id : cap_global_order(cap)) capVertex(id);
+        for (const Triangle& t : cap) {
+            const Triangle v{capVertex(t[0]), capVertex(t[1]), capVertex(t[2])};
+            out.triangles.push_back(cap_orientation > 0 ? v : Triangle{v[0], v[2], v[1]});
+            out.triangle_parts.push_back(cap_part);
+        }
+        finish(out);
+        return out;
+    }
+
+    // The cap's vertices in order of their global ids, so that cap vertex
+    // copies are numbered the same way on both sides.
+    static std::vector<uint32_t> cap_global_order(const std::vector<Triangle>& cap) {
+        std::vector<uint32_t> ids;
+        for (const Triangle& t : cap) ids.insert(ids.end(), t.begin(), t.end());
+        std::sort(ids.begin(), ids.end());
+        ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
+        return ids;
+    }
+
+    // Drops part ids when one part remains, the input had none, and it is not the cap.
+    void finish(Mesh& out) const {
+        if (m_.parts.empty() && out.parts.size() == 1) {
+            out.parts.clear();
+            out.triangle_parts.clear();
+        }
+    }
+
+    // An orthonormal frame of the plane for cap UVs: u along the first
+    // projection axis made orthogonal to n, v = n × u.
+    void setFrame() {
+        unit_n_ = normalized(plane_.n);
+        Vec3 axis{};
+        axis[proj_.u] = 1;
+        frame_u_ = normalized(axis - unit_n_ * dot(axis, unit_n_));
+        frame_v_ = cross(unit_n_, frame_u_);
+    }
+
+    const Mesh& m_;
+    Plane plane_;
+    CutOptions options_;
+    Projection proj_;
+    uint32_t n_;
+    int axis_ = -1;
+    double axis_value_ = 0;
+    std::vector<int8_t> side_;
+    std::vector<CutVertex> cuts_;
+    std::vector<Vec3> cut_positions_;
+    std::unordered_map<uint64_t, uint32_t> cut_of_edge_;
+    std::vector<SideTriangle> below_, above_;
+    std::vector<uint32_t> cap_global_;
+    Vec3 unit_n_, frame_u_, frame_v_;
+};
+
+void checkPlane(const Plane& plane) {
+    if (!isFinite(plane.n) || !std::isfinite(plane.d))
+        throw Error(Errc::Geometry, "the cutting plane has a coefficient that is not finite; give finite nx, ny, nz, d");
+    if (plane.n.x == 0 && plane.n.y == 0 && plane.n.z == 0)
+        throw Error(Errc::Geometry, "the cutting plane's normal is zero; give a nonzero normal nx, ny, nz");
+}
+
+}  // namespace
+
+PlaneCut cutByPlane(const Mesh& mesh, const Plane& plane, const CutOptions& options) {
+    checkPlane(plane);
+    if (!(options.cap_uv_scale > 0) || !std::isfinite(options.cap_uv_scale))
+        throw Error(Errc::Usage, "the cap UV scale must be a positive finite length");
+    if (mesh.positions.size() >= kNone / 2)
+        throw Error(Errc::Geometry, std::to_string(mesh.positions.size()) + " vertices: a cut takes fewer than 2^31; split the mesh first");
+    return Cutter(mesh, plane, options).run();
+}
+
+Crop cropByPlanes(const Mesh& mesh, std::span<const Plane> planes, const CutOptions& options) {
+    for (const Plane& p : planes) checkPlane(p);
+    Crop crop;
+    crop.kept = mesh;
+    for (size_t i = 0; i < planes.size(); ++i) {
+        PlaneCut cut = cutByPlane(crop.kept, planes[i], options);
+        crop.caps.push_back(cut.cap);
+        if (!cut.above.triangles.empty()) {
+            crop.removed.push_back(std::move(cut.above));
+            crop.removed_plane.push_back(i);
+        }
+        crop.kept = std::move(cut.below);
+    }
+    return crop;
+}
+
+}  // namespace solidkit

@@ -1,0 +1,86 @@
+// Cutting a closed triangle mesh by planes, with closed caps (the talk
+// Interaction With 3D Geometry, slides 34-36 and 40; docs/crop.md).
+//
+// Robust by construction:
+// - Which side a vertex is on is decided exactly (planeSide: the sign of
+//   n·x + d for the double coefficients), once per vertex, so every triangle
+//   that shares a vertex sees it on the same side. A vertex on the plane is on
+//   it: a plane through vertices, along edges or containing whole faces cuts
+//   no edge there and leaves no sliver.
+// - A crossing edge gets one cut vertex, computed once from the edge's two
+//   ends (in a fixed order), which both of its triangles use.
+// - A triangle lying in the plane goes to the side its normal points away
+//   from (normal along +n: it bounds the solid below, so it stays below), so a
+//   cut along a face keeps that face where the solid is and needs no cap.
+// - The cap is made from the cut's boundary: the edges in the plane that have
+//   a below triangle on one side and an above triangle on the other. Those
+//   edges form closed loops (the input is closed), the below side's cap is
+//   bounded by them and faces +n, and the above side's cap is the same
+//   triangles reversed: the two sides' caps match vertex for vertex and no
+//   T-junction appears.
+// - Cap loops are triangulated together, holes and nested islands included,
+//   as the region of non-zero winding number: each loop counter-clockwise seen
+//   from +n adds its inside, each clockwise one (a hole) removes it. Where the
+//   input is self-intersecting, loops may overlap, and overlapping regions
+//   are capped once per loop that covers them (the cap is the signed sum of the
+//   loops), so the signed volumes of the two sides still add up to the input's.
+#pragma once
+
+#include <cstddef>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "core/base/math.h"
+#include "core/mesh/mesh.h"
+
+namespace solidkit {
+
+struct CutOptions {
+    // false: cut the surface without caps (an open input: --allow-open).
+    bool caps = true;
+    // Cap texture coordinates: the cap's points projected on two axes of the
+    // plane (u along the first axis of the plane's frame, v along the second),
+    // divided by this length in mesh units (slide 40). The input's UVs, if
+    // any, are interpolated along cut edges.
+    double cap_uv_scale = 1;
+    // The part the cap triangles get (appended to the mesh's parts).
+    std::string cap_part = "cap";
+};
+
+// One plane's cap, for the report.
+struct CapStats {
+    size_t loops = 0;      // closed loops of cut boundary
+    size_t triangles = 0;  // cap triangles (on each side)
+    double area = 0;       // cap area, mesh units squared (compensated sum)
+};
+
+struct PlaneCut {
+    Mesh below;  // n·x + d <= 0, with its cap facing +n
+    Mesh above;  // n·x + d >= 0, with its cap facing -n
+    CapStats cap;
+    size_t vertices_on_plane = 0;  // input vertices exactly on the plane
+    size_t edges_cut = 0;          // input edges crossing it (one new vertex each)
+};
+
+// Cuts `mesh` by `plane`. The input's parts and per-vertex attributes carry
+// over (attributes interpolated along cut edges; skin weights taken from the
+// nearer end); cap triangles form one more part, options.cap_part, with
+// normals ±n where the mesh has normals. The cap's loops are the cut boundary
+// whatever the input; the caller decides whether the input is closed (a cap
+// of an open input bounds what its boundary happens to cross).
+// Throws Error{Geometry} when the plane's normal is zero or not finite.
+PlaneCut cutByPlane(const Mesh& mesh, const Plane& plane, const CutOptions& options = {});
+
+struct Crop {
+    Mesh kept;                 // inside every plane (below each)
+    std::vector<Mesh> removed; // closed pieces whose union is the rest: piece i is below planes 0..i-1 and above plane i (empty pieces skipped)
+    std::vector<size_t> removed_plane;  // removed[k] was cut off by planes[removed_plane[k]]
+    std::vector<CapStats> caps;         // one per plane, the cap of the cut by that plane
+};
+
+// Keeps the part of `mesh` below every plane, cutting by one plane after the
+// other: the half-space intersection of the planes, with one cap per plane.
+Crop cropByPlanes(const Mesh& mesh, std::span<const Plane> planes, const CutOptions& options = {});
+
+}  // namespace solidkit

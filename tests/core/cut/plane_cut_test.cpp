@@ -1,0 +1,258 @@
+// cutByPlane and cropByPlanes on shapes with known answers: volumes from
+// geometry (half a cube, a prism's slice), cap areas from the exact section
+// polygon (a regular n-gon where the plane runs through a ring of vertices),
+// loop counts from topology (a torus cut through its hole: two nested loops;
+// along its axis: two disks), and every output a solid by the core's check.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <random>
+
+#include "core/base/error.h"
+#include "core/base/tolerance.h"
+#include "core/check/solid_check.h"
+#include "core/cut/plane_cut.h"
+#include "core/mass/mass.h"
+#include "support/shapes.h"
+
+namespace solidkit {
+namespace {
+
+double volumeOf(const Mesh& m) { return m.triangles.empty() ? 0.0 : integrateVolume(m.positions, m.triangles).volume; }
+
+::testing::AssertionResult isSolid(const Mesh& m) {
+    if (m.triangles.empty()) return ::testing::AssertionFailure() << "no triangles";
+    SolidCheckOptions options;
+    options.weld_tolerance = absoluteTolerance(bounds(m));
+    const SolidCheck c = checkSolid(m, options);
+    if (c.solid()) return ::testing::AssertionSuccess();
+    return ::testing::AssertionFailure() << "boundary edges " << c.boundary_edges.count << ", non-manifold edges "
+                                         << c.nonmanifold_edges.count << ", misoriented " << c.misoriented_edges.count
+                                         << ", inward " << c.inward_components.count << ", self-intersections "
+                                         << c.self_intersections.count;
+}
+
+// A torus around the z axis: `rings` around the axis, `sides` around the tube,
+// both even, so that z = 0 and y = 0 run through rings of vertices.
+Mesh torus(double big, double small, int rings, int sides) {
+    Mesh m;
+    for (int i = 0; i < rings; ++i)
+        for (int j = 0; j < sides; ++j) {
+            const double u = 2 * std::numbers::pi * i / rings, v = 2 * std::numbers::pi * j / sides;
+            const double r = big + small * std::cos(v);
+            // Exact zeros where the angles are multiples of a half turn.
+            const double su = (2 * i == rings || i == 0) ? 0.0 : std::sin(u);
+            const double sv = (2 * j == sides || j == 0) ? 0.0 : std::sin(v);
+            m.positions.push_back({r * std::cos(u), r * su, small * sv});
+        }
+    auto id = [&](int i, int j) { return static_cast<uint32_t>((i % rings) * sides + (j % sides)); };
+    for (int i = 0; i < rings; ++i)
+        for (int j = 0; j < sides; ++j) {
+            m.triangles.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
+            m.triangles.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
+        }
+    return m;
+}
+
+double regularPolygonArea(double circumradius, int n) {
+    return 0.5 * n * circumradius * circumradius * std::sin(2 * std::numbers::pi / n);
+}
+
+TEST(PlaneCut, UnitCubeInHalves) {
+    const Mesh cube = shapes::box({0, 0, 0}, {1, 1, 1});
+    const PlaneCut cut = cutByPlane(cube, Plane{{1, 0, 0}, -0.5});
+    EXPECT_DOUBLE_EQ(volumeOf(cut.below), 0.5);
+    EXPECT_DOUBLE_EQ(volumeOf(cut.above), 0.5);
+    EXPECT_EQ(cut.cap.loops, 1u);
+    EXPECT_DOUBLE_EQ(cut.cap.area, 1.0);
+    EXPECT_TRUE(isSolid(cut.below));
+    EXPECT_TRUE(isSolid(cut.above));
+    for (const Vec3& p : cut.below.positions) EXPECT_LE(p.x, 0.5);
+    for (const Vec3& p : cut.above.positions) EXPECT_GE(p.x, 0.5);
+    // The cap is its own part, after the surface.
+    ASSERT_EQ(cut.below.parts.size(), 2u);
+    EXPECT_EQ(cut.below.parts[1].name, "cap");
+}
+
+TEST(PlaneCut, AlongItsOwnFaceKeepsTheCubeWholeWithoutCap) {
+    const Mesh cube = shapes::box({0, 0, 0}, {1, 1, 1});
+    for (const auto& [plane, below_whole] : {std::pair{Plane{{1, 0, 0}, -1}, true}, std::pair{Plane{{1, 0, 0}, 0}, false},
+                                             std::pair{Plane{{0, 0, -1}, 0}, true}}) {
+        const PlaneCut cut = cutByPlane(cube, plane);
+        const Mesh& whole = below_whole ? cut.below : cut.above;
+        const Mesh& none = below_whole ? cut.above : cut.below;
+        EXPECT_EQ(whole.triangles.size(), 12u);
+        EXPECT_TRUE(none.triangles.empty());
+        EXPECT_EQ(cut.cap.loops, 0u);
+        EXPECT_EQ(cut.edges_cut, 0u);
+        EXPECT_TRUE(isSolid(whole));
+        EXPECT_DOUBLE_EQ(volumeOf(whole), 1.0);
+    }
+}
+
+TEST(PlaneCut, ThroughOppositeEdgesOfACube) {
+    // x = y runs through two vertical edges and cuts the cube's face diagonals.
+    const Mesh cube = shapes::box({0, 0, 0}, {1, 1, 1});
+    const PlaneCut cut = cutByPlane(cube, Plane{{1, -1, 0}, 0});
+    EXPECT_DOUBLE_EQ(volumeOf(cut.below) + volumeOf(cut.above), 1.0);
+    EXPECT_NEAR(volumeOf(cut.below), 0.5, 1e-15);
+    EXPECT_NEAR(cut.cap.area, std::sqrt(2.0), 1e-15);
+    EXPECT_TRUE(isSolid(cut.below));
+    EXPECT_TRUE(isSolid(cut.above));
+}
+
+TEST(PlaneCut, SphereThroughItsEquatorGivesTheRegularPolygon) {
+    // stacks even: the equator is a ring of `slices` vertices at z = cos(π/2)·r,
+    // which is not exactly 0 in double; the plane is put through it exactly.
+    const int slices = 48;
+    const Mesh sphere = shapes::uvSphere(2.0, slices, 24);
+    const double z = sphere.positions[1 + 11 * slices].z;  // ring 12 of 23: the equator
+    const PlaneCut cut = cutByPlane(sphere, Plane{{0, 0, 1}, -z});
+    EXPECT_EQ(cut.edges_cut, 0u);
+    EXPECT_EQ(cut.vertices_on_plane, static_cast<size_t>(slices));
+    EXPECT_EQ(cut.cap.loops, 1u);
+    EXPECT_NEAR(cut.cap.area, regularPolygonArea(2.0, slices), 1e-12);
+    EXPECT_NEAR(volumeOf(cut.below) + volumeOf(cut.above), volumeOf(sphere), 1e-12);
+    EXPECT_TRUE(isSolid(cut.below));
+    EXPECT_TRUE(isSolid(cut.above));
+}
+
+TEST(PlaneCut, SphereOffItsVerticesApproachesTheCircle) {
+    const Mesh sphere = shapes::uvSphere(1.0, 256, 128);
+    const PlaneCut cut = cutByPlane(sphere, Plane{normalized({0.3, -0.2, 1}), 0.01});
+    const double r2 = 1.0 - 0.01 * 0.01;
+    EXPECT_EQ(cut.cap.loops, 1u);
+    EXPECT_NEAR(cut.cap.area, std::numbers::pi * r2, 2e-3);  // polygonal section of a polygonal sphere
+    EXPECT_NEAR(volumeOf(cut.below) + volumeOf(cut.above), volumeOf(sphere), 1e-12);
+    EXPECT_TRUE(isSolid(cut.below));
+    EXPECT_TRUE(isSolid(cut.above));
+}
+
+TEST(PlaneCut, TorusThroughItsHoleGivesAnAnnulus) {
+    const int rings = 64, sides = 32;
+    const Mesh t = torus(3.0, 1.0, rings, sides);
+    const PlaneCut cut = cutByPlane(t, Plane{{0, 0, 1}, 0});  // z = 0: through two rings of vertices
+    EXPECT_EQ(cut.cap.loops, 2u);
+    EXPECT_EQ(cut.edges_cut, 0u);
+    EXPECT_NEAR(cut.cap.area, regularPolygonArea(4.0, rings) - regularPolygonArea(2.0, rings), 1e-12);
+    EXPECT_TRUE(isSolid(cut.below));
+    EXPECT_TRUE(isSolid(cut.above));
+    EXPECT_NEAR(volumeOf(cut.below), volumeOf(cut.above), 1e-12);
+}
+
+TEST(PlaneCut, TorusAlongItsAxisGivesTwoDisks) {
+    const int rings = 64, sides = 32;
+    const Mesh t = torus(3.0, 1.0, rings, sides);
+    const PlaneCut cut = cutByPlane(t, Plane{{0, 1, 0}, 0});  // y = 0: through two tube sections
+    EXPECT_EQ(cut.cap.loops, 2u);
+    EXPECT_NEAR(cut.cap.area, 2 * regularPolygonArea(1.0, sides), 1e-12);
+    EXPECT_TRUE(isSolid(cut.below));
+    EXPECT_TRUE(isSolid(cut.above));
+}
+
+TEST(PlaneCut, TiltedTorusCutsOffTheCircleEverywhere) {
+    std::mt19937_64 rng(14);
+    std::uniform_real_distribution<double> u(-1, 1);
+    const Mesh t = torus(3.0, 1.0, 96, 48);
+    const double whole = volumeOf(t);
+    for (int i = 0; i < 20; ++i) {
+        const Plane p{normalized({u(rng), u(rng), u(rng)}), 2.5 * u(rng)};
+        const PlaneCut cut = cutByPlane(t, p);
+        EXPECT_NEAR(volumeOf(cut.below) + volumeOf(cut.above), whole, 1e-9 * whole) << i;
+        if (!cut.below.triangles.empty()) {
+            EXPECT_TRUE(isSolid(cut.below)) << i;
+        }
+        if (!cut.above.triangles.empty()) {
+            EXPECT_TRUE(isSolid(cut.above)) << i;
+        }
+    }
+}
+
+TEST(PlaneCut, MissingPlaneKeepsEverythingOnOneSide) {
+    const Mesh cube = shapes::box({0, 0, 0}, {1, 1, 1});
+    const PlaneCut cut = cutByPlane(cube, Plane{{0, 1, 0}, -5});
+    EXPECT_EQ(cut.below.triangles.size(), 12u);
+    EXPECT_TRUE(cut.above.triangles.empty());
+    EXPECT_EQ(cut.cap.loops, 0u);
+}
+
+TEST(PlaneCut, RejectsADegeneratePlane) {
+    const Mesh cube = shapes::box({0, 0, 0}, {1, 1, 1});
+    EXPECT_THROW(cutByPlane(cube, Plane{{0, 0, 0}, 1}), Error);
+    EXPECT_THROW(cutByPlane(cube, Plane{{std::nan(""), 0, 1}, 1}), Error);
+}
+
+TEST(PlaneCut, CarriesAttributesAndGivesTheCapItsOwn) {
+    Mesh cube = shapes::box({0, 0, 0}, {2, 2, 2});
+    for (const Vec3& p : cube.positions) {
+        cube.normals.push_back(normalized(p - Vec3{1, 1, 1}));
+        cube.uvs.push_back({p.x / 2, p.y / 2});
+    }
+    CutOptions options;
+    options.cap_uv_scale = 0.5;
+    const PlaneCut cut = cutByPlane(cube, Plane{{0, 0, 1}, -1}, options);
+    ASSERT_TRUE(isSolid(cut.below));  // cap vertices are copies at the same points: welded
+    const Mesh& b = cut.below;
+    ASSERT_EQ(b.normals.size(), b.positions.size());
+    ASSERT_EQ(b.uvs.size(), b.positions.size());
+    size_t cap_triangles = 0;
+    for (size_t t = 0; t < b.triangles.size(); ++t) {
+        if (b.triangle_parts[t] != 1) continue;
+        ++cap_triangles;
+        for (uint32_t v : b.triangles[t]) {
+            EXPECT_EQ(b.normals[v].z, 1.0);
+            EXPECT_EQ(b.positions[v].z, 1.0);
+        }
+    }
+    EXPECT_EQ(cap_triangles, cut.cap.triangles);
+    // UVs on the cap: projection on the plane's frame over 0.5, so the 2 x 2 cap spans 4 units.
+    double umin = 1e9, umax = -1e9;
+    for (size_t t = 0; t < b.triangles.size(); ++t)
+        if (b.triangle_parts[t] == 1)
+            for (uint32_t v : b.triangles[t]) umin = std::min(umin, b.uvs[v][0]), umax = std::max(umax, b.uvs[v][0]);
+    EXPECT_NEAR(umax - umin, 4.0, 1e-12);
+}
+
+TEST(PlaneCut, IsDeterministic) {
+    const Mesh t = torus(3.0, 1.0, 96, 48);
+    const Plane p{normalized({0.2, 0.5, 0.7}), 0.3};
+    const PlaneCut a = cutByPlane(t, p), b = cutByPlane(t, p);
+    EXPECT_EQ(a.below.positions, b.below.positions);
+    EXPECT_EQ(a.below.triangles, b.below.triangles);
+    EXPECT_EQ(a.above.triangles, b.above.triangles);
+}
+
+TEST(CropByPlanes, BoxOfACubeKeepsTheBoxAndRemovesClosedPieces) {
+    const Mesh cube = shapes::box({0, 0, 0}, {1, 1, 1});
+    // Keep [0.25, 0.75]^2 x [0, 0.5]: five planes cut, z = 0 runs along a face.
+    const std::vector<Plane> planes = {{{1, 0, 0}, -0.75}, {{-1, 0, 0}, 0.25}, {{0, 1, 0}, -0.75},
+                                       {{0, -1, 0}, 0.25}, {{0, 0, 1}, -0.5},  {{0, 0, -1}, 0}};
+    const Crop crop = cropByPlanes(cube, planes);
+    EXPECT_DOUBLE_EQ(volumeOf(crop.kept), 0.5 * 0.5 * 0.5);
+    EXPECT_TRUE(isSolid(crop.kept));
+    double removed = 0;
+    for (const Mesh& piece : crop.removed) {
+        EXPECT_TRUE(isSolid(piece));
+        removed += volumeOf(piece);
+    }
+    EXPECT_NEAR(volumeOf(crop.kept) + removed, 1.0, 1e-15);
+    EXPECT_EQ(crop.removed.size(), 5u);  // z = 0 removes nothing
+    ASSERT_EQ(crop.caps.size(), 6u);
+    EXPECT_EQ(crop.caps[5].loops, 0u);
+    // Kept: one part for the surface, one for every cap.
+    ASSERT_EQ(crop.kept.parts.size(), 2u);
+}
+
+TEST(CropByPlanes, SamePlaneTwiceCutsOnce) {
+    const Mesh cube = shapes::box({0, 0, 0}, {1, 1, 1});
+    const std::vector<Plane> planes = {{{1, 0, 0}, -0.5}, {{1, 0, 0}, -0.5}};
+    const Crop crop = cropByPlanes(cube, planes);
+    EXPECT_DOUBLE_EQ(volumeOf(crop.kept), 0.5);
+    EXPECT_EQ(crop.removed.size(), 1u);
+    EXPECT_EQ(crop.caps[1].loops, 0u);  // the second cut runs along the first one's cap
+    EXPECT_TRUE(isSolid(crop.kept));
+}
+
+}  // namespace
+}  // namespace solidkit
