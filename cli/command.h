@@ -83,5 +83,6 @@ void registerRaycast(CLI::App& app, Action& action);
 void registerInside(CLI::App& app, Action& action);
 void registerCheck(CLI::App& app, Action& action);
 void registerSimplifyHull(CLI::App& app, Action& action);
+void registerCrop(CLI::App& app, Action& action);
 
 }  // namespace solidkit::cli

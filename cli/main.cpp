@@ -87,6 +87,7 @@ int main(int argc, char** argv) {
     registerInside(app, action);
     registerCheck(app, action);
     registerSimplifyHull(app, action);
+    registerCrop(app, action);
 
     if (const std::string unknown = unknownCommand(app, argc, argv); !unknown.empty())
         return fail(kExitUsage, unknown);

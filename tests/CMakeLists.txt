@@ -89,6 +89,7 @@ add_executable(solidkit_cli_tests
   cli/raycast_cli_test.cpp
   cli/check_cli_test.cpp
   cli/simplify_hull_cli_test.cpp
+  cli/crop_cli_test.cpp
   cli/massprops_cli_test.cpp
   cli/contract_cli_test.cpp
   cli/regressions_cli_test.cpp

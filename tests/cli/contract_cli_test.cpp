@@ -61,11 +61,16 @@ std::vector<std::string> writers(const std::string& mesh, const std::string& tar
         "hull " + mesh + " -o " + target,
         "simplify-hull " + mesh + " --max-vertices 4 -o " + target,
         "check " + mesh + " --fix " + target,
+        "crop " + mesh + " --plane 1,0,0,-0.5 -o " + target,
     };
 }
 
 TEST_F(Contract, NoCommandOverwritesItsMesh) {
     for (const std::string& args : writers(p("m.obj"), p("m.obj"))) expectRefused(args, "m.obj");
+    // crop's second input, the convex it cuts with, is an input too.
+    fs::copy_file(dir_ / "m.obj", dir_ / "c.obj");
+    expectRefused("crop " + p("m.obj") + " --with " + p("c.obj") + " -o " + p("c.obj"), "c.obj");
+    expectRefused("crop " + p("m.obj") + " --subtract " + p("c.obj") + " -o " + p("c.obj"), "c.obj");
 }
 
 TEST_F(Contract, NoCommandOverwritesItsRecords) {
@@ -132,6 +137,8 @@ TEST_F(Contract, ReportOnAFullDeviceExitsFive) {
         "inside " + m + " --points " + p("p.txt"),
         "convert " + m + " -o - --output-format off",
         "hull " + m + " -o - --output-format obj",
+        "crop " + m + " --plane 1,0,0,-0.5",
+        "crop " + m + " --plane 1,0,0,-0.5 -o - --output-format obj",
         "--version",
         "hull --help",
     };
@@ -179,7 +186,7 @@ TEST_F(Contract, UnknownCommandIsNamed) {
         EXPECT_EQ(r.status, 2) << args;
         EXPECT_TRUE(r.out.empty()) << args << " printed " << r.out;
         EXPECT_NE(r.err.find("frobnicate: unknown command"), std::string::npos) << r.err;
-        for (const char* real : {"info", "convert", "hull", "simplify-hull", "massprops", "raycast", "inside", "check"})
+        for (const char* real : {"info", "convert", "hull", "simplify-hull", "massprops", "raycast", "inside", "check", "crop"})
             EXPECT_NE(r.err.find(real), std::string::npos) << "the list lacks " << real << ": " << r.err;
     }
     const Result none = run("");

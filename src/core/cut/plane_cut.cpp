@@ -20,6 +20,7 @@
 #include "core/cut/plane_cut.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -27,6 +28,7 @@
 #include <unordered_map>
 
 #include "core/base/error.h"
+#include "core/base/hash.h"
 #include "core/base/parallel.h"
 #include "core/base/summation.h"
 #include "core/exact/predicates.h"
@@ -73,6 +75,15 @@ int inPlaneOrientation(const Projection& proj, Vec3 a, Vec3 b, Vec3 c) {
     return orient2d(pa.x, pa.y, pb.x, pb.y, pc.x, pc.y);
 }
 
+// Points as keys, by their bits (-0 and +0 are one point: compared with ==).
+struct PointHash {
+    size_t operator()(const Vec3& p) const {
+        uint64_t h = 0;
+        for (int k = 0; k < 3; ++k) h = mix64(h ^ std::bit_cast<uint64_t>(p[k] + 0.0));
+        return static_cast<size_t>(h);
+    }
+};
+
 class Cutter {
 public:
     Cutter(const Mesh& mesh, const Plane& plane, const CutOptions& options)
@@ -94,7 +105,7 @@ public:
 private:
     void classifyVertices() {
         side_.resize(n_);
-        parallelChunks(n_, 1 << 15, 0, [&](size_t begin, size_t end) {
+        parallelChunks(n_, 1 << 15, options_.threads, [&](size_t begin, size_t end) {
             for (size_t i = begin; i < end; ++i) side_[i] = static_cast<int8_t>(planeSide(plane_, m_.positions[i]));
         });
     }
@@ -112,6 +123,10 @@ private:
         const uint64_t key = (uint64_t{a} << 32) | b;
         const auto [it, fresh] = cut_of_edge_.try_emplace(key, kNone);
         if (!fresh) return it->second;
+        // From the lexicographically lower end: an edge repeated at a seam
+        // (other vertex ids, the same points) gets the same cut point.
+        const bool swap = lexLess(m_.positions[b], m_.positions[a]);
+        if (swap) std::swap(a, b);
         const Vec3 pa = m_.positions[a], pb = m_.positions[b];
         const double va = planeValue(plane_, pa), vb = planeValue(plane_, pb);
         // va and vb have opposite signs (to rounding): t in [0, 1].
@@ -122,7 +137,7 @@ private:
         // that coordinate exactly, so box crops have exactly flat caps.
         if (axis_ >= 0) p[axis_] = axis_value_;
         for (int k = 0; k < 3; ++k) p[k] = std::clamp(p[k], std::min(pa[k], pb[k]), std::max(pa[k], pb[k]));
-        cuts_.push_back({a, b, t});
+        cuts_.push_back({a, b, t});  // a: the end t counts from
         cut_positions_.push_back(p);
         it->second = n_ + static_cast<uint32_t>(cuts_.size() - 1);
         return it->second;
@@ -194,12 +209,18 @@ private:
     // ---- The cap ----
 
     std::vector<Triangle> makeCap(CapStats& stats) {
+        // Vertices in the plane by their point: where the input repeats a point
+        // under several ids (a seam of UVs or normals), the cut boundary runs
+        // through one id per point, so that its loops close.
+        std::unordered_map<Vec3, uint32_t, PointHash> first_at;
+        auto canonical = [&](uint32_t id) { return first_at.try_emplace(position(id), id).first->second; };
         // The below side's directed edges in the plane, opposite pairs cancelled.
         std::vector<std::pair<uint64_t, int>> edges;
         for (const SideTriangle& st : below_)
             for (int k = 0; k < 3; ++k) {
-                const uint32_t a = st.v[k], b = st.v[(k + 1) % 3];
-                if (!onPlane(a) || !onPlane(b) || a == b) continue;
+                if (!onPlane(st.v[k]) || !onPlane(st.v[(k + 1) % 3])) continue;
+                const uint32_t a = canonical(st.v[k]), b = canonical(st.v[(k + 1) % 3]);
+                if (a == b) continue;
                 edges.emplace_back(a < b ? (uint64_t{a} << 32 | b) : (uint64_t{b} << 32 | a), a < b ? 1 : -1);
             }
         std::sort(edges.begin(), edges.end());

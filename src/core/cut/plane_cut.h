@@ -46,6 +46,8 @@ struct CutOptions {
     double cap_uv_scale = 1;
     // The part the cap triangles get (appended to the mesh's parts).
     std::string cap_part = "cap";
+    // Threads for the vertex sides (0: one per core); the result is the same on any count.
+    int threads = 0;
 };
 
 // One plane's cap, for the report.

@@ -1,0 +1,298 @@
+// solidkit crop: cut a closed mesh by planes, a box, or a convex mesh, with
+// closed caps; or subtract a convex mesh as closed pieces (docs/crop.md).
+#include <cmath>
+#include <memory>
+#include <sstream>
+
+#include "command.h"
+#include "core/base/tolerance.h"
+#include "core/check/solid_surface.h"
+#include "core/convex/hull.h"
+#include "core/cut/plane_cut.h"
+#include "core/mass/mass.h"
+#include "core/mesh/topology.h"
+#include "io/file_guard.h"
+
+namespace solidkit::cli {
+namespace {
+
+struct CropCommandOptions {
+    InputOptions input;
+    std::string output;         // empty: report only
+    std::string output_format;  // empty: from the output's extension
+    bool ascii = false;
+    std::vector<std::string> planes;  // nx,ny,nz,d each
+    std::string box;                  // x0,y0,z0,x1,y1,z1
+    std::string keep = "below";
+    std::string with;      // a convex mesh to intersect with
+    std::string subtract;  // a convex mesh to remove
+    bool allow_open = false;
+    double cap_uv = 1;
+    bool details = false;
+    double weld_rel = kDefaultRelTol;
+    int threads = 0;
+};
+
+// Comma-separated doubles, exactly `count` of them, all finite.
+std::vector<double> parseNumbers(const std::string& text, size_t count, const std::string& option, const std::string& form) {
+    std::vector<double> values;
+    std::stringstream in(text);
+    std::string item;
+    while (std::getline(in, item, ',')) {
+        size_t used = 0;
+        double v = 0;
+        try {
+            v = std::stod(item, &used);
+        } catch (const std::exception&) {
+            used = 0;
+        }
+        while (used < item.size() && std::isspace(static_cast<unsigned char>(item[used]))) ++used;
+        if (used == 0 || used != item.size() || !std::isfinite(v))
+            throw Error(Errc::Usage, option + " " + text + ": \"" + item + "\" is not a finite number; give " + form);
+        values.push_back(v);
+    }
+    if (values.size() != count)
+        throw Error(Errc::Usage, option + " " + text + ": " + std::to_string(values.size()) + " numbers; give " + form);
+    return values;
+}
+
+// The planes the options name, in order: every --plane, then the box's six.
+std::vector<Plane> namedPlanes(const CropCommandOptions& options) {
+    std::vector<Plane> planes;
+    for (const std::string& text : options.planes) {
+        const std::vector<double> v = parseNumbers(text, 4, "--plane", "nx,ny,nz,d (keeps nx*x + ny*y + nz*z + d <= 0)");
+        if (v[0] == 0 && v[1] == 0 && v[2] == 0)
+            throw Error(Errc::Usage, "--plane " + text + ": the normal is zero; give a nonzero nx,ny,nz");
+        planes.push_back(Plane{{v[0], v[1], v[2]}, v[3]});
+    }
+    if (!options.box.empty()) {
+        const std::vector<double> v = parseNumbers(options.box, 6, "--box", "x0,y0,z0,x1,y1,z1 with x0 < x1, y0 < y1, z0 < z1");
+        for (int k = 0; k < 3; ++k) {
+            if (!(v[k] < v[k + 3]))
+                throw Error(Errc::Usage, "--box " + options.box + ": the low corner is not below the high one on every axis; give x0 < x1, y0 < y1, z0 < z1");
+            Vec3 n{};
+            n[k] = 1;
+            planes.push_back(Plane{n, -v[k + 3]});  // x_k <= hi
+            n[k] = -1;
+            planes.push_back(Plane{n, v[k]});       // x_k >= lo
+        }
+    }
+    return planes;
+}
+
+// The outward planes of a convex mesh's hull, read from `path`.
+std::vector<Plane> convexPlanes(const std::string& path, std::vector<std::string>& warnings) {
+    const io::ReadResult read = readInput(InputOptions{path, ""});
+    printWarnings(read.report.warnings);
+    const ConvexHull hull = convexHull(read.mesh.positions);
+    if (!read.mesh.triangles.empty()) {
+        const double mesh_volume = integrateVolume(read.mesh.positions, read.mesh.triangles).volume;
+        const double hull_volume = volume(hull.polyhedron);
+        if (std::fabs(hull_volume - mesh_volume) > 1e-9 * std::fabs(hull_volume))
+            warnings.push_back(path + ": not convex (its volume is " + std::to_string(mesh_volume) + ", its hull's " +
+                               std::to_string(hull_volume) + "); its convex hull is used");
+    }
+    return hull.polyhedron.planes;
+}
+
+double volumeOf(const Mesh& m) { return m.triangles.empty() ? 0.0 : integrateVolume(m.positions, m.triangles).volume; }
+
+// One piece of the output: a closed mesh (its surface and its cap) and its name.
+struct Piece {
+    std::string name;
+    std::string side;  // "below", "above" (or "removed" for --subtract)
+    Mesh mesh;
+};
+
+// The output: every piece, its parts renamed "<piece>" (or "<piece>.<input
+// part>") and "<piece>.cap".
+Mesh assemble(std::vector<Piece>& pieces, const Mesh& input, const std::string& cap_name) {
+    Mesh out;
+    for (Piece& p : pieces) {
+        Mesh& m = p.mesh;
+        if (!m.hasParts()) {
+            m.parts = {Part{""}};
+            m.triangle_parts.assign(m.triangles.size(), 0);
+        }
+        for (Part& part : m.parts) {
+            if (part.name == cap_name)
+                part.name = p.name + ".cap";
+            else
+                part.name = input.hasParts() ? p.name + "." + part.name : p.name;
+        }
+        append(out, m);
+    }
+    return out;
+}
+
+int runCrop(const CropCommandOptions& options) {
+    if (!options.subtract.empty() && (!options.planes.empty() || !options.box.empty() || !options.with.empty()))
+        throw Error(Errc::Usage, "--subtract: removes a convex and does not combine with --plane, --box or --with; subtract first, then crop its output");
+    if (options.planes.empty() && options.box.empty() && options.with.empty() && options.subtract.empty())
+        throw Error(Errc::Usage, "crop: nothing to cut by; give --plane, --box, --with or --subtract");
+    const std::string& tool = options.subtract.empty() ? options.with : options.subtract;
+    if (!tool.empty() && tool == "-" && options.input.path == "-")
+        throw Error(Errc::Usage, "-: the input and the convex cannot both be stdin; give one of them as a file");
+    std::optional<io::WriteOptions> write;
+    if (!options.output.empty()) {
+        write.emplace();
+        write->format = resolveOutputFormat(options.output, options.output_format);
+        write->binary = !options.ascii;
+    }
+
+    std::vector<std::string> warnings;
+    std::vector<Plane> planes = namedPlanes(options);
+    if (!tool.empty()) {
+        const std::vector<Plane> convex = convexPlanes(tool, warnings);
+        planes.insert(planes.end(), convex.begin(), convex.end());
+    }
+
+    // The input: read last, so that the core's errors from here on name it.
+    io::ReadResult read = readInput(options.input);
+    printWarnings(read.report.warnings);
+    Mesh& mesh = read.mesh;
+    // Refused now rather than after the cut: the one write path refuses it too.
+    if (write) io::refuseInputOverwrite(options.output);
+    if (mesh.triangles.empty())
+        throw Error(Errc::Geometry, "no triangles: a crop cuts a surface; give a mesh, not a point cloud");
+    const double tol = absoluteTolerance(bounds(mesh), options.weld_rel);
+
+    // Closed in: judged after the weld, as `check` judges it; the weld's
+    // positions are then made exact (each vertex moved onto its weld
+    // representative, at most the tolerance), so that the cut, which works on
+    // exact points, sees the surface closed too.
+    const Weld weld = weldPositions(mesh.positions, tol);
+    const SolidSurface surface = solidSurface(mesh.positions, mesh.triangles, weld);
+    const bool closed_in = surface.edges.closed && surface.edges.consistently_oriented;
+    if (!closed_in && !options.allow_open)
+        throw Error(Errc::Geometry, "not a closed, consistently oriented surface (" + std::to_string(surface.edges.boundary_edges) +
+                                        " boundary edges, " + std::to_string(surface.edges.nonmanifold_edges) + " non-manifold edges, " +
+                                        std::to_string(surface.flipped_triangles) +
+                                        " flipped triangles); a crop caps a solid: close it (solidkit check says where), "
+                                        "or pass --allow-open to cut the surface without caps");
+    size_t snapped = 0;
+    for (size_t i = 0; i < mesh.positions.size(); ++i) {
+        const Vec3 r = mesh.positions[weld.representative[i]];
+        if (!(mesh.positions[i] == r)) mesh.positions[i] = r, ++snapped;
+    }
+    if (!closed_in)
+        warnings.push_back("not a closed surface (" + std::to_string(surface.edges.boundary_edges) +
+                           " boundary edges); cut without caps (--allow-open): the pieces are open");
+
+    CutOptions cut_options;
+    cut_options.caps = closed_in;
+    cut_options.cap_uv_scale = options.cap_uv;
+    cut_options.threads = options.threads;
+    const Crop crop = cropByPlanes(mesh, planes, cut_options);
+
+    // The pieces the output holds.
+    std::vector<Piece> pieces;
+    const bool subtract = !options.subtract.empty();
+    if (!subtract && options.keep != "above" && !crop.kept.triangles.empty()) pieces.push_back({"below", "below", crop.kept});
+    if (subtract || options.keep != "below") {
+        const std::string side = subtract ? "removed" : "above";
+        for (size_t k = 0; k < crop.removed.size(); ++k) {
+            const bool one = crop.removed.size() == 1 && !subtract;
+            pieces.push_back({one ? side : (subtract ? "piece" : side) + "." + std::to_string(k + 1), subtract ? "difference" : side,
+                              crop.removed[k]});
+        }
+    }
+    const double input_volume = volumeOf(mesh);
+    double removed_volume = 0;
+    for (const Mesh& m : crop.removed) removed_volume += volumeOf(m);
+    if (pieces.empty())
+        throw Error(Errc::Geometry, std::string("nothing is left ") +
+                                        (subtract ? "of it outside the convex" : options.keep == "above" ? "above the planes" : "below the planes") +
+                                        "; check the planes' signs (a plane keeps n.x + d <= 0) or --keep");
+    if (crop.removed.empty() && !subtract) warnings.push_back("the planes do not cut the mesh: it is kept whole");
+
+    // What the user receives, verified: each piece closed after the weld.
+    io::Json pieces_json = io::Json::array();
+    bool all_closed = true;
+    for (const Piece& p : pieces) {
+        const SolidSurface s = solidSurface(p.mesh, absoluteTolerance(bounds(p.mesh), options.weld_rel));
+        const bool closed = s.edges.closed && s.edges.consistently_oriented;
+        all_closed = all_closed && closed;
+        pieces_json.push_back(io::Json{{"name", p.name}, {"side", p.side}, {"volume", volumeOf(p.mesh)},
+                                       {"triangles", p.mesh.triangles.size()}, {"closed", closed}});
+    }
+    if (closed_in && !all_closed)
+        throw Error(Errc::Internal, "a piece of the cut is not closed although the input is; please report this input");
+
+    std::vector<Piece> named = pieces;
+    const Mesh output = assemble(named, mesh, cut_options.cap_part);
+    io::WriteReport written;
+    if (write) {
+        written = io::writeMesh(output, options.output, *write);
+        for (const std::string& d : written.dropped) warn(std::string(io::formatName(*write->format)) + " cannot hold " + d + ": dropped");
+        printWarnings(written.warnings);
+    }
+    printWarnings(warnings);
+    if (options.output == "-") return kExitOk;  // the mesh went to stdout; the report stays off it
+
+    io::Json out;
+    out["solidkit"] = header("crop");
+    out["input"] = inputJson(options.input, read.report);
+    out["output"] = write ? io::Json{{"path", options.output}, {"format", io::formatName(written.format)}, {"encoding", written.encoding}}
+                          : io::Json(nullptr);
+    out["keep"] = subtract ? "difference" : options.keep;
+    out["input_volume"] = input_volume;
+    out["input_triangles"] = mesh.triangles.size();
+    out["input_closed"] = closed_in;
+    out["vertices_snapped"] = snapped;
+    out["volume_kept"] = volumeOf(crop.kept);
+    out["volume_removed"] = removed_volume;
+    out["closed"] = all_closed;
+    out["triangles"] = output.triangles.size();
+    io::Json planes_json = io::Json::array();
+    for (size_t i = 0; i < planes.size(); ++i) {
+        const CapStats& c = crop.caps[i];
+        planes_json.push_back(io::Json{{"plane", io::Json::array({planes[i].n.x + 0.0, planes[i].n.y + 0.0, planes[i].n.z + 0.0, planes[i].d + 0.0})},
+                                       {"loops", c.loops},
+                                       {"cap_area", c.area},
+                                       {"cap_triangles", c.triangles}});
+    }
+    out["planes"] = std::move(planes_json);
+    out["pieces"] = std::move(pieces_json);
+    if (options.details) {
+        io::Json parts = io::Json::array();
+        std::vector<size_t> count(output.parts.size(), 0);
+        for (uint32_t p : output.triangle_parts) ++count[p];
+        for (size_t p = 0; p < output.parts.size(); ++p) parts.push_back(io::Json{{"name", output.parts[p].name}, {"triangles", count[p]}});
+        out["parts"] = std::move(parts);
+    }
+    out["dropped"] = written.dropped;
+    out["warnings"] = warnings;
+    printJson(out);
+    return kExitOk;
+}
+
+}  // namespace
+
+void registerCrop(CLI::App& app, Action& action) {
+    auto options = std::make_shared<CropCommandOptions>();
+    CLI::App* cmd = app.add_subcommand("crop", "Cut a closed mesh by planes, a box or a convex mesh, with closed caps; or subtract a convex");
+    addInputOptions(*cmd, options->input);
+    cmd->add_option("-o,--output", options->output, "output mesh file, or - for stdout (needs --output-format)");
+    cmd->add_option("--output-format", options->output_format, "output format when the extension does not tell")
+        ->check(CLI::IsMember(formatNames(), CLI::ignore_case));
+    cmd->add_flag("--ascii", options->ascii, "write PLY or STL as ASCII (default: binary)");
+    cmd->add_option("--plane", options->planes, "nx,ny,nz,d: keep the side where nx*x + ny*y + nz*z + d <= 0 (repeatable)");
+    cmd->add_option("--box", options->box, "x0,y0,z0,x1,y1,z1: keep what is inside the box (six planes)");
+    cmd->add_option("--keep", options->keep, "below: inside every plane; above: the rest, one piece per plane; both")
+        ->check(CLI::IsMember({"below", "above", "both"}))
+        ->capture_default_str();
+    cmd->add_option("--with", options->with, "a convex mesh: keep what is inside it (its hull's planes)");
+    cmd->add_option("--subtract", options->subtract, "a convex mesh: remove it; the rest as closed pieces, one per plane it cuts by");
+    cmd->add_flag("--allow-open", options->allow_open, "cut a surface that is not closed, without caps (default: exit 4)");
+    cmd->add_option("--cap-uv", options->cap_uv, "cap texture coordinates: plane coordinates divided by this length (mesh units)")
+        ->check(CLI::PositiveNumber)
+        ->capture_default_str();
+    cmd->add_flag("--json", options->details, "also report the output's parts (name and triangles)");
+    addWeldToleranceOption(*cmd, options->weld_rel);
+    addThreadsOption(*cmd, options->threads, "threads for the vertex sides");
+    cmd->footer(helpFooter("solidkit crop statue.glb -o base.glb --plane 0,0,1,-0.1"));
+    cmd->callback([options, &action] { action = [options] { return runCrop(*options); }; });
+}
+
+}  // namespace solidkit::cli

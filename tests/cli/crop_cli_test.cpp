@@ -1,0 +1,170 @@
+// `solidkit crop` end to end: what the user receives is checked by the other
+// commands (`check --require solid`, `massprops`) and by volumes from geometry
+// (half a cube, a box inside a cube, inclusion-exclusion for convex cuts).
+#include <cmath>
+#include <string>
+
+#include "cli_fixture.h"
+
+namespace {
+
+// The axis-aligned box [lo, hi]^3 as an OBJ: 8 vertices, 12 outward triangles.
+std::string boxObj(double lo, double hi, double shift = 0) {
+    std::string s;
+    for (int i = 0; i < 8; ++i)
+        s += "v " + std::to_string(((i & 1) ? hi : lo) + shift) + " " + std::to_string((i & 2) ? hi : lo) + " " +
+             std::to_string((i & 4) ? hi : lo) + "\n";
+    const int t[12][3] = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
+                          {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
+    for (const auto& f : t) s += "f " + std::to_string(f[0] + 1) + " " + std::to_string(f[1] + 1) + " " + std::to_string(f[2] + 1) + "\n";
+    return s;
+}
+
+double sumOf(const nlohmann::json& pieces, const char* key) {
+    double s = 0;
+    for (const auto& p : pieces) s += p[key].get<double>();
+    return s;
+}
+
+TEST_F(Cli, CropCubeInHalfIsASolidOfHalfTheVolume) {
+    const fs::path out = dir_ / "half.obj";
+    const Result r = run("crop " + quote(data("cube.obj")) + " --plane 1,0,0,-0.5 -o " + quote(out.string()));
+    ASSERT_EQ(r.status, 0) << r.err;
+    const nlohmann::json j = r.json();
+    EXPECT_EQ(j["solidkit"]["command"], "crop");
+    EXPECT_DOUBLE_EQ(j["input_volume"].get<double>(), 1.0);
+    EXPECT_DOUBLE_EQ(j["volume_kept"].get<double>(), 0.5);
+    EXPECT_DOUBLE_EQ(j["volume_removed"].get<double>(), 0.5);
+    EXPECT_EQ(j["closed"], true);
+    ASSERT_EQ(j["planes"].size(), 1u);
+    EXPECT_EQ(j["planes"][0]["loops"], 1);
+    EXPECT_DOUBLE_EQ(j["planes"][0]["cap_area"].get<double>(), 1.0);
+    // What the user receives, by the other commands.
+    const Result check = run("check " + quote(out.string()) + " --require solid");
+    EXPECT_EQ(check.status, 0) << check.out;
+    const Result mass = run("massprops " + quote(out.string()));
+    ASSERT_EQ(mass.status, 0) << mass.err;
+    EXPECT_DOUBLE_EQ(mass.json()["volume"].get<double>(), 0.5);
+}
+
+TEST_F(Cli, CropThroughSeamsOfATexturedMeshStaysSolid) {
+    // spot.obj repeats vertices along its UV seams; the cut runs through them.
+    for (const char* plane : {"0,0,1,0", "0.3,-0.5,0.8,0.05", "1,0,0,-0.1"}) {
+        const fs::path out = dir_ / "spot.glb";
+        const Result r = run("crop " + quote(data("spot.obj")) + " --plane " + plane + " --keep above -o " + quote(out.string()));
+        ASSERT_EQ(r.status, 0) << plane << r.err;
+        const nlohmann::json j = r.json();
+        EXPECT_EQ(j["closed"], true) << plane;
+        EXPECT_NEAR(j["volume_kept"].get<double>() + j["volume_removed"].get<double>(), j["input_volume"].get<double>(),
+                    1e-9 * j["input_volume"].get<double>())
+            << plane;
+        const Result check = run("check " + quote(out.string()) + " --require closed,manifold,oriented");
+        EXPECT_EQ(check.status, 0) << plane << check.out;
+    }
+}
+
+TEST_F(Cli, CropBoxOfACube) {
+    const fs::path cube = file("cube.obj", boxObj(0, 1));
+    const fs::path out = dir_ / "box.ply";
+    const Result r = run("crop " + quote(cube.string()) + " --box 0.25,0.25,-1,0.75,0.75,0.5 -o " + quote(out.string()));
+    ASSERT_EQ(r.status, 0) << r.err;
+    const nlohmann::json j = r.json();
+    EXPECT_DOUBLE_EQ(j["volume_kept"].get<double>(), 0.125);
+    EXPECT_DOUBLE_EQ(j["volume_removed"].get<double>(), 0.875);
+    EXPECT_EQ(j["planes"].size(), 6u);
+    EXPECT_EQ(j["planes"][5]["loops"], 0);  // z >= -1 misses the cube
+    EXPECT_EQ(run("check " + quote(out.string()) + " --require solid").status, 0);
+}
+
+TEST_F(Cli, CropKeepBothWritesBothSidesAsParts) {
+    const fs::path out = dir_ / "both.obj";
+    const Result r = run("crop " + quote(file("c.obj", boxObj(0, 2)).string()) + " --plane 0,1,0,-0.5 --keep both --json -o " +
+                         quote(out.string()));
+    ASSERT_EQ(r.status, 0) << r.err;
+    const nlohmann::json j = r.json();
+    ASSERT_EQ(j["pieces"].size(), 2u);
+    EXPECT_EQ(j["pieces"][0]["name"], "below");
+    EXPECT_EQ(j["pieces"][1]["name"], "above");
+    EXPECT_DOUBLE_EQ(j["pieces"][0]["volume"].get<double>(), 2.0);
+    EXPECT_DOUBLE_EQ(j["pieces"][1]["volume"].get<double>(), 6.0);
+    std::vector<std::string> names;
+    for (const auto& p : j["parts"]) names.push_back(p["name"]);
+    EXPECT_EQ(names, (std::vector<std::string>{"below", "below.cap", "above", "above.cap"}));
+    const std::string obj = slurp(out);
+    for (const std::string& n : names) EXPECT_NE(obj.find("o " + n + "\n"), std::string::npos) << n;
+}
+
+TEST_F(Cli, CropSubtractAndWithFollowInclusionExclusion) {
+    // A = [0, 2]^3, B = [1, 3] x [0, 2]^2 shifted: A ∩ B = [1, 2] x [0, 2]^2 (volume 4), A - B volume 4.
+    const fs::path a = file("a.obj", boxObj(0, 2));
+    const fs::path b = file("b.obj", boxObj(0, 2, 1));
+    const Result with = run("crop " + quote(a.string()) + " --with " + quote(b.string()) + " -o " + quote((dir_ / "and.obj").string()));
+    ASSERT_EQ(with.status, 0) << with.err;
+    EXPECT_DOUBLE_EQ(with.json()["volume_kept"].get<double>(), 4.0);
+    const Result sub = run("crop " + quote(a.string()) + " --subtract " + quote(b.string()) + " -o " + quote((dir_ / "minus.obj").string()));
+    ASSERT_EQ(sub.status, 0) << sub.err;
+    const nlohmann::json j = sub.json();
+    EXPECT_DOUBLE_EQ(sumOf(j["pieces"], "volume"), 4.0);
+    for (const auto& p : j["pieces"]) EXPECT_EQ(p["closed"], true);
+    // A small box inside: 8 - 1 remains, in pieces.
+    const fs::path inner = file("inner.obj", boxObj(0.5, 1.5));
+    const Result hole = run("crop " + quote(a.string()) + " --subtract " + quote(inner.string()));
+    ASSERT_EQ(hole.status, 0) << hole.err;
+    EXPECT_NEAR(sumOf(hole.json()["pieces"], "volume"), 7.0, 1e-12);
+    EXPECT_EQ(hole.json()["pieces"].size(), 6u);
+}
+
+TEST_F(Cli, CropOfAnOpenSurfaceNeedsAllowOpen) {
+    std::string open = boxObj(0, 1);
+    open = open.substr(0, open.rfind("f "));  // drop the last triangle
+    const fs::path in = file("open.obj", open);
+    const fs::path out = dir_ / "never.obj";
+    const Result r = run("crop " + quote(in.string()) + " --plane 1,0,0,-0.5 -o " + quote(out.string()));
+    EXPECT_EQ(r.status, 4);
+    EXPECT_NE(r.err.find(in.string() + ": not a closed"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("3 boundary edges"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(out));
+    const Result allowed = run("crop " + quote(in.string()) + " --plane 1,0,0,-0.5 --allow-open -o " + quote(out.string()));
+    ASSERT_EQ(allowed.status, 0) << allowed.err;
+    EXPECT_EQ(allowed.json()["closed"], false);
+    EXPECT_EQ(allowed.json()["planes"][0]["loops"], 0);
+    EXPECT_NE(allowed.err.find("without caps"), std::string::npos) << allowed.err;
+}
+
+TEST_F(Cli, CropByAPlaneThatMisses) {
+    const fs::path cube = file("cube.obj", boxObj(0, 1));
+    const Result all = run("crop " + quote(cube.string()) + " --plane 0,0,1,-5");
+    ASSERT_EQ(all.status, 0) << all.err;
+    EXPECT_DOUBLE_EQ(all.json()["volume_kept"].get<double>(), 1.0);
+    EXPECT_NE(all.err.find("do not cut the mesh"), std::string::npos) << all.err;
+    const fs::path out = dir_ / "never.obj";
+    const Result none = run("crop " + quote(cube.string()) + " --plane 0,0,1,5 -o " + quote(out.string()));
+    EXPECT_EQ(none.status, 4);
+    EXPECT_NE(none.err.find("nothing is left below the planes"), std::string::npos) << none.err;
+    EXPECT_FALSE(fs::exists(out));
+}
+
+TEST_F(Cli, CropUsageErrors) {
+    const std::string cube = quote(file("cube.obj", boxObj(0, 1)).string());
+    EXPECT_EQ(run("crop " + cube).status, 2);                                  // nothing to cut by
+    EXPECT_EQ(run("crop " + cube + " --plane 1,0,0").status, 2);               // three numbers
+    EXPECT_EQ(run("crop " + cube + " --plane 1,0,x,0").status, 2);             // not a number
+    EXPECT_EQ(run("crop " + cube + " --plane 0,0,0,1").status, 2);             // zero normal
+    EXPECT_EQ(run("crop " + cube + " --plane 1,0,0,nan").status, 2);           // not finite
+    EXPECT_EQ(run("crop " + cube + " --box 1,0,0,0,1,1").status, 2);           // low corner above the high one
+    EXPECT_EQ(run("crop " + cube + " --subtract " + cube + " --plane 1,0,0,0").status, 2);
+    EXPECT_EQ(run("crop " + cube + " --plane 1,0,0,0 --keep sideways").status, 2);
+    EXPECT_EQ(run("crop " + cube + " --plane 1,0,0,0 --cap-uv 0").status, 2);
+    EXPECT_EQ(run("crop " + quote((dir_ / "missing.obj").string()) + " --plane 1,0,0,0").status, 3);
+}
+
+TEST_F(Cli, CropIsDeterministicOnAnyThreadCount) {
+    const Result a = run("crop " + quote(data("spot.obj")) + " --plane 0.2,0.7,-0.3,0.01 --keep both -o - --output-format obj --threads 1");
+    const Result b = run("crop " + quote(data("spot.obj")) + " --plane 0.2,0.7,-0.3,0.01 --keep both -o - --output-format obj --threads 2");
+    ASSERT_EQ(a.status, 0) << a.err;
+    ASSERT_EQ(b.status, 0) << b.err;
+    EXPECT_FALSE(a.out.empty());
+    EXPECT_EQ(a.out, b.out);
+}
+
+}  // namespace
