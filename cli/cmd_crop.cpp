@@ -86,7 +86,7 @@ std::vector<Plane> convexPlanes(const std::string& path, std::vector<std::string
     printWarnings(read.report.warnings);
     const ConvexHull hull = convexHull(read.mesh.positions);
     if (!read.mesh.triangles.empty()) {
-        const double mesh_volume = integrateVolume(read.mesh.positions, read.mesh.triangles).volume;
+        const double mesh_volume = signedVolume(read.mesh.positions, read.mesh.triangles);
         const double hull_volume = volume(hull.polyhedron);
         if (std::fabs(hull_volume - mesh_volume) > 1e-9 * std::fabs(hull_volume))
             warnings.push_back(path + ": not convex (its volume is " + std::to_string(mesh_volume) + ", its hull's " +
@@ -95,7 +95,7 @@ std::vector<Plane> convexPlanes(const std::string& path, std::vector<std::string
     return hull.polyhedron.planes;
 }
 
-double volumeOf(const Mesh& m) { return m.triangles.empty() ? 0.0 : integrateVolume(m.positions, m.triangles).volume; }
+double volumeOf(const Mesh& m) { return signedVolume(m.positions, m.triangles); }
 
 // One piece of the output: a closed mesh (its surface and its cap) and its name.
 struct Piece {
@@ -161,8 +161,14 @@ int runCrop(const CropCommandOptions& options) {
     // positions are then made exact (each vertex moved onto its weld
     // representative, at most the tolerance), so that the cut, which works on
     // exact points, sees the surface closed too.
-    const Weld weld = weldPositions(mesh.positions, tol);
-    const SolidSurface surface = solidSurface(mesh.positions, mesh.triangles, weld);
+    // note: exactly equal positions are tried first, which is all the cut
+    // needs and cheaper than the weld at the tolerance (tried second).
+    Weld weld = weldPositions(mesh.positions, 0);
+    SolidSurface surface = solidSurface(mesh.positions, mesh.triangles, weld);
+    if (!(surface.edges.closed && surface.edges.consistently_oriented) && tol > 0) {
+        weld = weldPositions(mesh.positions, tol);
+        surface = solidSurface(mesh.positions, mesh.triangles, weld);
+    }
     const bool closed_in = surface.edges.closed && surface.edges.consistently_oriented;
     if (!closed_in && !options.allow_open)
         throw Error(Errc::Geometry, "not a closed, consistently oriented surface (" + std::to_string(surface.edges.boundary_edges) +
@@ -183,44 +189,52 @@ int runCrop(const CropCommandOptions& options) {
     cut_options.caps = closed_in;
     cut_options.cap_uv_scale = options.cap_uv;
     cut_options.threads = options.threads;
-    const Crop crop = cropByPlanes(mesh, planes, cut_options);
+    Crop crop = cropByPlanes(mesh, planes, cut_options);
+    const double input_volume = volumeOf(mesh), kept_volume = volumeOf(crop.kept);
+    std::vector<double> removed_volumes;
+    double removed_volume = 0;
+    for (const Mesh& m : crop.removed) removed_volume += removed_volumes.emplace_back(volumeOf(m));
 
-    // The pieces the output holds.
+    // The pieces the output holds, with their volumes.
     std::vector<Piece> pieces;
+    std::vector<double> piece_volumes;
     const bool subtract = !options.subtract.empty();
-    if (!subtract && options.keep != "above" && !crop.kept.triangles.empty()) pieces.push_back({"below", "below", crop.kept});
+    const bool has_kept = !crop.kept.triangles.empty();
+    if (crop.removed.empty() && !subtract) warnings.push_back("the planes do not cut the mesh: it is kept whole");
+    if (!subtract && options.keep != "above" && has_kept) {
+        pieces.push_back({"below", "below", std::move(crop.kept)});
+        piece_volumes.push_back(kept_volume);
+    }
     if (subtract || options.keep != "below") {
         const std::string side = subtract ? "removed" : "above";
         for (size_t k = 0; k < crop.removed.size(); ++k) {
             const bool one = crop.removed.size() == 1 && !subtract;
             pieces.push_back({one ? side : (subtract ? "piece" : side) + "." + std::to_string(k + 1), subtract ? "difference" : side,
-                              crop.removed[k]});
+                              std::move(crop.removed[k])});
+            piece_volumes.push_back(removed_volumes[k]);
         }
     }
-    const double input_volume = volumeOf(mesh);
-    double removed_volume = 0;
-    for (const Mesh& m : crop.removed) removed_volume += volumeOf(m);
     if (pieces.empty())
         throw Error(Errc::Geometry, std::string("nothing is left ") +
                                         (subtract ? "of it outside the convex" : options.keep == "above" ? "above the planes" : "below the planes") +
                                         "; check the planes' signs (a plane keeps n.x + d <= 0) or --keep");
-    if (crop.removed.empty() && !subtract) warnings.push_back("the planes do not cut the mesh: it is kept whole");
 
-    // What the user receives, verified: each piece closed after the weld.
+    // What the user receives, verified: each piece closed as written (exactly
+    // equal points are one vertex).
     io::Json pieces_json = io::Json::array();
     bool all_closed = true;
-    for (const Piece& p : pieces) {
-        const SolidSurface s = solidSurface(p.mesh, absoluteTolerance(bounds(p.mesh), options.weld_rel));
+    for (size_t k = 0; k < pieces.size(); ++k) {
+        const Piece& p = pieces[k];
+        const SolidSurface s = solidSurface(p.mesh, 0.0);
         const bool closed = s.edges.closed && s.edges.consistently_oriented;
         all_closed = all_closed && closed;
-        pieces_json.push_back(io::Json{{"name", p.name}, {"side", p.side}, {"volume", volumeOf(p.mesh)},
+        pieces_json.push_back(io::Json{{"name", p.name}, {"side", p.side}, {"volume", piece_volumes[k]},
                                        {"triangles", p.mesh.triangles.size()}, {"closed", closed}});
     }
     if (closed_in && !all_closed)
         throw Error(Errc::Internal, "a piece of the cut is not closed although the input is; please report this input");
 
-    std::vector<Piece> named = pieces;
-    const Mesh output = assemble(named, mesh, cut_options.cap_part);
+    const Mesh output = assemble(pieces, mesh, cut_options.cap_part);
     io::WriteReport written;
     if (write) {
         written = io::writeMesh(output, options.output, *write);
@@ -240,7 +254,7 @@ int runCrop(const CropCommandOptions& options) {
     out["input_triangles"] = mesh.triangles.size();
     out["input_closed"] = closed_in;
     out["vertices_snapped"] = snapped;
-    out["volume_kept"] = volumeOf(crop.kept);
+    out["volume_kept"] = kept_volume;
     out["volume_removed"] = removed_volume;
     out["closed"] = all_closed;
     out["triangles"] = output.triangles.size();

@@ -20,7 +20,6 @@
 #include "core/cut/plane_cut.h"
 
 #include <algorithm>
-#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -74,15 +73,6 @@ int inPlaneOrientation(const Projection& proj, Vec3 a, Vec3 b, Vec3 c) {
     const Point2 pa = proj(a), pb = proj(b), pc = proj(c);
     return orient2d(pa.x, pa.y, pb.x, pb.y, pc.x, pc.y);
 }
-
-// Points as keys, by their bits (-0 and +0 are one point: compared with ==).
-struct PointHash {
-    size_t operator()(const Vec3& p) const {
-        uint64_t h = 0;
-        for (int k = 0; k < 3; ++k) h = mix64(h ^ std::bit_cast<uint64_t>(p[k] + 0.0));
-        return static_cast<size_t>(h);
-    }
-};
 
 class Cutter {
 public:
@@ -212,8 +202,8 @@ private:
         // Vertices in the plane by their point: where the input repeats a point
         // under several ids (a seam of UVs or normals), the cut boundary runs
         // through one id per point, so that its loops close.
-        std::unordered_map<Vec3, uint32_t, PointHash> first_at;
-        auto canonical = [&](uint32_t id) { return first_at.try_emplace(position(id), id).first->second; };
+        std::unordered_map<PositionKey, uint32_t, PositionHash> first_at;
+        auto canonical = [&](uint32_t id) { return first_at.try_emplace(PositionKey{position(id)}, id).first->second; };
         // The below side's directed edges in the plane, opposite pairs cancelled.
         std::vector<std::pair<uint64_t, int>> edges;
         for (const SideTriangle& st : below_)
@@ -482,9 +472,9 @@ PlaneCut cutByPlane(const Mesh& mesh, const Plane& plane, const CutOptions& opti
 Crop cropByPlanes(const Mesh& mesh, std::span<const Plane> planes, const CutOptions& options) {
     for (const Plane& p : planes) checkPlane(p);
     Crop crop;
-    crop.kept = mesh;
+    if (planes.empty()) crop.kept = mesh;
     for (size_t i = 0; i < planes.size(); ++i) {
-        PlaneCut cut = cutByPlane(crop.kept, planes[i], options);
+        PlaneCut cut = cutByPlane(i == 0 ? mesh : crop.kept, planes[i], options);
         crop.caps.push_back(cut.cap);
         if (!cut.above.triangles.empty()) {
             crop.removed.push_back(std::move(cut.above));

@@ -24,6 +24,28 @@
 
 namespace solidkit {
 
+double signedVolume(std::span<const Vec3> positions, std::span<const Triangle> triangles) {
+    Aabb box;
+    for (const Triangle& t : triangles)
+        for (uint32_t v : t) box.grow(positions[v]);
+    if (box.empty()) return 0;
+    const Vec3 r = (box.lo + box.hi) * 0.5;
+    constexpr size_t kBlock = 64;  // as in integrateVolume
+    CompensatedSum total;
+    double block = 0;
+    size_t in_block = 0;
+    for (const Triangle& t : triangles) {
+        const Vec3 u = positions[t[0]] - r, v = positions[t[1]] - r, w = positions[t[2]] - r;
+        block += dot(u, cross(v, w)) / 6;
+        if (++in_block == kBlock) {
+            total.add(std::exchange(block, 0.0));
+            in_block = 0;
+        }
+    }
+    total.add(block);
+    return total.value();
+}
+
 VolumeIntegrals integrateVolume(std::span<const Vec3> positions, std::span<const Triangle> triangles) {
     Aabb box;
     for (const Triangle& t : triangles)

@@ -30,6 +30,10 @@ struct VolumeIntegrals {
 // others it is the integral of the signed tetrahedra all the same.
 VolumeIntegrals integrateVolume(std::span<const Vec3> positions, std::span<const Triangle> triangles);
 
+// The signed volume alone, as integrateVolume computes it (the same reference
+// point and sums), at a fraction of its cost: for reports that need no moments.
+double signedVolume(std::span<const Vec3> positions, std::span<const Triangle> triangles);
+
 // Raw moments about a reference point r (density 1): volume, first moment
 // ∫ (x - r) dV and the second moments ∫ (x - r)(x - r)ᵀ dV as xx yy zz xy xz yz.
 struct RawMoments {

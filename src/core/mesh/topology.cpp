@@ -14,7 +14,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <unordered_map>
 
 #include "core/base/hash.h"
 #include "core/base/union_find.h"
@@ -23,15 +22,27 @@
 namespace solidkit {
 namespace {
 
+// Exactly equal positions onto their first occurrence: an open-addressing
+// table of representatives, probed linearly (a node-based map spent most of
+// a crop's time in allocation).
 Weld weldExact(std::span<const Vec3> positions) {
+    constexpr uint32_t kEmpty = UINT32_MAX;
+    const size_t n = positions.size();
+    size_t capacity = 16;
+    while (capacity < 2 * n) capacity *= 2;
+    std::vector<uint32_t> table(capacity, kEmpty);
     Weld weld;
-    weld.representative.resize(positions.size());
-    std::unordered_map<PositionKey, uint32_t, PositionHash> seen;
-    seen.reserve(positions.size());
-    for (size_t i = 0; i < positions.size(); ++i) {
-        auto [it, inserted] = seen.emplace(PositionKey{positions[i]}, static_cast<uint32_t>(i));
-        weld.representative[i] = it->second;
-        if (!inserted) ++weld.merged;
+    weld.representative.resize(n);
+    for (size_t i = 0; i < n; ++i) {
+        const Vec3 p = positions[i];
+        size_t h = PositionHash{}(PositionKey{p}) & (capacity - 1);
+        while (table[h] != kEmpty && !(positions[table[h]] == p)) h = (h + 1) & (capacity - 1);
+        if (table[h] == kEmpty) {
+            table[h] = static_cast<uint32_t>(i);
+        } else {
+            ++weld.merged;
+        }
+        weld.representative[i] = table[h];
     }
     return weld;
 }
