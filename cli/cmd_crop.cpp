@@ -1,5 +1,6 @@
 // solidkit crop: cut a closed mesh by planes, a box, or a convex mesh, with
 // closed caps; or subtract a convex mesh as closed pieces (docs/crop.md).
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <sstream>
@@ -189,6 +190,21 @@ int runCrop(const CropCommandOptions& options) {
     cut_options.caps = closed_in;
     cut_options.cap_uv_scale = options.cap_uv;
     cut_options.threads = options.threads;
+    cut_options.snap_distance = tol;
+    if (write && io::storesFloat32(*write->format, *write)) {
+        // The output stores float32: the input is rounded as the writer would
+        // round it, the cut's new points are rounded too, and points within a
+        // float32 step of a plane are moved onto it (or off it), so that the
+        // pieces verified below are the pieces written.
+        double largest = 0;
+        for (Vec3& p : mesh.positions) {
+            p = Vec3{static_cast<double>(static_cast<float>(p.x)), static_cast<double>(static_cast<float>(p.y)),
+                     static_cast<double>(static_cast<float>(p.z))};
+            largest = std::max({largest, std::fabs(p.x), std::fabs(p.y), std::fabs(p.z)});
+        }
+        cut_options.float32_positions = true;
+        cut_options.snap_distance = std::max(tol, 0x1p-23 * largest);  // one float32 step at the largest coordinate
+    }
     Crop crop = cropByPlanes(mesh, planes, cut_options);
     const double input_volume = volumeOf(mesh), kept_volume = volumeOf(crop.kept);
     std::vector<double> removed_volumes;
@@ -253,7 +269,8 @@ int runCrop(const CropCommandOptions& options) {
     out["input_volume"] = input_volume;
     out["input_triangles"] = mesh.triangles.size();
     out["input_closed"] = closed_in;
-    out["vertices_snapped"] = snapped;
+    out["vertices_welded"] = snapped;
+    out["vertices_moved_near_planes"] = crop.vertices_snapped;
     out["volume_kept"] = kept_volume;
     out["volume_removed"] = removed_volume;
     out["closed"] = all_closed;

@@ -72,8 +72,7 @@ int runSimplifyHull(const SimplifyCommandOptions& options) {
     const ConvexHull full = convexHull(points);
     SimplifyOptions simplify;
     // Binary STL, glTF and GLB store float32: outer corners are pushed past that rounding.
-    simplify.float32_corners = (*write.format == io::Format::Stl && write.binary) || *write.format == io::Format::Gltf ||
-                               *write.format == io::Format::Glb;
+    simplify.float32_corners = io::storesFloat32(*write.format, write);
     const SimplifiedHull result = simplifyHull(full, mode, budget, simplify);
     const ConvexPolyhedron& c = result.polyhedron;
 

@@ -249,6 +249,10 @@ std::string encodeMesh(const Mesh& mesh, Format format, const WriteOptions& opti
     return encodeNamed(mesh, format, options, report, outputLabel(format));
 }
 
+bool storesFloat32(Format format, const WriteOptions& options) {
+    return (format == Format::Stl && options.binary) || format == Format::Gltf || format == Format::Glb;
+}
+
 WriteReport writeMesh(const Mesh& mesh, const std::string& path, const WriteOptions& options) {
     WriteReport report;
     writeFileAtomically(path, encodeNamed(mesh, outputFormat(path, options), options, report, outputName(path)));

@@ -86,6 +86,12 @@ struct WriteOptions {
     bool binary = true;            // PLY and STL: binary (default) or ASCII
 };
 
+// Whether `format` written with `options` stores positions as float32 (binary
+// STL, glTF, GLB; every other writer is lossless): commands that make new
+// points round them to float32 first for these, so that what they verify is
+// what is written.
+bool storesFloat32(Format format, const WriteOptions& options);
+
 struct WriteReport {
     Format format = Format::Obj;
     std::string encoding;               // as in ReadReport

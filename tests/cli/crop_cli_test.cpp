@@ -168,3 +168,45 @@ TEST_F(Cli, CropIsDeterministicOnAnyThreadCount) {
 }
 
 }  // namespace
+
+namespace {
+
+std::string corpus(const std::string& name) { return (fs::path(SOLIDKIT_SOURCE_DIR) / "tests" / "corpus" / name).string(); }
+
+// Planes within rounding of a vertex: rabbit.obj has 40 vertices 1e-16 off
+// x = 0, fandisk.off one vertex off the tilted plane. Moved onto the plane,
+// they leave no zero-size triangle for `check`'s weld to fold.
+TEST_F(Cli, CropByAPlaneGrazingVerticesLeavesNoDegenerateTriangles) {
+    const std::pair<const char*, const char*> cases[] = {{"rabbit.obj", "1,0,0,0"}, {"fandisk.off", "-0.7,0.2,0.3,0.05"}};
+    for (const auto& [mesh, plane] : cases) {
+        for (const char* keep : {"below", "above"}) {
+            const fs::path out = dir_ / "piece.ply";
+            const Result r = run("crop " + quote(corpus(mesh)) + " --plane " + plane + " --keep " + keep + " -o " + quote(out.string()));
+            ASSERT_EQ(r.status, 0) << mesh << r.err;
+            EXPECT_GT(r.json()["vertices_moved_near_planes"].get<int>(), 0) << mesh;
+            const Result check = run("check " + quote(out.string()) + " --require closed,manifold,oriented,no_degenerate_triangles");
+            EXPECT_EQ(check.status, 0) << mesh << " " << keep << "\n" << check.out;
+        }
+    }
+}
+
+// The Menger sponge cut through its holes: one cap with many loops. Written
+// as PLY (doubles) the volumes add up to rounding; as GLB (float32) the new
+// points are rounded to float32 first, so the pieces are still solids and the
+// volumes add up to float32's rounding.
+TEST_F(Cli, CropOfTheMengerSpongeCapsEveryHole) {
+    for (const auto& [name, rel] : {std::pair{"menger.ply", 1e-12}, std::pair{"menger.glb", 1e-7}}) {
+        const fs::path out = dir_ / name;
+        const Result r = run("crop " + quote(corpus("mengerSponge3.glb")) + " --plane 0.31,0.52,0.79,0 -o " + quote(out.string()));
+        ASSERT_EQ(r.status, 0) << r.err;
+        const nlohmann::json j = r.json();
+        EXPECT_GT(j["planes"][0]["loops"].get<int>(), 10);
+        EXPECT_EQ(j["closed"], true);
+        EXPECT_NEAR(j["volume_kept"].get<double>() + j["volume_removed"].get<double>(), j["input_volume"].get<double>(),
+                    rel * j["input_volume"].get<double>())
+            << name;
+        EXPECT_EQ(run("check " + quote(out.string()) + " --require solid").status, 0) << name;
+    }
+}
+
+}  // namespace

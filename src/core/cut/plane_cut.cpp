@@ -74,6 +74,11 @@ int inPlaneOrientation(const Projection& proj, Vec3 a, Vec3 b, Vec3 c) {
     return orient2d(pa.x, pa.y, pb.x, pb.y, pc.x, pc.y);
 }
 
+Vec3 toFloat32(Vec3 p) {
+    return {static_cast<double>(static_cast<float>(p.x)), static_cast<double>(static_cast<float>(p.y)),
+            static_cast<double>(static_cast<float>(p.z))};
+}
+
 class Cutter {
 public:
     Cutter(const Mesh& mesh, const Plane& plane, const CutOptions& options)
@@ -84,6 +89,7 @@ public:
         splitTriangles();
         PlaneCut result;
         result.vertices_on_plane = static_cast<size_t>(std::count(side_.begin(), side_.end(), int8_t{0}));
+        result.vertices_snapped = snapped_.size();
         result.edges_cut = cuts_.size();
         std::vector<Triangle> cap;
         if (options_.caps) cap = makeCap(result.cap);
@@ -95,15 +101,67 @@ public:
 private:
     void classifyVertices() {
         side_.resize(n_);
+        axisPlane();
+        const double norm = length(plane_.n);
+        const double snap = options_.snap_distance * norm;  // in units of n·x + d
+        std::vector<char> near(n_, 0);
         parallelChunks(n_, 1 << 15, options_.threads, [&](size_t begin, size_t end) {
-            for (size_t i = begin; i < end; ++i) side_[i] = static_cast<int8_t>(planeSide(plane_, m_.positions[i]));
+            for (size_t i = begin; i < end; ++i) {
+                const int s = planeSide(plane_, m_.positions[i]);
+                side_[i] = static_cast<int8_t>(s);
+                near[i] = s != 0 && snap > 0 && std::fabs(planeValue(plane_, m_.positions[i])) < snap;
+            }
         });
+        // Vertices nearer than the snap distance: moved onto the plane, where
+        // the section passes through them once (at most two of their triangles
+        // straddle the plane from them); pushed off it to four snap distances
+        // on their own side where more would (moved onto it, they would pinch
+        // the section into loops that touch there).
+        std::vector<uint8_t> straddles(n_, 0);
+        for (const Triangle& t : m_.triangles)
+            for (int k = 0; k < 3; ++k) {
+                const uint32_t v = t[k], a = t[(k + 1) % 3], b = t[(k + 2) % 3];
+                if (near[v] && !near[a] && !near[b] && side_[a] * side_[b] < 0 && straddles[v] < 255) ++straddles[v];
+            }
+        const Vec3 unit = plane_.n / norm;
+        for (uint32_t i = 0; i < n_; ++i) {
+            if (!near[i]) continue;
+            const Vec3 q = m_.positions[i];
+            const double distance = planeValue(plane_, q) / norm;
+            const bool onto = straddles[i] <= 2;
+            Vec3 p = q + unit * ((onto ? 0.0 : side_[i] * 4 * options_.snap_distance) - distance);
+            if (onto && axis_ >= 0) p[axis_] = axis_value_;
+            if (options_.float32_positions) p = toFloat32(p);
+            if (onto) {
+                side_[i] = 0;
+            } else if (planeSide(plane_, p) != side_[i]) {
+                p = q;  // rounding crossed the plane: left where it was
+            }
+            snapped_.emplace(i, p);
+        }
+    }
+
+    // Axis-aligned planes whose offset is a double: cut and moved vertices get
+    // that coordinate exactly, so box crops have exactly flat caps.
+    void axisPlane() {
+        const Vec3 nn = plane_.n;
+        if ((nn.x == 0) + (nn.y == 0) + (nn.z == 0) != 2) return;
+        const int k = nn.x != 0 ? 0 : (nn.y != 0 ? 1 : 2);
+        const double c = -plane_.d / nn[k];
+        if (std::isfinite(c) && c * nn[k] == -plane_.d) axis_ = k, axis_value_ = c;
+    }
+
+    // An input vertex's position, as moved onto the plane if it was.
+    Vec3 input(uint32_t i) const {
+        if (snapped_.empty()) return m_.positions[i];
+        const auto it = snapped_.find(i);
+        return it == snapped_.end() ? m_.positions[i] : it->second;
     }
 
     bool onPlane(uint32_t id) const { return id >= n_ || side_[id] == 0; }
 
     Vec3 position(uint32_t id) const {
-        if (id < n_) return m_.positions[id];
+        if (id < n_) return input(id);
         return cut_positions_[id - n_];
     }
 
@@ -115,17 +173,16 @@ private:
         if (!fresh) return it->second;
         // From the lexicographically lower end: an edge repeated at a seam
         // (other vertex ids, the same points) gets the same cut point.
-        const bool swap = lexLess(m_.positions[b], m_.positions[a]);
-        if (swap) std::swap(a, b);
-        const Vec3 pa = m_.positions[a], pb = m_.positions[b];
+        const Vec3 qa = input(a), qb = input(b);
+        if (lexLess(qb, qa)) std::swap(a, b);
+        const Vec3 pa = input(a), pb = input(b);
         const double va = planeValue(plane_, pa), vb = planeValue(plane_, pb);
         // va and vb have opposite signs (to rounding): t in [0, 1].
         double t = (va - vb) != 0 ? va / (va - vb) : 0.5;
         t = std::clamp(t, 0.0, 1.0);
         Vec3 p = pa + (pb - pa) * t;
-        // An axis-aligned plane at a representable offset: the cut vertex gets
-        // that coordinate exactly, so box crops have exactly flat caps.
         if (axis_ >= 0) p[axis_] = axis_value_;
+        if (options_.float32_positions) p = toFloat32(p);
         for (int k = 0; k < 3; ++k) p[k] = std::clamp(p[k], std::min(pa[k], pb[k]), std::max(pa[k], pb[k]));
         cuts_.push_back({a, b, t});  // a: the end t counts from
         cut_positions_.push_back(p);
@@ -136,14 +193,6 @@ private:
     void emit(int side, Triangle v, uint32_t source) { (side < 0 ? below_ : above_).push_back({v, source}); }
 
     void splitTriangles() {
-        // Axis-aligned planes whose offset is a double: see cutVertex.
-        const Vec3 nn = plane_.n;
-        const int zeros = (nn.x == 0) + (nn.y == 0) + (nn.z == 0);
-        if (zeros == 2) {
-            const int k = nn.x != 0 ? 0 : (nn.y != 0 ? 1 : 2);
-            const double c = -plane_.d / nn[k];
-            if (std::isfinite(c) && c * nn[k] == -plane_.d) axis_ = k, axis_value_ = c;
-        }
         below_.reserve(m_.triangles.size() / 2 + 16);
         above_.reserve(m_.triangles.size() / 2 + 16);
         for (uint32_t t = 0; t < m_.triangles.size(); ++t) {
@@ -158,7 +207,7 @@ private:
             } else if (!has_above && !has_below) {
                 // In the plane: a normal along +n bounds the solid below, so the
                 // triangle stays below; a degenerate one (orientation 0) too.
-                const int o = inPlaneOrientation(proj_, m_.positions[tri[0]], m_.positions[tri[1]], m_.positions[tri[2]]);
+                const int o = inPlaneOrientation(proj_, input(tri[0]), input(tri[1]), input(tri[2]));
                 emit(o >= 0 ? -1 : +1, tri, t);
             } else {
                 split(tri, s, t);
@@ -448,6 +497,7 @@ private:
     std::unordered_map<uint64_t, uint32_t> cut_of_edge_;
     std::vector<SideTriangle> below_, above_;
     std::vector<uint32_t> cap_global_;
+    std::unordered_map<uint32_t, Vec3> snapped_;  // input vertices moved onto the plane
     Vec3 unit_n_, frame_u_, frame_v_;
 };
 
@@ -476,6 +526,7 @@ Crop cropByPlanes(const Mesh& mesh, std::span<const Plane> planes, const CutOpti
     for (size_t i = 0; i < planes.size(); ++i) {
         PlaneCut cut = cutByPlane(i == 0 ? mesh : crop.kept, planes[i], options);
         crop.caps.push_back(cut.cap);
+        crop.vertices_snapped += cut.vertices_snapped;
         if (!cut.above.triangles.empty()) {
             crop.removed.push_back(std::move(cut.above));
             crop.removed_plane.push_back(i);

@@ -46,6 +46,20 @@ struct CutOptions {
     double cap_uv_scale = 1;
     // The part the cap triangles get (appended to the mesh's parts).
     std::string cap_part = "cap";
+    // Vertices closer to the plane than this (mesh units) are moved onto it
+    // and count as on it, unless the section would then pass through them
+    // more than once (more than two of their triangles straddle the plane from
+    // them: the loops would touch there), in which case they are pushed off
+    // it, on their own side, to four times this distance (0: none moved). A
+    // vertex an ulp off the plane would otherwise give its edges cut vertices
+    // an ulp from it: triangles of zero size, which a weld at any tolerance
+    // folds. `crop` passes its weld tolerance.
+    double snap_distance = 0;
+    // Cut vertices and vertices moved onto the plane rounded to float32, for
+    // formats that store float32 (the input's positions must be float32
+    // values already): the cut then is what is written, and snap_distance
+    // should be at least float32's resolution at the mesh's size.
+    bool float32_positions = false;
     // Threads for the vertex sides (0: one per core); the result is the same on any count.
     int threads = 0;
 };
@@ -61,7 +75,8 @@ struct PlaneCut {
     Mesh below;  // n·x + d <= 0, with its cap facing +n
     Mesh above;  // n·x + d >= 0, with its cap facing -n
     CapStats cap;
-    size_t vertices_on_plane = 0;  // input vertices exactly on the plane
+    size_t vertices_on_plane = 0;  // input vertices on the plane (exactly, or moved onto it)
+    size_t vertices_snapped = 0;   // moved onto it or pushed off it (options.snap_distance)
     size_t edges_cut = 0;          // input edges crossing it (one new vertex each)
 };
 
@@ -75,7 +90,8 @@ struct PlaneCut {
 PlaneCut cutByPlane(const Mesh& mesh, const Plane& plane, const CutOptions& options = {});
 
 struct Crop {
-    Mesh kept;                 // inside every plane (below each)
+    Mesh kept;                          // inside every plane (below each)
+    size_t vertices_snapped = 0;        // moved onto or off a plane, over all cuts
     std::vector<Mesh> removed; // closed pieces whose union is the rest: piece i is below planes 0..i-1 and above plane i (empty pieces skipped)
     std::vector<size_t> removed_plane;  // removed[k] was cut off by planes[removed_plane[k]]
     std::vector<CapStats> caps;         // one per plane, the cap of the cut by that plane
