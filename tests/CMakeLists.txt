@@ -22,6 +22,8 @@ add_executable(solidkit_core_tests
   core/exact/predicates_test.cpp
   core/exact/predicates_exact_test.cpp
   core/exact/plane_side_test.cpp
+  core/exact/plane_meet_test.cpp
+  core/convex/halfspace_test.cpp
   core/convex/hull_test.cpp
   core/convex/convex_test.cpp
   core/query/raycast_test.cpp

@@ -31,7 +31,8 @@ constexpr double kEps = 0x1p-53;  // half an ulp of 1: the unit roundoff of doub
 
 // How often each exact fallback ran (exactFallbackCounts()).
 std::atomic<uint64_t> g_orient2d_exact{0}, g_orient3d_exact{0}, g_orient3d_inexact_differences{0}, g_plane_side_exact{0}, g_point_plane_exact{0},
-    g_planes_meet_exact{0};
+    g_planes_meet_exact{0}, g_coefficient_side_exact{0},
+    g_coefficient_meet_exact{0};
 void count(std::atomic<uint64_t>& counter) { counter.fetch_add(1, std::memory_order_relaxed); }
 
 // ---- Expansion arithmetic on fixed buffers ----
@@ -358,6 +359,8 @@ ExactFallbackCounts exactFallbackCounts() {
     c.plane_side = g_plane_side_exact.load(std::memory_order_relaxed);
     c.point_plane = g_point_plane_exact.load(std::memory_order_relaxed);
     c.planes_meet = g_planes_meet_exact.load(std::memory_order_relaxed);
+    c.coefficient_side = g_coefficient_side_exact.load(std::memory_order_relaxed);
+    c.coefficient_meet = g_coefficient_meet_exact.load(std::memory_order_relaxed);
     return c;
 }
 
@@ -634,6 +637,144 @@ bool planeMeet(const PointPlane& q0, const PointPlane& q1, const PointPlane& q2,
     bool exact = true;  // past the exact range the rounded meet is still within a few ulps of the largest terms
     const std::array<PointPlane, 4> s = scaledPlanes({&q0, &q1, &q2}, exponent, exact);
     return exact ? roundedMeet<false>(s, exponent, meet) : roundedMeet<true>(s, exponent, meet);
+}
+
+}  // namespace solidkit
+
+// ---- Meets of planes given by their coefficients (the convex path of crop) ----
+//
+// Planes n_i·x + d_i = 0: three meet at X = -S / den, den = n0·(n1 × n2),
+// S = d0 (n1 × n2) + d1 (n2 × n0) + d2 (n0 × n1), and a fourth plane h is
+// there h(X) = (d_h den - n_h·S) / den: its side is sign(d_h den - n_h·S) ×
+// sign(den), a polynomial of degree 4 (the 4×4 determinant of the rows
+// (n_i, d_i)) times one of degree 3. Each plane is first scaled by a power of
+// two and the offsets by one more (exact; the side does not change), so the
+// coefficients are about 1. An interval filter decides when it excludes zero;
+// otherwise fixed expansions: a cross-product coordinate a·b - c·d has at most
+// 4 components (crossTerm), its product with a coefficient 8, a sum of three
+// 24 (den and each S_k), and the side 2·24 + 3·2·24 = 192.
+namespace solidkit {
+namespace {
+
+// The planes scaled: each by the power of two that brings its largest normal
+// coefficient into [1, 2), then every offset by the one that brings the
+// largest |d| into [1, 2); `d_exponent` is that second shift (the meet of the
+// scaled planes is the meet of the given ones times 2^d_exponent).
+std::array<Plane, 4> scaledCoefficients(std::initializer_list<const Plane*> planes, int& d_exponent) {
+    std::array<Plane, 4> out{};
+    size_t i = 0;
+    double largest_d = 0;
+    for (const Plane* p : planes) {
+        const double largest_n = std::max(std::max(std::fabs(p->n.x), std::fabs(p->n.y)), std::fabs(p->n.z));
+        const int shift = largest_n > 0 ? -std::ilogb(largest_n) : 0;
+        Plane s;
+        for (int k = 0; k < 3; ++k) s.n[k] = std::ldexp(p->n[k], shift);
+        s.d = std::ldexp(p->d, shift);
+        largest_d = std::max(largest_d, std::fabs(s.d));
+        out[i++] = s;
+    }
+    d_exponent = largest_d > 0 ? -std::ilogb(largest_d) : 0;
+    for (size_t j = 0; j < i; ++j) out[j].d = std::ldexp(out[j].d, d_exponent);
+    return out;
+}
+
+Interval crossTermInterval(double a, double b, double c, double d) {
+    return sub(mul(Interval::lift(a), Interval::lift(b)), mul(Interval::lift(c), Interval::lift(d)));
+}
+
+std::array<Interval, 3> crossInterval(Vec3 u, Vec3 v) {
+    return {crossTermInterval(u.y, v.z, u.z, v.y), crossTermInterval(u.z, v.x, u.x, v.z),
+            crossTermInterval(u.x, v.y, u.y, v.x)};
+}
+
+Interval dotInterval(Vec3 n, const std::array<Interval, 3>& c) {
+    return add(add(mul(Interval::lift(n.x), c[0]), mul(Interval::lift(n.y), c[1])), mul(Interval::lift(n.z), c[2]));
+}
+
+// The signs of den and of d_h den - n_h·S (2 where the interval straddles zero).
+void coefficientSideInterval(const std::array<Plane, 4>& s, int& den_sign, int& value_sign) {
+    const std::array<Interval, 3> c12 = crossInterval(s[1].n, s[2].n), c20 = crossInterval(s[2].n, s[0].n),
+                                  c01 = crossInterval(s[0].n, s[1].n);
+    const Interval den = dotInterval(s[0].n, c12);
+    Interval n_dot_s = Interval::lift(0);
+    for (size_t k = 0; k < 3; ++k) {
+        const Interval sk = add(add(mul(Interval::lift(s[0].d), c12[k]), mul(Interval::lift(s[1].d), c20[k])),
+                                mul(Interval::lift(s[2].d), c01[k]));
+        n_dot_s = add(n_dot_s, mul(Interval::lift(s[3].n[static_cast<int>(k)]), sk));
+    }
+    den_sign = intervalSign(den);
+    value_sign = intervalSign(sub(mul(Interval::lift(s[3].d), den), n_dot_s));
+}
+
+std::array<Expansion<4>, 3> crossExact(Vec3 u, Vec3 v) {
+    return {crossTerm(u.y, v.z, u.z, v.y), crossTerm(u.z, v.x, u.x, v.z), crossTerm(u.x, v.y, u.y, v.x)};
+}
+
+// den and S of the scaled planes s[0..2], exactly.
+struct CoefficientMeet {
+    Expansion<24> den;
+    std::array<Expansion<24>, 3> s;
+};
+
+CoefficientMeet coefficientMeet(const std::array<Plane, 4>& s) {
+    const std::array<Expansion<4>, 3> c12 = crossExact(s[1].n, s[2].n), c20 = crossExact(s[2].n, s[0].n),
+                                      c01 = crossExact(s[0].n, s[1].n);
+    CoefficientMeet m;
+    m.den = sum(sum(scale(c12[0], s[0].n.x), scale(c12[1], s[0].n.y)), scale(c12[2], s[0].n.z));
+    for (size_t k = 0; k < 3; ++k)
+        m.s[k] = sum(sum(scale(c12[k], s[0].d), scale(c20[k], s[1].d)), scale(c01[k], s[2].d));
+    return m;
+}
+
+// note: the exact stages are never inlined, so that their buffers (about
+// 4 KB) stay out of the filters' frames; clip calls the filter for every
+// corner at every cut.
+[[gnu::noinline, gnu::cold]] int coefficientSideExact(const std::array<Plane, 4>& s) {
+    const CoefficientMeet m = coefficientMeet(s);
+    const Expansion<144> n_dot_s = sum(sum(scale(m.s[0], s[3].n.x), scale(m.s[1], s[3].n.y)), scale(m.s[2], s[3].n.z));
+    return sum(scale(m.den, s[3].d), negated(n_dot_s)).sign() * m.den.sign();
+}
+
+[[gnu::noinline, gnu::cold]] int coefficientDenExact(const std::array<Plane, 4>& s) {
+    const std::array<Expansion<4>, 3> c12 = crossExact(s[1].n, s[2].n);
+    return sum(sum(scale(c12[0], s[0].n.x), scale(c12[1], s[0].n.y)), scale(c12[2], s[0].n.z)).sign();
+}
+
+}  // namespace
+
+int planeSideAtMeet(const Plane& q0, const Plane& q1, const Plane& q2, const Plane& h) {
+    int d_exponent = 0;
+    const std::array<Plane, 4> s = scaledCoefficients({&q0, &q1, &q2, &h}, d_exponent);
+    int den_sign = 0, value_sign = 0;
+    coefficientSideInterval(s, den_sign, value_sign);
+    if (den_sign != 2 && value_sign != 2) return den_sign * value_sign;
+    count(g_coefficient_side_exact);
+    return coefficientSideExact(s);
+}
+
+bool planesMeetInOnePoint(const Plane& q0, const Plane& q1, const Plane& q2) {
+    int d_exponent = 0;
+    const std::array<Plane, 4> s = scaledCoefficients({&q0, &q1, &q2}, d_exponent);
+    const int filtered = intervalSign(dotInterval(s[0].n, crossInterval(s[1].n, s[2].n)));
+    if (filtered != 2) return true;
+    count(g_coefficient_meet_exact);
+    return coefficientDenExact(s) != 0;
+}
+
+bool planeMeet(const Plane& q0, const Plane& q1, const Plane& q2, Vec3& meet) {
+    int d_exponent = 0;
+    const std::array<Plane, 4> s = scaledCoefficients({&q0, &q1, &q2}, d_exponent);
+    CoefficientMeet m = coefficientMeet(s);
+    if (m.den.sign() == 0) return false;
+    // Compressed first, so that each estimate is the exact value rounded
+    // within about an ulp; then one division, and the offsets' scaling undone.
+    m.den.n = compress(m.den.c, m.den.n);
+    const double den = m.den.estimate();
+    for (size_t k = 0; k < 3; ++k) {
+        m.s[k].n = compress(m.s[k].c, m.s[k].n);
+        meet[static_cast<int>(k)] = std::ldexp(-m.s[k].estimate() / den, -d_exponent);
+    }
+    return true;
 }
 
 }  // namespace solidkit

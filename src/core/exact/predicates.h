@@ -45,6 +45,8 @@ struct ExactFallbackCounts {
     uint64_t point_plane = 0;                   // planeSide
     uint64_t plane_side = 0;                    // planeSideAtMeet
     uint64_t planes_meet = 0;                   // planesMeetInOnePoint
+    uint64_t coefficient_side = 0;              // planeSideAtMeet on Plane coefficients
+    uint64_t coefficient_meet = 0;              // planesMeetInOnePoint on Plane coefficients
 };
 ExactFallbackCounts exactFallbackCounts();
 
@@ -83,5 +85,42 @@ bool planesMeetInOnePoint(const PointPlane& q0, const PointPlane& q1, const Poin
 // roundings). False (and
 // `meet` untouched) when their normals are dependent (no single point).
 bool planeMeet(const PointPlane& q0, const PointPlane& q1, const PointPlane& q2, Vec3& meet);
+
+}  // namespace solidkit
+
+// ---- Meets of planes given by their coefficients (the convex path of crop) ----
+namespace solidkit {
+
+// Three planes n_i·x + d_i = 0 meet at X = -(d0 (n1 × n2) + d1 (n2 × n0) +
+// d2 (n0 × n1)) / det[n0; n1; n2] (Cramer). The planes' coefficients are used
+// as given: |n| need not be 1 (quantized planes have integer normals), and a
+// plane scaled by a positive factor is the same plane to every function here.
+//
+// Range: each plane's coefficients are scaled by a power of two (exact, sign
+// kept) so that its largest normal coefficient is in [1, 2), and all the d by
+// one common power of two (space scaled, side unchanged) so that the largest
+// |d| is in [1, 2). The answers are exact while every nonzero normal
+// coefficient is at least 2^-200 of its plane's largest and every nonzero d at
+// least 2^-200 of the largest |d| (after that scaling): then no product of
+// four coefficients, nor its rounding error, reaches the subnormals. Past it
+// only inputs within about 2^-800 of degenerate can be decided wrongly.
+// Coefficients must be finite and each normal nonzero.
+
+// Sign of h at the point where q0, q1, q2 meet, decided exactly: +1 above h
+// (the side its normal points to), -1 below, 0 when the four planes pass
+// through one point. 0 as well when q0, q1, q2 do not meet in one point
+// (dependent normals; planesMeetInOnePoint says which). The decision is the
+// sign of a 4×4 determinant times that of a 3×3 one (degree 4 and 3): an
+// interval filter, then expansion arithmetic.
+int planeSideAtMeet(const Plane& q0, const Plane& q1, const Plane& q2, const Plane& h);
+
+// True when q0, q1, q2 meet in exactly one point: det[n0; n1; n2] != 0, exactly.
+bool planesMeetInOnePoint(const Plane& q0, const Plane& q1, const Plane& q2);
+
+// The point where q0, q1, q2 meet, from the exact numerator and denominator,
+// each rounded once, then divided: each coordinate within a few units in the
+// last place of the exact one. False (and `meet` untouched) when the normals
+// are dependent.
+bool planeMeet(const Plane& q0, const Plane& q1, const Plane& q2, Vec3& meet);
 
 }  // namespace solidkit

@@ -1,0 +1,424 @@
+// Convex polytopes by their planes (the talk Interaction With 3D Geometry,
+// slides 34-39: cropping a convex, CSG on convex pieces, robust cropping).
+//
+// clip(p, h), the one operation everything else is made of:
+// 1. The side of h at every corner, exactly (planeSideAtMeet of the corner's
+//    three planes): above, on or below.
+// 2. Each face's corner cycle is walked: corners on or below are kept, an edge
+//    whose ends are strictly on opposite sides gives a new corner, the meet of
+//    the edge's two faces and h (one per edge, shared by both faces). The
+//    stretch of a face's boundary cut away is replaced by one edge along h.
+// 3. Faces left with no corner strictly below h have no area and are dropped;
+//    their edges were on h, so their neighbours now see h there.
+// 4. h's own face is the cycle of the edges along h, reversed.
+// No point is computed for a decision: the rounded corners only size the
+// sliver tolerance (halfspace.h, "Slivers").
+#include "core/convex/halfspace.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <string>
+#include <utility>
+
+#include "core/base/error.h"
+#include "core/exact/predicates.h"
+
+namespace solidkit {
+namespace {
+
+constexpr uint32_t kNone = UINT32_MAX;
+
+int sideOfCorner(const PlanePolytope& p, uint32_t c, const Plane& h) {
+    const std::array<uint32_t, 3>& t = p.corners[c];
+    return planeSideAtMeet(p.planes[t[0]], p.planes[t[1]], p.planes[t[2]], h);
+}
+
+Vec3 roundedMeet(const Plane& a, const Plane& b, const Plane& c) {
+    Vec3 x;
+    if (!planeMeet(a, b, c, x)) throw Error(Errc::Internal, "halfspace: a corner's planes do not meet in one point");
+    return x;
+}
+
+double cornerDiagonal(const PlanePolytope& p) {
+    Aabb box;
+    for (const Vec3& x : p.points) box.grow(x);
+    return box.diagonal();
+}
+
+// The polytope clipped by h. `tolerance` < 0: no sliver policy. `face_source`
+// (when given) receives, for each face of the result, the face of p it comes
+// from, or kNone for h.
+ClipResult clipImpl(const PlanePolytope& p, const Plane& h, double tolerance, std::vector<uint32_t>* face_source) {
+    ClipResult out;
+    if (p.empty()) {
+        out.outcome = ClipOutcome::Emptied;
+        return out;
+    }
+    const size_t corner_count = p.corners.size();
+    std::vector<int> side(corner_count);
+    bool any_above = false, any_below = false;
+    for (uint32_t c = 0; c < corner_count; ++c) {
+        side[c] = sideOfCorner(p, c, h);
+        any_above = any_above || side[c] > 0;
+        any_below = any_below || side[c] < 0;
+    }
+    if (!any_above) {
+        out.polytope = p;
+        out.outcome = ClipOutcome::Missed;
+        if (face_source) {
+            face_source->resize(p.faceCount());
+            for (uint32_t f = 0; f < p.faceCount(); ++f) (*face_source)[f] = f;
+        }
+        return out;
+    }
+    if (!any_below) {
+        out.outcome = ClipOutcome::Emptied;
+        return out;
+    }
+
+    // Corners of the result: kept corners of p (ids below corner_count) and new
+    // ones on crossed edges (ids from corner_count on), keyed by the edge's two faces.
+    const uint32_t h_face = static_cast<uint32_t>(p.faceCount());
+    std::map<std::pair<uint32_t, uint32_t>, uint32_t> edge_corner;
+    std::vector<std::array<uint32_t, 3>> new_triples;
+    auto crossing = [&](uint32_t f, uint32_t g) {
+        const std::pair<uint32_t, uint32_t> key{std::min(f, g), std::max(f, g)};
+        const uint32_t next_id = static_cast<uint32_t>(corner_count + new_triples.size());
+        const auto [it, inserted] = edge_corner.try_emplace(key, next_id);
+        if (inserted) new_triples.push_back({key.first, key.second, h_face});
+        return it->second;
+    };
+
+    const size_t face_count = p.faceCount();
+    std::vector<std::vector<uint32_t>> cycle(face_count), across(face_count);
+    std::vector<char> dropped(face_count, 0);
+    for (uint32_t f = 0; f < face_count; ++f) {
+        const std::span<const uint32_t> fc = p.faceCorners(f), fn = p.faceNeighbours(f);
+        const size_t k = fc.size();
+        bool has_below = false;
+        for (size_t i = 0; i < k; ++i) {
+            const uint32_t a = fc[i], b = fc[(i + 1) % k], g = fn[i];
+            const int sa = side[a], sb = side[b];
+            // Each emitted corner carries the face across the edge to the next
+            // emitted one: the old edge's neighbour while the edge is kept, h
+            // where the boundary above h is replaced by the cut.
+            if (sa <= 0) {
+                cycle[f].push_back(a);
+                has_below = has_below || sa < 0;
+                if (sb <= 0) {
+                    across[f].push_back(g);
+                } else if (sa < 0) {
+                    across[f].push_back(g);
+                    cycle[f].push_back(crossing(f, g));
+                    across[f].push_back(h_face);
+                } else {
+                    across[f].push_back(h_face);
+                }
+            } else if (sb < 0) {
+                cycle[f].push_back(crossing(f, g));
+                across[f].push_back(g);
+            }
+        }
+        dropped[f] = !has_below;
+    }
+    // note: a dropped face's remaining corners all lie on h (and on it), so an
+    // edge that had it across lies in h: h is across it now.
+    for (uint32_t f = 0; f < face_count; ++f)
+        if (!dropped[f])
+            for (uint32_t& g : across[f])
+                if (g != h_face && dropped[g]) g = h_face;
+
+    // h's face: every edge u -> v with h across, seen from h as v -> u.
+    std::map<uint32_t, std::pair<uint32_t, uint32_t>> h_next;  // v -> (u, the face across)
+    uint32_t h_start = kNone;
+    for (uint32_t f = 0; f < face_count; ++f) {
+        if (dropped[f]) continue;
+        const size_t k = cycle[f].size();
+        for (size_t i = 0; i < k; ++i) {
+            if (across[f][i] != h_face) continue;
+            const uint32_t u = cycle[f][i], v = cycle[f][(i + 1) % k];
+            if (!h_next.try_emplace(v, std::pair{u, f}).second)
+                throw Error(Errc::Internal, "halfspace: two edges along the cut leave one corner");
+            if (h_start == kNone) h_start = v;
+        }
+    }
+    std::vector<uint32_t> h_cycle, h_across;
+    for (uint32_t v = h_start; h_cycle.size() <= h_next.size();) {
+        const auto it = h_next.find(v);
+        if (it == h_next.end()) throw Error(Errc::Internal, "halfspace: the cut's boundary is not a cycle");
+        h_cycle.push_back(v);
+        h_across.push_back(it->second.second);
+        v = it->second.first;
+        if (v == h_start) break;
+    }
+    if (h_cycle.size() != h_next.size() || h_cycle.size() < 3)
+        throw Error(Errc::Internal, "halfspace: the cut's boundary is not one cycle of three or more corners");
+
+    // Renumber faces (kept ones in order, then h) and corners (in order of first use).
+    std::vector<uint32_t> face_id(face_count + 1, kNone);
+    PlanePolytope& r = out.polytope;
+    if (face_source) face_source->clear();
+    for (uint32_t f = 0; f < face_count; ++f) {
+        if (dropped[f]) continue;
+        face_id[f] = static_cast<uint32_t>(r.planes.size());
+        r.planes.push_back(p.planes[f]);
+        if (face_source) face_source->push_back(f);
+    }
+    face_id[h_face] = static_cast<uint32_t>(r.planes.size());
+    r.planes.push_back(h);
+    if (face_source) face_source->push_back(kNone);
+    cycle.push_back(std::move(h_cycle));
+    across.push_back(std::move(h_across));
+    dropped.push_back(0);
+
+    std::vector<uint32_t> corner_id(corner_count + new_triples.size(), kNone);
+    std::vector<std::vector<uint32_t>> corner_faces;  // new face ids around each new corner id
+    std::vector<uint32_t> new_corners;                // result ids of the corners the cut made
+    for (uint32_t f = 0; f <= face_count; ++f) {
+        if (dropped[f]) continue;
+        for (size_t i = 0; i < cycle[f].size(); ++i) {
+            uint32_t& id = corner_id[cycle[f][i]];
+            if (id == kNone) {
+                const uint32_t old = cycle[f][i];
+                id = static_cast<uint32_t>(r.corners.size());
+                if (old < corner_count) {
+                    r.corners.push_back(p.corners[old]);
+                    r.points.push_back(p.points[old]);
+                } else {
+                    r.corners.push_back(new_triples[old - corner_count]);
+                    r.points.push_back({});
+                    new_corners.push_back(id);
+                }
+                corner_faces.emplace_back();
+            }
+            corner_faces[id].push_back(face_id[f]);
+            r.face_corners.push_back(id);
+            r.face_neighbours.push_back(face_id[across[f][i]]);
+        }
+        r.face_offsets.push_back(static_cast<uint32_t>(r.face_corners.size()));
+    }
+
+    // Corner triples in the result's face ids; a corner whose triple named a
+    // dropped face takes the first triple of its own faces that meets in one point.
+    for (uint32_t c = 0; c < r.corners.size(); ++c) {
+        std::array<uint32_t, 3>& t = r.corners[c];
+        const bool whole = face_id[t[0]] != kNone && face_id[t[1]] != kNone && face_id[t[2]] != kNone;
+        if (whole) {
+            for (uint32_t& f : t) f = face_id[f];
+            continue;
+        }
+        std::vector<uint32_t>& fs = corner_faces[c];
+        std::sort(fs.begin(), fs.end());
+        bool found = false;
+        for (size_t i = 0; i < fs.size() && !found; ++i)
+            for (size_t j = i + 1; j < fs.size() && !found; ++j)
+                for (size_t l = j + 1; l < fs.size() && !found; ++l)
+                    if (planesMeetInOnePoint(r.planes[fs[i]], r.planes[fs[j]], r.planes[fs[l]])) {
+                        t = {fs[i], fs[j], fs[l]};
+                        found = true;
+                    }
+        if (!found) throw Error(Errc::Internal, "halfspace: a corner has no three faces that meet in one point");
+    }
+    for (uint32_t c : new_corners) {
+        const std::array<uint32_t, 3>& t = r.corners[c];
+        r.points[c] = roundedMeet(r.planes[t[0]], r.planes[t[1]], r.planes[t[2]]);
+    }
+
+    if (tolerance >= 0) {
+        for (uint32_t c : new_corners)
+            for (uint32_t o = 0; o < r.points.size(); ++o)
+                if (o != c && !(length(r.points[o] - r.points[c]) > tolerance)) {
+                    out.polytope = p;
+                    out.outcome = ClipOutcome::SliverSetAside;
+                    if (face_source) {
+                        face_source->resize(p.faceCount());
+                        for (uint32_t f = 0; f < p.faceCount(); ++f) (*face_source)[f] = f;
+                    }
+                    return out;
+                }
+    }
+    out.outcome = ClipOutcome::Cut;
+    return out;
+}
+
+// `what` names the plane in the message ("plane 3", "the cutting plane").
+void requireValidPlane(const Plane& p, const std::string& what) {
+    if (!isFinite(p.n) || !std::isfinite(p.d))
+        throw Error(Errc::InvalidInput, what + " has a non-finite coefficient; give finite n and d");
+    if (p.n.x == 0 && p.n.y == 0 && p.n.z == 0)
+        throw Error(Errc::InvalidInput, what + " has a zero normal; give a nonzero n");
+}
+
+// The smallest power of two >= x (x > 0).
+double powerOfTwoAtLeast(double x) {
+    const double p = std::ldexp(1.0, std::ilogb(x));
+    return p < x ? 2 * p : p;
+}
+
+}  // namespace
+
+PlanePolytope boxPolytope(const Aabb& box) {
+    if (!isFinite(box.lo) || !isFinite(box.hi) || !(box.lo.x < box.hi.x && box.lo.y < box.hi.y && box.lo.z < box.hi.z))
+        throw Error(Errc::Geometry, "the box is empty, flat or not finite; give lo < hi in every axis");
+    PlanePolytope p;
+    p.planes = {{{-1, 0, 0}, box.lo.x}, {{1, 0, 0}, -box.hi.x}, {{0, -1, 0}, box.lo.y},
+                {{0, 1, 0}, -box.hi.y}, {{0, 0, -1}, box.lo.z}, {{0, 0, 1}, -box.hi.z}};
+    // Corner i has bit 0 for +x, bit 1 for +y, bit 2 for +z; faces are
+    // counter-clockwise seen from outside.
+    for (uint32_t i = 0; i < 8; ++i) {
+        p.corners.push_back({(i & 1) ? 1u : 0u, (i & 2) ? 3u : 2u, (i & 4) ? 5u : 4u});
+        p.points.push_back(
+            {(i & 1) ? box.hi.x : box.lo.x, (i & 2) ? box.hi.y : box.lo.y, (i & 4) ? box.hi.z : box.lo.z});
+    }
+    const uint32_t faces[6][4] = {{0, 4, 6, 2}, {1, 3, 7, 5}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 2, 3, 1}, {4, 5, 7, 6}};
+    for (const auto& face : faces) {
+        p.face_corners.insert(p.face_corners.end(), face, face + 4);
+        p.face_offsets.push_back(static_cast<uint32_t>(p.face_corners.size()));
+    }
+    // The face across edge a -> b is the other face holding b -> a.
+    for (uint32_t f = 0; f < 6; ++f)
+        for (uint32_t i = 0; i < 4; ++i) {
+            const uint32_t a = faces[f][i], b = faces[f][(i + 1) % 4];
+            for (uint32_t g = 0; g < 6; ++g)
+                for (uint32_t j = 0; j < 4; ++j)
+                    if (faces[g][j] == b && faces[g][(j + 1) % 4] == a) p.face_neighbours.push_back(g);
+        }
+    return p;
+}
+
+PlanePolytope convexFromPlanes(std::span<const Plane> planes) {
+    double scale = 0;
+    for (size_t i = 0; i < planes.size(); ++i) {
+        requireValidPlane(planes[i], "plane " + std::to_string(i));
+        scale = std::max(scale, std::fabs(planes[i].d) / length(planes[i].n));
+    }
+    const double base = scale > 0 ? powerOfTwoAtLeast(2 * scale) : 1.0;
+    bool emptied = false;
+    double reach = base;
+    for (int attempt = 0; attempt < 4; ++attempt) {
+        reach = std::ldexp(base, 20 * attempt);
+        PlanePolytope p = boxPolytope({{-reach, -reach, -reach}, {reach, reach, reach}});
+        // source[f]: the input plane of face f, kNone for the box's.
+        std::vector<uint32_t> source(6, kNone), face_source;
+        emptied = false;
+        for (size_t i = 0; i < planes.size(); ++i) {
+            ClipResult r = clipImpl(p, planes[i], -1, &face_source);
+            if (r.outcome == ClipOutcome::Emptied) {
+                emptied = true;
+                break;
+            }
+            std::vector<uint32_t> next(face_source.size());
+            for (size_t f = 0; f < face_source.size(); ++f)
+                next[f] = face_source[f] == kNone ? static_cast<uint32_t>(i) : source[face_source[f]];
+            source = std::move(next);
+            p = std::move(r.polytope);
+        }
+        if (!emptied && std::find(source.begin(), source.end(), kNone) == source.end()) return p;
+    }
+    if (emptied)
+        throw Error(Errc::Geometry,
+                    "the planes bound no solid: their half-spaces n·x + d <= 0 share no interior; check that each "
+                    "plane's normal points out of the solid");
+    char reach_text[32];
+    std::snprintf(reach_text, sizeof reach_text, "%.3g", reach);
+    throw Error(Errc::Geometry, std::string("the planes do not bound a finite solid (it reaches ") + reach_text +
+                                    " mesh units from the origin); add planes that close it (at least four, with "
+                                    "normals in no common half-space)");
+}
+
+PlanePolytope convexFromPolyhedron(const ConvexPolyhedron& c) { return convexFromPlanes(c.planes); }
+PlanePolytope convexFromHull(const ConvexHull& hull) { return convexFromPolyhedron(hull.polyhedron); }
+
+ConvexPolyhedron toConvexPolyhedron(const PlanePolytope& p) {
+    ConvexPolyhedron c;
+    c.boundary.positions = p.points;
+    for (size_t f = 0; f < p.faceCount(); ++f) {
+        c.boundary.addFace(p.faceCorners(f));
+        const Plane& q = p.planes[f];
+        const double len = length(q.n);
+        c.planes.push_back(len == 1 ? q : Plane{q.n / len, q.d / len});
+    }
+    return c;
+}
+
+ClipResult clip(const PlanePolytope& p, const Plane& plane, const ClipOptions& options) {
+    requireValidPlane(plane, "the cutting plane");
+    const double tolerance = options.rel_tol < 0 ? -1 : options.rel_tol * cornerDiagonal(p);
+    return clipImpl(p, plane, tolerance, nullptr);
+}
+
+Plane flipped(const Plane& plane) { return {-plane.n, -plane.d}; }
+
+Intersection intersect(const PlanePolytope& a, const PlanePolytope& b, const ClipOptions& options) {
+    Intersection out;
+    if (b.empty()) return out;
+    out.polytope = a;
+    for (const Plane& plane : b.planes) {
+        ClipResult r = clip(out.polytope, plane, options);
+        if (r.outcome == ClipOutcome::SliverSetAside) ++out.sliver_cuts;
+        out.polytope = std::move(r.polytope);
+        if (out.polytope.empty()) break;
+    }
+    return out;
+}
+
+ConvexPieces subtract(const PlanePolytope& a, const PlanePolytope& b, const ClipOptions& options) {
+    ConvexPieces out;
+    if (a.empty()) return out;
+    PlanePolytope rest = a;  // a ∩ below(b_0 .. b_{i-1})
+    for (const Plane& plane : b.planes) {
+        ClipResult below = clip(rest, plane, options);
+        if (below.outcome == ClipOutcome::SliverSetAside) {
+            ++out.sliver_cuts;
+            continue;
+        }
+        if (below.outcome == ClipOutcome::Missed) continue;  // rest is below b_i: no piece above it
+        if (below.outcome == ClipOutcome::Emptied) {
+            // rest lies on or above b_i: all of it is outside b.
+            out.pieces.push_back(std::move(rest));
+            return out;
+        }
+        // note: rest has corners strictly on both sides of b_i, so the flipped
+        // plane cuts it at the same new corners, which the policy has just
+        // accepted: that cut is made without it.
+        ClipResult above = clip(rest, flipped(plane), {.rel_tol = -1});
+        out.pieces.push_back(std::move(above.polytope));
+        rest = std::move(below.polytope);
+    }
+    return out;
+}
+
+QuantizeGrid quantizeGrid(const Aabb& box, int max_normal, int grid_bits) {
+    if (max_normal < 1 || max_normal > (1 << 16))
+        throw Error(Errc::Usage, "the quantised normal bound K = " + std::to_string(max_normal) +
+                                     " is out of range; give 1 to 65536");
+    if (grid_bits < 1 || grid_bits > 40)
+        throw Error(Errc::Usage, "grid_bits = " + std::to_string(grid_bits) + " is out of range; give 1 to 40");
+    const double diagonal = box.diagonal();
+    if (!(diagonal > 0) || !std::isfinite(diagonal))
+        throw Error(Errc::Geometry, "the box for the quantisation grid is empty or a point; give a box with extent");
+    return {std::ldexp(powerOfTwoAtLeast(diagonal), -grid_bits), max_normal};
+}
+
+Plane quantize(const Plane& plane, const QuantizeGrid& grid) {
+    requireValidPlane(plane, "the plane to quantise");
+    const double largest = std::max(std::max(std::fabs(plane.n.x), std::fabs(plane.n.y)), std::fabs(plane.n.z));
+    const double s = grid.max_normal / largest;
+    Plane q;
+    for (int k = 0; k < 3; ++k) q.n[k] = std::nearbyint(plane.n[k] * s);
+    const double offset = std::nearbyint(plane.d * s / grid.unit);
+    if (!(std::fabs(offset) <= 0x1p53))
+        throw Error(Errc::Usage,
+                    "a quantised plane's offset needs more than 2^53 grid units; use a coarser grid (fewer grid bits)");
+    q.d = offset * grid.unit;
+    return q;
+}
+
+double cornerSeparation(const QuantizeGrid& grid) {
+    const double k = grid.max_normal;
+    return grid.unit / (36 * k * k * k * k * k * k);
+}
+
+}  // namespace solidkit

@@ -1,0 +1,174 @@
+// Convex polytopes held by their planes (the talk Interaction With 3D
+// Geometry, slides 34-39): half-space intersection, clipping, intersection and
+// subtraction of convexes, robust by construction.
+//
+// A PlanePolytope is its planes. Its connectivity (which planes meet at a
+// corner, the cycle of neighbouring planes around each face) is derived from
+// the plane equations alone, with the exact predicates of core/exact (the sign
+// of a plane at the meet of three others); a corner is the meet of three of
+// its planes and is never computed before it is needed as a number. Corners
+// where four or more planes pass through one point (decided exactly) are one
+// corner. Rounded corners are kept beside the exact description for
+// tolerances and output only, never for a decision.
+//
+// Slivers (decision): without quantised planes, a chain of cuts can make two
+// distinct corners closer than any tolerance (a plane that passes 1e-15 from a
+// corner). clip's policy is to set such a cut aside: a cut that would leave a
+// new corner within the tolerance of another corner is treated as missing the
+// polytope (the polytope is returned unchanged, outcome SliverSetAside), so the
+// result never holds two corners closer than the tolerance and contains the
+// exact result. Callers that need every cut (convexFromPlanes) turn the policy
+// off and get the exact polytope, close corners included.
+//
+// Quantised planes (slide 39), and when they are worth it: quantize() rounds a
+// plane to integer normal coefficients |n_i| <= K on a grid of unit u (a power
+// of two, so the rounding is exact to state). When every plane of a polytope
+// is quantised on the same grid, every corner is rational with a denominator
+// |det N| <= 6K³ in grid units, so two distinct corners differ by at least
+// u / (36 K⁶) in some coordinate (cornerSeparation): with a tolerance below
+// that, the sliver policy can never fire and no cut is ever set aside. The
+// price is that planes move: a normal tilts by up to about 0.87 / K radian and
+// the offset by up to u / 2. Worth it for long chains of cuts whose planes may
+// be coarse (destruction, fracture, tunnelling: slide 35), where a set-aside
+// cut would be a visible failure; not worth it where planes must stay where
+// they were given (CAD cuts, a box crop of an exact mesh), and small K is
+// needed for a guarantee at fine tolerances (see cornerSeparation).
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "core/base/math.h"
+#include "core/base/tolerance.h"
+#include "core/convex/convex.h"
+#include "core/convex/hull.h"
+
+namespace solidkit {
+
+struct PlanePolytope {
+    // planes[f]: face f, the solid below it (n·x + d <= 0). |n| need not be 1
+    // (quantised planes have integer normals); no two faces share a plane.
+    std::vector<Plane> planes;
+    // corners[c]: three faces whose planes meet in exactly one point, corner c.
+    std::vector<std::array<uint32_t, 3>> corners;
+    // Face f's boundary is entries [face_offsets[f], face_offsets[f + 1]) of
+    // face_corners (its corners, counter-clockwise seen from outside) and of
+    // face_neighbours (the face across the edge from that corner to the next).
+    std::vector<uint32_t> face_offsets{0};
+    std::vector<uint32_t> face_corners;
+    std::vector<uint32_t> face_neighbours;
+    // points[c]: corner c, the exact meet rounded (planeMeet): for tolerances
+    // and output only.
+    std::vector<Vec3> points;
+
+    bool empty() const { return planes.empty(); }
+    size_t faceCount() const { return planes.size(); }
+    std::span<const uint32_t> faceCorners(size_t f) const {
+        return {face_corners.data() + face_offsets[f], face_corners.data() + face_offsets[f + 1]};
+    }
+    std::span<const uint32_t> faceNeighbours(size_t f) const {
+        return {face_neighbours.data() + face_offsets[f], face_neighbours.data() + face_offsets[f + 1]};
+    }
+};
+
+// The axis-aligned box as a polytope: six faces (-x, +x, -y, +y, -z, +z), eight
+// corners, exact. Throws Error{Geometry} when the box is empty or flat in some
+// axis (lo >= hi) or not finite.
+PlanePolytope boxPolytope(const Aabb& box);
+
+// The solid { x : n_i·x + d_i <= 0 for every plane }, by clipping a box that
+// holds it with every plane in turn, exactly (no sliver policy: the planes are
+// what the caller asked for). Planes that do not touch the solid's boundary in
+// a face are dropped; duplicates are one face. The box is 2^k times the planes'
+// largest distance from the origin and grows by 2^20 up to three times while
+// the solid reaches it. Throws Error{InvalidInput} for a plane with a
+// non-finite coefficient or a zero normal; Error{Geometry} when the solid is
+// empty or has no interior, and when it is unbounded (it still reaches the
+// box at 2^60 times the planes' scale, which fewer than four planes always do).
+PlanePolytope convexFromPlanes(std::span<const Plane> planes);
+
+// A ConvexPolyhedron's or a hull's own planes (convexFromPlanes of them).
+PlanePolytope convexFromPolyhedron(const ConvexPolyhedron& c);
+PlanePolytope convexFromHull(const ConvexHull& hull);
+
+// The polytope as a ConvexPolyhedron: its rounded corners, faces
+// counter-clockwise from outside, one plane per face (the face's plane scaled
+// to a unit normal). An empty polytope gives an empty polyhedron.
+ConvexPolyhedron toConvexPolyhedron(const PlanePolytope& p);
+
+struct ClipOptions {
+    // Sliver tolerance, relative to the bounding-box diagonal of the polytope's
+    // rounded corners before the cut: a cut that would leave a new corner
+    // within it of another corner is set aside. Negative: no policy, every cut
+    // is made exactly.
+    double rel_tol = kDefaultRelTol;
+};
+
+enum class ClipOutcome {
+    Cut,             // the plane cut the polytope: the result has its face
+    Missed,          // nothing was above the plane (it may touch): unchanged
+    Emptied,         // nothing was strictly below it (or the polytope was empty): empty result
+    SliverSetAside,  // the cut would leave corners within the tolerance: unchanged
+};
+
+struct ClipResult {
+    PlanePolytope polytope;
+    ClipOutcome outcome = ClipOutcome::Missed;
+};
+
+// The part of p below `plane` (n·x + d <= 0). Which side each corner is on is
+// decided exactly; corners on the plane stay corners (the plane passes through
+// them), new corners are the meets of the plane with the edges it crosses
+// strictly, and faces left without area are dropped. `plane` need not be unit.
+ClipResult clip(const PlanePolytope& p, const Plane& plane, const ClipOptions& options = {});
+
+// The plane with the other side inside: (-n, -d), exact.
+Plane flipped(const Plane& plane);
+
+struct Intersection {
+    PlanePolytope polytope;  // empty when a and b share no interior
+    size_t sliver_cuts = 0;  // cuts by b's planes set aside (ClipOutcome::SliverSetAside)
+};
+
+// a ∩ b: a clipped by every plane of b in order (slide 34).
+Intersection intersect(const PlanePolytope& a, const PlanePolytope& b, const ClipOptions& options = {});
+
+struct ConvexPieces {
+    std::vector<PlanePolytope> pieces;  // pairwise interior-disjoint, each with interior
+    size_t sliver_cuts = 0;             // cuts set aside (each loses or keeps a sliver: see subtract)
+};
+
+// a − b as convex pieces (slide 35, destruction): with b's planes b_0..b_{m-1},
+// piece i is a ∩ below(b_0..b_{i-1}) ∩ above(b_i); pieces with empty interior
+// are dropped. Their union is the closure of a − b. A cut by b_i that the
+// sliver policy sets aside drops piece i and leaves the rest uncut by b_i, so
+// the pieces stay disjoint (and miss part of a − b near b_i; sliver_cuts counts it).
+ConvexPieces subtract(const PlanePolytope& a, const PlanePolytope& b, const ClipOptions& options = {});
+
+struct QuantizeGrid {
+    double unit = 1;      // mesh units, a power of two: plane offsets are multiples of it
+    int max_normal = 16;  // K: every normal coefficient is an integer in [-K, K]
+};
+
+// The grid for a solid in `box`: unit = 2^(ceil(log2(diagonal)) - grid_bits),
+// so the box spans about 2^grid_bits units. Throws Error{Usage} unless
+// 1 <= max_normal <= 2^16 and 1 <= grid_bits <= 40, Error{Geometry} for an
+// empty or single-point box.
+QuantizeGrid quantizeGrid(const Aabb& box, int max_normal, int grid_bits = 16);
+
+// The plane rounded to the grid: scaled so its largest normal coefficient is
+// ±K, normal coefficients rounded to integers, offset rounded to a multiple of
+// grid.unit. Not unit-normal (the predicates do not need it). Throws
+// Error{InvalidInput} for a non-finite plane or a zero normal, Error{Usage}
+// when the offset needs more than 2^53 units (the grid is too fine for a
+// plane that far from the origin).
+Plane quantize(const Plane& plane, const QuantizeGrid& grid);
+
+// The least distance between two distinct corners of planes all quantised on
+// `grid`: unit / (36 K⁶) (in mesh units). A sliver tolerance below it never
+// sets a cut aside.
+double cornerSeparation(const QuantizeGrid& grid);
+
+}  // namespace solidkit

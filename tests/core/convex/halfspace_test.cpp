@@ -1,0 +1,458 @@
+// Plane-based convex polytopes (halfspace.h): known answers with analytic
+// volumes, a chain of 100 seeded cuts checked after every cut, with and
+// without quantised planes, intersection and subtraction against
+// inclusion-exclusion, and determinism. Validity is checked exactly, from the
+// planes (planeSideAtMeet, itself checked against GMP in plane_meet_test.cpp),
+// never from the structure's own bookkeeping alone.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <map>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "core/base/error.h"
+#include "core/convex/convex.h"
+#include "core/convex/halfspace.h"
+#include "core/convex/hull.h"
+#include "core/exact/predicates.h"
+
+namespace solidkit {
+namespace {
+
+constexpr double kVolumeRelTol = 1e-12;
+
+int sideAt(const PlanePolytope& p, uint32_t c, const Plane& h) {
+    const auto& t = p.corners[c];
+    return planeSideAtMeet(p.planes[t[0]], p.planes[t[1]], p.planes[t[2]], h);
+}
+
+// Empty when p is a valid closed convex polytope; otherwise what is wrong.
+// `tolerance` > 0 also requires every two corners farther apart than it.
+std::string invalidity(const PlanePolytope& p, double tolerance) {
+    const size_t faces = p.faceCount(), corners = p.corners.size();
+    if (p.face_offsets.size() != faces + 1 || p.face_corners.size() != p.face_offsets.back() ||
+        p.face_neighbours.size() != p.face_corners.size() || p.points.size() != corners)
+        return "array sizes disagree";
+    // Closed: every directed edge once, its reverse in the face named across it.
+    std::map<std::pair<uint32_t, uint32_t>, uint32_t> edge_face;
+    std::vector<std::vector<uint32_t>> corner_faces(corners);
+    for (uint32_t f = 0; f < faces; ++f) {
+        const auto fc = p.faceCorners(f);
+        if (fc.size() < 3) return "face " + std::to_string(f) + " has fewer than 3 corners";
+        for (size_t i = 0; i < fc.size(); ++i) {
+            if (fc[i] >= corners) return "corner index out of range";
+            if (!edge_face.emplace(std::pair{fc[i], fc[(i + 1) % fc.size()]}, f).second) return "a directed edge twice";
+            corner_faces[fc[i]].push_back(f);
+        }
+    }
+    for (uint32_t f = 0; f < faces; ++f) {
+        const auto fc = p.faceCorners(f), fn = p.faceNeighbours(f);
+        for (size_t i = 0; i < fc.size(); ++i) {
+            const auto it = edge_face.find({fc[(i + 1) % fc.size()], fc[i]});
+            if (it == edge_face.end()) return "edge of face " + std::to_string(f) + " has no opposite";
+            if (it->second == f || it->second != fn[i])
+                return "face " + std::to_string(f) + ": wrong neighbour across an edge";
+        }
+    }
+    for (uint32_t c = 0; c < corners; ++c) {
+        const auto& t = p.corners[c];
+        if (corner_faces[c].empty()) return "corner " + std::to_string(c) + " is on no face";
+        if (t[0] >= faces || t[1] >= faces || t[2] >= faces) return "corner triple out of range";
+        if (!planesMeetInOnePoint(p.planes[t[0]], p.planes[t[1]], p.planes[t[2]]))
+            return "corner " + std::to_string(c) + ": its planes do not meet in one point";
+        int on = 0;
+        for (uint32_t f = 0; f < faces; ++f) {
+            const int s = sideAt(p, c, p.planes[f]);
+            const bool incident = std::find(corner_faces[c].begin(), corner_faces[c].end(), f) != corner_faces[c].end();
+            if (s > 0) return "corner " + std::to_string(c) + " is above plane " + std::to_string(f) + " (not convex)";
+            if (incident && s != 0) return "corner " + std::to_string(c) + " is not on its face " + std::to_string(f);
+            if (!incident && s == 0)
+                return "corner " + std::to_string(c) + " is on plane " + std::to_string(f) + " but not on its face";
+            on += s == 0;
+        }
+        if (on < 3) return "corner " + std::to_string(c) + " is on fewer than three planes";
+        for (uint32_t o = c + 1; o < corners; ++o) {
+            if (p.corners[o] == t) return "two corners with one triple";
+            if (tolerance > 0 && !(length(p.points[o] - p.points[c]) > tolerance))
+                return "corners " + std::to_string(c) + " and " + std::to_string(o) + " within the tolerance";
+        }
+    }
+    // Counter-clockwise from outside, on the rounded corners: Newell's normal
+    // of each face points along its plane's (checked where corners are apart).
+    if (tolerance > 0) {
+        const ConvexPolyhedron c = toConvexPolyhedron(p);
+        for (uint32_t f = 0; f < faces; ++f)
+            if (!(dot(facePlane(c.boundary.positions, c.boundary.face(f)).n, c.planes[f].n) > 0.5))
+                return "face " + std::to_string(f) + " is not counter-clockwise seen from outside";
+    }
+    return "";
+}
+
+double vol(const PlanePolytope& p) { return p.empty() ? 0.0 : volume(toConvexPolyhedron(p)); }
+
+double diagonalOf(const PlanePolytope& p) {
+    Aabb box;
+    for (const Vec3& x : p.points) box.grow(x);
+    return box.diagonal();
+}
+
+template <class F>
+Errc errorCode(F&& f) {
+    try {
+        f();
+    } catch (const Error& e) {
+        return e.code();
+    }
+    ADD_FAILURE() << "no solidkit::Error thrown";
+    return Errc::Internal;
+}
+
+const Aabb kUnit{{0, 0, 0}, {1, 1, 1}};
+
+TEST(Halfspace, BoxIsValidWithItsVolume) {
+    const PlanePolytope b = boxPolytope({{-1, 0, 2}, {3, 0.5, 5}});
+    EXPECT_EQ(invalidity(b, 1e-9), "");
+    EXPECT_EQ(b.faceCount(), 6u);
+    EXPECT_EQ(b.corners.size(), 8u);
+    EXPECT_NEAR(vol(b), 4 * 0.5 * 3, 6 * kVolumeRelTol);
+    EXPECT_EQ(errorCode([] { boxPolytope({{0, 0, 0}, {1, 0, 1}}); }), Errc::Geometry);
+}
+
+TEST(Halfspace, UnitCubeCutAtHalf) {
+    const ClipResult r = clip(boxPolytope(kUnit), {{1, 0, 0}, -0.5});
+    ASSERT_EQ(r.outcome, ClipOutcome::Cut);
+    EXPECT_EQ(invalidity(r.polytope, 1e-9), "");
+    EXPECT_EQ(r.polytope.faceCount(), 6u);
+    EXPECT_EQ(r.polytope.corners.size(), 8u);
+    EXPECT_NEAR(vol(r.polytope), 0.5, 0.5 * kVolumeRelTol);
+    const ClipResult a = clip(boxPolytope(kUnit), flipped({{1, 0, 0}, -0.5}));
+    EXPECT_NEAR(vol(a.polytope), 0.5, 0.5 * kVolumeRelTol);
+}
+
+TEST(Halfspace, CutThroughCornersKeepsThem) {
+    // x + y = 1 passes exactly through four corners: a prism, no new corner.
+    const ClipResult prism = clip(boxPolytope(kUnit), {{1, 1, 0}, -1});
+    ASSERT_EQ(prism.outcome, ClipOutcome::Cut);
+    EXPECT_EQ(invalidity(prism.polytope, 1e-9), "");
+    EXPECT_EQ(prism.polytope.faceCount(), 5u);
+    EXPECT_EQ(prism.polytope.corners.size(), 6u);
+    EXPECT_NEAR(vol(prism.polytope), 0.5, 0.5 * kVolumeRelTol);
+    // x + y + z = 1 through three corners: the corner tetrahedron. The faces
+    // x = 1, y = 1, z = 1 keep one corner each and are dropped.
+    const ClipResult tet = clip(boxPolytope(kUnit), {{1, 1, 1}, -1});
+    ASSERT_EQ(tet.outcome, ClipOutcome::Cut);
+    EXPECT_EQ(invalidity(tet.polytope, 1e-9), "");
+    EXPECT_EQ(tet.polytope.faceCount(), 4u);
+    EXPECT_EQ(tet.polytope.corners.size(), 4u);
+    EXPECT_NEAR(vol(tet.polytope), 1.0 / 6, kVolumeRelTol);
+}
+
+TEST(Halfspace, CutNearlyThroughCornersIsExactOrSetAside) {
+    // The unit normal of x + y + z = 1 and its offset, rounded: the plane
+    // misses the three corners by roundings, so a cut would put new corners
+    // within 1e-16 of them. The policy sets it aside; with the policy off the
+    // cut is made exactly and stays valid.
+    const Vec3 n = normalized({1, 1, 1});
+    const Plane h{n, -dot(n, {1, 0, 0})};
+    const ClipResult kept = clip(boxPolytope(kUnit), h);
+    EXPECT_TRUE(kept.outcome == ClipOutcome::SliverSetAside || kept.outcome == ClipOutcome::Cut);
+    EXPECT_EQ(invalidity(kept.polytope, 1e-9 * std::sqrt(3.0)), "");
+    const ClipResult exact = clip(boxPolytope(kUnit), h, {.rel_tol = -1});
+    EXPECT_EQ(exact.outcome, ClipOutcome::Cut);
+    EXPECT_EQ(invalidity(exact.polytope, 0), "");
+    EXPECT_NEAR(vol(exact.polytope), 1.0 / 6, 1e-12);
+}
+
+TEST(Halfspace, PlaneAlongAFaceOrMissing) {
+    const PlanePolytope cube = boxPolytope(kUnit);
+    EXPECT_EQ(clip(cube, {{1, 0, 0}, -1}).outcome, ClipOutcome::Missed) << "along the face x = 1";
+    EXPECT_EQ(clip(cube, flipped({{1, 0, 0}, -1})).outcome, ClipOutcome::Emptied) << "along it, other side";
+    EXPECT_EQ(clip(cube, {{2, 0, 0}, -2}).polytope.faceCount(), 6u) << "the same plane scaled";
+    EXPECT_EQ(clip(cube, {{0, 0, 1}, -7}).outcome, ClipOutcome::Missed);
+    const ClipResult gone = clip(cube, {{0, 0, 1}, 7});
+    EXPECT_EQ(gone.outcome, ClipOutcome::Emptied);
+    EXPECT_TRUE(gone.polytope.empty());
+    // Touching along an edge or at a corner only: nothing above, nothing cut.
+    EXPECT_EQ(clip(cube, {{1, 1, 0}, -2}).outcome, ClipOutcome::Missed);
+    EXPECT_EQ(clip(cube, {{1, 1, 1}, -3}).outcome, ClipOutcome::Missed);
+    EXPECT_EQ(clip(cube, {{-1, -1, -1}, 0}).outcome, ClipOutcome::Missed);
+}
+
+TEST(Halfspace, SamePlaneTwice) {
+    const Plane h{normalized({0.3, -0.2, 0.9}), -0.4};
+    const ClipResult once = clip(boxPolytope(kUnit), h);
+    ASSERT_EQ(once.outcome, ClipOutcome::Cut);
+    const ClipResult twice = clip(once.polytope, h);
+    EXPECT_EQ(twice.outcome, ClipOutcome::Missed);
+    EXPECT_EQ(twice.polytope.faceCount(), once.polytope.faceCount());
+    EXPECT_EQ(twice.polytope.points, once.polytope.points);
+    EXPECT_EQ(invalidity(twice.polytope, 1e-9), "");
+}
+
+TEST(Halfspace, ConvexFromPlanesOctahedronMergesFourPlaneCorners) {
+    // |x| + |y| + |z| <= 1: every corner is where four planes meet, one corner each.
+    std::vector<Plane> planes;
+    for (int i = 0; i < 8; ++i)
+        planes.push_back({{(i & 1) ? 1.0 : -1.0, (i & 2) ? 1.0 : -1.0, (i & 4) ? 1.0 : -1.0}, -1});
+    const PlanePolytope o = convexFromPlanes(planes);
+    EXPECT_EQ(invalidity(o, 1e-9), "");
+    EXPECT_EQ(o.faceCount(), 8u);
+    EXPECT_EQ(o.corners.size(), 6u);
+    EXPECT_NEAR(vol(o), 4.0 / 3, 4.0 / 3 * kVolumeRelTol);
+}
+
+TEST(Halfspace, ConvexFromPlanesDropsRedundantPlanesAndFarSolids) {
+    // A box far from the origin, its planes shuffled, with redundant and duplicate planes.
+    const Vec3 o{1e6, -2e6, 3e5};
+    std::vector<Plane> planes = boxPolytope({o, o + Vec3{2, 3, 4}}).planes;
+    planes.push_back({{1, 0, 0}, -(o.x + 10)});
+    planes.push_back(planes[0]);
+    planes.push_back({normalized({1, 1, 1}), -1e9});
+    std::mt19937_64 rng(7);
+    std::shuffle(planes.begin(), planes.end(), rng);
+    const PlanePolytope b = convexFromPlanes(planes);
+    EXPECT_EQ(invalidity(b, 1e-9 * std::sqrt(29.0)), "");
+    EXPECT_EQ(b.faceCount(), 6u);
+    EXPECT_NEAR(vol(b), 24, 24 * 1e-9);  // volume() of corners at 1e6: relative 1e-9, not 1e-12
+}
+
+TEST(Halfspace, ConvexFromPlanesRefusesUnboundedEmptyAndInvalid) {
+    const std::vector<Plane> cube = boxPolytope(kUnit).planes;
+    std::vector<Plane> open(cube.begin(), cube.begin() + 5);
+    EXPECT_EQ(errorCode([&] { convexFromPlanes(open); }), Errc::Geometry) << "five faces of a cube";
+    EXPECT_EQ(errorCode([&] { convexFromPlanes(std::vector<Plane>(cube.begin(), cube.begin() + 3)); }), Errc::Geometry);
+    std::vector<Plane> empty = cube;
+    empty.push_back({{1, 0, 0}, 2});  // x <= -2
+    EXPECT_EQ(errorCode([&] { convexFromPlanes(empty); }), Errc::Geometry);
+    std::vector<Plane> flat = cube;
+    flat.push_back({{1, 0, 0}, 0});  // x <= 0, with x >= 0: no interior
+    EXPECT_EQ(errorCode([&] { convexFromPlanes(flat); }), Errc::Geometry);
+    std::vector<Plane> bad = cube;
+    bad.push_back({{NAN, 0, 0}, 0});
+    EXPECT_EQ(errorCode([&] { convexFromPlanes(bad); }), Errc::InvalidInput);
+    bad.back() = {{0, 0, 0}, 1};
+    EXPECT_EQ(errorCode([&] { convexFromPlanes(bad); }), Errc::InvalidInput);
+}
+
+TEST(Halfspace, FromHullAndBackToPolyhedron) {
+    std::mt19937_64 rng(11);
+    std::normal_distribution<double> g(0, 1);
+    std::vector<Vec3> points;
+    for (int i = 0; i < 60; ++i) points.push_back({g(rng), g(rng) * 2, g(rng) * 0.5});
+    const ConvexHull hull = convexHull(points);
+    const PlanePolytope p = convexFromHull(hull);
+    // The hull's planes are rounded, so where four faces met the planes' meets
+    // can be distinct close corners: exact validity without the tolerance.
+    EXPECT_EQ(invalidity(p, 0), "");
+    EXPECT_NEAR(vol(p), volume(hull.polyhedron), 1e-9 * volume(hull.polyhedron));
+    const ConvexPolyhedron back = toConvexPolyhedron(p);
+    EXPECT_EQ(back.faceCount(), p.faceCount());
+    for (const Vec3& x : points) EXPECT_TRUE(contains(back, x, 1e-9));
+}
+
+// The volume of a box, analytically.
+double boxVolume(const Aabb& b) {
+    const Vec3 e = b.extent();
+    return e.x * e.y * e.z;
+}
+
+// vol(a ∩ b) + Σ vol(a − b pieces) = vol(a) to 1e-12 (volume_ab < 0: not
+// known analytically), the pieces valid, pairwise interior-disjoint and
+// disjoint from b, no cut set aside.
+void expectInclusionExclusion(const PlanePolytope& a, const PlanePolytope& b, double volume_a, double volume_ab,
+                              const ClipOptions& options = {}) {
+    const Intersection ab = intersect(a, b, options);
+    EXPECT_EQ(ab.sliver_cuts, 0u);
+    if (volume_ab >= 0) {
+        EXPECT_NEAR(vol(ab.polytope), volume_ab, volume_a * kVolumeRelTol);
+    }
+    const ConvexPieces d = subtract(a, b, options);
+    EXPECT_EQ(d.sliver_cuts, 0u);
+    double total = vol(ab.polytope);
+    for (size_t i = 0; i < d.pieces.size(); ++i) {
+        const double tolerance = std::max(options.rel_tol, 0.0) * diagonalOf(d.pieces[i]);
+        EXPECT_EQ(invalidity(d.pieces[i], tolerance), "") << "piece " << i;
+        total += vol(d.pieces[i]);
+        EXPECT_TRUE(intersect(d.pieces[i], b, {.rel_tol = -1}).polytope.empty()) << "piece " << i << " overlaps b";
+        for (size_t j = i + 1; j < d.pieces.size(); ++j)
+            EXPECT_TRUE(intersect(d.pieces[i], d.pieces[j], {.rel_tol = -1}).polytope.empty())
+                << "pieces " << i << ", " << j;
+    }
+    EXPECT_NEAR(total, volume_a, volume_a * kVolumeRelTol);
+}
+
+TEST(Halfspace, BoxesIntersectedAndSubtracted) {
+    const Aabb a{{0, 0, 0}, {2, 2, 2}};
+    const Aabb b{{1, 0.5, -1}, {3, 1.5, 1}};
+    expectInclusionExclusion(boxPolytope(a), boxPolytope(b), boxVolume(a), 1.0);
+    // b inside a (a tunnel's worth of pieces around it), a inside b, apart, sharing a face.
+    const Aabb inner{{0.5, 0.5, 0.5}, {1.5, 1.25, 1}};
+    expectInclusionExclusion(boxPolytope(a), boxPolytope(inner), boxVolume(a), boxVolume(inner));
+    EXPECT_TRUE(subtract(boxPolytope(inner), boxPolytope(a)).pieces.empty());
+    const Aabb apart{{5, 5, 5}, {6, 6, 6}};
+    const ConvexPieces whole = subtract(boxPolytope(a), boxPolytope(apart));
+    ASSERT_EQ(whole.pieces.size(), 1u);
+    EXPECT_NEAR(vol(whole.pieces[0]), 8, 8 * kVolumeRelTol);
+    const Aabb touching{{2, 0, 0}, {3, 2, 2}};
+    EXPECT_TRUE(intersect(boxPolytope(a), boxPolytope(touching)).polytope.empty());
+    expectInclusionExclusion(boxPolytope(a), boxPolytope(touching), boxVolume(a), 0.0);
+}
+
+TEST(Halfspace, RotatedConvexSubtractedFromABox) {
+    // b: a box turned about a skew axis (rounded planes), and a random hull,
+    // whose rounded planes around each corner of five or six triangles meet in
+    // distinct points a rounding apart: exact without the sliver policy, and
+    // with it some of those cuts are set aside.
+    const Mat3 rot = toMatrix(Quat{0.2, -0.5, 0.3, 0.8});
+    std::vector<Plane> planes;
+    for (const Plane& q : boxPolytope({{-0.6, -0.4, -0.7}, {0.6, 0.4, 0.7}}).planes) {
+        const Vec3 n = rot * q.n;
+        planes.push_back({n, q.d - dot(n, Vec3{1, 1, 1})});
+    }
+    const PlanePolytope a = boxPolytope({{0, 0, 0}, {2, 2, 2}});
+    expectInclusionExclusion(a, convexFromPlanes(planes), 8, -1);
+    std::mt19937_64 rng(5);
+    std::uniform_real_distribution<double> u(-0.2, 2.2);
+    std::vector<Vec3> points;
+    for (int i = 0; i < 40; ++i) points.push_back({u(rng), u(rng), u(rng)});
+    const PlanePolytope hull = convexFromHull(convexHull(points));
+    expectInclusionExclusion(a, hull, 8, -1, {.rel_tol = -1});
+    const Intersection with_policy = intersect(a, hull);
+    EXPECT_GT(with_policy.sliver_cuts, 0u);
+    EXPECT_EQ(invalidity(with_policy.polytope, kDefaultRelTol * diagonalOf(with_policy.polytope)), "");
+    EXPECT_GE(vol(with_policy.polytope), vol(intersect(a, hull, {.rel_tol = -1}).polytope))
+        << "set-aside cuts keep more";
+}
+
+struct CutChain {
+    std::vector<PlanePolytope> steps;
+    size_t cuts = 0, set_aside = 0;
+};
+
+// 100 seeded cuts of a cube: each removes a cap (a plane between the corners'
+// centroid and the farthest corner along a random direction); every fifth goes
+// through a corner up to the rounding of its offset. With `grid`, every plane
+// is quantised on it first.
+CutChain cutChain(uint64_t seed, const QuantizeGrid* grid) {
+    std::mt19937_64 rng(seed);
+    std::uniform_real_distribution<double> u(-1, 1), depth(0.2, 0.9);
+    CutChain chain;
+    PlanePolytope p = boxPolytope({{-1, -1, -1}, {1, 1, 1}});
+    for (int i = 0; i < 100; ++i) {
+        Vec3 n;
+        do n = {u(rng), u(rng), u(rng)};
+        while (!(length(n) > 0.1));
+        n = normalized(n);
+        Vec3 centroid;
+        double reach = -INFINITY;
+        uint32_t far = 0;
+        for (uint32_t c = 0; c < p.points.size(); ++c) {
+            centroid += p.points[c] / double(p.points.size());
+            if (dot(n, p.points[c]) > reach) reach = dot(n, p.points[c]), far = c;
+        }
+        Plane h{n, 0};
+        if (i % 5 == 4) {
+            const uint32_t through = static_cast<uint32_t>(rng() % p.points.size());
+            h.d = -dot(n, p.points[through == far ? (far + 1) % p.points.size() : through]);
+        } else {
+            const double t = depth(rng);
+            h.d = -((1 - t) * dot(n, centroid) + t * reach);
+        }
+        if (grid) h = quantize(h, *grid);
+        ClipResult r = clip(p, h);
+        chain.cuts += r.outcome == ClipOutcome::Cut;
+        chain.set_aside += r.outcome == ClipOutcome::SliverSetAside;
+        if (!r.polytope.empty()) p = std::move(r.polytope);
+        chain.steps.push_back(p);
+    }
+    return chain;
+}
+
+void expectValidChain(const CutChain& chain, uint64_t seed) {
+    double last = 8;
+    for (size_t i = 0; i < chain.steps.size(); ++i) {
+        const PlanePolytope& p = chain.steps[i];
+        ASSERT_EQ(invalidity(p, kDefaultRelTol * diagonalOf(p)), "") << "seed " << seed << " after cut " << i;
+        const double v = vol(p);
+        ASSERT_GT(v, 0) << "seed " << seed << " after cut " << i;
+        ASSERT_LE(v, last * (1 + 1e-12)) << "seed " << seed << " after cut " << i << ": a cut added volume";
+        last = v;
+    }
+}
+
+TEST(Halfspace, HundredCutsStayValid) {
+    size_t set_aside = 0;
+    for (uint64_t seed : {1u, 2u, 3u}) {
+        const CutChain chain = cutChain(seed, nullptr);
+        expectValidChain(chain, seed);
+        EXPECT_GT(chain.cuts, 60u) << "seed " << seed;
+        set_aside += chain.set_aside;
+    }
+    EXPECT_GT(set_aside, 0u) << "the cuts through corners up to a rounding should meet the sliver policy";
+}
+
+TEST(Halfspace, HundredQuantisedCutsStayValidAndNeverSetAside) {
+    // [-1, 1]³ on a grid of 2^-8 units with K = 4: distinct corners are at
+    // least 2^-8 / (36·4⁶) = 2.6e-8 apart, above the sliver tolerance (1e-9 of
+    // a diagonal of at most 3.5), so no cut may be set aside.
+    const QuantizeGrid grid = quantizeGrid({{-1, -1, -1}, {1, 1, 1}}, 4, 10);
+    EXPECT_EQ(grid.unit, 0x1p-8);
+    const double separation = cornerSeparation(grid);
+    EXPECT_NEAR(separation, 0x1p-8 / (36.0 * 4096), 1e-20);
+    for (uint64_t seed : {1u, 2u, 3u}) {
+        const CutChain chain = cutChain(seed, &grid);
+        expectValidChain(chain, seed);
+        EXPECT_EQ(chain.set_aside, 0u) << "seed " << seed;
+        EXPECT_GT(chain.cuts, 20u) << "seed " << seed;
+        for (const PlanePolytope& p : chain.steps) {
+            for (const Plane& q : p.planes) {
+                for (int k = 0; k < 3; ++k) {
+                    ASSERT_EQ(q.n[k], std::nearbyint(q.n[k]));
+                    ASSERT_LE(std::fabs(q.n[k]), 4);
+                }
+                ASSERT_EQ(q.d / grid.unit, std::nearbyint(q.d / grid.unit));
+            }
+            for (size_t c = 0; c < p.points.size(); ++c)
+                for (size_t o = c + 1; o < p.points.size(); ++o)
+                    ASSERT_GE(length(p.points[c] - p.points[o]), 0.999 * separation) << "seed " << seed;
+        }
+    }
+}
+
+TEST(Halfspace, Deterministic) {
+    const CutChain a = cutChain(9, nullptr), b = cutChain(9, nullptr);
+    ASSERT_EQ(a.steps.size(), b.steps.size());
+    for (size_t i = 0; i < a.steps.size(); ++i) {
+        const PlanePolytope &p = a.steps[i], &q = b.steps[i];
+        ASSERT_EQ(p.corners, q.corners) << i;
+        ASSERT_EQ(p.face_offsets, q.face_offsets) << i;
+        ASSERT_EQ(p.face_corners, q.face_corners) << i;
+        ASSERT_EQ(p.face_neighbours, q.face_neighbours) << i;
+        ASSERT_EQ(p.points, q.points) << i;
+        for (size_t f = 0; f < p.planes.size(); ++f)
+            ASSERT_TRUE(p.planes[f].n == q.planes[f].n && p.planes[f].d == q.planes[f].d) << i;
+    }
+}
+
+TEST(Halfspace, QuantizeRoundsToTheGrid) {
+    const QuantizeGrid grid = quantizeGrid(kUnit, 16, 12);  // diagonal 1.73 -> 2 / 2^12
+    EXPECT_EQ(grid.unit, 0x1p-11);
+    const Plane q = quantize({normalized({0.3, -0.9, 0.1}), -0.37}, grid);
+    EXPECT_EQ(q.n.y, -16);  // the largest coefficient becomes -K
+    EXPECT_EQ(q.n.x, std::nearbyint(16 * 0.3 / 0.9));
+    EXPECT_EQ(q.n.z, std::nearbyint(16 * 0.1 / 0.9));
+    EXPECT_EQ(q.d / grid.unit, std::nearbyint(q.d / grid.unit));
+    // The offset moved by at most half a unit along the scaled normal.
+    const double s = 16 / (0.9 / length({0.3, -0.9, 0.1}));
+    EXPECT_LE(std::fabs(q.d - (-0.37 * s)), grid.unit / 2 + 1e-15);
+    EXPECT_EQ(errorCode([&] { quantizeGrid(kUnit, 0, 10); }), Errc::Usage);
+    EXPECT_EQ(errorCode([&] { quantizeGrid(Aabb{}, 4, 10); }), Errc::Geometry);
+    EXPECT_EQ(errorCode([&] { quantize({{1, 0, 0}, -1e30}, grid); }), Errc::Usage);
+}
+
+}  // namespace
+}  // namespace solidkit
