@@ -658,8 +658,13 @@ namespace {
 
 // The planes scaled: each by the power of two that brings its largest normal
 // coefficient into [1, 2), then every offset by the one that brings the
-// largest |d| into [1, 2); `d_exponent` is that second shift (the meet of the
-// scaled planes is the meet of the given ones times 2^d_exponent).
+// largest |d| into [2^400, 2^401); `d_exponent` is that second shift (the meet
+// of the scaled planes is the meet of the given ones times 2^d_exponent).
+// note: the offsets are put high because each term of the side has one
+// offset and three normal coefficients: the largest stays below 2^405, far
+// from overflow, and an offset down to 2^-250 (2^-650 of the largest) still
+// keeps its products' rounding errors above the subnormals, while normal
+// coefficients go down to 2^-200 of their plane's largest.
 std::array<Plane, 4> scaledCoefficients(std::initializer_list<const Plane*> planes, int& d_exponent) {
     std::array<Plane, 4> out{};
     size_t i = 0;
@@ -673,7 +678,7 @@ std::array<Plane, 4> scaledCoefficients(std::initializer_list<const Plane*> plan
         largest_d = std::max(largest_d, std::fabs(s.d));
         out[i++] = s;
     }
-    d_exponent = largest_d > 0 ? -std::ilogb(largest_d) : 0;
+    d_exponent = largest_d > 0 ? 400 - std::ilogb(largest_d) : 0;
     for (size_t j = 0; j < i; ++j) out[j].d = std::ldexp(out[j].d, d_exponent);
     return out;
 }
@@ -767,12 +772,17 @@ bool planeMeet(const Plane& q0, const Plane& q1, const Plane& q2, Vec3& meet) {
     CoefficientMeet m = coefficientMeet(s);
     if (m.den.sign() == 0) return false;
     // Compressed first, so that each estimate is the exact value rounded
-    // within about an ulp; then one division, and the offsets' scaling undone.
+    // within about an ulp; then one division of the significands, the
+    // exponents and the offsets' scaling applied once (no intermediate
+    // overflow where nearly parallel planes meet far away).
     m.den.n = compress(m.den.c, m.den.n);
-    const double den = m.den.estimate();
+    int den_exponent = 0;
+    const double den = std::frexp(m.den.estimate(), &den_exponent);
     for (size_t k = 0; k < 3; ++k) {
         m.s[k].n = compress(m.s[k].c, m.s[k].n);
-        meet[static_cast<int>(k)] = std::ldexp(-m.s[k].estimate() / den, -d_exponent);
+        int s_exponent = 0;
+        const double sk = std::frexp(m.s[k].estimate(), &s_exponent);
+        meet[static_cast<int>(k)] = std::ldexp(-sk / den, s_exponent - den_exponent - d_exponent);
     }
     return true;
 }

@@ -98,13 +98,13 @@ namespace solidkit {
 //
 // Range: each plane's coefficients are scaled by a power of two (exact, sign
 // kept) so that its largest normal coefficient is in [1, 2), and all the d by
-// one common power of two (space scaled, side unchanged) so that the largest
-// |d| is in [1, 2). The answers are exact while every nonzero normal
-// coefficient is at least 2^-200 of its plane's largest and every nonzero d at
-// least 2^-200 of the largest |d| (after that scaling): then no product of
-// four coefficients, nor its rounding error, reaches the subnormals. Past it
-// only inputs within about 2^-800 of degenerate can be decided wrongly.
-// Coefficients must be finite and each normal nonzero.
+// one common power of two (space scaled, side unchanged). The answers are
+// exact while every nonzero normal coefficient is at least 2^-200 of its
+// plane's largest and every nonzero d at least 2^-650 of the largest |d|
+// (after each plane's scaling): then no product of the coefficients, nor its
+// rounding error, reaches the subnormals. Past that range the scaling or a
+// product can lose its lowest bits, and a value that small beside the others
+// can get the wrong sign. Coefficients must be finite and each normal nonzero.
 
 // Sign of h at the point where q0, q1, q2 meet, decided exactly: +1 above h
 // (the side its normal points to), -1 below, 0 when the four planes pass

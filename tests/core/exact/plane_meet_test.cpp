@@ -70,7 +70,7 @@ Plane randomPlane(Rng& r, double d_lo, double d_hi) { return {normalized(r.unitV
 // to that rounding.
 Plane planeThrough(Vec3 n, Vec3 x) { return {n, -dot(n, x)}; }
 
-TEST(PlaneMeet, SideAtMeetOfAxisPlanesIsTheCornerValue) {
+TEST(CoefficientPlaneMeet, SideAtMeetOfAxisPlanesIsTheCornerValue) {
     // x = 1, y = 2, z = 3 meet at (1, 2, 3); h = x + y + z - 6 passes through it.
     const Plane x{{1, 0, 0}, -1}, y{{0, 1, 0}, -2}, z{{0, 0, 1}, -3};
     EXPECT_EQ(planeSideAtMeet(x, y, z, {{1, 1, 1}, -6}), 0);
@@ -84,7 +84,7 @@ TEST(PlaneMeet, SideAtMeetOfAxisPlanesIsTheCornerValue) {
     EXPECT_EQ(m, (Vec3{1, 2, 3}));
 }
 
-TEST(PlaneMeet, DependentNormalsDoNotMeetInOnePoint) {
+TEST(CoefficientPlaneMeet, DependentNormalsDoNotMeetInOnePoint) {
     const Plane a{{1, 2, 3}, 1}, b{{2, -1, 0.5}, -4}, c{{3, 1, 3.5}, 7};  // c's normal is a's plus b's
     EXPECT_FALSE(planesMeetInOnePoint(a, b, c));
     EXPECT_EQ(planeSideAtMeet(a, b, c, {{1, 0, 0}, 0}), 0);
@@ -94,7 +94,7 @@ TEST(PlaneMeet, DependentNormalsDoNotMeetInOnePoint) {
     EXPECT_FALSE(planesMeetInOnePoint(a, a, b)) << "a plane twice";
 }
 
-TEST(PlaneMeet, SideAtMeetMatchesRationals) {
+TEST(CoefficientPlaneMeet, SideAtMeetMatchesRationals) {
     constexpr uint64_t kSeed = 141;
     Rng r(kSeed);
     const uint64_t before = exactFallbackCounts().coefficient_side;
@@ -141,7 +141,7 @@ TEST(PlaneMeet, SideAtMeetMatchesRationals) {
     EXPECT_GT(exactFallbackCounts().coefficient_side - before, 5000u) << "the expansion fallback should be reached";
 }
 
-TEST(PlaneMeet, MeetInOnePointAndRoundedMeetMatchRationals) {
+TEST(CoefficientPlaneMeet, MeetInOnePointAndRoundedMeetMatchRationals) {
     constexpr uint64_t kSeed = 142;
     Rng r(kSeed);
     const uint64_t before = exactFallbackCounts().coefficient_meet;
@@ -184,6 +184,42 @@ TEST(PlaneMeet, MeetInOnePointAndRoundedMeetMatchRationals) {
     EXPECT_GT(dependent, 2000);
     EXPECT_GT(meets, 10000);
     EXPECT_GT(exactFallbackCounts().coefficient_meet - before, 2000u) << "the expansion fallback should be reached";
+}
+
+// Offsets from 1e-90 to 1e100 beside each other and normal coefficients down
+// to 1e-45 of the largest: inside the documented exact range (2^-650 and
+// 2^-200), and nearly parallel planes whose meet is far out.
+TEST(CoefficientPlaneMeet, ExactAcrossWideMagnitudes) {
+    constexpr uint64_t kSeed = 143;
+    Rng r(kSeed);
+    int zeros = 0;
+    for (int i = 0; i < 6000; ++i) {
+        Plane q[4];
+        for (Plane& p : q) {
+            p = {r.unitVec(), r.mixed(-90, 100)};
+            if (r.bits() % 2) p.n[static_cast<int>(r.bits() % 3)] = r.mixed(-45, -30);
+        }
+        if (i % 3 == 1) q[1].n = q[0].n + Vec3{r.mixed(-12, -8), 0, 0};  // nearly parallel: a far meet
+        if (i % 3 == 2) {                                                // h through the rounded meet
+            Vec3 x;
+            if (planeMeet(q[0], q[1], q[2], x)) q[3].d = -dot(q[3].n, x);
+        }
+        const int want = exactSide(q[0], q[1], q[2], q[3]);
+        zeros += want == 0;
+        ASSERT_EQ(planeSideAtMeet(q[0], q[1], q[2], q[3]), want) << "seed " << kSeed << " case " << i;
+        const QMeet m = meetQ(q[0], q[1], q[2]);
+        Vec3 x;
+        ASSERT_EQ(planeMeet(q[0], q[1], q[2], x), sgn(m.den) != 0) << "seed " << kSeed << " case " << i;
+        if (sgn(m.den) == 0) continue;
+        for (int k = 0; k < 3; ++k) {
+            const Q exact = -(k == 0 ? m.s.x : (k == 1 ? m.s.y : m.s.z)) / m.den;
+            const double rounded = exact.get_d();
+            if (!std::isfinite(rounded) || std::fabs(rounded) > 1e300) continue;
+            const double ulp = std::fabs(std::nextafter(rounded, INFINITY) - rounded);
+            ASSERT_LE(abs(Q(x[k]) - exact), Q(4 * ulp)) << "seed " << kSeed << " case " << i << " axis " << k;
+        }
+    }
+    EXPECT_LT(zeros, 6000);
 }
 
 }  // namespace
