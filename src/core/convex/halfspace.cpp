@@ -56,6 +56,15 @@ ClipResult clipImpl(const PlanePolytope& p, const Plane& h, double tolerance, st
         out.outcome = ClipOutcome::Emptied;
         return out;
     }
+    auto unchanged = [&](ClipOutcome outcome) {
+        out.polytope = p;
+        out.outcome = outcome;
+        if (face_source) {
+            face_source->resize(p.faceCount());
+            for (uint32_t f = 0; f < p.faceCount(); ++f) (*face_source)[f] = f;
+        }
+        return std::move(out);
+    };
     const size_t corner_count = p.corners.size();
     std::vector<int> side(corner_count);
     bool any_above = false, any_below = false;
@@ -64,15 +73,7 @@ ClipResult clipImpl(const PlanePolytope& p, const Plane& h, double tolerance, st
         any_above = any_above || side[c] > 0;
         any_below = any_below || side[c] < 0;
     }
-    if (!any_above) {
-        out.polytope = p;
-        out.outcome = ClipOutcome::Missed;
-        if (face_source) {
-            face_source->resize(p.faceCount());
-            for (uint32_t f = 0; f < p.faceCount(); ++f) (*face_source)[f] = f;
-        }
-        return out;
-    }
+    if (!any_above) return unchanged(ClipOutcome::Missed);
     if (!any_below) {
         out.outcome = ClipOutcome::Emptied;
         return out;
@@ -123,8 +124,8 @@ ClipResult clipImpl(const PlanePolytope& p, const Plane& h, double tolerance, st
         }
         dropped[f] = !has_below;
     }
-    // note: a dropped face's remaining corners all lie on h (and on it), so an
-    // edge that had it across lies in h: h is across it now.
+    // note: a dropped face has no corner strictly below h, so what is left of
+    // it lies in h: an edge that had it across now has h across.
     for (uint32_t f = 0; f < face_count; ++f)
         if (!dropped[f])
             for (uint32_t& g : across[f])
@@ -174,7 +175,7 @@ ClipResult clipImpl(const PlanePolytope& p, const Plane& h, double tolerance, st
     dropped.push_back(0);
 
     std::vector<uint32_t> corner_id(corner_count + new_triples.size(), kNone);
-    std::vector<std::vector<uint32_t>> corner_faces;  // new face ids around each new corner id
+    std::vector<std::vector<uint32_t>> corner_faces;  // the faces around each corner of the result
     std::vector<uint32_t> new_corners;                // result ids of the corners the cut made
     for (uint32_t f = 0; f <= face_count; ++f) {
         if (dropped[f]) continue;
@@ -229,15 +230,8 @@ ClipResult clipImpl(const PlanePolytope& p, const Plane& h, double tolerance, st
     if (tolerance >= 0) {
         for (uint32_t c : new_corners)
             for (uint32_t o = 0; o < r.points.size(); ++o)
-                if (o != c && !(length(r.points[o] - r.points[c]) > tolerance)) {
-                    out.polytope = p;
-                    out.outcome = ClipOutcome::SliverSetAside;
-                    if (face_source) {
-                        face_source->resize(p.faceCount());
-                        for (uint32_t f = 0; f < p.faceCount(); ++f) (*face_source)[f] = f;
-                    }
-                    return out;
-                }
+                if (o != c && !(length(r.points[o] - r.points[c]) > tolerance))
+                    return unchanged(ClipOutcome::SliverSetAside);
     }
     out.outcome = ClipOutcome::Cut;
     return out;

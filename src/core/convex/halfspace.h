@@ -31,8 +31,10 @@
 // the offset by up to u / 2. Worth it for long chains of cuts whose planes may
 // be coarse (destruction, fracture, tunnelling: slide 35), where a set-aside
 // cut would be a visible failure; not worth it where planes must stay where
-// they were given (CAD cuts, a box crop of an exact mesh), and small K is
-// needed for a guarantee at fine tolerances (see cornerSeparation).
+// they were given (CAD cuts, a box crop of an exact mesh). The guarantee needs
+// small K: with tolerance rel_tol × diagonal and about 2^grid_bits units
+// across the box, 36 K⁶ 2^grid_bits < 1 / rel_tol; at the default 1e-9, K <= 5
+// with 10 grid bits, K <= 2 with 16.
 #pragma once
 
 #include <array>
@@ -148,15 +150,16 @@ struct ConvexPieces {
 ConvexPieces subtract(const PlanePolytope& a, const PlanePolytope& b, const ClipOptions& options = {});
 
 struct QuantizeGrid {
-    double unit = 1;      // mesh units, a power of two: plane offsets are multiples of it
-    int max_normal = 16;  // K: every normal coefficient is an integer in [-K, K]
+    double unit = 1;     // mesh units, a power of two: plane offsets are multiples of it
+    int max_normal = 4;  // K: every normal coefficient is an integer in [-K, K]
 };
 
 // The grid for a solid in `box`: unit = 2^(ceil(log2(diagonal)) - grid_bits),
-// so the box spans about 2^grid_bits units. Throws Error{Usage} unless
-// 1 <= max_normal <= 2^16 and 1 <= grid_bits <= 40, Error{Geometry} for an
-// empty or single-point box.
-QuantizeGrid quantizeGrid(const Aabb& box, int max_normal, int grid_bits = 16);
+// so the box spans about 2^grid_bits units. The defaults (K = 4, 10 bits)
+// keep the no-sliver guarantee at the default tolerance (36·4⁶·2^10, about
+// 1.5e8, is below 1e9). Throws Error{Usage} unless 1 <= max_normal <= 2^16
+// and 1 <= grid_bits <= 40, Error{Geometry} for an empty or single-point box.
+QuantizeGrid quantizeGrid(const Aabb& box, int max_normal = 4, int grid_bits = 10);
 
 // The plane rounded to the grid: scaled so its largest normal coefficient is
 // ±K, normal coefficients rounded to integers, offset rounded to a multiple of
