@@ -336,12 +336,12 @@ struct CutChain {
 // 100 seeded cuts of a cube: each removes a cap (a plane between the corners'
 // centroid and the farthest corner along a random direction); every fifth goes
 // through a corner up to the rounding of its offset. With `grid`, every plane
-// is quantised on it first.
-CutChain cutChain(uint64_t seed, const QuantizeGrid* grid) {
+// is quantised on it first. The cube is centred on `origin`.
+CutChain cutChain(uint64_t seed, const QuantizeGrid* grid, Vec3 origin = {}) {
     std::mt19937_64 rng(seed);
     std::uniform_real_distribution<double> u(-1, 1), depth(0.2, 0.9);
     CutChain chain;
-    PlanePolytope p = boxPolytope({{-1, -1, -1}, {1, 1, 1}});
+    PlanePolytope p = boxPolytope({origin - Vec3{1, 1, 1}, origin + Vec3{1, 1, 1}});
     for (int i = 0; i < 100; ++i) {
         Vec3 n;
         do n = {u(rng), u(rng), u(rng)};
@@ -372,14 +372,16 @@ CutChain cutChain(uint64_t seed, const QuantizeGrid* grid) {
     return chain;
 }
 
-void expectValidChain(const CutChain& chain, uint64_t seed) {
+// `volume_rel_tol`: how far volume() may err (it sums about the corners'
+// centroid, so it loses digits far from the origin).
+void expectValidChain(const CutChain& chain, uint64_t seed, double volume_rel_tol = 1e-12) {
     double last = 8;
     for (size_t i = 0; i < chain.steps.size(); ++i) {
         const PlanePolytope& p = chain.steps[i];
         ASSERT_EQ(invalidity(p, kDefaultRelTol * diagonalOf(p)), "") << "seed " << seed << " after cut " << i;
         const double v = vol(p);
         ASSERT_GT(v, 0) << "seed " << seed << " after cut " << i;
-        ASSERT_LE(v, last * (1 + 1e-12)) << "seed " << seed << " after cut " << i << ": a cut added volume";
+        ASSERT_LE(v, last * (1 + volume_rel_tol)) << "seed " << seed << " after cut " << i << ": a cut added volume";
         last = v;
     }
 }
@@ -393,6 +395,14 @@ TEST(Halfspace, HundredCutsStayValid) {
         set_aside += chain.set_aside;
     }
     EXPECT_GT(set_aside, 0u) << "the cuts through corners up to a rounding should meet the sliver policy";
+}
+
+TEST(Halfspace, HundredCutsFarFromTheOriginStayValid) {
+    // Offsets of 1e6 round at 1e-10: many cuts pass within a rounding of a
+    // corner, and the exact decisions must not care where the origin is.
+    const CutChain chain = cutChain(4, nullptr, {1e6, -1e6, 5e5});
+    expectValidChain(chain, 4, 1e-6);
+    EXPECT_GT(chain.cuts, 40u);
 }
 
 TEST(Halfspace, HundredQuantisedCutsStayValidAndNeverSetAside) {
