@@ -6,10 +6,10 @@
 // corner, the cycle of neighbouring planes around each face) is derived from
 // the plane equations alone, with the exact predicates of core/exact (the sign
 // of a plane at the meet of three others); a corner is the meet of three of
-// its planes and is never computed before it is needed as a number. Corners
-// where four or more planes pass through one point (decided exactly) are one
-// corner. Rounded corners are kept beside the exact description for
-// tolerances and output only, never for a decision.
+// its planes. Corners where four or more planes pass through one point
+// (decided exactly) are one corner. Each corner's coordinates are rounded from
+// its exact meet once, when it is made, for tolerances and output; no decision
+// reads them.
 //
 // Slivers (decision): without quantised planes, a chain of cuts can make two
 // distinct corners closer than any tolerance (a plane that passes 1e-15 from a
@@ -17,8 +17,10 @@
 // new corner within the tolerance of another corner is treated as missing the
 // polytope (the polytope is returned unchanged, outcome SliverSetAside), so the
 // result never holds two corners closer than the tolerance and contains the
-// exact result. Callers that need every cut (convexFromPlanes) turn the policy
-// off and get the exact polytope, close corners included.
+// exact result. The price: the whole cut is skipped, not only its part near
+// the close corners, so intersect keeps and subtract loses that region (both
+// count it in sliver_cuts). Callers that need every cut (convexFromPlanes)
+// turn the policy off and get the exact polytope, close corners included.
 //
 // Quantised planes (slide 39), and when they are worth it: quantize() rounds a
 // plane to integer normal coefficients |n_i| <= K on a grid of unit u (a power
@@ -28,7 +30,7 @@
 // u / (36 K⁶) in some coordinate (cornerSeparation): with a tolerance below
 // that, the sliver policy can never fire and no cut is ever set aside. The
 // price is that planes move: a normal tilts by up to about 0.87 / K radian and
-// the offset by up to u / 2. Worth it for long chains of cuts whose planes may
+// the offset by up to u / (2K). Worth it for long chains of cuts whose planes may
 // be coarse (destruction, fracture, tunnelling: slide 35), where a set-aside
 // cut would be a visible failure; not worth it where planes must stay where
 // they were given (CAD cuts, a box crop of an exact mesh). The guarantee needs
@@ -139,14 +141,15 @@ Intersection intersect(const PlanePolytope& a, const PlanePolytope& b, const Cli
 
 struct ConvexPieces {
     std::vector<PlanePolytope> pieces;  // pairwise interior-disjoint, each with interior
-    size_t sliver_cuts = 0;             // cuts set aside (each loses or keeps a sliver: see subtract)
+    size_t sliver_cuts = 0;             // cuts by b's planes set aside (see subtract)
 };
 
 // a − b as convex pieces (slide 35, destruction): with b's planes b_0..b_{m-1},
 // piece i is a ∩ below(b_0..b_{i-1}) ∩ above(b_i); pieces with empty interior
 // are dropped. Their union is the closure of a − b. A cut by b_i that the
-// sliver policy sets aside drops piece i and leaves the rest uncut by b_i, so
-// the pieces stay disjoint (and miss part of a − b near b_i; sliver_cuts counts it).
+// sliver policy sets aside drops piece i and leaves the rest uncut by b_i: the
+// pieces stay disjoint but miss a ∩ above(b_i) ∩ below(b's other planes).
+// Quantised planes never need it.
 ConvexPieces subtract(const PlanePolytope& a, const PlanePolytope& b, const ClipOptions& options = {});
 
 struct QuantizeGrid {
