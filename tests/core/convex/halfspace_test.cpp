@@ -151,20 +151,27 @@ TEST(Halfspace, CutThroughCornersKeepsThem) {
     EXPECT_NEAR(vol(tet.polytope), 1.0 / 6, kVolumeRelTol);
 }
 
-TEST(Halfspace, CutNearlyThroughCornersIsExactOrSetAside) {
-    // The unit normal of x + y + z = 1 and its offset, rounded: the plane
-    // misses the three corners by roundings, so a cut would put new corners
-    // within 1e-16 of them. The policy sets it aside; with the policy off the
-    // cut is made exactly and stays valid.
-    const Vec3 n = normalized({1, 1, 1});
-    const Plane h{n, -dot(n, {1, 0, 0})};
-    const ClipResult kept = clip(boxPolytope(kUnit), h);
-    EXPECT_TRUE(kept.outcome == ClipOutcome::SliverSetAside || kept.outcome == ClipOutcome::Cut);
-    EXPECT_EQ(invalidity(kept.polytope, 1e-9 * std::sqrt(3.0)), "");
-    const ClipResult exact = clip(boxPolytope(kUnit), h, {.rel_tol = -1});
+TEST(Halfspace, CutNearlyThroughCornersIsSetAside) {
+    // The plane through the corners (a, 0, 0), (0, b, 0), (0, 0, c) of the box
+    // [0, a] × [0, b] × [0, c], its unit normal and offset rounded: it misses
+    // some of them by a rounding, so a cut would put new corners within 1e-16
+    // of them. The policy sets it aside; with the policy off the cut is made
+    // exactly and stays valid.
+    const Vec3 e{0.1, 0.3, 0.7};
+    const PlanePolytope box = boxPolytope({{0, 0, 0}, e});
+    const Vec3 n = normalized({1 / e.x, 1 / e.y, 1 / e.z});
+    const Plane h{n, -dot(n, {e.x, 0, 0})};
+    const int off = std::abs(planeSide(h, {e.x, 0, 0})) + std::abs(planeSide(h, {0, e.y, 0})) +
+                    std::abs(planeSide(h, {0, 0, e.z}));
+    ASSERT_GT(off, 0) << "the rounded plane should miss a corner, or this test tests nothing";
+    const ClipResult kept = clip(box, h);
+    EXPECT_EQ(kept.outcome, ClipOutcome::SliverSetAside);
+    EXPECT_EQ(invalidity(kept.polytope, 1e-9 * length(e)), "");
+    const ClipResult exact = clip(box, h, {.rel_tol = -1});
     EXPECT_EQ(exact.outcome, ClipOutcome::Cut);
     EXPECT_EQ(invalidity(exact.polytope, 0), "");
-    EXPECT_NEAR(vol(exact.polytope), 1.0 / 6, 1e-12);
+    EXPECT_GT(exact.polytope.corners.size(), 4u) << "the close corners are distinct";
+    EXPECT_NEAR(vol(exact.polytope), e.x * e.y * e.z / 6, kVolumeRelTol * e.x * e.y * e.z);
 }
 
 TEST(Halfspace, PlaneAlongAFaceOrMissing) {
