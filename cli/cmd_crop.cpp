@@ -8,6 +8,7 @@
 #include "command.h"
 #include "core/base/tolerance.h"
 #include "core/check/solid_surface.h"
+#include "core/convex/halfspace.h"
 #include "core/convex/hull.h"
 #include "core/cut/plane_cut.h"
 #include "core/mass/mass.h"
@@ -32,6 +33,7 @@ struct CropCommandOptions {
     bool details = false;
     double weld_rel = kDefaultRelTol;
     int threads = 0;
+    int quantize = 0;  // K: plane normals rounded to integers in [-K, K] (0: planes as given)
 };
 
 // Comma-separated doubles, exactly `count` of them, all finite.
@@ -186,6 +188,12 @@ int runCrop(const CropCommandOptions& options) {
         warnings.push_back("not a closed surface (" + std::to_string(surface.edges.boundary_edges) +
                            " boundary edges); cut without caps (--allow-open): the pieces are open");
 
+    // --quantize: every plane on one grid over the input's box (halfspace.h).
+    if (options.quantize > 0) {
+        const QuantizeGrid grid = quantizeGrid(bounds(mesh), options.quantize);
+        for (Plane& p : planes) p = quantize(p, grid);
+    }
+
     CutOptions cut_options;
     cut_options.caps = closed_in;
     cut_options.cap_uv_scale = options.cap_uv;
@@ -205,7 +213,24 @@ int runCrop(const CropCommandOptions& options) {
         cut_options.float32_positions = true;
         cut_options.snap_distance = std::max(tol, 0x1p-23 * largest);  // one float32 step at the largest coordinate
     }
-    Crop crop = cropByPlanes(mesh, planes, cut_options);
+    PlanePolytope solid;
+    // The convex path (decision): a convex input that carries nothing but
+    // positions (no parts, UVs, normals or skin, which planes cannot hold) is
+    // cut as a solid held by its planes (halfspace.h): exact connectivity,
+    // convex pieces. Convex: closed, and its volume is its hull's to 1e-12.
+    bool convex_path = false;
+    if (closed_in && !mesh.hasParts() && !mesh.hasUvs() && !mesh.hasNormals() && !mesh.hasSkin()) {
+        const ConvexHull hull = convexHull(mesh.positions);
+        const double hull_volume = volume(hull.polyhedron);
+        convex_path = std::fabs(hull_volume - volumeOf(mesh)) <= 1e-12 * hull_volume;
+        if (convex_path) solid = convexFromHull(hull);
+    }
+    Crop crop = convex_path ? cropConvex(solid, planes, cut_options, cut_options.float32_positions ? 0x1p-22 : kDefaultRelTol)
+                            : cropByPlanes(mesh, planes, cut_options);
+    if (crop.sliver_cuts > 0)
+        warnings.push_back(std::to_string(crop.sliver_cuts) +
+                           " cuts would leave corners closer than the tolerance and were set aside (they cut nothing); "
+                           "--quantize avoids them");
     const double input_volume = volumeOf(mesh), kept_volume = volumeOf(crop.kept);
     std::vector<double> removed_volumes;
     double removed_volume = 0;
@@ -269,6 +294,8 @@ int runCrop(const CropCommandOptions& options) {
     out["input_volume"] = input_volume;
     out["input_triangles"] = mesh.triangles.size();
     out["input_closed"] = closed_in;
+    out["path"] = convex_path ? "convex" : "mesh";
+    out["sliver_cuts"] = crop.sliver_cuts;
     out["vertices_welded"] = snapped;
     out["vertices_moved_near_planes"] = crop.vertices_snapped;
     out["volume_kept"] = kept_volume;
@@ -320,6 +347,9 @@ void registerCrop(CLI::App& app, Action& action) {
         ->check(CLI::PositiveNumber)
         ->capture_default_str();
     cmd->add_flag("--json", options->details, "also report the output's parts (name and triangles)");
+    cmd->add_option("--quantize", options->quantize,
+                    "round every plane to integer normals in [-K, K] on one grid (1 to 5: corners can then never be closer than the tolerance)")
+        ->check(CLI::Range(1, 5));
     addWeldToleranceOption(*cmd, options->weld_rel);
     addThreadsOption(*cmd, options->threads, "threads for the vertex sides");
     cmd->footer(helpFooter("solidkit crop statue.glb -o base.glb --plane 0,0,1,-0.1"));

@@ -210,3 +210,53 @@ TEST_F(Cli, CropOfTheMengerSpongeCapsEveryHole) {
 }
 
 }  // namespace
+
+namespace {
+
+// A convex input with positions only takes the convex path (halfspace.h):
+// the destruction case of slide 35, a box inside a box subtracted as six
+// convex pieces, and a cut exactly through three corners.
+TEST_F(Cli, CropOfAConvexInputTakesTheConvexPath) {
+    const fs::path a = file("a.obj", boxObj(0, 2));
+    const fs::path inner = file("inner.obj", boxObj(0.5, 1.5));
+    const Result sub = run("crop " + quote(a.string()) + " --subtract " + quote(inner.string()) + " -o " + quote((dir_ / "p.obj").string()));
+    ASSERT_EQ(sub.status, 0) << sub.err;
+    const nlohmann::json j = sub.json();
+    EXPECT_EQ(j["path"], "convex");
+    EXPECT_EQ(j["sliver_cuts"], 0);
+    ASSERT_EQ(j["pieces"].size(), 6u);
+    EXPECT_DOUBLE_EQ(sumOf(j["pieces"], "volume"), 7.0);
+    for (const auto& p : j["pieces"]) EXPECT_EQ(p["closed"], true);
+    // x + y + z = 2 runs through the corners (2,0,0), (0,2,0), (0,0,2): a tetrahedron stays.
+    const Result corner = run("crop " + quote(a.string()) + " --plane 1,1,1,-2 --keep both -o " + quote((dir_ / "t.obj").string()));
+    ASSERT_EQ(corner.status, 0) << corner.err;
+    EXPECT_EQ(corner.json()["path"], "convex");
+    EXPECT_NEAR(corner.json()["volume_kept"].get<double>(), 8.0 / 6.0, 1e-15);
+    EXPECT_NEAR(corner.json()["planes"][0]["cap_area"].get<double>(), std::sqrt(3.0) / 4 * 8, 1e-14);  // equilateral, side 2√2
+    // The same cut of the same box with a part name takes the mesh path: the same volume.
+    const Result mesh = run("crop " + quote(data("cube.obj")) + " --plane 1,1,1,-1");
+    ASSERT_EQ(mesh.status, 0) << mesh.err;
+    EXPECT_EQ(mesh.json()["path"], "mesh");
+    EXPECT_NEAR(mesh.json()["volume_kept"].get<double>(), 1.0 / 6.0, 1e-15);
+}
+
+TEST_F(Cli, CropQuantizeRoundsEveryPlaneToSmallIntegers) {
+    const fs::path a = file("a.obj", boxObj(0, 2));
+    for (const std::string& in : {a.string(), data("spot.obj")}) {
+        const Result r = run("crop " + quote(in) + " --plane 0.3,0.5,0.8,-1 --plane -0.7,0.1,0.2,0.3 --quantize 3");
+        ASSERT_EQ(r.status, 0) << r.err;
+        const nlohmann::json j = r.json();
+        for (const auto& p : j["planes"])
+            for (int k = 0; k < 3; ++k) {
+                const double c = p["plane"][k].get<double>();
+                EXPECT_EQ(c, std::round(c)) << p;
+                EXPECT_LE(std::fabs(c), 3.0) << p;
+            }
+        EXPECT_NEAR(j["volume_kept"].get<double>() + j["volume_removed"].get<double>(), j["input_volume"].get<double>(),
+                    1e-12 * j["input_volume"].get<double>());
+    }
+    EXPECT_EQ(run("crop " + quote(a.string()) + " --plane 1,0,0,0 --quantize 0").status, 2);
+    EXPECT_EQ(run("crop " + quote(a.string()) + " --plane 1,0,0,0 --quantize 6").status, 2);
+}
+
+}  // namespace

@@ -536,4 +536,76 @@ Crop cropByPlanes(const Mesh& mesh, std::span<const Plane> planes, const CutOpti
     return crop;
 }
 
+namespace {
+
+// A polytope as a mesh: its corners, each face fanned from its lowest corner
+// (lexicographically, as triangulateFaces does), faces on a cutting plane in
+// the cap part (part 1), the rest in part 0.
+Mesh polytopeMesh(const PlanePolytope& p, std::span<const Plane> cuts, const CutOptions& options, CapStats* stats,
+                  const Plane* stats_plane) {
+    Mesh m;
+    if (p.empty()) return m;
+    m.positions = p.points;
+    m.parts = {Part{"surface"}, Part{options.cap_part}};
+    if (options.float32_positions)
+        for (Vec3& q : m.positions) q = toFloat32(q);
+    for (size_t f = 0; f < p.faceCount(); ++f) {
+        const Plane& plane = p.planes[f];
+        const bool cap = std::any_of(cuts.begin(), cuts.end(), [&](const Plane& c) {
+            return (c.n == plane.n && c.d == plane.d) || (c.n == -plane.n && c.d == -plane.d);
+        });
+        const std::span<const uint32_t> corners = p.faceCorners(f);
+        size_t low = 0;
+        for (size_t i = 1; i < corners.size(); ++i)
+            if (lexLess(m.positions[corners[i]], m.positions[corners[low]])) low = i;
+        const size_t k = corners.size();
+        CompensatedSum area;
+        for (size_t i = 1; i + 1 < k; ++i) {
+            const Triangle t{corners[low], corners[(low + i) % k], corners[(low + i + 1) % k]};
+            m.triangles.push_back(t);
+            m.triangle_parts.push_back(cap ? 1 : 0);
+            area.add(0.5 * length(cross(m.positions[t[1]] - m.positions[t[0]], m.positions[t[2]] - m.positions[t[0]])));
+        }
+        if (stats && cap && (stats_plane->n == plane.n || stats_plane->n == -plane.n)) {
+            stats->loops = 1;
+            stats->triangles = k - 2;
+            stats->area = area.value();
+        }
+    }
+    return m;
+}
+
+}  // namespace
+
+Crop cropConvex(const PlanePolytope& solid, std::span<const Plane> planes, const CutOptions& options, double rel_tol) {
+    for (const Plane& p : planes) checkPlane(p);
+    Crop crop;
+    const ClipOptions clip_options{rel_tol};
+    PlanePolytope kept = solid;
+    std::vector<PlanePolytope> removed;
+    for (size_t i = 0; i < planes.size(); ++i) {
+        CapStats stats;
+        if (kept.empty()) {
+            crop.caps.push_back(stats);
+            continue;
+        }
+        ClipResult below = clip(kept, planes[i], clip_options);
+        ClipResult above = clip(kept, flipped(planes[i]), clip_options);
+        if (below.outcome == ClipOutcome::SliverSetAside || above.outcome == ClipOutcome::SliverSetAside) {
+            ++crop.sliver_cuts;  // neither side is cut: the pieces still make up the solid
+            crop.caps.push_back(stats);
+            continue;
+        }
+        if (below.outcome == ClipOutcome::Cut) polytopeMesh(below.polytope, planes.subspan(i, 1), options, &stats, &planes[i]);
+        crop.caps.push_back(stats);
+        if (!above.polytope.empty()) {
+            crop.removed.push_back(polytopeMesh(above.polytope, planes.subspan(0, i + 1), options, nullptr, nullptr));
+            crop.removed_plane.push_back(i);
+        }
+        kept = std::move(below.polytope);
+    }
+    crop.kept = polytopeMesh(kept, planes, options, nullptr, nullptr);
+    return crop;
+}
+
 }  // namespace solidkit

@@ -32,6 +32,7 @@
 #include <vector>
 
 #include "core/base/math.h"
+#include "core/convex/halfspace.h"
 #include "core/mesh/mesh.h"
 
 namespace solidkit {
@@ -95,10 +96,21 @@ struct Crop {
     std::vector<Mesh> removed; // closed pieces whose union is the rest: piece i is below planes 0..i-1 and above plane i (empty pieces skipped)
     std::vector<size_t> removed_plane;  // removed[k] was cut off by planes[removed_plane[k]]
     std::vector<CapStats> caps;         // one per plane, the cap of the cut by that plane
+    size_t sliver_cuts = 0;             // cropConvex: cuts set aside by the sliver policy (halfspace.h)
 };
 
 // Keeps the part of `mesh` below every plane, cutting by one plane after the
 // other: the half-space intersection of the planes, with one cap per plane.
 Crop cropByPlanes(const Mesh& mesh, std::span<const Plane> planes, const CutOptions& options = {});
+
+// The same crop of a convex solid held by its planes (halfspace.h): every cut
+// is clip's, exact in its connectivity, and each piece is convex. A cut the
+// sliver policy sets aside (`rel_tol`, negative: none) cuts nothing, on
+// either side, and is counted. The meshes are the polytopes' rounded corners
+// with their faces fanned; faces on a cutting plane form the part
+// options.cap_part (each plane's cap is one convex face: loops is 1 where it
+// cut). Positions only: a solid held by planes has no attributes.
+Crop cropConvex(const PlanePolytope& solid, std::span<const Plane> planes, const CutOptions& options = {},
+                double rel_tol = kDefaultRelTol);
 
 }  // namespace solidkit
