@@ -169,6 +169,23 @@ TEST(PlaneCut, TiltedTorusCutsOffTheCircleEverywhere) {
     }
 }
 
+TEST(PlaneCut, ThinWallGivesASliverLoop) {
+    // A wall 1e-7 thick, cut across at a slant: the cap is a loop 1e-7 wide.
+    Mesh wall = shapes::box({0, 0, 0}, {1e-7, 1, 1});
+    const PlaneCut cut = cutByPlane(wall, Plane{normalized({0.2, 0.3, 1}), -0.5});
+    EXPECT_EQ(cut.cap.loops, 1u);
+    EXPECT_TRUE(isSolid(cut.below));
+    EXPECT_TRUE(isSolid(cut.above));
+    EXPECT_NEAR(volumeOf(cut.below) + volumeOf(cut.above), 1e-7, 1e-22);
+    // A grid of thin walls (a comb): one sliver loop per tooth.
+    Mesh comb;
+    for (int i = 0; i < 8; ++i) append(comb, shapes::box({i * 0.1, 0, 0}, {i * 0.1 + 1e-6, 1, 1}));
+    const PlaneCut teeth = cutByPlane(comb, Plane{normalized({0.1, 0.2, 1}), -0.5});
+    EXPECT_EQ(teeth.cap.loops, 8u);
+    EXPECT_TRUE(isSolid(teeth.below));
+    EXPECT_TRUE(isSolid(teeth.above));
+}
+
 TEST(PlaneCut, MissingPlaneKeepsEverythingOnOneSide) {
     const Mesh cube = shapes::box({0, 0, 0}, {1, 1, 1});
     const PlaneCut cut = cutByPlane(cube, Plane{{0, 1, 0}, -5});
