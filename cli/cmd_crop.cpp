@@ -260,20 +260,29 @@ int runCrop(const CropCommandOptions& options) {
                                         (subtract ? "of it outside the convex" : options.keep == "above" ? "above the planes" : "below the planes") +
                                         "; check the planes' signs (a plane keeps n.x + d <= 0) or --keep");
 
-    // What the user receives, verified: each piece closed as written (exactly
-    // equal points are one vertex).
+    // What the user receives, verified as written (exactly equal points are
+    // one vertex): each piece watertight, every edge used as often each way.
+    // A piece may touch itself where a plane runs exactly along a valley edge
+    // or through a saddle vertex of the surface (its two sides meet there, as
+    // in the exact geometry): then it is watertight but not manifold, and a
+    // warning says so.
     io::Json pieces_json = io::Json::array();
-    bool all_closed = true;
+    bool all_closed = true, all_watertight = true;
     for (size_t k = 0; k < pieces.size(); ++k) {
         const Piece& p = pieces[k];
-        const SolidSurface s = solidSurface(p.mesh, 0.0);
-        const bool closed = s.edges.closed && s.edges.consistently_oriented;
+        const EdgeFacts e = analyzeEdges(p.mesh.triangles, weldPositions(p.mesh.positions, 0));
+        const bool closed = e.closed && e.consistently_oriented;
         all_closed = all_closed && closed;
+        all_watertight = all_watertight && e.watertight;
+        if (e.watertight && !closed)
+            warnings.push_back(p.name + ": touches itself at " + std::to_string(e.nonmanifold_edges) +
+                               " edges where a plane runs exactly along an edge of the surface that it meets from both sides; "
+                               "the piece is watertight but not manifold there");
         pieces_json.push_back(io::Json{{"name", p.name}, {"side", p.side}, {"volume", piece_volumes[k]},
-                                       {"triangles", p.mesh.triangles.size()}, {"closed", closed}});
+                                       {"triangles", p.mesh.triangles.size()}, {"closed", closed}, {"watertight", e.watertight}});
     }
-    if (closed_in && !all_closed)
-        throw Error(Errc::Internal, "a piece of the cut is not closed although the input is; please report this input");
+    if (closed_in && !all_watertight)
+        throw Error(Errc::Internal, "a piece of the cut is not watertight although the input is closed; please report this input");
 
     const Mesh output = assemble(pieces, mesh, cut_options.cap_part);
     io::WriteReport written;
@@ -301,6 +310,7 @@ int runCrop(const CropCommandOptions& options) {
     out["volume_kept"] = kept_volume;
     out["volume_removed"] = removed_volume;
     out["closed"] = all_closed;
+    out["watertight"] = all_watertight;
     out["triangles"] = output.triangles.size();
     io::Json planes_json = io::Json::array();
     for (size_t i = 0; i < planes.size(); ++i) {

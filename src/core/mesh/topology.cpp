@@ -138,7 +138,9 @@ EdgeFacts analyzeEdges(const EdgeIndex& index) {
         facts.boundary_edges += e.boundary();
         facts.nonmanifold_edges += e.nonmanifold();
         facts.misoriented_edges += e.misoriented();
+        facts.unbalanced_edges += e.forward != e.backward();
     }
+    facts.watertight = index.triangleCount() > 0 && facts.edges > 0 && facts.unbalanced_edges == 0;
     facts.closed = index.triangleCount() > 0 && facts.edges > 0 && facts.boundary_edges == 0 && facts.nonmanifold_edges == 0;
     facts.consistently_oriented = facts.misoriented_edges == 0;
     return facts;

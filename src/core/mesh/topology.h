@@ -49,9 +49,15 @@ struct EdgeFacts {
     size_t misoriented_edges = 0;      // some direction a->b used by more than one triangle
     size_t degenerate_triangles = 0;   // two or three corners welded together (their edges
                                        // between equal corners are not edges)
+    size_t unbalanced_edges = 0;       // used more often one way than the other (a boundary edge is one)
     bool closed = false;               // at least one triangle, every edge used exactly twice
     bool consistently_oriented = false;// no directed edge used twice: every edge shared by
                                        // two triangles is used once in each direction
+    // At least one triangle and no unbalanced edge: a closed surface in the
+    // sense of a boundary-free 2-cycle, which may touch itself along edges used
+    // four times (two each way) where it is not manifold. A crop exactly
+    // along a valley edge leaves such a piece: its two sides meet there.
+    bool watertight = false;
 };
 
 // Edge incidence of `triangles` with vertex ids replaced by `weld.representative`.
