@@ -100,6 +100,24 @@ std::vector<Plane> convexPlanes(const std::string& path, std::vector<std::string
 
 double volumeOf(const Mesh& m) { return signedVolume(m.positions, m.triangles); }
 
+// A quick test before the hull: false when some vertex is above the plane of
+// one of 64 triangles spread over the mesh by more than `tol` (a convex
+// surface has none); a non-convex mesh is usually told within its first
+// vertices, so a large mesh does not pay for a hull it will not use.
+bool mayBeConvex(const Mesh& m, double tol) {
+    const size_t n = m.triangles.size(), step = std::max<size_t>(1, n / 64);
+    for (size_t t = 0; t < n; t += step) {
+        const Triangle& tri = m.triangles[t];
+        const Vec3 a = m.positions[tri[0]];
+        const Vec3 normal = cross(m.positions[tri[1]] - a, m.positions[tri[2]] - a);
+        const double len = length(normal);
+        if (!(len > 0)) continue;
+        for (const Vec3& p : m.positions)
+            if (dot(normal, p - a) > tol * len) return false;
+    }
+    return true;
+}
+
 // One piece of the output: a closed mesh (its surface and its cap) and its name.
 struct Piece {
     std::string name;
@@ -219,7 +237,7 @@ int runCrop(const CropCommandOptions& options) {
     // cut as a solid held by its planes (halfspace.h): exact connectivity,
     // convex pieces. Convex: closed, and its volume is its hull's to 1e-12.
     bool convex_path = false;
-    if (closed_in && !mesh.hasParts() && !mesh.hasUvs() && !mesh.hasNormals() && !mesh.hasSkin()) {
+    if (closed_in && !mesh.hasParts() && !mesh.hasUvs() && !mesh.hasNormals() && !mesh.hasSkin() && mayBeConvex(mesh, tol)) {
         const ConvexHull hull = convexHull(mesh.positions);
         const double hull_volume = volume(hull.polyhedron);
         convex_path = std::fabs(hull_volume - volumeOf(mesh)) <= 1e-12 * hull_volume;

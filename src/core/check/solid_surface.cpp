@@ -1,7 +1,7 @@
 // The solid precondition: the edge facts after the weld (analyzeEdges), the
 // flipped triangles when the winding is inconsistent (countFlippedTriangles),
 // and for a solid the welded triangles, turned when their signed volume
-// (integrateVolume) is negative.
+// (signedVolume) is negative.
 #include "core/check/solid_surface.h"
 
 #include <utility>
@@ -24,7 +24,7 @@ SolidSurface solidSurface(std::span<const Vec3> positions, std::span<const Trian
     }
     // note: a closed, consistent surface facing inward has winding number -1
     // inside and a negative signed volume; turned, it bounds the same solid.
-    s.inward = integrateVolume(positions, s.welded).volume < 0;
+    s.inward = signedVolume(positions, s.welded) < 0;
     if (s.inward)
         for (Triangle& t : s.welded) std::swap(t[1], t[2]);
     return s;
