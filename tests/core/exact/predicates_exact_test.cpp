@@ -14,24 +14,12 @@
 #include <random>
 
 #include "core/exact/predicates.h"
+#include "support/rational.h"
 
 namespace solidkit {
 namespace {
 
-using Q = mpq_class;
-
-struct QVec {
-    Q x, y, z;
-};
-
-QVec toQ(Vec3 v) { return {Q(v.x), Q(v.y), Q(v.z)}; }
-QVec operator-(const QVec& a, const QVec& b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
-QVec operator+(const QVec& a, const QVec& b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
-QVec operator*(const QVec& a, const Q& s) { return {a.x * s, a.y * s, a.z * s}; }
-QVec crossQ(const QVec& a, const QVec& b) {
-    return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
-}
-Q dotQ(const QVec& a, const QVec& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+using namespace rational;
 
 int exactOrient3d(Vec3 a, Vec3 b, Vec3 c, Vec3 p) {
     const QVec qa = toQ(a);
