@@ -65,6 +65,7 @@ add_executable(solidkit_io_tests
   io/records_test.cpp
   io/raycast_corpus_test.cpp
   io/simplify_hull_corpus_test.cpp
+  io/plane_cut_corpus_test.cpp
   io/triangulation_report_test.cpp
 )
 target_link_libraries(solidkit_io_tests PRIVATE solidkit_io solidkit_flags GTest::gtest_main nlohmann_json::nlohmann_json)
