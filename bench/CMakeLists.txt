@@ -25,3 +25,9 @@ target_link_libraries(solidkit_hull_bench PRIVATE solidkit_io solidkit_core soli
 add_executable(solidkit_check_bench check_bench.cpp)
 target_link_libraries(solidkit_check_bench PRIVATE solidkit_io solidkit_core solidkit_flags
                                                    nlohmann_json::nlohmann_json)
+
+# Plane cut and box crop against trimesh and manifold3d (../shared/bench/peer_crop.py);
+# driver: bench/crop.sh.
+add_executable(solidkit_crop_bench crop_bench.cpp)
+target_link_libraries(solidkit_crop_bench PRIVATE solidkit_io solidkit_core solidkit_flags
+                                                  nlohmann_json::nlohmann_json)

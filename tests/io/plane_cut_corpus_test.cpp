@@ -23,7 +23,10 @@
 // triangles; every plane gets every other solid check (closed, manifold,
 // oriented, outward) and the volume sum. The box crops get the same checks
 // without the pass. Measured in Release on the 2-core development machine:
-// 8 s of CPU for the 20 tests (more wall time when the machine is shared).
+// 8 s of CPU for the 20 tests (more wall time when the machine is shared). In
+// Debug builds (the sanitizer pass) the pass runs on 2 planes per mesh and the
+// rest of the check on every third plane (kCheckStride): 37 s of CPU under
+// ASan + UBSan, against 78 s with the Release cap.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -54,8 +57,16 @@ namespace fs = std::filesystem;
 constexpr uint64_t kSeed = 20261215;
 constexpr int kPlanesPerMesh = 50;
 constexpr double kVolumeRelTol = 1e-9;
-constexpr int kSelfIntersectionPlanes = 7;     // one plane of each kind
-constexpr size_t kFullCheckTriangles = 1000;   // smaller meshes get the pass on every plane
+#ifdef NDEBUG
+constexpr int kSelfIntersectionPlanes = 7;  // one plane of each kind
+constexpr int kCheckStride = 1;             // the rest of the solid check on every plane
+#else
+// Debug builds (the sanitizer pass, scripts/test --sanitize) run about 10x
+// slower: fewer planes get the check there; every plane is still cut and summed.
+constexpr int kSelfIntersectionPlanes = 2;
+constexpr int kCheckStride = 3;  // coprime with the seven kinds: every kind is checked
+#endif
+constexpr size_t kFullCheckTriangles = 1000;  // smaller meshes get the whole check on every plane
 
 // Plane kinds, cycled in this order (plane i is of kind i % 7).
 //
@@ -318,6 +329,7 @@ TEST_P(PlaneCutCorpus, SidesAddUpAndAreSolids) {
         EXPECT_EQ(cut.cap.loops == 0, cut.cap.triangles == 0) << where << ": " << cut.cap.loops << " loops, " << cut.cap.triangles << " cap triangles";
         if (!cut.below.triangles.empty() && !cut.above.triangles.empty()) ++cut_planes;
         const bool self = every_plane || i < kSelfIntersectionPlanes;
+        if (!every_plane && i >= kSelfIntersectionPlanes && i % kCheckStride != 0) continue;
         expectSolidOrEmpty(cut.below, "below", self, where);
         expectSolidOrEmpty(cut.above, "above", self, where);
     }
