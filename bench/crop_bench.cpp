@@ -12,13 +12,17 @@
 // the plane when both were).
 //
 // (a) read: solidkit::io::readMesh(FILE), once ("read_s", not part of cut_s);
+//     then what `solidkit crop` does before it cuts, timed once ("prepare_s"):
+//     the weld at 1e-9 of the diagonal, solidSurface (closed, oriented) and
+//     every vertex moved onto its weld representative (cli/cmd_crop.cpp);
 // (b) cut: cutByPlane(mesh, plane) (both sides and the cap) or
 //     cropByPlanes(mesh, six planes) (kept, the removed pieces and six caps),
 //     the computation `solidkit crop` runs; one untimed warm-up, then N timed
 //     runs (default 3), median "cut_s";
-// (c) what was cut, outside the timing: the kept side's solid check (closed,
-//     oriented; no self-intersection pass) and the signed volumes of input,
-//     kept and removed;
+// (c) what was cut: solidSurface of the kept side, as the command verifies
+//     each piece before writing, timed once ("verify_s"); outside any timing,
+//     the kept side's solid check (closed, oriented; no self-intersection
+//     pass) and the signed volumes of input, kept and removed;
 // (d) write: the kept side to OUT as OBJ ("write_s"; the harness measures it).
 // The last stdout line is JSON. Nothing is asserted: the times mean something
 // only against the peers timed in the same run.
@@ -33,6 +37,7 @@
 #include "bench_util.h"
 #include "core/base/tolerance.h"
 #include "core/check/solid_check.h"
+#include "core/check/solid_surface.h"
 #include "core/cut/plane_cut.h"
 #include "core/mass/mass.h"
 #include "io/mesh_io.h"
@@ -107,9 +112,15 @@ int main(int argc, char** argv) {
     try {
         using namespace solidkit;
         const auto r0 = Clock::now();
-        const io::ReadResult read = io::readMesh(file);
+        io::ReadResult read = io::readMesh(file);
         const auto r1 = Clock::now();
-        const Mesh& mesh = read.mesh;
+        Mesh& mesh = read.mesh;
+        const auto p0 = Clock::now();
+        const Weld weld = weldPositions(mesh.positions, absoluteTolerance(bounds(mesh), kDefaultRelTol));
+        const SolidSurface surface = solidSurface(mesh.positions, mesh.triangles, weld);
+        for (size_t i = 0; i < mesh.positions.size(); ++i) mesh.positions[i] = mesh.positions[weld.representative[i]];
+        const double prepare_s = seconds(p0, Clock::now());
+        if (!surface.solid) std::fprintf(stderr, "solidkit_crop_bench: %s: not closed and consistently oriented after the weld\n", file.c_str());
 
         Mesh kept;
         double removed_volume = 0;
@@ -145,6 +156,9 @@ int main(int argc, char** argv) {
                 }
             }
         }
+        const auto v0 = Clock::now();
+        const SolidSurface kept_surface = solidSurface(kept, absoluteTolerance(bounds(kept), kDefaultRelTol));
+        const double verify_s = seconds(v0, Clock::now());
         SolidCheckOptions check_options;
         check_options.weld_tolerance = absoluteTolerance(bounds(kept), kDefaultRelTol);
         check_options.self_intersections = false;
@@ -159,10 +173,14 @@ int main(int argc, char** argv) {
                                    {"cut_s", median(times)},
                                    {"cut_times_s", times},
                                    {"read_s", seconds(r0, r1)},
+                                   {"prepare_s", prepare_s},
+                                   {"verify_s", verify_s},
                                    {"write_s", write_s},
                                    {"input_triangles", mesh.triangles.size()},
                                    {"triangles", kept.triangles.size()},
                                    {"closed", check.closed()},
+                                   {"manifold", check.manifold()},
+                                   {"verified_closed", kept_surface.solid},
                                    {"oriented", check.oriented()},
                                    {"input_volume", volumeOf(mesh)},
                                    {"volume_kept", volumeOf(kept)},

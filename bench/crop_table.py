@@ -7,7 +7,10 @@ own median, "cut_s"); "trimesh cut" is slice_mesh_plane(cap=True) alone (the
 Manifold(Mesh64) plus trim_by_plane or ^ cube plus to_mesh64 (its "time_s":
 without the build it has no mesh to cut; "op" alone in brackets). "solidkit
 command" is the whole `solidkit crop ... --json` process (read, cut, check,
-write an OBJ); "read" is readMesh of the same file in solidkit_crop_bench.
+write an OBJ); "read", "prepare" (weld, solidSurface, snap: what the command
+does before it cuts), "verify" (solidSurface of the kept side, as the command
+checks each piece) and "write" (OBJ) are solidkit_crop_bench's single timings
+of the same steps, for where the command's time goes.
 Ratios > 1 mean solidkit is faster. "closed" is the harness's own
 trimesh is_watertight of each output as indexed (and after trimesh's merge,
 when that differs), with the command's own "closed" for solidkit.
@@ -26,9 +29,9 @@ def ratio(a, b):
 
 def main(path):
     print("| input | op | solidkit cut | trimesh cut | manifold3d build + op (op) | trimesh / solidkit | manifold / solidkit "
-          "| solidkit command | read | write | read / command | closed: solidkit core, command, trimesh, manifold "
+          "| solidkit command | read | prepare | verify | write | read / command | closed: solidkit core, command, trimesh, manifold "
           "| kept volume fraction: solidkit, trimesh, manifold |")
-    print("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|---|")
+    print("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|---|")
     busy = None
     for line in open(path):
         rec = json.loads(line)
@@ -49,6 +52,7 @@ def main(path):
             tcut = (tm.get("phases") or {}).get("op")
             mtot, mop = mf.get("time_s"), (mf.get("phases") or {}).get("op")
             proc, read, write = cmd.get("time_s"), core_self.get("read_s"), core_self.get("write_s")
+            prep, verify = core_self.get("prepare_s"), core_self.get("verify_s")
 
             def closed(r, own=None):
                 if "error" in r:
@@ -67,12 +71,13 @@ def main(path):
                 return "err" if v is None else f"{v:.6f}"
 
             print(f"| {rec['input']} ({rec['faces']:,} tri) | {op} | {ms(cut)} | {ms(tcut)} | {ms(mtot)} ({ms(mop)}) | "
-                  f"{ratio(tcut, cut)} | {ratio(mtot, cut)} | {ms(proc)} | {ms(read)} | {ms(write)} | {ratio(read, proc)} | "
+                  f"{ratio(tcut, cut)} | {ratio(mtot, cut)} | {ms(proc)} | {ms(read)} | {ms(prep)} | {ms(verify)} | {ms(write)} | "
+                  f"{ratio(read, proc)} | "
                   f"{closed(core, core_self.get('closed'))}, {closed(cmd, cmd_self.get('closed'))}, {closed(tm)}, {closed(mf)} | "
                   f"{frac(core)}, {frac(tm)}, {frac(mf)} |")
         errors = [(r["peer"], r.get("op"), r["error"]) for r in rec["results"] if "error" in r]
         for peer, op, err in errors:
-            print(f"|  | {op} | {peer}: {err[:120]} |||||||||||")
+            print(f"|  | {op} | {peer}: {err[:120]} |||||||||||||")
     if busy is not None:
         print(f"\n(other load before the last row: {busy['cores']} cores)")
 
