@@ -13,8 +13,11 @@
 //
 // (a) read: solidkit::io::readMesh(FILE), once ("read_s", not part of cut_s);
 //     then what `solidkit crop` does before it cuts, timed once ("prepare_s"):
-//     the weld at 1e-9 of the diagonal, solidSurface (closed, oriented) and
-//     every vertex moved onto its weld representative (cli/cmd_crop.cpp);
+//     the exact weld (and the weld at 1e-9 of the diagonal where that is not
+//     closed), solidSurface (closed, oriented) and every vertex moved onto its
+//     weld representative (cli/cmd_crop.cpp);
+// (b') the cut gets the command's options for an output of doubles (OBJ):
+//     snap_distance = the weld tolerance;
 // (b) cut: cutByPlane(mesh, plane) (both sides and the cap) or
 //     cropByPlanes(mesh, six planes) (kept, the removed pieces and six caps),
 //     the computation `solidkit crop` runs; one untimed warm-up, then N timed
@@ -116,12 +119,19 @@ int main(int argc, char** argv) {
         const auto r1 = Clock::now();
         Mesh& mesh = read.mesh;
         const auto p0 = Clock::now();
-        const Weld weld = weldPositions(mesh.positions, absoluteTolerance(bounds(mesh), kDefaultRelTol));
-        const SolidSurface surface = solidSurface(mesh.positions, mesh.triangles, weld);
+        const double tol = absoluteTolerance(bounds(mesh), kDefaultRelTol);
+        Weld weld = weldPositions(mesh.positions, 0);
+        SolidSurface surface = solidSurface(mesh.positions, mesh.triangles, weld);
+        if (!surface.solid) {
+            weld = weldPositions(mesh.positions, tol);
+            surface = solidSurface(mesh.positions, mesh.triangles, weld);
+        }
         for (size_t i = 0; i < mesh.positions.size(); ++i) mesh.positions[i] = mesh.positions[weld.representative[i]];
         const double prepare_s = seconds(p0, Clock::now());
         if (!surface.solid) std::fprintf(stderr, "solidkit_crop_bench: %s: not closed and consistently oriented after the weld\n", file.c_str());
 
+        CutOptions cut_options;
+        cut_options.snap_distance = tol;
         Mesh kept;
         double removed_volume = 0;
         nlohmann::ordered_json caps = nlohmann::ordered_json::array();
@@ -137,7 +147,7 @@ int main(int argc, char** argv) {
         for (int i = 0; i <= repeat; ++i) {  // run 0 is the warm-up
             const auto start = Clock::now();
             if (op == "plane") {
-                PlaneCut cut = cutByPlane(mesh, planes[0]);
+                PlaneCut cut = cutByPlane(mesh, planes[0], cut_options);
                 const auto stop = Clock::now();
                 if (i > 0) times.push_back(seconds(start, stop));
                 if (i == repeat) {
@@ -146,7 +156,7 @@ int main(int argc, char** argv) {
                     kept = std::move(cut.below);
                 }
             } else {
-                Crop crop = cropByPlanes(mesh, planes);
+                Crop crop = cropByPlanes(mesh, planes, cut_options);
                 const auto stop = Clock::now();
                 if (i > 0) times.push_back(seconds(start, stop));
                 if (i == repeat) {

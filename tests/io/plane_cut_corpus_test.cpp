@@ -289,22 +289,37 @@ uint64_t nameHash(const std::string& s) {
 class PlaneCutCorpus : public ::testing::TestWithParam<std::string> {
   protected:
     // The mesh as `solidkit crop` cuts it (cli/cmd_crop.cpp): most corpus
-    // files are closed only after the weld (STL stores three corners per
+    // files are closed only after a weld (STL stores three corners per
     // triangle; glTF and OBJ repeat points at UV and normal seams), as every
-    // topology fact is judged (docs/conventions.md, "Tolerances"), so every
-    // vertex is moved onto its weld representative (the cut works on exact
-    // points) and the triangles, seams included, are kept as they are.
+    // topology fact is judged (docs/conventions.md, "Tolerances"): exactly
+    // equal points first, the weld at the tolerance where that is not closed;
+    // every vertex is moved onto its weld representative (the cut works on
+    // exact points) and the triangles, seams included, are kept as they are.
     Mesh read() {
         const fs::path path = test::corpusDir() / GetParam();
         EXPECT_TRUE(fs::exists(path)) << path << " is missing (the corpus is part of the repository)";
         Mesh mesh = io::readMesh(path.string()).mesh;
-        const Weld weld = weldPositions(mesh.positions, absoluteTolerance(bounds(mesh)));
-        const SolidSurface surface = solidSurface(mesh.positions, mesh.triangles, weld);
+        tol_ = absoluteTolerance(bounds(mesh));
+        Weld weld = weldPositions(mesh.positions, 0);
+        SolidSurface surface = solidSurface(mesh.positions, mesh.triangles, weld);
+        if (!surface.solid) {
+            weld = weldPositions(mesh.positions, tol_);
+            surface = solidSurface(mesh.positions, mesh.triangles, weld);
+        }
         EXPECT_TRUE(surface.solid) << GetParam() << ": corpus.json says closed and consistently oriented";
         EXPECT_FALSE(surface.inward) << GetParam();
         for (size_t i = 0; i < mesh.positions.size(); ++i) mesh.positions[i] = mesh.positions[weld.representative[i]];
         return mesh;
     }
+    // The options `solidkit crop` passes for an output that stores doubles
+    // (OBJ): vertices within the weld tolerance of a plane are moved onto it
+    // (or off it), so that no cut vertex lands within rounding of one.
+    CutOptions cutOptions() const {
+        CutOptions options;
+        options.snap_distance = tol_;
+        return options;
+    }
+    double tol_ = 0;
 };
 
 TEST_P(PlaneCutCorpus, SidesAddUpAndAreSolids) {
@@ -321,7 +336,7 @@ TEST_P(PlaneCutCorpus, SidesAddUpAndAreSolids) {
         const SeededPlane& s = planes[static_cast<size_t>(i)];
         const std::string where = describe(GetParam(), i, s);
         if ((s.kind == Kind::EdgeAxis || s.kind == Kind::FaceAxis) && !s.exact_fallback) ++exact_found;
-        const PlaneCut cut = cutByPlane(mesh, s.plane);
+        const PlaneCut cut = cutByPlane(mesh, s.plane, cutOptions());
         const double below_volume = volumeOf(cut.below), above_volume = volumeOf(cut.above);
         EXPECT_LE(std::abs(below_volume + above_volume - input_volume), kVolumeRelTol * std::abs(input_volume))
             << where << ": below " << below_volume << " + above " << above_volume << " != input " << input_volume;
@@ -371,7 +386,7 @@ TEST_P(PlaneCutCorpus, BoxCropPiecesAddUpAndAreSolids) {
         o << GetParam() << ", seed " << kSeed + 1 << ", box " << b << " [" << hex(lo[0]) << ", " << hex(lo[1]) << ", " << hex(lo[2])
           << "] - [" << hex(hi[0]) << ", " << hex(hi[1]) << ", " << hex(hi[2]) << "]";
         const std::string where = o.str();
-        const Crop crop = cropByPlanes(mesh, planes);
+        const Crop crop = cropByPlanes(mesh, planes, cutOptions());
         double total = volumeOf(crop.kept);
         ASSERT_EQ(crop.removed.size(), crop.removed_plane.size()) << where;
         ASSERT_EQ(crop.caps.size(), planes.size()) << where;
