@@ -23,7 +23,7 @@
 // triangles; every plane gets every other solid check (closed, manifold,
 // oriented, outward) and the volume sum. The box crops get the same checks
 // without the pass. Measured in Release on the 2-core development machine:
-// 8 s of CPU for the 20 tests (more wall time when the machine is shared). In
+// about 9 s of CPU for the 20 tests (more wall time when the machine is shared). In
 // Debug builds (the sanitizer pass) the pass runs on 2 planes per mesh and the
 // rest of the check on every third plane (kCheckStride): 37 s of CPU under
 // ASan + UBSan, against 78 s with the Release cap.
