@@ -216,21 +216,17 @@ int runCrop(const CropCommandOptions& options) {
     cut_options.caps = closed_in;
     cut_options.cap_uv_scale = options.cap_uv;
     cut_options.threads = options.threads;
-    cut_options.snap_distance = tol;
-    if (write && io::storesFloat32(*write->format, *write)) {
+    const bool float32_output = write && io::storesFloat32(*write->format, *write);
+    if (float32_output) {
         // The output stores float32: the input is rounded as the writer would
-        // round it, the cut's new points are rounded too, and points within a
-        // float32 step of a plane are moved onto it (or off it), so that the
+        // round it and the cut's new points are rounded too, so that the
         // pieces verified below are the pieces written.
-        double largest = 0;
-        for (Vec3& p : mesh.positions) {
+        for (Vec3& p : mesh.positions)
             p = Vec3{static_cast<double>(static_cast<float>(p.x)), static_cast<double>(static_cast<float>(p.y)),
                      static_cast<double>(static_cast<float>(p.z))};
-            largest = std::max({largest, std::fabs(p.x), std::fabs(p.y), std::fabs(p.z)});
-        }
         cut_options.float32_positions = true;
-        cut_options.snap_distance = std::max(tol, 0x1p-23 * largest);  // one float32 step at the largest coordinate
     }
+    cut_options.snap_distance = cropSnapDistance(mesh, tol, float32_output);
     PlanePolytope solid;
     // The convex path (decision): a convex input that carries nothing but
     // positions (no parts, UVs, normals or skin, which planes cannot hold) is

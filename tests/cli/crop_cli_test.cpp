@@ -190,12 +190,12 @@ TEST_F(Cli, CropByAPlaneGrazingVerticesLeavesNoDegenerateTriangles) {
     }
 }
 
-// The Menger sponge cut through its holes: one cap with many loops. Written
-// as PLY (doubles) the volumes add up to rounding; as GLB (float32) the new
-// points are rounded to float32 first, so the pieces are still solids and the
-// volumes add up to float32's rounding.
+// The Menger sponge cut through its holes: one cap with many loops. Its
+// points are float32 (GLB), so vertices within a float32 step of the plane
+// move onto it, and the volumes add up to what those moves sweep (about
+// float32's resolution), written as PLY (doubles) or GLB (float32 again).
 TEST_F(Cli, CropOfTheMengerSpongeCapsEveryHole) {
-    for (const auto& [name, rel] : {std::pair{"menger.ply", 1e-12}, std::pair{"menger.glb", 1e-7}}) {
+    for (const auto& [name, rel] : {std::pair{"menger.ply", 1e-7}, std::pair{"menger.glb", 1e-7}}) {
         const fs::path out = dir_ / name;
         const Result r = run("crop " + quote(corpus("mengerSponge3.glb")) + " --plane 0.31,0.52,0.79,0 -o " + quote(out.string()));
         ASSERT_EQ(r.status, 0) << r.err;

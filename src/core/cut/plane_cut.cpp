@@ -90,6 +90,8 @@ public:
         PlaneCut result;
         result.vertices_on_plane = static_cast<size_t>(std::count(side_.begin(), side_.end(), int8_t{0}));
         result.vertices_snapped = snapped_.size();
+        result.moved.assign(snapped_.begin(), snapped_.end());
+        std::sort(result.moved.begin(), result.moved.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
         result.edges_cut = cuts_.size();
         std::vector<Triangle> cap;
         if (options_.caps) cap = makeCap(result.cap);
@@ -509,6 +511,17 @@ void checkPlane(const Plane& plane) {
 }
 
 }  // namespace
+
+double cropSnapDistance(const Mesh& mesh, double weld_tolerance, bool float32_output) {
+    double largest = 0;
+    bool float32 = true;
+    for (const Vec3& p : mesh.positions)
+        for (int k = 0; k < 3; ++k) {
+            largest = std::max(largest, std::fabs(p[k]));
+            float32 = float32 && static_cast<double>(static_cast<float>(p[k])) == p[k];
+        }
+    return (float32 || float32_output) ? std::max(weld_tolerance, 0x1p-23 * largest) : weld_tolerance;
+}
 
 PlaneCut cutByPlane(const Mesh& mesh, const Plane& plane, const CutOptions& options) {
     checkPlane(plane);

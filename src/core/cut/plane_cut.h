@@ -29,6 +29,7 @@
 #include <cstddef>
 #include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/base/math.h"
@@ -78,8 +79,19 @@ struct PlaneCut {
     CapStats cap;
     size_t vertices_on_plane = 0;  // input vertices on the plane (exactly, or moved onto it)
     size_t vertices_snapped = 0;   // moved onto it or pushed off it (options.snap_distance)
+    // The input vertices moved (index, new position), by index: the input as
+    // cut is the input with these moves, and the two sides' signed volumes add
+    // up to its volume.
+    std::vector<std::pair<uint32_t, Vec3>> moved;
     size_t edges_cut = 0;          // input edges crossing it (one new vertex each)
 };
+
+// The snap distance a crop of `mesh` uses (CutOptions::snap_distance): the
+// weld tolerance, or one float32 step at the mesh's largest coordinate where
+// that is larger and the points are float32 (every position a float32 value,
+// as glTF, GLB and binary STL store them) or will be (`float32_output`): a
+// vertex nearer the plane than the points' own resolution is on it.
+double cropSnapDistance(const Mesh& mesh, double weld_tolerance, bool float32_output);
 
 // Cuts `mesh` by `plane`. The input's parts and per-vertex attributes carry
 // over (attributes interpolated along cut edges; skin weights taken from the
