@@ -101,20 +101,29 @@ std::vector<Plane> convexPlanes(const std::string& path, std::vector<std::string
 double volumeOf(const Mesh& m) { return signedVolume(m.positions, m.triangles); }
 
 // A quick test before the hull: false when some vertex is above the plane of
-// one of 64 triangles spread over the mesh by more than `tol` (a convex
-// surface has none); a non-convex mesh is usually told within its first
-// vertices, so a large mesh does not pay for a hull it will not use.
+// one of 64 triangles picked over the mesh by more than `tol` (a convex
+// surface has none). Vertex by vertex against all 64 planes, so that a
+// non-convex mesh is told within its first vertices and a large mesh does not
+// pay for a hull it will not use.
 bool mayBeConvex(const Mesh& m, double tol) {
-    const size_t n = m.triangles.size(), step = std::max<size_t>(1, n / 64);
-    for (size_t t = 0; t < n; t += step) {
-        const Triangle& tri = m.triangles[t];
+    struct Test {
+        Vec3 a, normal;
+        double slack;
+    };
+    std::vector<Test> tests;
+    // Spread by a multiplicative hash, not a stride: a regular mesh (a torus's
+    // rings) can put every strided sample on its convex part.
+    const size_t n = m.triangles.size();
+    for (uint64_t i = 0; i < 64 && n > 0; ++i) {
+        const Triangle& tri = m.triangles[(i * 0x9E3779B97F4A7C15ull) % n];
         const Vec3 a = m.positions[tri[0]];
         const Vec3 normal = cross(m.positions[tri[1]] - a, m.positions[tri[2]] - a);
         const double len = length(normal);
-        if (!(len > 0)) continue;
-        for (const Vec3& p : m.positions)
-            if (dot(normal, p - a) > tol * len) return false;
+        if (len > 0) tests.push_back({a, normal, tol * len});
     }
+    for (const Vec3& p : m.positions)
+        for (const Test& t : tests)
+            if (dot(t.normal, p - t.a) > t.slack) return false;
     return true;
 }
 
