@@ -282,15 +282,12 @@ double planeDistance(const Plane& p, Vec3 x) { return std::abs(dot(p.n, x) + p.d
 // Known defects (issue 14 stays open on them): sides that fail the check for
 // another reason than touching the plane. Each must still fail, so that the
 // list shrinks when a fix lands; any other failure is new and fails the test.
-// - fandisk plane 40 (a triangle's plane, inexact): the cap repeats the
-//   triangle in the plane (a duplicate triangle), both sides;
 // - 1002_tray_bottom box 0: float32 points moved onto the box's planes leave
 //   triangles thinner than the check's weld tolerance (degenerate).
 bool knownDefect(const std::string& where, const char* name) {
-    const bool fandisk = where.rfind("fandisk.off, seed 20261215, plane 40 ", 0) == 0;
     const bool tray = where.rfind("1002_tray_bottom.STL, seed 20261216, box 0 ", 0) == 0 &&
                       (std::string(name) == "kept" || std::string(name) == "removed by plane 5");
-    return fandisk || tray;
+    return tray;
 }
 
 void expectSolidOrEmpty(const Mesh& side, const char* name, bool self_intersections, const std::string& where,

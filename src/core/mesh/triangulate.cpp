@@ -298,7 +298,9 @@ size_t bridgeCorner(std::span<const Point2> pts, const std::vector<uint32_t>& ri
 // there) must be joined at the occurrence whose wedge, the inside of the ring
 // between its two edges there, holds the direction to m; else the new bridge
 // would cross the earlier one.
-size_t bridgeTarget(std::span<const Point2> pts, const std::vector<uint32_t>& ring, Point2 m,
+// `probe`: a point whose direction from the corner must lie in the wedge (m
+// itself, or, where the hole touches the ring at m, the hole's next corner).
+size_t bridgeTarget(std::span<const Point2> pts, const std::vector<uint32_t>& ring, Point2 m, Point2 probe,
                     std::span<const std::vector<uint32_t>* const> later_holes) {
     const size_t chosen = bridgeCorner(pts, ring, m, later_holes);
     const size_t k = ring.size();
@@ -306,7 +308,7 @@ size_t bridgeTarget(std::span<const Point2> pts, const std::vector<uint32_t>& ri
     auto holds = [&](size_t i) {
         const Point2 a = pts[ring[(i + k - 1) % k]], b = pts[ring[(i + 1) % k]];
         const bool convex = orient(a, p, b) > 0;
-        const bool left_in = orient(a, p, m) > 0, left_out = orient(p, b, m) > 0;
+        const bool left_in = orient(a, p, probe) > 0, left_out = orient(p, b, probe) > 0;
         return convex ? (left_in && left_out) : (left_in || left_out);
     };
     if (holds(chosen)) return chosen;
@@ -447,6 +449,10 @@ void delaunayFlips(std::span<const Point2> pts, std::vector<Triangle>& tris, siz
                              (std::fabs(adx) + std::fabs(ady) + std::fabs(bdx) + std::fabs(bdy) + std::fabs(cdx) + std::fabs(cdy));
         if (!(det > 1e-10 * scale)) continue;
         if (orient(pa, pd, pc) <= 0 || orient(pd, pb, pc) <= 0) continue;  // not strictly convex: no flip
+        // The new edge c-d must not be an edge already: where loops touch or a
+        // bridge ends, one corner stands at two places of the region, and a
+        // flip could join them twice (an edge of three triangles).
+        if (owners.count(key(c, d)) != 0) continue;
         --budget;
         drop(t1);
         drop(t2);
@@ -514,10 +520,22 @@ LoopTriangulation triangulateLoops(std::span<const Point2> points, std::span<con
         std::vector<const std::vector<uint32_t>*> later;
         for (const auto& [h, m] : order) later.push_back(&loops[h]);
         for (size_t j = 0; j < order.size(); ++j) {
-            const auto [h, m] = order[j];
+            auto [h, m] = order[j];
             const std::vector<uint32_t>& hole = loops[h];
             const std::span<const std::vector<uint32_t>* const> rest(later.data() + j + 1, later.size() - j - 1);
-            const size_t p = bridgeTarget(points, ring, points[hole[m]], rest);
+            // A hole that touches the ring at a corner is joined there (a
+            // bridge of length 0): bridged elsewhere, it would be joined
+            // twice, and the ring would no longer bound one region.
+            Point2 probe = points[hole[m]];
+            for (size_t i = 0; i < hole.size(); ++i) {
+                const Point2 c = points[hole[i]];
+                if (std::any_of(ring.begin(), ring.end(), [&](uint32_t r) { return points[r] == c; })) {
+                    m = i;
+                    probe = points[hole[(i + 1) % hole.size()]];
+                    break;
+                }
+            }
+            const size_t p = bridgeTarget(points, ring, points[hole[m]], probe, rest);
             // ring[..p], hole from m around to m, ring[p], ring[p+1..]
             std::vector<uint32_t> spliced;
             spliced.reserve(ring.size() + hole.size() + 2);

@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <numbers>
 #include <optional>
 #include <random>
@@ -292,6 +293,23 @@ TEST(TriangulateLoops, LoopsTouchingAtACorner) {
     const LoopTriangulation t = triangulateLoops(pts, loops);
     EXPECT_DOUBLE_EQ(totals(pts, t).area, 2.0);
     EXPECT_EQ(t.triangles.size(), 4u);
+}
+
+TEST(TriangulateLoops, HoleTouchingTheOuterLoopAtACorner) {
+    // A triangular hole whose corner (0, 2) is a corner of the outer square
+    // too: joined there, never bridged a second time (which would leave
+    // triangles on an edge three times).
+    const std::vector<Point2> pts = {{0, 0}, {4, 0}, {4, 4}, {0, 4}, {0, 2}, {2, 3}, {2, 1}};
+    const std::vector<std::vector<uint32_t>> loops = {{0, 1, 2, 3, 4}, {4, 5, 6}};
+    const LoopTriangulation t = triangulateLoops(pts, loops);
+    EXPECT_EQ(t.fallback_fans, 0u);
+    const Totals s = totals(pts, t);
+    EXPECT_DOUBLE_EQ(s.area, 16.0 - 2.0);
+    EXPECT_EQ(s.negative, 0u);
+    std::map<std::pair<uint32_t, uint32_t>, int> uses;
+    for (const Triangle& tri : t.triangles)
+        for (int k = 0; k < 3; ++k) ++uses[std::minmax(tri[k], tri[(k + 1) % 3])];
+    for (const auto& [e, n] : uses) EXPECT_LE(n, 2) << e.first << "-" << e.second;
 }
 
 TEST(TriangulateLoops, NearlyStraightCornersGetNoSlivers) {
