@@ -230,9 +230,7 @@ int runCrop(const CropCommandOptions& options) {
         // The output stores float32: the input is rounded as the writer would
         // round it and the cut's new points are rounded too, so that the
         // pieces verified below are the pieces written.
-        for (Vec3& p : mesh.positions)
-            p = Vec3{static_cast<double>(static_cast<float>(p.x)), static_cast<double>(static_cast<float>(p.y)),
-                     static_cast<double>(static_cast<float>(p.z))};
+        for (Vec3& p : mesh.positions) p = roundedToFloat32(p);
         cut_options.float32_positions = true;
     }
     cut_options.snap_distance = cropSnapDistance(mesh, tol, float32_output);

@@ -274,8 +274,7 @@ std::string writeAsciiStl(const Mesh& mesh, WriteReport& report) {
 
 bool roundsInFloat32(const Mesh& mesh) {
     for (const Vec3& p : mesh.positions)
-        for (int k = 0; k < 3; ++k)
-            if (static_cast<double>(static_cast<float>(p[k])) != p[k]) return true;
+        if (!(roundedToFloat32(p) == p)) return true;
     return false;
 }
 

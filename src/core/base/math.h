@@ -46,6 +46,12 @@ inline Vec3 normalized(Vec3 a) {
     const double len = length(a);
     return len > 0 ? a / len : Vec3{};
 }
+// Each coordinate rounded to the nearest float32 (what glTF, GLB and binary
+// STL store); p is a float32 point when this returns it unchanged.
+inline Vec3 roundedToFloat32(Vec3 p) {
+    return {static_cast<double>(static_cast<float>(p.x)), static_cast<double>(static_cast<float>(p.y)),
+            static_cast<double>(static_cast<float>(p.z))};
+}
 inline bool isFinite(Vec3 a) { return std::isfinite(a.x) && std::isfinite(a.y) && std::isfinite(a.z); }
 // Lexicographic order on (x, y, z): the one order on points wherever one is
 // needed (the lowest point of a set, canonical rotations, sums in a fixed

@@ -74,11 +74,6 @@ int inPlaneOrientation(const Projection& proj, Vec3 a, Vec3 b, Vec3 c) {
     return orient2d(pa.x, pa.y, pb.x, pb.y, pc.x, pc.y);
 }
 
-Vec3 toFloat32(Vec3 p) {
-    return {static_cast<double>(static_cast<float>(p.x)), static_cast<double>(static_cast<float>(p.y)),
-            static_cast<double>(static_cast<float>(p.z))};
-}
-
 class Cutter {
 public:
     Cutter(const Mesh& mesh, const Plane& plane, const CutOptions& options)
@@ -133,7 +128,7 @@ private:
             const bool onto = straddles[i] <= 2;
             Vec3 p = q + unit * ((onto ? 0.0 : side_[i] * 4 * options_.snap_distance) - distance);
             if (onto && axis_ >= 0) p[axis_] = axis_value_;
-            if (options_.float32_positions) p = toFloat32(p);
+            if (options_.float32_positions) p = roundedToFloat32(p);
             if (onto) {
                 side_[i] = 0;
             } else if (planeSide(plane_, p) != side_[i]) {
@@ -184,7 +179,7 @@ private:
         t = std::clamp(t, 0.0, 1.0);
         Vec3 p = pa + (pb - pa) * t;
         if (axis_ >= 0) p[axis_] = axis_value_;
-        if (options_.float32_positions) p = toFloat32(p);
+        if (options_.float32_positions) p = roundedToFloat32(p);
         for (int k = 0; k < 3; ++k) p[k] = std::clamp(p[k], std::min(pa[k], pb[k]), std::max(pa[k], pb[k]));
         cuts_.push_back({a, b, t});  // a: the end t counts from
         cut_positions_.push_back(p);
@@ -515,11 +510,10 @@ void checkPlane(const Plane& plane) {
 double cropSnapDistance(const Mesh& mesh, double weld_tolerance, bool float32_output) {
     double largest = 0;
     bool float32 = true;
-    for (const Vec3& p : mesh.positions)
-        for (int k = 0; k < 3; ++k) {
-            largest = std::max(largest, std::fabs(p[k]));
-            float32 = float32 && static_cast<double>(static_cast<float>(p[k])) == p[k];
-        }
+    for (const Vec3& p : mesh.positions) {
+        largest = std::max({largest, std::fabs(p.x), std::fabs(p.y), std::fabs(p.z)});
+        float32 = float32 && roundedToFloat32(p) == p;
+    }
     return (float32 || float32_output) ? std::max(weld_tolerance, 0x1p-23 * largest) : weld_tolerance;
 }
 
@@ -561,7 +555,7 @@ Mesh polytopeMesh(const PlanePolytope& p, std::span<const Plane> cuts, const Cut
     m.positions = p.points;
     m.parts = {Part{"surface"}, Part{options.cap_part}};
     if (options.float32_positions)
-        for (Vec3& q : m.positions) q = toFloat32(q);
+        for (Vec3& q : m.positions) q = roundedToFloat32(q);
     for (size_t f = 0; f < p.faceCount(); ++f) {
         const Plane& plane = p.planes[f];
         const bool cap = std::any_of(cuts.begin(), cuts.end(), [&](const Plane& c) {
