@@ -20,6 +20,7 @@
 #include <cstdio>
 #include <map>
 #include <string>
+#include <type_traits>
 #include <utility>
 
 #include "core/base/error.h"
@@ -30,28 +31,31 @@ namespace {
 
 constexpr uint32_t kNone = UINT32_MAX;
 
-int sideOfCorner(const PlanePolytope& p, uint32_t c, const Plane& h) {
+template <class P>
+int sideOfCorner(const BasicPolytope<P>& p, uint32_t c, const P& h) {
     const std::array<uint32_t, 3>& t = p.corners[c];
     return planeSideAtMeet(p.planes[t[0]], p.planes[t[1]], p.planes[t[2]], h);
 }
 
-Vec3 roundedMeet(const Plane& a, const Plane& b, const Plane& c) {
+template <class P>
+Vec3 roundedMeet(const P& a, const P& b, const P& c) {
     Vec3 x;
     if (!planeMeet(a, b, c, x)) throw Error(Errc::Internal, "halfspace: a corner's planes do not meet in one point");
     return x;
 }
 
-double cornerDiagonal(const PlanePolytope& p) {
+template <class P>
+double cornerDiagonal(const BasicPolytope<P>& p) {
     Aabb box;
     for (const Vec3& x : p.points) box.grow(x);
     return box.diagonal();
 }
 
-// The polytope clipped by h. `tolerance` < 0: no sliver policy. `face_source`
-// (when given) receives, for each face of the result, the face of p it comes
-// from, or kNone for h.
-ClipResult clipImpl(const PlanePolytope& p, const Plane& h, double tolerance, std::vector<uint32_t>* face_source) {
-    ClipResult out;
+// The polytope clipped by h. `tolerance` < 0: no sliver policy.
+template <class P>
+BasicClipResult<P> clipImpl(const BasicPolytope<P>& p, const P& h, double tolerance) {
+    BasicClipResult<P> out;
+    std::vector<uint32_t>& face_source = out.face_source;
     if (p.empty()) {
         out.outcome = ClipOutcome::Emptied;
         return out;
@@ -59,10 +63,8 @@ ClipResult clipImpl(const PlanePolytope& p, const Plane& h, double tolerance, st
     auto unchanged = [&](ClipOutcome outcome) {
         out.polytope = p;
         out.outcome = outcome;
-        if (face_source) {
-            face_source->resize(p.faceCount());
-            for (uint32_t f = 0; f < p.faceCount(); ++f) (*face_source)[f] = f;
-        }
+        face_source.resize(p.faceCount());
+        for (uint32_t f = 0; f < p.faceCount(); ++f) face_source[f] = f;
         return std::move(out);
     };
     const size_t corner_count = p.corners.size();
@@ -159,17 +161,16 @@ ClipResult clipImpl(const PlanePolytope& p, const Plane& h, double tolerance, st
 
     // Renumber faces (kept ones in order, then h) and corners (in order of first use).
     std::vector<uint32_t> face_id(face_count + 1, kNone);
-    PlanePolytope& r = out.polytope;
-    if (face_source) face_source->clear();
+    BasicPolytope<P>& r = out.polytope;
     for (uint32_t f = 0; f < face_count; ++f) {
         if (dropped[f]) continue;
         face_id[f] = static_cast<uint32_t>(r.planes.size());
         r.planes.push_back(p.planes[f]);
-        if (face_source) face_source->push_back(f);
+        face_source.push_back(f);
     }
     face_id[h_face] = static_cast<uint32_t>(r.planes.size());
     r.planes.push_back(h);
-    if (face_source) face_source->push_back(kNone);
+    face_source.push_back(kNone);
     cycle.push_back(std::move(h_cycle));
     across.push_back(std::move(h_across));
     dropped.push_back(0);
@@ -245,6 +246,24 @@ void requireValidPlane(const Plane& p, const std::string& what) {
         throw Error(Errc::InvalidInput, what + " has a zero normal; give a nonzero n");
 }
 
+void requireValidPlane(const PointPlane& p, const std::string& what) {
+    if (!isFinite(p.a) || !isFinite(p.b) || !isFinite(p.c))
+        throw Error(Errc::InvalidInput, what + " has a non-finite point; give finite points");
+    // Collinear exactly when every projection on two axes is.
+    if (orient2d(p.a.x, p.a.y, p.b.x, p.b.y, p.c.x, p.c.y) == 0 && orient2d(p.a.y, p.a.z, p.b.y, p.b.z, p.c.y, p.c.z) == 0 &&
+        orient2d(p.a.z, p.a.x, p.b.z, p.b.x, p.c.z, p.c.x) == 0)
+        throw Error(Errc::InvalidInput, what + " is given by three collinear points; give three points that span a plane");
+}
+
+// How far from the origin the plane can pass: |d| / |n|, or for a plane
+// through three points, their largest coordinate (an upper bound).
+double planeScale(const Plane& p) { return std::fabs(p.d) / length(p.n); }
+double planeScale(const PointPlane& p) {
+    double s = 0;
+    for (const Vec3& x : {p.a, p.b, p.c}) s = std::max({s, std::fabs(x.x), std::fabs(x.y), std::fabs(x.z)});
+    return s;
+}
+
 // The smallest power of two >= x (x > 0).
 double powerOfTwoAtLeast(double x) {
     const double p = std::ldexp(1.0, std::ilogb(x));
@@ -253,12 +272,11 @@ double powerOfTwoAtLeast(double x) {
 
 }  // namespace
 
-PlanePolytope boxPolytope(const Aabb& box) {
+template <class P>
+BasicPolytope<P> boxPolytope(const Aabb& box) {
     if (!isFinite(box.lo) || !isFinite(box.hi) || !(box.lo.x < box.hi.x && box.lo.y < box.hi.y && box.lo.z < box.hi.z))
         throw Error(Errc::Geometry, "the box is empty, flat or not finite; give lo < hi in every axis");
-    PlanePolytope p;
-    p.planes = {{{-1, 0, 0}, box.lo.x}, {{1, 0, 0}, -box.hi.x}, {{0, -1, 0}, box.lo.y},
-                {{0, 1, 0}, -box.hi.y}, {{0, 0, -1}, box.lo.z}, {{0, 0, 1}, -box.hi.z}};
+    BasicPolytope<P> p;
     // Corner i has bit 0 for +x, bit 1 for +y, bit 2 for +z; faces are
     // counter-clockwise seen from outside.
     for (uint32_t i = 0; i < 8; ++i) {
@@ -271,6 +289,13 @@ PlanePolytope boxPolytope(const Aabb& box) {
         p.face_corners.insert(p.face_corners.end(), face, face + 4);
         p.face_offsets.push_back(static_cast<uint32_t>(p.face_corners.size()));
     }
+    if constexpr (std::is_same_v<P, Plane>) {
+        p.planes = {{{-1, 0, 0}, box.lo.x}, {{1, 0, 0}, -box.hi.x}, {{0, -1, 0}, box.lo.y},
+                    {{0, 1, 0}, -box.hi.y}, {{0, 0, -1}, box.lo.z}, {{0, 0, 1}, -box.hi.z}};
+    } else {
+        // Counter-clockwise from outside: orient3d is positive outside.
+        for (const auto& face : faces) p.planes.push_back({p.points[face[0]], p.points[face[1]], p.points[face[2]]});
+    }
     // The face across edge a -> b is the other face holding b -> a.
     for (uint32_t f = 0; f < 6; ++f)
         for (uint32_t i = 0; i < 4; ++i) {
@@ -282,23 +307,27 @@ PlanePolytope boxPolytope(const Aabb& box) {
     return p;
 }
 
-PlanePolytope convexFromPlanes(std::span<const Plane> planes) {
+namespace {
+
+template <class P>
+BasicPolytope<P> convexFromPlanesImpl(std::span<const P> planes, std::vector<uint32_t>* face_plane) {
     double scale = 0;
     for (size_t i = 0; i < planes.size(); ++i) {
         requireValidPlane(planes[i], "plane " + std::to_string(i));
-        scale = std::max(scale, std::fabs(planes[i].d) / length(planes[i].n));
+        scale = std::max(scale, planeScale(planes[i]));
     }
     const double base = scale > 0 ? powerOfTwoAtLeast(2 * scale) : 1.0;
     bool emptied = false;
     double reach = base;
     for (int attempt = 0; attempt < 4; ++attempt) {
         reach = std::ldexp(base, 20 * attempt);
-        PlanePolytope p = boxPolytope({{-reach, -reach, -reach}, {reach, reach, reach}});
+        BasicPolytope<P> p = boxPolytope<P>({{-reach, -reach, -reach}, {reach, reach, reach}});
         // source[f]: the input plane of face f, kNone for the box's.
-        std::vector<uint32_t> source(6, kNone), face_source;
+        std::vector<uint32_t> source(6, kNone);
         emptied = false;
         for (size_t i = 0; i < planes.size(); ++i) {
-            ClipResult r = clipImpl(p, planes[i], -1, &face_source);
+            BasicClipResult<P> r = clipImpl(p, planes[i], -1);
+            const std::vector<uint32_t>& face_source = r.face_source;
             if (r.outcome == ClipOutcome::Emptied) {
                 emptied = true;
                 break;
@@ -309,7 +338,10 @@ PlanePolytope convexFromPlanes(std::span<const Plane> planes) {
             source = std::move(next);
             p = std::move(r.polytope);
         }
-        if (!emptied && std::find(source.begin(), source.end(), kNone) == source.end()) return p;
+        if (!emptied && std::find(source.begin(), source.end(), kNone) == source.end()) {
+            if (face_plane) *face_plane = std::move(source);
+            return p;
+        }
     }
     if (emptied)
         throw Error(Errc::Geometry,
@@ -320,6 +352,15 @@ PlanePolytope convexFromPlanes(std::span<const Plane> planes) {
     throw Error(Errc::Geometry, std::string("the planes do not bound a finite solid (it reaches ") + reach_text +
                                     " mesh units from the origin); add planes that close it (at least four, with "
                                     "normals in no common half-space)");
+}
+
+}  // namespace
+
+PlanePolytope convexFromPlanes(std::span<const Plane> planes, std::vector<uint32_t>* face_plane) {
+    return convexFromPlanesImpl(planes, face_plane);
+}
+PointPolytope convexFromPlanes(std::span<const PointPlane> planes, std::vector<uint32_t>* face_plane) {
+    return convexFromPlanesImpl(planes, face_plane);
 }
 
 PlanePolytope convexFromPolyhedron(const ConvexPolyhedron& c) { return convexFromPlanes(c.planes); }
@@ -337,13 +378,24 @@ ConvexPolyhedron toConvexPolyhedron(const PlanePolytope& p) {
     return c;
 }
 
-ClipResult clip(const PlanePolytope& p, const Plane& plane, const ClipOptions& options) {
+namespace {
+
+template <class P>
+BasicClipResult<P> clipChecked(const BasicPolytope<P>& p, const P& plane, const ClipOptions& options) {
     requireValidPlane(plane, "the cutting plane");
     const double tolerance = options.rel_tol < 0 ? -1 : options.rel_tol * cornerDiagonal(p);
-    return clipImpl(p, plane, tolerance, nullptr);
+    return clipImpl(p, plane, tolerance);
+}
+
+}  // namespace
+
+ClipResult clip(const PlanePolytope& p, const Plane& plane, const ClipOptions& options) { return clipChecked(p, plane, options); }
+PointClipResult clip(const PointPolytope& p, const PointPlane& plane, const ClipOptions& options) {
+    return clipChecked(p, plane, options);
 }
 
 Plane flipped(const Plane& plane) { return {-plane.n, -plane.d}; }
+PointPlane flipped(const PointPlane& plane) { return {plane.a, plane.c, plane.b}; }
 
 Intersection intersect(const PlanePolytope& a, const PlanePolytope& b, const ClipOptions& options) {
     Intersection out;
@@ -409,6 +461,9 @@ Plane quantize(const Plane& plane, const QuantizeGrid& grid) {
     q.d = offset * grid.unit;
     return q;
 }
+
+template PlanePolytope boxPolytope<Plane>(const Aabb& box);
+template PointPolytope boxPolytope<PointPlane>(const Aabb& box);
 
 double cornerSeparation(const QuantizeGrid& grid) {
     const double k = grid.max_normal;

@@ -9,7 +9,8 @@
 // its planes. Corners where four or more planes pass through one point
 // (decided exactly) are one corner. Each corner's coordinates are rounded from
 // its exact meet once, when it is made, for tolerances and output; no decision
-// reads them.
+// reads them. crop's convex path and simplify-hull's outer mode (planes
+// through three hull corners each) are built on it.
 //
 // Slivers (decision): without quantised planes, a chain of cuts can make two
 // distinct corners closer than any tolerance (a plane that passes 1e-15 from a
@@ -48,13 +49,20 @@
 #include "core/base/tolerance.h"
 #include "core/convex/convex.h"
 #include "core/convex/hull.h"
+#include "core/exact/predicates.h"
 
 namespace solidkit {
 
-struct PlanePolytope {
-    // planes[f]: face f, the solid below it (n·x + d <= 0). |n| need not be 1
-    // (quantised planes have integer normals); no two faces share a plane.
-    std::vector<Plane> planes;
+// Planes come in two kinds, with the same exact predicates (core/exact): Plane,
+// its coefficients n·x + d (crop's planes, quantised planes), and PointPlane,
+// the plane through three points (a hull's faces: simplify-hull's outer mode,
+// exact in the input's own coordinates). One construction serves both.
+template <class P>
+struct BasicPolytope {
+    // planes[f]: face f, the solid below it (n·x + d <= 0 for a Plane; the
+    // side where orient3d(a, b, c, ·) < 0 for a PointPlane). A Plane's |n| need
+    // not be 1 (quantised planes have integer normals); no two faces share a plane.
+    std::vector<P> planes;
     // corners[c]: three faces whose planes meet in exactly one point, corner c.
     std::vector<std::array<uint32_t, 3>> corners;
     // Face f's boundary is entries [face_offsets[f], face_offsets[f + 1]) of
@@ -77,21 +85,29 @@ struct PlanePolytope {
     }
 };
 
-// The axis-aligned box as a polytope: six faces (-x, +x, -y, +y, -z, +z), eight
-// corners, exact. Throws Error{Geometry} when the box is empty or flat in some
-// axis (lo >= hi) or not finite.
-PlanePolytope boxPolytope(const Aabb& box);
+using PlanePolytope = BasicPolytope<Plane>;
+using PointPolytope = BasicPolytope<PointPlane>;
 
-// The solid { x : n_i·x + d_i <= 0 for every plane }, by clipping a box that
+// The axis-aligned box as a polytope: six faces (-x, +x, -y, +y, -z, +z), eight
+// corners, exact (a PointPlane face through three of its corners). Throws
+// Error{Geometry} when the box is empty or flat in some axis (lo >= hi) or not
+// finite.
+template <class P = Plane>
+BasicPolytope<P> boxPolytope(const Aabb& box);
+
+// The solid below every plane (n_i·x + d_i <= 0), by clipping a box that
 // holds it with every plane in turn, exactly (no sliver policy: the planes are
 // what the caller asked for). Planes that do not touch the solid's boundary in
-// a face are dropped; duplicates are one face. The box is 2^k times the planes'
-// largest distance from the origin and grows by 2^20 up to three times while
-// the solid reaches it. Throws Error{InvalidInput} for a plane with a
-// non-finite coefficient or a zero normal; Error{Geometry} when the solid is
+// a face are dropped; duplicates are one face. `face_plane`, when given,
+// receives each face's index in `planes`. The box is 2^k times the planes'
+// largest distance from the origin (for a PointPlane, the largest coordinate
+// of its points) and grows by 2^20 up to three times while the solid reaches
+// it. Throws Error{InvalidInput} for a plane with a non-finite coefficient or
+// a zero normal (three collinear points); Error{Geometry} when the solid is
 // empty or has no interior, and when it is unbounded (it still reaches the
 // box at 2^60 times the planes' scale, which fewer than four planes always do).
-PlanePolytope convexFromPlanes(std::span<const Plane> planes);
+PlanePolytope convexFromPlanes(std::span<const Plane> planes, std::vector<uint32_t>* face_plane = nullptr);
+PointPolytope convexFromPlanes(std::span<const PointPlane> planes, std::vector<uint32_t>* face_plane = nullptr);
 
 // A ConvexPolyhedron's or a hull's own planes (convexFromPlanes of them).
 PlanePolytope convexFromPolyhedron(const ConvexPolyhedron& c);
@@ -117,19 +133,28 @@ enum class ClipOutcome {
     SliverSetAside,  // the cut would leave corners within the tolerance: unchanged
 };
 
-struct ClipResult {
-    PlanePolytope polytope;
+template <class P>
+struct BasicClipResult {
+    BasicPolytope<P> polytope;
     ClipOutcome outcome = ClipOutcome::Missed;
+    // Each face of the result: its face in the clipped polytope, or UINT32_MAX
+    // for the cutting plane's own face.
+    std::vector<uint32_t> face_source;
 };
+using ClipResult = BasicClipResult<Plane>;
+using PointClipResult = BasicClipResult<PointPlane>;
 
-// The part of p below `plane` (n·x + d <= 0). Which side each corner is on is
-// decided exactly; corners on the plane stay corners (the plane passes through
-// them), new corners are the meets of the plane with the edges it crosses
-// strictly, and faces left without area are dropped. `plane` need not be unit.
+// The part of p below `plane`. Which side each corner is on is decided
+// exactly; corners on the plane stay corners (the plane passes through them),
+// new corners are the meets of the plane with the edges it crosses strictly,
+// and faces left without area are dropped. A Plane need not be unit.
 ClipResult clip(const PlanePolytope& p, const Plane& plane, const ClipOptions& options = {});
+PointClipResult clip(const PointPolytope& p, const PointPlane& plane, const ClipOptions& options = {});
 
-// The plane with the other side inside: (-n, -d), exact.
+// The plane with the other side inside, exactly: (-n, -d), or the same three
+// points in the other order.
 Plane flipped(const Plane& plane);
+PointPlane flipped(const PointPlane& plane);
 
 struct Intersection {
     PlanePolytope polytope;  // empty when a and b share no interior

@@ -11,12 +11,11 @@
 #include <array>
 #include <cmath>
 #include <limits>
-#include <map>
 
 #include "core/base/error.h"
 #include "core/base/tolerance.h"
-#include "core/base/union_find.h"
 #include "core/check/solid_check.h"
+#include "core/convex/halfspace.h"
 #include "core/exact/predicates.h"
 
 namespace solidkit {
@@ -154,22 +153,6 @@ int faceNotBelowOrigin(const ConvexPolyhedron& d) {
     return -1;
 }
 
-// The solid bounded by the full hull's planes that the dual hull d's corners
-// stand for: its polar dual about the origin, moved to c, with each face's
-// plane the full hull's own (so that containment is the full hull's).
-ConvexPolyhedron primalOf(const ConvexHull& d, const std::vector<uint32_t>& chosen, const ConvexHull& full, Vec3 c,
-                          std::vector<uint32_t>& plane_source) {
-    ConvexPolyhedron out = polarDual(d.polyhedron, Vec3{0, 0, 0});
-    for (Vec3& v : out.boundary.positions) v += c;
-    plane_source.clear();
-    for (size_t u = 0; u < out.planes.size(); ++u) {
-        const uint32_t j = chosen[d.source[u]];
-        out.planes[u] = full.polyhedron.planes[j];
-        plane_source.push_back(j);
-    }
-    return out;
-}
-
 // The corners' centroid, strictly inside h, summed in lexicographic order so
 // that it does not depend on the order of the corners.
 Vec3 interiorPoint(const ConvexPolyhedron& h) {
@@ -193,133 +176,31 @@ std::vector<PointPlane> exactPlanes(const ConvexPolyhedron& h) {
     return out;
 }
 
-// The solid that the chosen planes bound, read off the dual hull with its
-// corners merged exactly. The polar dual gives a corner per dual face and a
-// face per dual point; the dual hull is exact on the rounded dual points, so
-// four planes through one point (whose dual points are coplanar only before
-// rounding) come out as two or more corners a rounding apart. Neighbouring
-// corners are one when every plane of one passes exactly through the meet of
-// three planes of the other. Faces left with fewer than three corners (a plane
-// that only touches the solid) are dropped, and then corners on fewer than
-// three faces (on an edge) are dropped from their faces.
-struct ExactSolid {
-    std::vector<std::array<uint32_t, 3>> corner_planes;  // three full-hull faces that meet at each corner
-    std::vector<std::vector<uint32_t>> faces;            // corners, counter-clockwise from outside
-    std::vector<uint32_t> face_plane;                    // each face's full-hull face
-    std::vector<Vec3> meet;                              // each corner: the exact meet of its three planes, rounded
-    size_t merged = 0;                                   // corners of the dual reading merged onto another
+// The solid the chosen planes bound, held by its planes (halfspace.h): its
+// connectivity comes from the planes' exact predicates, and corners where four
+// or more planes pass through one point are one corner. `plane` maps each face
+// to its full-hull face.
+struct OuterSolid {
+    PointPolytope polytope;
+    std::vector<uint32_t> plane;
 };
 
-// Exact meets of three planes (rounded), by their sorted full-hull faces:
-// most corners outlive a step, so each is computed once.
-class MeetCache {
-public:
-    explicit MeetCache(const std::vector<PointPlane>& planes) : planes_(planes) {}
-    Vec3 operator()(std::array<uint32_t, 3> t) {
-        std::sort(t.begin(), t.end());
-        const auto it = cache_.find(t);
-        if (it != cache_.end()) return it->second;
-        Vec3 x;
-        if (!planeMeet(planes_[t[0]], planes_[t[1]], planes_[t[2]], x)) throw Error(Errc::Internal, "simplify-hull: a corner's planes do not meet; please report this input");
-        cache_.emplace(t, x);
-        return x;
-    }
-
-private:
-    const std::vector<PointPlane>& planes_;
-    std::map<std::array<uint32_t, 3>, Vec3> cache_;
-};
-
-ExactSolid exactSolid(const ConvexHull& d, const std::vector<uint32_t>& chosen, const std::vector<PointPlane>& planes, MeetCache& meets) {
-    const ConvexPolyhedron p = polarDual(d.polyhedron, Vec3{0, 0, 0});
-    const size_t n = d.polyhedron.faceCount();
-    if (p.faceCount() != d.polyhedron.vertices().size()) throw Error(Errc::Internal, "simplify-hull: a dual point is on no dual face; please report this input");
-    std::vector<std::vector<uint32_t>> at(n);  // the full-hull faces through each corner of the dual reading
-    std::vector<std::array<uint32_t, 3>> triple(n);
-    for (size_t a = 0; a < n; ++a) {
-        for (uint32_t v : d.polyhedron.boundary.face(a)) at[a].push_back(chosen[d.source[v]]);
-        const std::vector<uint32_t>& w = at[a];
-        bool found = false;
-        for (size_t i = 0; i < w.size() && !found; ++i)
-            for (size_t j = i + 1; j < w.size() && !found; ++j)
-                for (size_t k = j + 1; k < w.size() && !found; ++k)
-                    if (planesMeetInOnePoint(planes[w[i]], planes[w[j]], planes[w[k]])) triple[a] = {w[i], w[j], w[k]}, found = true;
-        if (!found) throw Error(Errc::Internal, "simplify-hull: the planes at a corner do not meet in one point; please report this input");
-    }
-    auto same = [&](uint32_t a, uint32_t b) {
-        const std::array<uint32_t, 3>& t = triple[a];
-        for (uint32_t w : at[b]) {
-            if (w == t[0] || w == t[1] || w == t[2]) continue;
-            if (planeSideAtMeet(planes[t[0]], planes[t[1]], planes[t[2]], planes[w]) != 0) return false;
-        }
-        return true;
-    };
-    UnionFind uf(n);
-    for (size_t f = 0; f < p.faceCount(); ++f) {
-        const std::span<const uint32_t> face = p.boundary.face(f);
-        for (size_t k = 0; k < face.size(); ++k) {
-            const uint32_t a = face[k], b = face[(k + 1) % face.size()];
-            if (a < b && uf.find(a) != uf.find(b) && same(a, b)) uf.unite(a, b);
-        }
-    }
-    // Faces over the merged corners (consecutive repeats folded).
-    std::vector<std::vector<uint32_t>> faces;
-    std::vector<uint32_t> face_plane;
-    for (size_t f = 0; f < p.faceCount(); ++f) {
-        std::vector<uint32_t> ring;
-        for (uint32_t a : p.boundary.face(f)) {
-            const uint32_t r = uf.find(a);
-            if (ring.empty() || ring.back() != r) ring.push_back(r);
-        }
-        while (ring.size() > 1 && ring.front() == ring.back()) ring.pop_back();
-        faces.push_back(std::move(ring));
-        face_plane.push_back(chosen[d.source[f]]);
-    }
-    // Drop faces of fewer than three corners, then corners on fewer than three
-    // faces, until neither is left.
-    std::vector<uint32_t> on(n);
-    for (bool changed = true; changed;) {
-        changed = false;
-        std::fill(on.begin(), on.end(), 0);
-        for (const std::vector<uint32_t>& f : faces)
-            if (f.size() >= 3)
-                for (uint32_t a : f) ++on[a];
-        for (std::vector<uint32_t>& f : faces) {
-            if (f.size() < 3) continue;
-            const size_t before = f.size();
-            std::erase_if(f, [&](uint32_t a) { return on[a] < 3; });
-            changed = changed || f.size() != before;
-        }
-    }
-    ExactSolid out;
-    std::vector<uint32_t> id(n, UINT32_MAX);
-    for (size_t f = 0; f < faces.size(); ++f) {
-        if (faces[f].size() < 3) continue;
-        std::vector<uint32_t> face;
-        for (uint32_t a : faces[f]) {
-            if (id[a] == UINT32_MAX) {
-                id[a] = static_cast<uint32_t>(out.corner_planes.size());
-                out.corner_planes.push_back(triple[a]);
-            }
-            face.push_back(id[a]);
-        }
-        std::vector<uint32_t> sorted = face;
-        std::sort(sorted.begin(), sorted.end());
-        if (std::adjacent_find(sorted.begin(), sorted.end()) != sorted.end())
-            throw Error(Errc::Internal, "simplify-hull: a face passes twice through one corner; please report this input");
-        out.faces.push_back(std::move(face));
-        out.face_plane.push_back(face_plane[f]);
-    }
-    out.merged = n - out.corner_planes.size();
-    for (const std::array<uint32_t, 3>& t : out.corner_planes) out.meet.push_back(meets(t));
-    return out;
+// The corners, the planes and the most planes at one corner.
+Counts solidCounts(const PointPolytope& p) {
+    std::vector<size_t> faces(p.corners.size(), 0);
+    for (uint32_t c : p.face_corners) ++faces[c];
+    return {p.corners.size(), p.faceCount(), faces.empty() ? 0 : *std::max_element(faces.begin(), faces.end())};
 }
 
-Counts exactCounts(const ExactSolid& s) {
-    std::vector<size_t> faces(s.corner_planes.size(), 0);
-    for (const std::vector<uint32_t>& f : s.faces)
-        for (uint32_t a : f) ++faces[a];
-    return {s.corner_planes.size(), s.faces.size(), faces.empty() ? 0 : *std::max_element(faces.begin(), faces.end())};
+// Planes past three at each corner, summed: the corners a reading of the
+// solid that keeps to three planes per corner (the dual hull's triangles)
+// would have had in excess, one point with another.
+size_t mergedCorners(const PointPolytope& p) {
+    std::vector<size_t> faces(p.corners.size(), 0);
+    for (uint32_t c : p.face_corners) ++faces[c];
+    size_t merged = 0;
+    for (size_t k : faces) merged += k - 3;
+    return merged;
 }
 
 // note: through a volatile float. GCC 12.2 at -O2 (its SLP vectorizer) drops
@@ -334,16 +215,16 @@ Counts exactCounts(const ExactSolid& s) {
 // Planes that are distinct but nearly through one point (fandisk: two edges
 // of the full hull that pass 3e-16 apart) or nearly coplanar make them; the
 // corners are exact, but such a cut is set aside like one that breaks a limit.
-bool hasSliver(const ExactSolid& s) {
+bool hasSliver(const PointPolytope& s) {
     Aabb box;
-    for (const Vec3& v : s.meet) box.grow(v);
+    for (const Vec3& v : s.points) box.grow(v);
     const double tol = 2 * absoluteTolerance(box);
-    for (size_t i = 0; i < s.meet.size(); ++i)
-        for (size_t j = i + 1; j < s.meet.size(); ++j)
-            if (!(length(s.meet[i] - s.meet[j]) > tol)) return true;
+    for (size_t i = 0; i < s.points.size(); ++i)
+        for (size_t j = i + 1; j < s.points.size(); ++j)
+            if (!(length(s.points[i] - s.points[j]) > tol)) return true;
     PolygonMesh m;
-    m.positions = s.meet;
-    for (const std::vector<uint32_t>& f : s.faces) m.addFace(f);
+    m.positions = s.points;
+    for (size_t f = 0; f < s.faceCount(); ++f) m.addFace(s.faceCorners(f));
     for (const Triangle& t : triangulateFaces(m))
         if (degenerateTriangle(m.positions[t[0]], m.positions[t[1]], m.positions[t[2]], tol)) return true;
     return false;
@@ -403,26 +284,27 @@ void encloseOrigin(GrowingHull& grow, std::span<const Vec3> q) {
     }
 }
 
-// The outer result as written: each exact corner of `solid` pushed past its
-// rounding (pushedCorner, about the interior point c), each face on its
-// full-hull plane.
-SimplifiedHull writtenSolid(const ExactSolid& solid, Vec3 c, const std::vector<PointPlane>& planes, const ConvexPolyhedron& h,
+// The outer result as written: each corner of `solid` (its exact meet,
+// rounded) pushed past its rounding (pushedCorner, about the interior point
+// c), each face on its full-hull plane.
+SimplifiedHull writtenSolid(const OuterSolid& solid, Vec3 c, const std::vector<PointPlane>& planes, const ConvexPolyhedron& h,
                             bool float32) {
-    std::vector<std::vector<uint32_t>> corner_faces(solid.corner_planes.size());
-    for (size_t f = 0; f < solid.faces.size(); ++f)
-        for (uint32_t a : solid.faces[f]) corner_faces[a].push_back(solid.face_plane[f]);
+    const PointPolytope& p = solid.polytope;
+    std::vector<std::vector<uint32_t>> corner_faces(p.corners.size());
+    for (size_t f = 0; f < p.faceCount(); ++f)
+        for (uint32_t a : p.faceCorners(f)) corner_faces[a].push_back(solid.plane[f]);
     SimplifiedHull out;
-    out.corners_merged = solid.merged;
-    for (size_t a = 0; a < solid.corner_planes.size(); ++a) {
-        const Vec3 x = solid.meet[a];
+    out.corners_merged = mergedCorners(p);
+    for (size_t a = 0; a < p.corners.size(); ++a) {
+        const Vec3 x = p.points[a];
         const Vec3 y = pushedCorner(x, c, corner_faces[a], planes, h, float32);
         out.max_corner_push = std::max(out.max_corner_push, length(y - x));
         out.polyhedron.boundary.positions.push_back(y);
     }
-    for (size_t f = 0; f < solid.faces.size(); ++f) {
-        out.polyhedron.boundary.addFace(solid.faces[f]);
-        out.polyhedron.planes.push_back(h.planes[solid.face_plane[f]]);
-        out.plane_source.push_back(solid.face_plane[f]);
+    for (size_t f = 0; f < p.faceCount(); ++f) {
+        out.polyhedron.boundary.addFace(p.faceCorners(f));
+        out.polyhedron.planes.push_back(h.planes[solid.plane[f]]);
+        out.plane_source.push_back(solid.plane[f]);
     }
     return out;
 }
@@ -430,41 +312,47 @@ SimplifiedHull writtenSolid(const ExactSolid& solid, Vec3 c, const std::vector<P
 SimplifiedHull outerHull(const ConvexHull& full, const HullBudget& budget, const SimplifyOptions& options) {
     const ConvexPolyhedron& h = full.polyhedron;
     const std::vector<PointPlane> planes = exactPlanes(h);
-    MeetCache meets(planes);
     // The dual points about the interior point.
     const Vec3 c = interiorPoint(h);
     std::vector<Vec3> q;
     for (const Plane& p : h.planes) q.push_back(p.n * (1.0 / -(dot(p.n, c) + p.d)));
 
-    const std::array<uint32_t, 4> start = hullSeed(q);
-    GrowingHull grow(q, start);
+    // The first planes, through the dual: the dual points' extreme
+    // tetrahedron, then more until the planes bound a solid.
+    GrowingHull grow(q, hullSeed(q));
     encloseOrigin(grow, q);
-    if (!within(exactCounts(exactSolid(grow.hull(), grow.chosen(), planes, meets)), budget))
-        throw Error(Errc::Geometry, "the fewest of the hull's planes that enclose it (" +
-                                        std::to_string(grow.hull().polyhedron.vertices().size()) + ") break the budget");
+    OuterSolid solid;
+    {
+        std::vector<PointPlane> first;
+        for (uint32_t j : grow.chosen()) first.push_back(planes[j]);
+        solid.polytope = convexFromPlanes(first, &solid.plane);
+        for (uint32_t& f : solid.plane) f = grow.chosen()[f];
+    }
+    if (!within(solidCounts(solid.polytope), budget))
+        throw Error(Errc::Geometry, "the fewest of the hull's planes that enclose it (" + std::to_string(grow.chosen().size()) +
+                                        ") break the budget");
     // Then cut the worst corner: the corner of the current solid farthest
     // above a plane of the full hull, by the plane it is farthest above (the
     // primal reading of the dual's farthest point, aimed at the error). A
     // plane whose cut would break a limit is set aside, and the next best one
     // for the worst corner that still has one is tried.
     std::vector<char> banned(q.size(), 0);
+    for (uint32_t j : solid.plane) banned[j] = 1;  // chosen
     size_t sliver_cuts = 0;
-    std::vector<uint32_t> plane_source;
     int skips = 0;
     while (skips < kMaxSkips) {
-        const ConvexPolyhedron r = primalOf(grow.hull(), grow.chosen(), full, c, plane_source);
+        const std::vector<Vec3>& corners = solid.polytope.points;
         if (budget.max_error > 0) {
             double worst = 0;
-            for (const Vec3& v : r.vertices()) worst = std::max(worst, distanceToConvex(h, v));
+            for (const Vec3& v : corners) worst = std::max(worst, distanceToConvex(h, v));
             if (worst <= budget.max_error) break;
         }
-        // Each corner's best plane not chosen or set aside; the corners by that distance.
         struct Cut {
             double distance;
             uint32_t plane;
         };
         Cut best{0, UINT32_MAX};
-        for (const Vec3& v : r.vertices()) {
+        for (const Vec3& v : corners) {
             for (uint32_t j = 0, m = hullIndexCount(h.planes.size()); j < m; ++j) {
                 if (banned[j]) continue;
                 const double s = h.planes[j].signedDistance(v);
@@ -472,22 +360,23 @@ SimplifiedHull outerHull(const ConvexHull& full, const HullBudget& budget, const
             }
         }
         if (best.plane == UINT32_MAX) break;  // no corner outside the full hull: it is the full hull
-        ConvexHull trial = grow.with(best.plane);
-        std::vector<uint32_t> trial_chosen = grow.chosen();
-        trial_chosen.push_back(best.plane);
-        const ExactSolid trial_solid = exactSolid(trial, trial_chosen, planes, meets);
-        const bool fits = within(exactCounts(trial_solid), budget);
-        if (!fits || hasSliver(trial_solid)) {
+        banned[best.plane] = 1;               // chosen now, or set aside for good
+        PointClipResult trial = clip(solid.polytope, planes[best.plane], {.rel_tol = -1});
+        // note: a rounded corner can be above a plane that its exact meet is
+        // not above; such a plane cuts nothing and is passed over.
+        if (trial.outcome != ClipOutcome::Cut) continue;
+        const bool fits = within(solidCounts(trial.polytope), budget);
+        if (!fits || hasSliver(trial.polytope)) {
             if (fits) ++sliver_cuts;
-            banned[best.plane] = 1;
             ++skips;
             continue;
         }
         skips = 0;
-        grow.accept(best.plane, std::move(trial));
-        banned[best.plane] = 1;  // chosen
+        std::vector<uint32_t> next;
+        for (uint32_t f : trial.face_source) next.push_back(f == UINT32_MAX ? best.plane : solid.plane[f]);
+        solid = {std::move(trial.polytope), std::move(next)};
     }
-    SimplifiedHull out = writtenSolid(exactSolid(grow.hull(), grow.chosen(), planes, meets), c, planes, h, options.float32_corners);
+    SimplifiedHull out = writtenSolid(solid, c, planes, h, options.float32_corners);
     out.sliver_cuts = sliver_cuts;
     return out;
 }

@@ -12,22 +12,22 @@
 // (n, d) become dual points n / h about an interior point c, h = -(n·c + d)
 // the plane's distance from c, and a set of chosen planes is the hull of their
 // dual points; turned back (polarDual), that is the solid the chosen planes
-// bound. The choice starts from the dual points' extreme tetrahedron, adds
-// dual points until their hull encloses the origin (the solid is bounded),
-// then cuts the worst corner each step: the corner of the current solid
-// farthest above a plane of the full hull, by that plane. Every plane is one
-// of the full hull's, so the solid contains every input point the full hull
-// contains. Its corners are where three or more chosen planes meet, each
-// computed once: neighbouring corners of the dual reading are one corner when
-// every plane of one passes exactly through the other (planeSideAtMeet == 0:
-// four or more planes through one point, whose rounded dual points the dual
-// hull splits into nearly coplanar triangles), the corner is the exact meet of
-// three of its planes rounded to a double (planeMeet), and the budget is
-// counted on these merged corners. Planes that are distinct but pass within
-// a rounding of one point (or nearly coplanar ones) give exact corners that
-// `check` cannot tell apart: a cut that would leave such a sliver (corners or
-// a fan triangle within the check's weld tolerance) is set aside like one
-// that breaks a limit.
+// bound. The first planes are chosen in the dual: the dual points' extreme
+// tetrahedron, then more until their hull encloses the origin (the solid is
+// bounded). The solid is built from those planes alone (convexFromPlanes, the
+// half-space intersection of halfspace.h, each plane exactly through three
+// corners of its full-hull face: a PointPlane), then cut at the worst corner
+// each step (clip): the corner of the current solid farthest above a plane of
+// the full hull, by that plane. Every plane is one of the full hull's, so the
+// solid contains every input point the full hull contains. Its connectivity
+// comes from exact predicates on the planes: four or more planes through one
+// point meet in one corner, the corner is the exact meet of three of its
+// planes rounded to a double (planeMeet), and the budget is counted on these
+// corners. Planes that are distinct but pass within a rounding of one point
+// (or nearly coplanar ones) give exact corners that `check` cannot tell
+// apart: a cut that would leave such a sliver (corners or a fan triangle
+// within the check's weld tolerance) is set aside like one that breaks a
+// limit.
 //
 // Decision on rounding: a rounded corner may lie below one of its planes,
 // which would move a face inward past the input points on it. A written
@@ -73,7 +73,7 @@ struct SimplifiedHull {
     std::vector<uint32_t> vertex_source;  // inner: each corner's index in the points; outer: empty
     std::vector<uint32_t> plane_source;   // outer: each face's index among the full hull's faces; inner: empty
     bool unchanged = false;               // the full hull met the budget and is the result
-    size_t corners_merged = 0;            // outer: corners of the dual reading that were one point with another
+    size_t corners_merged = 0;            // outer: over the corners, the planes past three that meet there
     double max_corner_push = 0;           // outer: mesh units, the most a written corner moved out from its exact meet
     size_t sliver_cuts = 0;               // outer: cuts within the limits set aside because they would leave a sliver
 };

@@ -25,14 +25,31 @@ namespace {
 
 constexpr double kVolumeRelTol = 1e-12;
 
-int sideAt(const PlanePolytope& p, uint32_t c, const Plane& h) {
+template <class P>
+int sideAt(const BasicPolytope<P>& p, uint32_t c, const P& h) {
     const auto& t = p.corners[c];
     return planeSideAtMeet(p.planes[t[0]], p.planes[t[1]], p.planes[t[2]], h);
 }
 
+// The polytope's rounded corners and faces, each face's plane its own unit
+// plane (a PointPlane's normal from its three points).
+ConvexPolyhedron asPolyhedron(const PlanePolytope& p) { return toConvexPolyhedron(p); }
+ConvexPolyhedron asPolyhedron(const PointPolytope& p) {
+    ConvexPolyhedron c;
+    c.boundary.positions = p.points;
+    for (size_t f = 0; f < p.faceCount(); ++f) {
+        c.boundary.addFace(p.faceCorners(f));
+        const PointPlane& q = p.planes[f];
+        const Vec3 n = normalized(cross(q.b - q.a, q.c - q.a));
+        c.planes.push_back({n, -dot(n, q.a)});
+    }
+    return c;
+}
+
 // Empty when p is a valid closed convex polytope; otherwise what is wrong.
 // `tolerance` > 0 also requires every two corners farther apart than it.
-std::string invalidity(const PlanePolytope& p, double tolerance) {
+template <class P>
+std::string invalidity(const BasicPolytope<P>& p, double tolerance) {
     const size_t faces = p.faceCount(), corners = p.corners.size();
     if (p.face_offsets.size() != faces + 1 || p.face_corners.size() != p.face_offsets.back() ||
         p.face_neighbours.size() != p.face_corners.size() || p.points.size() != corners)
@@ -84,7 +101,7 @@ std::string invalidity(const PlanePolytope& p, double tolerance) {
     // Counter-clockwise from outside, on the rounded corners: Newell's normal
     // of each face points along its plane's (checked where corners are apart).
     if (tolerance > 0) {
-        const ConvexPolyhedron c = toConvexPolyhedron(p);
+        const ConvexPolyhedron c = asPolyhedron(p);
         for (uint32_t f = 0; f < faces; ++f)
             if (!(dot(facePlane(c.boundary.positions, c.boundary.face(f)).n, c.planes[f].n) > 0.5))
                 return "face " + std::to_string(f) + " is not counter-clockwise seen from outside";
@@ -92,9 +109,13 @@ std::string invalidity(const PlanePolytope& p, double tolerance) {
     return "";
 }
 
-double vol(const PlanePolytope& p) { return p.empty() ? 0.0 : volume(toConvexPolyhedron(p)); }
+template <class P>
+double vol(const BasicPolytope<P>& p) {
+    return p.empty() ? 0.0 : volume(asPolyhedron(p));
+}
 
-double diagonalOf(const PlanePolytope& p) {
+template <class P>
+double diagonalOf(const BasicPolytope<P>& p) {
     Aabb box;
     for (const Vec3& x : p.points) box.grow(x);
     return box.diagonal();
@@ -129,7 +150,7 @@ TEST(Halfspace, UnitCubeCutAtHalf) {
     EXPECT_EQ(r.polytope.faceCount(), 6u);
     EXPECT_EQ(r.polytope.corners.size(), 8u);
     EXPECT_NEAR(vol(r.polytope), 0.5, 0.5 * kVolumeRelTol);
-    const ClipResult a = clip(boxPolytope(kUnit), flipped({{1, 0, 0}, -0.5}));
+    const ClipResult a = clip(boxPolytope(kUnit), flipped(Plane{{1, 0, 0}, -0.5}));
     EXPECT_NEAR(vol(a.polytope), 0.5, 0.5 * kVolumeRelTol);
 }
 
@@ -177,7 +198,7 @@ TEST(Halfspace, CutNearlyThroughCornersIsSetAside) {
 TEST(Halfspace, PlaneAlongAFaceOrMissing) {
     const PlanePolytope cube = boxPolytope(kUnit);
     EXPECT_EQ(clip(cube, {{1, 0, 0}, -1}).outcome, ClipOutcome::Missed) << "along the face x = 1";
-    EXPECT_EQ(clip(cube, flipped({{1, 0, 0}, -1})).outcome, ClipOutcome::Emptied) << "along it, other side";
+    EXPECT_EQ(clip(cube, flipped(Plane{{1, 0, 0}, -1})).outcome, ClipOutcome::Emptied) << "along it, other side";
     EXPECT_EQ(clip(cube, {{2, 0, 0}, -2}).polytope.faceCount(), 6u) << "the same plane scaled";
     EXPECT_EQ(clip(cube, {{0, 0, 1}, -7}).outcome, ClipOutcome::Missed);
     const ClipResult gone = clip(cube, {{0, 0, 1}, 7});
@@ -344,16 +365,22 @@ struct CutChain {
 // centroid and the farthest corner along a random direction); every fifth goes
 // through a corner up to the rounding of its offset. With `grid`, every plane
 // is quantised on it first. The cube is centred on `origin`.
+// A unit direction: a point of the cube [-1, 1]³ not near 0, normalised.
+Vec3 randomDirection(std::mt19937_64& rng) {
+    std::uniform_real_distribution<double> u(-1, 1);
+    Vec3 n;
+    do n = {u(rng), u(rng), u(rng)};
+    while (!(length(n) > 0.1));
+    return normalized(n);
+}
+
 CutChain cutChain(uint64_t seed, const QuantizeGrid* grid, Vec3 origin = {}) {
     std::mt19937_64 rng(seed);
-    std::uniform_real_distribution<double> u(-1, 1), depth(0.2, 0.9);
+    std::uniform_real_distribution<double> depth(0.2, 0.9);
     CutChain chain;
     PlanePolytope p = boxPolytope({origin - Vec3{1, 1, 1}, origin + Vec3{1, 1, 1}});
     for (int i = 0; i < 100; ++i) {
-        Vec3 n;
-        do n = {u(rng), u(rng), u(rng)};
-        while (!(length(n) > 0.1));
-        n = normalized(n);
+        const Vec3 n = randomDirection(rng);
         Vec3 centroid;
         double reach = -INFINITY;
         uint32_t far = 0;
@@ -469,6 +496,120 @@ TEST(Halfspace, QuantizeRoundsToTheGrid) {
     EXPECT_EQ(errorCode([&] { quantizeGrid(kUnit, 0, 10); }), Errc::Usage);
     EXPECT_EQ(errorCode([&] { quantizeGrid(Aabb{}, 4, 10); }), Errc::Geometry);
     EXPECT_EQ(errorCode([&] { quantize({{1, 0, 0}, -1e30}, grid); }), Errc::Usage);
+}
+
+
+// ---- Planes through three points (PointPlane: simplify-hull's outer mode) ----
+
+// The plane through x0 with normal n (rounded: the three points define it
+// exactly, whatever n was), its outside along n.
+PointPlane pointPlaneThrough(Vec3 x0, Vec3 n) {
+    const Vec3 helper = std::fabs(n.x) < 0.6 ? Vec3{1, 0, 0} : Vec3{0, 1, 0};
+    const Vec3 u = normalized(cross(n, helper)), v = cross(n, u);  // u × v = n
+    return {x0, x0 + u, x0 + v};
+}
+
+TEST(Halfspace, PointPlaneBoxAndCubeFromOffCornerPoints) {
+    const PointPolytope box = boxPolytope<PointPlane>(kUnit);
+    EXPECT_EQ(invalidity(box, 1e-9), "");
+    EXPECT_NEAR(vol(box), 1, kVolumeRelTol);
+    // The unit cube from three points on each face that are not its corners,
+    // shuffled: the faces map back to the planes given.
+    std::vector<PointPlane> planes;
+    for (int axis = 0; axis < 3; ++axis)
+        for (int high = 0; high < 2; ++high) {
+            Vec3 n{};
+            n[axis] = high ? 1 : -1;
+            Vec3 x0{0.25, 0.5, 0.75};
+            x0[axis] = high ? 1 : 0;
+            planes.push_back(pointPlaneThrough(x0, n));
+        }
+    std::mt19937_64 rng(3);
+    std::shuffle(planes.begin(), planes.end(), rng);
+    std::vector<uint32_t> face_plane;
+    const PointPolytope cube = convexFromPlanes(planes, &face_plane);
+    EXPECT_EQ(invalidity(cube, 1e-9), "");
+    EXPECT_EQ(cube.corners.size(), 8u);
+    ASSERT_EQ(face_plane.size(), 6u);
+    for (size_t f = 0; f < 6; ++f) {
+        const PointPlane& a = cube.planes[f];
+        const PointPlane& b = planes[face_plane[f]];
+        EXPECT_TRUE(a.a == b.a && a.b == b.b && a.c == b.c) << "face " << f;
+    }
+    EXPECT_NEAR(vol(cube), 1, kVolumeRelTol);
+}
+
+TEST(Halfspace, PointPlanesThroughOneApexMeetInOneCorner) {
+    // A pyramid over a quadrilateral in z = 0 with its apex at a point whose
+    // planes' coefficients do not round exactly: the four side planes pass
+    // through the apex exactly (it is one of their three points), so the apex
+    // is one corner of four faces, and the volume is base area × height / 3.
+    const Vec3 apex{0.1, 0.3, 0.7}, base[4] = {{-1.1, -0.9, 0}, {1.3, -1.2, 0}, {0.9, 1.7, 0}, {-0.8, 1.1, 0}};
+    std::vector<PointPlane> planes{{base[0], base[3], base[2]}};  // the base, facing -z
+    for (int i = 0; i < 4; ++i) planes.push_back({base[i], base[(i + 1) % 4], apex});
+    const PointPolytope p = convexFromPlanes(planes);
+    EXPECT_EQ(invalidity(p, 1e-9), "");
+    EXPECT_EQ(p.corners.size(), 5u);
+    double area = 0;
+    for (int i = 0; i < 4; ++i) area += 0.5 * (base[i].x * base[(i + 1) % 4].y - base[(i + 1) % 4].x * base[i].y);
+    EXPECT_NEAR(vol(p), area * apex.z / 3, 1e-12);
+}
+
+TEST(Halfspace, PointPlaneClipAndItsFlipSplitTheVolume) {
+    const PointPolytope cube = boxPolytope<PointPlane>(kUnit);
+    const PointPlane h = pointPlaneThrough({0.5, 0.5, 0.5}, normalized({1, 2, 4}));
+    const PointClipResult below = clip(cube, h), above = clip(cube, flipped(h));
+    ASSERT_EQ(below.outcome, ClipOutcome::Cut);
+    ASSERT_EQ(above.outcome, ClipOutcome::Cut);
+    EXPECT_EQ(invalidity(below.polytope, 1e-9), "");
+    EXPECT_EQ(invalidity(above.polytope, 1e-9), "");
+    // Through the centre: the two halves are congruent (point symmetry).
+    EXPECT_NEAR(vol(below.polytope), 0.5, 1e-12);
+    EXPECT_NEAR(vol(below.polytope) + vol(above.polytope), 1, 1e-12);
+    // face_source: the cut's face last, every other face the cube's face on the same plane.
+    ASSERT_EQ(below.face_source.size(), below.polytope.faceCount());
+    EXPECT_EQ(below.face_source.back(), UINT32_MAX);
+    for (size_t f = 0; f + 1 < below.face_source.size(); ++f) {
+        const PointPlane& a = below.polytope.planes[f];
+        const PointPlane& b = cube.planes[below.face_source[f]];
+        EXPECT_TRUE(a.a == b.a && a.b == b.b && a.c == b.c) << "face " << f;
+    }
+    EXPECT_EQ(errorCode([&] { clip(cube, PointPlane{{0, 0, 0}, {1, 1, 1}, {2, 2, 2}}); }), Errc::InvalidInput);
+}
+
+TEST(Halfspace, HundredPointPlaneCutsStayValid) {
+    // As cutChain, with each plane given by three points: every fifth through a
+    // corner's rounded point, so that it passes exactly through a corner of
+    // the box or near one the cuts made (the sliver policy sets those aside).
+    for (uint64_t seed : {5u, 6u}) {
+        std::mt19937_64 rng(seed);
+        std::uniform_real_distribution<double> depth(0.2, 0.9);
+        PointPolytope p = boxPolytope<PointPlane>({{-1, -1, -1}, {1, 1, 1}});
+        double last = 8;
+        size_t cuts = 0;
+        for (int i = 0; i < 100; ++i) {
+            const Vec3 n = randomDirection(rng);
+            Vec3 centroid;
+            uint32_t far = 0;
+            for (uint32_t c = 0; c < p.points.size(); ++c) {
+                centroid += p.points[c] / double(p.points.size());
+                if (dot(n, p.points[c]) > dot(n, p.points[far])) far = c;
+            }
+            const double t = depth(rng);
+            const Vec3 x0 = i % 5 == 4 ? p.points[static_cast<uint32_t>(rng() % p.points.size())]
+                                       : centroid * (1 - t) + p.points[far] * t;
+            PointClipResult r = clip(p, pointPlaneThrough(x0, n));
+            if (r.outcome != ClipOutcome::Cut) continue;
+            ++cuts;
+            p = std::move(r.polytope);
+            ASSERT_EQ(invalidity(p, kDefaultRelTol * diagonalOf(p)), "") << "seed " << seed << " after cut " << i;
+            const double v = vol(p);
+            ASSERT_GT(v, 0) << "seed " << seed << " after cut " << i;
+            ASSERT_LE(v, last * (1 + 1e-12)) << "seed " << seed << " after cut " << i << ": a cut added volume";
+            last = v;
+        }
+        EXPECT_GT(cuts, 60u) << "seed " << seed;
+    }
 }
 
 }  // namespace
