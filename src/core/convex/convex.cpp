@@ -64,7 +64,20 @@ bool clipLine(const ConvexPolyhedron& c, Vec3 origin, Vec3 direction, double& t0
 
 Plane facePlane(std::span<const Vec3> positions, std::span<const uint32_t> face) {
     assert(face.size() >= 3);
-    const Vec3 n = normalized(newell(positions, face));
+    // The normal of the fan triangle (corner 0, i, i + 1) with the largest
+    // area, its cross product exact: a hull face can be a sliver (its corners
+    // collinear to rounding but not exactly), whose floating-point normal can
+    // point anywhere and put hull points far outside the plane.
+    const Vec3 a = positions[face[0]];
+    size_t best = 1;
+    double best_area = -1;
+    for (size_t i = 1; i + 1 < face.size(); ++i) {
+        const double area2 = length(cross(positions[face[i]] - a, positions[face[i + 1]] - a));
+        if (area2 > best_area) best_area = area2, best = i;
+    }
+    Vec3 n = exactCross(a, positions[face[best]], positions[face[best + 1]]);
+    if (n.x == 0 && n.y == 0 && n.z == 0) n = newell(positions, face);  // every fan triangle exactly collinear
+    n = normalized(n);
     double top = -kInf;
     for (uint32_t v : face) top = std::max(top, dot(n, positions[v]));
     return {n, -top};

@@ -25,9 +25,11 @@ struct ConvexPolyhedron {
     size_t faceCount() const { return planes.size(); }
 };
 
-// Outward unit plane of a convex face: Newell's normal of its corners, offset so
-// that no corner of the face is above it (d = -max n·corner). The corners are
-// taken about the first one, so the normal does not depend on the origin.
+// Outward unit plane of a convex face: the exact normal (exactCross, rounded)
+// of its largest fan triangle from the first corner, offset so that no corner
+// of the face is above it (d = -max n·corner). Exact normals keep a sliver
+// face's plane where the face is: a floating-point cross product of nearly
+// collinear corners does not.
 Plane facePlane(std::span<const Vec3> positions, std::span<const uint32_t> face);
 
 // The faces split into triangles, each fanned from its lexicographically smallest

@@ -274,6 +274,15 @@ int orient3dShort(const double u[3], const double v[3], const double w[3]) {
 
 }  // namespace
 
+Vec3 exactCross(Vec3 a, Vec3 b, Vec3 c) {
+    const Expansion<2> u[3] = {difference(b.x, a.x), difference(b.y, a.y), difference(b.z, a.z)};
+    const Expansion<2> v[3] = {difference(c.x, a.x), difference(c.y, a.y), difference(c.z, a.z)};
+    // Coordinate k: u[i] v[j] - u[j] v[i] for (i, j) the next two axes; a
+    // product of two differences has 8 components, the difference 16.
+    auto coordinate = [&](int i, int j) { return sum(product(u[i], v[j]), negated(product(u[j], v[i]))).estimate(); };
+    return {coordinate(1, 2), coordinate(2, 0), coordinate(0, 1)};
+}
+
 int orient3d(Vec3 a, Vec3 b, Vec3 c, Vec3 p) {
     const Vec3 u = b - a, v = c - a, w = p - a;
     const double uvx = u.y * v.z, uvx2 = u.z * v.y;

@@ -23,6 +23,12 @@ int orient3d(Vec3 a, Vec3 b, Vec3 c, Vec3 p);
 // +1 when (a, b, c) turn counter-clockwise seen from +z, -1 clockwise, 0 collinear.
 int orient2d(double ax, double ay, double bx, double by, double cx, double cy);
 
+// (b - a) × (c - a) with each coordinate computed exactly and rounded once
+// (to about an ulp): the normal of a triangle, its direction accurate however
+// thin the triangle is (a floating-point cross product of nearly parallel
+// edges can point anywhere). Exactly zero when a, b, c are collinear.
+Vec3 exactCross(Vec3 a, Vec3 b, Vec3 c);
+
 // Sign of n·x + d for the plane's double coefficients and the point x, computed
 // exactly: +1 above the plane (the side n points to), -1 below, 0 on it. The
 // same point gets the same answer in every call, so a vertex shared by many

@@ -7,6 +7,7 @@
 #include <random>
 
 #include "core/convex/hull.h"
+#include "core/exact/predicates.h"
 
 namespace solidkit {
 namespace {
@@ -134,6 +135,30 @@ TEST(Convex, OutsideDistanceEqualsBruteForce) {
         for (const Vec3& p : cloud) inside_only = std::max(inside_only, maxPlaneDistance(c, p));
         EXPECT_EQ(maxOutsideDistance(c, cloud), inside_only) << "trial " << trial;
         EXPECT_LT(inside_only, 1e-15) << "trial " << trial;
+    }
+}
+
+// A hull face can be a sliver: three corners collinear to rounding but not
+// exactly (a piece of the V-HACD chair cut by decompose had one, and a
+// floating-point normal put hull points 5e-3 outside its plane). facePlane's
+// normal is exact, rounded: on seeded slivers it is within a few ulps of the
+// exact normal's direction, so that points a unit away are within about
+// 1e-15 of where the exact plane puts them.
+TEST(Convex, FacePlaneOfASliverPointsWhereTheExactNormalDoes) {
+    std::mt19937_64 rng(5);
+    std::uniform_real_distribution<double> u(-1, 1), t(0.1, 0.9), exponent(-14, -8);
+    for (int trial = 0; trial < 500; ++trial) {
+        const Vec3 a{u(rng), u(rng), u(rng)}, b{u(rng), u(rng), u(rng)};
+        const Vec3 c = a + (b - a) * t(rng) + Vec3{u(rng), u(rng), u(rng)} * std::pow(10.0, exponent(rng));
+        const std::vector<Vec3> corners{a, b, c};
+        const Plane p = facePlane(corners, std::vector<uint32_t>{0, 1, 2});
+        // The exact normal's direction, from the exact cross product (rounded
+        // once per coordinate: a relative error of 2^-52 at most).
+        const Vec3 exact = normalized(exactCross(a, b, c));
+        EXPECT_LE(length(p.n - exact), 1e-14) << "trial " << trial;
+        // And so the face's plane keeps a point a unit below it below.
+        const Vec3 below = a - exact;
+        EXPECT_LT(p.signedDistance(below), -0.99) << "trial " << trial;
     }
 }
 

@@ -276,5 +276,29 @@ TEST(PredicatesExact, PlanePredicatesPastTheExactRangeAnswerExactlyOrAsDocumente
     }
 }
 
+// exactCross: each coordinate within an ulp of the exact cross product, on
+// slivers (c within 1e-9 to 1e-15 of the line ab, where a floating cross
+// product loses every digit) at several magnitudes; exactly zero on collinear points.
+TEST(PredicatesExact, ExactCrossMatchesRationalsOnSlivers) {
+    std::mt19937_64 rng(31);
+    std::uniform_real_distribution<double> u(-1, 1), t(0.1, 0.9), exponent(-15, -9);
+    for (int trial = 0; trial < 2000; ++trial) {
+        const double scale = std::ldexp(1.0, static_cast<int>(rng() % 40) - 20);
+        const Vec3 a{u(rng) * scale, u(rng) * scale, u(rng) * scale}, b{u(rng) * scale, u(rng) * scale, u(rng) * scale};
+        const double off = std::pow(10.0, exponent(rng)) * scale;
+        const Vec3 c = a + (b - a) * t(rng) + Vec3{u(rng), u(rng), u(rng)} * off;
+        const Vec3 n = exactCross(a, b, c);
+        const rational::QVec q = rational::crossQ(rational::toQ(b) - rational::toQ(a), rational::toQ(c) - rational::toQ(a));
+        const rational::Q* exact[3] = {&q.x, &q.y, &q.z};
+        for (int k = 0; k < 3; ++k) {
+            const double e = exact[k]->get_d();
+            EXPECT_LE(std::fabs(n[k] - e), 0x1p-51 * std::fabs(e)) << "trial " << trial << " coordinate " << k;
+        }
+    }
+    // Collinear exactly (dyadic points on one line): zero, not rounding noise.
+    const Vec3 a{0.5, -0.25, 0.75}, step{0.125, 0.25, -0.0625};
+    EXPECT_EQ(exactCross(a, a + step, a + step * 3.0), (Vec3{0, 0, 0}));
+}
+
 }  // namespace
 }  // namespace solidkit
