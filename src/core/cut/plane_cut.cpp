@@ -109,33 +109,165 @@ private:
                 near[i] = s != 0 && snap > 0 && std::fabs(planeValue(plane_, m_.positions[i])) < snap;
             }
         });
-        // Vertices nearer than the snap distance: moved onto the plane, where
-        // the section passes through them once (at most two of their triangles
-        // straddle the plane from them); pushed off it to four snap distances
-        // on their own side where more would (moved onto it, they would pinch
-        // the section into loops that touch there).
-        std::vector<uint8_t> straddles(n_, 0);
-        for (const Triangle& t : m_.triangles)
-            for (int k = 0; k < 3; ++k) {
-                const uint32_t v = t[k], a = t[(k + 1) % 3], b = t[(k + 2) % 3];
-                if (near[v] && !near[a] && !near[b] && side_[a] * side_[b] < 0 && straddles[v] < 255) ++straddles[v];
-            }
+        // Vertices nearer than the snap distance: moved onto the plane; then
+        // those where a side would pinch or touch itself are pushed off it.
         const Vec3 unit = plane_.n / norm;
+        std::vector<int8_t> own(n_, 0);  // the side a vertex moved onto the plane came from
         for (uint32_t i = 0; i < n_; ++i) {
             if (!near[i]) continue;
             const Vec3 q = m_.positions[i];
-            const double distance = planeValue(plane_, q) / norm;
-            const bool onto = straddles[i] <= 2;
-            Vec3 p = q + unit * ((onto ? 0.0 : side_[i] * 4 * options_.snap_distance) - distance);
-            if (onto && axis_ >= 0) p[axis_] = axis_value_;
+            Vec3 p = q - unit * (planeValue(plane_, q) / norm);
+            if (axis_ >= 0) p[axis_] = axis_value_;
             if (options_.float32_positions) p = roundedToFloat32(p);
-            if (onto) {
-                side_[i] = 0;
-            } else if (planeSide(plane_, p) != side_[i]) {
-                p = q;  // rounding crossed the plane: left where it was
-            }
+            own[i] = side_[i];
+            side_[i] = 0;
             snapped_.emplace(i, p);
         }
+        if (options_.snap_distance > 0) unpinch(own);
+    }
+
+    // Points on the plane (exactly, or moved onto it) where a side would pinch
+    // or touch itself, pushed off it to four snap distances (the rule:
+    // CutOptions::snap_distance in plane_cut.h). A point is judged and moved
+    // with all the ids that repeat it (seams), so that the surface stays
+    // closed. One after the other, in the order of their first ids: a point
+    // pushed off changes what its neighbours on the plane see, and those are
+    // judged again.
+    void unpinch(const std::vector<int8_t>& own) {
+        std::unordered_map<PositionKey, uint32_t, PositionHash> point_of;
+        point_.assign(n_, kNone);
+        std::vector<uint32_t> id_start, ids;  // the ids of each point (CSR)
+        {
+            std::vector<uint32_t> first;
+            for (uint32_t i = 0; i < n_; ++i) {
+                if (side_[i] != 0) continue;
+                const auto [it, fresh] = point_of.try_emplace(PositionKey{input(i)}, static_cast<uint32_t>(first.size()));
+                if (fresh) first.push_back(i);
+                point_[i] = it->second;
+            }
+            if (first.empty()) return;
+            id_start.assign(first.size() + 1, 0);
+            for (uint32_t i = 0; i < n_; ++i)
+                if (point_[i] != kNone) ++id_start[point_[i] + 1];
+            for (size_t g = 0; g < first.size(); ++g) id_start[g + 1] += id_start[g];
+            ids.resize(id_start.back());
+            std::vector<uint32_t> fill(id_start.begin(), id_start.end() - 1);
+            for (uint32_t i = 0; i < n_; ++i)
+                if (point_[i] != kNone) ids[fill[point_[i]]++] = i;
+        }
+        const uint32_t points = static_cast<uint32_t>(id_start.size() - 1);
+        // The triangle corners at each point (CSR): triangle * 3 + corner.
+        corner_start_.assign(points + 1, 0);
+        for (const Triangle& t : m_.triangles)
+            for (const uint32_t v : t)
+                if (point_[v] != kNone) ++corner_start_[point_[v] + 1];
+        for (uint32_t g = 0; g < points; ++g) corner_start_[g + 1] += corner_start_[g];
+        corners_.resize(corner_start_.back());
+        {
+            std::vector<uint32_t> fill(corner_start_.begin(), corner_start_.end() - 1);
+            for (uint32_t t = 0; t < m_.triangles.size(); ++t)
+                for (uint32_t k = 0; k < 3; ++k)
+                    if (point_[m_.triangles[t][k]] != kNone) corners_[fill[point_[m_.triangles[t][k]]]++] = 3 * t + k;
+        }
+
+        const double norm = length(plane_.n);
+        const Vec3 unit = plane_.n / norm;
+        std::vector<uint32_t> queue(points);
+        std::vector<char> queued(points, 1);
+        for (uint32_t g = 0; g < points; ++g) queue[g] = g;
+        for (size_t head = 0; head < queue.size(); ++head) {
+            const uint32_t g = queue[head];
+            queued[g] = 0;
+            const uint32_t first = ids[id_start[g]];
+            if (side_[first] != 0) continue;
+            const int to = pinchSide(g, own[first]);
+            if (to == 0) continue;
+            const Vec3 q = m_.positions[first];
+            Vec3 p = q + unit * (to * 4 * options_.snap_distance - planeValue(plane_, q) / norm);
+            if (options_.float32_positions) p = roundedToFloat32(p);
+            if (planeSide(plane_, p) != to) continue;  // rounding undid the push: left on the plane
+            for (uint32_t j = id_start[g]; j < id_start[g + 1]; ++j) {
+                side_[ids[j]] = static_cast<int8_t>(to);
+                snapped_[ids[j]] = p;
+            }
+            for (uint32_t c = corner_start_[g]; c < corner_start_[g + 1]; ++c) {
+                const Triangle& t = m_.triangles[corners_[c] / 3];
+                for (const uint32_t w : t) {
+                    const uint32_t h = point_[w];
+                    if (h != kNone && h != g && !queued[h] && side_[w] == 0) queued[h] = 1, queue.push_back(h);
+                }
+            }
+        }
+    }
+
+    // Where to push on-plane point `g` (`own`: the side it was moved onto the
+    // plane from, 0 if it was on it): 0 to leave it, else -1 or +1. Around the
+    // point, each triangle is below, above, in the plane (on the side its
+    // orientation gives it), or split through the point (a cap edge from the
+    // point to the cut). Pushed off:
+    // - where the section passes through it more than once (more than two
+    //   cap edges there: the edges to the cuts, and those to on-plane
+    //   neighbours with a below triangle on one side only; a saddle, or loops
+    //   that touch): to its own side, or, on the plane exactly, the side of
+    //   most of its neighbours (fewer new cut vertices; below on a tie);
+    // - where an edge to an on-plane neighbour has both triangles on one side
+    //   and the solid on its reflex side (a valley along the plane: the other
+    //   side's cap covers the edge, and the two faces touch that cap along it),
+    //   or where all its triangles are on one side with no edge in the plane
+    //   and the solid around them (the bottom of a pit touching the other
+    //   side's cap): to that side, which cuts none of its triangles.
+    int pinchSide(uint32_t g, int own) {
+        edges_.clear();
+        int cuts = 0, below = 0, above = 0, sides = 0;  // sides: 1 below, 2 above
+        bool flat_any = false;
+        double link = 0;  // the signed area of its link projected from the point onto a parallel plane
+        const Vec3 v = input(m_.triangles[corners_[corner_start_[g]] / 3][corners_[corner_start_[g]] % 3]);
+        for (uint32_t c = corner_start_[g]; c < corner_start_[g + 1]; ++c) {
+            const Triangle& tri = m_.triangles[corners_[c] / 3];
+            const uint32_t k = corners_[c] % 3;
+            const uint32_t a = tri[(k + 1) % 3], b = tri[(k + 2) % 3];
+            if (point_[a] == g || point_[b] == g) continue;  // a degenerate triangle
+            const int sa = side_[a], sb = side_[b];
+            below += (sa < 0) + (sb < 0);
+            above += (sa > 0) + (sb > 0);
+            if (sa * sb < 0) {
+                ++cuts;
+                continue;
+            }
+            const bool flat = sa == 0 && sb == 0;
+            const int side = flat ? (inPlaneOrientation(proj_, v, input(a), input(b)) >= 0 ? -1 : +1) : (sa < 0 || sb < 0 ? -1 : +1);
+            flat_any = flat_any || flat;
+            sides |= side < 0 ? 1 : 2;
+            if (sa == 0) edges_.push_back({point_[a], a, b, +1, side, flat});
+            if (sb == 0) edges_.push_back({point_[b], b, a, -1, side, flat});
+            if (sa != 0 && sb != 0) {
+                const Vec3 pa = input(a) - v, pb = input(b) - v;
+                link += dot(cross(pa, pb), plane_.n) / (dot(pa, plane_.n) * dot(pb, plane_.n));
+            }
+        }
+        std::sort(edges_.begin(), edges_.end(), [](const FanEdge& x, const FanEdge& y) { return x.to < y.to; });
+        int cap_edges = cuts, touch = 0;
+        for (size_t i = 0; i < edges_.size();) {
+            size_t j = i;
+            int net = 0;
+            for (; j < edges_.size() && edges_[j].to == edges_[i].to; ++j) net += edges_[j].side < 0 ? edges_[j].dir : 0;
+            cap_edges += std::abs(net);
+            // Reflex: the second triangle's third corner is on the outer side of the first's.
+            const FanEdge &e = edges_[i], &f = edges_[i + 1];
+            if (j == i + 2 && e.dir != f.dir && !e.flat && !f.flat && e.side == f.side) {
+                const FanEdge& out = e.dir > 0 ? e : f;
+                const FanEdge& in = e.dir > 0 ? f : e;
+                if (orient3d(v, input(out.to_id), input(out.third), input(in.third)) > 0) touch = e.side;
+            }
+            i = j;
+        }
+        if (cap_edges > 2) return own != 0 ? own : (above > below ? +1 : -1);
+        if (touch != 0) return touch;
+        if (cap_edges == 0 && edges_.empty() && !flat_any && (sides == 1 || sides == 2)) {
+            const int side = sides == 1 ? -1 : +1;
+            if (side * link > 0) return side;
+        }
+        return 0;
     }
 
     // Axis-aligned planes whose offset is a double: cut and moved vertices get
@@ -494,7 +626,19 @@ private:
     std::unordered_map<uint64_t, uint32_t> cut_of_edge_;
     std::vector<SideTriangle> below_, above_;
     std::vector<uint32_t> cap_global_;
-    std::unordered_map<uint32_t, Vec3> snapped_;  // input vertices moved onto the plane
+    std::unordered_map<uint32_t, Vec3> snapped_;  // input vertices moved onto the plane or off it
+    // unpinch(): each on-plane vertex's point, the triangle corners at each
+    // point, and pinchSide()'s edges from a point to its on-plane neighbours.
+    struct FanEdge {
+        uint32_t to;     // the neighbour's point
+        uint32_t to_id;  // the neighbour
+        uint32_t third;  // the triangle's third corner
+        int dir;         // +1: the triangle runs from the point to the neighbour
+        int side;        // the triangle's side
+        bool flat;       // the triangle lies in the plane
+    };
+    std::vector<uint32_t> point_, corner_start_, corners_;
+    std::vector<FanEdge> edges_;
     Vec3 unit_n_, frame_u_, frame_v_;
 };
 

@@ -5,9 +5,11 @@
 // along its axis: two disks), and every output a solid by the core's check.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <numbers>
 #include <random>
+#include <vector>
 
 #include "core/base/error.h"
 #include "core/base/tolerance.h"
@@ -238,6 +240,130 @@ TEST(PlaneCut, IsDeterministic) {
     EXPECT_EQ(a.below.positions, b.below.positions);
     EXPECT_EQ(a.below.triangles, b.below.triangles);
     EXPECT_EQ(a.above.triangles, b.above.triangles);
+}
+
+// A prism along x, from 0 to `length` in `segments` rings, over a polygon in
+// the yz plane (counter-clockwise seen from +x, star-shaped from its first
+// corner: the end faces are fans from it).
+Mesh prismAlongX(const std::vector<std::array<double, 2>>& polygon, double length, int segments) {
+    Mesh m;
+    const uint32_t np = static_cast<uint32_t>(polygon.size());
+    for (int j = 0; j <= segments; ++j)
+        for (const auto& [y, z] : polygon) m.positions.push_back({length * j / segments, y, z});
+    auto id = [&](int j, uint32_t i) { return static_cast<uint32_t>(j) * np + i % np; };
+    for (int j = 0; j < segments; ++j)
+        for (uint32_t i = 0; i < np; ++i) {
+            m.triangles.push_back({id(j, i), id(j, i + 1), id(j + 1, i + 1)});
+            m.triangles.push_back({id(j, i), id(j + 1, i + 1), id(j + 1, i)});
+        }
+    for (uint32_t i = 1; i + 1 < np; ++i) {
+        m.triangles.push_back({id(0, 0), id(0, i + 1), id(0, i)});
+        m.triangles.push_back({id(segments, 0), id(segments, i), id(segments, i + 1)});
+    }
+    return m;
+}
+
+// The solid check `solidkit check --require solid` runs (at its default
+// weld tolerance, with the self-intersection pass).
+::testing::AssertionResult isSolidLikeCheck(const Mesh& m) {
+    if (m.triangles.empty()) return ::testing::AssertionFailure() << "no triangles";
+    SolidCheckOptions options;
+    options.weld_tolerance = absoluteTolerance(bounds(m), kDefaultRelTol);
+    const SolidCheck c = checkSolid(m, options);
+    if (c.solid()) return ::testing::AssertionSuccess();
+    return ::testing::AssertionFailure() << "boundary edges " << c.boundary_edges.count << ", non-manifold edges "
+                                         << c.nonmanifold_edges.count << ", bow-tie vertices " << c.nonmanifold_vertices.count
+                                         << ", degenerate " << c.degenerate_triangles.count << ", self-intersections "
+                                         << c.self_intersections.count;
+}
+
+Mesh asCut(const Mesh& m, const PlaneCut& cut) {
+    Mesh out = m;
+    for (const auto& [v, p] : cut.moved) out.positions[v] = p;
+    return out;
+}
+
+TEST(PlaneCut, ValleyEdgeOnThePlaneGivesSolids) {
+    // A 3 x 1 x 1 box with a V-groove along x on top, its bottom edge (four
+    // vertices) exactly on z = 0.5 and both groove faces above it: the exact
+    // above side is two prisms that meet along that edge. Pushed up off the
+    // plane, the groove's vertices leave a slab of the push's thickness under
+    // it: one solid above, the box's lower half below.
+    const Mesh grooved = prismAlongX({{0.5, 0.5}, {0, 1}, {0, 0}, {1, 0}, {1, 1}}, 3, 3);
+    ASSERT_TRUE(isSolidLikeCheck(grooved));
+    ASSERT_NEAR(volumeOf(grooved), 3 * 0.75, 1e-15);
+    CutOptions options;
+    options.snap_distance = absoluteTolerance(bounds(grooved));
+    for (const Plane& plane : {Plane{{0, 0, 1}, -0.5}, Plane{{0, 0, -1}, 0.5}}) {
+        const PlaneCut cut = cutByPlane(grooved, plane, options);
+        const bool up = plane.n.z > 0;
+        const Mesh& lower = up ? cut.below : cut.above;
+        const Mesh& upper = up ? cut.above : cut.below;
+        EXPECT_TRUE(isSolidLikeCheck(lower));
+        EXPECT_TRUE(isSolidLikeCheck(upper));
+        EXPECT_FALSE(cut.moved.empty());
+        EXPECT_EQ(cut.vertices_snapped, cut.moved.size());
+        for (const auto& [v, p] : cut.moved) {
+            EXPECT_EQ(grooved.positions[v].z, 0.5) << v;  // only the groove's bottom moves, up
+            EXPECT_NEAR(p.z, 0.5 + 4 * options.snap_distance, 1e-15) << v;
+        }
+        EXPECT_NEAR(volumeOf(lower), 1.5, 1e-14);
+        EXPECT_NEAR(volumeOf(upper), 0.75, 3 * 4 * options.snap_distance);
+        EXPECT_NEAR(volumeOf(lower) + volumeOf(upper), volumeOf(asCut(grooved, cut)), 1e-14);
+    }
+    // Without a snap distance the cut stays exact: the prisms meet along the edge.
+    const PlaneCut exact = cutByPlane(grooved, Plane{{0, 0, 1}, -0.5});
+    EXPECT_TRUE(exact.moved.empty());
+    EXPECT_FALSE(isSolidLikeCheck(exact.above));
+}
+
+// A box [-1, 1]^2 x [-2, 0] whose top is a saddle fanned from its centre c
+// (0, 0, 0): edge midpoints (±1, 0, h) and (0, ±1, -h), corners at z = 0. On
+// z = 0 the section is the two diagonals, crossing at c: the solid is below
+// the plane where |y| > |x| and reaches above it in two wedges (|x| > |y|,
+// volume h / 3 each) that meet only at c.
+Mesh saddleBox(double h) {
+    Mesh m;
+    m.positions = {{0, 0, 0},  {1, 0, h},   {1, 1, 0},   {0, 1, -h},  {-1, 1, 0},  {-1, 0, h},  {-1, -1, 0},
+                   {0, -1, -h}, {1, -1, 0}, {1, 1, -2},  {-1, 1, -2}, {-1, -1, -2}, {1, -1, -2}};
+    for (uint32_t i = 0; i < 8; ++i) m.triangles.push_back({0, 1 + i, 1 + (i + 1) % 8});
+    // Walls, each a fan from its top midpoint: x = 1, y = 1, x = -1, y = -1.
+    const uint32_t walls[4][5] = {{1, 8, 12, 9, 2}, {3, 2, 9, 10, 4}, {5, 4, 10, 11, 6}, {7, 6, 11, 12, 8}};
+    for (const auto& w : walls)
+        for (int i = 1; i + 1 < 5; ++i) m.triangles.push_back({w[0], w[i], w[i + 1]});
+    m.triangles.push_back({9, 12, 11});
+    m.triangles.push_back({9, 11, 10});
+    return m;
+}
+
+TEST(PlaneCut, SaddleVertexOnThePlaneGivesSolids) {
+    const double h = 0.5;
+    const Mesh saddle = saddleBox(h);
+    ASSERT_TRUE(isSolidLikeCheck(saddle));
+    ASSERT_NEAR(volumeOf(saddle), 8, 1e-14);
+    CutOptions options;
+    options.snap_distance = absoluteTolerance(bounds(saddle));
+    const double push = 4 * options.snap_distance;
+    for (const Plane& plane : {Plane{{0, 0, 1}, 0}, Plane{{0, 0, -1}, 0}}) {
+        const PlaneCut cut = cutByPlane(saddle, plane, options);
+        const bool up = plane.n.z > 0;
+        const Mesh& lower = up ? cut.below : cut.above;
+        const Mesh& upper = up ? cut.above : cut.below;
+        EXPECT_TRUE(isSolidLikeCheck(lower));
+        EXPECT_TRUE(isSolidLikeCheck(upper));
+        // Only c moves: its neighbours are two above, two below and four on
+        // the plane, a tie, so it goes below (the wedges above part there).
+        ASSERT_EQ(cut.moved.size(), 1u);
+        EXPECT_EQ(cut.vertices_snapped, 1u);
+        EXPECT_EQ(cut.moved[0].first, 0u);
+        EXPECT_NEAR(cut.moved[0].second.z, up ? -push : push, 1e-15);
+        EXPECT_NEAR(volumeOf(upper), 2 * h / 3, 4 * push);
+        EXPECT_NEAR(volumeOf(lower), 8 - 2 * h / 3, 4 * push);
+        EXPECT_NEAR(volumeOf(lower) + volumeOf(upper), volumeOf(asCut(saddle, cut)), 1e-14);
+    }
+    const PlaneCut exact = cutByPlane(saddle, Plane{{0, 0, 1}, 0});
+    EXPECT_TRUE(exact.moved.empty());
+    EXPECT_FALSE(isSolidLikeCheck(exact.above));
 }
 
 TEST(CropByPlanes, BoxOfACubeKeepsTheBoxAndRemovesClosedPieces) {
