@@ -7,9 +7,9 @@
 // `solidkit check --require solid` runs (checkSolid at the weld tolerance of
 // the default 1e-9 of its bounding-box diagonal: closed, manifold, oriented,
 // outward and, on the planes given the pass, free of self-intersections),
-// except that a side may touch itself on the cutting plane where the plane
-// runs exactly along a valley edge or through a saddle vertex, as the exact
-// geometry does (expectSolidOrEmpty says what it must still be).
+// also where a plane runs exactly along a valley edge or through a saddle
+// vertex (the cut pushes those points off it; the count is the property
+// vertices_moved).
 // The box crop (cropByPlanes, six planes) is held to the same: kept plus every
 // removed piece is the input's volume, and every piece passes the check.
 //
@@ -34,7 +34,6 @@
 
 #include <algorithm>
 #include <array>
-#include <span>
 #include <cinttypes>
 #include <cmath>
 #include <cstdio>
@@ -267,62 +266,13 @@ double movedArea(const Mesh& m, const std::vector<std::pair<uint32_t, Vec3>>& mo
 }
 
 // A side passes when it is empty (the plane missed the mesh, or cut along its
-// outside) or is a solid, or, where it is not manifold, when it touches
-// itself only on the cutting planes: a plane exactly along a valley edge or
-// through a saddle vertex (the surface meets the plane from the kept side on
-// both sides of it) leaves two lobes that meet there, as the exact geometry
-// does (docs/crop.md, "Planes exactly along a valley edge"). Such a side must
-// still be watertight (every edge used as often each way), with every
-// non-manifold edge and vertex within the weld tolerance of a cutting plane
-// (vertices that near are moved onto it), and free of every other defect.
-int touchingSides = 0;
-
-double planeDistance(const Plane& p, Vec3 x) { return std::abs(dot(p.n, x) + p.d) / std::sqrt(dot(p.n, p.n)); }
-
-// Known defects (issue 14 stays open on them): sides that fail the check for
-// another reason than touching the plane. Each must still fail, so that the
-// list shrinks when a fix lands; any other failure is new and fails the test.
-// - 1002_tray_bottom box 0: float32 points moved onto the box's planes leave
-//   triangles thinner than the check's weld tolerance (degenerate).
-bool knownDefect(const std::string& where, const char* name) {
-    const bool tray = where.rfind("1002_tray_bottom.STL, seed 20261216, box 0 ", 0) == 0 &&
-                      (std::string(name) == "kept" || std::string(name) == "removed by plane 5");
-    return tray;
-}
-
-void expectSolidOrEmpty(const Mesh& side, const char* name, bool self_intersections, const std::string& where,
-                        std::span<const Plane> planes, double tol) {
+// outside) or is a solid: no allowance for sides that touch themselves on the
+// plane (the cut pushes such points off it: plane_cut.h, CutOptions::snap_distance).
+void expectSolidOrEmpty(const Mesh& side, const char* name, bool self_intersections, const std::string& where) {
     if (side.triangles.empty()) return;
-    SolidCheck c = checkLikeTheCommand(side, self_intersections);
-    if (knownDefect(where, name)) {
-        EXPECT_FALSE(c.solid()) << where << ": " << name << " is a solid now: take it off the known defects";
-        return;
-    }
-    if (c.solid()) return;
-    const EdgeFacts exact = analyzeEdges(side.triangles, weldPositions(side.positions, 0));
-    bool contact_only = exact.watertight && c.boundary_edges.count == 0 && c.inward_components.count == 0 &&
-                        c.degenerate_triangles.count == 0 && c.duplicate_triangles.count == 0 &&
-                        c.self_intersections.count == 0 && c.misoriented_edges.count == c.nonmanifold_edges.count;
-    // Every contact, not only the first examples.
-    SolidCheckOptions all;
-    all.weld_tolerance = absoluteTolerance(bounds(side), kDefaultRelTol);
-    all.self_intersections = false;
-    all.max_examples = SIZE_MAX;
-    c = checkSolid(side, all);
-    double farthest = 0;  // of a non-manifold edge's end or vertex from the nearest cutting plane
-    auto fromPlanes = [&](Vec3 x) {
-        double d = INFINITY;
-        for (const Plane& p : planes) d = std::min(d, planeDistance(p, x));
-        farthest = std::max(farthest, d);
-    };
-    for (const EdgeRef& e : c.nonmanifold_edges.examples) fromPlanes(side.positions[e[0]]), fromPlanes(side.positions[e[1]]);
-    for (uint32_t v : c.nonmanifold_vertices.examples) fromPlanes(side.positions[v]);
-    contact_only = contact_only && farthest <= 4 * tol;
-    EXPECT_TRUE(contact_only) << where << ": " << name << " is not a solid, and not only where it touches a cutting plane: " << verdict(c)
-                              << "; watertight " << exact.watertight << ", degenerate " << c.degenerate_triangles.count
-                              << ", duplicate " << c.duplicate_triangles.count << ", farthest contact " << farthest << " (tolerance "
-                              << tol << ")";
-    ++touchingSides;
+    const SolidCheck c = checkLikeTheCommand(side, self_intersections);
+    EXPECT_TRUE(c.solid()) << where << ": " << name << " is not a solid: " << verdict(c) << ", degenerate "
+                           << c.degenerate_triangles.count << ", duplicate " << c.duplicate_triangles.count;
 }
 
 // corpus.json's closed, consistently oriented meshes that TetGen -d found free
@@ -401,35 +351,35 @@ TEST_P(PlaneCutCorpus, SidesAddUpAndAreSolids) {
     std::mt19937_64 rng(kSeed ^ nameHash(GetParam()));
     const std::vector<SeededPlane> planes = seededPlanes(mesh, rng);
     const bool every_plane = mesh.triangles.size() <= kFullCheckTriangles;
-    int exact_found = 0, cut_planes = 0;
+    int exact_found = 0, cut_planes = 0, moved = 0;
     for (int i = 0; i < kPlanesPerMesh; ++i) {
         const SeededPlane& s = planes[static_cast<size_t>(i)];
         const std::string where = describe(GetParam(), i, s);
         if ((s.kind == Kind::EdgeAxis || s.kind == Kind::FaceAxis) && !s.exact_fallback) ++exact_found;
         const PlaneCut cut = cutByPlane(mesh, s.plane, cutOptions());
+        moved += static_cast<int>(cut.moved.size());
         const double below_volume = volumeOf(cut.below), above_volume = volumeOf(cut.above);
         // The sides add up to the input as cut: the input with the vertices
-        // the cut moved onto (or off) the plane, each by at most the snap
-        // distance; what those moves changed is bounded by the distance times
-        // the area of the triangles around them.
+        // the cut moved onto (or off) the plane, each by at most four snap
+        // distances; what those moves changed is bounded by that distance
+        // times the area of the triangles around them.
         Mesh as_cut = mesh;
         for (const auto& [v, p] : cut.moved) as_cut.positions[v] = p;
         const double cut_volume = volumeOf(as_cut);
         EXPECT_LE(std::abs(below_volume + above_volume - cut_volume), kVolumeRelTol * std::abs(input_volume))
             << where << ": below " << below_volume << " + above " << above_volume << " != input as cut " << cut_volume;
-        EXPECT_LE(std::abs(cut_volume - input_volume), snap_ * movedArea(mesh, cut.moved) + kVolumeRelTol * std::abs(input_volume))
+        EXPECT_LE(std::abs(cut_volume - input_volume), 4 * snap_ * movedArea(mesh, cut.moved) + kVolumeRelTol * std::abs(input_volume))
             << where << ": the moves changed the volume by " << cut_volume - input_volume;
         EXPECT_GE(cut.cap.area, 0.0) << where;
         EXPECT_EQ(cut.cap.loops == 0, cut.cap.triangles == 0) << where << ": " << cut.cap.loops << " loops, " << cut.cap.triangles << " cap triangles";
         if (!cut.below.triangles.empty() && !cut.above.triangles.empty()) ++cut_planes;
         const bool self = every_plane || i < kSelfIntersectionPlanes;
         if (!every_plane && i >= kSelfIntersectionPlanes && i % kCheckStride != 0) continue;
-        const std::span<const Plane> one(&s.plane, 1);
-        expectSolidOrEmpty(cut.below, "below", self, where, one, snap_);
-        expectSolidOrEmpty(cut.above, "above", self, where, one, snap_);
+        expectSolidOrEmpty(cut.below, "below", self, where);
+        expectSolidOrEmpty(cut.above, "above", self, where);
     }
     RecordProperty("exact_edge_or_face_planes", exact_found);
-    RecordProperty("sides_touching_on_the_plane", touchingSides);
+    RecordProperty("vertices_moved", moved);
     RecordProperty("planes_with_two_sides", cut_planes);
     EXPECT_GT(cut_planes, kPlanesPerMesh / 4) << GetParam() << ": most planes should cut the mesh in two";
 }
@@ -471,14 +421,23 @@ TEST_P(PlaneCutCorpus, BoxCropPiecesAddUpAndAreSolids) {
         double total = volumeOf(crop.kept);
         ASSERT_EQ(crop.removed.size(), crop.removed_plane.size()) << where;
         ASSERT_EQ(crop.caps.size(), planes.size()) << where;
-        expectSolidOrEmpty(crop.kept, "kept", false, where, planes, snap_);
+        expectSolidOrEmpty(crop.kept, "kept", false, where);
         for (size_t k = 0; k < crop.removed.size(); ++k) {
             total += volumeOf(crop.removed[k]);
-            expectSolidOrEmpty(crop.removed[k], ("removed by plane " + std::to_string(crop.removed_plane[k])).c_str(), false, where,
-                               planes, snap_);
+            expectSolidOrEmpty(crop.removed[k], ("removed by plane " + std::to_string(crop.removed_plane[k])).c_str(), false, where);
         }
-        EXPECT_LE(std::abs(total - input_volume), kVolumeRelTol * std::abs(input_volume))
-            << where << ": kept + removed = " << total << " != input " << input_volume;
+        // What the crop's moves changed (the same cuts one by one, as
+        // cropByPlanes makes them): at most four snap distances times the
+        // area of the triangles around the vertices each cut moved.
+        double moves = 0;
+        Mesh kept = mesh;
+        for (const Plane& plane : planes) {
+            PlaneCut cut = cutByPlane(kept, plane, cutOptions());
+            moves += 4 * snap_ * movedArea(kept, cut.moved);
+            kept = std::move(cut.below);
+        }
+        EXPECT_LE(std::abs(total - input_volume), moves + kVolumeRelTol * std::abs(input_volume))
+            << where << ": kept + removed = " << total << " != input " << input_volume << " (moves: at most " << moves << ")";
     }
 }
 
