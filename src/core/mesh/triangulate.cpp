@@ -440,13 +440,18 @@ void delaunayFlips(std::span<const Point2> pts, std::vector<Triangle>& tris, siz
         const uint32_t d = tris[t2][(k2 + 2) % 3];
         if (d == c) continue;
         const Point2 pa = pts[a], pb = pts[b], pc = pts[c], pd = pts[d];
-        // In-circle of d against (a, b, c), relative to d.
-        const double adx = pa.x - pd.x, ady = pa.y - pd.y, bdx = pb.x - pd.x, bdy = pb.y - pd.y, cdx = pc.x - pd.x,
-                     cdy = pc.y - pd.y;
-        const double ad = adx * adx + ady * ady, bd = bdx * bdx + bdy * bdy, cd = cdx * cdx + cdy * cdy;
-        const double det = adx * (bdy * cd - bd * cdy) - ady * (bdx * cd - bd * cdx) + ad * (bdx * cdy - bdy * cdx);
-        const double scale = (std::fabs(adx) + std::fabs(ady)) * (std::fabs(bdx) + std::fabs(bdy)) * (std::fabs(cdx) + std::fabs(cdy)) *
-                             (std::fabs(adx) + std::fabs(ady) + std::fabs(bdx) + std::fabs(bdy) + std::fabs(cdx) + std::fabs(cdy));
+        // In-circle of d against (a, b, c), relative to a, an end of the
+        // shared edge: where one triangle is a sliver and the other's far
+        // corner is far (a cap along a wall of many strips, the wall's other
+        // side far off: 1002_tray_bottom), two of the three differences are
+        // small, and the test's margin is relative to the sliver's size over
+        // the distance. Relative to d, it was that ratio cubed, below the
+        // margin, and the sliver stayed.
+        const double bx = pb.x - pa.x, by = pb.y - pa.y, cx = pc.x - pa.x, cy = pc.y - pa.y, dx = pd.x - pa.x, dy = pd.y - pa.y;
+        const double b2 = bx * bx + by * by, c2 = cx * cx + cy * cy, d2 = dx * dx + dy * dy;
+        const double det = -(bx * (cy * d2 - c2 * dy) - by * (cx * d2 - c2 * dx) + b2 * (cx * dy - cy * dx));
+        const double scale = (std::fabs(bx) + std::fabs(by)) * (std::fabs(cx) + std::fabs(cy)) * (std::fabs(dx) + std::fabs(dy)) *
+                             (std::fabs(bx) + std::fabs(by) + std::fabs(cx) + std::fabs(cy) + std::fabs(dx) + std::fabs(dy));
         if (!(det > 1e-10 * scale)) continue;
         if (orient(pa, pd, pc) <= 0 || orient(pd, pb, pc) <= 0) continue;  // not strictly convex: no flip
         // The new edge c-d must not be an edge already: where loops touch or a

@@ -331,5 +331,16 @@ TEST(TriangulateLoops, NearlyStraightCornersGetNoSlivers) {
     EXPECT_LE(slivers, 2u);
 }
 
+TEST(TriangulateLoops, ASliverWithAFarCornerIsFlipped) {
+    // A corner 1e-15 off the straight edge from (0, 0) to (0.2, 0) is an ear,
+    // a sliver; the triangle across its long edge reaches 300 away. The flip
+    // to that far corner must happen (a cap along a wall of many strips, the
+    // wall's other side far off, kept such slivers: 1002_tray_bottom).
+    const std::vector<Point2> pts = {{0.1, -1e-15}, {0.2, 0}, {0.1, 300}, {0, 0}};
+    const LoopTriangulation t = triangulateLoops(pts, std::vector<std::vector<uint32_t>>{{0, 1, 2, 3}});
+    ASSERT_EQ(t.triangles.size(), 2u);
+    for (const Triangle& tri : t.triangles) EXPECT_GT(signedArea(pts, tri), 1.0) << tri[0] << " " << tri[1] << " " << tri[2];
+}
+
 }  // namespace
 }  // namespace solidkit
