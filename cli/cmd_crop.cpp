@@ -282,11 +282,11 @@ int runCrop(const CropCommandOptions& options) {
                                         "; check the planes' signs (a plane keeps n.x + d <= 0) or --keep");
 
     // What the user receives, verified as written (exactly equal points are
-    // one vertex): each piece watertight, every edge used as often each way.
-    // A piece may touch itself where a plane runs exactly along a valley edge
-    // or through a saddle vertex of the surface (its two sides meet there, as
-    // in the exact geometry): then it is watertight but not manifold, and a
-    // warning says so.
+    // one vertex): each piece watertight, every edge used as often each way,
+    // and closed. The cut pushes points where a piece would touch itself on
+    // a plane off it (a saddle, a valley along the plane: plane_cut.h), so a
+    // piece of a closed input that is watertight but not closed is not
+    // expected; a warning would say so.
     io::Json pieces_json = io::Json::array();
     bool all_closed = true, all_watertight = true;
     for (size_t k = 0; k < pieces.size(); ++k) {
@@ -297,8 +297,7 @@ int runCrop(const CropCommandOptions& options) {
         all_watertight = all_watertight && e.watertight;
         if (e.watertight && !closed)
             warnings.push_back(p.name + ": touches itself at " + std::to_string(e.nonmanifold_edges) +
-                               " edges where a plane runs exactly along an edge of the surface that it meets from both sides; "
-                               "the piece is watertight but not manifold there");
+                               " edges (watertight, but not manifold there); please report this input");
         pieces_json.push_back(io::Json{{"name", p.name}, {"side", p.side}, {"volume", piece_volumes[k]},
                                        {"triangles", p.mesh.triangles.size()}, {"closed", closed}, {"watertight", e.watertight}});
     }

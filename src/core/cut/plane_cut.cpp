@@ -1,6 +1,8 @@
 // Cutting a mesh by a plane (plane_cut.h has the rules that make it robust).
 //
-// 1. Every vertex's side, exactly (planeSide), on all cores.
+// 1. Every vertex's side, exactly (planeSide), on all cores; then, with a snap
+//    distance, vertices near the plane moved onto it, and points on it where
+//    a side would pinch or touch itself pushed off it (one after the other).
 // 2. Every triangle, in order: wholly on one side (corners on the plane count
 //    for either side), lying in the plane (its exact orientation picks the
 //    side), or split. A split triangle has one corner on each side and one on
@@ -134,6 +136,7 @@ private:
     // pushed off changes what its neighbours on the plane see, and those are
     // judged again.
     void unpinch(const std::vector<int8_t>& own) {
+        if (std::find(side_.begin(), side_.end(), int8_t{0}) == side_.end()) return;
         std::unordered_map<PositionKey, uint32_t, PositionHash> point_of;
         point_.assign(n_, kNone);
         std::vector<uint32_t> id_start, ids;  // the ids of each point (CSR)
@@ -145,7 +148,6 @@ private:
                 if (fresh) first.push_back(i);
                 point_[i] = it->second;
             }
-            if (first.empty()) return;
             id_start.assign(first.size() + 1, 0);
             for (uint32_t i = 0; i < n_; ++i)
                 if (point_[i] != kNone) ++id_start[point_[i] + 1];
@@ -252,12 +254,15 @@ private:
             int net = 0;
             for (; j < edges_.size() && edges_[j].to == edges_[i].to; ++j) net += edges_[j].side < 0 ? edges_[j].dir : 0;
             cap_edges += std::abs(net);
-            // Reflex: the second triangle's third corner is on the outer side of the first's.
-            const FanEdge &e = edges_[i], &f = edges_[i + 1];
-            if (j == i + 2 && e.dir != f.dir && !e.flat && !f.flat && e.side == f.side) {
-                const FanEdge& out = e.dir > 0 ? e : f;
-                const FanEdge& in = e.dir > 0 ? f : e;
-                if (orient3d(v, input(out.to_id), input(out.third), input(in.third)) > 0) touch = e.side;
+            // An edge of two triangles on one side, reflex: the second
+            // triangle's third corner is on the outer side of the first's.
+            if (j == i + 2) {
+                const FanEdge &e = edges_[i], &f = edges_[i + 1];
+                if (e.dir != f.dir && !e.flat && !f.flat && e.side == f.side) {
+                    const FanEdge& out = e.dir > 0 ? e : f;
+                    const FanEdge& in = e.dir > 0 ? f : e;
+                    if (orient3d(v, input(out.to_id), input(out.third), input(in.third)) > 0) touch = e.side;
+                }
             }
             i = j;
         }

@@ -49,13 +49,34 @@ struct CutOptions {
     // The part the cap triangles get (appended to the mesh's parts).
     std::string cap_part = "cap";
     // Vertices closer to the plane than this (mesh units) are moved onto it
-    // and count as on it, unless the section would then pass through them
-    // more than once (more than two of their triangles straddle the plane from
-    // them: the loops would touch there), in which case they are pushed off
-    // it, on their own side, to four times this distance (0: none moved). A
-    // vertex an ulp off the plane would otherwise give its edges cut vertices
-    // an ulp from it: triangles of zero size, which a weld at any tolerance
-    // folds. `crop` passes its weld tolerance.
+    // and count as on it (0: none moved). A vertex an ulp off the plane would
+    // otherwise give its edges cut vertices an ulp from it: triangles of zero
+    // size, which a weld at any tolerance folds. `crop` passes its weld
+    // tolerance.
+    //
+    // Decision (closed in, closed out): with a snap distance, a point on the
+    // plane (exactly, or moved onto it) where a side would pinch or touch
+    // itself is pushed off it, to four times this distance, so that both
+    // sides are solids (manifold at `check`'s weld tolerance), not lobes that
+    // meet there as the exact geometry does:
+    // - where the section would pass through it more than once (more than two
+    //   cap edges there: a saddle whose neighbours alternate sides, loops that
+    //   touch at a vertex): to the side it was moved onto the plane from, or,
+    //   for one exactly on it, the side of most of its neighbours (below on a
+    //   tie; the fewer neighbours across, the fewer new cut vertices). Either
+    //   side separates the lobes or joins them by a neck of that thickness;
+    // - where an edge from it lies in the plane with both its triangles on one
+    //   side and the solid on the edge's reflex side (a valley along the
+    //   plane, which the other side's cap covers), or where all its triangles
+    //   are on one side, none in the plane, with the solid around them (a pit
+    //   whose bottom touches the other side's cap): to that side, which cuts
+    //   none of its triangles (a slab of that thickness joins the valley's two
+    //   sides).
+    // The points are judged one after the other (a point pushed off changes
+    // what its neighbours see, and they are judged again), a point with all
+    // the ids that repeat it. Pushed points count in
+    // PlaneCut::vertices_snapped and are listed in PlaneCut::moved. With 0 the
+    // cut stays exact and such a side is watertight but not manifold there.
     double snap_distance = 0;
     // Cut vertices and vertices moved onto the plane rounded to float32, for
     // formats that store float32 (the input's positions must be float32

@@ -55,8 +55,9 @@ struct EdgeFacts {
                                        // two triangles is used once in each direction
     // At least one triangle and no unbalanced edge: a closed surface in the
     // sense of a boundary-free 2-cycle, which may touch itself along edges used
-    // four times (two each way) where it is not manifold. A crop exactly
-    // along a valley edge leaves such a piece: its two sides meet there.
+    // four times (two each way) where it is not manifold. A cut exactly
+    // along a valley edge with no snap distance (cutByPlane's exact mode)
+    // leaves such a piece: its two sides meet there.
     bool watertight = false;
 };
 
