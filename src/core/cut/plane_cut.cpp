@@ -138,38 +138,36 @@ private:
     void unpinch(const std::vector<int8_t>& own) {
         if (std::find(side_.begin(), side_.end(), int8_t{0}) == side_.end()) return;
         std::unordered_map<PositionKey, uint32_t, PositionHash> point_of;
-        point_.assign(n_, kNone);
-        std::vector<uint32_t> id_start, ids;  // the ids of each point (CSR)
+        std::vector<uint32_t> on, id_start, ids;  // the on-plane ids, and the ids of each point (CSR)
+        for (uint32_t i = 0; i < n_; ++i)
+            if (side_[i] == 0) on.push_back(i);
+        for (const uint32_t i : on) {
+            const auto [it, fresh] = point_of.try_emplace(PositionKey{input(i)}, static_cast<uint32_t>(point_of.size()));
+            point_.emplace(i, it->second);
+        }
+        id_start.assign(point_of.size() + 1, 0);
+        for (const uint32_t i : on) ++id_start[point_.at(i) + 1];
+        for (size_t g = 0; g + 1 < id_start.size(); ++g) id_start[g + 1] += id_start[g];
+        ids.resize(on.size());
         {
-            std::vector<uint32_t> first;
-            for (uint32_t i = 0; i < n_; ++i) {
-                if (side_[i] != 0) continue;
-                const auto [it, fresh] = point_of.try_emplace(PositionKey{input(i)}, static_cast<uint32_t>(first.size()));
-                if (fresh) first.push_back(i);
-                point_[i] = it->second;
-            }
-            id_start.assign(first.size() + 1, 0);
-            for (uint32_t i = 0; i < n_; ++i)
-                if (point_[i] != kNone) ++id_start[point_[i] + 1];
-            for (size_t g = 0; g < first.size(); ++g) id_start[g + 1] += id_start[g];
-            ids.resize(id_start.back());
             std::vector<uint32_t> fill(id_start.begin(), id_start.end() - 1);
-            for (uint32_t i = 0; i < n_; ++i)
-                if (point_[i] != kNone) ids[fill[point_[i]]++] = i;
+            for (const uint32_t i : on) ids[fill[point_.at(i)]++] = i;
         }
         const uint32_t points = static_cast<uint32_t>(id_start.size() - 1);
-        // The triangle corners at each point (CSR): triangle * 3 + corner.
+        // The triangle corners at each point (CSR): triangle * 3 + corner, in
+        // one pass over the triangles (the sides are the smaller table).
+        std::vector<uint32_t> at;  // the corners on the plane
+        for (uint32_t t = 0; t < m_.triangles.size(); ++t)
+            for (uint32_t k = 0; k < 3; ++k)
+                if (side_[m_.triangles[t][k]] == 0) at.push_back(3 * t + k);
+        auto pointAt = [&](uint32_t corner) { return point_.at(m_.triangles[corner / 3][corner % 3]); };
         corner_start_.assign(points + 1, 0);
-        for (const Triangle& t : m_.triangles)
-            for (const uint32_t v : t)
-                if (point_[v] != kNone) ++corner_start_[point_[v] + 1];
+        for (const uint32_t c : at) ++corner_start_[pointAt(c) + 1];
         for (uint32_t g = 0; g < points; ++g) corner_start_[g + 1] += corner_start_[g];
-        corners_.resize(corner_start_.back());
+        corners_.resize(at.size());
         {
             std::vector<uint32_t> fill(corner_start_.begin(), corner_start_.end() - 1);
-            for (uint32_t t = 0; t < m_.triangles.size(); ++t)
-                for (uint32_t k = 0; k < 3; ++k)
-                    if (point_[m_.triangles[t][k]] != kNone) corners_[fill[point_[m_.triangles[t][k]]]++] = 3 * t + k;
+            for (const uint32_t c : at) corners_[fill[pointAt(c)]++] = c;
         }
 
         const double norm = length(plane_.n);
@@ -195,7 +193,7 @@ private:
             for (uint32_t c = corner_start_[g]; c < corner_start_[g + 1]; ++c) {
                 const Triangle& t = m_.triangles[corners_[c] / 3];
                 for (const uint32_t w : t) {
-                    const uint32_t h = point_[w];
+                    const uint32_t h = pointOf(w);
                     if (h != kNone && h != g && !queued[h] && side_[w] == 0) queued[h] = 1, queue.push_back(h);
                 }
             }
@@ -228,7 +226,7 @@ private:
             const Triangle& tri = m_.triangles[corners_[c] / 3];
             const uint32_t k = corners_[c] % 3;
             const uint32_t a = tri[(k + 1) % 3], b = tri[(k + 2) % 3];
-            if (point_[a] == g || point_[b] == g) continue;  // a degenerate triangle
+            if (pointOf(a) == g || pointOf(b) == g) continue;  // a degenerate triangle
             const int sa = side_[a], sb = side_[b];
             below += (sa < 0) + (sb < 0);
             above += (sa > 0) + (sb > 0);
@@ -240,8 +238,8 @@ private:
             const int side = flat ? (inPlaneOrientation(proj_, v, input(a), input(b)) >= 0 ? -1 : +1) : (sa < 0 || sb < 0 ? -1 : +1);
             flat_any = flat_any || flat;
             sides |= side < 0 ? 1 : 2;
-            if (sa == 0) edges_.push_back({point_[a], a, b, +1, side, flat});
-            if (sb == 0) edges_.push_back({point_[b], b, a, -1, side, flat});
+            if (sa == 0) edges_.push_back({pointOf(a), a, b, +1, side, flat});
+            if (sb == 0) edges_.push_back({pointOf(b), b, a, -1, side, flat});
             if (sa != 0 && sb != 0) {
                 const Vec3 pa = input(a) - v, pb = input(b) - v;
                 link += dot(cross(pa, pb), plane_.n) / (dot(pa, plane_.n) * dot(pb, plane_.n));
@@ -293,6 +291,13 @@ private:
     }
 
     bool onPlane(uint32_t id) const { return id >= n_ || side_[id] == 0; }
+
+    // unpinch(): the point of a vertex on the plane (kNone: off it).
+    uint32_t pointOf(uint32_t v) const {
+        if (side_[v] != 0) return kNone;
+        const auto it = point_.find(v);
+        return it == point_.end() ? kNone : it->second;
+    }
 
     Vec3 position(uint32_t id) const {
         if (id < n_) return input(id);
@@ -642,7 +647,8 @@ private:
         int side;        // the triangle's side
         bool flat;       // the triangle lies in the plane
     };
-    std::vector<uint32_t> point_, corner_start_, corners_;
+    std::unordered_map<uint32_t, uint32_t> point_;
+    std::vector<uint32_t> corner_start_, corners_;
     std::vector<FanEdge> edges_;
     Vec3 unit_n_, frame_u_, frame_v_;
 };
