@@ -366,6 +366,45 @@ TEST(PlaneCut, SaddleVertexOnThePlaneGivesSolids) {
     EXPECT_FALSE(isSolidLikeCheck(exact.above));
 }
 
+TEST(PlaneCut, PitTouchingThePlaneGivesSolids) {
+    // A box [-1, 1]^2 x [-1, 1] with a square pyramidal pit from its top
+    // (opening [-0.5, 0.5]^2 at z = 1, apex at the origin): on z = 0 the apex
+    // touches the cap of the upper side from above, at a point inside a cap
+    // triangle. Pushed up, the apex leaves the cap: the lower side is the
+    // box's lower half, the upper side its upper half less the pit.
+    Mesh pit;
+    pit.positions = {{-1, -1, 1},   {1, -1, 1},   {1, 1, 1},  {-1, 1, 1},  {-0.5, -0.5, 1}, {0.5, -0.5, 1}, {0.5, 0.5, 1},
+                     {-0.5, 0.5, 1}, {0, 0, 0},   {-1, -1, -1}, {1, -1, -1}, {1, 1, -1}, {-1, 1, -1}};
+    const uint32_t apex = 8;
+    for (uint32_t i = 0; i < 4; ++i) {
+        const uint32_t j = (i + 1) % 4;
+        pit.triangles.push_back({i, j, 4 + j});       // the top, a ring around the opening
+        pit.triangles.push_back({i, 4 + j, 4 + i});
+        pit.triangles.push_back({4 + i, 4 + j, apex});  // the pit
+        pit.triangles.push_back({i, 9 + i, 9 + j});     // the walls
+        pit.triangles.push_back({i, 9 + j, j});
+    }
+    pit.triangles.push_back({9, 11, 10});
+    pit.triangles.push_back({9, 12, 11});
+    ASSERT_TRUE(isSolidLikeCheck(pit));
+    ASSERT_NEAR(volumeOf(pit), 8 - 1.0 / 3, 1e-14);
+    CutOptions options;
+    options.snap_distance = absoluteTolerance(bounds(pit));
+    const PlaneCut cut = cutByPlane(pit, Plane{{0, 0, 1}, 0}, options);
+    EXPECT_TRUE(isSolidLikeCheck(cut.below));
+    EXPECT_TRUE(isSolidLikeCheck(cut.above));
+    ASSERT_EQ(cut.moved.size(), 1u);
+    EXPECT_EQ(cut.moved[0].first, apex);
+    EXPECT_NEAR(cut.moved[0].second.z, 4 * options.snap_distance, 1e-15);
+    EXPECT_NEAR(volumeOf(cut.below), 4, 1e-14);
+    EXPECT_NEAR(volumeOf(cut.above), 4 - 1.0 / 3, 4 * options.snap_distance);
+    EXPECT_NEAR(volumeOf(cut.below) + volumeOf(cut.above), volumeOf(asCut(pit, cut)), 1e-14);
+    // Without a snap distance the apex stays on the cap.
+    const PlaneCut exact = cutByPlane(pit, Plane{{0, 0, 1}, 0});
+    EXPECT_TRUE(exact.moved.empty());
+    EXPECT_FALSE(isSolidLikeCheck(exact.above));
+}
+
 TEST(CropByPlanes, BoxOfACubeKeepsTheBoxAndRemovesClosedPieces) {
     const Mesh cube = shapes::box({0, 0, 0}, {1, 1, 1});
     // Keep [0.25, 0.75]^2 x [0, 0.5]: five planes cut, z = 0 runs along a face.
