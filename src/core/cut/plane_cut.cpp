@@ -114,7 +114,7 @@ private:
         // Vertices nearer than the snap distance: moved onto the plane; then
         // those where a side would pinch or touch itself are pushed off it.
         const Vec3 unit = plane_.n / norm;
-        std::vector<int8_t> own(n_, 0);  // the side a vertex moved onto the plane came from
+        std::vector<int8_t> own(snap > 0 ? n_ : 0, 0);  // the side a vertex moved onto the plane came from
         for (uint32_t i = 0; i < n_; ++i) {
             if (!near[i]) continue;
             const Vec3 q = m_.positions[i];
@@ -125,7 +125,7 @@ private:
             side_[i] = 0;
             snapped_.emplace(i, p);
         }
-        if (options_.snap_distance > 0) unpinch(own);
+        if (snap > 0) unpinch(own);
     }
 
     // Points on the plane (exactly, or moved onto it) where a side would pinch
@@ -217,6 +217,7 @@ private:
     //   and the solid around them (the bottom of a pit touching the other
     //   side's cap): to that side, which cuts none of its triangles.
     int pinchSide(uint32_t g, int own) {
+        if (corner_start_[g] == corner_start_[g + 1]) return 0;  // in no triangle
         edges_.clear();
         int cuts = 0, below = 0, above = 0, sides = 0;  // sides: 1 below, 2 above
         bool flat_any = false;
