@@ -22,6 +22,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <unordered_map>
 
 #include "core/base/summation.h"
@@ -317,6 +318,66 @@ size_t bridgeTarget(std::span<const Point2> pts, const std::vector<uint32_t>& ri
     return chosen;
 }
 
+// The ring's corners in a grid of cells, so that an ear test visits only the
+// corners in cells that the ear's bounding box meets, not every corner of a
+// long ring (a cap of the 1M-triangle torus has loops of thousands of corners,
+// and the full scan made its box crop quadratic). The same corners block an
+// ear either way: a point inside or on a triangle lies in the triangle's box,
+// and a point's cell is within the box's cells because the cell arithmetic
+// (subtract, multiply, floor, clamp) is monotone in floating point.
+class CornerGrid {
+public:
+    CornerGrid(std::span<const Point2> pts, const std::vector<uint32_t>& ring) {
+        lo_ = hi_ = pts[ring[0]];
+        for (const uint32_t v : ring) {
+            const Point2 p = pts[v];
+            lo_ = {std::min(lo_.x, p.x), std::min(lo_.y, p.y)};
+            hi_ = {std::max(hi_.x, p.x), std::max(hi_.y, p.y)};
+        }
+        // About two cells per corner over the box (a loop's corners lie along
+        // a curve: a few per occupied cell); an axis of zero extent has one.
+        const double ex = hi_.x - lo_.x, ey = hi_.y - lo_.y, k = static_cast<double>(ring.size());
+        const double side = ex > 0 && ey > 0 ? std::sqrt(ex * ey / (2 * k)) : std::max(ex, ey) / k;
+        auto cells = [&](double extent) { return side > 0 ? static_cast<size_t>(std::clamp(extent / side, 1.0, 4096.0)) : size_t{1}; };
+        nx_ = cells(ex);
+        ny_ = cells(ey);
+        ix_ = ex > 0 ? static_cast<double>(nx_) / ex : 0;
+        iy_ = ey > 0 ? static_cast<double>(ny_) / ey : 0;
+        start_.assign(nx_ * ny_ + 1, 0);
+        for (const uint32_t v : ring) ++start_[cell(pts[v]) + 1];
+        for (size_t c = 0; c + 1 < start_.size(); ++c) start_[c + 1] += start_[c];
+        nodes_.resize(ring.size());
+        std::vector<uint32_t> fill(start_.begin(), start_.end() - 1);
+        for (uint32_t node = 0; node < ring.size(); ++node) nodes_[fill[cell(pts[ring[node]])]++] = node;
+    }
+
+    // Calls visit(node) for every node in the cells that box [lo, hi] meets,
+    // until visit returns false; returns whether it never did.
+    template <class Visit>
+    bool all(Point2 lo, Point2 hi, Visit visit) const {
+        const size_t x0 = column(lo.x, lo_.x, ix_, nx_), x1 = column(hi.x, lo_.x, ix_, nx_);
+        const size_t y0 = column(lo.y, lo_.y, iy_, ny_), y1 = column(hi.y, lo_.y, iy_, ny_);
+        for (size_t y = y0; y <= y1; ++y)
+            for (size_t x = x0; x <= x1; ++x)
+                for (size_t i = start_[y * nx_ + x]; i < start_[y * nx_ + x + 1]; ++i)
+                    if (!visit(nodes_[i])) return false;
+        return true;
+    }
+
+private:
+    static size_t column(double v, double origin, double inverse, size_t count) {
+        const double t = (v - origin) * inverse;
+        if (!(t >= 1)) return 0;  // NaN too
+        return static_cast<size_t>(std::min(std::floor(t), static_cast<double>(count - 1)));
+    }
+    size_t cell(Point2 p) const { return column(p.y, lo_.y, iy_, ny_) * nx_ + column(p.x, lo_.x, ix_, nx_); }
+
+    Point2 lo_, hi_;
+    size_t nx_ = 1, ny_ = 1;
+    double ix_ = 0, iy_ = 0;
+    std::vector<uint32_t> start_, nodes_;  // nodes_ by cell: cell c's are [start_[c], start_[c + 1])
+};
+
 // Ear clipping of one counter-clockwise ring (corners may repeat: bridges).
 // Returns false when it had to fan the remainder.
 bool clipEars(std::span<const Point2> pts, const std::vector<uint32_t>& input, std::vector<Triangle>& out) {
@@ -342,17 +403,31 @@ bool clipEars(std::span<const Point2> pts, const std::vector<uint32_t>& input, s
     // left that way (corners on bridges and collinear runs of touching holes),
     // pass 1 lets corners lie on its sides and blocks only strictly inside.
     int pass = 0;
+    // Does corner q keep the ear (pa, pb, pc) from being cut? Only a reflex
+    // (or straight) corner can lie in an ear first; corners coinciding with
+    // the ear's do not block it (and the ear's own corners are among those).
+    auto blocks = [&](uint32_t q, Point2 pa, Point2 pb, Point2 pc) {
+        if (convex[q]) return false;
+        const Point2 p = pt(q);
+        if (p == pa || p == pb || p == pc) return false;
+        const int o1 = orient(pa, pb, p), o2 = orient(pb, pc, p), o3 = orient(pc, pa, p);
+        return pass == 0 ? (o1 >= 0 && o2 >= 0 && o3 >= 0) : (o1 > 0 && o2 > 0 && o3 > 0);
+    };
+    // note: below 64 corners the scan is as fast as the grid.
+    std::optional<CornerGrid> grid;
+    std::vector<char> clipped;
+    if (k >= 64) grid.emplace(pts, ring), clipped.assign(k, 0);
     auto isEar = [&](uint32_t b) {
         if (!convex[b]) return false;
         const uint32_t a = prev[b], c = next[b];
         const Point2 pa = pt(a), pb = pt(b), pc = pt(c);
-        for (uint32_t q = next[c]; q != a; q = next[q]) {
-            if (convex[q]) continue;  // only a reflex (or straight) corner can lie in an ear first
-            const Point2 p = pt(q);
-            if (p == pa || p == pb || p == pc) continue;  // corners coinciding with the ear's do not block it
-            const int o1 = orient(pa, pb, p), o2 = orient(pb, pc, p), o3 = orient(pc, pa, p);
-            if (pass == 0 ? (o1 >= 0 && o2 >= 0 && o3 >= 0) : (o1 > 0 && o2 > 0 && o3 > 0)) return false;
+        if (grid) {
+            const Point2 lo{std::min({pa.x, pb.x, pc.x}), std::min({pa.y, pb.y, pc.y})};
+            const Point2 hi{std::max({pa.x, pb.x, pc.x}), std::max({pa.y, pb.y, pc.y})};
+            return grid->all(lo, hi, [&](uint32_t q) { return clipped[q] || !blocks(q, pa, pb, pc); });
         }
+        for (uint32_t q = next[c]; q != a; q = next[q])
+            if (blocks(q, pa, pb, pc)) return false;
         return true;
     };
     size_t left = k, guard = 0;
@@ -361,6 +436,7 @@ bool clipEars(std::span<const Point2> pts, const std::vector<uint32_t>& input, s
         if (isEar(node)) {
             const uint32_t a = prev[node], c = next[node];
             out.push_back({ring[a], ring[node], ring[c]});
+            if (grid) clipped[node] = 1;
             next[a] = c;
             prev[c] = a;
             --left;
