@@ -23,8 +23,8 @@
 #include <cmath>
 #include <limits>
 #include <optional>
-#include <unordered_map>
 
+#include "core/base/hash.h"
 #include "core/base/summation.h"
 #include "core/exact/predicates.h"
 
@@ -474,36 +474,93 @@ bool clipEars(std::span<const Point2> pts, const std::vector<uint32_t>& input, s
 // triangles to farther corners. The circle test is floating point (it only
 // ranks shapes; validity rests on orient2d), and a flip needs a margin, so
 // the flips stop; a cap of 20 flips per triangle bounds them in any case.
+// Edge -> up to two triangles (kNoNode: none), for the flips: an
+// open-addressing table probed linearly, erased by shifting later entries
+// back (no tombstones). A node-based map spent most of the flips' time on
+// the large caps of a box crop. No edge's key is kFree (its ends would both
+// be kNoNode).
+class EdgeOwners {
+public:
+    static constexpr uint64_t kFree = ~uint64_t{0};
+    static constexpr size_t kAbsent = ~size_t{0};
+    struct Slot {
+        uint64_t key = kFree;
+        std::array<uint32_t, 2> owners{kNoNode, kNoNode};
+    };
+
+    // Room for `edges` edges at once, at most half full.
+    explicit EdgeOwners(size_t edges) {
+        size_t capacity = 16;
+        while (capacity < 2 * edges) capacity *= 2;
+        slots_.resize(capacity);
+        mask_ = capacity - 1;
+    }
+    size_t find(uint64_t key) const {
+        for (size_t i = home(key);; i = (i + 1) & mask_) {
+            if (slots_[i].key == key) return i;
+            if (slots_[i].key == kFree) return kAbsent;
+        }
+    }
+    // The slot of `key`, made with no owners when it was not there.
+    size_t insert(uint64_t key) {
+        size_t i = home(key);
+        while (slots_[i].key != key && slots_[i].key != kFree) i = (i + 1) & mask_;
+        slots_[i].key = key;
+        return i;
+    }
+    void erase(size_t i) {
+        for (size_t j = (i + 1) & mask_; slots_[j].key != kFree; j = (j + 1) & mask_) {
+            // The entry at j moves into the hole at i unless its home lies cyclically in (i, j].
+            const size_t h = home(slots_[j].key);
+            if (((j - h) & mask_) >= ((j - i) & mask_)) {
+                slots_[i] = slots_[j];
+                i = j;
+            }
+        }
+        slots_[i] = Slot{};
+    }
+    std::array<uint32_t, 2>& owners(size_t i) { return slots_[i].owners; }
+    std::span<const Slot> slots() const { return slots_; }
+
+private:
+    size_t home(uint64_t key) const { return static_cast<size_t>(mix64(key)) & mask_; }
+
+    std::vector<Slot> slots_;
+    size_t mask_ = 0;
+};
+
 void delaunayFlips(std::span<const Point2> pts, std::vector<Triangle>& tris, size_t first) {
     auto key = [](uint32_t a, uint32_t b) { return a < b ? (uint64_t{a} << 32 | b) : (uint64_t{b} << 32 | a); };
-    std::unordered_map<uint64_t, std::array<uint32_t, 2>> owners;  // edge -> up to two triangles (kNoNode: none)
+    // A flip replaces two triangles' edges with as many: never more edges than at the start.
+    EdgeOwners owners(3 * (tris.size() - first));
     auto add = [&](uint32_t t) {
         for (int k = 0; k < 3; ++k) {
-            auto [it, fresh] = owners.try_emplace(key(tris[t][k], tris[t][(k + 1) % 3]), std::array{t, kNoNode});
-            if (!fresh) it->second[1] = t;
+            std::array<uint32_t, 2>& o = owners.owners(owners.insert(key(tris[t][k], tris[t][(k + 1) % 3])));
+            o[o[0] == kNoNode ? 0 : 1] = t;
         }
     };
     auto drop = [&](uint32_t t) {
         for (int k = 0; k < 3; ++k) {
-            auto it = owners.find(key(tris[t][k], tris[t][(k + 1) % 3]));
-            if (it == owners.end()) continue;
-            if (it->second[0] == t) it->second[0] = it->second[1];
-            it->second[1] = kNoNode;
-            if (it->second[0] == kNoNode) owners.erase(it);
+            const size_t i = owners.find(key(tris[t][k], tris[t][(k + 1) % 3]));
+            if (i == EdgeOwners::kAbsent) continue;
+            std::array<uint32_t, 2>& o = owners.owners(i);
+            if (o[0] == t) o[0] = o[1];
+            o[1] = kNoNode;
+            if (o[0] == kNoNode) owners.erase(i);
         }
     };
     for (size_t t = first; t < tris.size(); ++t) add(static_cast<uint32_t>(t));
     std::vector<uint64_t> stack;
-    for (const auto& [e, o] : owners)
-        if (o[1] != kNoNode) stack.push_back(e);
-    std::sort(stack.begin(), stack.end());  // a fixed order: the map's is not
+    for (const EdgeOwners::Slot& slot : owners.slots())
+        if (slot.key != EdgeOwners::kFree && slot.owners[1] != kNoNode) stack.push_back(slot.key);
+    std::sort(stack.begin(), stack.end());  // a fixed order: the table's is not
     size_t budget = 20 * (tris.size() - first) + 16;
     while (!stack.empty() && budget > 0) {
         const uint64_t e = stack.back();
         stack.pop_back();
-        const auto it = owners.find(e);
-        if (it == owners.end() || it->second[1] == kNoNode) continue;
-        const uint32_t t1 = it->second[0], t2 = it->second[1];
+        const size_t slot = owners.find(e);
+        if (slot == EdgeOwners::kAbsent || owners.owners(slot)[1] == kNoNode) continue;
+        const uint32_t t1 = owners.owners(slot)[0], t2 = owners.owners(slot)[1];
         const uint32_t ea = static_cast<uint32_t>(e >> 32), eb = static_cast<uint32_t>(e);
         // t1 = (a, b, c) with a -> b its edge, t2 = (b, a, d).
         int k1 = 0;
@@ -528,7 +585,7 @@ void delaunayFlips(std::span<const Point2> pts, std::vector<Triangle>& tris, siz
         // The new edge c-d must not be an edge already: where loops touch or a
         // bridge ends, one corner stands at two places of the region, and a
         // flip could join them twice (an edge of three triangles).
-        if (owners.count(key(c, d)) != 0) continue;
+        if (owners.find(key(c, d)) != EdgeOwners::kAbsent) continue;
         --budget;
         drop(t1);
         drop(t2);
