@@ -7,7 +7,7 @@
 
 #include "command.h"
 #include "core/base/tolerance.h"
-#include "core/check/solid_surface.h"
+#include "core/base/parallel.h"
 #include "core/convex/halfspace.h"
 #include "core/convex/hull.h"
 #include "core/cut/plane_cut.h"
@@ -193,17 +193,19 @@ int runCrop(const CropCommandOptions& options) {
     // exact points, sees the surface closed too.
     // note: exactly equal positions are tried first, which is all the cut
     // needs and cheaper than the weld at the tolerance (tried second).
+    // note: the edge facts alone (on every thread), not solidSurface, whose
+    // welded copy and volume the crop does not use.
     Weld weld = weldPositions(mesh.positions, 0);
-    SolidSurface surface = solidSurface(mesh.positions, mesh.triangles, weld);
-    if (!(surface.edges.closed && surface.edges.consistently_oriented) && tol > 0) {
+    EdgeFacts edges = analyzeEdges(mesh.triangles, weld, options.threads);
+    if (!(edges.closed && edges.consistently_oriented) && tol > 0) {
         weld = weldPositions(mesh.positions, tol);
-        surface = solidSurface(mesh.positions, mesh.triangles, weld);
+        edges = analyzeEdges(mesh.triangles, weld, options.threads);
     }
-    const bool closed_in = surface.edges.closed && surface.edges.consistently_oriented;
+    const bool closed_in = edges.closed && edges.consistently_oriented;
     if (!closed_in && !options.allow_open)
-        throw Error(Errc::Geometry, "not a closed, consistently oriented surface (" + std::to_string(surface.edges.boundary_edges) +
-                                        " boundary edges, " + std::to_string(surface.edges.nonmanifold_edges) + " non-manifold edges, " +
-                                        std::to_string(surface.flipped_triangles) +
+        throw Error(Errc::Geometry, "not a closed, consistently oriented surface (" + std::to_string(edges.boundary_edges) +
+                                        " boundary edges, " + std::to_string(edges.nonmanifold_edges) + " non-manifold edges, " +
+                                        std::to_string(edges.consistently_oriented ? 0 : countFlippedTriangles(mesh.triangles, weld)) +
                                         " flipped triangles); a crop caps a solid: close it (solidkit check says where), "
                                         "or pass --allow-open to cut the surface without caps");
     size_t snapped = 0;
@@ -212,7 +214,7 @@ int runCrop(const CropCommandOptions& options) {
         if (!(mesh.positions[i] == r)) mesh.positions[i] = r, ++snapped;
     }
     if (!closed_in)
-        warnings.push_back("not a closed surface (" + std::to_string(surface.edges.boundary_edges) +
+        warnings.push_back("not a closed surface (" + std::to_string(edges.boundary_edges) +
                            " boundary edges); cut without caps (--allow-open): the pieces are open");
 
     // --quantize: every plane on one grid over the input's box (halfspace.h).
@@ -252,31 +254,13 @@ int runCrop(const CropCommandOptions& options) {
         warnings.push_back(std::to_string(crop.sliver_cuts) +
                            " cuts would leave corners closer than the tolerance and were set aside (they cut nothing); "
                            "--quantize avoids them");
-    const double input_volume = volumeOf(mesh), kept_volume = volumeOf(crop.kept);
-    std::vector<double> removed_volumes;
-    double removed_volume = 0;
-    for (const Mesh& m : crop.removed) removed_volume += removed_volumes.emplace_back(volumeOf(m));
 
-    // The pieces the output holds, with their volumes.
-    std::vector<Piece> pieces;
-    std::vector<double> piece_volumes;
+    // The pieces the output holds: the kept side, the removed ones, or both.
     const bool subtract = !options.subtract.empty();
-    const bool has_kept = !crop.kept.triangles.empty();
+    const bool kept_piece = !subtract && options.keep != "above" && !crop.kept.triangles.empty();
+    const bool removed_pieces = subtract || options.keep != "below";
     if (crop.removed.empty() && !subtract) warnings.push_back("the planes do not cut the mesh: it is kept whole");
-    if (!subtract && options.keep != "above" && has_kept) {
-        pieces.push_back({"below", "below", std::move(crop.kept)});
-        piece_volumes.push_back(kept_volume);
-    }
-    if (subtract || options.keep != "below") {
-        const std::string side = subtract ? "removed" : "above";
-        for (size_t k = 0; k < crop.removed.size(); ++k) {
-            const bool one = crop.removed.size() == 1 && !subtract;
-            pieces.push_back({one ? side : (subtract ? "piece" : side) + "." + std::to_string(k + 1), subtract ? "difference" : side,
-                              std::move(crop.removed[k])});
-            piece_volumes.push_back(removed_volumes[k]);
-        }
-    }
-    if (pieces.empty())
+    if (!kept_piece && (!removed_pieces || crop.removed.empty()))
         throw Error(Errc::Geometry, std::string("nothing is left ") +
                                         (subtract ? "of it outside the convex" : options.keep == "above" ? "above the planes" : "below the planes") +
                                         "; check the planes' signs (a plane keeps n.x + d <= 0) or --keep");
@@ -286,12 +270,53 @@ int runCrop(const CropCommandOptions& options) {
     // A piece may touch itself where a plane runs exactly along a valley edge
     // or through a saddle vertex of the surface (its two sides meet there, as
     // in the exact geometry): then it is watertight but not manifold, and a
-    // warning says so.
+    // warning says so. These checks and the volumes (of the input and of
+    // every side) are independent jobs, each on one thread, run on up to
+    // --threads at once: the same numbers on any count.
+    // Sides: 0 the kept one, k + 1 the removed piece k.
+    std::vector<const Mesh*> sides{&crop.kept};
+    for (const Mesh& m : crop.removed) sides.push_back(&m);
+    std::vector<size_t> checked;  // the sides that become pieces, in output order
+    if (kept_piece) checked.push_back(0);
+    if (removed_pieces)
+        for (size_t k = 0; k < crop.removed.size(); ++k) checked.push_back(k + 1);
+    std::vector<EdgeFacts> side_facts(sides.size());
+    std::vector<double> side_volumes(sides.size());
+    double input_volume = 0;
+    parallelChunks(checked.size() + sides.size() + 1, 1, options.threads, [&](size_t job, size_t) {
+        if (job < checked.size()) {
+            const Mesh& m = *sides[checked[job]];
+            side_facts[checked[job]] = analyzeEdges(m.triangles, weldPositions(m.positions, 0));
+        } else if (job < checked.size() + sides.size()) {
+            side_volumes[job - checked.size()] = volumeOf(*sides[job - checked.size()]);
+        } else {
+            input_volume = volumeOf(mesh);
+        }
+    });
+    const double kept_volume = side_volumes[0];
+    double removed_volume = 0;
+    for (size_t k = 0; k < crop.removed.size(); ++k) removed_volume += side_volumes[k + 1];
+
+    std::vector<Piece> pieces;
+    std::vector<EdgeFacts> piece_facts;
+    std::vector<double> piece_volumes;
+    for (const size_t s : checked) {
+        piece_facts.push_back(side_facts[s]);
+        piece_volumes.push_back(side_volumes[s]);
+        if (s == 0) {
+            pieces.push_back({"below", "below", std::move(crop.kept)});
+            continue;
+        }
+        const std::string side = subtract ? "removed" : "above";
+        const bool one = crop.removed.size() == 1 && !subtract;
+        pieces.push_back({one ? side : (subtract ? "piece" : side) + "." + std::to_string(s), subtract ? "difference" : side,
+                          std::move(crop.removed[s - 1])});
+    }
     io::Json pieces_json = io::Json::array();
     bool all_closed = true, all_watertight = true;
     for (size_t k = 0; k < pieces.size(); ++k) {
         const Piece& p = pieces[k];
-        const EdgeFacts e = analyzeEdges(p.mesh.triangles, weldPositions(p.mesh.positions, 0));
+        const EdgeFacts& e = piece_facts[k];
         const bool closed = e.closed && e.consistently_oriented;
         all_closed = all_closed && closed;
         all_watertight = all_watertight && e.watertight;
@@ -382,7 +407,7 @@ void registerCrop(CLI::App& app, Action& action) {
                     "round every plane to integer normals in [-K, K] on one grid (1 to 5: corners can then never be closer than the tolerance)")
         ->check(CLI::Range(1, 5));
     addWeldToleranceOption(*cmd, options->weld_rel);
-    addThreadsOption(*cmd, options->threads, "threads for the vertex sides");
+    addThreadsOption(*cmd, options->threads, "threads for the vertex sides, the edge checks and the volumes");
     cmd->footer(helpFooter("solidkit crop statue.glb -o base.glb --plane 0,0,1,-0.1"));
     cmd->callback([options, &action] { action = [options] { return runCrop(*options); }; });
 }

@@ -16,6 +16,7 @@
 #include <cmath>
 
 #include "core/base/hash.h"
+#include "core/base/parallel.h"
 #include "core/base/union_find.h"
 #include "core/mesh/edge_index.h"
 
@@ -126,8 +127,90 @@ size_t countDistinctReferencedPositions(std::span<const Vec3> positions, std::sp
     return referenced.size() - exact.merged;
 }
 
-EdgeFacts analyzeEdges(std::span<const Triangle> triangles, const Weld& weld) {
-    return analyzeEdges(EdgeIndex(triangles, weld.representative));
+// The facts need per edge only its uses and how many run lo -> hi, so the
+// uses go straight into rows by their lo vertex as hi << 1 | forward (no
+// index of them); a row sorted puts each edge's uses side by side. The rows
+// are split into one range of vertices per thread, each range scanning every
+// welded triangle for the uses it holds: the counts are sums of integers,
+// the same on any number of threads. Ids at or above the vertex count (or
+// past 31 bits) take the edge index, which sorts any uint32 ids.
+EdgeFacts analyzeEdges(std::span<const Triangle> triangles, const Weld& weld, int threads) {
+    const std::span<const uint32_t> rep = weld.representative;
+    const size_t nv = rep.size(), nt = triangles.size();
+    if (nv > (size_t{1} << 31)) return analyzeEdges(EdgeIndex(triangles, rep));
+    std::vector<Triangle> welded(nt);
+    constexpr size_t kChunk = 1 << 16;
+    std::vector<size_t> degenerate((nt + kChunk - 1) / kChunk, 0);
+    std::vector<char> outside(degenerate.size(), 0);
+    parallelChunks(nt, kChunk, threads, [&](size_t begin, size_t end) {
+        size_t count = 0;
+        bool out = false;
+        for (size_t t = begin; t < end; ++t) {
+            Triangle& v = welded[t];
+            for (int k = 0; k < 3; ++k) {
+                const uint32_t c = triangles[t][k];
+                v[k] = c < nv ? rep[c] : UINT32_MAX;
+                out = out || v[k] >= nv;
+            }
+            count += v[0] == v[1] || v[1] == v[2] || v[2] == v[0];
+        }
+        degenerate[begin / kChunk] = count;
+        outside[begin / kChunk] = out;
+    });
+    if (std::find(outside.begin(), outside.end(), 1) != outside.end()) return analyzeEdges(EdgeIndex(triangles, rep));
+
+    // note: a range below 2^16 vertices is not worth a thread.
+    const size_t ranges = std::clamp<size_t>(nv >> 16, 1, static_cast<size_t>(resolveThreads(threads)));
+    std::vector<EdgeFacts> partial(ranges);
+    parallelChunks(ranges, 1, threads, [&](size_t r, size_t) {
+        const size_t lo = nv * r / ranges, hi = nv * (r + 1) / ranges;
+        const auto forEachUse = [&](auto&& use) {
+            for (const Triangle& v : welded)
+                for (int k = 0; k < 3; ++k) {
+                    const uint32_t a = v[k], b = v[(k + 1) % 3];
+                    if (a == b) continue;  // between welded corners: not an edge
+                    const uint32_t first = std::min(a, b);
+                    if (first >= lo && first < hi) use(first - lo, (std::max(a, b) << 1) | uint32_t{a < b});
+                }
+        };
+        std::vector<uint32_t> start(hi - lo + 1, 0);
+        forEachUse([&](size_t row, uint32_t) { ++start[row + 1]; });
+        for (size_t i = 0; i + 1 < start.size(); ++i) start[i + 1] += start[i];
+        std::vector<uint32_t> items(start.back());
+        {
+            std::vector<uint32_t> fill(start.begin(), start.end() - 1);
+            forEachUse([&](size_t row, uint32_t item) { items[fill[row]++] = item; });
+        }
+        EdgeFacts& f = partial[r];
+        for (size_t row = 0; row + 1 < start.size(); ++row) {
+            const auto b = items.begin() + start[row], e = items.begin() + start[row + 1];
+            std::sort(b, e);
+            for (auto i = b; i != e;) {
+                size_t uses = 0, forward = 0;
+                const uint32_t other = *i >> 1;
+                for (; i != e && (*i >> 1) == other; ++i) ++uses, forward += *i & 1;
+                const size_t backward = uses - forward;
+                ++f.edges;
+                f.boundary_edges += uses == 1;
+                f.nonmanifold_edges += uses >= 3;
+                f.misoriented_edges += forward > 1 || backward > 1;
+                f.unbalanced_edges += forward != backward;
+            }
+        }
+    });
+    EdgeFacts facts;
+    for (const size_t d : degenerate) facts.degenerate_triangles += d;
+    for (const EdgeFacts& f : partial) {
+        facts.edges += f.edges;
+        facts.boundary_edges += f.boundary_edges;
+        facts.nonmanifold_edges += f.nonmanifold_edges;
+        facts.misoriented_edges += f.misoriented_edges;
+        facts.unbalanced_edges += f.unbalanced_edges;
+    }
+    facts.watertight = nt > 0 && facts.edges > 0 && facts.unbalanced_edges == 0;
+    facts.closed = nt > 0 && facts.edges > 0 && facts.boundary_edges == 0 && facts.nonmanifold_edges == 0;
+    facts.consistently_oriented = facts.misoriented_edges == 0;
+    return facts;
 }
 
 EdgeFacts analyzeEdges(const EdgeIndex& index) {

@@ -62,8 +62,10 @@ struct EdgeFacts {
 
 // Edge incidence of `triangles` with vertex ids replaced by `weld.representative`.
 // An empty triangle list is neither closed nor inconsistently oriented
-// (consistently_oriented is true, closed false).
-EdgeFacts analyzeEdges(std::span<const Triangle> triangles, const Weld& weld);
+// (consistently_oriented is true, closed false). The same facts as the edge
+// index's (analyzeEdges(EdgeIndex)), on any number of threads (0: one per
+// core), without building the index.
+EdgeFacts analyzeEdges(std::span<const Triangle> triangles, const Weld& weld, int threads = 1);
 // The same facts from an edge index already built.
 EdgeFacts analyzeEdges(const EdgeIndex& index);
 

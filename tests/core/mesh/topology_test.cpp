@@ -226,5 +226,86 @@ TEST(Topology, EdgeFactsMatchBruteForceOverTheWholeIdRange) {
     }
 }
 
+
+// The facts without an index, split over vertex ranges by thread: a grid
+// torus of 132,000 vertices (two ranges of 2^16 and more) with triangles
+// flipped, doubled, dropped and welded flat, against counts kept by brute
+// force, on 1, 2 and 3 threads.
+TEST(Topology, EdgeFactsOnThreadsMatchBruteForceOnALargeSurface) {
+    constexpr uint32_t kU = 400, kV = 330;
+    auto id = [&](uint32_t i, uint32_t j) { return (i % kU) * kV + j % kV; };
+    std::vector<Triangle> triangles;
+    for (uint32_t i = 0; i < kU; ++i)
+        for (uint32_t j = 0; j < kV; ++j) {
+            triangles.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
+            triangles.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
+        }
+    std::mt19937 rng(11);
+    for (size_t k = 0; k < 300; ++k) {
+        Triangle& t = triangles[rng() % triangles.size()];
+        switch (k % 3) {
+            case 0: std::swap(t[1], t[2]); break;            // flipped
+            case 1: triangles.push_back(t); break;           // doubled: non-manifold edges
+            case 2: t = triangles.back(), triangles.pop_back(); break;  // dropped: holes
+        }
+    }
+    std::vector<uint32_t> ids(kU * kV);
+    for (uint32_t v = 0; v < ids.size(); ++v) ids[v] = v;
+    for (size_t k = 0; k < 200; ++k) {  // welded onto a lower neighbour: degenerate triangles
+        const uint32_t v = 1 + static_cast<uint32_t>(rng() % (ids.size() - 1));
+        ids[v] = ids[v - 1];
+    }
+    std::map<std::pair<uint32_t, uint32_t>, std::pair<size_t, size_t>> uses;
+    size_t degenerate = 0;
+    for (const Triangle& t : triangles) {
+        const uint32_t v[3] = {ids[t[0]], ids[t[1]], ids[t[2]]};
+        if (v[0] == v[1] || v[1] == v[2] || v[2] == v[0]) ++degenerate;
+        for (int k = 0; k < 3; ++k) {
+            const uint32_t a = v[k], b = v[(k + 1) % 3];
+            if (a == b) continue;
+            auto& u = uses[{std::min(a, b), std::max(a, b)}];
+            (a < b ? u.first : u.second) += 1;
+        }
+    }
+    size_t boundary = 0, nonmanifold = 0, misoriented = 0, unbalanced = 0;
+    for (const auto& [edge, u] : uses) {
+        boundary += u.first + u.second == 1;
+        nonmanifold += u.first + u.second >= 3;
+        misoriented += u.first > 1 || u.second > 1;
+        unbalanced += u.first != u.second;
+    }
+    ASSERT_GT(boundary, 0u);
+    ASSERT_GT(nonmanifold, 0u);
+    ASSERT_GT(misoriented, 0u);
+    for (const int threads : {1, 2, 3}) {
+        const EdgeFacts e = analyzeEdges(triangles, weldOnto(ids), threads);
+        EXPECT_EQ(e.edges, uses.size()) << threads << " threads";
+        EXPECT_EQ(e.boundary_edges, boundary) << threads << " threads";
+        EXPECT_EQ(e.nonmanifold_edges, nonmanifold) << threads << " threads";
+        EXPECT_EQ(e.misoriented_edges, misoriented) << threads << " threads";
+        EXPECT_EQ(e.unbalanced_edges, unbalanced) << threads << " threads";
+        EXPECT_EQ(e.degenerate_triangles, degenerate) << threads << " threads";
+        EXPECT_FALSE(e.closed);
+        EXPECT_FALSE(e.consistently_oriented);
+        EXPECT_FALSE(e.watertight);
+    }
+    // The torus as made: closed and oriented, on every thread count.
+    std::vector<Triangle> closed;
+    for (uint32_t i = 0; i < kU; ++i)
+        for (uint32_t j = 0; j < kV; ++j) {
+            closed.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
+            closed.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
+        }
+    std::vector<uint32_t> identity(kU * kV);
+    for (uint32_t v = 0; v < identity.size(); ++v) identity[v] = v;
+    for (const int threads : {1, 2, 3}) {
+        const EdgeFacts e = analyzeEdges(closed, weldOnto(identity), threads);
+        EXPECT_EQ(e.edges, 3u * kU * kV) << threads << " threads";  // V - E + F = 0 on a torus
+        EXPECT_TRUE(e.closed) << threads << " threads";
+        EXPECT_TRUE(e.consistently_oriented) << threads << " threads";
+        EXPECT_TRUE(e.watertight) << threads << " threads";
+    }
+}
+
 }  // namespace
 }  // namespace solidkit
