@@ -195,7 +195,7 @@ int runCrop(const CropCommandOptions& options) {
     // needs and cheaper than the weld at the tolerance (tried second).
     // note: the edge facts alone (on every thread), not solidSurface, whose
     // welded copy and volume the crop does not use.
-    Weld weld = weldPositions(mesh.positions, 0);
+    Weld weld = weldPositions(mesh.positions, 0, options.threads);
     EdgeFacts edges = analyzeEdges(mesh.triangles, weld, options.threads);
     if (!(edges.closed && edges.consistently_oriented) && tol > 0) {
         weld = weldPositions(mesh.positions, tol);

@@ -25,37 +25,56 @@ namespace {
 
 // Exactly equal positions onto their first occurrence: an open-addressing
 // table of representatives, probed linearly (a node-based map spent most of
-// a crop's time in allocation).
-Weld weldExact(std::span<const Vec3> positions) {
+// a crop's time in allocation). On several threads the positions are split
+// by their hash's high bits into one part per thread, each part welded in
+// index order in a table of its own: equal positions hash alike and fall in
+// one part, where the first of them is met first, so the weld is the same on
+// any number of threads.
+Weld weldExact(std::span<const Vec3> positions, int threads) {
     constexpr uint32_t kEmpty = UINT32_MAX;
     const size_t n = positions.size();
-    size_t capacity = 16;
-    while (capacity < 2 * n) capacity *= 2;
-    std::vector<uint32_t> table(capacity, kEmpty);
+    // note: a part below 2^16 positions is not worth a thread.
+    const size_t parts = std::clamp<size_t>(n >> 16, 1, static_cast<size_t>(resolveThreads(threads)));
+    std::vector<uint64_t> hash(n);
+    parallelChunks(n, 1 << 16, threads, [&](size_t begin, size_t end) {
+        for (size_t i = begin; i < end; ++i) hash[i] = PositionHash{}(PositionKey{positions[i]});
+    });
     Weld weld;
     weld.representative.resize(n);
-    for (size_t i = 0; i < n; ++i) {
-        const Vec3 p = positions[i];
-        size_t h = PositionHash{}(PositionKey{p}) & (capacity - 1);
-        while (table[h] != kEmpty && !(positions[table[h]] == p)) h = (h + 1) & (capacity - 1);
-        if (table[h] == kEmpty) {
-            table[h] = static_cast<uint32_t>(i);
-        } else {
-            ++weld.merged;
+    std::vector<size_t> merged(parts, 0);
+    parallelChunks(parts, 1, threads, [&](size_t part, size_t) {
+        auto mine = [&](size_t i) { return parts == 1 || (hash[i] >> 32) % parts == part; };
+        size_t count = 0;
+        for (size_t i = 0; i < n; ++i) count += mine(i);
+        size_t capacity = 16;
+        while (capacity < 2 * count) capacity *= 2;
+        std::vector<uint32_t> table(capacity, kEmpty);
+        for (size_t i = 0; i < n; ++i) {
+            if (!mine(i)) continue;
+            const Vec3 p = positions[i];
+            size_t h = hash[i] & (capacity - 1);
+            while (table[h] != kEmpty && !(positions[table[h]] == p)) h = (h + 1) & (capacity - 1);
+            if (table[h] == kEmpty) {
+                table[h] = static_cast<uint32_t>(i);
+            } else {
+                ++merged[part];
+            }
+            weld.representative[i] = table[h];
         }
-        weld.representative[i] = table[h];
-    }
+    });
+    for (const size_t m : merged) weld.merged += m;
     return weld;
 }
 
 }  // namespace
 
-Weld weldPositions(std::span<const Vec3> positions, double abs_tol) {
+Weld weldPositions(std::span<const Vec3> positions, double abs_tol, int threads) {
+    if (!(abs_tol > 0)) return weldExact(positions, threads);
     Aabb box;
     for (const Vec3& p : positions) box.grow(p);
     // Beyond ~1e15 cells per axis the grid coordinates lose integer precision;
     // such a tolerance is below the spacing of doubles anyway.
-    if (!(abs_tol > 0) || box.empty() || box.diagonal() / abs_tol > 1e15) return weldExact(positions);
+    if (box.empty() || box.diagonal() / abs_tol > 1e15) return weldExact(positions, threads);
 
     const size_t n = positions.size();
     // note: cells are up to 64 tolerances wide, so that a point needs to look into a

@@ -307,5 +307,32 @@ TEST(Topology, EdgeFactsOnThreadsMatchBruteForceOnALargeSurface) {
     }
 }
 
+
+// The exact weld on threads (parts by hash, 2^16 positions and more each):
+// every position onto its first occurrence, found by brute force, with
+// repeats far apart in index order and -0 as +0, on 1, 2 and 3 threads.
+TEST(Topology, ExactWeldOnThreadsIsTheFirstOccurrence) {
+    std::mt19937 rng(13);
+    std::vector<Vec3> positions;
+    for (size_t i = 0; i < 200000; ++i) {
+        const double x = static_cast<double>(rng() % 5000), y = static_cast<double>(rng() % 40);
+        positions.push_back(Vec3{x == 0 && i % 2 ? -0.0 : x, y, 0.25});
+    }
+    std::map<std::pair<double, double>, uint32_t> first;
+    std::vector<uint32_t> expected(positions.size());
+    size_t merged = 0;
+    for (uint32_t i = 0; i < positions.size(); ++i) {
+        const auto [it, fresh] = first.try_emplace({positions[i].x + 0.0, positions[i].y}, i);
+        expected[i] = it->second;
+        merged += !fresh;
+    }
+    ASSERT_GT(merged, 0u);
+    for (const int threads : {1, 2, 3}) {
+        const Weld w = weldPositions(positions, 0, threads);
+        EXPECT_EQ(w.representative, expected) << threads << " threads";
+        EXPECT_EQ(w.merged, merged) << threads << " threads";
+    }
+}
+
 }  // namespace
 }  // namespace solidkit
