@@ -90,8 +90,15 @@ public:
         result.edges_cut = cuts_.size();
         std::vector<Triangle> cap;
         if (options_.caps) cap = makeCap(result.cap);
-        result.below = buildSide(below_, cap, +1);
-        result.above = buildSide(above_, cap, -1);
+        // The two sides read the cut and write nothing shared: built at once
+        // on two threads where there are two.
+        setFrame();
+        parallelChunks(2, 1, options_.threads, [&](size_t side, size_t) {
+            if (side == 0)
+                result.below = buildSide(below_, cap, +1);
+            else
+                result.above = buildSide(above_, cap, -1);
+        });
         return result;
     }
 
@@ -361,7 +368,7 @@ private:
 
     // One side as a mesh: its triangles and, when capped, the cap (facing +n
     // for below: orientation +1; reversed for above).
-    Mesh buildSide(const std::vector<SideTriangle>& tris, const std::vector<Triangle>& cap, int cap_orientation) {
+    Mesh buildSide(const std::vector<SideTriangle>& tris, const std::vector<Triangle>& cap, int cap_orientation) const {
         Mesh out;
         if (tris.empty()) return out;
         const uint32_t total = n_ + static_cast<uint32_t>(cuts_.size());
@@ -442,7 +449,6 @@ private:
             }
             return it->second;
         };
-        if (separate_cap) setFrame();
         for (const uint32_t id : cap_global_order(cap)) capVertex(id);
         for (const Triangle& t : cap) {
             const Triangle v{capVertex(t[0]), capVertex(t[1]), capVertex(t[2])};
