@@ -14,16 +14,17 @@
 // (a) read: solidkit::io::readMesh(FILE), once ("read_s", not part of cut_s);
 //     then what `solidkit crop` does before it cuts, timed once ("prepare_s"):
 //     the exact weld (and the weld at 1e-9 of the diagonal where that is not
-//     closed), solidSurface (closed, oriented) and every vertex moved onto its
-//     weld representative (cli/cmd_crop.cpp);
+//     closed) and the edge facts (closed, oriented), on every core, and every
+//     vertex moved onto its weld representative (cli/cmd_crop.cpp);
 // (b') the cut gets the command's options for an output of doubles (OBJ):
 //     snap_distance = the weld tolerance;
 // (b) cut: cutByPlane(mesh, plane) (both sides and the cap) or
 //     cropByPlanes(mesh, six planes) (kept, the removed pieces and six caps),
 //     the computation `solidkit crop` runs; one untimed warm-up, then N timed
 //     runs (default 3), median "cut_s";
-// (c) what was cut: solidSurface of the kept side, as the command verifies
-//     each piece before writing, timed once ("verify_s"); outside any timing,
+// (c) what was cut: the exact weld and the edge facts of the kept side, as the
+//     command verifies each piece before writing (on one thread: the command
+//     runs it beside the volumes), timed once ("verify_s"); outside any timing,
 //     the kept side's solid check (closed, oriented; no self-intersection
 //     pass) and the signed volumes of input, kept and removed;
 // (d) write: the kept side to OUT as OBJ ("write_s"; the harness measures it).
@@ -40,9 +41,9 @@
 #include "bench_util.h"
 #include "core/base/tolerance.h"
 #include "core/check/solid_check.h"
-#include "core/check/solid_surface.h"
 #include "core/cut/plane_cut.h"
 #include "core/mass/mass.h"
+#include "core/mesh/topology.h"
 #include "io/mesh_io.h"
 
 namespace {
@@ -120,15 +121,16 @@ int main(int argc, char** argv) {
         Mesh& mesh = read.mesh;
         const auto p0 = Clock::now();
         const double tol = absoluteTolerance(bounds(mesh), kDefaultRelTol);
-        Weld weld = weldPositions(mesh.positions, 0);
-        SolidSurface surface = solidSurface(mesh.positions, mesh.triangles, weld);
-        if (!surface.solid) {
-            weld = weldPositions(mesh.positions, tol);
-            surface = solidSurface(mesh.positions, mesh.triangles, weld);
+        Weld weld = weldPositions(mesh.positions, 0, 0);
+        EdgeFacts edges = analyzeEdges(mesh.triangles, weld, 0);
+        if (!(edges.closed && edges.consistently_oriented)) {
+            weld = weldPositions(mesh.positions, tol, 0);
+            edges = analyzeEdges(mesh.triangles, weld, 0);
         }
         for (size_t i = 0; i < mesh.positions.size(); ++i) mesh.positions[i] = mesh.positions[weld.representative[i]];
         const double prepare_s = seconds(p0, Clock::now());
-        if (!surface.solid) std::fprintf(stderr, "solidkit_crop_bench: %s: not closed and consistently oriented after the weld\n", file.c_str());
+        if (!(edges.closed && edges.consistently_oriented))
+            std::fprintf(stderr, "solidkit_crop_bench: %s: not closed and consistently oriented after the weld\n", file.c_str());
 
         CutOptions cut_options;
         cut_options.snap_distance = tol;
@@ -167,7 +169,7 @@ int main(int argc, char** argv) {
             }
         }
         const auto v0 = Clock::now();
-        const SolidSurface kept_surface = solidSurface(kept, absoluteTolerance(bounds(kept), kDefaultRelTol));
+        const EdgeFacts kept_edges = analyzeEdges(kept.triangles, weldPositions(kept.positions, 0));
         const double verify_s = seconds(v0, Clock::now());
         SolidCheckOptions check_options;
         check_options.weld_tolerance = absoluteTolerance(bounds(kept), kDefaultRelTol);
@@ -190,7 +192,7 @@ int main(int argc, char** argv) {
                                    {"triangles", kept.triangles.size()},
                                    {"closed", check.closed()},
                                    {"manifold", check.manifold()},
-                                   {"verified_closed", kept_surface.solid},
+                                   {"verified_closed", kept_edges.closed && kept_edges.consistently_oriented},
                                    {"oriented", check.oriented()},
                                    {"input_volume", volumeOf(mesh)},
                                    {"volume_kept", volumeOf(kept)},
