@@ -35,8 +35,9 @@ struct Weld {
 // representatives are in reach the lower index wins, not the nearer one. So
 // the result depends on nothing but the positions and their order. abs_tol ==
 // 0 welds exactly equal positions only (-0 equals +0), each onto its first
-// occurrence. Deterministic; O(n) expected (hash grid).
-Weld weldPositions(std::span<const Vec3> positions, double abs_tol);
+// occurrence. Deterministic; O(n) expected (hash grid). `threads` (0: one per
+// core) serves the exact weld (abs_tol == 0), the same on any count.
+Weld weldPositions(std::span<const Vec3> positions, double abs_tol, int threads = 1);
 
 // Number of distinct positions among the vertices that `triangles` reference
 // (exact comparison; -0 equals +0).
@@ -63,8 +64,10 @@ struct EdgeFacts {
 
 // Edge incidence of `triangles` with vertex ids replaced by `weld.representative`.
 // An empty triangle list is neither closed nor inconsistently oriented
-// (consistently_oriented is true, closed false).
-EdgeFacts analyzeEdges(std::span<const Triangle> triangles, const Weld& weld);
+// (consistently_oriented is true, closed false). The same facts as the edge
+// index's (analyzeEdges(EdgeIndex)), on any number of threads (0: one per
+// core), without building the index.
+EdgeFacts analyzeEdges(std::span<const Triangle> triangles, const Weld& weld, int threads = 1);
 // The same facts from an edge index already built.
 EdgeFacts analyzeEdges(const EdgeIndex& index);
 

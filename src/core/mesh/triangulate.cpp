@@ -22,8 +22,9 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <unordered_map>
+#include <optional>
 
+#include "core/base/hash.h"
 #include "core/base/summation.h"
 #include "core/exact/predicates.h"
 
@@ -317,6 +318,66 @@ size_t bridgeTarget(std::span<const Point2> pts, const std::vector<uint32_t>& ri
     return chosen;
 }
 
+// The ring's corners in a grid of cells, so that an ear test visits only the
+// corners in cells that the ear's bounding box meets, not every corner of a
+// long ring (a cap of the 1M-triangle torus has loops of thousands of corners,
+// and the full scan made its box crop quadratic). The same corners block an
+// ear either way: a point inside or on a triangle lies in the triangle's box,
+// and a point's cell is within the box's cells because the cell arithmetic
+// (subtract, multiply, floor, clamp) is monotone in floating point.
+class CornerGrid {
+public:
+    CornerGrid(std::span<const Point2> pts, const std::vector<uint32_t>& ring) {
+        lo_ = hi_ = pts[ring[0]];
+        for (const uint32_t v : ring) {
+            const Point2 p = pts[v];
+            lo_ = {std::min(lo_.x, p.x), std::min(lo_.y, p.y)};
+            hi_ = {std::max(hi_.x, p.x), std::max(hi_.y, p.y)};
+        }
+        // About two cells per corner over the box (a loop's corners lie along
+        // a curve: a few per occupied cell); an axis of zero extent has one.
+        const double ex = hi_.x - lo_.x, ey = hi_.y - lo_.y, k = static_cast<double>(ring.size());
+        const double side = ex > 0 && ey > 0 ? std::sqrt(ex * ey / (2 * k)) : std::max(ex, ey) / k;
+        auto cells = [&](double extent) { return side > 0 ? static_cast<size_t>(std::clamp(extent / side, 1.0, 4096.0)) : size_t{1}; };
+        nx_ = cells(ex);
+        ny_ = cells(ey);
+        ix_ = ex > 0 ? static_cast<double>(nx_) / ex : 0;
+        iy_ = ey > 0 ? static_cast<double>(ny_) / ey : 0;
+        start_.assign(nx_ * ny_ + 1, 0);
+        for (const uint32_t v : ring) ++start_[cell(pts[v]) + 1];
+        for (size_t c = 0; c + 1 < start_.size(); ++c) start_[c + 1] += start_[c];
+        nodes_.resize(ring.size());
+        std::vector<uint32_t> fill(start_.begin(), start_.end() - 1);
+        for (uint32_t node = 0; node < ring.size(); ++node) nodes_[fill[cell(pts[ring[node]])]++] = node;
+    }
+
+    // Calls visit(node) for every node in the cells that box [lo, hi] meets,
+    // until visit returns false; returns whether it never did.
+    template <class Visit>
+    bool all(Point2 lo, Point2 hi, Visit visit) const {
+        const size_t x0 = column(lo.x, lo_.x, ix_, nx_), x1 = column(hi.x, lo_.x, ix_, nx_);
+        const size_t y0 = column(lo.y, lo_.y, iy_, ny_), y1 = column(hi.y, lo_.y, iy_, ny_);
+        for (size_t y = y0; y <= y1; ++y)
+            for (size_t x = x0; x <= x1; ++x)
+                for (size_t i = start_[y * nx_ + x]; i < start_[y * nx_ + x + 1]; ++i)
+                    if (!visit(nodes_[i])) return false;
+        return true;
+    }
+
+private:
+    static size_t column(double v, double origin, double inverse, size_t count) {
+        const double t = (v - origin) * inverse;
+        if (!(t >= 1)) return 0;  // NaN too
+        return static_cast<size_t>(std::min(std::floor(t), static_cast<double>(count - 1)));
+    }
+    size_t cell(Point2 p) const { return column(p.y, lo_.y, iy_, ny_) * nx_ + column(p.x, lo_.x, ix_, nx_); }
+
+    Point2 lo_, hi_;
+    size_t nx_ = 1, ny_ = 1;
+    double ix_ = 0, iy_ = 0;
+    std::vector<uint32_t> start_, nodes_;  // nodes_ by cell: cell c's are [start_[c], start_[c + 1])
+};
+
 // Ear clipping of one counter-clockwise ring (corners may repeat: bridges).
 // Returns false when it had to fan the remainder.
 bool clipEars(std::span<const Point2> pts, const std::vector<uint32_t>& input, std::vector<Triangle>& out) {
@@ -342,17 +403,31 @@ bool clipEars(std::span<const Point2> pts, const std::vector<uint32_t>& input, s
     // left that way (corners on bridges and collinear runs of touching holes),
     // pass 1 lets corners lie on its sides and blocks only strictly inside.
     int pass = 0;
+    // Does corner q keep the ear (pa, pb, pc) from being cut? Only a reflex
+    // (or straight) corner can lie in an ear first; corners coinciding with
+    // the ear's do not block it (and the ear's own corners are among those).
+    auto blocks = [&](uint32_t q, Point2 pa, Point2 pb, Point2 pc) {
+        if (convex[q]) return false;
+        const Point2 p = pt(q);
+        if (p == pa || p == pb || p == pc) return false;
+        const int o1 = orient(pa, pb, p), o2 = orient(pb, pc, p), o3 = orient(pc, pa, p);
+        return pass == 0 ? (o1 >= 0 && o2 >= 0 && o3 >= 0) : (o1 > 0 && o2 > 0 && o3 > 0);
+    };
+    // note: below 64 corners the scan is as fast as the grid.
+    std::optional<CornerGrid> grid;
+    std::vector<char> clipped;
+    if (k >= 64) grid.emplace(pts, ring), clipped.assign(k, 0);
     auto isEar = [&](uint32_t b) {
         if (!convex[b]) return false;
         const uint32_t a = prev[b], c = next[b];
         const Point2 pa = pt(a), pb = pt(b), pc = pt(c);
-        for (uint32_t q = next[c]; q != a; q = next[q]) {
-            if (convex[q]) continue;  // only a reflex (or straight) corner can lie in an ear first
-            const Point2 p = pt(q);
-            if (p == pa || p == pb || p == pc) continue;  // corners coinciding with the ear's do not block it
-            const int o1 = orient(pa, pb, p), o2 = orient(pb, pc, p), o3 = orient(pc, pa, p);
-            if (pass == 0 ? (o1 >= 0 && o2 >= 0 && o3 >= 0) : (o1 > 0 && o2 > 0 && o3 > 0)) return false;
+        if (grid) {
+            const Point2 lo{std::min({pa.x, pb.x, pc.x}), std::min({pa.y, pb.y, pc.y})};
+            const Point2 hi{std::max({pa.x, pb.x, pc.x}), std::max({pa.y, pb.y, pc.y})};
+            return grid->all(lo, hi, [&](uint32_t q) { return clipped[q] || !blocks(q, pa, pb, pc); });
         }
+        for (uint32_t q = next[c]; q != a; q = next[q])
+            if (blocks(q, pa, pb, pc)) return false;
         return true;
     };
     size_t left = k, guard = 0;
@@ -361,6 +436,7 @@ bool clipEars(std::span<const Point2> pts, const std::vector<uint32_t>& input, s
         if (isEar(node)) {
             const uint32_t a = prev[node], c = next[node];
             out.push_back({ring[a], ring[node], ring[c]});
+            if (grid) clipped[node] = 1;
             next[a] = c;
             prev[c] = a;
             --left;
@@ -398,36 +474,93 @@ bool clipEars(std::span<const Point2> pts, const std::vector<uint32_t>& input, s
 // triangles to farther corners. The circle test is floating point (it only
 // ranks shapes; validity rests on orient2d), and a flip needs a margin, so
 // the flips stop; a cap of 20 flips per triangle bounds them in any case.
+// Edge -> up to two triangles (kNoNode: none), for the flips: an
+// open-addressing table probed linearly, erased by shifting later entries
+// back (no tombstones). A node-based map spent most of the flips' time on
+// the large caps of a box crop. No edge's key is kFree (its ends would both
+// be kNoNode).
+class EdgeOwners {
+public:
+    static constexpr uint64_t kFree = ~uint64_t{0};
+    static constexpr size_t kAbsent = ~size_t{0};
+    struct Slot {
+        uint64_t key = kFree;
+        std::array<uint32_t, 2> owners{kNoNode, kNoNode};
+    };
+
+    // Room for `edges` edges at once, at most half full.
+    explicit EdgeOwners(size_t edges) {
+        size_t capacity = 16;
+        while (capacity < 2 * edges) capacity *= 2;
+        slots_.resize(capacity);
+        mask_ = capacity - 1;
+    }
+    size_t find(uint64_t key) const {
+        for (size_t i = home(key);; i = (i + 1) & mask_) {
+            if (slots_[i].key == key) return i;
+            if (slots_[i].key == kFree) return kAbsent;
+        }
+    }
+    // The slot of `key`, made with no owners when it was not there.
+    size_t insert(uint64_t key) {
+        size_t i = home(key);
+        while (slots_[i].key != key && slots_[i].key != kFree) i = (i + 1) & mask_;
+        slots_[i].key = key;
+        return i;
+    }
+    void erase(size_t i) {
+        for (size_t j = (i + 1) & mask_; slots_[j].key != kFree; j = (j + 1) & mask_) {
+            // The entry at j moves into the hole at i unless its home lies cyclically in (i, j].
+            const size_t h = home(slots_[j].key);
+            if (((j - h) & mask_) >= ((j - i) & mask_)) {
+                slots_[i] = slots_[j];
+                i = j;
+            }
+        }
+        slots_[i] = Slot{};
+    }
+    std::array<uint32_t, 2>& owners(size_t i) { return slots_[i].owners; }
+    std::span<const Slot> slots() const { return slots_; }
+
+private:
+    size_t home(uint64_t key) const { return static_cast<size_t>(mix64(key)) & mask_; }
+
+    std::vector<Slot> slots_;
+    size_t mask_ = 0;
+};
+
 void delaunayFlips(std::span<const Point2> pts, std::vector<Triangle>& tris, size_t first) {
     auto key = [](uint32_t a, uint32_t b) { return a < b ? (uint64_t{a} << 32 | b) : (uint64_t{b} << 32 | a); };
-    std::unordered_map<uint64_t, std::array<uint32_t, 2>> owners;  // edge -> up to two triangles (kNoNode: none)
+    // A flip replaces two triangles' edges with as many: never more edges than at the start.
+    EdgeOwners owners(3 * (tris.size() - first));
     auto add = [&](uint32_t t) {
         for (int k = 0; k < 3; ++k) {
-            auto [it, fresh] = owners.try_emplace(key(tris[t][k], tris[t][(k + 1) % 3]), std::array{t, kNoNode});
-            if (!fresh) it->second[1] = t;
+            std::array<uint32_t, 2>& o = owners.owners(owners.insert(key(tris[t][k], tris[t][(k + 1) % 3])));
+            o[o[0] == kNoNode ? 0 : 1] = t;
         }
     };
     auto drop = [&](uint32_t t) {
         for (int k = 0; k < 3; ++k) {
-            auto it = owners.find(key(tris[t][k], tris[t][(k + 1) % 3]));
-            if (it == owners.end()) continue;
-            if (it->second[0] == t) it->second[0] = it->second[1];
-            it->second[1] = kNoNode;
-            if (it->second[0] == kNoNode) owners.erase(it);
+            const size_t i = owners.find(key(tris[t][k], tris[t][(k + 1) % 3]));
+            if (i == EdgeOwners::kAbsent) continue;
+            std::array<uint32_t, 2>& o = owners.owners(i);
+            if (o[0] == t) o[0] = o[1];
+            o[1] = kNoNode;
+            if (o[0] == kNoNode) owners.erase(i);
         }
     };
     for (size_t t = first; t < tris.size(); ++t) add(static_cast<uint32_t>(t));
     std::vector<uint64_t> stack;
-    for (const auto& [e, o] : owners)
-        if (o[1] != kNoNode) stack.push_back(e);
-    std::sort(stack.begin(), stack.end());  // a fixed order: the map's is not
+    for (const EdgeOwners::Slot& slot : owners.slots())
+        if (slot.key != EdgeOwners::kFree && slot.owners[1] != kNoNode) stack.push_back(slot.key);
+    std::sort(stack.begin(), stack.end());  // a fixed order: the table's is not
     size_t budget = 20 * (tris.size() - first) + 16;
     while (!stack.empty() && budget > 0) {
         const uint64_t e = stack.back();
         stack.pop_back();
-        const auto it = owners.find(e);
-        if (it == owners.end() || it->second[1] == kNoNode) continue;
-        const uint32_t t1 = it->second[0], t2 = it->second[1];
+        const size_t slot = owners.find(e);
+        if (slot == EdgeOwners::kAbsent || owners.owners(slot)[1] == kNoNode) continue;
+        const uint32_t t1 = owners.owners(slot)[0], t2 = owners.owners(slot)[1];
         const uint32_t ea = static_cast<uint32_t>(e >> 32), eb = static_cast<uint32_t>(e);
         // t1 = (a, b, c) with a -> b its edge, t2 = (b, a, d).
         int k1 = 0;
@@ -457,7 +590,7 @@ void delaunayFlips(std::span<const Point2> pts, std::vector<Triangle>& tris, siz
         // The new edge c-d must not be an edge already: where loops touch or a
         // bridge ends, one corner stands at two places of the region, and a
         // flip could join them twice (an edge of three triangles).
-        if (owners.count(key(c, d)) != 0) continue;
+        if (owners.find(key(c, d)) != EdgeOwners::kAbsent) continue;
         --budget;
         drop(t1);
         drop(t2);
