@@ -112,6 +112,7 @@ add_executable(solidkit
   cli/cmd_inside.cpp
   cli/cmd_simplify_hull.cpp
   cli/cmd_crop.cpp
+  cli/cmd_decompose.cpp
   cli/query_output.cpp
 )
 target_link_libraries(solidkit PRIVATE solidkit_io solidkit_core solidkit_flags CLI11::CLI11)

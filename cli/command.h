@@ -84,5 +84,6 @@ void registerInside(CLI::App& app, Action& action);
 void registerCheck(CLI::App& app, Action& action);
 void registerSimplifyHull(CLI::App& app, Action& action);
 void registerCrop(CLI::App& app, Action& action);
+void registerDecompose(CLI::App& app, Action& action);
 
 }  // namespace solidkit::cli

@@ -88,6 +88,7 @@ int main(int argc, char** argv) {
     registerCheck(app, action);
     registerSimplifyHull(app, action);
     registerCrop(app, action);
+    registerDecompose(app, action);
 
     if (const std::string unknown = unknownCommand(app, argc, argv); !unknown.empty())
         return fail(kExitUsage, unknown);

@@ -18,7 +18,7 @@
 #
 # The order is declared once, on the line below; tests/check_layering.cmake
 # reads it from there.
-set(SOLIDKIT_CORE_FOLDERS base exact mesh spatial query mass check convex cut)  # layer order
+set(SOLIDKIT_CORE_FOLDERS base exact mesh spatial query mass check convex cut decompose)  # layer order
 
 # solidkit_core_folder(NAME SOURCES... [DEPENDS folder...])
 function(solidkit_core_folder name)
@@ -48,6 +48,8 @@ solidkit_core_folder(convex  SOURCES convex/hull.cpp convex/convex.cpp convex/si
                              DEPENDS base exact mesh spatial check)
 solidkit_core_folder(cut     SOURCES cut/plane_cut.cpp
                              DEPENDS base exact mesh convex)
+solidkit_core_folder(decompose SOURCES decompose/concavity.cpp decompose/decompose.cpp
+                             DEPENDS base mesh spatial mass convex cut)
 
 # Threads: OpenMP (GCC's libgomp; clang needs libomp-dev, which scripts/setup
 # installs), used only inside base/parallel.cpp, so it links PRIVATE there (a

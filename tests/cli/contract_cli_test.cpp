@@ -62,6 +62,7 @@ std::vector<std::string> writers(const std::string& mesh, const std::string& tar
         "simplify-hull " + mesh + " --max-vertices 4 -o " + target,
         "check " + mesh + " --fix " + target,
         "crop " + mesh + " --plane 1,0,0,-0.5 -o " + target,
+        "decompose " + mesh + " -o " + target,
     };
 }
 
@@ -139,6 +140,7 @@ TEST_F(Contract, ReportOnAFullDeviceExitsFive) {
         "hull " + m + " -o - --output-format obj",
         "crop " + m + " --plane 1,0,0,-0.5",
         "crop " + m + " --plane 1,0,0,-0.5 -o - --output-format obj",
+        "decompose " + m,
         "--version",
         "hull --help",
     };
@@ -186,7 +188,7 @@ TEST_F(Contract, UnknownCommandIsNamed) {
         EXPECT_EQ(r.status, 2) << args;
         EXPECT_TRUE(r.out.empty()) << args << " printed " << r.out;
         EXPECT_NE(r.err.find("frobnicate: unknown command"), std::string::npos) << r.err;
-        for (const char* real : {"info", "convert", "hull", "simplify-hull", "massprops", "raycast", "inside", "check", "crop"})
+        for (const char* real : {"info", "convert", "hull", "simplify-hull", "massprops", "raycast", "inside", "check", "crop", "decompose"})
             EXPECT_NE(r.err.find(real), std::string::npos) << "the list lacks " << real << ": " << r.err;
     }
     const Result none = run("");

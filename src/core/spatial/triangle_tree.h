@@ -100,6 +100,13 @@ public:
     template <class Distance>
     Nearest nearest(Vec3 q, double bound, Distance distance) const;
 
+    // ---- Whether some slot is within `bound` (squared) of q, by the same
+    // squared distance: the walk stops at the first one found, nearer child
+    // first. (A Hausdorff distance asks this of most points: only those with
+    // nothing within the largest distance so far need their nearest.)
+    template <class Distance>
+    bool anyWithin(Vec3 q, double bound, Distance distance) const;
+
     // ---- visit(uint32_t slot) for every slot of every leaf whose box meets
     // `box` (closed boxes): a superset of the primitives whose boxes meet it.
     // (With spatial splits a leaf bounds pieces of triangles: then a superset
@@ -240,6 +247,27 @@ void TriangleTree::allHits(std::span<const Ray> rays, const Test& test, Found fo
         void finish(int, size_t i) { done(i); }
     } query{{test}, rays, found, done};
     rays.size() == 1 ? wide_.run<1>(rays, query) : wide_.run<WideTree::kLanes>(rays, query);
+}
+
+template <class Distance>
+bool TriangleTree::anyWithin(Vec3 q, double bound, Distance distance) const {
+    if (empty()) return false;
+    SmallStack<uint32_t, 64> stack;
+    if (squaredDistance(bvh_.nodes[0], q) <= bound) stack.push(0);
+    for (uint32_t i; stack.pop(i);) {
+        const BvhNode& n = bvh_.nodes[i];
+        if (n.leaf()) {
+            for (uint32_t k = n.start; k < n.start + n.count; ++k)
+                if (distance(k) <= bound) return true;
+            continue;
+        }
+        const double dl = squaredDistance(bvh_.nodes[n.start], q), dr = squaredDistance(bvh_.nodes[n.start + 1], q);
+        // The nearer child is popped first; a child beyond the bound is not pushed.
+        const uint32_t near = dl <= dr ? n.start : n.start + 1, far = near == n.start ? n.start + 1 : n.start;
+        if (std::max(dl, dr) <= bound) stack.push(far);
+        if (std::min(dl, dr) <= bound) stack.push(near);
+    }
+    return false;
 }
 
 template <class Distance>

@@ -245,6 +245,29 @@ TEST(TriangleTree, NearestEqualsBruteForce) {
         }
 }
 
+// anyWithin says whether the brute-force minimum is within the bound: true at
+// the minimum itself, false just below it.
+TEST(TriangleTree, AnyWithinEqualsBruteForce) {
+    std::mt19937_64 rng(6);
+    std::uniform_real_distribution<double> u(-2, 2);
+    for (const bool spatial : {false, true}) {
+        const Soup s = randomSoup(rng, 300, 0.1);
+        const TriangleTree tree(s.p, s.t, withSpatialSplits(spatial));
+        EXPECT_FALSE(TriangleTree().anyWithin({0, 0, 0}, 1.0, [](uint32_t) { return 0.0; }));
+        for (int q = 0; q < 300; ++q) {
+            const Vec3 p{u(rng), u(rng), u(rng)};
+            auto dist = [&](uint32_t slot) {
+                const Tri& t = s.t[tree.primitive(slot)];
+                return pointTriangleDistanceSquared(p, s.p[t[0]], s.p[t[1]], s.p[t[2]]);
+            };
+            double best = std::numeric_limits<double>::infinity();
+            for (const Tri& t : s.t) best = std::min(best, pointTriangleDistanceSquared(p, s.p[t[0]], s.p[t[1]], s.p[t[2]]));
+            EXPECT_TRUE(tree.anyWithin(p, best, dist)) << "query " << q;
+            EXPECT_FALSE(tree.anyWithin(p, best * 0.999, dist)) << "query " << q;
+        }
+    }
+}
+
 // A ray-triangle test of this file's own (Möller and Trumbore 1997), for the
 // tree and for brute force alike: what is checked is the walk, which must
 // reach every triangle the test hits.

@@ -1,0 +1,249 @@
+// solidkit decompose: approximate convex decomposition of a closed mesh into
+// collision hulls (docs/decompose.md).
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <optional>
+
+#include "command.h"
+#include "core/base/tolerance.h"
+#include "core/check/solid_surface.h"
+#include "core/convex/hull.h"
+#include "core/decompose/decompose.h"
+#include "core/mass/mass.h"
+#include "core/mesh/topology.h"
+#include "io/file_guard.h"
+
+namespace solidkit::cli {
+namespace {
+
+struct DecomposeCommandOptions {
+    InputOptions input;
+    std::string output;         // empty: report only
+    std::string output_format;  // empty: from the output's extension
+    bool ascii = false;
+    double concavity = 0.05;              // CoACD's normalised unit
+    std::optional<double> concavity_abs;  // mesh units
+    size_t max_hulls = 0;
+    std::optional<size_t> max_vertices_per_hull;
+    std::string preset;
+    double weld_rel = kDefaultRelTol;
+    int threads = 0;
+    bool details = false;
+};
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+// The hull's corners and faces fanned, as one part of the output.
+void appendHull(Mesh& out, const ConvexPolyhedron& c, const std::string& name) {
+    const uint32_t base = static_cast<uint32_t>(out.positions.size());
+    const uint32_t part = static_cast<uint32_t>(out.parts.size());
+    out.positions.insert(out.positions.end(), c.vertices().begin(), c.vertices().end());
+    for (const Triangle& t : triangulateFaces(c.boundary)) {
+        out.triangles.push_back({t[0] + base, t[1] + base, t[2] + base});
+        out.triangle_parts.push_back(part);
+    }
+    out.parts.push_back(Part{name});
+}
+
+std::string hullName(size_t i) {
+    char name[32];
+    std::snprintf(name, sizeof name, "hull_%03zu", i);
+    return name;
+}
+
+int runDecompose(const DecomposeCommandOptions& options) {
+    HullBudget budget;
+    if (!options.preset.empty()) {
+        // note: CLI11 has already checked the name against the presets' list.
+        budget = *engineBudget(options.preset);
+    }
+    if (options.max_vertices_per_hull) {
+        if (*options.max_vertices_per_hull < 4)
+            throw Error(Errc::Usage, "--max-vertices-per-hull " + std::to_string(*options.max_vertices_per_hull) +
+                                         ": a hull has at least 4 vertices; give 4 or more");
+        budget.max_vertices = budget.max_vertices == 0 ? *options.max_vertices_per_hull
+                                                       : std::min(budget.max_vertices, *options.max_vertices_per_hull);
+    }
+    std::optional<io::WriteOptions> write;
+    if (!options.output.empty()) {
+        write.emplace();
+        write->format = resolveOutputFormat(options.output, options.output_format);
+        write->binary = !options.ascii;
+    }
+
+    const Clock::time_point start = Clock::now();
+    io::ReadResult read = readInput(options.input);
+    printWarnings(read.report.warnings);
+    // Refused now rather than after the work: the one write path refuses it too.
+    if (write) io::refuseInputOverwrite(options.output);
+    Mesh& mesh = read.mesh;
+    if (mesh.triangles.empty())
+        throw Error(Errc::Geometry, "no triangles: a decomposition splits a solid; give a closed mesh, not a point cloud");
+    const Aabb box = bounds(mesh);
+    const double tol = absoluteTolerance(box, options.weld_rel);
+
+    // Closed in, judged after the weld as `check` judges it; the weld's
+    // positions are then made exact (each vertex moved onto its
+    // representative), so that the cuts, which work on exact points, see the
+    // surface closed too. Exactly equal positions are tried first.
+    Weld weld = weldPositions(mesh.positions, 0);
+    SolidSurface surface = solidSurface(mesh.positions, mesh.triangles, weld);
+    if (!(surface.edges.closed && surface.edges.consistently_oriented) && tol > 0) {
+        weld = weldPositions(mesh.positions, tol);
+        surface = solidSurface(mesh.positions, mesh.triangles, weld);
+    }
+    if (!(surface.edges.closed && surface.edges.consistently_oriented))
+        throw Error(Errc::Geometry, "not a closed, consistently oriented surface (" + std::to_string(surface.edges.boundary_edges) +
+                                        " boundary edges, " + std::to_string(surface.edges.nonmanifold_edges) + " non-manifold edges, " +
+                                        std::to_string(surface.flipped_triangles) +
+                                        " flipped triangles); a decomposition splits a solid: close it (solidkit check says where)");
+    Mesh solid;
+    solid.positions = mesh.positions;
+    for (size_t i = 0; i < solid.positions.size(); ++i) solid.positions[i] = mesh.positions[weld.representative[i]];
+    solid.triangles = mesh.triangles;
+    std::vector<std::string> warnings;
+    if (signedVolume(solid.positions, solid.triangles) < 0) {
+        // Closed and consistent but facing inward: turned outward, as `inside` does.
+        for (Triangle& t : solid.triangles) std::swap(t[1], t[2]);
+        warnings.push_back("the surface faces inward; it is decomposed turned outward");
+    }
+    const double read_s = since(start);
+
+    DecomposeOptions decompose_options;
+    const double unit = concavityUnit(box);
+    decompose_options.concavity = options.concavity_abs ? *options.concavity_abs / unit : options.concavity;
+    decompose_options.max_hulls = options.max_hulls;
+    decompose_options.hull_budget = budget;
+    decompose_options.threads = options.threads;
+    const Clock::time_point t_decompose = Clock::now();
+    Decomposition d = decompose(solid, decompose_options);
+    const double decompose_s = since(t_decompose);
+    if (d.depth_limited > 0)
+        warnings.push_back(std::to_string(d.depth_limited) + " pieces are still above the concavity after " +
+                           std::to_string(decompose_options.max_depth) + " cuts along their branch; they are kept as they are");
+
+    // What is written: for formats that store float32, each hull's corners
+    // rounded and pushed outward past the rounding (simplify-hull's outer
+    // rule), so that a written hull still holds its part.
+    const bool float32_output = write && io::storesFloat32(*write->format, *write);
+    if (float32_output) {
+        SimplifyOptions f32;
+        f32.float32_corners = true;
+        for (DecomposedHull& h : d.hulls) h.hull = simplifyHull(convexHull(h.hull.vertices()), SimplifyMode::Outer, {}, f32).polyhedron;
+    }
+
+    // Verified on what the user receives: the fraction of the input's surface
+    // samples that some written hull holds (within the weld tolerance).
+    ConcavityOptions sampling;
+    sampling.unit = unit;
+    const std::vector<Vec3> samples =
+        sampleSurface(solid.positions, solid.triangles, sampleCount(surfaceArea(solid.positions, solid.triangles), sampling), 7);
+    size_t covered = 0;
+    for (const Vec3& p : samples) {
+        bool in = false;
+        for (const DecomposedHull& h : d.hulls) {
+            if (contains(h.hull, p, tol)) {
+                in = true;
+                break;
+            }
+        }
+        covered += in;
+    }
+    const double coverage = samples.empty() ? 1.0 : static_cast<double>(covered) / static_cast<double>(samples.size());
+
+    Mesh output;
+    for (size_t i = 0; i < d.hulls.size(); ++i) appendHull(output, d.hulls[i].hull, hullName(i));
+    io::WriteReport written;
+    if (write) {
+        written = io::writeMesh(output, options.output, *write);
+        for (const std::string& dropped : written.dropped)
+            warn(std::string(io::formatName(*write->format)) + " cannot hold " + dropped + ": dropped");
+        printWarnings(written.warnings);
+    }
+    printWarnings(warnings);
+    if (options.output == "-") return kExitOk;  // the mesh went to stdout; the report stays off it
+
+    io::Json hulls = io::Json::array();
+    double worst = 0, outside = 0;
+    size_t total_vertices = 0;
+    for (size_t i = 0; i < d.hulls.size(); ++i) {
+        const DecomposedHull& h = d.hulls[i];
+        const double v = volume(h.hull);
+        worst = std::max(worst, h.concavity.value());
+        outside += v - h.part_volume;
+        total_vertices += h.hull.vertices().size();
+        io::Json j{{"name", hullName(i)},
+                   {"vertices", h.hull.vertices().size()},
+                   {"planes", h.hull.faceCount()},
+                   {"volume", v},
+                   {"concavity", h.concavity.value() / unit},
+                   {"pieces", h.pieces.size()},
+                   {"simplified", h.simplified}};
+        if (options.details) {
+            io::Json corners = io::Json::array(), planes = io::Json::array();
+            for (const Vec3& x : h.hull.vertices()) corners.push_back(io::Json::array({x.x, x.y, x.z}));
+            for (const Plane& p : h.hull.planes) planes.push_back(io::Json::array({p.n.x, p.n.y, p.n.z, p.d}));
+            j["corners"] = std::move(corners);
+            j["hull_planes"] = std::move(planes);
+        }
+        hulls.push_back(std::move(j));
+    }
+    io::Json out;
+    out["solidkit"] = header("decompose");
+    out["input"] = inputJson(options.input, read.report);
+    out["output"] = write ? io::Json{{"path", options.output}, {"format", io::formatName(written.format)}, {"encoding", written.encoding}}
+                          : io::Json(nullptr);
+    out["unit"] = unit;
+    out["concavity_threshold"] = decompose_options.concavity;
+    out["input_volume"] = d.input_volume;
+    out["hull_count"] = d.hulls.size();
+    out["concavity"] = worst / unit;
+    out["coverage"] = coverage;
+    out["volume_outside"] = outside;
+    out["total_vertices"] = total_vertices;
+    out["splits"] = d.splits;
+    out["merges"] = d.merges;
+    out["hulls"] = std::move(hulls);
+    out["seconds"] = io::Json{{"read", read_s}, {"decompose", decompose_s}, {"total", since(start)}};
+    out["dropped"] = written.dropped;
+    out["warnings"] = warnings;
+    printJson(out);
+    return kExitOk;
+}
+
+}  // namespace
+
+void registerDecompose(CLI::App& app, Action& action) {
+    auto options = std::make_shared<DecomposeCommandOptions>();
+    CLI::App* cmd = app.add_subcommand("decompose", "Approximate convex decomposition of a closed mesh into collision hulls");
+    addInputOptions(*cmd, options->input);
+    cmd->add_option("-o,--output", options->output, "hulls mesh file (one part per hull), or - for stdout (needs --output-format)");
+    cmd->add_option("--output-format", options->output_format, "output format when the extension does not tell")
+        ->check(CLI::IsMember(formatNames(), CLI::ignore_case));
+    cmd->add_flag("--ascii", options->ascii, "write PLY or STL as ASCII (default: binary)");
+    cmd->add_option("--concavity", options->concavity,
+                    "stop splitting a piece once its concavity is at most this, in CoACD's unit (half the longest "
+                    "bounding-box side)")
+        ->check(CLI::PositiveNumber)
+        ->capture_default_str();
+    cmd->add_option("--concavity-abs", options->concavity_abs, "the same in mesh units (overrides --concavity)")
+        ->check(CLI::PositiveNumber);
+    cmd->add_option("--max-hulls", options->max_hulls, "merge down to at most this many hulls (0: no limit)")
+        ->capture_default_str();
+    cmd->add_option("--max-vertices-per-hull", options->max_vertices_per_hull,
+                    "at most this many corners per hull (>= 4): simplify-hull's outer hull, which still holds its part");
+    cmd->add_option("--preset", options->preset, "an engine's per-hull limits: physx (255 vertices, 255 polygons), physx-gpu "
+                                                 "(64, 64, 32 faces per vertex), jolt (256 vertices)")
+        ->check(CLI::IsMember({"physx", "physx-gpu", "jolt"}));
+    cmd->add_flag("--json", options->details, "also report each hull's corners and planes");
+    addWeldToleranceOption(*cmd, options->weld_rel);
+    addThreadsOption(*cmd, options->threads, "scoring cut planes and merges");
+    cmd->footer(helpFooter("solidkit decompose chair.obj -o chair_hulls.glb --preset physx-gpu"));
+    cmd->callback([options, &action] { action = [options] { return runDecompose(*options); }; });
+}
+
+}  // namespace solidkit::cli

@@ -1,0 +1,87 @@
+// Approximate convex decomposition (the talk Interaction With 3D Geometry,
+// slides 32-33): collision proxies for a non-convex solid, as convex hulls of
+// closed pieces of it.
+//
+// The method (docs/decompose.md has the decisions and their measurements):
+// 1. Split. A piece whose concavity (concavity.h, CoACD's measure) is above
+//    the threshold is cut by one plane with closed caps (cutByPlane, exact
+//    sides, so pieces are closed and meet only on their cut planes); each
+//    connected part of each side is a new piece. The plane is the best of a
+//    set of candidates, scored in parallel by a fast estimate of the concavity
+//    the cut leaves (the worse side's), then refined: planes normal to the
+//    three axes (CoACD's only kind) and to the piece's principal axes at
+//    evenly spaced offsets, and planes through the piece's deepest pockets
+//    (the surface samples deepest inside its hull, where the concavity is);
+//    the best is refined by a golden-section search of its offset and by
+//    tilting its normal.
+// 2. Merge. Pairs of hulls whose merged hull's concavity estimate (CoACD's
+//    hull-against-hulls cost) is within the threshold are merged, cheapest
+//    first, each merge verified with the concavity of the input's part inside
+//    the merged hull; then, while there are more than max_hulls, the cheapest
+//    pairs whatever their cost.
+// 3. Limit. A hull over the per-hull budget is replaced by simplify-hull's
+//    outer hull within it, which contains it: the hulls still cover the input.
+// Deterministic: no random choice (samples come from a fixed hash), ties go to
+// the lowest index, and parallel loops write by index, so the result is the
+// same on any thread count.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "core/base/math.h"
+#include "core/convex/convex.h"
+#include "core/convex/simplify_hull.h"
+#include "core/decompose/concavity.h"
+#include "core/mesh/mesh.h"
+
+namespace solidkit {
+
+struct DecomposeOptions {
+    // The concavity to reach, in CoACD's normalised unit (half the input's
+    // longest bounding-box side): 0.05 is CoACD's default.
+    double concavity = 0.05;
+    size_t max_hulls = 0;  // merge down to at most this many hulls; 0: no limit
+    HullBudget hull_budget;  // per-hull limits (simplify-hull's outer mode); zero: none
+    size_t max_depth = 12;   // splits along one branch at most (a piece that deep is kept as it is)
+    int threads = 0;         // 0: one per core; the result is the same on any count
+};
+
+struct DecomposedHull {
+    ConvexPolyhedron hull;
+    Concavity concavity;          // of the input's part inside the hull, against it (mesh units)
+    double part_volume = 0;       // volume of that part
+    std::vector<uint32_t> pieces;  // the split's pieces it holds (indices into Decomposition::piece_volumes)
+    bool simplified = false;      // replaced by its outer hull within the budget
+};
+
+struct Decomposition {
+    std::vector<DecomposedHull> hulls;
+    std::vector<double> piece_volumes;  // each piece the split left, by index
+    double unit = 1;                    // mesh units per unit of the normalised frame
+    size_t splits = 0;                  // cuts made
+    size_t merges = 0;
+    size_t depth_limited = 0;           // pieces kept above the threshold at max_depth
+    double input_volume = 0;
+};
+
+// Decomposes a closed, consistently oriented, outward solid (positions and
+// triangles; other attributes are ignored). Throws Error{Geometry} for an
+// input without volume.
+Decomposition decompose(const Mesh& solid, const DecomposeOptions& options = {});
+
+// The part of `solid` inside the convex `hull` (the solid cut by each of its
+// planes), as a closed mesh, and its concavity against the hull: the measure
+// `score` reports for a hull of any decomposition.
+struct HullPart {
+    Mesh part;
+    double volume = 0;
+    Concavity concavity;
+};
+HullPart hullPart(const Mesh& solid, const ConvexPolyhedron& hull, const ConcavityOptions& options);
+
+// CoACD's normalised unit for a mesh: half its longest bounding-box side.
+double concavityUnit(const Aabb& box);
+
+}  // namespace solidkit

@@ -1,0 +1,102 @@
+// The decomposition (decompose.h) on solids whose best decomposition is known:
+// a box is one hull, two boxes apart are two, the L is two boxes; every hull
+// holds its part (the hulls cover every input point), the budget holds with
+// the hulls still covering, and the result does not depend on the threads.
+#include "core/decompose/decompose.h"
+
+#include <gtest/gtest.h>
+
+#include "core/base/error.h"
+#include "core/mass/mass.h"
+#include "shapes.h"
+
+namespace solidkit {
+namespace {
+
+// Every input point is inside some hull (to rounding).
+void expectCovers(const Decomposition& d, const Mesh& m) {
+    for (const Vec3& p : m.positions) {
+        bool in = false;
+        for (const DecomposedHull& h : d.hulls) in = in || contains(h.hull, p, 1e-12);
+        EXPECT_TRUE(in) << "(" << p.x << ", " << p.y << ", " << p.z << ") is in no hull";
+    }
+}
+
+TEST(Decompose, ABoxIsOneHull) {
+    const Mesh m = shapes::box({0, 0, 0}, {1, 2, 3});
+    const Decomposition d = decompose(m);
+    ASSERT_EQ(d.hulls.size(), 1u);
+    EXPECT_EQ(d.splits, 0u);
+    EXPECT_NEAR(volume(d.hulls[0].hull), 6, 1e-12);
+    EXPECT_NEAR(d.hulls[0].part_volume, 6, 1e-12);
+    expectCovers(d, m);
+}
+
+TEST(Decompose, TwoBoxesApartAreTwoHulls) {
+    Mesh m = shapes::box({0, 0, 0}, {1, 1, 1});
+    append(m, shapes::box({3, 0, 0}, {4, 1, 1}));
+    const Decomposition d = decompose(m);
+    ASSERT_EQ(d.hulls.size(), 2u);
+    for (const DecomposedHull& h : d.hulls) EXPECT_NEAR(volume(h.hull), 1, 1e-12);
+    expectCovers(d, m);
+}
+
+TEST(Decompose, TheLIsTwoBoxesWithinTheThreshold) {
+    const Mesh m = shapes::lShape();
+    DecomposeOptions o;
+    const Decomposition d = decompose(m, o);
+    ASSERT_EQ(d.hulls.size(), 2u);
+    double total = 0;
+    for (const DecomposedHull& h : d.hulls) {
+        EXPECT_LE(h.concavity.value(), o.concavity * d.unit);
+        total += volume(h.hull);
+    }
+    // Two near-boxes of the L: at least its volume, far below its hull's 3.5.
+    EXPECT_GE(total, 3 - 1e-9);
+    EXPECT_LT(total, 3.05);
+    expectCovers(d, m);
+}
+
+TEST(Decompose, MaxHullsMergesDownToTheHullOfTheL) {
+    const Mesh m = shapes::lShape();
+    DecomposeOptions o;
+    o.max_hulls = 1;
+    const Decomposition d = decompose(m, o);
+    ASSERT_EQ(d.hulls.size(), 1u);
+    EXPECT_NEAR(volume(d.hulls[0].hull), 3.5, 1e-9);
+    expectCovers(d, m);
+}
+
+TEST(Decompose, AVertexBudgetKeepsTheHullsCovering) {
+    const Mesh m = shapes::sphere(1, 24, 12);
+    DecomposeOptions o;
+    o.hull_budget.max_vertices = 12;
+    const Decomposition d = decompose(m, o);
+    ASSERT_EQ(d.hulls.size(), 1u);
+    EXPECT_TRUE(d.hulls[0].simplified);
+    EXPECT_LE(d.hulls[0].hull.vertices().size(), 12u);
+    expectCovers(d, m);
+}
+
+TEST(Decompose, TheSameOnOneAndTwoThreads) {
+    Mesh m = shapes::lShape();
+    append(m, shapes::box({3, 0, 0}, {4, 1, 2}));
+    DecomposeOptions one, two;
+    one.threads = 1;
+    two.threads = 2;
+    const Decomposition a = decompose(m, one), b = decompose(m, two);
+    ASSERT_EQ(a.hulls.size(), b.hulls.size());
+    for (size_t i = 0; i < a.hulls.size(); ++i) {
+        EXPECT_EQ(a.hulls[i].hull.vertices(), b.hulls[i].hull.vertices()) << "hull " << i;
+        EXPECT_EQ(a.hulls[i].concavity.value(), b.hulls[i].concavity.value()) << "hull " << i;
+    }
+}
+
+TEST(Decompose, NoVolumeIsRefused) {
+    Mesh m = shapes::box({0, 0, 0}, {1, 1, 1});
+    for (Triangle& t : m.triangles) std::swap(t[1], t[2]);  // inward
+    EXPECT_THROW(decompose(m), Error);
+}
+
+}  // namespace
+}  // namespace solidkit
