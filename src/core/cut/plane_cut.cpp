@@ -76,6 +76,26 @@ int inPlaneOrientation(const Projection& proj, Vec3 a, Vec3 b, Vec3 c) {
     return orient2d(pa.x, pa.y, pb.x, pb.y, pc.x, pc.y);
 }
 
+// A vertex against the plane: its exact side, and whether it is off the
+// plane but nearer than `snap` (in units of n·x + d), which moves it onto it.
+// One definition for the cut and for cropByPlanes' routing, which must agree.
+struct VertexSide {
+    int side;
+    bool near;
+};
+VertexSide vertexSide(const Plane& plane, Vec3 x, double snap) {
+    const int side = planeSide(plane, x);
+    if (side == 0 || !(snap > 0)) return {side, false};
+    // Far off (the common case) without the accurate value: the plain one,
+    // off by at most `bound` (planeSide's filter bound, doubled), clears the
+    // snap distance with room for the accurate one's own rounding.
+    const double px = plane.n.x * x.x, py = plane.n.y * x.y, pz = plane.n.z * x.z;
+    const double value = px + py + pz + plane.d;
+    const double bound = 0x1p-50 * (std::fabs(px) + std::fabs(py) + std::fabs(pz) + std::fabs(plane.d));
+    if (std::fabs(value) - bound > snap * (1 + 0x1p-50)) return {side, false};
+    return {side, std::fabs(planeValue(plane, x)) < snap};
+}
+
 class Cutter {
 public:
     Cutter(const Mesh& mesh, const Plane& plane, const CutOptions& options)
@@ -97,9 +117,9 @@ public:
         setFrame();
         parallelChunks(2, 1, options_.threads, [&](size_t side, size_t) {
             if (side == 0)
-                result.below = buildSide(below_, cap, +1);
+                result.below = buildSide(below_, cap, +1, result.below_origin);
             else
-                result.above = buildSide(above_, cap, -1);
+                result.above = buildSide(above_, cap, -1, result.above_origin);
         });
         return result;
     }
@@ -113,9 +133,9 @@ private:
         std::vector<char> near(n_, 0);
         parallelChunks(n_, 1 << 15, options_.threads, [&](size_t begin, size_t end) {
             for (size_t i = begin; i < end; ++i) {
-                const int s = planeSide(plane_, m_.positions[i]);
-                side_[i] = static_cast<int8_t>(s);
-                near[i] = s != 0 && snap > 0 && std::fabs(planeValue(plane_, m_.positions[i])) < snap;
+                const VertexSide v = vertexSide(plane_, m_.positions[i], snap);
+                side_[i] = static_cast<int8_t>(v.side);
+                near[i] = v.near;
             }
         });
         // Vertices nearer than the snap distance: moved onto the plane; then
@@ -511,7 +531,8 @@ private:
 
     // One side as a mesh: its triangles and, when capped, the cap (facing +n
     // for below: orientation +1; reversed for above).
-    Mesh buildSide(const std::vector<SideTriangle>& tris, const std::vector<Triangle>& cap, int cap_orientation) const {
+    Mesh buildSide(const std::vector<SideTriangle>& tris, const std::vector<Triangle>& cap, int cap_orientation,
+                   std::vector<uint32_t>& origin) const {
         Mesh out;
         if (tris.empty()) return out;
         const uint32_t total = n_ + static_cast<uint32_t>(cuts_.size());
@@ -527,6 +548,7 @@ private:
             if (index[id] == 0) index[id] = count++;
 
         out.positions.resize(count);
+        origin.resize(count);
         const bool normals = m_.hasNormals(), uvs = m_.hasUvs(), skin = m_.hasSkin();
         if (normals) out.normals.resize(count);
         if (uvs) out.uvs.resize(count);
@@ -536,6 +558,7 @@ private:
             const uint32_t o = index[id];
             if (o == kNone) continue;
             out.positions[o] = position(id);
+            origin[o] = id < n_ ? id : kNewVertex;
             if (id < n_) {
                 if (normals) out.normals[o] = m_.normals[id];
                 if (uvs) out.uvs[o] = m_.uvs[id];
@@ -582,6 +605,7 @@ private:
             if (fresh) {
                 const Vec3 p = position(id);
                 out.positions.push_back(p);
+                origin.push_back(kNewVertex);
                 if (normals) out.normals.push_back(unit_n_ * static_cast<double>(cap_orientation));
                 if (uvs) out.uvs.push_back({dot(p, frame_u_) / options_.cap_uv_scale, dot(p, frame_v_) / options_.cap_uv_scale});
                 if (skin) {
@@ -688,20 +712,199 @@ PlaneCut cutByPlane(const Mesh& mesh, const Plane& plane, const CutOptions& opti
     return Cutter(mesh, plane, options).run();
 }
 
+namespace {
+
+// One more vertex of `out`: vertex v of `from`, with the attributes `out` has.
+void appendVertex(Mesh& out, const Mesh& from, uint32_t v) {
+    out.positions.push_back(from.positions[v]);
+    if (from.hasNormals()) out.normals.push_back(from.normals[v]);
+    if (from.hasUvs()) out.uvs.push_back(from.uvs[v]);
+    if (from.hasSkin()) out.joints.push_back(from.joints[v]), out.weights.push_back(from.weights[v]);
+}
+
+// The mesh of triangles `tris` (parts `parts`) over the vertices of `pool`,
+// joined by `side`, a side of a band's cut (empty: none) whose vertices with
+// an origin (`origin`: the band's vertex) are pool vertices `band_global[k]`
+// of band vertex k: the pool vertices used, in pool order (with the side's
+// position where the side has the vertex: the cut may have moved it), then
+// the side's new vertices. `index` is scratch of pool size, all kNone, and is
+// left so; `global`, if given, gets each pool vertex's pool id.
+Mesh join(const Mesh& pool, std::span<const Triangle> tris, std::span<const uint32_t> parts, const Mesh& side,
+          std::span<const uint32_t> origin, std::span<const uint32_t> band_global, std::vector<uint32_t>& index,
+          std::vector<uint32_t>* global = nullptr) {
+    Mesh out;
+    if (tris.empty() && side.triangles.empty()) return out;
+    std::vector<uint32_t> used;
+    auto use = [&](uint32_t v) {
+        if (index[v] == kNone) index[v] = 0, used.push_back(v);
+    };
+    for (const Triangle& t : tris)
+        for (const uint32_t v : t) use(v);
+    for (const uint32_t o : origin)
+        if (o != kNewVertex) use(band_global[o]);
+    std::sort(used.begin(), used.end());
+    out.positions.reserve(used.size());
+    for (uint32_t k = 0; k < used.size(); ++k) {
+        index[used[k]] = k;
+        appendVertex(out, pool, used[k]);
+    }
+    std::vector<uint32_t> map(side.positions.size());
+    for (uint32_t o = 0; o < side.positions.size(); ++o) {
+        if (origin[o] != kNewVertex) {
+            map[o] = index[band_global[origin[o]]];
+            out.positions[map[o]] = side.positions[o];
+        } else {
+            map[o] = static_cast<uint32_t>(out.positions.size());
+            appendVertex(out, side, o);
+        }
+    }
+    out.triangles.reserve(tris.size() + side.triangles.size());
+    for (const Triangle& t : tris) out.triangles.push_back({index[t[0]], index[t[1]], index[t[2]]});
+    for (const Triangle& t : side.triangles) out.triangles.push_back({map[t[0]], map[t[1]], map[t[2]]});
+    out.triangle_parts.assign(parts.begin(), parts.end());
+    out.triangle_parts.insert(out.triangle_parts.end(), side.triangle_parts.begin(), side.triangle_parts.end());
+    out.parts = pool.parts;
+    out.joint_names = pool.joint_names;
+    for (const uint32_t v : used) index[v] = kNone;
+    if (global) *global = std::move(used);
+    return out;
+}
+
+}  // namespace
+
+// The cuts one after the other, each on the triangles it can change (see
+// plane_cut.h): before cut i, every vertex of the kept side so far is
+// classified against plane i as the cut classifies it (its exact side, and
+// within the snap distance counts as on it). A triangle with every corner
+// strictly below stays as it is; one with every corner strictly above goes
+// whole to removed piece i; the rest (the band: every triangle with a corner
+// on or near the plane, or corners on both sides) is cut as a mesh of its
+// own. That is what cutting the whole side would do: a vertex the cut moves
+// or pushes is near the plane, so each triangle using it is in the band, and
+// the cap's edges, the points judged for pinches and their neighbours are
+// all in the band's triangles. The kept side's vertices stay in one pool
+// (the input's, then those each cut adds), compacted once at the end, so a
+// box crop of a large mesh costs one classification pass per plane, not one
+// full cut.
 Crop cropByPlanes(const Mesh& mesh, std::span<const Plane> planes, const CutOptions& options) {
     for (const Plane& p : planes) checkPlane(p);
     Crop crop;
-    if (planes.empty()) crop.kept = mesh;
-    for (size_t i = 0; i < planes.size(); ++i) {
-        PlaneCut cut = cutByPlane(i == 0 ? mesh : crop.kept, planes[i], options);
+    if (planes.empty()) {
+        crop.kept = mesh;
+        return crop;
+    }
+    if (planes.size() == 1) {  // one cut of the whole: its two sides are built at once
+        PlaneCut cut = cutByPlane(mesh, planes[0], options);
         crop.caps.push_back(cut.cap);
-        crop.vertices_snapped += cut.vertices_snapped;
+        crop.vertices_snapped = cut.vertices_snapped;
         if (!cut.above.triangles.empty()) {
             crop.removed.push_back(std::move(cut.above));
-            crop.removed_plane.push_back(i);
+            crop.removed_plane.push_back(0);
         }
         crop.kept = std::move(cut.below);
+        return crop;
     }
+    // The pool always has parts (the input's, or one named "surface"), so
+    // that the band's cut keeps their ids; a one-part result of an input
+    // without parts drops them at the end, as cutByPlane does.
+    Mesh pool;
+    pool.positions = mesh.positions;
+    pool.normals = mesh.normals;
+    pool.uvs = mesh.uvs;
+    if (mesh.hasSkin()) pool.joints = mesh.joints, pool.weights = mesh.weights;
+    pool.joint_names = mesh.joint_names;
+    pool.parts = mesh.parts.empty() ? std::vector<Part>{Part{"surface"}} : mesh.parts;
+    std::vector<Triangle> tris = mesh.triangles;
+    std::vector<uint32_t> parts = mesh.hasParts() ? mesh.triangle_parts : std::vector<uint32_t>(tris.size(), 0);
+    auto finish = [&](Mesh& m) {
+        if (mesh.parts.empty() && m.parts.size() == 1) {
+            m.parts.clear();
+            m.triangle_parts.clear();
+        }
+    };
+
+    struct RemovedPiece {
+        std::vector<Triangle> tris;  // wholly above, over the pool
+        std::vector<uint32_t> parts;
+        Mesh side;                   // the band's above side
+        std::vector<uint32_t> origin, band_global;
+    };
+    std::vector<RemovedPiece> removed;
+    std::vector<int8_t> route;
+    std::vector<uint32_t> index(pool.positions.size(), kNone), band_global;
+    for (size_t i = 0; i < planes.size(); ++i) {
+        const Plane& plane = planes[i];
+        const double snap = options.snap_distance * length(plane.n);  // in units of n·x + d, as the cut's
+        route.resize(pool.positions.size());
+        index.resize(pool.positions.size(), kNone);
+        parallelChunks(route.size(), 1 << 15, options.threads, [&](size_t begin, size_t end) {
+            for (size_t v = begin; v < end; ++v) {
+                const VertexSide s = vertexSide(plane, pool.positions[v], snap);
+                route[v] = static_cast<int8_t>(s.near ? 0 : s.side);
+            }
+        });
+        std::vector<Triangle> band, out;
+        std::vector<uint32_t> band_parts, out_parts;
+        size_t kept = 0;
+        for (size_t t = 0; t < tris.size(); ++t) {
+            const int a = route[tris[t][0]], b = route[tris[t][1]], c = route[tris[t][2]];
+            if (a < 0 && b < 0 && c < 0) {
+                tris[kept] = tris[t];
+                parts[kept++] = parts[t];
+            } else if (a > 0 && b > 0 && c > 0) {
+                out.push_back(tris[t]);
+                out_parts.push_back(parts[t]);
+            } else {
+                band.push_back(tris[t]);
+                band_parts.push_back(parts[t]);
+            }
+        }
+        tris.resize(kept);
+        parts.resize(kept);
+
+        PlaneCut cut;
+        if (!band.empty()) cut = cutByPlane(join(pool, band, band_parts, {}, {}, {}, index, &band_global), plane, options);
+        crop.caps.push_back(cut.cap);
+        crop.vertices_snapped += cut.vertices_snapped;
+        // The cap's part, where the cut added it: the same id on both sides.
+        for (const Mesh* side : {&cut.below, &cut.above})
+            for (size_t p = pool.parts.size(); p < side->parts.size(); ++p) pool.parts.push_back(side->parts[p]);
+
+        // Removed piece i: the triangles wholly above and the band's above
+        // side, joined at the end (its pool vertices are strictly above plane
+        // i, so no later cut uses or moves them).
+        if (!out.empty() || !cut.above.triangles.empty()) {
+            removed.push_back({std::move(out), std::move(out_parts), std::move(cut.above), std::move(cut.above_origin), band_global});
+            crop.removed_plane.push_back(i);
+        }
+        // The kept side: the band's below side joins the pool (a vertex the
+        // cut moved takes its new position there: only band triangles use it).
+        std::vector<uint32_t> map(cut.below.positions.size());
+        for (uint32_t o = 0; o < map.size(); ++o) {
+            if (cut.below_origin[o] != kNewVertex) {
+                map[o] = band_global[cut.below_origin[o]];
+                pool.positions[map[o]] = cut.below.positions[o];
+            } else {
+                map[o] = static_cast<uint32_t>(pool.positions.size());
+                appendVertex(pool, cut.below, o);
+            }
+        }
+        for (const Triangle& t : cut.below.triangles) tris.push_back({map[t[0]], map[t[1]], map[t[2]]});
+        parts.insert(parts.end(), cut.below.triangle_parts.begin(), cut.below.triangle_parts.end());
+    }
+    // The kept side and the removed pieces, each joined on one thread.
+    crop.removed.resize(removed.size());
+    parallelChunks(removed.size() + 1, 1, options.threads, [&](size_t job, size_t) {
+        std::vector<uint32_t> scratch(pool.positions.size(), kNone);
+        if (job == 0) {
+            crop.kept = join(pool, tris, parts, {}, {}, {}, scratch);
+            finish(crop.kept);
+            return;
+        }
+        const RemovedPiece& r = removed[job - 1];
+        crop.removed[job - 1] = join(pool, r.tris, r.parts, r.side, r.origin, r.band_global, scratch);
+        finish(crop.removed[job - 1]);
+    });
     return crop;
 }
 

@@ -94,9 +94,16 @@ struct CapStats {
     double area = 0;       // cap area, mesh units squared (compensated sum)
 };
 
+// PlaneCut::below_origin and above_origin: a vertex the cut made.
+inline constexpr uint32_t kNewVertex = 0xffffffffu;
+
 struct PlaneCut {
     Mesh below;  // n·x + d <= 0, with its cap facing +n
     Mesh above;  // n·x + d >= 0, with its cap facing -n
+    // For each vertex of below and of above: the input vertex it is (at its
+    // moved position where it was moved), or kNewVertex where the cut made it
+    // (a cut vertex, or a cap vertex's copy with the cap's normal and UV).
+    std::vector<uint32_t> below_origin, above_origin;
     CapStats cap;
     size_t vertices_on_plane = 0;  // input vertices on the plane (exactly, or moved onto it)
     size_t vertices_snapped = 0;   // moved onto it or pushed off it (options.snap_distance)

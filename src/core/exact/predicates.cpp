@@ -298,11 +298,8 @@ int orient3d(Vec3 a, Vec3 b, Vec3 c, Vec3 p) {
     return orient3dExact(a, b, c, p);
 }
 
-int orient2d(double ax, double ay, double bx, double by, double cx, double cy) {
-    const double l = (bx - ax) * (cy - ay), r = (by - ay) * (cx - ax);
-    const double det = l - r;
-    const double bound = (3 + 16 * kEps) * kEps * (std::fabs(l) + std::fabs(r));
-    if (det > bound || -det > bound) return signOf(det);
+// orient2d's exact path, where its inline filter (predicates.h) could not decide.
+int detail::orient2dNear(double ax, double ay, double bx, double by, double cx, double cy) {
     count(g_orient2d_exact);
     return orient2dExact(ax, ay, bx, by, cx, cy);
 }
@@ -325,23 +322,10 @@ namespace {
     return r;
 }
 
-// The floating-point n·x + d and a bound on its error: three products and
-// three sums, each rounding by at most kEps of its magnitude, bounded by the
-// sum of the magnitudes (the permanent) times (4 + 16 kEps) kEps (a loose
-// form of Higham's gamma_4).
-double planeValueFiltered(const Plane& plane, Vec3 x, double& bound) {
-    const double px = plane.n.x * x.x, py = plane.n.y * x.y, pz = plane.n.z * x.z;
-    const double value = px + py + pz + plane.d;
-    bound = (4 + 16 * kEps) * kEps * (std::fabs(px) + std::fabs(py) + std::fabs(pz) + std::fabs(plane.d));
-    return value;
-}
-
 }  // namespace
 
-int planeSide(const Plane& plane, Vec3 x) {
-    double bound = 0;
-    const double value = planeValueFiltered(plane, x, bound);
-    if (value > bound || -value > bound) return signOf(value);
+// planeSide's exact path, where its inline filter (predicates.h) could not decide.
+int detail::planeSideNear(const Plane& plane, Vec3 x) {
     count(g_point_plane_exact);
     return planeValueExact(plane, x).sign();
 }

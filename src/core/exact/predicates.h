@@ -7,6 +7,7 @@
 // With 3D Geometry, slides 27 and 29).
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 
 #include "core/base/math.h"
@@ -21,7 +22,9 @@ int orient3d(Vec3 a, Vec3 b, Vec3 c, Vec3 p);
 
 // Sign of ((b - a) × (c - a)) · axis_z for the projection on the xy plane, exactly:
 // +1 when (a, b, c) turn counter-clockwise seen from +z, -1 clockwise, 0 collinear.
-int orient2d(double ax, double ay, double bx, double by, double cx, double cy);
+// Inline: the floating-point filter (Shewchuk's first bound), which decides
+// all but near-collinear triples, costs no call.
+inline int orient2d(double ax, double ay, double bx, double by, double cx, double cy);
 
 // (b - a) × (c - a) with each coordinate computed exactly and rounded once
 // (to about an ulp): the normal of a triangle, its direction accurate however
@@ -34,7 +37,8 @@ Vec3 exactCross(Vec3 a, Vec3 b, Vec3 c);
 // same point gets the same answer in every call, so a vertex shared by many
 // triangles is on one side for all of them (crop's cut, issue 14). Exact while
 // no product n_i·x_i underflows (nonzero ones above about 1e-292).
-int planeSide(const Plane& plane, Vec3 x);
+// Inline, as orient2d: the filter decides points not near the plane.
+inline int planeSide(const Plane& plane, Vec3 x);
 
 // n·x + d as accurately as if computed in twice the precision and rounded
 // (Ogita, Rump and Oishi's Dot2): where along an edge it crosses the plane.
@@ -128,5 +132,35 @@ bool planesMeetInOnePoint(const Plane& q0, const Plane& q1, const Plane& q2);
 // last place of the exact one. False (and `meet` untouched) when the normals
 // are dependent.
 bool planeMeet(const Plane& q0, const Plane& q1, const Plane& q2, Vec3& meet);
+
+// ---- The inline filters; near-degenerate inputs go to the exact paths ----
+
+namespace detail {
+constexpr double kUnitRoundoff = 0x1p-53;  // half an ulp of 1
+int orient2dNear(double ax, double ay, double bx, double by, double cx, double cy);
+int planeSideNear(const Plane& plane, Vec3 x);
+}  // namespace detail
+
+inline int orient2d(double ax, double ay, double bx, double by, double cx, double cy) {
+    const double l = (bx - ax) * (cy - ay), r = (by - ay) * (cx - ax);
+    const double det = l - r;
+    const double bound = (3 + 16 * detail::kUnitRoundoff) * detail::kUnitRoundoff * (std::fabs(l) + std::fabs(r));
+    if (det > bound) return 1;
+    if (-det > bound) return -1;
+    return detail::orient2dNear(ax, ay, bx, by, cx, cy);
+}
+
+// The floating-point n·x + d and a bound on its error: three products and
+// three sums, each rounding by at most the unit roundoff of its magnitude,
+// bounded by the sum of the magnitudes (the permanent) times (4 + 16 u) u (a
+// loose form of Higham's gamma_4).
+inline int planeSide(const Plane& plane, Vec3 x) {
+    const double px = plane.n.x * x.x, py = plane.n.y * x.y, pz = plane.n.z * x.z;
+    const double value = px + py + pz + plane.d;
+    const double bound = (4 + 16 * detail::kUnitRoundoff) * detail::kUnitRoundoff * (std::fabs(px) + std::fabs(py) + std::fabs(pz) + std::fabs(plane.d));
+    if (value > bound) return 1;
+    if (-value > bound) return -1;
+    return detail::planeSideNear(plane, x);
+}
 
 }  // namespace solidkit

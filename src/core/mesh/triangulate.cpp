@@ -324,10 +324,13 @@ size_t bridgeTarget(std::span<const Point2> pts, const std::vector<uint32_t>& ri
 // and the full scan made its box crop quadratic). The same corners block an
 // ear either way: a point inside or on a triangle lies in the triangle's box,
 // and a point's cell is within the box's cells because the cell arithmetic
-// (subtract, multiply, floor, clamp) is monotone in floating point.
+// (subtract, multiply, floor, clamp) is monotone in floating point. Only
+// the corners that can block an ear are held: those not convex, each dropped
+// when it turns convex or is clipped (and held again should it turn straight);
+// on a cap's mostly convex loops they are few.
 class CornerGrid {
 public:
-    CornerGrid(std::span<const Point2> pts, const std::vector<uint32_t>& ring) {
+    CornerGrid(std::span<const Point2> pts, const std::vector<uint32_t>& ring, const std::vector<char>& convex) {
         lo_ = hi_ = pts[ring[0]];
         for (const uint32_t v : ring) {
             const Point2 p = pts[v];
@@ -336,7 +339,8 @@ public:
         }
         // About two cells per corner over the box (a loop's corners lie along
         // a curve: a few per occupied cell); an axis of zero extent has one.
-        const double ex = hi_.x - lo_.x, ey = hi_.y - lo_.y, k = static_cast<double>(ring.size());
+        const size_t held = static_cast<size_t>(std::count(convex.begin(), convex.end(), 0));
+        const double ex = hi_.x - lo_.x, ey = hi_.y - lo_.y, k = static_cast<double>(std::max<size_t>(held, 1));
         const double side = ex > 0 && ey > 0 ? std::sqrt(ex * ey / (2 * k)) : std::max(ex, ey) / k;
         auto cells = [&](double extent) { return side > 0 ? static_cast<size_t>(std::clamp(extent / side, 1.0, 4096.0)) : size_t{1}; };
         nx_ = cells(ex);
@@ -344,11 +348,38 @@ public:
         ix_ = ex > 0 ? static_cast<double>(nx_) / ex : 0;
         iy_ = ey > 0 ? static_cast<double>(ny_) / ey : 0;
         start_.assign(nx_ * ny_ + 1, 0);
-        for (const uint32_t v : ring) ++start_[cell(pts[v]) + 1];
+        // Every node has room in its cell; the held ones come first.
+        cell_of_.resize(ring.size());
+        for (uint32_t node = 0; node < ring.size(); ++node) cell_of_[node] = static_cast<uint32_t>(cell(pts[ring[node]])), ++start_[cell_of_[node] + 1];
         for (size_t c = 0; c + 1 < start_.size(); ++c) start_[c + 1] += start_[c];
         nodes_.resize(ring.size());
-        std::vector<uint32_t> fill(start_.begin(), start_.end() - 1);
-        for (uint32_t node = 0; node < ring.size(); ++node) nodes_[fill[cell(pts[ring[node]])]++] = node;
+        at_.assign(ring.size(), kNoNode);
+        live_at_.assign(ring.size(), kNoNode);
+        end_.assign(start_.begin(), start_.end() - 1);
+        for (uint32_t node = 0; node < ring.size(); ++node)
+            if (!convex[node]) add(node);
+    }
+
+    // Holds `node` (if not held): it may block an ear.
+    void add(uint32_t node) {
+        if (at_[node] != kNoNode) return;
+        at_[node] = end_[cell_of_[node]]++;
+        nodes_[at_[node]] = node;
+        live_at_[node] = static_cast<uint32_t>(live_.size());
+        live_.push_back(node);
+    }
+    // Drops `node` (if held): it blocks no ear.
+    void remove(uint32_t node) {
+        if (at_[node] == kNoNode) return;
+        const uint32_t last = --end_[cell_of_[node]];
+        const uint32_t moved = nodes_[last];
+        nodes_[at_[node]] = moved;
+        at_[moved] = at_[node];
+        at_[node] = kNoNode;
+        const uint32_t back = live_.back();
+        live_[live_at_[node]] = back;
+        live_at_[back] = live_at_[node];
+        live_.pop_back();
     }
 
     // Calls visit(node) for every node in the cells that box [lo, hi] meets,
@@ -357,9 +388,16 @@ public:
     bool all(Point2 lo, Point2 hi, Visit visit) const {
         const size_t x0 = column(lo.x, lo_.x, ix_, nx_), x1 = column(hi.x, lo_.x, ix_, nx_);
         const size_t y0 = column(lo.y, lo_.y, iy_, ny_), y1 = column(hi.y, lo_.y, iy_, ny_);
+        // A box over more cells than there are held corners: every held
+        // corner instead (a superset: visit decides exactly).
+        if ((x1 - x0 + 1) * (y1 - y0 + 1) > live_.size()) {
+            for (const uint32_t node : live_)
+                if (!visit(node)) return false;
+            return true;
+        }
         for (size_t y = y0; y <= y1; ++y)
             for (size_t x = x0; x <= x1; ++x)
-                for (size_t i = start_[y * nx_ + x]; i < start_[y * nx_ + x + 1]; ++i)
+                for (size_t i = start_[y * nx_ + x]; i < end_[y * nx_ + x]; ++i)
                     if (!visit(nodes_[i])) return false;
         return true;
     }
@@ -375,7 +413,9 @@ private:
     Point2 lo_, hi_;
     size_t nx_ = 1, ny_ = 1;
     double ix_ = 0, iy_ = 0;
-    std::vector<uint32_t> start_, nodes_;  // nodes_ by cell: cell c's are [start_[c], start_[c + 1])
+    std::vector<uint32_t> start_, nodes_;  // held nodes by cell: cell c's are [start_[c], end_[c])
+    std::vector<uint32_t> end_, cell_of_, at_;  // each node's cell and place in nodes_ (kNoNode: not held)
+    std::vector<uint32_t> live_, live_at_;      // the held nodes, and each one's place there
 };
 
 // Ear clipping of one counter-clockwise ring (corners may repeat: bridges).
@@ -410,13 +450,12 @@ bool clipEars(std::span<const Point2> pts, const std::vector<uint32_t>& input, s
         if (convex[q]) return false;
         const Point2 p = pt(q);
         if (p == pa || p == pb || p == pc) return false;
-        const int o1 = orient(pa, pb, p), o2 = orient(pb, pc, p), o3 = orient(pc, pa, p);
-        return pass == 0 ? (o1 >= 0 && o2 >= 0 && o3 >= 0) : (o1 > 0 && o2 > 0 && o3 > 0);
+        const int least = pass == 0 ? 0 : 1;  // pass 0: on a side blocks too
+        return orient(pa, pb, p) >= least && orient(pb, pc, p) >= least && orient(pc, pa, p) >= least;
     };
     // note: below 64 corners the scan is as fast as the grid.
     std::optional<CornerGrid> grid;
-    std::vector<char> clipped;
-    if (k >= 64) grid.emplace(pts, ring), clipped.assign(k, 0);
+    if (k >= 64) grid.emplace(pts, ring, convex);
     auto isEar = [&](uint32_t b) {
         if (!convex[b]) return false;
         const uint32_t a = prev[b], c = next[b];
@@ -424,41 +463,81 @@ bool clipEars(std::span<const Point2> pts, const std::vector<uint32_t>& input, s
         if (grid) {
             const Point2 lo{std::min({pa.x, pb.x, pc.x}), std::min({pa.y, pb.y, pc.y})};
             const Point2 hi{std::max({pa.x, pb.x, pc.x}), std::max({pa.y, pb.y, pc.y})};
-            return grid->all(lo, hi, [&](uint32_t q) { return clipped[q] || !blocks(q, pa, pb, pc); });
+            // A corner inside or on the ear lies in its box (exact comparisons).
+            return grid->all(lo, hi, [&](uint32_t q) {
+                const Point2 p = pt(q);
+                return p.x < lo.x || p.x > hi.x || p.y < lo.y || p.y > hi.y || !blocks(q, pa, pb, pc);
+            });
         }
         for (uint32_t q = next[c]; q != a; q = next[q])
             if (blocks(q, pa, pb, pc)) return false;
         return true;
     };
-    size_t left = k, guard = 0;
-    uint32_t node = 0;
+    // Ears in order of their circumradius, smallest first (ties: the lower
+    // node), from a heap whose stale entries (a corner whose neighbours
+    // changed) are skipped: the triangles come out near the Delaunay
+    // triangulation the flips then reach, where walking around the ring
+    // fans from one corner (long, thin ears: slow to test, and many flips).
+    // A corner whose ear was blocked may be freed by a clip elsewhere: when
+    // the heap runs dry, every corner is tried again; when no ear was cut in
+    // a whole round, pass 1, then the fan.
+    auto radius = [&](uint32_t b) {  // the squared circumradius; infinite for a reflex or straight corner
+        if (!convex[b]) return std::numeric_limits<double>::infinity();
+        const Point2 pa = pt(prev[b]), pb = pt(b), pc = pt(next[b]);
+        const double ux = pa.x - pb.x, uy = pa.y - pb.y, vx = pc.x - pb.x, vy = pc.y - pb.y, wx = pc.x - pa.x, wy = pc.y - pa.y;
+        const double cr = ux * vy - uy * vx;
+        return (ux * ux + uy * uy) * (vx * vx + vy * vy) * (wx * wx + wy * wy) / (4 * cr * cr);
+    };
+    using Entry = std::pair<double, uint32_t>;
+    auto later = [](const Entry& x, const Entry& y) { return x.first > y.first || (x.first == y.first && x.second > y.second); };
+    std::vector<Entry> heap;
+    std::vector<double> current(k);
+    std::vector<char> gone(k, 0);
+    auto push = [&](uint32_t b) {
+        current[b] = radius(b);
+        if (current[b] < std::numeric_limits<double>::infinity()) {
+            heap.push_back({current[b], b});
+            std::push_heap(heap.begin(), heap.end(), later);
+        }
+    };
+    size_t left = k;
     while (left > 3) {
-        if (isEar(node)) {
-            const uint32_t a = prev[node], c = next[node];
-            out.push_back({ring[a], ring[node], ring[c]});
-            if (grid) clipped[node] = 1;
+        heap.clear();
+        for (uint32_t i = 0; i < k; ++i)
+            if (!gone[i]) push(i);
+        bool cut = false;
+        while (!heap.empty() && left > 3) {
+            std::pop_heap(heap.begin(), heap.end(), later);
+            const auto [r, b] = heap.back();
+            heap.pop_back();
+            if (gone[b] || r != current[b] || !isEar(b)) continue;
+            const uint32_t a = prev[b], c = next[b];
+            out.push_back({ring[a], ring[b], ring[c]});
+            gone[b] = 1;
+            if (grid) grid->remove(b);
             next[a] = c;
             prev[c] = a;
             --left;
             update(a);
             update(c);
-            node = c;
-            guard = 0;
+            for (const uint32_t q : {a, c})
+                if (grid) convex[q] ? grid->remove(q) : grid->add(q);
+            push(a);
+            push(c);
+            cut = true;
             pass = 0;
-            continue;
         }
-        if (++guard > left && pass == 0) {
+        if (left <= 3 || cut) continue;
+        if (pass == 0) {
             pass = 1;
-            guard = 0;
             continue;
         }
-        if (guard > left) {  // no ear left: fan what remains
-            const uint32_t first = node;
-            for (uint32_t q = next[first]; next[q] != first; q = next[q]) out.push_back({ring[first], ring[q], ring[next[q]]});
-            return false;
-        }
-        node = next[node];
+        // No ear left: fan what remains.
+        const uint32_t first = static_cast<uint32_t>(std::find(gone.begin(), gone.end(), 0) - gone.begin());
+        for (uint32_t q = next[first]; next[q] != first; q = next[q]) out.push_back({ring[first], ring[q], ring[next[q]]});
+        return false;
     }
+    const uint32_t node = static_cast<uint32_t>(std::find(gone.begin(), gone.end(), 0) - gone.begin());
     out.push_back({ring[prev[node]], ring[node], ring[next[node]]});
     return true;
 }
@@ -474,103 +553,85 @@ bool clipEars(std::span<const Point2> pts, const std::vector<uint32_t>& input, s
 // triangles to farther corners. The circle test is floating point (it only
 // ranks shapes; validity rests on orient2d), and a flip needs a margin, so
 // the flips stop; a cap of 20 flips per triangle bounds them in any case.
-// Edge -> up to two triangles (kNoNode: none), for the flips: an
-// open-addressing table probed linearly, erased by shifting later entries
-// back (no tombstones). A node-based map spent most of the flips' time on
-// the large caps of a box crop. No edge's key is kFree (its ends would both
-// be kNoNode).
-class EdgeOwners {
-public:
-    static constexpr uint64_t kFree = ~uint64_t{0};
-    static constexpr size_t kAbsent = ~size_t{0};
-    struct Slot {
-        uint64_t key = kFree;
-        std::array<uint32_t, 2> owners{kNoNode, kNoNode};
-    };
-
-    // Room for `edges` edges at once, at most half full.
-    explicit EdgeOwners(size_t edges) {
-        size_t capacity = 16;
-        while (capacity < 2 * edges) capacity *= 2;
-        slots_.resize(capacity);
-        mask_ = capacity - 1;
-    }
-    size_t find(uint64_t key) const {
-        for (size_t i = home(key);; i = (i + 1) & mask_) {
-            if (slots_[i].key == key) return i;
-            if (slots_[i].key == kFree) return kAbsent;
-        }
-    }
-    // The slot of `key`, made with no owners when it was not there.
-    size_t insert(uint64_t key) {
-        size_t i = home(key);
-        while (slots_[i].key != key && slots_[i].key != kFree) i = (i + 1) & mask_;
-        slots_[i].key = key;
-        return i;
-    }
-    void erase(size_t i) {
-        for (size_t j = (i + 1) & mask_; slots_[j].key != kFree; j = (j + 1) & mask_) {
-            // The entry at j moves into the hole at i unless its home lies cyclically in (i, j].
-            const size_t h = home(slots_[j].key);
-            if (((j - h) & mask_) >= ((j - i) & mask_)) {
-                slots_[i] = slots_[j];
-                i = j;
-            }
-        }
-        slots_[i] = Slot{};
-    }
-    std::array<uint32_t, 2>& owners(size_t i) { return slots_[i].owners; }
-    std::span<const Slot> slots() const { return slots_; }
-
-private:
-    size_t home(uint64_t key) const { return static_cast<size_t>(mix64(key)) & mask_; }
-
-    std::vector<Slot> slots_;
-    size_t mask_ = 0;
-};
-
+//
+// The triangles know their neighbours (one sort of the directed edges at the
+// start: an edge used by two triangles in opposite directions joins them;
+// any other edge is a boundary), so a flip rewrites two triangles and the two
+// neighbours that change, in constant time. The edges waiting to be tested
+// are a stack of (triangle, edge), skipped when the triangle no longer has
+// the edge: every flip pushes the four edges around the new pair.
 void delaunayFlips(std::span<const Point2> pts, std::vector<Triangle>& tris, size_t first) {
+    const uint32_t n = static_cast<uint32_t>(tris.size() - first);
+    if (n < 2) return;
+    const std::span<Triangle> tri(tris.data() + first, n);
     auto key = [](uint32_t a, uint32_t b) { return a < b ? (uint64_t{a} << 32 | b) : (uint64_t{b} << 32 | a); };
-    // A flip replaces two triangles' edges with as many: never more edges than at the start.
-    EdgeOwners owners(3 * (tris.size() - first));
-    auto add = [&](uint32_t t) {
-        for (int k = 0; k < 3; ++k) {
-            std::array<uint32_t, 2>& o = owners.owners(owners.insert(key(tris[t][k], tris[t][(k + 1) % 3])));
-            o[o[0] == kNoNode ? 0 : 1] = t;
-        }
+    // nb[t][k]: the triangle across the edge from corner k to corner k + 1 (kNoNode: none).
+    std::vector<std::array<uint32_t, 3>> nb(n, {kNoNode, kNoNode, kNoNode});
+    struct Half {
+        uint64_t key;
+        uint32_t t, k;
     };
-    auto drop = [&](uint32_t t) {
-        for (int k = 0; k < 3; ++k) {
-            const size_t i = owners.find(key(tris[t][k], tris[t][(k + 1) % 3]));
-            if (i == EdgeOwners::kAbsent) continue;
-            std::array<uint32_t, 2>& o = owners.owners(i);
-            if (o[0] == t) o[0] = o[1];
-            o[1] = kNoNode;
-            if (o[0] == kNoNode) owners.erase(i);
-        }
+    std::vector<Half> halves;
+    halves.reserve(3 * size_t{n});
+    for (uint32_t t = 0; t < n; ++t)
+        for (uint32_t k = 0; k < 3; ++k) halves.push_back({key(tri[t][k], tri[t][(k + 1) % 3]), t, k});
+    std::sort(halves.begin(), halves.end(), [](const Half& x, const Half& y) { return x.key != y.key ? x.key < y.key : (x.t != y.t ? x.t < y.t : x.k < y.k); });
+    // A corner where the region meets itself (a bridge's end, loops that
+    // touch): more than one boundary edge leaves it. Only there can a flip's
+    // new edge be an edge already (the corner stands at two places of the
+    // region), which would join them twice: checked by a scan.
+    std::vector<uint8_t> leaving(pts.size(), 0);
+    struct Entry {
+        uint32_t t, a, b;
     };
-    for (size_t t = first; t < tris.size(); ++t) add(static_cast<uint32_t>(t));
-    std::vector<uint64_t> stack;
-    for (const EdgeOwners::Slot& slot : owners.slots())
-        if (slot.key != EdgeOwners::kFree && slot.owners[1] != kNoNode) stack.push_back(slot.key);
-    std::sort(stack.begin(), stack.end());  // a fixed order: the table's is not
-    size_t budget = 20 * (tris.size() - first) + 16;
+    std::vector<Entry> stack;
+    for (size_t i = 0; i < halves.size();) {
+        size_t j = i;
+        while (j < halves.size() && halves[j].key == halves[i].key) ++j;
+        const Half& x = halves[i];
+        const uint32_t xa = tri[x.t][x.k], xb = tri[x.t][(x.k + 1) % 3];
+        if (j == i + 2 && tri[halves[i + 1].t][halves[i + 1].k] == xb) {
+            const Half& y = halves[i + 1];
+            nb[x.t][x.k] = y.t;
+            nb[y.t][y.k] = x.t;
+            stack.push_back({x.t, xa, xb});
+        } else {
+            for (size_t h = i; h < j; ++h) leaving[tri[halves[h].t][halves[h].k]] += leaving[tri[halves[h].t][halves[h].k]] < 2;
+        }
+        i = j;
+    }
+    // Sorted by edge (the halves are): popped from the largest.
+    auto hasEdge = [&](uint32_t c, uint32_t d) {
+        for (const Triangle& t : tri)
+            for (uint32_t k = 0; k < 3; ++k)
+                if (key(t[k], t[(k + 1) % 3]) == key(c, d)) return true;
+        return false;
+    };
+    // The corner of triangle t whose edge runs from a to b, or 3.
+    auto corner = [&](uint32_t t, uint32_t a, uint32_t b) {
+        uint32_t k = 0;
+        while (k < 3 && !(tri[t][k] == a && tri[t][(k + 1) % 3] == b)) ++k;
+        return k;
+    };
+    auto relink = [&](uint32_t t, uint32_t a, uint32_t b, uint32_t to) {
+        if (t == kNoNode) return;
+        const uint32_t k = corner(t, a, b);
+        if (k < 3) nb[t][k] = to;
+    };
+    size_t budget = 20 * size_t{n} + 16;
     while (!stack.empty() && budget > 0) {
-        const uint64_t e = stack.back();
+        const Entry e = stack.back();
         stack.pop_back();
-        const size_t slot = owners.find(e);
-        if (slot == EdgeOwners::kAbsent || owners.owners(slot)[1] == kNoNode) continue;
-        const uint32_t t1 = owners.owners(slot)[0], t2 = owners.owners(slot)[1];
-        const uint32_t ea = static_cast<uint32_t>(e >> 32), eb = static_cast<uint32_t>(e);
+        uint32_t k1 = corner(e.t, e.a, e.b);
+        if (k1 == 3) k1 = corner(e.t, e.b, e.a);
+        if (k1 == 3) continue;  // flipped away since
+        const uint32_t t1 = e.t, t2 = nb[t1][k1];
+        if (t2 == kNoNode) continue;
         // t1 = (a, b, c) with a -> b its edge, t2 = (b, a, d).
-        int k1 = 0;
-        while (k1 < 3 && !((tris[t1][k1] == ea && tris[t1][(k1 + 1) % 3] == eb) || (tris[t1][k1] == eb && tris[t1][(k1 + 1) % 3] == ea))) ++k1;
-        if (k1 == 3) continue;
-        const uint32_t a = tris[t1][k1], b = tris[t1][(k1 + 1) % 3], c = tris[t1][(k1 + 2) % 3];
-        int k2 = 0;
-        while (k2 < 3 && !(tris[t2][k2] == b && tris[t2][(k2 + 1) % 3] == a)) ++k2;
-        if (k2 == 3) continue;  // the two use the edge the same way: overlapping, leave them
-        const uint32_t d = tris[t2][(k2 + 2) % 3];
+        const uint32_t a = tri[t1][k1], b = tri[t1][(k1 + 1) % 3], c = tri[t1][(k1 + 2) % 3];
+        const uint32_t k2 = corner(t2, b, a);
+        if (k2 == 3) continue;
+        const uint32_t d = tri[t2][(k2 + 2) % 3];
         if (d == c) continue;
         const Point2 pa = pts[a], pb = pts[b], pc = pts[c], pd = pts[d];
         // In-circle of d against (a, b, c), relative to a, an end of the
@@ -587,18 +648,20 @@ void delaunayFlips(std::span<const Point2> pts, std::vector<Triangle>& tris, siz
                              (std::fabs(bx) + std::fabs(by) + std::fabs(cx) + std::fabs(cy) + std::fabs(dx) + std::fabs(dy));
         if (!(det > 1e-10 * scale)) continue;
         if (orient(pa, pd, pc) <= 0 || orient(pd, pb, pc) <= 0) continue;  // not strictly convex: no flip
-        // The new edge c-d must not be an edge already: where loops touch or a
-        // bridge ends, one corner stands at two places of the region, and a
-        // flip could join them twice (an edge of three triangles).
-        if (owners.find(key(c, d)) != EdgeOwners::kAbsent) continue;
+        if ((leaving[c] > 1 || leaving[d] > 1) && hasEdge(c, d)) continue;
         --budget;
-        drop(t1);
-        drop(t2);
-        tris[t1] = {a, d, c};
-        tris[t2] = {d, b, c};
-        add(t1);
-        add(t2);
-        for (const uint64_t f : {key(a, d), key(d, b), key(b, c), key(c, a)}) stack.push_back(f);
+        const uint32_t n_bc = nb[t1][(k1 + 1) % 3], n_ca = nb[t1][(k1 + 2) % 3];
+        const uint32_t n_ad = nb[t2][(k2 + 1) % 3], n_db = nb[t2][(k2 + 2) % 3];
+        tri[t1] = {a, d, c};
+        tri[t2] = {d, b, c};
+        nb[t1] = {n_ad, t2, n_ca};
+        nb[t2] = {n_db, n_bc, t1};
+        relink(n_ad, d, a, t1);
+        relink(n_bc, c, b, t2);
+        stack.push_back({t1, a, d});
+        stack.push_back({t2, d, b});
+        stack.push_back({t2, b, c});
+        stack.push_back({t1, c, a});
     }
 }
 

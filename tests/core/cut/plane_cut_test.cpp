@@ -5,10 +5,12 @@
 // along its axis: two disks), and every output a solid by the core's check.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <numbers>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "core/base/error.h"
@@ -434,6 +436,72 @@ TEST(CropByPlanes, SamePlaneTwiceCutsOnce) {
     EXPECT_EQ(crop.removed.size(), 1u);
     EXPECT_EQ(crop.caps[1].loops, 0u);  // the second cut runs along the first one's cap
     EXPECT_TRUE(isSolid(crop.kept));
+}
+
+TEST(CropByPlanes, BoxOfATorusAgreesWithCutsOneAfterAnother) {
+    // cropByPlanes cuts only the triangles each plane can change; cutting the
+    // whole kept side by one plane after the other is the definition. Both on
+    // a torus with normals, UVs and two parts, by a tilted box whose planes
+    // cut the tube, its caps and each other, with a snap distance: the same
+    // volumes, cap areas and loops per plane, the same attributes and parts,
+    // every piece a solid.
+    Mesh t = torus(3.0, 1.0, 96, 48);
+    for (const Vec3& p : t.positions) {
+        t.normals.push_back(normalized(p));
+        t.uvs.push_back({p.x / 8 + 0.5, p.y / 8 + 0.5});
+    }
+    t.parts = {Part{"inner"}, Part{"outer"}};
+    for (const Triangle& tri : t.triangles) t.triangle_parts.push_back(length(t.positions[tri[0]]) > 3 ? 1 : 0);
+    const std::vector<Plane> planes = {{normalized({1, 0.1, 0}), -2.5},  {normalized({-1, 0, 0.2}), -1.0},
+                                       {normalized({0, 1, 0.1}), -2.0},  {normalized({0.1, -1, 0}), -3.5},
+                                       {normalized({0, 0.2, 1}), -0.6},  {normalized({0, 0, -1}), -0.5}};
+    CutOptions options;
+    options.snap_distance = 1e-9;
+    const Crop crop = cropByPlanes(t, planes, options);
+
+    Mesh kept = t;
+    std::vector<Mesh> removed;
+    std::vector<PlaneCut> cuts;
+    for (const Plane& p : planes) {
+        PlaneCut cut = cutByPlane(kept, p, options);
+        if (!cut.above.triangles.empty()) removed.push_back(cut.above);
+        kept = cut.below;
+        cuts.push_back(std::move(cut));
+    }
+    EXPECT_NEAR(volumeOf(crop.kept), volumeOf(kept), 1e-12 * volumeOf(t));
+    EXPECT_GT(volumeOf(crop.kept), 0.05 * volumeOf(t));
+    EXPECT_TRUE(isSolid(crop.kept));
+    ASSERT_EQ(crop.removed.size(), removed.size());
+    for (size_t k = 0; k < removed.size(); ++k) {
+        EXPECT_NEAR(volumeOf(crop.removed[k]), volumeOf(removed[k]), 1e-12 * volumeOf(t)) << k;
+        EXPECT_TRUE(isSolid(crop.removed[k])) << k;
+    }
+    ASSERT_EQ(crop.caps.size(), planes.size());
+    for (size_t i = 0; i < planes.size(); ++i) {
+        EXPECT_EQ(crop.caps[i].loops, cuts[i].cap.loops) << i;
+        EXPECT_GT(crop.caps[i].loops, 0u) << i;
+        EXPECT_NEAR(crop.caps[i].area, cuts[i].cap.area, 1e-12 * cuts[i].cap.area) << i;
+    }
+    std::vector<std::string> names, expected;
+    for (const Part& p : crop.kept.parts) names.push_back(p.name);
+    for (const Part& p : kept.parts) expected.push_back(p.name);
+    EXPECT_EQ(names, expected);
+    ASSERT_EQ(crop.kept.normals.size(), crop.kept.positions.size());
+    ASSERT_EQ(crop.kept.uvs.size(), crop.kept.positions.size());
+    ASSERT_EQ(crop.kept.triangle_parts.size(), crop.kept.triangles.size());
+    // Cap triangles carry the cap's normal: ±n of some plane, never the surface's.
+    size_t cap_triangles = 0;
+    for (size_t f = 0; f < crop.kept.triangles.size(); ++f) {
+        if (crop.kept.parts[crop.kept.triangle_parts[f]].name != "cap") continue;
+        ++cap_triangles;
+        const Vec3 n = crop.kept.normals[crop.kept.triangles[f][0]];
+        EXPECT_TRUE(std::any_of(planes.begin(), planes.end(), [&](const Plane& p) { return length(n - p.n) < 1e-12; })) << f;
+    }
+    EXPECT_GT(cap_triangles, 0u);
+    // The same crop again: the same bytes.
+    const Crop again = cropByPlanes(t, planes, options);
+    EXPECT_EQ(again.kept.positions, crop.kept.positions);
+    EXPECT_EQ(again.kept.triangles, crop.kept.triangles);
 }
 
 }  // namespace

@@ -342,5 +342,87 @@ TEST(TriangulateLoops, ASliverWithAFarCornerIsFlipped) {
     for (const Triangle& tri : t.triangles) EXPECT_GT(signedArea(pts, tri), 1.0) << tri[0] << " " << tri[1] << " " << tri[2];
 }
 
+// Every edge used by two triangles is locally Delaunay (the far corner of
+// one is not inside the other's circumcircle, to the flips' own margin), and
+// every edge is used at most twice: the count of those that are not.
+size_t nonDelaunayEdges(std::span<const Point2> p, const std::vector<Triangle>& tris) {
+    std::map<std::pair<uint32_t, uint32_t>, std::vector<uint32_t>> third;  // edge -> far corners
+    for (const Triangle& t : tris)
+        for (int k = 0; k < 3; ++k) third[std::minmax(t[k], t[(k + 1) % 3])].push_back(t[(k + 2) % 3]);
+    size_t bad = 0;
+    for (const auto& [e, far] : third) {
+        if (far.size() > 2) ++bad;
+        if (far.size() != 2) continue;
+        // In-circle of far[1] against (e.first, e.second, far[0]) made counter-clockwise.
+        Point2 a = p[e.first], b = p[e.second], c = p[far[0]];
+        if ((b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x) < 0) std::swap(a, b);
+        const Point2 d = p[far[1]];
+        const double ax = a.x - d.x, ay = a.y - d.y, bx = b.x - d.x, by = b.y - d.y, cx = c.x - d.x, cy = c.y - d.y;
+        const double det = (ax * ax + ay * ay) * (bx * cy - cx * by) - (bx * bx + by * by) * (ax * cy - cx * ay) +
+                           (cx * cx + cy * cy) * (ax * by - bx * ay);
+        const double scale = (ax * ax + ay * ay + bx * bx + by * by + cx * cx + cy * cy);
+        bad += det > 1e-6 * scale * scale;
+    }
+    return bad;
+}
+
+TEST(TriangulateLoops, LongEllipseComesOutDelaunay) {
+    // 3000 corners on an ellipse of axes 6 and 1: walking around the ring
+    // would fan from one corner; ears by circumradius and the flips give the
+    // Delaunay triangulation (a strip across the short axis).
+    std::vector<Point2> pts;
+    std::vector<uint32_t> loop;
+    const int n = 3000;
+    for (int i = 0; i < n; ++i) {
+        const double a = 2 * std::numbers::pi * (i + 0.3) / n;
+        pts.push_back({3 * std::cos(a), 0.5 * std::sin(a)});
+        loop.push_back(static_cast<uint32_t>(i));
+    }
+    const LoopTriangulation t = triangulateLoops(pts, std::vector<std::vector<uint32_t>>{loop});
+    ASSERT_EQ(t.triangles.size(), static_cast<size_t>(n - 2));
+    EXPECT_EQ(t.fallback_fans, 0u);
+    EXPECT_EQ(totals(pts, t).negative, 0u);
+    EXPECT_NEAR(totals(pts, t).area, 0.5 * n * 3 * 0.5 * std::sin(2 * std::numbers::pi / n), 1e-9);
+    EXPECT_EQ(nonDelaunayEdges(pts, t.triangles), 0u);
+}
+
+TEST(TriangulateLoops, ZigZagAnnulusTilesExactly) {
+    // An annulus whose two loops zig-zag (every other corner 1% out), as a
+    // plane section through a triangulated surface does: half the corners are
+    // reflex, held by the ear test's grid and dropped as they turn convex.
+    std::vector<Point2> pts;
+    std::vector<std::vector<uint32_t>> loops(2);
+    const int n = 1200;
+    for (int ring = 0; ring < 2; ++ring)
+        for (int i = 0; i < n; ++i) {
+            const double a = 2 * std::numbers::pi * i / n * (ring == 0 ? 1 : -1);
+            const double r = (ring == 0 ? 2.0 : 1.0) * (i % 2 ? 1.01 : 1.0);
+            loops[ring].push_back(static_cast<uint32_t>(pts.size()));
+            pts.push_back({r * std::cos(a), r * std::sin(a)});
+        }
+    const LoopTriangulation t = triangulateLoops(pts, loops);
+    EXPECT_EQ(t.fallback_fans, 0u);
+    EXPECT_EQ(t.triangles.size(), static_cast<size_t>(2 * n));  // n + 2h - 2 corners with a bridge: 2n + 2 - 2
+    const Totals s = totals(pts, t);
+    EXPECT_EQ(s.negative, 0u);
+    // The exact area: each loop's shoelace sum, outer minus inner.
+    double outer = 0, inner = 0;
+    for (int i = 0; i < n; ++i) {
+        const Point2 a = pts[loops[0][i]], b = pts[loops[0][(i + 1) % n]], c = pts[loops[1][i]], d = pts[loops[1][(i + 1) % n]];
+        outer += 0.5 * (a.x * b.y - b.x * a.y);
+        inner += 0.5 * (c.x * d.y - d.x * c.y);
+    }
+    EXPECT_NEAR(s.area, outer + inner, 1e-11);
+    std::map<std::pair<uint32_t, uint32_t>, int> uses;
+    for (const Triangle& tri : t.triangles)
+        for (int k = 0; k < 3; ++k) ++uses[std::minmax(tri[k], tri[(k + 1) % 3])];
+    size_t boundary = 0;
+    for (const auto& [e, u] : uses) {
+        EXPECT_LE(u, 2) << e.first << "-" << e.second;
+        boundary += u == 1;
+    }
+    EXPECT_EQ(boundary, static_cast<size_t>(2 * n));  // the loops' own edges, each once
+}
+
 }  // namespace
 }  // namespace solidkit
