@@ -131,6 +131,7 @@ int runCheck(const CheckCommandOptions& options) {
     if (!options.fix.empty()) {
         write.emplace();
         write->format = resolveOutputFormat(options.fix, options.output_format);
+        write->threads = options.threads;
         if (options.fix == "-") throw Error(Errc::Usage, "--fix -: the report is on stdout; write the repaired mesh to a file");
     }
     const io::ReadResult read = readInput(options.input);
@@ -212,7 +213,7 @@ void registerCheck(CLI::App& app, Action& action) {
         ->capture_default_str();
     cmd->add_flag("--no-self-intersections", options->skip_self_intersections,
                   "skip the self-intersection pass (the slowest); then solid and self_intersection_free are null");
-    addThreadsOption(*cmd, options->threads, "threads for the self-intersection pass");
+    addThreadsOption(*cmd, options->threads, "threads for the self-intersection pass and writing --fix");
     cmd->add_option("--fix", options->fix,
                     "write a repaired mesh: vertices welded, degenerate and duplicate triangles dropped, pieces "
                     "oriented consistently and closed ones outward (a mesh that needs none of it is written unchanged)");

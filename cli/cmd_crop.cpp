@@ -168,6 +168,7 @@ int runCrop(const CropCommandOptions& options) {
         write.emplace();
         write->format = resolveOutputFormat(options.output, options.output_format);
         write->binary = !options.ascii;
+        write->threads = options.threads;
     }
 
     std::vector<std::string> warnings;
@@ -270,9 +271,11 @@ int runCrop(const CropCommandOptions& options) {
     // and closed. The cut pushes points where a piece would touch itself on
     // a plane off it (a saddle, a valley along the plane: plane_cut.h), so a
     // piece of a closed input that is watertight but not closed is not
-    // expected; a warning would say so. These checks and the volumes (of the input and of
-    // every side) are independent jobs, each on one thread, run on up to
-    // --threads at once: the same numbers on any count.
+    // expected; a warning would say so. Each check runs on --threads (the
+    // weld and the edge facts split their work), one after the other; the
+    // volumes (of the input and of every side) are then independent jobs, each
+    // on one thread, run on up to --threads at once: the same numbers on any
+    // count.
     // Sides: 0 the kept one, k + 1 the removed piece k.
     std::vector<const Mesh*> sides{&crop.kept};
     for (const Mesh& m : crop.removed) sides.push_back(&m);
@@ -283,15 +286,13 @@ int runCrop(const CropCommandOptions& options) {
     std::vector<EdgeFacts> side_facts(sides.size());
     std::vector<double> side_volumes(sides.size());
     double input_volume = 0;
-    parallelChunks(checked.size() + sides.size() + 1, 1, options.threads, [&](size_t job, size_t) {
-        if (job < checked.size()) {
-            const Mesh& m = *sides[checked[job]];
-            side_facts[checked[job]] = analyzeEdges(m.triangles, weldPositions(m.positions, 0));
-        } else if (job < checked.size() + sides.size()) {
-            side_volumes[job - checked.size()] = volumeOf(*sides[job - checked.size()]);
-        } else {
+    for (const size_t s : checked)
+        side_facts[s] = analyzeEdges(sides[s]->triangles, weldPositions(sides[s]->positions, 0, options.threads), options.threads);
+    parallelChunks(sides.size() + 1, 1, options.threads, [&](size_t job, size_t) {
+        if (job < sides.size())
+            side_volumes[job] = volumeOf(*sides[job]);
+        else
             input_volume = volumeOf(mesh);
-        }
     });
     const double kept_volume = side_volumes[0];
     double removed_volume = 0;
@@ -406,7 +407,7 @@ void registerCrop(CLI::App& app, Action& action) {
                     "round every plane to integer normals in [-K, K] on one grid (1 to 5: corners can then never be closer than the tolerance)")
         ->check(CLI::Range(1, 5));
     addWeldToleranceOption(*cmd, options->weld_rel);
-    addThreadsOption(*cmd, options->threads, "threads for the vertex sides, the edge checks and the volumes");
+    addThreadsOption(*cmd, options->threads, "threads for the cut, the checks, the volumes and writing");
     cmd->footer(helpFooter("solidkit crop statue.glb -o base.glb --plane 0,0,1,-0.1"));
     cmd->callback([options, &action] { action = [options] { return runCrop(*options); }; });
 }

@@ -73,6 +73,7 @@ int runDecompose(const DecomposeCommandOptions& options) {
         write.emplace();
         write->format = resolveOutputFormat(options.output, options.output_format);
         write->binary = !options.ascii;
+        write->threads = options.threads;
     }
 
     const Clock::time_point start = Clock::now();
@@ -241,7 +242,7 @@ void registerDecompose(CLI::App& app, Action& action) {
         ->check(CLI::IsMember({"physx", "physx-gpu", "jolt"}));
     cmd->add_flag("--json", options->details, "also report each hull's corners and planes");
     addWeldToleranceOption(*cmd, options->weld_rel);
-    addThreadsOption(*cmd, options->threads, "scoring cut planes and merges");
+    addThreadsOption(*cmd, options->threads, "threads for scoring cut planes and merges and for writing");
     cmd->footer(helpFooter("solidkit decompose chair.obj -o chair_hulls.glb --preset physx-gpu"));
     cmd->callback([options, &action] { action = [options] { return runDecompose(*options); }; });
 }

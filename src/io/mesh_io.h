@@ -84,6 +84,7 @@ ReadResult readMeshFromMemory(std::string_view bytes, Format format, const std::
 struct WriteOptions {
     std::optional<Format> format;  // overrides the extension; required for "-" (stdout)
     bool binary = true;            // PLY and STL: binary (default) or ASCII
+    int threads = 0;               // text formats' number lines, encoded on this many threads (0: one per core); the same bytes on any count
 };
 
 // Whether `format` written with `options` stores positions as float32 (binary

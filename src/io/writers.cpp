@@ -19,6 +19,7 @@
 #include <span>
 
 #include "core/base/error.h"
+#include "core/base/parallel.h"
 #include "io/readers.h"
 
 namespace solidkit::io::detail {
@@ -55,6 +56,7 @@ public:
         return *this;
     }
     void reserve(size_t n) { s_.reserve(n); }
+    std::string_view view() const { return s_; }
     std::string take() { return std::move(s_); }
 
 private:
@@ -112,9 +114,30 @@ private:
     size_t max_corners_ = 3;
 };
 
+// Lines `line(out, i)` for i in [0, n), in order: in blocks encoded on up to
+// `threads` at once and appended in order (shortest-form doubles are most of
+// a text file's encoding time), so the bytes are the same on any count.
+template <class Line>
+void blockLines(Out& out, size_t n, int threads, Line line) {
+    constexpr size_t kBlock = 1 << 14;
+    if (n <= kBlock) {
+        for (size_t i = 0; i < n; ++i) line(out, i);
+        return;
+    }
+    std::vector<Out> blocks((n + kBlock - 1) / kBlock);
+    parallelChunks(n, kBlock, threads, [&](size_t begin, size_t end) {
+        Out& b = blocks[begin / kBlock];
+        for (size_t i = begin; i < end; ++i) line(b, i);
+    });
+    for (Out& b : blocks) out.text(b.view());
+}
+
 // One `PREFIXx y z` line per vector: OBJ's `v` and `vn` lines, OFF's vertex section, XYZ.
-void positionLines(Out& out, std::span<const Vec3> positions, std::string_view prefix) {
-    for (const Vec3& p : positions) out.text(prefix).number(p.x).ch(' ').number(p.y).ch(' ').number(p.z).ch('\n');
+void positionLines(Out& out, std::span<const Vec3> positions, std::string_view prefix, int threads) {
+    blockLines(out, positions.size(), threads, [&](Out& o, size_t i) {
+        const Vec3& p = positions[i];
+        o.text(prefix).number(p.x).ch(' ').number(p.y).ch(' ').number(p.z).ch('\n');
+    });
 }
 
 // One `k i0 .. ik-1` line per face (0-based): OFF's and ASCII PLY's face sections.
@@ -129,15 +152,17 @@ void countedFaceLines(Out& out, const Faces& faces) {
 
 // `face_parts` (one part id per face, or empty) and `parts` name the `o` blocks.
 std::string encodeObj(const Vertices& vertices, const Faces& faces, std::span<const uint32_t> face_parts,
-                      std::span<const Part> parts, WriteReport& report) {
+                      std::span<const Part> parts, int threads, WriteReport& report) {
     report.encoding = "ascii";
     Out out;
     out.reserve(vertices.positions.size() * 60 + faces.corners() * 8);
     out.text("# solidkit\n");
-    positionLines(out, vertices.positions, "v ");
+    positionLines(out, vertices.positions, "v ", threads);
     // note: OBJ's v axis points up, solidkit's (glTF's) down.
-    for (const auto& uv : vertices.uvs) out.text("vt ").number(uv[0]).ch(' ').number(1.0 - uv[1]).ch('\n');
-    positionLines(out, vertices.normals, "vn ");
+    blockLines(out, vertices.uvs.size(), threads, [&](Out& o, size_t i) {
+        o.text("vt ").number(vertices.uvs[i][0]).ch(' ').number(1.0 - vertices.uvs[i][1]).ch('\n');
+    });
+    positionLines(out, vertices.normals, "vn ", threads);
     const bool uv = !vertices.uvs.empty(), normal = !vertices.normals.empty();
     uint32_t part = UINT32_MAX;
     for (size_t f = 0; f < faces.size(); ++f) {
@@ -161,12 +186,12 @@ std::string encodeObj(const Vertices& vertices, const Faces& faces, std::span<co
     return out.take();
 }
 
-std::string encodeOff(const Vertices& vertices, const Faces& faces, WriteReport& report) {
+std::string encodeOff(const Vertices& vertices, const Faces& faces, int threads, WriteReport& report) {
     report.encoding = "ascii";
     Out out;
     out.reserve(vertices.positions.size() * 60 + faces.corners() * 8);
     out.text("OFF\n").integer(vertices.positions.size()).ch(' ').integer(faces.size()).text(" 0\n");
-    positionLines(out, vertices.positions, "");
+    positionLines(out, vertices.positions, "", threads);
     countedFaceLines(out, faces);
     return out.take();
 }
@@ -215,22 +240,22 @@ std::string encodePly(const Vertices& vertices, const Faces& faces, bool binary,
 }
 
 // No header or comment line: many XYZ readers take every line as a point.
-std::string encodeXyz(std::span<const Vec3> positions, WriteReport& report) {
+std::string encodeXyz(std::span<const Vec3> positions, int threads, WriteReport& report) {
     report.encoding = "ascii";
     Out out;
     out.reserve(positions.size() * 60);
-    positionLines(out, positions, "");
+    positionLines(out, positions, "", threads);
     return out.take();
 }
 
-std::string writeObj(const Mesh& mesh, WriteReport& report) {
+std::string writeObj(const Mesh& mesh, int threads, WriteReport& report) {
     noteDropped(mesh, report, true, true, true);
-    return encodeObj(verticesOf(mesh), Faces(mesh.triangles), mesh.triangle_parts, mesh.parts, report);
+    return encodeObj(verticesOf(mesh), Faces(mesh.triangles), mesh.triangle_parts, mesh.parts, threads, report);
 }
 
-std::string writeOff(const Mesh& mesh, WriteReport& report) {
+std::string writeOff(const Mesh& mesh, int threads, WriteReport& report) {
     noteDropped(mesh, report, false, false, false);
-    return encodeOff(verticesOf(mesh), Faces(mesh.triangles), report);
+    return encodeOff(verticesOf(mesh), Faces(mesh.triangles), threads, report);
 }
 
 std::string writePly(const Mesh& mesh, bool binary, WriteReport& report) {
@@ -238,10 +263,10 @@ std::string writePly(const Mesh& mesh, bool binary, WriteReport& report) {
     return encodePly(verticesOf(mesh), Faces(mesh.triangles), binary, report);
 }
 
-std::string writeXyz(const Mesh& mesh, WriteReport& report) {
+std::string writeXyz(const Mesh& mesh, int threads, WriteReport& report) {
     if (!mesh.triangles.empty()) report.dropped.push_back("triangles");
     noteDropped(mesh, report, false, false, false);
-    return encodeXyz(mesh.positions, report);
+    return encodeXyz(mesh.positions, threads, report);
 }
 
 std::string writeAsciiStl(const Mesh& mesh, WriteReport& report) {
@@ -280,15 +305,15 @@ bool roundsInFloat32(const Mesh& mesh) {
 
 std::string writeMeshFile(const Mesh& mesh, Format format, const WriteOptions& options, WriteReport& report) {
     switch (format) {
-        case Format::Obj: return writeObj(mesh, report);
-        case Format::Off: return writeOff(mesh, report);
+        case Format::Obj: return writeObj(mesh, options.threads, report);
+        case Format::Off: return writeOff(mesh, options.threads, report);
         case Format::Ply: return writePly(mesh, options.binary, report);
         case Format::Stl:
             if (options.binary) return writeWithOpenMesh(mesh, format, options, report);
             return writeAsciiStl(mesh, report);
         case Format::Gltf:
         case Format::Glb: return writeGltf(mesh, format, report);
-        case Format::Xyz: return writeXyz(mesh, report);
+        case Format::Xyz: return writeXyz(mesh, options.threads, report);
     }
     throw Error(Errc::Internal, "unknown output format");
 }
@@ -298,12 +323,12 @@ std::string writePolygonMeshFile(const PolygonMesh& mesh, Format format, const W
     const Vertices vertices{mesh.positions, {}, {}};
     const char* triangles_only = nullptr;
     switch (format) {
-        case Format::Obj: return encodeObj(vertices, Faces(mesh), {}, {}, report);
-        case Format::Off: return encodeOff(vertices, Faces(mesh), report);
+        case Format::Obj: return encodeObj(vertices, Faces(mesh), {}, {}, options.threads, report);
+        case Format::Off: return encodeOff(vertices, Faces(mesh), options.threads, report);
         case Format::Ply: return encodePly(vertices, Faces(mesh), options.binary, report);
         case Format::Xyz:
             if (mesh.faceCount() > 0) report.dropped.push_back("faces");
-            return encodeXyz(mesh.positions, report);
+            return encodeXyz(mesh.positions, options.threads, report);
         case Format::Stl: triangles_only = "STL"; break;
         case Format::Gltf: triangles_only = "glTF"; break;
         case Format::Glb: triangles_only = "GLB"; break;

@@ -158,6 +158,39 @@ TEST(RoundTrip, OutputIsDeterministic) {
     }
 }
 
+TEST(RoundTrip, TextFormatsAreTheSameBytesOnAnyThreadCount) {
+    // More vertices than one encoding block (16384), with UVs and normals:
+    // the blocks encoded on 1, 2 and 3 threads are appended in one order, and
+    // the file reads back exactly.
+    Mesh m;
+    const int n = 50000;
+    for (int i = 0; i < n; ++i) {
+        m.positions.push_back({doubleCoord(i), 0.001 * i, -1e-9 * i * i});
+        m.uvs.push_back({1.0 / (i + 1), 0.5});
+        m.normals.push_back(normalized(Vec3{1, 0.001 * i, 1}));
+    }
+    for (uint32_t i = 0; i + 2 < static_cast<uint32_t>(n); i += 3) m.triangles.push_back({i, i + 1, i + 2});
+    for (Format f : {Format::Obj, Format::Off, Format::Xyz}) {
+        std::string first;
+        for (int threads : {1, 2, 3}) {
+            io::WriteOptions options;
+            options.threads = threads;
+            io::WriteReport report;
+            const std::string bytes = io::encodeMesh(m, f, options, report);
+            if (threads == 1) {
+                first = bytes;
+                const Mesh back = io::readMeshFromMemory(bytes, f, "threads").mesh;
+                ASSERT_EQ(back.positions.size(), m.positions.size()) << io::formatName(f);
+                EXPECT_EQ(back.positions, m.positions) << io::formatName(f);
+                if (f == Format::Obj) {
+                    EXPECT_EQ(back.normals.size(), m.normals.size());
+                }
+            }
+            EXPECT_EQ(bytes, first) << io::formatName(f) << " on " << threads << " threads";
+        }
+    }
+}
+
 TEST(RoundTrip, Float32FormatsWarnOnlyWhenTheyRound) {
     io::WriteReport exact_report, rounded_report;
     io::encodeMesh(sample(floatCoord), Format::Stl, {}, exact_report);
