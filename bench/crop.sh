@@ -16,7 +16,8 @@
 #   manifold       Manifold(Mesh64) ("build") then trim_by_plane / ^ cube and
 #                  to_mesh64 ("op"), in-process
 #   solidkit       `solidkit crop IN -o OUT --plane|--box ... --json` through
-#                  crop_cmd.sh, whole process (read + cut + check + write)
+#                  crop_cmd.sh, whole process (read + cut + check + write),
+#                  OUT in memory (/dev/shm); solidkit_disk: OUT on disk
 #   solidkit_core  solidkit_crop_bench: cutByPlane / cropByPlanes in memory,
 #                  median of N ("cut_s"); also read_s and write_s
 # with the same metrics for all (volume, volume_frac, faces, watertight).
@@ -71,13 +72,23 @@ wait_idle() {
   [ "$waited" -lt "${IDLE_WAIT_S:-120}" ] || say "the machine is still busy ($busy cores): these numbers need a rerun on an idle machine"
 }
 
+# Outputs: the harness's files ({out}) in memory (/dev/shm where it is
+# writable), so that the command's fsync before its rename (the durable,
+# atomic write every command makes) waits for no disk; "solidkit_disk" is the
+# same command with its output on the scratch folder's disk, for what a user
+# writing to disk sees (on this VM's disk the fsync adds 50-200 ms, varying).
+memdir="$scratch"
+if [ -d /dev/shm ] && [ -w /dev/shm ]; then memdir=$(mktemp -d /dev/shm/solidkit-crop-bench.XXXXXX); fi
 for input in "$torus" "$scratch/spot_loop4.obj"; do
   wait_idle
   say "$(basename "$input") (repeat $repeat)"
-  "$py" "$peers/peer_crop.py" "$input" --peers trimesh,manifold --ops plane,box --repeat "$repeat" \
+  TMPDIR="$memdir" "$py" "$peers/peer_crop.py" "$input" --peers trimesh,manifold --ops plane,box --repeat "$repeat" \
     --cmd "solidkit=bash $here/crop_cmd.sh $solidkit {op} {plane} {box} {in} {out}" \
+    --cmd "solidkit_disk=bash $here/crop_cmd.sh $solidkit {op} {plane} {box} {in} {out} $scratch/disk" \
     --cmd "solidkit_core=$bench {in} --op {op} --peer-plane {plane} --box {box} --obj {out} --repeat $repeat" >> "$results"
 done
+rm -rf "$scratch/disk"
+[ "$memdir" = "$scratch" ] || rm -rf "$memdir"
 "$py" "$here/crop_table.py" "$results"
 say "raw results: $results"
 

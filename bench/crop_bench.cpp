@@ -23,8 +23,8 @@
 //     the computation `solidkit crop` runs; one untimed warm-up, then N timed
 //     runs (default 3), median "cut_s";
 // (c) what was cut: the exact weld and the edge facts of the kept side, as the
-//     command verifies each piece before writing (on one thread: the command
-//     runs it beside the volumes), timed once ("verify_s"); outside any timing,
+//     command verifies each piece before writing (on every core, as the
+//     command runs each check), timed once ("verify_s"); outside any timing,
 //     the kept side's solid check (closed, oriented; no self-intersection
 //     pass) and the signed volumes of input, kept and removed;
 // (d) write: the kept side to OUT as OBJ ("write_s"; the harness measures it).
@@ -169,7 +169,7 @@ int main(int argc, char** argv) {
             }
         }
         const auto v0 = Clock::now();
-        const EdgeFacts kept_edges = analyzeEdges(kept.triangles, weldPositions(kept.positions, 0));
+        const EdgeFacts kept_edges = analyzeEdges(kept.triangles, weldPositions(kept.positions, 0, 0), 0);
         const double verify_s = seconds(v0, Clock::now());
         SolidCheckOptions check_options;
         check_options.weld_tolerance = absoluteTolerance(bounds(kept), kDefaultRelTol);

@@ -7,7 +7,8 @@ own median, "cut_s"); "trimesh cut" is slice_mesh_plane(cap=True) alone (the
 Manifold(Mesh64) plus trim_by_plane or ^ cube plus to_mesh64 (its "time_s":
 without the build it has no mesh to cut; "op" alone in brackets). "solidkit
 command" is the whole `solidkit crop ... --json` process (read, cut, check,
-write an OBJ); "read", "prepare" (weld, solidSurface, snap: what the command
+write an OBJ), its output in memory (/dev/shm: the write's fsync waits for no
+disk), and "on disk" the same with its output on disk; "read", "prepare" (weld, solidSurface, snap: what the command
 does before it cuts), "verify" (solidSurface of the kept side, as the command
 checks each piece) and "write" (OBJ) are solidkit_crop_bench's single timings
 of the same steps, for where the command's time goes.
@@ -29,9 +30,9 @@ def ratio(a, b):
 
 def main(path):
     print("| input | op | solidkit cut | trimesh cut | manifold3d build + op (op) | trimesh / solidkit | manifold / solidkit "
-          "| solidkit command | read | prepare | verify | write | read / command | closed: solidkit core, command, trimesh, manifold "
+          "| solidkit command | on disk | read | prepare | verify | write | read / command (on disk) | closed: solidkit core, command, trimesh, manifold "
           "| kept volume fraction: solidkit, trimesh, manifold |")
-    print("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|---|")
+    print("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|---|")
     busy = None
     for line in open(path):
         rec = json.loads(line)
@@ -44,6 +45,7 @@ def main(path):
                 continue
             core = by.get("solidkit_core", {})
             cmd = by.get("solidkit", {})
+            disk = by.get("solidkit_disk", {})
             tm = by.get("trimesh", {})
             mf = by.get("manifold", {})
             core_self = core.get("self") or {}
@@ -71,13 +73,13 @@ def main(path):
                 return "err" if v is None else f"{v:.6f}"
 
             print(f"| {rec['input']} ({rec['faces']:,} tri) | {op} | {ms(cut)} | {ms(tcut)} | {ms(mtot)} ({ms(mop)}) | "
-                  f"{ratio(tcut, cut)} | {ratio(mtot, cut)} | {ms(proc)} | {ms(read)} | {ms(prep)} | {ms(verify)} | {ms(write)} | "
-                  f"{ratio(read, proc)} | "
+                  f"{ratio(tcut, cut)} | {ratio(mtot, cut)} | {ms(proc)} | {ms(disk.get('time_s'))} | {ms(read)} | {ms(prep)} | "
+                  f"{ms(verify)} | {ms(write)} | {ratio(read, proc)} ({ratio(read, disk.get('time_s'))}) | "
                   f"{closed(core, core_self.get('closed'))}, {closed(cmd, cmd_self.get('closed'))}, {closed(tm)}, {closed(mf)} | "
                   f"{frac(core)}, {frac(tm)}, {frac(mf)} |")
         errors = [(r["peer"], r.get("op"), r["error"]) for r in rec["results"] if "error" in r]
         for peer, op, err in errors:
-            print(f"|  | {op} | {peer}: {err[:120]} |||||||||||||")
+            print(f"|  | {op} | {peer}: {err[:120]} ||||||||||||||")
     if busy is not None:
         print(f"\n(other load before the last row: {busy['cores']} cores)")
 
