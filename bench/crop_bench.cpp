@@ -19,7 +19,8 @@
 // (b') the cut gets the command's options for an output of doubles (OBJ):
 //     snap_distance = the weld tolerance;
 // (b) cut: cutByPlane(mesh, plane) (both sides and the cap) or
-//     cropByPlanes(mesh, six planes) (kept, the removed pieces and six caps),
+//     cropByPlanes(mesh, six planes in the command's order) (kept, the removed
+//     pieces' volumes and six caps: the command keeps only what is below),
 //     the computation `solidkit crop` runs; one untimed warm-up, then N timed
 //     runs (default 3), median "cut_s";
 // (c) what was cut: the exact weld and the edge facts of the kept side, as the
@@ -143,8 +144,10 @@ int main(int argc, char** argv) {
             const double sign = peer_plane ? -1 : 1;  // peer: n·x >= d  <=>  (-n)·x + d <= 0
             planes.push_back(Plane{{sign * plane[0], sign * plane[1], sign * plane[2]}, plane[3]});
         } else {
-            planes = {Plane{{-1, 0, 0}, box[0]}, Plane{{1, 0, 0}, -box[3]}, Plane{{0, -1, 0}, box[1]},
-                      Plane{{0, 1, 0}, -box[4]}, Plane{{0, 0, -1}, box[2]}, Plane{{0, 0, 1}, -box[5]}};
+            // `solidkit crop --box`'s planes, in its order (each axis: high side, then low).
+            planes = {Plane{{1, 0, 0}, -box[3]}, Plane{{-1, 0, 0}, box[0]}, Plane{{0, 1, 0}, -box[4]},
+                      Plane{{0, -1, 0}, box[1]}, Plane{{0, 0, 1}, -box[5]}, Plane{{0, 0, -1}, box[2]}};
+            cut_options.removed_meshes = false;  // as the command, which keeps what is below
         }
         for (int i = 0; i <= repeat; ++i) {  // run 0 is the warm-up
             const auto start = Clock::now();
@@ -162,7 +165,7 @@ int main(int argc, char** argv) {
                 const auto stop = Clock::now();
                 if (i > 0) times.push_back(seconds(start, stop));
                 if (i == repeat) {
-                    for (const Mesh& piece : crop.removed) removed_volume += volumeOf(piece);
+                    for (const double v : crop.removed_volumes) removed_volume += v;
                     for (const CapStats& c : crop.caps) caps.push_back(capJson(c));
                     kept = std::move(crop.kept);
                 }

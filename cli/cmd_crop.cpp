@@ -237,6 +237,11 @@ int runCrop(const CropCommandOptions& options) {
         cut_options.float32_positions = true;
     }
     cut_options.snap_distance = cropSnapDistance(mesh, tol, float32_output);
+    // The pieces the output holds: the kept side, the removed ones, or both;
+    // removed pieces that are not written are not built (their volumes are).
+    const bool subtract = !options.subtract.empty();
+    const bool removed_pieces = subtract || options.keep != "below";
+    cut_options.removed_meshes = removed_pieces;
     PlanePolytope solid;
     // The convex path (decision): a convex input that carries nothing but
     // positions (no parts, UVs, normals or skin, which planes cannot hold) is
@@ -256,12 +261,10 @@ int runCrop(const CropCommandOptions& options) {
                            " cuts would leave corners closer than the tolerance and were set aside (they cut nothing); "
                            "--quantize avoids them");
 
-    // The pieces the output holds: the kept side, the removed ones, or both.
-    const bool subtract = !options.subtract.empty();
     const bool kept_piece = !subtract && options.keep != "above" && !crop.kept.triangles.empty();
-    const bool removed_pieces = subtract || options.keep != "below";
-    if (crop.removed.empty() && !subtract) warnings.push_back("the planes do not cut the mesh: it is kept whole");
-    if (!kept_piece && (!removed_pieces || crop.removed.empty()))
+    const bool removed_any = !crop.removed_plane.empty();
+    if (!removed_any && !subtract) warnings.push_back("the planes do not cut the mesh: it is kept whole");
+    if (!kept_piece && (!removed_pieces || !removed_any))
         throw Error(Errc::Geometry, std::string("nothing is left ") +
                                         (subtract ? "of it outside the convex" : options.keep == "above" ? "above the planes" : "below the planes") +
                                         "; check the planes' signs (a plane keeps n.x + d <= 0) or --keep");
@@ -273,10 +276,10 @@ int runCrop(const CropCommandOptions& options) {
     // piece of a closed input that is watertight but not closed is not
     // expected; a warning would say so. Each check runs on --threads (the
     // weld and the edge facts split their work), one after the other; the
-    // volumes (of the input and of every side) are then independent jobs, each
-    // on one thread, run on up to --threads at once: the same numbers on any
-    // count.
-    // Sides: 0 the kept one, k + 1 the removed piece k.
+    // volumes of the input and of the kept side are then two jobs, each on
+    // one thread (the removed pieces' come with the crop, summed the same way
+    // over each piece): the same numbers on any count.
+    // Sides: 0 the kept one, k + 1 the removed piece k (where built).
     std::vector<const Mesh*> sides{&crop.kept};
     for (const Mesh& m : crop.removed) sides.push_back(&m);
     std::vector<size_t> checked;  // the sides that become pieces, in output order
@@ -284,19 +287,20 @@ int runCrop(const CropCommandOptions& options) {
     if (removed_pieces)
         for (size_t k = 0; k < crop.removed.size(); ++k) checked.push_back(k + 1);
     std::vector<EdgeFacts> side_facts(sides.size());
-    std::vector<double> side_volumes(sides.size());
+    std::vector<double> side_volumes{0};
+    side_volumes.insert(side_volumes.end(), crop.removed_volumes.begin(), crop.removed_volumes.end());
     double input_volume = 0;
     for (const size_t s : checked)
         side_facts[s] = analyzeEdges(sides[s]->triangles, weldPositions(sides[s]->positions, 0, options.threads), options.threads);
-    parallelChunks(sides.size() + 1, 1, options.threads, [&](size_t job, size_t) {
-        if (job < sides.size())
-            side_volumes[job] = volumeOf(*sides[job]);
-        else
+    parallelChunks(2, 1, options.threads, [&](size_t job, size_t) {
+        if (job == 0)
             input_volume = volumeOf(mesh);
+        else
+            side_volumes[0] = volumeOf(crop.kept);
     });
     const double kept_volume = side_volumes[0];
     double removed_volume = 0;
-    for (size_t k = 0; k < crop.removed.size(); ++k) removed_volume += side_volumes[k + 1];
+    for (const double v : crop.removed_volumes) removed_volume += v;
 
     std::vector<Piece> pieces;
     std::vector<EdgeFacts> piece_facts;

@@ -47,7 +47,7 @@ solidkit_core_folder(check   SOURCES check/solid_check.cpp check/self_intersecti
 solidkit_core_folder(convex  SOURCES convex/hull.cpp convex/convex.cpp convex/simplify_hull.cpp convex/halfspace.cpp
                              DEPENDS base exact mesh spatial check)
 solidkit_core_folder(cut     SOURCES cut/plane_cut.cpp
-                             DEPENDS base exact mesh convex)
+                             DEPENDS base exact mesh mass convex)
 solidkit_core_folder(decompose SOURCES decompose/concavity.cpp decompose/decompose.cpp
                              DEPENDS base mesh spatial mass convex cut)
 

@@ -33,6 +33,7 @@
 #include "core/base/parallel.h"
 #include "core/base/summation.h"
 #include "core/exact/predicates.h"
+#include "core/mass/mass.h"
 #include "core/mesh/triangulate.h"
 
 namespace solidkit {
@@ -798,7 +799,8 @@ Crop cropByPlanes(const Mesh& mesh, std::span<const Plane> planes, const CutOpti
         crop.caps.push_back(cut.cap);
         crop.vertices_snapped = cut.vertices_snapped;
         if (!cut.above.triangles.empty()) {
-            crop.removed.push_back(std::move(cut.above));
+            crop.removed_volumes.push_back(signedVolume(cut.above.positions, cut.above.triangles));
+            if (options.removed_meshes) crop.removed.push_back(std::move(cut.above));
             crop.removed_plane.push_back(0);
         }
         crop.kept = std::move(cut.below);
@@ -892,9 +894,17 @@ Crop cropByPlanes(const Mesh& mesh, std::span<const Plane> planes, const CutOpti
         for (const Triangle& t : cut.below.triangles) tris.push_back({map[t[0]], map[t[1]], map[t[2]]});
         parts.insert(parts.end(), cut.below.triangle_parts.begin(), cut.below.triangle_parts.end());
     }
-    // The kept side and the removed pieces, each joined on one thread.
-    crop.removed.resize(removed.size());
+    // The kept side and the removed pieces, each joined (or, without
+    // removed_meshes, its volume summed as the joined mesh's would be) on one
+    // thread.
+    if (options.removed_meshes) crop.removed.resize(removed.size());
+    crop.removed_volumes.resize(removed.size());
     parallelChunks(removed.size() + 1, 1, options.threads, [&](size_t job, size_t) {
+        if (job > 0 && !options.removed_meshes) {
+            const RemovedPiece& r = removed[job - 1];
+            crop.removed_volumes[job - 1] = signedVolume(pool.positions, r.tris, r.side.positions, r.side.triangles);
+            return;
+        }
         std::vector<uint32_t> scratch(pool.positions.size(), kNone);
         if (job == 0) {
             crop.kept = join(pool, tris, parts, {}, {}, {}, scratch);
@@ -902,8 +912,10 @@ Crop cropByPlanes(const Mesh& mesh, std::span<const Plane> planes, const CutOpti
             return;
         }
         const RemovedPiece& r = removed[job - 1];
-        crop.removed[job - 1] = join(pool, r.tris, r.parts, r.side, r.origin, r.band_global, scratch);
-        finish(crop.removed[job - 1]);
+        Mesh& piece = crop.removed[job - 1];
+        piece = join(pool, r.tris, r.parts, r.side, r.origin, r.band_global, scratch);
+        finish(piece);
+        crop.removed_volumes[job - 1] = signedVolume(piece.positions, piece.triangles);
     });
     return crop;
 }
@@ -971,7 +983,9 @@ Crop cropConvex(const PlanePolytope& solid, std::span<const Plane> planes, const
         if (below.outcome == ClipOutcome::Cut) polytopeMesh(below.polytope, planes.subspan(i, 1), options, &stats, &planes[i]);
         crop.caps.push_back(stats);
         if (!above.polytope.empty()) {
-            crop.removed.push_back(polytopeMesh(above.polytope, planes.subspan(0, i + 1), options, nullptr, nullptr));
+            Mesh piece = polytopeMesh(above.polytope, planes.subspan(0, i + 1), options, nullptr, nullptr);
+            crop.removed_volumes.push_back(signedVolume(piece.positions, piece.triangles));
+            if (options.removed_meshes) crop.removed.push_back(std::move(piece));
             crop.removed_plane.push_back(i);
         }
         kept = std::move(below.polytope);

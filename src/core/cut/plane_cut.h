@@ -85,6 +85,10 @@ struct CutOptions {
     bool float32_positions = false;
     // Threads for the vertex sides (0: one per core); the result is the same on any count.
     int threads = 0;
+    // cropByPlanes: the removed pieces as meshes (Crop::removed); false: their
+    // volumes alone (Crop::removed_volumes has them either way), for a crop
+    // that keeps only what is below the planes.
+    bool removed_meshes = true;
 };
 
 // One plane's cap, for the report.
@@ -133,14 +137,16 @@ PlaneCut cutByPlane(const Mesh& mesh, const Plane& plane, const CutOptions& opti
 struct Crop {
     Mesh kept;                          // inside every plane (below each)
     size_t vertices_snapped = 0;        // moved onto or off a plane, over all cuts
-    std::vector<Mesh> removed; // closed pieces whose union is the rest: piece i is below planes 0..i-1 and above plane i (empty pieces skipped)
+    std::vector<Mesh> removed; // closed pieces whose union is the rest: piece i is below planes 0..i-1 and above plane i (empty pieces skipped; none kept without CutOptions::removed_meshes)
     std::vector<size_t> removed_plane;  // removed[k] was cut off by planes[removed_plane[k]]
+    std::vector<double> removed_volumes;  // piece k's signed volume, as signedVolume of removed[k] (mass.h)
     std::vector<CapStats> caps;         // one per plane, the cap of the cut by that plane
     size_t sliver_cuts = 0;             // cropConvex: cuts set aside by the sliver policy (halfspace.h)
 };
 
 // Keeps the part of `mesh` below every plane, cutting by one plane after the
 // other: the half-space intersection of the planes, with one cap per plane.
+// Each cut touches only the triangles the plane can change (plane_cut.cpp).
 Crop cropByPlanes(const Mesh& mesh, std::span<const Plane> planes, const CutOptions& options = {});
 
 // The same crop of a convex solid held by its planes (halfspace.h): every cut

@@ -404,6 +404,7 @@ HullPart hullPart(const Mesh& solid, const ConvexPolyhedron& hull, const Concavi
     CutOptions cut;
     cut.snap_distance = absoluteTolerance(bounds(solid));
     cut.threads = 1;
+    cut.removed_meshes = false;  // the part inside is all it needs
     HullPart out;
     out.part = cropByPlanes(solid, planes, cut).kept;
     out.volume = signedVolume(out.part.positions, out.part.triangles);

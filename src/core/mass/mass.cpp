@@ -25,23 +25,34 @@
 namespace solidkit {
 
 double signedVolume(std::span<const Vec3> positions, std::span<const Triangle> triangles) {
+    return signedVolume(positions, triangles, {}, {});
+}
+
+double signedVolume(std::span<const Vec3> positions_a, std::span<const Triangle> a, std::span<const Vec3> positions_b,
+                    std::span<const Triangle> b) {
     Aabb box;
-    for (const Triangle& t : triangles)
-        for (uint32_t v : t) box.grow(positions[v]);
+    for (const Triangle& t : a)
+        for (uint32_t v : t) box.grow(positions_a[v]);
+    for (const Triangle& t : b)
+        for (uint32_t v : t) box.grow(positions_b[v]);
     if (box.empty()) return 0;
     const Vec3 r = (box.lo + box.hi) * 0.5;
     constexpr size_t kBlock = 64;  // as in integrateVolume
     CompensatedSum total;
     double block = 0;
     size_t in_block = 0;
-    for (const Triangle& t : triangles) {
-        const Vec3 u = positions[t[0]] - r, v = positions[t[1]] - r, w = positions[t[2]] - r;
-        block += dot(u, cross(v, w)) / 6;
-        if (++in_block == kBlock) {
-            total.add(std::exchange(block, 0.0));
-            in_block = 0;
+    auto add = [&](std::span<const Vec3> positions, std::span<const Triangle> triangles) {
+        for (const Triangle& t : triangles) {
+            const Vec3 u = positions[t[0]] - r, v = positions[t[1]] - r, w = positions[t[2]] - r;
+            block += dot(u, cross(v, w)) / 6;
+            if (++in_block == kBlock) {
+                total.add(std::exchange(block, 0.0));
+                in_block = 0;
+            }
         }
-    }
+    };
+    add(positions_a, a);
+    add(positions_b, b);
     total.add(block);
     return total.value();
 }

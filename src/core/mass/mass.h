@@ -34,6 +34,13 @@ VolumeIntegrals integrateVolume(std::span<const Vec3> positions, std::span<const
 // point and sums), at a fraction of its cost: for reports that need no moments.
 double signedVolume(std::span<const Vec3> positions, std::span<const Triangle> triangles);
 
+// The signed volume of two triangle lists taken as one surface, `a` over
+// `positions_a` and then `b` over `positions_b`: the same number as
+// signedVolume of the mesh that joins them in that order (the same reference
+// point and sums), without building it.
+double signedVolume(std::span<const Vec3> positions_a, std::span<const Triangle> a, std::span<const Vec3> positions_b,
+                    std::span<const Triangle> b);
+
 // Raw moments about a reference point r (density 1): volume, first moment
 // ∫ (x - r) dV and the second moments ∫ (x - r)(x - r)ᵀ dV as xx yy zz xy xz yz.
 struct RawMoments {

@@ -502,6 +502,18 @@ TEST(CropByPlanes, BoxOfATorusAgreesWithCutsOneAfterAnother) {
     const Crop again = cropByPlanes(t, planes, options);
     EXPECT_EQ(again.kept.positions, crop.kept.positions);
     EXPECT_EQ(again.kept.triangles, crop.kept.triangles);
+    // Each removed piece's volume as signedVolume of its mesh, exactly; and
+    // the same numbers where the pieces are not built.
+    ASSERT_EQ(crop.removed_volumes.size(), crop.removed.size());
+    for (size_t k = 0; k < crop.removed.size(); ++k)
+        EXPECT_EQ(crop.removed_volumes[k], signedVolume(crop.removed[k].positions, crop.removed[k].triangles)) << k;
+    CutOptions volumes_only = options;
+    volumes_only.removed_meshes = false;
+    const Crop lean = cropByPlanes(t, planes, volumes_only);
+    EXPECT_TRUE(lean.removed.empty());
+    EXPECT_EQ(lean.removed_volumes, crop.removed_volumes);
+    EXPECT_EQ(lean.removed_plane, crop.removed_plane);
+    EXPECT_EQ(lean.kept.triangles, crop.kept.triangles);
 }
 
 }  // namespace
