@@ -7,7 +7,6 @@
 
 #include "command.h"
 #include "core/base/tolerance.h"
-#include "core/base/parallel.h"
 #include "core/convex/halfspace.h"
 #include "core/convex/hull.h"
 #include "core/cut/plane_cut.h"
@@ -98,7 +97,7 @@ std::vector<Plane> convexPlanes(const std::string& path, std::vector<std::string
     return hull.polyhedron.planes;
 }
 
-double volumeOf(const Mesh& m) { return signedVolume(m.positions, m.triangles); }
+double volumeOf(const Mesh& m, int threads = 1) { return signedVolume(m.positions, m.triangles, threads); }
 
 // A quick test before the hull: false when some vertex is above the plane of
 // one of 64 triangles picked over the mesh by more than `tol` (a convex
@@ -274,11 +273,10 @@ int runCrop(const CropCommandOptions& options) {
     // and closed. The cut pushes points where a piece would touch itself on
     // a plane off it (a saddle, a valley along the plane: plane_cut.h), so a
     // piece of a closed input that is watertight but not closed is not
-    // expected; a warning would say so. Each check runs on --threads (the
-    // weld and the edge facts split their work), one after the other; the
-    // volumes of the input and of the kept side are then two jobs, each on
-    // one thread (the removed pieces' come with the crop, summed the same way
-    // over each piece): the same numbers on any count.
+    // expected; a warning would say so. Each check, and the volumes of the
+    // input and of the kept side, run on --threads, one after the other (the
+    // removed pieces' volumes come with the crop, summed the same way over
+    // each piece): the same numbers on any count.
     // Sides: 0 the kept one, k + 1 the removed piece k (where built).
     std::vector<const Mesh*> sides{&crop.kept};
     for (const Mesh& m : crop.removed) sides.push_back(&m);
@@ -292,12 +290,8 @@ int runCrop(const CropCommandOptions& options) {
     double input_volume = 0;
     for (const size_t s : checked)
         side_facts[s] = analyzeEdges(sides[s]->triangles, weldPositions(sides[s]->positions, 0, options.threads), options.threads);
-    parallelChunks(2, 1, options.threads, [&](size_t job, size_t) {
-        if (job == 0)
-            input_volume = volumeOf(mesh);
-        else
-            side_volumes[0] = volumeOf(crop.kept);
-    });
+    input_volume = volumeOf(mesh, options.threads);
+    side_volumes[0] = volumeOf(crop.kept, options.threads);
     const double kept_volume = side_volumes[0];
     double removed_volume = 0;
     for (const double v : crop.removed_volumes) removed_volume += v;

@@ -20,6 +20,11 @@ public:
             compensation_ += (x - t) + sum_;
         sum_ = t;
     }
+    // Adds another compensated sum (a part of the same total summed apart).
+    void add(const CompensatedSum& other) {
+        add(other.sum_);
+        compensation_ += other.compensation_;
+    }
     double value() const { return sum_ + compensation_; }
 
 private:

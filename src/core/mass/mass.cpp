@@ -17,43 +17,61 @@
 #include <cmath>
 #include <limits>
 #include <utility>
+#include <vector>
 
 #include "core/base/error.h"
+#include "core/base/parallel.h"
 #include "core/base/summation.h"
 #include "core/mass/symmetric_eigen.h"
 
 namespace solidkit {
 
-double signedVolume(std::span<const Vec3> positions, std::span<const Triangle> triangles) {
-    return signedVolume(positions, triangles, {}, {});
+double signedVolume(std::span<const Vec3> positions, std::span<const Triangle> triangles, int threads) {
+    return signedVolume(positions, triangles, {}, {}, threads);
 }
 
 double signedVolume(std::span<const Vec3> positions_a, std::span<const Triangle> a, std::span<const Vec3> positions_b,
-                    std::span<const Triangle> b) {
+                    std::span<const Triangle> b, int threads) {
+    // Triangle i of the joined list: a's, then b's.
+    const size_t n = a.size() + b.size();
+    auto corners = [&](size_t i) {
+        const bool first = i < a.size();
+        const std::span<const Vec3> p = first ? positions_a : positions_b;
+        const Triangle& t = first ? a[i] : b[i - a.size()];
+        return std::array<Vec3, 3>{p[t[0]], p[t[1]], p[t[2]]};
+    };
+    constexpr size_t kRun = size_t{1} << 15;  // fixed: the runs do not depend on the thread count
+    const size_t runs = (n + kRun - 1) / kRun;
+    std::vector<Aabb> boxes(runs);
+    parallelChunks(n, kRun, threads, [&](size_t begin, size_t end) {
+        Aabb& box = boxes[begin / kRun];
+        for (size_t i = begin; i < end; ++i)
+            for (const Vec3& p : corners(i)) box.grow(p);
+    });
     Aabb box;
-    for (const Triangle& t : a)
-        for (uint32_t v : t) box.grow(positions_a[v]);
-    for (const Triangle& t : b)
-        for (uint32_t v : t) box.grow(positions_b[v]);
+    for (const Aabb& run : boxes)
+        if (!run.empty()) box.grow(run.lo), box.grow(run.hi);
     if (box.empty()) return 0;
     const Vec3 r = (box.lo + box.hi) * 0.5;
-    constexpr size_t kBlock = 64;  // as in integrateVolume
-    CompensatedSum total;
-    double block = 0;
-    size_t in_block = 0;
-    auto add = [&](std::span<const Vec3> positions, std::span<const Triangle> triangles) {
-        for (const Triangle& t : triangles) {
-            const Vec3 u = positions[t[0]] - r, v = positions[t[1]] - r, w = positions[t[2]] - r;
+    std::vector<CompensatedSum> sums(runs);
+    parallelChunks(n, kRun, threads, [&](size_t begin, size_t end) {
+        constexpr size_t kBlock = 64;  // as in integrateVolume
+        CompensatedSum& total = sums[begin / kRun];
+        double block = 0;
+        size_t in_block = 0;
+        for (size_t i = begin; i < end; ++i) {
+            const std::array<Vec3, 3> c = corners(i);
+            const Vec3 u = c[0] - r, v = c[1] - r, w = c[2] - r;
             block += dot(u, cross(v, w)) / 6;
             if (++in_block == kBlock) {
                 total.add(std::exchange(block, 0.0));
                 in_block = 0;
             }
         }
-    };
-    add(positions_a, a);
-    add(positions_b, b);
-    total.add(block);
+        total.add(block);
+    });
+    CompensatedSum total;
+    for (const CompensatedSum& run : sums) total.add(run);
     return total.value();
 }
 

@@ -30,16 +30,18 @@ struct VolumeIntegrals {
 // others it is the integral of the signed tetrahedra all the same.
 VolumeIntegrals integrateVolume(std::span<const Vec3> positions, std::span<const Triangle> triangles);
 
-// The signed volume alone, as integrateVolume computes it (the same reference
-// point and sums), at a fraction of its cost: for reports that need no moments.
-double signedVolume(std::span<const Vec3> positions, std::span<const Triangle> triangles);
+// The signed volume alone, from integrateVolume's reference point, at a
+// fraction of its cost: for reports that need no moments. The triangles are
+// summed in fixed runs (compensated, then added in order), the runs on up to
+// `threads` at once (0: one per core): the same number on any count.
+double signedVolume(std::span<const Vec3> positions, std::span<const Triangle> triangles, int threads = 1);
 
 // The signed volume of two triangle lists taken as one surface, `a` over
 // `positions_a` and then `b` over `positions_b`: the same number as
 // signedVolume of the mesh that joins them in that order (the same reference
 // point and sums), without building it.
 double signedVolume(std::span<const Vec3> positions_a, std::span<const Triangle> a, std::span<const Vec3> positions_b,
-                    std::span<const Triangle> b);
+                    std::span<const Triangle> b, int threads = 1);
 
 // Raw moments about a reference point r (density 1): volume, first moment
 // ∫ (x - r) dV and the second moments ∫ (x - r)(x - r)ᵀ dV as xx yy zz xy xz yz.

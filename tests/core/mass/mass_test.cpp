@@ -96,6 +96,28 @@ TEST(Mass, PolyhedralSphereVolumeIsExact) {
     }
 }
 
+TEST(Mass, SignedVolumeIsExactOnAnyThreadCountAndJoinsTwoLists) {
+    // 400 x 199 slices: about 159,000 triangles, several fixed runs of the sum.
+    const double r = 1.7;
+    const int n = 400, stacks = 199;
+    const Mesh m = shapes::uvSphere(r, n, stacks);
+    double sum = 0;
+    for (int i = 0; i < stacks; ++i) {
+        const double t0 = pi * i / stacks, t1 = pi * (i + 1) / stacks;
+        sum += (std::sin(t0) + std::sin(t1)) * std::sin(t1 - t0);
+    }
+    const double v = r * r * r * n * std::sin(2 * pi / n) / 6 * sum;
+    const double one = signedVolume(m.positions, m.triangles, 1);
+    EXPECT_NEAR(one, v, 1e-14 * v);
+    for (int threads : {2, 3, 0}) EXPECT_EQ(signedVolume(m.positions, m.triangles, threads), one) << threads;
+    // Split in two lists over two copies of the positions: the same number.
+    const size_t half = m.triangles.size() / 2 + 7;
+    const std::vector<Triangle> a(m.triangles.begin(), m.triangles.begin() + static_cast<std::ptrdiff_t>(half));
+    const std::vector<Triangle> b(m.triangles.begin() + static_cast<std::ptrdiff_t>(half), m.triangles.end());
+    const std::vector<Vec3> copy = m.positions;
+    EXPECT_EQ(signedVolume(m.positions, a, copy, b, 2), one);
+}
+
 // Regular n-gon prism: V = n/2 · r² · sin(2π/n) · h, centre at half height.
 TEST(Mass, PolyhedralCylinder) {
     const double r = 0.75, h = 2.5;
