@@ -68,8 +68,9 @@ struct LoopTriangulation {
 //   the surface they bound).
 // Each outer loop's holes are joined to it by bridges (Eberly's method: from
 // the hole's rightmost corner to a corner of the outer loop it can see along
-// +x), and the one polygon is ear-clipped with exact orient2d; triangles are
-// counter-clockwise for outer loops. Loops may share corners (a cut through a
+// +x), and the one polygon is ear-clipped with exact orient2d, the ear of
+// smallest circumradius first; triangles are counter-clockwise for outer
+// loops. Loops may share corners (a cut through a
 // vertex where two loops touch). Lawson's edge flips then bring it towards the
 // constrained Delaunay triangulation (the loops' edges fixed), which replaces
 // the slivers ear clipping leaves at nearly straight corners.
