@@ -129,9 +129,7 @@ int runCheck(const CheckCommandOptions& options) {
     const std::vector<std::string> required = parseRequire(options);
     std::optional<io::WriteOptions> write;
     if (!options.fix.empty()) {
-        write.emplace();
-        write->format = resolveOutputFormat(options.fix, options.output_format);
-        write->threads = options.threads;
+        write = meshWriteOptions(options.fix, options.output_format, false, options.threads);  // binary: check has no --ascii
         if (options.fix == "-") throw Error(Errc::Usage, "--fix -: the report is on stdout; write the repaired mesh to a file");
     }
     const io::ReadResult read = readInput(options.input);

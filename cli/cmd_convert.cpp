@@ -14,9 +14,7 @@ struct ConvertOptions {
 };
 
 int runConvert(const ConvertOptions& options) {
-    io::WriteOptions write;
-    write.format = resolveOutputFormat(options.output, options.output_format);
-    write.binary = !options.ascii;
+    const io::WriteOptions write = meshWriteOptions(options.output, options.output_format, options.ascii);
     // note: an output that is the input is refused by the one write path (io/file_guard.h).
     const io::ReadResult read = readInput(options.input);
     printWarnings(read.report.warnings);
@@ -49,9 +47,7 @@ void registerConvert(CLI::App& app, Action& action) {
     CLI::App* cmd = app.add_subcommand("convert", "Convert a mesh between OBJ, OFF, PLY, STL, glTF, GLB and XYZ");
     addInputOptions(*cmd, options->input);
     cmd->add_option("-o,--output", options->output, "output file, or - for stdout (needs --output-format)")->required();
-    cmd->add_option("--output-format", options->output_format, "output format when the extension does not tell")
-        ->check(CLI::IsMember(formatNames(), CLI::ignore_case));
-    cmd->add_flag("--ascii", options->ascii, "write PLY or STL as ASCII (default: binary)");
+    addMeshFormatOptions(*cmd, options->output_format, options->ascii);
     cmd->footer(helpFooter("solidkit convert scan.ply -o scan.glb"));
     cmd->callback([options, &action] { action = [options] { return runConvert(*options); }; });
 }

@@ -164,10 +164,7 @@ int runCrop(const CropCommandOptions& options) {
         throw Error(Errc::Usage, "-: the input and the convex cannot both be stdin; give one of them as a file");
     std::optional<io::WriteOptions> write;
     if (!options.output.empty()) {
-        write.emplace();
-        write->format = resolveOutputFormat(options.output, options.output_format);
-        write->binary = !options.ascii;
-        write->threads = options.threads;
+        write = meshWriteOptions(options.output, options.output_format, options.ascii, options.threads);
     }
 
     std::vector<std::string> warnings;
@@ -386,9 +383,7 @@ void registerCrop(CLI::App& app, Action& action) {
     CLI::App* cmd = app.add_subcommand("crop", "Cut a closed mesh by planes, a box or a convex mesh, with closed caps; or subtract a convex");
     addInputOptions(*cmd, options->input);
     cmd->add_option("-o,--output", options->output, "output mesh file, or - for stdout (needs --output-format)");
-    cmd->add_option("--output-format", options->output_format, "output format when the extension does not tell")
-        ->check(CLI::IsMember(formatNames(), CLI::ignore_case));
-    cmd->add_flag("--ascii", options->ascii, "write PLY or STL as ASCII (default: binary)");
+    addMeshFormatOptions(*cmd, options->output_format, options->ascii);
     cmd->add_option("--plane", options->planes, "nx,ny,nz,d: keep the side where nx*x + ny*y + nz*z + d <= 0 (repeatable)");
     cmd->add_option("--box", options->box, "x0,y0,z0,x1,y1,z1: keep what is inside the box (six planes)");
     cmd->add_option("--keep", options->keep, "below: inside every plane; above: the rest, one piece per plane; both")

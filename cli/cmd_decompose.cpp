@@ -70,10 +70,7 @@ int runDecompose(const DecomposeCommandOptions& options) {
     }
     std::optional<io::WriteOptions> write;
     if (!options.output.empty()) {
-        write.emplace();
-        write->format = resolveOutputFormat(options.output, options.output_format);
-        write->binary = !options.ascii;
-        write->threads = options.threads;
+        write = meshWriteOptions(options.output, options.output_format, options.ascii, options.threads);
     }
 
     const Clock::time_point start = Clock::now();
@@ -223,9 +220,7 @@ void registerDecompose(CLI::App& app, Action& action) {
     CLI::App* cmd = app.add_subcommand("decompose", "Approximate convex decomposition of a closed mesh into collision hulls");
     addInputOptions(*cmd, options->input);
     cmd->add_option("-o,--output", options->output, "hulls mesh file (one part per hull), or - for stdout (needs --output-format)");
-    cmd->add_option("--output-format", options->output_format, "output format when the extension does not tell")
-        ->check(CLI::IsMember(formatNames(), CLI::ignore_case));
-    cmd->add_flag("--ascii", options->ascii, "write PLY or STL as ASCII (default: binary)");
+    addMeshFormatOptions(*cmd, options->output_format, options->ascii);
     cmd->add_option("--concavity", options->concavity,
                     "stop splitting a piece once its concavity is at most this, in CoACD's unit (half the longest "
                     "bounding-box side)")

@@ -93,13 +93,11 @@ void registerHull(CLI::App& app, Action& action) {
     CLI::App* cmd = app.add_subcommand("hull", "Exact convex hull of a mesh's vertices or a point cloud");
     addInputOptions(*cmd, options->input);
     cmd->add_option("-o,--output", options->output, "hull mesh file, or - for stdout (needs --output-format)");
-    cmd->add_option("--output-format", options->output_format, "output format when the extension does not tell")
-        ->check(CLI::IsMember(formatNames(), CLI::ignore_case));
+    addMeshFormatOptions(*cmd, options->output_format, options->ascii);
     auto* polygons = cmd->add_flag("--polygons", options->polygons,
                                    "write each face as one convex polygon (coplanar triangles merged; OBJ, OFF, PLY)");
     auto* triangles = cmd->add_flag("--triangles", options->triangles, "write triangles (the default)");
     polygons->excludes(triangles);
-    cmd->add_flag("--ascii", options->ascii, "write PLY or STL as ASCII (default: binary)");
     cmd->add_flag("--json", options->details, "also report every hull vertex's input index and every face's plane");
     cmd->add_option("--tolerance", options->rel_tol,
                     "refuse input flatter than this fraction of the bounding-box diagonal; the verification bound")

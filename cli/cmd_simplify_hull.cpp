@@ -139,8 +139,7 @@ void registerSimplifyHull(CLI::App& app, Action& action) {
     CLI::App* cmd = app.add_subcommand("simplify-hull", "A convex hull within a vertex, plane or error budget, inner or outer, with its error");
     addInputOptions(*cmd, options->input);
     cmd->add_option("-o,--output", options->output, "hull mesh file, or - for stdout (needs --output-format)")->required();
-    cmd->add_option("--output-format", options->output_format, "output format when the extension does not tell")
-        ->check(CLI::IsMember(formatNames(), CLI::ignore_case));
+    addMeshFormatOptions(*cmd, options->output_format, options->ascii);
     cmd->add_option("--max-vertices", options->max_vertices, "at most this many corners (>= 4)");
     cmd->add_option("--max-planes", options->max_planes, "at most this many planes (faces; >= 4)");
     cmd->add_option("--max-faces-per-vertex", options->max_faces_per_vertex, "at most this many planes at one corner (>= 3)");
@@ -155,7 +154,6 @@ void registerSimplifyHull(CLI::App& app, Action& action) {
                                                  "(64, 64, 32 faces per vertex), jolt (256 vertices)")
         ->check(CLI::IsMember({"physx", "physx-gpu", "jolt"}));
     cmd->add_flag("--polygons", options->polygons, "write each face as one convex polygon (OBJ, OFF, PLY)");
-    cmd->add_flag("--ascii", options->ascii, "write PLY or STL as ASCII (default: binary)");
     cmd->add_flag("--json", options->details, "also report each corner's input index (inner) or each plane's full-hull face (outer)");
     cmd->footer(helpFooter("solidkit simplify-hull scan.ply -o collider.obj --preset physx-gpu --mode outer"));
     cmd->callback([options, &action] { action = [options] { return runSimplifyHull(*options); }; });

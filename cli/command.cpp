@@ -57,6 +57,20 @@ io::Format resolveOutputFormat(const std::string& output, const std::string& out
     return *format;
 }
 
+void addMeshFormatOptions(CLI::App& command, std::string& output_format, bool& ascii) {
+    command.add_option("--output-format", output_format, "output format when the extension does not tell")
+        ->check(CLI::IsMember(formatNames(), CLI::ignore_case));
+    command.add_flag("--ascii", ascii, "write PLY or STL as ASCII (default: binary)");
+}
+
+io::WriteOptions meshWriteOptions(const std::string& output, const std::string& output_format, bool ascii, int threads) {
+    io::WriteOptions write;
+    write.format = resolveOutputFormat(output, output_format);
+    write.binary = !ascii;
+    write.threads = threads;
+    return write;
+}
+
 namespace {
 std::string& subject() {
     static std::string s;

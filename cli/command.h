@@ -49,6 +49,14 @@ void addThreadsOption(CLI::App& command, int& threads, const std::string& what);
 // Throws Error{Usage} when neither tells (always the case for "-" without the option).
 io::Format resolveOutputFormat(const std::string& output, const std::string& output_format);
 
+// A mesh-writing command's --output-format and --ascii, the same in every one.
+void addMeshFormatOptions(CLI::App& command, std::string& output_format, bool& ascii);
+
+// The one way a command turns its output options into io::WriteOptions: the
+// format (resolveOutputFormat), binary unless --ascii, and the threads the
+// writer may use (the command's --threads, 0 for one per core).
+io::WriteOptions meshWriteOptions(const std::string& output, const std::string& output_format, bool ascii, int threads = 0);
+
 // Format names for CLI11's IsMember.
 std::vector<std::string> formatNames();
 // Reads the command's input mesh, and makes its path the subject of the errors

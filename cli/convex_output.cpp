@@ -3,9 +3,7 @@
 namespace solidkit::cli {
 
 io::WriteOptions convexWriteOptions(const std::string& output, const std::string& output_format, bool ascii, bool polygons) {
-    io::WriteOptions write;
-    write.format = resolveOutputFormat(output, output_format);
-    write.binary = !ascii;
+    io::WriteOptions write = meshWriteOptions(output, output_format, ascii);
     const io::Format f = *write.format;
     if (polygons && f != io::Format::Obj && f != io::Format::Off && f != io::Format::Ply)
         throw Error(Errc::Usage, output + ": " + std::string(io::formatName(f)) +
