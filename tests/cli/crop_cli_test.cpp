@@ -167,6 +167,29 @@ TEST_F(Cli, CropIsDeterministicOnAnyThreadCount) {
     EXPECT_EQ(a.out, b.out);
 }
 
+TEST_F(Cli, BoxCropIsDeterministicOnAnyThreadCount) {
+    // Several planes: the band cuts, the pieces joined on the threads, and
+    // the removed pieces written too (--keep both), and their report.
+    for (const std::string keep : {"both", "below"}) {
+        std::string first_out, first_json;
+        for (const int threads : {1, 2, 3}) {
+            const std::string args = "crop " + quote(data("spot.obj")) + " --box -0.3,-0.4,-0.2,0.25,0.5,0.3 --keep " + keep +
+                                     " --threads " + std::to_string(threads);
+            const Result mesh = run(args + " -o - --output-format obj");
+            const Result json = run(args + " --json");
+            ASSERT_EQ(mesh.status, 0) << mesh.err;
+            ASSERT_EQ(json.status, 0) << json.err;
+            EXPECT_FALSE(mesh.out.empty());
+            if (threads == 1) {
+                first_out = mesh.out;
+                first_json = json.out;
+            }
+            EXPECT_EQ(mesh.out, first_out) << keep << " on " << threads << " threads";
+            EXPECT_EQ(json.out, first_json) << keep << " on " << threads << " threads";
+        }
+    }
+}
+
 }  // namespace
 
 namespace {
