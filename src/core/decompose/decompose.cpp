@@ -3,16 +3,19 @@
 #include "core/decompose/decompose.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <deque>
 #include <limits>
 #include <map>
 #include <numbers>
+#include <tuple>
 #include <utility>
 
 #include "core/base/error.h"
 #include "core/base/parallel.h"
 #include "core/base/tolerance.h"
+#include "core/base/union_find.h"
 #include "core/convex/hull.h"
 #include "core/cut/plane_cut.h"
 #include "core/mass/mass.h"
@@ -76,39 +79,55 @@ std::vector<Mesh> components(const Mesh& side) {
     return out;
 }
 
-// The signed volume of the part of the triangles below the unit plane, about
-// a point on the plane (so the cap, in the plane, adds nothing).
-double volumeBelow(std::span<const Vec3> p, std::span<const Triangle> triangles, std::span<const double> side, const Plane& plane) {
-    const Vec3 o = plane.n * -plane.d;
-    auto tet = [&](Vec3 a, Vec3 b, Vec3 c) { return dot(a - o, cross(b - o, c - o)); };
-    double sum = 0;
-    for (const Triangle& t : triangles) {
-        const double s[3] = {side[t[0]], side[t[1]], side[t[2]]};
-        if (s[0] <= 0 && s[1] <= 0 && s[2] <= 0) {
-            sum += tet(p[t[0]], p[t[1]], p[t[2]]);
-            continue;
+// A cut: one plane, or two parallel ones (a slab). Every candidate is a
+// normal n and one or two offsets t along it, the planes {x : n·x = t}.
+// Decision: slabs because a cut frees a part only once it is cut all round:
+// the four posts of a cage between its two ends, a table's top from its legs,
+// take two parallel cuts, and the first of them alone leaves the rest as
+// concave as before (a greedy search never takes it). A slab scores both cuts
+// at once: a lookahead of one cut along the same normal, for the cost of one
+// candidate.
+struct Cut {
+    Vec3 n;
+    double t[2] = {0, 0};
+    int planes = 1;
+    Plane plane(int i) const { return {n, -t[i]}; }
+};
+
+// Sutherland-Hodgman: the part of the convex polygon p (n corners, at most 5)
+// with s(x) = n·x - t <= 0 (`below`) or >= 0, into out; the new edge on the
+// plane, from where the boundary leaves the kept side to where it comes back,
+// into `rim` (rim_from == rim_to when there is none).
+int clipPolygon(const Vec3* p, int count, Vec3 n, double t, bool below, Vec3* out, Vec3& rim_from, Vec3& rim_to) {
+    int k = 0;
+    bool left = false, back = false;
+    for (int i = 0; i < count; ++i) {
+        const Vec3 a = p[i], b = p[(i + 1) % count];
+        double sa = dot(n, a) - t, sb = dot(n, b) - t;
+        if (!below) sa = -sa, sb = -sb;
+        if (sa <= 0) out[k++] = a;
+        if ((sa < 0 && sb > 0) || (sa > 0 && sb < 0)) {
+            const Vec3 x = a + (b - a) * (sa / (sa - sb));
+            out[k++] = x;
+            if (sa < 0) rim_from = x, left = true;
+            else rim_to = x, back = true;
         }
-        if (s[0] >= 0 && s[1] >= 0 && s[2] >= 0) continue;
-        // Clip the triangle to s <= 0 (Sutherland-Hodgman): at most four corners.
-        Vec3 poly[4];
-        int n = 0;
-        for (int k = 0; k < 3; ++k) {
-            const int l = (k + 1) % 3;
-            const Vec3 a = p[t[k]], b = p[t[l]];
-            if (s[k] <= 0) poly[n++] = a;
-            if ((s[k] < 0 && s[l] > 0) || (s[k] > 0 && s[l] < 0)) poly[n++] = a + (b - a) * (s[k] / (s[k] - s[l]));
-        }
-        for (int k = 1; k + 1 < n; ++k) sum += tet(poly[0], poly[k], poly[k + 1]);
     }
-    return sum / 6;
+    if (!(left && back)) rim_to = rim_from;
+    return k;
 }
 
-// A cut's score: a fast estimate of the concavity it leaves (per side, the
-// deeper of the side's surface samples' distance to the side's hull boundary
-// and the volume term, the side's hull made of its points: vertices or
-// samples, and the section's points on crossing edges; the worse side's),
-// and the two sides' hull volume beyond their own. Infinity for a plane that
-// does not cut the piece into two sides with volume.
+// A cut's score, CoACD's search cost (its mcts.cpp scores planes by the
+// volume term alone): the largest volume term k · R_v among the pieces the cut
+// leaves, each connected part of each side taken apart as the split takes it
+// (so a cut that frees a part, a handle, a leg, is seen to); and the pieces'
+// hull volume beyond their own. Infinity for a cut that does not leave every
+// side with volume.
+// Decision: the volume term only, not the sampled Hausdorff term as well. The
+// Hausdorff term of a side sampled before the cut misses the cap and the
+// side's hull over a hole (a ring's hull spans its hole: the distance across
+// is all of its concavity and no sample of the piece sees it); with it the
+// V-HACD set's block took 114 hulls, with the volume term 58 (CoACD: 20).
 struct Score {
     double worst = kInf;
     double excess = kInf;
@@ -124,72 +143,191 @@ bool better(const Score& a, const Score& b) {
     if (std::fabs(a.worst - b.worst) > 0.02 * std::max(a.worst, b.worst)) return a.worst < b.worst;
     return a.excess < b.excess;
 }
+
 class CutScorer {
 public:
     CutScorer(const Piece& piece, const ConvexPolyhedron& hull, double k) : piece_(piece), k_(k) {
         const Mesh& m = piece.mesh;
         samples_ = sampleSurface(m.positions, m.triangles, kSearchSamples, 0x5eed);
-        if (m.positions.size() <= kAllVertices) {
-            hull_points_ = m.positions;
+        // The hull points: every vertex of a small piece; of a larger one, its
+        // hull's corners and an even stride of the rest.
+        const size_t n = m.positions.size();
+        if (n <= kAllVertices) {
+            for (uint32_t v = 0; v < n; ++v) hull_points_.push_back(v);
         } else {
-            hull_points_ = samples_;
-            hull_points_.insert(hull_points_.end(), hull.vertices().begin(), hull.vertices().end());
+            std::vector<Vec3> corners = hull.vertices();
+            auto less = [](const Vec3& x, const Vec3& y) { return std::tie(x.x, x.y, x.z) < std::tie(y.x, y.y, y.z); };
+            std::sort(corners.begin(), corners.end(), less);
+            const size_t stride = (n + kAllVertices - 1) / kAllVertices;
+            for (uint32_t v = 0; v < n; ++v)
+                if (v % stride == 0 || std::binary_search(corners.begin(), corners.end(), m.positions[v], less))
+                    hull_points_.push_back(v);
         }
-        std::vector<std::pair<uint32_t, uint32_t>> edges;
+        // note: a cut's pieces repeat the positions along their caps' rims;
+        // the edges join the vertices at one position.
+        representative_ = weldPositions(m.positions, 0).representative;
         for (const Triangle& t : m.triangles)
             for (int i = 0; i < 3; ++i) {
-                const uint32_t a = t[i], b = t[(i + 1) % 3];
-                edges.push_back({std::min(a, b), std::max(a, b)});
+                const uint32_t a = representative_[t[i]], b = representative_[t[(i + 1) % 3]];
+                edges_.push_back({std::min(a, b), std::max(a, b)});
             }
-        std::sort(edges.begin(), edges.end());
-        edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
-        edges_ = std::move(edges);
+        std::sort(edges_.begin(), edges_.end());
+        edges_.erase(std::unique(edges_.begin(), edges_.end()), edges_.end());
+        triangle_edges_.resize(m.triangles.size());
+        for (size_t f = 0; f < m.triangles.size(); ++f)
+            for (int i = 0; i < 3; ++i) {
+                const uint32_t a = representative_[m.triangles[f][i]], b = representative_[m.triangles[f][(i + 1) % 3]];
+                const std::pair<uint32_t, uint32_t> e{std::min(a, b), std::max(a, b)};
+                triangle_edges_[f][i] = static_cast<uint32_t>(std::lower_bound(edges_.begin(), edges_.end(), e) - edges_.begin());
+            }
     }
 
     const std::vector<Vec3>& samples() const { return samples_; }
 
-    Score operator()(const Plane& plane) const {
+    Score operator()(const Cut& cut) const {
         const Mesh& m = piece_.mesh;
-        std::vector<double> side(m.positions.size());
-        for (size_t v = 0; v < side.size(); ++v) side[v] = dot(plane.n, m.positions[v]) + plane.d;
-        const double below_volume = volumeBelow(m.positions, m.triangles, side, plane);
-        const double above_volume = piece_.volume - below_volume;
-        const double tiny = 1e-9 * piece_.volume;
-        if (!(below_volume > tiny) || !(above_volume > tiny)) return {};
+        const uint32_t nv = static_cast<uint32_t>(m.positions.size());
+        const uint32_t ne = static_cast<uint32_t>(edges_.size());
+        const int planes = cut.planes, bands = planes + 1;
+        std::vector<double> s(nv);
+        for (uint32_t v = 0; v < nv; ++v) s[v] = dot(cut.n, m.positions[v]);
+        // Band b lies between planes b - 1 and b (none below the first or
+        // above the last); a point on a plane is in the bands on both sides.
+        auto lower = [&](int b) { return b == 0 ? -kInf : cut.t[b - 1]; };
+        auto upper = [&](int b) { return b == planes ? kInf : cut.t[b]; };
+        auto in = [&](double x, int b) { return lower(b) <= x && x <= upper(b); };
+        auto crosses = [&](uint32_t e, int j) {
+            const double a = s[edges_[e].first], b = s[edges_[e].second], t = cut.t[j];
+            return (a < t && t < b) || (b < t && t < a);
+        };
 
-        std::vector<Vec3> points[2];
-        for (const Vec3& x : hull_points_) {
-            const double s = dot(plane.n, x) + plane.d;
-            if (s <= 0) points[0].push_back(x);
-            if (s >= 0) points[1].push_back(x);
-        }
-        for (const auto& [a, b] : edges_) {
-            const double sa = side[a], sb = side[b];
-            if ((sa < 0 && sb > 0) || (sa > 0 && sb < 0)) {
-                const Vec3 x = m.positions[a] + (m.positions[b] - m.positions[a]) * (sa / (sa - sb));
-                points[0].push_back(x);
-                points[1].push_back(x);
+        // The connected parts of each band: nodes are the vertices and the
+        // points where edges cross the planes (node nv + e * planes + j), and a
+        // triangle's part in a band joins the nodes at its corners. (So a band
+        // whose parts hold no vertex, a post's long side across it, is seen.)
+        // note: two parts that meet only through a cap (the surfaces inside and
+        // outside a hollow cut across) count as two; the split's pieces are
+        // then fewer than scored, and split again if they need it.
+        const uint32_t nodes = nv + ne * static_cast<uint32_t>(planes);
+        auto crossing = [&](uint32_t e, int j) { return nv + e * static_cast<uint32_t>(planes) + static_cast<uint32_t>(j); };
+        std::vector<UnionFind> parts(static_cast<size_t>(bands), UnionFind(nodes));
+        std::vector<std::vector<uint32_t>> corner_nodes(static_cast<size_t>(bands));
+        for (size_t f = 0; f < m.triangles.size(); ++f) {
+            const Triangle& tri = m.triangles[f];
+            for (int b = 0; b < bands; ++b) {
+                uint32_t first = UINT32_MAX;
+                auto join = [&](uint32_t node) {
+                    if (first == UINT32_MAX) first = node;
+                    else parts[static_cast<size_t>(b)].unite(first, node);
+                };
+                for (int i = 0; i < 3; ++i) {
+                    const uint32_t v = representative_[tri[i]];
+                    if (in(s[v], b)) join(v);
+                    for (int j : {b - 1, b})
+                        if (j >= 0 && j < planes && crosses(triangle_edges_[f][i], j)) join(crossing(triangle_edges_[f][i], j));
+                }
             }
         }
+        // Dense part ids per band, by node.
+        std::vector<std::vector<uint32_t>> id(static_cast<size_t>(bands), std::vector<uint32_t>(nodes, UINT32_MAX));
+        std::vector<uint32_t> count(static_cast<size_t>(bands), 0);
+        auto partOf = [&](int b, uint32_t node) {
+            std::vector<uint32_t>& ids = id[static_cast<size_t>(b)];
+            const uint32_t root = parts[static_cast<size_t>(b)].find(node);
+            if (ids[root] == UINT32_MAX) ids[root] = count[static_cast<size_t>(b)]++;
+            return ids[root];
+        };
+
+        // Each part's volume: its triangles' parts as tetrahedra about a point
+        // on the band's lower plane (the first plane for the lowest band), so
+        // that cap adds nothing, and the upper cap of a slab's middle band as
+        // its area (from its rim, Σ ½ (p × q) · n) times a third of the width.
+        std::vector<std::vector<double>> volumes(static_cast<size_t>(bands));
+        std::vector<double> total(static_cast<size_t>(bands), 0);
+        for (size_t f = 0; f < m.triangles.size(); ++f) {
+            const Triangle& tri = m.triangles[f];
+            const Vec3 corners[3] = {m.positions[tri[0]], m.positions[tri[1]], m.positions[tri[2]]};
+            const double lo = std::min({s[representative_[tri[0]]], s[representative_[tri[1]]], s[representative_[tri[2]]]});
+            const double hi = std::max({s[representative_[tri[0]]], s[representative_[tri[1]]], s[representative_[tri[2]]]});
+            for (int b = 0; b < bands; ++b) {
+                if (hi < lower(b) || lo > upper(b)) continue;
+                Vec3 poly[5], clipped[5], from{}, to{}, unused_from{}, unused_to{};
+                int n = 3;
+                std::copy(corners, corners + 3, poly);
+                bool rim = false;
+                if (b < planes && hi > upper(b)) {
+                    n = clipPolygon(poly, n, cut.n, upper(b), true, clipped, from, to);
+                    std::copy(clipped, clipped + n, poly);
+                    rim = b > 0 && !(from == to);
+                }
+                if (b > 0 && lo < lower(b)) {
+                    n = clipPolygon(poly, n, cut.n, lower(b), false, clipped, unused_from, unused_to);
+                    std::copy(clipped, clipped + n, poly);
+                }
+                if (n < 3) continue;
+                const Vec3 o = cut.n * (b == 0 ? cut.t[0] : cut.t[b - 1]);
+                double part = 0;
+                for (int k = 1; k + 1 < n; ++k) part += dot(poly[0] - o, cross(poly[k] - o, poly[k + 1] - o)) / 6;
+                if (rim) part += (upper(b) - lower(b)) * -0.5 * dot(cross(from - o, to - o), cut.n) / 3;
+                // The part's nodes are all in one part of the band: any of them names it.
+                uint32_t node = UINT32_MAX;
+                for (int i = 0; i < 3 && node == UINT32_MAX; ++i) {
+                    const uint32_t v = representative_[tri[i]];
+                    if (in(s[v], b)) node = v;
+                    for (int j : {b - 1, b})
+                        if (node == UINT32_MAX && j >= 0 && j < planes && crosses(triangle_edges_[f][i], j))
+                            node = crossing(triangle_edges_[f][i], j);
+                }
+                if (node == UINT32_MAX) continue;
+                const uint32_t c = partOf(b, node);
+                if (volumes[static_cast<size_t>(b)].size() <= c) volumes[static_cast<size_t>(b)].resize(c + 1, 0);
+                volumes[static_cast<size_t>(b)][c] += part;
+                total[static_cast<size_t>(b)] += part;
+            }
+        }
+        const double tiny = 1e-9 * piece_.volume;
+        for (int b = 0; b < bands; ++b)
+            if (!(total[static_cast<size_t>(b)] > tiny)) return {};
+
+        // Each part's hull points: its vertices among the hull points, and its
+        // crossing points.
+        std::vector<std::vector<std::vector<Vec3>>> points(static_cast<size_t>(bands));
+        auto add = [&](int b, uint32_t node, Vec3 x) {
+            const uint32_t root = parts[static_cast<size_t>(b)].find(node);
+            const uint32_t c = id[static_cast<size_t>(b)][root];
+            if (c == UINT32_MAX) return;  // a part without volume
+            std::vector<std::vector<Vec3>>& p = points[static_cast<size_t>(b)];
+            if (p.size() <= c) p.resize(c + 1);
+            p[c].push_back(x);
+        };
+        for (uint32_t v : hull_points_)
+            for (int b = 0; b < bands; ++b)
+                if (in(s[representative_[v]], b)) add(b, representative_[v], m.positions[v]);
+        for (uint32_t e = 0; e < ne; ++e)
+            for (int j = 0; j < planes; ++j)
+                if (crosses(e, j)) {
+                    const auto [a, b] = edges_[e];
+                    const double sa = s[a] - cut.t[j], sb = s[b] - cut.t[j];
+                    const Vec3 x = m.positions[a] + (m.positions[b] - m.positions[a]) * (sa / (sa - sb));
+                    add(j, crossing(e, j), x);
+                    add(j + 1, crossing(e, j), x);
+                }
+
         Score score{0, 0};
-        const double volumes[2] = {below_volume, above_volume};
-        for (int s = 0; s < 2; ++s) {
-            ConvexPolyhedron h;
-            try {
-                h = convexHull(points[s]).polyhedron;
-            } catch (const Error&) {
-                return {};  // a flat side
+        for (int b = 0; b < bands; ++b) {
+            const std::vector<double>& vols = volumes[static_cast<size_t>(b)];
+            const std::vector<std::vector<Vec3>>& p = points[static_cast<size_t>(b)];
+            for (size_t c = 0; c < vols.size(); ++c) {
+                if (!(vols[c] > tiny) || c >= p.size()) continue;  // a sliver: no volume to cover
+                double hull_volume;
+                try {
+                    hull_volume = volume(convexHull(p[c]).polyhedron);
+                } catch (const Error&) {
+                    continue;  // flat: no volume to cover
+                }
+                score.excess += std::max(0.0, hull_volume - vols[c]);
+                score.worst = std::max(score.worst, volumeTerm(hull_volume, vols[c], k_));
             }
-            const double hull_volume = volume(h);
-            score.excess += std::max(0.0, hull_volume - volumes[s]);
-            double cost = volumeTerm(hull_volume, volumes[s], k_);
-            const std::vector<Triangle> t = triangulateFaces(h.boundary);
-            const SurfaceDistance to_hull(h.vertices(), t);
-            for (const Vec3& x : samples_) {
-                const double sx = dot(plane.n, x) + plane.d;
-                if (((s == 0 && sx <= 0) || (s == 1 && sx >= 0)) && !to_hull.within(x, cost)) cost = std::max(cost, to_hull(x));
-            }
-            score.worst = std::max(score.worst, cost);
         }
         return score;
     }
@@ -198,20 +336,19 @@ private:
     const Piece& piece_;
     double k_;
     std::vector<Vec3> samples_;
-    std::vector<Vec3> hull_points_;
-    std::vector<std::pair<uint32_t, uint32_t>> edges_;
+    std::vector<uint32_t> hull_points_;     // vertices whose positions make the sides' hulls
+    std::vector<uint32_t> representative_;  // of each vertex, the lowest at its position
+    std::vector<std::pair<uint32_t, uint32_t>> edges_;  // between representatives, sorted
+    std::vector<std::array<uint32_t, 3>> triangle_edges_;  // each triangle's edges (k: corner k to k + 1)
 };
 
-// The unit plane with normal n through the point at offset t along n.
-Plane planeAt(Vec3 n, double t) { return {n, -t}; }
-
 struct Scored {
-    Plane plane;
+    Cut cut;
     Score cost;
 };
 
 // Scores every candidate in parallel; the best (lowest cost, then lowest index).
-Scored best(const CutScorer& score, const std::vector<Plane>& candidates, int threads) {
+Scored best(const CutScorer& score, const std::vector<Cut>& candidates, int threads) {
     std::vector<Score> cost(candidates.size());
     parallelChunks(candidates.size(), 1, threads, [&](size_t begin, size_t end) {
         for (size_t i = begin; i < end; ++i) cost[i] = score(candidates[i]);
@@ -238,9 +375,12 @@ Vec3 rotated(Vec3 n, Vec3 a, double angle) {
     return normalized(n * c + cross(a, n) * s + a * (dot(a, n) * (1 - c)));
 }
 
+Cut planeAt(Vec3 n, double t) { return {n, {t, 0}, 1}; }
+
 // The cut for a piece above the threshold (decompose.h, step 1); cost
-// infinity when no plane cuts it into two sides with volume.
-Scored chooseCut(const Piece& piece, const ConvexPolyhedron& hull, double k, int threads) {
+// infinity when no plane cuts it into two sides with volume. `threshold`:
+// the concavity to reach (mesh units).
+Scored chooseCut(const Piece& piece, const ConvexPolyhedron& hull, double k, double threshold, int threads) {
     const Mesh& m = piece.mesh;
     const CutScorer score(piece, hull, k);
     // Directions: the axes, then the principal axes not within about 5° of one.
@@ -261,10 +401,14 @@ Scored chooseCut(const Piece& piece, const ConvexPolyhedron& hull, double k, int
             if (std::max({std::fabs(v.x), std::fabs(v.y), std::fabs(v.z)}) < 0.996) directions.push_back(v);
         }
     }
-    std::vector<Plane> candidates;
+    std::vector<Cut> candidates, slabs;
     for (const Vec3& n : directions) {
         const auto [lo, hi] = extent(m.positions, n);
-        for (int i = 1; i <= kOffsets; ++i) candidates.push_back(planeAt(n, lo + (hi - lo) * i / (kOffsets + 1)));
+        auto at = [&](int i) { return lo + (hi - lo) * i / (kOffsets + 1); };
+        for (int i = 1; i <= kOffsets; ++i) candidates.push_back(planeAt(n, at(i)));
+        // Slabs between every two of every other offset.
+        for (int i = 2; i <= kOffsets; i += 2)
+            for (int j = i + 2; j <= kOffsets; j += 2) slabs.push_back({n, {at(i), at(j)}, 2});
     }
     // Pockets: the samples deepest in the hull, each at least a sixth of the
     // piece's diagonal from the ones before; planes through each, normal to
@@ -300,20 +444,25 @@ Scored chooseCut(const Piece& piece, const ConvexPolyhedron& hull, double k, int
     Scored top = best(score, candidates, threads);
     if (top.cost.worst == kInf) return top;
 
-    // Refinement: offsets around the best, twice, each round an eighth as wide;
-    // then its normal tilted about two axes of its plane; then offsets again.
+    // Refinement: the offset of each plane around the best, twice, each round
+    // an eighth as wide; then a single plane's normal tilted about two axes of
+    // its plane, then its offset again. A slab's planes stay parallel.
     auto refineOffset = [&](Scored s, double width) {
-        for (int round = 0; round < 2; ++round, width /= 8) {
-            std::vector<Plane> near;
-            const double t = -s.plane.d;
-            for (int i = -4; i <= 4; ++i)
-                if (i != 0) near.push_back(planeAt(s.plane.n, t + width * i / 4));
-            const Scored r = best(score, near, threads);
-            if (better(r.cost, s.cost)) s = r;
-        }
+        for (int plane = 0; plane < s.cut.planes; ++plane)
+            for (double w = width, round = 0; round < 2; ++round, w /= 8) {
+                std::vector<Cut> near;
+                for (int i = -4; i <= 4; ++i) {
+                    if (i == 0) continue;
+                    Cut c = s.cut;
+                    c.t[plane] += w * i / 4;
+                    if (c.planes == 1 || c.t[0] < c.t[1]) near.push_back(c);
+                }
+                const Scored r = best(score, near, threads);
+                if (better(r.cost, s.cost)) s = r;
+            }
         return s;
     };
-    const auto [lo, hi] = extent(m.positions, top.plane.n);
+    const auto [lo, hi] = extent(m.positions, top.cut.n);
     const double spacing = (hi - lo) / (kOffsets + 1);
     top = refineOffset(top, spacing);
     {
@@ -321,11 +470,11 @@ Scored chooseCut(const Piece& piece, const ConvexPolyhedron& hull, double k, int
         Vec3 centre{};
         for (const Vec3& x : score.samples()) centre += x;
         centre = centre / static_cast<double>(score.samples().size());
-        const Vec3 n = top.plane.n;
-        const Vec3 anchor = centre - n * (dot(n, centre) + top.plane.d);
+        const Vec3 n = top.cut.n;
+        const Vec3 anchor = centre - n * (dot(n, centre) - top.cut.t[0]);
         const Vec3 helper = std::fabs(n.x) < 0.6 ? Vec3{1, 0, 0} : Vec3{0, 1, 0};
         const Vec3 u = normalized(cross(n, helper)), v = cross(n, u);
-        std::vector<Plane> tilted;
+        std::vector<Cut> tilted;
         for (double degrees : {12.0, 6.0, 3.0})
             for (const Vec3& axis : {u, v})
                 for (double sign : {-1.0, 1.0}) {
@@ -335,30 +484,59 @@ Scored chooseCut(const Piece& piece, const ConvexPolyhedron& hull, double k, int
         const Scored r = best(score, tilted, threads);
         if (better(r.cost, top.cost)) top = refineOffset(r, spacing / 4);
     }
+    // A slab only where one plane is not enough by the estimate, and the slab
+    // is better than it: otherwise a slab's three pieces always beat two.
+    if (top.cost.worst > threshold && !slabs.empty()) {
+        Scored slab = best(score, slabs, threads);
+        if (better(slab.cost, top.cost)) {
+            const auto [slo, shi] = extent(m.positions, slab.cut.n);
+            slab = refineOffset(slab, (shi - slo) / (kOffsets + 1));
+            if (better(slab.cost, top.cost)) top = slab;
+        }
+    }
     return top;
 }
 
 ConvexPolyhedron hullOf(std::span<const Vec3> points) { return convexHull(points).polyhedron; }
 
-// Distance from p to the boundary of the convex c, inside or out.
-double toBoundary(const ConvexPolyhedron& c, Vec3 p) {
-    const double above = maxPlaneDistance(c, p);
-    return above > 0 ? distanceToConvex(c, p) : -above;
-}
-
 // CoACD's cost of merging two hulls: the concavity of the merged hull against
 // the two (their surfaces' samples to its boundary, its samples to theirs),
-// with the volume term on V(a) + V(b) - V(merged).
+// with the volume term on V(a) + V(b) - V(merged). Once the cost is past
+// `cutoff` it stops and returns what it has (more than `cutoff`, at most the
+// cost): a pair past the threshold is not merged, whatever its cost.
 double mergeCost(const ConvexPolyhedron& a, const ConvexPolyhedron& b, const ConvexPolyhedron& merged,
-                 const ConcavityOptions& options) {
+                 const ConcavityOptions& options, double cutoff) {
     double cost = volumeTerm(volume(merged), volume(a) + volume(b), options.k);
+    if (cost > cutoff) return cost;
     auto samplesOf = [&](const ConvexPolyhedron& c, uint64_t seed) {
         const std::vector<Triangle> t = triangulateFaces(c.boundary);
         return sampleSurface(c.vertices(), t, sampleCount(surfaceArea(c.vertices(), t), options), seed);
     };
-    for (const ConvexPolyhedron* c : {&a, &b})
-        for (const Vec3& x : samplesOf(*c, options.seed)) cost = std::max(cost, toBoundary(merged, x));
-    for (const Vec3& x : samplesOf(merged, options.seed + 1)) cost = std::max(cost, std::min(toBoundary(a, x), toBoundary(b, x)));
+    // The samples of the two hulls' union's boundary: a sample of one inside
+    // or on the other (their shared cut face) is inside the union, and CoACD
+    // leaves it out too (its overlap face). Each is inside the merged hull:
+    // its distance to the boundary is its least depth below the planes.
+    const double on = 1e-7 * options.unit;
+    const ConvexPolyhedron* pair[2] = {&a, &b};
+    for (int i = 0; i < 2; ++i)
+        for (const Vec3& x : samplesOf(*pair[i], options.seed))
+            if (maxPlaneDistance(*pair[1 - i], x) > on) {
+                cost = std::max(cost, -maxPlaneDistance(merged, x));
+                if (cost > cutoff) return cost;
+            }
+    // The merged hull's samples to the union: 0 on either hull; else the
+    // nearer hull's distance, whose plane distance bounds it from below (the
+    // exact distance only where it can raise the cost).
+    for (const Vec3& x : samplesOf(merged, options.seed + 1)) {
+        double bound[2] = {maxPlaneDistance(a, x), maxPlaneDistance(b, x)};
+        if (bound[0] <= on || bound[1] <= on) continue;
+        const int first = bound[0] <= bound[1] ? 0 : 1;
+        double d = distanceToConvex(*pair[first], x);
+        if (d <= cost) continue;
+        if (bound[1 - first] < d) d = std::min(d, distanceToConvex(*pair[1 - first], x));
+        cost = std::max(cost, d);
+        if (cost > cutoff) return cost;
+    }
     return cost;
 }
 
@@ -454,13 +632,20 @@ Decomposition decompose(const Mesh& solid, const DecomposeOptions& options) {
         const Concavity c = concavity(piece.mesh.positions, piece.mesh.triangles, piece.volume, hull, measure);
         const bool done = c.value() <= threshold;
         if (!done && piece.depth < options.max_depth) {
-            const Scored s = chooseCut(piece, hull, measure.k, threads);
+            const Scored s = chooseCut(piece, hull, measure.k, threshold, threads);
             if (s.cost.worst < kInf) {
-                const PlaneCut pc = cutByPlane(piece.mesh, s.plane, cut);
-                std::vector<Mesh> parts = components(pc.below);
-                for (Mesh& p : components(pc.above)) parts.push_back(std::move(p));
+                // A slab: the first plane, then the second on what is above it.
+                PlaneCut first = cutByPlane(piece.mesh, s.cut.plane(0), cut);
+                std::vector<Mesh> parts = components(first.below);
+                Mesh rest = std::move(first.above);
+                if (s.cut.planes == 2) {
+                    PlaneCut second = cutByPlane(rest, s.cut.plane(1), cut);
+                    for (Mesh& p : components(second.below)) parts.push_back(std::move(p));
+                    rest = std::move(second.above);
+                }
+                for (Mesh& p : components(rest)) parts.push_back(std::move(p));
                 if (parts.size() >= 2) {
-                    ++out.splits;
+                    out.splits += static_cast<size_t>(s.cut.planes);
                     for (Mesh& p : parts) {
                         const double v = signedVolume(p.positions, p.triangles);
                         if (!(v > tiny)) continue;
@@ -503,6 +688,8 @@ Decomposition decompose(const Mesh& solid, const DecomposeOptions& options) {
             if (i < kMergeNeighbours || near[i].first <= threshold) out_ids.push_back(near[i].second);
         return out_ids;
     };
+    // Costs past the threshold matter only for merging down to max_hulls.
+    const double cutoff = options.max_hulls != 0 ? kInf : threshold;
     std::map<std::pair<uint32_t, uint32_t>, double> costs;  // by (lower, higher) group id
     std::map<std::pair<uint32_t, uint32_t>, ConvexPolyhedron> merged_hulls;
     auto score = [&](const std::vector<std::pair<uint32_t, uint32_t>>& pairs) {
@@ -514,7 +701,7 @@ Decomposition decompose(const Mesh& solid, const DecomposeOptions& options) {
                 std::vector<Vec3> points = a.hull.vertices();
                 points.insert(points.end(), b.hull.vertices().begin(), b.hull.vertices().end());
                 h[i] = hullOf(points);
-                c[i] = mergeCost(a.hull, b.hull, h[i], measure);
+                c[i] = mergeCost(a.hull, b.hull, h[i], measure, cutoff);
             }
         });
         for (size_t i = 0; i < pairs.size(); ++i) {
