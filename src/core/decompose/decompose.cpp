@@ -36,6 +36,14 @@ constexpr size_t kSearchSamples = 2000;
 constexpr size_t kAllVertices = 4000;
 // Pockets (deepest samples, apart from each other) that get planes through them.
 constexpr int kPockets = 3;
+// Pairs whose merge cost (CoACD's, of the merged hull against the two) is
+// within this many times the threshold are merged if the input's part inside
+// the merged hull is within the threshold. Decision: CoACD merges on its cost
+// alone, at the threshold; but its cost also counts where the two hulls stand
+// out of the input, and misses either way (on the V-HACD set's chair it was
+// 0.045 for a merge whose part's concavity is 0.014, and 0.003 for one of
+// 0.016): the part's concavity is the measure the result is held to.
+constexpr double kMergeVerified = 2;
 // Neighbours per hull that the merge considers beside those within the threshold.
 constexpr size_t kMergeNeighbours = 8;
 
@@ -688,8 +696,8 @@ Decomposition decompose(const Mesh& solid, const DecomposeOptions& options) {
             if (i < kMergeNeighbours || near[i].first <= threshold) out_ids.push_back(near[i].second);
         return out_ids;
     };
-    // Costs past the threshold matter only for merging down to max_hulls.
-    const double cutoff = options.max_hulls != 0 ? kInf : threshold;
+    // Costs past those verified matter only for merging down to max_hulls.
+    const double cutoff = options.max_hulls != 0 ? kInf : kMergeVerified * threshold;
     std::map<std::pair<uint32_t, uint32_t>, double> costs;  // by (lower, higher) group id
     std::map<std::pair<uint32_t, uint32_t>, ConvexPolyhedron> merged_hulls;
     auto score = [&](const std::vector<std::pair<uint32_t, uint32_t>>& pairs) {
@@ -724,11 +732,20 @@ Decomposition decompose(const Mesh& solid, const DecomposeOptions& options) {
         const auto [a, b] = it->first;
         const double cost = it->second;
         const bool forced = options.max_hulls != 0 && alive > options.max_hulls;
-        if (cost > threshold && !forced) break;
+        if (cost > kMergeVerified * threshold && !forced) break;
         ConvexPolyhedron merged = std::move(merged_hulls[it->first]);
         merged_hulls.erase(it->first);
         costs.erase(it);
-        if (!forced && hullPart(solid, merged, measure).concavity.value() > threshold) continue;  // the estimate was wrong: keep them apart
+        if (!forced) {
+            // Refused on the cost's volume term alone: the part inside the
+            // merged hull holds the two hulls' parts and, unless other pieces
+            // reach into it, no more than their hulls, so its own volume term
+            // is at least this. (It spares the cut of the input by a large
+            // hull's many planes, the dearest step.)
+            if (volumeTerm(volume(merged), volume(groups[a].hull) + volume(groups[b].hull), measure.k) > threshold) continue;
+            const double actual = hullPart(solid, merged, measure).concavity.value();
+            if (actual > threshold) continue;  // the estimate was wrong: keep them apart
+        }
         Group g{std::move(merged), {}, groups[a].pieces};
         g.box = boxOf(g.hull);
         g.pieces.insert(g.pieces.end(), groups[b].pieces.begin(), groups[b].pieces.end());
