@@ -39,6 +39,7 @@ add_executable(solidkit_core_tests
   core/cut/plane_cut_test.cpp
   core/decompose/concavity_test.cpp
   core/decompose/decompose_test.cpp
+  core/decompose/remesh_test.cpp
 )
 target_link_libraries(solidkit_core_tests PRIVATE solidkit_core solidkit_flags GTest::gtest_main)
 # GMP rationals: the exact reference of predicates_exact_test (libgmp-dev, from scripts/setup).
