@@ -12,6 +12,7 @@
 #include "core/check/solid_surface.h"
 #include "core/convex/hull.h"
 #include "core/decompose/decompose.h"
+#include "core/decompose/remesh.h"
 #include "core/mass/mass.h"
 #include "core/mesh/topology.h"
 #include "io/file_guard.h"
@@ -30,9 +31,14 @@ struct DecomposeCommandOptions {
     std::optional<size_t> max_vertices_per_hull;
     std::string preset;
     double weld_rel = kDefaultRelTol;
+    std::string preprocess = "auto";  // auto | on | off
     int threads = 0;
     bool details = false;
 };
+
+// The rebuild's grid step as a fraction of the concavity threshold (mesh
+// units): see "Preprocessing" in docs/decompose.md for the measurements behind it.
+constexpr double kPreprocessCellFraction = 0.5;
 
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
@@ -84,36 +90,99 @@ int runDecompose(const DecomposeCommandOptions& options) {
     const Aabb box = bounds(mesh);
     const double tol = absoluteTolerance(box, options.weld_rel);
 
-    // Closed in, judged after the weld as `check` judges it; the weld's
-    // positions are then made exact (each vertex moved onto its
-    // representative), so that the cuts, which work on exact points, see the
-    // surface closed too. Exactly equal positions are tried first.
-    Weld weld = weldPositions(mesh.positions, 0);
-    SolidSurface surface = solidSurface(mesh.positions, mesh.triangles, weld);
-    if (!(surface.edges.closed && surface.edges.consistently_oriented) && tol > 0) {
-        weld = weldPositions(mesh.positions, tol);
-        surface = solidSurface(mesh.positions, mesh.triangles, weld);
-    }
-    if (!(surface.edges.closed && surface.edges.consistently_oriented))
-        throw Error(Errc::Geometry, "not a closed, consistently oriented surface (" + std::to_string(surface.edges.boundary_edges) +
-                                        " boundary edges, " + std::to_string(surface.edges.nonmanifold_edges) + " non-manifold edges, " +
-                                        std::to_string(surface.flipped_triangles) +
-                                        " flipped triangles); a decomposition splits a solid: close it (solidkit check says where)");
-    Mesh solid;
-    solid.positions = mesh.positions;
-    for (size_t i = 0; i < solid.positions.size(); ++i) solid.positions[i] = mesh.positions[weld.representative[i]];
-    solid.triangles = mesh.triangles;
+    // --preprocess (docs/decompose.md, "Preprocessing"): the input as it is
+    // when it is a closed, consistently oriented surface (judged after the
+    // weld as `check` judges it; the weld's positions are then made exact, each
+    // vertex moved onto its representative, so that the cuts, which work on
+    // exact points, see the surface closed too; exactly equal positions are
+    // tried first), otherwise (or always, with `on`) the closed surface that
+    // the winding number says it encloses, rebuilt on a grid.
+    const double unit = concavityUnit(box);
+    const double concavity_threshold = options.concavity_abs ? *options.concavity_abs / unit : options.concavity;
     std::vector<std::string> warnings;
-    if (signedVolume(solid.positions, solid.triangles) < 0) {
-        // Closed and consistent but facing inward: turned outward, as `inside` does.
-        for (Triangle& t : solid.triangles) std::swap(t[1], t[2]);
-        warnings.push_back("the surface faces inward; it is decomposed turned outward");
+    Mesh solid;
+    io::Json preprocess{{"mode", options.preprocess}, {"rebuilt", false}};
+    double preprocess_s = 0;
+    {
+        const Clock::time_point t_pre = Clock::now();
+        Weld weld = weldPositions(mesh.positions, 0);
+        SolidSurface surface = solidSurface(mesh.positions, mesh.triangles, weld);
+        if (!(surface.edges.closed && surface.edges.consistently_oriented) && tol > 0) {
+            weld = weldPositions(mesh.positions, tol);
+            surface = solidSurface(mesh.positions, mesh.triangles, weld);
+        }
+        const bool solid_input = surface.edges.closed && surface.edges.consistently_oriented;
+        const std::string facts = std::to_string(surface.edges.boundary_edges) + " boundary edges, " +
+                                  std::to_string(surface.edges.nonmanifold_edges) + " non-manifold edges, " +
+                                  std::to_string(surface.flipped_triangles) + " flipped triangles";
+        if (!solid_input && options.preprocess == "off")
+            throw Error(Errc::Geometry, "not a closed, consistently oriented surface (" + facts +
+                                            "); a decomposition splits a solid: close it (solidkit check says where), or "
+                                            "drop --preprocess off to rebuild it");
+        if (solid_input && options.preprocess != "on") {
+            preprocess["reason"] = "closed and consistently oriented: decomposed as it is";
+            solid.positions = mesh.positions;
+            for (size_t i = 0; i < solid.positions.size(); ++i) solid.positions[i] = mesh.positions[weld.representative[i]];
+            solid.triangles = mesh.triangles;
+            if (signedVolume(solid.positions, solid.triangles) < 0) {
+                // Closed and consistent but facing inward: turned outward, as `inside` does.
+                for (Triangle& t : solid.triangles) std::swap(t[1], t[2]);
+                warnings.push_back("the surface faces inward; it is decomposed turned outward");
+            }
+        } else {
+            // Decision: the cell is kPreprocessCellFraction of the concavity
+            // threshold in mesh units, so that the rebuild moves the surface by
+            // well under what the decomposition tolerates (measured in
+            // docs/decompose.md); rebuildClosedSurface grows it at its cap.
+            RemeshOptions remesh;
+            remesh.cell = kPreprocessCellFraction * concavity_threshold * unit;
+            remesh.threads = options.threads;
+            // A soup (no edge shared by two triangles) encloses nothing: its shell.
+            remesh.shell_only = surface.edges.edges > 0 && surface.edges.boundary_edges == surface.edges.edges;
+            const RemeshResult rebuilt = rebuildClosedSurface(mesh.positions, mesh.triangles, remesh);
+            if (rebuilt.mesh.triangles.empty())
+                throw Error(Errc::Geometry, "nothing to rebuild: the triangles enclose no volume and cover no area; give a "
+                                            "mesh with area");
+            ConcavityOptions sampling;
+            sampling.unit = unit;
+            const SurfaceGap gap =
+                surfaceGap(mesh.positions, mesh.triangles, rebuilt.mesh.positions, rebuilt.mesh.triangles, sampling, options.threads);
+            const std::string reason =
+                solid_input ? std::string("--preprocess on")
+                            : "not a closed, consistently oriented surface (" + facts + ")";
+            char what[512];
+            std::snprintf(what, sizeof what,
+                          "%s: rebuilt as the boundary of what it encloses%s on a grid of cell %.6g%s (%zu triangles); the "
+                          "rebuilt surface is within %.6g of the input, the input within %.6g of it (%.3g and %.3g in "
+                          "the concavity unit)",
+                          reason.c_str(), rebuilt.shell ? " (nothing enclosed: a shell one cell thick around the triangles)" : "",
+                          rebuilt.cell, rebuilt.capped ? " (grown to the grid's cap)" : "", rebuilt.mesh.triangles.size(),
+                          gap.b_to_a, gap.a_to_b, gap.b_to_a / unit, gap.a_to_b / unit);
+            warnings.push_back(what);
+            preprocess["rebuilt"] = true;
+            preprocess["reason"] = reason;
+            preprocess["grid"] = io::Json{{"cell", rebuilt.cell},
+                                          {"cell_concavity", rebuilt.cell / (concavity_threshold * unit)},
+                                          {"points", io::Json::array({rebuilt.grid_points[0], rebuilt.grid_points[1], rebuilt.grid_points[2]})},
+                                          {"capped", rebuilt.capped}};
+            preprocess["shell"] = rebuilt.shell;
+            preprocess["triangles"] = rebuilt.mesh.triangles.size();
+            preprocess["components"] = rebuilt.components;
+            preprocess["dropped_components"] = rebuilt.dropped_components;
+            preprocess["volume"] = rebuilt.volume;
+            preprocess["distances"] = io::Json{{"input_to_rebuilt", gap.a_to_b},
+                                               {"rebuilt_to_input", gap.b_to_a},
+                                               {"input_to_rebuilt_concavity", gap.a_to_b / unit},
+                                               {"rebuilt_to_input_concavity", gap.b_to_a / unit}};
+            solid = rebuilt.mesh;
+        }
+        preprocess_s = since(t_pre);
+        preprocess["seconds"] = preprocess_s;
     }
     const double read_s = since(start);
 
     DecomposeOptions decompose_options;
-    const double unit = concavityUnit(box);
-    decompose_options.concavity = options.concavity_abs ? *options.concavity_abs / unit : options.concavity;
+    decompose_options.concavity = concavity_threshold;
     decompose_options.max_hulls = options.max_hulls;
     decompose_options.hull_budget = budget;
     decompose_options.threads = options.threads;
@@ -206,7 +275,8 @@ int runDecompose(const DecomposeCommandOptions& options) {
     out["splits"] = d.splits;
     out["merges"] = d.merges;
     out["hulls"] = std::move(hulls);
-    out["seconds"] = io::Json{{"read", read_s}, {"decompose", decompose_s}, {"total", since(start)}};
+    out["preprocess"] = std::move(preprocess);
+    out["seconds"] = io::Json{{"read", read_s - preprocess_s}, {"preprocess", preprocess_s}, {"decompose", decompose_s}, {"total", since(start)}};
     out["dropped"] = written.dropped;
     out["warnings"] = warnings;
     printJson(out);
@@ -236,6 +306,12 @@ void registerDecompose(CLI::App& app, Action& action) {
                                                  "(64, 64, 32 faces per vertex), jolt (256 vertices)")
         ->check(CLI::IsMember({"physx", "physx-gpu", "jolt"}));
     cmd->add_flag("--json", options->details, "also report each hull's corners and planes");
+    cmd->add_option("--preprocess", options->preprocess,
+                    "auto: rebuild a closed surface from the winding number when the input is not closed, manifold and "
+                    "consistently oriented (a warning says why), else use it as it is; on: always rebuild; off: refuse "
+                    "such input (exit 4)")
+        ->check(CLI::IsMember({"auto", "on", "off"}))
+        ->capture_default_str();
     addWeldToleranceOption(*cmd, options->weld_rel);
     addThreadsOption(*cmd, options->threads, "threads for scoring cut planes and merges and for writing");
     cmd->footer(helpFooter("solidkit decompose chair.obj -o chair_hulls.glb --preset physx-gpu"));

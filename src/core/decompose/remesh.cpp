@@ -5,8 +5,8 @@
 //    while the grid has more points than allowed.
 // 2. Field: |w| - 1/2 (a hair above it: a point on a triangle is outside) at every point (w from WindingNumber, one z-layer per
 //    parallel chunk, written by index); inside is >= 0, the outer layer is
-//    forced outside. When no point is inside, the field is instead
-//    cell - distance to the triangles (a shell; see remesh.h).
+//    forced outside. When no point is inside (or for a soup), the field is
+//    instead 2 cells - distance to the triangles (a shell; see remesh.h).
 // 3. Cells: each cube's six Kuhn tetrahedra (0 → e_a → e_a + e_b → 1 for the
 //    six orders a, b, c of the axes); the sign pattern of a tetrahedron's
 //    corners gives 0, 1 or 2 triangles on its edges, oriented so that the
@@ -15,7 +15,8 @@
 //    grid edge (lower point, direction), so neighbours share it.
 // 4. Vertices: the named edges sorted, each placed on its edge by bisection of
 //    the field (or linear interpolation), in parallel by index.
-// 5. Components under one cell³ of enclosed volume are dropped.
+// 5. Components under one cell³ of enclosed volume are dropped (in a shell:
+//    the small voids where loose triangles' shells cross).
 #include "core/decompose/remesh.h"
 
 #include <algorithm>
@@ -344,23 +345,28 @@ RemeshResult rebuildClosedSurface(std::span<const Vec3> positions, std::span<con
     // ±2π), so the threshold sits a hair above 1/2: a loose triangle with a
     // grid layer in its plane encloses nothing.
     auto solid = [&](Vec3 p) { return std::fabs(winding.at(p)) - (0.5 + 0x1p-30); };
-    std::vector<double> values = sampleField(g, solid, options.threads);
-    Surface s = extractSurface(g, values, solid, options);
-    dropSmallComponents(s, min_volume, result);
-    if (!result.mesh.triangles.empty()) return result;
+    if (!options.shell_only) {
+        const std::vector<double> values = sampleField(g, solid, options.threads);
+        Surface s = extractSurface(g, values, solid, options);
+        dropSmallComponents(s, min_volume, result);
+        if (!result.mesh.triangles.empty()) return result;
+    }
 
-    // Nothing enclosed: the shell within one cell of the triangles.
+    // Nothing enclosed (or a soup): the shell within two cells of the triangles.
     const bool capped = result.capped;
     result = RemeshResult{};
     result.cell = g.cell;
     result.grid_points = {g.nx, g.ny, g.nz};
     result.capped = capped;
     result.shell = true;
-    result.shell_half_width = g.cell;
-    const double h = g.cell;
+    // Decision: two cells, so that the shell of a tilted triangle is at least
+    // two grid points thick everywhere and stays one piece on the grid (at one
+    // cell, tests/corpus/soup.stl fell into 190 specks beside its 152 pieces).
+    const double h = 2 * g.cell;
+    result.shell_half_width = h;
     auto shell = [&](Vec3 p) { return h - winding.distance(p, 2 * h); };
-    values = sampleField(g, shell, options.threads);
-    s = extractSurface(g, values, shell, options);
+    const std::vector<double> values = sampleField(g, shell, options.threads);
+    Surface s = extractSurface(g, values, shell, options);
     dropSmallComponents(s, min_volume, result);
     return result;
 }

@@ -32,6 +32,11 @@ struct RemeshOptions {
     // surface (measured in docs/decompose.md).
     int refine_steps = 6;
     int threads = 0;  // 0: one per core; the result is the same on any count
+    // Build the shell (RemeshResult::shell) without trying the winding
+    // number first: for a soup whose triangles share no edge, where |w| >= 1/2
+    // marks only the overlaps of loose triangles' solid angles (measured on
+    // tests/corpus/soup.stl: 33 components, 762k triangles, of no meaning).
+    bool shell_only = false;
 };
 
 struct RemeshResult {
@@ -41,9 +46,9 @@ struct RemeshResult {
     double cell = 0;                      // the step used (mesh units), larger than asked when capped
     std::array<size_t, 3> grid_points{};  // along x, y, z
     bool capped = false;                  // the cell was grown to fit max_grid_points
-    // The input enclosed no volume (a soup of loose triangles: |w| < 1/2
-    // everywhere on the grid), so the surface is that of a shell around the
-    // triangles instead: the points within `shell_half_width` (one cell) of
+    // The input enclosed no volume (|w| < 1/2 everywhere on the grid), or
+    // shell_only was asked, so the surface is that of a shell around the
+    // triangles instead: the points within `shell_half_width` (two cells) of
     // them. That shell is the one outward offset, and the rebuilt-to-input
     // distance reports it.
     bool shell = false;

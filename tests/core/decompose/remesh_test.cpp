@@ -127,7 +127,7 @@ TEST(Remesh, AnInwardSurfaceGivesTheSameSolid) {
     EXPECT_NEAR(r.volume, 1.0, 6 * r.cell / 64 + 12 * r.cell * r.cell);
 }
 
-TEST(Remesh, ALooseTriangleBecomesAShellOfOneCell) {
+TEST(Remesh, ALooseTriangleBecomesAShellOfTwoCells) {
     Mesh m;
     m.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
     m.triangles = {{0, 1, 2}};
@@ -135,16 +135,22 @@ TEST(Remesh, ALooseTriangleBecomesAShellOfOneCell) {
     o.cell = 0.05;
     const RemeshResult r = rebuildClosedSurface(m.positions, m.triangles, o);
     EXPECT_TRUE(r.shell);
-    EXPECT_EQ(r.shell_half_width, r.cell);
+    const double h = 2 * r.cell;
+    EXPECT_EQ(r.shell_half_width, h);
     expectSolid(r.mesh);
-    // Every vertex at the shell's half-width from the triangle, within the bound.
+    EXPECT_EQ(r.components, 1u);
+    // Every vertex at the shell's half-width from the triangle, within the
+    // bisection's error; the triangle within that and a cell's bound of it.
     ConcavityOptions sampling;
     sampling.unit = 0.5;
     const SurfaceGap gap = surfaceGap(m.positions, m.triangles, r.mesh.positions, r.mesh.triangles, sampling, 1);
-    EXPECT_LE(gap.b_to_a, r.cell + r.cell / 64 + 1e-12);
-    EXPECT_LE(gap.a_to_b, r.cell + cellBound(r.cell));
-    // The slab is about 2h thick over the triangle's area 1/2.
-    EXPECT_NEAR(r.volume, 0.5 * 2 * r.cell, 0.5 * 2 * r.cell * 0.5);
+    EXPECT_LE(gap.b_to_a, h + r.cell / 64 + 1e-12);
+    EXPECT_LE(gap.a_to_b, h + cellBound(r.cell));
+    // The points within h of the triangle: Steiner's formula, 2h·area +
+    // (π h² / 2)·perimeter + (4/3) π h³; the chords of its rounded rims (radius
+    // two cells) cut it by a few percent.
+    const double steiner = 2 * h * 0.5 + std::numbers::pi * h * h / 2 * (2 + std::sqrt(2.0)) + 4.0 / 3 * std::numbers::pi * h * h * h;
+    EXPECT_NEAR(r.volume, steiner, 0.05 * steiner);
 }
 
 TEST(Remesh, TwoCubesAreTwoComponentsAndTheCapGrowsTheCell) {
