@@ -97,6 +97,7 @@ add_executable(solidkit_cli_tests
   cli/simplify_hull_cli_test.cpp
   cli/crop_cli_test.cpp
   cli/decompose_cli_test.cpp
+  cli/decompose_preprocess_cli_test.cpp
   cli/massprops_cli_test.cpp
   cli/contract_cli_test.cpp
   cli/regressions_cli_test.cpp

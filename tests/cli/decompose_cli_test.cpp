@@ -1,5 +1,6 @@
 // `solidkit decompose` end to end: a convex input is one hull that covers it,
-// the output reads back with one part per hull, and open input is refused.
+// the output reads back with one part per hull, and open input is refused
+// with --preprocess off (decompose_preprocess_cli_test.cpp: the rebuild).
 #include <string>
 
 #include "cli_fixture.h"
@@ -23,9 +24,9 @@ TEST_F(Cli, DecomposeACubeIsOneHullThatCoversIt) {
     EXPECT_NEAR(m.json()["volume"].get<double>(), 1.0, 1e-12);
 }
 
-TEST_F(Cli, DecomposeRefusesAnOpenSurface) {
+TEST_F(Cli, DecomposeRefusesAnOpenSurfaceWithoutPreprocessing) {
     file("open.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\n");
-    const Result r = run("decompose " + quote((dir_ / "open.obj").string()) + " -o " + quote((dir_ / "h.obj").string()));
+    const Result r = run("decompose " + quote((dir_ / "open.obj").string()) + " --preprocess off -o " + quote((dir_ / "h.obj").string()));
     EXPECT_EQ(r.status, 4) << r.err;  // run() checks the error's form
     EXPECT_NE(r.err.find("boundary edges"), std::string::npos) << r.err;
     EXPECT_FALSE(fs::exists(dir_ / "h.obj"));
