@@ -155,7 +155,7 @@ int runDecompose(const DecomposeCommandOptions& options) {
                           "%s: rebuilt as the boundary of what it encloses%s on a grid of cell %.6g%s (%zu triangles); the "
                           "rebuilt surface is within %.6g of the input, the input within %.6g of it (%.3g and %.3g in "
                           "the concavity unit)",
-                          reason.c_str(), rebuilt.shell ? " (nothing enclosed: a shell one cell thick around the triangles)" : "",
+                          reason.c_str(), rebuilt.shell ? " and a shell of two cells around the triangles it leaves out" : "",
                           rebuilt.cell, rebuilt.capped ? " (grown to the grid's cap)" : "", rebuilt.mesh.triangles.size(),
                           gap.b_to_a, gap.a_to_b, gap.b_to_a / unit, gap.a_to_b / unit);
             warnings.push_back(what);
@@ -166,6 +166,7 @@ int runDecompose(const DecomposeCommandOptions& options) {
                                           {"points", io::Json::array({rebuilt.grid_points[0], rebuilt.grid_points[1], rebuilt.grid_points[2]})},
                                           {"capped", rebuilt.capped}};
             preprocess["shell"] = rebuilt.shell;
+            preprocess["shell_triangles"] = rebuilt.shell_triangles;
             preprocess["triangles"] = rebuilt.mesh.triangles.size();
             preprocess["components"] = rebuilt.components;
             preprocess["dropped_components"] = rebuilt.dropped_components;

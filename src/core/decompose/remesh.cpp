@@ -5,8 +5,10 @@
 //    while the grid has more points than allowed.
 // 2. Field: |w| - 1/2 (a hair above it: a point on a triangle is outside) at every point (w from WindingNumber, one z-layer per
 //    parallel chunk, written by index); inside is >= 0, the outer layer is
-//    forced outside. When no point is inside (or for a soup), the field is
-//    instead 2 cells - distance to the triangles (a shell; see remesh.h).
+//    forced outside. Input triangles farther than two cells from the
+//    surface this gives (open sheets, parts thinner than a cell; all of a
+//    soup's) get a shell: the field becomes the larger of that and 2 cells -
+//    the distance to them.
 // 3. Cells: each cube's six Kuhn tetrahedra (0 → e_a → e_a + e_b → 1 for the
 //    six orders a, b, c of the axes); the sign pattern of a tetrahedron's
 //    corners gives 0, 1 or 2 triangles on its edges, oriented so that the
@@ -345,28 +347,68 @@ RemeshResult rebuildClosedSurface(std::span<const Vec3> positions, std::span<con
     // ±2π), so the threshold sits a hair above 1/2: a loose triangle with a
     // grid layer in its plane encloses nothing.
     auto solid = [&](Vec3 p) { return std::fabs(winding.at(p)) - (0.5 + 0x1p-30); };
-    if (!options.shell_only) {
-        const std::vector<double> values = sampleField(g, solid, options.threads);
+    std::vector<double> values;
+    std::vector<Triangle> missed;  // input triangles the winding-number solid leaves out
+    if (options.shell_only) {
+        missed.assign(triangles.begin(), triangles.end());
+    } else {
+        values = sampleField(g, solid, options.threads);
         Surface s = extractSurface(g, values, solid, options);
         dropSmallComponents(s, min_volume, result);
-        if (!result.mesh.triangles.empty()) return result;
+        if (result.mesh.triangles.empty()) {
+            missed.assign(triangles.begin(), triangles.end());
+        } else {
+            // Decision: a triangle is missed when a point of the barycentric
+            // lattice of step at most one cell over it (at most 64 steps a side)
+            // is farther than two cells from the rebuilt surface (a closed
+            // part's surface is within a tetrahedron's diameter, √3 cells, of
+            // it): an open sheet, or a part thinner than a cell.
+            const SurfaceDistance near(result.mesh.positions, result.mesh.triangles);
+            std::vector<char> is_missed(triangles.size());
+            parallelChunks(triangles.size(), 64, options.threads, [&](size_t begin, size_t end) {
+                for (size_t t = begin; t < end; ++t) {
+                    const Vec3 a = positions[triangles[t][0]], b = positions[triangles[t][1]], c = positions[triangles[t][2]];
+                    const double longest = std::max({length(b - a), length(c - b), length(a - c)});
+                    const int n = static_cast<int>(std::clamp(std::ceil(longest / g.cell), 1.0, 64.0));
+                    for (int i = 0; i <= n && !is_missed[t]; ++i)
+                        for (int j = 0; i + j <= n; ++j) {
+                            const Vec3 p = a + (b - a) * (static_cast<double>(i) / n) + (c - a) * (static_cast<double>(j) / n);
+                            if (!near.within(p, 2 * g.cell)) {
+                                is_missed[t] = 1;
+                                break;
+                            }
+                        }
+                }
+            });
+            for (size_t t = 0; t < triangles.size(); ++t)
+                if (is_missed[t]) missed.push_back(triangles[t]);
+            if (missed.empty()) return result;
+        }
     }
 
-    // Nothing enclosed (or a soup): the shell within two cells of the triangles.
+    // The missed triangles (all of them for a soup, or when nothing is
+    // enclosed) get a shell: the solid is the winding-number solid and the
+    // points within two cells of them.
     const bool capped = result.capped;
     result = RemeshResult{};
     result.cell = g.cell;
     result.grid_points = {g.nx, g.ny, g.nz};
     result.capped = capped;
     result.shell = true;
+    result.shell_triangles = missed.size();
     // Decision: two cells, so that the shell of a tilted triangle is at least
     // two grid points thick everywhere and stays one piece on the grid (at one
     // cell, tests/corpus/soup.stl fell into 190 specks beside its 152 pieces).
     const double h = 2 * g.cell;
     result.shell_half_width = h;
-    auto shell = [&](Vec3 p) { return h - winding.distance(p, 2 * h); };
-    const std::vector<double> values = sampleField(g, shell, options.threads);
-    Surface s = extractSurface(g, values, shell, options);
+    const WindingNumber sheets(positions, missed);
+    const bool with_solid = !values.empty();
+    auto shell = [&](Vec3 p) { return h - sheets.distance(p, 2 * h); };
+    auto both = [&](Vec3 p) { return with_solid ? std::max(solid(p), shell(p)) : shell(p); };
+    std::vector<double> shell_values = sampleField(g, shell, options.threads);
+    if (with_solid)
+        for (size_t i = 0; i < shell_values.size(); ++i) shell_values[i] = std::max(shell_values[i], values[i]);
+    Surface s = extractSurface(g, shell_values, both, options);
     dropSmallComponents(s, min_volume, result);
     return result;
 }

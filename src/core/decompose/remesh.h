@@ -46,12 +46,14 @@ struct RemeshResult {
     double cell = 0;                      // the step used (mesh units), larger than asked when capped
     std::array<size_t, 3> grid_points{};  // along x, y, z
     bool capped = false;                  // the cell was grown to fit max_grid_points
-    // The input enclosed no volume (|w| < 1/2 everywhere on the grid), or
-    // shell_only was asked, so the surface is that of a shell around the
-    // triangles instead: the points within `shell_half_width` (two cells) of
-    // them. That shell is the one outward offset, and the rebuilt-to-input
-    // distance reports it.
+    // Some input triangles are not near the winding-number solid's surface
+    // (farther than two cells from it: open sheets such as a mask or a cape,
+    // parts thinner than a cell, every triangle of a soup or when nothing is
+    // enclosed), so the solid also holds the points within
+    // `shell_half_width` (two cells) of those `shell_triangles`. That shell is
+    // the one outward offset, and the rebuilt-to-input distance reports it.
     bool shell = false;
+    size_t shell_triangles = 0;
     double shell_half_width = 0;
     size_t components = 0;          // closed components kept
     size_t dropped_components = 0;  // components enclosing less than one cell³, dropped
@@ -60,7 +62,7 @@ struct RemeshResult {
 
 // The solid {p : |w(p)| >= 1/2}, w the generalized winding number of the
 // triangles (|w| so that a surface facing inward, w = -1 inside, gives the
-// same solid), sampled on the grid over the triangles' bounding box padded by
+// same solid), with a shell around the triangles it misses (above), sampled on the grid over the triangles' bounding box padded by
 // two cells; the grid's outer layer counts as outside, so the surface is
 // closed. Each cube is split into the six tetrahedra of Kuhn's triangulation
 // (one per order of the axes, all sharing the cube's main diagonal), which

@@ -57,7 +57,7 @@ double toUnitCubeBoundary(Vec3 p) {
 }
 
 // The bound a cell of side h gives: every crossing vertex lies on a grid edge
-// that the true surface crosses, within edge / 2^steps of a crossing, and every
+// (of length up to √3 h) that the true surface crosses, within edge / 2^steps of a crossing, and every
 // point of a triangle within a tetrahedron's diameter (the cube's diagonal,
 // √3 h) of its corners.
 double cellBound(double h) { return std::sqrt(3.0) * h; }
@@ -86,7 +86,7 @@ TEST(Remesh, OpenCubeIsClosedAcrossItsHoleWithoutGrowing) {
         worst_out = std::max(worst_out, outsideUnitCube(p));
         worst_off = std::max(worst_off, toUnitCubeBoundary(p));
     }
-    EXPECT_LE(worst_out, h / 64 + 1e-12);  // the faces: the bisection's error only
+    EXPECT_LE(worst_out, std::sqrt(3.0) * h / 64 + 1e-12);  // the bisection's error only (on an edge of up to √3 h)
     EXPECT_LE(worst_off, cellBound(h));
 
     // Distances both ways against the input: the input lies within the bound
@@ -151,6 +151,35 @@ TEST(Remesh, ALooseTriangleBecomesAShellOfTwoCells) {
     // two cells) cut it by a few percent.
     const double steiner = 2 * h * 0.5 + std::numbers::pi * h * h / 2 * (2 + std::sqrt(2.0)) + 4.0 / 3 * std::numbers::pi * h * h * h;
     EXPECT_NEAR(r.volume, steiner, 0.05 * steiner);
+}
+
+TEST(Remesh, AnOpenSheetBesideASolidGetsAShellAndTheSolidDoesNot) {
+    // The unit cube, and a loose unit square at z = 0.5 beside it (x in [2, 3]):
+    // |w| < 1/2 all around the square, so the winding-number solid misses it.
+    Mesh m = shapes::box({0, 0, 0}, {1, 1, 1});
+    const uint32_t base = static_cast<uint32_t>(m.positions.size());
+    m.positions.insert(m.positions.end(), {{2, 0, 0.5}, {3, 0, 0.5}, {3, 1, 0.5}, {2, 1, 0.5}});
+    m.triangles.push_back({base, base + 1, base + 2});
+    m.triangles.push_back({base, base + 2, base + 3});
+    RemeshOptions o;
+    o.cell = 0.037;
+    const RemeshResult r = rebuildClosedSurface(m.positions, m.triangles, o);
+    expectSolid(r.mesh);
+    EXPECT_TRUE(r.shell);
+    EXPECT_EQ(r.shell_triangles, 2u);  // the cube's twelve are not missed
+    EXPECT_EQ(r.components, 2u);
+    const double h = r.cell, half = r.shell_half_width;
+    EXPECT_EQ(half, 2 * h);
+    // The cube's part is the cube (its vertices within the bound of its
+    // boundary), the square's a slab of half-width 2h: no vertex farther out.
+    for (const Vec3& p : r.mesh.positions) {
+        if (p.x < 1.5) {
+            EXPECT_LE(outsideUnitCube(p), std::sqrt(3.0) * h / 64 + 1e-12);
+        } else {
+            const double dx = std::max({0.0, 2 - p.x, p.x - 3}), dy = std::max({0.0, -p.y, p.y - 1}), dz = p.z - 0.5;
+            EXPECT_LE(std::sqrt(dx * dx + dy * dy + dz * dz), half + std::sqrt(3.0) * h / 64 + 1e-12);
+        }
+    }
 }
 
 TEST(Remesh, TwoCubesAreTwoComponentsAndTheCapGrowsTheCell) {
