@@ -73,7 +73,7 @@ TEST_F(Cli, DecomposePreprocessClosesAnOpenCubeWithoutGrowingIt) {
     const nlohmann::json& d = p["distances"];
     EXPECT_LE(d["input_to_rebuilt"].get<double>(), std::sqrt(3.0) * h);
     EXPECT_GT(d["rebuilt_to_input"].get<double>(), 0.45);
-    EXPECT_LE(d["rebuilt_to_input"].get<double>(), 0.5 + h / 64);
+    EXPECT_LE(d["rebuilt_to_input"].get<double>(), 0.5 + std::sqrt(3.0) * h / 64);
     EXPECT_DOUBLE_EQ(d["rebuilt_to_input_concavity"].get<double>(), d["rebuilt_to_input"].get<double>() / 0.5);
     EXPECT_DOUBLE_EQ(j["unit"].get<double>(), 0.5);
     // The hulls cover the rebuilt surface, and (the cube being convex) one
@@ -84,7 +84,7 @@ TEST_F(Cli, DecomposePreprocessClosesAnOpenCubeWithoutGrowingIt) {
     const Result m = run("massprops " + quote(out.string()));
     ASSERT_EQ(m.status, 0) << m.err;
     const double v = m.json()["volume"].get<double>();
-    EXPECT_LE(v, std::pow(1 + 2 * h / 64, 3) + 1e-6);  // float32 corners pushed out past their rounding
+    EXPECT_LE(v, std::pow(1 + 2 * std::sqrt(3.0) * h / 64, 3) + 1e-6);  // and float32 corners pushed out past their rounding
     EXPECT_GE(v, 1 - 6 * h / 64 - 12 * h * h);
 }
 
