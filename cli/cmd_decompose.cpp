@@ -8,6 +8,7 @@
 #include <optional>
 
 #include "command.h"
+#include "progress.h"
 #include "core/base/tolerance.h"
 #include "core/check/solid_surface.h"
 #include "core/convex/hull.h"
@@ -187,9 +188,17 @@ int runDecompose(const DecomposeCommandOptions& options) {
     decompose_options.max_hulls = options.max_hulls;
     decompose_options.hull_budget = budget;
     decompose_options.threads = options.threads;
+    ProgressBar bar("decompose");
+    decompose_options.progress = [&bar](const DecomposeProgress& p) {
+        static constexpr const char* kStage[] = {"split", "merge", "measure"};
+        const char* what = p.stage == DecomposeProgress::Stage::Split ? " pieces" : p.stage == DecomposeProgress::Stage::Merge ? " pairs" : " hulls";
+        bar.update(kStage[static_cast<int>(p.stage)], p.total == 0 ? 1.0 : static_cast<double>(p.done) / static_cast<double>(p.total),
+                   std::to_string(p.done) + "/" + std::to_string(p.total) + what);
+    };
     const Clock::time_point t_decompose = Clock::now();
     Decomposition d = decompose(solid, decompose_options);
     const double decompose_s = since(t_decompose);
+    bar.clear();
     if (d.depth_limited > 0)
         warnings.push_back(std::to_string(d.depth_limited) + " pieces are still above the concavity after " +
                            std::to_string(decompose_options.max_depth) + " cuts along their branch; they are kept as they are");
@@ -277,7 +286,9 @@ int runDecompose(const DecomposeCommandOptions& options) {
     out["merges"] = d.merges;
     out["hulls"] = std::move(hulls);
     out["preprocess"] = std::move(preprocess);
-    out["seconds"] = io::Json{{"read", read_s - preprocess_s}, {"preprocess", preprocess_s}, {"decompose", decompose_s}, {"total", since(start)}};
+    out["seconds"] = io::Json{{"read", read_s - preprocess_s}, {"preprocess", preprocess_s}, {"decompose", decompose_s},
+                              {"split", d.seconds.split}, {"merge", d.seconds.merge}, {"measure", d.seconds.finish},
+                              {"total", since(start)}};
     out["dropped"] = written.dropped;
     out["warnings"] = warnings;
     printJson(out);

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <array>
+#include <chrono>
 #include <cmath>
 #include <deque>
 #include <limits>
@@ -213,9 +214,8 @@ public:
         // points where edges cross the planes (node nv + e * planes + j), and a
         // triangle's part in a band joins the nodes at its corners. (So a band
         // whose parts hold no vertex, a post's long side across it, is seen.)
-        // note: two parts that meet only through a cap (the surfaces inside and
-        // outside a hollow cut across) count as two; the split's pieces are
-        // then fewer than scored, and split again if they need it.
+        // Two parts that meet only through a cap (the surfaces inside and
+        // outside a hollow cut across) are joined below, by their rims.
         const uint32_t nodes = nv + ne * static_cast<uint32_t>(planes);
         auto crossing = [&](uint32_t e, int j) { return nv + e * static_cast<uint32_t>(planes) + static_cast<uint32_t>(j); };
         std::vector<UnionFind> parts(static_cast<size_t>(bands), UnionFind(nodes));
@@ -249,9 +249,16 @@ public:
         // Each part's volume: its triangles' parts as tetrahedra about a point
         // on the band's lower plane (the first plane for the lowest band), so
         // that cap adds nothing, and the upper cap of a slab's middle band as
-        // its area (from its rim, Σ ½ (p × q) · n) times a third of the width.
+        // its area (from its rim, Σ ½ (p × q) · n) times a third of the width;
+        // and each part's rims (where the triangles' parts meet the planes).
         std::vector<std::vector<double>> volumes(static_cast<size_t>(bands));
         std::vector<double> total(static_cast<size_t>(bands), 0);
+        struct Rim {
+            uint32_t part;
+            int plane;
+            Vec3 from, to;
+        };
+        std::vector<std::vector<Rim>> rims(static_cast<size_t>(bands));  // each part's cut boundary, per band
         for (size_t f = 0; f < m.triangles.size(); ++f) {
             const Triangle& tri = m.triangles[f];
             const Vec3 corners[3] = {m.positions[tri[0]], m.positions[tri[1]], m.positions[tri[2]]};
@@ -259,24 +266,25 @@ public:
             const double hi = std::max({s[representative_[tri[0]]], s[representative_[tri[1]]], s[representative_[tri[2]]]});
             for (int b = 0; b < bands; ++b) {
                 if (hi < lower(b) || lo > upper(b)) continue;
-                Vec3 poly[5], clipped[5], from{}, to{}, unused_from{}, unused_to{};
+                Vec3 poly[5], clipped[5], from{}, to{}, low_from{}, low_to{};
                 int n = 3;
                 std::copy(corners, corners + 3, poly);
-                bool rim = false;
+                bool rim = false, low_rim = false;
                 if (b < planes && hi > upper(b)) {
                     n = clipPolygon(poly, n, cut.n, upper(b), true, clipped, from, to);
                     std::copy(clipped, clipped + n, poly);
-                    rim = b > 0 && !(from == to);
+                    rim = !(from == to);
                 }
                 if (b > 0 && lo < lower(b)) {
-                    n = clipPolygon(poly, n, cut.n, lower(b), false, clipped, unused_from, unused_to);
+                    n = clipPolygon(poly, n, cut.n, lower(b), false, clipped, low_from, low_to);
                     std::copy(clipped, clipped + n, poly);
+                    low_rim = !(low_from == low_to);
                 }
                 if (n < 3) continue;
                 const Vec3 o = cut.n * (b == 0 ? cut.t[0] : cut.t[b - 1]);
                 double part = 0;
                 for (int k = 1; k + 1 < n; ++k) part += dot(poly[0] - o, cross(poly[k] - o, poly[k + 1] - o)) / 6;
-                if (rim) part += (upper(b) - lower(b)) * -0.5 * dot(cross(from - o, to - o), cut.n) / 3;
+                if (rim && b > 0) part += (upper(b) - lower(b)) * -0.5 * dot(cross(from - o, to - o), cut.n) / 3;
                 // The part's nodes are all in one part of the band: any of them names it.
                 uint32_t node = UINT32_MAX;
                 for (int i = 0; i < 3 && node == UINT32_MAX; ++i) {
@@ -291,19 +299,67 @@ public:
                 if (volumes[static_cast<size_t>(b)].size() <= c) volumes[static_cast<size_t>(b)].resize(c + 1, 0);
                 volumes[static_cast<size_t>(b)][c] += part;
                 total[static_cast<size_t>(b)] += part;
+                if (rim) rims[static_cast<size_t>(b)].push_back({c, b, from, to});
+                if (low_rim) rims[static_cast<size_t>(b)].push_back({c, b - 1, low_from, low_to});
             }
         }
         const double tiny = 1e-9 * piece_.volume;
         for (int b = 0; b < bands; ++b)
             if (!(total[static_cast<size_t>(b)] > tiny)) return {};
 
+        // A part of negative volume is the inside of a hollow (a tube's inner
+        // wall, a cup's) whose cap joins it to the part around it: it joins
+        // the innermost part whose rim on the same plane winds around its own.
+        const Vec3 helper = std::fabs(cut.n.x) < 0.6 ? Vec3{1, 0, 0} : Vec3{0, 1, 0};
+        const Vec3 u = normalized(cross(cut.n, helper)), w = cross(cut.n, u);
+        std::vector<std::vector<uint32_t>> joined(static_cast<size_t>(bands));
+        for (int b = 0; b < bands; ++b) {
+            std::vector<double>& vols = volumes[static_cast<size_t>(b)];
+            std::vector<uint32_t>& into = joined[static_cast<size_t>(b)];
+            into.resize(vols.size());
+            for (uint32_t c = 0; c < into.size(); ++c) into[c] = c;
+            const std::vector<Rim>& r = rims[static_cast<size_t>(b)];
+            for (uint32_t c = 0; c < vols.size(); ++c) {
+                if (!(vols[c] < 0)) continue;
+                const auto own = std::find_if(r.begin(), r.end(), [&](const Rim& x) { return x.part == c; });
+                if (own == r.end()) continue;
+                const Vec3 q = (own->from + own->to) * 0.5;
+                const double qu = dot(q, u), qw = dot(q, w);
+                // Winding of each other part's rim on that plane around q (crossings of the ray +u).
+                std::vector<std::pair<int, double>> wind(vols.size(), {0, 0.0});  // winding, rim's area
+                for (const Rim& x : r) {
+                    if (x.part == c || x.plane != own->plane) continue;
+                    const double au = dot(x.from, u), aw = dot(x.from, w), bu = dot(x.to, u), bw = dot(x.to, w);
+                    wind[x.part].second += 0.5 * (au * bw - bu * aw);
+                    const double side = (bu - au) * (qw - aw) - (qu - au) * (bw - aw);
+                    if (aw <= qw && qw < bw && side > 0) ++wind[x.part].first;
+                    if (bw <= qw && qw < aw && side < 0) --wind[x.part].first;
+                }
+                uint32_t best_part = UINT32_MAX;
+                for (uint32_t k = 0; k < vols.size(); ++k)
+                    if (wind[k].first != 0 && (best_part == UINT32_MAX || std::fabs(wind[k].second) < std::fabs(wind[best_part].second)))
+                        best_part = k;
+                if (best_part == UINT32_MAX) continue;
+                into[c] = best_part;
+            }
+            // Follow chains (a hollow inside a hollow) to their end, then move the volumes.
+            for (uint32_t c = 0; c < into.size(); ++c) {
+                uint32_t r2 = c;
+                for (size_t guard = 0; into[r2] != r2 && guard < into.size(); ++guard) r2 = into[r2];
+                into[c] = r2;
+            }
+            for (uint32_t c = 0; c < vols.size(); ++c)
+                if (into[c] != c) vols[into[c]] += vols[c], vols[c] = 0;
+        }
+
         // Each part's hull points: its vertices among the hull points, and its
         // crossing points.
         std::vector<std::vector<std::vector<Vec3>>> points(static_cast<size_t>(bands));
         auto add = [&](int b, uint32_t node, Vec3 x) {
             const uint32_t root = parts[static_cast<size_t>(b)].find(node);
-            const uint32_t c = id[static_cast<size_t>(b)][root];
+            uint32_t c = id[static_cast<size_t>(b)][root];
             if (c == UINT32_MAX) return;  // a part without volume
+            if (c < joined[static_cast<size_t>(b)].size()) c = joined[static_cast<size_t>(b)][c];
             std::vector<std::vector<Vec3>>& p = points[static_cast<size_t>(b)];
             if (p.size() <= c) p.resize(c + 1);
             p[c].push_back(x);
@@ -627,8 +683,17 @@ Decomposition decompose(const Mesh& solid, const DecomposeOptions& options) {
         first.volume = out.input_volume;
         queue.push_back(std::move(first));
     }
+    using Clock = std::chrono::steady_clock;
+    auto since = [](Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); };
+    auto report = [&](DecomposeProgress::Stage stage, size_t done, size_t total) {
+        if (options.progress) options.progress({stage, done, total});
+    };
+    const Clock::time_point split_start = Clock::now();
     const double tiny = 1e-12 * out.input_volume;
+    size_t settled = 0;
     while (!queue.empty()) {
+        report(DecomposeProgress::Stage::Split, settled, settled + queue.size());
+        ++settled;
         Piece piece = std::move(queue.front());
         queue.pop_front();
         ConvexPolyhedron hull;
@@ -667,7 +732,10 @@ Decomposition decompose(const Mesh& solid, const DecomposeOptions& options) {
         finals.push_back({std::move(hull), piece.volume});
     }
 
+    out.seconds.split = since(split_start);
+
     // 2. Merge.
+    const Clock::time_point merge_start = Clock::now();
     struct Group {
         ConvexPolyhedron hull;
         Aabb box;
@@ -726,7 +794,10 @@ Decomposition decompose(const Mesh& solid, const DecomposeOptions& options) {
         score(pairs);
     }
     size_t alive = groups.size();
+    size_t tried = 0;
     while (alive > 1) {
+        report(DecomposeProgress::Stage::Merge, tried, tried + costs.size());
+        ++tried;
         auto it = std::min_element(costs.begin(), costs.end(), [](const auto& x, const auto& y) { return x.second < y.second; });
         if (it == costs.end()) break;
         const auto [a, b] = it->first;
@@ -768,7 +839,10 @@ Decomposition decompose(const Mesh& solid, const DecomposeOptions& options) {
         score(pairs);
     }
 
+    out.seconds.merge = since(merge_start);
+
     // 3. Limit, and each hull's part and concavity.
+    const Clock::time_point finish_start = Clock::now();
     for (Group& g : groups) {
         if (!g.alive) continue;
         DecomposedHull h;
@@ -786,14 +860,23 @@ Decomposition decompose(const Mesh& solid, const DecomposeOptions& options) {
             if (!s.unchanged) h.hull = s.polyhedron, h.simplified = true;
         }
     }
-    parallelChunks(out.hulls.size(), 1, threads, [&](size_t begin, size_t end) {
-        for (size_t i = begin; i < end; ++i) {
-            DecomposedHull& h = out.hulls[i];
-            const HullPart part = hullPart(solid, h.hull, measure);
-            h.concavity = part.concavity;
-            h.part_volume = part.volume;
-        }
-    });
+    // In rounds of a few hulls per thread, so that progress is reported
+    // from this thread between them.
+    const size_t round = 4 * static_cast<size_t>(threads);
+    for (size_t first = 0; first < out.hulls.size(); first += round) {
+        report(DecomposeProgress::Stage::Finish, first, out.hulls.size());
+        const size_t count = std::min(round, out.hulls.size() - first);
+        parallelChunks(count, 1, threads, [&](size_t begin, size_t end) {
+            for (size_t i = first + begin; i < first + end; ++i) {
+                DecomposedHull& h = out.hulls[i];
+                const HullPart part = hullPart(solid, h.hull, measure);
+                h.concavity = part.concavity;
+                h.part_volume = part.volume;
+            }
+        });
+    }
+    report(DecomposeProgress::Stage::Finish, out.hulls.size(), out.hulls.size());
+    out.seconds.finish = since(finish_start);
     return out;
 }
 

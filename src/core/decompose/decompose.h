@@ -28,6 +28,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "core/base/math.h"
@@ -38,6 +39,15 @@
 
 namespace solidkit {
 
+// Where a decomposition is, for a progress display: reported on the calling
+// thread, between steps (never from a worker), so it cannot change the result.
+struct DecomposeProgress {
+    enum class Stage { Split, Merge, Finish };
+    Stage stage = Stage::Split;
+    size_t done = 0;   // split: pieces settled; merge: pairs tried; finish: hulls measured
+    size_t total = 0;  // split: pieces settled and queued (it grows as pieces split); merge: pairs tried and waiting; finish: hulls
+};
+
 struct DecomposeOptions {
     // The concavity to reach, in CoACD's normalised unit (half the input's
     // longest bounding-box side): 0.05 is CoACD's default.
@@ -46,6 +56,7 @@ struct DecomposeOptions {
     HullBudget hull_budget;  // per-hull limits (simplify-hull's outer mode); zero: none
     size_t max_depth = 12;   // splits along one branch at most (a piece that deep is kept as it is)
     int threads = 0;         // 0: one per core; the result is the same on any count
+    std::function<void(const DecomposeProgress&)> progress;  // optional
 };
 
 struct DecomposedHull {
@@ -64,6 +75,9 @@ struct Decomposition {
     size_t merges = 0;
     size_t depth_limited = 0;           // pieces kept above the threshold at max_depth
     double input_volume = 0;
+    struct Seconds {
+        double split = 0, merge = 0, finish = 0;  // wall time of each step (finish: the budget and each hull's part)
+    } seconds;
 };
 
 // Decomposes a closed, consistently oriented, outward solid (positions and

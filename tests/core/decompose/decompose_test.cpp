@@ -1,7 +1,8 @@
 // The decomposition (decompose.h) on solids whose best decomposition is known:
 // a box is one hull, two boxes apart are two, the L is two boxes; every hull
 // holds its part (the hulls cover every input point), the budget holds with
-// the hulls still covering, and the result does not depend on the threads.
+// the hulls still covering, the square ring is four, and the result does
+// not depend on the threads or on watching its progress.
 #include "core/decompose/decompose.h"
 
 #include <gtest/gtest.h>
@@ -90,6 +91,44 @@ TEST(Decompose, TheSameOnOneAndTwoThreads) {
         EXPECT_EQ(a.hulls[i].hull.vertices(), b.hulls[i].hull.vertices()) << "hull " << i;
         EXPECT_EQ(a.hulls[i].concavity.value(), b.hulls[i].concavity.value()) << "hull " << i;
     }
+}
+
+TEST(Decompose, TheSquareRingIsFourHulls) {
+    const Mesh m = shapes::squareRing(1);
+    ASSERT_NEAR(signedVolume(m.positions, m.triangles), 8, 1e-12);
+    DecomposeOptions o;
+    const Decomposition d = decompose(m, o);
+    ASSERT_EQ(d.hulls.size(), 4u);
+    double total = 0;
+    for (const DecomposedHull& h : d.hulls) {
+        EXPECT_LE(h.concavity.value(), o.concavity * d.unit);
+        total += volume(h.hull);
+    }
+    // Four boxes of the ring: its volume, far below its hull's 9.
+    EXPECT_GE(total, 8 - 1e-9);
+    EXPECT_LT(total, 8.1);
+    expectCovers(d, m);
+}
+
+TEST(Decompose, ProgressGoesThroughTheStepsInOrderAndChangesNothing) {
+    const Mesh m = shapes::squareRing(1);
+    std::vector<DecomposeProgress> seen;
+    DecomposeOptions quiet, watched;
+    watched.progress = [&](const DecomposeProgress& p) { seen.push_back(p); };
+    const Decomposition a = decompose(m, quiet), b = decompose(m, watched);
+    ASSERT_FALSE(seen.empty());
+    EXPECT_EQ(seen.front().stage, DecomposeProgress::Stage::Split);
+    EXPECT_EQ(seen.back().stage, DecomposeProgress::Stage::Finish);
+    EXPECT_EQ(seen.back().done, seen.back().total);
+    EXPECT_EQ(seen.back().total, b.hulls.size());
+    for (size_t i = 0; i < seen.size(); ++i) {
+        EXPECT_LE(seen[i].done, seen[i].total) << i;
+        if (i > 0) {
+            EXPECT_GE(static_cast<int>(seen[i].stage), static_cast<int>(seen[i - 1].stage)) << i;
+        }
+    }
+    ASSERT_EQ(a.hulls.size(), b.hulls.size());
+    for (size_t i = 0; i < a.hulls.size(); ++i) EXPECT_EQ(a.hulls[i].hull.vertices(), b.hulls[i].hull.vertices()) << i;
 }
 
 TEST(Decompose, NoVolumeIsRefused) {

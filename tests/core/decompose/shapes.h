@@ -38,6 +38,32 @@ inline Mesh box(Vec3 lo, Vec3 hi) {
 // hull's face x + y = 3.
 inline Mesh lShape() { return prism({{0, 0}, {2, 0}, {2, 1}, {1, 1}, {1, 2}, {0, 2}}, 1); }
 
+// The square ring: [0, 3]² less the hole [1, 2]², from z = 0 to z = h;
+// volume 8h. No three convex pieces make it (each side of the hole needs a
+// piece of its own), and four boxes do: its best decomposition is four.
+inline Mesh squareRing(double h) {
+    Mesh m;
+    const double outer[4][2] = {{0, 0}, {3, 0}, {3, 3}, {0, 3}}, inner[4][2] = {{1, 1}, {2, 1}, {2, 2}, {1, 2}};
+    // Corners: outer 0-3 and inner 4-7 at z = 0, the same + 8 at z = h.
+    for (double z : {0.0, h}) {
+        for (const auto& p : outer) m.positions.push_back({p[0], p[1], z});
+        for (const auto& p : inner) m.positions.push_back({p[0], p[1], z});
+    }
+    for (uint32_t i = 0; i < 4; ++i) {
+        const uint32_t j = (i + 1) % 4;
+        const uint32_t o = i, oj = j, in = 4 + i, inj = 4 + j;
+        m.triangles.push_back({o, inj, oj});  // bottom, facing -z
+        m.triangles.push_back({o, in, inj});
+        m.triangles.push_back({8 + o, 8 + oj, 8 + inj});  // top, facing +z
+        m.triangles.push_back({8 + o, 8 + inj, 8 + in});
+        m.triangles.push_back({o, oj, 8 + oj});  // outer wall, facing out
+        m.triangles.push_back({o, 8 + oj, 8 + o});
+        m.triangles.push_back({in, 8 + inj, inj});  // inner wall, facing the hole
+        m.triangles.push_back({in, 8 + in, 8 + inj});
+    }
+    return m;
+}
+
 // A UV sphere of radius r: `rings` bands of `segments` quads, poles fanned.
 inline Mesh sphere(double r, uint32_t segments, uint32_t rings) {
     Mesh m;

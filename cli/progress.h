@@ -1,0 +1,36 @@
+// A one-line progress display on stderr for long commands (decompose): drawn
+// only when stderr is a terminal, so pipelines and logs never see it; first
+// drawn after a second, so quick runs stay silent; redrawn at most ten times
+// a second; cleared when the work ends or the bar goes out of scope.
+#pragma once
+
+#include <chrono>
+#include <string>
+#include <string_view>
+
+namespace solidkit::cli {
+
+class ProgressBar {
+public:
+    // `label`: the command's name, shown first. `enabled`: whether to draw at
+    // all; by default, whether stderr is a terminal.
+    explicit ProgressBar(std::string label);
+    ProgressBar(std::string label, bool enabled);
+    ~ProgressBar();
+    ProgressBar(const ProgressBar&) = delete;
+    ProgressBar& operator=(const ProgressBar&) = delete;
+
+    // `fraction` in [0, 1] of the current `stage`, and a short detail.
+    void update(std::string_view stage, double fraction, std::string_view detail);
+    // Clears the line (if drawn); later updates draw again.
+    void clear();
+
+private:
+    using Clock = std::chrono::steady_clock;
+    std::string label_;
+    bool enabled_;
+    bool drawn_ = false;
+    Clock::time_point start_, last_;
+};
+
+}  // namespace solidkit::cli
