@@ -113,6 +113,7 @@ add_executable(solidkit
   cli/cmd_simplify_hull.cpp
   cli/cmd_crop.cpp
   cli/cmd_decompose.cpp
+  cli/cmd_score.cpp
   cli/query_output.cpp
 )
 target_link_libraries(solidkit PRIVATE solidkit_io solidkit_core solidkit_flags CLI11::CLI11)

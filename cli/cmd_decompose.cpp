@@ -12,6 +12,7 @@
 #include "core/check/solid_surface.h"
 #include "core/convex/hull.h"
 #include "core/decompose/decompose.h"
+#include "core/decompose/score.h"
 #include "core/mass/mass.h"
 #include "core/mesh/topology.h"
 #include "io/file_guard.h"
@@ -138,20 +139,10 @@ int runDecompose(const DecomposeCommandOptions& options) {
     // samples that some written hull holds (within the weld tolerance).
     ConcavityOptions sampling;
     sampling.unit = unit;
-    const std::vector<Vec3> samples =
-        sampleSurface(solid.positions, solid.triangles, sampleCount(surfaceArea(solid.positions, solid.triangles), sampling), 7);
-    size_t covered = 0;
-    for (const Vec3& p : samples) {
-        bool in = false;
-        for (const DecomposedHull& h : d.hulls) {
-            if (contains(h.hull, p, tol)) {
-                in = true;
-                break;
-            }
-        }
-        covered += in;
-    }
-    const double coverage = samples.empty() ? 1.0 : static_cast<double>(covered) / static_cast<double>(samples.size());
+    // note: score's definition (surfaceCover), so that the two report the same.
+    std::vector<ConvexPolyhedron> written_hulls;
+    for (const DecomposedHull& h : d.hulls) written_hulls.push_back(h.hull);
+    const double coverage = surfaceCover(solid, written_hulls, tol, sampling, options.threads).coverage;
 
     Mesh output;
     for (size_t i = 0; i < d.hulls.size(); ++i) appendHull(output, d.hulls[i].hull, hullName(i));

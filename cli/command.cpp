@@ -80,6 +80,8 @@ std::string& subject() {
 
 const std::string& errorSubject() { return subject(); }
 
+void setErrorSubject(const std::string& path) { subject() = path; }
+
 io::ReadResult readInput(const InputOptions& input) {
     subject() = input.path == "-" ? "<stdin>" : input.path;
     io::ReadOptions options;

@@ -68,6 +68,9 @@ io::ReadResult readInput(const InputOptions& input);
 // core writes without a file name (it knows none), so that every error names
 // its file (`<file>: <fact>; <fix>`) without each command wrapping its calls.
 const std::string& errorSubject();
+// Makes `path` the subject of the errors that follow (a command with a
+// second input, or a folder of them: score's HULLS).
+void setErrorSubject(const std::string& path);
 
 // Footer of a subcommand's --help: an example and the exit codes.
 std::string helpFooter(std::string_view example);
@@ -93,5 +96,6 @@ void registerCheck(CLI::App& app, Action& action);
 void registerSimplifyHull(CLI::App& app, Action& action);
 void registerCrop(CLI::App& app, Action& action);
 void registerDecompose(CLI::App& app, Action& action);
+void registerScore(CLI::App& app, Action& action);
 
 }  // namespace solidkit::cli

@@ -89,6 +89,7 @@ int main(int argc, char** argv) {
     registerSimplifyHull(app, action);
     registerCrop(app, action);
     registerDecompose(app, action);
+    registerScore(app, action);
 
     if (const std::string unknown = unknownCommand(app, argc, argv); !unknown.empty())
         return fail(kExitUsage, unknown);

@@ -39,6 +39,7 @@ add_executable(solidkit_core_tests
   core/cut/plane_cut_test.cpp
   core/decompose/concavity_test.cpp
   core/decompose/decompose_test.cpp
+  core/decompose/score_test.cpp
 )
 target_link_libraries(solidkit_core_tests PRIVATE solidkit_core solidkit_flags GTest::gtest_main)
 # GMP rationals: the exact reference of predicates_exact_test (libgmp-dev, from scripts/setup).
@@ -96,6 +97,7 @@ add_executable(solidkit_cli_tests
   cli/simplify_hull_cli_test.cpp
   cli/crop_cli_test.cpp
   cli/decompose_cli_test.cpp
+  cli/score_cli_test.cpp
   cli/massprops_cli_test.cpp
   cli/contract_cli_test.cpp
   cli/regressions_cli_test.cpp

@@ -141,6 +141,7 @@ TEST_F(Contract, ReportOnAFullDeviceExitsFive) {
         "crop " + m + " --plane 1,0,0,-0.5",
         "crop " + m + " --plane 1,0,0,-0.5 -o - --output-format obj",
         "decompose " + m,
+        "score " + m + " " + m,
         "--version",
         "hull --help",
     };
@@ -188,7 +189,7 @@ TEST_F(Contract, UnknownCommandIsNamed) {
         EXPECT_EQ(r.status, 2) << args;
         EXPECT_TRUE(r.out.empty()) << args << " printed " << r.out;
         EXPECT_NE(r.err.find("frobnicate: unknown command"), std::string::npos) << r.err;
-        for (const char* real : {"info", "convert", "hull", "simplify-hull", "massprops", "raycast", "inside", "check", "crop", "decompose"})
+        for (const char* real : {"info", "convert", "hull", "simplify-hull", "massprops", "raycast", "inside", "check", "crop", "decompose", "score"})
             EXPECT_NE(r.err.find(real), std::string::npos) << "the list lacks " << real << ": " << r.err;
     }
     const Result none = run("");
