@@ -221,14 +221,24 @@ HullOverlap hullOverlap(const std::vector<ConvexPolyhedron>& hulls, int threads)
     if (pairs.empty()) return out;
 
     std::vector<PlanePolytope> polytopes(hulls.size());
+    std::vector<double> hull_volumes(hulls.size());
     parallelChunks(hulls.size(), 1, threads, [&](size_t begin, size_t end) {
-        for (size_t i = begin; i < end; ++i) polytopes[i] = convexFromPolyhedron(hulls[i]);
+        for (size_t i = begin; i < end; ++i) {
+            polytopes[i] = convexFromPolyhedron(hulls[i]);
+            hull_volumes[i] = volume(hulls[i]);
+        }
     });
+    // Decision: every cut exact (no sliver policy). Hulls of a split meet on
+    // their cut planes, so the other hull's face plane passes through or a
+    // rounding from this one's corners: the policy would set that cut aside
+    // and keep the whole far side, counting a touching pair as overlapping.
+    ClipOptions exact;
+    exact.rel_tol = -1;
     std::vector<double> volumes(pairs.size(), 0.0);
     std::vector<size_t> slivers(pairs.size(), 0);
     parallelChunks(pairs.size(), 8, threads, [&](size_t begin, size_t end) {
         for (size_t k = begin; k < end; ++k) {
-            const Intersection both = intersect(polytopes[pairs[k].first], polytopes[pairs[k].second]);
+            const Intersection both = intersect(polytopes[pairs[k].first], polytopes[pairs[k].second], exact);
             slivers[k] = both.sliver_cuts;
             if (!both.polytope.empty()) volumes[k] = volume(toConvexPolyhedron(both.polytope));
         }
@@ -236,7 +246,10 @@ HullOverlap hullOverlap(const std::vector<ConvexPolyhedron>& hulls, int threads)
     CompensatedSum sum;
     for (size_t k = 0; k < pairs.size(); ++k) {
         sum.add(volumes[k]);
-        out.pairs += volumes[k] > 0;
+        // A pair that touches leaves a rounding's volume: it overlaps when
+        // the intersection is more than 1e-9 of the smaller hull.
+        const double smaller = std::min(hull_volumes[pairs[k].first], hull_volumes[pairs[k].second]);
+        out.pairs += volumes[k] > 1e-9 * smaller;
         out.sliver_cuts += slivers[k];
     }
     out.volume = sum.value();

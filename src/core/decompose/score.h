@@ -94,8 +94,8 @@ double hullsToSolid(const Mesh& solid, const std::vector<ConvexPolyhedron>& hull
 struct HullOverlap {
     double volume = 0;        // Σ over pairs i < j of vol(hull_i ∩ hull_j)
     size_t box_pairs = 0;     // pairs whose bounding boxes overlap (the broad phase's candidates)
-    size_t pairs = 0;         // of them, pairs whose intersection has volume
-    size_t sliver_cuts = 0;   // cuts set aside by intersect's sliver policy (each may add a sliver's volume)
+    size_t pairs = 0;         // of them, pairs whose intersection is more than 1e-9 of the smaller hull's volume
+    size_t sliver_cuts = 0;   // always 0: the intersections are exact (no sliver policy; score.cpp)
 };
 
 // The hulls' pairwise overlap. A pair that only touches (a shared cut plane)

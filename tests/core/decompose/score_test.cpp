@@ -13,6 +13,7 @@
 
 #include "core/base/error.h"
 #include "core/convex/hull.h"
+#include "core/cut/plane_cut.h"
 #include "core/mass/mass.h"
 #include "shapes.h"
 
@@ -67,6 +68,27 @@ TEST(Score, BoxesThatOnlyTouchDoNotOverlap) {
     EXPECT_EQ(overlap.box_pairs, 1u);  // the first two; the third is apart
     EXPECT_EQ(overlap.pairs, 0u);
     EXPECT_EQ(overlap.volume, 0.0);
+}
+
+TEST(Score, HullsOfACutMeetOnTheirPlaneWithoutOverlap) {
+    // The cube cut by a tilted plane: the two sides' hulls share the cut's
+    // face, its corners rounded from the exact meets. The overlap is a
+    // rounding's volume, not a pair (a sliver policy would keep the whole of
+    // one side and report half the cube).
+    const Mesh cube = shapes::box({0, 0, 0}, {1, 1, 1});
+    const double s = std::sqrt(1 + 0.09 + 0.49);
+    const Plane plane{{1 / s, 0.3 / s, 0.7 / s}, -0.61 / s};
+    const std::vector<Plane> below = {plane}, above = {Plane{plane.n * -1, -plane.d}};
+    CutOptions cut;
+    cut.removed_meshes = false;
+    const Mesh a = cropByPlanes(cube, below, cut).kept, b = cropByPlanes(cube, above, cut).kept;
+    const std::vector<ConvexPolyhedron> hulls = {hullOf(a), hullOf(b)};
+    EXPECT_NEAR(volume(hulls[0]) + volume(hulls[1]), 1, 1e-12);
+    const HullOverlap overlap = hullOverlap(hulls, 1);
+    EXPECT_EQ(overlap.box_pairs, 1u);
+    EXPECT_EQ(overlap.pairs, 0u);
+    EXPECT_LT(overlap.volume, 1e-12);
+    EXPECT_EQ(surfaceCover(cube, hulls, 1e-9 * std::sqrt(3.0), unitOf(0.5), 1).coverage, 1.0);
 }
 
 TEST(Score, AnLAgainstItsOneHull) {
