@@ -102,11 +102,13 @@ class Hull:
         self.lo, self.hi = self.points.min(0), self.points.max(0)
 
 
-def distances(mesh, points):
-    if len(points) == 0:
-        return np.zeros(0)
-    _, d, _ = trimesh.proximity.closest_point(mesh, points)
-    return d
+def distances(mesh, points, batch=2000):
+    """Unsigned distance to the surface, in batches (closest_point's candidate
+    arrays grow with points x nearby triangles)."""
+    out = np.zeros(len(points))
+    for i in range(0, len(points), batch):
+        out[i:i + batch] = trimesh.proximity.closest_point(mesh, points[i:i + batch])[1]
+    return out
 
 
 def concavity(part, hull, unit, rng):
@@ -192,7 +194,9 @@ def main():
     dist = distances(mesh, pts)
     far = dist > 1e-9 * diag
     inside = np.zeros(len(pts), bool)
-    inside[far] = mesh.contains(pts[far])
+    idx = np.nonzero(far)[0]
+    for i in range(0, len(idx), 20000):
+        inside[idx[i:i + 20000]] = mesh.contains(pts[idx[i:i + 20000]])
     to_mesh = float(np.where(inside, 0.0, dist).max())
 
     overlap = 0.0

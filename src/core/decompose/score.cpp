@@ -17,6 +17,7 @@
 #include <numeric>
 
 #include "core/base/summation.h"
+#include "core/base/tolerance.h"
 #include "core/base/parallel.h"
 #include "core/convex/halfspace.h"
 #include "core/convex/hull.h"
@@ -44,6 +45,21 @@ double boxDistance(const Aabb& b, Vec3 p) {
         s += g * g;
     }
     return std::sqrt(s);
+}
+
+// Whether some face plane of `a` has every corner of `b` on or above it
+// within `tol`: then the two share no more than a slab `tol` thick.
+bool planeSeparates(const ConvexPolyhedron& a, const ConvexPolyhedron& b, double tol) {
+    for (const Plane& plane : a.planes) {
+        bool all_above = true;
+        for (const Vec3& x : b.vertices())
+            if (!(plane.signedDistance(x) >= -tol)) {
+                all_above = false;
+                break;
+            }
+        if (all_above) return true;
+    }
+    return false;
 }
 
 bool boxesOverlap(const Aabb& a, const Aabb& b) {
@@ -238,6 +254,16 @@ HullOverlap hullOverlap(const std::vector<ConvexPolyhedron>& hulls, int threads)
     std::vector<size_t> slivers(pairs.size(), 0);
     parallelChunks(pairs.size(), 8, threads, [&](size_t begin, size_t end) {
         for (size_t k = begin; k < end; ++k) {
+            // Decision: a pair one of whose face planes separates it (the
+            // hulls of a split, which meet on their cut planes) is not
+            // intersected: it shares at most a slab 1e-9 of the pair's box
+            // diagonal thick, well under what any report shows.
+            const ConvexPolyhedron &a = hulls[pairs[k].first], &b = hulls[pairs[k].second];
+            Aabb pair_box = boxes[pairs[k].first];
+            pair_box.grow(boxes[pairs[k].second].lo);
+            pair_box.grow(boxes[pairs[k].second].hi);
+            const double separation_tol = kDefaultRelTol * pair_box.diagonal();
+            if (planeSeparates(a, b, separation_tol) || planeSeparates(b, a, separation_tol)) continue;
             const Intersection both = intersect(polytopes[pairs[k].first], polytopes[pairs[k].second], exact);
             slivers[k] = both.sliver_cuts;
             if (!both.polytope.empty()) volumes[k] = volume(toConvexPolyhedron(both.polytope));

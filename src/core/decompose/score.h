@@ -99,7 +99,8 @@ struct HullOverlap {
 };
 
 // The hulls' pairwise overlap. A pair that only touches (a shared cut plane)
-// adds nothing.
+// adds nothing: a pair that a face plane of one of them separates, within
+// 1e-9 of the pair's bounding-box diagonal, is not intersected.
 HullOverlap hullOverlap(const std::vector<ConvexPolyhedron>& hulls, int threads);
 
 }  // namespace solidkit
