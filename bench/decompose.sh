@@ -1,12 +1,11 @@
 #!/usr/bin/env bash
 # Approximate convex decomposition: solidkit decompose against CoACD and V-HACD
-# (vhacdx), each at its defaults, in one run, through ../shared/bench/
-# peer_decompose.py, which scores every tool's hulls with the same code
-# (hulls, total hull vertices, coverage of the mesh's interior, the fraction
-# of the hulls outside the mesh, and the largest distance from a hull's
-# surface outside the mesh to the mesh, over the diagonal: a concavity proxy).
-# `solidkit score`, CoACD's own concavity for any tool's hulls, is still to
-# come (issue 15); until then this is the common scale.
+# (vhacdx), each at its defaults, in one run, every tool's hulls scored by
+# `solidkit score` (docs/score.md: CoACD's concavity of each hull against the
+# mesh's part inside it, the Hausdorff distances hulls->mesh and mesh->hulls
+# over the diagonal, coverage, the volume outside the mesh, hull count, total
+# vertices). The peers run as ../shared/bench/peer_decompose.py runs them (its
+# make_peer, through bench/decompose_peers.py, which writes their hulls).
 #
 #   bash bench/decompose.sh [--meshes a,b,...] [--all] [--peers coacd,vhacdx] [--timeout S]
 #
@@ -14,9 +13,12 @@
 # subset of its closed ones (--all: every mesh; solidkit exits 4 on the open
 # ones, since its preprocessing is still to come). Each is converted to OBJ by
 # `solidkit convert` (shortest exact digits: every tool reads the same
-# doubles). The machine is waited on until idle before each mesh. Nothing here
-# asserts a time: ratios in one run only. Prints a Markdown table; raw JSON
-# lines stay in $SCRATCH/results.jsonl.
+# doubles). The machine is waited on until idle before each mesh. Times are
+# each tool's wall time for the decomposition alone (solidkit: the whole
+# command, reading and writing included). Nothing here asserts a time: ratios
+# in one run only. Prints a Markdown table; raw JSON lines stay in
+# $SCRATCH/results.jsonl. SOLIDKIT=path uses that binary instead of building
+# build-bench/ (say so with the figures: timings want the Release build).
 set -euo pipefail
 
 here=$(cd "$(dirname "$0")" && pwd)
@@ -37,7 +39,7 @@ while [ $# -gt 0 ]; do
 done
 say() { echo "decompose: $*" >&2; }
 
-bench_build solidkit-decompose-bench-build.log
+if [ -n "${SOLIDKIT:-}" ]; then solidkit="$SOLIDKIT"; else bench_build solidkit-decompose-bench-build.log; fi
 bench_peers
 "$py" -c 'import coacd, vhacdx' || { say "coacd or vhacdx is not importable from $py (../shared/bench/setup.sh)"; exit 3; }
 
@@ -54,14 +56,51 @@ wait_idle() {
   [ "$waited" -lt "${IDLE_WAIT_S:-120}" ] || say "the machine is still busy ($busy cores): these numbers need a rerun on an idle machine"
 }
 
+now() { date +%s.%N; }
 IFS=, read -r -a names <<< "$meshes"
+IFS=, read -r -a peer_names <<< "$peer_list"
 for name in "${names[@]}"; do
   obj="$scratch/$name.obj"
   "$solidkit" convert "$acd/$name.off" -o "$obj" >/dev/null
   wait_idle
-  say "$name"
-  "$py" "$peers/peer_decompose.py" "$obj" --peers "$peer_list" --timeout "$timeout" \
-    --cmd "solidkit=$solidkit decompose {in} -o {out}" >> "$results"
+  say "$name: solidkit"
+  runs="$scratch/$name.runs.jsonl"
+  : > "$runs"
+  t0=$(now)
+  if timeout "$timeout" "$solidkit" decompose "$obj" -o "$scratch/$name.solidkit.obj" > "$scratch/$name.solidkit.report.json" 2>"$scratch/$name.solidkit.err"; then
+    echo "{\"peer\": \"solidkit\", \"time_s\": $(awk -v a="$t0" -v b="$(now)" 'BEGIN { print b - a }')}" >> "$runs"
+  else
+    echo "{\"peer\": \"solidkit\", \"error\": \"solidkit decompose exited $? (see $name.solidkit.err)\"}" >> "$runs"
+  fi
+  for peer in "${peer_names[@]}"; do
+    wait_idle
+    say "$name: $peer"
+    "$py" "$here/decompose_peers.py" "$obj" --peer "$peer" -o "$scratch/$name.$peer.obj" --timeout "$timeout" >> "$runs"
+  done
+  # Every tool's hulls, scored by the one definition.
+  for tool in solidkit "${peer_names[@]}"; do
+    if [ -s "$scratch/$name.$tool.obj" ]; then
+      "$solidkit" score "$obj" "$scratch/$name.$tool.obj" > "$scratch/$name.$tool.score.json" 2>>"$scratch/$name.score.err" || true
+    fi
+  done
+  "$py" - "$name" "$scratch" "$runs" "$(head -n 2 "$acd/$name.off" | tail -n 1 | awk '{ print $2 }')" >> "$results" <<'PY'
+import json, os, sys
+name, scratch, runs, faces = sys.argv[1:5]
+out = []
+for line in open(runs):
+    r = json.loads(line)
+    path = os.path.join(scratch, f"{name}.{r['peer']}.score.json")
+    if "error" not in r:
+        if os.path.exists(path) and os.path.getsize(path):
+            s = json.load(open(path))
+            r["score"] = {k: s[k] for k in ("hull_count", "total_vertices", "concavity", "hausdorff_hulls_to_mesh",
+                                            "hausdorff_mesh_to_hulls", "coverage", "volume_outside_rel", "overlap_rel")}
+            r["score"]["seconds"] = s["seconds"]["total"]
+        else:
+            r["error"] = "solidkit score failed (see the .score.err file)"
+    out.append(r)
+print(json.dumps({"input": name, "faces": int(faces), "results": out}))
+PY
 done
 "$py" "$here/decompose_table.py" "$results"
 say "raw results: $results"
