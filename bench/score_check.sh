@@ -6,7 +6,10 @@
 # bench/decompose_peers.py) for the meshes in --coacd. Prints one Markdown
 # table per hull set: each field by both, and their difference.
 #
-#   bash bench/score_check.sh [--meshes chair,table,cup] [--coacd chair] [--timeout S]
+#   bash bench/score_check.sh [--meshes chair,table,eight] [--coacd chair,table,eight] [--timeout S]
+#
+# (score_trimesh.py takes minutes on meshes with many hulls: over 10 on the
+# cup's 55, against 6 s for solidkit score.)
 #
 # SOLIDKIT=path/to/solidkit uses that binary instead of building build-bench/
 # (the values do not depend on the build type). Nothing here asserts: the two
@@ -17,8 +20,8 @@ here=$(cd "$(dirname "$0")" && pwd)
 say() { echo "score_check: $*" >&2; }
 source "$here/lib.sh"
 acd="$repo/../shared/acd"
-meshes="chair,table,cup"
-coacd="chair"
+meshes="chair,table,eight"
+coacd="chair,table,eight"
 timeout=900
 while [ $# -gt 0 ]; do
   case "$1" in
