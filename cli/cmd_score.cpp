@@ -71,6 +71,10 @@ Hulls readHulls(const ScoreCommandOptions& options, double tol) {
     Hulls out;
     const std::string& path = options.hulls.path;
     std::error_code ec;
+    // note: said here, since the reader would take a missing folder's name
+    // for a file without an extension (and name --format, which is MESH's).
+    if (path != "-" && !fs::exists(path, ec))
+        throw Error(Errc::InvalidInput, path + ": no such file or folder; give HULLS as a mesh file or a folder of mesh files");
     if (path != "-" && fs::is_directory(path, ec)) {
         std::vector<fs::path> files;
         for (const fs::directory_entry& e : fs::directory_iterator(path, ec))

@@ -178,7 +178,8 @@ TEST_F(Score, BadInputExitsWithItsCode) {
         const char* says;
     } cases[] = {
         {p("open.obj") + " " + p("cube.obj"), 4, "boundary edges"},
-        {p("cube.obj") + " " + p("missing.obj"), 3, "missing.obj"},
+        {p("cube.obj") + " " + p("missing.obj"), 3, "missing.obj: no such file or folder"},
+        {p("cube.obj") + " " + p("missing_folder/"), 3, "no such file or folder"},
         {p("missing.obj") + " " + p("cube.obj"), 3, "missing.obj"},
         {p("garbage.obj") + " " + p("cube.obj"), 3, "garbage.obj"},
         {p("cube.obj") + " " + p("points.obj"), 4, "points.obj: no parts"},
