@@ -11,6 +11,7 @@
 #include "core/base/tolerance.h"
 #include "core/check/solid_surface.h"
 #include "core/convex/hull.h"
+#include "core/decompose/bones.h"
 #include "core/decompose/decompose.h"
 #include "core/mass/mass.h"
 #include "core/mesh/topology.h"
@@ -32,6 +33,8 @@ struct DecomposeCommandOptions {
     double weld_rel = kDefaultRelTol;
     int threads = 0;
     bool details = false;
+    bool by_bones = false;    // one hull per skin joint (runDecomposeByBones)
+    double min_weight = 0;    // --by-bones: a vertex's dominant joint's share of its weight, at least
 };
 
 using Clock = std::chrono::steady_clock;
@@ -55,7 +58,9 @@ std::string hullName(size_t i) {
     return name;
 }
 
-int runDecompose(const DecomposeCommandOptions& options) {
+// The per-hull limits --preset and --max-vertices-per-hull ask for (the
+// smaller vertex limit where both give one).
+HullBudget requestedHullBudget(const DecomposeCommandOptions& options) {
     HullBudget budget;
     if (!options.preset.empty()) {
         // note: CLI11 has already checked the name against the presets' list.
@@ -68,9 +73,154 @@ int runDecompose(const DecomposeCommandOptions& options) {
         budget.max_vertices = budget.max_vertices == 0 ? *options.max_vertices_per_hull
                                                        : std::min(budget.max_vertices, *options.max_vertices_per_hull);
     }
+    return budget;
+}
+
+// ---------------------------------------------------------------------------
+// --by-bones: one hull per skin joint (core/decompose/bones.h; docs/decompose.md,
+// "--by-bones").
+//
+// Decisions: glTF/GLB output hangs each hull on its joint's node, in the
+// joint's bind space (WriteOptions::part_joints), so a viewer shows the hulls
+// in place at rest and an engine attaches each to its bone; every other format
+// gets the hulls in model space (the input's positions as read, every node
+// transform applied), one part per joint. The report's volumes, corners and
+// planes are in bind space whatever the format. Verified on what is written:
+// every bound vertex is tested against its joint's written hull.
+
+int runDecomposeByBones(const DecomposeCommandOptions& options) {
+    const HullBudget budget = requestedHullBudget(options);
+    std::optional<io::WriteOptions> write;
+    if (!options.output.empty()) write = meshWriteOptions(options.output, options.output_format, options.ascii, options.threads);
+    const bool on_joints = write && (*write->format == io::Format::Gltf || *write->format == io::Format::Glb);
+
+    const Clock::time_point start = Clock::now();
+    io::ReadResult read = readInput(options.input);
+    printWarnings(read.report.warnings);
+    if (write) io::refuseInputOverwrite(options.output);
+    const Mesh& mesh = read.mesh;
+    if (!mesh.hasSkin() || mesh.skeleton.size() != mesh.joint_names.size() || mesh.skeleton.empty())
+        throw Error(Errc::Geometry, "no skin: --by-bones needs a skinned glTF (a mesh with JOINTS_0 and WEIGHTS_0 and "
+                                    "the node's skin); decompose it without --by-bones");
+    const double read_s = since(start);
+
+    BonesOptions bones_options;
+    bones_options.min_weight = options.min_weight;
+    bones_options.hull_budget = budget;
+    bones_options.float32_corners = on_joints;  // glTF stores float32; corners pushed out past their rounding
+    bones_options.threads = options.threads;
+    const Clock::time_point t_bones = Clock::now();
+    const BoneDecomposition bones = decomposeByBones(mesh, bones_options);
+    const double bones_s = since(t_bones);
+
+    // The hulls as written: bind space on joints (glTF), else model space.
+    std::vector<ConvexPolyhedron> written_hulls(bones.joints.size());
+    Mesh output;
+    for (const BoneHull& b : bones.joints) {
+        if (!b.hull) continue;
+        const SkinJoint& joint = mesh.skeleton[b.joint];
+        ConvexPolyhedron h = *b.hull;
+        if (!on_joints) {
+            const std::optional<AffineMap> to_model = inverse(joint.bind_from_positions);
+            if (!to_model)
+                throw Error(Errc::Geometry, "joint " + mesh.joint_names[b.joint] +
+                                                ": its inverse bind matrix is singular; no model-space hull; write glTF");
+            std::vector<Vec3> corners;
+            for (const Vec3& x : h.vertices()) corners.push_back(to_model->apply(x));
+            SimplifyOptions f32;
+            f32.float32_corners = write && io::storesFloat32(*write->format, *write);
+            h = f32.float32_corners ? simplifyHull(convexHull(corners), SimplifyMode::Outer, {}, f32).polyhedron
+                                    : convexHull(corners).polyhedron;
+        }
+        appendHull(output, h, mesh.joint_names[b.joint]);
+        written_hulls[b.joint] = std::move(h);
+    }
+    if (output.parts.empty())
+        throw Error(Errc::Geometry, "no joint has four or more bound vertices spanning a volume; lower --min-weight");
+    io::WriteReport written;
+    if (write) {
+        if (on_joints) {
+            output.joint_names = mesh.joint_names;
+            output.skeleton = mesh.skeleton;
+            for (const BoneHull& b : bones.joints)
+                if (b.hull) write->part_joints.push_back(b.joint);
+        }
+        write->colour_parts = true;
+        written = io::writeMesh(output, options.output, *write);
+        for (const std::string& dropped : written.dropped)
+            warn(std::string(io::formatName(*write->format)) + " cannot hold " + dropped + ": dropped");
+        printWarnings(written.warnings);
+    }
+
+    // Every bound vertex against its joint's hull as written, in the space it
+    // was written in, within the input's tolerance there.
+    const double tol = absoluteTolerance(bounds(mesh), options.weld_rel);
+    size_t outside = 0;
+    for (size_t v = 0; v < mesh.positions.size(); ++v) {
+        const std::optional<DominantJoint> d = dominantJoint(mesh.joints[v], mesh.weights[v]);
+        if (!d || d->joint >= bones.joints.size() || !(d->share >= options.min_weight) || !bones.joints[d->joint].hull)
+            continue;
+        const Vec3 p = on_joints ? mesh.skeleton[d->joint].bind_from_positions.apply(mesh.positions[v]) : mesh.positions[v];
+        outside += !contains(written_hulls[d->joint], p, tol);
+    }
+    if (options.output == "-") return kExitOk;
+
+    io::Json joints = io::Json::array(), skipped = io::Json::array();
+    size_t total_vertices = 0;
+    for (const BoneHull& b : bones.joints) {
+        const std::string& name = mesh.joint_names[b.joint];
+        if (!b.hull) {
+            skipped.push_back(io::Json{{"name", name}, {"vertices", b.vertices}, {"reason", b.skipped}});
+            continue;
+        }
+        const std::optional<uint32_t> parent = mesh.skeleton[b.joint].parent;
+        total_vertices += b.hull->vertices().size();
+        io::Json j{{"name", name},
+                   {"parent", parent ? io::Json(mesh.joint_names[*parent]) : io::Json(nullptr)},
+                   {"vertices", b.vertices},
+                   {"hull_vertices", b.hull->vertices().size()},
+                   {"planes", b.hull->faceCount()},
+                   {"volume", volume(*b.hull)},
+                   {"simplified", b.simplified}};
+        if (options.details) {
+            io::Json corners = io::Json::array(), planes = io::Json::array();
+            for (const Vec3& x : b.hull->vertices()) corners.push_back(io::Json::array({x.x, x.y, x.z}));
+            for (const Plane& p : b.hull->planes) planes.push_back(io::Json::array({p.n.x, p.n.y, p.n.z, p.d}));
+            j["corners"] = std::move(corners);
+            j["hull_planes"] = std::move(planes);
+        }
+        joints.push_back(std::move(j));
+    }
+    io::Json out;
+    out["solidkit"] = header("decompose");
+    out["input"] = inputJson(options.input, read.report);
+    out["output"] = write ? io::Json{{"path", options.output}, {"format", io::formatName(written.format)},
+                                     {"encoding", written.encoding}, {"space", on_joints ? "bind" : "model"}}
+                          : io::Json(nullptr);
+    out["by_bones"] = true;
+    out["min_weight"] = options.min_weight;
+    out["joint_count"] = bones.joints.size();
+    out["hull_count"] = joints.size();
+    out["total_vertices"] = total_vertices;
+    out["unbound_vertices"] = bones.unbound_vertices;
+    out["vertices_outside"] = outside;
+    out["joints"] = std::move(joints);
+    out["skipped"] = std::move(skipped);
+    out["seconds"] = io::Json{{"read", read_s}, {"bones", bones_s}, {"total", since(start)}};
+    out["dropped"] = written.dropped;
+    out["warnings"] = io::Json::array();
+    printJson(out);
+    return kExitOk;
+}
+// --------------------------------------------------------------------------- (end of --by-bones)
+
+int runDecompose(const DecomposeCommandOptions& options) {
+    if (options.by_bones) return runDecomposeByBones(options);
+    const HullBudget budget = requestedHullBudget(options);
     std::optional<io::WriteOptions> write;
     if (!options.output.empty()) {
         write = meshWriteOptions(options.output, options.output_format, options.ascii, options.threads);
+        write->colour_parts = true;  // glTF: a colour per hull, so a viewer shows them apart
     }
 
     const Clock::time_point start = Clock::now();
@@ -238,6 +388,17 @@ void registerDecompose(CLI::App& app, Action& action) {
     cmd->add_flag("--json", options->details, "also report each hull's corners and planes");
     addWeldToleranceOption(*cmd, options->weld_rel);
     addThreadsOption(*cmd, options->threads, "threads for scoring cut planes and merges and for writing");
+    // --by-bones (runDecomposeByBones): the split's options do not apply.
+    CLI::Option* by_bones = cmd->add_flag("--by-bones", options->by_bones,
+                                          "one hull per skin joint of a skinned glTF, in the joint's bind space, "
+                                          "written on a node per joint");
+    by_bones->excludes("--concavity")->excludes("--concavity-abs")->excludes("--max-hulls");
+    cmd->add_option("--min-weight", options->min_weight,
+                    "--by-bones: a vertex counts for its dominant joint when that joint holds at least this share "
+                    "of its weight (0: every weighted vertex)")
+        ->check(CLI::Range(0.0, 1.0))
+        ->needs(by_bones)
+        ->capture_default_str();
     cmd->footer(helpFooter("solidkit decompose chair.obj -o chair_hulls.glb --preset physx-gpu"));
     cmd->callback([options, &action] { action = [options] { return runDecompose(*options); }; });
 }

@@ -39,6 +39,7 @@ add_executable(solidkit_core_tests
   core/cut/plane_cut_test.cpp
   core/decompose/concavity_test.cpp
   core/decompose/decompose_test.cpp
+  core/decompose/bones_test.cpp
 )
 target_link_libraries(solidkit_core_tests PRIVATE solidkit_core solidkit_flags GTest::gtest_main)
 # GMP rationals: the exact reference of predicates_exact_test (libgmp-dev, from scripts/setup).
@@ -69,6 +70,7 @@ add_executable(solidkit_io_tests
   io/simplify_hull_corpus_test.cpp
   io/plane_cut_corpus_test.cpp
   io/triangulation_report_test.cpp
+  io/skeleton_test.cpp
 )
 target_link_libraries(solidkit_io_tests PRIVATE solidkit_io solidkit_flags GTest::gtest_main nlohmann_json::nlohmann_json)
 target_compile_definitions(solidkit_io_tests PRIVATE SOLIDKIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -96,6 +98,7 @@ add_executable(solidkit_cli_tests
   cli/simplify_hull_cli_test.cpp
   cli/crop_cli_test.cpp
   cli/decompose_cli_test.cpp
+  cli/decompose_bones_cli_test.cpp
   cli/massprops_cli_test.cpp
   cli/contract_cli_test.cpp
   cli/regressions_cli_test.cpp

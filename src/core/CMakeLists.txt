@@ -48,7 +48,7 @@ solidkit_core_folder(convex  SOURCES convex/hull.cpp convex/convex.cpp convex/si
                              DEPENDS base exact mesh spatial check)
 solidkit_core_folder(cut     SOURCES cut/plane_cut.cpp
                              DEPENDS base exact mesh mass convex)
-solidkit_core_folder(decompose SOURCES decompose/concavity.cpp decompose/decompose.cpp
+solidkit_core_folder(decompose SOURCES decompose/concavity.cpp decompose/decompose.cpp decompose/bones.cpp
                              DEPENDS base mesh spatial mass convex cut)
 
 # Threads: OpenMP (GCC's libgomp; clang needs libomp-dev, which scripts/setup

@@ -178,6 +178,10 @@ void AccessorDecoder::checkFormat(const tinygltf::Accessor& a, Semantic semantic
             type = TINYGLTF_TYPE_SCALAR;
             ok = (t == kUnsignedByte || t == kUnsignedShort || t == kUnsignedInt) && !norm;
             break;
+        case Semantic::InverseBindMatrix:
+            type = TINYGLTF_TYPE_MAT4;
+            ok = t == kFloat;
+            break;
     }
     if (a.type != type)
         corrupt(label + " has type " + typeName(a.type) + ", but this attribute needs " + typeName(type));

@@ -68,7 +68,7 @@ tinygltf::Model loadModel(std::string_view bytes, Format format, const std::stri
 // Accessors (gltf_accessors.cpp).
 
 // What an accessor is read as; each allows its own types and component types.
-enum class Semantic { Position, Normal, TexCoord, Joints, Weights, Indices };
+enum class Semantic { Position, Normal, TexCoord, Joints, Weights, Indices, InverseBindMatrix };
 
 // An accessor's elements, `components` numbers each, in order.
 struct Elements {

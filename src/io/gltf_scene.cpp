@@ -9,6 +9,10 @@
 //    as vertices alone, TRIANGLES, strips and fans as triangles in the
 //    specification's order, flipped where the transform mirrors; normals map
 //    through the inverse transpose; skin joints are named by the node's skin.
+//    The skin's skeleton is kept too (SkinJoint): each joint's parent joint,
+//    local rest transform and inverse bind matrix, and the map from the
+//    positions as placed back to bind space (skinning ignores the skinned
+//    node's transform, so bind space is IBM * (the node's world)^-1 * position).
 // 4. Lines and primitives without POSITION are skipped with a warning, and the
 //    vertices and triangles of the whole scene stay below GltfLimits::max_elements.
 #include <algorithm>
@@ -27,14 +31,9 @@ namespace gltf {
 namespace {
 
 // x -> linear * x + offset; glTF node transforms are affine.
-struct Affine {
-    Mat3 linear = Mat3::identity();
-    Vec3 offset;
+using Affine = AffineMap;
 
-    bool isIdentity() const { return linear == Mat3::identity() && offset == Vec3{}; }
-};
-
-Affine operator*(const Affine& a, const Affine& b) { return {a.linear * b.linear, a.linear * b.offset + a.offset}; }
+bool isIdentity(const Affine& a) { return a == Affine{}; }
 
 // Maps normals: the inverse transpose up to a positive factor (rows of the
 // cofactor matrix, signed by the determinant), so only the direction is exact.
@@ -177,37 +176,161 @@ private:
         return local;
     }
 
-    // Joint names of a node's skin: the joint nodes' names, "node<N>" where unnamed.
-    std::vector<std::string> jointNames(const tinygltf::Node& node, int index) {
+    // A skin's joints as the file has them, decoded once per skin.
+    struct SkinData {
+        std::vector<std::string> names;
+        std::vector<SkinJoint> joints;  // bind_from_positions not yet set
+    };
+
+    // Joint names and skeleton of a node's skin (empty when it has none): the
+    // joint nodes' names, "node<N>" where unnamed; bind_from_positions set for
+    // positions placed by `world`. Throws for a skin, joint or inverse bind
+    // matrix accessor that is broken.
+    SkinData skinOf(const tinygltf::Node& node, int index, const Affine& world) {
         if (node.skin < 0) return {};
         if (static_cast<size_t>(node.skin) >= model_.skins.size())
             corrupt("node " + std::to_string(index) + " refers to skin " + std::to_string(node.skin) +
                     ", which does not exist (the file has " + std::to_string(model_.skins.size()) + ")");
-        const tinygltf::Skin& skin = model_.skins[static_cast<size_t>(node.skin)];
-        if (skin.joints.size() > std::numeric_limits<uint16_t>::max())
-            fail(name_, "skin " + std::to_string(node.skin) + " has " + std::to_string(skin.joints.size()) + " joints",
-                 "solidkit keeps at most 65535 joints per mesh");
-        decoder_.charge(skin.joints.size(), "the joint names of skin " + std::to_string(node.skin) + " for node " +
-                                                std::to_string(index));
-        std::vector<std::string> names;
-        for (int j : skin.joints) {
-            if (j < 0 || static_cast<size_t>(j) >= model_.nodes.size())
-                corrupt("skin " + std::to_string(node.skin) + " has joint node " + std::to_string(j) +
-                        ", which does not exist");
-            const std::string& n = model_.nodes[static_cast<size_t>(j)].name;
-            names.push_back(n.empty() ? "node" + std::to_string(j) : n);
+        skins_.resize(model_.skins.size());
+        std::optional<SkinData>& cached = skins_[static_cast<size_t>(node.skin)];
+        if (!cached) cached = readSkinJoints(node.skin);
+        // note: charged per instance, as each keeps its own copy of the names and skeleton.
+        decoder_.charge(cached->names.size() * (1 + sizeof(SkinJoint) / sizeof(double)),
+                        "the joints of skin " + std::to_string(node.skin) + " for node " + std::to_string(index));
+        SkinData out = *cached;
+        const std::optional<Affine> to_mesh = inverse(world);
+        if (!to_mesh) {
+            // note: the positions were collapsed by the node's transform; bind space cannot be reached from them.
+            report_.warnings.push_back("node " + std::to_string(index) +
+                                       "'s transform is singular: the skeleton of its skin is not kept");
+            out.joints.clear();
+            return out;
         }
-        return names;
+        for (SkinJoint& j : out.joints) j.bind_from_positions = j.inverse_bind * *to_mesh;
+        return out;
+    }
+
+    SkinData readSkinJoints(int skin_index) {
+        const tinygltf::Skin& skin = model_.skins[static_cast<size_t>(skin_index)];
+        const std::string where = "skin " + std::to_string(skin_index);
+        if (skin.joints.size() > std::numeric_limits<uint16_t>::max())
+            fail(name_, where + " has " + std::to_string(skin.joints.size()) + " joints",
+                 "solidkit keeps at most 65535 joints per mesh");
+        SkinData out;
+        std::vector<int> joint_of_node(model_.nodes.size(), -1);
+        for (size_t k = 0; k < skin.joints.size(); ++k) {
+            const int j = skin.joints[k];
+            if (j < 0 || static_cast<size_t>(j) >= model_.nodes.size())
+                corrupt(where + " has joint node " + std::to_string(j) + ", which does not exist");
+            if (joint_of_node[static_cast<size_t>(j)] >= 0)
+                corrupt(where + " lists node " + std::to_string(j) + " twice among its joints");
+            joint_of_node[static_cast<size_t>(j)] = static_cast<int>(k);
+            const std::string& n = model_.nodes[static_cast<size_t>(j)].name;
+            out.names.push_back(n.empty() ? "node" + std::to_string(j) : n);
+        }
+        // Inverse bind matrices: identity when the skin has none (glTF 2.0, Skins).
+        std::vector<Affine> inverse_binds(skin.joints.size());
+        if (skin.inverseBindMatrices >= 0) {
+            const Elements m = decoder_.decode(skin.inverseBindMatrices, Semantic::InverseBindMatrix,
+                                               "inverseBindMatrices of " + where);
+            if (m.count < skin.joints.size())
+                corrupt("accessor " + std::to_string(skin.inverseBindMatrices) + " (inverseBindMatrices of " + where +
+                        ") has " + std::to_string(m.count) + " matrices for " + std::to_string(skin.joints.size()) +
+                        " joints");
+            for (size_t k = 0; k < skin.joints.size(); ++k) {
+                std::array<double, 16> c{};  // column-major
+                for (int e = 0; e < 16; ++e) {
+                    c[static_cast<size_t>(e)] = m.at(k, e);
+                    if (!std::isfinite(c[static_cast<size_t>(e)]))
+                        corrupt(where + "'s inverse bind matrix " + std::to_string(k) + " has a number that is not finite");
+                }
+                // note: glTF matrices are affine; float exporters leave the last row
+                // a few ulps off 0 0 0 1, which is taken as affine.
+                if (!(std::fabs(c[3]) <= 1e-5 && std::fabs(c[7]) <= 1e-5 && std::fabs(c[11]) <= 1e-5 &&
+                      std::fabs(c[15] - 1) <= 1e-5))
+                    fail(name_, where + "'s inverse bind matrix " + std::to_string(k) +
+                                    " is not affine (its last row is not 0 0 0 1)",
+                         "glTF inverse bind matrices must be affine; export the skin again");
+                inverse_binds[k] = affineFromColumns(c);
+            }
+        }
+        const std::vector<int> parents = nodeParents();
+        for (size_t k = 0; k < skin.joints.size(); ++k) {
+            const int node = skin.joints[k];
+            const tinygltf::Node& n = model_.nodes[static_cast<size_t>(node)];
+            SkinJoint joint;
+            joint.inverse_bind = inverse_binds[k];
+            const int parent = parents[static_cast<size_t>(node)];
+            if (parent >= 0 && joint_of_node[static_cast<size_t>(parent)] >= 0)
+                joint.parent = static_cast<uint32_t>(joint_of_node[static_cast<size_t>(parent)]);
+            else if (parent >= 0)
+                joint.parent_world = nodeWorld(parent, parents);
+            // Checked (sizes, affine) as the scene's transforms are.
+            (void)localTransform(n, node);
+            if (!n.matrix.empty()) {
+                std::array<double, 16> c{};
+                std::copy(n.matrix.begin(), n.matrix.end(), c.begin());
+                joint.matrix = c;
+            } else {
+                if (!n.translation.empty()) joint.translation = {n.translation[0], n.translation[1], n.translation[2]};
+                if (!n.rotation.empty()) joint.rotation = {n.rotation[0], n.rotation[1], n.rotation[2], n.rotation[3]};
+                if (!n.scale.empty()) joint.scale = {n.scale[0], n.scale[1], n.scale[2]};
+            }
+            out.joints.push_back(joint);
+        }
+        return out;
+    }
+
+    static Affine affineFromColumns(const std::array<double, 16>& c) {
+        Affine a;
+        for (int r = 0; r < 3; ++r)
+            for (int col = 0; col < 3; ++col) a.linear[r][col] = c[static_cast<size_t>(col * 4 + r)];
+        a.offset = {c[12], c[13], c[14]};
+        return a;
+    }
+
+    // Each node's parent (-1: none), over every node of the file; throws when
+    // a child does not exist or has two parents, or the nodes form a cycle.
+    std::vector<int> nodeParents() const {
+        const size_t count = model_.nodes.size();
+        std::vector<int> parents(count, -1);
+        for (size_t i = 0; i < count; ++i)
+            for (int c : model_.nodes[i].children) {
+                if (c < 0 || static_cast<size_t>(c) >= count)
+                    corrupt("node " + std::to_string(i) + " has child " + std::to_string(c) +
+                            ", which does not exist (the file has " + std::to_string(count) + " nodes)");
+                if (parents[static_cast<size_t>(c)] >= 0)
+                    corrupt("node " + std::to_string(c) + " is a child of nodes " +
+                            std::to_string(parents[static_cast<size_t>(c)]) + " and " + std::to_string(i) +
+                            " (glTF nodes form trees: one parent each)");
+                parents[static_cast<size_t>(c)] = static_cast<int>(i);
+            }
+        for (size_t i = 0; i < count; ++i) {
+            int at = static_cast<int>(i);
+            for (size_t steps = 0; at >= 0; ++steps) {
+                if (steps > count) corrupt("node " + std::to_string(i) + " is its own ancestor");
+                at = parents[static_cast<size_t>(at)];
+            }
+        }
+        return parents;
+    }
+
+    // The world transform of `node` at rest: its own and its ancestors'.
+    Affine nodeWorld(int node, const std::vector<int>& parents) const {
+        Affine world;
+        for (int at = node; at >= 0; at = parents[static_cast<size_t>(at)])
+            world = localTransform(model_.nodes[static_cast<size_t>(at)], at) * world;
+        return world;
     }
 
     // All primitives of one (node, mesh) pair, in world coordinates, as one part.
     Mesh readInstance(const Instance& instance) {
         const tinygltf::Node& node = model_.nodes[static_cast<size_t>(instance.node)];
         const tinygltf::Mesh& gltf_mesh = model_.meshes[static_cast<size_t>(instance.mesh)];
-        const std::vector<std::string> joints = jointNames(node, instance.node);
+        const SkinData skin = skinOf(node, instance.node, instance.world);
         Mesh part;
         for (size_t p = 0; p < gltf_mesh.primitives.size(); ++p) {
-            Mesh primitive = readPrimitive(instance, p, joints);
+            Mesh primitive = readPrimitive(instance, p, skin);
             if (primitive.positions.empty()) continue;
             if (part.positions.empty())
                 part = std::move(primitive);
@@ -223,7 +346,7 @@ private:
 
     // One primitive of an instance, in world coordinates; empty when it is
     // skipped (a line primitive, or one without POSITION), which read() counts.
-    Mesh readPrimitive(const Instance& instance, size_t index, const std::vector<std::string>& joint_names) {
+    Mesh readPrimitive(const Instance& instance, size_t index, const SkinData& skin) {
         const tinygltf::Primitive& primitive = model_.meshes[static_cast<size_t>(instance.mesh)].primitives[index];
         const std::string where = "mesh " + std::to_string(instance.mesh) + " primitive " + std::to_string(index);
         const std::optional<int> mode = readableMode(primitive, where);
@@ -235,7 +358,7 @@ private:
         const size_t n = out.positions.size();
         readNormalsAndUvs(primitive, where, instance.world, out);
         // note: JOINTS_0/WEIGHTS_0 mean nothing without the node's skin, which names the joints.
-        if (!joint_names.empty()) readSkin(primitive, where, n, joint_names, out);
+        if (!skin.names.empty()) readSkin(primitive, where, n, skin, out);
         // note: a POINTS primitive's indices are checked too, though they make no triangles.
         const std::vector<uint32_t> order = indexOrder(primitive, where, n);
         if (*mode != kModePoints) buildTriangles(*mode, order, where, determinant(instance.world.linear) < 0, out);
@@ -279,7 +402,7 @@ private:
         const size_t n = positions.count;
         countElements(total_vertices_, n, "vertices", where);
         report_.file_vertices += n;
-        const bool identity = world.isIdentity();
+        const bool identity = isIdentity(world);
         out.positions.resize(n);
         for (size_t i = 0; i < n; ++i) {
             const Vec3 p = positions.vec3(i);
@@ -339,11 +462,12 @@ private:
         return order;
     }
 
-    // JOINTS_0 and WEIGHTS_0 into `out`, with the skin's `joint_names`; a used
-    // joint index must name one of them. Either attribute alone is ignored, with
-    // a warning.
-    void readSkin(const tinygltf::Primitive& primitive, const std::string& where, size_t n,
-                  const std::vector<std::string>& joint_names, Mesh& out) {
+    // JOINTS_0 and WEIGHTS_0 into `out`, with the skin's joint names and
+    // skeleton; a used joint index must name one of them. Either attribute
+    // alone is ignored, with a warning.
+    void readSkin(const tinygltf::Primitive& primitive, const std::string& where, size_t n, const SkinData& skin,
+                  Mesh& out) {
+        const std::vector<std::string>& joint_names = skin.names;
         const auto joints_it = primitive.attributes.find("JOINTS_0");
         const auto weights_it = primitive.attributes.find("WEIGHTS_0");
         if (joints_it == primitive.attributes.end() || weights_it == primitive.attributes.end()) {
@@ -376,6 +500,7 @@ private:
                 }
             }
         out.joint_names = joint_names;
+        out.skeleton = skin.joints;
     }
 
     // Triangles of a TRIANGLES, TRIANGLE_STRIP or TRIANGLE_FAN index sequence, in
@@ -418,6 +543,7 @@ private:
     size_t line_primitives_ = 0;
     size_t positionless_primitives_ = 0;
     size_t stitch_triangles_ = 0;
+    std::vector<std::optional<SkinData>> skins_;  // by skin index, decoded on first use
 };
 
 }  // namespace

@@ -7,7 +7,13 @@
 //    own vertices (u16 indices while they fit, else u32); vertices no triangle
 //    uses are a POINTS primitive.
 // 3. Joints become nodes under one "skeleton" root with one skin over them.
-// 4. Attributes are float32 in one buffer of 4-byte-aligned views (base64 in
+//    With WriteOptions::part_joints the parts hang on the skeleton instead: a
+//    node per joint, named and parented as the skeleton, with its rest
+//    transform, each part the mesh of its joint's node, no skin.
+// 4. With WriteOptions::colour_parts each part has its own material, its base
+//    colour the hue k * 0.618... turns (the golden ratio's fraction: any run
+//    of consecutive parts gets well-spread hues), saturation 0.65, value 0.95.
+// 5. Attributes are float32 in one buffer of 4-byte-aligned views (base64 in
 //    .gltf, the BIN chunk in .glb); nothing depends on time or addresses, so
 //    equal meshes give equal bytes.
 #include <algorithm>
@@ -97,10 +103,29 @@ std::vector<std::array<double, 4>> normalisedWeights(const Mesh& mesh, WriteRepo
     return out;
 }
 
+// Part k's base colour (linear RGBA): hue k * (golden ratio - 1) turns, as
+// the top of this file says.
+std::vector<double> partColour(size_t k) {
+    const double turns = static_cast<double>(k) * 0.6180339887498949;
+    const double h = (turns - std::floor(turns)) * 6.0, s = 0.65, v = 0.95;
+    const double c = v * s, x = c * (1 - std::fabs(std::fmod(h, 2.0) - 1)), m = v - c;
+    double r = 0, g = 0, b = 0;
+    switch (static_cast<int>(h) % 6) {
+        case 0: r = c, g = x; break;
+        case 1: r = x, g = c; break;
+        case 2: g = c, b = x; break;
+        case 3: g = x, b = c; break;
+        case 4: r = x, b = c; break;
+        default: r = c, b = x; break;
+    }
+    return {r + m, g + m, b + m, 1.0};
+}
+
 class GltfWriter {
 public:
-    GltfWriter(const Mesh& mesh, const std::vector<Vec3>& normals, const std::vector<std::array<double, 4>>& weights)
-        : mesh_(mesh), normals_(normals), weights_(weights) {
+    GltfWriter(const Mesh& mesh, const std::vector<Vec3>& normals, const std::vector<std::array<double, 4>>& weights,
+               const WriteOptions& options)
+        : mesh_(mesh), normals_(normals), weights_(weights), options_(options) {
         model_.asset.version = "2.0";
         model_.asset.generator = "solidkit";
         model_.buffers.emplace_back();
@@ -133,9 +158,20 @@ public:
             if (!used[v]) loose.push_back(static_cast<uint32_t>(v));
 
         std::vector<int> scene_nodes;
+        if (!options_.part_joints.empty()) {
+            checkPartJoints(part_triangles.size());
+            scene_nodes = addSkeletonNodes();
+            for (size_t p = 0; p < part_triangles.size(); ++p) {
+                if (part_triangles[p].empty()) continue;
+                tinygltf::Node& node = model_.nodes[options_.part_joints[p]];
+                node.mesh = addMesh(names[p], partPrimitive(part_triangles[p], false, p));
+            }
+            if (!loose.empty()) report.dropped.push_back("vertices no triangle uses (parts on joints hold triangles only)");
+            return finish(scene_nodes);
+        }
         for (size_t p = 0; p < part_triangles.size(); ++p) {
             if (part_triangles[p].empty()) continue;
-            scene_nodes.push_back(addPartNode(names[p], part_triangles[p], skin));
+            scene_nodes.push_back(addNode(names[p], partPrimitive(part_triangles[p], skin, p), skin));
         }
         // Vertices no triangle uses (all of them in a point cloud) are a POINTS
         // primitive, in the first node's mesh or in a node of their own.
@@ -151,7 +187,11 @@ public:
         // note: joint names are written even when no vertex is skinned; they are read
         // back only through a node that uses the skin, which needs JOINTS_0/WEIGHTS_0.
         if (skin || !mesh_.joint_names.empty()) addSkin(scene_nodes);
+        return finish(scene_nodes);
+    }
 
+private:
+    tinygltf::Model finish(const std::vector<int>& scene_nodes) {
         tinygltf::Scene scene;
         scene.nodes = scene_nodes;
         model_.scenes.push_back(std::move(scene));
@@ -160,8 +200,76 @@ public:
         return std::move(model_);
     }
 
-private:
-    int addPartNode(const std::string& name, const std::vector<Triangle>& triangles, bool skin) {
+    // part_joints is one joint per part, each a joint of the skeleton, none twice
+    // (the contract of WriteOptions::part_joints; a broken one is solidkit's bug).
+    void checkPartJoints(size_t parts) const {
+        const size_t joints = mesh_.skeleton.size();
+        if (options_.part_joints.size() != parts || joints != mesh_.joint_names.size())
+            throw Error(Errc::Internal, "glTF output: part_joints has " + std::to_string(options_.part_joints.size()) +
+                                            " entries for " + std::to_string(parts) + " parts and " +
+                                            std::to_string(joints) + " joints");
+        std::vector<bool> taken(joints, false);
+        for (uint32_t j : options_.part_joints) {
+            if (j >= joints || taken[j])
+                throw Error(Errc::Internal, "glTF output: part_joints names joint " + std::to_string(j) +
+                                                " twice or past the skeleton's " + std::to_string(joints));
+            taken[j] = true;
+        }
+    }
+
+    // One node per joint (node index = joint index), named, parented and placed
+    // as the skeleton; returns the scene's roots: the root joints whose parent
+    // transform is identity, and a "skeleton_root" node per distinct parent
+    // transform of the others (in joint order; "skeleton_root_2"... after the first).
+    std::vector<int> addSkeletonNodes() {
+        const size_t joints = mesh_.skeleton.size();
+        for (size_t j = 0; j < joints; ++j) {
+            const SkinJoint& joint = mesh_.skeleton[j];
+            tinygltf::Node node;
+            node.name = mesh_.joint_names[j];
+            if (joint.matrix) {
+                node.matrix.assign(joint.matrix->begin(), joint.matrix->end());
+            } else {
+                if (!(joint.translation == Vec3{})) node.translation = {joint.translation.x, joint.translation.y, joint.translation.z};
+                if (!(joint.rotation == Quat{})) node.rotation = {joint.rotation.x, joint.rotation.y, joint.rotation.z, joint.rotation.w};
+                if (!(joint.scale == Vec3{1, 1, 1})) node.scale = {joint.scale.x, joint.scale.y, joint.scale.z};
+            }
+            model_.nodes.push_back(std::move(node));
+        }
+        std::vector<int> roots;
+        std::vector<std::pair<AffineMap, int>> wrappers;
+        for (size_t j = 0; j < joints; ++j) {
+            const SkinJoint& joint = mesh_.skeleton[j];
+            if (joint.parent) {
+                model_.nodes[*joint.parent].children.push_back(static_cast<int>(j));
+                continue;
+            }
+            if (joint.parent_world == AffineMap{}) {
+                roots.push_back(static_cast<int>(j));
+                continue;
+            }
+            auto it = std::find_if(wrappers.begin(), wrappers.end(),
+                                   [&](const auto& w) { return w.first == joint.parent_world; });
+            if (it == wrappers.end()) {
+                tinygltf::Node wrapper;
+                wrapper.name = wrappers.empty() ? "skeleton_root" : "skeleton_root_" + std::to_string(wrappers.size() + 1);
+                const AffineMap& a = joint.parent_world;
+                wrapper.matrix = {a.linear[0][0], a.linear[1][0], a.linear[2][0], 0, a.linear[0][1], a.linear[1][1],
+                                  a.linear[2][1], 0, a.linear[0][2], a.linear[1][2], a.linear[2][2], 0,
+                                  a.offset.x,     a.offset.y,     a.offset.z,     1};
+                model_.nodes.push_back(std::move(wrapper));
+                wrappers.emplace_back(joint.parent_world, static_cast<int>(model_.nodes.size() - 1));
+                roots.push_back(wrappers.back().second);
+                it = wrappers.end() - 1;
+            }
+            model_.nodes[static_cast<size_t>(it->second)].children.push_back(static_cast<int>(j));
+        }
+        return roots;
+    }
+
+    // The TRIANGLES primitive of part `part`: its vertices re-indexed in
+    // ascending mesh order, its own material when colour_parts asks.
+    tinygltf::Primitive partPrimitive(const std::vector<Triangle>& triangles, bool skin, size_t part) {
         // Re-indexed: the part's vertices in ascending mesh order.
         std::vector<uint32_t> local(mesh_.positions.size(), UINT32_MAX);
         for (const Triangle& t : triangles)
@@ -176,17 +284,34 @@ private:
         indices.reserve(triangles.size() * 3);
         for (const Triangle& t : triangles)
             for (uint32_t v : t) indices.push_back(local[v]);
-        return addNode(name, primitive(vertices, indices, skin), skin);
+        tinygltf::Primitive p = primitive(vertices, indices, skin);
+        if (options_.colour_parts) p.material = addMaterial(part);
+        return p;
     }
 
-    int addNode(const std::string& name, tinygltf::Primitive&& only_primitive, bool skin) {
+    int addMaterial(size_t part) {
+        tinygltf::Material material;
+        material.name = "part_" + std::to_string(part);
+        material.pbrMetallicRoughness.baseColorFactor = partColour(part);
+        // Not metal (glTF's default metallicFactor is 1, which shows a base colour dark).
+        material.pbrMetallicRoughness.metallicFactor = 0.0;
+        material.pbrMetallicRoughness.roughnessFactor = 0.9;
+        model_.materials.push_back(std::move(material));
+        return static_cast<int>(model_.materials.size() - 1);
+    }
+
+    int addMesh(const std::string& name, tinygltf::Primitive&& only_primitive) {
         tinygltf::Mesh mesh;
         mesh.name = name;
         mesh.primitives.push_back(std::move(only_primitive));
         model_.meshes.push_back(std::move(mesh));
+        return static_cast<int>(model_.meshes.size() - 1);
+    }
+
+    int addNode(const std::string& name, tinygltf::Primitive&& only_primitive, bool skin) {
         tinygltf::Node node;
         node.name = name;
-        node.mesh = static_cast<int>(model_.meshes.size() - 1);
+        node.mesh = addMesh(name, std::move(only_primitive));
         if (skin) node.skin = 0;
         model_.nodes.push_back(std::move(node));
         return static_cast<int>(model_.nodes.size() - 1);
@@ -310,13 +435,14 @@ private:
     const Mesh& mesh_;
     const std::vector<Vec3>& normals_;
     const std::vector<std::array<double, 4>>& weights_;
+    const WriteOptions& options_;
     tinygltf::Model model_;
 };
 
 }  // namespace
 }  // namespace gltf
 
-std::string writeGltf(const Mesh& mesh, Format format, WriteReport& report) {
+std::string writeGltf(const Mesh& mesh, Format format, const WriteOptions& options, WriteReport& report) {
     const bool binary = format == Format::Glb;
     report.encoding = binary ? "glb" : "gltf_embedded";
     bool exact = true;
@@ -331,7 +457,7 @@ std::string writeGltf(const Mesh& mesh, Format format, WriteReport& report) {
     const std::vector<Vec3> normals = gltf::unitNormals(mesh, report);
     const std::vector<std::array<double, 4>> weights = mesh.hasSkin() ? gltf::normalisedWeights(mesh, report)
                                                                       : std::vector<std::array<double, 4>>{};
-    const tinygltf::Model model = gltf::GltfWriter(mesh, normals, weights).build(report);
+    const tinygltf::Model model = gltf::GltfWriter(mesh, normals, weights, options).build(report);
     std::ostringstream out;
     tinygltf::TinyGLTF writer;
     // note: .gltf is indented for people who read it; GLB's JSON chunk is compact.

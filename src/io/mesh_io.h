@@ -85,6 +85,20 @@ struct WriteOptions {
     std::optional<Format> format;  // overrides the extension; required for "-" (stdout)
     bool binary = true;            // PLY and STL: binary (default) or ASCII
     int threads = 0;               // text formats' number lines, encoded on this many threads (0: one per core); the same bytes on any count
+    // glTF/GLB: each part gets its own material with a distinct base colour
+    // (hues a golden-ratio turn apart, in part order), so that any viewer shows
+    // the parts apart. Off by default: a file converted keeps no invented
+    // materials; decompose turns it on for its hulls.
+    bool colour_parts = false;
+    // glTF/GLB: the parts hang on the mesh's skeleton (Mesh::skeleton, named
+    // by Mesh::joint_names). Empty: off. Otherwise one entry per part, the
+    // joint whose bind space the part's positions are in, each joint at most
+    // once. Every joint becomes a node named after it, parented as the
+    // skeleton, with its rest transform; a root joint's parent_world becomes a
+    // "skeleton_root" node above it (when not identity); part p is the mesh of
+    // joint part_joints[p]'s node. No skin is written (the parts are rigid).
+    // Other formats ignore it.
+    std::vector<uint32_t> part_joints;
 };
 
 // Whether `format` written with `options` stores positions as float32 (binary

@@ -40,7 +40,7 @@ std::string writeMeshFile(const Mesh& mesh, Format format, const WriteOptions& o
 std::string writePolygonMeshFile(const PolygonMesh& mesh, Format format, const WriteOptions& options,
                                  WriteReport& report, const std::string& name);
 std::string writeWithOpenMesh(const Mesh& mesh, Format format, const WriteOptions& options, WriteReport& report);
-std::string writeGltf(const Mesh& mesh, Format format, WriteReport& report);
+std::string writeGltf(const Mesh& mesh, Format format, const WriteOptions& options, WriteReport& report);
 
 // True when some coordinate of `mesh` changes in a float32 round trip.
 bool roundsInFloat32(const Mesh& mesh);

@@ -312,7 +312,7 @@ std::string writeMeshFile(const Mesh& mesh, Format format, const WriteOptions& o
             if (options.binary) return writeWithOpenMesh(mesh, format, options, report);
             return writeAsciiStl(mesh, report);
         case Format::Gltf:
-        case Format::Glb: return writeGltf(mesh, format, report);
+        case Format::Glb: return writeGltf(mesh, format, options, report);
         case Format::Xyz: return writeXyz(mesh, options.threads, report);
     }
     throw Error(Errc::Internal, "unknown output format");

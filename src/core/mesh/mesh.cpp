@@ -7,6 +7,21 @@
 
 namespace solidkit {
 
+AffineMap operator*(const AffineMap& a, const AffineMap& b) { return {a.linear * b.linear, a.linear * b.offset + a.offset}; }
+
+std::optional<AffineMap> inverse(const AffineMap& m) {
+    const Mat3& a = m.linear;
+    const double det = determinant(a);
+    if (!(std::fabs(det) > 1e-300) || !std::isfinite(det)) return std::nullopt;
+    // The adjugate over the determinant: row i of the inverse is column i of the cofactors.
+    const Vec3 r0{a[0][0], a[0][1], a[0][2]}, r1{a[1][0], a[1][1], a[1][2]}, r2{a[2][0], a[2][1], a[2][2]};
+    const Vec3 c0 = cross(r1, r2) / det, c1 = cross(r2, r0) / det, c2 = cross(r0, r1) / det;
+    AffineMap out;
+    out.linear = Mat3{{{{c0.x, c1.x, c2.x}, {c0.y, c1.y, c2.y}, {c0.z, c1.z, c2.z}}}};
+    out.offset = -(out.linear * m.offset);
+    return out;
+}
+
 Aabb bounds(const Mesh& mesh) {
     Aabb box;
     for (const Vec3& p : mesh.positions) box.grow(p);
@@ -39,6 +54,20 @@ std::optional<std::string> findInvariantViolation(const Mesh& mesh) {
         for (uint16_t k : j)
             if (!mesh.joint_names.empty() && k >= mesh.joint_names.size())
                 return "joint index " + std::to_string(k) + " has no joint name";
+    if (!mesh.skeleton.empty()) {
+        const size_t joints = mesh.skeleton.size();
+        if (joints != mesh.joint_names.size())
+            return "skeleton has " + std::to_string(joints) + " joints, joint_names " + std::to_string(mesh.joint_names.size());
+        for (size_t j = 0; j < joints; ++j) {
+            // Following parents from any joint must reach a root within `joints` steps.
+            std::optional<uint32_t> at = static_cast<uint32_t>(j);
+            for (size_t steps = 0; at; ++steps) {
+                if (*at >= joints) return "joint " + std::to_string(j) + "'s ancestor " + std::to_string(*at) + " is past the skeleton";
+                if (steps > joints) return "joint " + std::to_string(j) + " is its own ancestor";
+                at = mesh.skeleton[*at].parent;
+            }
+        }
+    }
     return std::nullopt;
 }
 
@@ -60,6 +89,22 @@ void appendAttribute(std::vector<T>& dst, size_t dst_vertices, const std::vector
         dst.insert(dst.end(), src.begin(), src.end());
 }
 
+// The skeleton after `other`'s joints were merged into `mesh.joint_names`
+// (which had `joints_before` names; joint_map maps other's joints to mesh's):
+// one entry per name, the joints new to `mesh` taking other's entries.
+void appendSkeleton(Mesh& mesh, size_t joints_before, const Mesh& other, const std::vector<uint16_t>& joint_map) {
+    if (mesh.skeleton.empty() && other.skeleton.empty()) return;
+    mesh.skeleton.resize(joints_before);  // a mesh with names and no skeleton: identity roots
+    mesh.skeleton.resize(mesh.joint_names.size());
+    if (other.skeleton.size() != other.joint_names.size()) return;
+    for (size_t i = 0; i < other.skeleton.size(); ++i) {
+        if (joint_map[i] < joints_before) continue;  // named before: keeps its own entry
+        SkinJoint joint = other.skeleton[i];
+        if (joint.parent) joint.parent = joint_map[*joint.parent];
+        mesh.skeleton[joint_map[i]] = joint;
+    }
+}
+
 }  // namespace
 
 void append(Mesh& mesh, const Mesh& other) {
@@ -67,6 +112,7 @@ void append(Mesh& mesh, const Mesh& other) {
     const size_t other_vertices = other.positions.size();
 
     // Joint indices of `other` are remapped onto `mesh`'s joint names.
+    const size_t joints_before = mesh.joint_names.size();
     std::vector<uint16_t> joint_map(other.joint_names.size());
     if (!other.joint_names.empty()) {
         std::unordered_map<std::string, uint16_t> index;
@@ -77,6 +123,7 @@ void append(Mesh& mesh, const Mesh& other) {
             joint_map[i] = it->second;
         }
     }
+    appendSkeleton(mesh, joints_before, other, joint_map);
     std::vector<std::array<uint16_t, 4>> other_joints = other.joints;
     if (!joint_map.empty())
         for (auto& j : other_joints)

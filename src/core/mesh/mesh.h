@@ -23,6 +23,49 @@ struct Part {
     std::string name;
 };
 
+// x -> linear * x + offset: a glTF node transform or inverse bind matrix
+// (glTF requires both to be affine).
+struct AffineMap {
+    Mat3 linear = Mat3::identity();
+    Vec3 offset;
+
+    Vec3 apply(Vec3 p) const { return linear * p + offset; }
+    friend bool operator==(const AffineMap&, const AffineMap&) = default;
+};
+
+// The composition a * b (b first).
+AffineMap operator*(const AffineMap& a, const AffineMap& b);
+
+// The inverse of `m`; nullopt when its linear part is singular (|det| not
+// above 1e-300, or not finite).
+std::optional<AffineMap> inverse(const AffineMap& m);
+
+// A skin joint (bone) as the file gives it (glTF 2.0, section Skins): where it
+// hangs in the skeleton, its rest transform, and its bind space.
+struct SkinJoint {
+    // The joint above it, an index into Mesh::skeleton; nullopt for a root
+    // joint (its parent node, if any, is not a joint of the skin).
+    std::optional<uint32_t> parent;
+    // The joint node's local rest transform, as the file gives it: a matrix
+    // (column-major, 16 numbers) when the node has one, else translation,
+    // rotation and scale (T * R * S).
+    std::optional<std::array<double, 16>> matrix;
+    Vec3 translation;
+    Quat rotation;
+    Vec3 scale{1, 1, 1};
+    // A root joint's parent node's world transform at rest (identity when the
+    // root joint is a root of the scene): what places the skeleton in the scene.
+    AffineMap parent_world;
+    // The inverse bind matrix from the file (identity when the skin has none):
+    // the skinned mesh's own space to the joint's bind space.
+    AffineMap inverse_bind;
+    // Mesh::positions to the joint's bind space: inverse_bind after the inverse
+    // of the transform the reader applied to the skinned positions (a glTF
+    // reader places every primitive by its node; skinning ignores that node's
+    // transform, so bind space is reached from the mesh's own space).
+    AffineMap bind_from_positions;
+};
+
 struct Mesh {
     std::vector<Vec3> positions;
     std::vector<Triangle> triangles;
@@ -39,6 +82,8 @@ struct Mesh {
 
     // Skin joints (bones) by name, in the order JOINTS_0 indexes them.
     std::vector<std::string> joint_names;
+    // The joints' skeleton: empty, or one entry per joint name, in that order.
+    std::vector<SkinJoint> skeleton;
 
     bool hasUvs() const { return !uvs.empty(); }
     bool hasNormals() const { return !normals.empty(); }
@@ -70,7 +115,8 @@ Aabb bounds(const Mesh& mesh);
 
 // First structural problem of `mesh`, or nullopt when it is well formed:
 // a triangle index past the positions, an attribute array of the wrong size,
-// a part id past `parts`, a joint index past `joint_names`, a non-finite value.
+// a part id past `parts`, a joint index past `joint_names`, a non-finite value,
+// a skeleton not one entry per joint name, or whose parents do not form trees.
 std::optional<std::string> findInvariantViolation(const Mesh& mesh);
 
 // The triangle indices of each part, in order (size == parts.size(); empty
@@ -79,7 +125,9 @@ std::vector<std::vector<uint32_t>> trianglesByPart(const Mesh& mesh);
 
 // Appends `other` to `mesh`, re-indexing its triangles and parts. Attributes
 // present in only one of the two are filled with zeros for the other's vertices;
-// joint indices are remapped by joint name.
+// joint indices are remapped by joint name. A joint `mesh` already names keeps
+// its skeleton entry; a new one takes `other`'s (its parent remapped by name),
+// or a root with identity transforms when `other` has no skeleton.
 void append(Mesh& mesh, const Mesh& other);
 
 }  // namespace solidkit
