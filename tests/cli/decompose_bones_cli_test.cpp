@@ -269,6 +269,37 @@ TEST_F(BonesCli, ObjOutputHasOneObjectPerJointInModelSpace) {
     }
 }
 
+// Not only --by-bones: decompose's glTF output gives every hull its own colour.
+TEST_F(BonesCli, DecomposeGivesEachHullItsOwnMaterial) {
+    std::string obj;
+    for (int k = 0; k < 2; ++k) {
+        for (int i = 0; i < 8; ++i)
+            obj += "v " + std::to_string(3 * k + (i & 1)) + " " + std::to_string(i >> 1 & 1) + " " + std::to_string(i >> 2 & 1) + "\n";
+        const int b = 8 * k + 1;
+        for (const auto& f : std::vector<std::array<int, 3>>{{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
+                                                             {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}})
+            obj += "f " + std::to_string(b + f[0]) + " " + std::to_string(b + f[1]) + " " + std::to_string(b + f[2]) + "\n";
+    }
+    const fs::path in = file("two.obj", obj), out = dir_ / "two.glb";
+    const Result r = run("decompose " + quote(in.string()) + " -o " + quote(out.string()));
+    ASSERT_EQ(r.status, 0) << r.err;
+    const Glb g = glb_facts::readGlb(out.string());
+    ASSERT_EQ(g.json["nodes"].size(), 2u);
+    std::set<int> materials;
+    std::set<std::vector<double>> colours;
+    for (size_t n = 0; n < 2; ++n) {
+        const nlohmann::json& node = g.json["nodes"][n];
+        EXPECT_EQ(node["name"], n == 0 ? "hull_000" : "hull_001");
+        const nlohmann::json& primitive = g.json["meshes"][node["mesh"].get<size_t>()]["primitives"][0];
+        ASSERT_TRUE(primitive.contains("material"));
+        materials.insert(primitive["material"].get<int>());
+        colours.insert(g.json["materials"][primitive["material"].get<size_t>()]["pbrMetallicRoughness"]["baseColorFactor"]
+                           .get<std::vector<double>>());
+    }
+    EXPECT_EQ(materials.size(), 2u);
+    EXPECT_EQ(colours.size(), 2u);
+}
+
 TEST_F(BonesCli, AnInputWithoutASkinIsExitFour) {
     const fs::path out = dir_ / "h.glb";
     const Result r = run("decompose " + quote(data("cube.obj")) + " --by-bones -o " + quote(out.string()));

@@ -4,11 +4,16 @@
 // glb_facts.h from its JSON and BIN chunks, not by solidkit), and
 // bind_from_positions takes each vertex as read (node transforms applied) to
 // where the file's inverse bind matrix takes its raw POSITION; merged
-// instances keep one joint per name; broken skins are refused.
+// instances keep one joint per name; broken skins are refused. And the glTF
+// writer's two part options: a distinct material per part (colour_parts),
+// and parts hung on the skeleton's nodes (part_joints), placed where the
+// joints' rest transforms put them when read back.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <filesystem>
+#include <set>
 
 #include "glb_facts.h"
 #include "gltf_doc.h"
@@ -163,6 +168,118 @@ TEST(Skeleton, InstancesMergeOneJointPerName) {
     ASSERT_EQ(r.mesh.skeleton.size(), 2u);
     EXPECT_EQ(r.mesh.skeleton[1].parent, 0u);
     EXPECT_FALSE(solidkit::findInvariantViolation(r.mesh).has_value());
+}
+
+// A mesh of `parts` unit cubes (8 corners, 12 triangles each) side by side,
+// part k at x = 2k.
+solidkit::Mesh cubes(size_t parts) {
+    solidkit::Mesh m;
+    const std::vector<solidkit::Triangle> faces = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
+                                                   {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
+    for (size_t k = 0; k < parts; ++k) {
+        const auto base = static_cast<uint32_t>(m.positions.size());
+        for (int i = 0; i < 8; ++i)
+            m.positions.push_back({2.0 * double(k) + double(i & 1), double(i >> 1 & 1), double(i >> 2 & 1)});
+        for (const auto& t : faces) {
+            m.triangles.push_back({t[0] + base, t[1] + base, t[2] + base});
+            m.triangle_parts.push_back(static_cast<uint32_t>(k));
+        }
+        m.parts.push_back(solidkit::Part{"hull_" + std::to_string(k)});
+    }
+    return m;
+}
+
+nlohmann::json glbJson(const std::string& bytes) {
+    uint32_t length;
+    std::memcpy(&length, bytes.data() + 12, 4);
+    return nlohmann::json::parse(bytes.substr(20, length));
+}
+
+TEST(GltfPartWrite, EachPartHasItsOwnColourWhenAsked) {
+    const solidkit::Mesh m = cubes(5);
+    solidkit::io::WriteOptions options;
+    solidkit::io::WriteReport report;
+    // Off by default: no invented materials.
+    EXPECT_FALSE(glbJson(solidkit::io::encodeMesh(m, Format::Glb, options, report)).contains("materials"));
+    options.colour_parts = true;
+    const nlohmann::json j = glbJson(solidkit::io::encodeMesh(m, Format::Glb, options, report));
+    ASSERT_EQ(j["materials"].size(), 5u);
+    std::set<int> used;
+    std::set<std::vector<double>> colours;
+    for (const nlohmann::json& node : j["nodes"]) {
+        const nlohmann::json& primitive = j["meshes"][node["mesh"].get<size_t>()]["primitives"][0];
+        ASSERT_TRUE(primitive.contains("material")) << node["name"];
+        EXPECT_TRUE(used.insert(primitive["material"].get<int>()).second) << node["name"];
+        const auto c = j["materials"][primitive["material"].get<size_t>()]["pbrMetallicRoughness"]["baseColorFactor"]
+                           .get<std::vector<double>>();
+        ASSERT_EQ(c.size(), 4u);
+        for (double x : c) EXPECT_TRUE(x >= 0 && x <= 1) << x;
+        // Distinct enough to see: each pair of colours at least 0.1 apart in some channel.
+        for (const auto& other : colours) {
+            double apart = 0;
+            for (size_t i = 0; i < 3; ++i) apart = std::max(apart, std::fabs(other[i] - c[i]));
+            EXPECT_GT(apart, 0.1) << node["name"];
+        }
+        colours.insert(c);
+    }
+    EXPECT_EQ(used.size(), 5u);
+    // The hulls read back as five parts with their names.
+    const ReadResult back = solidkit::io::readMeshFromMemory(solidkit::io::encodeMesh(m, Format::Glb, options, report),
+                                                             Format::Glb, "parts.glb");
+    ASSERT_EQ(back.mesh.parts.size(), 5u);
+    EXPECT_EQ(back.mesh.parts[3].name, "hull_3");
+}
+
+TEST(GltfPartWrite, PartsOnJointsArePlacedByTheRestTransforms) {
+    // Joint 0 "hip" at the root, rotated a quarter turn about z; joint 1 "tip"
+    // under it, translated (0, 2, 0) in hip's frame. Part 0 on tip, part 1 on hip.
+    solidkit::Mesh m = cubes(2);
+    m.joint_names = {"hip", "tip"};
+    m.skeleton.resize(2);
+    const double h = std::sqrt(0.5);
+    m.skeleton[0].rotation = {0, 0, h, h};
+    m.skeleton[1].parent = 0;
+    m.skeleton[1].translation = {0, 2, 0};
+    solidkit::io::WriteOptions options;
+    options.part_joints = {1, 0};
+    options.colour_parts = true;
+    solidkit::io::WriteReport report;
+    const std::string bytes = solidkit::io::encodeMesh(m, Format::Glb, options, report);
+    const nlohmann::json j = glbJson(bytes);
+    ASSERT_EQ(j["nodes"].size(), 2u);
+    EXPECT_EQ(j["nodes"][0]["name"], "hip");
+    EXPECT_EQ(j["nodes"][1]["name"], "tip");
+    EXPECT_EQ(j["nodes"][0]["children"], json({1}));
+    EXPECT_EQ(j["scenes"][0]["nodes"], json({0}));
+    EXPECT_FALSE(j.contains("skins"));
+    // Read back: tip's cube (x 0..1) goes through (0,2,0) then the quarter turn:
+    // (x, y, z) -> (-(y + 2), x, z). Hip's cube (x 2..3) through the turn alone.
+    const ReadResult back = solidkit::io::readMeshFromMemory(bytes, Format::Glb, "joints.glb");
+    ASSERT_EQ(back.mesh.parts.size(), 2u);
+    EXPECT_EQ(back.mesh.parts[0].name, "hip");  // scene order: hip's node first
+    solidkit::Aabb tip_box, hip_box;
+    for (size_t t = 0; t < back.mesh.triangles.size(); ++t)
+        for (uint32_t v : back.mesh.triangles[t]) (back.mesh.triangle_parts[t] == 0 ? hip_box : tip_box).grow(back.mesh.positions[v]);
+    auto near = [](Vec3 a, Vec3 b) { return std::fabs(a.x - b.x) < 1e-6 && std::fabs(a.y - b.y) < 1e-6 && std::fabs(a.z - b.z) < 1e-6; };
+    EXPECT_TRUE(near(tip_box.lo, {-3, 0, 0}) && near(tip_box.hi, {-2, 1, 1}));
+    EXPECT_TRUE(near(hip_box.lo, {-1, 2, 0}) && near(hip_box.hi, {0, 3, 1}));
+}
+
+TEST(GltfPartWrite, ARootJointsParentTransformIsASkeletonRootNode) {
+    solidkit::Mesh m = cubes(1);
+    m.joint_names = {"root"};
+    m.skeleton.resize(1);
+    m.skeleton[0].parent_world.offset = {0, 0, 10};
+    solidkit::io::WriteOptions options;
+    options.part_joints = {0};
+    solidkit::io::WriteReport report;
+    const std::string bytes = solidkit::io::encodeMesh(m, Format::Glb, options, report);
+    const nlohmann::json j = glbJson(bytes);
+    ASSERT_EQ(j["nodes"].size(), 2u);
+    EXPECT_EQ(j["nodes"][1]["name"], "skeleton_root");
+    EXPECT_EQ(j["nodes"][1]["children"], json({0}));
+    const ReadResult back = solidkit::io::readMeshFromMemory(bytes, Format::Glb, "root.glb");
+    EXPECT_EQ(solidkit::bounds(back.mesh).lo.z, 10);
 }
 
 }  // namespace
