@@ -10,14 +10,17 @@
 //   3. gltf_scene.cpp walks the default scene's trees, composing transforms
 //      (matrix, or T * R * S) in double; each (node, mesh) pair becomes one
 //      part. Strips and fans become triangles in the specification's order, a
-//      mirroring transform flips the winding, normals use the inverse transpose.
+//      mirroring transform flips the winding, normals use the inverse transpose;
+//      a skin keeps its skeleton (SkinJoint: parents, rest transforms, bind space).
 //   4. gltf_accessors.cpp decodes the accessors: bounds-checked, strided,
 //      normalised, sparse applied, each charged to one per-file budget
 //      (GltfLimits) before it is allocated.
+//      A skin's inverse bind matrices are decoded here too (float MAT4).
 // Writing (gltf_writer.cpp): one node, mesh and TRIANGLES primitive per part,
 // float32 attributes in one buffer of 4-byte-aligned views (base64 in .gltf,
 // the BIN chunk in .glb); nothing depends on time or addresses, so equal meshes
-// give equal bytes.
+// give equal bytes. WriteOptions can give each part its own coloured material
+// (colour_parts) and hang the parts on the skeleton's joint nodes (part_joints).
 #pragma once
 
 #include <tiny_gltf.h>

@@ -254,7 +254,12 @@ private:
                 inverse_binds[k] = affineFromColumns(c);
             }
         }
-        const std::vector<int> parents = nodeParents();
+        // note: once per file, not per skin: a file of many skins stays linear.
+        if (!parents_) {
+            parents_ = nodeParents();
+            worlds_.assign(model_.nodes.size(), std::nullopt);
+        }
+        const std::vector<int>& parents = *parents_;
         for (size_t k = 0; k < skin.joints.size(); ++k) {
             const int node = skin.joints[k];
             const tinygltf::Node& n = model_.nodes[static_cast<size_t>(node)];
@@ -264,7 +269,7 @@ private:
             if (parent >= 0 && joint_of_node[static_cast<size_t>(parent)] >= 0)
                 joint.parent = static_cast<uint32_t>(joint_of_node[static_cast<size_t>(parent)]);
             else if (parent >= 0)
-                joint.parent_world = nodeWorld(parent, parents);
+                joint.parent_world = nodeWorld(parent, parents, worlds_);
             // Checked (sizes, affine) as the scene's transforms are.
             (void)localTransform(n, node);
             if (!n.matrix.empty()) {
@@ -305,22 +310,35 @@ private:
                             " (glTF nodes form trees: one parent each)");
                 parents[static_cast<size_t>(c)] = static_cast<int>(i);
             }
+        // No cycle: each walk up stops at a root or at a node already cleared
+        // (state 2); meeting a node of the walk itself (state 1) is a cycle. O(nodes).
+        std::vector<uint8_t> state(count, 0);
+        std::vector<int> walk;
         for (size_t i = 0; i < count; ++i) {
-            int at = static_cast<int>(i);
-            for (size_t steps = 0; at >= 0; ++steps) {
-                if (steps > count) corrupt("node " + std::to_string(i) + " is its own ancestor");
-                at = parents[static_cast<size_t>(at)];
+            walk.clear();
+            for (int at = static_cast<int>(i); at >= 0 && state[static_cast<size_t>(at)] != 2;
+                 at = parents[static_cast<size_t>(at)]) {
+                if (state[static_cast<size_t>(at)] == 1) corrupt("node " + std::to_string(at) + " is its own ancestor");
+                state[static_cast<size_t>(at)] = 1;
+                walk.push_back(at);
             }
+            for (int w : walk) state[static_cast<size_t>(w)] = 2;
         }
         return parents;
     }
 
-    // The world transform of `node` at rest: its own and its ancestors'.
-    Affine nodeWorld(int node, const std::vector<int>& parents) const {
-        Affine world;
-        for (int at = node; at >= 0; at = parents[static_cast<size_t>(at)])
-            world = localTransform(model_.nodes[static_cast<size_t>(at)], at) * world;
-        return world;
+    // The world transform of `node` at rest: its own and its ancestors', each
+    // node's kept in `worlds` (one slot per node), so that many calls cost
+    // O(nodes) together.
+    Affine nodeWorld(int node, const std::vector<int>& parents, std::vector<std::optional<Affine>>& worlds) const {
+        std::vector<int> chain;
+        for (int at = node; at >= 0 && !worlds[static_cast<size_t>(at)]; at = parents[static_cast<size_t>(at)]) chain.push_back(at);
+        for (auto it = chain.rbegin(); it != chain.rend(); ++it) {
+            const int parent = parents[static_cast<size_t>(*it)];
+            const Affine above = parent >= 0 ? *worlds[static_cast<size_t>(parent)] : Affine{};
+            worlds[static_cast<size_t>(*it)] = above * localTransform(model_.nodes[static_cast<size_t>(*it)], *it);
+        }
+        return *worlds[static_cast<size_t>(node)];
     }
 
     // All primitives of one (node, mesh) pair, in world coordinates, as one part.
@@ -544,6 +562,8 @@ private:
     size_t positionless_primitives_ = 0;
     size_t stitch_triangles_ = 0;
     std::vector<std::optional<SkinData>> skins_;  // by skin index, decoded on first use
+    std::optional<std::vector<int>> parents_;     // every node's parent (-1: none), once a skin needs them
+    std::vector<std::optional<Affine>> worlds_;   // nodes' rest world transforms, as nodeWorld finds them
 };
 
 }  // namespace

@@ -156,6 +156,17 @@ TEST(Skeleton, BrokenSkinsAreRefused) {
     Doc cycle = skinDoc({});
     cycle.j["nodes"][1]["children"] = {2};  // tip -> hip -> tip
     EXPECT_FALSE(invalidInput([&] { read(cycle.gltf()); }).empty());
+    // Two nodes in a cycle outside the scene, which the scene's walk never
+    // meets: the skin's ancestry check does.
+    Doc apart = skinDoc({});
+    const int x = apart.node(json::object());
+    const int y = apart.node({{"children", {x}}});
+    apart.j["nodes"][static_cast<size_t>(x)]["children"] = {y};
+    EXPECT_TRUE(contains(invalidInput([&] { read(apart.gltf()); }), "is its own ancestor"));
+    // A child with two parents.
+    Doc two = skinDoc({});
+    two.node({{"children", {1}}});  // tip is hip's child already
+    EXPECT_TRUE(contains(invalidInput([&] { read(two.gltf()); }), "is a child of nodes"));
 }
 
 TEST(Skeleton, InstancesMergeOneJointPerName) {
