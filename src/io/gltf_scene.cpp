@@ -20,6 +20,7 @@
 #include <cstdint>
 #include <limits>
 #include <optional>
+#include <unordered_map>
 
 #include "core/base/error.h"
 #include "core/mesh/mesh.h"
@@ -217,14 +218,13 @@ private:
             fail(name_, where + " has " + std::to_string(skin.joints.size()) + " joints",
                  "solidkit keeps at most 65535 joints per mesh");
         SkinData out;
-        std::vector<int> joint_of_node(model_.nodes.size(), -1);
+        std::unordered_map<int, uint32_t> joint_of_node;  // node -> joint index
         for (size_t k = 0; k < skin.joints.size(); ++k) {
             const int j = skin.joints[k];
             if (j < 0 || static_cast<size_t>(j) >= model_.nodes.size())
                 corrupt(where + " has joint node " + std::to_string(j) + ", which does not exist");
-            if (joint_of_node[static_cast<size_t>(j)] >= 0)
+            if (!joint_of_node.emplace(j, static_cast<uint32_t>(k)).second)
                 corrupt(where + " lists node " + std::to_string(j) + " twice among its joints");
-            joint_of_node[static_cast<size_t>(j)] = static_cast<int>(k);
             const std::string& n = model_.nodes[static_cast<size_t>(j)].name;
             out.names.push_back(n.empty() ? "node" + std::to_string(j) : n);
         }
@@ -266,8 +266,8 @@ private:
             SkinJoint joint;
             joint.inverse_bind = inverse_binds[k];
             const int parent = parents[static_cast<size_t>(node)];
-            if (parent >= 0 && joint_of_node[static_cast<size_t>(parent)] >= 0)
-                joint.parent = static_cast<uint32_t>(joint_of_node[static_cast<size_t>(parent)]);
+            if (const auto above = joint_of_node.find(parent); above != joint_of_node.end())
+                joint.parent = above->second;
             else if (parent >= 0)
                 joint.parent_world = nodeWorld(parent, parents, worlds_);
             // Checked (sizes, affine) as the scene's transforms are.
