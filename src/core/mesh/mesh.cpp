@@ -100,8 +100,35 @@ void appendSkeleton(Mesh& mesh, size_t joints_before, const Mesh& other, const s
     for (size_t i = 0; i < other.skeleton.size(); ++i) {
         if (joint_map[i] < joints_before) continue;  // named before: keeps its own entry
         SkinJoint joint = other.skeleton[i];
-        if (joint.parent) joint.parent = joint_map[*joint.parent];
+        if (joint.parent) {
+            if (*joint.parent < joint_map.size())
+                joint.parent = joint_map[*joint.parent];
+            else
+                joint.parent.reset();
+        }
         mesh.skeleton[joint_map[i]] = joint;
+    }
+    // note: a name `other` repeats is one joint here, and parents remapped by
+    // name can then close a cycle (A under B under another A). Each walk up
+    // that returns into itself cuts the link that closed it: that joint
+    // becomes a root. Walk states keep it linear.
+    const size_t n = mesh.skeleton.size();
+    std::vector<uint8_t> state(n, 0);  // 0 unseen, 1 on this walk, 2 reaches a root
+    std::vector<size_t> walk;
+    for (size_t i = 0; i < n; ++i) {
+        walk.clear();
+        for (size_t at = i; state[at] != 2;) {
+            if (state[at] == 1) {
+                mesh.skeleton[walk.back()].parent.reset();
+                break;
+            }
+            state[at] = 1;
+            walk.push_back(at);
+            const std::optional<uint32_t> up = mesh.skeleton[at].parent;
+            if (!up) break;
+            at = *up;
+        }
+        for (size_t w : walk) state[w] = 2;
     }
 }
 

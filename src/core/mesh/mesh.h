@@ -126,8 +126,10 @@ std::vector<std::vector<uint32_t>> trianglesByPart(const Mesh& mesh);
 // Appends `other` to `mesh`, re-indexing its triangles and parts. Attributes
 // present in only one of the two are filled with zeros for the other's vertices;
 // joint indices are remapped by joint name. A joint `mesh` already names keeps
-// its skeleton entry; a new one takes `other`'s (its parent remapped by name),
-// or a root with identity transforms when `other` has no skeleton.
+// its skeleton entry; a new one takes `other`'s (its parent remapped by name;
+// the last of a name `other` repeats), or a root with identity transforms when
+// `other` has no skeleton. Where repeated names close a cycle of parents, the
+// joint whose link closes it becomes a root.
 void append(Mesh& mesh, const Mesh& other);
 
 }  // namespace solidkit

@@ -56,6 +56,48 @@ TEST(Mesh, AppendMergesPartsAttributesAndJoints) {
     EXPECT_EQ(trianglesByPart(a), (std::vector<std::vector<uint32_t>>{{0}, {1}}));
 }
 
+// The skeleton follows the joint names through append: a joint new to the
+// mesh takes the other's entry, its parent remapped by name; a name the other
+// repeats cannot close a cycle (B under A, A under the other B, read as one A
+// and one B).
+TEST(Mesh, AppendMergesTheSkeletonByName) {
+    Mesh a, b;
+    a.positions = {{0, 0, 0}};
+    a.joints = {{0, 0, 0, 0}};
+    a.weights = {{1, 0, 0, 0}};
+    a.joint_names = {"hip"};
+    a.skeleton.resize(1);
+    a.skeleton[0].translation = {1, 0, 0};
+    b.positions = {{0, 0, 0}};
+    b.joints = {{1, 0, 0, 0}};
+    b.weights = {{1, 0, 0, 0}};
+    b.joint_names = {"hip", "knee"};
+    b.skeleton.resize(2);
+    b.skeleton[0].translation = {9, 9, 9};  // hip is a's already: a's entry stays
+    b.skeleton[1].parent = 0;
+    b.skeleton[1].translation = {0, -1, 0};
+    append(a, b);
+    ASSERT_EQ(a.skeleton.size(), 2u);
+    EXPECT_EQ(a.skeleton[0].translation, (Vec3{1, 0, 0}));
+    EXPECT_EQ(a.skeleton[1].parent, 0u);
+    EXPECT_EQ(a.skeleton[1].translation, (Vec3{0, -1, 0}));
+    EXPECT_FALSE(findInvariantViolation(a).has_value());
+
+    Mesh c, d;
+    d.positions = {{0, 0, 0}};
+    d.joints = {{0, 0, 0, 0}};
+    d.weights = {{1, 0, 0, 0}};
+    d.joint_names = {"A", "B", "A", "B"};
+    d.skeleton.resize(4);
+    d.skeleton[2].parent = 1;  // the second A under the first B
+    d.skeleton[3].parent = 0;  // the second B under the first A: by name, A under B under A
+    c.positions = {{1, 1, 1}};
+    append(c, d);
+    ASSERT_EQ(c.joint_names, (std::vector<std::string>{"A", "B"}));
+    EXPECT_FALSE(findInvariantViolation(c).has_value()) << *findInvariantViolation(c);
+    EXPECT_TRUE(!c.skeleton[0].parent || !c.skeleton[1].parent);  // one of them became a root
+}
+
 TEST(Mesh, QuaternionToMatrixIsARotation) {
     const double s = std::sqrt(0.5);
     const Mat3 r = toMatrix(Quat{0, 0, s, s});  // 90 degrees about z
