@@ -41,6 +41,7 @@ add_executable(solidkit_core_tests
   core/decompose/decompose_test.cpp
   core/decompose/remesh_test.cpp
   core/decompose/score_test.cpp
+  core/decompose/bones_test.cpp
 )
 target_link_libraries(solidkit_core_tests PRIVATE solidkit_core solidkit_flags GTest::gtest_main)
 # GMP rationals: the exact reference of predicates_exact_test (libgmp-dev, from scripts/setup).
@@ -71,6 +72,7 @@ add_executable(solidkit_io_tests
   io/simplify_hull_corpus_test.cpp
   io/plane_cut_corpus_test.cpp
   io/triangulation_report_test.cpp
+  io/skeleton_test.cpp
 )
 target_link_libraries(solidkit_io_tests PRIVATE solidkit_io solidkit_flags GTest::gtest_main nlohmann_json::nlohmann_json)
 target_compile_definitions(solidkit_io_tests PRIVATE SOLIDKIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -100,6 +102,7 @@ add_executable(solidkit_cli_tests
   cli/decompose_cli_test.cpp
   cli/decompose_preprocess_cli_test.cpp
   cli/score_cli_test.cpp
+  cli/decompose_bones_cli_test.cpp
   cli/massprops_cli_test.cpp
   cli/contract_cli_test.cpp
   cli/regressions_cli_test.cpp

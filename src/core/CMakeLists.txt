@@ -49,6 +49,7 @@ solidkit_core_folder(convex  SOURCES convex/hull.cpp convex/convex.cpp convex/si
 solidkit_core_folder(cut     SOURCES cut/plane_cut.cpp
                              DEPENDS base exact mesh mass convex)
 solidkit_core_folder(decompose SOURCES decompose/concavity.cpp decompose/decompose.cpp decompose/remesh.cpp decompose/score.cpp
+                             decompose/bones.cpp
                              DEPENDS base mesh spatial query mass convex cut)
 
 # Threads: OpenMP (GCC's libgomp; clang needs libomp-dev, which scripts/setup
