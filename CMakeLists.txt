@@ -114,6 +114,7 @@ add_executable(solidkit
   cli/cmd_crop.cpp
   cli/cmd_decompose.cpp
   cli/progress.cpp
+  cli/solid_input.cpp
   cli/cmd_score.cpp
   cli/query_output.cpp
 )

@@ -72,13 +72,23 @@ for name in "${names[@]}"; do
   else
     echo "{\"peer\": \"solidkit\", \"error\": \"solidkit decompose exited $? (see $name.solidkit.err)\"}" >> "$runs"
   fi
+  # With the PhysX GPU limit of 64 corners per hull (simplify-hull's outer
+  # mode): the hulls must still cover the mesh.
+  wait_idle
+  say "$name: solidkit --max-vertices-per-hull 64"
+  t0=$(now)
+  if timeout "$timeout" "$solidkit" decompose "$obj" --max-vertices-per-hull 64 -o "$scratch/$name.solidkit_v64.obj" > "$scratch/$name.solidkit_v64.report.json" 2>"$scratch/$name.solidkit_v64.err"; then
+    echo "{\"peer\": \"solidkit_v64\", \"time_s\": $(awk -v a="$t0" -v b="$(now)" 'BEGIN { print b - a }')}" >> "$runs"
+  else
+    echo "{\"peer\": \"solidkit_v64\", \"error\": \"solidkit decompose --max-vertices-per-hull 64 exited $? (see $name.solidkit_v64.err)\"}" >> "$runs"
+  fi
   for peer in "${peer_names[@]}"; do
     wait_idle
     say "$name: $peer"
     "$py" "$here/decompose_peers.py" "$obj" --peer "$peer" -o "$scratch/$name.$peer.obj" --timeout "$timeout" >> "$runs"
   done
   # Every tool's hulls, scored by the one definition.
-  for tool in solidkit "${peer_names[@]}"; do
+  for tool in solidkit solidkit_v64 "${peer_names[@]}"; do
     if [ -s "$scratch/$name.$tool.obj" ]; then
       "$solidkit" score "$obj" "$scratch/$name.$tool.obj" > "$scratch/$name.$tool.score.json" 2>>"$scratch/$name.score.err" || true
     fi

@@ -9,6 +9,7 @@
 
 #include "command.h"
 #include "progress.h"
+#include "solid_input.h"
 #include "core/base/tolerance.h"
 #include "core/check/solid_surface.h"
 #include "core/convex/hull.h"
@@ -40,10 +41,6 @@ struct DecomposeCommandOptions {
     bool by_bones = false;    // one hull per skin joint (runDecomposeByBones)
     double min_weight = 0;    // --by-bones: a vertex's dominant joint's share of its weight, at least
 };
-
-// The rebuild's grid step as a fraction of the concavity threshold (mesh
-// units): see "Preprocessing" in docs/decompose.md for the measurements behind it.
-constexpr double kPreprocessCellFraction = 0.5;
 
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
@@ -252,86 +249,22 @@ int runDecompose(const DecomposeCommandOptions& options) {
     const double unit = concavityUnit(box);
     const double concavity_threshold = options.concavity_abs ? *options.concavity_abs / unit : options.concavity;
     std::vector<std::string> warnings;
-    Mesh solid;
-    io::Json preprocess{{"mode", options.preprocess}, {"rebuilt", false}};
-    double preprocess_s = 0;
-    {
-        const Clock::time_point t_pre = Clock::now();
-        Weld weld = weldPositions(mesh.positions, 0);
-        SolidSurface surface = solidSurface(mesh.positions, mesh.triangles, weld);
-        if (!(surface.edges.closed && surface.edges.consistently_oriented) && tol > 0) {
-            weld = weldPositions(mesh.positions, tol);
-            surface = solidSurface(mesh.positions, mesh.triangles, weld);
-        }
-        const bool solid_input = surface.edges.closed && surface.edges.consistently_oriented;
-        const std::string facts = std::to_string(surface.edges.boundary_edges) + " boundary edges, " +
-                                  std::to_string(surface.edges.nonmanifold_edges) + " non-manifold edges, " +
-                                  std::to_string(surface.flipped_triangles) + " flipped triangles";
-        if (!solid_input && options.preprocess == "off")
-            throw Error(Errc::Geometry, "not a closed, consistently oriented surface (" + facts +
-                                            "); a decomposition splits a solid: close it (solidkit check says where), or "
-                                            "drop --preprocess off to rebuild it");
-        if (solid_input && options.preprocess != "on") {
-            preprocess["reason"] = "closed and consistently oriented: decomposed as it is";
-            solid.positions = mesh.positions;
-            for (size_t i = 0; i < solid.positions.size(); ++i) solid.positions[i] = mesh.positions[weld.representative[i]];
-            solid.triangles = mesh.triangles;
-            if (signedVolume(solid.positions, solid.triangles) < 0) {
-                // Closed and consistent but facing inward: turned outward, as `inside` does.
-                for (Triangle& t : solid.triangles) std::swap(t[1], t[2]);
-                warnings.push_back("the surface faces inward; it is decomposed turned outward");
-            }
-        } else {
-            // Decision: the cell is kPreprocessCellFraction of the concavity
-            // threshold in mesh units, so that the rebuild moves the surface by
-            // well under what the decomposition tolerates (measured in
-            // docs/decompose.md); rebuildClosedSurface grows it at its cap.
-            RemeshOptions remesh;
-            remesh.cell = kPreprocessCellFraction * concavity_threshold * unit;
-            remesh.threads = options.threads;
-            // A soup (no edge shared by two triangles) encloses nothing: its shell.
-            remesh.shell_only = surface.edges.edges > 0 && surface.edges.boundary_edges == surface.edges.edges;
-            const RemeshResult rebuilt = rebuildClosedSurface(mesh.positions, mesh.triangles, remesh);
-            if (rebuilt.mesh.triangles.empty())
-                throw Error(Errc::Geometry, "nothing to rebuild: the triangles enclose no volume and cover no area; give a "
-                                            "mesh with area");
-            ConcavityOptions sampling;
-            sampling.unit = unit;
-            const SurfaceGap gap =
-                surfaceGap(mesh.positions, mesh.triangles, rebuilt.mesh.positions, rebuilt.mesh.triangles, sampling, options.threads);
-            const std::string reason =
-                solid_input ? std::string("--preprocess on")
-                            : "not a closed, consistently oriented surface (" + facts + ")";
-            char what[512];
-            std::snprintf(what, sizeof what,
-                          "%s: rebuilt as the boundary of what it encloses%s on a grid of cell %.6g%s (%zu triangles); the "
-                          "rebuilt surface is within %.6g of the input, the input within %.6g of it (%.3g and %.3g in "
-                          "the concavity unit)",
-                          reason.c_str(), rebuilt.shell ? " and a shell of two cells around the triangles it leaves out" : "",
-                          rebuilt.cell, rebuilt.capped ? " (grown to the grid's cap)" : "", rebuilt.mesh.triangles.size(),
-                          gap.b_to_a, gap.a_to_b, gap.b_to_a / unit, gap.a_to_b / unit);
-            warnings.push_back(what);
-            preprocess["rebuilt"] = true;
-            preprocess["reason"] = reason;
-            preprocess["grid"] = io::Json{{"cell", rebuilt.cell},
-                                          {"cell_concavity", rebuilt.cell / (concavity_threshold * unit)},
-                                          {"points", io::Json::array({rebuilt.grid_points[0], rebuilt.grid_points[1], rebuilt.grid_points[2]})},
-                                          {"capped", rebuilt.capped}};
-            preprocess["shell"] = rebuilt.shell;
-            preprocess["shell_triangles"] = rebuilt.shell_triangles;
-            preprocess["triangles"] = rebuilt.mesh.triangles.size();
-            preprocess["components"] = rebuilt.components;
-            preprocess["dropped_components"] = rebuilt.dropped_components;
-            preprocess["volume"] = rebuilt.volume;
-            preprocess["distances"] = io::Json{{"input_to_rebuilt", gap.a_to_b},
-                                               {"rebuilt_to_input", gap.b_to_a},
-                                               {"input_to_rebuilt_concavity", gap.a_to_b / unit},
-                                               {"rebuilt_to_input_concavity", gap.b_to_a / unit}};
-            solid = rebuilt.mesh;
-        }
-        preprocess_s = since(t_pre);
-        preprocess["seconds"] = preprocess_s;
-    }
+    // --preprocess (docs/decompose.md, "Preprocessing"): cli/solid_input.h.
+    // Decision: the rebuild's cell is kPreprocessCellFraction of the concavity
+    // threshold in mesh units, so that the rebuild moves the surface by well
+    // under what the decomposition tolerates (measured in docs/decompose.md).
+    SolidInputOptions solid_options;
+    solid_options.preprocess = options.preprocess;
+    solid_options.cell = kPreprocessCellFraction * concavity_threshold * unit;
+    solid_options.threshold = concavity_threshold * unit;
+    solid_options.weld_tolerance = tol;
+    solid_options.threads = options.threads;
+    solid_options.purpose = "a decomposition splits a solid";
+    solid_options.verb = "decomposed";
+    SolidInput prepared = solidInput(mesh, solid_options, warnings);
+    const Mesh& solid = prepared.solid;
+    io::Json& preprocess = prepared.preprocess;
+    const double preprocess_s = preprocess["seconds"].get<double>();
     const double read_s = since(start);
 
     DecomposeOptions decompose_options;

@@ -7,6 +7,7 @@
 #include <optional>
 
 #include "command.h"
+#include "solid_input.h"
 #include "core/base/tolerance.h"
 #include "core/check/solid_surface.h"
 #include "core/decompose/decompose.h"
@@ -24,40 +25,11 @@ struct ScoreCommandOptions {
     double weld_rel = kDefaultRelTol;
     int threads = 0;
     bool details = false;
+    std::string preprocess = "auto";  // auto | on | off, as decompose's
 };
 
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
-
-// MESH as decompose prepares its input: closed and consistently oriented
-// after the weld (exact positions first), each vertex moved onto its weld
-// representative, turned outward when it faces inward.
-// note: the same steps as cli/cmd_decompose.cpp, so that a mesh decompose
-// accepts is scored as decompose saw it.
-Mesh closedSolid(const Mesh& mesh, double tol, std::vector<std::string>& warnings) {
-    if (mesh.triangles.empty())
-        throw Error(Errc::Geometry, "no triangles: a decomposition is scored against a solid; give a closed mesh, not a point cloud");
-    Weld weld = weldPositions(mesh.positions, 0);
-    SolidSurface surface = solidSurface(mesh.positions, mesh.triangles, weld);
-    if (!(surface.edges.closed && surface.edges.consistently_oriented) && tol > 0) {
-        weld = weldPositions(mesh.positions, tol);
-        surface = solidSurface(mesh.positions, mesh.triangles, weld);
-    }
-    if (!(surface.edges.closed && surface.edges.consistently_oriented))
-        throw Error(Errc::Geometry, "not a closed, consistently oriented surface (" + std::to_string(surface.edges.boundary_edges) +
-                                        " boundary edges, " + std::to_string(surface.edges.nonmanifold_edges) + " non-manifold edges, " +
-                                        std::to_string(surface.flipped_triangles) +
-                                        " flipped triangles); a score measures hulls against a solid: close it (solidkit check says where)");
-    Mesh solid;
-    solid.positions.resize(mesh.positions.size());
-    for (size_t i = 0; i < solid.positions.size(); ++i) solid.positions[i] = mesh.positions[weld.representative[i]];
-    solid.triangles = mesh.triangles;
-    if (signedVolume(solid.positions, solid.triangles) < 0) {
-        for (Triangle& t : solid.triangles) std::swap(t[1], t[2]);
-        warnings.push_back("the mesh faces inward; it is scored turned outward");
-    }
-    return solid;
-}
 
 // The hulls: each part of a file, or each mesh file of a folder (sorted by
 // name, files of other extensions skipped), as its convex hull.
@@ -125,7 +97,22 @@ int runScore(const ScoreCommandOptions& options) {
     printWarnings(read.report.warnings);
     const Aabb box = bounds(read.mesh);
     const double tol = absoluteTolerance(box, options.weld_rel);
-    const Mesh solid = closedSolid(read.mesh, tol, warnings);
+    // MESH as decompose prepares it (cli/solid_input.h), an open one rebuilt
+    // as decompose rebuilds it at its default threshold: a decomposition is
+    // scored against the surface it was made from.
+    SolidInputOptions solid_options;
+    solid_options.preprocess = options.preprocess;
+    solid_options.threshold = DecomposeOptions{}.concavity * concavityUnit(box);
+    solid_options.cell = kPreprocessCellFraction * solid_options.threshold;
+    solid_options.weld_tolerance = tol;
+    solid_options.threads = options.threads;
+    solid_options.purpose = "a score measures hulls against a solid";
+    solid_options.verb = "scored";
+    SolidInput prepared = solidInput(read.mesh, solid_options, warnings);
+    const Mesh& solid = prepared.solid;
+    // Its time goes with the others in "seconds" (the rest of the report is the same on every run).
+    const double preprocess_s = prepared.preprocess["seconds"].get<double>();
+    prepared.preprocess.erase("seconds");
     const double mesh_volume = signedVolume(solid.positions, solid.triangles);
     const double diagonal = box.diagonal();
 
@@ -200,7 +187,8 @@ int runScore(const ScoreCommandOptions& options) {
     out["overlap_rel"] = relative(overlap.volume, mesh_volume);
     out["overlap_pairs"] = overlap.pairs;
     out["hulls"] = std::move(per_hull);
-    out["seconds"] = io::Json{{"read", read_s},       {"fit", fit_s},         {"coverage", cover_s},
+    out["preprocess"] = std::move(prepared.preprocess);
+    out["seconds"] = io::Json{{"read", read_s - preprocess_s}, {"preprocess", preprocess_s}, {"fit", fit_s},         {"coverage", cover_s},
                               {"hausdorff", to_solid_s}, {"overlap", overlap_s}, {"total", since(start)}};
     out["warnings"] = warnings;
     printWarnings(warnings);
@@ -226,8 +214,14 @@ void registerScore(CLI::App& app, Action& action) {
                     "mesh units per unit of the reported concavity (default: half MESH's longest bounding-box side, CoACD's unit)")
         ->check(CLI::PositiveNumber);
     cmd->add_flag("--json", options->details, "also report each hull's corners and planes");
+    cmd->add_option("--preprocess", options->preprocess,
+                    "auto: score against the closed surface decompose rebuilds (at its default threshold) when MESH is not "
+                    "closed, manifold and consistently oriented, else MESH as it is; on: always rebuild; off: refuse such "
+                    "MESH (exit 4)")
+        ->check(CLI::IsMember({"auto", "on", "off"}))
+        ->capture_default_str();
     addWeldToleranceOption(*cmd, options->weld_rel);
-    addThreadsOption(*cmd, options->threads, "threads for the hulls' fits, the samples and the overlaps");
+    addThreadsOption(*cmd, options->threads, "threads for the hulls' fits, the samples, the overlaps and a rebuild");
     cmd->footer(helpFooter("solidkit score chair.obj chair_hulls.obj"));
     cmd->callback([options, &action] { action = [options] { return runScore(*options); }; });
 }

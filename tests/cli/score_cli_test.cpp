@@ -166,6 +166,26 @@ TEST_F(Score, AFolderOfFilesAsHulls) {
     EXPECT_EQ(j["hulls_input"]["files"], 2);
 }
 
+TEST_F(Score, AnOpenMeshIsScoredAgainstTheSurfaceDecomposeRebuilds) {
+    // The unit cube without its top (two triangles, the last of boxLines's
+    // faces at z = 1 dropped): open, so rebuilt, on a grid of cell 0.0125
+    // (half of 0.05 of the unit 0.5), within a cell of the cube.
+    std::string open = boxObj(0, 1);
+    open = open.substr(0, open.rfind("f ", open.rfind("f ") - 1));
+    file("open.obj", open);
+    file("cube.obj", boxObj(0, 1));
+    const nlohmann::json j = score(p("open.obj") + " " + p("cube.obj"));
+    EXPECT_EQ(j["preprocess"]["rebuilt"], true);
+    EXPECT_NEAR(j["preprocess"]["grid"]["cell"].get<double>(), 0.0125, 1e-12);
+    EXPECT_NEAR(num(j, "mesh_volume"), 1, 0.05);
+    EXPECT_LT(num(j, "hausdorff_mesh_to_hulls") * num(j, "diagonal"), 0.0125);
+    EXPECT_LT(num(j, "hausdorff_hulls_to_mesh") * num(j, "diagonal"), 0.0125);
+    EXPECT_LT(num(j, "concavity"), 0.05);
+    const Result off = run("score " + p("open.obj") + " " + p("cube.obj") + " --preprocess off");
+    EXPECT_EQ(off.status, 4);
+    EXPECT_NE(off.err.find("boundary edges"), std::string::npos) << off.err;
+}
+
 TEST_F(Score, BadInputExitsWithItsCode) {
     file("cube.obj", boxObj(0, 1));
     file("open.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\n");
@@ -177,7 +197,8 @@ TEST_F(Score, BadInputExitsWithItsCode) {
         int status;
         const char* says;
     } cases[] = {
-        {p("open.obj") + " " + p("cube.obj"), 4, "boundary edges"},
+        {p("open.obj") + " " + p("cube.obj") + " --preprocess off", 4, "boundary edges"},
+        {p("cube.obj") + " " + p("cube.obj") + " --preprocess sometimes", 2, "--preprocess"},
         {p("cube.obj") + " " + p("missing.obj"), 3, "missing.obj: no such file or folder"},
         {p("cube.obj") + " " + p("missing_folder/"), 3, "no such file or folder"},
         {p("missing.obj") + " " + p("cube.obj"), 3, "missing.obj"},

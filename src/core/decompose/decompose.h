@@ -4,21 +4,22 @@
 //
 // The method (docs/decompose.md has the decisions and their measurements):
 // 1. Split. A piece whose concavity (concavity.h, CoACD's measure) is above
-//    the threshold is cut by one plane with closed caps (cutByPlane, exact
-//    sides, so pieces are closed and meet only on their cut planes); each
-//    connected part of each side is a new piece. The plane is the best of a
-//    set of candidates, scored in parallel by a fast estimate of the concavity
-//    the cut leaves (the worse side's), then refined: planes normal to the
-//    three axes (CoACD's only kind) and to the piece's principal axes at
-//    evenly spaced offsets, and planes through the piece's deepest pockets
-//    (the surface samples deepest inside its hull, where the concavity is);
-//    the best is refined by a golden-section search of its offset and by
-//    tilting its normal.
+//    the threshold is cut by one plane, or by a slab of two parallel planes,
+//    with closed caps (cutByPlane, exact sides, so pieces are closed and meet
+//    only on their cut planes); each connected part of each side is a new
+//    piece. Candidates: planes normal to the three axes (CoACD's only kind)
+//    and to the piece's principal axes at evenly spaced offsets, planes
+//    through the piece's deepest pockets, and slabs between two of the
+//    offsets. Each is scored in parallel by CoACD's search cost, the largest
+//    volume term among the pieces it leaves, with each connected part of
+//    each side taken apart; the best plane is refined (its offset, then its
+//    normal tilted), and a slab is taken only where no plane reaches the
+//    threshold and the slab is better.
 // 2. Merge. Pairs of hulls whose merged hull's concavity estimate (CoACD's
-//    hull-against-hulls cost) is within the threshold are merged, cheapest
-//    first, each merge verified with the concavity of the input's part inside
-//    the merged hull; then, while there are more than max_hulls, the cheapest
-//    pairs whatever their cost.
+//    hull-against-hulls cost, on their union's boundary) is within twice the
+//    threshold are merged, cheapest first, each merge verified with the
+//    concavity of the input's part inside the merged hull; then, while there
+//    are more than max_hulls, the cheapest pairs whatever their cost.
 // 3. Limit. A hull over the per-hull budget is replaced by simplify-hull's
 //    outer hull within it, which contains it: the hulls still cover the input.
 // Deterministic: no random choice (samples come from a fixed hash), ties go to
