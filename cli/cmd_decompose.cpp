@@ -8,6 +8,7 @@
 #include <optional>
 
 #include "command.h"
+#include "convex_output.h"
 #include "progress.h"
 #include "solid_input.h"
 #include "core/base/tolerance.h"
@@ -187,13 +188,7 @@ int runDecomposeByBones(const DecomposeCommandOptions& options) {
                    {"planes", b.hull->faceCount()},
                    {"volume", volume(*b.hull)},
                    {"simplified", b.simplified}};
-        if (options.details) {
-            io::Json corners = io::Json::array(), planes = io::Json::array();
-            for (const Vec3& x : b.hull->vertices()) corners.push_back(io::Json::array({x.x, x.y, x.z}));
-            for (const Plane& p : b.hull->planes) planes.push_back(io::Json::array({p.n.x, p.n.y, p.n.z, p.d}));
-            j["corners"] = std::move(corners);
-            j["hull_planes"] = std::move(planes);
-        }
+        if (options.details) addHullDetails(j, *b.hull);
         joints.push_back(std::move(j));
     }
     io::Json out;
@@ -334,13 +329,7 @@ int runDecompose(const DecomposeCommandOptions& options) {
                    {"concavity", h.concavity.value() / unit},
                    {"pieces", h.pieces.size()},
                    {"simplified", h.simplified}};
-        if (options.details) {
-            io::Json corners = io::Json::array(), planes = io::Json::array();
-            for (const Vec3& x : h.hull.vertices()) corners.push_back(io::Json::array({x.x, x.y, x.z}));
-            for (const Plane& p : h.hull.planes) planes.push_back(io::Json::array({p.n.x, p.n.y, p.n.z, p.d}));
-            j["corners"] = std::move(corners);
-            j["hull_planes"] = std::move(planes);
-        }
+        if (options.details) addHullDetails(j, h.hull);
         hulls.push_back(std::move(j));
     }
     io::Json out;

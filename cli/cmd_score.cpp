@@ -7,6 +7,7 @@
 #include <optional>
 
 #include "command.h"
+#include "convex_output.h"
 #include "solid_input.h"
 #include "core/base/tolerance.h"
 #include "core/check/solid_surface.h"
@@ -156,13 +157,7 @@ int runScore(const ScoreCommandOptions& options) {
                    {"concavity", f.concavity.value() / unit},
                    {"part_vertices", hulls.parts.part_vertices[i]},
                    {"convex", static_cast<bool>(hulls.parts.convex[i])}};
-        if (options.details) {
-            io::Json corners = io::Json::array(), planes = io::Json::array();
-            for (const Vec3& x : h[i].vertices()) corners.push_back(io::Json::array({x.x, x.y, x.z}));
-            for (const Plane& p : h[i].planes) planes.push_back(io::Json::array({p.n.x, p.n.y, p.n.z, p.d}));
-            j["corners"] = std::move(corners);
-            j["hull_planes"] = std::move(planes);
-        }
+        if (options.details) addHullDetails(j, h[i]);
         per_hull.push_back(std::move(j));
     }
     const auto relative = [](double x, double to) { return to > 0 ? x / to : 0.0; };
