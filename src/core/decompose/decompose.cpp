@@ -467,7 +467,9 @@ Scored chooseCut(const Piece& piece, const ConvexPolyhedron& hull, double k, dou
     }
     std::vector<Cut> candidates, slabs;
     for (const Vec3& n : directions) {
-        const auto [lo, hi] = extent(m.positions, n);
+        // note: named, not a structured binding: clang before 16 cannot capture one.
+        const std::pair<double, double> range = extent(m.positions, n);
+        const double lo = range.first, hi = range.second;
         auto at = [&](int i) { return lo + (hi - lo) * i / (kOffsets + 1); };
         for (int i = 1; i <= kOffsets; ++i) candidates.push_back(planeAt(n, at(i)));
         // Slabs between every two of every other offset.
