@@ -97,6 +97,63 @@ VertexSide vertexSide(const Plane& plane, Vec3 x, double snap) {
     return {side, std::fabs(planeValue(plane, x)) < snap};
 }
 
+// Turning clockwise from the direction v -> back (where the loop came
+// from), is v -> a met before v -> b? Exact (orient2d, and signs of
+// coordinate differences for collinear directions); the way straight back
+// comes last.
+bool clockwiseBefore(Point2 v, Point2 back, Point2 a, Point2 b) {
+    auto sgn = [](double x) { return (x > 0) - (x < 0); };  // exact for a difference of doubles
+    auto rank = [&](Point2 w) {  // 0: (0, π) clockwise, 1: π, 2: (π, 2π), 3: 2π (straight back)
+        const int o = orient2d(v.x, v.y, back.x, back.y, w.x, w.y);
+        if (o < 0) return 0;
+        if (o > 0) return 2;
+        const bool same = sgn(back.x - v.x) == sgn(w.x - v.x) && sgn(back.y - v.y) == sgn(w.y - v.y);
+        return same ? 3 : 1;
+    };
+    const int ra = rank(a), rb = rank(b);
+    if (ra != rb) return ra < rb;
+    if (ra == 1 || ra == 3) return false;
+    return orient2d(v.x, v.y, a.x, a.y, b.x, b.y) < 0;  // b clockwise from a: a first
+}
+
+// Chains directed edges (each used once) into closed loops.
+std::vector<std::vector<uint32_t>> chainLoops(const std::vector<Point2>& pts, const std::vector<std::array<uint32_t, 2>>& e) {
+    const size_t nv = pts.size();
+    std::vector<uint32_t> start(nv + 1, 0), out(e.size());
+    for (const auto& ed : e) ++start[ed[0] + 1];
+    for (size_t v = 0; v < nv; ++v) start[v + 1] += start[v];
+    {
+        std::vector<uint32_t> fill(start.begin(), start.end() - 1);
+        for (uint32_t i = 0; i < e.size(); ++i) out[fill[e[i][0]]++] = i;
+    }
+    std::vector<char> used(e.size(), 0);
+    std::vector<std::vector<uint32_t>> loops;
+    for (uint32_t first = 0; first < e.size(); ++first) {
+        if (used[first]) continue;
+        std::vector<uint32_t> loop;
+        uint32_t cur = first;
+        used[cur] = 1;
+        const uint32_t origin = e[first][0];
+        loop.push_back(origin);
+        while (true) {
+            const uint32_t from = e[cur][0], v = e[cur][1];
+            if (v == origin) break;
+            loop.push_back(v);
+            uint32_t next = kNone;
+            for (uint32_t k = start[v]; k < start[v + 1]; ++k) {
+                const uint32_t cand = out[k];
+                if (used[cand]) continue;
+                if (next == kNone || clockwiseBefore(pts[v], pts[from], pts[e[cand][1]], pts[e[next][1]])) next = cand;
+            }
+            if (next == kNone) break;  // an open chain (the input is open): ends here
+            used[next] = 1;
+            cur = next;
+        }
+        loops.push_back(std::move(loop));
+    }
+    return loops;
+}
+
 class Cutter {
 public:
     Cutter(const Mesh& mesh, const Plane& plane, const CutOptions& options)
@@ -118,9 +175,9 @@ public:
         setFrame();
         parallelChunks(2, 1, options_.threads, [&](size_t side, size_t) {
             if (side == 0)
-                result.below = buildSide(below_, cap, +1, result.below_origin);
+                result.below = buildSide(below_, cap, +1, result.below_origin, result.below_source);
             else
-                result.above = buildSide(above_, cap, -1, result.above_origin);
+                result.above = buildSide(above_, cap, -1, result.above_origin, result.above_source);
         });
         return result;
     }
@@ -470,70 +527,12 @@ private:
         return std::move(tri.triangles);
     }
 
-    // Chains directed edges (each used once) into closed loops.
-    static std::vector<std::vector<uint32_t>> chainLoops(const std::vector<Point2>& pts,
-                                                         const std::vector<std::array<uint32_t, 2>>& e) {
-        const size_t nv = pts.size();
-        std::vector<uint32_t> start(nv + 1, 0), out(e.size());
-        for (const auto& ed : e) ++start[ed[0] + 1];
-        for (size_t v = 0; v < nv; ++v) start[v + 1] += start[v];
-        {
-            std::vector<uint32_t> fill(start.begin(), start.end() - 1);
-            for (uint32_t i = 0; i < e.size(); ++i) out[fill[e[i][0]]++] = i;
-        }
-        std::vector<char> used(e.size(), 0);
-        std::vector<std::vector<uint32_t>> loops;
-        for (uint32_t first = 0; first < e.size(); ++first) {
-            if (used[first]) continue;
-            std::vector<uint32_t> loop;
-            uint32_t cur = first;
-            used[cur] = 1;
-            const uint32_t origin = e[first][0];
-            loop.push_back(origin);
-            while (true) {
-                const uint32_t from = e[cur][0], v = e[cur][1];
-                if (v == origin) break;
-                loop.push_back(v);
-                uint32_t next = kNone;
-                for (uint32_t k = start[v]; k < start[v + 1]; ++k) {
-                    const uint32_t cand = out[k];
-                    if (used[cand]) continue;
-                    if (next == kNone || clockwiseBefore(pts[v], pts[from], pts[e[cand][1]], pts[e[next][1]])) next = cand;
-                }
-                if (next == kNone) break;  // an open chain (the input is open): ends here
-                used[next] = 1;
-                cur = next;
-            }
-            loops.push_back(std::move(loop));
-        }
-        return loops;
-    }
-
-    // Turning clockwise from the direction v -> back (where the loop came
-    // from), is v -> a met before v -> b? Exact (orient2d, and signs of
-    // coordinate differences for collinear directions); the way straight back
-    // comes last.
-    static bool clockwiseBefore(Point2 v, Point2 back, Point2 a, Point2 b) {
-        auto sgn = [](double x) { return (x > 0) - (x < 0); };  // exact for a difference of doubles
-        auto rank = [&](Point2 w) {  // 0: (0, π) clockwise, 1: π, 2: (π, 2π), 3: 2π (straight back)
-            const int o = orient2d(v.x, v.y, back.x, back.y, w.x, w.y);
-            if (o < 0) return 0;
-            if (o > 0) return 2;
-            const bool same = sgn(back.x - v.x) == sgn(w.x - v.x) && sgn(back.y - v.y) == sgn(w.y - v.y);
-            return same ? 3 : 1;
-        };
-        const int ra = rank(a), rb = rank(b);
-        if (ra != rb) return ra < rb;
-        if (ra == 1 || ra == 3) return false;
-        return orient2d(v.x, v.y, a.x, a.y, b.x, b.y) < 0;  // b clockwise from a: a first
-    }
-
     // ---- Output ----
 
     // One side as a mesh: its triangles and, when capped, the cap (facing +n
     // for below: orientation +1; reversed for above).
     Mesh buildSide(const std::vector<SideTriangle>& tris, const std::vector<Triangle>& cap, int cap_orientation,
-                   std::vector<uint32_t>& origin) const {
+                   std::vector<uint32_t>& origin, std::vector<uint32_t>& source) const {
         Mesh out;
         if (tris.empty()) return out;
         const uint32_t total = n_ + static_cast<uint32_t>(cuts_.size());
@@ -588,9 +587,11 @@ private:
         }
         out.triangles.reserve(tris.size() + cap.size());
         out.triangle_parts.reserve(tris.size() + cap.size());
+        source.reserve(tris.size() + cap.size());
         for (const SideTriangle& st : tris) {
             out.triangles.push_back({index[st.v[0]], index[st.v[1]], index[st.v[2]]});
             out.triangle_parts.push_back(m_.hasParts() ? m_.triangle_parts[st.source] : 0);
+            source.push_back(st.source);
         }
         if (cap.empty()) {
             finish(out);
@@ -622,6 +623,7 @@ private:
             const Triangle v{capVertex(t[0]), capVertex(t[1]), capVertex(t[2])};
             out.triangles.push_back(cap_orientation > 0 ? v : Triangle{v[0], v[2], v[1]});
             out.triangle_parts.push_back(cap_part);
+            source.push_back(kCapTriangle);
         }
         finish(out);
         return out;
@@ -771,6 +773,177 @@ Mesh join(const Mesh& pool, std::span<const Triangle> tris, std::span<const uint
     return out;
 }
 
+// Cut i's seam points, dropped from the kept side (cropByPlanes). Where
+// plane i cuts an earlier cap j, it makes a point on each edge of cap j's
+// triangulation it crosses: points on the line where the two planes meet,
+// used by cap j's pieces and by cap i and by nothing else. Kept, they would be
+// corners of both caps' loops, every later cap crossing those fans would
+// gain one point per fan edge, and a crop by a few hundred planes (a hull's)
+// would grow caps of thousands of slivers. Dropped, each cap stays the
+// triangulation of its loops: the points where the surface crosses the
+// planes, and where three planes meet.
+//
+// `tris[first..]` are the triangles cut i added (the band's below side, over
+// pool ids), `cap_of` each triangle's cap (its plane, or kNone for the
+// surface). Every triangle at a point on plane i is among them (a kept
+// triangle has every corner strictly below), so the seam points and their
+// triangles are all there. A point (a position: a cap may have its own copy
+// of a vertex) is a seam point when its triangles are of cap i and one
+// earlier cap only, it is on each cap's loops once, and its two loop
+// neighbours lie on either side of it (the line goes straight on). Cap i and
+// each cap that loses a point are triangulated again (triangulateLoops) from
+// their loops without those points, both sides of a seam at once, so the
+// caps still meet edge to edge; a cap that will not triangulate cleanly
+// (a fan fallback) keeps its points, and so does the cap across from them.
+// Returns cap i's triangle count on the kept side.
+size_t dropSeamPoints(const Mesh& pool, std::vector<Triangle>& tris, std::vector<uint32_t>& parts,
+                      std::vector<uint32_t>& cap_of, size_t first, uint32_t i, std::span<const Plane> planes) {
+    const size_t count = tris.size() - first;
+    // The points of the new triangles, and which caps use each.
+    struct Point {
+        uint32_t cap_a = kNone, cap_b = kNone;
+        bool other = false;     // a surface triangle, or a third cap
+        bool drop = false;
+    };
+    std::unordered_map<PositionKey, uint32_t, PositionHash> point_at;
+    std::vector<Point> points;
+    std::vector<uint32_t> corner_point(3 * count);
+    for (size_t t = 0; t < count; ++t) {
+        const uint32_t cap = cap_of[first + t];
+        for (int k = 0; k < 3; ++k) {
+            const auto [it, fresh] = point_at.try_emplace(PositionKey{pool.positions[tris[first + t][k]]}, static_cast<uint32_t>(points.size()));
+            if (fresh) points.emplace_back();
+            corner_point[3 * t + k] = it->second;
+            Point& p = points[it->second];
+            if (cap == kNone) p.other = true;
+            else if (p.cap_a == kNone || p.cap_a == cap) p.cap_a = cap;
+            else if (p.cap_b == kNone || p.cap_b == cap) p.cap_b = cap;
+            else p.other = true;
+        }
+    }
+    bool any = false;
+    for (Point& p : points) {
+        p.drop = !p.other && p.cap_b != kNone && (p.cap_a == i || p.cap_b == i);
+        any = any || p.drop;
+    }
+    if (!any) return static_cast<size_t>(std::count(cap_of.begin() + static_cast<std::ptrdiff_t>(first), cap_of.end(), i));
+
+    // One cap's new triangulation, over pool ids; false where it cannot be
+    // made cleanly, after marking its seam points kept.
+    struct Retriangulated {
+        uint32_t cap;
+        std::vector<Triangle> tris;
+    };
+    auto retriangulate = [&](uint32_t cap, Retriangulated& out) {
+        // The cap's boundary: its triangles' directed edges whose reverse is not one of them.
+        std::vector<std::pair<uint64_t, int>> edges;
+        for (size_t t = 0; t < count; ++t) {
+            if (cap_of[first + t] != cap) continue;
+            for (int k = 0; k < 3; ++k) {
+                const uint32_t a = tris[first + t][k], b = tris[first + t][(k + 1) % 3];
+                edges.emplace_back(a < b ? (uint64_t{a} << 32 | b) : (uint64_t{b} << 32 | a), a < b ? 1 : -1);
+            }
+        }
+        std::sort(edges.begin(), edges.end());
+        std::unordered_map<uint32_t, uint32_t> local;
+        std::vector<uint32_t> global;
+        std::vector<Point2> pts;
+        const Projection proj(planes[cap].n);
+        auto localId = [&](uint32_t id) {
+            const auto [it, fresh] = local.try_emplace(id, static_cast<uint32_t>(global.size()));
+            if (fresh) global.push_back(id), pts.push_back(proj(pool.positions[id]));
+            return it->second;
+        };
+        std::vector<std::array<uint32_t, 2>> boundary;
+        for (size_t e = 0; e < edges.size();) {
+            size_t f = e;
+            int net = 0;
+            while (f < edges.size() && edges[f].first == edges[e].first) net += edges[f++].second;
+            const uint32_t lo = static_cast<uint32_t>(edges[e].first >> 32), hi = static_cast<uint32_t>(edges[e].first);
+            for (int c = 0; c < std::abs(net); ++c)
+                boundary.push_back(net > 0 ? std::array{localId(lo), localId(hi)} : std::array{localId(hi), localId(lo)});
+            e = f;
+        }
+        const std::vector<std::vector<uint32_t>> loops = chainLoops(pts, boundary);
+        auto pointOf = [&](uint32_t local_id) { return point_at.at(PositionKey{pool.positions[global[local_id]]}); };
+        // A seam point on the loops more than once, or where they turn back, stays.
+        std::unordered_map<uint32_t, int> seen;
+        for (const auto& loop : loops)
+            for (const uint32_t v : loop) ++seen[pointOf(v)];
+        bool kept_some = false;
+        for (const auto& loop : loops)
+            for (size_t k = 0; k < loop.size(); ++k) {
+                const uint32_t p = pointOf(loop[k]);
+                if (!points[p].drop) continue;
+                const Vec3 at = pool.positions[global[loop[k]]];
+                const Vec3 prev = pool.positions[global[loop[(k + loop.size() - 1) % loop.size()]]];
+                const Vec3 next = pool.positions[global[loop[(k + 1) % loop.size()]]];
+                if (seen[p] != 1 || !(dot(prev - at, next - at) < 0)) points[p].drop = false, kept_some = true;
+            }
+        if (kept_some) return false;  // the other caps must see it kept too: start again
+        std::vector<std::vector<uint32_t>> trimmed;
+        for (const auto& loop : loops) {
+            std::vector<uint32_t> t;
+            for (const uint32_t v : loop)
+                if (!points[pointOf(v)].drop) t.push_back(v);
+            if (t.size() < 3) {  // a loop of seam points only: leave this cap as it is
+                for (const uint32_t v : loop) {
+                    if (points[pointOf(v)].drop) kept_some = true;
+                    points[pointOf(v)].drop = false;
+                }
+                continue;
+            }
+            trimmed.push_back(std::move(t));
+        }
+        if (kept_some) return false;
+        LoopTriangulation tri = triangulateLoops(pts, trimmed);
+        if (tri.fallback_fans > 0) {
+            for (Point& p : points)
+                if (p.cap_a == cap || p.cap_b == cap) p.drop = false;
+            return false;
+        }
+        out.cap = cap;
+        out.tris = std::move(tri.triangles);
+        for (Triangle& t : out.tris)
+            for (uint32_t& v : t) v = global[v];
+        return true;
+    };
+
+    // The caps that lose a point, triangulated again until every one of them
+    // agrees on which points go (each failure keeps more points; it ends).
+    std::vector<Retriangulated> done;
+    while (true) {
+        std::vector<uint32_t> caps;
+        for (const Point& p : points)
+            if (p.drop) caps.push_back(p.cap_a), caps.push_back(p.cap_b);
+        std::sort(caps.begin(), caps.end());
+        caps.erase(std::unique(caps.begin(), caps.end()), caps.end());
+        done.assign(caps.size(), {});
+        bool all = true;
+        for (size_t c = 0; c < caps.size() && all; ++c) all = retriangulate(caps[c], done[c]);
+        if (all) break;
+    }
+    if (done.empty()) return static_cast<size_t>(std::count(cap_of.begin() + static_cast<std::ptrdiff_t>(first), cap_of.end(), i));
+
+    // The new triangles replace the old ones of those caps (the same part).
+    std::vector<char> redone(planes.size(), 0);
+    for (const Retriangulated& r : done) redone[r.cap] = 1;
+    uint32_t cap_part = kNone;
+    size_t kept = first;
+    for (size_t t = first; t < tris.size(); ++t) {
+        if (cap_of[t] != kNone && redone[cap_of[t]]) {
+            cap_part = parts[t];
+            continue;
+        }
+        tris[kept] = tris[t], parts[kept] = parts[t], cap_of[kept] = cap_of[t];
+        ++kept;
+    }
+    tris.resize(kept), parts.resize(kept), cap_of.resize(kept);
+    for (const Retriangulated& r : done)
+        for (const Triangle& t : r.tris) tris.push_back(t), parts.push_back(cap_part), cap_of.push_back(r.cap);
+    return static_cast<size_t>(std::count(cap_of.begin() + static_cast<std::ptrdiff_t>(first), cap_of.end(), i));
+}
+
 }  // namespace
 
 // The cuts one after the other, each on the triangles it can change (see
@@ -818,6 +991,7 @@ Crop cropByPlanes(const Mesh& mesh, std::span<const Plane> planes, const CutOpti
     pool.parts = mesh.parts.empty() ? std::vector<Part>{Part{"surface"}} : mesh.parts;
     std::vector<Triangle> tris = mesh.triangles;
     std::vector<uint32_t> parts = mesh.hasParts() ? mesh.triangle_parts : std::vector<uint32_t>(tris.size(), 0);
+    std::vector<uint32_t> cap_of(tris.size(), kNone);  // each triangle's cap (its plane), kNone for the surface
     auto finish = [&](Mesh& m) {
         if (mesh.parts.empty() && m.parts.size() == 1) {
             m.parts.clear();
@@ -846,23 +1020,26 @@ Crop cropByPlanes(const Mesh& mesh, std::span<const Plane> planes, const CutOpti
             }
         });
         std::vector<Triangle> band, out;
-        std::vector<uint32_t> band_parts, out_parts;
+        std::vector<uint32_t> band_parts, band_caps, out_parts;
         size_t kept = 0;
         for (size_t t = 0; t < tris.size(); ++t) {
             const int a = route[tris[t][0]], b = route[tris[t][1]], c = route[tris[t][2]];
             if (a < 0 && b < 0 && c < 0) {
                 tris[kept] = tris[t];
-                parts[kept++] = parts[t];
+                parts[kept] = parts[t];
+                cap_of[kept++] = cap_of[t];
             } else if (a > 0 && b > 0 && c > 0) {
                 out.push_back(tris[t]);
                 out_parts.push_back(parts[t]);
             } else {
                 band.push_back(tris[t]);
                 band_parts.push_back(parts[t]);
+                band_caps.push_back(cap_of[t]);
             }
         }
         tris.resize(kept);
         parts.resize(kept);
+        cap_of.resize(kept);
 
         PlaneCut cut;
         if (!band.empty()) cut = cutByPlane(join(pool, band, band_parts, {}, {}, {}, index, &band_global), plane, options);
@@ -891,8 +1068,12 @@ Crop cropByPlanes(const Mesh& mesh, std::span<const Plane> planes, const CutOpti
                 appendVertex(pool, cut.below, o);
             }
         }
+        const size_t first = tris.size();
         for (const Triangle& t : cut.below.triangles) tris.push_back({map[t[0]], map[t[1]], map[t[2]]});
         parts.insert(parts.end(), cut.below.triangle_parts.begin(), cut.below.triangle_parts.end());
+        for (const uint32_t source : cut.below_source)
+            cap_of.push_back(source == kCapTriangle ? static_cast<uint32_t>(i) : band_caps[source]);
+        if (options.caps) crop.caps.back().triangles = dropSeamPoints(pool, tris, parts, cap_of, first, static_cast<uint32_t>(i), planes);
     }
     // The kept side and the removed pieces, each joined (or, without
     // removed_meshes, its volume summed as the joined mesh's would be) on one

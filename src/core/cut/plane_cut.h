@@ -100,6 +100,8 @@ struct CapStats {
 
 // PlaneCut::below_origin and above_origin: a vertex the cut made.
 inline constexpr uint32_t kNewVertex = 0xffffffffu;
+// PlaneCut::below_source and above_source: a triangle of the cut's cap.
+inline constexpr uint32_t kCapTriangle = 0xffffffffu;
 
 struct PlaneCut {
     Mesh below;  // n·x + d <= 0, with its cap facing +n
@@ -108,6 +110,9 @@ struct PlaneCut {
     // moved position where it was moved), or kNewVertex where the cut made it
     // (a cut vertex, or a cap vertex's copy with the cap's normal and UV).
     std::vector<uint32_t> below_origin, above_origin;
+    // For each triangle of below and of above: the input triangle it is (a
+    // whole or a piece of it), or kCapTriangle for the cap's.
+    std::vector<uint32_t> below_source, above_source;
     CapStats cap;
     size_t vertices_on_plane = 0;  // input vertices on the plane (exactly, or moved onto it)
     size_t vertices_snapped = 0;   // moved onto it or pushed off it (options.snap_distance)
@@ -147,6 +152,11 @@ struct Crop {
 // Keeps the part of `mesh` below every plane, cutting by one plane after the
 // other: the half-space intersection of the planes, with one cap per plane.
 // Each cut touches only the triangles the plane can change (plane_cut.cpp).
+// The kept piece's caps are triangulated again after each cut without the
+// points it made on earlier caps' triangle edges (on the line where two
+// planes meet), so that their corners are only where the surface crosses a
+// plane or three planes meet, however many planes there are; the removed
+// pieces keep those points.
 Crop cropByPlanes(const Mesh& mesh, std::span<const Plane> planes, const CutOptions& options = {});
 
 // The same crop of a convex solid held by its planes (halfspace.h): every cut

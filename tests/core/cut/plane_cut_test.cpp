@@ -438,6 +438,38 @@ TEST(CropByPlanes, SamePlaneTwiceCutsOnce) {
     EXPECT_TRUE(isSolid(crop.kept));
 }
 
+TEST(CropByPlanes, ManyPlanesMakeThePolytopeWithItsCornersOnly) {
+    // A cube cropped by 200 planes tangent to a sphere inside it is the
+    // polytope they bound: generic planes, every one a face, three at each
+    // corner, so Euler's formula gives V = 2F - 4 corners and, each face
+    // triangulated from its corners, 2V - 4 triangles. Each cut crosses the
+    // fans of earlier caps; the points it makes on their edges lie where two
+    // planes meet, and a crop that kept them would have more vertices (and,
+    // compounding over 200 planes, caps of many thousand slivers).
+    const Mesh box = shapes::box({0, 0, 0}, {1, 1, 1});
+    const Vec3 centre{0.5, 0.5, 0.5};
+    const double r = 0.3;
+    const size_t faces = 200;
+    std::vector<Plane> planes;
+    for (size_t k = 0; k < faces; ++k) {  // a Fibonacci sphere of directions
+        const double z = 1 - (2 * static_cast<double>(k) + 1) / static_cast<double>(faces);
+        const double phi = static_cast<double>(k) * std::numbers::pi * (3 - std::sqrt(5.0));
+        const Vec3 n{std::sqrt(1 - z * z) * std::cos(phi), std::sqrt(1 - z * z) * std::sin(phi), z};
+        planes.push_back({n, -dot(n, centre) - r});
+    }
+    const Crop crop = cropByPlanes(box, planes);
+    EXPECT_TRUE(isSolid(crop.kept));
+    std::vector<char> used(crop.kept.positions.size(), 0);
+    for (const Triangle& t : crop.kept.triangles)
+        for (const uint32_t v : t) used[v] = 1;
+    const size_t corners = static_cast<size_t>(std::count(used.begin(), used.end(), char{1}));
+    EXPECT_EQ(corners, 2 * faces - 4);
+    EXPECT_EQ(crop.kept.triangles.size(), 2 * corners - 4);
+    // Its volume: more than the sphere's, and less than a cube around it.
+    EXPECT_GT(volumeOf(crop.kept), 4.0 / 3.0 * std::numbers::pi * r * r * r);
+    EXPECT_LT(volumeOf(crop.kept), 1.05 * 4.0 / 3.0 * std::numbers::pi * r * r * r);
+}
+
 TEST(CropByPlanes, BoxOfATorusAgreesWithCutsOneAfterAnother) {
     // cropByPlanes cuts only the triangles each plane can change; cutting the
     // whole kept side by one plane after the other is the definition. Both on
