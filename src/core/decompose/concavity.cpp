@@ -1,6 +1,7 @@
 #include "core/decompose/concavity.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 
@@ -35,11 +36,28 @@ double surfaceArea(std::span<const Vec3> positions, std::span<const Triangle> tr
 
 std::vector<Vec3> sampleSurface(std::span<const Vec3> positions, std::span<const Triangle> triangles, size_t count,
                                 uint64_t seed) {
-    std::vector<double> cumulative;
-    cumulative.reserve(triangles.size());
-    double total = 0;
+    // The triangles by their corners' points, each from its least corner
+    // (lexicographic), in lexicographic order of those three points.
+    std::vector<std::array<Vec3, 3>> sorted;
+    sorted.reserve(triangles.size());
     for (const Triangle& t : triangles) {
-        total += triangleArea(positions[t[0]], positions[t[1]], positions[t[2]]);
+        const Vec3 a = positions[t[0]], b = positions[t[1]], c = positions[t[2]];
+        if (lexLess(b, a) && !lexLess(c, b)) sorted.push_back({b, c, a});
+        else if (lexLess(c, a) && lexLess(c, b)) sorted.push_back({c, a, b});
+        else sorted.push_back({a, b, c});
+    }
+    std::sort(sorted.begin(), sorted.end(), [](const auto& x, const auto& y) {
+        for (int k = 0; k < 3; ++k) {
+            if (lexLess(x[k], y[k])) return true;
+            if (lexLess(y[k], x[k])) return false;
+        }
+        return false;
+    });
+    std::vector<double> cumulative;
+    cumulative.reserve(sorted.size());
+    double total = 0;
+    for (const auto& t : sorted) {
+        total += triangleArea(t[0], t[1], t[2]);
         cumulative.push_back(total);
     }
     std::vector<Vec3> out;
@@ -50,11 +68,10 @@ std::vector<Vec3> sampleSurface(std::span<const Vec3> positions, std::span<const
         // The first triangle whose cumulative area passes `at` (a degenerate
         // one adds nothing and is never the first).
         size_t k = static_cast<size_t>(std::upper_bound(cumulative.begin(), cumulative.end(), at) - cumulative.begin());
-        k = std::min(k, triangles.size() - 1);
-        const Triangle& t = triangles[k];
+        k = std::min(k, sorted.size() - 1);
         // Uniform on the triangle: the square root folds (r1, r2) into it.
         const double r1 = std::sqrt(unitFromHash(seed, i, 1)), r2 = unitFromHash(seed, i, 2);
-        const Vec3 a = positions[t[0]], b = positions[t[1]], c = positions[t[2]];
+        const auto& [a, b, c] = sorted[k];
         out.push_back(a * (1 - r1) + b * (r1 * (1 - r2)) + c * (r1 * r2));
     }
     return out;

@@ -47,7 +47,11 @@ size_t sampleCount(double area, const ConcavityOptions& options);
 // at the cumulative-area position (i + u_i) / count, u_i in [0, 1) from a
 // hash of (seed, i), on its triangle at uniform barycentric coordinates from
 // two more. The same points for the same input on any machine and thread
-// count. Degenerate triangles get none; no triangle with area: empty.
+// count, and whatever the order of the triangles and of their corners (they
+// are taken in lexicographic order of their points, each from its least
+// corner): a hull read back from a file, its faces in another order, is
+// measured as it was. Degenerate triangles get none; no triangle with area:
+// empty.
 std::vector<Vec3> sampleSurface(std::span<const Vec3> positions, std::span<const Triangle> triangles, size_t count,
                                 uint64_t seed);
 

@@ -40,6 +40,23 @@ TEST(Concavity, TheLShapeMatchesItsAnalyticTerms) {
     EXPECT_DOUBLE_EQ(c.value(), c.hausdorff);
 }
 
+TEST(Concavity, SamplesDoNotDependOnTheOrderOfTrianglesOrCorners) {
+    // The same surface listed another way (triangles reversed in order, each
+    // one's corners rotated, the vertices renumbered): the same samples, so a
+    // hull read back from a file with its faces in another order is measured
+    // as it was.
+    const Mesh m = shapes::lShape();
+    Mesh other;
+    const uint32_t n = static_cast<uint32_t>(m.positions.size());
+    for (uint32_t v = 0; v < n; ++v) other.positions.push_back(m.positions[n - 1 - v]);
+    for (size_t t = m.triangles.size(); t-- > 0;) {
+        const Triangle& tri = m.triangles[t];
+        const int r = static_cast<int>(t % 3);
+        other.triangles.push_back({n - 1 - tri[r], n - 1 - tri[(r + 1) % 3], n - 1 - tri[(r + 2) % 3]});
+    }
+    EXPECT_EQ(sampleSurface(m.positions, m.triangles, 3000, 7), sampleSurface(other.positions, other.triangles, 3000, 7));
+}
+
 TEST(Concavity, SamplesAreOnTheSurfaceDeterministicAndSpread) {
     const Mesh m = shapes::lShape();
     const std::vector<Vec3> a = sampleSurface(m.positions, m.triangles, 5000, 3);
