@@ -264,6 +264,7 @@ int runDecompose(const DecomposeCommandOptions& options) {
 
     DecomposeOptions decompose_options;
     decompose_options.concavity = concavity_threshold;
+    decompose_options.unit = unit;
     decompose_options.max_hulls = options.max_hulls;
     decompose_options.hull_budget = budget;
     decompose_options.threads = options.threads;
@@ -347,6 +348,7 @@ int runDecompose(const DecomposeCommandOptions& options) {
     out["total_vertices"] = total_vertices;
     out["splits"] = d.splits;
     out["merges"] = d.merges;
+    out["refined"] = d.refined;
     out["hulls"] = std::move(hulls);
     out["preprocess"] = std::move(preprocess);
     out["seconds"] = io::Json{{"read", read_s - preprocess_s}, {"preprocess", preprocess_s}, {"decompose", decompose_s},

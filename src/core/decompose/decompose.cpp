@@ -45,6 +45,12 @@ constexpr int kPockets = 3;
 // 0.045 for a merge whose part's concavity is 0.014, and 0.003 for one of
 // 0.016): the part's concavity is the measure the result is held to.
 constexpr double kMergeVerified = 2;
+// Rounds of the refinement (step 3): a hull whose part of the input is above
+// the threshold is replaced by the hulls of that part split again. Decision:
+// a piece is accepted on its own concavity, but its hull can hold more of the
+// input than the piece (a neighbour from the same cut that reaches into it),
+// and the measure on the part is what the result is held to (`score`'s).
+constexpr int kRefineRounds = 3;
 // Neighbours per hull that the merge considers beside those within the threshold.
 constexpr size_t kMergeNeighbours = 8;
 
@@ -57,6 +63,7 @@ struct Piece {
     Mesh mesh;
     double volume = 0;
     size_t depth = 0;
+    bool force = false;  // cut even if within the threshold (a hull's part that is not: step 3)
 };
 
 Mesh compacted(const Mesh& m, std::span<const uint32_t> triangles) {
@@ -659,7 +666,7 @@ HullPart hullPart(const Mesh& solid, const ConvexPolyhedron& hull, const Concavi
 Decomposition decompose(const Mesh& solid, const DecomposeOptions& options) {
     Decomposition out;
     const Aabb box = bounds(solid);
-    out.unit = concavityUnit(box);
+    out.unit = options.unit > 0 ? options.unit : concavityUnit(box);
     out.input_volume = signedVolume(solid.positions, solid.triangles);
     if (!(out.input_volume > 0) || !(out.unit > 0))
         throw Error(Errc::Geometry, "the solid has no volume; give a closed mesh that faces outward");
@@ -676,62 +683,67 @@ Decomposition decompose(const Mesh& solid, const DecomposeOptions& options) {
         ConvexPolyhedron hull;
         double volume;
     };
-    std::vector<Final> finals;
-    std::deque<Piece> queue;
-    {
-        Piece first;
-        first.mesh.positions = solid.positions;
-        first.mesh.triangles = solid.triangles;
-        first.volume = out.input_volume;
-        queue.push_back(std::move(first));
-    }
     using Clock = std::chrono::steady_clock;
     auto since = [](Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); };
     auto report = [&](DecomposeProgress::Stage stage, size_t done, size_t total) {
         if (options.progress) options.progress({stage, done, total});
     };
-    const Clock::time_point split_start = Clock::now();
     const double tiny = 1e-12 * out.input_volume;
-    size_t settled = 0;
-    while (!queue.empty()) {
-        report(DecomposeProgress::Stage::Split, settled, settled + queue.size());
-        ++settled;
-        Piece piece = std::move(queue.front());
-        queue.pop_front();
-        ConvexPolyhedron hull;
-        try {
-            hull = hullOf(piece.mesh.positions);
-        } catch (const Error&) {
-            continue;  // flat: no volume to cover
-        }
-        const Concavity c = concavity(piece.mesh.positions, piece.mesh.triangles, piece.volume, hull, measure);
-        const bool done = c.value() <= threshold;
-        if (!done && piece.depth < options.max_depth) {
-            const Scored s = chooseCut(piece, hull, measure.k, threshold, threads);
-            if (s.cost.worst < kInf) {
-                // A slab: the first plane, then the second on what is above it.
-                PlaneCut first = cutByPlane(piece.mesh, s.cut.plane(0), cut);
-                std::vector<Mesh> parts = components(first.below);
-                Mesh rest = std::move(first.above);
-                if (s.cut.planes == 2) {
-                    PlaneCut second = cutByPlane(rest, s.cut.plane(1), cut);
-                    for (Mesh& p : components(second.below)) parts.push_back(std::move(p));
-                    rest = std::move(second.above);
-                }
-                for (Mesh& p : components(rest)) parts.push_back(std::move(p));
-                if (parts.size() >= 2) {
-                    out.splits += static_cast<size_t>(s.cut.planes);
-                    for (Mesh& p : parts) {
-                        const double v = signedVolume(p.positions, p.triangles);
-                        if (!(v > tiny)) continue;
-                        queue.push_back({std::move(p), v, piece.depth + 1});
+    // The pieces of `queue` split until each is within the threshold (or at
+    // max_depth), their hulls into `finals`.
+    auto split = [&](std::deque<Piece> queue, std::vector<Final>& finals, bool progress) {
+        size_t settled = 0;
+        while (!queue.empty()) {
+            if (progress) report(DecomposeProgress::Stage::Split, settled, settled + queue.size());
+            ++settled;
+            Piece piece = std::move(queue.front());
+            queue.pop_front();
+            ConvexPolyhedron hull;
+            try {
+                hull = hullOf(piece.mesh.positions);
+            } catch (const Error&) {
+                continue;  // flat: no volume to cover
+            }
+            const Concavity c = concavity(piece.mesh.positions, piece.mesh.triangles, piece.volume, hull, measure);
+            const bool done = c.value() <= threshold && !piece.force;
+            if (!done && piece.depth < options.max_depth) {
+                const Scored s = chooseCut(piece, hull, measure.k, threshold, threads);
+                if (s.cost.worst < kInf) {
+                    // A slab: the first plane, then the second on what is above it.
+                    PlaneCut first = cutByPlane(piece.mesh, s.cut.plane(0), cut);
+                    std::vector<Mesh> parts = components(first.below);
+                    Mesh rest = std::move(first.above);
+                    if (s.cut.planes == 2) {
+                        PlaneCut second = cutByPlane(rest, s.cut.plane(1), cut);
+                        for (Mesh& p : components(second.below)) parts.push_back(std::move(p));
+                        rest = std::move(second.above);
                     }
-                    continue;
+                    for (Mesh& p : components(rest)) parts.push_back(std::move(p));
+                    if (parts.size() >= 2) {
+                        out.splits += static_cast<size_t>(s.cut.planes);
+                        for (Mesh& p : parts) {
+                            const double v = signedVolume(p.positions, p.triangles);
+                            if (!(v > tiny)) continue;
+                            queue.push_back({std::move(p), v, piece.depth + 1});
+                        }
+                        continue;
+                    }
                 }
             }
+            if (c.value() > threshold) ++out.depth_limited;
+            finals.push_back({std::move(hull), piece.volume});
         }
-        if (!done) ++out.depth_limited;
-        finals.push_back({std::move(hull), piece.volume});
+    };
+    std::vector<Final> finals;
+    const Clock::time_point split_start = Clock::now();
+    {
+        Piece first;
+        first.mesh.positions = solid.positions;
+        first.mesh.triangles = solid.triangles;
+        first.volume = out.input_volume;
+        std::deque<Piece> queue;
+        queue.push_back(std::move(first));
+        split(std::move(queue), finals, true);
     }
 
     out.seconds.split = since(split_start);
@@ -843,7 +855,9 @@ Decomposition decompose(const Mesh& solid, const DecomposeOptions& options) {
 
     out.seconds.merge = since(merge_start);
 
-    // 3. Limit, and each hull's part and concavity.
+    // 3. Each hull's part of the input and its concavity; and where that is
+    // above the threshold, the part split again and its pieces' hulls in the
+    // hull's place (see kRefineRounds).
     const Clock::time_point finish_start = Clock::now();
     for (Group& g : groups) {
         if (!g.alive) continue;
@@ -852,30 +866,77 @@ Decomposition decompose(const Mesh& solid, const DecomposeOptions& options) {
         h.pieces = std::move(g.pieces);
         out.hulls.push_back(std::move(h));
     }
+    // Measures hulls [from, end) of out.hulls in rounds of a few per thread,
+    // so that progress is reported from this thread between them; keeps the
+    // parts above the threshold (by hull) in `over`.
+    std::map<size_t, Mesh> over;
+    auto measureHulls = [&](size_t from, bool keep_over) {
+        const size_t round = 4 * static_cast<size_t>(threads);
+        std::vector<HullPart> parts(out.hulls.size() - from);
+        for (size_t first = from; first < out.hulls.size(); first += round) {
+            report(DecomposeProgress::Stage::Finish, first, out.hulls.size());
+            const size_t count = std::min(round, out.hulls.size() - first);
+            parallelChunks(count, 1, threads, [&](size_t begin, size_t end) {
+                for (size_t i = first + begin; i < first + end; ++i) {
+                    DecomposedHull& h = out.hulls[i];
+                    HullPart part = hullPart(solid, h.hull, measure);
+                    h.concavity = part.concavity;
+                    h.part_volume = part.volume;
+                    if (keep_over && part.concavity.value() > threshold) parts[i - from] = std::move(part);
+                }
+            });
+        }
+        for (size_t i = 0; i < parts.size(); ++i)
+            if (!parts[i].part.triangles.empty()) over.emplace(from + i, std::move(parts[i].part));
+    };
+    const bool refine = options.max_hulls == 0;  // asked for fewer hulls: those above it are expected
+    measureHulls(0, refine);
+    for (int r = 0; r < kRefineRounds && !over.empty(); ++r) {
+        std::vector<DecomposedHull> kept;
+        std::vector<Final> finals_again;
+        for (size_t i = 0; i < out.hulls.size(); ++i) {
+            const auto it = over.find(i);
+            if (it == over.end()) {
+                kept.push_back(std::move(out.hulls[i]));
+                continue;
+            }
+            // The part's connected parts; a part of one is cut whatever its own concavity.
+            std::deque<Piece> queue;
+            std::vector<Mesh> parts = components(it->second);
+            const bool force = parts.size() == 1;
+            for (Mesh& p : parts) {
+                const double v = signedVolume(p.positions, p.triangles);
+                if (v > tiny) queue.push_back({std::move(p), v, 0, force});
+            }
+            split(std::move(queue), finals_again, false);
+            ++out.refined;
+        }
+        over.clear();
+        const size_t from = kept.size();
+        out.hulls = std::move(kept);
+        for (Final& f : finals_again) {
+            DecomposedHull h;
+            h.hull = std::move(f.hull);
+            h.pieces = {static_cast<uint32_t>(out.piece_volumes.size())};
+            out.piece_volumes.push_back(f.volume);
+            out.hulls.push_back(std::move(h));
+        }
+        measureHulls(from, r + 1 < kRefineRounds);
+    }
+
+    // 4. Limit: each hull over the budget replaced by its outer hull within
+    // it, and measured again.
     const HullBudget& budget = options.hull_budget;
     const bool limited = budget.max_vertices || budget.max_planes || budget.max_faces_per_vertex;
     // note: on this thread: the outer mode's exact plane predicates use a few
     // hundred KB of stack per call, more than a worker thread may have.
     if (limited) {
+        bool any = false;
         for (DecomposedHull& h : out.hulls) {
             const SimplifiedHull s = simplifyHull(convexHull(h.hull.vertices()), SimplifyMode::Outer, budget);
-            if (!s.unchanged) h.hull = s.polyhedron, h.simplified = true;
+            if (!s.unchanged) h.hull = s.polyhedron, h.simplified = true, any = true;
         }
-    }
-    // In rounds of a few hulls per thread, so that progress is reported
-    // from this thread between them.
-    const size_t round = 4 * static_cast<size_t>(threads);
-    for (size_t first = 0; first < out.hulls.size(); first += round) {
-        report(DecomposeProgress::Stage::Finish, first, out.hulls.size());
-        const size_t count = std::min(round, out.hulls.size() - first);
-        parallelChunks(count, 1, threads, [&](size_t begin, size_t end) {
-            for (size_t i = first + begin; i < first + end; ++i) {
-                DecomposedHull& h = out.hulls[i];
-                const HullPart part = hullPart(solid, h.hull, measure);
-                h.concavity = part.concavity;
-                h.part_volume = part.volume;
-            }
-        });
+        if (any) measureHulls(0, false);
     }
     report(DecomposeProgress::Stage::Finish, out.hulls.size(), out.hulls.size());
     out.seconds.finish = since(finish_start);

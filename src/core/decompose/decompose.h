@@ -20,7 +20,11 @@
 //    threshold are merged, cheapest first, each merge verified with the
 //    concavity of the input's part inside the merged hull; then, while there
 //    are more than max_hulls, the cheapest pairs whatever their cost.
-// 3. Limit. A hull over the per-hull budget is replaced by simplify-hull's
+// 3. Refine. Each hull's part of the input (hullPart) is measured; a hull
+//    whose part is above the threshold (its piece was within it, but a
+//    neighbour reaches into its hull) is replaced by the hulls of that part
+//    split again, a few rounds at most. Not with max_hulls.
+// 4. Limit. A hull over the per-hull budget is replaced by simplify-hull's
 //    outer hull within it, which contains it: the hulls still cover the input.
 // Deterministic: no random choice (samples come from a fixed hash), ties go to
 // the lowest index, and parallel loops write by index, so the result is the
@@ -53,6 +57,10 @@ struct DecomposeOptions {
     // The concavity to reach, in CoACD's normalised unit (half the input's
     // longest bounding-box side): 0.05 is CoACD's default.
     double concavity = 0.05;
+    // Mesh units per unit of that frame; 0: concavityUnit of the solid's box.
+    // A caller that rebuilt the solid (--preprocess) passes the input's, so
+    // that the threshold is the one asked for on the input.
+    double unit = 0;
     size_t max_hulls = 0;  // merge down to at most this many hulls; 0: no limit
     HullBudget hull_budget;  // per-hull limits (simplify-hull's outer mode); zero: none
     size_t max_depth = 12;   // splits along one branch at most (a piece that deep is kept as it is)
@@ -64,7 +72,7 @@ struct DecomposedHull {
     ConvexPolyhedron hull;
     Concavity concavity;          // of the input's part inside the hull, against it (mesh units)
     double part_volume = 0;       // volume of that part
-    std::vector<uint32_t> pieces;  // the split's pieces it holds (indices into Decomposition::piece_volumes)
+    std::vector<uint32_t> pieces;  // the split's pieces it holds (indices into Decomposition::piece_volumes; the pieces of a hull step 3 replaced are held by none)
     bool simplified = false;      // replaced by its outer hull within the budget
 };
 
@@ -75,6 +83,7 @@ struct Decomposition {
     size_t splits = 0;                  // cuts made
     size_t merges = 0;
     size_t depth_limited = 0;           // pieces kept above the threshold at max_depth
+    size_t refined = 0;                 // hulls replaced by the hulls of their part split again (step 3)
     double input_volume = 0;
     struct Seconds {
         double split = 0, merge = 0, finish = 0;  // wall time of each step (finish: the budget and each hull's part)
