@@ -1007,18 +1007,30 @@ Crop cropByPlanes(const Mesh& mesh, std::span<const Plane> planes, const CutOpti
     };
     std::vector<RemovedPiece> removed;
     std::vector<int8_t> route;
+    std::vector<uint32_t> routed;  // the last plane (+1) each vertex was routed for, where only corners are
     std::vector<uint32_t> index(pool.positions.size(), kNone), band_global;
     for (size_t i = 0; i < planes.size(); ++i) {
         const Plane& plane = planes[i];
         const double snap = options.snap_distance * length(plane.n);  // in units of n·x + d, as the cut's
         route.resize(pool.positions.size());
         index.resize(pool.positions.size(), kNone);
-        parallelChunks(route.size(), 1 << 15, options.threads, [&](size_t begin, size_t end) {
-            for (size_t v = begin; v < end; ++v) {
-                const VertexSide s = vertexSide(plane, pool.positions[v], snap);
-                route[v] = static_cast<int8_t>(s.near ? 0 : s.side);
-            }
-        });
+        auto routeOf = [&](size_t v) {
+            const VertexSide s = vertexSide(plane, pool.positions[v], snap);
+            return static_cast<int8_t>(s.near ? 0 : s.side);
+        };
+        if (tris.size() < pool.positions.size()) {
+            // What is kept is a small part of the pool (a hull's planes after
+            // its box): only the corners of its triangles, once each.
+            routed.resize(pool.positions.size(), 0);
+            const uint32_t stamp = static_cast<uint32_t>(i + 1);
+            for (const Triangle& t : tris)
+                for (const uint32_t v : t)
+                    if (routed[v] != stamp) routed[v] = stamp, route[v] = routeOf(v);
+        } else {
+            parallelChunks(route.size(), 1 << 15, options.threads, [&](size_t begin, size_t end) {
+                for (size_t v = begin; v < end; ++v) route[v] = routeOf(v);
+            });
+        }
         std::vector<Triangle> band, out;
         std::vector<uint32_t> band_parts, band_caps, out_parts;
         size_t kept = 0;

@@ -43,8 +43,12 @@ constexpr int kPockets = 3;
 // alone, at the threshold; but its cost also counts where the two hulls stand
 // out of the input, and misses either way (on the V-HACD set's chair it was
 // 0.045 for a merge whose part's concavity is 0.014, and 0.003 for one of
-// 0.016): the part's concavity is the measure the result is held to.
-constexpr double kMergeVerified = 2;
+// 0.016): the part's concavity is the measure the result is held to. Four
+// times, measured on 11 meshes of the set (with the crop's caps kept lean):
+// test2 43 hulls with twice, 35 with four times, 34 with eight; genus3 23,
+// 21, 21; cup 36, 34; cow2 22, 21; the rest unchanged, in at most 1.3 times
+// the time.
+constexpr double kMergeVerified = 4;
 // Rounds of the refinement (step 3): a hull whose part of the input is above
 // the threshold is replaced by the hulls of that part split again. Decision:
 // a piece is accepted on its own concavity, but its hull can hold more of the

@@ -16,7 +16,7 @@
 //    normal tilted), and a slab is taken only where no plane reaches the
 //    threshold and the slab is better.
 // 2. Merge. Pairs of hulls whose merged hull's concavity estimate (CoACD's
-//    hull-against-hulls cost, on their union's boundary) is within twice the
+//    hull-against-hulls cost, on their union's boundary) is within four times the
 //    threshold are merged, cheapest first, each merge verified with the
 //    concavity of the input's part inside the merged hull; then, while there
 //    are more than max_hulls, the cheapest pairs whatever their cost.
