@@ -655,7 +655,16 @@ HullPart hullPart(const Mesh& solid, const ConvexPolyhedron& hull, const Concavi
         n[k] = -1;
         planes.push_back({n, hull_box.lo[k]});
     }
+    // Then the hull's planes in one order whatever order the hull has them in
+    // (by their coefficients): the part's triangulation, and so its samples,
+    // depend on the order of the cuts, and the same hull read back from a file
+    // (score) must measure as it did here.
+    const size_t box_planes = planes.size();
     planes.insert(planes.end(), hull.planes.begin(), hull.planes.end());
+    std::sort(planes.begin() + static_cast<std::ptrdiff_t>(box_planes), planes.end(), [](const Plane& a, const Plane& b) {
+        if (a.n != b.n) return lexLess(a.n, b.n);
+        return a.d < b.d;
+    });
     CutOptions cut;
     cut.snap_distance = absoluteTolerance(bounds(solid));
     cut.threads = 1;

@@ -7,7 +7,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <vector>
+
 #include "core/base/error.h"
+#include "core/convex/hull.h"
 #include "core/mass/mass.h"
 #include "shapes.h"
 
@@ -21,6 +25,23 @@ void expectCovers(const Decomposition& d, const Mesh& m) {
         for (const DecomposedHull& h : d.hulls) in = in || contains(h.hull, p, 1e-12);
         EXPECT_TRUE(in) << "(" << p.x << ", " << p.y << ", " << p.z << ") is in no hull";
     }
+}
+
+// `m` decomposes into `boxes` hulls, each within the threshold, whose volumes
+// add up to the solid's (`solid_volume`, boxes meeting on their cut planes)
+// within `slack`: far below its one hull's.
+void expectBoxes(const Mesh& m, size_t boxes, double solid_volume, double slack) {
+    DecomposeOptions o;
+    const Decomposition d = decompose(m, o);
+    ASSERT_EQ(d.hulls.size(), boxes);
+    double total = 0;
+    for (const DecomposedHull& h : d.hulls) {
+        EXPECT_LE(h.concavity.value(), o.concavity * d.unit);
+        total += volume(h.hull);
+    }
+    EXPECT_GE(total, solid_volume - 1e-9);
+    EXPECT_LT(total, solid_volume + slack);
+    expectCovers(d, m);
 }
 
 TEST(Decompose, ABoxIsOneHull) {
@@ -43,19 +64,8 @@ TEST(Decompose, TwoBoxesApartAreTwoHulls) {
 }
 
 TEST(Decompose, TheLIsTwoBoxesWithinTheThreshold) {
-    const Mesh m = shapes::lShape();
-    DecomposeOptions o;
-    const Decomposition d = decompose(m, o);
-    ASSERT_EQ(d.hulls.size(), 2u);
-    double total = 0;
-    for (const DecomposedHull& h : d.hulls) {
-        EXPECT_LE(h.concavity.value(), o.concavity * d.unit);
-        total += volume(h.hull);
-    }
-    // Two near-boxes of the L: at least its volume, far below its hull's 3.5.
-    EXPECT_GE(total, 3 - 1e-9);
-    EXPECT_LT(total, 3.05);
-    expectCovers(d, m);
+    // Two near-boxes of the L: at least its volume 3, far below its hull's 3.5.
+    expectBoxes(shapes::lShape(), 2, 3, 0.05);
 }
 
 TEST(Decompose, MaxHullsMergesDownToTheHullOfTheL) {
@@ -94,20 +104,37 @@ TEST(Decompose, TheSameOnOneAndTwoThreads) {
 }
 
 TEST(Decompose, TheSquareRingIsFourHulls) {
+    // Four boxes of the ring: its volume 8, far below its hull's 9.
     const Mesh m = shapes::squareRing(1);
     ASSERT_NEAR(signedVolume(m.positions, m.triangles), 8, 1e-12);
-    DecomposeOptions o;
-    const Decomposition d = decompose(m, o);
-    ASSERT_EQ(d.hulls.size(), 4u);
-    double total = 0;
-    for (const DecomposedHull& h : d.hulls) {
-        EXPECT_LE(h.concavity.value(), o.concavity * d.unit);
-        total += volume(h.hull);
-    }
-    // Four boxes of the ring: its volume, far below its hull's 9.
-    EXPECT_GE(total, 8 - 1e-9);
-    EXPECT_LT(total, 8.1);
-    expectCovers(d, m);
+    expectBoxes(m, 4, 8, 0.1);
+}
+
+TEST(Decompose, AHullsPartMeasuresTheSameWhateverTheOrderOfItsPlanes) {
+    // The part of the input inside a hull is cut by its planes one after the
+    // other, and the cut's order shapes the part's triangles and so its
+    // samples: the same hull with its planes in another order (as `score`
+    // reads it back from a file) must measure exactly the same.
+    const Mesh m = shapes::squareRing(1);
+    std::vector<Vec3> points;
+    for (const Vec3& p : m.positions)
+        if (p.x < 2.5) points.push_back(p);  // a U of three sides
+    ConvexPolyhedron hull = convexHull(points).polyhedron;
+    std::reverse(points.begin(), points.end());
+    std::rotate(points.begin(), points.begin() + 3, points.end());
+    ConvexPolyhedron again = convexHull(points).polyhedron;
+    // The same hull, its planes in another order.
+    ASSERT_EQ(hull.planes.size(), again.planes.size());
+    bool reordered = false;
+    for (size_t f = 0; f < hull.planes.size(); ++f)
+        reordered = reordered || !(hull.planes[f].n == again.planes[f].n && hull.planes[f].d == again.planes[f].d);
+    ASSERT_TRUE(reordered);
+    ConcavityOptions measure;
+    measure.unit = concavityUnit(bounds(m));
+    const HullPart a = hullPart(m, hull, measure), b = hullPart(m, again, measure);
+    EXPECT_GT(a.concavity.value(), 0);
+    EXPECT_EQ(a.concavity.hausdorff, b.concavity.hausdorff);
+    EXPECT_EQ(a.concavity.volume_term, b.concavity.volume_term);
 }
 
 TEST(Decompose, ProgressGoesThroughTheStepsInOrderAndChangesNothing) {
