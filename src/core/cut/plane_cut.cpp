@@ -22,6 +22,7 @@
 #include "core/cut/plane_cut.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -96,6 +97,31 @@ VertexSide vertexSide(const Plane& plane, Vec3 x, double snap) {
     if (std::fabs(value) - bound > snap * (1 + 0x1p-50)) return {side, false};
     return {side, std::fabs(planeValue(plane, x)) < snap};
 }
+
+// Directed edges tallied so that opposite directions cancel: a surface's
+// algebraic boundary (the cap's loops, a cap's own boundary).
+class EdgeTally {
+public:
+    void add(uint32_t a, uint32_t b) { edges_.emplace_back(a < b ? (uint64_t{a} << 32 | b) : (uint64_t{b} << 32 | a), a < b ? 1 : -1); }
+    // The edges left, each as often as its net count and in its net
+    // direction, in order of their (lower, higher) ids.
+    std::vector<std::array<uint32_t, 2>> net() {
+        std::sort(edges_.begin(), edges_.end());
+        std::vector<std::array<uint32_t, 2>> out;
+        for (size_t i = 0; i < edges_.size();) {
+            size_t j = i;
+            int count = 0;
+            while (j < edges_.size() && edges_[j].first == edges_[i].first) count += edges_[j++].second;
+            const uint32_t lo = static_cast<uint32_t>(edges_[i].first >> 32), hi = static_cast<uint32_t>(edges_[i].first);
+            for (int c = 0; c < std::abs(count); ++c) out.push_back(count > 0 ? std::array{lo, hi} : std::array{hi, lo});
+            i = j;
+        }
+        return out;
+    }
+
+private:
+    std::vector<std::pair<uint64_t, int>> edges_;  // (lower << 32 | higher, +1 for lower -> higher)
+};
 
 // Turning clockwise from the direction v -> back (where the loop came
 // from), is v -> a met before v -> b? Exact (orient2d, and signs of
@@ -479,25 +505,16 @@ private:
         std::unordered_map<PositionKey, uint32_t, PositionHash> first_at;
         auto canonical = [&](uint32_t id) { return first_at.try_emplace(PositionKey{position(id)}, id).first->second; };
         // The below side's directed edges in the plane, opposite pairs cancelled.
-        std::vector<std::pair<uint64_t, int>> edges;
+        EdgeTally tally;
         for (const SideTriangle& st : below_)
             for (int k = 0; k < 3; ++k) {
                 if (!onPlane(st.v[k]) || !onPlane(st.v[(k + 1) % 3])) continue;
                 const uint32_t a = canonical(st.v[k]), b = canonical(st.v[(k + 1) % 3]);
-                if (a == b) continue;
-                edges.emplace_back(a < b ? (uint64_t{a} << 32 | b) : (uint64_t{b} << 32 | a), a < b ? 1 : -1);
+                if (a != b) tally.add(a, b);
             }
-        std::sort(edges.begin(), edges.end());
-        // Cap edges: the boundary reversed. net > 0: below has a -> b (a < b), so the cap has b -> a.
-        std::vector<std::array<uint32_t, 2>> cap_edges;
-        for (size_t i = 0; i < edges.size();) {
-            size_t j = i;
-            int net = 0;
-            while (j < edges.size() && edges[j].first == edges[i].first) net += edges[j++].second;
-            const uint32_t lo = static_cast<uint32_t>(edges[i].first >> 32), hi = static_cast<uint32_t>(edges[i].first);
-            for (int c = 0; c < std::abs(net); ++c) cap_edges.push_back(net > 0 ? std::array{hi, lo} : std::array{lo, hi});
-            i = j;
-        }
+        // Cap edges: the below side's boundary in the plane, reversed.
+        std::vector<std::array<uint32_t, 2>> cap_edges = tally.net();
+        for (auto& e : cap_edges) std::swap(e[0], e[1]);
         if (cap_edges.empty()) return {};
 
         // Cap vertices: local numbering for the triangulation.
@@ -836,15 +853,10 @@ size_t dropSeamPoints(const Mesh& pool, std::vector<Triangle>& tris, std::vector
     };
     auto retriangulate = [&](uint32_t cap, Retriangulated& out) {
         // The cap's boundary: its triangles' directed edges whose reverse is not one of them.
-        std::vector<std::pair<uint64_t, int>> edges;
-        for (size_t t = 0; t < count; ++t) {
-            if (cap_of[first + t] != cap) continue;
-            for (int k = 0; k < 3; ++k) {
-                const uint32_t a = tris[first + t][k], b = tris[first + t][(k + 1) % 3];
-                edges.emplace_back(a < b ? (uint64_t{a} << 32 | b) : (uint64_t{b} << 32 | a), a < b ? 1 : -1);
-            }
-        }
-        std::sort(edges.begin(), edges.end());
+        EdgeTally tally;
+        for (size_t t = 0; t < count; ++t)
+            if (cap_of[first + t] == cap)
+                for (int k = 0; k < 3; ++k) tally.add(tris[first + t][k], tris[first + t][(k + 1) % 3]);
         std::unordered_map<uint32_t, uint32_t> local;
         std::vector<uint32_t> global;
         std::vector<Point2> pts;
@@ -854,16 +866,8 @@ size_t dropSeamPoints(const Mesh& pool, std::vector<Triangle>& tris, std::vector
             if (fresh) global.push_back(id), pts.push_back(proj(pool.positions[id]));
             return it->second;
         };
-        std::vector<std::array<uint32_t, 2>> boundary;
-        for (size_t e = 0; e < edges.size();) {
-            size_t f = e;
-            int net = 0;
-            while (f < edges.size() && edges[f].first == edges[e].first) net += edges[f++].second;
-            const uint32_t lo = static_cast<uint32_t>(edges[e].first >> 32), hi = static_cast<uint32_t>(edges[e].first);
-            for (int c = 0; c < std::abs(net); ++c)
-                boundary.push_back(net > 0 ? std::array{localId(lo), localId(hi)} : std::array{localId(hi), localId(lo)});
-            e = f;
-        }
+        std::vector<std::array<uint32_t, 2>> boundary = tally.net();
+        for (auto& e : boundary) e = {localId(e[0]), localId(e[1])};
         const std::vector<std::vector<uint32_t>> loops = chainLoops(pts, boundary);
         auto pointOf = [&](uint32_t local_id) { return point_at.at(PositionKey{pool.positions[global[local_id]]}); };
         // A seam point on the loops more than once, or where they turn back, stays.
