@@ -101,6 +101,12 @@ bool SurfaceDistance::within(Vec3 q, double r) const {
     });
 }
 
+std::vector<Vec3> hullSamples(const ConvexPolyhedron& hull, const ConcavityOptions& options) {
+    const std::vector<Triangle> triangles = triangulateFaces(hull.boundary);
+    const std::vector<Vec3>& points = hull.boundary.positions;
+    return sampleSurface(points, triangles, sampleCount(surfaceArea(points, triangles), options), options.seed + 1);
+}
+
 double depthInside(const ConvexPolyhedron& c, Vec3 p) { return std::max(0.0, -maxPlaneDistance(c, p)); }
 
 Concavity concavity(std::span<const Vec3> positions, std::span<const Triangle> triangles, double volume,
@@ -120,9 +126,7 @@ Concavity concavity(std::span<const Vec3> positions, std::span<const Triangle> t
     };
     farthest(sampleSurface(positions, triangles, sampleCount(surfaceArea(positions, triangles), options), options.seed),
              SurfaceDistance(hull_points, hull_triangles));
-    farthest(sampleSurface(hull_points, hull_triangles, sampleCount(surfaceArea(hull_points, hull_triangles), options),
-                           options.seed + 1),
-             SurfaceDistance(positions, triangles));
+    farthest(hullSamples(hull, options), SurfaceDistance(positions, triangles));
     return out;
 }
 

@@ -75,6 +75,10 @@ private:
     TriangleTree tree_;
 };
 
+// The samples of a hull's boundary that concavity() measures against the
+// solid's surface (its faces fanned, sampleCount(area), seed + 1).
+std::vector<Vec3> hullSamples(const ConvexPolyhedron& hull, const ConcavityOptions& options);
+
 // The parts of the measure, in mesh units.
 struct Concavity {
     double hausdorff = 0;      // H_b

@@ -9,6 +9,7 @@
 #include <deque>
 #include <limits>
 #include <map>
+#include <memory>
 #include <numbers>
 #include <tuple>
 #include <utility>
@@ -22,6 +23,7 @@
 #include "core/mass/mass.h"
 #include "core/mass/symmetric_eigen.h"
 #include "core/mesh/topology.h"
+#include "core/query/raycast.h"
 
 namespace solidkit {
 namespace {
@@ -162,6 +164,37 @@ bool better(const Score& a, const Score& b) {
     if (a.worst == kInf || b.worst == kInf) return a.worst < b.worst;
     if (std::fabs(a.worst - b.worst) > 0.02 * std::max(a.worst, b.worst)) return a.worst < b.worst;
     return a.excess < b.excess;
+}
+
+// The corners of the convex hull of points on one plane, by their
+// coordinates along u and w in it (Andrew's monotone chain, collinear points
+// left out), appended to `out`. In floating point: it only thins the points
+// whose 3D hull the cut's score takes, which is exact.
+void appendPlanarHull(std::span<const Vec3> points, Vec3 u, Vec3 w, std::vector<Vec3>& out) {
+    if (points.size() <= 3) {
+        out.insert(out.end(), points.begin(), points.end());
+        return;
+    }
+    struct P {
+        double x, y;
+        uint32_t i;
+    };
+    std::vector<P> p;
+    p.reserve(points.size());
+    for (uint32_t i = 0; i < points.size(); ++i) p.push_back({dot(points[i], u), dot(points[i], w), i});
+    std::sort(p.begin(), p.end(), [](const P& a, const P& b) { return std::tie(a.x, a.y, a.i) < std::tie(b.x, b.y, b.i); });
+    auto turn = [](const P& o, const P& a, const P& b) { return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x); };
+    std::vector<P> h(2 * p.size());
+    size_t k = 0;
+    for (size_t i = 0; i < p.size(); ++i) {
+        while (k >= 2 && turn(h[k - 2], h[k - 1], p[i]) <= 0) --k;
+        h[k++] = p[i];
+    }
+    for (size_t i = p.size() - 1, lower = k + 1; i-- > 0;) {
+        while (k >= lower && turn(h[k - 2], h[k - 1], p[i]) <= 0) --k;
+        h[k++] = p[i];
+    }
+    for (size_t i = 0; i + 1 < k; ++i) out.push_back(points[h[i].i]);  // the last is the first again
 }
 
 class CutScorer {
@@ -364,29 +397,48 @@ public:
         }
 
         // Each part's hull points: its vertices among the hull points, and its
-        // crossing points.
+        // crossing points, of which only the corners of their hull in their
+        // plane: the rest cannot be corners of the part's hull, and on a
+        // rebuilt surface they are thousands, all but coplanar, each one a
+        // run of exact predicates in the hull's construction.
         std::vector<std::vector<std::vector<Vec3>>> points(static_cast<size_t>(bands));
-        auto add = [&](int b, uint32_t node, Vec3 x) {
+        std::vector<std::vector<std::array<std::vector<Vec3>, 2>>> rim_points(static_cast<size_t>(bands));  // by lower, upper plane
+        auto partIndex = [&](int b, uint32_t node) {
             const uint32_t root = parts[static_cast<size_t>(b)].find(node);
             uint32_t c = id[static_cast<size_t>(b)][root];
-            if (c == UINT32_MAX) return;  // a part without volume
-            if (c < joined[static_cast<size_t>(b)].size()) c = joined[static_cast<size_t>(b)][c];
-            std::vector<std::vector<Vec3>>& p = points[static_cast<size_t>(b)];
-            if (p.size() <= c) p.resize(c + 1);
-            p[c].push_back(x);
+            if (c != UINT32_MAX && c < joined[static_cast<size_t>(b)].size()) c = joined[static_cast<size_t>(b)][c];
+            return c;  // UINT32_MAX: a part without volume
         };
         for (uint32_t v : hull_points_)
             for (int b = 0; b < bands; ++b)
-                if (in(s[representative_[v]], b)) add(b, representative_[v], m.positions[v]);
+                if (in(s[representative_[v]], b)) {
+                    const uint32_t c = partIndex(b, representative_[v]);
+                    if (c == UINT32_MAX) continue;
+                    std::vector<std::vector<Vec3>>& p = points[static_cast<size_t>(b)];
+                    if (p.size() <= c) p.resize(c + 1);
+                    p[c].push_back(m.positions[v]);
+                }
         for (uint32_t e = 0; e < ne; ++e)
             for (int j = 0; j < planes; ++j)
                 if (crosses(e, j)) {
                     const auto [a, b] = edges_[e];
                     const double sa = s[a] - cut.t[j], sb = s[b] - cut.t[j];
                     const Vec3 x = m.positions[a] + (m.positions[b] - m.positions[a]) * (sa / (sa - sb));
-                    add(j, crossing(e, j), x);
-                    add(j + 1, crossing(e, j), x);
+                    for (int side = 0; side < 2; ++side) {  // plane j is band j's upper one and band j + 1's lower
+                        const int band = j + side;
+                        const uint32_t c = partIndex(band, crossing(e, j));
+                        if (c == UINT32_MAX) continue;
+                        auto& r = rim_points[static_cast<size_t>(band)];
+                        if (r.size() <= c) r.resize(c + 1);
+                        r[c][static_cast<size_t>(1 - side)].push_back(x);
+                    }
                 }
+        for (int b = 0; b < bands; ++b)
+            for (size_t c = 0; c < rim_points[static_cast<size_t>(b)].size(); ++c) {
+                std::vector<std::vector<Vec3>>& p = points[static_cast<size_t>(b)];
+                if (p.size() <= c) p.resize(c + 1);
+                for (const std::vector<Vec3>& r : rim_points[static_cast<size_t>(b)][c]) appendPlanarHull(r, u, w, p[c]);
+            }
 
         Score score{0, 0};
         for (int b = 0; b < bands; ++b) {
@@ -576,42 +628,66 @@ Scored chooseCut(const Piece& piece, const ConvexPolyhedron& hull, double k, dou
 
 ConvexPolyhedron hullOf(std::span<const Vec3> points) { return convexHull(points).polyhedron; }
 
+// A hull of the merge with what its cost asks of it again and again: its
+// boundary's samples and a tree over its boundary.
+struct MergeHull {
+    ConvexPolyhedron hull;
+    std::vector<Vec3> samples;
+    std::shared_ptr<const SurfaceDistance> surface;
+};
+MergeHull mergeHull(ConvexPolyhedron hull, const ConcavityOptions& options) {
+    MergeHull m;
+    const std::vector<Triangle> t = triangulateFaces(hull.boundary);
+    m.samples = sampleSurface(hull.vertices(), t, sampleCount(surfaceArea(hull.vertices(), t), options), options.seed);
+    m.surface = std::make_shared<const SurfaceDistance>(hull.vertices(), t);
+    m.hull = std::move(hull);
+    return m;
+}
+
 // CoACD's cost of merging two hulls: the concavity of the merged hull against
 // the two (their surfaces' samples to its boundary, its samples to theirs),
 // with the volume term on V(a) + V(b) - V(merged). Once the cost is past
 // `cutoff` it stops and returns what it has (more than `cutoff`, at most the
 // cost): a pair past the threshold is not merged, whatever its cost.
-double mergeCost(const ConvexPolyhedron& a, const ConvexPolyhedron& b, const ConvexPolyhedron& merged,
-                 const ConcavityOptions& options, double cutoff) {
-    double cost = volumeTerm(volume(merged), volume(a) + volume(b), options.k);
+// note: each sample asks only whether it raises the cost: a plane that one
+// sample was found below (or above) is tried first for the next, its
+// neighbour on the same surface, and mostly answers at once.
+double mergeCost(const MergeHull& a, const MergeHull& b, const ConvexPolyhedron& merged, const ConcavityOptions& options,
+                 double cutoff) {
+    double cost = volumeTerm(volume(merged), volume(a.hull) + volume(b.hull), options.k);
     if (cost > cutoff) return cost;
-    auto samplesOf = [&](const ConvexPolyhedron& c, uint64_t seed) {
-        const std::vector<Triangle> t = triangulateFaces(c.boundary);
-        return sampleSurface(c.vertices(), t, sampleCount(surfaceArea(c.vertices(), t), options), seed);
-    };
     // The samples of the two hulls' union's boundary: a sample of one inside
     // or on the other (their shared cut face) is inside the union, and CoACD
     // leaves it out too (its overlap face). Each is inside the merged hull:
     // its distance to the boundary is its least depth below the planes.
     const double on = 1e-7 * options.unit;
-    const ConvexPolyhedron* pair[2] = {&a, &b};
+    const MergeHull* pair[2] = {&a, &b};
+    size_t outside_witness[2] = {0, 0}, depth_witness = 0;
+    auto outside = [&](const ConvexPolyhedron& c, size_t& witness, Vec3 x) {  // maxPlaneDistance(c, x) > on
+        if (c.planes[witness].signedDistance(x) > on) return true;
+        for (size_t f = 0; f < c.planes.size(); ++f)
+            if (c.planes[f].signedDistance(x) > on) return witness = f, true;
+        return false;
+    };
     for (int i = 0; i < 2; ++i)
-        for (const Vec3& x : samplesOf(*pair[i], options.seed))
-            if (maxPlaneDistance(*pair[1 - i], x) > on) {
-                cost = std::max(cost, -maxPlaneDistance(merged, x));
-                if (cost > cutoff) return cost;
+        for (const Vec3& x : pair[i]->samples) {
+            if (!outside(pair[1 - i]->hull, outside_witness[1 - i], x)) continue;
+            // Its depth, -maxPlaneDistance(merged, x), where it is above the cost.
+            if (-merged.planes[depth_witness].signedDistance(x) <= cost) continue;
+            double depth = kInf;
+            for (size_t f = 0; f < merged.planes.size() && depth > cost; ++f) {
+                const double d = -merged.planes[f].signedDistance(x);
+                if (d < depth) depth = d, depth_witness = f;
             }
-    // The merged hull's samples to the union: 0 on either hull; else the
-    // nearer hull's distance, whose plane distance bounds it from below (the
-    // exact distance only where it can raise the cost).
-    for (const Vec3& x : samplesOf(merged, options.seed + 1)) {
-        double bound[2] = {maxPlaneDistance(a, x), maxPlaneDistance(b, x)};
-        if (bound[0] <= on || bound[1] <= on) continue;
-        const int first = bound[0] <= bound[1] ? 0 : 1;
-        double d = distanceToConvex(*pair[first], x);
-        if (d <= cost) continue;
-        if (bound[1 - first] < d) d = std::min(d, distanceToConvex(*pair[1 - first], x));
-        cost = std::max(cost, d);
+            cost = std::max(cost, depth);
+            if (cost > cutoff) return cost;
+        }
+    // The merged hull's samples to the union: the nearer hull's boundary
+    // (none of them is inside either hull, whose insides are inside the
+    // merged one's).
+    for (const Vec3& x : hullSamples(merged, options)) {
+        if (a.surface->within(x, std::max(cost, on)) || b.surface->within(x, std::max(cost, on))) continue;
+        cost = std::max(cost, std::min((*a.surface)(x), (*b.surface)(x)));
         if (cost > cutoff) return cost;
     }
     return cost;
@@ -647,30 +723,53 @@ HullPart hullPart(const Mesh& solid, const ConvexPolyhedron& hull, const Concavi
     // hull: a subset is open, and a plane that runs along its open boundary
     // far from the hull would take that boundary for the cut's.
     const Aabb hull_box = boxOf(hull);
-    std::vector<Plane> planes;
+    std::vector<Plane> box_planes;
     for (int k = 0; k < 3; ++k) {
         Vec3 n{};
         n[k] = 1;
-        planes.push_back({n, -hull_box.hi[k]});
+        box_planes.push_back({n, -hull_box.hi[k]});
         n[k] = -1;
-        planes.push_back({n, hull_box.lo[k]});
+        box_planes.push_back({n, hull_box.lo[k]});
     }
-    // Then the hull's planes in one order whatever order the hull has them in
-    // (by their coefficients): the part's triangulation, and so its samples,
-    // depend on the order of the cuts, and the same hull read back from a file
-    // (score) must measure as it did here.
-    const size_t box_planes = planes.size();
-    planes.insert(planes.end(), hull.planes.begin(), hull.planes.end());
-    std::sort(planes.begin() + static_cast<std::ptrdiff_t>(box_planes), planes.end(), [](const Plane& a, const Plane& b) {
-        if (a.n != b.n) return lexLess(a.n, b.n);
-        return a.d < b.d;
-    });
     CutOptions cut;
     cut.snap_distance = absoluteTolerance(bounds(solid));
     cut.threads = 1;
     cut.removed_meshes = false;  // the part inside is all it needs
+    const Mesh boxed = cropByPlanes(solid, box_planes, cut).kept;
+
+    // Then the hull's planes that cut what the box kept: those with one of
+    // its points more than half the snap distance above them, after the box
+    // again in the same crop (so that their caps' seams with the box's are
+    // dropped as the crop drops any two caps' seam). Decision: the others are
+    // left out. A hull's planes each pass through its corners, so every one
+    // touches the part, and a large merged hull has thousands (on the V-HACD
+    // set's fish: 3,972, of which 1,741 cut what its box holds); each other
+    // would cost a pass over the part for no more than moving the points
+    // within the snap distance of it onto it. The points the later cuts make
+    // are on edges between earlier ones, so within the hull of what the box
+    // kept (or within the snap distance of it, where a point was moved onto
+    // a plane): its corners say which planes cut.
+    std::vector<Vec3> corners;
+    try {
+        corners = hullOf(boxed.positions).vertices();
+    } catch (const Error&) {
+        corners = boxed.positions;  // flat or empty: every point
+    }
+    std::vector<Plane> planes = box_planes;
+    for (const Plane& p : hull.planes) {
+        const double above = 0.5 * cut.snap_distance * length(p.n);
+        if (std::any_of(corners.begin(), corners.end(), [&](Vec3 x) { return dot(p.n, x) + p.d > above; })) planes.push_back(p);
+    }
+    // In one order whatever order the hull has them in (by their
+    // coefficients): the part's triangulation, and so its samples, depend on
+    // the order of the cuts, and the same hull read back from a file (score)
+    // must measure as it did here.
+    std::sort(planes.begin() + static_cast<std::ptrdiff_t>(box_planes.size()), planes.end(), [](const Plane& a, const Plane& b) {
+        if (a.n != b.n) return lexLess(a.n, b.n);
+        return a.d < b.d;
+    });
     HullPart out;
-    out.part = cropByPlanes(solid, planes, cut).kept;
+    out.part = planes.size() == box_planes.size() ? boxed : cropByPlanes(solid, planes, cut).kept;
     out.volume = signedVolume(out.part.positions, out.part.triangles);
     if (!out.part.triangles.empty()) out.concavity = concavity(out.part.positions, out.part.triangles, out.volume, hull, options);
     return out;
@@ -764,7 +863,7 @@ Decomposition decompose(const Mesh& solid, const DecomposeOptions& options) {
     // 2. Merge.
     const Clock::time_point merge_start = Clock::now();
     struct Group {
-        ConvexPolyhedron hull;
+        MergeHull m;
         Aabb box;
         std::vector<uint32_t> pieces;
         bool alive = true;
@@ -772,13 +871,11 @@ Decomposition decompose(const Mesh& solid, const DecomposeOptions& options) {
     std::vector<Group> groups;
     for (uint32_t i = 0; i < finals.size(); ++i) {
         out.piece_volumes.push_back(finals[i].volume);
-        groups.push_back({finals[i].hull, boxOf(finals[i].hull), {i}});
+        groups.push_back({{}, boxOf(finals[i].hull), {i}});
     }
-    struct Pair {
-        double cost;
-        uint32_t a, b;
-        ConvexPolyhedron merged;
-    };
+    parallelChunks(groups.size(), 1, threads, [&](size_t begin, size_t end) {
+        for (size_t i = begin; i < end; ++i) groups[i].m = mergeHull(finals[i].hull, measure);
+    });
     // Candidate pairs of group g: those within the threshold of it, and its
     // nearest few by box gap.
     auto partners = [&](uint32_t g) {
@@ -801,10 +898,10 @@ Decomposition decompose(const Mesh& solid, const DecomposeOptions& options) {
         parallelChunks(pairs.size(), 1, threads, [&](size_t begin, size_t end) {
             for (size_t i = begin; i < end; ++i) {
                 const Group &a = groups[pairs[i].first], &b = groups[pairs[i].second];
-                std::vector<Vec3> points = a.hull.vertices();
-                points.insert(points.end(), b.hull.vertices().begin(), b.hull.vertices().end());
+                std::vector<Vec3> points = a.m.hull.vertices();
+                points.insert(points.end(), b.m.hull.vertices().begin(), b.m.hull.vertices().end());
                 h[i] = hullOf(points);
-                c[i] = mergeCost(a.hull, b.hull, h[i], measure, cutoff);
+                c[i] = mergeCost(a.m, b.m, h[i], measure, cutoff);
             }
         });
         for (size_t i = 0; i < pairs.size(); ++i) {
@@ -820,6 +917,52 @@ Decomposition decompose(const Mesh& solid, const DecomposeOptions& options) {
         pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
         score(pairs);
     }
+    // A merged hull's concavity bounded from below without the cut of the
+    // input by its planes (the dearest step: a large merged hull has
+    // thousands): a sample of the hull's boundary outside the input is at
+    // least as far from the part inside as from the input's surface (the
+    // part's boundary is that surface inside the hull and the hull's faces
+    // inside the input, and the way from an outside point to either crosses
+    // the input's surface). concavity() measures these same samples, so a
+    // bound above the threshold refuses exactly the merges the part would.
+    const SurfaceDistance to_solid(solid.positions, solid.triangles);
+    const RayTracer tracer(solid.positions, solid.triangles);
+    auto standsOut = [&](const ConvexPolyhedron& hull) {
+        for (const Vec3& x : hullSamples(hull, measure))
+            if (!to_solid.within(x, threshold) && !containsByRay(tracer, x).inside) return true;
+        return false;
+    };
+    // Whether a pair's merged hull keeps the part of the input inside it
+    // within the threshold: a pure function of the two groups' hulls, so
+    // the next few pairs by cost are checked at once, one per thread, and
+    // the answers kept for when (and if) the loop comes to them.
+    using Key = std::pair<uint32_t, uint32_t>;
+    std::map<Key, bool> fits;
+    auto check = [&](const Key& key) {
+        const ConvexPolyhedron& merged = merged_hulls.at(key);
+        // Refused on the cost's volume term alone: the part inside the
+        // merged hull holds the two hulls' parts and, unless other pieces
+        // reach into it, no more than their hulls, so its own volume term
+        // is at least this.
+        if (volumeTerm(volume(merged), volume(groups[key.first].m.hull) + volume(groups[key.second].m.hull), measure.k) > threshold)
+            return false;
+        if (standsOut(merged)) return false;
+        return hullPart(solid, merged, measure).concavity.value() <= threshold;
+    };
+    auto checkNext = [&](const Key& first) {
+        std::vector<std::pair<double, Key>> next;
+        for (const auto& [key, cost] : costs)
+            if (key != first && cost <= kMergeVerified * threshold && !fits.count(key)) next.push_back({cost, key});
+        const size_t more = std::min(next.size(), static_cast<size_t>(threads) - 1);
+        std::partial_sort(next.begin(), next.begin() + static_cast<std::ptrdiff_t>(more), next.end());
+        std::vector<Key> keys{first};
+        for (size_t i = 0; i < more; ++i) keys.push_back(next[i].second);
+        std::vector<uint8_t> answers(keys.size());
+        parallelChunks(keys.size(), 1, threads, [&](size_t begin, size_t end) {
+            for (size_t i = begin; i < end; ++i) answers[i] = check(keys[i]);
+        });
+        for (size_t i = 0; i < keys.size(); ++i) fits[keys[i]] = answers[i] != 0;
+    };
     size_t alive = groups.size();
     size_t tried = 0;
     while (alive > 1) {
@@ -827,25 +970,19 @@ Decomposition decompose(const Mesh& solid, const DecomposeOptions& options) {
         ++tried;
         auto it = std::min_element(costs.begin(), costs.end(), [](const auto& x, const auto& y) { return x.second < y.second; });
         if (it == costs.end()) break;
-        const auto [a, b] = it->first;
+        const Key key = it->first;
+        const auto [a, b] = key;
         const double cost = it->second;
         const bool forced = options.max_hulls != 0 && alive > options.max_hulls;
         if (cost > kMergeVerified * threshold && !forced) break;
-        ConvexPolyhedron merged = std::move(merged_hulls[it->first]);
-        merged_hulls.erase(it->first);
+        if (!forced && !fits.count(key)) checkNext(key);
+        const bool take = forced || fits.at(key);
+        ConvexPolyhedron merged = std::move(merged_hulls[key]);
+        merged_hulls.erase(key);
         costs.erase(it);
-        if (!forced) {
-            // Refused on the cost's volume term alone: the part inside the
-            // merged hull holds the two hulls' parts and, unless other pieces
-            // reach into it, no more than their hulls, so its own volume term
-            // is at least this. (It spares the cut of the input by a large
-            // hull's many planes, the dearest step.)
-            if (volumeTerm(volume(merged), volume(groups[a].hull) + volume(groups[b].hull), measure.k) > threshold) continue;
-            const double actual = hullPart(solid, merged, measure).concavity.value();
-            if (actual > threshold) continue;  // the estimate was wrong: keep them apart
-        }
-        Group g{std::move(merged), {}, groups[a].pieces};
-        g.box = boxOf(g.hull);
+        if (!take) continue;  // the estimate was wrong: keep them apart
+        Group g{mergeHull(std::move(merged), measure), {}, groups[a].pieces};
+        g.box = boxOf(g.m.hull);
         g.pieces.insert(g.pieces.end(), groups[b].pieces.begin(), groups[b].pieces.end());
         std::sort(g.pieces.begin(), g.pieces.end());
         groups[a].alive = groups[b].alive = false;
@@ -875,7 +1012,7 @@ Decomposition decompose(const Mesh& solid, const DecomposeOptions& options) {
     for (Group& g : groups) {
         if (!g.alive) continue;
         DecomposedHull h;
-        h.hull = std::move(g.hull);
+        h.hull = std::move(g.m.hull);
         h.pieces = std::move(g.pieces);
         out.hulls.push_back(std::move(h));
     }
