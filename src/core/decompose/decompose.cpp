@@ -23,7 +23,6 @@
 #include "core/mass/mass.h"
 #include "core/mass/symmetric_eigen.h"
 #include "core/mesh/topology.h"
-#include "core/query/raycast.h"
 
 namespace solidkit {
 namespace {
@@ -775,6 +774,14 @@ HullPart hullPart(const Mesh& solid, const ConvexPolyhedron& hull, const Concavi
     return out;
 }
 
+PartBound::PartBound(const Mesh& solid) : surface_(solid.positions, solid.triangles), tracer_(solid.positions, solid.triangles) {}
+
+bool PartBound::exceeds(const ConvexPolyhedron& hull, double r, const ConcavityOptions& options) const {
+    for (const Vec3& x : hullSamples(hull, options))
+        if (!surface_.within(x, r) && !containsByRay(tracer_, x).inside) return true;
+    return false;
+}
+
 Decomposition decompose(const Mesh& solid, const DecomposeOptions& options) {
     Decomposition out;
     const Aabb box = bounds(solid);
@@ -919,19 +926,9 @@ Decomposition decompose(const Mesh& solid, const DecomposeOptions& options) {
     }
     // A merged hull's concavity bounded from below without the cut of the
     // input by its planes (the dearest step: a large merged hull has
-    // thousands): a sample of the hull's boundary outside the input is at
-    // least as far from the part inside as from the input's surface (the
-    // part's boundary is that surface inside the hull and the hull's faces
-    // inside the input, and the way from an outside point to either crosses
-    // the input's surface). concavity() measures these same samples, so a
-    // bound above the threshold refuses exactly the merges the part would.
-    const SurfaceDistance to_solid(solid.positions, solid.triangles);
-    const RayTracer tracer(solid.positions, solid.triangles);
-    auto standsOut = [&](const ConvexPolyhedron& hull) {
-        for (const Vec3& x : hullSamples(hull, measure))
-            if (!to_solid.within(x, threshold) && !containsByRay(tracer, x).inside) return true;
-        return false;
-    };
+    // thousands): a bound above the threshold refuses exactly the merges the
+    // part's measure would (PartBound).
+    const PartBound bound(solid);
     // Whether a pair's merged hull keeps the part of the input inside it
     // within the threshold: a pure function of the two groups' hulls, so
     // the next few pairs by cost are checked at once, one per thread, and
@@ -946,7 +943,7 @@ Decomposition decompose(const Mesh& solid, const DecomposeOptions& options) {
         // is at least this.
         if (volumeTerm(volume(merged), volume(groups[key.first].m.hull) + volume(groups[key.second].m.hull), measure.k) > threshold)
             return false;
-        if (standsOut(merged)) return false;
+        if (bound.exceeds(merged, threshold, measure)) return false;
         return hullPart(solid, merged, measure).concavity.value() <= threshold;
     };
     auto checkNext = [&](const Key& first) {

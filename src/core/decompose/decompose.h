@@ -41,6 +41,7 @@
 #include "core/convex/simplify_hull.h"
 #include "core/decompose/concavity.h"
 #include "core/mesh/mesh.h"
+#include "core/query/raycast.h"
 
 namespace solidkit {
 
@@ -104,6 +105,26 @@ struct HullPart {
     Concavity concavity;
 };
 HullPart hullPart(const Mesh& solid, const ConvexPolyhedron& hull, const ConcavityOptions& options);
+
+// A lower bound on hullPart's measure without the cut: a sample of the
+// hull's boundary (hullSamples, the ones the measure takes) outside the solid
+// is at least as far from the part inside as from the solid's surface (the
+// part's boundary is that surface inside the hull and the hull's faces inside
+// the solid, and the way from an outside point to either crosses the
+// surface). So exceeds(hull, r) implies hullPart(solid, hull).concavity
+// .hausdorff > r. Inside means the ray test's (containsByRay), exact for a
+// closed, consistently oriented solid.
+class PartBound {
+public:
+    explicit PartBound(const Mesh& solid);
+    // Whether a sample of the hull's boundary is outside the solid and more
+    // than r from its surface (stops at the first).
+    bool exceeds(const ConvexPolyhedron& hull, double r, const ConcavityOptions& options) const;
+
+private:
+    SurfaceDistance surface_;
+    RayTracer tracer_;
+};
 
 // CoACD's normalised unit for a mesh: half its longest bounding-box side.
 double concavityUnit(const Aabb& box);

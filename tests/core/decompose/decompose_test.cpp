@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <vector>
 
 #include "core/base/error.h"
@@ -135,6 +136,49 @@ TEST(Decompose, AHullsPartMeasuresTheSameWhateverTheOrderOfItsPlanes) {
     EXPECT_GT(a.concavity.value(), 0);
     EXPECT_EQ(a.concavity.hausdorff, b.concavity.hausdorff);
     EXPECT_EQ(a.concavity.volume_term, b.concavity.volume_term);
+}
+
+TEST(Decompose, AHullsPartIsTheSolidInsideTheHull) {
+    // The L against the prism over the triangle x + y <= 2 of [0, 2]²: its
+    // slanted face runs through the L's inner corner edge and cuts both arms,
+    // its other faces only touch the L, and the part is the whole prism
+    // (the L's missing square lies beyond the slanted face): volume 2, its
+    // own hull.
+    const Mesh m = shapes::lShape();
+    const std::vector<Vec3> corners{{0, 0, 0}, {2, 0, 0}, {0, 2, 0}, {0, 0, 1}, {2, 0, 1}, {0, 2, 1}};
+    const ConvexPolyhedron hull = convexHull(corners).polyhedron;
+    ConcavityOptions measure;
+    measure.unit = concavityUnit(bounds(m));
+    const HullPart p = hullPart(m, hull, measure);
+    EXPECT_NEAR(p.volume, 2, 1e-12);
+    EXPECT_LT(p.concavity.hausdorff, 1e-9);
+    EXPECT_LT(p.concavity.volume_term, 1e-4);  // ∛ of a volume difference of rounding size
+    for (const Vec3& x : p.part.positions) EXPECT_TRUE(contains(hull, x, 1e-12));
+}
+
+TEST(Decompose, APartBoundNeverExceedsThePartsMeasure) {
+    // The L's hull stands out of the L over its notch, by at most 0.5 (the
+    // middle of the face x + y = 3, from the notch's two walls): the bound
+    // sees samples there, and wherever it says a sample is farther than r,
+    // the part's measure is above r.
+    const Mesh m = shapes::lShape();
+    const ConvexPolyhedron hull = convexHull(m.positions).polyhedron;
+    ConcavityOptions measure;
+    measure.unit = concavityUnit(bounds(m));
+    const PartBound bound(m);
+    const double h = hullPart(m, hull, measure).concavity.hausdorff;
+    EXPECT_LE(h, 0.5 + 1e-12);
+    EXPECT_TRUE(bound.exceeds(hull, 0.45, measure));
+    EXPECT_FALSE(bound.exceeds(hull, 0.5 + 1e-12, measure));
+    for (int i = 0; i < 55; ++i) {
+        const double r = 0.01 * i;
+        if (bound.exceeds(hull, r, measure)) {
+            EXPECT_GT(h, r) << r;
+        }
+    }
+    // A hull inside the solid (one arm's box) stands out nowhere: its face
+    // inside the L is inside, the rest on the L's surface.
+    EXPECT_FALSE(bound.exceeds(convexHull(shapes::box({0, 0, 0}, {2, 1, 1}).positions).polyhedron, 1e-9, measure));
 }
 
 TEST(Decompose, ProgressGoesThroughTheStepsInOrderAndChangesNothing) {
