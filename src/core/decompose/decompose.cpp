@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <chrono>
 #include <cmath>
 #include <deque>
@@ -15,6 +16,7 @@
 #include <utility>
 
 #include "core/base/error.h"
+#include "core/base/hash.h"
 #include "core/base/parallel.h"
 #include "core/base/tolerance.h"
 #include "core/base/union_find.h"
@@ -730,45 +732,29 @@ HullPart hullPart(const Mesh& solid, const ConvexPolyhedron& hull, const Concavi
         n[k] = -1;
         box_planes.push_back({n, hull_box.lo[k]});
     }
+    // Then the hull's planes in one order whatever order the hull has them in
+    // (by a hash of their coefficients): the part's triangulation, and so its
+    // samples, depend on the order of the cuts, and the same hull read back
+    // from a file (score) must measure as it did here. Decision: a hash, not
+    // the coefficients' own order, which puts nearly parallel planes one
+    // after the other: each then cuts slivers along the edges the one before
+    // cut, and the caps fill with points a rounding error apart (on the
+    // V-HACD set's cup the crops took 40 times as long, on Sketched-Brunnen
+    // they did not end).
+    std::vector<Plane> planes = box_planes;
+    planes.insert(planes.end(), hull.planes.begin(), hull.planes.end());
+    auto key = [](const Plane& p) {
+        auto bits = [](double v) { return std::bit_cast<uint64_t>(v + 0.0); };  // -0 as +0
+        return std::tuple{hashWords(bits(p.n.x), bits(p.n.y), hashWords(bits(p.n.z), bits(p.d), 0)), p.n.x, p.n.y, p.n.z, p.d};
+    };
+    std::sort(planes.begin() + static_cast<std::ptrdiff_t>(box_planes.size()), planes.end(),
+              [&](const Plane& a, const Plane& b) { return key(a) < key(b); });
     CutOptions cut;
     cut.snap_distance = absoluteTolerance(bounds(solid));
     cut.threads = 1;
     cut.removed_meshes = false;  // the part inside is all it needs
-    const Mesh boxed = cropByPlanes(solid, box_planes, cut).kept;
-
-    // Then the hull's planes that cut what the box kept: those with one of
-    // its points more than half the snap distance above them, after the box
-    // again in the same crop (so that their caps' seams with the box's are
-    // dropped as the crop drops any two caps' seam). Decision: the others are
-    // left out. A hull's planes each pass through its corners, so every one
-    // touches the part, and a large merged hull has thousands (on the V-HACD
-    // set's fish: 3,972, of which 1,741 cut what its box holds); each other
-    // would cost a pass over the part for no more than moving the points
-    // within the snap distance of it onto it. The points the later cuts make
-    // are on edges between earlier ones, so within the hull of what the box
-    // kept (or within the snap distance of it, where a point was moved onto
-    // a plane): its corners say which planes cut.
-    std::vector<Vec3> corners;
-    try {
-        corners = hullOf(boxed.positions).vertices();
-    } catch (const Error&) {
-        corners = boxed.positions;  // flat or empty: every point
-    }
-    std::vector<Plane> planes = box_planes;
-    for (const Plane& p : hull.planes) {
-        const double above = 0.5 * cut.snap_distance * length(p.n);
-        if (std::any_of(corners.begin(), corners.end(), [&](Vec3 x) { return dot(p.n, x) + p.d > above; })) planes.push_back(p);
-    }
-    // In one order whatever order the hull has them in (by their
-    // coefficients): the part's triangulation, and so its samples, depend on
-    // the order of the cuts, and the same hull read back from a file (score)
-    // must measure as it did here.
-    std::sort(planes.begin() + static_cast<std::ptrdiff_t>(box_planes.size()), planes.end(), [](const Plane& a, const Plane& b) {
-        if (a.n != b.n) return lexLess(a.n, b.n);
-        return a.d < b.d;
-    });
     HullPart out;
-    out.part = planes.size() == box_planes.size() ? boxed : cropByPlanes(solid, planes, cut).kept;
+    out.part = cropByPlanes(solid, planes, cut).kept;
     out.volume = signedVolume(out.part.positions, out.part.triangles);
     if (!out.part.triangles.empty()) out.concavity = concavity(out.part.positions, out.part.triangles, out.volume, hull, options);
     return out;
