@@ -16,14 +16,18 @@
 #include "core/convex/halfspace.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdio>
 #include <map>
 #include <string>
+#include <tuple>
 #include <type_traits>
 #include <utility>
 
 #include "core/base/error.h"
+#include "core/base/hash.h"
+#include "core/convex/hull.h"
 #include "core/exact/predicates.h"
 
 namespace solidkit {
@@ -460,6 +464,134 @@ Plane quantize(const Plane& plane, const QuantizeGrid& grid) {
                     "a quantised plane's offset needs more than 2^53 grid units; use a coarser grid (fewer grid bits)");
     q.d = offset * grid.unit;
     return q;
+}
+
+void sortByCoefficientHash(std::span<Plane> planes) {
+    auto key = [](const Plane& p) {
+        auto bits = [](double v) { return std::bit_cast<uint64_t>(v + 0.0); };  // -0 as +0
+        return std::tuple{hashWords(bits(p.n.x), bits(p.n.y), hashWords(bits(p.n.z), bits(p.d), 0)), p.n.x, p.n.y, p.n.z,
+                          p.d};
+    };
+    std::sort(planes.begin(), planes.end(), [&](const Plane& a, const Plane& b) { return key(a) < key(b); });
+}
+
+namespace {
+
+// Where the box is for a plane: every point below it, every point above it,
+// or (when the rounding of n·x + d cannot tell) some on each side.
+enum class BoxSide { Below, Above, Crossing };
+
+BoxSide boxSide(const Plane& p, const Aabb& box) {
+    double centre = p.d, reach = 0, size = std::fabs(p.d);
+    for (int k = 0; k < 3; ++k) {
+        const double c = 0.5 * (box.lo[k] + box.hi[k]), h = 0.5 * (box.hi[k] - box.lo[k]);
+        centre += p.n[k] * c;
+        reach += std::fabs(p.n[k]) * h;
+        size += std::fabs(p.n[k]) * (std::fabs(c) + h);
+    }
+    // A few roundings of terms at most `size` each, and the box's own
+    // centre and half-sides: 1e-14 of it bounds them all with room.
+    const double error = 1e-14 * size;
+    if (centre + reach < -error) return BoxSide::Below;
+    if (centre - reach > error) return BoxSide::Above;
+    return BoxSide::Crossing;
+}
+
+constexpr size_t kPlanesPerCell = 32;
+constexpr int kMaxHalvings = 24;
+
+double cellVolume(std::span<const Plane> planes, std::span<const uint32_t> parent, const Aabb& cell, int depth) {
+    std::vector<uint32_t> crossing;
+    for (uint32_t i : parent) switch (boxSide(planes[i], cell)) {
+            case BoxSide::Below: break;
+            case BoxSide::Above: return 0;
+            case BoxSide::Crossing: crossing.push_back(i); break;
+        }
+    const Vec3 e = cell.hi - cell.lo;
+    if (crossing.empty()) return e.x * e.y * e.z;
+    const int axis = e.x >= e.y && e.x >= e.z ? 0 : (e.y >= e.z ? 1 : 2);
+    const double mid = 0.5 * (cell.lo[axis] + cell.hi[axis]);
+    const bool halvable = cell.lo[axis] < mid && mid < cell.hi[axis];
+    if (crossing.size() <= kPlanesPerCell || depth >= kMaxHalvings || !halvable) {
+        ClipOptions exact;
+        exact.rel_tol = -1;
+        PlanePolytope p = boxPolytope<Plane>(cell);
+        for (uint32_t i : crossing) {
+            ClipResult r = clip(p, planes[i], exact);
+            if (r.outcome == ClipOutcome::Emptied) return 0;
+            if (r.outcome == ClipOutcome::Cut) p = std::move(r.polytope);
+        }
+        return volume(toConvexPolyhedron(p));
+    }
+    Aabb low = cell, high = cell;
+    low.hi[axis] = mid;
+    high.lo[axis] = mid;
+    return cellVolume(planes, crossing, low, depth + 1) + cellVolume(planes, crossing, high, depth + 1);
+}
+
+}  // namespace
+
+double volumeBelowPlanes(std::span<const Plane> planes, const Aabb& box) {
+    for (size_t i = 0; i < planes.size(); ++i) requireValidPlane(planes[i], "plane " + std::to_string(i));
+    std::vector<uint32_t> all(planes.size());
+    for (size_t i = 0; i < all.size(); ++i) all[i] = static_cast<uint32_t>(i);
+    return cellVolume(planes, all, box, 0);
+}
+
+double intersectionVolume(const ConvexPolyhedron& a, const ConvexPolyhedron& b) {
+    Aabb box_a, box_b;
+    for (const Vec3& x : a.vertices()) box_a.grow(x);
+    for (const Vec3& x : b.vertices()) box_b.grow(x);
+    const Aabb shared{max(box_a.lo, box_b.lo), min(box_a.hi, box_b.hi)};
+    if (!(shared.lo.x < shared.hi.x && shared.lo.y < shared.hi.y && shared.lo.z < shared.hi.z)) return 0;
+    std::vector<Plane> planes = a.planes;
+    planes.insert(planes.end(), b.planes.begin(), b.planes.end());
+    sortByCoefficientHash(planes);
+    const double margin = 1e-9 * shared.diagonal();
+
+    // c: the mean of the corners inside both by the margin (so c is too),
+    // summed in coordinate order, so that a ∩ b and b ∩ a are one sum.
+    std::vector<Vec3> inside;
+    auto gather = [&](const ConvexPolyhedron& p, const ConvexPolyhedron& q) {
+        for (const Vec3& x : p.vertices()) {
+            bool in = true;
+            for (int k = 0; k < 3 && in; ++k) in = shared.lo[k] + margin < x[k] && x[k] < shared.hi[k] - margin;
+            for (size_t f = 0; f < q.planes.size() && in; ++f) in = q.planes[f].signedDistance(x) < -margin;
+            if (in) inside.push_back(x);
+        }
+    };
+    gather(a, b);
+    gather(b, a);
+    std::sort(inside.begin(), inside.end(), [](const Vec3& x, const Vec3& y) { return std::tie(x.x, x.y, x.z) < std::tie(y.x, y.y, y.z); });
+    Vec3 sum;
+    for (const Vec3& x : inside) sum += x;
+    if (!inside.empty()) {
+        const Vec3 c = sum / static_cast<double>(inside.size());
+        std::vector<Vec3> dual;
+        dual.reserve(planes.size());
+        for (const Plane& p : planes) {
+            const double h = -(dot(p.n, c) + p.d);
+            if (!(h > 0.5 * margin * length(p.n))) break;  // c is not inside after all (rounding): no dual
+            dual.push_back(p.n / h);
+        }
+        if (dual.size() == planes.size()) try {
+                const HullTriangulation facets = triangulatedHull(dual);
+                std::vector<Vec3> corners;
+                corners.reserve(facets.triangles.size());
+                for (const Triangle& t : facets.triangles) {
+                    // The facet's plane m·y + e = 0, outward: the dual's interior
+                    // holds the origin (c), so e < 0.
+                    const Vec3 m = exactCross(dual[t[0]], dual[t[1]], dual[t[2]]);
+                    const double e = -dot(m, dual[t[0]]);
+                    if (!(e < 0)) throw Error(Errc::Geometry, "a facet of the dual passes the origin");
+                    corners.push_back(c - m / e);
+                }
+                return volume(convexHull(corners).polyhedron);
+            } catch (const Error&) {
+                // The dual or the corners are flat (a ∩ b is a sliver): by the cells.
+            }
+    }
+    return volumeBelowPlanes(planes, shared);
 }
 
 template PlanePolytope boxPolytope<Plane>(const Aabb& box);

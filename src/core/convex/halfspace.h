@@ -197,6 +197,42 @@ QuantizeGrid quantizeGrid(const Aabb& box, int max_normal = 4, int grid_bits = 1
 // plane that far from the origin).
 Plane quantize(const Plane& plane, const QuantizeGrid& grid);
 
+// Sorts planes into one order that depends only on their coefficients, by a
+// hash of their bits (-0 as +0; ties by the coefficients): the same planes
+// given in any order are cut in the same order. Decision: a hash, not the
+// coefficients' own order, which puts a smooth hull's nearly parallel
+// neighbours one after the other, so each cut makes slivers along the edges
+// the one before made (decompose.cpp's hullPart measures what that costs).
+void sortByCoefficientHash(std::span<Plane> planes);
+
+// The volume of the solid below every plane inside `box` (a non-empty box:
+// the caller's bound on the solid), computed by halving the box along its
+// longest side while more than a few planes cross a cell: a plane with the
+// whole cell below it is dropped there, one with the whole cell above it
+// empties it (both decided with a bound on the rounding of n·x + d), and a
+// cell crossed by at most 32 planes (or 24 halvings deep) is clipped exactly
+// (clip, no sliver policy). The cells' volumes are summed in one order, so
+// the result does not depend on threads. Cost: about the planes crossing
+// each cell, not the product of the planes and the solid's size that
+// convexFromPlanes pays on thousands of planes. Throws as clip does for a
+// plane with a non-finite coefficient.
+double volumeBelowPlanes(std::span<const Plane> planes, const Aabb& box);
+
+// The volume of a ∩ b. Through the dual (slide 37's duality, as
+// simplify-hull's plane budget): from a point c inside both (the mean of the
+// corners of each that are inside the other by 1e-9 of the diagonal of the
+// box the two boxes share), each plane n·x + d <= 0 of either becomes the
+// point n / -(n·c + d); the exact hull of those points has a facet for each
+// corner of a ∩ b (its corner c - m / e for the facet's plane m·y + e = 0),
+// and the volume is that of the exact hull of the corners. Two hulls: about
+// n log n for n planes, where clipping one polytope by the other's planes
+// copies the polytope at each cut (n² on thousands of planes). Accurate to
+// the rounding of the corners (about 1e-12 of the volume; not exact as the
+// clips are). Where no corner of one is inside the other (two bars crossing)
+// or the dual is flat, volumeBelowPlanes on both sets of planes inside the
+// shared box. 0 when the boxes share no interior.
+double intersectionVolume(const ConvexPolyhedron& a, const ConvexPolyhedron& b);
+
 // The least distance between two distinct corners of planes all quantised on
 // `grid`: unit / (36 K⁶) (in mesh units). A sliver tolerance below it never
 // sets a cut aside.

@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <array>
-#include <bit>
 #include <chrono>
 #include <cmath>
 #include <deque>
@@ -16,10 +15,10 @@
 #include <utility>
 
 #include "core/base/error.h"
-#include "core/base/hash.h"
 #include "core/base/parallel.h"
 #include "core/base/tolerance.h"
 #include "core/base/union_find.h"
+#include "core/convex/halfspace.h"
 #include "core/convex/hull.h"
 #include "core/cut/plane_cut.h"
 #include "core/mass/mass.h"
@@ -733,22 +732,17 @@ HullPart hullPart(const Mesh& solid, const ConvexPolyhedron& hull, const Concavi
         box_planes.push_back({n, hull_box.lo[k]});
     }
     // Then the hull's planes in one order whatever order the hull has them in
-    // (by a hash of their coefficients): the part's triangulation, and so its
-    // samples, depend on the order of the cuts, and the same hull read back
-    // from a file (score) must measure as it did here. Decision: a hash, not
-    // the coefficients' own order, which puts nearly parallel planes one
-    // after the other: each then cuts slivers along the edges the one before
-    // cut, and the caps fill with points a rounding error apart (on the
-    // V-HACD set's cup the crops took 40 times as long, on Sketched-Brunnen
-    // they did not end).
+    // (sortByCoefficientHash): the part's triangulation, and so its samples,
+    // depend on the order of the cuts, and the same hull read back from a
+    // file (score) must measure as it did here. Decision: a hash, not the
+    // coefficients' own order, which puts nearly parallel planes one after
+    // the other: each then cuts slivers along the edges the one before cut,
+    // and the caps fill with points a rounding error apart (on the V-HACD
+    // set's cup the crops took 40 times as long, on Sketched-Brunnen they did
+    // not end).
     std::vector<Plane> planes = box_planes;
     planes.insert(planes.end(), hull.planes.begin(), hull.planes.end());
-    auto key = [](const Plane& p) {
-        auto bits = [](double v) { return std::bit_cast<uint64_t>(v + 0.0); };  // -0 as +0
-        return std::tuple{hashWords(bits(p.n.x), bits(p.n.y), hashWords(bits(p.n.z), bits(p.d), 0)), p.n.x, p.n.y, p.n.z, p.d};
-    };
-    std::sort(planes.begin() + static_cast<std::ptrdiff_t>(box_planes.size()), planes.end(),
-              [&](const Plane& a, const Plane& b) { return key(a) < key(b); });
+    sortByCoefficientHash(std::span<Plane>(planes).subspan(box_planes.size()));
     CutOptions cut;
     cut.snap_distance = absoluteTolerance(bounds(solid));
     cut.threads = 1;

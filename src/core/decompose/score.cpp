@@ -47,21 +47,6 @@ double boxDistance(const Aabb& b, Vec3 p) {
     return std::sqrt(s);
 }
 
-// Whether some face plane of `a` has every corner of `b` on or above it
-// within `tol`: then the two share no more than a slab `tol` thick.
-bool planeSeparates(const ConvexPolyhedron& a, const ConvexPolyhedron& b, double tol) {
-    for (const Plane& plane : a.planes) {
-        bool all_above = true;
-        for (const Vec3& x : b.vertices())
-            if (!(plane.signedDistance(x) >= -tol)) {
-                all_above = false;
-                break;
-            }
-        if (all_above) return true;
-    }
-    return false;
-}
-
 bool boxesOverlap(const Aabb& a, const Aabb& b) {
     for (int k = 0; k < 3; ++k)
         if (!(a.lo[k] <= b.hi[k] && b.lo[k] <= a.hi[k])) return false;
@@ -236,47 +221,25 @@ HullOverlap hullOverlap(const std::vector<ConvexPolyhedron>& hulls, int threads)
     out.box_pairs = pairs.size();
     if (pairs.empty()) return out;
 
-    std::vector<PlanePolytope> polytopes(hulls.size());
     std::vector<double> hull_volumes(hulls.size());
-    parallelChunks(hulls.size(), 1, threads, [&](size_t begin, size_t end) {
-        for (size_t i = begin; i < end; ++i) {
-            polytopes[i] = convexFromPolyhedron(hulls[i]);
-            hull_volumes[i] = volume(hulls[i]);
-        }
-    });
-    // Decision: every cut exact (no sliver policy). Hulls of a split meet on
-    // their cut planes, so the other hull's face plane passes through or a
-    // rounding from this one's corners: the policy would set that cut aside
-    // and keep the whole far side, counting a touching pair as overlapping.
-    ClipOptions exact;
-    exact.rel_tol = -1;
+    for (size_t i = 0; i < hulls.size(); ++i) hull_volumes[i] = volume(hulls[i]);
+    // Each pair's intersection through the dual (intersectionVolume), not
+    // by clipping a polytope of each hull's planes, which took minutes on
+    // CoACD's hulls of the V-HACD set's drum (thousands of planes each).
     std::vector<double> volumes(pairs.size(), 0.0);
-    std::vector<size_t> slivers(pairs.size(), 0);
-    parallelChunks(pairs.size(), 8, threads, [&](size_t begin, size_t end) {
-        for (size_t k = begin; k < end; ++k) {
-            // Decision: a pair one of whose face planes separates it (the
-            // hulls of a split, which meet on their cut planes) is not
-            // intersected: it shares at most a slab 1e-9 of the pair's box
-            // diagonal thick, well under what any report shows.
-            const ConvexPolyhedron &a = hulls[pairs[k].first], &b = hulls[pairs[k].second];
-            Aabb pair_box = boxes[pairs[k].first];
-            pair_box.grow(boxes[pairs[k].second].lo);
-            pair_box.grow(boxes[pairs[k].second].hi);
-            const double separation_tol = kDefaultRelTol * pair_box.diagonal();
-            if (planeSeparates(a, b, separation_tol) || planeSeparates(b, a, separation_tol)) continue;
-            const Intersection both = intersect(polytopes[pairs[k].first], polytopes[pairs[k].second], exact);
-            slivers[k] = both.sliver_cuts;
-            if (!both.polytope.empty()) volumes[k] = volume(toConvexPolyhedron(both.polytope));
-        }
+    parallelChunks(pairs.size(), 1, threads, [&](size_t begin, size_t end) {
+        for (size_t k = begin; k < end; ++k) volumes[k] = intersectionVolume(hulls[pairs[k].first], hulls[pairs[k].second]);
     });
+    // Decision: a pair whose intersection is at most 1e-9 of the smaller
+    // hull's volume only touches (the hulls of a split meet on their cut
+    // plane, and its corners, rounded on each side, leave a sliver a
+    // rounding thick): it adds nothing, to the volume or the pairs.
     CompensatedSum sum;
     for (size_t k = 0; k < pairs.size(); ++k) {
-        sum.add(volumes[k]);
-        // A pair that touches leaves a rounding's volume: it overlaps when
-        // the intersection is more than 1e-9 of the smaller hull.
         const double smaller = std::min(hull_volumes[pairs[k].first], hull_volumes[pairs[k].second]);
-        out.pairs += volumes[k] > 1e-9 * smaller;
-        out.sliver_cuts += slivers[k];
+        if (!(volumes[k] > 1e-9 * smaller)) continue;
+        sum.add(volumes[k]);
+        ++out.pairs;
     }
     out.volume = sum.value();
     return out;

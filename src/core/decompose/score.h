@@ -95,12 +95,12 @@ struct HullOverlap {
     double volume = 0;        // Σ over pairs i < j of vol(hull_i ∩ hull_j)
     size_t box_pairs = 0;     // pairs whose bounding boxes overlap (the broad phase's candidates)
     size_t pairs = 0;         // of them, pairs whose intersection is more than 1e-9 of the smaller hull's volume
-    size_t sliver_cuts = 0;   // always 0: the intersections are exact (no sliver policy; score.cpp)
 };
 
-// The hulls' pairwise overlap. A pair that only touches (a shared cut plane)
-// adds nothing: a pair that a face plane of one of them separates, within
-// 1e-9 of the pair's bounding-box diagonal, is not intersected.
+// The hulls' pairwise overlap, each pair's intersection by intersectionVolume
+// (halfspace.h). A
+// pair that only touches (a shared cut plane) adds nothing: a pair whose
+// intersection is at most 1e-9 of the smaller hull's volume is not counted.
 HullOverlap hullOverlap(const std::vector<ConvexPolyhedron>& hulls, int threads);
 
 }  // namespace solidkit

@@ -612,5 +612,79 @@ TEST(Halfspace, HundredPointPlaneCutsStayValid) {
     }
 }
 
+// Points on the sphere of radius r about c, a Fibonacci spiral (no seed).
+std::vector<Vec3> spherePoints(Vec3 c, double r, int n) {
+    std::vector<Vec3> out;
+    const double golden = M_PI * (3 - std::sqrt(5.0));
+    for (int i = 0; i < n; ++i) {
+        const double z = 1 - (2 * i + 1) / double(n), s = std::sqrt(1 - z * z);
+        out.push_back(c + Vec3{s * std::cos(golden * i), s * std::sin(golden * i), z} * r);
+    }
+    return out;
+}
+
+TEST(VolumeBelowPlanes, BoxesAndACornerCut) {
+    const PlanePolytope cube = boxPolytope<Plane>({{0, 0, 0}, {1, 1, 1}});
+    EXPECT_NEAR(volumeBelowPlanes(cube.planes, {{-3, -3, -3}, {3, 3, 3}}), 1, 1e-14);
+    EXPECT_NEAR(volumeBelowPlanes(cube.planes, {{0.5, 0.5, 0.5}, {2, 2, 2}}), 0.125, 1e-14);  // the box bounds it
+    EXPECT_EQ(volumeBelowPlanes(cube.planes, {{2, 2, 2}, {3, 3, 3}}), 0.0);                    // apart
+    // The unit cube less its corner x + y + z > 2.5: a tetrahedron of legs 0.5 off, volume 1 − 0.5³/6.
+    std::vector<Plane> planes = cube.planes;
+    planes.push_back({Vec3{1, 1, 1} / std::sqrt(3.0), -2.5 / std::sqrt(3.0)});
+    EXPECT_NEAR(volumeBelowPlanes(planes, {{-1, -1, -1}, {2, 2, 2}}), 1 - 0.125 / 6, 1e-14);
+}
+
+ConvexPolyhedron boxHull(Vec3 lo, Vec3 hi) {
+    return convexHull(std::vector<Vec3>{{lo.x, lo.y, lo.z}, {hi.x, lo.y, lo.z}, {lo.x, hi.y, lo.z}, {hi.x, hi.y, lo.z},
+                                        {lo.x, lo.y, hi.z}, {hi.x, lo.y, hi.z}, {lo.x, hi.y, hi.z}, {hi.x, hi.y, hi.z}})
+        .polyhedron;
+}
+
+TEST(IntersectionVolume, BoxesNestedTouchingAndCrossing) {
+    const ConvexPolyhedron a = boxHull({0, 0, 0}, {1, 1, 1});
+    EXPECT_NEAR(intersectionVolume(a, boxHull({0.4, -1, -1}, {2, 2, 2})), 0.6, 1e-12);          // a slab
+    EXPECT_NEAR(intersectionVolume(a, boxHull({0.25, 0.25, 0.25}, {0.5, 0.5, 0.75})), 0.03125, 1e-14);  // nested
+    EXPECT_EQ(intersectionVolume(a, boxHull({1, 0, 0}, {2, 1, 1})), 0.0);                      // touching
+    EXPECT_EQ(intersectionVolume(a, boxHull({3, 0, 0}, {4, 1, 1})), 0.0);                      // apart
+    // Two bars crossing: no corner of either is inside the other (the cells
+    // answer); they share [-0.5, 0.5] × [-0.5, 0.5] × [-0.25, 0.25], volume 0.5.
+    EXPECT_NEAR(intersectionVolume(boxHull({-2, -0.5, -0.5}, {2, 0.5, 0.5}), boxHull({-0.5, -2, -0.25}, {0.5, 2, 0.25})), 0.5,
+                1e-14);
+}
+
+// Two unit balls' hulls one radius apart: their intersection's volume comes
+// under the analytic lens of the balls, π (4r + d)(2r − d)² / 12, by no more
+// than the hulls' chordal loss.
+double lensVolume(double r, double d) { return M_PI * (4 * r + d) * (2 * r - d) * (2 * r - d) / 12; }
+
+TEST(IntersectionVolume, TwoBallsHullsAgreeWithTheExactClipsAndTheLens) {
+    {
+        // 300 points each: the dual's volume against intersect's exact clips
+        // of both hulls' polytopes and against the cells (both exact).
+        const ConvexHull a = convexHull(spherePoints({0, 0, 0}, 1, 300)), b = convexHull(spherePoints({1, 0.01, 0.02}, 1, 300));
+        const double dual = intersectionVolume(a.polyhedron, b.polyhedron);
+        const double clips =
+            volume(toConvexPolyhedron(intersect(convexFromHull(a), convexFromHull(b), {.rel_tol = -1}).polytope));
+        std::vector<Plane> planes = a.polyhedron.planes;
+        planes.insert(planes.end(), b.polyhedron.planes.begin(), b.polyhedron.planes.end());
+        sortByCoefficientHash(planes);
+        const double cells = volumeBelowPlanes(planes, {{0, -1, -1}, {1, 1.01, 1.02}});
+        EXPECT_NEAR(dual, clips, 1e-11 * clips);
+        EXPECT_NEAR(cells, clips, 1e-12 * clips);
+        EXPECT_LT(clips, lensVolume(1, 1));
+        EXPECT_GT(clips, 0.95 * lensVolume(1, 1));
+        // The same planes in another order: the same cells, the same sum.
+        std::vector<Plane> reversed(planes.rbegin(), planes.rend());
+        sortByCoefficientHash(reversed);
+        EXPECT_EQ(volumeBelowPlanes(reversed, {{0, -1, -1}, {1, 1.01, 1.02}}), cells);
+    }
+    // 20000 points each (40000 faces): what the clips cannot do in a test's time.
+    const ConvexHull a = convexHull(spherePoints({0, 0, 0}, 1, 20000)), b = convexHull(spherePoints({1, 0.01, 0.02}, 1, 20000));
+    const double dual = intersectionVolume(a.polyhedron, b.polyhedron);
+    EXPECT_LT(dual, lensVolume(1, 1));
+    EXPECT_GT(dual, 0.999 * lensVolume(1, 1));  // the hull of 20000 points on the sphere keeps about 99.97 % of the ball
+    EXPECT_EQ(intersectionVolume(b.polyhedron, a.polyhedron), dual);
+}
+
 }  // namespace
 }  // namespace solidkit
