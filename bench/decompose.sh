@@ -7,13 +7,17 @@
 # vertices). The peers run as ../shared/bench/peer_decompose.py runs them (its
 # make_peer, through bench/decompose_peers.py, which writes their hulls).
 #
-#   bash bench/decompose.sh [--meshes a,b,...] [--all] [--peers coacd,vhacdx] [--timeout S]
+#   bash bench/decompose.sh [--meshes a,b,...] [--all] [--corpus] [--peers coacd,vhacdx] [--timeout S]
 #
 # Meshes: ../shared/acd/ (29 meshes of the V-HACD set), by default a quick
-# subset of its closed ones (--all: every mesh; solidkit exits 4 on the open
-# ones, since its preprocessing is still to come). Each is converted to OBJ by
+# subset (--all: every mesh), named without their .off; and with --corpus
+# the meshes of ../shared/corpus/ that corpus.json says are closed, named
+# with their extension (fandisk.off, Fox.glb). Decision: the corpus's
+# spot_loop4 (1.5M triangles, closed) is left out: it is the ray and reading
+# benchmark's mesh, and a decomposition of it at the defaults is a run of its
+# own. --meshes takes names of either kind. Each is converted to OBJ by
 # `solidkit convert` (shortest exact digits: every tool reads the same
-# doubles). The machine is waited on until idle before each mesh. Times are
+# doubles; a glTF's nodes with their transforms, one mesh). The machine is waited on until idle before each mesh. Times are
 # each tool's wall time for the decomposition alone (solidkit: the whole
 # command, reading and writing included). Nothing here asserts a time: ratios
 # in one run only. Prints a Markdown table; raw JSON lines stay in
@@ -27,10 +31,12 @@ acd="$repo/../shared/acd"
 meshes="chair,cup,block,eight,helix,hornbug,venus,table"
 peer_list="coacd,vhacdx"
 timeout=600
+with_corpus=0
 while [ $# -gt 0 ]; do
   case "$1" in
     --meshes) meshes="$2"; shift 2 ;;
     --all) meshes=$(cd "$acd" && ls *.off | sed 's/\.off$//' | paste -sd, -); shift ;;
+    --corpus) with_corpus=1; shift ;;
     --peers) peer_list="$2"; shift 2 ;;
     --timeout) timeout="$2"; shift 2 ;;
     -h|--help) bench_help ;;
@@ -38,6 +44,14 @@ while [ $# -gt 0 ]; do
   esac
 done
 say() { echo "decompose: $*" >&2; }
+
+if [ "$with_corpus" = 1 ]; then
+  closed=$(python3 -c 'import json, sys
+print(",".join(m["file"] for m in json.load(open(sys.argv[1]))["meshes"] if m.get("closed") and m["file"] != "spot_loop4.ply.xz"))' "$corpus/corpus.json")
+  meshes="$meshes,$closed"
+fi
+# The source of a mesh name: the V-HACD set's OFF, else the corpus's file.
+source_of() { if [ -f "$acd/$1.off" ]; then echo "$acd/$1.off"; else echo "$corpus/$1"; fi; }
 
 if [ -n "${SOLIDKIT:-}" ]; then solidkit="$SOLIDKIT"; else bench_build solidkit-decompose-bench-build.log; fi
 bench_peers
@@ -61,7 +75,10 @@ IFS=, read -r -a names <<< "$meshes"
 IFS=, read -r -a peer_names <<< "$peer_list"
 for name in "${names[@]}"; do
   obj="$scratch/$name.obj"
-  "$solidkit" convert "$acd/$name.off" -o "$obj" >/dev/null
+  src=$(source_of "$name")
+  [ -f "$src" ] || { say "$name: no $acd/$name.off and no $src"; exit 2; }
+  "$solidkit" convert "$src" -o "$obj" >/dev/null
+  faces=$("$solidkit" info "$obj" | "$py" -c 'import json, sys; print(json.load(sys.stdin)["triangles"])')
   wait_idle
   say "$name: solidkit"
   runs="$scratch/$name.runs.jsonl"
@@ -93,7 +110,7 @@ for name in "${names[@]}"; do
       "$solidkit" score "$obj" "$scratch/$name.$tool.obj" > "$scratch/$name.$tool.score.json" 2>>"$scratch/$name.score.err" || true
     fi
   done
-  "$py" - "$name" "$scratch" "$runs" "$(head -n 2 "$acd/$name.off" | tail -n 1 | awk '{ print $2 }')" >> "$results" <<'PY'
+  "$py" - "$name" "$scratch" "$runs" "$faces" >> "$results" <<'PY'
 import json, os, sys
 name, scratch, runs, faces = sys.argv[1:5]
 out = []

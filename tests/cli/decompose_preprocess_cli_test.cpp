@@ -88,6 +88,47 @@ TEST_F(Cli, DecomposePreprocessClosesAnOpenCubeWithoutGrowingIt) {
     EXPECT_GE(v, 1 - 6 * h / 64 - 12 * h * h);
 }
 
+// Two closed, outward cubes, [0, 1]³ and [0.5, 1.5] × [0, 1]², as two
+// bodies of one file: they cross, and as they are their shared half counts
+// twice (signed volume 2). Rebuilt, the solid is their union, volume 1.5.
+std::string crossingCubes() {
+    std::string obj;
+    for (double x0 : {0.0, 0.5}) {
+        for (int i = 0; i < 8; ++i)
+            obj += "v " + std::to_string(x0 + (i & 1)) + " " + std::to_string((i >> 1) & 1) + " " + std::to_string(i >> 2) + "\n";
+    }
+    // Each cube's 12 triangles, outward, over its own 8 corners (0-based + offset).
+    const int faces[12][3] = {{0, 2, 3}, {0, 3, 1}, {4, 5, 7}, {4, 7, 6}, {0, 1, 5}, {0, 5, 4},
+                              {2, 6, 7}, {2, 7, 3}, {0, 4, 6}, {0, 6, 2}, {1, 3, 7}, {1, 7, 5}};
+    for (int offset : {1, 9})
+        for (const auto& f : faces)
+            obj += "f " + std::to_string(f[0] + offset) + " " + std::to_string(f[1] + offset) + " " + std::to_string(f[2] + offset) + "\n";
+    return obj;
+}
+
+TEST_F(Cli, DecomposePreprocessRebuildsBodiesThatCross) {
+    const fs::path in = file("crossing.obj", crossingCubes());
+    const Result plain = run("massprops " + quote(in.string()));
+    ASSERT_EQ(plain.status, 0) << plain.err;
+    EXPECT_NEAR(plain.json()["volume"].get<double>(), 2.0, 1e-12);  // the input is two closed cubes: 2 as it is
+    const Result r = run("decompose " + quote(in.string()) + " --concavity-abs 0.074");
+    ASSERT_EQ(r.status, 0) << r.err;
+    const nlohmann::json j = r.json();
+    const nlohmann::json& p = j["preprocess"];
+    EXPECT_EQ(p["rebuilt"], true);
+    EXPECT_EQ(p["reason"].get<std::string>().rfind("closed and consistently oriented, but its 2 bodies cross one another (", 0), 0u)
+        << p["reason"];
+    // The union's volume within the grid's error (cell 0.037: faces within
+    // h / 2^6, edges chamfered by at most h² per unit length), far from 2.
+    const double h = p["grid"]["cell"].get<double>();
+    EXPECT_NEAR(p["volume"].get<double>(), 1.5, 7 * h / 64 + 14 * h * h);
+    EXPECT_EQ(j["hull_count"], 1);  // the union is a box
+    // --preprocess off takes the two bodies as given.
+    const Result off = run("decompose " + quote(in.string()) + " --concavity-abs 0.074 --preprocess off");
+    ASSERT_EQ(off.status, 0) << off.err;
+    EXPECT_EQ(off.json()["preprocess"]["rebuilt"], false);
+}
+
 TEST_F(Cli, DecomposePreprocessOffRefusesAnOpenCube) {
     const fs::path in = file("open.obj", kOpenCube);
     const Result r = run("decompose " + quote(in.string()) + " --preprocess off -o " + quote((dir_ / "h.obj").string()));

@@ -549,8 +549,9 @@ double intersectionVolume(const ConvexPolyhedron& a, const ConvexPolyhedron& b) 
     sortByCoefficientHash(planes);
     const double margin = 1e-9 * shared.diagonal();
 
-    // c: the mean of the corners inside both by the margin (so c is too),
-    // summed in coordinate order, so that a ∩ b and b ∩ a are one sum.
+    // c: the mean of points in both, each inside the other by the margin:
+    // corners, and the middles of edges' stretches inside the other (below).
+    // Summed in coordinate order, so that a ∩ b and b ∩ a are one sum.
     std::vector<Vec3> inside;
     auto gather = [&](const ConvexPolyhedron& p, const ConvexPolyhedron& q) {
         for (const Vec3& x : p.vertices()) {
@@ -560,8 +561,33 @@ double intersectionVolume(const ConvexPolyhedron& a, const ConvexPolyhedron& b) 
             if (in) inside.push_back(x);
         }
     };
+    // And the middle of each edge's stretch inside the other (an overlap
+    // often holds no corner of either: a face of one cuts a ridge of the
+    // other), the edge clipped by the other's planes pulled in by the margin.
+    auto edges = [&](const ConvexPolyhedron& p, const ConvexPolyhedron& q) {
+        for (size_t f = 0; f < p.boundary.faceCount(); ++f) {
+            const std::span<const uint32_t> face = p.boundary.face(f);
+            for (size_t i = 0; i < face.size(); ++i) {
+                const uint32_t u = face[i], v = face[(i + 1) % face.size()];
+                if (u > v) continue;  // each edge once, from its lower corner
+                const Vec3 x = p.vertices()[u], y = p.vertices()[v];
+                bool near = true;
+                for (int k = 0; k < 3 && near; ++k) near = std::max(x[k], y[k]) > shared.lo[k] && std::min(x[k], y[k]) < shared.hi[k];
+                double t0 = 0, t1 = 1;
+                for (size_t g = 0; g < q.planes.size() && near && t0 < t1; ++g) {
+                    const double dx = q.planes[g].signedDistance(x) + margin, dy = q.planes[g].signedDistance(y) + margin;
+                    if (dx >= 0 && dy >= 0) t1 = -1;           // all of it above
+                    else if (dx > 0) t0 = std::max(t0, dx / (dx - dy));  // enters below here
+                    else if (dy > 0) t1 = std::min(t1, dx / (dx - dy));  // leaves here
+                }
+                if (near && t0 < t1) inside.push_back(x + (y - x) * (0.5 * (t0 + t1)));
+            }
+        }
+    };
     gather(a, b);
     gather(b, a);
+    edges(a, b);
+    edges(b, a);
     std::sort(inside.begin(), inside.end(), [](const Vec3& x, const Vec3& y) { return std::tie(x.x, x.y, x.z) < std::tie(y.x, y.y, y.z); });
     Vec3 sum;
     for (const Vec3& x : inside) sum += x;
@@ -591,6 +617,23 @@ double intersectionVolume(const ConvexPolyhedron& a, const ConvexPolyhedron& b) 
                 // The dual or the corners are flat (a ∩ b is a sliver): by the cells.
             }
     }
+    // No point of either inside the other: most often two hulls of a split,
+    // which meet on their cut plane; a face plane of one with every corner
+    // of the other on or above it (within the margin) says so at once, where
+    // the cells would halve along the whole shared face.
+    auto separates = [&](const ConvexPolyhedron& p, const ConvexPolyhedron& q) {
+        for (const Plane& plane : p.planes) {
+            bool all_above = true;
+            for (const Vec3& x : q.vertices())
+                if (!(plane.signedDistance(x) >= -margin)) {
+                    all_above = false;
+                    break;
+                }
+            if (all_above) return true;
+        }
+        return false;
+    };
+    if (separates(a, b) || separates(b, a)) return 0;
     return volumeBelowPlanes(planes, shared);
 }
 

@@ -220,17 +220,20 @@ double volumeBelowPlanes(std::span<const Plane> planes, const Aabb& box);
 
 // The volume of a ∩ b. Through the dual (slide 37's duality, as
 // simplify-hull's plane budget): from a point c inside both (the mean of the
-// corners of each that are inside the other by 1e-9 of the diagonal of the
-// box the two boxes share), each plane n·x + d <= 0 of either becomes the
+// corners of each inside the other, and of the middles of each edge's
+// stretch inside the other, by 1e-9 of the diagonal of the box the two boxes
+// share; checked against every plane), each plane n·x + d <= 0 of either becomes the
 // point n / -(n·c + d); the exact hull of those points has a facet for each
 // corner of a ∩ b (its corner c - m / e for the facet's plane m·y + e = 0),
 // and the volume is that of the exact hull of the corners. Two hulls: about
 // n log n for n planes, where clipping one polytope by the other's planes
 // copies the polytope at each cut (n² on thousands of planes). Accurate to
 // the rounding of the corners (about 1e-12 of the volume; not exact as the
-// clips are). Where no corner of one is inside the other (two bars crossing)
-// or the dual is flat, volumeBelowPlanes on both sets of planes inside the
-// shared box. 0 when the boxes share no interior.
+// clips are). Where that gives no c inside both or the dual is flat: 0 when
+// a face plane of one has every corner of the other on or above it within
+// the margin (two hulls of a split, meeting on their cut plane), else
+// volumeBelowPlanes on both sets of planes inside the shared box. 0 when the
+// boxes share no interior.
 double intersectionVolume(const ConvexPolyhedron& a, const ConvexPolyhedron& b);
 
 // The least distance between two distinct corners of planes all quantised on

@@ -362,7 +362,12 @@ RemeshResult rebuildClosedSurface(std::span<const Vec3> positions, std::span<con
             // lattice of step at most one cell over it (at most 64 steps a side)
             // is farther than two cells from the rebuilt surface (a closed
             // part's surface is within a tetrahedron's diameter, √3 cells, of
-            // it): an open sheet, or a part thinner than a cell.
+            // it) and not inside the winding-number solid on both sides of
+            // the triangle: an open sheet, or a part thinner than a cell. A
+            // point with the solid on both sides is the solid's already: the
+            // walls of closed bodies that cross one another lie inside their
+            // union and get no shell, which would stand out of the union by
+            // two cells where they meet its surface.
             const SurfaceDistance near(result.mesh.positions, result.mesh.triangles);
             std::vector<char> is_missed(triangles.size());
             parallelChunks(triangles.size(), 64, options.threads, [&](size_t begin, size_t end) {
@@ -370,10 +375,15 @@ RemeshResult rebuildClosedSurface(std::span<const Vec3> positions, std::span<con
                     const Vec3 a = positions[triangles[t][0]], b = positions[triangles[t][1]], c = positions[triangles[t][2]];
                     const double longest = std::max({length(b - a), length(c - b), length(a - c)});
                     const int n = static_cast<int>(std::clamp(std::ceil(longest / g.cell), 1.0, 64.0));
+                    // Inside is judged half a cell off the triangle on both
+                    // sides: on it, w takes half its own triangle's jump.
+                    const Vec3 normal = cross(b - a, c - a);
+                    const double norm = length(normal);
+                    const Vec3 off = norm > 0 ? normal * (0.5 * g.cell / norm) : Vec3{};
                     for (int i = 0; i <= n && !is_missed[t]; ++i)
                         for (int j = 0; i + j <= n; ++j) {
                             const Vec3 p = a + (b - a) * (static_cast<double>(i) / n) + (c - a) * (static_cast<double>(j) / n);
-                            if (!near.within(p, 2 * g.cell)) {
+                            if (!near.within(p, 2 * g.cell) && !(solid(p + off) >= 0 && solid(p - off) >= 0)) {
                                 is_missed[t] = 1;
                                 break;
                             }

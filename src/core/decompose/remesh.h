@@ -47,7 +47,7 @@ struct RemeshResult {
     std::array<size_t, 3> grid_points{};  // along x, y, z
     bool capped = false;                  // the cell was grown to fit max_grid_points
     // Some input triangles are not near the winding-number solid's surface
-    // (farther than two cells from it: open sheets such as a mask or a cape,
+    // nor inside it (farther than two cells from it: open sheets such as a mask or a cape,
     // parts thinner than a cell, every triangle of a soup or when nothing is
     // enclosed), so the solid also holds the points within
     // `shell_half_width` (two cells) of those `shell_triangles`. That shell is
