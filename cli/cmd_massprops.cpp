@@ -9,6 +9,7 @@
 
 #include "command.h"
 #include "core/base/tolerance.h"
+#include "core/check/solid_check.h"
 #include "core/check/solid_surface.h"
 #include "core/mass/mass.h"
 #include "core/mesh/topology.h"
@@ -132,6 +133,15 @@ Body wholeBody(const Mesh& mesh, const Weld& weld, const MasspropsOptions& optio
     if (!body.outward)
         warnings.push_back(what + ": the surface is inside-out (negative signed volume); "
                                   "properties are given with the orientation reversed");
+    // Bodies that cross one another (crossingBodies): their integrals are
+    // their sum, which counts the volume they share twice. Decision: a
+    // warning, not a change: the integrals are exact for the surface as
+    // given (trimesh's too), and decompose and score rebuild such input.
+    if (const CrossingBodies crossing = crossingBodies(mesh, weld); crossing.pairs > 0)
+        warnings.push_back(what + ": its " + std::to_string(crossing.bodies) + " bodies cross one another (" +
+                           std::to_string(crossing.pairs) +
+                           " pairs of triangles of two bodies intersect): the volume they share counts twice in "
+                           "these properties; solidkit check says where");
     body.properties = withDensity(solid.properties, densityFor(options, solid.properties.volume));
     return body;
 }

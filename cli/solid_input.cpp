@@ -1,7 +1,6 @@
 #include "solid_input.h"
 
 #include <chrono>
-#include <cstdint>
 #include <cstdio>
 
 #include "core/base/error.h"
@@ -32,7 +31,7 @@ SolidInput solidInput(const Mesh& mesh, const SolidInputOptions& options, std::v
         weld = weldPositions(mesh.positions, tol);
         surface = solidSurface(mesh.positions, mesh.triangles, weld);
     }
-    bool solid_input = surface.edges.closed && surface.edges.consistently_oriented;
+    const bool solid_input = surface.edges.closed && surface.edges.consistently_oriented;
     // Decision: a closed, oriented surface whose bodies cross one another
     // (the corpus's rabbit: ears and legs pushed into the body) is rebuilt
     // too, in `auto`: as it is, the volume they share counts twice (the
@@ -41,16 +40,8 @@ SolidInput solidInput(const Mesh& mesh, const SolidInputOptions& options, std::v
     // the union. Crossings within one body (the slivers of a tessellated
     // CAD part, which the V-HACD set has by tens) leave it as it is: they
     // enclose a rounding's volume. `off` takes the input as given.
-    size_t crossing_pairs = 0, bodies = 0;
-    if (solid_input && options.preprocess == "auto") {
-        const Finding<TrianglePair> crossings = findSelfIntersections(mesh, weld, SIZE_MAX, options.threads);
-        if (crossings.count > 0) {
-            const Components parts = connectedComponents(mesh.triangles, weld);
-            for (const TrianglePair& pair : crossings.examples)
-                crossing_pairs += parts.triangle_component[pair[0]] != parts.triangle_component[pair[1]];
-            bodies = parts.count;
-        }
-    }
+    const CrossingBodies crossing =
+        solid_input && options.preprocess == "auto" ? crossingBodies(mesh, weld, options.threads) : CrossingBodies{};
     const std::string facts = std::to_string(surface.edges.boundary_edges) + " boundary edges, " +
                               std::to_string(surface.edges.nonmanifold_edges) + " non-manifold edges, " +
                               std::to_string(surface.flipped_triangles) + " flipped triangles";
@@ -58,7 +49,7 @@ SolidInput solidInput(const Mesh& mesh, const SolidInputOptions& options, std::v
         throw Error(Errc::Geometry, "not a closed, consistently oriented surface (" + facts +
                                         "); " + options.purpose + ": close it (solidkit check says where), or "
                                         "drop --preprocess off to rebuild it");
-    if (solid_input && options.preprocess != "on" && crossing_pairs == 0) {
+    if (solid_input && options.preprocess != "on" && crossing.pairs == 0) {
         preprocess["reason"] = "closed and consistently oriented: " + options.verb + " as it is";
         solid.positions = mesh.positions;
         for (size_t i = 0; i < solid.positions.size(); ++i) solid.positions[i] = mesh.positions[weld.representative[i]];
@@ -86,8 +77,8 @@ SolidInput solidInput(const Mesh& mesh, const SolidInputOptions& options, std::v
             surfaceGap(mesh.positions, mesh.triangles, rebuilt.mesh.positions, rebuilt.mesh.triangles, sampling, options.threads);
         const std::string reason =
             !solid_input        ? "not a closed, consistently oriented surface (" + facts + ")"
-            : crossing_pairs > 0 ? "closed and consistently oriented, but its " + std::to_string(bodies) +
-                                       " bodies cross one another (" + std::to_string(crossing_pairs) +
+            : crossing.pairs > 0 ? "closed and consistently oriented, but its " + std::to_string(crossing.bodies) +
+                                       " bodies cross one another (" + std::to_string(crossing.pairs) +
                                        " pairs of triangles of two bodies intersect: their shared volume would count twice)"
                                  : std::string("--preprocess on");
         char what[512];

@@ -88,26 +88,12 @@ TEST_F(Cli, DecomposePreprocessClosesAnOpenCubeWithoutGrowingIt) {
     EXPECT_GE(v, 1 - 6 * h / 64 - 12 * h * h);
 }
 
-// Two closed, outward cubes, [0, 1]³ and [0.5, 1.5] × [0, 1]², as two
-// bodies of one file: they cross, and as they are their shared half counts
-// twice (signed volume 2). Rebuilt, the solid is their union, volume 1.5.
-std::string crossingCubes() {
-    std::string obj;
-    for (double x0 : {0.0, 0.5}) {
-        for (int i = 0; i < 8; ++i)
-            obj += "v " + std::to_string(x0 + (i & 1)) + " " + std::to_string((i >> 1) & 1) + " " + std::to_string(i >> 2) + "\n";
-    }
-    // Each cube's 12 triangles, outward, over its own 8 corners (0-based + offset).
-    const int faces[12][3] = {{0, 2, 3}, {0, 3, 1}, {4, 5, 7}, {4, 7, 6}, {0, 1, 5}, {0, 5, 4},
-                              {2, 6, 7}, {2, 7, 3}, {0, 4, 6}, {0, 6, 2}, {1, 3, 7}, {1, 7, 5}};
-    for (int offset : {1, 9})
-        for (const auto& f : faces)
-            obj += "f " + std::to_string(f[0] + offset) + " " + std::to_string(f[1] + offset) + " " + std::to_string(f[2] + offset) + "\n";
-    return obj;
-}
-
+// data/crossing_cubes.obj: two closed, outward cubes, [0, 1]³ and
+// [0.5, 1.5] × [0, 1]², as two bodies of one file. They cross, and as they
+// are their shared half counts twice (signed volume 2). Rebuilt, the solid
+// is their union, volume 1.5.
 TEST_F(Cli, DecomposePreprocessRebuildsBodiesThatCross) {
-    const fs::path in = file("crossing.obj", crossingCubes());
+    const fs::path in = data("crossing_cubes.obj");
     const Result plain = run("massprops " + quote(in.string()));
     ASSERT_EQ(plain.status, 0) << plain.err;
     EXPECT_NEAR(plain.json()["volume"].get<double>(), 2.0, 1e-12);  // the input is two closed cubes: 2 as it is

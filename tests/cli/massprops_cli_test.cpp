@@ -27,6 +27,21 @@ constexpr const char* kCube =
 
 bool has(const std::string& text, const char* needle) { return text.find(needle) != std::string::npos; }
 
+TEST_F(Cli, MasspropsWarnsThatBodiesCrossingOneAnotherCountTwice) {
+    // data/crossing_cubes.obj: two unit cubes sharing half their volume. The
+    // integrals are the sum (2, exact for the surface as given), with a
+    // warning that says why that is not the union's 1.5.
+    const Result r = run("massprops " + quote(data("crossing_cubes.obj")));
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_NEAR(r.json()["volume"].get<double>(), 2.0, 1e-12);
+    EXPECT_TRUE(has(r.err, "its 2 bodies cross one another (")) << r.err;
+    ASSERT_EQ(r.json()["warnings"].size(), 1u);
+    // One body crosses nothing: no warning on the cube.
+    const Result cube = run("massprops " + quote(data("cube.obj")));
+    ASSERT_EQ(cube.status, 0) << cube.err;
+    EXPECT_TRUE(cube.json()["warnings"].empty()) << cube.err;
+}
+
 TEST_F(Cli, MasspropsOnANonManifoldSolidNamesOnlyTheNonManifoldEdge) {
     const Result r = run("massprops " + quote(file("two.obj", twoCubesOnAnEdge()).string()));
     EXPECT_EQ(r.status, 4);

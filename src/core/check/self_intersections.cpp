@@ -5,6 +5,7 @@
 // is cut into independent tasks that run in parallel; the pairs found are
 // sorted, so the result does not depend on the thread count.
 #include <algorithm>
+#include <cstdint>
 
 #include "core/base/parallel.h"
 #include "core/check/solid_check.h"
@@ -84,6 +85,16 @@ Finding<TrianglePair> findSelfIntersections(const Mesh& mesh, const Weld& weld, 
     std::sort(all.begin(), all.end());
     out.count = all.size();
     out.examples.assign(all.begin(), all.begin() + static_cast<std::ptrdiff_t>(std::min(max_examples, all.size())));
+    return out;
+}
+
+CrossingBodies crossingBodies(const Mesh& mesh, const Weld& weld, int threads) {
+    CrossingBodies out;
+    const Components parts = connectedComponents(mesh.triangles, weld);
+    out.bodies = parts.count;
+    if (parts.count < 2) return out;
+    for (const TrianglePair& pair : findSelfIntersections(mesh, weld, SIZE_MAX, threads).examples)
+        out.pairs += parts.triangle_component[pair[0]] != parts.triangle_component[pair[1]];
     return out;
 }
 

@@ -104,4 +104,16 @@ SolidCheck checkSolid(const Mesh& mesh, const SolidCheckOptions& options);
 // degenerate triangles (welded corners, or exactly collinear) are skipped.
 Finding<TrianglePair> findSelfIntersections(const Mesh& mesh, const Weld& weld, size_t max_examples, int threads = 0);
 
+// Bodies that cross one another: connected components (connectedComponents
+// on `weld`) some triangles of which intersect triangles of another. Then the
+// volume they share counts twice in the signed volume (their sum), which is
+// not the solid they bound together. With one body the self-intersection
+// pass is not run: crossings within one body are its own (the slivers of a
+// tessellated CAD part) and say nothing of that.
+struct CrossingBodies {
+    size_t bodies = 0;  // connected components
+    size_t pairs = 0;   // intersecting pairs of triangles of two different bodies
+};
+CrossingBodies crossingBodies(const Mesh& mesh, const Weld& weld, int threads = 0);
+
 }  // namespace solidkit
