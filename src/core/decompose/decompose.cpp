@@ -197,10 +197,47 @@ void appendPlanarHull(std::span<const Vec3> points, Vec3 u, Vec3 w, std::vector<
     for (size_t i = 0; i + 1 < k; ++i) out.push_back(points[h[i].i]);  // the last is the first again
 }
 
+// Samples of each side's hull that the Hausdorff estimate takes (CutScorer).
+constexpr size_t kHullSearchSamples = 512;
+
+// A segment of a part's cut boundary on one of the cut's planes, oriented as
+// the boundary runs (from where the surface leaves the part's side of the
+// plane to where it comes back), so that the segments of a cap wind around
+// its inside.
+struct Rim {
+    uint32_t part;
+    int plane;
+    Vec3 from, to;
+};
+
+// The winding number of the closed rims about q on their plane, in the
+// plane's coordinates u, w (crossings of the ray from q along +u).
+int winding(std::span<const Rim> rims, Vec3 q, Vec3 u, Vec3 w) {
+    const double qu = dot(q, u), qw = dot(q, w);
+    int n = 0;
+    for (const Rim& x : rims) {
+        const double au = dot(x.from, u), aw = dot(x.from, w), bu = dot(x.to, u), bw = dot(x.to, w);
+        const double side = (bu - au) * (qw - aw) - (qu - au) * (bw - aw);
+        if (aw <= qw && qw < bw && side > 0) ++n;
+        if (bw <= qw && qw < aw && side < 0) --n;
+    }
+    return n;
+}
+
+double pointSegmentDistance(Vec3 q, Vec3 a, Vec3 b) {
+    const Vec3 d = b - a;
+    const double dd = dot(d, d);
+    const double t = dd > 0 ? std::clamp(dot(q - a, d) / dd, 0.0, 1.0) : 0.0;
+    return length(q - (a + d * t));
+}
+
 class CutScorer {
 public:
-    CutScorer(const Piece& piece, const ConvexPolyhedron& hull, double k) : piece_(piece), k_(k) {
+    // `hausdorff`: score the sides by the Hausdorff estimate too (see
+    // chooseCut), against the piece's surface.
+    CutScorer(const Piece& piece, const ConvexPolyhedron& hull, double k, bool hausdorff) : piece_(piece), k_(k) {
         const Mesh& m = piece.mesh;
+        if (hausdorff) surface_ = std::make_unique<SurfaceDistance>(m.positions, m.triangles);
         samples_ = sampleSurface(m.positions, m.triangles, kSearchSamples, 0x5eed);
         // The hull points: every vertex of a small piece; of a larger one, its
         // hull's corners and an even stride of the rest.
@@ -297,11 +334,6 @@ public:
         // and each part's rims (where the triangles' parts meet the planes).
         std::vector<std::vector<double>> volumes(static_cast<size_t>(bands));
         std::vector<double> total(static_cast<size_t>(bands), 0);
-        struct Rim {
-            uint32_t part;
-            int plane;
-            Vec3 from, to;
-        };
         std::vector<std::vector<Rim>> rims(static_cast<size_t>(bands));  // each part's cut boundary, per band
         for (size_t f = 0; f < m.triangles.size(); ++f) {
             const Triangle& tri = m.triangles[f];
@@ -440,28 +472,75 @@ public:
                 for (const std::vector<Vec3>& r : rim_points[static_cast<size_t>(b)][c]) appendPlanarHull(r, u, w, p[c]);
             }
 
+        // Each part's rims (the joined ones' with the part they joined), for
+        // the Hausdorff estimate.
+        std::vector<std::vector<std::vector<Rim>>> part_rims(static_cast<size_t>(bands));
+        if (surface_)
+            for (int b = 0; b < bands; ++b) {
+                std::vector<std::vector<Rim>>& by = part_rims[static_cast<size_t>(b)];
+                by.resize(volumes[static_cast<size_t>(b)].size());
+                for (const Rim& r : rims[static_cast<size_t>(b)]) by[joined[static_cast<size_t>(b)][r.part]].push_back(r);
+            }
         Score score{0, 0};
         for (int b = 0; b < bands; ++b) {
             const std::vector<double>& vols = volumes[static_cast<size_t>(b)];
             const std::vector<std::vector<Vec3>>& p = points[static_cast<size_t>(b)];
             for (size_t c = 0; c < vols.size(); ++c) {
                 if (!(vols[c] > tiny) || c >= p.size()) continue;  // a sliver: no volume to cover
-                double hull_volume;
+                ConvexPolyhedron side_hull;
                 try {
-                    hull_volume = volume(convexHull(p[c]).polyhedron);
+                    side_hull = convexHull(p[c]).polyhedron;
                 } catch (const Error&) {
                     continue;  // flat: no volume to cover
                 }
+                const double hull_volume = volume(side_hull);
                 score.excess += std::max(0.0, hull_volume - vols[c]);
                 score.worst = std::max(score.worst, volumeTerm(hull_volume, vols[c], k_));
+                if (surface_)
+                    score.worst = std::max(score.worst, hullToSide(side_hull, b, cut, part_rims[static_cast<size_t>(b)][c], u, w, score.worst));
             }
         }
         return score;
     }
 
 private:
+    // The largest distance, if more than `floor`, from samples of the hull
+    // of a part of band b to that part's boundary (else at most `floor`):
+    // the hull->piece half of the Hausdorff term, the half that sees a
+    // hull spanning a notch or a slot. The boundary is the piece's surface
+    // inside the band and the part's caps (the regions its rims wind around
+    // on the band's planes); the distance is the least of those to the
+    // piece's whole surface and to each cap, which is the distance to the
+    // boundary: the nearest point of the surface beyond a plane is farther
+    // than the plane's cap or rim on the way to it.
+    double hullToSide(const ConvexPolyhedron& side_hull, int band, const Cut& cut, std::span<const Rim> rims, Vec3 u,
+                      Vec3 w, double floor) const {
+        const std::vector<Triangle> t = triangulateFaces(side_hull.boundary);
+        double worst = floor;
+        for (const Vec3& x : sampleSurface(side_hull.boundary.positions, t, kHullSearchSamples, 0x5eed + 1)) {
+            if (surface_->within(x, worst)) continue;
+            double d = (*surface_)(x);
+            const double s = dot(cut.n, x);
+            for (int j : {band - 1, band}) {
+                if (j < 0 || j >= cut.planes || !(std::fabs(s - cut.t[j]) < d)) continue;
+                // Its cap: straight down where x is over it, else its rim.
+                std::vector<Rim> cap;
+                for (const Rim& r : rims)
+                    if (r.plane == j) cap.push_back(r);
+                if (winding(cap, x, u, w) != 0) {
+                    d = std::fabs(s - cut.t[j]);
+                    continue;
+                }
+                for (const Rim& r : cap) d = std::min(d, pointSegmentDistance(x, r.from, r.to));
+            }
+            worst = std::max(worst, d);
+        }
+        return worst;
+    }
+
     const Piece& piece_;
     double k_;
+    std::unique_ptr<SurfaceDistance> surface_;  // the piece's surface, when scoring by the Hausdorff estimate
     std::vector<Vec3> samples_;
     std::vector<uint32_t> hull_points_;     // vertices whose positions make the sides' hulls
     std::vector<uint32_t> representative_;  // of each vertex, the lowest at its position
@@ -507,9 +586,16 @@ Cut planeAt(Vec3 n, double t) { return {n, {t, 0}, 1}; }
 // The cut for a piece above the threshold (decompose.h, step 1); cost
 // infinity when no plane cuts it into two sides with volume. `threshold`:
 // the concavity to reach (mesh units).
-Scored chooseCut(const Piece& piece, const ConvexPolyhedron& hull, double k, double threshold, int threads) {
+// `hausdorff`: the piece's volume term is within the threshold and its
+// Hausdorff term is not, so the cost is the larger of the two estimates for
+// each side (CutScorer::hullToSide). Decision: a thin piece with a notch or a
+// slot (the corpus's CAD couplingdown, cut into plates) has a volume term
+// far below the threshold whichever cut it gets, and by that term alone the
+// search cut it into ever thinner plates, each with the notch: 917 pieces
+// at the depth limit, and no end in 300 s.
+Scored chooseCut(const Piece& piece, const ConvexPolyhedron& hull, double k, double threshold, bool hausdorff, int threads) {
     const Mesh& m = piece.mesh;
-    const CutScorer score(piece, hull, k);
+    const CutScorer score(piece, hull, k, hausdorff);
     // Directions: the axes, then the principal axes not within about 5° of one.
     std::vector<Vec3> directions{{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
     {
@@ -806,7 +892,8 @@ Decomposition decompose(const Mesh& solid, const DecomposeOptions& options) {
             const Concavity c = concavity(piece.mesh.positions, piece.mesh.triangles, piece.volume, hull, measure);
             const bool done = c.value() <= threshold && !piece.force;
             if (!done && piece.depth < options.max_depth) {
-                const Scored s = chooseCut(piece, hull, measure.k, threshold, threads);
+                const bool by_hausdorff = c.volume_term <= threshold && c.hausdorff > threshold;
+                const Scored s = chooseCut(piece, hull, measure.k, threshold, by_hausdorff, threads);
                 if (s.cost.worst < kInf) {
                     // A slab: the first plane, then the second on what is above it.
                     PlaneCut first = cutByPlane(piece.mesh, s.cut.plane(0), cut);

@@ -12,7 +12,9 @@
 //    through the piece's deepest pockets, and slabs between two of the
 //    offsets. Each is scored in parallel by CoACD's search cost, the largest
 //    volume term among the pieces it leaves, with each connected part of
-//    each side taken apart; the best plane is refined (its offset, then its
+//    each side taken apart (and, for a piece whose volume term is within
+//    the threshold and whose Hausdorff term is not, the larger of that and
+//    an estimate of the hull-to-part distance); the best plane is refined (its offset, then its
 //    normal tilted), and a slab is taken only where no plane reaches the
 //    threshold and the slab is better.
 // 2. Merge. Pairs of hulls whose merged hull's concavity estimate (CoACD's

@@ -1,7 +1,7 @@
 // The decomposition (decompose.h) on solids whose best decomposition is known:
 // a box is one hull, two boxes apart are two, the L is two boxes; every hull
 // holds its part (the hulls cover every input point), the budget holds with
-// the hulls still covering, the square ring is four, and the result does
+// the hulls still covering, the square ring is four, thin or not, and the result does
 // not depend on the threads or on watching its progress.
 #include "core/decompose/decompose.h"
 
@@ -109,6 +109,19 @@ TEST(Decompose, TheSquareRingIsFourHulls) {
     const Mesh m = shapes::squareRing(1);
     ASSERT_NEAR(signedVolume(m.positions, m.triangles), 8, 1e-12);
     expectBoxes(m, 4, 8, 0.1);
+}
+
+TEST(Decompose, AThinSquareRingIsFourHulls) {
+    // 0.02 thick: the hull's face over the hole is half the hole's width from
+    // the ring (a third of the frame's unit), but the hole's volume term is
+    // within the threshold (0.3 · ∛(3 · 0.02 / 4π) = 0.050, 0.034 of the
+    // unit 1.5), so its cuts are scored by the Hausdorff estimate as well
+    // (chooseCut), and must still find the four sides. (The volume term
+    // alone finds them too on this ring; the CAD part where it did not,
+    // couplingdown, is measured in docs/decompose.md.)
+    const Mesh m = shapes::squareRing(0.02);
+    ASSERT_NEAR(signedVolume(m.positions, m.triangles), 0.16, 1e-12);
+    expectBoxes(m, 4, 0.16, 0.01);
 }
 
 TEST(Decompose, AHullsPartMeasuresTheSameWhateverTheOrderOfItsPlanes) {
