@@ -137,6 +137,9 @@ Body wholeBody(const Mesh& mesh, const Weld& weld, const MasspropsOptions& optio
     // their sum, which counts the volume they share twice. Decision: a
     // warning, not a change: the integrals are exact for the surface as
     // given (trimesh's too), and decompose and score rebuild such input.
+    // Not within one body (crossingBodies' `within`): it needs the whole
+    // self-intersection pass, most of check's 3.1 s on spot_loop4 against
+    // 0.65 s for all of massprops (docs/massprops.md).
     if (const CrossingBodies crossing = crossingBodies(mesh, weld); crossing.pairs > 0)
         warnings.push_back(what + ": its " + std::to_string(crossing.bodies) + " bodies cross one another (" +
                            std::to_string(crossing.pairs) +

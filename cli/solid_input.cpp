@@ -33,15 +33,18 @@ SolidInput solidInput(const Mesh& mesh, const SolidInputOptions& options, std::v
     }
     const bool solid_input = surface.edges.closed && surface.edges.consistently_oriented;
     // Decision: a closed, oriented surface whose bodies cross one another
-    // (the corpus's rabbit: ears and legs pushed into the body) is rebuilt
-    // too, in `auto`: as it is, the volume they share counts twice (the
-    // signed volume is their sum) and each part's concavity is measured
-    // against that, so a hull can measure as far from its part as it is from
-    // the union. Crossings within one body (the slivers of a tessellated
-    // CAD part, which the V-HACD set has by tens) leave it as it is: they
-    // enclose a rounding's volume. `off` takes the input as given.
-    const CrossingBodies crossing =
-        solid_input && options.preprocess == "auto" ? crossingBodies(mesh, weld, options.threads) : CrossingBodies{};
+    // (the corpus's rabbit: ears and legs pushed into the body), or that is
+    // folded through itself (the corpus's self_intersectA), is rebuilt too,
+    // in `auto`: as it is, the volume it encloses twice counts twice (the
+    // signed volume is the integral of the winding number) and each part's
+    // concavity is measured against that, so a hull can measure as far from
+    // its part as it is from the union. Crossings within one body that
+    // enclose no volume twice at kOverlapProbe of the diagonal (the slivers
+    // of a tessellated CAD part, which the V-HACD set has by tens) leave it
+    // as it is (crossingBodies). `off` takes the input as given.
+    const CrossingBodies crossing = solid_input && options.preprocess == "auto"
+                                        ? crossingBodies(mesh, weld, options.threads, /*within=*/true)
+                                        : CrossingBodies{};
     const std::string facts = std::to_string(surface.edges.boundary_edges) + " boundary edges, " +
                               std::to_string(surface.edges.nonmanifold_edges) + " non-manifold edges, " +
                               std::to_string(surface.flipped_triangles) + " flipped triangles";
@@ -49,7 +52,7 @@ SolidInput solidInput(const Mesh& mesh, const SolidInputOptions& options, std::v
         throw Error(Errc::Geometry, "not a closed, consistently oriented surface (" + facts +
                                         "); " + options.purpose + ": close it (solidkit check says where), or "
                                         "drop --preprocess off to rebuild it");
-    if (solid_input && options.preprocess != "on" && crossing.pairs == 0) {
+    if (solid_input && options.preprocess != "on" && !crossing.overlaps()) {
         preprocess["reason"] = "closed and consistently oriented: " + options.verb + " as it is";
         solid.positions = mesh.positions;
         for (size_t i = 0; i < solid.positions.size(); ++i) solid.positions[i] = mesh.positions[weld.representative[i]];
@@ -80,7 +83,12 @@ SolidInput solidInput(const Mesh& mesh, const SolidInputOptions& options, std::v
             : crossing.pairs > 0 ? "closed and consistently oriented, but its " + std::to_string(crossing.bodies) +
                                        " bodies cross one another (" + std::to_string(crossing.pairs) +
                                        " pairs of triangles of two bodies intersect: their shared volume would count twice)"
-                                 : std::string("--preprocess on");
+            : crossing.wound_twice > 0
+                ? "closed and consistently oriented, but folded through itself (" + std::to_string(crossing.pairs_within) +
+                      " pairs of its triangles intersect, and it winds twice around " + std::to_string(crossing.wound_twice) +
+                      " of the " + std::to_string(crossing.probes) +
+                      " points probed just inside them: that volume would count twice)"
+                : std::string("--preprocess on");
         char what[512];
         std::snprintf(what, sizeof what,
                       "%s: rebuilt as the boundary of what it encloses%s on a grid of cell %.6g%s (%zu triangles); the "

@@ -43,7 +43,7 @@ solidkit_core_folder(query   SOURCES query/raycast.cpp query/winding.cpp query/b
 solidkit_core_folder(mass    SOURCES mass/mass.cpp mass/symmetric_eigen.cpp
                              DEPENDS base mesh)
 solidkit_core_folder(check   SOURCES check/solid_check.cpp check/self_intersections.cpp check/repair.cpp check/solid_surface.cpp
-                             DEPENDS base exact mesh spatial mass)
+                             DEPENDS base exact mesh spatial query mass)
 solidkit_core_folder(convex  SOURCES convex/hull.cpp convex/convex.cpp convex/simplify_hull.cpp convex/halfspace.cpp
                              DEPENDS base exact mesh spatial check)
 solidkit_core_folder(cut     SOURCES cut/plane_cut.cpp

@@ -115,6 +115,22 @@ TEST_F(Cli, DecomposePreprocessRebuildsBodiesThatCross) {
     EXPECT_EQ(off.json()["preprocess"]["rebuilt"], false);
 }
 
+// The corpus's self_intersectA: one closed, oriented body folded through
+// itself (TetGen -d says it self-intersects, tests/corpus/corpus.json). Its
+// signed volume counts what it encloses twice twice, so it is rebuilt. (At
+// --concavity 0.5 the grid is coarse and the run short; at the default it
+// measured 10 hulls at 0.0466, against 17 at 0.098 as it was.)
+TEST_F(Cli, DecomposePreprocessRebuildsABodyFoldedThroughItself) {
+    const std::string in = (fs::path(SOLIDKIT_SOURCE_DIR) / "tests" / "corpus" / "self_intersectA.obj").string();
+    const Result r = run("decompose " + quote(in) + " --concavity 0.5");
+    ASSERT_EQ(r.status, 0) << r.err;
+    const nlohmann::json j = r.json();
+    const nlohmann::json& p = j["preprocess"];
+    EXPECT_EQ(p["rebuilt"], true);
+    EXPECT_EQ(p["reason"].get<std::string>().rfind("closed and consistently oriented, but folded through itself (338 pairs", 0), 0u)
+        << p["reason"];
+}
+
 TEST_F(Cli, DecomposePreprocessOffRefusesAnOpenCube) {
     const fs::path in = file("open.obj", kOpenCube);
     const Result r = run("decompose " + quote(in.string()) + " --preprocess off -o " + quote((dir_ / "h.obj").string()));

@@ -11,6 +11,8 @@
 #include "core/check/solid_check.h"
 #include "core/exact/intersect.h"
 #include "core/exact/predicates.h"
+#include "core/mesh/mesh.h"
+#include "core/query/raycast.h"
 #include "core/spatial/triangle_tree.h"
 
 namespace solidkit {
@@ -88,13 +90,41 @@ Finding<TrianglePair> findSelfIntersections(const Mesh& mesh, const Weld& weld, 
     return out;
 }
 
-CrossingBodies crossingBodies(const Mesh& mesh, const Weld& weld, int threads) {
+CrossingBodies crossingBodies(const Mesh& mesh, const Weld& weld, int threads, bool within) {
     CrossingBodies out;
     const Components parts = connectedComponents(mesh.triangles, weld);
     out.bodies = parts.count;
-    if (parts.count < 2) return out;
-    for (const TrianglePair& pair : findSelfIntersections(mesh, weld, SIZE_MAX, threads).examples)
-        out.pairs += parts.triangle_component[pair[0]] != parts.triangle_component[pair[1]];
+    if (parts.count < 2 && !within) return out;
+    std::vector<uint32_t> crossing_itself;  // triangles of the pairs within one body
+    for (const TrianglePair& pair : findSelfIntersections(mesh, weld, SIZE_MAX, threads).examples) {
+        if (parts.triangle_component[pair[0]] != parts.triangle_component[pair[1]]) {
+            ++out.pairs;
+        } else {
+            ++out.pairs_within;
+            crossing_itself.insert(crossing_itself.end(), {pair[0], pair[1]});
+        }
+    }
+    if (!within || crossing_itself.empty()) return out;
+    std::sort(crossing_itself.begin(), crossing_itself.end());
+    crossing_itself.erase(std::unique(crossing_itself.begin(), crossing_itself.end()), crossing_itself.end());
+    std::vector<Vec3> welded(mesh.positions.size());
+    for (size_t i = 0; i < welded.size(); ++i) welded[i] = mesh.positions[weld.representative[i]];
+    const double step = kOverlapProbe * bounds(mesh).diagonal();
+    const RayTracer tracer(welded, mesh.triangles);
+    std::vector<uint8_t> twice(crossing_itself.size(), 0);
+    parallelChunks(crossing_itself.size(), 16, threads, [&](size_t begin, size_t end) {
+        for (size_t i = begin; i < end; ++i) {
+            const Triangle& t = mesh.triangles[crossing_itself[i]];
+            const Vec3 a = welded[t[0]], b = welded[t[1]], c = welded[t[2]];
+            const Vec3 n = cross(b - a, c - a);
+            if (!(length(n) > 0)) continue;
+            const Vec3 probe = (a + b + c) / 3.0 - normalized(n) * step;
+            const long w = containsByRay(tracer, probe).winding;
+            twice[i] = w >= 2 || w <= -2;
+        }
+    });
+    out.probes = crossing_itself.size();
+    for (uint8_t x : twice) out.wound_twice += x;
     return out;
 }
 

@@ -107,13 +107,25 @@ Finding<TrianglePair> findSelfIntersections(const Mesh& mesh, const Weld& weld, 
 // Bodies that cross one another: connected components (connectedComponents
 // on `weld`) some triangles of which intersect triangles of another. Then the
 // volume they share counts twice in the signed volume (their sum), which is
-// not the solid they bound together. With one body the self-intersection
-// pass is not run: crossings within one body are its own (the slivers of a
-// tessellated CAD part) and say nothing of that.
+// not the solid they bound together. Without `within`, and with one body, the
+// self-intersection pass is not run.
+// With `within`, a body that crosses itself is looked at too: most such
+// crossings are the slivers of a tessellated CAD part, which enclose a
+// rounding's volume, but a surface folded through itself (the corpus's
+// self_intersectA) winds twice around some of its volume, as two crossing
+// bodies do. Each triangle of a pair within one body is probed at its
+// centroid, kOverlapProbe of the box's diagonal inside it (against its
+// normal); a probe whose winding number (the ray test's crossing count) is 2
+// or more in magnitude is inside the surface twice.
+inline constexpr double kOverlapProbe = 1e-3;
 struct CrossingBodies {
-    size_t bodies = 0;  // connected components
-    size_t pairs = 0;   // intersecting pairs of triangles of two different bodies
+    size_t bodies = 0;       // connected components
+    size_t pairs = 0;        // intersecting pairs of triangles of two different bodies
+    size_t pairs_within = 0;  // with `within`: intersecting pairs of triangles of one body
+    size_t probes = 0;        // points probed beside their triangles
+    size_t wound_twice = 0;   // of those, the ones the surface winds around twice or more
+    bool overlaps() const { return pairs > 0 || wound_twice > 0; }
 };
-CrossingBodies crossingBodies(const Mesh& mesh, const Weld& weld, int threads = 0);
+CrossingBodies crossingBodies(const Mesh& mesh, const Weld& weld, int threads = 0, bool within = false);
 
 }  // namespace solidkit

@@ -1,7 +1,9 @@
 // findSelfIntersections: the tree's pair walk must find every intersecting pair
 // that testing all pairs finds (random soups), each once, sorted, the same on
 // any number of threads; constructed cases with counts worked out by hand; and
-// degenerate triangles and welded neighbours are never reported.
+// degenerate triangles and welded neighbours are never reported. And
+// crossingBodies: a body folded through itself winds twice around the volume
+// it shares, a sliver's crossing does not.
 #include "core/check/solid_check.h"
 
 #include <gtest/gtest.h>
@@ -10,6 +12,7 @@
 #include <random>
 
 #include "core/exact/intersect.h"
+#include "core/mass/mass.h"
 #include "core/mesh/topology.h"
 #include "support/shapes.h"
 
@@ -123,6 +126,59 @@ TEST(SelfIntersections, InterpenetratingAndTouchingBoxes) {
     // Closed clean shapes have none.
     for (const Mesh& s : {uvSphere(1, 32, 16), prism(1, 2, 9)})
         EXPECT_EQ(findSelfIntersections(s, weldPositions(s.positions, 1e-12), 10).count, 0u);
+}
+
+// A copy of the unit cube turned 60° about its diagonal through the origin
+// crosses the cube, and the two share only that corner: one body (by shared
+// vertices), closed and oriented, folded through itself, whose shared volume
+// the surface winds around twice.
+TEST(CrossingBodies, ASurfaceFoldedThroughItselfWindsTwice) {
+    Mesh m = box({0, 0, 0}, {1, 1, 1});
+    Mesh turned = box({0, 0, 0}, {1, 1, 1});
+    const Vec3 a = normalized(Vec3{1, 1, 1});
+    const double c = 0.5, s = std::sqrt(3.0) / 2;  // cos, sin 60°
+    for (Vec3& p : turned.positions) p = p * c + cross(a, p) * s + a * (dot(a, p) * (1 - c));
+    append(m, turned);
+    const Weld weld = weldPositions(m.positions, 1e-12);
+    ASSERT_EQ(connectedComponents(m.triangles, weld).count, 1u);
+
+    const CrossingBodies bodies_only = crossingBodies(m, weld);
+    EXPECT_EQ(bodies_only.bodies, 1u);
+    EXPECT_EQ(bodies_only.pairs, 0u);
+    EXPECT_EQ(bodies_only.probes, 0u);  // one body: not looked at
+    EXPECT_FALSE(bodies_only.overlaps());
+
+    const CrossingBodies within = crossingBodies(m, weld, 0, /*within=*/true);
+    EXPECT_EQ(within.pairs, 0u);
+    EXPECT_GT(within.pairs_within, 0u);
+    EXPECT_GT(within.probes, 0u);
+    EXPECT_GT(within.wound_twice, 0u);
+    EXPECT_TRUE(within.overlaps());
+    // The same on any number of threads.
+    const CrossingBodies one = crossingBodies(m, weld, 1, true);
+    EXPECT_EQ(one.pairs_within, within.pairs_within);
+    EXPECT_EQ(one.wound_twice, within.wound_twice);
+}
+
+// A tetrahedron on the cube's corner (1, 1, 1) whose fourth corner dips 1e-5
+// below the cube's top: one body that crosses itself, but what it encloses
+// twice is far thinner than the probes' depth (1e-3 of the diagonal), as
+// with the slivers of a tessellated CAD part: no probe is inside it twice.
+TEST(CrossingBodies, ASliverCrossingEnclosesNothingTwice) {
+    Mesh m = box({0, 0, 0}, {1, 1, 1});
+    Mesh tip;
+    tip.positions = {{1, 1, 1}, {0.5, 0.9, 1.3}, {0.9, 0.5, 1.3}, {0.7, 0.7, 1 - 1e-5}};
+    tip.triangles = {{0, 1, 2}, {0, 3, 1}, {0, 2, 3}, {1, 3, 2}};
+    if (signedVolume(tip.positions, tip.triangles) < 0)
+        for (Triangle& t : tip.triangles) std::swap(t[1], t[2]);
+    append(m, tip);
+    const Weld weld = weldPositions(m.positions, 1e-12);
+    ASSERT_EQ(connectedComponents(m.triangles, weld).count, 1u);
+    const CrossingBodies x = crossingBodies(m, weld, 0, /*within=*/true);
+    EXPECT_GT(x.pairs_within, 0u);
+    EXPECT_GT(x.probes, 0u);
+    EXPECT_EQ(x.wound_twice, 0u);
+    EXPECT_FALSE(x.overlaps());
 }
 
 }  // namespace
