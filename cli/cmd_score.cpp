@@ -67,6 +67,10 @@ Hulls readHulls(const ScoreCommandOptions& options, double tol) {
             read.mesh.triangle_parts.clear();
             read.mesh.parts.clear();
             PartHulls h = hullsOfParts(read.mesh, tol);
+            if (!h.flat.empty()) {
+                out.parts.flat.push_back(f.filename().string());
+                continue;
+            }
             if (h.hulls.empty()) throw Error(Errc::Geometry, "no triangles; each file of a hulls folder is one hull");
             out.parts.hulls.push_back(std::move(h.hulls[0]));
             out.parts.names.push_back(f.filename().string());
@@ -74,12 +78,16 @@ Hulls readHulls(const ScoreCommandOptions& options, double tol) {
             out.parts.convex.push_back(h.convex[0]);
             out.parts.nonconvex += h.nonconvex;
         }
+        if (out.parts.hulls.empty())
+            throw Error(Errc::Geometry, "every file is flat (its points span fewer than three dimensions); a hull needs volume");
         out.input = io::Json{{"path", path}, {"kind", "folder"}, {"files", files.size()}};
         return out;
     }
     io::ReadResult read = readInput(options.hulls);
     printWarnings(read.report.warnings);
     out.parts = hullsOfParts(read.mesh, tol);
+    if (out.parts.hulls.empty() && !out.parts.flat.empty())
+        throw Error(Errc::Geometry, "every part is flat (its points span fewer than three dimensions); a hull needs volume");
     if (out.parts.hulls.empty())
         throw Error(Errc::Geometry, "no parts with triangles; give the hulls as an OBJ with one o or g per hull, a glTF with one node "
                                     "per hull, or a folder of meshes");
@@ -119,6 +127,14 @@ int runScore(const ScoreCommandOptions& options) {
 
     const Hulls hulls = readHulls(options, tol);
     const std::vector<ConvexPolyhedron>& h = hulls.parts.hulls;
+    if (!hulls.parts.flat.empty()) {
+        std::string names;
+        for (size_t i = 0; i < hulls.parts.flat.size() && i < 5; ++i) names += (i ? ", " : "") + hulls.parts.flat[i];
+        if (hulls.parts.flat.size() > 5) names += ", ...";
+        warnings.push_back(std::to_string(hulls.parts.flat.size()) + " of " + std::to_string(h.size() + hulls.parts.flat.size()) +
+                           " hulls are flat (their points span fewer than three dimensions: " + names +
+                           "); they enclose nothing and are left out of the score");
+    }
     if (hulls.parts.nonconvex > 0)
         warnings.push_back(std::to_string(hulls.parts.nonconvex) + " of " + std::to_string(h.size()) +
                            " hulls are not convex (a triangle off their hull's faces); each is scored as its convex hull");
@@ -171,6 +187,7 @@ int runScore(const ScoreCommandOptions& options) {
     out["hull_count"] = h.size();
     out["total_vertices"] = total_vertices;
     out["nonconvex_parts"] = hulls.parts.nonconvex;
+    out["flat_parts"] = hulls.parts.flat;
     out["concavity"] = worst / unit;
     out["hausdorff_hulls_to_mesh"] = relative(to_solid, diagonal);
     out["hausdorff_mesh_to_hulls"] = relative(cover.max_distance, diagonal);

@@ -217,6 +217,34 @@ TEST_F(Score, BadInputExitsWithItsCode) {
     }
 }
 
+TEST_F(Score, AFlatHullIsLeftOutAndNamed) {
+    // The cube's own hull and a flat square on its top (as V-HACD writes on
+    // some inputs): the square encloses nothing, the cube is scored alone.
+    file("cube.obj", boxObj(0, 1));
+    const double lo[3] = {0, 0, 0}, hi[3] = {1, 1, 1};
+    file("hulls.obj", "o box\n" + boxLines(lo, hi, 1) +
+                          "o square\nv 0 0 1\nv 1 0 1\nv 1 1 1\nv 0 1 1\nf 9 10 11\nf 9 11 12\n");
+    const Result r = run("score " + p("cube.obj") + " " + p("hulls.obj"));
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_NE(r.err.find("1 of 2 hulls are flat (their points span fewer than three dimensions: square)"), std::string::npos)
+        << r.err;
+    const nlohmann::json j = r.json();
+    EXPECT_EQ(j["hull_count"], 1);
+    EXPECT_EQ(j["flat_parts"], nlohmann::json::array({"square"}));
+    EXPECT_EQ(num(j, "coverage"), 1.0);
+    EXPECT_EQ(j["total_vertices"], 8);
+    // Only flat parts: nothing to score (exit 4), in a file or a folder.
+    file("flat.obj", "o square\nv 0 0 1\nv 1 0 1\nv 1 1 1\nv 0 1 1\nf 1 2 3\nf 1 3 4\n");
+    const Result only = run("score " + p("cube.obj") + " " + p("flat.obj"));
+    EXPECT_EQ(only.status, 4) << only.err;
+    EXPECT_NE(only.err.find("every part is flat"), std::string::npos) << only.err;
+    fs::create_directory(dir_ / "flats");
+    fs::copy_file(dir_ / "flat.obj", dir_ / "flats" / "a.obj");
+    const Result folder = run("score " + p("cube.obj") + " " + p("flats"));
+    EXPECT_EQ(folder.status, 4) << folder.err;
+    EXPECT_NE(folder.err.find("every file is flat"), std::string::npos) << folder.err;
+}
+
 TEST_F(Score, AnInwardMeshIsTurnedWithAWarning) {
     std::string inward = boxObj(0, 1);
     // Every face reversed: `f a b c` becomes `f a c b`.

@@ -16,6 +16,7 @@
 #include <limits>
 #include <numeric>
 
+#include "core/base/error.h"
 #include "core/base/summation.h"
 #include "core/base/tolerance.h"
 #include "core/base/parallel.h"
@@ -90,7 +91,15 @@ PartHulls hullsOfParts(const Mesh& parts, double tolerance) {
                     seen[v] = static_cast<uint32_t>(p);
                     points.push_back(parts.positions[v]);
                 }
-        ConvexPolyhedron hull = convexHull(points).polyhedron;
+        const std::string name = p < parts.parts.size() && !parts.parts[p].name.empty() ? parts.parts[p].name : "part" + std::to_string(p);
+        ConvexPolyhedron hull;
+        try {
+            hull = convexHull(points).polyhedron;
+        } catch (const Error& e) {
+            if (e.code() != Errc::Geometry) throw;
+            out.flat.push_back(name);
+            continue;
+        }
         // Convex when each triangle lies in one of the hull's face planes
         // (its corners within the tolerance of it): a part that is its own
         // hull, triangulated any way. A vertex test would not do: the L
@@ -111,7 +120,6 @@ PartHulls hullsOfParts(const Mesh& parts, double tolerance) {
                 break;
             }
         }
-        const std::string name = p < parts.parts.size() && !parts.parts[p].name.empty() ? parts.parts[p].name : "part" + std::to_string(p);
         out.hulls.push_back(std::move(hull));
         out.names.push_back(name);
         out.part_vertices.push_back(points.size());

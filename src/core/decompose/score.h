@@ -47,11 +47,16 @@ struct PartHulls {
     std::vector<size_t> part_vertices;     // each part's distinct vertices (by index)
     std::vector<bool> convex;              // whether every triangle of the part lies in a face plane of its hull (within tolerance)
     size_t nonconvex = 0;                  // parts that are not
+    std::vector<std::string> flat;         // parts whose vertices span fewer than three dimensions: no hull, left out
 };
 
 // `tolerance` (mesh units) is how far from a face plane of its hull a part's
-// triangle's corner may be and still count as on it. Throws Error{Geometry} naming the part when a
-// part's vertices span fewer than three dimensions (convexHull's message).
+// triangle's corner may be and still count as on it. A part whose vertices
+// span fewer than three dimensions (convexHull refuses them) encloses
+// nothing: it gets no hull and is named in `flat`. Decision: left out, not
+// refused: V-HACD writes such hulls (a flat one on the V-HACD set's tube1
+// and hero), and a score of the rest, with the flat ones named, is what a
+// comparison of tools needs.
 PartHulls hullsOfParts(const Mesh& parts, double tolerance);
 
 // Per hull: the part of the solid inside it and its concavity against it

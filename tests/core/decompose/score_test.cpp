@@ -180,11 +180,13 @@ TEST(Score, PartsBecomeHullsAndANonConvexPartIsCounted) {
     EXPECT_EQ(one.nonconvex, 1u);
 }
 
-TEST(Score, AFlatPartIsRefused) {
+TEST(Score, AFlatPartIsLeftOutAndNamed) {
     Mesh flat;
     flat.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}};
     flat.triangles = {{0, 1, 2}, {1, 3, 2}};
-    EXPECT_THROW(hullsOfParts(flat, 1e-9), Error);
+    const PartHulls h = hullsOfParts(flat, 1e-9);
+    EXPECT_TRUE(h.hulls.empty());
+    EXPECT_EQ(h.flat, std::vector<std::string>{"part0"});
 }
 
 }  // namespace
