@@ -349,6 +349,7 @@ int runDecompose(const DecomposeCommandOptions& options) {
     out["splits"] = d.splits;
     out["merges"] = d.merges;
     out["refined"] = d.refined;
+    out["inside_others"] = d.inside_others;
     out["hulls"] = std::move(hulls);
     out["preprocess"] = std::move(preprocess);
     out["seconds"] = io::Json{{"read", read_s - preprocess_s}, {"preprocess", preprocess_s}, {"decompose", decompose_s},

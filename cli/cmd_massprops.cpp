@@ -140,11 +140,16 @@ Body wholeBody(const Mesh& mesh, const Weld& weld, const MasspropsOptions& optio
     // Not within one body (crossingBodies' `within`): it needs the whole
     // self-intersection pass, most of check's 3.1 s on spot_loop4 against
     // 0.65 s for all of massprops (docs/massprops.md).
-    if (const CrossingBodies crossing = crossingBodies(mesh, weld); crossing.pairs > 0)
+    const CrossingBodies crossing = crossingBodies(mesh, weld);
+    if (crossing.pairs > 0)
         warnings.push_back(what + ": its " + std::to_string(crossing.bodies) + " bodies cross one another (" +
                            std::to_string(crossing.pairs) +
                            " pairs of triangles of two bodies intersect): the volume they share counts twice in "
                            "these properties; solidkit check says where");
+    if (crossing.nested > 0)
+        warnings.push_back(what + ": " + std::to_string(crossing.nested) + " of its " + std::to_string(crossing.bodies) +
+                           " bodies lie inside another that faces the same way: their volume counts twice in these "
+                           "properties");
     body.properties = withDensity(solid.properties, densityFor(options, solid.properties.volume));
     return body;
 }

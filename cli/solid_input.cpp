@@ -83,6 +83,10 @@ SolidInput solidInput(const Mesh& mesh, const SolidInputOptions& options, std::v
             : crossing.pairs > 0 ? "closed and consistently oriented, but its " + std::to_string(crossing.bodies) +
                                        " bodies cross one another (" + std::to_string(crossing.pairs) +
                                        " pairs of triangles of two bodies intersect: their shared volume would count twice)"
+            : crossing.nested > 0
+                ? "closed and consistently oriented, but " + std::to_string(crossing.nested) + " of its " +
+                      std::to_string(crossing.bodies) +
+                      " bodies lie inside another that faces the same way (their volume would count twice)"
             : crossing.wound_twice > 0
                 ? "closed and consistently oriented, but folded through itself (" + std::to_string(crossing.pairs_within) +
                       " pairs of its triangles intersect, and it winds twice around " + std::to_string(crossing.wound_twice) +

@@ -42,6 +42,26 @@ TEST_F(Cli, MasspropsWarnsThatBodiesCrossingOneAnotherCountTwice) {
     EXPECT_TRUE(cube.json()["warnings"].empty()) << cube.err;
 }
 
+TEST_F(Cli, MasspropsWarnsThatABodyInsideAnotherCountsTwice) {
+    // The cube [0, 3]³ with the outward cube [1, 2]³ inside it: volume 28 as
+    // given (the inner one counted twice), with a warning; the same inner
+    // cube facing inward is a cavity (volume 26) and gets none.
+    const std::string outer =
+        "v 0 0 0\nv 3 0 0\nv 0 3 0\nv 3 3 0\nv 0 0 3\nv 3 0 3\nv 0 3 3\nv 3 3 3\n"
+        "f 1 3 4 2\nf 5 6 8 7\nf 1 2 6 5\nf 3 7 8 4\nf 1 5 7 3\nf 2 4 8 6\n";
+    const std::string inner_corners = "v 1 1 1\nv 2 1 1\nv 1 2 1\nv 2 2 1\nv 1 1 2\nv 2 1 2\nv 1 2 2\nv 2 2 2\n";
+    const std::string outward = "f 9 11 12 10\nf 13 14 16 15\nf 9 10 14 13\nf 11 15 16 12\nf 9 13 15 11\nf 10 12 16 14\n";
+    const std::string inward = "f 9 10 12 11\nf 13 15 16 14\nf 9 13 14 10\nf 11 12 16 15\nf 9 11 15 13\nf 10 14 16 12\n";
+    const Result nested = run("massprops " + quote(file("nested.obj", outer + inner_corners + outward).string()));
+    ASSERT_EQ(nested.status, 0) << nested.err;
+    EXPECT_NEAR(nested.json()["volume"].get<double>(), 28.0, 1e-12);
+    EXPECT_TRUE(has(nested.err, "1 of its 2 bodies lie inside another that faces the same way")) << nested.err;
+    const Result cavity = run("massprops " + quote(file("cavity.obj", outer + inner_corners + inward).string()));
+    ASSERT_EQ(cavity.status, 0) << cavity.err;
+    EXPECT_NEAR(cavity.json()["volume"].get<double>(), 26.0, 1e-12);
+    EXPECT_TRUE(cavity.json()["warnings"].empty()) << cavity.err;
+}
+
 TEST_F(Cli, MasspropsOnANonManifoldSolidNamesOnlyTheNonManifoldEdge) {
     const Result r = run("massprops " + quote(file("two.obj", twoCubesOnAnEdge()).string()));
     EXPECT_EQ(r.status, 4);

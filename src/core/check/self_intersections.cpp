@@ -96,25 +96,46 @@ CrossingBodies crossingBodies(const Mesh& mesh, const Weld& weld, int threads, b
     out.bodies = parts.count;
     if (parts.count < 2 && !within) return out;
     std::vector<uint32_t> crossing_itself;  // triangles of the pairs within one body
+    std::vector<uint8_t> crosses_another(parts.count, 0);
     for (const TrianglePair& pair : findSelfIntersections(mesh, weld, SIZE_MAX, threads).examples) {
         if (parts.triangle_component[pair[0]] != parts.triangle_component[pair[1]]) {
             ++out.pairs;
+            crosses_another[parts.triangle_component[pair[0]]] = crosses_another[parts.triangle_component[pair[1]]] = 1;
         } else {
             ++out.pairs_within;
             crossing_itself.insert(crossing_itself.end(), {pair[0], pair[1]});
         }
     }
-    if (!within || crossing_itself.empty()) return out;
+    // One probe per body that crosses no other, beside its largest
+    // triangle: a body inside another that faces the same way crosses
+    // nothing.
+    std::vector<uint32_t> body_probe(parts.count, UINT32_MAX);
+    if (parts.count >= 2) {
+        std::vector<double> largest(parts.count, 0);
+        for (uint32_t t = 0; t < mesh.triangles.size(); ++t) {
+            const Triangle& tri = mesh.triangles[t];
+            const Vec3 a = mesh.positions[weld.representative[tri[0]]], b = mesh.positions[weld.representative[tri[1]]],
+                       c = mesh.positions[weld.representative[tri[2]]];
+            const double area = length(cross(b - a, c - a));
+            const uint32_t body = parts.triangle_component[t];
+            if (!crosses_another[body] && area > largest[body]) largest[body] = area, body_probe[body] = t;
+        }
+    }
+    if (!within) crossing_itself.clear();
     std::sort(crossing_itself.begin(), crossing_itself.end());
     crossing_itself.erase(std::unique(crossing_itself.begin(), crossing_itself.end()), crossing_itself.end());
+    std::vector<uint32_t> probes = crossing_itself;
+    for (uint32_t t : body_probe)
+        if (t != UINT32_MAX) probes.push_back(t);
+    if (probes.empty()) return out;
     std::vector<Vec3> welded(mesh.positions.size());
     for (size_t i = 0; i < welded.size(); ++i) welded[i] = mesh.positions[weld.representative[i]];
     const double step = kOverlapProbe * bounds(mesh).diagonal();
     const RayTracer tracer(welded, mesh.triangles);
-    std::vector<uint8_t> twice(crossing_itself.size(), 0);
-    parallelChunks(crossing_itself.size(), 16, threads, [&](size_t begin, size_t end) {
+    std::vector<uint8_t> twice(probes.size(), 0);
+    parallelChunks(probes.size(), 16, threads, [&](size_t begin, size_t end) {
         for (size_t i = begin; i < end; ++i) {
-            const Triangle& t = mesh.triangles[crossing_itself[i]];
+            const Triangle& t = mesh.triangles[probes[i]];
             const Vec3 a = welded[t[0]], b = welded[t[1]], c = welded[t[2]];
             const Vec3 n = cross(b - a, c - a);
             if (!(length(n) > 0)) continue;
@@ -124,7 +145,10 @@ CrossingBodies crossingBodies(const Mesh& mesh, const Weld& weld, int threads, b
         }
     });
     out.probes = crossing_itself.size();
-    for (uint8_t x : twice) out.wound_twice += x;
+    for (size_t i = 0; i < probes.size(); ++i) {
+        if (i < crossing_itself.size()) out.wound_twice += twice[i];
+        else out.nested += twice[i];
+    }
     return out;
 }
 

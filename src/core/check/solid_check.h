@@ -117,14 +117,19 @@ Finding<TrianglePair> findSelfIntersections(const Mesh& mesh, const Weld& weld, 
 // centroid, kOverlapProbe of the box's diagonal inside it (against its
 // normal); a probe whose winding number (the ray test's crossing count) is 2
 // or more in magnitude is inside the surface twice.
+// With two bodies or more, each that crosses no other is probed the same way
+// beside its largest triangle: a body inside another that faces the same way
+// (not a cavity's content) crosses nothing, but its volume counts twice as
+// well.
 inline constexpr double kOverlapProbe = 1e-3;
 struct CrossingBodies {
     size_t bodies = 0;       // connected components
     size_t pairs = 0;        // intersecting pairs of triangles of two different bodies
-    size_t pairs_within = 0;  // with `within`: intersecting pairs of triangles of one body
+    size_t pairs_within = 0;  // intersecting pairs of triangles of one body (probed with `within` only)
     size_t probes = 0;        // points probed beside their triangles
     size_t wound_twice = 0;   // of those, the ones the surface winds around twice or more
-    bool overlaps() const { return pairs > 0 || wound_twice > 0; }
+    size_t nested = 0;        // bodies that cross no other, inside another that faces the same way
+    bool overlaps() const { return pairs > 0 || wound_twice > 0 || nested > 0; }
 };
 CrossingBodies crossingBodies(const Mesh& mesh, const Weld& weld, int threads = 0, bool within = false);
 

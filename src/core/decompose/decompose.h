@@ -25,7 +25,8 @@
 // 3. Refine. Each hull's part of the input (hullPart) is measured; a hull
 //    whose part is above the threshold (its piece was within it, but a
 //    neighbour reaches into its hull) is replaced by the hulls of that part
-//    split again, a few rounds at most. Not with max_hulls.
+//    split again, a few rounds at most. Not with max_hulls. A hull inside
+//    another is dropped.
 // 4. Limit. A hull over the per-hull budget is replaced by simplify-hull's
 //    outer hull within it, which contains it: the hulls still cover the input.
 // Deterministic: no random choice (samples come from a fixed hash), ties go to
@@ -87,6 +88,7 @@ struct Decomposition {
     size_t merges = 0;
     size_t depth_limited = 0;           // pieces kept above the threshold at max_depth
     size_t refined = 0;                 // hulls replaced by the hulls of their part split again (step 3)
+    size_t inside_others = 0;           // hulls dropped because another holds them (after step 3)
     double input_volume = 0;
     struct Seconds {
         double split = 0, merge = 0, finish = 0;  // wall time of each step (finish: the budget and each hull's part)

@@ -160,6 +160,26 @@ TEST(CrossingBodies, ASurfaceFoldedThroughItselfWindsTwice) {
     EXPECT_EQ(one.wound_twice, within.wound_twice);
 }
 
+// A box inside a box: nothing crosses, but the inner one, facing the same
+// way, is inside the surface twice; facing the other way it is a cavity.
+TEST(CrossingBodies, ABodyInsideAnotherFacingTheSameWayIsNested) {
+    Mesh m = box({0, 0, 0}, {3, 3, 3});
+    append(m, box({1, 1, 1}, {2, 2, 2}));
+    const Weld weld = weldPositions(m.positions, 1e-12);
+    const CrossingBodies x = crossingBodies(m, weld);
+    EXPECT_EQ(x.bodies, 2u);
+    EXPECT_EQ(x.pairs, 0u);
+    EXPECT_EQ(x.nested, 1u);
+    EXPECT_TRUE(x.overlaps());
+    Mesh cavity = box({0, 0, 0}, {3, 3, 3});
+    Mesh inner = box({1, 1, 1}, {2, 2, 2});
+    for (Triangle& t : inner.triangles) std::swap(t[1], t[2]);
+    append(cavity, inner);
+    const CrossingBodies c = crossingBodies(cavity, weldPositions(cavity.positions, 1e-12));
+    EXPECT_EQ(c.nested, 0u);
+    EXPECT_FALSE(c.overlaps());
+}
+
 // A tetrahedron on the cube's corner (1, 1, 1) whose fourth corner dips 1e-5
 // below the cube's top: one body that crosses itself, but what it encloses
 // twice is far thinner than the probes' depth (1e-3 of the diagonal), as

@@ -111,6 +111,26 @@ TEST(Decompose, TheSquareRingIsFourHulls) {
     expectBoxes(m, 4, 8, 0.1);
 }
 
+TEST(Decompose, NoHullIsLeftInsideAnother) {
+    // A box with a second, outward box inside it, as given (decompose's
+    // callers rebuild such input; here it is what leaves many pieces whose
+    // hulls end inside others: the inner box's, and the refinement's pieces
+    // of the outer box's part, which holds the inner box's surface).
+    Mesh m = shapes::box({0, 0, 0}, {3, 3, 3});
+    append(m, shapes::box({1, 1, 1}, {2, 2, 2}));
+    const Decomposition d = decompose(m);
+    EXPECT_GT(d.inside_others, 0u);
+    const double tol = 1e-9 * 3 * std::sqrt(3.0);
+    for (size_t i = 0; i < d.hulls.size(); ++i)
+        for (size_t j = 0; j < d.hulls.size(); ++j) {
+            if (i == j) continue;
+            const std::vector<Vec3>& corners = d.hulls[i].hull.vertices();
+            EXPECT_FALSE(std::all_of(corners.begin(), corners.end(), [&](Vec3 p) { return contains(d.hulls[j].hull, p, tol); }))
+                << "hull " << i << " is inside hull " << j;
+        }
+    expectCovers(d, m);
+}
+
 TEST(Decompose, AThinSquareRingIsFourHulls) {
     // 0.02 thick: the hull's face over the hole is half the hole's width from
     // the ring (a third of the frame's unit), but the hole's volume term is
