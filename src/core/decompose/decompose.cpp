@@ -210,17 +210,22 @@ struct Rim {
     Vec3 from, to;
 };
 
-// The winding number of the closed rims about q on their plane, in the
-// plane's coordinates u, w (crossings of the ray from q along +u).
+// What the rim segment adds to the winding number about the point (qu, qw)
+// of its plane, in the plane's coordinates u, w: +1 or -1 where it crosses
+// the ray from the point along +u, by its direction, else 0.
+int rimCrossing(const Rim& x, double qu, double qw, Vec3 u, Vec3 w) {
+    const double au = dot(x.from, u), aw = dot(x.from, w), bu = dot(x.to, u), bw = dot(x.to, w);
+    const double side = (bu - au) * (qw - aw) - (qu - au) * (bw - aw);
+    if (aw <= qw && qw < bw && side > 0) return 1;
+    if (bw <= qw && qw < aw && side < 0) return -1;
+    return 0;
+}
+
+// The winding number of the closed rims about q on their plane.
 int winding(std::span<const Rim> rims, Vec3 q, Vec3 u, Vec3 w) {
     const double qu = dot(q, u), qw = dot(q, w);
     int n = 0;
-    for (const Rim& x : rims) {
-        const double au = dot(x.from, u), aw = dot(x.from, w), bu = dot(x.to, u), bw = dot(x.to, w);
-        const double side = (bu - au) * (qw - aw) - (qu - au) * (bw - aw);
-        if (aw <= qw && qw < bw && side > 0) ++n;
-        if (bw <= qw && qw < aw && side < 0) --n;
-    }
+    for (const Rim& x : rims) n += rimCrossing(x, qu, qw, u, w);
     return n;
 }
 
@@ -407,9 +412,7 @@ public:
                     if (x.part == c || x.plane != own->plane) continue;
                     const double au = dot(x.from, u), aw = dot(x.from, w), bu = dot(x.to, u), bw = dot(x.to, w);
                     wind[x.part].second += 0.5 * (au * bw - bu * aw);
-                    const double side = (bu - au) * (qw - aw) - (qu - au) * (bw - aw);
-                    if (aw <= qw && qw < bw && side > 0) ++wind[x.part].first;
-                    if (bw <= qw && qw < aw && side < 0) --wind[x.part].first;
+                    wind[x.part].first += rimCrossing(x, qu, qw, u, w);
                 }
                 uint32_t best_part = UINT32_MAX;
                 for (uint32_t k = 0; k < vols.size(); ++k)
