@@ -116,6 +116,7 @@ add_executable(solidkit
   cli/progress.cpp
   cli/solid_input.cpp
   cli/cmd_score.cpp
+  cli/cmd_contact.cpp
   cli/query_output.cpp
 )
 target_link_libraries(solidkit PRIVATE solidkit_io solidkit_core solidkit_flags CLI11::CLI11)

@@ -97,5 +97,6 @@ void registerSimplifyHull(CLI::App& app, Action& action);
 void registerCrop(CLI::App& app, Action& action);
 void registerDecompose(CLI::App& app, Action& action);
 void registerScore(CLI::App& app, Action& action);
+void registerContact(CLI::App& app, Action& action);
 
 }  // namespace solidkit::cli

@@ -90,6 +90,7 @@ int main(int argc, char** argv) {
     registerCrop(app, action);
     registerDecompose(app, action);
     registerScore(app, action);
+    registerContact(app, action);
 
     if (const std::string unknown = unknownCommand(app, argc, argv); !unknown.empty())
         return fail(kExitUsage, unknown);

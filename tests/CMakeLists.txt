@@ -42,6 +42,7 @@ add_executable(solidkit_core_tests
   core/decompose/remesh_test.cpp
   core/decompose/score_test.cpp
   core/decompose/bones_test.cpp
+  core/contact/contact_test.cpp
 )
 target_link_libraries(solidkit_core_tests PRIVATE solidkit_core solidkit_flags GTest::gtest_main)
 # GMP rationals: the exact reference of predicates_exact_test (libgmp-dev, from scripts/setup).
@@ -102,6 +103,7 @@ add_executable(solidkit_cli_tests
   cli/decompose_cli_test.cpp
   cli/decompose_preprocess_cli_test.cpp
   cli/score_cli_test.cpp
+  cli/contact_cli_test.cpp
   cli/decompose_bones_cli_test.cpp
   cli/massprops_cli_test.cpp
   cli/contract_cli_test.cpp

@@ -14,11 +14,13 @@
 #   check    the solid check, the solid surface that massprops and inside require,
 #            self-intersections, repair
 #   convex   hull and its seed, ConvexPolyhedron, simplify-hull and engine budgets
+#   contact  convex-convex contact: shapes with edges and corner graphs, GJK,
+#            the separating axis test, contact manifolds
 #   cut      cutting meshes by planes with closed caps, crops by several planes
 #
 # The order is declared once, on the line below; tests/check_layering.cmake
 # reads it from there.
-set(SOLIDKIT_CORE_FOLDERS base exact mesh spatial query mass check convex cut decompose)  # layer order
+set(SOLIDKIT_CORE_FOLDERS base exact mesh spatial query mass check convex contact cut decompose)  # layer order
 
 # solidkit_core_folder(NAME SOURCES... [DEPENDS folder...])
 function(solidkit_core_folder name)
@@ -46,6 +48,8 @@ solidkit_core_folder(check   SOURCES check/solid_check.cpp check/self_intersecti
                              DEPENDS base exact mesh spatial query mass)
 solidkit_core_folder(convex  SOURCES convex/hull.cpp convex/convex.cpp convex/simplify_hull.cpp convex/halfspace.cpp
                              DEPENDS base exact mesh spatial check)
+solidkit_core_folder(contact SOURCES contact/convex_shape.cpp contact/gjk.cpp contact/sat.cpp contact/contact.cpp
+                             DEPENDS base exact mesh convex)
 solidkit_core_folder(cut     SOURCES cut/plane_cut.cpp
                              DEPENDS base exact mesh mass convex)
 solidkit_core_folder(decompose SOURCES decompose/concavity.cpp decompose/decompose.cpp decompose/remesh.cpp decompose/score.cpp

@@ -1,5 +1,5 @@
-// Readers for the per-query record streams (records.h): rays and points as
-// text, NDJSON, or packed little-endian f32/f64 records.
+// Readers for the per-query record streams (records.h): rays, points and poses
+// as text, NDJSON, or packed little-endian f32/f64 records.
 //
 // Text shares the line scanner of the XYZ reader (text_scan.h; the point text
 // format is XYZ's). NDJSON parses each line on its own with nlohmann::json, so
@@ -34,6 +34,9 @@ const char* const kRayForms =
     "give [ox, oy, oz, dx, dy, dz], [ox, oy, oz, dx, dy, dz, tmin, tmax] or "
     "{\"origin\": [x, y, z], \"direction\": [x, y, z]}";
 const char* const kPointForms = "give [x, y, z] or {\"point\": [x, y, z]}";
+const char* const kPoseForms =
+    "give [tx, ty, tz, qx, qy, qz, qw], a 4x4 matrix row by row as 16 numbers, "
+    "{\"translation\": [x, y, z], \"rotation\": [qx, qy, qz, qw]} or {\"matrix\": [16 numbers]}";
 
 // Where a record is, for messages: "<name>: line N: <fact>; <fix>" or "<name>: record N: ...".
 struct Where {
@@ -91,6 +94,48 @@ Vec3 checkedPoint(Vec3 p, const Where& at) {
     return p;
 }
 
+// The pose of 7 numbers (translation, quaternion w last) or 16 (a 4x4 matrix
+// row by row), or what is wrong with them. Decision: a quaternion within 1%
+// of unit length is normalised (hand-typed ones carry 4 or 5 digits); one
+// farther off is more likely a mistake (w first, a missing component).
+std::optional<Problem> poseProblem(const double* v, size_t n, AffineMap& out) {
+    for (size_t k = 0; k < n; ++k)
+        if (!std::isfinite(v[k]))
+            return Problem{"number " + std::to_string(k + 1) + " is " + shortest(v[k]) + ", not finite",
+                           "give finite numbers"};
+    if (n == 7) {
+        const double len = std::sqrt(v[3] * v[3] + v[4] * v[4] + v[5] * v[5] + v[6] * v[6]);
+        if (!(std::abs(len - 1) <= 0.01))
+            return Problem{"the quaternion (qx, qy, qz, qw) has length " + shortest(len) + ", not 1",
+                           "give a unit quaternion, its scalar part w last"};
+        out = AffineMap{toMatrix(Quat{v[3], v[4], v[5], v[6]}), {v[0], v[1], v[2]}};
+        return std::nullopt;
+    }
+    if (!(v[12] == 0 && v[13] == 0 && v[14] == 0 && v[15] == 1)) {
+        const bool by_columns = v[3] == 0 && v[7] == 0 && v[11] == 0 && v[15] == 1;
+        return Problem{"the matrix's last row is " + shortest(v[12]) + " " + shortest(v[13]) + " " + shortest(v[14]) +
+                           " " + shortest(v[15]) + ", not 0 0 0 1",
+                       by_columns ? "give the matrix row by row; this one reads as column by column (glTF's order): "
+                                    "transpose it"
+                                  : "give an affine 4x4 matrix row by row"};
+    }
+    Mat3 linear;
+    for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c) linear[r][c] = v[4 * r + c];
+    const double det = determinant(linear);
+    if (!(det > 0))
+        return Problem{"the matrix's 3x3 part has determinant " + shortest(det) + ", not positive",
+                       "give a rotation and a translation (a mirror or a collapse turns a shape inside out)"};
+    out = AffineMap{linear, {v[3], v[7], v[11]}};
+    return std::nullopt;
+}
+
+AffineMap checkedPose(const double* v, size_t n, const Where& at) {
+    AffineMap pose;
+    if (auto problem = poseProblem(v, n, pose)) at.fail(problem->fact, problem->fix);
+    return pose;
+}
+
 // ---------------------------------------------------------------------------
 // Text. Points are XYZ lines (xyz_reader.cpp); rays have 6 or 8 numbers.
 
@@ -114,6 +159,24 @@ std::vector<Ray> textRays(std::string_view bytes, const std::string& name) {
         rays.push_back(ray);
     }
     return rays;
+}
+
+std::vector<AffineMap> textPoses(std::string_view bytes, const std::string& name) {
+    detail::NumberLines<16> lines(bytes, name);
+    std::vector<AffineMap> poses;
+    while (lines.next()) {
+        const size_t found = lines.count();
+        if (found != 7 && found != 16)
+            lines.fail("expected 7 numbers 'tx ty tz qx qy qz qw' or 16 (a 4x4 matrix row by row), found " +
+                           std::to_string(found),
+                       "give a translation and a quaternion, or a matrix");
+        double v[16];
+        for (size_t k = 0; k < found; ++k) v[k] = lines.number(k, "the pose");
+        AffineMap pose;
+        if (auto problem = poseProblem(v, found, pose)) lines.fail(problem->fact, problem->fix);
+        poses.push_back(pose);
+    }
+    return poses;
 }
 
 // ---------------------------------------------------------------------------
@@ -201,6 +264,39 @@ Vec3 jsonPoint(const json& v, const Where& at) {
     return checkedPoint(jsonVec3(*point, "\"point\"", at), at);
 }
 
+AffineMap jsonPose(const json& v, const Where& at) {
+    double x[16];
+    if (v.is_array()) {
+        const size_t n = v.size();
+        if (n != 7 && n != 16) at.fail("expected an array of 7 or 16 numbers, found " + std::to_string(n), kPoseForms);
+        for (size_t k = 0; k < n; ++k) x[k] = jsonNumber(v[k], "element " + std::to_string(k + 1), at);
+        return checkedPose(x, n, at);
+    }
+    if (!v.is_object()) at.fail("expected an array or an object, found " + kindOf(v), kPoseForms);
+    for (const auto& item : v.items())
+        if (item.key() != "translation" && item.key() != "rotation" && item.key() != "matrix")
+            at.fail("unknown key " + detail::quoted(item.key()), "a pose object has translation and rotation, or matrix");
+    if (const auto m = v.find("matrix"); m != v.end()) {
+        if (v.size() != 1) at.fail("the pose object has a matrix and a translation or rotation", "give one or the other");
+        if (!m->is_array() || m->size() != 16)
+            at.fail("\"matrix\" is " + kindOf(*m) + ", not an array of 16 numbers", "give the 4x4 matrix row by row");
+        for (size_t k = 0; k < 16; ++k) x[k] = jsonNumber((*m)[k], "\"matrix\"[" + std::to_string(k) + "]", at);
+        return checkedPose(x, 16, at);
+    }
+    x[0] = x[1] = x[2] = x[3] = x[4] = x[5] = 0;
+    x[6] = 1;
+    if (const auto t = v.find("translation"); t != v.end()) {
+        const Vec3 p = jsonVec3(*t, "\"translation\"", at);
+        x[0] = p.x, x[1] = p.y, x[2] = p.z;
+    }
+    if (const auto r = v.find("rotation"); r != v.end()) {
+        if (!r->is_array() || r->size() != 4)
+            at.fail("\"rotation\" is " + kindOf(*r) + ", not an array of 4 numbers", "give [qx, qy, qz, qw]");
+        for (size_t k = 0; k < 4; ++k) x[3 + k] = jsonNumber((*r)[k], "\"rotation\"[" + std::to_string(k) + "]", at);
+    }
+    return checkedPose(x, 7, at);
+}
+
 template <class Record, class Convert>
 std::vector<Record> ndjsonRecords(std::string_view bytes, const std::string& name, Convert convert) {
     detail::LineCursor cursor(bytes);
@@ -233,6 +329,7 @@ double loadLittleEndian(const char* p) {
 
 Ray binaryRay(const double* v, const Where& at) { return checkedRay(Ray{{v[0], v[1], v[2]}, {v[3], v[4], v[5]}}, at); }
 Vec3 binaryPoint(const double* v, const Where& at) { return checkedPoint({v[0], v[1], v[2]}, at); }
+AffineMap binaryPose(const double* v, const Where& at) { return checkedPose(v, 7, at); }
 
 // ---------------------------------------------------------------------------
 // One kind of record in the four formats.
@@ -255,6 +352,7 @@ std::vector<Vec3> textPoints(std::string_view bytes, const std::string& name) {
 }
 
 constexpr Codec<Vec3, 3> kPoints{textPoints, jsonPoint, binaryPoint, "x y z"};
+constexpr Codec<AffineMap, 7> kPoses{textPoses, jsonPose, binaryPose, "tx ty tz qx qy qz qw"};
 
 template <class T, class Record, size_t N>
 std::vector<Record> binaryRecords(std::string_view bytes, const std::string& name, const Codec<Record, N>& codec) {
@@ -312,6 +410,10 @@ std::vector<Ray> parseRays(std::string_view bytes, RecordFormat format, const st
 
 std::vector<Vec3> parsePoints(std::string_view bytes, RecordFormat format, const std::string& name) {
     return parseRecords(bytes, format, name, kPoints);
+}
+
+std::vector<AffineMap> parsePoses(std::string_view bytes, RecordFormat format, const std::string& name) {
+    return parseRecords(bytes, format, name, kPoses);
 }
 
 }  // namespace solidkit::io

@@ -1,4 +1,5 @@
-// Per-query record streams: the rays of `raycast` and the points of `inside`.
+// Per-query record streams: the rays of `raycast`, the points of `inside` and
+// the poses of `contact`.
 //
 // Four encodings, the same for both kinds of record:
 //   text    one record per line, whitespace-separated numbers parsed exactly
@@ -17,8 +18,16 @@
 //   f64     direction; tmin 0, tmax +inf), 3 a point; float64 likewise. The byte
 //           count must be a whole number of records.
 //
+// A pose is `tx ty tz qx qy qz qw` (a translation and a quaternion, w last:
+// 7 numbers; f32/f64 records have these 7) or an affine 4x4 matrix row by
+// row (16 numbers, text and ndjson), or in ndjson an object
+// {"translation": [x, y, z], "rotation": [qx, qy, qz, qw]} (either may be
+// left out) or {"matrix": [16 numbers, row by row]}.
+//
 // Every record is validated at the edge: coordinates finite, a ray's direction
-// not zero, tmin finite, tmax not NaN, tmin <= tmax. A violation, a malformed
+// not zero, tmin finite, tmax not NaN, tmin <= tmax; a pose's numbers finite, its
+// quaternion within 1% of unit length (then normalised), its matrix's last row
+// exactly 0 0 0 1 and its 3x3 part's determinant positive. A violation, a malformed
 // line or a truncated record throws Error{Errc::InvalidInput} with the message
 // "<name>: line N: <fact>; <fix>" ("record N" for f32/f64), N 1-based. An input
 // with no records is not an error: it reads as no records.
@@ -30,6 +39,7 @@
 #include <vector>
 
 #include "core/base/math.h"
+#include "core/mesh/mesh.h"
 #include "core/query/ray.h"
 
 namespace solidkit::io {
@@ -49,5 +59,9 @@ std::vector<Ray> parseRays(std::string_view bytes, RecordFormat format, const st
 
 // The points of `bytes` in `format`, validated and named as parseRays does.
 std::vector<Vec3> parsePoints(std::string_view bytes, RecordFormat format, const std::string& name);
+
+// The poses of `bytes` in `format` (rigid placements, or affine maps that keep
+// orientation), validated and named as parseRays does.
+std::vector<AffineMap> parsePoses(std::string_view bytes, RecordFormat format, const std::string& name);
 
 }  // namespace solidkit::io

@@ -63,6 +63,7 @@ std::vector<std::string> writers(const std::string& mesh, const std::string& tar
         "check " + mesh + " --fix " + target,
         "crop " + mesh + " --plane 1,0,0,-0.5 -o " + target,
         "decompose " + mesh + " -o " + target,
+        "contact " + mesh + " " + mesh + " -o " + target,
     };
 }
 
@@ -77,6 +78,8 @@ TEST_F(Contract, NoCommandOverwritesItsMesh) {
 TEST_F(Contract, NoCommandOverwritesItsRecords) {
     expectRefused("raycast " + p("m.obj") + " --rays " + p("r.txt") + " -o " + p("r.txt"), "r.txt");
     expectRefused("inside " + p("m.obj") + " --points " + p("p.txt") + " -o " + p("p.txt"), "p.txt");
+    file("poses.txt", "2 0 0 0 0 0 1\n");
+    expectRefused("contact " + p("m.obj") + " " + p("m.obj") + " --poses " + p("poses.txt") + " -o " + p("poses.txt"), "poses.txt");
     // The mesh itself as the results file, with the rays on stdin (an empty
     // stream: today's main renamed an empty result over the mesh).
     expectRefused("raycast " + p("m.obj") + " --rays - -o " + p("m.obj"), "m.obj");
@@ -142,6 +145,8 @@ TEST_F(Contract, ReportOnAFullDeviceExitsFive) {
         "crop " + m + " --plane 1,0,0,-0.5 -o - --output-format obj",
         "decompose " + m,
         "score " + m + " " + m,
+        "contact " + m + " " + m,
+        "contact " + m + " --all-pairs",
         "--version",
         "hull --help",
     };
@@ -189,7 +194,7 @@ TEST_F(Contract, UnknownCommandIsNamed) {
         EXPECT_EQ(r.status, 2) << args;
         EXPECT_TRUE(r.out.empty()) << args << " printed " << r.out;
         EXPECT_NE(r.err.find("frobnicate: unknown command"), std::string::npos) << r.err;
-        for (const char* real : {"info", "convert", "hull", "simplify-hull", "massprops", "raycast", "inside", "check", "crop", "decompose", "score"})
+        for (const char* real : {"info", "convert", "hull", "simplify-hull", "massprops", "raycast", "inside", "check", "crop", "decompose", "score", "contact"})
             EXPECT_NE(r.err.find(real), std::string::npos) << "the list lacks " << real << ": " << r.err;
     }
     const Result none = run("");

@@ -12,7 +12,7 @@ foreach(format IN ITEMS Obj Off Ply Stl Gltf Glb Xyz)
   target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
 endforeach()
 # And one per record kind (io/records.h), each reading its input in every record format.
-foreach(kind IN ITEMS Rays Points)
+foreach(kind IN ITEMS Rays Points Poses)
   string(TOLOWER ${kind} name)
   add_executable(fuzz_${name} fuzz_records.cpp)
   target_compile_definitions(fuzz_${name} PRIVATE SOLIDKIT_FUZZ_PARSE=parse${kind})

@@ -2,8 +2,8 @@
 // every RecordFormat, must either give records that hold the promised
 // invariants or fail with Error{InvalidInput}. Anything else (a crash, a
 // sanitizer report, another exception, an invalid record let through) is a bug.
-// Built once per record kind with SOLIDKIT_FUZZ_PARSE set to parseRays or
-// parsePoints (tests/fuzz/CMakeLists.txt).
+// Built once per record kind with SOLIDKIT_FUZZ_PARSE set to parseRays,
+// parsePoints or parsePoses (tests/fuzz/CMakeLists.txt).
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -21,6 +21,11 @@ namespace {
            r.t_min <= r.t_max;
 }
 [[maybe_unused]] bool valid(const solidkit::Vec3& p) { return solidkit::isFinite(p); }
+[[maybe_unused]] bool valid(const solidkit::AffineMap& m) {
+    for (int r = 0; r < 3; ++r)
+        if (!solidkit::isFinite({m.linear[r][0], m.linear[r][1], m.linear[r][2]})) return false;
+    return solidkit::isFinite(m.offset) && solidkit::determinant(m.linear) > 0;
+}
 
 }  // namespace
 

@@ -1,5 +1,5 @@
-// Ray and point record streams (records.h): every format's valid forms, exact
-// numbers, every error with its line or record, and empty inputs.
+// Ray, point and pose record streams (records.h): every format's valid forms,
+// exact numbers, every error with its line or record, and empty inputs.
 #include "core/base/coordinate_range.h"
 #include "io/records.h"
 
@@ -20,6 +20,7 @@ namespace {
 
 using io::RecordFormat;
 using io::parsePoints;
+using io::parsePoses;
 using io::parseRays;
 using test::expectError;
 using enum io::RecordFormat;
@@ -459,6 +460,60 @@ TEST(Points, BinaryRecords) {
     pointsError(F64, packed(std::vector<double>{0, 0, 0, 1, 1e-300, 1}),
                 "points: record 2: the point has coordinate 1e-300, outside the range solidkit computes exactly");
     pointsError(Text, "1 2 3\n1e200 0 0\n", "points: point 2: the point has coordinate 1e+200, outside the range");
+}
+
+// ---- Poses -----------------------------------------------------------------
+
+void posesError(RecordFormat format, const std::string& input, const std::string& needle) {
+    expectError([&] { parsePoses(input, format, "poses"); }, Errc::InvalidInput, needle);
+}
+
+TEST(Poses, TranslationAndQuaternionOrARowMajorMatrix) {
+    const auto p = parsePoses("1 2 3 0 0 0 1\n# a quarter turn about z\n0 0 0 0 0 0.7071067811865476 0.7071067811865476\n"
+                              "1 0 0 4  0 1 0 5  0 0 1 6  0 0 0 1\n",
+                              Text, "poses");
+    ASSERT_EQ(p.size(), 3u);
+    EXPECT_EQ(p[0].offset, (Vec3{1, 2, 3}));
+    EXPECT_EQ(p[0].linear, Mat3::identity());
+    // The quarter turn about z takes x to y.
+    const Vec3 x = p[1].apply({1, 0, 0});
+    EXPECT_NEAR(x.x, 0, 1e-15);
+    EXPECT_NEAR(x.y, 1, 1e-15);
+    EXPECT_EQ(p[2].offset, (Vec3{4, 5, 6}));
+    EXPECT_EQ(p[2].linear, Mat3::identity());
+}
+
+TEST(Poses, NdjsonForms) {
+    const auto p = parsePoses("[1, 2, 3, 0, 0, 0, 1]\n{\"translation\": [4, 5, 6]}\n"
+                              "{\"rotation\": [0, 0, 1, 0]}\n{\"matrix\": [2, 0, 0, 1, 0, 2, 0, 0, 0, 0, 2, 0, 0, 0, 0, 1]}\n",
+                              Ndjson, "poses");
+    ASSERT_EQ(p.size(), 4u);
+    EXPECT_EQ(p[0].offset, (Vec3{1, 2, 3}));
+    EXPECT_EQ(p[1].offset, (Vec3{4, 5, 6}));
+    EXPECT_EQ(p[1].linear, Mat3::identity());
+    const Vec3 half_turn = p[2].apply({1, 0, 0});  // a half turn about z
+    EXPECT_NEAR(half_turn.x, -1, 1e-15);
+    EXPECT_EQ(p[3].apply({1, 1, 1}), (Vec3{3, 2, 2}));  // a scale of 2, then x + 1
+}
+
+TEST(Poses, BinaryRecordsAreTranslationAndQuaternion) {
+    const auto p = parsePoses(packed(std::vector<double>{1, 2, 3, 0, 0, 0, 1, -1, -2, -3, 0, 0, 0, 1}), F64, "poses");
+    ASSERT_EQ(p.size(), 2u);
+    EXPECT_EQ(p[1].offset, (Vec3{-1, -2, -3}));
+    posesError(F32, packed(std::vector<float>{1, 2, 3, 0, 0, 0}), "poses: record 1: truncated: 24 of 28 bytes");
+}
+
+TEST(Poses, ErrorsNameTheLineAndTheFix) {
+    posesError(Text, "1 2 3\n", "poses: line 1: expected 7 numbers 'tx ty tz qx qy qz qw' or 16");
+    posesError(Text, "0 0 0 0 0 0 1\n0 0 0 1 0 0 1\n", "poses: line 2: the quaternion (qx, qy, qz, qw) has length 1.414");
+    posesError(Text, "0 0 0 0 0 0 nan\n", "poses: line 1: number 7 is nan, not finite");
+    // glTF's column-major order is recognised and named.
+    posesError(Text, "1 0 0 0 0 1 0 0 0 0 1 0 4 5 6 1\n", "transpose it");
+    posesError(Text, "-1 0 0 0 0 1 0 0 0 0 1 0 0 0 0 1\n", "determinant -1, not positive");
+    posesError(Ndjson, "{\"rotation\": [0, 0, 0]}\n", "poses: line 1: \"rotation\" is an array of 3, not an array of 4 numbers");
+    posesError(Ndjson, "{\"matrix\": [1], \"translation\": [0, 0, 0]}\n", "a matrix and a translation or rotation");
+    posesError(Ndjson, "{\"scale\": [1, 1, 1]}\n", "unknown key 'scale'");
+    posesError(Ndjson, "[1, 2]\n", "expected an array of 7 or 16 numbers, found 2");
 }
 
 }  // namespace

@@ -98,6 +98,8 @@ PartHulls hullsOfParts(const Mesh& parts, double tolerance) {
         } catch (const Error& e) {
             if (e.code() != Errc::Geometry) throw;
             out.flat.push_back(name);
+            out.flat_points.push_back(std::move(points));
+            out.flat_after.push_back(out.hulls.size());
             continue;
         }
         // Convex when each triangle lies in one of the hull's face planes

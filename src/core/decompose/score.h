@@ -48,6 +48,8 @@ struct PartHulls {
     std::vector<bool> convex;              // whether every triangle of the part lies in a face plane of its hull (within tolerance)
     size_t nonconvex = 0;                  // parts that are not
     std::vector<std::string> flat;         // parts whose vertices span fewer than three dimensions: no hull, left out
+    std::vector<std::vector<Vec3>> flat_points;  // each flat part's distinct vertices (for callers that take flat shapes)
+    std::vector<size_t> flat_after;        // each flat part's place in part order: how many hulls come before it
 };
 
 // `tolerance` (mesh units) is how far from a face plane of its hull a part's

@@ -1,0 +1,83 @@
+#!/usr/bin/env bash
+# Convex-convex contact: solidkit against FCL (python-fcl) and Bullet
+# (pybullet) on the same pairs, in one run, one thread.
+#
+#   bash bench/contact.sh [--pairs N] [--repeat R]
+#
+# Pairs: solidkit_contact_bench (bench/contact_bench.cpp) makes 32 hulls of 64
+# and of 256 corners (points on ellipsoids, every one a corner) and N pairs of
+# them (default 20000) at random poses, about half overlapping; it times
+# solidkit's distance (GJK), collision (GJK, early out) and full contact
+# (SAT, depth, manifold) queries in C++, one thread, and writes the set.
+# contact_fcl.cpp times FCL's C++ library on the same set (Debian's
+# libfcl-dev, installed here when missing); contact_peers.py answers it with
+# python-fcl (distance, collide) and pybullet (getClosestPoints), timed in a
+# Python loop (their rates include it). Each compares its answers with
+# solidkit's. Then the broad phase: `solidkit contact --all-pairs` on the
+# 1146 hulls solidkit decompose makes of the corpus's mengerSponge3, whole
+# process, 1 thread, against python-fcl's DynamicAABBTreeCollisionManager
+# colliding the same hulls (contact_allpairs.py). Raw JSON lines in
+# $SCRATCH/results.jsonl. No time is asserted.
+set -euo pipefail
+
+here=$(cd "$(dirname "$0")" && pwd)
+source "$here/lib.sh"
+pairs=20000
+repeat=5
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --pairs) pairs="$2"; shift 2 ;;
+    --repeat) repeat="$2"; shift 2 ;;
+    -h|--help) bench_help ;;
+    *) bench_unknown "$1" ;;
+  esac
+done
+say() { echo "contact: $*" >&2; }
+
+# FCL's C++ library (Debian's libfcl-dev) for its own rate, when it can be installed.
+if ! dpkg -s libfcl-dev >/dev/null 2>&1; then
+  say "installing libfcl-dev (FCL's C++ library) for its C++ rate"
+  if [ "$(id -u)" = 0 ]; then apt-get install -y -q libfcl-dev >&2 || true; else sudo -n apt-get install -y -q libfcl-dev >&2 || true; fi
+fi
+fcl_target=()
+if dpkg -s libfcl-dev >/dev/null 2>&1; then fcl_target=(solidkit_contact_fcl); fi
+bench_build solidkit-contact-bench-build.log solidkit_contact_bench "${fcl_target[@]}"
+bench_peers
+scratch="${SCRATCH:-$(mktemp -d "${TMPDIR:-/tmp}/solidkit-contact-bench.XXXXXX")}"
+mkdir -p "$scratch"
+results="$scratch/results.jsonl"
+: > "$results"
+
+for v in 64 256; do
+  say "$v-corner hulls, $pairs pairs: solidkit"
+  "$build/bench/solidkit_contact_bench" --vertices "$v" --pairs "$pairs" --repeat "$repeat" \
+    --set "$scratch/set_$v.json" >> "$results"
+  if [ -x "$build/bench/solidkit_contact_fcl" ]; then
+    say "$v-corner hulls: FCL in C++"
+    "$build/bench/solidkit_contact_fcl" "$scratch/set_$v.json" --repeat "$repeat" >> "$results"
+  fi
+  say "$v-corner hulls: python-fcl, pybullet"
+  "$py" "$here/contact_peers.py" "$scratch/set_$v.json" --repeat 3 >> "$results"
+done
+
+hulls="$scratch/menger_hulls.obj"
+if [ ! -s "$hulls" ]; then
+  say "decomposing mengerSponge3 for the broad phase (about 2 minutes)"
+  "$solidkit" decompose "$corpus/mengerSponge3.glb" -o "$hulls" > "$scratch/menger_decompose.json"
+fi
+say "--all-pairs on $(grep -c '^o ' "$hulls") hulls"
+times=()
+for _ in $(seq "$repeat"); do
+  t0=$(date +%s.%N)
+  "$solidkit" contact "$hulls" --all-pairs --threads 1 > "$scratch/allpairs.json"
+  times+=("$(awk -v a="$t0" -v b="$(date +%s.%N)" 'BEGIN { print b - a }')")
+done
+median=$(printf '%s\n' "${times[@]}" | sort -g | awk '{ a[NR] = $1 } END { print (NR % 2) ? a[(NR + 1) / 2] : (a[NR / 2] + a[NR / 2 + 1]) / 2 }')
+"$py" -c 'import json, sys
+r = json.load(open(sys.argv[1]))
+print(json.dumps({"tool": "solidkit", "query": "all_pairs", "parts": r["parts"], "candidate_pairs": r["candidate_pairs"],
+                  "overlapping": r["overlapping"], "touching": r["touching"], "time_s": float(sys.argv[2])}))' \
+  "$scratch/allpairs.json" "$median" >> "$results"
+"$py" "$here/contact_allpairs.py" "$hulls" --repeat 3 >> "$results"
+cat "$results"
+say "raw results: $results"

@@ -1,0 +1,229 @@
+// Contact shapes: the edge list with each edge's two faces, the corner graph,
+// hill-climbing support, and posed copies.
+#include "core/contact/convex_shape.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <string>
+#include <tuple>
+#include <utility>
+
+#include "core/base/error.h"
+#include "core/convex/hull.h"
+#include "core/exact/predicates.h"
+
+namespace solidkit {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+Aabb boxOf(const std::vector<Vec3>& points) {
+    Aabb box;
+    for (const Vec3& p : points) box.grow(p);
+    return box;
+}
+
+Vec3 meanOf(const std::vector<Vec3>& points) {
+    Vec3 s;
+    for (const Vec3& p : points) s += p;
+    return points.empty() ? s : s / static_cast<double>(points.size());
+}
+
+// The cofactor matrix of m (det(m)·m^-T): it takes the normals of a surface
+// to those of its image under m, up to length, for det(m) > 0.
+Mat3 cofactor(const Mat3& m) {
+    const Vec3 r0{m[0][0], m[0][1], m[0][2]}, r1{m[1][0], m[1][1], m[1][2]}, r2{m[2][0], m[2][1], m[2][2]};
+    const Vec3 c0 = cross(r1, r2), c1 = cross(r2, r0), c2 = cross(r0, r1);
+    return Mat3{{{{c0.x, c0.y, c0.z}, {c1.x, c1.y, c1.z}, {c2.x, c2.y, c2.z}}}};
+}
+
+template <class Corners>
+uint32_t climb(const Csr<uint32_t, uint32_t>& neighbours, const Corners& corners, Vec3 direction, uint32_t start) {
+    uint32_t at = start;
+    double best = dot(direction, corners[at]);
+    for (;;) {
+        uint32_t next = at;
+        for (uint32_t n : neighbours.row(at)) {
+            const double value = dot(direction, corners[n]);
+            if (value > best) best = value, next = n;
+        }
+        if (next == at) return at;
+        at = next;
+    }
+}
+
+}  // namespace
+
+ConvexShape makeConvexShape(ConvexPolyhedron polyhedron) {
+    ConvexShape shape;
+    shape.polyhedron = std::move(polyhedron);
+    const PolygonMesh& boundary = shape.polyhedron.boundary;
+    const size_t n = boundary.positions.size(), faces = boundary.faceCount();
+    auto refuse = [&](const std::string& why) {
+        throw Error(Errc::Geometry, "a contact shape needs a closed convex polyhedron, a flat convex polygon, a segment "
+                                    "or a point; " + why);
+    };
+    if (n == 0) refuse("this one has no corners");
+    if (shape.polyhedron.planes.size() != faces)
+        refuse("this one has " + std::to_string(faces) + " faces but " +
+               std::to_string(shape.polyhedron.planes.size()) + " planes");
+    if (faces == 0) {
+        if (n > 2) refuse("this one has " + std::to_string(n) + " corners and no faces");
+        shape.dimension = n == 1 ? ConvexShape::Dimension::Point : ConvexShape::Dimension::Segment;
+        if (n == 2) {
+            shape.edges.push_back({0, 1});
+            shape.edge_faces.push_back({UINT32_MAX, UINT32_MAX});
+        }
+    } else {
+        if (faces != 2 && faces < 4) refuse("this one has " + std::to_string(faces) + " faces");
+        shape.dimension = faces == 2 ? ConvexShape::Dimension::Flat : ConvexShape::Dimension::Solid;
+        // Every directed edge (from, to, face), sorted by its undirected key: an
+        // edge of a closed surface appears exactly twice, once each way (a flat
+        // polygon's in its front and its back face).
+        struct Directed {
+            uint32_t lo, hi, face;
+            bool forward;  // from lo to hi
+        };
+        std::vector<Directed> directed;
+        directed.reserve(boundary.corners.size());
+        for (size_t f = 0; f < faces; ++f) {
+            const std::span<const uint32_t> face = boundary.face(f);
+            for (size_t i = 0; i < face.size(); ++i) {
+                const uint32_t u = face[i], v = face[(i + 1) % face.size()];
+                directed.push_back({std::min(u, v), std::max(u, v), static_cast<uint32_t>(f), u < v});
+            }
+        }
+        std::sort(directed.begin(), directed.end(), [](const Directed& a, const Directed& b) {
+            return std::tie(a.lo, a.hi, a.face) < std::tie(b.lo, b.hi, b.face);
+        });
+        for (size_t i = 0; i < directed.size(); i += 2) {
+            const bool paired = i + 1 < directed.size() && directed[i + 1].lo == directed[i].lo &&
+                                directed[i + 1].hi == directed[i].hi && directed[i + 1].forward != directed[i].forward &&
+                                (i + 2 >= directed.size() || directed[i + 2].lo != directed[i].lo ||
+                                 directed[i + 2].hi != directed[i].hi);
+            if (!paired)
+                refuse("its edge " + std::to_string(directed[i].lo) + "-" + std::to_string(directed[i].hi) +
+                       " does not bound exactly two faces, one each way");
+            shape.edges.push_back({directed[i].lo, directed[i].hi});
+            shape.edge_faces.push_back({directed[i].face, directed[i + 1].face});
+        }
+    }
+
+    shape.neighbours = buildCsr<uint32_t, uint32_t>(n, [&](auto emit) {
+        for (const std::array<uint32_t, 2>& e : shape.edges) {
+            emit(e[0], e[1]);
+            emit(e[1], e[0]);
+        }
+    });
+    shape.centre = meanOf(shape.corners());
+    shape.diagonal = boxOf(shape.corners()).diagonal();
+    return shape;
+}
+
+ConvexShape convexShapeOf(std::span<const Vec3> points, double rel_tol) {
+    if (points.empty()) throw Error(Errc::Geometry, "a convex shape needs at least one point; this set has none");
+    try {
+        HullOptions options;
+        options.rel_tol = rel_tol;
+        return makeConvexShape(convexHull(points, options).polyhedron);
+    } catch (const Error& e) {
+        if (e.code() != Errc::Geometry) throw;
+    }
+    // Fewer than three dimensions (convexHull's refusal): the point, the
+    // segment or the flat polygon, judged with the same tolerance.
+    Aabb box;
+    for (const Vec3& p : points) box.grow(p);
+    const double tol = rel_tol * box.diagonal();
+    Vec3 a = points[0];
+    for (const Vec3& p : points)
+        if (lexLess(p, a)) a = p;
+    Vec3 b = a;
+    for (const Vec3& p : points)
+        if (lengthSquared(p - a) > lengthSquared(b - a)) b = p;
+    ConvexPolyhedron c;
+    if (!(length(b - a) > tol)) {
+        c.boundary.positions = {a};
+        return makeConvexShape(std::move(c));
+    }
+    const Vec3 u = normalized(b - a);
+    auto segment = [&] {
+        Vec3 lo = a, hi = a;
+        for (const Vec3& p : points) {
+            if (dot(u, p - a) < dot(u, lo - a)) lo = p;
+            if (dot(u, p - a) > dot(u, hi - a)) hi = p;
+        }
+        ConvexPolyhedron s;
+        s.boundary.positions = {lo, hi};
+        return makeConvexShape(std::move(s));
+    };
+    Vec3 far = a;
+    double far_distance = 0;
+    for (const Vec3& p : points)
+        if (const double d = length(cross(p - a, u)); d > far_distance) far_distance = d, far = p;
+    if (!(far_distance > tol)) return segment();
+
+    // The 2D hull in the plane of a, b and far (Andrew's monotone chain, exact
+    // orient2d on the projected coordinates), counter-clockwise about n.
+    const Vec3 n = normalized(cross(b - a, far - a)), w = cross(n, u);
+    std::vector<std::array<double, 2>> flat(points.size());
+    for (size_t i = 0; i < points.size(); ++i) flat[i] = {dot(u, points[i] - a), dot(w, points[i] - a)};
+    std::vector<uint32_t> order(points.size());
+    std::iota(order.begin(), order.end(), 0u);
+    std::sort(order.begin(), order.end(), [&](uint32_t i, uint32_t j) { return flat[i] < flat[j]; });
+    std::vector<uint32_t> hull;
+    auto turnsLeft = [&](uint32_t i, uint32_t j, uint32_t k) {
+        return orient2d(flat[i][0], flat[i][1], flat[j][0], flat[j][1], flat[k][0], flat[k][1]) > 0;
+    };
+    for (int pass = 0; pass < 2; ++pass) {
+        const size_t floor = hull.size();
+        for (size_t r = 0; r < order.size(); ++r) {
+            const uint32_t i = pass == 0 ? order[r] : order[order.size() - 1 - r];
+            while (hull.size() >= floor + 2 && !turnsLeft(hull[hull.size() - 2], hull.back(), i)) hull.pop_back();
+            hull.push_back(i);
+        }
+        hull.pop_back();  // the last point starts the other chain
+    }
+    if (hull.size() < 3) return segment();
+    for (uint32_t i : hull) c.boundary.positions.push_back(points[i]);
+    std::vector<uint32_t> front(hull.size()), back(hull.size());
+    std::iota(front.begin(), front.end(), 0u);
+    std::reverse_copy(front.begin(), front.end(), back.begin());
+    c.boundary.addFace(front);
+    c.boundary.addFace(back);
+    c.planes = {facePlane(c.boundary.positions, front), facePlane(c.boundary.positions, back)};
+    return makeConvexShape(std::move(c));
+}
+
+uint32_t climbSupport(const ConvexShape& shape, Vec3 direction, uint32_t start) {
+    return climb(shape.neighbours, shape.corners(), direction, start);
+}
+
+uint32_t climbSupport(const PosedShape& shape, Vec3 direction, uint32_t start) {
+    return climb(shape.shape->neighbours, shape.corners, direction, start);
+}
+
+PosedShape posed(const ConvexShape& shape, const AffineMap& pose) {
+    if (!(determinant(pose.linear) > 0))
+        throw Error(Errc::Geometry, "a pose must keep a shape's orientation: its linear part's determinant is " +
+                                        std::to_string(determinant(pose.linear)) + ", not positive");
+    PosedShape out;
+    out.shape = &shape;
+    out.corners.reserve(shape.corners().size());
+    for (const Vec3& p : shape.corners()) out.corners.push_back(pose.apply(p));
+    const Mat3 normals = cofactor(pose.linear);
+    const PolygonMesh& boundary = shape.polyhedron.boundary;
+    out.planes.reserve(shape.polyhedron.planes.size());
+    for (size_t f = 0; f < boundary.faceCount(); ++f) {
+        const Vec3 n = normalized(normals * shape.polyhedron.planes[f].n);
+        double top = -kInf;
+        for (uint32_t v : boundary.face(f)) top = std::max(top, dot(n, out.corners[v]));
+        out.planes.push_back({n, -top});
+    }
+    out.centre = pose.apply(shape.centre);
+    out.diagonal = boxOf(out.corners).diagonal();
+    return out;
+}
+
+}  // namespace solidkit

@@ -1,0 +1,81 @@
+// A convex polyhedron prepared for contact queries (the talk Interaction With
+// 3D Geometry, slide 24): its corners and face planes, its edges with the two
+// faces each one bounds (the arcs of its Gauss map), and the corner graph that
+// support queries climb.
+//
+// A shape lives in its own frame; a query places it by an AffineMap (its
+// pose: a rotation and a translation, or any map with a positive
+// determinant). Support queries need no posed copy: the direction is taken
+// into the shape's frame by the transposed linear part instead.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "core/base/csr.h"
+#include "core/base/math.h"
+#include "core/base/tolerance.h"
+#include "core/convex/convex.h"
+#include "core/mesh/mesh.h"
+
+namespace solidkit {
+
+struct ConvexShape {
+    // A solid, or a degenerate convex: a flat polygon (two faces, front and
+    // back, over the same corners), a segment (two corners, one edge, no
+    // face) or a point (one corner).
+    enum class Dimension { Point = 0, Segment = 1, Flat = 2, Solid = 3 };
+    Dimension dimension = Dimension::Solid;
+    ConvexPolyhedron polyhedron;                       // corners, faces and outward planes, in the shape's frame
+    std::vector<std::array<uint32_t, 2>> edges;        // each edge once, as its corners (lower index first)
+    std::vector<std::array<uint32_t, 2>> edge_faces;   // edge_faces[e]: the two faces edge e bounds (UINT32_MAX: none, a segment's)
+    Csr<uint32_t, uint32_t> neighbours;                // the corners adjacent to each corner
+    Vec3 centre;                                       // the mean of the corners (inside the shape)
+    double diagonal = 0;                               // of the corners' bounding box
+
+    const std::vector<Vec3>& corners() const { return polyhedron.vertices(); }
+};
+
+// The shape of a closed convex polyhedron (convexHull's: faces counter-
+// clockwise from outside, sharing corners, every edge bounding two faces);
+// also of a flat one (two faces over the same corners, opposite ways), a
+// segment (two corners, no face) or a point (one corner, no face). Throws
+// Error{Geometry} when it is none of these, naming the edge that is not
+// shared by two faces one each way.
+ConvexShape makeConvexShape(ConvexPolyhedron polyhedron);
+
+// The convex shape of a point set: its hull (convexHull), or, when the
+// points span fewer than three dimensions within rel_tol × their bounding-box
+// diagonal (what convexHull refuses), the flat convex polygon of their 2D
+// hull in their plane, the segment between the two farthest apart, or the
+// point. Throws Error{Geometry} for no points.
+ConvexShape convexShapeOf(std::span<const Vec3> points, double rel_tol = kDefaultRelTol);
+
+// The corner of `shape` farthest along `direction` (in the shape's frame),
+// found by climbing the corner graph from `start`: on a convex polyhedron a
+// corner no neighbour of which is farther is a farthest corner. Ties keep
+// the corner reached first, so the answer depends only on the arguments.
+uint32_t climbSupport(const ConvexShape& shape, Vec3 direction, uint32_t start = 0);
+
+// A shape placed by a pose: the corners and planes in world coordinates,
+// for the queries (SAT, manifolds) that read every face. The planes are the
+// posed faces' planes recomputed from their posed corners.
+struct PosedShape {
+    const ConvexShape* shape = nullptr;
+    std::vector<Vec3> corners;
+    std::vector<Plane> planes;
+    Vec3 centre;
+    double diagonal = 0;  // of the posed corners' bounding box
+};
+
+// Throws Error{Geometry} when the pose's linear part does not have a
+// positive determinant (a mirror or a collapse turns the shape inside out).
+PosedShape posed(const ConvexShape& shape, const AffineMap& pose);
+
+// climbSupport on posed corners: the corner of `shape` farthest along a
+// world direction.
+uint32_t climbSupport(const PosedShape& shape, Vec3 direction, uint32_t start = 0);
+
+}  // namespace solidkit
