@@ -220,10 +220,10 @@ int runPoses(const ContactCommandOptions& options, const ContactOptions& contact
 // that overlap, touch or lie within the margin are reported.
 int runAllPairs(const ContactCommandOptions& options, const ContactOptions& contact_options) {
     if (!options.b.path.empty())
-        throw Error(Errc::Usage, "--all-pairs takes one input, A (every pair of its parts); B " + options.b.path +
-                                     " is one too many");
+        throw Error(Errc::Usage, "--all-pairs: takes one input, A, and answers every pair of its parts; give B "
+                                 "without --all-pairs, or leave " + options.b.path + " out");
     if (!options.poses.empty() || !options.pose_b.empty())
-        throw Error(Errc::Usage, "--all-pairs: the parts of A keep their places; --poses and --pose-b are for A against B");
+        throw Error(Errc::Usage, "--all-pairs: the parts of A keep their places; give --poses and --pose-b only for A against B");
     const AffineMap pose = parsePoseOption(options.pose_a, "--pose-a");
     const Parts a = readParts(options.a, "A");
     const size_t n = a.shapes.size();

@@ -167,7 +167,7 @@ TEST_F(Contact, BadInputHasItsExitCode) {
         {both + " --pose-b -1,0,0,0,0,1,0,0,0,0,1,0,0,0,0,1", 2, "determinant"},
         {both + " --pose-b 0,0,0,0,0,0,2", 2, "quaternion"},
         {"contact " + quote(cube_), 2, "B: missing"},
-        {both + " --all-pairs", 2, "--all-pairs takes one input"},
+        {both + " --all-pairs", 2, "--all-pairs: takes one input"},
         {both + " --poses " + quote(bad_poses.string()) + " --pose-b 1,0,0,0,0,0,1", 2, "--poses and --pose-b"},
         {"contact " + quote((dir_ / "missing.obj").string()) + " " + quote(cube_), 3, "missing.obj"},
         {both + " --poses " + quote(bad_poses.string()), 3, "line 2"},

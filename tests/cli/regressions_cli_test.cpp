@@ -54,8 +54,9 @@ std::string shellQuote(const std::string& s) {
 }
 
 // The command that reads `path` through the reader its folder names: a mesh
-// format (info --format F), or ray or point records (raycast / inside against
-// the shipped cube, the record format from the extension, else text).
+// format (info --format F), or ray, point or pose records (raycast, inside,
+// contact against the shipped cube, the record format from the extension,
+// else text).
 std::string commandFor(const std::string& folder, const fs::path& path) {
     const std::string file = shellQuote(path.string());
     const std::string cube = shellQuote((fs::path(SOLIDKIT_SOURCE_DIR) / "data" / "cube.obj").string());
@@ -67,6 +68,8 @@ std::string commandFor(const std::string& folder, const fs::path& path) {
     };
     if (folder.rfind("rays", 0) == 0) return "raycast " + cube + " --rays " + file + " --rays-format " + recordFormat() + " -q";
     if (folder.rfind("points", 0) == 0) return "inside " + cube + " --points " + file + " --points-format " + recordFormat();
+    if (folder.rfind("poses", 0) == 0)
+        return "contact " + cube + " " + cube + " --poses " + file + " --poses-format " + recordFormat();
     return "info " + file + " --format " + folder;
 }
 

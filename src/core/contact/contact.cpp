@@ -61,11 +61,14 @@ std::pair<Vec3, Vec3> closestOfSegments(Vec3 p0, Vec3 p1, Vec3 q0, Vec3 q1) {
     return {p0 + d1 * s, q0 + d2 * t};
 }
 
-// The manifold's kind from its corners: corners within the tolerance of the
-// one before are one; one corner is a point; corners within the tolerance
-// of the line through the two farthest apart are a segment (those two);
-// else a polygon, turned counter-clockwise about `normal`.
-ContactManifold finish(std::vector<Vec3> points, std::vector<double> separations, Vec3 normal, double tolerance) {
+// The manifold's kind from its corners: corners within twice the tolerance
+// of one kept before are one; one corner is a point; corners within twice
+// the tolerance of the line through the two farthest apart are a segment
+// (those two); else a polygon, turned counter-clockwise about `normal`.
+// Twice: the clip that made them has the tolerance as its slack, so a
+// contact along an edge comes out as a sliver up to that wide.
+ContactManifold finish(std::vector<Vec3> points, std::vector<double> separations, Vec3 normal, double clip_slack) {
+    const double tolerance = 2 * clip_slack;
     ContactManifold m;
     for (size_t i = 0; i < points.size(); ++i) {
         bool repeat = false;

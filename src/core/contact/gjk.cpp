@@ -212,7 +212,10 @@ GjkResult run(const ConvexShape& shape_a, const AffineMap& pose_a, const ConvexS
             apart_early = true;  // the plane through w normal to v leaves a gap over the tolerance
             break;
         }
-        if (vv - vw <= 1e-13 * vv) break;  // the lower bound has met |v|
+        // The lower bound vw/|v| has met |v|: within 1e-13 of |v|, or of |w|
+        // (the rounding of v·w when w is far larger than v, as it is near a
+        // touching contact).
+        if (vv - vw <= 1e-13 * std::sqrt(vv) * std::max(std::sqrt(vv), length(w.w))) break;
         bool repeated = false;
         for (int i = 0; i < s.size; ++i)
             repeated = repeated || (s.p[static_cast<size_t>(i)].ia == w.ia && s.p[static_cast<size_t>(i)].ib == w.ib);
@@ -222,6 +225,11 @@ GjkResult run(const ConvexShape& shape_a, const AffineMap& pose_a, const ConvexS
         next.p[static_cast<size_t>(next.size++)] = w;
         const Vec3 nv = nearestOnSimplex(next);
         if (next.size == 4) {  // the origin is inside the tetrahedron
+            // Unless w's plane normal to v already separates the origin by
+            // more than the tolerance: then the tetrahedron is flat to
+            // rounding (w on the plane of the last triangle), and the
+            // origin is outside A - B.
+            if (vw > tolerance * std::sqrt(vv)) break;
             s = next;
             r.within_tolerance = true;
             break;

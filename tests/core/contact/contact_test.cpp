@@ -423,9 +423,10 @@ TEST(ConvexShapeOf, PointsSpanningFewerDimensionsAreFlatASegmentOrAPoint) {
     const ConvexShape flat = convexShapeOf(std::vector<Vec3>{{0, 0, 1}, {1, 0, 1}, {0.5, 0.5, 1}, {1, 1, 1}, {0, 1, 1}});
     EXPECT_EQ(flat.dimension, ConvexShape::Dimension::Flat);
     EXPECT_EQ(flat.corners().size(), 4u);  // the inner point is no corner
-    ASSERT_EQ(flat.polyhedron.planes.size(), 2u);
-    EXPECT_NEAR(flat.polyhedron.planes[0].n.z, 1.0, 1e-15);
-    EXPECT_NEAR(flat.polyhedron.planes[1].n.z, -1.0, 1e-15);
+    ASSERT_EQ(flat.polyhedron.planes.size(), 2u);  // front and back, opposite, in the plane z = 1
+    EXPECT_NEAR(std::fabs(flat.polyhedron.planes[0].n.z), 1.0, 1e-15);
+    EXPECT_NEAR(flat.polyhedron.planes[0].n.z, -flat.polyhedron.planes[1].n.z, 1e-15);
+    for (const Plane& p : flat.polyhedron.planes) EXPECT_NEAR(p.signedDistance({0.5, 0.5, 1}), 0.0, 1e-15);
     EXPECT_EQ(flat.edges.size(), 4u);
     const ConvexShape needle = convexShapeOf(std::vector<Vec3>{{0, 0, 0}, {0.25, 0.5, 0.75}, {1, 2, 3}, {0.5, 1, 1.5}});
     EXPECT_EQ(needle.dimension, ConvexShape::Dimension::Segment);
