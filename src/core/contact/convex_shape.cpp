@@ -39,19 +39,42 @@ Mat3 cofactor(const Mat3& m) {
     return Mat3{{{{c0.x, c0.y, c0.z}, {c1.x, c1.y, c1.z}, {c2.x, c2.y, c2.z}}}};
 }
 
+// Climbs to a corner no neighbour of which is farther along `direction`.
+// Where a neighbour is as far to within rounding (a plateau: a face, or a
+// nearly flat patch of slivers from float32 corners, at right angles to
+// the direction), the rounding of the dot products can hide the way on up,
+// which may cross the plateau: then every corner is scanned instead (the
+// farthest, the lowest index on a tie). `radius` bounds the corners' norms.
 template <class Corners>
-uint32_t climb(const Csr<uint32_t, uint32_t>& neighbours, const Corners& corners, Vec3 direction, uint32_t start) {
+uint32_t climb(const Csr<uint32_t, uint32_t>& neighbours, const Corners& corners, double radius, Vec3 direction,
+               uint32_t start) {
     uint32_t at = start;
     double best = dot(direction, corners[at]);
+    double top = -std::numeric_limits<double>::infinity();  // the farthest neighbour of the corner the climb ends at
     for (;;) {
         uint32_t next = at;
+        top = -std::numeric_limits<double>::infinity();
         for (uint32_t n : neighbours.row(at)) {
             const double value = dot(direction, corners[n]);
+            if (value > top) top = value;
             if (value > best) best = value, next = n;
         }
-        if (next == at) return at;
+        if (next == at) break;
         at = next;
     }
+    const double slack = 1e-12 * radius * (std::fabs(direction.x) + std::fabs(direction.y) + std::fabs(direction.z));
+    if (!(top >= best - slack)) return at;
+    uint32_t far = 0;
+    double far_value = dot(direction, corners[0]);
+    for (uint32_t v = 1; v < static_cast<uint32_t>(corners.size()); ++v)
+        if (const double value = dot(direction, corners[v]); value > far_value) far_value = value, far = v;
+    return far;
+}
+
+double radiusOf(const std::vector<Vec3>& points) {
+    double r = 0;
+    for (const Vec3& p : points) r = std::max(r, std::fabs(p.x) + std::fabs(p.y) + std::fabs(p.z));
+    return r;
 }
 
 }  // namespace
@@ -117,9 +140,25 @@ ConvexShape makeConvexShape(ConvexPolyhedron polyhedron) {
             emit(e[1], e[0]);
         }
     });
-    shape.centre = meanOf(shape.corners());
-    shape.diagonal = boxOf(shape.corners()).diagonal();
+    const std::vector<Vec3>& corners = shape.corners();
+    for (int axis = 0; axis < 3; ++axis)
+        for (uint32_t v = 0; v < n; ++v) {
+            uint32_t& hi = shape.extremes[static_cast<size_t>(2 * axis)];
+            uint32_t& lo = shape.extremes[static_cast<size_t>(2 * axis + 1)];
+            if (corners[v][axis] > corners[hi][axis]) hi = v;
+            if (corners[v][axis] < corners[lo][axis]) lo = v;
+        }
+    shape.centre = meanOf(corners);
+    shape.diagonal = boxOf(corners).diagonal();
+    shape.radius = radiusOf(corners);
     return shape;
+}
+
+uint32_t climbStart(const ConvexShape& shape, Vec3 direction) {
+    int axis = 0;
+    for (int k = 1; k < 3; ++k)
+        if (std::fabs(direction[k]) > std::fabs(direction[axis])) axis = k;
+    return shape.extremes[static_cast<size_t>(2 * axis + (direction[axis] < 0 ? 1 : 0))];
 }
 
 ConvexShape convexShapeOf(std::span<const Vec3> points, double rel_tol) {
@@ -197,11 +236,11 @@ ConvexShape convexShapeOf(std::span<const Vec3> points, double rel_tol) {
 }
 
 uint32_t climbSupport(const ConvexShape& shape, Vec3 direction, uint32_t start) {
-    return climb(shape.neighbours, shape.corners(), direction, start);
+    return climb(shape.neighbours, shape.corners(), shape.radius, direction, start);
 }
 
 uint32_t climbSupport(const PosedShape& shape, Vec3 direction, uint32_t start) {
-    return climb(shape.shape->neighbours, shape.corners, direction, start);
+    return climb(shape.shape->neighbours, shape.corners, shape.radius, direction, start);
 }
 
 PosedShape posed(const ConvexShape& shape, const AffineMap& pose) {
@@ -223,6 +262,7 @@ PosedShape posed(const ConvexShape& shape, const AffineMap& pose) {
     }
     out.centre = pose.apply(shape.centre);
     out.diagonal = boxOf(out.corners).diagonal();
+    out.radius = radiusOf(out.corners);
     return out;
 }
 

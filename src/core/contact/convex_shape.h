@@ -32,8 +32,10 @@ struct ConvexShape {
     std::vector<std::array<uint32_t, 2>> edges;        // each edge once, as its corners (lower index first)
     std::vector<std::array<uint32_t, 2>> edge_faces;   // edge_faces[e]: the two faces edge e bounds (UINT32_MAX: none, a segment's)
     Csr<uint32_t, uint32_t> neighbours;                // the corners adjacent to each corner
+    std::array<uint32_t, 6> extremes{};                // the corners farthest along +x, -x, +y, -y, +z, -z (climbs start there)
     Vec3 centre;                                       // the mean of the corners (inside the shape)
     double diagonal = 0;                               // of the corners' bounding box
+    double radius = 0;                                 // the largest |x| + |y| + |z| of a corner (the rounding scale of its dot products)
 
     const std::vector<Vec3>& corners() const { return polyhedron.vertices(); }
 };
@@ -55,9 +57,15 @@ ConvexShape convexShapeOf(std::span<const Vec3> points, double rel_tol = kDefaul
 
 // The corner of `shape` farthest along `direction` (in the shape's frame),
 // found by climbing the corner graph from `start`: on a convex polyhedron a
-// corner no neighbour of which is farther is a farthest corner. Ties keep
-// the corner reached first, so the answer depends only on the arguments.
+// corner no neighbour of which is farther is a farthest corner. Where the
+// climb ends beside a neighbour as far to within rounding (a plateau at
+// right angles to the direction), every corner is scanned, since rounding
+// can hide the way up across it. The answer depends only on the arguments.
 uint32_t climbSupport(const ConvexShape& shape, Vec3 direction, uint32_t start = 0);
+
+// A corner to start a climb along `direction` from: the extreme corner along
+// the coordinate axis nearest it (its largest component, with its sign).
+uint32_t climbStart(const ConvexShape& shape, Vec3 direction);
 
 // A shape placed by a pose: the corners and planes in world coordinates,
 // for the queries (SAT, manifolds) that read every face. The planes are the
@@ -68,6 +76,7 @@ struct PosedShape {
     std::vector<Plane> planes;
     Vec3 centre;
     double diagonal = 0;  // of the posed corners' bounding box
+    double radius = 0;    // the largest |x| + |y| + |z| of a posed corner
 };
 
 // Throws Error{Geometry} when the pose's linear part does not have a

@@ -39,8 +39,11 @@ public:
     PosedSupport(const ConvexShape& shape, const AffineMap& pose)
         : shape_(shape), pose_(pose), to_local_(transpose(pose.linear)) {}
 
+    // The first climb starts at the extreme corner along the axis nearest
+    // the direction; every later one where the last ended.
     uint32_t farthest(Vec3 world_direction) {
-        last_ = climbSupport(shape_, to_local_ * world_direction, last_);
+        const Vec3 local = to_local_ * world_direction;
+        last_ = climbSupport(shape_, local, last_ == UINT32_MAX ? climbStart(shape_, local) : last_);
         return last_;
     }
     Vec3 corner(uint32_t i) const { return pose_.apply(shape_.corners()[i]); }
@@ -50,7 +53,7 @@ private:
     const ConvexShape& shape_;
     const AffineMap& pose_;
     Mat3 to_local_;
-    uint32_t last_ = 0;
+    uint32_t last_ = UINT32_MAX;
 };
 
 SimplexPoint supportOf(PosedSupport& a, PosedSupport& b, Vec3 v) {
@@ -208,7 +211,7 @@ GjkResult run(const ConvexShape& shape_a, const AffineMap& pose_a, const ConvexS
         }
         const SimplexPoint w = supportOf(a, b, v);
         const double vw = dot(v, w.w);
-        if (mode == Mode::Intersects && vw > tolerance * std::sqrt(vv)) {
+        if (mode == Mode::Intersects && vw > 0 && vw * vw > tol2 * vv) {
             apart_early = true;  // the plane through w normal to v leaves a gap over the tolerance
             break;
         }

@@ -9,9 +9,6 @@
 namespace solidkit {
 namespace {
 
-// Products of unit normals within this of zero count as crossing: a
-// rounding slip adds an axis, whose separation is still exact.
-constexpr double kGaussSlack = 1e-12;
 // Edge pairs closer to parallel than this (sine of their angle) give no axis.
 constexpr double kParallelSine = 1e-8;
 
@@ -19,6 +16,7 @@ constexpr double kParallelSine = 1e-8;
 // of the arc's great circle, and the edge itself.
 struct Arc {
     Vec3 from, to, circle, edge;
+    bool degenerate = false;  // a segment's edge (no faces) or a flat polygon's (opposite faces): no arc to test
 };
 
 std::vector<Arc> arcsOf(const PosedShape& s, bool negate) {
@@ -32,18 +30,25 @@ std::vector<Arc> arcsOf(const PosedShape& s, bool negate) {
         const std::array<uint32_t, 2>& f = shape.edge_faces[e];
         Vec3 n0 = f[0] == UINT32_MAX ? Vec3{} : s.planes[f[0]].n, n1 = f[1] == UINT32_MAX ? Vec3{} : s.planes[f[1]].n;
         if (negate) n0 = -n0, n1 = -n1;
-        arcs[e] = {n0, n1, cross(n1, n0), s.corners[shape.edges[e][1]] - s.corners[shape.edges[e][0]]};
+        const Vec3 circle = cross(n1, n0);
+        arcs[e] = {n0, n1, circle, s.corners[shape.edges[e][1]] - s.corners[shape.edges[e][0]],
+                   circle.x == 0 && circle.y == 0 && circle.z == 0};
     }
     return arcs;
 }
 
 // Whether arc p (A's) and arc q (B's, negated) cross on the unit sphere:
-// q's ends on opposite sides of p's circle, p's ends on opposite sides of
-// q's, and the crossing in the hemisphere of both (not its antipode).
+// q's ends strictly on opposite sides of p's circle, p's ends strictly on
+// opposite sides of q's, and the crossing in the hemisphere of both (not its
+// antipode). Arcs that only touch (a product exactly 0: parallel edges,
+// faces at right angles, as axis-aligned pieces of a decomposition have
+// them by the thousand) give a face of A - B of no area, whose normal is a
+// face normal already tested. A degenerate arc crosses everything.
 bool crosses(const Arc& p, const Arc& q) {
+    if (p.degenerate || q.degenerate) return true;
     const double cba = dot(q.from, p.circle), dba = dot(q.to, p.circle);
     const double adc = dot(p.from, q.circle), bdc = dot(p.to, q.circle);
-    return cba * dba <= kGaussSlack && adc * bdc <= kGaussSlack && cba * bdc >= -kGaussSlack;
+    return cba * dba < 0 && adc * bdc < 0 && cba * bdc > 0;
 }
 
 }  // namespace

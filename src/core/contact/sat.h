@@ -14,10 +14,13 @@
 // it is not. Each axis's separation is read from the support function
 // (climbSupport), never assumed from the features that proposed it, so a
 // rounding slip in the pruning can add an axis but never a wrong value.
-// The pruning keeps arcs that cross within 1e-12 (the products are of unit
-// normals), and skips edge pairs within 1e-8 of parallel (sine of their
-// angle), whose cross product has no reliable direction: the faces next to
-// them along the Gauss map bound the separation there to that order.
+// Arcs that only touch (a product exactly 0) are pruned: the face of A - B
+// they would give has no area, and its normal is a face normal already
+// tested. Edge pairs within 1e-8 of parallel (sine of their angle) are
+// skipped too: their cross product has no reliable direction, and the faces
+// next to them along the Gauss map bound the separation there to that
+// order. A segment's or a flat polygon's edges have no arc (no faces, or
+// two opposite ones): their pairs are all tested.
 #pragma once
 
 #include <array>

@@ -231,6 +231,45 @@ TEST(Contact, HullSpheresAreApartByTheSphereDistanceWithinTheirChordalError) {
     }
 }
 
+// A hull from a real decomposition (a piece of the corpus's mengerSponge3, as
+// `decompose` wrote it): 13 of its 16 corners lie on one cut plane to within
+// float32 rounding, in slivers. Along that plane's normal the dot products of
+// those corners are equal to rounding, so a climb that moves only on a
+// strictly larger value stalls there (it did, at corner 8 from corner 2),
+// while the farthest corner is 0.064 away across the plateau.
+TEST(ConvexShape, TheClimbCrossesAPlateauOfRoundingTies) {
+    const std::vector<Vec3> corners{
+        {-0.38802083500195295, 0.3888888955116272, -0.1643855836165701},
+        {-0.38802083500195295, 0.3888888955116272, -0.086596334670404326},
+        {-0.38802083500195295, 0.49314113393638581, -0.16347913874448758},
+        {-0.38802083500195295, 0.49437026323338945, -0.1643855836165701},
+        {-0.27864583663176745, 0.3888888955116272, -0.1643855836165701},
+        {-0.27864583663176745, 0.3888888955116272, -0.085218229076770388},
+        {-0.30780788567721457, 0.3888888955116272, -0.085585665726006593},
+        {-0.35822354809122647, 0.3888888955116272, -0.086220894136656331},
+        {-0.38333914203992797, 0.49445025099397949, -0.1643855836165701},
+        {-0.35949681160087293, 0.49485760248723987, -0.1643855836165701},
+        {-0.31481480598449707, 0.49562100444394974, -0.1643855836165701},
+        {-0.29907961368808716, 0.49588984368745681, -0.1643855836165701},
+        {-0.27864583663176745, 0.4962389592916599, -0.1643855836165701},
+        {-0.31481480598449707, 0.39827049253109437, -0.092592589557170868},
+        {-0.27864583663176745, 0.49510646566014993, -0.1635504045614041},
+        {-0.27864583663176745, 0.42512853045012466, -0.11194383991057204}};
+    const ConvexShape s = shapeOf(corners);
+    // The cut plane's normal (another piece's face), and then its neighbours.
+    std::vector<Vec3> directions{{0.010140002363048259, -0.59349552166259245, -0.8047734129048526}};
+    std::mt19937_64 rng(3);
+    std::normal_distribution<double> jitter(0, 1e-9);
+    for (int k = 0; k < 50; ++k)
+        directions.push_back(directions[0] + Vec3{jitter(rng), jitter(rng), jitter(rng)});
+    for (const Vec3& d : directions) {
+        double best = -std::numeric_limits<double>::infinity();
+        for (const Vec3& p : s.corners()) best = std::max(best, dot(d, p));
+        for (uint32_t start = 0; start < s.corners().size(); ++start)
+            EXPECT_GE(dot(d, s.corners()[climbSupport(s, d, start)]), best - 1e-15) << "start " << start;
+    }
+}
+
 // ---- Against brute force ---------------------------------------------------
 
 struct Brute {
