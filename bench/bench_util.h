@@ -20,6 +20,19 @@ inline double median(std::vector<double> v) {
     return n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
+// The median time of `repeat` calls of pass(), after one untimed (warm-up).
+template <class Pass>
+double medianTime(Pass&& pass, int repeat) {
+    pass();
+    std::vector<double> t;
+    for (int r = 0; r < repeat; ++r) {
+        const auto t0 = Clock::now();
+        pass();
+        t.push_back(seconds(t0, Clock::now()));
+    }
+    return median(t);
+}
+
 struct Args {
     std::string file;
     std::string obj;  // --obj OUT, where the driver takes it

@@ -152,16 +152,7 @@ int main(int argc, char** argv) {
             depths[k] = c.depth;
         }
     };
-    auto timed = [&](auto pass) {
-        pass();
-        std::vector<double> t;
-        for (int r = 0; r < repeat; ++r) {
-            const auto t0 = Clock::now();
-            pass();
-            t.push_back(seconds(t0, Clock::now()));
-        }
-        return median(t);
-    };
+    auto timed = [&](auto pass) { return solidkit::bench::medianTime(pass, repeat); };
     const double distance_s = timed(distancePass);
     const double intersect_s = timed(intersectPass);
     const double contact_s = timed(contactPass);

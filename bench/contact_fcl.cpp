@@ -111,16 +111,7 @@ int main(int argc, char** argv) {
             collides[k] = fcl::collide(&a, &b, request, result) > 0 ? 1 : 0;
         }
     };
-    auto timed = [&](auto pass) {
-        pass();
-        std::vector<double> t;
-        for (int r = 0; r < repeat; ++r) {
-            const auto t0 = Clock::now();
-            pass();
-            t.push_back(seconds(t0, Clock::now()));
-        }
-        return median(t);
-    };
+    auto timed = [&](auto pass) { return solidkit::bench::medianTime(pass, repeat); };
     const double distance_s = timed(distancePass);
     const double collide_s = timed(collidePass);
 
