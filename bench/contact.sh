@@ -13,7 +13,8 @@
 # libfcl-dev, installed here when missing); contact_peers.py answers it with
 # python-fcl (distance, collide) and pybullet (getClosestPoints), timed in a
 # Python loop (their rates include it). Each compares its answers with
-# solidkit's. Then the broad phase: `solidkit contact --all-pairs` on the
+# solidkit's, and contact_check.py measures every pair where python-fcl's
+# distance differs from solidkit's by brute force. Then the broad phase: `solidkit contact --all-pairs` on the
 # 1146 hulls solidkit decompose makes of the corpus's mengerSponge3, whole
 # process, 1 thread, against python-fcl's DynamicAABBTreeCollisionManager
 # colliding the same hulls (contact_allpairs.py). Raw JSON lines in
@@ -58,6 +59,8 @@ for v in 64 256; do
   fi
   say "$v-corner hulls: python-fcl, pybullet"
   "$py" "$here/contact_peers.py" "$scratch/set_$v.json" --repeat 3 >> "$results"
+  say "$v-corner hulls: the pairs where FCL and solidkit disagree, by brute force"
+  "$py" "$here/contact_check.py" "$scratch/set_$v.json" >> "$results"
 done
 
 hulls="$scratch/menger_hulls.obj"
