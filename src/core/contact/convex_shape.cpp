@@ -3,6 +3,7 @@
 #include "core/contact/convex_shape.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <numeric>
@@ -39,36 +40,79 @@ Mat3 cofactor(const Mat3& m) {
     return Mat3{{{{c0.x, c0.y, c0.z}, {c1.x, c1.y, c1.z}, {c2.x, c2.y, c2.z}}}};
 }
 
-// Climbs to a corner no neighbour of which is farther along `direction`.
-// Where a neighbour is as far to within rounding (a plateau: a face, or a
-// nearly flat patch of slivers from float32 corners, at right angles to
-// the direction), the rounding of the dot products can hide the way on up,
-// which may cross the plateau: then every corner is scanned instead (the
-// farthest, the lowest index on a tie). `radius` bounds the corners' norms.
+// The farthest corner along `direction` by scanning them all (the lowest
+// index on a tie).
 template <class Corners>
-uint32_t climb(const Csr<uint32_t, uint32_t>& neighbours, const Corners& corners, double radius, Vec3 direction,
-               uint32_t start) {
-    uint32_t at = start;
-    double best = dot(direction, corners[at]);
-    double top = -std::numeric_limits<double>::infinity();  // the farthest neighbour of the corner the climb ends at
-    for (;;) {
-        uint32_t next = at;
-        top = -std::numeric_limits<double>::infinity();
-        for (uint32_t n : neighbours.row(at)) {
-            const double value = dot(direction, corners[n]);
-            if (value > top) top = value;
-            if (value > best) best = value, next = n;
-        }
-        if (next == at) break;
-        at = next;
-    }
-    const double slack = 1e-12 * radius * (std::fabs(direction.x) + std::fabs(direction.y) + std::fabs(direction.z));
-    if (!(top >= best - slack)) return at;
+uint32_t scanSupport(const Corners& corners, Vec3 direction) {
     uint32_t far = 0;
     double far_value = dot(direction, corners[0]);
     for (uint32_t v = 1; v < static_cast<uint32_t>(corners.size()); ++v)
         if (const double value = dot(direction, corners[v]); value > far_value) far_value = value, far = v;
     return far;
+}
+
+// Plateaus larger than this many corners are settled by scanning every corner.
+constexpr size_t kPlateauCorners = 32;
+
+// Climbs to a corner no neighbour of which is farther along `direction`.
+// Where a neighbour is as far to within `slack` (a plateau: an edge or a
+// face at right angles to the direction, as every edge-pair axis of the
+// separating axis test has, or a nearly flat patch of slivers from float32
+// corners), the rounding of the dot products can hide the way on up, which
+// may cross the plateau. Then the plateau is flooded: every corner within
+// the slack of the best, joined to it through such corners. A corner found
+// beyond the best by more than the slack is a way up, and the climb goes on
+// from it; else the answer is the plateau's farthest (the lowest index on a
+// tie). That is the farthest of all corners, the one a scan of every corner
+// gives: the slack (1e-12 of |direction|₁ × radius, where `radius` bounds
+// every |x| + |y| + |z|) is thousands of times the dot products' rounding,
+// so the corners exactly within half of it of the top are flooded, and
+// they are joined (an upper level set of a linear function on a convex
+// polyhedron's corner graph is connected). A plateau of more than
+// kPlateauCorners corners is settled by that scan.
+template <class Corners>
+uint32_t climb(const Csr<uint32_t, uint32_t>& neighbours, const Corners& corners, double radius, Vec3 direction,
+               uint32_t start) {
+    const double slack = 1e-12 * radius * (std::fabs(direction.x) + std::fabs(direction.y) + std::fabs(direction.z));
+    uint32_t at = start;
+    for (;;) {
+        double best = dot(direction, corners[at]);
+        double top = -std::numeric_limits<double>::infinity();  // the farthest neighbour of the corner the climb ends at
+        for (;;) {
+            uint32_t next = at;
+            top = -std::numeric_limits<double>::infinity();
+            for (uint32_t n : neighbours.row(at)) {
+                const double value = dot(direction, corners[n]);
+                if (value > top) top = value;
+                if (value > best) best = value, next = n;
+            }
+            if (next == at) break;
+            at = next;
+        }
+        if (!(top >= best - slack)) return at;
+
+        std::array<uint32_t, kPlateauCorners> plateau;
+        size_t size = 0;
+        plateau[size++] = at;
+        uint32_t answer = at, up = UINT32_MAX;
+        double answer_value = best;
+        for (size_t k = 0; k < size && up == UINT32_MAX; ++k) {
+            for (uint32_t n : neighbours.row(plateau[k])) {
+                const double value = dot(direction, corners[n]);
+                if (value > best + slack) {
+                    up = n;
+                    break;
+                }
+                if (value < best - slack || std::find(plateau.begin(), plateau.begin() + size, n) != plateau.begin() + size)
+                    continue;
+                if (size == plateau.size()) return scanSupport(corners, direction);
+                plateau[size++] = n;
+                if (value > answer_value || (value == answer_value && n < answer)) answer_value = value, answer = n;
+            }
+        }
+        if (up == UINT32_MAX) return answer;
+        at = up;
+    }
 }
 
 double radiusOf(const std::vector<Vec3>& points) {
@@ -140,6 +184,23 @@ ConvexShape makeConvexShape(ConvexPolyhedron polyhedron) {
             emit(e[1], e[0]);
         }
     });
+    const Csr<uint32_t, uint32_t> adjacent_faces = buildCsr<uint32_t, uint32_t>(faces, [&](auto emit) {
+        for (const std::array<uint32_t, 2>& f : shape.edge_faces)
+            if (f[0] != UINT32_MAX) emit(f[0], f[1]), emit(f[1], f[0]);
+    });
+    shape.face_parent.assign(faces, UINT32_MAX);
+    shape.face_order.reserve(faces);
+    if (faces > 0) {
+        shape.face_parent[0] = 0;
+        shape.face_order.push_back(0);
+    }
+    for (size_t k = 0; k < shape.face_order.size(); ++k)
+        for (uint32_t g : adjacent_faces.row(shape.face_order[k]))
+            if (shape.face_parent[g] == UINT32_MAX) {
+                shape.face_parent[g] = shape.face_order[k];
+                shape.face_order.push_back(g);
+            }
+    if (shape.face_order.size() != faces) refuse("its faces are not joined into one surface by shared edges");
     const std::vector<Vec3>& corners = shape.corners();
     for (int axis = 0; axis < 3; ++axis)
         for (uint32_t v = 0; v < n; ++v) {

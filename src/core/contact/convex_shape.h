@@ -32,6 +32,11 @@ struct ConvexShape {
     std::vector<std::array<uint32_t, 2>> edges;        // each edge once, as its corners (lower index first)
     std::vector<std::array<uint32_t, 2>> edge_faces;   // edge_faces[e]: the two faces edge e bounds (UINT32_MAX: none, a segment's)
     Csr<uint32_t, uint32_t> neighbours;                // the corners adjacent to each corner
+    // Every face once, each after a face it shares an edge with (breadth
+    // first from face 0), and face_parent[f]: that face (f itself for the
+    // first). A loop over faces in this order can start each support climb
+    // where its neighbour's ended, a step or two away.
+    std::vector<uint32_t> face_order, face_parent;
     std::array<uint32_t, 6> extremes{};                // the corners farthest along +x, -x, +y, -y, +z, -z (climbs start there)
     Vec3 centre;                                       // the mean of the corners (inside the shape)
     double diagonal = 0;                               // of the corners' bounding box
@@ -59,8 +64,10 @@ ConvexShape convexShapeOf(std::span<const Vec3> points, double rel_tol = kDefaul
 // found by climbing the corner graph from `start`: on a convex polyhedron a
 // corner no neighbour of which is farther is a farthest corner. Where the
 // climb ends beside a neighbour as far to within rounding (a plateau at
-// right angles to the direction), every corner is scanned, since rounding
-// can hide the way up across it. The answer depends only on the arguments.
+// right angles to the direction), the plateau is flooded, since rounding
+// can hide the way up across it: the answer is the one a scan of every
+// corner gives (the farthest, the lowest index on a tie), and depends only
+// on the arguments.
 uint32_t climbSupport(const ConvexShape& shape, Vec3 direction, uint32_t start = 0);
 
 // A corner to start a climb along `direction` from: the extreme corner along

@@ -7,8 +7,11 @@
 // Test between Convex Polyhedra", GDC 2013): an edge of A and an edge of B
 // give a face of the Minkowski difference A - B only when the arc between
 // A's two face normals crosses the arc between B's two negated face
-// normals. The face normals of A, of B and those crossings are then every
-// face normal of A - B, so the largest separation over them is exact: the
+// normals. Only O(E_A + E_B) of the E_A × E_B arc pairs cross (they are
+// the faces of A - B), so the pairs to test come from a sweep over boxes
+// that hold the arcs, never from the double loop. The face normals of A, of
+// B and those crossings are then every face normal of A - B, so the largest
+// separation over them is exact: the
 // gap when it is positive (along a face of A - B), and minus the
 // penetration depth (the least translation that separates the shapes) when
 // it is not. Each axis's separation is read from the support function
