@@ -427,6 +427,16 @@ TEST(Contact, TheDepthIsTheLeastTranslationThatSeparates) {
         const Contact c = contact(a, pa, b, pb);
         if (c.state != Contact::State::Overlapping) continue;
         ++checked;
+        // Against the Minkowski difference A - B built as the hull of every
+        // corner difference (no SAT, no Gauss map): the origin is inside it,
+        // and the depth is its distance to the nearest face plane.
+        const PosedShape ca = posed(a, pa), cb = posed(b, pb);
+        std::vector<Vec3> difference;
+        for (const Vec3& x : ca.corners)
+            for (const Vec3& y : cb.corners) difference.push_back(x - y);
+        double nearest_face = std::numeric_limits<double>::infinity();
+        for (const Plane& plane : convexHull(difference).polyhedron.planes) nearest_face = std::min(nearest_face, -plane.d);
+        EXPECT_NEAR(c.depth, nearest_face, 1e-12 * std::max(ca.diagonal, cb.diagonal)) << "seed " << seed << " pair " << k;
         AffineMap out = pb;
         // Along the normal by the depth: touching; a little less: overlapping.
         out.offset = pb.offset + c.normal * c.depth;
