@@ -202,16 +202,26 @@ ConvexShape makeConvexShape(ConvexPolyhedron polyhedron) {
             }
     if (shape.face_order.size() != faces) refuse("its faces are not joined into one surface by shared edges");
     const std::vector<Vec3>& corners = shape.corners();
-    for (int axis = 0; axis < 3; ++axis)
-        for (uint32_t v = 0; v < n; ++v) {
-            uint32_t& hi = shape.extremes[static_cast<size_t>(2 * axis)];
-            uint32_t& lo = shape.extremes[static_cast<size_t>(2 * axis + 1)];
-            if (corners[v][axis] > corners[hi][axis]) hi = v;
-            if (corners[v][axis] < corners[lo][axis]) lo = v;
-        }
     shape.centre = meanOf(corners);
     shape.diagonal = boxOf(corners).diagonal();
     shape.radius = radiusOf(corners);
+    // The cube map's cells in the order cellOf numbers them, each cell's
+    // climb starting where the one before it ended.
+    constexpr size_t cells = ConvexShape::kStartCells;
+    shape.starts.resize(6 * cells * cells);
+    uint32_t at = 0;
+    for (size_t face = 0; face < 6; ++face)
+        for (size_t i = 0; i < cells; ++i)
+            for (size_t j = 0; j < cells; ++j) {
+                const double u = (2.0 * static_cast<double>(i) + 1) / cells - 1, v = (2.0 * static_cast<double>(j) + 1) / cells - 1;
+                const size_t axis = face / 2;
+                Vec3 d;
+                d[static_cast<int>(axis)] = face % 2 == 0 ? 1.0 : -1.0;
+                d[static_cast<int>((axis + 1) % 3)] = u;
+                d[static_cast<int>((axis + 2) % 3)] = v;
+                at = climb(shape.neighbours, corners, shape.radius, d, at);
+                shape.starts[(face * cells + i) * cells + j] = at;
+            }
     return shape;
 }
 
@@ -219,7 +229,16 @@ uint32_t climbStart(const ConvexShape& shape, Vec3 direction) {
     int axis = 0;
     for (int k = 1; k < 3; ++k)
         if (std::fabs(direction[k]) > std::fabs(direction[axis])) axis = k;
-    return shape.extremes[static_cast<size_t>(2 * axis + (direction[axis] < 0 ? 1 : 0))];
+    const double major = std::fabs(direction[axis]);
+    if (!(major > 0)) return 0;  // a zero (or NaN) direction: any corner
+    constexpr size_t cells = ConvexShape::kStartCells;
+    auto cellOf = [&](double x) {  // x / major in [-1, 1] to its cell
+        const double t = (x / major + 1) * 0.5 * static_cast<double>(cells);
+        return t >= static_cast<double>(cells) ? cells - 1 : t > 0 ? static_cast<size_t>(t) : 0;
+    };
+    const size_t face = 2 * static_cast<size_t>(axis) + (direction[axis] < 0 ? 1 : 0);
+    const size_t i = cellOf(direction[(axis + 1) % 3]), j = cellOf(direction[(axis + 2) % 3]);
+    return shape.starts[(face * cells + i) * cells + j];
 }
 
 ConvexShape convexShapeOf(std::span<const Vec3> points, double rel_tol) {

@@ -37,7 +37,12 @@ struct ConvexShape {
     // first). A loop over faces in this order can start each support climb
     // where its neighbour's ended, a step or two away.
     std::vector<uint32_t> face_order, face_parent;
-    std::array<uint32_t, 6> extremes{};                // the corners farthest along +x, -x, +y, -y, +z, -z (climbs start there)
+    // Where support climbs start: the farthest corner along the middle
+    // direction of each cell of a cube map (kStartCells × kStartCells cells
+    // on each of the cube's 6 faces), so a climb from the cell of its
+    // direction is a step or two.
+    static constexpr size_t kStartCells = 8;
+    std::vector<uint32_t> starts;
     Vec3 centre;                                       // the mean of the corners (inside the shape)
     double diagonal = 0;                               // of the corners' bounding box
     double radius = 0;                                 // the largest |x| + |y| + |z| of a corner (the rounding scale of its dot products)
@@ -70,8 +75,8 @@ ConvexShape convexShapeOf(std::span<const Vec3> points, double rel_tol = kDefaul
 // on the arguments.
 uint32_t climbSupport(const ConvexShape& shape, Vec3 direction, uint32_t start = 0);
 
-// A corner to start a climb along `direction` from: the extreme corner along
-// the coordinate axis nearest it (its largest component, with its sign).
+// A corner to start a climb along `direction` from: the farthest corner
+// along the middle of its cell of the shape's cube map (`starts`).
 uint32_t climbStart(const ConvexShape& shape, Vec3 direction);
 
 // A shape placed by a pose: the corners and planes in world coordinates,

@@ -33,18 +33,19 @@ struct Simplex {
     }
 };
 
-// One shape's support in world directions, warm-started at its last answer.
+// One shape's support in world directions.
 class PosedSupport {
 public:
     PosedSupport(const ConvexShape& shape, const AffineMap& pose)
         : shape_(shape), pose_(pose), to_local_(transpose(pose.linear)) {}
 
-    // The first climb starts at the extreme corner along the axis nearest
-    // the direction; every later one where the last ended.
+    // Every climb starts at the shape's cube-map corner for the direction
+    // (climbStart), a step or two from the answer: warm starts at the last
+    // answer climb farther (on hulls of 256 corners, twice the
+    // instructions), as GJK's directions turn a lot between iterations.
     uint32_t farthest(Vec3 world_direction) {
         const Vec3 local = to_local_ * world_direction;
-        last_ = climbSupport(shape_, local, last_ == UINT32_MAX ? climbStart(shape_, local) : last_);
-        return last_;
+        return climbSupport(shape_, local, climbStart(shape_, local));
     }
     Vec3 corner(uint32_t i) const { return pose_.apply(shape_.corners()[i]); }
     Vec3 centre() const { return pose_.apply(shape_.centre); }
@@ -53,7 +54,6 @@ private:
     const ConvexShape& shape_;
     const AffineMap& pose_;
     Mat3 to_local_;
-    uint32_t last_ = UINT32_MAX;
 };
 
 SimplexPoint supportOf(PosedSupport& a, PosedSupport& b, Vec3 v) {
