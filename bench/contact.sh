@@ -10,7 +10,9 @@
 # solidkit's distance (GJK), collision (GJK, early out) and full contact
 # (SAT, depth, manifold) queries in C++, one thread, and writes the set.
 # contact_fcl.cpp times FCL's C++ library on the same set (Debian's
-# libfcl-dev, installed here when missing); contact_peers.py answers it with
+# libfcl-dev, installed here when missing). The two take turns, one timed
+# pass each, R times (default 5); each rate is the median of its tool's R
+# passes; contact_peers.py answers it with
 # python-fcl (distance, collide) and pybullet (getClosestPoints), timed in a
 # Python loop (their rates include it). Each compares its answers with
 # solidkit's, and contact_check.py measures every pair where python-fcl's
@@ -50,13 +52,30 @@ results="$scratch/results.jsonl"
 : > "$results"
 
 for v in 64 256; do
-  say "$v-corner hulls, $pairs pairs: solidkit"
-  "$build/bench/solidkit_contact_bench" --vertices "$v" --pairs "$pairs" --repeat "$repeat" \
-    --set "$scratch/set_$v.json" >> "$results"
-  if [ -x "$build/bench/solidkit_contact_fcl" ]; then
-    say "$v-corner hulls: FCL in C++"
-    "$build/bench/solidkit_contact_fcl" "$scratch/set_$v.json" --repeat "$repeat" >> "$results"
-  fi
+  # solidkit and FCL's C++ in turns, one timed pass each, $repeat times, and
+  # the median of each tool's passes: this machine's speed drifts by 20% and
+  # more from minute to minute, and turns put both tools under the same drift.
+  say "$v-corner hulls, $pairs pairs: solidkit and FCL in C++, in turns, $repeat each"
+  : > "$scratch/turns_$v.jsonl"
+  for _ in $(seq "$repeat"); do
+    "$build/bench/solidkit_contact_bench" --vertices "$v" --pairs "$pairs" --repeat 1 \
+      --set "$scratch/set_$v.json" >> "$scratch/turns_$v.jsonl"
+    if [ -x "$build/bench/solidkit_contact_fcl" ]; then
+      "$build/bench/solidkit_contact_fcl" "$scratch/set_$v.json" --repeat 1 >> "$scratch/turns_$v.jsonl"
+    fi
+  done
+  "$py" - "$scratch/turns_$v.jsonl" >> "$results" <<'PY'
+import json, statistics, sys
+lines = [json.loads(l) for l in open(sys.argv[1])]
+for tool in dict.fromkeys(l["tool"] for l in lines):
+    runs = [l for l in lines if l["tool"] == tool]
+    out = dict(runs[-1])
+    for key in ("distance_per_s", "collide_per_s", "contact_per_s"):
+        if key in out:
+            out[key] = statistics.median(r[key] for r in runs)
+    out["turns"] = len(runs)
+    print(json.dumps(out))
+PY
   say "$v-corner hulls: python-fcl, pybullet"
   "$py" "$here/contact_peers.py" "$scratch/set_$v.json" --repeat 3 >> "$results"
   say "$v-corner hulls: the pairs where FCL and solidkit disagree, by brute force"

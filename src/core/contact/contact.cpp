@@ -14,9 +14,9 @@ namespace solidkit {
 namespace {
 
 double largestColumn(const Mat3& m) {
-    double best = 0;
-    for (int c = 0; c < 3; ++c) best = std::max(best, length(Vec3{m[0][c], m[1][c], m[2][c]}));
-    return best;
+    double best = 0;  // of the squared lengths: one root, the same value (the root is monotone and correctly rounded)
+    for (int c = 0; c < 3; ++c) best = std::max(best, lengthSquared(Vec3{m[0][c], m[1][c], m[2][c]}));
+    return std::sqrt(best);
 }
 
 // The part of a convex polygon with dot(normal, x) <= offset (Sutherland-Hodgman).

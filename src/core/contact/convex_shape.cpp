@@ -232,8 +232,9 @@ uint32_t climbStart(const ConvexShape& shape, Vec3 direction) {
     const double major = std::fabs(direction[axis]);
     if (!(major > 0)) return 0;  // a zero (or NaN) direction: any corner
     constexpr size_t cells = ConvexShape::kStartCells;
+    const double scale = 0.5 * static_cast<double>(cells) / major;
     auto cellOf = [&](double x) {  // x / major in [-1, 1] to its cell
-        const double t = (x / major + 1) * 0.5 * static_cast<double>(cells);
+        const double t = x * scale + 0.5 * static_cast<double>(cells);
         return t >= static_cast<double>(cells) ? cells - 1 : t > 0 ? static_cast<size_t>(t) : 0;
     };
     const size_t face = 2 * static_cast<size_t>(axis) + (direction[axis] < 0 ? 1 : 0);

@@ -21,12 +21,14 @@ struct Simplex {
     std::array<double, 4> weight{};  // barycentric weights of the nearest point
     int size = 0;
 
-    // Keeps the listed points (in that order) with their weights.
+    // Keeps the listed points (in that order, increasing, so that each
+    // moves down or stays: in place) with their weights.
     void keep(std::initializer_list<int> which, std::initializer_list<double> weights) {
-        std::array<SimplexPoint, 4> kept;
         int k = 0;
-        for (int i : which) kept[static_cast<size_t>(k++)] = p[static_cast<size_t>(i)];
-        p = kept;
+        for (int i : which) {
+            if (i != k) p[static_cast<size_t>(k)] = p[static_cast<size_t>(i)];
+            ++k;
+        }
         size = k;
         k = 0;
         for (double w : weights) weight[static_cast<size_t>(k++)] = w;
@@ -145,7 +147,8 @@ Vec3 nearestOnTriangle(Simplex& s) {
 // each face the origin is outside of, the nearest of those; inside all four,
 // the origin is in the tetrahedron (size 4, the zero vector).
 Vec3 nearestOnTetrahedron(Simplex& s) {
-    static constexpr std::array<std::array<int, 4>, 4> kFaces{{{0, 1, 2, 3}, {0, 2, 3, 1}, {0, 3, 1, 2}, {1, 3, 2, 0}}};
+    // Each face's three corners (increasing, as keep needs) and the fourth.
+    static constexpr std::array<std::array<int, 4>, 4> kFaces{{{0, 1, 2, 3}, {0, 2, 3, 1}, {0, 1, 3, 2}, {1, 2, 3, 0}}};
     bool outside_any = false;
     double best_d2 = std::numeric_limits<double>::infinity();
     Simplex best = s;
@@ -218,7 +221,11 @@ GjkResult run(const ConvexShape& shape_a, const AffineMap& pose_a, const ConvexS
         // The lower bound vw/|v| has met |v|: within 1e-13 of |v|, or of |w|
         // (the rounding of v·w when w is far larger than v, as it is near a
         // touching contact).
-        if (vv - vw <= 1e-13 * std::sqrt(vv) * std::max(std::sqrt(vv), length(w.w))) break;
+        // (The bound is below 1e-13 (vv + w·w): the roots only when the gap is.)
+        const double gap = vv - vw;
+        if (gap <= 1e-13 * (vv + dot(w.w, w.w)) &&
+            gap <= 1e-13 * std::sqrt(vv) * std::max(std::sqrt(vv), length(w.w)))
+            break;
         bool repeated = false;
         for (int i = 0; i < s.size; ++i)
             repeated = repeated || (s.p[static_cast<size_t>(i)].ia == w.ia && s.p[static_cast<size_t>(i)].ib == w.ib);
