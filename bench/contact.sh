@@ -75,6 +75,17 @@ for tool in dict.fromkeys(l["tool"] for l in lines):
             out[key] = statistics.median(r[key] for r in runs)
     out["turns"] = len(runs)
     print(json.dumps(out))
+# Each turn's ratio (solidkit's rate over FCL's in the same turn), and their
+# median: the drift within one turn is smaller than across turns.
+sk = [l for l in lines if l["tool"] == "solidkit"]
+fc = [l for l in lines if l["tool"] == "fcl_cpp"]
+if fc:
+    ratios = {key: [a[key] / b[key] for a, b in zip(sk, fc)] for key in ("distance_per_s", "collide_per_s")}
+    print(json.dumps({"tool": "solidkit/fcl_cpp", "vertices": sk[0]["vertices"], "turns": len(fc),
+                      "distance_ratio_median": statistics.median(ratios["distance_per_s"]),
+                      "distance_ratio_min": min(ratios["distance_per_s"]),
+                      "collide_ratio_median": statistics.median(ratios["collide_per_s"]),
+                      "collide_ratio_min": min(ratios["collide_per_s"])}))
 PY
   say "$v-corner hulls: python-fcl, pybullet"
   "$py" "$here/contact_peers.py" "$scratch/set_$v.json" --repeat 3 >> "$results"

@@ -51,8 +51,11 @@ uint32_t scanSupport(const Corners& corners, Vec3 direction) {
     return far;
 }
 
-// Plateaus larger than this many corners are settled by scanning every corner.
+// Plateaus larger than this many corners are settled by scanning every
+// corner, and so is every plateau of a shape of at most kScanCorners
+// corners (the scan is then cheaper than the flood, and gives the same).
 constexpr size_t kPlateauCorners = 32;
+constexpr size_t kScanCorners = 64;
 
 // Climbs to a corner no neighbour of which is farther along `direction`.
 // Where a neighbour is as far to within `slack` (a plateau: an edge or a
@@ -69,7 +72,7 @@ constexpr size_t kPlateauCorners = 32;
 // so the corners exactly within half of it of the top are flooded, and
 // they are joined (an upper level set of a linear function on a convex
 // polyhedron's corner graph is connected). A plateau of more than
-// kPlateauCorners corners is settled by that scan.
+// kPlateauCorners corners, or any of a small shape, is settled by that scan.
 template <class Corners>
 uint32_t climb(const Csr<uint32_t, uint32_t>& neighbours, const Corners& corners, double radius, Vec3 direction,
                uint32_t start) {
@@ -90,6 +93,7 @@ uint32_t climb(const Csr<uint32_t, uint32_t>& neighbours, const Corners& corners
             at = next;
         }
         if (!(top >= best - slack)) return at;
+        if (corners.size() <= kScanCorners) return scanSupport(corners, direction);
 
         std::array<uint32_t, kPlateauCorners> plateau;
         size_t size = 0;
