@@ -61,6 +61,13 @@ endif()
 # every include). solidkit_core is all of them, for src/io, src/verify and cli.
 add_subdirectory(src/core)
 
+# ---- src/sim: rigid and soft integrators, a library over the core -------------
+# It includes the core and nothing above it; the core never includes it
+# (tests/check_layering.cmake).
+add_library(solidkit_sim STATIC src/sim/rigid_spin.cpp)
+target_include_directories(solidkit_sim PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(solidkit_sim PUBLIC solidkit_core PRIVATE solidkit_flags)
+
 # ---- src/io: the only code that sees OpenMesh or tinygltf --------------------
 add_library(solidkit_io STATIC
   src/io/mesh_io.cpp
@@ -117,9 +124,10 @@ add_executable(solidkit
   cli/solid_input.cpp
   cli/cmd_score.cpp
   cli/cmd_contact.cpp
+  cli/cmd_simulate.cpp
   cli/query_output.cpp
 )
-target_link_libraries(solidkit PRIVATE solidkit_io solidkit_core solidkit_flags CLI11::CLI11)
+target_link_libraries(solidkit PRIVATE solidkit_io solidkit_sim solidkit_core solidkit_flags CLI11::CLI11)
 if(SOLIDKIT_TETGEN)
   target_link_libraries(solidkit PRIVATE solidkit_verify)
   target_compile_definitions(solidkit PRIVATE SOLIDKIT_HAVE_TETGEN=1)

@@ -203,7 +203,7 @@ int runPoses(const ContactCommandOptions& options, const ContactOptions& contact
             io::Json line{{"pose", k}};
             io::Json result = pairsJson(a, pose_a, b, poses[k], contact_options, exhausted[k]);
             for (auto& item : result.items()) line[item.key()] = std::move(item.value());
-            lines[k] = line.dump(-1, ' ', false, io::Json::error_handler_t::replace) + "\n";
+            lines[k] = io::dumpJsonLine(line);
         }
     });
     std::string all;

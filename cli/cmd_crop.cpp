@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
-#include <sstream>
 
 #include "command.h"
 #include "core/base/tolerance.h"
@@ -34,29 +33,6 @@ struct CropCommandOptions {
     int threads = 0;
     int quantize = 0;  // K: plane normals rounded to integers in [-K, K] (0: planes as given)
 };
-
-// Comma-separated doubles, exactly `count` of them, all finite.
-std::vector<double> parseNumbers(const std::string& text, size_t count, const std::string& option, const std::string& form) {
-    std::vector<double> values;
-    std::stringstream in(text);
-    std::string item;
-    while (std::getline(in, item, ',')) {
-        size_t used = 0;
-        double v = 0;
-        try {
-            v = std::stod(item, &used);
-        } catch (const std::exception&) {
-            used = 0;
-        }
-        while (used < item.size() && std::isspace(static_cast<unsigned char>(item[used]))) ++used;
-        if (used == 0 || used != item.size() || !std::isfinite(v))
-            throw Error(Errc::Usage, option + " " + text + ": \"" + item + "\" is not a finite number; give " + form);
-        values.push_back(v);
-    }
-    if (values.size() != count)
-        throw Error(Errc::Usage, option + " " + text + ": " + std::to_string(values.size()) + " numbers; give " + form);
-    return values;
-}
 
 // The planes the options name, in order: every --plane, then the box's six.
 std::vector<Plane> namedPlanes(const CropCommandOptions& options) {

@@ -1,6 +1,9 @@
 #include "command.h"
 
+#include <cctype>
+#include <cmath>
 #include <iostream>
+#include <sstream>
 
 namespace solidkit::cli {
 
@@ -106,6 +109,28 @@ void warn(std::string_view message) { std::cerr << "solidkit: warning: " << mess
 
 void printWarnings(const std::vector<std::string>& warnings) {
     for (const std::string& w : warnings) warn(w);
+}
+
+std::vector<double> parseNumbers(const std::string& text, size_t count, const std::string& option, const std::string& form) {
+    std::vector<double> values;
+    std::stringstream in(text);
+    std::string item;
+    while (std::getline(in, item, ',')) {
+        size_t used = 0;
+        double v = 0;
+        try {
+            v = std::stod(item, &used);
+        } catch (const std::exception&) {
+            used = 0;
+        }
+        while (used < item.size() && std::isspace(static_cast<unsigned char>(item[used]))) ++used;
+        if (used == 0 || used != item.size() || !std::isfinite(v))
+            throw Error(Errc::Usage, option + " " + text + ": \"" + item + "\" is not a finite number; give " + form);
+        values.push_back(v);
+    }
+    if (values.size() != count)
+        throw Error(Errc::Usage, option + " " + text + ": " + std::to_string(values.size()) + " numbers; give " + form);
+    return values;
 }
 
 }  // namespace solidkit::cli

@@ -7,6 +7,7 @@
 #include <functional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "core/base/error.h"
 #include "io/json.h"
@@ -78,6 +79,10 @@ std::string helpFooter(std::string_view example);
 // {"version": ..., "command": ...}
 io::Json header(std::string_view command);
 
+// An option's comma-separated doubles, exactly `count` of them, all finite;
+// else Error{Usage} naming the option and `form` (what to give instead).
+std::vector<double> parseNumbers(const std::string& text, size_t count, const std::string& option, const std::string& form);
+
 // JSON description of what was read: path, format, encoding, reader.
 io::Json inputJson(const InputOptions& input, const io::ReadReport& report);
 
@@ -98,5 +103,6 @@ void registerCrop(CLI::App& app, Action& action);
 void registerDecompose(CLI::App& app, Action& action);
 void registerScore(CLI::App& app, Action& action);
 void registerContact(CLI::App& app, Action& action);
+void registerSimulate(CLI::App& app, Action& action);
 
 }  // namespace solidkit::cli

@@ -91,6 +91,7 @@ int main(int argc, char** argv) {
     registerDecompose(app, action);
     registerScore(app, action);
     registerContact(app, action);
+    registerSimulate(app, action);
 
     if (const std::string unknown = unknownCommand(app, argc, argv); !unknown.empty())
         return fail(kExitUsage, unknown);

@@ -86,8 +86,13 @@ if(SOLIDKIT_TETGEN)
   target_compile_definitions(solidkit_verify_tests PRIVATE SOLIDKIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
 
+# src/sim: the integrators, against physics.
+add_executable(solidkit_sim_tests sim/rigid_spin_test.cpp)
+target_link_libraries(solidkit_sim_tests PRIVATE solidkit_sim solidkit_flags GTest::gtest_main)
+
 include(GoogleTest)
 gtest_discover_tests(solidkit_core_tests DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(solidkit_sim_tests DISCOVERY_TIMEOUT 60)
 gtest_discover_tests(solidkit_io_tests DISCOVERY_TIMEOUT 60)
 if(SOLIDKIT_TETGEN)
   gtest_discover_tests(solidkit_verify_tests DISCOVERY_TIMEOUT 60)
@@ -104,6 +109,7 @@ add_executable(solidkit_cli_tests
   cli/decompose_preprocess_cli_test.cpp
   cli/score_cli_test.cpp
   cli/contact_cli_test.cpp
+  cli/simulate_cli_test.cpp
   cli/decompose_bones_cli_test.cpp
   cli/massprops_cli_test.cpp
   cli/contract_cli_test.cpp

@@ -1,11 +1,12 @@
 # The layering of src/ (ctest: layering.*), from the includes themselves:
 #  - src/core includes no third-party header (OpenMesh, tinygltf, CLI11, TetGen,
-#    JSON) and nothing from src/io, src/verify or cli/;
+#    JSON) and nothing from src/sim, src/io, src/verify or cli/;
 #  - every file of src/core sits in one of its folders, and includes only its own
 #    folder and the folders above it in the layer order that src/core/CMakeLists.txt
 #    declares (SOLIDKIT_CORE_FOLDERS);
 #  - OpenMP appears in base/parallel.cpp only, never in a header;
-#  - src/io and src/verify include nothing from cli/.
+#  - src/io and src/verify include nothing from cli/;
+#  - src/sim includes only the core and itself.
 # Run: cmake -DROOT=<repository> -P tests/check_layering.cmake
 file(STRINGS "${ROOT}/src/core/CMakeLists.txt" order_line REGEX "^set\\(SOLIDKIT_CORE_FOLDERS ")
 string(REGEX REPLACE "^set\\(SOLIDKIT_CORE_FOLDERS ([a-z_ ]+)\\).*$" "\\1" order "${order_line}")
@@ -31,7 +32,7 @@ foreach(rel IN LISTS core_files)
   foreach(line IN LISTS includes)
     if(line MATCHES "[<\"](OpenMesh/|tiny_gltf|CLI/|tetgen|nlohmann/)")
       list(APPEND offenders "src/core/${rel}: third-party header: ${line}")
-    elseif(line MATCHES "[<\"](io|verify|cli)/")
+    elseif(line MATCHES "[<\"](io|verify|cli|sim)/")
       list(APPEND offenders "src/core/${rel}: includes a layer above the core: ${line}")
     elseif(line MATCHES "[<\"](omp\\.h|tbb/)" AND NOT rel STREQUAL "base/parallel.cpp")
       list(APPEND offenders "src/core/${rel}: ${line} (threads belong in src/core/base/parallel.cpp)")
@@ -49,14 +50,24 @@ foreach(rel IN LISTS core_files)
   endforeach()
 endforeach()
 
-file(GLOB_RECURSE upper_files "${ROOT}/src/io/*" "${ROOT}/src/verify/*")
-foreach(f IN LISTS upper_files)
-  file(STRINGS "${f}" hits REGEX "^[ \t]*#[ \t]*include[ \t]*\"cli/")
-  if(hits)
-    file(RELATIVE_PATH rel "${ROOT}" "${f}")
-    list(APPEND offenders "${rel}: includes cli/: ${hits}")
-  endif()
-endforeach()
+# The layers above the core: the folders each may not include, per file.
+#   refuse_includes(FOLDERS_REGEX WHAT DIR...)
+macro(refuse_includes folders what)
+  set(upper_files "")
+  foreach(dir ${ARGN})
+    file(GLOB_RECURSE found "${ROOT}/${dir}/*")
+    list(APPEND upper_files ${found})
+  endforeach()
+  foreach(f IN LISTS upper_files)
+    file(STRINGS "${f}" hits REGEX "^[ \t]*#[ \t]*include[ \t]*\"${folders}/")
+    if(hits)
+      file(RELATIVE_PATH rel "${ROOT}" "${f}")
+      list(APPEND offenders "${rel}: ${what}: ${hits}")
+    endif()
+  endforeach()
+endmacro()
+refuse_includes("(io|verify|cli)" "src/sim includes a layer above it" src/sim)
+refuse_includes("cli" "includes cli/" src/io src/verify)
 
 if(offenders)
   string(REPLACE ";" "\n" offenders "${offenders}")

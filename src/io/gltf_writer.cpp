@@ -191,13 +191,58 @@ public:
     }
 
 private:
-    tinygltf::Model finish(const std::vector<int>& scene_nodes) {
+    tinygltf::Model finish(std::vector<int> scene_nodes) {
+        if (options_.rotation_animation) scene_nodes = {addRotationAnimation(*options_.rotation_animation, scene_nodes)};
         tinygltf::Scene scene;
         scene.nodes = scene_nodes;
         model_.scenes.push_back(std::move(scene));
         model_.defaultScene = 0;
         if (model_.buffers[0].data.empty()) model_.buffers.clear();  // glTF buffers must not be empty
         return std::move(model_);
+    }
+
+    // WriteOptions::rotation_animation: the "spin" node over the "pivot" node
+    // over `children`, and the animation of spin's rotation; returns spin.
+    int addRotationAnimation(const WriteOptions::RotationAnimation& a, const std::vector<int>& children) {
+        const size_t n = a.times.size();
+        if (n == 0 || a.rotations.size() != n)
+            throw Error(Errc::Internal, "glTF output: a rotation animation with " + std::to_string(n) + " times and " +
+                                            std::to_string(a.rotations.size()) + " rotations");
+        tinygltf::Node pivot;
+        pivot.name = "pivot";
+        pivot.translation = {-a.pivot.x, -a.pivot.y, -a.pivot.z};
+        pivot.children = children;
+        model_.nodes.push_back(std::move(pivot));
+        tinygltf::Node spin;
+        spin.name = "spin";
+        spin.translation = {a.pivot.x, a.pivot.y, a.pivot.z};
+        spin.children = {static_cast<int>(model_.nodes.size() - 1)};
+        model_.nodes.push_back(std::move(spin));
+        const int spin_index = static_cast<int>(model_.nodes.size() - 1);
+
+        std::vector<float> times(n), rotations(n * 4);
+        for (size_t k = 0; k < n; ++k) {
+            times[k] = static_cast<float>(a.times[k]);
+            const Quat q = a.rotations[k];
+            const std::array<double, 4> xyzw{q.x, q.y, q.z, q.w};
+            for (size_t c = 0; c < 4; ++c) rotations[k * 4 + c] = static_cast<float>(xyzw[c]);
+        }
+        tinygltf::AnimationSampler sampler;
+        sampler.input = addAccessor(times.data(), times.size() * 4, kFloat, TINYGLTF_TYPE_SCALAR, n, 0);
+        model_.accessors.back().minValues = {static_cast<double>(times.front())};  // required for an animation input
+        model_.accessors.back().maxValues = {static_cast<double>(times.back())};
+        sampler.output = addAccessor(rotations.data(), rotations.size() * 4, kFloat, TINYGLTF_TYPE_VEC4, n, 0);
+        sampler.interpolation = "LINEAR";
+        tinygltf::AnimationChannel channel;
+        channel.sampler = 0;
+        channel.target_node = spin_index;
+        channel.target_path = "rotation";
+        tinygltf::Animation animation;
+        animation.name = "spin";
+        animation.samplers.push_back(std::move(sampler));
+        animation.channels.push_back(std::move(channel));
+        model_.animations.push_back(std::move(animation));
+        return spin_index;
     }
 
     // part_joints is one joint per part, each a joint of the skeleton, none twice

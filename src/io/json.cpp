@@ -22,4 +22,6 @@ std::string dumpJson(const Json& value) {
     return value.dump(2, ' ', false, Json::error_handler_t::replace) + "\n";
 }
 
+std::string dumpJsonLine(const Json& value) { return value.dump(-1, ' ', false, Json::error_handler_t::replace) + "\n"; }
+
 }  // namespace solidkit::io

@@ -21,4 +21,7 @@ Json toJson(const Aabb& box);
 // Pretty-printed with two-space indent and a final newline; deterministic.
 std::string dumpJson(const Json& value);
 
+// One line, no spaces, and a final newline: an NDJSON record; deterministic.
+std::string dumpJsonLine(const Json& value);
+
 }  // namespace solidkit::io

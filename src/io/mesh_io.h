@@ -99,6 +99,18 @@ struct WriteOptions {
     // joint part_joints[p]'s node. No skin is written (the parts are rigid).
     // Other formats ignore it.
     std::vector<uint32_t> part_joints;
+    // glTF/GLB: the whole mesh turned about `pivot` by `rotations[k]` at
+    // `times[k]` (seconds, increasing; one rotation each), as a node
+    // animation any viewer plays: a node "spin" at the pivot whose rotation
+    // is animated (LINEAR, which viewers interpolate by slerp), over a node
+    // "pivot" that moves the mesh's nodes by -pivot. The positions stay as
+    // they are. Other formats drop it (reported as "animation").
+    struct RotationAnimation {
+        Vec3 pivot;
+        std::vector<double> times;
+        std::vector<Quat> rotations;
+    };
+    std::optional<RotationAnimation> rotation_animation;
 };
 
 // Whether `format` written with `options` stores positions as float32 (binary

@@ -73,6 +73,9 @@ TEST_F(Contract, NoCommandOverwritesItsMesh) {
     fs::copy_file(dir_ / "m.obj", dir_ / "c.obj");
     expectRefused("crop " + p("m.obj") + " --with " + p("c.obj") + " -o " + p("c.obj"), "c.obj");
     expectRefused("crop " + p("m.obj") + " --subtract " + p("c.obj") + " -o " + p("c.obj"), "c.obj");
+    // simulate's animation is glTF: over its own input, a GLB.
+    ASSERT_EQ(run("convert " + p("m.obj") + " -o " + p("m.glb")).status, 0);
+    expectRefused("simulate rigid " + p("m.glb") + " --omega 1,0,0 --steps 2 -o " + p("m.glb"), "m.glb");
 }
 
 TEST_F(Contract, NoCommandOverwritesItsRecords) {
@@ -147,6 +150,7 @@ TEST_F(Contract, ReportOnAFullDeviceExitsFive) {
         "score " + m + " " + m,
         "contact " + m + " " + m,
         "contact " + m + " --all-pairs",
+        "simulate rigid " + m + " --omega 1,0,0 --steps 2",
         "--version",
         "hull --help",
     };
@@ -194,7 +198,7 @@ TEST_F(Contract, UnknownCommandIsNamed) {
         EXPECT_EQ(r.status, 2) << args;
         EXPECT_TRUE(r.out.empty()) << args << " printed " << r.out;
         EXPECT_NE(r.err.find("frobnicate: unknown command"), std::string::npos) << r.err;
-        for (const char* real : {"info", "convert", "hull", "simplify-hull", "massprops", "raycast", "inside", "check", "crop", "decompose", "score", "contact"})
+        for (const char* real : {"info", "convert", "hull", "simplify-hull", "massprops", "raycast", "inside", "check", "crop", "decompose", "score", "contact", "simulate"})
             EXPECT_NE(r.err.find(real), std::string::npos) << "the list lacks " << real << ": " << r.err;
     }
     const Result none = run("");

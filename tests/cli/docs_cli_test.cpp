@@ -7,6 +7,7 @@
 #include <set>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "cli_fixture.h"
@@ -135,12 +136,25 @@ TEST_F(Cli, DocsEveryCommandHasAPageNamingEveryOption) {
             continue;
         }
 
-        std::vector<std::string> missing;
-        for (const std::string& option : std::set<std::string>(options.begin(), options.end()))
-            if (!mentions(page, option)) missing.push_back(option);
-        std::string list;
-        for (const std::string& m : missing) list += " " + m;
-        EXPECT_TRUE(missing.empty()) << page_name << ": does not name" << list << " (listed by `solidkit " << command
-                                     << " --help`)";
+        // A command with subcommands of its own (simulate rigid, ...): their
+        // options belong on the same page.
+        std::vector<std::pair<std::string, std::vector<std::string>>> listed{{command, options}};
+        for (const std::string& sub : commandsOf(help.out)) {
+            const Result sub_help = run(quote(command) + " " + quote(sub) + " --help");
+            if (sub_help.status != 0) {
+                ADD_FAILURE() << "`solidkit " << command << " " << sub << " --help` exits " << sub_help.status;
+                continue;
+            }
+            listed.emplace_back(command + " " + sub, optionsOf(sub_help.out));
+        }
+        for (const auto& [what, listed_options] : listed) {
+            std::vector<std::string> missing;
+            for (const std::string& option : std::set<std::string>(listed_options.begin(), listed_options.end()))
+                if (!mentions(page, option)) missing.push_back(option);
+            std::string list;
+            for (const std::string& m : missing) list += " " + m;
+            EXPECT_TRUE(missing.empty()) << page_name << ": does not name" << list << " (listed by `solidkit " << what
+                                         << " --help`)";
+        }
     }
 }

@@ -1,0 +1,172 @@
+// `solidkit simulate rigid` end to end on a 1 x 2 x 3 box, whose mass
+// properties are known in closed form (I = m/12 (b² + c², a² + c², a² + b²)):
+// the moments and energy it starts from, a spin about the largest axis that
+// stays there, Euler gaining energy where RK4 does not, the NDJSON layout,
+// the animation file, and bad input with its exit codes.
+#include <cstdint>
+#include <cstring>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "cli_fixture.h"
+
+namespace {
+
+// The box [0, a] x [0, b] x [0, c], outward triangles.
+std::string boxObj(double a, double b, double c) {
+    std::string s;
+    for (int i = 0; i < 8; ++i)
+        s += "v " + std::to_string((i & 1) ? a : 0) + " " + std::to_string((i & 2) ? b : 0) + " " +
+             std::to_string((i & 4) ? c : 0) + "\n";
+    const int t[12][3] = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
+                          {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
+    for (const auto& f : t)
+        s += "f " + std::to_string(f[0] + 1) + " " + std::to_string(f[1] + 1) + " " + std::to_string(f[2] + 1) + "\n";
+    return s;
+}
+
+std::vector<nlohmann::json> lines(const std::string& out) {
+    std::vector<nlohmann::json> parsed;
+    std::istringstream in(out);
+    for (std::string line; std::getline(in, line);) parsed.push_back(nlohmann::json::parse(line));
+    return parsed;
+}
+
+class Simulate : public Cli {
+protected:
+    void SetUp() override {
+        Cli::SetUp();
+        box_ = quote(file("box.obj", boxObj(1, 2, 3)).string());
+    }
+    std::string box_;
+};
+
+TEST_F(Simulate, TheBoxStartsWithItsClosedFormMomentsAndEnergy) {
+    const Result r = run("simulate rigid " + box_ + " --omega 5,0,0 --steps 10 --every 0");
+    ASSERT_EQ(r.status, 0) << r.err;
+    const std::vector<nlohmann::json> out = lines(r.out);
+    ASSERT_EQ(out.size(), 1u) << r.out;
+    const nlohmann::json& s = out[0]["summary"];
+    EXPECT_EQ(out[0]["solidkit"]["command"], "simulate rigid");
+    // Mass 6 at density 1: moments 6/12 (1 + 4), 6/12 (1 + 9), 6/12 (4 + 9), ascending.
+    EXPECT_NEAR(s["mass"].get<double>(), 6.0, 1e-13);
+    EXPECT_NEAR(s["principal_moments"][0].get<double>(), 2.5, 1e-13);
+    EXPECT_NEAR(s["principal_moments"][1].get<double>(), 5.0, 1e-13);
+    EXPECT_NEAR(s["principal_moments"][2].get<double>(), 6.5, 1e-13);
+    for (int k = 0; k < 3; ++k) EXPECT_NEAR(s["center_of_mass"][k].get<double>(), 0.5 * (k + 1), 1e-14);
+    // About x (the largest moment, 6.5) at 5 rad/s: E = ½ 6.5 × 25, h = (32.5, 0, 0).
+    EXPECT_NEAR(s["kinetic_energy"].get<double>(), 81.25, 1e-12);
+    EXPECT_NEAR(s["angular_momentum"][0].get<double>(), 32.5, 1e-12);
+    EXPECT_EQ(s["initial_axis"]["axis"], 2);
+}
+
+TEST_F(Simulate, ASpinAboutTheLargestAxisStaysThere) {
+    const Result r = run("simulate rigid " + box_ + " --omega 5,0.001,0.001 --dt 0.001 --duration 20 --every 0");
+    ASSERT_EQ(r.status, 0) << r.err;
+    const nlohmann::json s = lines(r.out).back()["summary"];
+    EXPECT_EQ(s["steps"], 20000);
+    EXPECT_EQ(s["final_axis"]["axis"], 2);
+    EXPECT_LT(s["final_axis"]["angle_degrees"].get<double>(), 0.05);
+    EXPECT_LT(std::abs(s["max_energy_drift"].get<double>()), 1e-12);
+}
+
+TEST_F(Simulate, AboutTheMiddleAxisItTumbles) {
+    // The intermediate-axis theorem: a spin about the middle moment (y, 5) nudged by 1e-3 leaves it.
+    const Result r = run("simulate rigid " + box_ + " --omega 0.001,5,0.001 --dt 0.001 --duration 10 --every 100");
+    ASSERT_EQ(r.status, 0) << r.err;
+    const std::vector<nlohmann::json> out = lines(r.out);
+    // In the body's own axes ω turns over: its y component goes from +5 to
+    // about -5 (in the world it stays along h, as the body flips about it).
+    double lowest = 5;
+    for (size_t k = 0; k + 1 < out.size(); ++k) lowest = std::min(lowest, out[k]["omega_body"][1].get<double>());
+    EXPECT_LT(lowest, -4.9) << "the spin did not flip";
+}
+
+TEST_F(Simulate, EulerGainsEnergyWhereRk4KeepsIt) {
+    const std::string spin = " --omega 1,2,0.5 --dt 0.01 --steps 500 --every 0";
+    const Result euler = run("simulate rigid " + box_ + spin + " --integrator euler");
+    const Result rk4 = run("simulate rigid " + box_ + spin + " --integrator rk4");
+    ASSERT_EQ(euler.status, 0) << euler.err;
+    ASSERT_EQ(rk4.status, 0) << rk4.err;
+    const double e = lines(euler.out).back()["summary"]["final_energy_drift"].get<double>();
+    const double r = lines(rk4.out).back()["summary"]["final_energy_drift"].get<double>();
+    EXPECT_GT(e, 1e-3);
+    EXPECT_LT(std::abs(r), 1e-6);
+    EXPECT_LT(std::abs(lines(euler.out).back()["summary"]["max_momentum_drift"].get<double>()), 1e-14);
+}
+
+TEST_F(Simulate, OneLinePerReportedStepThenTheSummary) {
+    const Result r = run("simulate rigid " + box_ + " --omega 1,2,0.5 --dt 0.01 --steps 100 --every 10 --integrator splitting");
+    ASSERT_EQ(r.status, 0) << r.err;
+    const std::vector<nlohmann::json> out = lines(r.out);
+    ASSERT_EQ(out.size(), 12u);
+    for (size_t k = 0; k < 11; ++k) {
+        EXPECT_EQ(out[k]["step"], 10 * k);
+        EXPECT_NEAR(out[k]["t"].get<double>(), 0.1 * static_cast<double>(k), 1e-12);
+        EXPECT_EQ(out[k]["quaternion"].size(), 4u);
+        for (const char* key : {"omega", "omega_body", "kinetic_energy", "angular_momentum", "energy_drift", "momentum_drift"})
+            EXPECT_TRUE(out[k].contains(key)) << key;
+    }
+    EXPECT_EQ(out.back()["summary"]["integrator"], "splitting");
+    EXPECT_EQ(out.back()["summary"]["final_quaternion"], out[10]["quaternion"]);
+    // Deterministic: the same bytes again.
+    EXPECT_EQ(run("simulate rigid " + box_ + " --omega 1,2,0.5 --dt 0.01 --steps 100 --every 10 --integrator splitting").out,
+              r.out);
+}
+
+// The JSON chunk of a GLB (its first chunk).
+nlohmann::json glbJson(const std::string& bytes) {
+    if (bytes.size() < 20 || bytes.compare(0, 4, "glTF") != 0) return nullptr;
+    uint32_t length = 0;
+    std::memcpy(&length, bytes.data() + 12, 4);
+    return nlohmann::json::parse(bytes.substr(20, length));
+}
+
+TEST_F(Simulate, TheAnimationTurnsTheMeshAboutItsCentreOfMass) {
+    const std::string out = (dir_ / "spin.glb").string();
+    const Result r = run("simulate rigid " + box_ + " --omega 1,2,0.5 --steps 50 --every 10 -o " + quote(out));
+    ASSERT_EQ(r.status, 0) << r.err;
+    const nlohmann::json last = lines(r.out).back();
+    EXPECT_EQ(last["output"]["keyframes"], 6);
+    const nlohmann::json g = glbJson(slurp(out));
+    ASSERT_TRUE(g.is_object());
+    ASSERT_EQ(g["animations"].size(), 1u);
+    const nlohmann::json& channel = g["animations"][0]["channels"][0];
+    EXPECT_EQ(channel["target"]["path"], "rotation");
+    const nlohmann::json& spin = g["nodes"][channel["target"]["node"].get<size_t>()];
+    EXPECT_EQ(spin["name"], "spin");
+    for (int k = 0; k < 3; ++k) EXPECT_NEAR(spin["translation"][k].get<double>(), 0.5 * (k + 1), 1e-14);
+    const nlohmann::json& pivot = g["nodes"][spin["children"][0].get<size_t>()];
+    for (int k = 0; k < 3; ++k) EXPECT_NEAR(pivot["translation"][k].get<double>(), -0.5 * (k + 1), 1e-14);
+    const nlohmann::json& input = g["accessors"][g["animations"][0]["samplers"][0]["input"].get<size_t>()];
+    EXPECT_EQ(input["count"], 6);
+    EXPECT_NEAR(input["max"][0].get<double>(), 0.5, 1e-6);
+}
+
+TEST_F(Simulate, BadInputIsRefusedWithItsExitCode) {
+    file("open.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+    struct Case {
+        std::string args;
+        int status;
+        std::string says;
+    };
+    const std::vector<Case> cases = {
+        {"simulate rigid " + box_, 2, "--omega"},
+        {"simulate rigid " + box_ + " --omega 1,0,0 --angular-momentum 1,0,0", 2, "excludes"},
+        {"simulate rigid " + box_ + " --omega 1,0", 2, "--omega 1,0"},
+        {"simulate rigid " + box_ + " --omega 1,0,0 -o " + quote((dir_ / "spin.obj").string()), 2, ".glb"},
+        {"simulate rigid " + quote((dir_ / "open.obj").string()) + " --omega 1,0,0", 4, "not a closed"},
+        {"simulate rigid " + quote((dir_ / "missing.obj").string()) + " --omega 1,0,0", 3, "missing.obj"},
+        {"simulate", 2, "subcommand"},
+    };
+    for (const Case& c : cases) {
+        const Result r = run(c.args);
+        EXPECT_EQ(r.status, c.status) << c.args << "\n" << r.err;
+        EXPECT_NE(r.err.find(c.says), std::string::npos) << c.args << "\n" << r.err;
+        EXPECT_TRUE(r.out.empty()) << c.args << " printed " << r.out;
+    }
+    EXPECT_FALSE(fs::exists(dir_ / "spin.obj"));
+}
+
+}  // namespace
