@@ -161,6 +161,7 @@ int runRigid(const RigidOptions& options) {
                      {"mass", body.mass},
                      {"center_of_mass", io::toJson(body.center_of_mass)},
                      {"principal_moments", io::toJson(spin.principalMoments())},
+                     {"principal_axes", io::toJson(spin.principalAxes())},  // column k: moment k's axis, mesh coordinates
                      {"angular_momentum", io::toJson(spin.angularMomentum())},
                      {"initial_omega", io::toJson(spin.omega(Quat{}))},
                      {"kinetic_energy", e0},
