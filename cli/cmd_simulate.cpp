@@ -1,7 +1,9 @@
 // solidkit simulate: the talk's dynamics. `rigid`: a closed mesh spinning
-// torque-free about its centre of mass (src/sim/rigid_spin.h).
+// torque-free about its centre of mass (src/sim/rigid_spin.h); `soft`: a
+// mesh as point masses on springs (src/sim/soft_body.h).
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <memory>
 #include <optional>
 #include <string>
@@ -11,12 +13,72 @@
 #include "core/base/tolerance.h"
 #include "core/check/solid_surface.h"
 #include "core/mass/mass.h"
+#include "core/mesh/edge_index.h"
 #include "core/mesh/topology.h"
 #include "query_output.h"
 #include "sim/rigid_spin.h"
+#include "sim/soft_body.h"
 
 namespace solidkit::cli {
 namespace {
+
+// What both modes take about time and output: --dt, --steps or --duration,
+// --every and -o.
+struct RunOptions {
+    double dt = 0.01;
+    std::optional<long long> steps;
+    std::optional<double> duration;
+    long long every = 1;
+    std::string output;  // -o: the animation (glTF/GLB)
+};
+
+void addRunOptions(CLI::App& cmd, RunOptions& run, long long default_steps, const std::string& animation) {
+    cmd.add_option("--dt", run.dt, "the time step")->check(CLI::PositiveNumber)->capture_default_str();
+    auto* steps = cmd.add_option("--steps", run.steps, "steps to take (default " + std::to_string(default_steps) + ")")
+                      ->check(CLI::PositiveNumber);
+    auto* duration = cmd.add_option("--duration", run.duration, "time to run: duration / dt steps, rounded")
+                         ->check(CLI::PositiveNumber);
+    steps->excludes(duration);
+    cmd.add_option("--every", run.every, "a line every K steps (0: the summary only)")
+        ->check(CLI::NonNegativeNumber)
+        ->capture_default_str();
+    cmd.add_option("-o,--output", run.output, "FILE.glb or .gltf: " + animation);
+}
+
+// The steps to take; Error{Usage} for a duration under one step, or an
+// animation named anything but glTF (before anything runs).
+long long stepCount(const RunOptions& run, long long default_steps, const std::string& command) {
+    const long long steps = run.steps      ? *run.steps
+                            : run.duration ? static_cast<long long>(std::llround(*run.duration / run.dt))
+                                           : default_steps;
+    if (steps < 1)
+        throw Error(Errc::Usage, command + ": --duration " + std::to_string(*run.duration) + " is under one step of --dt " +
+                                     std::to_string(run.dt) + "; give a longer --duration or a smaller --dt");
+    if (!run.output.empty()) {
+        const io::Format format = resolveOutputFormat(run.output, "");
+        if (format != io::Format::Glb && format != io::Format::Gltf)
+            throw Error(Errc::Usage, "-o " + run.output + ": the animation is glTF; give a name ending in .glb or .gltf");
+    }
+    return steps;
+}
+
+// The animation written (when -o asks), the summary line after the step
+// lines, the warnings on stderr: the end of either mode.
+int finishRun(const RunOptions& run, const Mesh& mesh, const io::WriteOptions& write, size_t frames, OutputBuffer& lines,
+              io::Json last, const std::vector<std::string>& warnings) {
+    if (!run.output.empty()) {
+        const io::WriteReport written = io::writeMesh(mesh, run.output, write);
+        last["output"] = io::Json{{"path", run.output},
+                                  {"format", io::formatName(written.format)},
+                                  {"frames", frames},
+                                  {"dropped", written.dropped}};
+    }
+    last["warnings"] = warnings;
+    lines.text(io::dumpJsonLine(last));
+    printWarnings(warnings);
+    writeOutput("-", lines.str());
+    return kExitOk;
+}
 
 struct RigidOptions {
     InputOptions input;
@@ -24,12 +86,8 @@ struct RigidOptions {
     std::string angular_momentum;  // x,y,z: h, world frame
     std::optional<double> density;
     std::optional<double> mass;
-    double dt = 0.01;
-    std::optional<long long> steps;
-    std::optional<double> duration;
     std::string integrator = "rk4";
-    long long every = 1;
-    std::string output;  // -o: the animation (glTF/GLB)
+    RunOptions run;
     double weld_rel = kDefaultRelTol;
 };
 
@@ -91,12 +149,8 @@ io::Json nearestAxis(const sim::TorqueFreeSpin& spin, Quat q) {
 int runRigid(const RigidOptions& options) {
     if (options.omega.empty() == options.angular_momentum.empty())
         throw Error(Errc::Usage, "simulate rigid: no spin given; give --omega x,y,z or --angular-momentum x,y,z");
-    const long long steps = options.steps   ? *options.steps
-                            : options.duration ? static_cast<long long>(std::llround(*options.duration / options.dt))
-                                               : kDefaultSteps;
-    if (steps < 1)
-        throw Error(Errc::Usage, "simulate rigid: --duration " + std::to_string(*options.duration) + " is under one step of --dt " +
-                                     std::to_string(options.dt) + "; give a longer --duration or a smaller --dt");
+    const RunOptions& run = options.run;
+    const long long steps = stepCount(run, kDefaultSteps, "simulate rigid");
     const io::ReadResult read = readInput(options.input);
     std::vector<std::string> warnings = read.report.warnings;
     const MassProperties body = bodyOf(read.mesh, options, warnings);
@@ -110,15 +164,10 @@ int runRigid(const RigidOptions& options) {
     auto relative = [](double value, double reference) {
         return reference > 0 ? (value - reference) / reference : value - reference;
     };
-    if (!options.output.empty()) {
-        const io::Format format = resolveOutputFormat(options.output, "");
-        if (format != io::Format::Glb && format != io::Format::Gltf)
-            throw Error(Errc::Usage, "-o " + options.output + ": the animation is glTF; give a name ending in .glb or .gltf");
-    }
     // The animation's keyframes: every --every steps, or with --every 0 at
     // most 1000 evenly; and the last step.
     const long long key_every =
-        options.every > 0 ? options.every : std::max<long long>(1, (steps + 999) / 1000);
+        run.every > 0 ? run.every : std::max<long long>(1, (steps + 999) / 1000);
     io::WriteOptions::RotationAnimation animation;
     animation.pivot = body.center_of_mass;
 
@@ -134,12 +183,12 @@ int runRigid(const RigidOptions& options) {
         max_energy_drift = std::max(max_energy_drift, std::fabs(energy_drift));
         max_momentum_drift = std::max(max_momentum_drift, std::fabs(momentum_drift));
         if (step % key_every == 0 || step == steps) {
-            animation.times.push_back(static_cast<double>(step) * options.dt);
+            animation.times.push_back(static_cast<double>(step) * run.dt);
             animation.rotations.push_back(q);
         }
-        if (options.every == 0 || step % options.every != 0) return;
+        if (run.every == 0 || step % run.every != 0) return;
         lines.text(io::dumpJsonLine(io::Json{{"step", step},
-                                         {"t", static_cast<double>(step) * options.dt},
+                                         {"t", static_cast<double>(step) * run.dt},
                                          {"quaternion", io::toJson(q)},
                                          {"omega", io::toJson(w)},
                                          {"omega_body", io::toJson(transpose(toMatrix(q)) * w)},
@@ -150,14 +199,14 @@ int runRigid(const RigidOptions& options) {
     };
     report(0);
     for (long long s = 1; s <= steps; ++s) {
-        q = spin.step(q, options.dt, integrator);
+        q = spin.step(q, run.dt, integrator);
         report(s);
     }
 
     io::Json summary{{"integrator", options.integrator},
-                     {"dt", options.dt},
+                     {"dt", run.dt},
                      {"steps", steps},
-                     {"duration", static_cast<double>(steps) * options.dt},
+                     {"duration", static_cast<double>(steps) * run.dt},
                      {"mass", body.mass},
                      {"center_of_mass", io::toJson(body.center_of_mass)},
                      {"principal_moments", io::toJson(spin.principalMoments())},
@@ -177,21 +226,11 @@ int runRigid(const RigidOptions& options) {
                   {"input", inputJson(options.input, read.report)},
                   {"units", "lengths in mesh units, time in the units of --dt, angles in radians; mass = density × "
                             "volume; energy in mass × length² / time²"},
-                  {"summary", std::move(summary)},
-                  {"warnings", warnings}};
-    if (!options.output.empty()) {
-        io::WriteOptions write;
-        write.rotation_animation = std::move(animation);
-        const io::WriteReport written = io::writeMesh(read.mesh, options.output, write);
-        last["output"] = io::Json{{"path", options.output},
-                                  {"format", io::formatName(written.format)},
-                                  {"keyframes", write.rotation_animation->times.size()},
-                                  {"dropped", written.dropped}};
-    }
-    lines.text(io::dumpJsonLine(last));
-    printWarnings(warnings);
-    writeOutput("-", lines.str());
-    return kExitOk;
+                  {"summary", std::move(summary)}};
+    io::WriteOptions write;
+    const size_t frames = animation.times.size();
+    write.rotation_animation = std::move(animation);
+    return finishRun(run, read.mesh, write, frames, lines, std::move(last), warnings);
 }
 
 void registerRigid(CLI::App& simulate, Action& action) {
@@ -207,30 +246,304 @@ void registerRigid(CLI::App& simulate, Action& action) {
     auto* density = cmd->add_option("--density", options->density, "mass per unit volume (default 1)")->check(CLI::PositiveNumber);
     auto* mass = cmd->add_option("--mass", options->mass, "total mass; the density follows from the volume")->check(CLI::PositiveNumber);
     density->excludes(mass);
-    cmd->add_option("--dt", options->dt, "the time step")->check(CLI::PositiveNumber)->capture_default_str();
-    auto* steps = cmd->add_option("--steps", options->steps, "steps to take (default 1000)")->check(CLI::PositiveNumber);
-    auto* duration = cmd->add_option("--duration", options->duration, "time to run: duration / dt steps, rounded")
-                         ->check(CLI::PositiveNumber);
-    steps->excludes(duration);
     cmd->add_option("--integrator", options->integrator, "euler, rk4, exact or splitting")
         ->check(CLI::IsMember({"euler", "rk4", "exact", "splitting"}))
         ->capture_default_str();
-    cmd->add_option("--every", options->every, "a line every K steps (0: the summary only)")
-        ->check(CLI::NonNegativeNumber)
-        ->capture_default_str();
-    cmd->add_option("-o,--output", options->output,
-                    "FILE.glb or .gltf: the mesh with its spin as a node animation (keyframes at the reported steps)");
+    addRunOptions(*cmd, options->run, kDefaultSteps, "the mesh with its spin as a node animation (keyframes at the reported steps)");
     addWeldToleranceOption(*cmd, options->weld_rel);
     cmd->footer(helpFooter("solidkit simulate rigid part.obj --omega 0,5,0.01 --dt 0.001 --duration 20 | tail -1 | jq .summary"));
     cmd->callback([options, &action] { action = [options] { return runRigid(*options); }; });
 }
 
+// ---- simulate soft ------------------------------------------------------------
+
+struct SoftOptions {
+    InputOptions input;
+    std::string springs = "edges";  // edges | edges+bending
+    double k = 100;
+    double damping = 0.1;
+    double mass = 1;
+    std::string solver = "implicit";
+    int iterations = 10;
+    RunOptions run;
+    std::string gravity = "0,0,-9.81";
+    std::vector<std::string> pins;  // 'x<0.01', ...
+    std::string pin_vertices;       // a file of vertex indices
+    std::optional<double> ground;
+    double weld_rel = kDefaultRelTol;
+};
+
+constexpr long long kDefaultSoftSteps = 100;
+
+// --pin 'x<0.01': an axis, a comparison (<, <=, >, >=) and a number.
+struct PinRule {
+    int axis = 0;
+    std::string op;
+    double value = 0;
+    bool holds(Vec3 p) const {
+        const double c = p[axis];
+        return op == "<" ? c < value : op == "<=" ? c <= value : op == ">" ? c > value : c >= value;
+    }
+};
+
+PinRule parsePin(const std::string& text) {
+    const std::string form = "give an axis, a comparison and a number, as 'x<0.01' or 'z>=1.5'";
+    if (text.size() < 3 || (text[0] != 'x' && text[0] != 'y' && text[0] != 'z'))
+        throw Error(Errc::Usage, "--pin " + text + ": not a rule; " + form);
+    PinRule rule;
+    rule.axis = text[0] - 'x';
+    const size_t op_length = text[2] == '=' ? 2 : 1;
+    rule.op = text.substr(1, op_length);
+    if (rule.op != "<" && rule.op != "<=" && rule.op != ">" && rule.op != ">=")
+        throw Error(Errc::Usage, "--pin " + text + ": \"" + rule.op + "\" is not a comparison; " + form);
+    rule.value = parseNumbers(text.substr(1 + op_length), 1, "--pin", form)[0];
+    return rule;
+}
+
+// The vertex indices of --pin-vertices: whitespace-separated, 0-based.
+std::vector<uint32_t> readPinVertices(const std::string& path, size_t vertices) {
+    std::ifstream in(path);
+    if (!in) throw Error(Errc::InvalidInput, path + ": cannot be read; give a file of vertex indices, one or more per line");
+    std::vector<uint32_t> out;
+    std::string word;
+    while (in >> word) {
+        size_t used = 0;
+        unsigned long long v = 0;
+        try {
+            v = std::stoull(word, &used);
+        } catch (const std::exception&) {
+            used = 0;
+        }
+        if (used != word.size() || word[0] == '-' || v >= vertices)
+            throw Error(Errc::InvalidInput, path + ": \"" + word + "\" is not a vertex index of the mesh (0 to " +
+                                                std::to_string(vertices - 1) + "); give 0-based indices");
+        out.push_back(static_cast<uint32_t>(v));
+    }
+    return out;
+}
+
+sim::SoftSolver solverNamed(const std::string& name) {
+    if (name == "pbd") return sim::SoftSolver::Pbd;
+    if (name == "explicit") return sim::SoftSolver::Explicit;
+    return sim::SoftSolver::Implicit;
+}
+
+// The body the mesh makes: one point per welded vertex (UV seams do not
+// tear), mass lumped by area (a third of each triangle's to each corner,
+// scaled to the total), springs on the edges and, with bending, across each
+// edge shared by two triangles between their opposite corners.
+struct MeshBody {
+    sim::SoftBody body;
+    std::vector<uint32_t> point_of;  // per mesh vertex, its point
+    size_t bending = 0;
+};
+
+MeshBody meshBody(const Mesh& mesh, const SoftOptions& options) {
+    const Weld weld = weldPositions(mesh.positions, absoluteTolerance(bounds(mesh), options.weld_rel));
+    MeshBody out;
+    out.point_of.assign(mesh.positions.size(), UINT32_MAX);
+    std::vector<uint32_t> vertex_of;  // per point, its representative vertex
+    for (size_t v = 0; v < mesh.positions.size(); ++v) {
+        const uint32_t r = weld.representative[v];
+        if (out.point_of[r] == UINT32_MAX) {
+            out.point_of[r] = static_cast<uint32_t>(vertex_of.size());
+            vertex_of.push_back(r);
+        }
+        out.point_of[v] = out.point_of[r];
+    }
+    sim::SoftBody& b = out.body;
+    const size_t n = vertex_of.size();
+    for (uint32_t v : vertex_of) b.positions.push_back(mesh.positions[v]);
+    b.velocities.assign(n, Vec3{});
+    b.pinned.assign(n, false);
+    std::vector<double> area(n, 0.0);
+    double total = 0;
+    for (const Triangle& t : mesh.triangles) {
+        const double a = 0.5 * length(cross(mesh.positions[t[1]] - mesh.positions[t[0]], mesh.positions[t[2]] - mesh.positions[t[0]]));
+        for (uint32_t c : t) area[out.point_of[c]] += a / 3;
+        total += a;
+    }
+    if (!(total > 0))
+        throw Error(Errc::Geometry, options.input.path + ": its triangles have no area; a soft body needs a surface to lump its mass on");
+    // A point on no triangle of any area gets the mean share.
+    const double mean = total / static_cast<double>(n);
+    for (double& a : area)
+        if (!(a > 0)) a = mean;
+    double sum = 0;
+    for (double a : area) sum += a;
+    for (double a : area) b.masses.push_back(options.mass * a / sum);
+
+    std::vector<Triangle> welded(mesh.triangles.size());
+    for (size_t t = 0; t < mesh.triangles.size(); ++t)
+        for (int c = 0; c < 3; ++c) welded[t][c] = out.point_of[mesh.triangles[t][c]];
+    std::vector<uint32_t> identity(n);
+    for (size_t i = 0; i < n; ++i) identity[i] = static_cast<uint32_t>(i);
+    const EdgeIndex edges(welded, identity);
+    auto spring = [&](uint32_t a, uint32_t c) {
+        b.springs.push_back({a, c, length(b.positions[a] - b.positions[c]), options.k, options.damping});
+    };
+    for (const IndexedEdge& e : edges.edges()) spring(e.lo, e.hi);
+    if (options.springs == "edges+bending") {
+        std::vector<std::pair<uint32_t, uint32_t>> across;
+        for (size_t e = 0; e < edges.edges().size(); ++e) {
+            const std::span<const EdgeUse> uses = edges.uses(e);
+            if (uses.size() != 2) continue;
+            auto opposite = [&](const EdgeUse& u) { return welded[u.triangle][3 - u.lo_corner - u.hi_corner]; };
+            const uint32_t p = opposite(uses[0]), q = opposite(uses[1]);
+            if (p != q && edges.find(p, q) == SIZE_MAX) across.emplace_back(std::min(p, q), std::max(p, q));
+        }
+        std::sort(across.begin(), across.end());
+        across.erase(std::unique(across.begin(), across.end()), across.end());
+        for (const auto& [p, q] : across) spring(p, q);
+        out.bending = across.size();
+    }
+    return out;
+}
+
+int runSoft(const SoftOptions& options) {
+    const RunOptions& run = options.run;
+    const long long steps = stepCount(run, kDefaultSoftSteps, "simulate soft");
+    std::vector<PinRule> rules;
+    for (const std::string& text : options.pins) rules.push_back(parsePin(text));
+    const Vec3 gravity = vectorOption(options.gravity, "--gravity");
+    const io::ReadResult read = readInput(options.input);
+    const Mesh& mesh = read.mesh;
+    if (mesh.triangles.empty())
+        throw Error(Errc::Geometry, options.input.path + ": has no triangles; a soft body needs a surface for its springs");
+    std::vector<std::string> warnings = read.report.warnings;
+    MeshBody made = meshBody(mesh, options);
+    sim::SoftBody& body = made.body;
+    body.gravity = gravity;
+    body.ground = options.ground;
+    for (size_t v = 0; v < mesh.positions.size(); ++v)
+        for (const PinRule& rule : rules)
+            if (rule.holds(mesh.positions[v])) body.pinned[made.point_of[v]] = true;
+    if (!options.pin_vertices.empty())
+        for (uint32_t v : readPinVertices(options.pin_vertices, mesh.positions.size())) body.pinned[made.point_of[v]] = true;
+    const size_t pinned = static_cast<size_t>(std::count(body.pinned.begin(), body.pinned.end(), true));
+    if (!rules.empty() && pinned == 0) warnings.push_back("--pin: no vertex matches; nothing is pinned");
+
+    sim::SoftStepOptions step_options;
+    step_options.solver = solverNamed(options.solver);
+    step_options.iterations = options.iterations;
+    const long long key_every = run.every > 0 ? run.every : std::max<long long>(1, (steps + 99) / 100);
+    io::WriteOptions::MorphAnimation animation;
+    auto frame = [&] {
+        std::vector<Vec3> positions(mesh.positions.size());
+        for (size_t v = 0; v < positions.size(); ++v) positions[v] = body.positions[made.point_of[v]];
+        return positions;
+    };
+
+    OutputBuffer lines;
+    const sim::SoftEnergy e0 = sim::energyOf(body);
+    double max_stretch = 0;
+    long long cg_total = 0;
+    int cg_most = 0;
+    double cg_worst = 0;
+    sim::SoftStepReport last_report;
+    auto report = [&](long long step) {
+        const double stretch = sim::maxStretch(body);
+        if (!(stretch <= max_stretch)) max_stretch = stretch;  // NaN once the body blows up
+        if (step % key_every == 0 || step == steps) {
+            animation.times.push_back(static_cast<double>(step) * run.dt);
+            animation.frames.push_back(frame());
+        }
+        if (run.every == 0 || step % run.every != 0) return;
+        const sim::SoftEnergy e = sim::energyOf(body);
+        io::Json line{{"step", step},
+                      {"t", static_cast<double>(step) * run.dt},
+                      {"kinetic_energy", e.kinetic},
+                      {"spring_energy", e.spring},
+                      {"gravity_energy", e.gravity},
+                      {"max_stretch", stretch}};
+        if (step_options.solver == sim::SoftSolver::Implicit && step > 0) {
+            line["cg_iterations"] = last_report.cg_iterations;
+            line["cg_residual"] = last_report.cg_residual;
+        }
+        lines.text(io::dumpJsonLine(line));
+    };
+    report(0);
+    for (long long s = 1; s <= steps; ++s) {
+        last_report = sim::step(body, run.dt, step_options);
+        cg_total += last_report.cg_iterations;
+        cg_most = std::max(cg_most, last_report.cg_iterations);
+        cg_worst = std::max(cg_worst, last_report.cg_residual);
+        report(s);
+    }
+    const sim::SoftEnergy e = sim::energyOf(body);
+    bool finite = true;
+    for (const Vec3& p : body.positions) finite = finite && std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z);
+    if (!finite)
+        warnings.push_back("the simulation blew up (positions are no longer finite): " + options.solver +
+                           " is unstable at this --dt; take a smaller --dt, or --solver implicit");
+    io::Json summary{{"solver", options.solver},
+                     {"springs", options.springs},
+                     {"dt", run.dt},
+                     {"steps", steps},
+                     {"duration", static_cast<double>(steps) * run.dt},
+                     {"points", body.positions.size()},
+                     {"spring_count", body.springs.size()},
+                     {"bending_springs", made.bending},
+                     {"pinned", pinned},
+                     {"mass", options.mass},
+                     {"initial_energy", e0.kinetic + e0.spring + e0.gravity},
+                     {"final_energy", e.kinetic + e.spring + e.gravity},
+                     {"final_kinetic_energy", e.kinetic},
+                     {"final_max_stretch", sim::maxStretch(body)},
+                     {"max_stretch", max_stretch},
+                     {"finite", finite}};
+    if (step_options.solver == sim::SoftSolver::Implicit)
+        summary["cg"] = io::Json{{"iterations_per_step", static_cast<double>(cg_total) / static_cast<double>(steps)},
+                                 {"most_iterations", cg_most},
+                                 {"worst_residual", cg_worst}};
+    io::Json last{{"solidkit", header("simulate soft")},
+                  {"input", inputJson(options.input, read.report)},
+                  {"units", "lengths in mesh units, time in the units of --dt, mass in the units of --mass; stiffness "
+                            "in mass / time², energy in mass × length² / time²"},
+                  {"summary", std::move(summary)}};
+    io::WriteOptions write;
+    const size_t frames = animation.times.size();
+    write.morph_animation = std::move(animation);
+    return finishRun(run, mesh, write, frames, lines, std::move(last), warnings);
+}
+
+void registerSoft(CLI::App& simulate, Action& action) {
+    auto options = std::make_shared<SoftOptions>();
+    CLI::App* cmd = simulate.add_subcommand(
+        "soft", "A mesh as point masses on springs: position-based, explicit or implicit (Baraff-Witkin) steps");
+    addInputOptions(*cmd, options->input);
+    cmd->add_option("--springs", options->springs, "edges (one spring per mesh edge) or edges+bending (and one across each edge)")
+        ->check(CLI::IsMember({"edges", "edges+bending"}))
+        ->capture_default_str();
+    cmd->add_option("--k", options->k, "spring stiffness (mass / time²)")->check(CLI::PositiveNumber)->capture_default_str();
+    cmd->add_option("--damping", options->damping, "damping along each spring (mass / time)")
+        ->check(CLI::NonNegativeNumber)
+        ->capture_default_str();
+    cmd->add_option("--mass", options->mass, "total mass, lumped on the vertices by area")->check(CLI::PositiveNumber)->capture_default_str();
+    cmd->add_option("--solver", options->solver, "pbd, explicit or implicit")
+        ->check(CLI::IsMember({"pbd", "explicit", "implicit"}))
+        ->capture_default_str();
+    cmd->add_option("--iterations", options->iterations, "PBD passes over the springs a step")
+        ->check(CLI::Range(1, 100000))
+        ->capture_default_str();
+    cmd->add_option("--gravity", options->gravity, "x,y,z: the acceleration of gravity")->capture_default_str();
+    cmd->add_option("--pin", options->pins, "a rule on the rest position, as 'x<0.01' (<, <=, >, >=): matching vertices never move (repeatable)");
+    cmd->add_option("--pin-vertices", options->pin_vertices, "a file of 0-based vertex indices to pin");
+    cmd->add_option("--ground", options->ground, "the plane z = GROUND, which no point passes");
+    addRunOptions(*cmd, options->run, kDefaultSoftSteps,
+                  "the mesh with one morph target per reported step, stepped through by an animation");
+    addWeldToleranceOption(*cmd, options->weld_rel);
+    cmd->footer(helpFooter("solidkit simulate soft cloth.obj --pin 'y>0.99' --springs edges+bending --k 500 --duration 2 -o cloth.glb"));
+    cmd->callback([options, &action] { action = [options] { return runSoft(*options); }; });
+}
+
 }  // namespace
 
 void registerSimulate(CLI::App& app, Action& action) {
-    CLI::App* cmd = app.add_subcommand("simulate", "The talk's dynamics: a rigid body's torque-free spin");
+    CLI::App* cmd = app.add_subcommand("simulate", "The talk's dynamics: a rigid body's torque-free spin, soft bodies on springs");
     cmd->require_subcommand(1);
     registerRigid(*cmd, action);
+    registerSoft(*cmd, action);
 }
 
 }  // namespace solidkit::cli

@@ -21,6 +21,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <map>
 #include <sstream>
 
 #include "core/base/error.h"
@@ -192,6 +193,7 @@ public:
 
 private:
     tinygltf::Model finish(std::vector<int> scene_nodes) {
+        if (options_.morph_animation) addMorphAnimation(*options_.morph_animation);
         if (options_.rotation_animation) scene_nodes = {addRotationAnimation(*options_.rotation_animation, scene_nodes)};
         tinygltf::Scene scene;
         scene.nodes = scene_nodes;
@@ -199,6 +201,67 @@ private:
         model_.defaultScene = 0;
         if (model_.buffers[0].data.empty()) model_.buffers.clear();  // glTF buffers must not be empty
         return std::move(model_);
+    }
+
+    // WriteOptions::morph_animation: one POSITION target per frame, the
+    // displacements of the primitive's vertices (in its order) from the
+    // positions written.
+    void addMorphTargets(tinygltf::Primitive& p, const std::vector<uint32_t>& vertices) {
+        const WriteOptions::MorphAnimation& a = *options_.morph_animation;
+        for (const std::vector<Vec3>& frame : a.frames) {
+            if (frame.size() != mesh_.positions.size())
+                throw Error(Errc::Internal, "glTF output: a morph frame of " + std::to_string(frame.size()) +
+                                                " positions for a mesh of " + std::to_string(mesh_.positions.size()));
+            std::vector<float> d(vertices.size() * 3);
+            std::vector<double> lo(3, std::numeric_limits<double>::infinity()), hi(3, -std::numeric_limits<double>::infinity());
+            for (size_t i = 0; i < vertices.size(); ++i)
+                for (int c = 0; c < 3; ++c) {
+                    // The displacement from the float32 position written, so that base + target is the frame's float.
+                    const auto base = static_cast<float>(mesh_.positions[vertices[i]][c]);
+                    const auto f = static_cast<float>(static_cast<double>(static_cast<float>(frame[vertices[i]][c])) - base);
+                    d[i * 3 + static_cast<size_t>(c)] = f;
+                    lo[static_cast<size_t>(c)] = std::min(lo[static_cast<size_t>(c)], static_cast<double>(f));
+                    hi[static_cast<size_t>(c)] = std::max(hi[static_cast<size_t>(c)], static_cast<double>(f));
+                }
+            std::map<std::string, int> target;
+            target["POSITION"] = addAccessor(d.data(), d.size() * 4, kFloat, TINYGLTF_TYPE_VEC3, vertices.size(), kTargetVertices);
+            model_.accessors.back().minValues = lo;  // required for POSITION, targets too
+            model_.accessors.back().maxValues = hi;
+            p.targets.push_back(std::move(target));
+        }
+    }
+
+    // WriteOptions::morph_animation: every mesh's weights stepped through the
+    // frames, one channel per node with a mesh over one shared sampler.
+    void addMorphAnimation(const WriteOptions::MorphAnimation& a) {
+        const size_t n = a.times.size();
+        if (n == 0 || a.frames.size() != n)
+            throw Error(Errc::Internal, "glTF output: a morph animation with " + std::to_string(n) + " times and " +
+                                            std::to_string(a.frames.size()) + " frames");
+        for (tinygltf::Mesh& mesh : model_.meshes) mesh.weights.assign(n, 0.0);
+        std::vector<float> times(n), weights(n * n, 0.0f);
+        for (size_t k = 0; k < n; ++k) {
+            times[k] = static_cast<float>(a.times[k]);
+            weights[k * n + k] = 1.0f;
+        }
+        tinygltf::AnimationSampler sampler;
+        sampler.input = addAccessor(times.data(), times.size() * 4, kFloat, TINYGLTF_TYPE_SCALAR, n, 0);
+        model_.accessors.back().minValues = {static_cast<double>(times.front())};
+        model_.accessors.back().maxValues = {static_cast<double>(times.back())};
+        sampler.output = addAccessor(weights.data(), weights.size() * 4, kFloat, TINYGLTF_TYPE_SCALAR, n * n, 0);
+        sampler.interpolation = "STEP";
+        tinygltf::Animation animation;
+        animation.name = "frames";
+        animation.samplers.push_back(std::move(sampler));
+        for (size_t node = 0; node < model_.nodes.size(); ++node) {
+            if (model_.nodes[node].mesh < 0) continue;
+            tinygltf::AnimationChannel channel;
+            channel.sampler = 0;
+            channel.target_node = static_cast<int>(node);
+            channel.target_path = "weights";
+            animation.channels.push_back(std::move(channel));
+        }
+        model_.animations.push_back(std::move(animation));
     }
 
     // WriteOptions::rotation_animation: the "spin" node over the "pivot" node
@@ -407,6 +470,7 @@ private:
                 addAccessor(j.data(), j.size() * 2, kUnsignedShort, TINYGLTF_TYPE_VEC4, k, kTargetVertices);
             p.attributes["WEIGHTS_0"] = addAccessor(w.data(), w.size() * 4, kFloat, TINYGLTF_TYPE_VEC4, k, kTargetVertices);
         }
+        if (options_.morph_animation) addMorphTargets(p, vertices);
         if (!indices.empty()) {
             // u16 while every index stays below 65535 (glTF reserves each type's maximum), else u32.
             if (k <= 65535) {

@@ -240,7 +240,7 @@ std::string encodeNamed(const Mesh& mesh, Format format, const WriteOptions& opt
                         const std::string& name) {
     checkSomethingToWrite(mesh.positions.size(), mesh.triangles.size(), format, name);
     report.format = format;
-    if (options.rotation_animation && format != Format::Gltf && format != Format::Glb)
+    if ((options.rotation_animation || options.morph_animation) && format != Format::Gltf && format != Format::Glb)
         report.dropped.push_back("animation");
     return detail::writeMeshFile(mesh, format, options, report);
 }

@@ -111,6 +111,17 @@ struct WriteOptions {
         std::vector<Quat> rotations;
     };
     std::optional<RotationAnimation> rotation_animation;
+    // glTF/GLB: the mesh's positions at `times[k]` (seconds, increasing) are
+    // `frames[k]` (one position per mesh vertex), as morph targets, one per
+    // frame (its displacements from the positions written), whose weights an
+    // animation steps through: at times[k] target k has weight 1 and every
+    // other 0 (STEP interpolation), so any viewer plays the frames as they
+    // are. Other formats drop it (reported as "animation").
+    struct MorphAnimation {
+        std::vector<double> times;
+        std::vector<std::vector<Vec3>> frames;
+    };
+    std::optional<MorphAnimation> morph_animation;
 };
 
 // Whether `format` written with `options` stores positions as float32 (binary

@@ -241,9 +241,11 @@ SoftEnergy energyOf(const SoftBody& body) {
 
 double maxStretch(const SoftBody& body) {
     double worst = 0;
-    for (const Spring& s : body.springs)
-        if (s.rest > 0)
-            worst = std::max(worst, std::fabs(length(body.positions[s.a] - body.positions[s.b]) - s.rest) / s.rest);
+    for (const Spring& s : body.springs) {
+        if (!(s.rest > 0)) continue;
+        const double stretch = std::fabs(length(body.positions[s.a] - body.positions[s.b]) - s.rest) / s.rest;
+        if (!(stretch <= worst)) worst = stretch;  // a NaN (a body that blew up) stays NaN
+    }
     return worst;
 }
 

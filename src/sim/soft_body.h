@@ -84,7 +84,8 @@ struct SoftEnergy {
 };
 SoftEnergy energyOf(const SoftBody& body);
 
-// The largest |(|p| − r)| / r over the springs (0 when there are none).
+// The largest |(|p| − r)| / r over the springs (0 when there are none; NaN
+// once a position is not finite).
 double maxStretch(const SoftBody& body);
 
 }  // namespace solidkit::sim

@@ -76,6 +76,7 @@ TEST_F(Contract, NoCommandOverwritesItsMesh) {
     // simulate's animation is glTF: over its own input, a GLB.
     ASSERT_EQ(run("convert " + p("m.obj") + " -o " + p("m.glb")).status, 0);
     expectRefused("simulate rigid " + p("m.glb") + " --omega 1,0,0 --steps 2 -o " + p("m.glb"), "m.glb");
+    expectRefused("simulate soft " + p("m.glb") + " --steps 2 -o " + p("m.glb"), "m.glb");
 }
 
 TEST_F(Contract, NoCommandOverwritesItsRecords) {
@@ -151,6 +152,7 @@ TEST_F(Contract, ReportOnAFullDeviceExitsFive) {
         "contact " + m + " " + m,
         "contact " + m + " --all-pairs",
         "simulate rigid " + m + " --omega 1,0,0 --steps 2",
+        "simulate soft " + m + " --steps 2",
         "--version",
         "hull --help",
     };

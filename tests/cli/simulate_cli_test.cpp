@@ -2,7 +2,9 @@
 // properties are known in closed form (I = m/12 (b² + c², a² + c², a² + b²)):
 // the moments and energy it starts from, a spin about the largest axis that
 // stays there, Euler gaining energy where RK4 does not, the NDJSON layout,
-// the animation file, and bad input with its exit codes.
+// the animation file, and bad input with its exit codes. `simulate soft` on
+// a grid cloth: its springs counted, hanging to rest, the explicit step
+// blowing up where the implicit one does not, the morph animation, bad input.
 #include <cstdint>
 #include <cstring>
 #include <sstream>
@@ -128,7 +130,7 @@ TEST_F(Simulate, TheAnimationTurnsTheMeshAboutItsCentreOfMass) {
     const Result r = run("simulate rigid " + box_ + " --omega 1,2,0.5 --steps 50 --every 10 -o " + quote(out));
     ASSERT_EQ(r.status, 0) << r.err;
     const nlohmann::json last = lines(r.out).back();
-    EXPECT_EQ(last["output"]["keyframes"], 6);
+    EXPECT_EQ(last["output"]["frames"], 6);
     const nlohmann::json g = glbJson(slurp(out));
     ASSERT_TRUE(g.is_object());
     ASSERT_EQ(g["animations"].size(), 1u);
@@ -167,6 +169,97 @@ TEST_F(Simulate, BadInputIsRefusedWithItsExitCode) {
         EXPECT_TRUE(r.out.empty()) << c.args << " printed " << r.out;
     }
     EXPECT_FALSE(fs::exists(dir_ / "spin.obj"));
+}
+
+// ---- simulate soft -------------------------------------------------------------
+
+// An n x n grid of the unit square in the x-z plane (a cloth hanging from z = 1).
+std::string clothObj(int n) {
+    std::string s;
+    for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j)
+            s += "v " + std::to_string(j / double(n - 1)) + " 0 " + std::to_string(i / double(n - 1)) + "\n";
+    for (int i = 0; i + 1 < n; ++i)
+        for (int j = 0; j + 1 < n; ++j) {
+            const int a = i * n + j + 1, b = a + 1, c = a + n, d = c + 1;
+            s += "f " + std::to_string(a) + " " + std::to_string(b) + " " + std::to_string(d) + "\n";
+            s += "f " + std::to_string(a) + " " + std::to_string(d) + " " + std::to_string(c) + "\n";
+        }
+    return s;
+}
+
+TEST_F(Simulate, AClothPinnedAtItsTopEdgeHangsAndSettles) {
+    const std::string cloth = quote(file("cloth.obj", clothObj(8)).string());
+    const Result r = run("simulate soft " + cloth + " --pin 'z>0.99' --springs edges+bending --k 200 --damping 0.5 "
+                         "--dt 0.02 --duration 20 --every 0");
+    ASSERT_EQ(r.status, 0) << r.err;
+    const nlohmann::json s = lines(r.out).back()["summary"];
+    EXPECT_EQ(s["points"], 64);
+    // 7 x 8 edges each way and 49 diagonals; a bending spring across every interior edge.
+    EXPECT_EQ(s["spring_count"].get<int>() - s["bending_springs"].get<int>(), 2 * 7 * 8 + 49);
+    EXPECT_GT(s["bending_springs"].get<int>(), 0);
+    EXPECT_EQ(s["pinned"], 8);
+    EXPECT_EQ(s["finite"], true);
+    // It fell (gravity energy went down) and came to rest.
+    EXPECT_LT(s["final_energy"].get<double>(), s["initial_energy"].get<double>());
+    EXPECT_LT(s["final_kinetic_energy"].get<double>(), 1e-8);
+    EXPECT_LT(s["cg"]["worst_residual"].get<double>(), 1e-9);
+}
+
+TEST_F(Simulate, ExplicitBlowsUpWhereImplicitDoesNotAndSaysSo) {
+    const std::string cloth = quote(file("cloth.obj", clothObj(8)).string());
+    const std::string args = " --pin 'z>0.99' --k 5000 --dt 0.02 --steps 200 --every 0";
+    const Result e = run("simulate soft " + cloth + args + " --solver explicit");
+    const Result i = run("simulate soft " + cloth + args + " --solver implicit");
+    ASSERT_EQ(e.status, 0) << e.err;
+    ASSERT_EQ(i.status, 0) << i.err;
+    EXPECT_EQ(lines(e.out).back()["summary"]["finite"], false);
+    EXPECT_NE(e.err.find("blew up"), std::string::npos) << e.err;
+    EXPECT_EQ(lines(i.out).back()["summary"]["finite"], true);
+}
+
+TEST_F(Simulate, TheSoftAnimationHasAMorphTargetPerFrame) {
+    const std::string cloth = quote(file("cloth.obj", clothObj(5)).string());
+    const std::string out = (dir_ / "cloth.glb").string();
+    const Result r = run("simulate soft " + cloth + " --pin 'z>0.99' --steps 20 --every 5 -o " + quote(out));
+    ASSERT_EQ(r.status, 0) << r.err;
+    const std::vector<nlohmann::json> all = lines(r.out);
+    ASSERT_EQ(all.size(), 6u);  // steps 0, 5, 10, 15, 20 and the summary
+    EXPECT_EQ(all.back()["output"]["frames"], 5);
+    const nlohmann::json g = glbJson(slurp(out));
+    ASSERT_TRUE(g.is_object());
+    EXPECT_EQ(g["meshes"][0]["primitives"][0]["targets"].size(), 5u);
+    EXPECT_EQ(g["meshes"][0]["weights"].size(), 5u);
+    const nlohmann::json& sampler = g["animations"][0]["samplers"][0];
+    EXPECT_EQ(sampler["interpolation"], "STEP");
+    EXPECT_EQ(g["accessors"][sampler["output"].get<size_t>()]["count"], 25);
+    EXPECT_EQ(g["animations"][0]["channels"][0]["target"]["path"], "weights");
+}
+
+TEST_F(Simulate, BadSoftInputIsRefusedWithItsExitCode) {
+    const std::string cloth = quote(file("cloth.obj", clothObj(4)).string());
+    file("pins.txt", "0 1 99\n");
+    struct Case {
+        std::string args;
+        int status;
+        std::string says;
+    };
+    const std::vector<Case> cases = {
+        {"simulate soft " + cloth + " --pin 'w<1'", 2, "--pin w<1"},
+        {"simulate soft " + cloth + " --pin 'x!1'", 2, "comparison"},
+        {"simulate soft " + cloth + " --pin 'x<abc'", 2, "abc"},
+        {"simulate soft " + cloth + " --gravity 0,0", 2, "--gravity"},
+        {"simulate soft " + cloth + " --pin-vertices " + quote((dir_ / "pins.txt").string()), 3, "\"99\""},
+        {"simulate soft " + cloth + " --pin-vertices " + quote((dir_ / "none.txt").string()), 3, "none.txt"},
+        {"simulate soft " + cloth + " -o " + quote((dir_ / "cloth.stl").string()), 2, ".glb"},
+        {"simulate soft " + cloth + " --solver verlet", 2, "verlet"},
+    };
+    for (const Case& c : cases) {
+        const Result r = run(c.args);
+        EXPECT_EQ(r.status, c.status) << c.args << "\n" << r.err;
+        EXPECT_NE(r.err.find(c.says), std::string::npos) << c.args << "\n" << r.err;
+        EXPECT_TRUE(r.out.empty()) << c.args << " printed " << r.out;
+    }
 }
 
 }  // namespace

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Khronos' glTF-Validator on what `solidkit convert` and `solidkit simulate
-# rigid -o` write: every glTF and GLB must have no errors. Inputs: the meshes in data/ (to .glb and .gltf), every
+# -o` write: every glTF and GLB must have no errors. Inputs: the meshes in data/ (to .glb and .gltf), every
 # corpus mesh, every OBJ/OFF/PLY/STL/glTF/GLB of Debian's assimp-testmodels that
 # solidkit reads (exit 0; each to .glb), and a hand-made OBJ whose normals are
 # zero or not unit length. A conversion that fails is a failure too.
@@ -48,15 +48,20 @@ for input in "$root/data/spot.obj" "$root/data/nested.glb" "$root/data/cube.obj"
   convert "$input" "$work/$n-$name.gltf"
 done
 
-# A node animation: simulate rigid's spin of a mesh about its centre of mass.
-for ext in glb gltf; do
-  if "$solidkit" simulate rigid "$root/data/spot.obj" --omega 0,5,0.05 --steps 200 --every 10 \
-       -o "$work/spin.$ext" >/dev/null 2>"$work/err"; then
-    outputs+=("$work/spin.$ext")
+# Animations: simulate rigid's spin of a mesh about its centre of mass (a
+# node rotation), and simulate soft's frames (morph targets and weights).
+simulate() {  # simulate OUTPUT ARGS...
+  local out="$1"; shift
+  if "$solidkit" simulate "$@" -o "$out" >/dev/null 2>"$work/err"; then
+    outputs+=("$out")
   else
-    echo "FAILED: solidkit simulate rigid -o spin.$ext: $(head -c 400 "$work/err")"
+    echo "FAILED: solidkit simulate $* -o $(basename "$out"): $(head -c 400 "$work/err")"
     failed=$((failed + 1))
   fi
+}
+for ext in glb gltf; do
+  simulate "$work/spin.$ext" rigid "$root/data/spot.obj" --omega 0,5,0.05 --steps 200 --every 10
+  simulate "$work/soft.$ext" soft "$root/data/spot.obj" --pin 'y>0.5' --steps 20 --every 5
 done
 
 # Normals glTF does not allow: zero-length (the normals are then dropped), and
