@@ -3,9 +3,9 @@
 // mesh as point masses on springs (src/sim/soft_body.h).
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <memory>
 #include <optional>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -300,10 +300,11 @@ PinRule parsePin(const std::string& text) {
     return rule;
 }
 
-// The vertex indices of --pin-vertices: whitespace-separated, 0-based.
+// The vertex indices of --pin-vertices: whitespace-separated, 0-based. Read
+// through io's one input path, so that the file is an input of the command
+// (no -o may replace it) and a missing one is named as every input is.
 std::vector<uint32_t> readPinVertices(const std::string& path, size_t vertices) {
-    std::ifstream in(path);
-    if (!in) throw Error(Errc::InvalidInput, path + ": cannot be read; give a file of vertex indices, one or more per line");
+    std::istringstream in(io::readFileBytes(path));
     std::vector<uint32_t> out;
     std::string word;
     while (in >> word) {

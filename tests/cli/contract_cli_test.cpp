@@ -77,6 +77,9 @@ TEST_F(Contract, NoCommandOverwritesItsMesh) {
     ASSERT_EQ(run("convert " + p("m.obj") + " -o " + p("m.glb")).status, 0);
     expectRefused("simulate rigid " + p("m.glb") + " --omega 1,0,0 --steps 2 -o " + p("m.glb"), "m.glb");
     expectRefused("simulate soft " + p("m.glb") + " --steps 2 -o " + p("m.glb"), "m.glb");
+    // --pin-vertices' file is an input too.
+    file("pins.glb", "0\n");
+    expectRefused("simulate soft " + p("m.glb") + " --steps 2 --pin-vertices " + p("pins.glb") + " -o " + p("pins.glb"), "pins.glb");
 }
 
 TEST_F(Contract, NoCommandOverwritesItsRecords) {
