@@ -35,14 +35,14 @@ target_link_libraries(solidkit_crop_bench PRIVATE solidkit_io solidkit_core soli
 # Convex-convex distance, collision and contact rates against FCL and Bullet
 # (contact_peers.py); driver: bench/contact.sh.
 add_executable(solidkit_contact_bench contact_bench.cpp)
-target_link_libraries(solidkit_contact_bench PRIVATE solidkit_core solidkit_flags nlohmann_json::nlohmann_json)
+target_link_libraries(solidkit_contact_bench PRIVATE solidkit_io solidkit_core solidkit_flags nlohmann_json::nlohmann_json)
 
 # FCL's own C++ rate on the same pairs (Debian's libfcl-dev), when it is
 # installed; bench/contact.sh installs it.
 find_package(fcl QUIET)
 if(fcl_FOUND)
   add_executable(solidkit_contact_fcl contact_fcl.cpp)
-  target_link_libraries(solidkit_contact_fcl PRIVATE fcl solidkit_core nlohmann_json::nlohmann_json)
+  target_link_libraries(solidkit_contact_fcl PRIVATE fcl solidkit_io solidkit_core nlohmann_json::nlohmann_json)
 else()
   message(STATUS "FCL not found (libfcl-dev): bench/contact.sh runs without FCL's C++ rate")
 endif()

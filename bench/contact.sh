@@ -16,10 +16,14 @@
 # python-fcl (distance, collide) and pybullet (getClosestPoints), timed in a
 # Python loop (their rates include it). Each compares its answers with
 # solidkit's, and contact_check.py measures every pair where python-fcl's
-# distance differs from solidkit's by brute force. Then the broad phase: `solidkit contact --all-pairs` on the
-# 1146 hulls solidkit decompose makes of the corpus's mengerSponge3, whole
-# process, 1 thread, against python-fcl's DynamicAABBTreeCollisionManager
-# colliding the same hulls (contact_allpairs.py). Raw JSON lines in
+# distance differs from solidkit's by brute force. Then the broad phase on
+# the 1146 hulls solidkit decompose makes of the corpus's mengerSponge3, 1
+# thread: in memory, allPairs() (solidkit_contact_bench --all-pairs) and
+# FCL's DynamicAABBTreeCollisionManager in C++ (solidkit_contact_fcl
+# --all-pairs: boolean collisions, and with EPA's contact and depth) in
+# turns on the same parts; then `solidkit contact --all-pairs`, the whole
+# process, and python-fcl's manager colliding the same hulls
+# (contact_allpairs.py). Raw JSON lines in
 # $SCRATCH/results.jsonl. No time is asserted.
 set -euo pipefail
 
@@ -98,7 +102,33 @@ if [ ! -s "$hulls" ]; then
   say "decomposing mengerSponge3 for the broad phase (about 2 minutes)"
   "$solidkit" decompose "$corpus/mengerSponge3.glb" -o "$hulls" > "$scratch/menger_decompose.json"
 fi
-say "--all-pairs on $(grep -c '^o ' "$hulls") hulls"
+say "--all-pairs on $(grep -c '^o ' "$hulls") hulls, in memory: solidkit and FCL in C++, in turns, $repeat each"
+: > "$scratch/turns_all_pairs.jsonl"
+for _ in $(seq "$repeat"); do
+  "$build/bench/solidkit_contact_bench" --all-pairs "$hulls" --repeat 1 >> "$scratch/turns_all_pairs.jsonl"
+  if [ -x "$build/bench/solidkit_contact_fcl" ]; then
+    "$build/bench/solidkit_contact_fcl" --all-pairs "$hulls" --repeat 1 >> "$scratch/turns_all_pairs.jsonl"
+  fi
+done
+"$py" - "$scratch/turns_all_pairs.jsonl" >> "$results" <<'PY'
+import json, statistics, sys
+lines = [json.loads(l) for l in open(sys.argv[1])]
+sk = [l for l in lines if l["tool"] == "solidkit"]
+fc = [l for l in lines if l["tool"] == "fcl_cpp"]
+out = dict(sk[-1], time_s=statistics.median(l["time_s"] for l in sk), turns=len(sk))
+print(json.dumps(out))
+if fc:
+    out = dict(fc[-1], turns=len(fc))
+    for key in ("boolean", "contact"):
+        out[key]["time_s"] = statistics.median(l[key]["time_s"] for l in fc)
+    print(json.dumps(out))
+    # solidkit's time over FCL's in each turn, and their median.
+    for key in ("boolean", "contact"):
+        r = [a["time_s"] / b[key]["time_s"] for a, b in zip(sk, fc)]
+        print(json.dumps({"tool": "solidkit/fcl_cpp", "query": "all_pairs_" + key, "turns": len(r),
+                          "time_ratio_median": statistics.median(r), "time_ratio_min": min(r)}))
+PY
+say "--all-pairs, the whole process: solidkit contact --all-pairs (read, hulls, contacts, JSON); python-fcl's broad phase"
 times=()
 for _ in $(seq "$repeat"); do
   t0=$(date +%s.%N)

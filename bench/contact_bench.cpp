@@ -2,6 +2,7 @@
 // bench/contact.sh, and the pair set the peers (contact_peers.py) answer too.
 //
 //   solidkit_contact_bench --vertices V [--shapes S] [--pairs N] [--seed K] [--repeat R] --set OUT.json
+//   solidkit_contact_bench --all-pairs HULLS.obj [--repeat R]
 //
 // Shapes: S hulls of V points on ellipsoids (a Fibonacci lattice on the unit
 // sphere, its axes scaled by factors drawn from [0.6, 1.4]), so every point
@@ -17,6 +18,10 @@
 // manifold; on the first 2000 pairs only, it is much slower). The shapes are prepared (makeConvexShape) before the clock
 // starts, as FCL's are. OUT.json gets the shapes' corners, the poses and
 // solidkit's answers, for the peers to answer the same pairs and compare.
+// --all-pairs: the parts of HULLS.obj as `solidkit contact --all-pairs`
+// reads them (contact_parts.h), and allPairs() on one thread timed as above
+// (the boxes, the tree, the broad and the narrow phase; not the reading, the
+// hulls or the JSON), with the counts of its answer.
 // Output: one JSON line on stdout. No time is asserted anywhere: the rates
 // mean something only as ratios against a peer timed in the same run.
 #include <algorithm>
@@ -32,6 +37,8 @@
 #include <nlohmann/json.hpp>
 
 #include "bench_util.h"
+#include "contact_parts.h"
+#include "core/contact/all_pairs.h"
 #include "core/base/tolerance.h"
 #include "core/contact/contact.h"
 #include "core/convex/hull.h"
@@ -73,13 +80,34 @@ std::vector<Vec3> ellipsoidPoints(int n, Vec3 axes) {
 
 int usage() {
     std::fprintf(stderr,
-                 "usage: solidkit_contact_bench --vertices V [--shapes S] [--pairs N] [--seed K] [--repeat R] --set OUT.json\n");
+                 "usage: solidkit_contact_bench --vertices V [--shapes S] [--pairs N] [--seed K] [--repeat R] --set OUT.json\n"
+                 "       solidkit_contact_bench --all-pairs HULLS.obj [--repeat R]\n");
     return 2;
 }
 
 }  // namespace
 
+int allPairsMain(const std::string& path, int repeat) {
+    const std::vector<ConvexShape> shapes = solidkit::bench::readContactParts(path);
+    solidkit::AllPairs found;
+    const double s = solidkit::bench::medianTime([&] { found = solidkit::allPairs(shapes, {}, 0, {}, 1); }, repeat);
+    size_t overlapping = 0, touching = 0;
+    for (const solidkit::PartContact& p : found.near) {
+        overlapping += p.contact.state == solidkit::Contact::State::Overlapping ? 1 : 0;
+        touching += p.contact.state == solidkit::Contact::State::Touching ? 1 : 0;
+    }
+    const Json line{{"tool", "solidkit"},   {"query", "all_pairs_in_memory"}, {"parts", shapes.size()},
+                    {"candidate_pairs", found.candidates}, {"overlapping", overlapping}, {"touching", touching},
+                    {"time_s", s},          {"repeat", repeat}};
+    std::printf("%s\n", line.dump().c_str());
+    return 0;
+}
+
 int main(int argc, char** argv) {
+    if (argc >= 3 && std::string(argv[1]) == "--all-pairs") {
+        const int repeat = argc == 5 && std::string(argv[3]) == "--repeat" ? std::atoi(argv[4]) : 5;
+        return repeat < 1 ? usage() : allPairsMain(argv[2], repeat);
+    }
     int vertices = 0, shape_count = 32, pair_count = 20000, repeat = 5;
     uint64_t seed = 1;
     std::string set_path;

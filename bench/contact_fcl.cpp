@@ -3,6 +3,7 @@
 // Debian's libfcl-dev).
 //
 //   solidkit_contact_fcl SET.json [--repeat R]
+//   solidkit_contact_fcl --all-pairs HULLS.obj [--repeat R]
 //
 // Each shape of SET.json becomes an fcl::Convexd over the faces of its hull
 // (solidkit's convexHull of the same corners, the polygons as they are), in
@@ -26,6 +27,7 @@
 #include <nlohmann/json.hpp>
 
 #include "bench_util.h"
+#include "contact_parts.h"
 #include "core/convex/hull.h"
 
 namespace {
@@ -39,11 +41,74 @@ Eigen::Quaterniond quaternion(const Json& q) {
     return Eigen::Quaterniond(q[3].get<double>(), q[0].get<double>(), q[1].get<double>(), q[2].get<double>()).normalized();
 }
 
+std::shared_ptr<fcl::Convexd> fclConvex(const solidkit::ConvexPolyhedron& hull) {
+    auto vertices = std::make_shared<std::vector<fcl::Vector3d>>();
+    for (const solidkit::Vec3& p : hull.vertices()) vertices->emplace_back(p.x, p.y, p.z);
+    auto faces = std::make_shared<std::vector<int>>();
+    for (size_t f = 0; f < hull.boundary.faceCount(); ++f) {
+        const auto face = hull.boundary.face(f);
+        faces->push_back(static_cast<int>(face.size()));
+        for (uint32_t v : face) faces->push_back(static_cast<int>(v));
+    }
+    return std::make_shared<fcl::Convexd>(vertices, static_cast<int>(hull.boundary.faceCount()), faces);
+}
+
+struct AllPairsData {
+    bool enable_contact = false;
+    size_t tested = 0, colliding = 0;
+    double max_depth = 0;
+};
+
+bool allPairsCallback(fcl::CollisionObjectd* o1, fcl::CollisionObjectd* o2, void* raw) {
+    auto& data = *static_cast<AllPairsData*>(raw);
+    fcl::CollisionRequestd request(1, data.enable_contact);
+    fcl::CollisionResultd result;
+    ++data.tested;
+    if (fcl::collide(o1, o2, request, result) > 0) {
+        ++data.colliding;
+        if (data.enable_contact) data.max_depth = std::max(data.max_depth, result.getContact(0).penetration_depth);
+    }
+    return false;  // every pair
+}
+
+int allPairsMain(const std::string& path, int repeat) {
+    const std::vector<solidkit::ConvexShape> shapes = solidkit::bench::readContactParts(path);
+    std::vector<std::unique_ptr<fcl::CollisionObjectd>> objects;
+    std::vector<fcl::CollisionObjectd*> pointers;
+    for (const solidkit::ConvexShape& s : shapes) {
+        objects.push_back(std::make_unique<fcl::CollisionObjectd>(fclConvex(s.polyhedron)));
+        pointers.push_back(objects.back().get());
+    }
+    Json line{{"tool", "fcl_cpp"}, {"query", "all_pairs_in_memory"}, {"parts", shapes.size()}, {"repeat", repeat}};
+    for (const bool enable_contact : {false, true}) {
+        AllPairsData data;
+        const double s = solidkit::bench::medianTime(
+            [&] {
+                data = AllPairsData{enable_contact};
+                fcl::DynamicAABBTreeCollisionManagerd manager;
+                manager.registerObjects(pointers);
+                manager.setup();
+                manager.collide(&data, allPairsCallback);
+            },
+            repeat);
+        const std::string key = enable_contact ? "contact" : "boolean";
+        line[key] = {{"time_s", s}, {"candidate_pairs", data.tested}, {"colliding_pairs", data.colliding}};
+        if (enable_contact) line[key]["max_depth"] = data.max_depth;
+    }
+    std::printf("%s\n", line.dump().c_str());
+    return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+    if (argc >= 3 && std::string(argv[1]) == "--all-pairs") {
+        const int repeat = argc == 5 && std::string(argv[3]) == "--repeat" ? std::max(1, std::atoi(argv[4])) : 5;
+        return allPairsMain(argv[2], repeat);
+    }
     if (argc < 2) {
-        std::fprintf(stderr, "usage: solidkit_contact_fcl SET.json [--repeat R]\n");
+        std::fprintf(stderr, "usage: solidkit_contact_fcl SET.json [--repeat R]\n"
+                             "       solidkit_contact_fcl --all-pairs HULLS.obj [--repeat R]\n");
         return 2;
     }
     int repeat = 5;
@@ -55,16 +120,7 @@ int main(int argc, char** argv) {
     for (const Json& corners : set["shapes"]) {
         std::vector<solidkit::Vec3> points;
         for (const Json& p : corners) points.push_back({p[0].get<double>(), p[1].get<double>(), p[2].get<double>()});
-        const solidkit::ConvexPolyhedron hull = solidkit::convexHull(points).polyhedron;
-        auto vertices = std::make_shared<std::vector<fcl::Vector3d>>();
-        for (const solidkit::Vec3& p : hull.vertices()) vertices->emplace_back(p.x, p.y, p.z);
-        auto faces = std::make_shared<std::vector<int>>();
-        for (size_t f = 0; f < hull.boundary.faceCount(); ++f) {
-            const auto face = hull.boundary.face(f);
-            faces->push_back(static_cast<int>(face.size()));
-            for (uint32_t v : face) faces->push_back(static_cast<int>(v));
-        }
-        convexes.push_back(std::make_shared<fcl::Convexd>(vertices, static_cast<int>(hull.boundary.faceCount()), faces));
+        convexes.push_back(fclConvex(solidkit::convexHull(points).polyhedron));
     }
     std::vector<std::unique_ptr<fcl::CollisionObjectd>> as, bs;
     for (const auto& c : convexes) {

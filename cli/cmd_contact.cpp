@@ -13,9 +13,9 @@
 #include "query_output.h"
 #include "core/base/parallel.h"
 #include "core/base/tolerance.h"
+#include "core/contact/all_pairs.h"
 #include "core/contact/contact.h"
 #include "core/decompose/score.h"
-#include "core/spatial/triangle_tree.h"
 #include "io/records.h"
 
 namespace solidkit::cli {
@@ -228,45 +228,17 @@ int runAllPairs(const ContactCommandOptions& options, const ContactOptions& cont
     const Parts a = readParts(options.a, "A");
     const size_t n = a.shapes.size();
 
-    std::vector<Aabb> boxes(n);
-    for (size_t i = 0; i < n; ++i) {
-        for (const Vec3& p : a.shapes[i].corners()) boxes[i].grow(pose.apply(p));
-        const double grow = options.margin / 2 + contactTolerance(a.shapes[i], pose, a.shapes[i], pose, options.rel_tol);
-        boxes[i].lo -= Vec3{grow, grow, grow};
-        boxes[i].hi += Vec3{grow, grow, grow};
-    }
-    std::vector<std::pair<uint32_t, uint32_t>> candidates;
-    if (n > 1) {
-        const TriangleTree tree(boxes);
-        tree.selfPairs([&](uint32_t si, uint32_t sj) {
-            uint32_t i = tree.primitive(si), j = tree.primitive(sj);
-            if (i > j) std::swap(i, j);
-            const Aabb &bi = boxes[i], &bj = boxes[j];
-            if (bi.lo.x <= bj.hi.x && bj.lo.x <= bi.hi.x && bi.lo.y <= bj.hi.y && bj.lo.y <= bi.hi.y &&
-                bi.lo.z <= bj.hi.z && bj.lo.z <= bi.hi.z)
-                candidates.push_back({i, j});
-        });
-    }
-    std::sort(candidates.begin(), candidates.end());
-
-    std::vector<std::optional<Contact>> results(candidates.size());
-    parallelChunks(candidates.size(), 16, options.threads, [&](size_t begin, size_t end) {
-        for (size_t k = begin; k < end; ++k)
-            results[k] = contact(a.shapes[candidates[k].first], pose, a.shapes[candidates[k].second], pose, contact_options);
-    });
-    size_t overlapping = 0, touching = 0, within = 0, exhausted = 0;
+    const AllPairs found = allPairs(a.shapes, pose, options.margin, contact_options, options.threads);
+    size_t overlapping = 0, touching = 0, within = 0;
     double max_depth = 0;
     io::Json pairs = io::Json::array();
-    for (size_t k = 0; k < candidates.size(); ++k) {
-        const Contact& c = *results[k];
-        exhausted += c.gjk_exhausted ? 1 : 0;
-        const bool near = c.state != Contact::State::Apart || c.distance <= options.margin;
-        if (!near) continue;
+    for (const PartContact& p : found.near) {
+        const Contact& c = p.contact;
         overlapping += c.state == Contact::State::Overlapping ? 1 : 0;
         touching += c.state == Contact::State::Touching ? 1 : 0;
         within += c.state == Contact::State::Apart ? 1 : 0;
         max_depth = std::max(max_depth, c.depth);
-        pairs.push_back(contactJson(c, candidates[k].first, candidates[k].second, a, a));
+        pairs.push_back(contactJson(c, p.a, p.b, a, a));
     }
     io::Json out;
     out["solidkit"] = header("contact");
@@ -274,13 +246,13 @@ int runAllPairs(const ContactCommandOptions& options, const ContactOptions& cont
     out["rel_tol"] = contact_options.rel_tol;
     out["margin"] = options.margin;
     out["parts"] = n;
-    out["candidate_pairs"] = candidates.size();
+    out["candidate_pairs"] = found.candidates;
     out["overlapping"] = overlapping;
     out["touching"] = touching;
     out["within_margin"] = within;
     out["max_depth"] = max_depth;
     out["pairs"] = std::move(pairs);
-    warnExhausted(exhausted);
+    warnExhausted(found.gjk_exhausted);
     writeOutput(options.output, io::dumpJson(out));
     return kExitOk;
 }

@@ -43,6 +43,7 @@ add_executable(solidkit_core_tests
   core/decompose/score_test.cpp
   core/decompose/bones_test.cpp
   core/contact/contact_test.cpp
+  core/contact/all_pairs_test.cpp
 )
 target_link_libraries(solidkit_core_tests PRIVATE solidkit_core solidkit_flags GTest::gtest_main)
 # GMP rationals: the exact reference of predicates_exact_test (libgmp-dev, from scripts/setup).

@@ -49,7 +49,8 @@ solidkit_core_folder(check   SOURCES check/solid_check.cpp check/self_intersecti
 solidkit_core_folder(convex  SOURCES convex/hull.cpp convex/convex.cpp convex/simplify_hull.cpp convex/halfspace.cpp
                              DEPENDS base exact mesh spatial check)
 solidkit_core_folder(contact SOURCES contact/convex_shape.cpp contact/gjk.cpp contact/sat.cpp contact/contact.cpp
-                             DEPENDS base exact mesh convex)
+                             contact/all_pairs.cpp
+                             DEPENDS base exact mesh spatial convex)
 solidkit_core_folder(cut     SOURCES cut/plane_cut.cpp
                              DEPENDS base exact mesh mass convex)
 solidkit_core_folder(decompose SOURCES decompose/concavity.cpp decompose/decompose.cpp decompose/remesh.cpp decompose/score.cpp

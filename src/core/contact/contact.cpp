@@ -268,7 +268,12 @@ double contactTolerance(const ConvexShape& a, const AffineMap& pose_a, const Con
 
 Contact contact(const ConvexShape& a, const AffineMap& pose_a, const ConvexShape& b, const AffineMap& pose_b,
                 const ContactOptions& options) {
-    const PosedShape pa = posed(a, pose_a), pb = posed(b, pose_b);
+    return contact(posed(a, pose_a), posed(b, pose_b), options);
+}
+
+Contact contact(const PosedShape& pa, const PosedShape& pb, const ContactOptions& options) {
+    const ConvexShape &a = *pa.shape, &b = *pb.shape;
+    const AffineMap &pose_a = pa.pose, &pose_b = pb.pose;
     Contact c;
     c.tolerance = contactTolerance(a, pose_a, b, pose_b, options.rel_tol);
     const double tol = c.tolerance;
@@ -276,7 +281,17 @@ Contact contact(const ConvexShape& a, const AffineMap& pose_a, const ConvexShape
     const GjkResult g = gjkDistance(a, pose_a, b, pose_b, tol);
     c.gjk_iterations = g.iterations;
     c.gjk_exhausted = g.exhausted;
-    const SatResult sat = separatingAxes(pa, pb);
+    // No axis separates the shapes by more than their distance, which GJK
+    // bounds from above. Apart: once a face reaches that distance less the
+    // tolerance, best() would choose it (or a face before it) over any axis
+    // still to read, so the separating axis test stops there. Within
+    // tolerance: once a face shows them touching (a separation of at least
+    // minus the tolerance) they touch, whatever the rest say, and that face
+    // is the axis; the axes not read could separate them by at most twice
+    // the tolerance more. Touching pieces of a decomposition meet face to
+    // face, and so most of their edge pairs go unread.
+    const double stop_at = g.within_tolerance ? -tol : g.distance - tol;
+    const SatResult sat = separatingAxes(pa, pb, stop_at);
     c.axis = sat.best(tol);
 
     // GJK's |v| is a point of A - B, so within_tolerance proves touching

@@ -71,6 +71,10 @@ struct ContactOptions {
 Contact contact(const ConvexShape& a, const AffineMap& pose_a, const ConvexShape& b, const AffineMap& pose_b,
                 const ContactOptions& options = {});
 
+// The same for shapes already placed (posed(): each part of a set posed
+// once for all its pairs).
+Contact contact(const PosedShape& a, const PosedShape& b, const ContactOptions& options = {});
+
 // The pair's tolerance: rel_tol times the larger posed diagonal, each shape's
 // diagonal scaled by its pose's largest column length (exact for rigid poses).
 double contactTolerance(const ConvexShape& a, const AffineMap& pose_a, const ConvexShape& b, const AffineMap& pose_b,

@@ -192,19 +192,15 @@ ConvexShape makeConvexShape(ConvexPolyhedron polyhedron) {
         for (const std::array<uint32_t, 2>& f : shape.edge_faces)
             if (f[0] != UINT32_MAX) emit(f[0], f[1]), emit(f[1], f[0]);
     });
-    shape.face_parent.assign(faces, UINT32_MAX);
-    shape.face_order.reserve(faces);
-    if (faces > 0) {
-        shape.face_parent[0] = 0;
-        shape.face_order.push_back(0);
-    }
-    for (size_t k = 0; k < shape.face_order.size(); ++k)
-        for (uint32_t g : adjacent_faces.row(shape.face_order[k]))
-            if (shape.face_parent[g] == UINT32_MAX) {
-                shape.face_parent[g] = shape.face_order[k];
-                shape.face_order.push_back(g);
-            }
-    if (shape.face_order.size() != faces) refuse("its faces are not joined into one surface by shared edges");
+    // The faces must be one surface: a flood over shared edges from face 0
+    // reaches them all.
+    std::vector<uint32_t> reached;
+    std::vector<bool> seen(faces, false);
+    if (faces > 0) reached.push_back(0), seen[0] = true;
+    for (size_t k = 0; k < reached.size(); ++k)
+        for (uint32_t g : adjacent_faces.row(reached[k]))
+            if (!seen[g]) seen[g] = true, reached.push_back(g);
+    if (reached.size() != faces) refuse("its faces are not joined into one surface by shared edges");
     const std::vector<Vec3>& corners = shape.corners();
     shape.centre = meanOf(corners);
     shape.diagonal = boxOf(corners).diagonal();
@@ -334,6 +330,7 @@ PosedShape posed(const ConvexShape& shape, const AffineMap& pose) {
                                         std::to_string(determinant(pose.linear)) + ", not positive");
     PosedShape out;
     out.shape = &shape;
+    out.pose = pose;
     out.corners.reserve(shape.corners().size());
     for (const Vec3& p : shape.corners()) out.corners.push_back(pose.apply(p));
     const Mat3 normals = cofactor(pose.linear);

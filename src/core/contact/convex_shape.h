@@ -32,11 +32,6 @@ struct ConvexShape {
     std::vector<std::array<uint32_t, 2>> edges;        // each edge once, as its corners (lower index first)
     std::vector<std::array<uint32_t, 2>> edge_faces;   // edge_faces[e]: the two faces edge e bounds (UINT32_MAX: none, a segment's)
     Csr<uint32_t, uint32_t> neighbours;                // the corners adjacent to each corner
-    // Every face once, each after a face it shares an edge with (breadth
-    // first from face 0), and face_parent[f]: that face (f itself for the
-    // first). A loop over faces in this order can start each support climb
-    // where its neighbour's ended, a step or two away.
-    std::vector<uint32_t> face_order, face_parent;
     // Where support climbs start: the farthest corner along the middle
     // direction of each cell of a cube map (kStartCells × kStartCells cells
     // on each of the cube's 6 faces), so a climb from the cell of its
@@ -84,6 +79,7 @@ uint32_t climbStart(const ConvexShape& shape, Vec3 direction);
 // posed faces' planes recomputed from their posed corners.
 struct PosedShape {
     const ConvexShape* shape = nullptr;
+    AffineMap pose;
     std::vector<Vec3> corners;
     std::vector<Plane> planes;
     Vec3 centre;

@@ -50,15 +50,20 @@ std::vector<Arc> arcsOf(const PosedShape& s, bool negate) {
 // Whether arc p (A's) and arc q (B's, negated) cross on the unit sphere:
 // q's ends strictly on opposite sides of p's circle, p's ends strictly on
 // opposite sides of q's, and the crossing in the hemisphere of both (not its
-// antipode). Arcs that only touch (a product exactly 0: parallel edges,
+// antipode). Arcs that only touch (a dot product exactly 0: parallel edges,
 // faces at right angles, as axis-aligned pieces of a decomposition have
 // them by the thousand) give a face of A - B of no area, whose normal is a
 // face normal already tested. A degenerate arc crosses everything.
+int signOf(double x) { return (x > 0) - (x < 0); }
+
+// The test on the signs of q's ends against p's circle (c, d) and of p's
+// ends against q's circle (a, b).
+bool crossesBySign(int cba, int dba, int adc, int bdc) { return cba * dba < 0 && adc * bdc < 0 && cba * bdc > 0; }
+
 bool crosses(const Arc& p, const Arc& q) {
     if (p.degenerate || q.degenerate) return true;
-    const double cba = dot(q.from, p.circle), dba = dot(q.to, p.circle);
-    const double adc = dot(p.from, q.circle), bdc = dot(p.to, q.circle);
-    return cba * dba < 0 && adc * bdc < 0 && cba * bdc > 0;
+    return crossesBySign(signOf(dot(q.from, p.circle)), signOf(dot(q.to, p.circle)), signOf(dot(p.from, q.circle)),
+                         signOf(dot(p.to, q.circle)));
 }
 
 // A box that holds an arc on the unit sphere: the box of the spherical cap
@@ -140,34 +145,97 @@ std::vector<std::pair<uint32_t, uint32_t>> boxedPairs(const std::vector<Arc>& ar
     return pairs;
 }
 
+// Arc sets of at most this many pairs are paired by a double loop: the
+// boxes and their sweep cost more than they save on shapes this small.
+constexpr size_t kDirectPairs = 8192;
+
+// An edge pair's axis, one way: an upper bound on its separation (from the
+// edges' own ends), the edges, which way (0: the side of A's arc first), and
+// the unit axis.
+struct EdgeAxis {
+    double bound;
+    uint32_t i, j;
+    uint8_t way;
+    Vec3 u;
+};
+
+// The most of dot(u, w) over the unit vectors u on an arc (its short way
+// from `from` to `to`): |w|'s part in the arc's plane where that part points
+// into the arc, else the larger end. Where rounding makes the "into" test
+// doubtful the plane part is taken, which is never less.
+double arcMax(const Arc& arc, Vec3 w) {
+    const Vec3 c = cross(arc.from, arc.to);
+    const double c2 = lengthSquared(c);
+    const Vec3 in_plane = w - c * (dot(w, c) / c2);
+    const double slack = 1e-9 * length(in_plane) * std::sqrt(c2);
+    if (dot(cross(arc.from, in_plane), c) >= -slack && dot(cross(in_plane, arc.to), c) >= -slack) return length(in_plane);
+    return std::max(dot(arc.from, w), dot(arc.to, w));
+}
+
+// Arcs whose edge pairs cannot separate two solids by more than `floor`:
+// every axis u of a pair lies on its A edge's arc, where A's farthest point
+// along u is that edge's end e, so its separation is at most dot(u, x - e)
+// for any point x of B; its most over the arc (arcMax, with x B's corner
+// nearest A) bounds every pair of the edge. The same for B's arcs (negated)
+// with A's corner nearest B. An arc within about 0.6 degrees of half a
+// circle (|from + to| <= 1e-2) is kept: a pair of such an arc can be read
+// both ways (its side, at least |from + to|^2 / 2, may be under kSideFloor
+// only there), and the other way is not on the arc. The bound is padded far
+// above the rounding of these products and of the axes' own directions.
+std::vector<uint32_t> keptArcs(const std::vector<Arc>& arcs, const PosedShape& own, const PosedShape& other,
+                               uint32_t near, bool of_a, double floor) {
+    const Vec3 x = other.corners[near];
+    const double pad = 1e-9 * (own.radius + other.radius);
+    std::vector<uint32_t> kept;
+    kept.reserve(arcs.size());
+    for (uint32_t e = 0; e < arcs.size(); ++e) {
+        const Arc& arc = arcs[e];
+        const Vec3 end = own.corners[own.shape->edges[e][0]];
+        if (!(length(arc.from + arc.to) > 1e-2) || arcMax(arc, of_a ? x - end : end - x) + pad >= floor) kept.push_back(e);
+    }
+    return kept;
+}
+
 // The face of `own` whose plane `other` is farthest outside of (its
 // nearest corner's signed distance; the lowest face index on a tie), with
 // that corner of `other` and the corner of `own` farthest along the face's
-// normal. The faces are visited in the shape's face_order, each climb on
-// `other` starting where its neighbour face's ended.
+// normal. A face's separation is at most its plane's signed distance of any
+// one corner of `other` (`near`, the one nearest `own`, is used: the faces
+// that `other` lies beyond are the ones that matter, and there it is
+// close), so the faces are read in falling order of that bound, each by a
+// climb on `other`, until the next bound is below the best separation read:
+// the same face a loop over all of them finds, from a few climbs.
 struct FaceAxis {
     uint32_t face = UINT32_MAX;
     double separation = -std::numeric_limits<double>::infinity();
     uint32_t own_corner = UINT32_MAX, other_corner = UINT32_MAX;
 };
 
-FaceAxis bestFace(const PosedShape& own, const PosedShape& other) {
+FaceAxis bestFace(const PosedShape& own, const PosedShape& other, uint32_t near) {
     FaceAxis best;
-    const ConvexShape& shape = *own.shape;
-    std::vector<uint32_t> nearest(own.planes.size());
-    for (uint32_t f : shape.face_order) {
+    const size_t faces = own.planes.size();
+    std::vector<std::pair<double, uint32_t>> bounds(faces);
+    for (uint32_t f = 0; f < faces; ++f) bounds[f] = {own.planes[f].signedDistance(other.corners[near]), f};
+    auto earlier = [](const std::pair<double, uint32_t>& x, const std::pair<double, uint32_t>& y) {
+        return x.first > y.first || (x.first == y.first && x.second < y.second);
+    };
+    while (!bounds.empty()) {
+        const auto next = std::min_element(bounds.begin(), bounds.end(), earlier);
+        const auto [bound, f] = *next;
+        if (bound < best.separation) break;
+        *next = bounds.back();
+        bounds.pop_back();
         const Plane& p = own.planes[f];
-        const uint32_t from = shape.face_parent[f];
-        nearest[f] = climbSupport(other, -p.n, from == f ? 0 : nearest[from]);
-        const double s = p.signedDistance(other.corners[nearest[f]]);
+        const uint32_t corner = climbSupport(other, -p.n, near);
+        const double s = p.signedDistance(other.corners[corner]);
         if (s > best.separation || (s == best.separation && f < best.face)) {
             best.separation = s;
             best.face = f;
-            best.other_corner = nearest[f];
+            best.other_corner = corner;
         }
     }
     if (best.face != UINT32_MAX)
-        best.own_corner = climbSupport(own, own.planes[best.face].n, shape.polyhedron.boundary.face(best.face)[0]);
+        best.own_corner = climbSupport(own, own.planes[best.face].n, own.shape->polyhedron.boundary.face(best.face)[0]);
     return best;
 }
 
@@ -178,38 +246,46 @@ const SatAxis& SatResult::best(double tolerance) const {
     return face.separation >= edges.separation - tolerance ? face : edges;
 }
 
-SatResult separatingAxes(const PosedShape& a, const PosedShape& b) {
+SatResult separatingAxes(const PosedShape& a, const PosedShape& b, double stop_at) {
     SatResult r;
     r.face_of_a.kind = SatAxis::Kind::FaceOfA;
     r.face_of_b.kind = SatAxis::Kind::FaceOfB;
     r.edges.kind = SatAxis::Kind::Edges;
 
-    const FaceAxis fa = bestFace(a, b), fb = bestFace(b, a);
+    // Each shape's corner nearest the other (farthest towards its centre):
+    // the point the faces' and the edges' bounds are taken at.
+    const uint32_t near_a = climbSupport(a, b.centre - a.centre), near_b = climbSupport(b, a.centre - b.centre);
+    const FaceAxis fa = bestFace(a, b, near_b);
     if (fa.face != UINT32_MAX) {
         r.face_of_a.face = fa.face;
         r.face_of_a.separation = fa.separation;
         r.face_of_a.normal = a.planes[fa.face].n;
         r.face_of_a.corner_a = fa.own_corner;
         r.face_of_a.corner_b = fa.other_corner;
+        r.face_of_a.plane = a.planes[fa.face];
     }
+    if (fa.separation >= stop_at) return r;
+    const FaceAxis fb = bestFace(b, a, near_a);
     if (fb.face != UINT32_MAX) {
         r.face_of_b.face = fb.face;
         r.face_of_b.separation = fb.separation;
         r.face_of_b.normal = -b.planes[fb.face].n;
         r.face_of_b.corner_a = fb.other_corner;
         r.face_of_b.corner_b = fb.own_corner;
+        r.face_of_b.plane = b.planes[fb.face];
     }
+    if (fb.separation >= stop_at) return r;
 
     const bool solids =
         a.shape->dimension == ConvexShape::Dimension::Solid && b.shape->dimension == ConvexShape::Dimension::Solid;
     const std::vector<Arc> arcs_a = arcsOf(a, false), arcs_b = arcsOf(b, true);
-    for (const auto& [i, j] : boxedPairs(arcs_a, arcs_b)) {
+    std::vector<EdgeAxis> axes;
+    auto propose = [&](uint32_t i, uint32_t j) {  // a pair whose arcs cross
         const Arc& p = arcs_a[i];
         const Arc& q = arcs_b[j];
-        if (!crosses(p, q)) continue;
         Vec3 axis = cross(p.edge, q.edge);
         const double len = length(axis);
-        if (!(len > kParallelSine * length(p.edge) * length(q.edge))) continue;
+        if (!(len > kParallelSine * length(p.edge) * length(q.edge))) return;
         ++r.edge_axes;
         axis = axis / len;
         // Between solids the face of A - B this pair gives has the normal
@@ -217,29 +293,93 @@ SatResult separatingAxes(const PosedShape& a, const PosedShape& b) {
         // its ends (the other way is no face normal of A - B). A flat
         // shape's or a segment's arcs say nothing about which way is out,
         // and an arc of nearly half a circle has no reliable side: both ways
-        // are tested then. The largest separation wins; on a tie the first
-        // pair in the order of a double loop over A's edges and then B's, as
-        // the sweep's order is not that.
+        // are tested then.
         const double side = dot(axis, p.from + p.to);
         const bool one_way = solids && std::fabs(side) > kSideFloor;
-        for (const Vec3 u : {side >= 0 ? axis : -axis, side >= 0 ? -axis : axis}) {
-            if (one_way && dot(u, p.from + p.to) < 0) break;
-            const uint32_t ca = climbSupport(a, u, a.shape->edges[i][0]);
-            const uint32_t cb = climbSupport(b, -u, b.shape->edges[j][0]);
-            const double s = dot(u, b.corners[cb]) - dot(u, a.corners[ca]);
-            if (s > r.edges.separation ||
-                (s == r.edges.separation && std::pair{i, j} < std::pair{r.edges.edge_a, r.edges.edge_b})) {
-                r.edges.separation = s;
-                r.edges.edge_a = i;
-                r.edges.edge_b = j;
-                r.edges.normal = u;
-                r.edges.corner_a = ca;
-                r.edges.corner_b = cb;
+        const Vec3 first = side >= 0 ? axis : -axis;
+        const Vec3 ea = a.corners[a.shape->edges[i][0]], eb = b.corners[b.shape->edges[j][0]];
+        axes.push_back({dot(first, eb) - dot(first, ea), i, j, 0, first});
+        if (!one_way) axes.push_back({dot(-first, eb) - dot(-first, ea), i, j, 1, -first});
+    };
+    const auto degenerate = [](const Arc& arc) { return arc.degenerate; };
+    const bool arcs_sound = std::none_of(arcs_a.begin(), arcs_a.end(), degenerate) &&
+                            std::none_of(arcs_b.begin(), arcs_b.end(), degenerate);
+    // Between solids, the edges that cannot beat the faces are left out:
+    // best() takes a face over them whatever they give.
+    std::vector<uint32_t> kept_a, kept_b;
+    if (solids && arcs_sound) {
+        const double floor = std::max(fa.separation, fb.separation);
+        kept_a = keptArcs(arcs_a, a, b, near_b, true, floor);
+        kept_b = keptArcs(arcs_b, b, a, near_a, false, floor);
+    } else {
+        for (uint32_t i = 0; i < arcs_a.size(); ++i) kept_a.push_back(i);
+        for (uint32_t j = 0; j < arcs_b.size(); ++j) kept_b.push_back(j);
+    }
+    if (kept_a.size() * kept_b.size() <= kDirectPairs && arcs_sound) {
+        // Every pair, by tables of the signs crosses() reads: each arc's
+        // circle against each of the other shape's (negated, for B) face
+        // normals, which are the arcs' ends. The same dot products, each
+        // taken once instead of once per pair.
+        const size_t faces_a = a.planes.size(), faces_b = b.planes.size();
+        std::vector<int8_t> side_a(kept_a.size() * faces_b), side_b(kept_b.size() * faces_a);
+        for (size_t k = 0; k < kept_a.size(); ++k)
+            for (size_t g = 0; g < faces_b; ++g)
+                side_a[k * faces_b + g] = static_cast<int8_t>(signOf(dot(-b.planes[g].n, arcs_a[kept_a[k]].circle)));
+        for (size_t k = 0; k < kept_b.size(); ++k)
+            for (size_t f = 0; f < faces_a; ++f)
+                side_b[k * faces_a + f] = static_cast<int8_t>(signOf(dot(a.planes[f].n, arcs_b[kept_b[k]].circle)));
+        for (size_t ka = 0; ka < kept_a.size(); ++ka) {
+            const int8_t* against_a = &side_a[ka * faces_b];
+            const auto [a0, a1] = a.shape->edge_faces[kept_a[ka]];
+            for (size_t kb = 0; kb < kept_b.size(); ++kb) {
+                const auto [b0, b1] = b.shape->edge_faces[kept_b[kb]];
+                const int cba = against_a[b0], dba = against_a[b1];
+                if (cba * dba >= 0) continue;
+                if (crossesBySign(cba, dba, side_b[kb * faces_a + a0], side_b[kb * faces_a + a1]))
+                    propose(kept_a[ka], kept_b[kb]);
             }
         }
+    } else {
+        std::vector<Arc> some_a, some_b;
+        for (uint32_t i : kept_a) some_a.push_back(arcs_a[i]);
+        for (uint32_t j : kept_b) some_b.push_back(arcs_b[j]);
+        for (const auto& [ka, kb] : boxedPairs(some_a, some_b))
+            if (crosses(some_a[ka], some_b[kb])) propose(kept_a[ka], kept_b[kb]);
     }
-    if (r.face_of_a.face != UINT32_MAX) r.face_of_a.plane = a.planes[r.face_of_a.face];
-    if (r.face_of_b.face != UINT32_MAX) r.face_of_b.plane = b.planes[r.face_of_b.face];
+    // Each axis's separation is the support function's, read by two climbs;
+    // the edges' own ends bound it from above (a corner of B and one of A:
+    // the least of B's and the most of A's along it are no farther in, and
+    // the climbs' dot products are these same ones), and for a pair that
+    // crosses it is that bound, so the axes are read in falling order of
+    // their bounds until the next bound is below the best separation read:
+    // the few climbs give the largest separation of all the axes. On a tie
+    // the first in (edge of A, edge of B, way) order wins, as a double loop
+    // would have it.
+    auto earlier = [](const EdgeAxis& x, const EdgeAxis& y) {
+        return x.bound > y.bound || (x.bound == y.bound && std::tie(x.i, x.j, x.way) < std::tie(y.i, y.j, y.way));
+    };
+    uint8_t best_way = 0;
+    while (!axes.empty()) {
+        const auto next = std::min_element(axes.begin(), axes.end(), earlier);
+        const EdgeAxis axis = *next;
+        if (axis.bound < r.edges.separation) break;
+        *next = axes.back();
+        axes.pop_back();
+        const uint32_t ca = climbSupport(a, axis.u, a.shape->edges[axis.i][0]);
+        const uint32_t cb = climbSupport(b, -axis.u, b.shape->edges[axis.j][0]);
+        const double s = dot(axis.u, b.corners[cb]) - dot(axis.u, a.corners[ca]);
+        if (s > r.edges.separation ||
+            (s == r.edges.separation &&
+             std::tie(axis.i, axis.j, axis.way) < std::tie(r.edges.edge_a, r.edges.edge_b, best_way))) {
+            r.edges.separation = s;
+            r.edges.edge_a = axis.i;
+            r.edges.edge_b = axis.j;
+            r.edges.normal = axis.u;
+            r.edges.corner_a = ca;
+            r.edges.corner_b = cb;
+            best_way = axis.way;
+        }
+    }
     if (r.edges.edge_a != UINT32_MAX) {
         const std::array<uint32_t, 2>& ea = a.shape->edges[r.edges.edge_a];
         const std::array<uint32_t, 2>& eb = b.shape->edges[r.edges.edge_b];

@@ -7,21 +7,31 @@
 // Test between Convex Polyhedra", GDC 2013): an edge of A and an edge of B
 // give a face of the Minkowski difference A - B only when the arc between
 // A's two face normals crosses the arc between B's two negated face
-// normals. Only O(E_A + E_B) of the E_A × E_B arc pairs cross (they are
-// the faces of A - B), so the pairs to test come from a sweep over boxes
-// that hold the arcs, never from the double loop. The face normals of A, of
-// B and those crossings are then every face normal of A - B, so the largest
-// separation over them is exact: the
-// gap when it is positive (along a face of A - B), and minus the
-// penetration depth (the least translation that separates the shapes) when
-// it is not. Each axis's separation is read from the support function
-// (climbSupport), never assumed from the features that proposed it, so a
-// rounding slip in the pruning can add an axis but never a wrong value.
-// Arcs that only touch (a product exactly 0) are pruned: the face of A - B
-// they would give has no area, and its normal is a face normal already
-// tested. Edge pairs within 1e-8 of parallel (sine of their angle) are
-// skipped too: their cross product has no reliable direction, and the faces
-// next to them along the Gauss map bound the separation there to that
+// normals. The face normals of A, of B and those crossings are every face
+// normal of A - B, so the largest separation over them is exact: the gap
+// when it is positive (along a face of A - B), and minus the penetration
+// depth (the least translation that separates the shapes) when it is not.
+//
+// Most axes are never read, by bounds that cannot be wrong: a face's
+// separation is at most its plane's signed distance of any one corner of
+// the other shape, and an edge pair's at most the gap between the two
+// edges' own ends along it, so each kind is read in falling order of its
+// bounds until the next bound is below the best read (the answer a loop
+// over all of them gives, ties included). Between solids, an edge whose
+// every axis is bounded below the best face (over its whole arc) is left
+// out before any pairing, since best() takes the face then. The pairs left
+// are paired by tables of signs when there are few (at most kDirectPairs),
+// else by a sweep over boxes that hold the arcs (only O(E_A + E_B) of the
+// E_A x E_B pairs cross). Each axis's separation is read from the support
+// function (climbSupport), never assumed from the features that proposed
+// it, so a rounding slip in the pruning can add an axis but never a wrong
+// value.
+//
+// Arcs that only touch (a dot product exactly 0) are pruned: the face of
+// A - B they would give has no area, and its normal is a face normal
+// already tested. Edge pairs within 1e-8 of parallel (sine of their angle)
+// are skipped too: their cross product has no reliable direction, and the
+// faces next to them along the Gauss map bound the separation there to that
 // order. A segment's or a flat polygon's edges have no arc (no faces, or
 // two opposite ones): their pairs are all tested.
 #pragma once
@@ -66,6 +76,13 @@ struct SatResult {
     const SatAxis& best(double tolerance) const;
 };
 
-SatResult separatingAxes(const PosedShape& a, const PosedShape& b);
+// stop_at: once the best face of A, or then of B, separates the shapes by at
+// least this much, the axes after it are not read (their parts of the result
+// stay empty, separation -inf): a caller that knows no axis can separate them
+// by more than stop_at + tolerance (a distance from GJK) gets the same best()
+// for less. +inf reads every axis. `edges` holds the best edge pair only
+// where one can beat the best face (-inf where none can).
+SatResult separatingAxes(const PosedShape& a, const PosedShape& b,
+                         double stop_at = std::numeric_limits<double>::infinity());
 
 }  // namespace solidkit
