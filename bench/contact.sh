@@ -22,8 +22,9 @@
 # FCL's DynamicAABBTreeCollisionManager in C++ (solidkit_contact_fcl
 # --all-pairs: boolean collisions, and with EPA's contact and depth) in
 # turns on the same parts; then `solidkit contact --all-pairs`, the whole
-# process, and python-fcl's manager colliding the same hulls
-# (contact_allpairs.py). Raw JSON lines in
+# process; every pair where FCL's EPA depth differs from solidkit's, by brute
+# force (contact_depths.py); and python-fcl's manager colliding the same
+# hulls (contact_allpairs.py). Raw JSON lines in
 # $SCRATCH/results.jsonl. No time is asserted.
 set -euo pipefail
 
@@ -141,6 +142,11 @@ r = json.load(open(sys.argv[1]))
 print(json.dumps({"tool": "solidkit", "query": "all_pairs", "parts": r["parts"], "candidate_pairs": r["candidate_pairs"],
                   "overlapping": r["overlapping"], "touching": r["touching"], "time_s": float(sys.argv[2])}))' \
   "$scratch/allpairs.json" "$median" >> "$results"
+if [ -x "$build/bench/solidkit_contact_fcl" ]; then
+  say "--all-pairs: the pairs where FCL's EPA depth and solidkit's differ, by brute force"
+  "$build/bench/solidkit_contact_fcl" --all-pairs "$hulls" --repeat 1 --depths "$scratch/fcl_depths.json" > /dev/null
+  "$py" "$here/contact_depths.py" "$hulls" "$scratch/fcl_depths.json" "$scratch/allpairs.json" >> "$results"
+fi
 "$py" "$here/contact_allpairs.py" "$hulls" --repeat 3 >> "$results"
 cat "$results"
 say "raw results: $results"

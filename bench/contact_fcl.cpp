@@ -3,7 +3,7 @@
 // Debian's libfcl-dev).
 //
 //   solidkit_contact_fcl SET.json [--repeat R]
-//   solidkit_contact_fcl --all-pairs HULLS.obj [--repeat R]
+//   solidkit_contact_fcl --all-pairs HULLS.obj [--repeat R] [--depths OUT.json]
 //
 // Each shape of SET.json becomes an fcl::Convexd over the faces of its hull
 // (solidkit's convexHull of the same corners, the polygons as they are), in
@@ -15,6 +15,7 @@
 // JSON line: rates and the agreement with solidkit's answers in the set
 // (as contact_peers.py reports them).
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -57,7 +58,10 @@ struct AllPairsData {
     bool enable_contact = false;
     size_t tested = 0, colliding = 0;
     double max_depth = 0;
+    std::vector<std::array<double, 3>> depths;  // enable_contact: (part, part, depth) of each colliding pair
 };
+
+size_t partOf(const fcl::CollisionObjectd* o) { return reinterpret_cast<size_t>(o->getUserData()); }
 
 bool allPairsCallback(fcl::CollisionObjectd* o1, fcl::CollisionObjectd* o2, void* raw) {
     auto& data = *static_cast<AllPairsData*>(raw);
@@ -66,17 +70,23 @@ bool allPairsCallback(fcl::CollisionObjectd* o1, fcl::CollisionObjectd* o2, void
     ++data.tested;
     if (fcl::collide(o1, o2, request, result) > 0) {
         ++data.colliding;
-        if (data.enable_contact) data.max_depth = std::max(data.max_depth, result.getContact(0).penetration_depth);
+        if (data.enable_contact) {
+            const double depth = result.getContact(0).penetration_depth;
+            data.max_depth = std::max(data.max_depth, depth);
+            const size_t a = std::min(partOf(o1), partOf(o2)), b = std::max(partOf(o1), partOf(o2));
+            data.depths.push_back({static_cast<double>(a), static_cast<double>(b), depth});
+        }
     }
     return false;  // every pair
 }
 
-int allPairsMain(const std::string& path, int repeat) {
+int allPairsMain(const std::string& path, int repeat, const std::string& depths_path) {
     const std::vector<solidkit::ConvexShape> shapes = solidkit::bench::readContactParts(path);
     std::vector<std::unique_ptr<fcl::CollisionObjectd>> objects;
     std::vector<fcl::CollisionObjectd*> pointers;
     for (const solidkit::ConvexShape& s : shapes) {
         objects.push_back(std::make_unique<fcl::CollisionObjectd>(fclConvex(s.polyhedron)));
+        objects.back()->setUserData(reinterpret_cast<void*>(objects.size() - 1));
         pointers.push_back(objects.back().get());
     }
     Json line{{"tool", "fcl_cpp"}, {"query", "all_pairs_in_memory"}, {"parts", shapes.size()}, {"repeat", repeat}};
@@ -93,7 +103,13 @@ int allPairsMain(const std::string& path, int repeat) {
             repeat);
         const std::string key = enable_contact ? "contact" : "boolean";
         line[key] = {{"time_s", s}, {"candidate_pairs", data.tested}, {"colliding_pairs", data.colliding}};
-        if (enable_contact) line[key]["max_depth"] = data.max_depth;
+        if (enable_contact) {
+            line[key]["max_depth"] = data.max_depth;
+            if (!depths_path.empty()) {
+                std::sort(data.depths.begin(), data.depths.end());
+                std::ofstream(depths_path) << Json(data.depths).dump() << "\n";
+            }
+        }
     }
     std::printf("%s\n", line.dump().c_str());
     return 0;
@@ -103,12 +119,17 @@ int allPairsMain(const std::string& path, int repeat) {
 
 int main(int argc, char** argv) {
     if (argc >= 3 && std::string(argv[1]) == "--all-pairs") {
-        const int repeat = argc == 5 && std::string(argv[3]) == "--repeat" ? std::max(1, std::atoi(argv[4])) : 5;
-        return allPairsMain(argv[2], repeat);
+        int repeat = 5;
+        std::string depths;
+        for (int i = 3; i + 1 < argc; i += 2) {
+            if (std::string(argv[i]) == "--repeat") repeat = std::max(1, std::atoi(argv[i + 1]));
+            if (std::string(argv[i]) == "--depths") depths = argv[i + 1];
+        }
+        return allPairsMain(argv[2], repeat, depths);
     }
     if (argc < 2) {
         std::fprintf(stderr, "usage: solidkit_contact_fcl SET.json [--repeat R]\n"
-                             "       solidkit_contact_fcl --all-pairs HULLS.obj [--repeat R]\n");
+                             "       solidkit_contact_fcl --all-pairs HULLS.obj [--repeat R] [--depths OUT.json]\n");
         return 2;
     }
     int repeat = 5;

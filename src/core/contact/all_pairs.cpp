@@ -42,14 +42,21 @@ AllPairs allPairs(std::span<const ConvexShape> parts, const AffineMap& pose, dou
     parallelChunks(n, 64, threads, [&](size_t begin, size_t end) {
         for (size_t i = begin; i < end; ++i) placed[i] = posed(parts[i], pose);
     });
+    // A pair that a support point proves farther apart than the margin plus
+    // its tolerance (gjkProvesApart) is not near, and gets no full contact;
+    // every other pair does.
     std::vector<std::optional<Contact>> results(candidates.size());
     parallelChunks(candidates.size(), 16, threads, [&](size_t begin, size_t end) {
-        for (size_t k = begin; k < end; ++k)
-            results[k] = contact(placed[candidates[k].first], placed[candidates[k].second], options);
+        for (size_t k = begin; k < end; ++k) {
+            const PosedShape &a = placed[candidates[k].first], &b = placed[candidates[k].second];
+            const double tol = contactTolerance(*a.shape, a.pose, *b.shape, b.pose, options.rel_tol);
+            if (!gjkProvesApart(*a.shape, a.pose, *b.shape, b.pose, margin + tol)) results[k] = contact(a, b, options);
+        }
     });
     AllPairs out;
     out.candidates = candidates.size();
     for (size_t k = 0; k < candidates.size(); ++k) {
+        if (!results[k]) continue;
         Contact& c = *results[k];
         out.gjk_exhausted += c.gjk_exhausted ? 1 : 0;
         if (c.state == Contact::State::Apart && c.distance > margin) continue;

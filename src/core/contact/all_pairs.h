@@ -23,14 +23,16 @@ struct PartContact {
 struct AllPairs {
     size_t candidates = 0;            // pairs whose boxes (grown by the margin and the tolerance) meet
     std::vector<PartContact> near;    // of those, the pairs that overlap, touch or are apart by at most the margin, by (a, b)
-    size_t gjk_exhausted = 0;         // candidates (near or not) whose GJK reached its iteration limit
+    size_t gjk_exhausted = 0;         // candidates given a full contact whose GJK reached its iteration limit
 };
 
 // Every pair of `parts`, all placed by `pose`: the boxes are the posed
 // corners' boxes, each grown by half the margin plus its own contact
 // tolerance, so that no pair within the margin or touching is left out by
-// the broad phase. The narrow phase runs on up to `threads` threads (0: one
-// per core); the answer does not depend on the count.
+// the broad phase. A candidate that a support point proves farther apart
+// than the margin (plus the tolerance, gjkProvesApart) is dropped there; the others
+// get a full contact(). The narrow phase runs on up to `threads` threads (0:
+// one per core); the answer does not depend on the count.
 AllPairs allPairs(std::span<const ConvexShape> parts, const AffineMap& pose, double margin,
                   const ContactOptions& options = {}, int threads = 0);
 

@@ -342,6 +342,14 @@ PosedShape posed(const ConvexShape& shape, const AffineMap& pose) {
         for (uint32_t v : boundary.face(f)) top = std::max(top, dot(n, out.corners[v]));
         out.planes.push_back({n, -top});
     }
+    out.arcs.reserve(shape.edges.size());
+    for (size_t e = 0; e < shape.edges.size(); ++e) {
+        const std::array<uint32_t, 2>& f = shape.edge_faces[e];
+        const Vec3 n0 = f[0] == UINT32_MAX ? Vec3{} : out.planes[f[0]].n, n1 = f[1] == UINT32_MAX ? Vec3{} : out.planes[f[1]].n;
+        const Vec3 circle = cross(n1, n0);
+        out.arcs.push_back({n0, n1, circle, out.corners[shape.edges[e][1]] - out.corners[shape.edges[e][0]],
+                            circle.x == 0 && circle.y == 0 && circle.z == 0});
+    }
     out.centre = pose.apply(shape.centre);
     out.diagonal = boxOf(out.corners).diagonal();
     out.radius = radiusOf(out.corners);

@@ -74,9 +74,19 @@ uint32_t climbSupport(const ConvexShape& shape, Vec3 direction, uint32_t start =
 // along the middle of its cell of the shape's cube map (`starts`).
 uint32_t climbStart(const ConvexShape& shape, Vec3 direction);
 
-// A shape placed by a pose: the corners and planes in world coordinates,
-// for the queries (SAT, manifolds) that read every face. The planes are the
-// posed faces' planes recomputed from their posed corners.
+// An edge's arc on the Gauss map of a posed shape: the unit normals of its
+// two faces (zero for a segment's edge, which bounds none), the normal of
+// the arc's great circle (to x from; zero, and `degenerate`, for a segment's
+// edge or a flat polygon's, whose faces are opposite), and the edge from its
+// first corner to its second.
+struct GaussArc {
+    Vec3 from, to, circle, edge;
+    bool degenerate = false;
+};
+
+// A shape placed by a pose: the corners, planes and Gauss-map arcs in world
+// coordinates, for the queries (SAT, manifolds) that read every face. The
+// planes are the posed faces' planes recomputed from their posed corners.
 struct PosedShape {
     const ConvexShape* shape = nullptr;
     AffineMap pose;
@@ -85,6 +95,7 @@ struct PosedShape {
     Vec3 centre;
     double diagonal = 0;  // of the posed corners' bounding box
     double radius = 0;    // the largest |x| + |y| + |z| of a posed corner
+    std::vector<GaussArc> arcs;  // arcs[e]: edge e's (ConvexShape::edges)
 };
 
 // Throws Error{Geometry} when the pose's linear part does not have a

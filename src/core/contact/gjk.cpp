@@ -282,4 +282,11 @@ bool gjkIntersects(const ConvexShape& a, const AffineMap& pose_a, const ConvexSh
     return !apart_early && r.within_tolerance;
 }
 
+bool gjkProvesApart(const ConvexShape& a, const AffineMap& pose_a, const ConvexShape& b, const AffineMap& pose_b,
+                    double gap) {
+    bool apart_early = false;
+    run(a, pose_a, b, pose_b, gap, Mode::Intersects, apart_early);
+    return apart_early;
+}
+
 }  // namespace solidkit

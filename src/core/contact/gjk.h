@@ -49,4 +49,12 @@ GjkResult gjkDistance(const ConvexShape& a, const AffineMap& pose_a, const Conve
 bool gjkIntersects(const ConvexShape& a, const AffineMap& pose_a, const ConvexShape& b, const AffineMap& pose_b,
                    double tolerance);
 
+// Whether a support point proves A and B farther apart than `gap`: the same
+// loop, true as soon as the plane through a support point at right angles
+// to the search direction leaves more than `gap` between them. False when no
+// point proves it (they may be nearer, or GJK may have stalled above it): a
+// caller that must be sure of "apart" asks only this.
+bool gjkProvesApart(const ConvexShape& a, const AffineMap& pose_a, const ConvexShape& b, const AffineMap& pose_b,
+                    double gap);
+
 }  // namespace solidkit

@@ -22,30 +22,11 @@ constexpr double kParallelSine = 1e-8;
 // arc) long, and the crossing is within half the arc of its middle.
 constexpr double kSideFloor = 1e-6;
 
-// An edge's arc on the Gauss map: the normals of its two faces, the normal
-// of the arc's great circle, and the edge itself.
-struct Arc {
-    Vec3 from, to, circle, edge;
-    bool degenerate = false;  // a segment's edge (no faces) or a flat polygon's (opposite faces): no arc to test
-};
+using Arc = GaussArc;
 
-std::vector<Arc> arcsOf(const PosedShape& s, bool negate) {
-    const ConvexShape& shape = *s.shape;
-    std::vector<Arc> arcs(shape.edges.size());
-    for (size_t e = 0; e < shape.edges.size(); ++e) {
-        // A segment's edge bounds no face: zero normals, an arc that crosses
-        // every other (all products 0), so its pairs are all tested. A flat
-        // polygon's edges bound its front and back, whose normals are
-        // opposite: their circle is the zero vector too, with the same effect.
-        const std::array<uint32_t, 2>& f = shape.edge_faces[e];
-        Vec3 n0 = f[0] == UINT32_MAX ? Vec3{} : s.planes[f[0]].n, n1 = f[1] == UINT32_MAX ? Vec3{} : s.planes[f[1]].n;
-        if (negate) n0 = -n0, n1 = -n1;
-        const Vec3 circle = cross(n1, n0);
-        arcs[e] = {n0, n1, circle, s.corners[shape.edges[e][1]] - s.corners[shape.edges[e][0]],
-                   circle.x == 0 && circle.y == 0 && circle.z == 0};
-    }
-    return arcs;
-}
+// B's arcs are taken negated (the Gauss map of -B): the same circle (the
+// cross product of the two negated ends is the same) and edge.
+Arc negated(const Arc& arc) { return {-arc.from, -arc.to, arc.circle, arc.edge, arc.degenerate}; }
 
 // Whether arc p (A's) and arc q (B's, negated) cross on the unit sphere:
 // q's ends strictly on opposite sides of p's circle, p's ends strictly on
@@ -176,14 +157,16 @@ double arcMax(const Arc& arc, Vec3 w) {
 // every axis u of a pair lies on its A edge's arc, where A's farthest point
 // along u is that edge's end e, so its separation is at most dot(u, x - e)
 // for any point x of B; its most over the arc (arcMax, with x B's corner
-// nearest A) bounds every pair of the edge. The same for B's arcs (negated)
-// with A's corner nearest B. An arc within about 0.6 degrees of half a
+// nearest A) bounds every pair of the edge. For B's: u on its negated arc,
+// B's nearest point along u is its edge's end e, the separation at most
+// dot(u, e - x) for any point x of A (its corner nearest B), and the most of
+// that over the negated arc is arcMax of x - e over the arc itself. An arc within about 0.6 degrees of half a
 // circle (|from + to| <= 1e-2) is kept: a pair of such an arc can be read
 // both ways (its side, at least |from + to|^2 / 2, may be under kSideFloor
 // only there), and the other way is not on the arc. The bound is padded far
 // above the rounding of these products and of the axes' own directions.
-std::vector<uint32_t> keptArcs(const std::vector<Arc>& arcs, const PosedShape& own, const PosedShape& other,
-                               uint32_t near, bool of_a, double floor) {
+std::vector<uint32_t> keptArcs(const PosedShape& own, const PosedShape& other, uint32_t near, double floor) {
+    const std::vector<Arc>& arcs = own.arcs;
     const Vec3 x = other.corners[near];
     const double pad = 1e-9 * (own.radius + other.radius);
     std::vector<uint32_t> kept;
@@ -191,7 +174,7 @@ std::vector<uint32_t> keptArcs(const std::vector<Arc>& arcs, const PosedShape& o
     for (uint32_t e = 0; e < arcs.size(); ++e) {
         const Arc& arc = arcs[e];
         const Vec3 end = own.corners[own.shape->edges[e][0]];
-        if (!(length(arc.from + arc.to) > 1e-2) || arcMax(arc, of_a ? x - end : end - x) + pad >= floor) kept.push_back(e);
+        if (!(length(arc.from + arc.to) > 1e-2) || arcMax(arc, x - end) + pad >= floor) kept.push_back(e);
     }
     return kept;
 }
@@ -278,7 +261,7 @@ SatResult separatingAxes(const PosedShape& a, const PosedShape& b, double stop_a
 
     const bool solids =
         a.shape->dimension == ConvexShape::Dimension::Solid && b.shape->dimension == ConvexShape::Dimension::Solid;
-    const std::vector<Arc> arcs_a = arcsOf(a, false), arcs_b = arcsOf(b, true);
+    const std::vector<Arc>&arcs_a = a.arcs, &arcs_b = b.arcs;  // B's to be negated wherever its ends are read
     std::vector<EdgeAxis> axes;
     auto propose = [&](uint32_t i, uint32_t j) {  // a pair whose arcs cross
         const Arc& p = arcs_a[i];
@@ -309,8 +292,8 @@ SatResult separatingAxes(const PosedShape& a, const PosedShape& b, double stop_a
     std::vector<uint32_t> kept_a, kept_b;
     if (solids && arcs_sound) {
         const double floor = std::max(fa.separation, fb.separation);
-        kept_a = keptArcs(arcs_a, a, b, near_b, true, floor);
-        kept_b = keptArcs(arcs_b, b, a, near_a, false, floor);
+        kept_a = keptArcs(a, b, near_b, floor);
+        kept_b = keptArcs(b, a, near_a, floor);
     } else {
         for (uint32_t i = 0; i < arcs_a.size(); ++i) kept_a.push_back(i);
         for (uint32_t j = 0; j < arcs_b.size(); ++j) kept_b.push_back(j);
@@ -342,7 +325,7 @@ SatResult separatingAxes(const PosedShape& a, const PosedShape& b, double stop_a
     } else {
         std::vector<Arc> some_a, some_b;
         for (uint32_t i : kept_a) some_a.push_back(arcs_a[i]);
-        for (uint32_t j : kept_b) some_b.push_back(arcs_b[j]);
+        for (uint32_t j : kept_b) some_b.push_back(negated(arcs_b[j]));
         for (const auto& [ka, kb] : boxedPairs(some_a, some_b))
             if (crosses(some_a[ka], some_b[kb])) propose(kept_a[ka], kept_b[kb]);
     }
