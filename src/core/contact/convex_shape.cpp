@@ -350,6 +350,14 @@ PosedShape posed(const ConvexShape& shape, const AffineMap& pose) {
         out.arcs.push_back({n0, n1, circle, out.corners[shape.edges[e][1]] - out.corners[shape.edges[e][0]],
                             circle.x == 0 && circle.y == 0 && circle.z == 0});
     }
+    for (uint32_t i = 0; i < out.corners.size(); ++i)
+        for (int k = 0; k < 3; ++k) {
+            const double v = out.corners[i][k];
+            uint32_t& hi = out.extremes[size_t(2 * k)];
+            uint32_t& lo = out.extremes[size_t(2 * k + 1)];
+            if (v > out.corners[hi][k]) hi = i;
+            if (v < out.corners[lo][k]) lo = i;
+        }
     out.centre = pose.apply(shape.centre);
     out.diagonal = boxOf(out.corners).diagonal();
     out.radius = radiusOf(out.corners);

@@ -96,7 +96,22 @@ struct PosedShape {
     double diagonal = 0;  // of the posed corners' bounding box
     double radius = 0;    // the largest |x| + |y| + |z| of a posed corner
     std::vector<GaussArc> arcs;  // arcs[e]: edge e's (ConvexShape::edges)
+    // The corner farthest along +x, -x, +y, -y, +z, -z (the lowest index on
+    // a tie): points of the shape known to lie far out along those
+    // directions, for bounds that need some point of it far along one.
+    std::array<uint32_t, 6> extremes{};
 };
+
+// The extreme corner (PosedShape::extremes) along the axis `direction` is
+// nearest to: far along `direction`, and exactly the farthest when it is
+// along an axis.
+inline uint32_t axisExtreme(const PosedShape& s, Vec3 direction) {
+    const double ax = direction.x < 0 ? -direction.x : direction.x, ay = direction.y < 0 ? -direction.y : direction.y,
+                 az = direction.z < 0 ? -direction.z : direction.z;
+    if (ax >= ay && ax >= az) return s.extremes[direction.x < 0 ? 1 : 0];
+    if (ay >= az) return s.extremes[direction.y < 0 ? 3 : 2];
+    return s.extremes[direction.z < 0 ? 5 : 4];
+}
 
 // Throws Error{Geometry} when the pose's linear part does not have a
 // positive determinant (a mirror or a collapse turns the shape inside out).

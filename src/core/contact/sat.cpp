@@ -160,7 +160,10 @@ double arcMax(const Arc& arc, Vec3 w) {
 // nearest A) bounds every pair of the edge. For B's: u on its negated arc,
 // B's nearest point along u is its edge's end e, the separation at most
 // dot(u, e - x) for any point x of A (its corner nearest B), and the most of
-// that over the negated arc is arcMax of x - e over the arc itself. An arc within about 0.6 degrees of half a
+// that over the negated arc is arcMax of x - e over the arc itself. Each
+// bound is also taken at the other shape's extreme corner along the axis
+// nearest minus the arc's middle (where its point nearest along the arc's
+// axes lies), and the edge is left out when either is below. An arc within about 0.6 degrees of half a
 // circle (|from + to| <= 1e-2) is kept: a pair of such an arc can be read
 // both ways (its side, at least |from + to|^2 / 2, may be under kSideFloor
 // only there), and the other way is not on the arc. The bound is padded far
@@ -173,8 +176,14 @@ std::vector<uint32_t> keptArcs(const PosedShape& own, const PosedShape& other, u
     kept.reserve(arcs.size());
     for (uint32_t e = 0; e < arcs.size(); ++e) {
         const Arc& arc = arcs[e];
-        const Vec3 end = own.corners[own.shape->edges[e][0]];
-        if (!(length(arc.from + arc.to) > 1e-2) || arcMax(arc, x - end) + pad >= floor) kept.push_back(e);
+        const Vec3 middle = arc.from + arc.to, end = own.corners[own.shape->edges[e][0]];
+        if (!(length(middle) > 1e-2)) {
+            kept.push_back(e);
+            continue;
+        }
+        if (arcMax(arc, x - end) + pad < floor) continue;
+        if (arcMax(arc, other.corners[axisExtreme(other, -middle)] - end) + pad < floor) continue;
+        kept.push_back(e);
     }
     return kept;
 }
@@ -183,11 +192,14 @@ std::vector<uint32_t> keptArcs(const PosedShape& own, const PosedShape& other, u
 // nearest corner's signed distance; the lowest face index on a tie), with
 // that corner of `other` and the corner of `own` farthest along the face's
 // normal. A face's separation is at most its plane's signed distance of any
-// one corner of `other` (`near`, the one nearest `own`, is used: the faces
-// that `other` lies beyond are the ones that matter, and there it is
-// close), so the faces are read in falling order of that bound, each by a
-// climb on `other`, until the next bound is below the best separation read:
-// the same face a loop over all of them finds, from a few climbs.
+// corner of `other`; the less of two is used, `near` (the one nearest
+// `own`: the faces that `other` lies beyond are the ones that matter, and
+// there it is close) and the extreme corner along the axis nearest the
+// face's inward normal (exact for a face at right angles to an axis, as the
+// cut faces of a decomposition are). The faces are read in falling order of
+// that bound, each by a climb on `other` from the corner it came from, until
+// the next bound is below the best separation read: the same face a loop
+// over all of them finds, from a few climbs.
 struct FaceAxis {
     uint32_t face = UINT32_MAX;
     double separation = -std::numeric_limits<double>::infinity();
@@ -197,19 +209,30 @@ struct FaceAxis {
 FaceAxis bestFace(const PosedShape& own, const PosedShape& other, uint32_t near) {
     FaceAxis best;
     const size_t faces = own.planes.size();
-    std::vector<std::pair<double, uint32_t>> bounds(faces);
-    for (uint32_t f = 0; f < faces; ++f) bounds[f] = {own.planes[f].signedDistance(other.corners[near]), f};
-    auto earlier = [](const std::pair<double, uint32_t>& x, const std::pair<double, uint32_t>& y) {
-        return x.first > y.first || (x.first == y.first && x.second < y.second);
+    // Each face's bound and the corner it came from, where its climb starts.
+    struct Bound {
+        double value;
+        uint32_t face, corner;
+    };
+    std::vector<Bound> bounds(faces);
+    for (uint32_t f = 0; f < faces; ++f) {
+        const Plane& p = own.planes[f];
+        const uint32_t far = axisExtreme(other, -p.n);
+        const double at_near = p.signedDistance(other.corners[near]), at_far = p.signedDistance(other.corners[far]);
+        bounds[f] = at_far < at_near ? Bound{at_far, f, far} : Bound{at_near, f, near};
+    }
+    auto earlier = [](const Bound& x, const Bound& y) {
+        return x.value > y.value || (x.value == y.value && x.face < y.face);
     };
     while (!bounds.empty()) {
         const auto next = std::min_element(bounds.begin(), bounds.end(), earlier);
-        const auto [bound, f] = *next;
-        if (bound < best.separation) break;
+        const Bound bound = *next;
+        if (bound.value < best.separation) break;
         *next = bounds.back();
         bounds.pop_back();
+        const uint32_t f = bound.face;
         const Plane& p = own.planes[f];
-        const uint32_t corner = climbSupport(other, -p.n, near);
+        const uint32_t corner = climbSupport(other, -p.n, bound.corner);
         const double s = p.signedDistance(other.corners[corner]);
         if (s > best.separation || (s == best.separation && f < best.face)) {
             best.separation = s;
