@@ -13,11 +13,11 @@
 #include "core/base/tolerance.h"
 #include "core/check/solid_surface.h"
 #include "core/mass/mass.h"
-#include "core/mesh/edge_index.h"
 #include "core/mesh/topology.h"
 #include "query_output.h"
 #include "sim/rigid_spin.h"
 #include "sim/soft_body.h"
+#include "sim/spring_body.h"
 
 namespace solidkit::cli {
 namespace {
@@ -259,7 +259,9 @@ void registerRigid(CLI::App& simulate, Action& action) {
 
 struct SoftOptions {
     InputOptions input;
-    std::string springs = "edges";  // edges | edges+bending
+    std::string springs = "edges";  // edges | edges+bending | lattice
+    std::optional<int> lattice_option;  // --lattice N
+    int lattice = 8;                    // its value, or the default
     double k = 100;
     double damping = 0.1;
     double mass = 1;
@@ -329,79 +331,60 @@ sim::SoftSolver solverNamed(const std::string& name) {
     return sim::SoftSolver::Implicit;
 }
 
-// The body the mesh makes: one point per welded vertex (UV seams do not
-// tear), mass lumped by area (a third of each triangle's to each corner,
-// scaled to the total), springs on the edges and, with bending, across each
-// edge shared by two triangles between their opposite corners.
-struct MeshBody {
+// The body: sim::meshBody on the mesh's own edges, or sim::latticeBody, a
+// cube lattice that fills the mesh and carries it. What the command needs of
+// either: the body, and where each mesh vertex is for the frames and pins.
+struct MadeBody {
     sim::SoftBody body;
-    std::vector<uint32_t> point_of;  // per mesh vertex, its point
+    std::vector<uint32_t> point_of;      // edges modes: per mesh vertex, its point
+    std::optional<sim::LatticeBody> lattice;  // lattice mode (its body moved to `body`)
     size_t bending = 0;
+
+    std::vector<Vec3> vertexPositions(size_t vertices) const {
+        if (lattice) return sim::carriedPositions(*lattice, body.positions);
+        std::vector<Vec3> out(vertices);
+        for (size_t v = 0; v < vertices; ++v) out[v] = body.positions[point_of[v]];
+        return out;
+    }
+    // A pinned vertex pins its point, or the points of its lattice cell that carry it.
+    void pinVertex(size_t v) {
+        if (!lattice) {
+            body.pinned[point_of[v]] = true;
+            return;
+        }
+        for (size_t c = 0; c < 8; ++c)
+            if (lattice->weights[v][c] > 0) body.pinned[lattice->carrier[v][c]] = true;
+    }
 };
 
-MeshBody meshBody(const Mesh& mesh, const SoftOptions& options) {
-    const Weld weld = weldPositions(mesh.positions, absoluteTolerance(bounds(mesh), options.weld_rel));
-    MeshBody out;
-    out.point_of.assign(mesh.positions.size(), UINT32_MAX);
-    std::vector<uint32_t> vertex_of;  // per point, its representative vertex
-    for (size_t v = 0; v < mesh.positions.size(); ++v) {
-        const uint32_t r = weld.representative[v];
-        if (out.point_of[r] == UINT32_MAX) {
-            out.point_of[r] = static_cast<uint32_t>(vertex_of.size());
-            vertex_of.push_back(r);
-        }
-        out.point_of[v] = out.point_of[r];
+MadeBody makeBody(const Mesh& mesh, const SoftOptions& options) {
+    sim::SpringOptions springs;
+    springs.stiffness = options.k;
+    springs.damping = options.damping;
+    springs.mass = options.mass;
+    springs.weld_tolerance = absoluteTolerance(bounds(mesh), options.weld_rel);
+    MadeBody out;
+    if (options.springs == "lattice") {
+        out.lattice = sim::latticeBody(mesh, options.lattice, springs);
+        out.body = std::move(out.lattice->body);
+        out.lattice->body = {};
+        return out;
     }
-    sim::SoftBody& b = out.body;
-    const size_t n = vertex_of.size();
-    for (uint32_t v : vertex_of) b.positions.push_back(mesh.positions[v]);
-    b.velocities.assign(n, Vec3{});
-    b.pinned.assign(n, false);
-    std::vector<double> area(n, 0.0);
-    double total = 0;
-    for (const Triangle& t : mesh.triangles) {
-        const double a = 0.5 * length(cross(mesh.positions[t[1]] - mesh.positions[t[0]], mesh.positions[t[2]] - mesh.positions[t[0]]));
-        for (uint32_t c : t) area[out.point_of[c]] += a / 3;
-        total += a;
-    }
-    if (!(total > 0))
-        throw Error(Errc::Geometry, options.input.path + ": its triangles have no area; a soft body needs a surface to lump its mass on");
-    // A point on no triangle of any area gets the mean share.
-    const double mean = total / static_cast<double>(n);
-    for (double& a : area)
-        if (!(a > 0)) a = mean;
-    double sum = 0;
-    for (double a : area) sum += a;
-    for (double a : area) b.masses.push_back(options.mass * a / sum);
-
-    std::vector<Triangle> welded(mesh.triangles.size());
-    for (size_t t = 0; t < mesh.triangles.size(); ++t)
-        for (int c = 0; c < 3; ++c) welded[t][c] = out.point_of[mesh.triangles[t][c]];
-    std::vector<uint32_t> identity(n);
-    for (size_t i = 0; i < n; ++i) identity[i] = static_cast<uint32_t>(i);
-    const EdgeIndex edges(welded, identity);
-    auto spring = [&](uint32_t a, uint32_t c) {
-        b.springs.push_back({a, c, length(b.positions[a] - b.positions[c]), options.k, options.damping});
-    };
-    for (const IndexedEdge& e : edges.edges()) spring(e.lo, e.hi);
-    if (options.springs == "edges+bending") {
-        std::vector<std::pair<uint32_t, uint32_t>> across;
-        for (size_t e = 0; e < edges.edges().size(); ++e) {
-            const std::span<const EdgeUse> uses = edges.uses(e);
-            if (uses.size() != 2) continue;
-            auto opposite = [&](const EdgeUse& u) { return welded[u.triangle][3 - u.lo_corner - u.hi_corner]; };
-            const uint32_t p = opposite(uses[0]), q = opposite(uses[1]);
-            if (p != q && edges.find(p, q) == SIZE_MAX) across.emplace_back(std::min(p, q), std::max(p, q));
-        }
-        std::sort(across.begin(), across.end());
-        across.erase(std::unique(across.begin(), across.end()), across.end());
-        for (const auto& [p, q] : across) spring(p, q);
-        out.bending = across.size();
-    }
+    sim::MeshBody made = sim::meshBody(mesh, options.springs == "edges+bending", springs);
+    out.body = std::move(made.body);
+    out.point_of = std::move(made.point_of);
+    out.bending = made.bending;
     return out;
 }
 
-int runSoft(const SoftOptions& options) {
+int runSoft(const SoftOptions& given) {
+    SoftOptions options = given;
+    if (options.lattice_option) {
+        if (options.springs != "lattice")
+            throw Error(Errc::Usage, "--lattice " + std::to_string(*options.lattice_option) + ": sizes a lattice, and --springs is " +
+                                         options.springs + "; give --springs lattice with it, or leave it out");
+        options.lattice = *options.lattice_option;
+    }
     const RunOptions& run = options.run;
     const long long steps = stepCount(run, kDefaultSoftSteps, "simulate soft");
     std::vector<PinRule> rules;
@@ -412,28 +395,27 @@ int runSoft(const SoftOptions& options) {
     if (mesh.triangles.empty())
         throw Error(Errc::Geometry, options.input.path + ": has no triangles; a soft body needs a surface for its springs");
     std::vector<std::string> warnings = read.report.warnings;
-    MeshBody made = meshBody(mesh, options);
+    MadeBody made = makeBody(mesh, options);
     sim::SoftBody& body = made.body;
     body.gravity = gravity;
     body.ground = options.ground;
-    for (size_t v = 0; v < mesh.positions.size(); ++v)
+    // --pin rules hold the body's points where they are (a lattice's own
+    // points, which need not be vertices: 'z<0.01' on a mesh resting on
+    // z = 0 takes the lattice's bottom layer, which lies a little below).
+    for (size_t i = 0; i < body.positions.size(); ++i)
         for (const PinRule& rule : rules)
-            if (rule.holds(mesh.positions[v])) body.pinned[made.point_of[v]] = true;
+            if (rule.holds(body.positions[i])) body.pinned[i] = true;
     if (!options.pin_vertices.empty())
-        for (uint32_t v : readPinVertices(options.pin_vertices, mesh.positions.size())) body.pinned[made.point_of[v]] = true;
+        for (uint32_t v : readPinVertices(options.pin_vertices, mesh.positions.size())) made.pinVertex(v);
     const size_t pinned = static_cast<size_t>(std::count(body.pinned.begin(), body.pinned.end(), true));
-    if (!rules.empty() && pinned == 0) warnings.push_back("--pin: no vertex matches; nothing is pinned");
+    if (!rules.empty() && pinned == 0) warnings.push_back("--pin: no point of the body matches; nothing is pinned");
 
     sim::SoftStepOptions step_options;
     step_options.solver = solverNamed(options.solver);
     step_options.iterations = options.iterations;
     const long long key_every = run.every > 0 ? run.every : std::max<long long>(1, (steps + 99) / 100);
     io::WriteOptions::MorphAnimation animation;
-    auto frame = [&] {
-        std::vector<Vec3> positions(mesh.positions.size());
-        for (size_t v = 0; v < positions.size(); ++v) positions[v] = body.positions[made.point_of[v]];
-        return positions;
-    };
+    auto frame = [&] { return made.vertexPositions(mesh.positions.size()); };
 
     OutputBuffer lines;
     const sim::SoftEnergy e0 = sim::energyOf(body);
@@ -493,6 +475,14 @@ int runSoft(const SoftOptions& options) {
                      {"final_max_stretch", sim::maxStretch(body)},
                      {"max_stretch", max_stretch},
                      {"finite", finite}};
+    if (made.lattice)
+        summary["lattice"] = io::Json{{"points_along_longest_side", options.lattice},
+                                      {"spacing", made.lattice->spacing},
+                                      {"cells", {made.lattice->cells[0], made.lattice->cells[1], made.lattice->cells[2]}},
+                                      {"kept_cells", made.lattice->kept_cells},
+                                      {"edge_springs", made.lattice->edge_springs},
+                                      {"face_diagonal_springs", made.lattice->face_springs},
+                                      {"body_diagonal_springs", made.lattice->body_springs}};
     if (step_options.solver == sim::SoftSolver::Implicit)
         summary["cg"] = io::Json{{"iterations_per_step", static_cast<double>(cg_total) / static_cast<double>(steps)},
                                  {"most_iterations", cg_most},
@@ -513,14 +503,19 @@ void registerSoft(CLI::App& simulate, Action& action) {
     CLI::App* cmd = simulate.add_subcommand(
         "soft", "A mesh as point masses on springs: position-based, explicit or implicit (Baraff-Witkin) steps");
     addInputOptions(*cmd, options->input);
-    cmd->add_option("--springs", options->springs, "edges (one spring per mesh edge) or edges+bending (and one across each edge)")
-        ->check(CLI::IsMember({"edges", "edges+bending"}))
+    cmd->add_option("--springs", options->springs,
+                    "edges (one spring per mesh edge), edges+bending (and one across each edge) or lattice (a cube "
+                    "lattice that fills the mesh and carries it)")
+        ->check(CLI::IsMember({"edges", "edges+bending", "lattice"}))
         ->capture_default_str();
+    cmd->add_option("--lattice", options->lattice_option,
+                    "--springs lattice: points along the bounding box's longest side (default 8; at most N^3 points)")
+        ->check(CLI::Range(2, 256));
     cmd->add_option("--k", options->k, "spring stiffness (mass / time²)")->check(CLI::PositiveNumber)->capture_default_str();
     cmd->add_option("--damping", options->damping, "damping along each spring (mass / time)")
         ->check(CLI::NonNegativeNumber)
         ->capture_default_str();
-    cmd->add_option("--mass", options->mass, "total mass, lumped on the vertices by area")->check(CLI::PositiveNumber)->capture_default_str();
+    cmd->add_option("--mass", options->mass, "total mass, lumped on the vertices by area (on a lattice's points by volume)")->check(CLI::PositiveNumber)->capture_default_str();
     cmd->add_option("--solver", options->solver, "pbd, explicit or implicit")
         ->check(CLI::IsMember({"pbd", "explicit", "implicit"}))
         ->capture_default_str();

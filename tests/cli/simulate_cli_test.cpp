@@ -4,7 +4,8 @@
 // stays there, Euler gaining energy where RK4 does not, the NDJSON layout,
 // the animation file, and bad input with its exit codes. `simulate soft` on
 // a grid cloth: its springs counted, hanging to rest, the explicit step
-// blowing up where the implicit one does not, the morph animation, bad input.
+// blowing up where the implicit one does not, the morph animation, bad input;
+// the box on a lattice, its cells and springs counted, carried into the frames.
 #include <cstdint>
 #include <cstring>
 #include <sstream>
@@ -236,6 +237,35 @@ TEST_F(Simulate, TheSoftAnimationHasAMorphTargetPerFrame) {
     EXPECT_EQ(g["animations"][0]["channels"][0]["target"]["path"], "weights");
 }
 
+TEST_F(Simulate, ALatticeCarriesTheBoxAndItsAnimationIsTheMesh) {
+    // The 1 x 2 x 3 box on a lattice of 4 points along z (spacing 1): 1 x 2 x 3
+    // cells, every one inside; pinned at its top layer, it sags under gravity.
+    const std::string out = (dir_ / "box.glb").string();
+    const Result r = run("simulate soft " + box_ + " --springs lattice --lattice 4 --k 5000 --pin 'z>2.99' "
+                         "--steps 20 --every 0 -o " + quote(out));
+    ASSERT_EQ(r.status, 0) << r.err;
+    const nlohmann::json last = lines(r.out).back();
+    const nlohmann::json& s = last["summary"];
+    EXPECT_EQ(s["springs"], "lattice");
+    EXPECT_EQ(s["lattice"]["cells"], nlohmann::json::parse("[1, 2, 3]"));
+    EXPECT_EQ(s["lattice"]["kept_cells"], 6);
+    EXPECT_EQ(s["points"], 2 * 3 * 4);
+    EXPECT_EQ(s["pinned"], 2 * 3);
+    // Edges along x 1·3·4, along y 2·2·4, along z 3·2·3; face squares 1·2 in
+    // each of 4 xy levels, 1·3 in each of 3 xz, 2·3 in each of 2 yz, two
+    // diagonals each; 4 body diagonals a cell.
+    EXPECT_EQ(s["lattice"]["edge_springs"], 12 + 16 + 18);
+    EXPECT_EQ(s["lattice"]["face_diagonal_springs"], 2 * (1 * 2 * 4 + 1 * 3 * 3 + 2 * 3 * 2));
+    EXPECT_EQ(s["lattice"]["body_diagonal_springs"], 4 * 6);
+    EXPECT_EQ(s["finite"], true);
+    EXPECT_LT(s["final_energy"].get<double>(), s["initial_energy"].get<double>());
+    // The frames are the mesh's 8 vertices, carried.
+    const nlohmann::json g = glbJson(slurp(out));
+    ASSERT_TRUE(g.is_object());
+    const size_t position = g["meshes"][0]["primitives"][0]["attributes"]["POSITION"].get<size_t>();
+    EXPECT_EQ(g["accessors"][position]["count"], 8);
+}
+
 TEST_F(Simulate, BadSoftInputIsRefusedWithItsExitCode) {
     const std::string cloth = quote(file("cloth.obj", clothObj(4)).string());
     file("pins.txt", "0 1 99\n");
@@ -253,6 +283,8 @@ TEST_F(Simulate, BadSoftInputIsRefusedWithItsExitCode) {
         {"simulate soft " + cloth + " --pin-vertices " + quote((dir_ / "none.txt").string()), 3, "none.txt"},
         {"simulate soft " + cloth + " -o " + quote((dir_ / "cloth.stl").string()), 2, ".glb"},
         {"simulate soft " + cloth + " --solver verlet", 2, "verlet"},
+        {"simulate soft " + cloth + " --lattice 4", 2, "--springs lattice"},
+        {"simulate soft " + cloth + " --springs lattice --lattice 1", 2, "--lattice"},
     };
     for (const Case& c : cases) {
         const Result r = run(c.args);
