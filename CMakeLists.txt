@@ -64,7 +64,7 @@ add_subdirectory(src/core)
 # ---- src/sim: rigid and soft integrators, a library over the core -------------
 # It includes the core and nothing above it; the core never includes it
 # (tests/check_layering.cmake).
-add_library(solidkit_sim STATIC src/sim/rigid_spin.cpp src/sim/soft_body.cpp src/sim/spring_body.cpp)
+add_library(solidkit_sim STATIC src/sim/rigid_spin.cpp src/sim/soft_body.cpp src/sim/spring_body.cpp src/sim/spring_system.cpp)
 target_include_directories(solidkit_sim PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(solidkit_sim PUBLIC solidkit_core PRIVATE solidkit_flags)
 

@@ -46,3 +46,8 @@ if(fcl_FOUND)
 else()
   message(STATUS "FCL not found (libfcl-dev): bench/contact.sh runs without FCL's C++ rate")
 endif()
+
+# The soft-body solvers on a cloth, against the same Baraff-Witkin step in
+# scipy.sparse (simulate_scipy.py); driver: bench/simulate.sh.
+add_executable(solidkit_simulate_bench simulate_bench.cpp)
+target_link_libraries(solidkit_simulate_bench PRIVATE solidkit_sim solidkit_core solidkit_flags nlohmann_json::nlohmann_json)

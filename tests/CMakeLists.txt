@@ -88,7 +88,7 @@ if(SOLIDKIT_TETGEN)
 endif()
 
 # src/sim: the integrators, against physics.
-add_executable(solidkit_sim_tests sim/rigid_spin_test.cpp sim/soft_body_test.cpp sim/spring_body_test.cpp)
+add_executable(solidkit_sim_tests sim/rigid_spin_test.cpp sim/soft_body_test.cpp sim/spring_body_test.cpp sim/spring_system_test.cpp)
 target_link_libraries(solidkit_sim_tests PRIVATE solidkit_sim solidkit_flags GTest::gtest_main)
 
 include(GoogleTest)

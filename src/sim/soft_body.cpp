@@ -6,6 +6,7 @@
 #include <string>
 
 #include "core/base/error.h"
+#include "sim/spring_system.h"
 
 namespace solidkit::sim {
 namespace {
@@ -98,8 +99,13 @@ void pbdStep(SoftBody& body, double h, int iterations) {
 SoftStepReport implicitStep(SoftBody& body, double h, const SoftStepOptions& options) {
     const size_t n = body.positions.size();
     // Per spring the block S = −h ∂f_a/∂v_a − h² ∂f_a/∂x_a: A's blocks are
-    // M + Σ S at (a, a) and (b, b), −S at (a, b) and (b, a).
-    std::vector<Mat3> blocks(body.springs.size());
+    // M + Σ S at (a, a) and (b, b), −S at (a, b) and (b, a) (spring_system.h).
+    SpringSystem system;
+    system.masses = body.masses;
+    system.fixed.assign(n, 0);
+    for (size_t i = 0; i < n; ++i) system.fixed[i] = body.pinned[i] ? 1 : 0;
+    system.ends.resize(body.springs.size());
+    system.blocks.resize(body.springs.size());
     std::vector<Vec3> b = forces(body);  // becomes h (f + h ∂f/∂x v)
     for (size_t k = 0; k < body.springs.size(); ++k) {
         const Spring& s = body.springs[k];
@@ -109,7 +115,8 @@ SoftStepReport implicitStep(SoftBody& body, double h, const SoftStepOptions& opt
         const double len = length(p);
         const Vec3 u = len > 0 ? p / len : Vec3{};
         const Mat3 jv = scaled(outer(u, u), -s.damping);
-        blocks[k] = plus(scaled(jv, -h), scaled(jx, -h * h));
+        system.ends[k] = {s.a, s.b};
+        system.blocks[k] = plus(scaled(jv, -h), scaled(jx, -h * h));
         const Vec3 jv_rel = jx * (body.velocities[s.a] - body.velocities[s.b]);
         b[s.a] += jv_rel * h;
         b[s.b] -= jv_rel * h;
@@ -120,28 +127,10 @@ SoftStepReport implicitStep(SoftBody& body, double h, const SoftStepOptions& opt
         for (size_t i = 0; i < n; ++i)
             if (body.pinned[i]) v[i] = {};
     };
-    auto multiply = [&](const std::vector<Vec3>& x, std::vector<Vec3>& y) {
-        for (size_t i = 0; i < n; ++i) y[i] = x[i] * body.masses[i];
-        for (size_t k = 0; k < body.springs.size(); ++k) {
-            const Spring& s = body.springs[k];
-            const Vec3 t = blocks[k] * (x[s.a] - x[s.b]);
-            y[s.a] += t;
-            y[s.b] -= t;
-        }
-        filter(y);
-    };
-    // Jacobi: the inverse of A's diagonal, component by component.
-    std::vector<Vec3> diagonal(n);
-    for (size_t i = 0; i < n; ++i) diagonal[i] = {body.masses[i], body.masses[i], body.masses[i]};
-    for (size_t k = 0; k < body.springs.size(); ++k) {
-        const Spring& s = body.springs[k];
-        const Vec3 d{blocks[k][0][0], blocks[k][1][1], blocks[k][2][2]};
-        diagonal[s.a] += d;
-        diagonal[s.b] += d;
-    }
-    auto precondition = [&](const std::vector<Vec3>& r, std::vector<Vec3>& z) {
-        for (size_t i = 0; i < n; ++i) z[i] = {r[i].x / diagonal[i].x, r[i].y / diagonal[i].y, r[i].z / diagonal[i].z};
-    };
+    // The preconditioner: one W-cycle of the aggregation multigrid.
+    const SpringMultigrid multigrid(std::move(system));
+    auto multiply = [&](const std::vector<Vec3>& x, std::vector<Vec3>& y) { multigrid.fine().multiply(x, y); };
+    auto precondition = [&](const std::vector<Vec3>& r, std::vector<Vec3>& z) { multigrid.apply(r, z); };
 
     filter(b);
     std::vector<Vec3> dv(n), r = b, z(n), d(n), q(n);

@@ -14,9 +14,9 @@
 //  - Implicit (slides 65-69; Baraff and Witkin, "Large Steps in Cloth
 //    Simulation", SIGGRAPH 1998): one linearised backward Euler step,
 //    A Δv = b with A = M − h ∂f/∂v − h² ∂f/∂x and b = h (f + h ∂f/∂x v),
-//    solved by conjugate gradients preconditioned by A's diagonal, pinned
-//    points held by filtering (their Δv components kept at 0: Baraff and
-//    Witkin §5.3). The spring Jacobian is slide 67's with r/|p| clamped to
+//    solved by conjugate gradients preconditioned by an aggregation
+//    multigrid (spring_system.h), pinned points held by filtering (their
+//    Δv components kept at 0: Baraff and Witkin §5.3). The spring Jacobian is slide 67's with r/|p| clamped to
 //    at most 1, so that a compressed spring's matrix stays semi-definite.
 //
 // Forces: spring i pulls its ends with f = −k (|p| − r) p/|p| (p = x_a − x_b,
