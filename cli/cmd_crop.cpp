@@ -176,11 +176,11 @@ int runCrop(const CropCommandOptions& options) {
     }
     const bool closed_in = edges.closed && edges.consistently_oriented;
     if (!closed_in && !options.allow_open)
-        throw Error(Errc::Geometry, "not a closed, consistently oriented surface (" + std::to_string(edges.boundary_edges) +
-                                        " boundary edges, " + std::to_string(edges.nonmanifold_edges) + " non-manifold edges, " +
-                                        std::to_string(edges.consistently_oriented ? 0 : countFlippedTriangles(mesh.triangles, weld)) +
-                                        " flipped triangles); a crop caps a solid: close it (solidkit check says where), "
-                                        "or pass --allow-open to cut the surface without caps");
+        throw Error(Errc::Geometry,
+                    "not a closed, consistently oriented surface (" +
+                        surfaceFaults(edges, edges.consistently_oriented ? 0 : countFlippedTriangles(mesh.triangles, weld)).counts +
+                        "); a crop caps a solid: close it (solidkit check says where), or pass --allow-open to cut the "
+                        "surface without caps");
     size_t snapped = 0;
     for (size_t i = 0; i < mesh.positions.size(); ++i) {
         const Vec3 r = mesh.positions[weld.representative[i]];

@@ -47,9 +47,7 @@ int runInside(const InsideOptions& options) {
     const EdgeFacts& e = surface.edges;
     if (by_ray && !surface.solid)
         throw Error(Errc::Geometry, options.input.path + ": --method ray needs a closed, consistently oriented mesh (" +
-                                        std::to_string(e.boundary_edges) + " boundary edges, " +
-                                        std::to_string(e.nonmanifold_edges) + " non-manifold edges" +
-                                        (e.consistently_oriented ? "" : ", inconsistent orientation") +
+                                        surfaceFaults(e, surface.flipped_triangles).counts +
                                         "); use --method winding, which works on any mesh");
     // note: the ray traces the welded triangles, which are what was judged
     // closed (a ray must not slip through a crack the weld closed), and both

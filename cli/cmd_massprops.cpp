@@ -63,28 +63,11 @@ io::Json surfaceFacts(const Mesh& mesh, std::span<const uint32_t> subset, const 
     const EdgeFacts& e = s.edges;
     const size_t flipped = s.flipped_triangles;
     if (!s.solid) {
-        // One message from the facts: the counts, and a fix for each count that is not zero.
-        std::string counts = std::to_string(e.boundary_edges) + " boundary edges, " + std::to_string(e.nonmanifold_edges) +
-                             " non-manifold edges, " + std::to_string(flipped) + " flipped triangles";
-        std::vector<std::string> fixes;
-        if (e.boundary_edges > 0) fixes.push_back("close the holes");
-        if (e.nonmanifold_edges > 0)
-            fixes.push_back("separate the surfaces that meet at the non-manifold edges (each edge of a solid has two triangles)");
-        if (flipped > 0) {
-            fixes.push_back("fix the winding of the flipped triangles (solidkit check --fix does)");
-        } else if (!e.consistently_oriented && e.nonmanifold_edges == 0) {
-            // Misoriented edges that no flipped triangle explains: a surface that cannot be oriented.
-            counts += ", " + std::to_string(e.misoriented_edges) + " edges used twice in one direction";
-            fixes.push_back("make the surface orientable (it is one-sided)");
-        }
-        auto join = [](const std::vector<std::string>& parts, const char* last) {
-            std::string out;
-            for (size_t i = 0; i < parts.size(); ++i) out += (i == 0 ? "" : i + 1 == parts.size() ? last : ", ") + parts[i];
-            return out;
-        };
+        const SurfaceFaults faults = surfaceFaults(e, flipped);
+        const std::string& counts = faults.counts;
         if (!allow_open)
             throw Error(Errc::Geometry, what + ": not a closed, consistently oriented surface (" + counts +
-                                            "); mass properties need a solid: " + join(fixes, " and ") +
+                                            "); mass properties need a solid: " + faults.fixes +
                                             ", or pass --allow-open to compute anyway");
         warnings.push_back(what + ": not a closed, consistently oriented surface (" + counts +
                            "); computed anyway (--allow-open): the result is not a solid's");

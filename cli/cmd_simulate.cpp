@@ -113,13 +113,11 @@ MassProperties bodyOf(const Mesh& mesh, const RigidOptions& options, std::vector
         throw Error(Errc::Geometry, what + ": has no triangles; a spinning body needs a closed surface");
     const Weld weld = weldPositions(mesh.positions, absoluteTolerance(bounds(mesh), options.weld_rel));
     const SolidSurface surface = solidSurface(mesh.positions, mesh.triangles, weld);
-    if (!surface.solid)
-        throw Error(Errc::Geometry, what + ": not a closed, consistently oriented surface (" +
-                                        std::to_string(surface.edges.boundary_edges) + " boundary edges, " +
-                                        std::to_string(surface.edges.nonmanifold_edges) + " non-manifold edges, " +
-                                        std::to_string(surface.flipped_triangles) +
-                                        " flipped triangles); its inertia needs a solid: solidkit check says "
-                                        "where, and check --fix mends what it can");
+    if (!surface.solid) {
+        const SurfaceFaults faults = surfaceFaults(surface.edges, surface.flipped_triangles);
+        throw Error(Errc::Geometry, what + ": not a closed, consistently oriented surface (" + faults.counts +
+                                        "); its inertia needs a solid: " + faults.fixes);
+    }
     const SolidMass solid = solidMassProperties(mesh.positions, mesh.triangles, 1.0);
     if (!solid.outward)
         warnings.push_back(what + ": the surface is inside-out (negative signed volume); the body is the solid it bounds");

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "core/base/error.h"
+#include "core/mesh/topology.h"
 #include "io/json.h"
 #include "io/mesh_io.h"
 
@@ -72,6 +73,16 @@ const std::string& errorSubject();
 // Makes `path` the subject of the errors that follow (a command with a
 // second input, or a folder of them: score's HULLS).
 void setErrorSubject(const std::string& path);
+
+// Why a surface is not a closed, consistently oriented one, in the words every
+// command's refusal uses: the counts ("3 boundary edges, 0 non-manifold
+// edges, 2 flipped triangles", and the edges used twice one way where no
+// flipped triangle explains them), and a fix for each count that is not
+// zero, joined ("close the holes and fix the winding ...").
+struct SurfaceFaults {
+    std::string counts, fixes;
+};
+SurfaceFaults surfaceFaults(const EdgeFacts& edges, size_t flipped_triangles);
 
 // Footer of a subcommand's --help: an example and the exit codes.
 std::string helpFooter(std::string_view example);

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cstdio>
 
+#include "command.h"
 #include "core/base/error.h"
 #include "core/check/solid_check.h"
 #include "core/check/solid_surface.h"
@@ -45,9 +46,7 @@ SolidInput solidInput(const Mesh& mesh, const SolidInputOptions& options, std::v
     const CrossingBodies crossing = solid_input && options.preprocess == "auto"
                                         ? crossingBodies(mesh, weld, options.threads, /*within=*/true)
                                         : CrossingBodies{};
-    const std::string facts = std::to_string(surface.edges.boundary_edges) + " boundary edges, " +
-                              std::to_string(surface.edges.nonmanifold_edges) + " non-manifold edges, " +
-                              std::to_string(surface.flipped_triangles) + " flipped triangles";
+    const std::string facts = surfaceFaults(surface.edges, surface.flipped_triangles).counts;
     if (!solid_input && options.preprocess == "off")
         throw Error(Errc::Geometry, "not a closed, consistently oriented surface (" + facts +
                                         "); " + options.purpose + ": close it (solidkit check says where), or "
