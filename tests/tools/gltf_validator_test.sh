@@ -49,7 +49,8 @@ for input in "$root/data/spot.obj" "$root/data/nested.glb" "$root/data/cube.obj"
 done
 
 # Animations: simulate rigid's spin of a mesh about its centre of mass (a
-# node rotation), and simulate soft's frames (morph targets and weights).
+# node rotation), and simulate soft's frames (morph targets and weights), on
+# the mesh's edges and carried by a lattice.
 simulate() {  # simulate OUTPUT ARGS...
   local out="$1"; shift
   if "$solidkit" simulate "$@" -o "$out" >/dev/null 2>"$work/err"; then
@@ -62,6 +63,7 @@ simulate() {  # simulate OUTPUT ARGS...
 for ext in glb gltf; do
   simulate "$work/spin.$ext" rigid "$root/data/spot.obj" --omega 0,5,0.05 --steps 200 --every 10
   simulate "$work/soft.$ext" soft "$root/data/spot.obj" --pin 'y>0.5' --steps 20 --every 5
+  simulate "$work/lattice.$ext" soft "$root/data/spot.obj" --springs lattice --lattice 6 --ground -0.6 --steps 20 --every 5
 done
 
 # Normals glTF does not allow: zero-length (the normals are then dropped), and
