@@ -321,7 +321,9 @@ SatResult separatingAxes(const PosedShape& a, const PosedShape& b, double stop_a
         for (uint32_t i = 0; i < arcs_a.size(); ++i) kept_a.push_back(i);
         for (uint32_t j = 0; j < arcs_b.size(); ++j) kept_b.push_back(j);
     }
-    if (kept_a.size() * kept_b.size() <= kDirectPairs && arcs_sound) {
+    if (kept_a.empty() || kept_b.empty()) {
+        // No edge pair (a point has no edge, or no edge can beat the faces).
+    } else if (kept_a.size() * kept_b.size() <= kDirectPairs && arcs_sound) {
         // Every pair, by tables of the signs crosses() reads: each arc's
         // circle against each of the other shape's (negated, for B) face
         // normals, which are the arcs' ends. The same dot products, each
