@@ -54,6 +54,17 @@ elseif(SOLIDKIT_SANITIZE)
                                                   -fno-sanitize-recover=undefined)
   target_link_options(solidkit_flags INTERFACE -fsanitize=address,undefined)
 endif()
+# The libraries (src/core, src/sim, src/io, src/verify) link solidkit_library_flags.
+# Under the sanitizers in a Debug build they compile at -O1, ASan's advice for
+# usable speed: the tests spend their time there, and -O0 made the sanitizer
+# pass of the suite ten times slower than the release pass. The tests and the
+# CLI stay at -O0 (at -O1 their templates of GoogleTest, nlohmann::json and
+# CLI11 take twice as long to compile, for no run time to speak of).
+add_library(solidkit_library_flags INTERFACE)
+target_link_libraries(solidkit_library_flags INTERFACE solidkit_flags)
+if(SOLIDKIT_SANITIZE AND NOT SOLIDKIT_FUZZ)
+  target_compile_options(solidkit_library_flags INTERFACE $<$<CONFIG:Debug>:-O1>)
+endif()
 
 # ---- src/core: the geometry; C++20 and the standard library only -------------
 # One static library per folder, each linking only the folders before it
@@ -66,7 +77,7 @@ add_subdirectory(src/core)
 # (tests/check_layering.cmake).
 add_library(solidkit_sim STATIC src/sim/rigid_spin.cpp src/sim/soft_body.cpp src/sim/spring_body.cpp src/sim/spring_system.cpp)
 target_include_directories(solidkit_sim PUBLIC ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(solidkit_sim PUBLIC solidkit_core PRIVATE solidkit_flags)
+target_link_libraries(solidkit_sim PUBLIC solidkit_core PRIVATE solidkit_library_flags)
 
 # ---- src/io: the only code that sees OpenMesh or tinygltf --------------------
 add_library(solidkit_io STATIC
@@ -89,7 +100,7 @@ add_library(solidkit_io STATIC
   src/io/json.cpp
 )
 target_link_libraries(solidkit_io PUBLIC solidkit_core nlohmann_json::nlohmann_json
-                                  PRIVATE solidkit_flags OpenMeshCore TinyGLTF::TinyGLTF)
+                                  PRIVATE solidkit_library_flags OpenMeshCore TinyGLTF::TinyGLTF)
 # OpenMesh's headers warn under -Wconversion/-Wshadow; they are third-party.
 get_target_property(_om_inc OpenMeshCore INTERFACE_INCLUDE_DIRECTORIES)
 target_include_directories(solidkit_io SYSTEM PRIVATE ${_om_inc})
@@ -101,7 +112,7 @@ if(SOLIDKIT_TETGEN)
   find_path(TETGEN_INCLUDE_DIR tetgen.h REQUIRED)
   find_library(TETGEN_LIBRARY NAMES tet REQUIRED)
   add_library(solidkit_verify STATIC src/verify/tetgen_volume.cpp)
-  target_link_libraries(solidkit_verify PUBLIC solidkit_core PRIVATE solidkit_flags ${TETGEN_LIBRARY})
+  target_link_libraries(solidkit_verify PUBLIC solidkit_core PRIVATE solidkit_library_flags ${TETGEN_LIBRARY})
   target_include_directories(solidkit_verify SYSTEM PRIVATE ${TETGEN_INCLUDE_DIR})
 endif()
 

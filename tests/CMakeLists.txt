@@ -55,6 +55,15 @@ if(NOT GMPXX_INCLUDE_DIR OR NOT GMP_LIBRARY OR NOT GMPXX_LIBRARY)
 endif()
 target_include_directories(solidkit_core_tests SYSTEM PRIVATE ${GMPXX_INCLUDE_DIR})
 target_link_libraries(solidkit_core_tests PRIVATE ${GMPXX_LIBRARY} ${GMP_LIBRARY})
+# Qhull, the reference volumes of hull_test (libqhull-dev, from scripts/setup):
+# the reentrant C library, called in the test's process.
+find_path(QHULL_R_INCLUDE_DIR libqhull_r/libqhull_r.h)
+find_library(QHULL_R_LIBRARY qhull_r)
+if(NOT QHULL_R_INCLUDE_DIR OR NOT QHULL_R_LIBRARY)
+  message(FATAL_ERROR "Qhull: libqhull_r/libqhull_r.h or libqhull_r not found; run scripts/setup (it installs libqhull-dev)")
+endif()
+target_include_directories(solidkit_core_tests SYSTEM PRIVATE ${QHULL_R_INCLUDE_DIR})
+target_link_libraries(solidkit_core_tests PRIVATE ${QHULL_R_LIBRARY})
 target_include_directories(solidkit_core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 
 add_executable(solidkit_io_tests

@@ -552,42 +552,75 @@ double intersectionVolume(const ConvexPolyhedron& a, const ConvexPolyhedron& b) 
     // c: the mean of points in both, each inside the other by the margin:
     // corners, and the middles of edges' stretches inside the other (below).
     // Summed in coordinate order, so that a ∩ b and b ∩ a are one sum.
+    // Both loops below ask of every corner or edge of p whether some plane
+    // of q has it all above; each tries first the plane that answered yes
+    // last (neighbours in p's order are most often above the same plane),
+    // which makes a pair of large hulls near-linear where a scan of q's
+    // planes for each is quadratic. What either loop finds does not depend
+    // on the order its planes are read in.
     std::vector<Vec3> inside;
     auto gather = [&](const ConvexPolyhedron& p, const ConvexPolyhedron& q) {
+        std::vector<char> corner_inside(p.vertices().size(), 0);
+        size_t hint = 0;
+        auto below = [&](const Vec3& x, size_t f) { return q.planes[f].signedDistance(x) < -margin; };
         for (const Vec3& x : p.vertices()) {
             bool in = true;
             for (int k = 0; k < 3 && in; ++k) in = shared.lo[k] + margin < x[k] && x[k] < shared.hi[k] - margin;
-            for (size_t f = 0; f < q.planes.size() && in; ++f) in = q.planes[f].signedDistance(x) < -margin;
-            if (in) inside.push_back(x);
+            if (in) in = below(x, hint);
+            for (size_t f = 0; f < q.planes.size() && in; ++f)
+                if (!below(x, f)) {
+                    in = false;
+                    hint = f;
+                }
+            if (in) {
+                inside.push_back(x);
+                corner_inside[&x - p.vertices().data()] = 1;
+            }
         }
+        return corner_inside;
     };
     // And the middle of each edge's stretch inside the other (an overlap
     // often holds no corner of either: a face of one cuts a ridge of the
     // other), the edge clipped by the other's planes pulled in by the margin.
-    auto edges = [&](const ConvexPolyhedron& p, const ConvexPolyhedron& q) {
+    // An edge with both corners inside is inside whole (q is convex): no
+    // plane clips it, and its middle is its stretch's.
+    auto edges = [&](const ConvexPolyhedron& p, const ConvexPolyhedron& q, const std::vector<char>& corner_inside) {
+        size_t hint = 0;
         for (size_t f = 0; f < p.boundary.faceCount(); ++f) {
             const std::span<const uint32_t> face = p.boundary.face(f);
             for (size_t i = 0; i < face.size(); ++i) {
                 const uint32_t u = face[i], v = face[(i + 1) % face.size()];
                 if (u > v) continue;  // each edge once, from its lower corner
                 const Vec3 x = p.vertices()[u], y = p.vertices()[v];
+                if (corner_inside[u] && corner_inside[v]) {
+                    inside.push_back(x + (y - x) * 0.5);
+                    continue;
+                }
                 bool near = true;
                 for (int k = 0; k < 3 && near; ++k) near = std::max(x[k], y[k]) > shared.lo[k] && std::min(x[k], y[k]) < shared.hi[k];
+                auto above = [&](size_t g) {
+                    return q.planes[g].signedDistance(x) + margin >= 0 && q.planes[g].signedDistance(y) + margin >= 0;
+                };
+                if (near && above(hint)) continue;
                 double t0 = 0, t1 = 1;
                 for (size_t g = 0; g < q.planes.size() && near && t0 < t1; ++g) {
                     const double dx = q.planes[g].signedDistance(x) + margin, dy = q.planes[g].signedDistance(y) + margin;
-                    if (dx >= 0 && dy >= 0) t1 = -1;           // all of it above
-                    else if (dx > 0) t0 = std::max(t0, dx / (dx - dy));  // enters below here
-                    else if (dy > 0) t1 = std::min(t1, dx / (dx - dy));  // leaves here
+                    if (dx >= 0 && dy >= 0) {  // all of it above
+                        t1 = -1;
+                        hint = g;
+                    } else if (dx > 0) {
+                        t0 = std::max(t0, dx / (dx - dy));  // enters below here
+                    } else if (dy > 0) {
+                        t1 = std::min(t1, dx / (dx - dy));  // leaves here
+                    }
                 }
                 if (near && t0 < t1) inside.push_back(x + (y - x) * (0.5 * (t0 + t1)));
             }
         }
     };
-    gather(a, b);
-    gather(b, a);
-    edges(a, b);
-    edges(b, a);
+    const std::vector<char> a_inside = gather(a, b), b_inside = gather(b, a);
+    edges(a, b, a_inside);
+    edges(b, a, b_inside);
     std::sort(inside.begin(), inside.end(), [](const Vec3& x, const Vec3& y) { return std::tie(x.x, x.y, x.z) < std::tie(y.x, y.y, y.z); });
     Vec3 sum;
     for (const Vec3& x : inside) sum += x;

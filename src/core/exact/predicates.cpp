@@ -17,6 +17,7 @@
 #include <algorithm>
 #include <array>
 #include <atomic>
+#include <bit>
 #include <cmath>
 #include <initializer_list>
 #include <limits>
@@ -376,8 +377,15 @@ struct Interval {
     static Interval lift(double x) { return {x, x}; }
 };
 
-double down(double x) { return std::nextafter(x, -std::numeric_limits<double>::infinity()); }
-double up(double x) { return std::nextafter(x, std::numeric_limits<double>::infinity()); }
+// std::nextafter(x, ±∞), inline: one step of the representation (the library
+// call, with its errno handling, was a quarter of an exact clip's time).
+double up(double x) {
+    if (!(x < std::numeric_limits<double>::infinity())) return x;  // +∞ and NaN stay
+    if (x == 0) return std::numeric_limits<double>::denorm_min();
+    const auto bits = std::bit_cast<int64_t>(x);
+    return std::bit_cast<double>(x > 0 ? bits + 1 : bits - 1);  // away from 0 above it, toward 0 below
+}
+double down(double x) { return -up(-x); }
 
 Interval add(Interval a, Interval b) { return {down(a.lo + b.lo), up(a.hi + b.hi)}; }
 Interval sub(Interval a, Interval b) { return {down(a.lo - b.hi), up(a.hi - b.lo)}; }

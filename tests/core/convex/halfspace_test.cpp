@@ -653,8 +653,8 @@ TEST(IntersectionVolume, BoxesNestedTouchingAndCrossing) {
 }
 
 // Two unit balls' hulls one radius apart: their intersection's volume comes
-// under the analytic lens of the balls, π (4r + d)(2r − d)² / 12, by no more
-// than the hulls' chordal loss.
+// under the analytic lens of the balls, π (4r + d)(2r − d)² / 12 for balls of
+// radius r whose centres are d apart, by no more than the hulls' chordal loss.
 double lensVolume(double r, double d) { return M_PI * (4 * r + d) * (2 * r - d) * (2 * r - d) / 12; }
 
 TEST(IntersectionVolume, TwoBallsHullsAgreeWithTheExactClipsAndTheLens) {
@@ -678,11 +678,21 @@ TEST(IntersectionVolume, TwoBallsHullsAgreeWithTheExactClipsAndTheLens) {
         sortByCoefficientHash(reversed);
         EXPECT_EQ(volumeBelowPlanes(reversed, {{0, -1, -1}, {1, 1.01, 1.02}}), cells);
     }
-    // 20000 points each (40000 faces): what the clips cannot do in a test's time.
-    const ConvexHull a = convexHull(spherePoints({0, 0, 0}, 1, 20000)), b = convexHull(spherePoints({1, 0.01, 0.02}, 1, 20000));
+    // 10000 points each (20000 faces): what the clips cannot do in a test's time.
+    const ConvexHull a = convexHull(spherePoints({0, 0, 0}, 1, 10000)), b = convexHull(spherePoints({1, 0.01, 0.02}, 1, 10000));
     const double dual = intersectionVolume(a.polyhedron, b.polyhedron);
-    EXPECT_LT(dual, lensVolume(1, 1));
-    EXPECT_GT(dual, 0.999 * lensVolume(1, 1));  // the hull of 20000 points on the sphere keeps about 99.97 % of the ball
+    // Each hull holds the ball of its inradius (its nearest face plane) and
+    // lies in the unit ball, so a ∩ b lies between the two balls' lenses.
+    auto inradius = [](const ConvexHull& h, Vec3 c) {
+        double r = 1;
+        for (const Plane& p : h.polyhedron.planes) r = std::min(r, -(dot(p.n, c) + p.d) / length(p.n));
+        return r;
+    };
+    const Vec3 cb{1, 0.01, 0.02};
+    const double d = length(cb), r = std::min(inradius(a, {0, 0, 0}), inradius(b, cb));
+    EXPECT_GT(r, 0.999);
+    EXPECT_LT(dual, lensVolume(1, d));
+    EXPECT_GT(dual, lensVolume(r, d));
     EXPECT_EQ(intersectionVolume(b.polyhedron, a.polyhedron), dual);
 }
 

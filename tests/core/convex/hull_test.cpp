@@ -1,15 +1,13 @@
 // Convex hull: exact small cases with known answers, and seeded property tests
 // over many kinds of clouds, checked with the exact predicate (every input point
 // on or below every face), with topology (closed 2-manifold, Euler 2), and with
-// an independent reference: Qhull's volume (`qconvex FS`, Debian qhull-bin).
+// an independent reference: Qhull's volume (libqhull_r, Debian libqhull-dev).
 #include "core/convex/hull.h"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cstdio>
-#include <filesystem>
-#include <fstream>
 #include <map>
 #include <random>
 #include <set>
@@ -17,6 +15,11 @@
 
 #include "core/base/error.h"
 #include "core/exact/predicates.h"
+
+extern "C" {
+#include <libqhull_r/libqhull_r.h>
+#include <libqhull_r/geom_r.h>
+}
 
 namespace solidkit {
 namespace {
@@ -298,26 +301,26 @@ std::vector<Vec3> makeCloud(Kind kind, std::mt19937_64& rng) {
     return p;
 }
 
-// Qhull's volume of `p` (`qconvex FS`: "2 area volume" on its second line).
-double qhullVolume(const std::vector<Vec3>& p, const std::filesystem::path& file) {
-    {
-        std::ofstream out(file);
-        out.precision(17);
-        out << "3\n" << p.size() << '\n';
-        for (const Vec3& v : p) out << v.x << ' ' << v.y << ' ' << v.z << '\n';
+// Qhull's volume of `p`, from libqhull_r in this process (Debian
+// libqhull-dev): the hull `qconvex FS` prints the volume of, without a process
+// and a file per cloud. NaN when Qhull reports an error.
+double qhullVolume(const std::vector<Vec3>& p) {
+    std::vector<coordT> coords;
+    coords.reserve(3 * p.size());
+    for (const Vec3& v : p) coords.insert(coords.end(), {v.x, v.y, v.z});
+    qhT state;
+    qhT* qh = &state;
+    qh_zero(qh, stderr);
+    char command[] = "qhull";
+    double vol = std::nan("");
+    if (qh_new_qhull(qh, 3, static_cast<int>(p.size()), coords.data(), False, command, nullptr, stderr) == 0) {
+        qh_getarea(qh, qh->facet_list);
+        vol = qh->totvol;
     }
-    const std::string cmd = "qconvex FS < '" + file.string() + "' 2>&1";
-    FILE* pipe = popen(cmd.c_str(), "r");
-    if (!pipe) return std::nan("");
-    std::string text;
-    char buf[512];
-    while (size_t k = fread(buf, 1, sizeof buf, pipe)) text.append(buf, k);
-    if (pclose(pipe) != 0) return std::nan("");
-    std::istringstream in(text);
-    int zero = -1, two = 0;
-    double area = 0, vol = std::nan("");
-    in >> zero >> two >> area >> vol;
-    return zero == 0 && two == 2 ? vol : std::nan("");
+    qh_freeqhull(qh, !qh_ALL);
+    int still_long = 0, total_long = 0;
+    qh_memfreeshort(qh, &still_long, &total_long);
+    return vol;
 }
 
 // At least 10,000 seeded clouds of six kinds, scaled from 1e-6 to 1e6 and moved
@@ -327,12 +330,10 @@ double qhullVolume(const std::vector<Vec3>& p, const std::filesystem::path& file
 // that keep the coordinates representable, checked below), whose volume is the
 // same real number.
 TEST(Hull, TenThousandCloudsAgreeWithQhull) {
-    ASSERT_EQ(std::system("command -v qconvex >/dev/null 2>&1"), 0) << "qconvex (Debian qhull-bin) is missing; scripts/setup installs it";
     constexpr unsigned kSeed = 20261212;
     std::mt19937_64 rng(kSeed);
     const double scales[] = {1e-6, 1e-3, 1, 1e3, 1e6};
     const double offsets[] = {0, 1, 0x1p10, 0x1p20};
-    const std::filesystem::path file = std::filesystem::temp_directory_path() / ("solidkit_hull_qhull_" + std::to_string(::getpid()) + ".txt");
     int compared = 0, kinds[static_cast<int>(Kind::kCount)] = {};
     for (int trial = 0; trial < 10200; ++trial) {
         const Kind kind = static_cast<Kind>(trial % static_cast<int>(Kind::kCount));
@@ -364,12 +365,11 @@ TEST(Hull, TenThousandCloudsAgreeWithQhull) {
         }
         expectValidHull(p, h, 1e-9 * box.diagonal(), what);
         if (HasFatalFailure()) return;
-        const double reference = qhullVolume(centred, file);
-        ASSERT_TRUE(std::isfinite(reference)) << what << ": qconvex failed";
+        const double reference = qhullVolume(centred);
+        ASSERT_TRUE(std::isfinite(reference)) << what << ": Qhull failed";
         EXPECT_NEAR(volume(h.polyhedron), reference, 1e-9 * reference) << what;
         ++compared, ++kinds[static_cast<int>(kind)];
     }
-    std::filesystem::remove(file);
     EXPECT_GE(compared, 10000);
     for (int k : kinds) EXPECT_GT(k, 1000);
 }
