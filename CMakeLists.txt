@@ -69,7 +69,7 @@ endif()
 # ---- src/core: the geometry; C++20 and the standard library only -------------
 # One static library per folder, each linking only the folders before it
 # (src/core/CMakeLists.txt; tests/check_layering.cmake enforces the order on
-# every include). solidkit_core is all of them, for src/io, src/verify and cli.
+# every include). solidkit_core is all of them, for src/verify, src/sim and cli.
 add_subdirectory(src/core)
 
 # ---- src/sim: rigid and soft integrators, a library over the core -------------
@@ -99,7 +99,9 @@ add_library(solidkit_io STATIC
   src/io/gltf_json.cpp
   src/io/json.cpp
 )
-target_link_libraries(solidkit_io PUBLIC solidkit_core nlohmann_json::nlohmann_json
+# It includes only these core folders, so it links only them (a reader's fuzz
+# target builds no more of the core than the readers use).
+target_link_libraries(solidkit_io PUBLIC solidkit_core_base solidkit_core_mesh solidkit_core_query nlohmann_json::nlohmann_json
                                   PRIVATE solidkit_library_flags OpenMeshCore TinyGLTF::TinyGLTF)
 # OpenMesh's headers warn under -Wconversion/-Wshadow; they are third-party.
 get_target_property(_om_inc OpenMeshCore INTERFACE_INCLUDE_DIRECTORIES)
@@ -139,6 +141,12 @@ add_executable(solidkit
   cli/query_output.cpp
 )
 target_link_libraries(solidkit PRIVATE solidkit_io solidkit_sim solidkit_core solidkit_flags CLI11::CLI11)
+# One translation unit per eight sources: each command's file spends most of
+# its compile time on CLI11's and nlohmann::json's headers (CLI11 2.1 is
+# header-only, and its validators are objects every unit builds), so the
+# executable builds in a third of the time. Names local to a file must
+# therefore be unique across cli/ (an anonymous namespace is per unit).
+set_target_properties(solidkit PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
 if(SOLIDKIT_TETGEN)
   target_link_libraries(solidkit PRIVATE solidkit_verify)
   target_compile_definitions(solidkit PRIVATE SOLIDKIT_HAVE_TETGEN=1)

@@ -43,8 +43,6 @@ struct DecomposeCommandOptions {
     double min_weight = 0;    // --by-bones: a vertex's dominant joint's share of its weight, at least
 };
 
-using Clock = std::chrono::steady_clock;
-double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
 // The hull's corners and faces fanned, as one part of the output.
 void appendHull(Mesh& out, const ConvexPolyhedron& c, const std::string& name) {

@@ -117,7 +117,6 @@ int runRaycast(const RaycastOptions& options) {
     printWarnings(read.report.warnings);
     const std::vector<Ray> rays = io::parseRays(io::readFileBytes(options.rays), in_format, options.rays);
 
-    using Clock = std::chrono::steady_clock;
     const auto t0 = Clock::now();
     BvhOptions bvh_options;
     bvh_options.spatial_splits = options.bvh == "sbvh";

@@ -29,8 +29,6 @@ struct ScoreCommandOptions {
     std::string preprocess = "auto";  // auto | on | off, as decompose's
 };
 
-using Clock = std::chrono::steady_clock;
-double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
 // The hulls: each part of a file, or each mesh file of a folder (sorted by
 // name, files of other extensions skipped), as its convex hull.

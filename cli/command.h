@@ -4,6 +4,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <chrono>
 #include <functional>
 #include <string>
 #include <string_view>
@@ -30,6 +31,10 @@ int exitCodeFor(Errc code);
 
 // The exit-code table, for --help footers.
 std::string exitCodesHelp();
+
+// Seconds of the steady clock since `start`: the `seconds` of a report.
+using Clock = std::chrono::steady_clock;
+inline double since(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
 
 // The action a subcommand leaves behind once its options are parsed.
 using Action = std::function<int()>;

@@ -16,7 +16,6 @@
 namespace solidkit::cli {
 
 SolidInput solidInput(const Mesh& mesh, const SolidInputOptions& options, std::vector<std::string>& warnings) {
-    using Clock = std::chrono::steady_clock;
     const Clock::time_point t_pre = Clock::now();
     if (mesh.triangles.empty())
         throw Error(Errc::Geometry, "no triangles: " + options.purpose + "; give a closed mesh, not a point cloud");
@@ -119,7 +118,7 @@ SolidInput solidInput(const Mesh& mesh, const SolidInputOptions& options, std::v
                                            {"rebuilt_to_input_concavity", gap.b_to_a / unit}};
         solid = rebuilt.mesh;
     }
-    preprocess["seconds"] = std::chrono::duration<double>(Clock::now() - t_pre).count();
+    preprocess["seconds"] = since(t_pre);
     return out;
 }
 

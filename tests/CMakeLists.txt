@@ -85,12 +85,12 @@ add_executable(solidkit_io_tests
   io/triangulation_report_test.cpp
   io/skeleton_test.cpp
 )
-target_link_libraries(solidkit_io_tests PRIVATE solidkit_io solidkit_flags GTest::gtest_main nlohmann_json::nlohmann_json)
+target_link_libraries(solidkit_io_tests PRIVATE solidkit_io solidkit_core solidkit_flags GTest::gtest_main nlohmann_json::nlohmann_json)
 target_compile_definitions(solidkit_io_tests PRIVATE SOLIDKIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 if(SOLIDKIT_TETGEN)
   add_executable(solidkit_verify_tests verify/tetgen_test.cpp io/io_test_util.cpp)
-  target_link_libraries(solidkit_verify_tests PRIVATE solidkit_verify solidkit_io solidkit_flags GTest::gtest_main
+  target_link_libraries(solidkit_verify_tests PRIVATE solidkit_verify solidkit_io solidkit_core solidkit_flags GTest::gtest_main
                                                       nlohmann_json::nlohmann_json)
   target_include_directories(solidkit_verify_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(solidkit_verify_tests PRIVATE SOLIDKIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -99,6 +99,11 @@ endif()
 # src/sim: the integrators, against physics.
 add_executable(solidkit_sim_tests sim/rigid_spin_test.cpp sim/soft_body_test.cpp sim/spring_body_test.cpp sim/spring_system_test.cpp)
 target_link_libraries(solidkit_sim_tests PRIVATE solidkit_sim solidkit_flags GTest::gtest_main)
+
+# The io and CLI test files build eight to a translation unit: GoogleTest's
+# and nlohmann::json's templates are most of each file's compile time. Names
+# local to one of their files must therefore be unique across its executable.
+set_target_properties(solidkit_io_tests PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
 
 include(GoogleTest)
 gtest_discover_tests(solidkit_core_tests DISCOVERY_TIMEOUT 60)
@@ -131,6 +136,7 @@ target_link_libraries(solidkit_cli_tests PRIVATE solidkit_flags GTest::gtest_mai
 target_compile_definitions(solidkit_cli_tests PRIVATE SOLIDKIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                       SOLIDKIT_BINARY="$<TARGET_FILE:solidkit>")
 add_dependencies(solidkit_cli_tests solidkit)
+set_target_properties(solidkit_cli_tests PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
 if(SOLIDKIT_TETGEN)
   target_compile_definitions(solidkit_cli_tests PRIVATE SOLIDKIT_HAVE_TETGEN=1)
 endif()

@@ -15,6 +15,31 @@
 
 namespace fs = std::filesystem;
 
+// The path of a mesh of the repository's corpus (tests/corpus).
+inline std::string corpus(const std::string& name) {
+    return (fs::path(SOLIDKIT_SOURCE_DIR) / "tests" / "corpus" / name).string();
+}
+
+// The box [lo, hi] as OBJ lines, outward, its vertices numbered from `first` (1-based).
+inline std::string boxLines(const double lo[3], const double hi[3], int first = 1) {
+    std::string s;
+    for (int i = 0; i < 8; ++i)
+        s += "v " + std::to_string((i & 1) ? hi[0] : lo[0]) + " " + std::to_string((i & 2) ? hi[1] : lo[1]) + " " +
+             std::to_string((i & 4) ? hi[2] : lo[2]) + "\n";
+    const int t[12][3] = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
+                          {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
+    for (const auto& f : t)
+        s += "f " + std::to_string(f[0] + first) + " " + std::to_string(f[1] + first) + " " + std::to_string(f[2] + first) + "\n";
+    return s;
+}
+
+// The box [x0, x1] x [0, 1] x [0, 1] as OBJ, numbered from `first`, as object
+// `name` when one is given.
+inline std::string boxObj(double x0, double x1, int first = 1, const std::string& name = "") {
+    const double lo[3] = {x0, 0, 0}, hi[3] = {x1, 1, 1};
+    return (name.empty() ? "" : "o " + name + "\n") + boxLines(lo, hi, first);
+}
+
 struct Result {
     int status = -1;
     std::string out, err;

@@ -9,21 +9,6 @@
 
 namespace {
 
-// The box [x0, x1] x [0, 1] x [0, 1] as OBJ lines, its vertices numbered from
-// `first` (1-based), as object `name` when one is given.
-std::string boxObj(double x0, double x1, int first = 1, const std::string& name = "") {
-    std::string s = name.empty() ? "" : "o " + name + "\n";
-    for (int i = 0; i < 8; ++i)
-        s += "v " + std::to_string((i & 1) ? x1 : x0) + " " + std::to_string((i & 2) ? 1 : 0) + " " +
-             std::to_string((i & 4) ? 1 : 0) + "\n";
-    const int t[12][3] = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
-                          {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
-    for (const auto& f : t)
-        s += "f " + std::to_string(f[0] + first) + " " + std::to_string(f[1] + first) + " " +
-             std::to_string(f[2] + first) + "\n";
-    return s;
-}
-
 class Contact : public Cli {
 protected:
     void SetUp() override {

@@ -9,15 +9,9 @@
 namespace {
 
 // The axis-aligned box [lo, hi]^3 as an OBJ: 8 vertices, 12 outward triangles.
-std::string boxObj(double lo, double hi, double shift = 0) {
-    std::string s;
-    for (int i = 0; i < 8; ++i)
-        s += "v " + std::to_string(((i & 1) ? hi : lo) + shift) + " " + std::to_string((i & 2) ? hi : lo) + " " +
-             std::to_string((i & 4) ? hi : lo) + "\n";
-    const int t[12][3] = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
-                          {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
-    for (const auto& f : t) s += "f " + std::to_string(f[0] + 1) + " " + std::to_string(f[1] + 1) + " " + std::to_string(f[2] + 1) + "\n";
-    return s;
+std::string cubeObj(double lo, double hi, double shift = 0) {
+    const double low[3] = {lo + shift, lo, lo}, high[3] = {hi + shift, hi, hi};
+    return boxLines(low, high);
 }
 
 double sumOf(const nlohmann::json& pieces, const char* key) {
@@ -64,7 +58,7 @@ TEST_F(Cli, CropThroughSeamsOfATexturedMeshStaysSolid) {
 }
 
 TEST_F(Cli, CropBoxOfACube) {
-    const fs::path cube = file("cube.obj", boxObj(0, 1));
+    const fs::path cube = file("cube.obj", cubeObj(0, 1));
     const fs::path out = dir_ / "box.ply";
     const Result r = run("crop " + quote(cube.string()) + " --box 0.25,0.25,-1,0.75,0.75,0.5 -o " + quote(out.string()));
     ASSERT_EQ(r.status, 0) << r.err;
@@ -78,7 +72,7 @@ TEST_F(Cli, CropBoxOfACube) {
 
 TEST_F(Cli, CropKeepBothWritesBothSidesAsParts) {
     const fs::path out = dir_ / "both.obj";
-    const Result r = run("crop " + quote(file("c.obj", boxObj(0, 2)).string()) + " --plane 0,1,0,-0.5 --keep both --json -o " +
+    const Result r = run("crop " + quote(file("c.obj", cubeObj(0, 2)).string()) + " --plane 0,1,0,-0.5 --keep both --json -o " +
                          quote(out.string()));
     ASSERT_EQ(r.status, 0) << r.err;
     const nlohmann::json j = r.json();
@@ -96,8 +90,8 @@ TEST_F(Cli, CropKeepBothWritesBothSidesAsParts) {
 
 TEST_F(Cli, CropSubtractAndWithFollowInclusionExclusion) {
     // A = [0, 2]^3, B = [1, 3] x [0, 2]^2 shifted: A ∩ B = [1, 2] x [0, 2]^2 (volume 4), A - B volume 4.
-    const fs::path a = file("a.obj", boxObj(0, 2));
-    const fs::path b = file("b.obj", boxObj(0, 2, 1));
+    const fs::path a = file("a.obj", cubeObj(0, 2));
+    const fs::path b = file("b.obj", cubeObj(0, 2, 1));
     const Result with = run("crop " + quote(a.string()) + " --with " + quote(b.string()) + " -o " + quote((dir_ / "and.obj").string()));
     ASSERT_EQ(with.status, 0) << with.err;
     EXPECT_DOUBLE_EQ(with.json()["volume_kept"].get<double>(), 4.0);
@@ -107,7 +101,7 @@ TEST_F(Cli, CropSubtractAndWithFollowInclusionExclusion) {
     EXPECT_DOUBLE_EQ(sumOf(j["pieces"], "volume"), 4.0);
     for (const auto& p : j["pieces"]) EXPECT_EQ(p["closed"], true);
     // A small box inside: 8 - 1 remains, in pieces.
-    const fs::path inner = file("inner.obj", boxObj(0.5, 1.5));
+    const fs::path inner = file("inner.obj", cubeObj(0.5, 1.5));
     const Result hole = run("crop " + quote(a.string()) + " --subtract " + quote(inner.string()));
     ASSERT_EQ(hole.status, 0) << hole.err;
     EXPECT_NEAR(sumOf(hole.json()["pieces"], "volume"), 7.0, 1e-12);
@@ -115,7 +109,7 @@ TEST_F(Cli, CropSubtractAndWithFollowInclusionExclusion) {
 }
 
 TEST_F(Cli, CropOfAnOpenSurfaceNeedsAllowOpen) {
-    std::string open = boxObj(0, 1);
+    std::string open = cubeObj(0, 1);
     open = open.substr(0, open.rfind("f "));  // drop the last triangle
     const fs::path in = file("open.obj", open);
     const fs::path out = dir_ / "never.obj";
@@ -132,7 +126,7 @@ TEST_F(Cli, CropOfAnOpenSurfaceNeedsAllowOpen) {
 }
 
 TEST_F(Cli, CropByAPlaneThatMisses) {
-    const fs::path cube = file("cube.obj", boxObj(0, 1));
+    const fs::path cube = file("cube.obj", cubeObj(0, 1));
     const Result all = run("crop " + quote(cube.string()) + " --plane 0,0,1,-5");
     ASSERT_EQ(all.status, 0) << all.err;
     EXPECT_DOUBLE_EQ(all.json()["volume_kept"].get<double>(), 1.0);
@@ -145,7 +139,7 @@ TEST_F(Cli, CropByAPlaneThatMisses) {
 }
 
 TEST_F(Cli, CropUsageErrors) {
-    const std::string cube = quote(file("cube.obj", boxObj(0, 1)).string());
+    const std::string cube = quote(file("cube.obj", cubeObj(0, 1)).string());
     EXPECT_EQ(run("crop " + cube).status, 2);                                  // nothing to cut by
     EXPECT_EQ(run("crop " + cube + " --plane 1,0,0").status, 2);               // three numbers
     EXPECT_EQ(run("crop " + cube + " --plane 1,0,x,0").status, 2);             // not a number
@@ -194,8 +188,6 @@ TEST_F(Cli, BoxCropIsDeterministicOnAnyThreadCount) {
 
 namespace {
 
-std::string corpus(const std::string& name) { return (fs::path(SOLIDKIT_SOURCE_DIR) / "tests" / "corpus" / name).string(); }
-
 // Planes within rounding of a vertex: rabbit.obj has 40 vertices 1e-16 off
 // x = 0, fandisk.off one vertex off the tilted plane. Moved onto the plane,
 // they leave no zero-size triangle for `check`'s weld to fold.
@@ -240,8 +232,8 @@ namespace {
 // the destruction case of slide 35, a box inside a box subtracted as six
 // convex pieces, and a cut exactly through three corners.
 TEST_F(Cli, CropOfAConvexInputTakesTheConvexPath) {
-    const fs::path a = file("a.obj", boxObj(0, 2));
-    const fs::path inner = file("inner.obj", boxObj(0.5, 1.5));
+    const fs::path a = file("a.obj", cubeObj(0, 2));
+    const fs::path inner = file("inner.obj", cubeObj(0.5, 1.5));
     const Result sub = run("crop " + quote(a.string()) + " --subtract " + quote(inner.string()) + " -o " + quote((dir_ / "p.obj").string()));
     ASSERT_EQ(sub.status, 0) << sub.err;
     const nlohmann::json j = sub.json();
@@ -264,7 +256,7 @@ TEST_F(Cli, CropOfAConvexInputTakesTheConvexPath) {
 }
 
 TEST_F(Cli, CropQuantizeRoundsEveryPlaneToSmallIntegers) {
-    const fs::path a = file("a.obj", boxObj(0, 2));
+    const fs::path a = file("a.obj", cubeObj(0, 2));
     for (const std::string& in : {a.string(), data("spot.obj")}) {
         const Result r = run("crop " + quote(in) + " --plane 0.3,0.5,0.8,-1 --plane -0.7,0.1,0.2,0.3 --quantize 3");
         ASSERT_EQ(r.status, 0) << r.err;

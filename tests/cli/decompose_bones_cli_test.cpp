@@ -21,8 +21,6 @@ namespace {
 using glb_facts::Glb;
 using glb_facts::SkinFacts;
 
-std::string corpus(const std::string& name) { return (fs::path(SOLIDKIT_SOURCE_DIR) / "tests" / "corpus" / name).string(); }
-
 // The joint (index into the skin) a vertex is bound to as docs/decompose.md
 // defines it: the largest share of the vertex's weight, a joint's slots
 // added, ties to the lower index; -1 below `min_weight` or without weight.

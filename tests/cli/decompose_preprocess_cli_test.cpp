@@ -9,8 +9,6 @@
 
 namespace {
 
-std::string corpus(const std::string& name) { return (fs::path(SOLIDKIT_SOURCE_DIR) / "tests" / "corpus" / name).string(); }
-
 // The unit cube without its top face (z = 1): 10 triangles, 4 boundary edges.
 const char* kOpenCube =
     "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0 0 1\nv 1 0 1\nv 1 1 1\nv 0 1 1\n"

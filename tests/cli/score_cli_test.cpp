@@ -11,24 +11,6 @@
 
 namespace {
 
-// The box [lo, hi] as OBJ lines, its vertices numbered from `first` (1-based).
-std::string boxLines(const double lo[3], const double hi[3], int first = 1) {
-    std::string s;
-    for (int i = 0; i < 8; ++i)
-        s += "v " + std::to_string((i & 1) ? hi[0] : lo[0]) + " " + std::to_string((i & 2) ? hi[1] : lo[1]) + " " +
-             std::to_string((i & 4) ? hi[2] : lo[2]) + "\n";
-    const int t[12][3] = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
-                          {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
-    for (const auto& f : t)
-        s += "f " + std::to_string(f[0] + first) + " " + std::to_string(f[1] + first) + " " + std::to_string(f[2] + first) + "\n";
-    return s;
-}
-
-std::string boxObj(double x0, double x1) {
-    const double lo[3] = {x0, 0, 0}, hi[3] = {x1, 1, 1};
-    return boxLines(lo, hi);
-}
-
 // The L prism of side 2, arm 1, height 1 (volume 3; its hull 3.5), outward.
 std::string lObj() {
     const double p[6][2] = {{0, 0}, {2, 0}, {2, 1}, {1, 1}, {1, 2}, {0, 2}};

@@ -16,19 +16,6 @@
 
 namespace {
 
-// The box [0, a] x [0, b] x [0, c], outward triangles.
-std::string boxObj(double a, double b, double c) {
-    std::string s;
-    for (int i = 0; i < 8; ++i)
-        s += "v " + std::to_string((i & 1) ? a : 0) + " " + std::to_string((i & 2) ? b : 0) + " " +
-             std::to_string((i & 4) ? c : 0) + "\n";
-    const int t[12][3] = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
-                          {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
-    for (const auto& f : t)
-        s += "f " + std::to_string(f[0] + 1) + " " + std::to_string(f[1] + 1) + " " + std::to_string(f[2] + 1) + "\n";
-    return s;
-}
-
 std::vector<nlohmann::json> lines(const std::string& out) {
     std::vector<nlohmann::json> parsed;
     std::istringstream in(out);
@@ -40,7 +27,8 @@ class Simulate : public Cli {
 protected:
     void SetUp() override {
         Cli::SetUp();
-        box_ = quote(file("box.obj", boxObj(1, 2, 3)).string());
+        const double lo[3] = {0, 0, 0}, hi[3] = {1, 2, 3};  // the box [0, 1] x [0, 2] x [0, 3]
+        box_ = quote(file("box.obj", boxLines(lo, hi)).string());
     }
     std::string box_;
 };
