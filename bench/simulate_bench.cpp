@@ -106,7 +106,8 @@ int main(int argc, char** argv) {
             [&] {
                 body = start;
                 cg = 0;
-                for (int i = 0; i < steps; ++i) cg += sim::step(body, dt, options).cg_iterations;
+                sim::SoftStepper stepper(options);
+                for (int i = 0; i < steps; ++i) cg += stepper.step(body, dt).cg_iterations;
             },
             repeat);
         // The drift over the cloth's weight times its size (1): E0 is 0, as it

@@ -444,8 +444,9 @@ int runSoft(const SoftOptions& given) {
         lines.text(io::dumpJsonLine(line));
     };
     report(0);
+    sim::SoftStepper stepper(step_options);
     for (long long s = 1; s <= steps; ++s) {
-        last_report = sim::step(body, run.dt, step_options);
+        last_report = stepper.step(body, run.dt);
         cg_total += last_report.cg_iterations;
         cg_most = std::max(cg_most, last_report.cg_iterations);
         cg_worst = std::max(cg_worst, last_report.cg_residual);

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <string>
 
 #include "core/base/error.h"
@@ -21,13 +22,6 @@ Mat3 scaled(const Mat3& m, double s) {
     Mat3 out = m;
     for (auto& row : out.m)
         for (double& x : row) x *= s;
-    return out;
-}
-
-Mat3 plus(const Mat3& a, const Mat3& b) {
-    Mat3 out = a;
-    for (int i = 0; i < 3; ++i)
-        for (int j = 0; j < 3; ++j) out[i][j] += b[i][j];
     return out;
 }
 
@@ -96,11 +90,23 @@ void pbdStep(SoftBody& body, double h, int iterations) {
     }
 }
 
-SoftStepReport implicitStep(SoftBody& body, double h, const SoftStepOptions& options) {
+}  // namespace
+
+// What SoftStepper keeps between implicit steps: the multigrid (its shape is
+// the springs' and pins'), and the step's vectors.
+struct SoftStepper::Cache {
+    SpringSystem system;
+    std::optional<SpringMultigrid> multigrid;
+    std::vector<Vec3> dv, r, z, d, q;
+};
+
+namespace {
+
+SoftStepReport implicitStep(SoftBody& body, double h, const SoftStepOptions& options, SoftStepper::Cache& cache) {
     const size_t n = body.positions.size();
     // Per spring the block S = −h ∂f_a/∂v_a − h² ∂f_a/∂x_a: A's blocks are
     // M + Σ S at (a, a) and (b, b), −S at (a, b) and (b, a) (spring_system.h).
-    SpringSystem system;
+    SpringSystem& system = cache.system;
     system.masses = body.masses;
     system.fixed.assign(n, 0);
     for (size_t i = 0; i < n; ++i) system.fixed[i] = body.pinned[i] ? 1 : 0;
@@ -116,7 +122,7 @@ SoftStepReport implicitStep(SoftBody& body, double h, const SoftStepOptions& opt
         const Vec3 u = len > 0 ? p / len : Vec3{};
         const Mat3 jv = scaled(outer(u, u), -s.damping);
         system.ends[k] = {s.a, s.b};
-        system.blocks[k] = plus(scaled(jv, -h), scaled(jx, -h * h));
+        system.blocks[k] = scaled(jv, -h) + scaled(jx, -h * h);
         const Vec3 jv_rel = jx * (body.velocities[s.a] - body.velocities[s.b]);
         b[s.a] += jv_rel * h;
         b[s.b] -= jv_rel * h;
@@ -127,13 +133,23 @@ SoftStepReport implicitStep(SoftBody& body, double h, const SoftStepOptions& opt
         for (size_t i = 0; i < n; ++i)
             if (body.pinned[i]) v[i] = {};
     };
-    // The preconditioner: one W-cycle of the aggregation multigrid.
-    const SpringMultigrid multigrid(std::move(system));
-    auto multiply = [&](const std::vector<Vec3>& x, std::vector<Vec3>& y) { multigrid.fine().multiply(x, y); };
+    // The preconditioner: one W-cycle of the aggregation multigrid, its
+    // aggregates kept while the springs and pins stay.
+    if (cache.multigrid && cache.multigrid->sameShape(system))
+        cache.multigrid->refresh(system);
+    else
+        cache.multigrid.emplace(system);
+    const SpringMultigrid& multigrid = *cache.multigrid;
+    auto multiply = [&](const std::vector<Vec3>& x, std::vector<Vec3>& y) { multigrid.multiply(x, y); };
     auto precondition = [&](const std::vector<Vec3>& r, std::vector<Vec3>& z) { multigrid.apply(r, z); };
 
     filter(b);
-    std::vector<Vec3> dv(n), r = b, z(n), d(n), q(n);
+    std::vector<Vec3>&dv = cache.dv, &r = cache.r, &z = cache.z, &d = cache.d, &q = cache.q;
+    dv.assign(n, Vec3{});
+    r = b;
+    z.assign(n, Vec3{});
+    d.assign(n, Vec3{});
+    q.assign(n, Vec3{});
     const double b_norm = std::sqrt(dotAll(b, b));
     SoftStepReport report;
     if (b_norm > 0) {
@@ -186,7 +202,7 @@ Mat3 springJacobian(const Spring& s, Vec3 xa, Vec3 xb) {
     Mat3 rest_part = identity();
     for (int i = 0; i < 3; ++i)
         for (int j = 0; j < 3; ++j) rest_part[i][j] = (rest_part[i][j] - projection[i][j]) * (1 - ratio);
-    return scaled(plus(projection, rest_part), -s.stiffness);
+    return scaled(projection + rest_part, -s.stiffness);
 }
 
 std::vector<Vec3> forces(const SoftBody& body) {
@@ -201,15 +217,22 @@ std::vector<Vec3> forces(const SoftBody& body) {
     return f;
 }
 
-SoftStepReport step(SoftBody& body, double h, const SoftStepOptions& options) {
+SoftStepReport step(SoftBody& body, double h, const SoftStepOptions& options) { return SoftStepper(options).step(body, h); }
+
+SoftStepper::SoftStepper(SoftStepOptions options) : options_(options), cache_(std::make_unique<Cache>()) {}
+SoftStepper::~SoftStepper() = default;
+SoftStepper::SoftStepper(SoftStepper&&) noexcept = default;
+SoftStepper& SoftStepper::operator=(SoftStepper&&) noexcept = default;
+
+SoftStepReport SoftStepper::step(SoftBody& body, double h) {
     checkBody(body);
     for (size_t i = 0; i < body.positions.size(); ++i)
         if (body.pinned[i]) body.velocities[i] = {};
     SoftStepReport report;
-    switch (options.solver) {
-        case SoftSolver::Pbd: pbdStep(body, h, options.iterations); break;
+    switch (options_.solver) {
+        case SoftSolver::Pbd: pbdStep(body, h, options_.iterations); break;
         case SoftSolver::Explicit: explicitStep(body, h); break;
-        case SoftSolver::Implicit: report = implicitStep(body, h, options); break;
+        case SoftSolver::Implicit: report = implicitStep(body, h, options_, *cache_); break;
     }
     keepOnTheGround(body);
     return report;

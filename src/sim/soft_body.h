@@ -27,6 +27,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <vector>
 
@@ -67,6 +68,26 @@ struct SoftStepReport {
 // One step of size h. Throws Error{Usage} for a body whose arrays differ in
 // size or whose springs name a point past its end.
 SoftStepReport step(SoftBody& body, double h, const SoftStepOptions& options);
+
+// Steps a body again and again: each step is the one step() takes (the same
+// numbers), but what the implicit step builds from the body's springs and
+// pins alone (the multigrid's aggregates at every level) and its buffers are
+// kept from one step to the next, and built again only when the springs or
+// pins change.
+class SoftStepper {
+public:
+    explicit SoftStepper(SoftStepOptions options);
+    ~SoftStepper();
+    SoftStepper(SoftStepper&&) noexcept;
+    SoftStepper& operator=(SoftStepper&&) noexcept;
+    SoftStepReport step(SoftBody& body, double h);
+
+    struct Cache;  // soft_body.cpp
+
+private:
+    SoftStepOptions options_;
+    std::unique_ptr<Cache> cache_;
+};
 
 // Spring i's force on its end a (its end b gets the opposite), and its
 // Jacobian ∂f_a/∂x_a (slide 67, r/|p| clamped to at most 1), for the

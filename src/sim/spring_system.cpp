@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "core/base/csr.h"
+#include "core/base/error.h"
 
 namespace solidkit::sim {
 namespace {
@@ -22,13 +23,6 @@ constexpr size_t kMaxLevels = 12;
 // after the coarse correction.
 constexpr double kSmootherWeight = 0.8;
 constexpr int kSweeps = 1;
-
-Mat3 add(const Mat3& a, const Mat3& b) {
-    Mat3 out = a;
-    for (int i = 0; i < 3; ++i)
-        for (int j = 0; j < 3; ++j) out[i][j] += b[i][j];
-    return out;
-}
 
 // The inverse of a symmetric positive definite 3 x 3 matrix (its adjugate
 // over its determinant); 0 when it is singular to rounding.
@@ -94,18 +88,23 @@ std::pair<std::vector<uint32_t>, uint32_t> aggregate(const SpringSystem& s) {
     return {std::move(of), count};
 }
 
-// Pᵀ A P for the piecewise-constant P of `of`: masses summed, springs inside
-// an aggregate dropped, springs between two summed into one.
-SpringSystem coarsen(const SpringSystem& s, const std::vector<uint32_t>& of, uint32_t count) {
-    SpringSystem c;
+// The next level's shape for the piecewise-constant P of `of` (Pᵀ A P):
+// its fixed points, and a spring for each two aggregates that springs join,
+// in the order of the pair; `into` gets each spring's coarse spring, or
+// kInside for a spring within one aggregate (Pᵀ A P drops those: A is blind
+// to translations). The coarse masses and blocks are sums over `of` and
+// `into` (sumMasses, sumBlocks).
+constexpr uint32_t kInside = UINT32_MAX;
+
+void coarseShape(const SpringSystem& s, const std::vector<uint32_t>& of, uint32_t count, SpringSystem& c,
+                 std::vector<uint32_t>& into) {
     c.masses.assign(count, 0.0);
     c.fixed.assign(count, 0);
-    for (size_t i = 0; i < s.points(); ++i) {
-        c.masses[of[i]] += s.masses[i];
+    for (size_t i = 0; i < s.points(); ++i)
         if (s.fixed[i]) c.fixed[of[i]] = 1;
-    }
     std::vector<std::pair<uint64_t, uint32_t>> keyed;
     keyed.reserve(s.ends.size());
+    into.assign(s.ends.size(), kInside);
     for (uint32_t k = 0; k < s.ends.size(); ++k) {
         uint32_t a = of[s.ends[k][0]], b = of[s.ends[k][1]];
         if (a == b) continue;
@@ -113,15 +112,56 @@ SpringSystem coarsen(const SpringSystem& s, const std::vector<uint32_t>& of, uin
         keyed.push_back({(uint64_t{a} << 32) | b, k});
     }
     std::sort(keyed.begin(), keyed.end());
+    c.ends.clear();
     for (size_t k = 0; k < keyed.size(); ++k) {
-        if (k == 0 || keyed[k].first != keyed[k - 1].first) {
+        if (k == 0 || keyed[k].first != keyed[k - 1].first)
             c.ends.push_back({static_cast<uint32_t>(keyed[k].first >> 32), static_cast<uint32_t>(keyed[k].first)});
-            c.blocks.push_back(s.blocks[keyed[k].second]);
-        } else {
-            c.blocks.back() = add(c.blocks.back(), s.blocks[keyed[k].second]);
-        }
+        into[keyed[k].second] = static_cast<uint32_t>(c.ends.size() - 1);
     }
-    return c;
+}
+
+// The coarse masses and blocks: sums over the aggregates and over the
+// springs that join the same two, each in the fine order.
+void sumMasses(const SpringSystem& s, const std::vector<uint32_t>& of, SpringSystem& c) {
+    c.masses.assign(c.fixed.size(), 0.0);
+    for (size_t i = 0; i < s.points(); ++i) c.masses[of[i]] += s.masses[i];
+}
+void sumBlocks(const SpringSystem& s, const std::vector<uint32_t>& into, SpringSystem& c) {
+    c.blocks.assign(c.ends.size(), Mat3{});
+    for (size_t k = 0; k < s.ends.size(); ++k)
+        if (into[k] != kInside) c.blocks[into[k]] = c.blocks[into[k]] + s.blocks[k];
+}
+
+// The six entries of a symmetric block (its off-diagonal pairs averaged,
+// which keeps a block that rounding left a little asymmetric symmetric).
+template <class T>
+Sym3<T> symmetric(const Mat3& m) {
+    return {static_cast<T>(m[0][0]), static_cast<T>(m[1][1]), static_cast<T>(m[2][2]),
+            static_cast<T>(0.5 * (m[0][1] + m[1][0])), static_cast<T>(0.5 * (m[0][2] + m[2][0])),
+            static_cast<T>(0.5 * (m[1][2] + m[2][1]))};
+}
+
+template <class T>
+Vec3 times(const Sym3<T>& s, Vec3 v) {
+    const double xx = s.xx, yy = s.yy, zz = s.zz, xy = s.xy, xz = s.xz, yz = s.yz;
+    return {xx * v.x + xy * v.y + xz * v.z, xy * v.x + yy * v.y + yz * v.z, xz * v.x + yz * v.y + zz * v.z};
+}
+
+// y = A x: the diagonal, each spring's block on its two ends, fixed rows 0.
+template <class T>
+void multiplyBlocks(const std::vector<double>& masses, const std::vector<std::array<uint32_t, 2>>& ends,
+                    const std::vector<Sym3<T>>& blocks, const std::vector<char>& fixed, const std::vector<Vec3>& x,
+                    std::vector<Vec3>& y) {
+    const size_t n = masses.size();
+    for (size_t i = 0; i < n; ++i) y[i] = x[i] * masses[i];
+    for (size_t k = 0; k < ends.size(); ++k) {
+        const auto [a, b] = ends[k];
+        const Vec3 t = times(blocks[k], x[a] - x[b]);
+        y[a] += t;
+        y[b] -= t;
+    }
+    for (size_t i = 0; i < n; ++i)
+        if (fixed[i]) y[i] = {};
 }
 
 }  // namespace
@@ -139,33 +179,77 @@ void SpringSystem::multiply(const std::vector<Vec3>& x, std::vector<Vec3>& y) co
         if (fixed[i]) y[i] = {};
 }
 
-SpringMultigrid::SpringMultigrid(SpringSystem fine) {
-    levels_.push_back({std::move(fine), {}, {}, {}, {}, {}});
-    while (levels_.back().system.points() > kCoarsest && levels_.size() < kMaxLevels) {
-        Level& level = levels_.back();
-        auto [of, count] = aggregate(level.system);
-        if (count > level.system.points() * 9 / 10) break;  // too little to gain from another level
-        SpringSystem coarse = coarsen(level.system, of, count);
-        level.coarse = std::move(of);
-        levels_.push_back({std::move(coarse), {}, {}, {}, {}, {}});
+SpringMultigrid::SpringMultigrid(SpringSystem fine) : fine_(std::move(fine)) {
+    // The shape: the aggregates of every level, from the springs' ends and
+    // the fixed points alone.
+    coarse_.reserve(kMaxLevels);  // `last` points into it
+    const SpringSystem* last = &fine_;
+    while (last->points() > kCoarsest && coarse_.size() + 1 < kMaxLevels) {
+        auto [of, count] = aggregate(*last);
+        if (count > last->points() * 9 / 10) break;  // too little to gain from another level
+        coarse_.emplace_back();
+        into_.emplace_back();
+        coarseShape(*last, of, count, coarse_.back(), into_.back());
+        of_.push_back(std::move(of));
+        last = &coarse_.back();
     }
-    for (Level& level : levels_) {
-        const SpringSystem& s = level.system;
+    levels_.resize(coarse_.size() + 1);
+    for (size_t l = 0; l < levels_.size(); ++l) {
+        const SpringSystem& s = l == 0 ? fine_ : coarse_[l - 1];
+        Level& level = levels_[l];
+        level.ends = s.ends;
+        level.fixed = s.fixed;
+        if (l < of_.size()) level.coarse = of_[l];
+        level.x.resize(s.fixed.size());
+        level.b.resize(s.fixed.size());
+        level.r.resize(s.fixed.size());
+    }
+    computeNumbers();
+}
+
+bool SpringMultigrid::sameShape(const SpringSystem& s) const {
+    return s.ends == fine_.ends && s.fixed == fine_.fixed && s.masses.size() == fine_.masses.size() &&
+           s.blocks.size() == fine_.blocks.size();
+}
+
+void SpringMultigrid::refresh(SpringSystem fine) {
+    if (!sameShape(fine))
+        throw Error(Errc::Usage, "a multigrid refreshes only for the springs and fixed points it was built for");
+    fine_.masses = std::move(fine.masses);
+    fine_.blocks = std::move(fine.blocks);
+    computeNumbers();
+}
+
+void SpringMultigrid::computeNumbers() {
+    fine_blocks_.resize(fine_.blocks.size());
+    for (size_t k = 0; k < fine_.blocks.size(); ++k) fine_blocks_[k] = symmetric<double>(fine_.blocks[k]);
+    // The coarse levels in double (sums of the fine blocks), then each level
+    // in the cycle's single precision.
+    for (size_t l = 0; l < coarse_.size(); ++l) {
+        const SpringSystem& finer = l == 0 ? fine_ : coarse_[l - 1];
+        sumMasses(finer, of_[l], coarse_[l]);
+        sumBlocks(finer, into_[l], coarse_[l]);
+    }
+    for (size_t l = 0; l < levels_.size(); ++l) {
+        const SpringSystem& s = l == 0 ? fine_ : coarse_[l - 1];
+        Level& level = levels_[l];
         const size_t n = s.points();
-        std::vector<Mat3> diagonal(n);
+        level.masses = s.masses;
+        level.blocks.resize(s.blocks.size());
+        for (size_t k = 0; k < s.blocks.size(); ++k) level.blocks[k] = symmetric<float>(s.blocks[k]);
+        std::vector<Mat3>& diagonal = diagonal_;
+        diagonal.resize(n);
         for (size_t i = 0; i < n; ++i) diagonal[i] = Mat3{{{{s.masses[i], 0, 0}, {0, s.masses[i], 0}, {0, 0, s.masses[i]}}}};
         for (size_t k = 0; k < s.ends.size(); ++k) {
-            diagonal[s.ends[k][0]] = add(diagonal[s.ends[k][0]], s.blocks[k]);
-            diagonal[s.ends[k][1]] = add(diagonal[s.ends[k][1]], s.blocks[k]);
+            diagonal[s.ends[k][0]] = diagonal[s.ends[k][0]] + s.blocks[k];
+            diagonal[s.ends[k][1]] = diagonal[s.ends[k][1]] + s.blocks[k];
         }
         level.smoother.resize(n);
-        for (size_t i = 0; i < n; ++i) level.smoother[i] = s.fixed[i] ? Mat3{} : inverse(diagonal[i]);
-        level.x.resize(n);
-        level.b.resize(n);
-        level.r.resize(n);
+        for (size_t i = 0; i < n; ++i) level.smoother[i] = s.fixed[i] ? Sym3<float>{} : symmetric<float>(inverse(diagonal[i]));
     }
     // The coarsest level, dense: A with the fixed rows and columns the identity.
-    const SpringSystem& s = levels_.back().system;
+    const SpringSystem& s = coarse_.empty() ? fine_ : coarse_.back();
+    dense_size_ = 0;
     if (s.points() > kDenseMost) return;
     const size_t n = s.points(), m = 3 * n;
     dense_size_ = m;
@@ -199,19 +283,24 @@ SpringMultigrid::SpringMultigrid(SpringSystem fine) {
     }
 }
 
+void SpringMultigrid::multiply(const std::vector<Vec3>& x, std::vector<Vec3>& y) const {
+    multiplyBlocks(fine_.masses, fine_.ends, fine_blocks_, fine_.fixed, x, y);
+}
+
 void SpringMultigrid::cycle(size_t index) const {
     const Level& level = levels_[index];
-    const SpringSystem& s = level.system;
+    const Level& s = level;
     const size_t n = s.points();
     std::vector<Vec3>& x = level.x;
     const std::vector<Vec3>& b = level.b;
     std::vector<Vec3>& r = level.r;
+    auto product = [&] { multiplyBlocks(s.masses, s.ends, s.blocks, s.fixed, x, r); };
     auto smooth = [&] {
-        s.multiply(x, r);
-        for (size_t i = 0; i < n; ++i) x[i] += level.smoother[i] * (b[i] - r[i]) * kSmootherWeight;
+        product();
+        for (size_t i = 0; i < n; ++i) x[i] += times(level.smoother[i], b[i] - r[i]) * kSmootherWeight;
     };
     if (index + 1 == levels_.size() && dense_size_ == 0) {
-        for (size_t i = 0; i < n; ++i) x[i] = level.smoother[i] * b[i] * kSmootherWeight;
+        for (size_t i = 0; i < n; ++i) x[i] = times(level.smoother[i], b[i]) * kSmootherWeight;
         for (int sweep = 1; sweep < kStalledSweeps; ++sweep) smooth();
         return;
     }
@@ -234,7 +323,7 @@ void SpringMultigrid::cycle(size_t index) const {
         return;
     }
     // The first sweep from x = 0 needs no product.
-    for (size_t i = 0; i < n; ++i) x[i] = level.smoother[i] * b[i] * kSmootherWeight;
+    for (size_t i = 0; i < n; ++i) x[i] = times(level.smoother[i], b[i]) * kSmootherWeight;
     for (int sweep = 1; sweep < kSweeps; ++sweep) smooth();
     // The coarse correction: the residual summed over each aggregate, the
     // coarse level solved, its answer added back to every point of it. Twice
@@ -242,7 +331,7 @@ void SpringMultigrid::cycle(size_t index) const {
     const Level& next = levels_[index + 1];
     const int corrections = index + 2 < levels_.size() ? 2 : 1;
     for (int c = 0; c < corrections; ++c) {
-        s.multiply(x, r);
+        product();
         std::fill(next.b.begin(), next.b.end(), Vec3{});
         for (size_t i = 0; i < n; ++i)
             if (!s.fixed[i]) next.b[level.coarse[i]] += b[i] - r[i];
@@ -255,7 +344,7 @@ void SpringMultigrid::cycle(size_t index) const {
 
 void SpringMultigrid::apply(const std::vector<Vec3>& r, std::vector<Vec3>& z) const {
     const Level& top = levels_.front();
-    for (size_t i = 0; i < r.size(); ++i) top.b[i] = top.system.fixed[i] ? Vec3{} : r[i];
+    for (size_t i = 0; i < r.size(); ++i) top.b[i] = top.fixed[i] ? Vec3{} : r[i];
     cycle(0);
     z = top.x;
 }

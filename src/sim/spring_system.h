@@ -24,6 +24,7 @@
 // symmetric positive definite preconditioner for conjugate gradients.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -42,22 +43,56 @@ struct SpringSystem {
     void multiply(const std::vector<Vec3>& x, std::vector<Vec3>& y) const;
 };
 
+// A symmetric 3 × 3 block by its six entries: half the memory of a Mat3
+// in float, two thirds in double, and the products are memory-bound.
+template <class T>
+struct Sym3 {
+    T xx = 0, yy = 0, zz = 0, xy = 0, xz = 0, yz = 0;
+};
+
 class SpringMultigrid {
 public:
     explicit SpringMultigrid(SpringSystem fine);
+    // Whether `s` has the springs (their ends, in order), points and fixed
+    // points this multigrid was built for: the next step of the same body.
+    bool sameShape(const SpringSystem& s) const;
+    // New masses and blocks for the same shape: the aggregates are kept, every
+    // number of every level is redone, and the cycle is the one a new
+    // multigrid of `fine` would have. Throws Error{Usage} when !sameShape(fine).
+    void refresh(SpringSystem fine);
+    // y = A x for the fine system, as SpringSystem::multiply (the same sums in
+    // the same order), from the six entries of each block.
+    void multiply(const std::vector<Vec3>& x, std::vector<Vec3>& y) const;
     // z = one cycle from zero on A z = r (r's fixed entries 0); z's fixed entries are 0.
     void apply(const std::vector<Vec3>& r, std::vector<Vec3>& z) const;
     size_t levels() const { return levels_.size(); }
-    const SpringSystem& fine() const { return levels_.front().system; }
+    const SpringSystem& fine() const { return fine_; }
 
 private:
+    // A level of the cycle. Its blocks and smoother are in float: the cycle
+    // is a preconditioner, which need only be a fixed symmetric positive
+    // definite operator, and single precision halves the memory its
+    // products read. Its vectors stay double.
     struct Level {
-        SpringSystem system;
-        std::vector<Mat3> smoother;   // per point, the inverse of its diagonal block (0 for a fixed point)
-        std::vector<uint32_t> coarse; // per point, its aggregate on the next level (the last level has none)
+        std::vector<double> masses;
+        std::vector<std::array<uint32_t, 2>> ends;
+        std::vector<Sym3<float>> blocks;
+        std::vector<char> fixed;
+        std::vector<Sym3<float>> smoother;  // per point, the inverse of its diagonal block (0 for a fixed point)
+        std::vector<uint32_t> coarse;       // per point, its aggregate on the next level (the last level has none)
         mutable std::vector<Vec3> x, b, r;  // the cycle's scratch
+        size_t points() const { return masses.size(); }
     };
     void cycle(size_t level) const;  // solves levels_[level]'s A x = b, both in its scratch
+    void computeNumbers();           // every level's masses, blocks, smoother, and the dense factor
+    SpringSystem fine_;
+    // The coarse levels in double (ends and fixed points kept; masses and
+    // blocks summed again by computeNumbers), each level's aggregate of a
+    // point (of_) and coarse spring of a spring (into_).
+    std::vector<SpringSystem> coarse_;
+    std::vector<std::vector<uint32_t>> of_, into_;
+    std::vector<Mat3> diagonal_;  // computeNumbers' scratch
+    std::vector<Sym3<double>> fine_blocks_;
     std::vector<Level> levels_;
     std::vector<double> dense_;  // the coarsest level's Cholesky factor (3n x 3n, lower, by rows)
     size_t dense_size_ = 0;

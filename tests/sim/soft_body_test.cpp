@@ -178,6 +178,46 @@ TEST(SoftBody, AHangingClothComesToRest) {
     EXPECT_LT(b.positions[at(side - 1, 0)].z, -(side - 1) * spacing) << "it sagged";
 }
 
+// A SoftStepper keeps the multigrid's aggregates and its buffers from one
+// step to the next: its steps must be step()'s, to the bit, and stay so when
+// the pins change (the aggregates are built again then).
+TEST(SoftBody, AStepperTakesTheStepsStepTakes) {
+    SoftBody b;
+    const int side = 30;  // 900 points: a multigrid of several levels
+    auto at = [&](int i, int j) { return static_cast<uint32_t>(i * side + j); };
+    for (int i = 0; i < side; ++i)
+        for (int j = 0; j < side; ++j) addPoint(b, {j * 0.05, 0, -i * 0.05}, 1e-3, i == 0 && (j == 0 || j == side - 1));
+    for (int i = 0; i < side; ++i)
+        for (int j = 0; j < side; ++j) {
+            if (j + 1 < side) addSpring(b, at(i, j), at(i, j + 1), 500, 0.05);
+            if (i + 1 < side) addSpring(b, at(i, j), at(i + 1, j), 500, 0.05);
+            if (i + 1 < side && j + 1 < side) addSpring(b, at(i, j), at(i + 1, j + 1), 200, 0.02);
+        }
+    b.gravity = {0, 0, -9.81};
+    SoftStepOptions options;
+    SoftBody fresh = b, kept = b;
+    SoftStepper stepper(options);
+    auto expectSame = [&](const char* when) {
+        for (size_t i = 0; i < fresh.positions.size(); ++i) {
+            ASSERT_EQ(fresh.positions[i], kept.positions[i]) << when << ", point " << i;
+            ASSERT_EQ(fresh.velocities[i], kept.velocities[i]) << when << ", point " << i;
+        }
+    };
+    for (int s = 0; s < 10; ++s) {
+        const SoftStepReport a = step(fresh, 0.01, options), c = stepper.step(kept, 0.01);
+        EXPECT_EQ(a.cg_iterations, c.cg_iterations);
+        EXPECT_EQ(a.cg_residual, c.cg_residual);
+    }
+    expectSame("after 10 steps");
+    fresh.pinned[at(0, 0)] = kept.pinned[at(0, 0)] = false;  // one corner let go
+    for (int s = 0; s < 5; ++s) {
+        step(fresh, 0.01, options);
+        stepper.step(kept, 0.01);
+    }
+    expectSame("after the pins changed");
+    EXPECT_LT(kept.positions[at(0, 0)].z, -0.01) << "the corner let go falls";
+}
+
 TEST(SoftBody, PbdErrorFallsWithIterationsAndNeverGrowsWithoutBound) {
     auto stretchAfter = [](int iterations, int steps) {
         SoftBody b = chain(10, 1.0);

@@ -84,6 +84,12 @@ constexpr Mat3 operator*(const Mat3& a, const Mat3& b) {
         for (int j = 0; j < 3; ++j) r[i][j] = a[i][0] * b[0][j] + a[i][1] * b[1][j] + a[i][2] * b[2][j];
     return r;
 }
+constexpr Mat3 operator+(const Mat3& a, const Mat3& b) {
+    Mat3 r;
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) r[i][j] = a[i][j] + b[i][j];
+    return r;
+}
 constexpr Mat3 transpose(const Mat3& a) {
     Mat3 r;
     for (int i = 0; i < 3; ++i)
