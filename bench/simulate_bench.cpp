@@ -2,7 +2,7 @@
 // bench/simulate.sh.
 //
 //   solidkit_simulate_bench --cloth N [--steps S] [--dt DT] [--k K] [--damping C] [--repeat R]
-//                           [--cg-tolerance TOL] --state OUT.json
+//                           [--cg-tolerance TOL] [--threads T] --state OUT.json
 //
 // The cloth: an N x N grid of points over the unit square in the plane
 // z = 0, two triangles a cell, as `solidkit simulate soft --springs
@@ -57,14 +57,14 @@ double total(const sim::SoftEnergy& e) { return e.kinetic + e.spring + e.gravity
 int usage() {
     std::fprintf(stderr,
                  "usage: solidkit_simulate_bench --cloth N [--steps S] [--dt DT] [--k K] [--damping C] [--repeat R] "
-                 "[--cg-tolerance TOL] --state OUT.json\n");
+                 "[--cg-tolerance TOL] [--threads T] --state OUT.json\n");
     return 2;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-    int n = 100, steps = 10, repeat = 5;
+    int n = 100, steps = 10, repeat = 5, threads = 1;
     double dt = 0.01, k = 1000, damping = 0.1, cg_tolerance = sim::SoftStepOptions{}.cg_tolerance;
     std::string state_path;
     for (int i = 1; i < argc; ++i) {
@@ -77,6 +77,7 @@ int main(int argc, char** argv) {
         else if (arg == "--damping") damping = std::atof(argv[++i]);
         else if (arg == "--repeat") repeat = std::atoi(argv[++i]);
         else if (arg == "--cg-tolerance") cg_tolerance = std::atof(argv[++i]);
+        else if (arg == "--threads") threads = std::atoi(argv[++i]);
         else if (arg == "--state") state_path = argv[++i];
         else return usage();
     }
@@ -94,12 +95,13 @@ int main(int argc, char** argv) {
 
     Json line{{"tool", "solidkit"}, {"cloth", n},       {"points", start.positions.size()},
               {"springs", start.springs.size()}, {"bending", made.bending}, {"dt", dt},
-              {"steps", steps}, {"k", k}, {"damping", damping}, {"threads", 1}, {"cg_tolerance", cg_tolerance}};
+              {"steps", steps}, {"k", k}, {"damping", damping}, {"threads", threads}, {"cg_tolerance", cg_tolerance}};
     sim::SoftBody implicit_end;
     for (const sim::SoftSolver solver : {sim::SoftSolver::Implicit, sim::SoftSolver::Pbd, sim::SoftSolver::Explicit}) {
         sim::SoftStepOptions options;
         options.solver = solver;
         options.cg_tolerance = cg_tolerance;
+        options.threads = threads;
         sim::SoftBody body;
         long long cg = 0;
         const double s = solidkit::bench::medianTime(

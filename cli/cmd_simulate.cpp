@@ -265,6 +265,7 @@ struct SoftOptions {
     double mass = 1;
     std::string solver = "implicit";
     int iterations = 10;
+    int threads = 0;
     RunOptions run;
     std::string gravity = "0,0,-9.81";
     std::vector<std::string> pins;  // 'x<0.01', ...
@@ -411,6 +412,7 @@ int runSoft(const SoftOptions& given) {
     sim::SoftStepOptions step_options;
     step_options.solver = solverNamed(options.solver);
     step_options.iterations = options.iterations;
+    step_options.threads = options.threads;
     const long long key_every = run.every > 0 ? run.every : std::max<long long>(1, (steps + 99) / 100);
     io::WriteOptions::MorphAnimation animation;
     auto frame = [&] { return made.vertexPositions(mesh.positions.size()); };
@@ -521,6 +523,7 @@ void registerSoft(CLI::App& simulate, Action& action) {
     cmd->add_option("--iterations", options->iterations, "PBD passes over the springs a step")
         ->check(CLI::Range(1, 100000))
         ->capture_default_str();
+    addThreadsOption(*cmd, options->threads, "threads for the implicit step's largest products");
     cmd->add_option("--gravity", options->gravity, "x,y,z: the acceleration of gravity")->capture_default_str();
     cmd->add_option("--pin", options->pins, "a rule on the rest position, as 'x<0.01' (<, <=, >, >=): matching vertices never move (repeatable)");
     cmd->add_option("--pin-vertices", options->pin_vertices, "a file of 0-based vertex indices to pin");

@@ -138,7 +138,7 @@ SoftStepReport implicitStep(SoftBody& body, double h, const SoftStepOptions& opt
     if (cache.multigrid && cache.multigrid->sameShape(system))
         cache.multigrid->refresh(system);
     else
-        cache.multigrid.emplace(system);
+        cache.multigrid.emplace(system, options.threads);
     const SpringMultigrid& multigrid = *cache.multigrid;
     auto multiply = [&](const std::vector<Vec3>& x, std::vector<Vec3>& y) { multigrid.multiply(x, y); };
     auto precondition = [&](const std::vector<Vec3>& r, std::vector<Vec3>& z) { multigrid.apply(r, z); };

@@ -58,6 +58,7 @@ struct SoftStepOptions {
     int iterations = 10;              // PBD passes
     double cg_tolerance = 1e-10;      // implicit: relative residual |r| / |b| at which CG stops
     int cg_max_iterations = 1000;
+    int threads = 1;                  // implicit: for the largest products (0: one per core); the numbers do not depend on it
 };
 
 struct SoftStepReport {

@@ -8,6 +8,7 @@
 
 #include "core/base/csr.h"
 #include "core/base/error.h"
+#include "core/base/parallel.h"
 
 namespace solidkit::sim {
 namespace {
@@ -147,18 +148,42 @@ Vec3 times(const Sym3<T>& s, Vec3 v) {
     return {xx * v.x + xy * v.y + xz * v.z, xy * v.x + yy * v.y + yz * v.z, xz * v.x + yz * v.y + zz * v.z};
 }
 
+// Springs from which a product is taken in two halves (below).
+constexpr size_t kSplitSprings = 16384;
+
 // y = A x: the diagonal, each spring's block on its two ends, fixed rows 0.
+// With at least kSplitSprings springs, the first half of them is summed into
+// y and the second into `half`, on two threads when there are two, and the
+// two added: the same sums whatever the thread count.
 template <class T>
 void multiplyBlocks(const std::vector<double>& masses, const std::vector<std::array<uint32_t, 2>>& ends,
                     const std::vector<Sym3<T>>& blocks, const std::vector<char>& fixed, const std::vector<Vec3>& x,
-                    std::vector<Vec3>& y) {
+                    std::vector<Vec3>& y, std::vector<Vec3>& half, int threads) {
     const size_t n = masses.size();
-    for (size_t i = 0; i < n; ++i) y[i] = x[i] * masses[i];
-    for (size_t k = 0; k < ends.size(); ++k) {
-        const auto [a, b] = ends[k];
-        const Vec3 t = times(blocks[k], x[a] - x[b]);
-        y[a] += t;
-        y[b] -= t;
+    auto springs = [&](std::vector<Vec3>& out, size_t begin, size_t end) {
+        for (size_t k = begin; k < end; ++k) {
+            const auto [a, b] = ends[k];
+            const Vec3 t = times(blocks[k], x[a] - x[b]);
+            out[a] += t;
+            out[b] -= t;
+        }
+    };
+    if (ends.size() < kSplitSprings) {
+        for (size_t i = 0; i < n; ++i) y[i] = x[i] * masses[i];
+        springs(y, 0, ends.size());
+    } else {
+        half.resize(n);
+        const size_t middle = ends.size() / 2;
+        parallelChunks(2, 1, threads, [&](size_t part, size_t) {
+            if (part == 0) {
+                for (size_t i = 0; i < n; ++i) y[i] = x[i] * masses[i];
+                springs(y, 0, middle);
+            } else {
+                std::fill(half.begin(), half.end(), Vec3{});
+                springs(half, middle, ends.size());
+            }
+        });
+        for (size_t i = 0; i < n; ++i) y[i] += half[i];
     }
     for (size_t i = 0; i < n; ++i)
         if (fixed[i]) y[i] = {};
@@ -179,7 +204,7 @@ void SpringSystem::multiply(const std::vector<Vec3>& x, std::vector<Vec3>& y) co
         if (fixed[i]) y[i] = {};
 }
 
-SpringMultigrid::SpringMultigrid(SpringSystem fine) : fine_(std::move(fine)) {
+SpringMultigrid::SpringMultigrid(SpringSystem fine, int threads) : fine_(std::move(fine)), threads_(threads) {
     // The shape: the aggregates of every level, from the springs' ends and
     // the fixed points alone.
     coarse_.reserve(kMaxLevels);  // `last` points into it
@@ -284,7 +309,7 @@ void SpringMultigrid::computeNumbers() {
 }
 
 void SpringMultigrid::multiply(const std::vector<Vec3>& x, std::vector<Vec3>& y) const {
-    multiplyBlocks(fine_.masses, fine_.ends, fine_blocks_, fine_.fixed, x, y);
+    multiplyBlocks(fine_.masses, fine_.ends, fine_blocks_, fine_.fixed, x, y, half_, threads_);
 }
 
 void SpringMultigrid::cycle(size_t index) const {
@@ -294,7 +319,7 @@ void SpringMultigrid::cycle(size_t index) const {
     std::vector<Vec3>& x = level.x;
     const std::vector<Vec3>& b = level.b;
     std::vector<Vec3>& r = level.r;
-    auto product = [&] { multiplyBlocks(s.masses, s.ends, s.blocks, s.fixed, x, r); };
+    auto product = [&] { multiplyBlocks(s.masses, s.ends, s.blocks, s.fixed, x, r, half_, threads_); };
     auto smooth = [&] {
         product();
         for (size_t i = 0; i < n; ++i) x[i] += times(level.smoother[i], b[i] - r[i]) * kSmootherWeight;

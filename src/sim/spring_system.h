@@ -52,7 +52,9 @@ struct Sym3 {
 
 class SpringMultigrid {
 public:
-    explicit SpringMultigrid(SpringSystem fine);
+    // `threads`: for the products of the largest levels (0: one per core);
+    // the numbers do not depend on it.
+    explicit SpringMultigrid(SpringSystem fine, int threads = 1);
     // Whether `s` has the springs (their ends, in order), points and fixed
     // points this multigrid was built for: the next step of the same body.
     bool sameShape(const SpringSystem& s) const;
@@ -92,6 +94,8 @@ private:
     std::vector<SpringSystem> coarse_;
     std::vector<std::vector<uint32_t>> of_, into_;
     std::vector<Mat3> diagonal_;  // computeNumbers' scratch
+    int threads_ = 1;
+    mutable std::vector<Vec3> half_;  // a split product's second half (multiplyBlocks)
     std::vector<Sym3<double>> fine_blocks_;
     std::vector<Level> levels_;
     std::vector<double> dense_;  // the coarsest level's Cholesky factor (3n x 3n, lower, by rows)

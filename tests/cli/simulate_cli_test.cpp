@@ -195,6 +195,25 @@ TEST_F(Simulate, AClothPinnedAtItsTopEdgeHangsAndSettles) {
     EXPECT_LT(s["cg"]["worst_residual"].get<double>(), 1e-9);
 }
 
+// A 70 x 70 cloth has about 28,000 springs, enough for the implicit step to
+// take its largest products in two halves: the report and the animation are
+// the same bytes on one thread and on two.
+TEST_F(Simulate, TheImplicitStepIsTheSameBytesOnOneAndTwoThreads) {
+    const std::string cloth = quote(file("big_cloth.obj", clothObj(70)).string());
+    std::string out[2], glb[2];
+    for (int t = 1; t <= 2; ++t) {
+        const fs::path anim = dir_ / "anim.glb";  // one path, so that the reports may be equal
+        const Result r = run("simulate soft " + cloth + " --pin 'z>0.99' --springs edges+bending --k 500 --steps 3 --every 1" +
+                             " --threads " + std::to_string(t) + " -o " + quote(anim.string()));
+        ASSERT_EQ(r.status, 0) << r.err;
+        EXPECT_GT(lines(r.out).back()["summary"]["spring_count"].get<int>(), 16384);
+        out[t - 1] = r.out;
+        glb[t - 1] = slurp(anim);
+    }
+    EXPECT_EQ(out[0], out[1]);
+    EXPECT_EQ(glb[0], glb[1]);
+}
+
 TEST_F(Simulate, ExplicitBlowsUpWhereImplicitDoesNotAndSaysSo) {
     const std::string cloth = quote(file("cloth.obj", clothObj(8)).string());
     const std::string args = " --pin 'z>0.99' --k 5000 --dt 0.02 --steps 200 --every 0";
