@@ -237,11 +237,11 @@ bool SpringMultigrid::sameShape(const SpringSystem& s) const {
            s.blocks.size() == fine_.blocks.size();
 }
 
-void SpringMultigrid::refresh(SpringSystem fine) {
+void SpringMultigrid::refresh(const SpringSystem& fine) {
     if (!sameShape(fine))
         throw Error(Errc::Usage, "a multigrid refreshes only for the springs and fixed points it was built for");
-    fine_.masses = std::move(fine.masses);
-    fine_.blocks = std::move(fine.blocks);
+    fine_.masses = fine.masses;
+    fine_.blocks = fine.blocks;
     computeNumbers();
 }
 

@@ -43,8 +43,8 @@ struct SpringSystem {
     void multiply(const std::vector<Vec3>& x, std::vector<Vec3>& y) const;
 };
 
-// A symmetric 3 × 3 block by its six entries: half the memory of a Mat3
-// in float, two thirds in double, and the products are memory-bound.
+// A symmetric 3 × 3 block by its six entries: a third of a Mat3's memory
+// in float, two thirds in double.
 template <class T>
 struct Sym3 {
     T xx = 0, yy = 0, zz = 0, xy = 0, xz = 0, yz = 0;
@@ -61,9 +61,10 @@ public:
     // New masses and blocks for the same shape: the aggregates are kept, every
     // number of every level is redone, and the cycle is the one a new
     // multigrid of `fine` would have. Throws Error{Usage} when !sameShape(fine).
-    void refresh(SpringSystem fine);
-    // y = A x for the fine system, as SpringSystem::multiply (the same sums in
-    // the same order), from the six entries of each block.
+    void refresh(const SpringSystem& fine);
+    // y = A x for the fine system, as SpringSystem::multiply, from the six
+    // entries of each block (a large system's springs summed in two halves:
+    // multiplyBlocks in spring_system.cpp).
     void multiply(const std::vector<Vec3>& x, std::vector<Vec3>& y) const;
     // z = one cycle from zero on A z = r (r's fixed entries 0); z's fixed entries are 0.
     void apply(const std::vector<Vec3>& r, std::vector<Vec3>& z) const;
