@@ -43,14 +43,14 @@ AllPairs allPairs(std::span<const ConvexShape> parts, const AffineMap& pose, dou
         for (size_t i = begin; i < end; ++i) placed[i] = posed(parts[i], pose);
     });
     // A pair that a support point proves farther apart than the margin plus
-    // its tolerance (gjkProvesApart) is not near, and gets no full contact;
+    // its tolerance (contactWithin) is not near, and gets no full contact;
     // every other pair does.
     std::vector<std::optional<Contact>> results(candidates.size());
     parallelChunks(candidates.size(), 16, threads, [&](size_t begin, size_t end) {
         for (size_t k = begin; k < end; ++k) {
             const PosedShape &a = placed[candidates[k].first], &b = placed[candidates[k].second];
             const double tol = contactTolerance(*a.shape, a.pose, *b.shape, b.pose, options.rel_tol);
-            if (!gjkProvesApart(*a.shape, a.pose, *b.shape, b.pose, margin + tol)) results[k] = contact(a, b, options);
+            results[k] = contactWithin(a, b, margin + tol, options);
         }
     });
     AllPairs out;

@@ -30,8 +30,8 @@ struct AllPairs {
 // corners' boxes, each grown by half the margin plus its own contact
 // tolerance, so that no pair within the margin or touching is left out by
 // the broad phase. A candidate that a support point proves farther apart
-// than the margin (plus the tolerance, gjkProvesApart) is dropped there; the others
-// get a full contact(). The narrow phase runs on up to `threads` threads (0:
+// than the margin (plus the tolerance) is dropped there, and the others get
+// a full contact(), in one GJK run (contactWithin). The narrow phase runs on up to `threads` threads (0:
 // one per core); the answer does not depend on the count.
 AllPairs allPairs(std::span<const ConvexShape> parts, const AffineMap& pose, double margin,
                   const ContactOptions& options = {}, int threads = 0);

@@ -272,13 +272,19 @@ Contact contact(const ConvexShape& a, const AffineMap& pose_a, const ConvexShape
 }
 
 Contact contact(const PosedShape& pa, const PosedShape& pb, const ContactOptions& options) {
+    return *contactWithin(pa, pb, std::numeric_limits<double>::infinity(), options);
+}
+
+std::optional<Contact> contactWithin(const PosedShape& pa, const PosedShape& pb, double gap,
+                                     const ContactOptions& options) {
     const ConvexShape &a = *pa.shape, &b = *pb.shape;
     const AffineMap &pose_a = pa.pose, &pose_b = pb.pose;
     Contact c;
     c.tolerance = contactTolerance(a, pose_a, b, pose_b, options.rel_tol);
     const double tol = c.tolerance;
 
-    const GjkResult g = gjkDistance(a, pose_a, b, pose_b, tol);
+    const GjkResult g = gjkDistance(a, pose_a, b, pose_b, tol, gap);
+    if (g.proved_apart) return std::nullopt;
     c.gjk_iterations = g.iterations;
     c.gjk_exhausted = g.exhausted;
     // No axis separates the shapes by more than their distance, which GJK

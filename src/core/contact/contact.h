@@ -20,6 +20,7 @@
 // overlapping. Corners within it of one another are one manifold point.
 #pragma once
 
+#include <optional>
 #include <vector>
 
 #include "core/base/math.h"
@@ -74,6 +75,12 @@ Contact contact(const ConvexShape& a, const AffineMap& pose_a, const ConvexShape
 // The same for shapes already placed (posed(): each part of a set posed
 // once for all its pairs).
 Contact contact(const PosedShape& a, const PosedShape& b, const ContactOptions& options = {});
+
+// contact(), unless a support point proves the shapes farther apart than
+// `gap` (gjkProvesApart's test, inside the one GJK run contact() makes):
+// then nothing. For a broad phase's pairs, most of which are near.
+std::optional<Contact> contactWithin(const PosedShape& a, const PosedShape& b, double gap,
+                                     const ContactOptions& options = {});
 
 // The pair's tolerance: rel_tol times the larger posed diagonal, each shape's
 // diagonal scaled by its pose's largest column length (exact for rigid poses).

@@ -77,6 +77,7 @@ template <class Corners>
 uint32_t climb(const Csr<uint32_t, uint32_t>& neighbours, const Corners& corners, double radius, Vec3 direction,
                uint32_t start) {
     const double slack = 1e-12 * radius * (std::fabs(direction.x) + std::fabs(direction.y) + std::fabs(direction.z));
+    if (corners.size() <= kScanSupportCorners) return scanSupport(corners, direction);
     uint32_t at = start;
     for (;;) {
         double best = dot(direction, corners[at]);
@@ -226,6 +227,7 @@ ConvexShape makeConvexShape(ConvexPolyhedron polyhedron) {
 }
 
 uint32_t climbStart(const ConvexShape& shape, Vec3 direction) {
+    if (shape.corners().size() <= kScanSupportCorners) return 0;  // climbSupport scans it
     int axis = 0;
     for (int k = 1; k < 3; ++k)
         if (std::fabs(direction[k]) > std::fabs(direction[axis])) axis = k;
@@ -347,8 +349,10 @@ PosedShape posed(const ConvexShape& shape, const AffineMap& pose) {
         const std::array<uint32_t, 2>& f = shape.edge_faces[e];
         const Vec3 n0 = f[0] == UINT32_MAX ? Vec3{} : out.planes[f[0]].n, n1 = f[1] == UINT32_MAX ? Vec3{} : out.planes[f[1]].n;
         const Vec3 circle = cross(n1, n0);
-        out.arcs.push_back({n0, n1, circle, out.corners[shape.edges[e][1]] - out.corners[shape.edges[e][0]],
-                            circle.x == 0 && circle.y == 0 && circle.z == 0});
+        const bool zero = circle.x == 0 && circle.y == 0 && circle.z == 0;
+        const bool point = zero && shape.dimension == ConvexShape::Dimension::Solid && dot(n0, n1) > 0;
+        out.arcs.push_back(
+            {n0, n1, circle, out.corners[shape.edges[e][1]] - out.corners[shape.edges[e][0]], zero && !point, point});
     }
     for (uint32_t i = 0; i < out.corners.size(); ++i)
         for (int k = 0; k < 3; ++k) {

@@ -60,6 +60,11 @@ ConvexShape makeConvexShape(ConvexPolyhedron polyhedron);
 // point. Throws Error{Geometry} for no points.
 ConvexShape convexShapeOf(std::span<const Vec3> points, double rel_tol = kDefaultRelTol);
 
+// A shape of at most this many corners answers support queries by scanning
+// them all: on shapes this small the scan costs less than a climb, and it
+// reads the corners in order, from one block of memory.
+inline constexpr size_t kScanSupportCorners = 32;
+
 // The corner of `shape` farthest along `direction` (in the shape's frame),
 // found by climbing the corner graph from `start`: on a convex polyhedron a
 // corner no neighbour of which is farther is a farthest corner. Where the
@@ -67,21 +72,27 @@ ConvexShape convexShapeOf(std::span<const Vec3> points, double rel_tol = kDefaul
 // right angles to the direction), the plateau is flooded, since rounding
 // can hide the way up across it: the answer is the one a scan of every
 // corner gives (the farthest, the lowest index on a tie), and depends only
-// on the arguments.
+// on the arguments. A shape of at most kScanSupportCorners corners is
+// scanned instead (the same answer).
 uint32_t climbSupport(const ConvexShape& shape, Vec3 direction, uint32_t start = 0);
 
 // A corner to start a climb along `direction` from: the farthest corner
-// along the middle of its cell of the shape's cube map (`starts`).
+// along the middle of its cell of the shape's cube map (`starts`); 0 for a
+// shape that climbSupport scans.
 uint32_t climbStart(const ConvexShape& shape, Vec3 direction);
 
 // An edge's arc on the Gauss map of a posed shape: the unit normals of its
 // two faces (zero for a segment's edge, which bounds none), the normal of
-// the arc's great circle (to x from; zero, and `degenerate`, for a segment's
-// edge or a flat polygon's, whose faces are opposite), and the edge from its
-// first corner to its second.
+// the arc's great circle (to x from), and the edge from its first corner to
+// its second. The circle is zero in two cases: a segment's edge or a flat
+// polygon's, whose faces are opposite (`degenerate`: its arc could be any,
+// and crosses every arc), and a solid's edge between two faces whose posed
+// normals are the same to rounding (`point`: nearly coplanar faces that the
+// hull kept apart; its arc has no length and crosses none).
 struct GaussArc {
     Vec3 from, to, circle, edge;
     bool degenerate = false;
+    bool point = false;
 };
 
 // A shape placed by a pose: the corners, planes and Gauss-map arcs in world

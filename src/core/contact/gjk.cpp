@@ -10,9 +10,11 @@
 namespace solidkit {
 namespace {
 
-// A support point of A - B: w = a - b, with the corners it came from.
+// A support point of A - B: w = a - b, with the corners of A and of B it
+// came from (the corners themselves are posed again where they are needed:
+// the simplex is copied at every step, and is smaller without them).
 struct SimplexPoint {
-    Vec3 w, a, b;
+    Vec3 w;
     uint32_t ia = 0, ib = 0;
 };
 
@@ -62,9 +64,7 @@ SimplexPoint supportOf(PosedSupport& a, PosedSupport& b, Vec3 v) {
     SimplexPoint s;
     s.ia = a.farthest(-v);
     s.ib = b.farthest(v);
-    s.a = a.corner(s.ia);
-    s.b = b.corner(s.ib);
-    s.w = s.a - s.b;
+    s.w = a.corner(s.ia) - b.corner(s.ib);
     return s;
 }
 
@@ -183,14 +183,13 @@ Vec3 nearestOnSimplex(Simplex& s) {
     }
 }
 
-enum class Mode { Distance, Intersects };
-
+// `apart_gap`: the loop ends, proved_apart, once a support point's plane
+// leaves more than it between the shapes (infinite: never).
 GjkResult run(const ConvexShape& shape_a, const AffineMap& pose_a, const ConvexShape& shape_b, const AffineMap& pose_b,
-              double tolerance, Mode mode, bool& apart_early) {
+              double tolerance, double apart_gap) {
     PosedSupport a(shape_a, pose_a), b(shape_b, pose_b);
     GjkResult r;
-    apart_early = false;
-    const double tol2 = tolerance * tolerance;
+    const double tol2 = tolerance * tolerance, gap2 = apart_gap * apart_gap;
 
     // The first support point is the one towards the origin from the
     // difference of the centres (supportOf(v) is farthest along -v).
@@ -214,9 +213,9 @@ GjkResult run(const ConvexShape& shape_a, const AffineMap& pose_a, const ConvexS
         }
         const SimplexPoint w = supportOf(a, b, v);
         const double vw = dot(v, w.w);
-        if (mode == Mode::Intersects && vw > 0 && vw * vw > tol2 * vv) {
-            apart_early = true;  // the plane through w normal to v leaves a gap over the tolerance
-            break;
+        if (vw > 0 && vw * vw > gap2 * vv) {
+            r.proved_apart = true;  // the plane through w normal to v leaves more than the gap between them
+            return r;
         }
         // The lower bound vw/|v| has met |v|: within 1e-13 of |v|, or of |w|
         // (the rounding of v·w when w is far larger than v, as it is near a
@@ -259,8 +258,8 @@ GjkResult run(const ConvexShape& shape_a, const AffineMap& pose_a, const ConvexS
     if (r.within_tolerance) return r;
     for (int i = 0; i < s.size; ++i) {
         const size_t k = static_cast<size_t>(i);
-        r.closest_a += s.p[k].a * s.weight[k];
-        r.closest_b += s.p[k].b * s.weight[k];
+        r.closest_a += a.corner(s.p[k].ia) * s.weight[k];
+        r.closest_b += b.corner(s.p[k].ib) * s.weight[k];
     }
     r.distance = length(r.closest_a - r.closest_b);
     if (!(r.distance > tolerance)) r.within_tolerance = true, r.distance = 0;
@@ -270,23 +269,19 @@ GjkResult run(const ConvexShape& shape_a, const AffineMap& pose_a, const ConvexS
 }  // namespace
 
 GjkResult gjkDistance(const ConvexShape& a, const AffineMap& pose_a, const ConvexShape& b, const AffineMap& pose_b,
-                      double tolerance) {
-    bool apart_early = false;
-    return run(a, pose_a, b, pose_b, tolerance, Mode::Distance, apart_early);
+                      double tolerance, double apart_beyond) {
+    return run(a, pose_a, b, pose_b, tolerance, apart_beyond);
 }
 
 bool gjkIntersects(const ConvexShape& a, const AffineMap& pose_a, const ConvexShape& b, const AffineMap& pose_b,
                    double tolerance) {
-    bool apart_early = false;
-    const GjkResult r = run(a, pose_a, b, pose_b, tolerance, Mode::Intersects, apart_early);
-    return !apart_early && r.within_tolerance;
+    const GjkResult r = run(a, pose_a, b, pose_b, tolerance, tolerance);
+    return !r.proved_apart && r.within_tolerance;
 }
 
 bool gjkProvesApart(const ConvexShape& a, const AffineMap& pose_a, const ConvexShape& b, const AffineMap& pose_b,
                     double gap) {
-    bool apart_early = false;
-    run(a, pose_a, b, pose_b, gap, Mode::Intersects, apart_early);
-    return apart_early;
+    return run(a, pose_a, b, pose_b, gap, gap).proved_apart;
 }
 
 }  // namespace solidkit

@@ -17,6 +17,7 @@
 
 #include <array>
 #include <cstdint>
+#include <limits>
 
 #include "core/base/math.h"
 #include "core/contact/convex_shape.h"
@@ -34,15 +35,23 @@ struct GjkResult {
     std::array<uint32_t, 3> features_b{UINT32_MAX, UINT32_MAX, UINT32_MAX};
     int iterations = 0;
     bool exhausted = false;         // the iteration limit ended the loop (kGjkMaxIterations)
+    // A support point proved the shapes farther apart than gjkDistance's
+    // `apart_beyond`, and the loop ended there: distance and closest points
+    // are not known.
+    bool proved_apart = false;
 };
 
 inline constexpr int kGjkMaxIterations = 256;
 
 // GJK distance between A (placed by pose_a) and B (placed by pose_b);
 // `tolerance` (world units) is the distance at or under which they count
-// as touching. Poses need positive determinants (posed() checks it).
+// as touching. Poses need positive determinants (posed() checks it). With
+// a finite `apart_beyond`, the loop ends as soon as a support point proves
+// a gap larger than it (gjkProvesApart's test, `proved_apart`); the steps
+// before are the same, so a pair it does not prove apart gets the result
+// it would get without it.
 GjkResult gjkDistance(const ConvexShape& a, const AffineMap& pose_a, const ConvexShape& b, const AffineMap& pose_b,
-                      double tolerance);
+                      double tolerance, double apart_beyond = std::numeric_limits<double>::infinity());
 
 // Whether A and B are within `tolerance` of each other: gjkDistance's loop,
 // ended as soon as a support point proves a gap larger than the tolerance.

@@ -26,7 +26,7 @@ using Arc = GaussArc;
 
 // B's arcs are taken negated (the Gauss map of -B): the same circle (the
 // cross product of the two negated ends is the same) and edge.
-Arc negated(const Arc& arc) { return {-arc.from, -arc.to, arc.circle, arc.edge, arc.degenerate}; }
+Arc negated(const Arc& arc) { return {-arc.from, -arc.to, arc.circle, arc.edge, arc.degenerate, arc.point}; }
 
 // Whether arc p (A's) and arc q (B's, negated) cross on the unit sphere:
 // q's ends strictly on opposite sides of p's circle, p's ends strictly on
@@ -34,7 +34,10 @@ Arc negated(const Arc& arc) { return {-arc.from, -arc.to, arc.circle, arc.edge, 
 // antipode). Arcs that only touch (a dot product exactly 0: parallel edges,
 // faces at right angles, as axis-aligned pieces of a decomposition have
 // them by the thousand) give a face of A - B of no area, whose normal is a
-// face normal already tested. A degenerate arc crosses everything.
+// face normal already tested. A degenerate arc crosses everything; an arc
+// of no length (GaussArc::point) crosses nothing, for the same reason as
+// arcs that touch: the face of A - B it could give has the normal of its
+// faces to rounding.
 int signOf(double x) { return (x > 0) - (x < 0); }
 
 // The test on the signs of q's ends against p's circle (c, d) and of p's
@@ -42,6 +45,7 @@ int signOf(double x) { return (x > 0) - (x < 0); }
 bool crossesBySign(int cba, int dba, int adc, int bdc) { return cba * dba < 0 && adc * bdc < 0 && cba * bdc > 0; }
 
 bool crosses(const Arc& p, const Arc& q) {
+    if (p.point || q.point) return false;
     if (p.degenerate || q.degenerate) return true;
     return crossesBySign(signOf(dot(q.from, p.circle)), signOf(dot(q.to, p.circle)), signOf(dot(p.from, q.circle)),
                          signOf(dot(p.to, q.circle)));
@@ -142,29 +146,46 @@ struct EdgeAxis {
 
 // The most of dot(u, w) over the unit vectors u on an arc (its short way
 // from `from` to `to`): |w|'s part in the arc's plane where that part points
-// into the arc, else the larger end. Where rounding makes the "into" test
-// doubtful the plane part is taken, which is never less.
-double arcMax(const Arc& arc, Vec3 w) {
-    const Vec3 c = cross(arc.from, arc.to);
-    const double c2 = lengthSquared(c);
-    const Vec3 in_plane = w - c * (dot(w, c) / c2);
-    const double slack = 1e-9 * length(in_plane) * std::sqrt(c2);
-    if (dot(cross(arc.from, in_plane), c) >= -slack && dot(cross(in_plane, arc.to), c) >= -slack) return length(in_plane);
-    return std::max(dot(arc.from, w), dot(arc.to, w));
-}
+// into the arc, else the larger end. The arc's frame is taken once for the
+// several w it is asked about: the normal c of its plane (from × to, minus
+// the stored circle) and the directions into the arc at its ends, in its
+// plane (c × from and to × c, each |c| long); the part of w in the plane
+// points into the arc when it has no negative part along either (the part
+// along c adds nothing to those dot products). Where rounding makes that
+// test doubtful (within 1e-9 of |w| |c|, far above the rounding of these
+// products) the plane part is taken, which is never less. No root or
+// quotient is taken but for that part's length.
+class ArcMax {
+public:
+    explicit ArcMax(const Arc& arc)
+        : from_(arc.from), to_(arc.to), c_(-arc.circle), c2_(lengthSquared(c_)), c1_(norm1(c_)),
+          into_from_(cross(c_, from_)), into_to_(cross(to_, c_)) {}
+
+    double operator()(Vec3 w) const {
+        const double slack = 1e-9 * norm1(w) * c1_;
+        if (dot(w, into_from_) >= -slack && dot(w, into_to_) >= -slack) return length(w - c_ * (dot(w, c_) / c2_));
+        return std::max(dot(from_, w), dot(to_, w));
+    }
+
+private:
+    static double norm1(Vec3 v) { return std::fabs(v.x) + std::fabs(v.y) + std::fabs(v.z); }
+    Vec3 from_, to_, c_;
+    double c2_, c1_;
+    Vec3 into_from_, into_to_;
+};
 
 // Arcs whose edge pairs cannot separate two solids by more than `floor`:
 // every axis u of a pair lies on its A edge's arc, where A's farthest point
 // along u is that edge's end e, so its separation is at most dot(u, x - e)
-// for any point x of B; its most over the arc (arcMax, with x B's corner
+// for any point x of B; its most over the arc (ArcMax, with x B's corner
 // nearest A) bounds every pair of the edge. For B's: u on its negated arc,
 // B's nearest point along u is its edge's end e, the separation at most
 // dot(u, e - x) for any point x of A (its corner nearest B), and the most of
-// that over the negated arc is arcMax of x - e over the arc itself. Each
+// that over the negated arc is ArcMax of x - e over the arc itself. Each
 // bound is also taken at the other shape's extreme corner along the axis
 // nearest minus the arc's middle (where its point nearest along the arc's
 // axes lies), and the edge is left out when either is below. An arc within about 0.6 degrees of half a
-// circle (|from + to| <= 1e-2) is kept: a pair of such an arc can be read
+// circle (|from + to|^2 <= 1e-4) is kept: a pair of such an arc can be read
 // both ways (its side, at least |from + to|^2 / 2, may be under kSideFloor
 // only there), and the other way is not on the arc. The bound is padded far
 // above the rounding of these products and of the axes' own directions.
@@ -176,13 +197,15 @@ std::vector<uint32_t> keptArcs(const PosedShape& own, const PosedShape& other, u
     kept.reserve(arcs.size());
     for (uint32_t e = 0; e < arcs.size(); ++e) {
         const Arc& arc = arcs[e];
+        if (arc.point) continue;  // it crosses no arc
         const Vec3 middle = arc.from + arc.to, end = own.corners[own.shape->edges[e][0]];
-        if (!(length(middle) > 1e-2)) {
+        if (!(lengthSquared(middle) > 1e-4)) {
             kept.push_back(e);
             continue;
         }
-        if (arcMax(arc, x - end) + pad < floor) continue;
-        if (arcMax(arc, other.corners[axisExtreme(other, -middle)] - end) + pad < floor) continue;
+        const ArcMax arc_max(arc);
+        if (arc_max(x - end) + pad < floor) continue;
+        if (arc_max(other.corners[axisExtreme(other, -middle)] - end) + pad < floor) continue;
         kept.push_back(e);
     }
     return kept;

@@ -32,8 +32,11 @@
 // already tested. Edge pairs within 1e-8 of parallel (sine of their angle)
 // are skipped too: their cross product has no reliable direction, and the
 // faces next to them along the Gauss map bound the separation there to that
-// order. A segment's or a flat polygon's edges have no arc (no faces, or
-// two opposite ones): their pairs are all tested.
+// order. So is an edge between two faces of one normal to rounding (nearly
+// coplanar faces the hull kept apart: an arc of no length), whose axes are
+// that normal to rounding, already tested. A segment's or a flat polygon's
+// edges have no arc (no faces, or two opposite ones): their pairs are all
+// tested.
 #pragma once
 
 #include <array>

@@ -236,7 +236,12 @@ TEST(Contact, HullSpheresAreApartByTheSphereDistanceWithinTheirChordalError) {
 // float32 rounding, in slivers. Along that plane's normal the dot products of
 // those corners are equal to rounding, so a climb that moves only on a
 // strictly larger value stalls there (it did, at corner 8 from corner 2),
-// while the farthest corner is 0.064 away across the plateau.
+// while the farthest corner is 0.064 away across the plateau. A shape that
+// small is scanned (kScanSupportCorners), and one of at most 64 corners has
+// its plateaus scanned too, so a small cap of corners is added just beyond
+// the farthest corner: the piece's cut face, and its plateau, stay, and a
+// climb from every corner must cross the plateau (flooding it) and go on up
+// into the cap.
 TEST(ConvexShape, TheClimbCrossesAPlateauOfRoundingTies) {
     const std::vector<Vec3> corners{
         {-0.38802083500195295, 0.3888888955116272, -0.1643855836165701},
@@ -255,10 +260,22 @@ TEST(ConvexShape, TheClimbCrossesAPlateauOfRoundingTies) {
         {-0.31481480598449707, 0.39827049253109437, -0.092592589557170868},
         {-0.27864583663176745, 0.49510646566014993, -0.1635504045614041},
         {-0.27864583663176745, 0.42512853045012466, -0.11194383991057204}};
-    const ConvexShape s = shapeOf(corners);
     // The cut plane's normal (another piece's face), and then its neighbours.
     std::vector<Vec3> directions{{0.010140002363048259, -0.59349552166259245, -0.8047734129048526}};
     std::mt19937_64 rng(3);
+    std::vector<Vec3> points = corners;
+    Vec3 top = corners[0];
+    for (const Vec3& p : corners)
+        if (dot(directions[0], p) > dot(directions[0], top)) top = p;
+    std::normal_distribution<double> normal;
+    for (int k = 0; k < 400; ++k)
+        points.push_back(top + directions[0] * 0.004 + normalized(Vec3{normal(rng), normal(rng), normal(rng)}) * 0.002);
+    const ConvexShape s = shapeOf(points);
+    ASSERT_GT(s.corners().size(), 64u);
+    // The plateau is still there: the 13 corners on the cut plane are corners.
+    size_t kept = 0;
+    for (const Vec3& p : corners) kept += std::find(s.corners().begin(), s.corners().end(), p) != s.corners().end();
+    ASSERT_GE(kept, 13u);
     std::normal_distribution<double> jitter(0, 1e-9);
     for (int k = 0; k < 50; ++k)
         directions.push_back(directions[0] + Vec3{jitter(rng), jitter(rng), jitter(rng)});
@@ -575,6 +592,52 @@ TEST(Contact, RandomFlatAndNeedlePairsAgreeWithBruteForce) {
         ASSERT_NEAR(c.distance, brute, 1e-9 * std::max(a.diagonal, b.diagonal)) << "seed " << seed << " pair " << k;
     }
     EXPECT_GT(apart, 500);
+    EXPECT_GT(overlapping, 500);
+}
+
+// A cube whose top is two coplanar triangles with one plane (what a hull
+// keeps of faces coplanar to rounding): the edge between them has an arc of
+// no length, which gives no axis of its own. Against random hulls at random
+// poses it answers as the cube does: the same state, distance and depth.
+TEST(Contact, AFaceSplitInTwoAnswersAsTheWholeFace) {
+    const ConvexShape cube = box();
+    ConvexPolyhedron split = cube.polyhedron;
+    PolygonMesh faces;
+    faces.positions = split.boundary.positions;
+    std::vector<Plane> planes;
+    size_t top = SIZE_MAX;
+    for (size_t f = 0; f < split.boundary.faceCount(); ++f) {
+        const std::span<const uint32_t> face = split.boundary.face(f);
+        if (split.planes[f].n.z > 0.5) {
+            ASSERT_EQ(face.size(), 4u);
+            top = f;
+            faces.addFace(std::vector<uint32_t>{face[0], face[1], face[2]});
+            faces.addFace(std::vector<uint32_t>{face[0], face[2], face[3]});
+            planes.push_back(split.planes[f]);
+            planes.push_back(split.planes[f]);
+            continue;
+        }
+        faces.addFace(face);
+        planes.push_back(split.planes[f]);
+    }
+    ASSERT_NE(top, SIZE_MAX);
+    split.boundary = faces;
+    split.planes = planes;
+    const ConvexShape halves = makeConvexShape(split);
+    std::mt19937_64 rng(5);
+    const PosedShape at_rest = posed(halves, randomPose(rng, 1.0));
+    EXPECT_EQ(std::count_if(at_rest.arcs.begin(), at_rest.arcs.end(), [](const GaussArc& a) { return a.point; }), 1);
+    EXPECT_EQ(std::count_if(at_rest.arcs.begin(), at_rest.arcs.end(), [](const GaussArc& a) { return a.degenerate; }), 0);
+    int overlapping = 0;
+    for (int k = 0; k < 2000; ++k) {
+        const ConvexShape other = randomHull(rng);
+        const AffineMap pa = randomPose(rng, 1.0), pb = randomPose(rng, 1.0);
+        const Contact whole = contact(cube, pa, other, pb), parts = contact(halves, pa, other, pb);
+        ASSERT_EQ(parts.state, whole.state) << "pair " << k;
+        EXPECT_EQ(parts.distance, whole.distance) << "pair " << k;
+        EXPECT_EQ(parts.depth, whole.depth) << "pair " << k;
+        overlapping += whole.state == Contact::State::Overlapping ? 1 : 0;
+    }
     EXPECT_GT(overlapping, 500);
 }
 
