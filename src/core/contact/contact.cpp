@@ -19,17 +19,18 @@ double largestColumn(const Mat3& m) {
     return std::sqrt(best);
 }
 
-// The part of a convex polygon with dot(normal, x) <= offset (Sutherland-Hodgman).
-std::vector<Vec3> clip(const std::vector<Vec3>& polygon, Vec3 normal, double offset) {
-    std::vector<Vec3> out;
-    out.reserve(polygon.size() + 1);
+// Cuts a convex polygon to its part with dot(normal, x) <= offset
+// (Sutherland-Hodgman), through `scratch` (so that a polygon clipped by
+// several planes is copied between two buffers, not allocated for each).
+void clip(std::vector<Vec3>& polygon, Vec3 normal, double offset, std::vector<Vec3>& scratch) {
+    scratch.clear();
     for (size_t i = 0; i < polygon.size(); ++i) {
         const Vec3 p = polygon[i], q = polygon[(i + 1) % polygon.size()];
         const double sp = dot(normal, p) - offset, sq = dot(normal, q) - offset;
-        if (sp <= 0) out.push_back(p);
-        if ((sp < 0 && sq > 0) || (sp > 0 && sq < 0)) out.push_back(p + (q - p) * (sp / (sp - sq)));
+        if (sp <= 0) scratch.push_back(p);
+        if ((sp < 0 && sq > 0) || (sp > 0 && sq < 0)) scratch.push_back(p + (q - p) * (sp / (sp - sq)));
     }
-    return out;
+    polygon.swap(scratch);
 }
 
 // Ericson's closest points of segments p0-p1 and q0-q1 (Real-Time Collision
@@ -68,11 +69,13 @@ std::pair<Vec3, Vec3> closestOfSegments(Vec3 p0, Vec3 p1, Vec3 q0, Vec3 q1) {
 // Twice: the clip that made them has the tolerance as its slack, so a
 // contact along an edge comes out as a sliver up to that wide.
 ContactManifold finish(std::vector<Vec3> points, std::vector<double> separations, Vec3 normal, double clip_slack) {
-    const double tolerance = 2 * clip_slack;
+    const double tolerance = 2 * clip_slack, tolerance2 = tolerance * tolerance;  // compared with squared lengths
     ContactManifold m;
+    m.points.reserve(points.size());
+    m.separations.reserve(points.size());
     for (size_t i = 0; i < points.size(); ++i) {
         bool repeat = false;
-        for (const Vec3& kept : m.points) repeat = repeat || length(points[i] - kept) <= tolerance;
+        for (const Vec3& kept : m.points) repeat = repeat || lengthSquared(points[i] - kept) <= tolerance2;
         if (repeat) continue;
         m.points.push_back(points[i]);
         m.separations.push_back(separations[i]);
@@ -82,15 +85,15 @@ ContactManifold finish(std::vector<Vec3> points, std::vector<double> separations
         return m;
     }
     size_t bi = 0, bj = 1;
-    double far = -1;
+    double far2 = -1;
     for (size_t i = 0; i < m.points.size(); ++i)
         for (size_t j = i + 1; j < m.points.size(); ++j)
-            if (length(m.points[j] - m.points[i]) > far) far = length(m.points[j] - m.points[i]), bi = i, bj = j;
-    const Vec3 axis = (m.points[bj] - m.points[bi]) / far;
+            if (const double d2 = lengthSquared(m.points[j] - m.points[i]); d2 > far2) far2 = d2, bi = i, bj = j;
+    const Vec3 axis = (m.points[bj] - m.points[bi]) / std::sqrt(far2);
     bool collinear = true;
     for (const Vec3& p : m.points) {
         const Vec3 off = p - m.points[bi];
-        collinear = collinear && length(off - axis * dot(off, axis)) <= tolerance;
+        collinear = collinear && lengthSquared(off - axis * dot(off, axis)) <= tolerance2;
     }
     if (collinear) {
         m.kind = ContactManifold::Kind::Segment;
@@ -172,15 +175,19 @@ ContactManifold faceManifold(const PosedShape& a, const PosedShape& b, const Sat
     }
 
     const std::span<const uint32_t> face = ref.shape->polyhedron.boundary.face(axis.face);
+    std::vector<Vec3> scratch;
+    scratch.reserve(polygon.size() + face.size() + 1);
     for (size_t i = 0; i < face.size() && !polygon.empty(); ++i) {
         const Vec3 p = ref.corners[face[i]], q = ref.corners[face[(i + 1) % face.size()]];
         const Vec3 side = normalized(cross(q - p, n));
-        polygon = clip(polygon, side, dot(side, p) + tolerance);
+        clip(polygon, side, dot(side, p) + tolerance, scratch);
     }
-    if (overlapping && !polygon.empty()) polygon = clip(polygon, n, -plane.d + tolerance);
+    if (overlapping && !polygon.empty()) clip(polygon, n, -plane.d + tolerance, scratch);
 
     std::vector<Vec3> points;
     std::vector<double> separations;
+    points.reserve(polygon.size());
+    separations.reserve(polygon.size());
     for (const Vec3& x : polygon) {
         const double s = plane.signedDistance(x);
         points.push_back(x - n * (s * 0.5));

@@ -344,15 +344,15 @@ PosedShape posed(const ConvexShape& shape, const AffineMap& pose) {
         for (uint32_t v : boundary.face(f)) top = std::max(top, dot(n, out.corners[v]));
         out.planes.push_back({n, -top});
     }
-    out.arcs.reserve(shape.edges.size());
+    out.circles.reserve(shape.edges.size());
     for (size_t e = 0; e < shape.edges.size(); ++e) {
         const std::array<uint32_t, 2>& f = shape.edge_faces[e];
         const Vec3 n0 = f[0] == UINT32_MAX ? Vec3{} : out.planes[f[0]].n, n1 = f[1] == UINT32_MAX ? Vec3{} : out.planes[f[1]].n;
         const Vec3 circle = cross(n1, n0);
         const bool zero = circle.x == 0 && circle.y == 0 && circle.z == 0;
         const bool point = zero && shape.dimension == ConvexShape::Dimension::Solid && dot(n0, n1) > 0;
-        out.arcs.push_back(
-            {n0, n1, circle, out.corners[shape.edges[e][1]] - out.corners[shape.edges[e][0]], zero && !point, point});
+        out.circles.push_back({circle, zero && !point, point});
+        out.degenerate_arcs = out.degenerate_arcs || (zero && !point);
     }
     for (uint32_t i = 0; i < out.corners.size(); ++i)
         for (int k = 0; k < 3; ++k) {

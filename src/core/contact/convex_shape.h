@@ -95,6 +95,16 @@ struct GaussArc {
     bool point = false;
 };
 
+// What PosedShape keeps of an arc: its circle and kind (GaussArc), the part
+// that the separating axis test reads for every edge of a pair. The rest is
+// read from the planes and corners (PosedShape::arc), so that a shape's
+// data stays small: a broad phase's parts do not all fit in the cache.
+struct ArcCircle {
+    Vec3 normal;
+    bool degenerate = false;
+    bool point = false;
+};
+
 // A shape placed by a pose: the corners, planes and Gauss-map arcs in world
 // coordinates, for the queries (SAT, manifolds) that read every face. The
 // planes are the posed faces' planes recomputed from their posed corners.
@@ -106,11 +116,20 @@ struct PosedShape {
     Vec3 centre;
     double diagonal = 0;  // of the posed corners' bounding box
     double radius = 0;    // the largest |x| + |y| + |z| of a posed corner
-    std::vector<GaussArc> arcs;  // arcs[e]: edge e's (ConvexShape::edges)
+    std::vector<ArcCircle> circles;  // circles[e]: edge e's arc's (ConvexShape::edges)
+    bool degenerate_arcs = false;    // some arc is degenerate (a flat polygon's or a segment's)
     // The corner farthest along +x, -x, +y, -y, +z, -z (the lowest index on
     // a tie): points of the shape known to lie far out along those
     // directions, for bounds that need some point of it far along one.
     std::array<uint32_t, 6> extremes{};
+
+    // Edge e's arc, whole.
+    GaussArc arc(uint32_t e) const {
+        const std::array<uint32_t, 2>& f = shape->edge_faces[e];
+        const std::array<uint32_t, 2>& v = shape->edges[e];
+        return {f[0] == UINT32_MAX ? Vec3{} : planes[f[0]].n, f[1] == UINT32_MAX ? Vec3{} : planes[f[1]].n,
+                circles[e].normal, corners[v[1]] - corners[v[0]], circles[e].degenerate, circles[e].point};
+    }
 };
 
 // The extreme corner (PosedShape::extremes) along the axis `direction` is
@@ -119,9 +138,9 @@ struct PosedShape {
 inline uint32_t axisExtreme(const PosedShape& s, Vec3 direction) {
     const double ax = direction.x < 0 ? -direction.x : direction.x, ay = direction.y < 0 ? -direction.y : direction.y,
                  az = direction.z < 0 ? -direction.z : direction.z;
-    if (ax >= ay && ax >= az) return s.extremes[direction.x < 0 ? 1 : 0];
-    if (ay >= az) return s.extremes[direction.y < 0 ? 3 : 2];
-    return s.extremes[direction.z < 0 ? 5 : 4];
+    // Selections rather than branches: the axis is as likely one as another.
+    const int axis = ax >= ay && ax >= az ? 0 : ay >= az ? 1 : 2;
+    return s.extremes[static_cast<size_t>(2 * axis + (direction[axis] < 0 ? 1 : 0))];
 }
 
 // Throws Error{Geometry} when the pose's linear part does not have a

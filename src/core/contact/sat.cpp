@@ -146,66 +146,81 @@ struct EdgeAxis {
 
 // The most of dot(u, w) over the unit vectors u on an arc (its short way
 // from `from` to `to`): |w|'s part in the arc's plane where that part points
-// into the arc, else the larger end. The arc's frame is taken once for the
-// several w it is asked about: the normal c of its plane (from × to, minus
-// the stored circle) and the directions into the arc at its ends, in its
-// plane (c × from and to × c, each |c| long); the part of w in the plane
-// points into the arc when it has no negative part along either (the part
-// along c adds nothing to those dot products). Where rounding makes that
-// test doubtful (within 1e-9 of |w| |c|, far above the rounding of these
-// products) the plane part is taken, which is never less. No root or
-// quotient is taken but for that part's length.
-class ArcMax {
-public:
-    explicit ArcMax(const Arc& arc)
-        : from_(arc.from), to_(arc.to), c_(-arc.circle), c2_(lengthSquared(c_)), c1_(norm1(c_)),
-          into_from_(cross(c_, from_)), into_to_(cross(to_, c_)) {}
-
-    double operator()(Vec3 w) const {
-        const double slack = 1e-9 * norm1(w) * c1_;
-        if (dot(w, into_from_) >= -slack && dot(w, into_to_) >= -slack) return length(w - c_ * (dot(w, c_) / c2_));
-        return std::max(dot(from_, w), dot(to_, w));
-    }
-
-private:
-    static double norm1(Vec3 v) { return std::fabs(v.x) + std::fabs(v.y) + std::fabs(v.z); }
-    Vec3 from_, to_, c_;
-    double c2_, c1_;
-    Vec3 into_from_, into_to_;
-};
+// into the arc, else the larger end. With c the normal of the arc's plane
+// (from × to, minus the stored circle), the directions into the arc at its
+// ends are c × from and to × c (each |c| long, in the plane), and the part
+// of w in the plane points into the arc when it has no negative part along
+// either (the part along c adds nothing to those dot products). Where
+// rounding makes that test doubtful (within 1e-9 of |w| |c|, far above the
+// rounding of these products) the plane part is taken, which is never less.
+double arcMax(const Arc& arc, Vec3 w) {
+    auto norm1 = [](Vec3 v) { return std::fabs(v.x) + std::fabs(v.y) + std::fabs(v.z); };
+    const Vec3 c = -arc.circle;
+    const double slack = 1e-9 * norm1(w) * norm1(c);
+    if (dot(w, cross(c, arc.from)) >= -slack && dot(w, cross(arc.to, c)) >= -slack)
+        return length(w - c * (dot(w, c) / lengthSquared(c)));
+    return std::max(dot(arc.from, w), dot(arc.to, w));
+}
 
 // Arcs whose edge pairs cannot separate two solids by more than `floor`:
 // every axis u of a pair lies on its A edge's arc, where A's farthest point
 // along u is that edge's end e, so its separation is at most dot(u, x - e)
-// for any point x of B; its most over the arc (ArcMax, with x B's corner
+// for any point x of B; its most over the arc (arcMax, with x B's corner
 // nearest A) bounds every pair of the edge. For B's: u on its negated arc,
 // B's nearest point along u is its edge's end e, the separation at most
 // dot(u, e - x) for any point x of A (its corner nearest B), and the most of
-// that over the negated arc is ArcMax of x - e over the arc itself. Each
+// that over the negated arc is arcMax of x - e over the arc itself. Each
 // bound is also taken at the other shape's extreme corner along the axis
 // nearest minus the arc's middle (where its point nearest along the arc's
-// axes lies), and the edge is left out when either is below. An arc within about 0.6 degrees of half a
-// circle (|from + to|^2 <= 1e-4) is kept: a pair of such an arc can be read
-// both ways (its side, at least |from + to|^2 / 2, may be under kSideFloor
-// only there), and the other way is not on the arc. The bound is padded far
-// above the rounding of these products and of the axes' own directions.
+// axes lies), and the edge is left out when either is below. An arc within
+// about 0.6 degrees of half a circle (|from + to|^2 <= 1e-4) is kept: a pair
+// of such an arc can be read both ways (its side, at least |from + to|^2 / 2,
+// may be under kSideFloor only there), and the other way is not on the arc.
+// The bound is padded far above the rounding of these products and of the
+// axes' own directions.
+//
+// Most bounds need no arcMax: every u on a short arc is a f + b t of its
+// ends f and t with a, b >= 0 and a + b >= 1 (the chord between them is
+// inside the sphere), so dot(u, w) is at least the larger end's value E,
+// and, where E is negative, at most E. The bound is E then, exactly; and
+// where E is at or above the floor the edge is kept whatever the rest of the
+// arc gives. Only 0 <= E < floor (shapes apart) asks arcMax. Overlapping
+// and touching pairs, whose floor is at most 0, never do.
+double arcBound(const Arc& arc, Vec3 w, double floor) {
+    const double ends = std::max(dot(arc.from, w), dot(arc.to, w));
+    if (ends < 0 || ends >= floor) return ends;
+    return arcMax(arc, w);
+}
+
 std::vector<uint32_t> keptArcs(const PosedShape& own, const PosedShape& other, uint32_t near, double floor) {
-    const std::vector<Arc>& arcs = own.arcs;
+    const size_t edges = own.circles.size();
     const Vec3 x = other.corners[near];
     const double pad = 1e-9 * (own.radius + other.radius);
+    // At x, an edge's ends give dot(n, x - e) for each of its two faces' unit
+    // normals n, with e on both faces: each is that face's plane's signed
+    // distance of x, to the rounding of the posed corners off their plane
+    // (a solid's faces are exactly coplanar triangles merged), far under the
+    // pad. So they are taken once per face.
+    std::vector<double> at_x(own.planes.size());
+    for (size_t f = 0; f < own.planes.size(); ++f) at_x[f] = own.planes[f].signedDistance(x);
     std::vector<uint32_t> kept;
-    kept.reserve(arcs.size());
-    for (uint32_t e = 0; e < arcs.size(); ++e) {
-        const Arc& arc = arcs[e];
-        if (arc.point) continue;  // it crosses no arc
-        const Vec3 middle = arc.from + arc.to, end = own.corners[own.shape->edges[e][0]];
+    kept.reserve(edges);
+    for (uint32_t e = 0; e < edges; ++e) {
+        if (own.circles[e].point) continue;  // it crosses no arc
+        const auto [f0, f1] = own.shape->edge_faces[e];
+        const Vec3 middle = own.planes[f0].n + own.planes[f1].n;
         if (!(lengthSquared(middle) > 1e-4)) {
             kept.push_back(e);
             continue;
         }
-        const ArcMax arc_max(arc);
-        if (arc_max(x - end) + pad < floor) continue;
-        if (arc_max(other.corners[axisExtreme(other, -middle)] - end) + pad < floor) continue;
+        const double ends = std::max(at_x[f0], at_x[f1]);  // arcBound's, at x
+        if (ends < 0 || ends >= floor) {
+            if (ends + pad < floor) continue;
+        } else if (arcMax(own.arc(e), x - own.corners[own.shape->edges[e][0]]) + pad < floor) {
+            continue;
+        }
+        const Vec3 end = own.corners[own.shape->edges[e][0]];
+        if (arcBound(own.arc(e), other.corners[axisExtreme(other, -middle)] - end, floor) + pad < floor) continue;
         kept.push_back(e);
     }
     return kept;
@@ -242,7 +257,7 @@ FaceAxis bestFace(const PosedShape& own, const PosedShape& other, uint32_t near)
         const Plane& p = own.planes[f];
         const uint32_t far = axisExtreme(other, -p.n);
         const double at_near = p.signedDistance(other.corners[near]), at_far = p.signedDistance(other.corners[far]);
-        bounds[f] = at_far < at_near ? Bound{at_far, f, far} : Bound{at_near, f, near};
+        bounds[f] = {std::min(at_near, at_far), f, at_far < at_near ? far : near};
     }
     auto earlier = [](const Bound& x, const Bound& y) {
         return x.value > y.value || (x.value == y.value && x.face < y.face);
@@ -263,8 +278,12 @@ FaceAxis bestFace(const PosedShape& own, const PosedShape& other, uint32_t near)
             best.other_corner = corner;
         }
     }
-    if (best.face != UINT32_MAX)
-        best.own_corner = climbSupport(own, own.planes[best.face].n, own.shape->polyhedron.boundary.face(best.face)[0]);
+    if (best.face != UINT32_MAX) {
+        // A climb starts at a corner of the face; a scan needs none.
+        const uint32_t start =
+            own.corners.size() <= kScanSupportCorners ? 0 : own.shape->polyhedron.boundary.face(best.face)[0];
+        best.own_corner = climbSupport(own, own.planes[best.face].n, start);
+    }
     return best;
 }
 
@@ -307,11 +326,11 @@ SatResult separatingAxes(const PosedShape& a, const PosedShape& b, double stop_a
 
     const bool solids =
         a.shape->dimension == ConvexShape::Dimension::Solid && b.shape->dimension == ConvexShape::Dimension::Solid;
-    const std::vector<Arc>&arcs_a = a.arcs, &arcs_b = b.arcs;  // B's to be negated wherever its ends are read
+    // B's arcs are to be negated wherever their ends are read.
+    const size_t edges_a = a.circles.size(), edges_b = b.circles.size();
     std::vector<EdgeAxis> axes;
     auto propose = [&](uint32_t i, uint32_t j) {  // a pair whose arcs cross
-        const Arc& p = arcs_a[i];
-        const Arc& q = arcs_b[j];
+        const Arc p = a.arc(i), q = b.arc(j);
         Vec3 axis = cross(p.edge, q.edge);
         const double len = length(axis);
         if (!(len > kParallelSine * length(p.edge) * length(q.edge))) return;
@@ -330,9 +349,7 @@ SatResult separatingAxes(const PosedShape& a, const PosedShape& b, double stop_a
         axes.push_back({dot(first, eb) - dot(first, ea), i, j, 0, first});
         if (!one_way) axes.push_back({dot(-first, eb) - dot(-first, ea), i, j, 1, -first});
     };
-    const auto degenerate = [](const Arc& arc) { return arc.degenerate; };
-    const bool arcs_sound = std::none_of(arcs_a.begin(), arcs_a.end(), degenerate) &&
-                            std::none_of(arcs_b.begin(), arcs_b.end(), degenerate);
+    const bool arcs_sound = !a.degenerate_arcs && !b.degenerate_arcs;
     // Between solids, the edges that cannot beat the faces are left out:
     // best() takes a face over them whatever they give.
     std::vector<uint32_t> kept_a, kept_b;
@@ -341,39 +358,55 @@ SatResult separatingAxes(const PosedShape& a, const PosedShape& b, double stop_a
         kept_a = keptArcs(a, b, near_b, floor);
         kept_b = keptArcs(b, a, near_a, floor);
     } else {
-        for (uint32_t i = 0; i < arcs_a.size(); ++i) kept_a.push_back(i);
-        for (uint32_t j = 0; j < arcs_b.size(); ++j) kept_b.push_back(j);
+        for (uint32_t i = 0; i < edges_a; ++i) kept_a.push_back(i);
+        for (uint32_t j = 0; j < edges_b; ++j) kept_b.push_back(j);
     }
     if (kept_a.empty() || kept_b.empty()) {
         // No edge pair (a point has no edge, or no edge can beat the faces).
     } else if (kept_a.size() * kept_b.size() <= kDirectPairs && arcs_sound) {
         // Every pair, by tables of the signs crosses() reads: each arc's
-        // circle against each of the other shape's (negated, for B) face
-        // normals, which are the arcs' ends. The same dot products, each
-        // taken once instead of once per pair.
-        const size_t faces_a = a.planes.size(), faces_b = b.planes.size();
-        std::vector<int8_t> side_a(kept_a.size() * faces_b), side_b(kept_b.size() * faces_a);
+        // circle against the other shape's (negated, for B) face normals,
+        // which are the arcs' ends. The same dot products, each taken once
+        // instead of once per pair, and only against the faces that end a
+        // kept arc (a column each), the only ones a pair reads.
+        struct Columns {
+            std::vector<uint32_t> of_face, faces;  // face to column (UINT32_MAX: none); column to face
+        };
+        auto columnsOf = [](const PosedShape& s, const std::vector<uint32_t>& kept) {
+            Columns c;
+            c.of_face.assign(s.planes.size(), UINT32_MAX);
+            for (uint32_t e : kept)
+                for (uint32_t f : s.shape->edge_faces[e])
+                    if (c.of_face[f] == UINT32_MAX) c.of_face[f] = static_cast<uint32_t>(c.faces.size()), c.faces.push_back(f);
+            return c;
+        };
+        const Columns columns_a = columnsOf(a, kept_a), columns_b = columnsOf(b, kept_b);
+        const size_t width_a = columns_a.faces.size(), width_b = columns_b.faces.size();
+        std::vector<int8_t> side_a(kept_a.size() * width_b), side_b(kept_b.size() * width_a);
         for (size_t k = 0; k < kept_a.size(); ++k)
-            for (size_t g = 0; g < faces_b; ++g)
-                side_a[k * faces_b + g] = static_cast<int8_t>(signOf(dot(-b.planes[g].n, arcs_a[kept_a[k]].circle)));
+            for (size_t c = 0; c < width_b; ++c)
+                side_a[k * width_b + c] =
+                    static_cast<int8_t>(signOf(dot(-b.planes[columns_b.faces[c]].n, a.circles[kept_a[k]].normal)));
         for (size_t k = 0; k < kept_b.size(); ++k)
-            for (size_t f = 0; f < faces_a; ++f)
-                side_b[k * faces_a + f] = static_cast<int8_t>(signOf(dot(a.planes[f].n, arcs_b[kept_b[k]].circle)));
+            for (size_t c = 0; c < width_a; ++c)
+                side_b[k * width_a + c] =
+                    static_cast<int8_t>(signOf(dot(a.planes[columns_a.faces[c]].n, b.circles[kept_b[k]].normal)));
         for (size_t ka = 0; ka < kept_a.size(); ++ka) {
-            const int8_t* against_a = &side_a[ka * faces_b];
+            const int8_t* against_a = &side_a[ka * width_b];
             const auto [a0, a1] = a.shape->edge_faces[kept_a[ka]];
+            const uint32_t ca0 = columns_a.of_face[a0], ca1 = columns_a.of_face[a1];
             for (size_t kb = 0; kb < kept_b.size(); ++kb) {
                 const auto [b0, b1] = b.shape->edge_faces[kept_b[kb]];
-                const int cba = against_a[b0], dba = against_a[b1];
+                const int cba = against_a[columns_b.of_face[b0]], dba = against_a[columns_b.of_face[b1]];
                 if (cba * dba >= 0) continue;
-                if (crossesBySign(cba, dba, side_b[kb * faces_a + a0], side_b[kb * faces_a + a1]))
+                if (crossesBySign(cba, dba, side_b[kb * width_a + ca0], side_b[kb * width_a + ca1]))
                     propose(kept_a[ka], kept_b[kb]);
             }
         }
     } else {
         std::vector<Arc> some_a, some_b;
-        for (uint32_t i : kept_a) some_a.push_back(arcs_a[i]);
-        for (uint32_t j : kept_b) some_b.push_back(negated(arcs_b[j]));
+        for (uint32_t i : kept_a) some_a.push_back(a.arc(i));
+        for (uint32_t j : kept_b) some_b.push_back(negated(b.arc(j)));
         for (const auto& [ka, kb] : boxedPairs(some_a, some_b))
             if (crosses(some_a[ka], some_b[kb])) propose(kept_a[ka], kept_b[kb]);
     }

@@ -626,8 +626,8 @@ TEST(Contact, AFaceSplitInTwoAnswersAsTheWholeFace) {
     const ConvexShape halves = makeConvexShape(split);
     std::mt19937_64 rng(5);
     const PosedShape at_rest = posed(halves, randomPose(rng, 1.0));
-    EXPECT_EQ(std::count_if(at_rest.arcs.begin(), at_rest.arcs.end(), [](const GaussArc& a) { return a.point; }), 1);
-    EXPECT_EQ(std::count_if(at_rest.arcs.begin(), at_rest.arcs.end(), [](const GaussArc& a) { return a.degenerate; }), 0);
+    EXPECT_EQ(std::count_if(at_rest.circles.begin(), at_rest.circles.end(), [](const ArcCircle& a) { return a.point; }), 1);
+    EXPECT_FALSE(at_rest.degenerate_arcs);
     int overlapping = 0;
     for (int k = 0; k < 2000; ++k) {
         const ConvexShape other = randomHull(rng);
