@@ -68,18 +68,20 @@ std::pair<Vec3, Vec3> closestOfSegments(Vec3 p0, Vec3 p1, Vec3 q0, Vec3 q1) {
 // (those two); else a polygon, turned counter-clockwise about `normal`.
 // Twice: the clip that made them has the tolerance as its slack, so a
 // contact along an edge comes out as a sliver up to that wide.
-ContactManifold finish(std::vector<Vec3> points, std::vector<double> separations, Vec3 normal, double clip_slack) {
+// The corners come in m.points and m.separations, and are settled there.
+ContactManifold finish(ContactManifold m, Vec3 normal, double clip_slack) {
     const double tolerance = 2 * clip_slack, tolerance2 = tolerance * tolerance;  // compared with squared lengths
-    ContactManifold m;
-    m.points.reserve(points.size());
-    m.separations.reserve(points.size());
-    for (size_t i = 0; i < points.size(); ++i) {
+    size_t kept = 0;  // the corners kept so far, moved down in place
+    for (size_t i = 0; i < m.points.size(); ++i) {
         bool repeat = false;
-        for (const Vec3& kept : m.points) repeat = repeat || lengthSquared(points[i] - kept) <= tolerance2;
+        for (size_t k = 0; k < kept; ++k) repeat = repeat || lengthSquared(m.points[i] - m.points[k]) <= tolerance2;
         if (repeat) continue;
-        m.points.push_back(points[i]);
-        m.separations.push_back(separations[i]);
+        m.points[kept] = m.points[i];
+        m.separations[kept] = m.separations[i];
+        ++kept;
     }
+    m.points.resize(kept);
+    m.separations.resize(kept);
     if (m.points.size() <= 1) {
         m.kind = ContactManifold::Kind::Point;
         return m;
@@ -154,6 +156,7 @@ ContactManifold faceManifold(const PosedShape& a, const PosedShape& b, const Sat
             if (incident == SIZE_MAX || dot(inc.planes[g].n, n) < dot(inc.planes[incident].n, n)) incident = g;
         }
         if (incident == SIZE_MAX) return {};
+        polygon.reserve(faces.face(incident).size() + 4);  // and the corners clipping adds
         for (uint32_t v : faces.face(incident)) polygon.push_back(inc.corners[v]);
     }
 
@@ -184,16 +187,15 @@ ContactManifold faceManifold(const PosedShape& a, const PosedShape& b, const Sat
     }
     if (overlapping && !polygon.empty()) clip(polygon, n, -plane.d + tolerance, scratch);
 
-    std::vector<Vec3> points;
-    std::vector<double> separations;
-    points.reserve(polygon.size());
-    separations.reserve(polygon.size());
+    ContactManifold m;
+    m.points.reserve(polygon.size());
+    m.separations.reserve(polygon.size());
     for (const Vec3& x : polygon) {
         const double s = plane.signedDistance(x);
-        points.push_back(x - n * (s * 0.5));
-        separations.push_back(s);
+        m.points.push_back(x - n * (s * 0.5));
+        m.separations.push_back(s);
     }
-    return finish(std::move(points), std::move(separations), axis.normal, tolerance);
+    return finish(std::move(m), axis.normal, tolerance);
 }
 
 std::pair<Vec3, Vec3> edgeWitnesses(const PosedShape& a, const PosedShape& b, const SatAxis& axis) {

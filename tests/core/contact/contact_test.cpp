@@ -395,6 +395,33 @@ ConvexShape randomHull(std::mt19937_64& rng) {
     return shapeOf(p);
 }
 
+// Small shapes are scanned, not climbed (kScanSupportCorners): the answer
+// is the first farthest corner, on random directions and on the face
+// normals and axes where corners tie, for a shape and for it posed.
+TEST(ConvexShape, ASmallShapesSupportIsTheFirstFarthestCorner) {
+    std::mt19937_64 rng(11);
+    std::normal_distribution<double> normal;
+    int ties = 0;
+    for (int k = 0; k < 200; ++k) {
+        const ConvexShape s = k % 4 == 0 ? box({1.0 + k * 0.01, 2, 3}) : randomHull(rng);
+        if (s.corners().size() > kScanSupportCorners) continue;
+        std::vector<Vec3> directions{{1, 0, 0}, {0, -1, 0}, {0, 0, 1}, {1, 1, 0}};
+        for (const Plane& p : s.polyhedron.planes) directions.push_back(p.n);
+        for (int d = 0; d < 20; ++d) directions.push_back({normal(rng), normal(rng), normal(rng)});
+        for (const Vec3& d : directions) {
+            uint32_t first = 0;
+            size_t at_top = 0;
+            for (uint32_t v = 1; v < s.corners().size(); ++v)
+                if (dot(d, s.corners()[v]) > dot(d, s.corners()[first])) first = v;
+            for (const Vec3& c : s.corners()) at_top += dot(d, c) == dot(d, s.corners()[first]) ? 1 : 0;
+            ties += at_top > 1 ? 1 : 0;
+            ASSERT_EQ(climbSupport(s, d, 0), first) << "shape " << k;
+            ASSERT_EQ(climbSupport(posed(s, {}), d), first) << "shape " << k;
+        }
+    }
+    EXPECT_GT(ties, 100);
+}
+
 TEST(Contact, RandomPairsAgreeWithBruteForce) {
     const uint64_t seed = 20261224;
     std::mt19937_64 rng(seed);
