@@ -25,7 +25,9 @@ AllPairs allPairs(std::span<const ConvexShape> parts, const AffineMap& pose, dou
     // do not: each pair it proposes is tested box against box.
     std::vector<std::pair<uint32_t, uint32_t>> candidates;
     if (n > 1) {
-        const TriangleTree tree(boxes);
+        BvhOptions tree_options;
+        tree_options.threads = threads;  // the build's threads too: on one thread, one
+        const TriangleTree tree(boxes, tree_options);
         tree.selfPairs([&](uint32_t si, uint32_t sj) {
             uint32_t i = tree.primitive(si), j = tree.primitive(sj);
             if (i > j) std::swap(i, j);
@@ -55,6 +57,7 @@ AllPairs allPairs(std::span<const ConvexShape> parts, const AffineMap& pose, dou
     });
     AllPairs out;
     out.candidates = candidates.size();
+    out.near.reserve(static_cast<size_t>(std::count_if(results.begin(), results.end(), [](const auto& r) { return r.has_value(); })));
     for (size_t k = 0; k < candidates.size(); ++k) {
         if (!results[k]) continue;
         Contact& c = *results[k];

@@ -207,7 +207,9 @@ ConvexShape makeConvexShape(ConvexPolyhedron polyhedron) {
     shape.diagonal = boxOf(corners).diagonal();
     shape.radius = radiusOf(corners);
     // The cube map's cells in the order cellOf numbers them, each cell's
-    // climb starting where the one before it ended.
+    // climb starting where the one before it ended. A shape that
+    // climbSupport scans needs none.
+    if (corners.size() <= kScanSupportCorners) return shape;
     constexpr size_t cells = ConvexShape::kStartCells;
     shape.starts.resize(6 * cells * cells);
     uint32_t at = 0;

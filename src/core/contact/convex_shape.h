@@ -35,7 +35,8 @@ struct ConvexShape {
     // Where support climbs start: the farthest corner along the middle
     // direction of each cell of a cube map (kStartCells × kStartCells cells
     // on each of the cube's 6 faces), so a climb from the cell of its
-    // direction is a step or two.
+    // direction is a step or two. Empty for a shape that climbSupport
+    // scans (kScanSupportCorners).
     static constexpr size_t kStartCells = 8;
     std::vector<uint32_t> starts;
     Vec3 centre;                                       // the mean of the corners (inside the shape)

@@ -268,6 +268,10 @@ FaceAxis bestFace(const PosedShape& own, const PosedShape& other, uint32_t near)
         if (bound.value < best.separation) break;
         *next = bounds.back();
         bounds.pop_back();
+        // The bounds below the best read so far are never read: they go,
+        // so that the next search runs over the few left.
+        if (best.face != UINT32_MAX)
+            std::erase_if(bounds, [&](const Bound& b) { return b.value < best.separation; });
         const uint32_t f = bound.face;
         const Plane& p = own.planes[f];
         const uint32_t corner = climbSupport(other, -p.n, bound.corner);
