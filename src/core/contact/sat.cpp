@@ -7,6 +7,7 @@
 #include <cmath>
 #include <initializer_list>
 #include <limits>
+#include <numeric>
 #include <tuple>
 #include <utility>
 #include <vector>
@@ -192,7 +193,8 @@ double arcBound(const Arc& arc, Vec3 w, double floor) {
     return arcMax(arc, w);
 }
 
-std::vector<uint32_t> keptArcs(const PosedShape& own, const PosedShape& other, uint32_t near, double floor) {
+void keptArcs(const PosedShape& own, const PosedShape& other, uint32_t near, double floor, std::vector<double>& at_x,
+              std::vector<uint32_t>& kept) {
     const size_t edges = own.circles.size();
     const Vec3 x = other.corners[near];
     const double pad = 1e-9 * (own.radius + other.radius);
@@ -201,10 +203,9 @@ std::vector<uint32_t> keptArcs(const PosedShape& own, const PosedShape& other, u
     // distance of x, to the rounding of the posed corners off their plane
     // (a solid's faces are exactly coplanar triangles merged), far under the
     // pad. So they are taken once per face.
-    std::vector<double> at_x(own.planes.size());
+    at_x.resize(own.planes.size());
     for (size_t f = 0; f < own.planes.size(); ++f) at_x[f] = own.planes[f].signedDistance(x);
-    std::vector<uint32_t> kept;
-    kept.reserve(edges);
+    kept.clear();
     for (uint32_t e = 0; e < edges; ++e) {
         if (own.circles[e].point) continue;  // it crosses no arc
         const auto [f0, f1] = own.shape->edge_faces[e];
@@ -223,7 +224,6 @@ std::vector<uint32_t> keptArcs(const PosedShape& own, const PosedShape& other, u
         if (arcBound(own.arc(e), other.corners[axisExtreme(other, -middle)] - end, floor) + pad < floor) continue;
         kept.push_back(e);
     }
-    return kept;
 }
 
 // The face of `own` whose plane `other` is farthest outside of (its
@@ -244,15 +244,17 @@ struct FaceAxis {
     uint32_t own_corner = UINT32_MAX, other_corner = UINT32_MAX;
 };
 
-FaceAxis bestFace(const PosedShape& own, const PosedShape& other, uint32_t near) {
+// A face's bound and the corner it came from, where its climb starts.
+struct FaceBound {
+    double value;
+    uint32_t face, corner;
+};
+
+FaceAxis bestFace(const PosedShape& own, const PosedShape& other, uint32_t near, std::vector<FaceBound>& bounds) {
+    using Bound = FaceBound;
     FaceAxis best;
     const size_t faces = own.planes.size();
-    // Each face's bound and the corner it came from, where its climb starts.
-    struct Bound {
-        double value;
-        uint32_t face, corner;
-    };
-    std::vector<Bound> bounds(faces);
+    bounds.resize(faces);
     for (uint32_t f = 0; f < faces; ++f) {
         const Plane& p = own.planes[f];
         const uint32_t far = axisExtreme(other, -p.n);
@@ -291,7 +293,29 @@ FaceAxis bestFace(const PosedShape& own, const PosedShape& other, uint32_t near)
     return best;
 }
 
+// The separating axis test's working arrays, kept from call to call on each
+// thread: a broad phase makes thousands of calls, each of which would
+// otherwise allocate a dozen small arrays. Each call sets what it reads.
+struct Columns {
+    std::vector<uint32_t> of_face, faces;  // face to column (UINT32_MAX: none); column to face
+};
+
+struct Scratch {
+    std::vector<FaceBound> bounds;
+    std::vector<double> at_x;
+    std::vector<uint32_t> kept_a, kept_b;
+    Columns columns_a, columns_b;
+    std::vector<int8_t> side_a, side_b;
+    std::vector<EdgeAxis> axes;
+};
+
+Scratch& scratch() {
+    thread_local Scratch s;
+    return s;
+}
+
 }  // namespace
+
 
 const SatAxis& SatResult::best(double tolerance) const {
     const SatAxis& face = face_of_a.separation >= face_of_b.separation - tolerance ? face_of_a : face_of_b;
@@ -307,7 +331,8 @@ SatResult separatingAxes(const PosedShape& a, const PosedShape& b, double stop_a
     // Each shape's corner nearest the other (farthest towards its centre):
     // the point the faces' and the edges' bounds are taken at.
     const uint32_t near_a = climbSupport(a, b.centre - a.centre), near_b = climbSupport(b, a.centre - b.centre);
-    const FaceAxis fa = bestFace(a, b, near_b);
+    Scratch& work = scratch();
+    const FaceAxis fa = bestFace(a, b, near_b, work.bounds);
     if (fa.face != UINT32_MAX) {
         r.face_of_a.face = fa.face;
         r.face_of_a.separation = fa.separation;
@@ -317,7 +342,7 @@ SatResult separatingAxes(const PosedShape& a, const PosedShape& b, double stop_a
         r.face_of_a.plane = a.planes[fa.face];
     }
     if (fa.separation >= stop_at) return r;
-    const FaceAxis fb = bestFace(b, a, near_a);
+    const FaceAxis fb = bestFace(b, a, near_a, work.bounds);
     if (fb.face != UINT32_MAX) {
         r.face_of_b.face = fb.face;
         r.face_of_b.separation = fb.separation;
@@ -332,7 +357,8 @@ SatResult separatingAxes(const PosedShape& a, const PosedShape& b, double stop_a
         a.shape->dimension == ConvexShape::Dimension::Solid && b.shape->dimension == ConvexShape::Dimension::Solid;
     // B's arcs are to be negated wherever their ends are read.
     const size_t edges_a = a.circles.size(), edges_b = b.circles.size();
-    std::vector<EdgeAxis> axes;
+    std::vector<EdgeAxis>& axes = work.axes;
+    axes.clear();
     auto propose = [&](uint32_t i, uint32_t j) {  // a pair whose arcs cross
         const Arc p = a.arc(i), q = b.arc(j);
         Vec3 axis = cross(p.edge, q.edge);
@@ -356,14 +382,16 @@ SatResult separatingAxes(const PosedShape& a, const PosedShape& b, double stop_a
     const bool arcs_sound = !a.degenerate_arcs && !b.degenerate_arcs;
     // Between solids, the edges that cannot beat the faces are left out:
     // best() takes a face over them whatever they give.
-    std::vector<uint32_t> kept_a, kept_b;
+    std::vector<uint32_t>&kept_a = work.kept_a, &kept_b = work.kept_b;
     if (solids && arcs_sound) {
         const double floor = std::max(fa.separation, fb.separation);
-        kept_a = keptArcs(a, b, near_b, floor);
-        kept_b = keptArcs(b, a, near_a, floor);
+        keptArcs(a, b, near_b, floor, work.at_x, kept_a);
+        keptArcs(b, a, near_a, floor, work.at_x, kept_b);
     } else {
-        for (uint32_t i = 0; i < edges_a; ++i) kept_a.push_back(i);
-        for (uint32_t j = 0; j < edges_b; ++j) kept_b.push_back(j);
+        kept_a.resize(edges_a);
+        kept_b.resize(edges_b);
+        std::iota(kept_a.begin(), kept_a.end(), 0u);
+        std::iota(kept_b.begin(), kept_b.end(), 0u);
     }
     if (kept_a.empty() || kept_b.empty()) {
         // No edge pair (a point has no edge, or no edge can beat the faces).
@@ -373,20 +401,20 @@ SatResult separatingAxes(const PosedShape& a, const PosedShape& b, double stop_a
         // which are the arcs' ends. The same dot products, each taken once
         // instead of once per pair, and only against the faces that end a
         // kept arc (a column each), the only ones a pair reads.
-        struct Columns {
-            std::vector<uint32_t> of_face, faces;  // face to column (UINT32_MAX: none); column to face
-        };
-        auto columnsOf = [](const PosedShape& s, const std::vector<uint32_t>& kept) {
-            Columns c;
+        auto columnsOf = [](const PosedShape& s, const std::vector<uint32_t>& kept, Columns& c) {
             c.of_face.assign(s.planes.size(), UINT32_MAX);
+            c.faces.clear();
             for (uint32_t e : kept)
                 for (uint32_t f : s.shape->edge_faces[e])
                     if (c.of_face[f] == UINT32_MAX) c.of_face[f] = static_cast<uint32_t>(c.faces.size()), c.faces.push_back(f);
-            return c;
         };
-        const Columns columns_a = columnsOf(a, kept_a), columns_b = columnsOf(b, kept_b);
+        const Columns &columns_a = work.columns_a, &columns_b = work.columns_b;
+        columnsOf(a, kept_a, work.columns_a);
+        columnsOf(b, kept_b, work.columns_b);
         const size_t width_a = columns_a.faces.size(), width_b = columns_b.faces.size();
-        std::vector<int8_t> side_a(kept_a.size() * width_b), side_b(kept_b.size() * width_a);
+        std::vector<int8_t>&side_a = work.side_a, &side_b = work.side_b;
+        side_a.resize(kept_a.size() * width_b);
+        side_b.resize(kept_b.size() * width_a);
         for (size_t k = 0; k < kept_a.size(); ++k)
             for (size_t c = 0; c < width_b; ++c)
                 side_a[k * width_b + c] =
