@@ -264,16 +264,22 @@ FaceAxis bestFace(const PosedShape& own, const PosedShape& other, uint32_t near,
     auto earlier = [](const Bound& x, const Bound& y) {
         return x.value > y.value || (x.value == y.value && x.face < y.face);
     };
+    // A face can still win only if its bound is above the best read, or at
+    // it with a lower index (a tie goes to the lowest face): decomposition
+    // pieces meet at corners that lie on several faces' planes, whose
+    // bounds then tie with the touching face's separation, 0.
+    auto can_win = [&](const Bound& b) {
+        return b.value > best.separation || (b.value == best.separation && b.face < best.face);
+    };
     while (!bounds.empty()) {
         const auto next = std::min_element(bounds.begin(), bounds.end(), earlier);
         const Bound bound = *next;
-        if (bound.value < best.separation) break;
+        if (!can_win(bound)) break;
         *next = bounds.back();
         bounds.pop_back();
-        // The bounds below the best read so far are never read: they go,
-        // so that the next search runs over the few left.
-        if (best.face != UINT32_MAX)
-            std::erase_if(bounds, [&](const Bound& b) { return b.value < best.separation; });
+        // The bounds that cannot win are never read: they go, so that the
+        // next search runs over the few left.
+        if (best.face != UINT32_MAX) std::erase_if(bounds, [&](const Bound& b) { return !can_win(b); });
         const uint32_t f = bound.face;
         const Plane& p = own.planes[f];
         const uint32_t corner = climbSupport(other, -p.n, bound.corner);
@@ -458,7 +464,11 @@ SatResult separatingAxes(const PosedShape& a, const PosedShape& b, double stop_a
     while (!axes.empty()) {
         const auto next = std::min_element(axes.begin(), axes.end(), earlier);
         const EdgeAxis axis = *next;
-        if (axis.bound < r.edges.separation) break;
+        // The rest cannot win (a tie goes to the first in that order).
+        if (axis.bound < r.edges.separation ||
+            (axis.bound == r.edges.separation &&
+             std::tie(axis.i, axis.j, axis.way) > std::tie(r.edges.edge_a, r.edges.edge_b, best_way)))
+            break;
         *next = axes.back();
         axes.pop_back();
         const uint32_t ca = climbSupport(a, axis.u, a.shape->edges[axis.i][0]);
