@@ -40,16 +40,6 @@ Mat3 cofactor(const Mat3& m) {
     return Mat3{{{{c0.x, c0.y, c0.z}, {c1.x, c1.y, c1.z}, {c2.x, c2.y, c2.z}}}};
 }
 
-// The farthest corner along `direction` by scanning them all (the lowest
-// index on a tie).
-template <class Corners>
-uint32_t scanSupport(const Corners& corners, Vec3 direction) {
-    uint32_t far = 0;
-    double far_value = dot(direction, corners[0]);
-    for (uint32_t v = 1; v < static_cast<uint32_t>(corners.size()); ++v)
-        if (const double value = dot(direction, corners[v]); value > far_value) far_value = value, far = v;
-    return far;
-}
 
 // Plateaus larger than this many corners are settled by scanning every
 // corner, and so is every plateau of a shape of at most kScanCorners
@@ -73,11 +63,9 @@ constexpr size_t kScanCorners = 64;
 // they are joined (an upper level set of a linear function on a convex
 // polyhedron's corner graph is connected). A plateau of more than
 // kPlateauCorners corners, or any of a small shape, is settled by that scan.
-template <class Corners>
-uint32_t climb(const Csr<uint32_t, uint32_t>& neighbours, const Corners& corners, double radius, Vec3 direction,
+uint32_t climb(const Csr<uint32_t, uint32_t>& neighbours, std::span<const Vec3> corners, double radius, Vec3 direction,
                uint32_t start) {
     const double slack = 1e-12 * radius * (std::fabs(direction.x) + std::fabs(direction.y) + std::fabs(direction.z));
-    if (corners.size() <= kScanSupportCorners) return scanSupport(corners, direction);
     uint32_t at = start;
     for (;;) {
         double best = dot(direction, corners[at]);
@@ -228,8 +216,9 @@ ConvexShape makeConvexShape(ConvexPolyhedron polyhedron) {
     return shape;
 }
 
-uint32_t climbStart(const ConvexShape& shape, Vec3 direction) {
-    if (shape.corners().size() <= kScanSupportCorners) return 0;  // climbSupport scans it
+namespace detail {
+
+uint32_t climbStartOf(const ConvexShape& shape, Vec3 direction) {
     int axis = 0;
     for (int k = 1; k < 3; ++k)
         if (std::fabs(direction[k]) > std::fabs(direction[axis])) axis = k;
@@ -245,6 +234,13 @@ uint32_t climbStart(const ConvexShape& shape, Vec3 direction) {
     const size_t i = cellOf(direction[(axis + 1) % 3]), j = cellOf(direction[(axis + 2) % 3]);
     return shape.starts[(face * cells + i) * cells + j];
 }
+
+uint32_t climbCorners(const ConvexShape& shape, std::span<const Vec3> corners, double radius, Vec3 direction,
+                      uint32_t start) {
+    return climb(shape.neighbours, corners, radius, direction, start);
+}
+
+}  // namespace detail
 
 ConvexShape convexShapeOf(std::span<const Vec3> points, double rel_tol) {
     if (points.empty()) throw Error(Errc::Geometry, "a convex shape needs at least one point; this set has none");
@@ -320,13 +316,6 @@ ConvexShape convexShapeOf(std::span<const Vec3> points, double rel_tol) {
     return makeConvexShape(std::move(c));
 }
 
-uint32_t climbSupport(const ConvexShape& shape, Vec3 direction, uint32_t start) {
-    return climb(shape.neighbours, shape.corners(), shape.radius, direction, start);
-}
-
-uint32_t climbSupport(const PosedShape& shape, Vec3 direction, uint32_t start) {
-    return climb(shape.shape->neighbours, shape.corners, shape.radius, direction, start);
-}
 
 PosedShape posed(const ConvexShape& shape, const AffineMap& pose) {
     if (!(determinant(pose.linear) > 0))

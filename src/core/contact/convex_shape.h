@@ -66,6 +66,26 @@ ConvexShape convexShapeOf(std::span<const Vec3> points, double rel_tol = kDefaul
 // reads the corners in order, from one block of memory.
 inline constexpr size_t kScanSupportCorners = 32;
 
+// The corner of `corners` farthest along `direction`, by scanning them all
+// (the lowest index on a tie): climbSupport's answer for a shape of at most
+// kScanSupportCorners corners, inline, as the contact queries ask it
+// thousands of times a second of small shapes.
+inline uint32_t scanSupport(std::span<const Vec3> corners, Vec3 direction) {
+    uint32_t far = 0;
+    double far_value = dot(direction, corners[0]);
+    for (uint32_t v = 1; v < static_cast<uint32_t>(corners.size()); ++v)
+        if (const double value = dot(direction, corners[v]); value > far_value) far_value = value, far = v;
+    return far;
+}
+
+namespace detail {
+// The climb on `corners` (a shape's own, or posed: `radius` is theirs, the
+// largest |x| + |y| + |z|) over the shape's corner graph.
+uint32_t climbCorners(const ConvexShape& shape, std::span<const Vec3> corners, double radius, Vec3 direction,
+                      uint32_t start);
+uint32_t climbStartOf(const ConvexShape& shape, Vec3 direction);
+}  // namespace detail
+
 // The corner of `shape` farthest along `direction` (in the shape's frame),
 // found by climbing the corner graph from `start`: on a convex polyhedron a
 // corner no neighbour of which is farther is a farthest corner. Where the
@@ -75,12 +95,17 @@ inline constexpr size_t kScanSupportCorners = 32;
 // corner gives (the farthest, the lowest index on a tie), and depends only
 // on the arguments. A shape of at most kScanSupportCorners corners is
 // scanned instead (the same answer).
-uint32_t climbSupport(const ConvexShape& shape, Vec3 direction, uint32_t start = 0);
+inline uint32_t climbSupport(const ConvexShape& shape, Vec3 direction, uint32_t start = 0) {
+    if (shape.corners().size() <= kScanSupportCorners) return scanSupport(shape.corners(), direction);
+    return detail::climbCorners(shape, shape.corners(), shape.radius, direction, start);
+}
 
 // A corner to start a climb along `direction` from: the farthest corner
 // along the middle of its cell of the shape's cube map (`starts`); 0 for a
 // shape that climbSupport scans.
-uint32_t climbStart(const ConvexShape& shape, Vec3 direction);
+inline uint32_t climbStart(const ConvexShape& shape, Vec3 direction) {
+    return shape.corners().size() <= kScanSupportCorners ? 0 : detail::climbStartOf(shape, direction);
+}
 
 // An edge's arc on the Gauss map of a posed shape: the unit normals of its
 // two faces (zero for a segment's edge, which bounds none), the normal of
@@ -150,6 +175,9 @@ PosedShape posed(const ConvexShape& shape, const AffineMap& pose);
 
 // climbSupport on posed corners: the corner of `shape` farthest along a
 // world direction.
-uint32_t climbSupport(const PosedShape& shape, Vec3 direction, uint32_t start = 0);
+inline uint32_t climbSupport(const PosedShape& shape, Vec3 direction, uint32_t start = 0) {
+    if (shape.corners.size() <= kScanSupportCorners) return scanSupport(shape.corners, direction);
+    return detail::climbCorners(*shape.shape, shape.corners, shape.radius, direction, start);
+}
 
 }  // namespace solidkit
