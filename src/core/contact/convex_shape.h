@@ -51,7 +51,9 @@ struct ConvexShape {
 // also of a flat one (two faces over the same corners, opposite ways), a
 // segment (two corners, no face) or a point (one corner, no face). Throws
 // Error{Geometry} when it is none of these, naming the edge that is not
-// shared by two faces one each way.
+// shared by two faces one each way. Each face's corners are taken to be on
+// its plane to within rounding (a hull's are: it merges only exactly
+// coplanar triangles); the separating axis test's edge bounds rely on it.
 ConvexShape makeConvexShape(ConvexPolyhedron polyhedron);
 
 // The convex shape of a point set: its hull (convexHull), or, when the
