@@ -237,7 +237,9 @@ void keptArcs(const PosedShape& own, const PosedShape& other, uint32_t near, dou
 // cut faces of a decomposition are). The faces are read in falling order of
 // that bound, each by a climb on `other` from the corner it came from, until
 // the next bound is below the best separation read: the same face a loop
-// over all of them finds, from a few climbs.
+// over all of them finds, from a few climbs. The corner each read finds
+// bounds the faces not yet read as well (any corner does), and lowers the
+// bounds of the faces near the one read, where it lies deep.
 struct FaceAxis {
     uint32_t face = UINT32_MAX;
     double separation = -std::numeric_limits<double>::infinity();
@@ -277,9 +279,6 @@ FaceAxis bestFace(const PosedShape& own, const PosedShape& other, uint32_t near,
         if (!can_win(bound)) break;
         *next = bounds.back();
         bounds.pop_back();
-        // The bounds that cannot win are never read: they go, so that the
-        // next search runs over the few left.
-        if (best.face != UINT32_MAX) std::erase_if(bounds, [&](const Bound& b) { return !can_win(b); });
         const uint32_t f = bound.face;
         const Plane& p = own.planes[f];
         const uint32_t corner = climbSupport(other, -p.n, bound.corner);
@@ -289,6 +288,15 @@ FaceAxis bestFace(const PosedShape& own, const PosedShape& other, uint32_t near,
             best.face = f;
             best.other_corner = corner;
         }
+        // The corner just found is deep along this face's inward normal,
+        // and so along those of the faces near it: it bounds them too. The
+        // bounds that then cannot win are never read: they go, so that the
+        // next search runs over the few left.
+        const Vec3 deep = other.corners[corner];
+        std::erase_if(bounds, [&](Bound& b) {
+            if (const double at = own.planes[b.face].signedDistance(deep); at < b.value) b = {at, b.face, corner};
+            return !can_win(b);
+        });
     }
     if (best.face != UINT32_MAX) {
         // A climb starts at a corner of the face; a scan needs none.
