@@ -163,6 +163,33 @@ double arcMax(const Arc& arc, Vec3 w) {
     return std::max(dot(arc.from, w), dot(arc.to, w));
 }
 
+// A face's bound and the corner it came from, where its climb starts.
+struct FaceBound {
+    double value;
+    uint32_t face, corner;
+};
+
+// The separating axis test's working arrays, kept from call to call on each
+// thread: a broad phase makes thousands of calls, each of which would
+// otherwise allocate a dozen small arrays. Each call sets what it reads.
+struct Columns {
+    std::vector<uint32_t> of_face, faces;  // face to column (UINT32_MAX: none); column to face
+};
+
+struct Scratch {
+    std::vector<FaceBound> bounds;
+    std::vector<double> at_x, at_deep;
+    std::vector<uint32_t> kept_a, kept_b;
+    Columns columns_a, columns_b;
+    std::vector<int8_t> side_a, side_b;
+    std::vector<EdgeAxis> axes;
+};
+
+Scratch& scratch() {
+    thread_local Scratch s;
+    return s;
+}
+
 // Arcs whose edge pairs cannot separate two solids by more than `floor`:
 // every axis u of a pair lies on its A edge's arc, where A's farthest point
 // along u is that edge's end e, so its separation is at most dot(u, x - e)
@@ -171,9 +198,11 @@ double arcMax(const Arc& arc, Vec3 w) {
 // B's nearest point along u is its edge's end e, the separation at most
 // dot(u, e - x) for any point x of A (its corner nearest B), and the most of
 // that over the negated arc is arcMax of x - e over the arc itself. Each
-// bound is also taken at the other shape's extreme corner along the axis
-// nearest minus the arc's middle (where its point nearest along the arc's
-// axes lies), and the edge is left out when either is below. An arc within
+// bound is also taken at the other shape's corner deepest past the best face
+// of `own` (bestFace's witness: in the overlap, where x may not be) and at
+// its extreme corner along the axis nearest minus the arc's middle (where
+// its point nearest along the arc's axes lies), and the edge is left out
+// when any is below. An arc within
 // about 0.6 degrees of half a circle (|from + to|^2 <= 1e-4) is kept: a pair
 // of such an arc can be read both ways (its side, at least |from + to|^2 / 2,
 // may be under kSideFloor only there), and the other way is not on the arc.
@@ -193,8 +222,10 @@ double arcBound(const Arc& arc, Vec3 w, double floor) {
     return arcMax(arc, w);
 }
 
-void keptArcs(const PosedShape& own, const PosedShape& other, uint32_t near, double floor, std::vector<double>& at_x,
-              std::vector<uint32_t>& kept) {
+void keptArcs(const PosedShape& own, const PosedShape& other, uint32_t near, uint32_t deep, double floor,
+              Scratch& work, std::vector<uint32_t>& kept) {
+    std::vector<double>& at_x = work.at_x;
+    std::vector<double>& at_deep = work.at_deep;
     const size_t edges = own.circles.size();
     const Vec3 x = other.corners[near];
     const double pad = 1e-9 * (own.radius + other.radius);
@@ -205,6 +236,10 @@ void keptArcs(const PosedShape& own, const PosedShape& other, uint32_t near, dou
     // pad. So they are taken once per face.
     at_x.resize(own.planes.size());
     for (size_t f = 0; f < own.planes.size(); ++f) at_x[f] = own.planes[f].signedDistance(x);
+    // The same at `deep`.
+    at_deep.resize(own.planes.size());
+    const Vec3 y = other.corners[deep];
+    for (size_t f = 0; f < own.planes.size(); ++f) at_deep[f] = own.planes[f].signedDistance(y);
     kept.clear();
     for (uint32_t e = 0; e < edges; ++e) {
         if (own.circles[e].point) continue;  // it crosses no arc
@@ -220,6 +255,7 @@ void keptArcs(const PosedShape& own, const PosedShape& other, uint32_t near, dou
         } else if (arcMax(own.arc(e), x - own.corners[own.shape->edges[e][0]]) + pad < floor) {
             continue;
         }
+        if (const double at = std::max(at_deep[f0], at_deep[f1]); at < 0 && at + pad < floor) continue;
         const Vec3 end = own.corners[own.shape->edges[e][0]];
         if (arcBound(own.arc(e), other.corners[axisExtreme(other, -middle)] - end, floor) + pad < floor) continue;
         kept.push_back(e);
@@ -246,11 +282,6 @@ struct FaceAxis {
     uint32_t own_corner = UINT32_MAX, other_corner = UINT32_MAX;
 };
 
-// A face's bound and the corner it came from, where its climb starts.
-struct FaceBound {
-    double value;
-    uint32_t face, corner;
-};
 
 FaceAxis bestFace(const PosedShape& own, const PosedShape& other, uint32_t near, std::vector<FaceBound>& bounds) {
     using Bound = FaceBound;
@@ -307,29 +338,7 @@ FaceAxis bestFace(const PosedShape& own, const PosedShape& other, uint32_t near,
     return best;
 }
 
-// The separating axis test's working arrays, kept from call to call on each
-// thread: a broad phase makes thousands of calls, each of which would
-// otherwise allocate a dozen small arrays. Each call sets what it reads.
-struct Columns {
-    std::vector<uint32_t> of_face, faces;  // face to column (UINT32_MAX: none); column to face
-};
-
-struct Scratch {
-    std::vector<FaceBound> bounds;
-    std::vector<double> at_x;
-    std::vector<uint32_t> kept_a, kept_b;
-    Columns columns_a, columns_b;
-    std::vector<int8_t> side_a, side_b;
-    std::vector<EdgeAxis> axes;
-};
-
-Scratch& scratch() {
-    thread_local Scratch s;
-    return s;
-}
-
 }  // namespace
-
 
 const SatAxis& SatResult::best(double tolerance) const {
     const SatAxis& face = face_of_a.separation >= face_of_b.separation - tolerance ? face_of_a : face_of_b;
@@ -399,8 +408,8 @@ SatResult separatingAxes(const PosedShape& a, const PosedShape& b, double stop_a
     std::vector<uint32_t>&kept_a = work.kept_a, &kept_b = work.kept_b;
     if (solids && arcs_sound) {
         const double floor = std::max(fa.separation, fb.separation);
-        keptArcs(a, b, near_b, floor, work.at_x, kept_a);
-        keptArcs(b, a, near_a, floor, work.at_x, kept_b);
+        keptArcs(a, b, near_b, fa.other_corner, floor, work, kept_a);
+        keptArcs(b, a, near_a, fb.other_corner, floor, work, kept_b);
     } else {
         kept_a.resize(edges_a);
         kept_b.resize(edges_b);
