@@ -266,16 +266,16 @@ void keptArcs(const PosedShape& own, const PosedShape& other, uint32_t near, uin
 // nearest corner's signed distance; the lowest face index on a tie), with
 // that corner of `other` and the corner of `own` farthest along the face's
 // normal. A face's separation is at most its plane's signed distance of any
-// corner of `other`; the less of two is used, `near` (the one nearest
-// `own`: the faces that `other` lies beyond are the ones that matter, and
-// there it is close) and the extreme corner along the axis nearest the
-// face's inward normal (exact for a face at right angles to an axis, as the
-// cut faces of a decomposition are). The faces are read in falling order of
-// that bound, each by a climb on `other` from the corner it came from, until
-// the next bound is below the best separation read: the same face a loop
-// over all of them finds, from a few climbs. The corner each read finds
-// bounds the faces not yet read as well (any corner does), and lowers the
-// bounds of the faces near the one read, where it lies deep.
+// corner of `other`: first of `near` (the one nearest `own`: the faces that
+// `other` lies beyond are the ones that matter, and there it is close), and
+// then of each corner a read finds, which lowers the bounds of the faces near
+// the one read, where it lies deep. The faces are read in falling order of
+// their bounds, each by a climb on `other` from the corner its bound came
+// from, until the next bound is below the best separation read: the same
+// face a loop over all of them finds, from a few climbs. (A second first
+// bound, at the extreme corner along the axis nearest the face's inward
+// normal, cost more than the reads it saved, measured on the pieces of a
+// decomposition.)
 struct FaceAxis {
     uint32_t face = UINT32_MAX;
     double separation = -std::numeric_limits<double>::infinity();
@@ -290,9 +290,7 @@ FaceAxis bestFace(const PosedShape& own, const PosedShape& other, uint32_t near,
     bounds.resize(faces);
     for (uint32_t f = 0; f < faces; ++f) {
         const Plane& p = own.planes[f];
-        const uint32_t far = axisExtreme(other, -p.n);
-        const double at_near = p.signedDistance(other.corners[near]), at_far = p.signedDistance(other.corners[far]);
-        bounds[f] = {std::min(at_near, at_far), f, at_far < at_near ? far : near};
+        bounds[f] = {p.signedDistance(other.corners[near]), f, near};
     }
     auto earlier = [](const Bound& x, const Bound& y) {
         return x.value > y.value || (x.value == y.value && x.face < y.face);
