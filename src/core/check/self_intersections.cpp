@@ -32,7 +32,7 @@ bool collinear(Vec3 a, Vec3 b, Vec3 c) {
 // The welded triangles, their boxes, and the tree over them.
 class WeldedTriangles {
 public:
-    WeldedTriangles(const Mesh& mesh, const Weld& weld) {
+    WeldedTriangles(const Mesh& mesh, const Weld& weld, int threads) {
         const size_t n = mesh.triangles.size();
         corners_.resize(n);
         ids_.resize(n);
@@ -49,6 +49,7 @@ public:
         }
         BvhOptions options;
         options.bins = 8;  // a coarser build than for rays: pair culling needs tight boxes less
+        options.threads = threads;  // the build's threads too: on one thread, one
         tree_ = TriangleTree(boxes_, options);
     }
 
@@ -75,7 +76,7 @@ private:
 
 Finding<TrianglePair> findSelfIntersections(const Mesh& mesh, const Weld& weld, size_t max_examples, int threads) {
     Finding<TrianglePair> out;
-    const WeldedTriangles welded(mesh, weld);
+    const WeldedTriangles welded(mesh, weld, threads);
     if (welded.tree().empty()) return out;
     const std::vector<TriangleTree::NodePair> tasks = welded.tree().selfPairTasks(64);
     std::vector<std::vector<TrianglePair>> found(tasks.size());
