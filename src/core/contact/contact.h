@@ -77,7 +77,7 @@ Contact contact(const ConvexShape& a, const AffineMap& pose_a, const ConvexShape
 Contact contact(const PosedShape& a, const PosedShape& b, const ContactOptions& options = {});
 
 // contact(), unless a support point proves the shapes farther apart than
-// `gap` (gjkProvesApart's test, inside the one GJK run contact() makes):
+// `gap` (gjkDistance's apart_beyond, inside the one GJK run contact() makes):
 // then nothing. For a broad phase's pairs, most of which are near.
 std::optional<Contact> contactWithin(const PosedShape& a, const PosedShape& b, double gap,
                                      const ContactOptions& options = {});

@@ -279,9 +279,4 @@ bool gjkIntersects(const ConvexShape& a, const AffineMap& pose_a, const ConvexSh
     return !r.proved_apart && r.within_tolerance;
 }
 
-bool gjkProvesApart(const ConvexShape& a, const AffineMap& pose_a, const ConvexShape& b, const AffineMap& pose_b,
-                    double gap) {
-    return run(a, pose_a, b, pose_b, gap, gap).proved_apart;
-}
-
 }  // namespace solidkit

@@ -46,10 +46,11 @@ inline constexpr int kGjkMaxIterations = 256;
 // GJK distance between A (placed by pose_a) and B (placed by pose_b);
 // `tolerance` (world units) is the distance at or under which they count
 // as touching. Poses need positive determinants (posed() checks it). With
-// a finite `apart_beyond`, the loop ends as soon as a support point proves
-// a gap larger than it (gjkProvesApart's test, `proved_apart`); the steps
-// before are the same, so a pair it does not prove apart gets the result
-// it would get without it.
+// a finite `apart_beyond`, the loop ends as soon as the plane through a
+// support point at right angles to the search direction leaves more than
+// it between the shapes (`proved_apart`: a proof, where a stalled loop's
+// "apart" is only a bound); the steps before are the same, so a pair it
+// does not prove apart gets the result it would get without it.
 GjkResult gjkDistance(const ConvexShape& a, const AffineMap& pose_a, const ConvexShape& b, const AffineMap& pose_b,
                       double tolerance, double apart_beyond = std::numeric_limits<double>::infinity());
 
@@ -57,13 +58,5 @@ GjkResult gjkDistance(const ConvexShape& a, const AffineMap& pose_a, const Conve
 // ended as soon as a support point proves a gap larger than the tolerance.
 bool gjkIntersects(const ConvexShape& a, const AffineMap& pose_a, const ConvexShape& b, const AffineMap& pose_b,
                    double tolerance);
-
-// Whether a support point proves A and B farther apart than `gap`: the same
-// loop, true as soon as the plane through a support point at right angles
-// to the search direction leaves more than `gap` between them. False when no
-// point proves it (they may be nearer, or GJK may have stalled above it): a
-// caller that must be sure of "apart" asks only this.
-bool gjkProvesApart(const ConvexShape& a, const AffineMap& pose_a, const ConvexShape& b, const AffineMap& pose_b,
-                    double gap);
 
 }  // namespace solidkit

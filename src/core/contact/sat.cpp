@@ -327,12 +327,8 @@ FaceAxis bestFace(const PosedShape& own, const PosedShape& other, uint32_t near,
             return !can_win(b);
         });
     }
-    if (best.face != UINT32_MAX) {
-        // A climb starts at a corner of the face; a scan needs none.
-        const uint32_t start =
-            own.corners.size() <= kScanSupportCorners ? 0 : own.shape->polyhedron.boundary.face(best.face)[0];
-        best.own_corner = climbSupport(own, own.planes[best.face].n, start);
-    }
+    if (best.face != UINT32_MAX)
+        best.own_corner = climbSupport(own, own.planes[best.face].n, own.shape->polyhedron.boundary.face(best.face)[0]);
     return best;
 }
 
