@@ -250,21 +250,66 @@ double maxOutsideDistance(const ConvexPolyhedron& c, std::span<const Vec3> point
         for (size_t i = 0; i < points.size(); ++i)
             if (cell_of[i] != UINT32_MAX) emit(cell_of[i], i);
     }).items;
+    // The exit face of the ray from the centre along d: steepest ascent of the
+    // ratio (a linear objective over the polar's vertices: a local maximum is
+    // the maximum), moving only where the ratio grows, so the walk ends. The
+    // candidates at a face are the faces sharing a corner with it (a superset
+    // of its edge neighbours, which keeps the walk going where rounding ties
+    // an edge neighbour). A face of more than kScanCorners corners (a flat cap)
+    // is not scanned: the wedge of its fan from corner 0 that d passes through
+    // is found by bisection, and only the faces at that wedge's corners and at
+    // corner 0's neighbours are candidates; the whole face is scanned only
+    // when d did not pass through it.
+    constexpr size_t kScanCorners = 8;
+    auto walk = [&](Vec3 d, uint32_t face) {
+        auto ratio = [&](uint32_t g) { return dot(c.planes[g].n, d) / depth[g]; };
+        double best = ratio(face);
+        for (;;) {
+            const std::span<const uint32_t> corners = m.face(face);
+            const size_t k = corners.size();
+            uint32_t next = UINT32_MAX;
+            double next_ratio = best;
+            auto around = [&](size_t corner) {
+                for (const uint32_t g : at.row(corners[corner])) {
+                    const double r = ratio(g);
+                    if (r > next_ratio) next_ratio = r, next = g;
+                }
+            };
+            bool scan = k <= kScanCorners;
+            if (!scan) {
+                // side(j) >= 0: d is at or past the plane through the centre,
+                // corner 0 and corner j, turning counter-clockwise.
+                const Vec3 a = m.positions[corners[0]] - centre;
+                auto side = [&](size_t j) { return dot(cross(a, m.positions[corners[j]] - centre), d); };
+                size_t lo = 1, hi = k - 1;
+                const bool in_fan = side(1) >= 0 && side(k - 1) <= 0;
+                if (in_fan)
+                    while (hi - lo > 1) {
+                        const size_t mid = (lo + hi) / 2;
+                        (side(mid) >= 0 ? lo : hi) = mid;
+                    }
+                for (const size_t corner : {size_t{0}, size_t{1}, k - 1, lo, lo + 1}) around(corner);
+                const bool through = best > 0 && in_fan &&
+                                     dot(cross(m.positions[corners[lo]] - centre, m.positions[corners[lo + 1]] - centre), d) >= 0;
+                scan = next == UINT32_MAX && !through;
+            }
+            if (scan)
+                for (size_t corner = 0; corner < k; ++corner) around(corner);
+            if (next == UINT32_MAX) return face;
+            face = next;
+            best = next_ratio;
+        }
+    };
     double worst = 0;
     std::vector<size_t> stamp(nf, SIZE_MAX);  // the point that last visited each face
     std::vector<uint32_t> queue;
+    // A point starts where the one before it ended when both are in the same
+    // cell (they are visited cell by cell): its exit face is near.
+    uint32_t last_cell = UINT32_MAX, last_face = 0;
     for (const size_t i : visit) {
-        const Vec3 d = points[i] - centre;
-        uint32_t face = start_face[cell_of[i]];
-        double best = dot(c.planes[face].n, d) / depth[face];
-        for (bool moved = true; moved;) {
-            moved = false;
-            for (uint32_t v : m.face(face))
-                for (const uint32_t g : at.row(v)) {
-                    const double r = dot(c.planes[g].n, d) / depth[g];
-                    if (r > best) best = r, face = g, moved = true;
-                }
-        }
+        const uint32_t face = walk(points[i] - centre, cell_of[i] == last_cell ? last_face : start_face[cell_of[i]]);
+        last_cell = cell_of[i];
+        last_face = face;
         const double above = c.planes[face].signedDistance(points[i]);
         if (!(above > 0)) continue;
         // Outside: the planes it is above form a connected set around `face`.

@@ -80,7 +80,10 @@ std::optional<SegmentClip> clipSegment(const ConvexPolyhedron& c, Vec3 a, Vec3 b
 // about the corners' centroid are skipped; for the others a walk over the face
 // graph finds the face the ray from that centroid leaves through, and only a
 // point above it (outside) is compared with the connected set of planes it is
-// above. The faces must be a closed polyhedron sharing corners (convexHull's).
+// above. Points are visited by direction, each starting where the one before
+// it ended, and the walk crosses a face of many corners (a flat cap) by
+// bisecting its fan, so a point's cost does not grow with the faces it passes.
+// The faces must be a closed polyhedron sharing corners (convexHull's).
 double maxOutsideDistance(const ConvexPolyhedron& c, std::span<const Vec3> points);
 
 // How many of `points` are strictly outside c, decided exactly: above the

@@ -138,6 +138,54 @@ TEST(Convex, OutsideDistanceEqualsBruteForce) {
     }
 }
 
+// Hulls with faces of many corners (a torus's flat caps, a cylinder's, a
+// cone's base and its apex of many faces): the walk crosses such a face by
+// bisecting its fan rather than scanning it, and still finds exactly what
+// every point against every plane finds, for the points, probes across the
+// whole box and probes just above and below the caps.
+TEST(Convex, OutsideDistanceEqualsBruteForceWithFacesOfManyCorners) {
+    const double pi = std::acos(-1.0);
+    std::vector<std::vector<Vec3>> clouds(3);
+    for (int i = 0; i < 64; ++i)
+        for (int j = 0; j < 32; ++j) {
+            const double u = 2 * pi * i / 64, w = 2 * pi * j / 32;
+            clouds[0].push_back({(1 + 0.4 * std::cos(w)) * std::cos(u), (1 + 0.4 * std::cos(w)) * std::sin(u), 0.4 * std::sin(w)});
+        }
+    for (int i = 0; i < 200; ++i) {
+        const double u = 2 * pi * i / 200;
+        clouds[1].push_back({std::cos(u), std::sin(u), -1});
+        clouds[1].push_back({std::cos(u), std::sin(u), 1});
+        clouds[2].push_back({std::cos(u), std::sin(u), 0});
+    }
+    clouds[2].push_back({0, 0, 2});
+    std::mt19937_64 rng(5);
+    std::uniform_real_distribution<double> u(-1, 1);
+    for (size_t s = 0; s < clouds.size(); ++s) {
+        const ConvexPolyhedron c = convexHull(clouds[s]).polyhedron;
+        size_t largest = 0;
+        for (size_t f = 0; f < c.faceCount(); ++f) largest = std::max(largest, c.boundary.face(f).size());
+        ASSERT_GT(largest, 16u) << "shape " << s;
+        std::vector<Vec3> probes = clouds[s];
+        for (int i = 0; i < 3000; ++i) {
+            const Vec3 p{1.5 * u(rng), 1.5 * u(rng), 2.5 * u(rng)};
+            probes.push_back(p);
+            // Just above or below a cap's plane (z = ±0.4, ±1 or 0).
+            const double cap = s == 0 ? 0.4 : (s == 1 ? 1.0 : 0.0);
+            probes.push_back({p.x * 0.9, p.y * 0.9, (i % 2 ? cap : -cap) + 1e-6 * u(rng)});
+        }
+        double brute = 0, inside_only = 0;
+        for (const Vec3& p : probes) brute = std::max(brute, maxPlaneDistance(c, p));
+        for (const Vec3& p : clouds[s]) inside_only = std::max(inside_only, maxPlaneDistance(c, p));
+        EXPECT_EQ(maxOutsideDistance(c, probes), brute) << "shape " << s;
+        EXPECT_EQ(maxOutsideDistance(c, clouds[s]), inside_only) << "shape " << s;
+        // Each probe alone: a walk that stopped short on a cap would answer 0
+        // for a point outside elsewhere, which the maximum over all hides.
+        for (size_t i = 0; i < probes.size(); i += 7)
+            ASSERT_EQ(maxOutsideDistance(c, std::span<const Vec3>(&probes[i], 1)), std::max(0.0, maxPlaneDistance(c, probes[i])))
+                << "shape " << s << " probe " << i;
+    }
+}
+
 // A hull face can be a sliver: three corners collinear to rounding but not
 // exactly (a piece of the V-HACD chair cut by decompose had one, and a
 // floating-point normal put hull points 5e-3 outside its plane). facePlane's
