@@ -8,6 +8,12 @@ option(SOLIDKIT_TESTS "Build the test suite" ON)
 option(SOLIDKIT_BENCH "Build the benchmark helpers in bench/" OFF)
 option(SOLIDKIT_TETGEN "Build the TetGen cross-check (massprops --verify tetgen; TetGen is AGPL-3.0)" ON)
 option(SOLIDKIT_FUZZ "Build the libFuzzer targets in tests/fuzz (needs clang)" OFF)
+if(SOLIDKIT_SANITIZE OR SOLIDKIT_FUZZ)
+  set(_static_runtime_default OFF)
+else()
+  set(_static_runtime_default ON)
+endif()
+option(SOLIDKIT_STATIC_RUNTIME "Link the C++ runtime into the solidkit executable (start-up)" ${_static_runtime_default})
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -18,7 +24,7 @@ endif()
 
 # ---- dependencies, all from Debian packages installed by scripts/setup ------
 find_package(OpenMesh REQUIRED)          # libopenmesh-dev: target OpenMeshCore
-find_package(TinyGLTF REQUIRED)          # libtinygltf-dev: target TinyGLTF::TinyGLTF
+find_path(TINYGLTF_INCLUDE_DIR tiny_gltf.h REQUIRED)  # libtinygltf-dev: compiled in (src/io/tinygltf_impl.cpp)
 find_package(CLI11 REQUIRED)             # libcli11-dev
 find_package(nlohmann_json 3 REQUIRED)   # nlohmann-json3-dev
 find_package(Threads REQUIRED)
@@ -79,7 +85,7 @@ add_library(solidkit_sim STATIC src/sim/rigid_spin.cpp src/sim/soft_body.cpp src
 target_include_directories(solidkit_sim PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(solidkit_sim PUBLIC solidkit_core PRIVATE solidkit_library_flags)
 
-# ---- src/io: the only code that sees OpenMesh or tinygltf --------------------
+# ---- src/io: the only code that sees OpenMesh (its module) or tinygltf -------
 add_library(solidkit_io STATIC
   src/io/mesh_io.cpp
   src/io/file_guard.cpp
@@ -98,24 +104,50 @@ add_library(solidkit_io STATIC
   src/io/gltf_writer.cpp
   src/io/gltf_json.cpp
   src/io/json.cpp
+  src/io/tinygltf_impl.cpp
 )
 # It includes only these core folders, so it links only them (a reader's fuzz
 # target builds no more of the core than the readers use).
 target_link_libraries(solidkit_io PUBLIC solidkit_core_base solidkit_core_mesh solidkit_core_query nlohmann_json::nlohmann_json
-                                  PRIVATE solidkit_library_flags OpenMeshCore TinyGLTF::TinyGLTF)
+                                  PRIVATE solidkit_library_flags)
+target_include_directories(solidkit_io SYSTEM PRIVATE ${TINYGLTF_INCLUDE_DIR})
+# OpenMesh is in a module of its own (libsolidkit-openmesh.so), loaded on the
+# first binary STL a run writes (src/core/base/plugin.h): the executable never
+# loads OpenMesh at start-up. Built beside the executable, where plugin.cpp
+# looks first.
+add_library(solidkit-openmesh MODULE src/io/openmesh_plugin.cpp)
+target_link_libraries(solidkit-openmesh PRIVATE solidkit_flags OpenMeshCore)
+target_include_directories(solidkit-openmesh PRIVATE ${PROJECT_SOURCE_DIR}/src)
+set_target_properties(solidkit-openmesh PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}
+                                                   CXX_VISIBILITY_PRESET hidden)
+add_dependencies(solidkit_io solidkit-openmesh)
+# tinygltf's own implementation, not solidkit's code: no warnings of ours.
+set_source_files_properties(src/io/tinygltf_impl.cpp PROPERTIES COMPILE_OPTIONS "-w")
 # OpenMesh's headers warn under -Wconversion/-Wshadow; they are third-party.
 get_target_property(_om_inc OpenMeshCore INTERFACE_INCLUDE_DIRECTORIES)
-target_include_directories(solidkit_io SYSTEM PRIVATE ${_om_inc})
-target_compile_definitions(solidkit_io PRIVATE _USE_MATH_DEFINES)
+target_include_directories(solidkit-openmesh SYSTEM PRIVATE ${_om_inc})
+# Images are never decoded or encoded (tinygltf_impl.cpp): every unit that
+# includes tiny_gltf.h must see the same hooks left out.
+target_compile_definitions(solidkit_io PRIVATE _USE_MATH_DEFINES TINYGLTF_NO_STB_IMAGE TINYGLTF_NO_STB_IMAGE_WRITE)
 
-# ---- src/verify: the TetGen cross-check; the only code that includes tetgen.h --
+# ---- src/verify: the TetGen cross-check ----------------------------------------
+# TetGen itself is in a module of its own (libsolidkit-tetgen.so, the only code
+# that includes tetgen.h), loaded by the cross-check when it runs
+# (src/core/base/plugin.h): the executable never loads libtet at start-up.
+# Modules are built beside the executable, where plugin.cpp looks first.
 if(SOLIDKIT_TETGEN)
   # libtet1.5-dev ships no CMake config: find the header and the library.
   find_path(TETGEN_INCLUDE_DIR tetgen.h REQUIRED)
   find_library(TETGEN_LIBRARY NAMES tet REQUIRED)
   add_library(solidkit_verify STATIC src/verify/tetgen_volume.cpp)
-  target_link_libraries(solidkit_verify PUBLIC solidkit_core PRIVATE solidkit_library_flags ${TETGEN_LIBRARY})
-  target_include_directories(solidkit_verify SYSTEM PRIVATE ${TETGEN_INCLUDE_DIR})
+  target_link_libraries(solidkit_verify PUBLIC solidkit_core PRIVATE solidkit_library_flags)
+  add_library(solidkit-tetgen MODULE src/verify/tetgen_plugin.cpp)
+  target_link_libraries(solidkit-tetgen PRIVATE solidkit_flags ${TETGEN_LIBRARY})
+  target_include_directories(solidkit-tetgen PRIVATE ${PROJECT_SOURCE_DIR}/src)
+  target_include_directories(solidkit-tetgen SYSTEM PRIVATE ${TETGEN_INCLUDE_DIR})
+  set_target_properties(solidkit-tetgen PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}
+                                                   CXX_VISIBILITY_PRESET hidden)
+  add_dependencies(solidkit_verify solidkit-tetgen)
 endif()
 
 # ---- cli: the solidkit executable --------------------------------------------
@@ -152,9 +184,22 @@ if(SOLIDKIT_TETGEN)
   target_compile_definitions(solidkit PRIVATE SOLIDKIT_HAVE_TETGEN=1)
 endif()
 target_compile_definitions(solidkit PRIVATE SOLIDKIT_VERSION="${PROJECT_VERSION}")
+# The C++ runtime linked into the executable: loading and relocating
+# libstdc++.so took 0.75 ms of every start (perf stat, bench/README.md
+# "Start-up"), and the executable links no other C++ shared library (OpenMesh
+# and TetGen are modules, tinygltf is compiled in). Off in sanitizer and fuzz
+# builds, whose runtimes expect the shared one.
+if(SOLIDKIT_STATIC_RUNTIME)
+  target_link_options(solidkit PRIVATE -static-libstdc++ -static-libgcc)
+endif()
 
 include(GNUInstallDirs)
 install(TARGETS solidkit RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# The modules go where plugin.cpp looks beside an installed executable.
+install(TARGETS solidkit-openmesh LIBRARY DESTINATION lib/solidkit)
+if(SOLIDKIT_TETGEN)
+  install(TARGETS solidkit-tetgen LIBRARY DESTINATION lib/solidkit)
+endif()
 
 if(SOLIDKIT_TESTS)
   enable_testing()

@@ -51,3 +51,7 @@ endif()
 # scipy.sparse (simulate_scipy.py); driver: bench/simulate.sh.
 add_executable(solidkit_simulate_bench simulate_bench.cpp)
 target_link_libraries(solidkit_simulate_bench PRIVATE solidkit_sim solidkit_core solidkit_flags nlohmann_json::nlohmann_json)
+
+# Process start-up (spawn to exit) of solidkit and of peers; driver: bench/startup.sh.
+add_executable(solidkit_startup_bench startup_bench.cpp)
+target_link_libraries(solidkit_startup_bench PRIVATE solidkit_flags)

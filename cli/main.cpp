@@ -8,34 +8,56 @@
 #include <cstring>
 #include <iostream>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "command.h"
 
 namespace {
 
+using namespace solidkit::cli;
+
 int fail(int status, std::string_view message) {
     std::cerr << "solidkit: error: " << message << '\n';
     return status;
 }
 
-std::vector<std::string> commandNames(CLI::App& app) {
-    std::vector<std::string> names;
-    for (const CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) names.push_back(sub->get_name());
-    return names;
+// Every command, in the order `solidkit --help` lists them. Only the one a
+// run names is built (its options, checks and help): start-up is paid on
+// every call of a CI content check, and building all thirteen parsers took
+// about 0.6 ms of every start (bench/README.md, "Start-up"). `solidkit
+// --help` (or no command) builds them all; `--version` alone builds none.
+struct CommandEntry {
+    std::string_view name;
+    void (*add)(CLI::App&, Action&);
+};
+constexpr CommandEntry kCommands[] = {
+    {"info", registerInfo},       {"convert", registerConvert},
+    {"massprops", registerMassprops}, {"hull", registerHull},
+    {"raycast", registerRaycast}, {"inside", registerInside},
+    {"check", registerCheck},     {"simplify-hull", registerSimplifyHull},
+    {"crop", registerCrop},       {"decompose", registerDecompose},
+    {"score", registerScore},     {"contact", registerContact},
+    {"simulate", registerSimulate},
+};
+
+// The command argv[1] names, or nullptr when it names none (an option, or
+// nothing).
+const CommandEntry* namedCommand(int argc, char** argv) {
+    if (argc < 2) return nullptr;
+    for (const CommandEntry& command : kCommands)
+        if (command.name == argv[1]) return &command;
+    return nullptr;
 }
 
 // The first argument that is not an option names the command. CLI11 alone would
 // answer an unknown one with "A subcommand is required" (and `solidkit crop
 // --help` with the main help and exit 0), so a script probing for a command
 // could not tell; name it, list the real ones, exit 2.
-std::string unknownCommand(CLI::App& app, int argc, char** argv) {
-    if (argc < 2 || argv[1][0] == '-') return {};
-    const std::vector<std::string> names = commandNames(app);
-    for (const std::string& n : names)
-        if (n == argv[1]) return {};
+std::string unknownCommand(int argc, char** argv) {
+    if (argc < 2 || argv[1][0] == '-' || namedCommand(argc, argv)) return {};
     std::string list;
-    for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
+    for (const CommandEntry& command : kCommands) list += (list.empty() ? "" : ", ") + std::string(command.name);
     return std::string(argv[1]) + ": unknown command; the commands are " + list + " (see solidkit --help)";
 }
 
@@ -69,7 +91,6 @@ int finish(int status) {
 }  // namespace
 
 int main(int argc, char** argv) {
-    using namespace solidkit::cli;
     std::setlocale(LC_ALL, "C");
     std::ios::sync_with_stdio(false);
 
@@ -78,23 +99,12 @@ int main(int argc, char** argv) {
     app.footer("\nRun 'solidkit COMMAND --help' for a command's options.\n\n" + exitCodesHelp() + "\n");
     app.require_subcommand(1);
 
+    if (const std::string unknown = unknownCommand(argc, argv); !unknown.empty()) return fail(kExitUsage, unknown);
     Action action;
-    registerInfo(app, action);
-    registerConvert(app, action);
-    registerMassprops(app, action);
-    registerHull(app, action);
-    registerRaycast(app, action);
-    registerInside(app, action);
-    registerCheck(app, action);
-    registerSimplifyHull(app, action);
-    registerCrop(app, action);
-    registerDecompose(app, action);
-    registerScore(app, action);
-    registerContact(app, action);
-    registerSimulate(app, action);
-
-    if (const std::string unknown = unknownCommand(app, argc, argv); !unknown.empty())
-        return fail(kExitUsage, unknown);
+    if (const CommandEntry* named = namedCommand(argc, argv))
+        named->add(app, action);
+    else if (!(argc == 2 && std::string_view(argv[1]) == "--version"))
+        for (const CommandEntry& command : kCommands) command.add(app, action);
 
     try {
         app.parse(argc, argv);

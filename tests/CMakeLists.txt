@@ -106,11 +106,14 @@ target_link_libraries(solidkit_sim_tests PRIVATE solidkit_sim solidkit_flags GTe
 set_target_properties(solidkit_io_tests PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
 
 include(GoogleTest)
+# The modules (libsolidkit-openmesh.so, libsolidkit-tetgen.so) are beside the
+# solidkit executable, not beside a library's test executable.
+set(_modules "SOLIDKIT_PLUGIN_DIR=${PROJECT_BINARY_DIR}")
 gtest_discover_tests(solidkit_core_tests DISCOVERY_TIMEOUT 60)
 gtest_discover_tests(solidkit_sim_tests DISCOVERY_TIMEOUT 60)
-gtest_discover_tests(solidkit_io_tests DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(solidkit_io_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "${_modules}")
 if(SOLIDKIT_TETGEN)
-  gtest_discover_tests(solidkit_verify_tests DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(solidkit_verify_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "${_modules}")
 endif()
 
 add_executable(solidkit_cli_tests

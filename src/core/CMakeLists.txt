@@ -3,7 +3,8 @@
 # checks every #include against this order (ctest: layering.core_folders).
 #
 #   base     math types and the one lexicographic order, errors, tolerances,
-#            compensated sums, the parallel loop, hash, CSR, union-find
+#            compensated sums, the parallel loop, hash, CSR, union-find, loading
+#            the modules of one command (plugin.h)
 #   exact    exact predicates (orient2d/3d, plane meets), triangle-triangle intersection
 #   mesh     Mesh, the weld, the one edge index, topology facts, polygon triangulation
 #   spatial  the one triangle tree (binned SAH or SBVH, its 8-wide form for rays)
@@ -33,7 +34,7 @@ function(solidkit_core_folder name)
   endforeach()
 endfunction()
 
-solidkit_core_folder(base    SOURCES base/parallel.cpp)
+solidkit_core_folder(base    SOURCES base/parallel.cpp base/plugin.cpp)
 solidkit_core_folder(exact   SOURCES exact/predicates.cpp exact/intersect.cpp
                              DEPENDS base)
 solidkit_core_folder(mesh    SOURCES mesh/mesh.cpp mesh/edge_index.cpp mesh/topology.cpp mesh/triangulate.cpp
@@ -62,6 +63,7 @@ solidkit_core_folder(decompose SOURCES decompose/concavity.cpp decompose/decompo
 # static library still passes the link on). Without it the same code runs on one
 # thread.
 find_package(OpenMP)
+target_link_libraries(solidkit_core_base PUBLIC ${CMAKE_DL_LIBS})  # dlopen (plugin.cpp)
 if(OpenMP_CXX_FOUND)
   target_link_libraries(solidkit_core_base PRIVATE OpenMP::OpenMP_CXX)
 else()

@@ -8,7 +8,8 @@
 //    quality refinement; its tetrahedra tile the same polyhedron, so the two
 //    routes agree to rounding. Where "Y" fails or does not finish, "pzQ" lets
 //    TetGen add Steiner points on the boundary, which moves it slightly.
-//    TetGen runs in a child process with a time limit.
+//    TetGen runs in a child process with a time limit, from its own module
+//    (tetgen_plugin.cpp, loaded on first use: core/base/plugin.h).
 // 3. For each tetrahedron p0..p3 (relative to a reference point r): volume
 //    V = det[p1-p0, p2-p0, p3-p0]/6, first moment V·(p0+p1+p2+p3)/4, second
 //    moment V/20·(Σ pᵢpᵢᵀ + (Σ pᵢ)(Σ pᵢ)ᵀ), summed with compensation. These are
@@ -16,9 +17,6 @@
 //    core/mass/mass.cpp's signed-tetrahedra fan.
 // 4. When TetGen reports a self-intersection, run its detector ("d") to list the
 //    intersecting faces, mapped back to the caller's triangle indices.
-#define TETLIBRARY
-#include <tetgen.h>
-
 #include <fcntl.h>
 #include <poll.h>
 #include <sys/wait.h>
@@ -35,8 +33,9 @@
 #include <string>
 
 #include "core/base/error.h"
-#include "core/base/summation.h"
+#include "core/base/plugin.h"
 #include "core/mesh/topology.h"
+#include "verify/tetgen_attempt.h"
 #include "verify/tetgen_volume.h"
 
 namespace solidkit::verify {
@@ -73,26 +72,6 @@ CleanSurface cleanSurface(const Mesh& mesh, double weld_tolerance) {
     return s;
 }
 
-void fillInput(const CleanSurface& s, tetgenio& in) {
-    in.firstnumber = 0;
-    in.numberofpoints = static_cast<int>(s.points.size());
-    in.pointlist = new REAL[s.points.size() * 3];
-    for (size_t i = 0; i < s.points.size(); ++i)
-        for (int k = 0; k < 3; ++k) in.pointlist[3 * i + k] = s.points[i][k];
-    in.numberoffacets = static_cast<int>(s.faces.size());
-    in.facetlist = new tetgenio::facet[s.faces.size()];
-    for (size_t f = 0; f < s.faces.size(); ++f) {
-        tetgenio::facet& facet = in.facetlist[f];
-        tetgenio::init(&facet);
-        facet.numberofpolygons = 1;
-        facet.polygonlist = new tetgenio::polygon[1];
-        tetgenio::init(&facet.polygonlist[0]);
-        facet.polygonlist[0].numberofvertices = 3;
-        facet.polygonlist[0].vertexlist = new int[3];
-        for (int k = 0; k < 3; ++k) facet.polygonlist[0].vertexlist[k] = static_cast<int>(s.faces[f][k]);
-    }
-}
-
 std::string whyRejected(int code) {
     switch (code) {
         case 1: return "TetGen ran out of memory";
@@ -105,102 +84,15 @@ std::string whyRejected(int code) {
     return "TetGen failed with code " + std::to_string(code);
 }
 
-RawMoments integrateTetrahedra(const tetgenio& out, Vec3 r) {
-    CompensatedSum vol, m1[3], m2[6];
-    const int corners = out.numberofcorners;
-    for (int t = 0; t < out.numberoftetrahedra; ++t) {
-        Vec3 p[4];
-        for (int k = 0; k < 4; ++k) {
-            const REAL* q = out.pointlist + 3 * out.tetrahedronlist[t * corners + k];
-            p[k] = Vec3{q[0], q[1], q[2]} - r;
-        }
-        const double v = dot(p[1] - p[0], cross(p[2] - p[0], p[3] - p[0])) / 6;
-        const Vec3 s = p[0] + p[1] + p[2] + p[3];
-        vol.add(v);
-        for (int k = 0; k < 3; ++k) m1[k].add(v * s[k] / 4);
-        auto second = [&](int i, int j) {
-            double sum = s[i] * s[j];
-            for (const Vec3& q : p) sum += q[i] * q[j];
-            return v / 20 * sum;
-        };
-        m2[0].add(second(0, 0));
-        m2[1].add(second(1, 1));
-        m2[2].add(second(2, 2));
-        m2[3].add(second(0, 1));
-        m2[4].add(second(0, 2));
-        m2[5].add(second(1, 2));
-    }
-    RawMoments moments;
-    moments.reference = r;
-    moments.volume = vol.value();
-    moments.first = {m1[0].value(), m1[1].value(), m1[2].value()};
-    for (int k = 0; k < 6; ++k) moments.second[k] = m2[k].value();
-    return moments;
-}
+// Runs TetGen (the module's entry point, `run`) in a forked child, so that a
+// surface on which it does not finish (seen: "pY" on the Menger sponge of the
+// corpus) cannot hang solidkit, and a crash inside it cannot take solidkit
+// down. The child sends a TetgenAttempt back through a pipe; after
+// `timeout_s` it is killed.
+static_assert(sizeof(Vec3) == 3 * sizeof(double) && sizeof(Triangle) == 3 * sizeof(uint32_t),
+              "the module reads the surface's points and faces as flat arrays");
 
-// What a TetGen run in the child process sends back: plain data only.
-constexpr size_t kMaxNamedFaces = 32;
-struct Attempt {
-    int status = 0;  // 0 ok, > 0 TetGen's error code, -1 did not finish in time, -2 child failed
-    RawMoments moments;
-    size_t tetrahedra = 0;
-    size_t steiner_points = 0;
-    size_t intersecting = 0;                       // detector runs ("d"): faces TetGen lists
-    uint32_t named[kMaxNamedFaces] = {};           // the first of them, as mesh triangle indices
-};
-
-// The body of a child run: tetrahedralize, then integrate or list intersections.
-// note: tetgenio objects are never destroyed here: after TetGen throws, their
-// destructors can free invalid pointers, and the child exits right after anyway.
-Attempt tetgenChild(const CleanSurface& surface, const char* switches) {
-    Attempt a;
-    auto* in = new tetgenio;
-    auto* out = new tetgenio;
-    fillInput(surface, *in);
-    std::string sw(switches);
-    try {
-        tetrahedralize(sw.data(), in, out);
-    } catch (int code) {
-        a.status = code > 0 ? code : 2;
-        return a;
-    } catch (...) {
-        a.status = -2;
-        return a;
-    }
-    if (sw.find('d') != std::string::npos) {
-        std::map<std::array<uint32_t, 3>, uint32_t> by_corners;
-        for (size_t f = 0; f < surface.faces.size(); ++f) {
-            std::array<uint32_t, 3> key{surface.faces[f][0], surface.faces[f][1], surface.faces[f][2]};
-            std::sort(key.begin(), key.end());
-            by_corners.emplace(key, surface.source[f]);
-        }
-        std::vector<uint32_t> found;
-        for (int f = 0; f < out->numberoftrifaces; ++f) {
-            std::array<uint32_t, 3> key;
-            for (int k = 0; k < 3; ++k) key[k] = static_cast<uint32_t>(out->trifacelist[3 * f + k]);
-            std::sort(key.begin(), key.end());
-            const auto it = by_corners.find(key);
-            if (it != by_corners.end()) found.push_back(it->second);
-        }
-        std::sort(found.begin(), found.end());
-        found.erase(std::unique(found.begin(), found.end()), found.end());
-        a.intersecting = found.size();
-        for (size_t i = 0; i < found.size() && i < kMaxNamedFaces; ++i) a.named[i] = found[i];
-        return a;
-    }
-    Aabb box;
-    for (const Vec3& p : surface.points) box.grow(p);
-    a.moments = integrateTetrahedra(*out, (box.lo + box.hi) * 0.5);
-    a.tetrahedra = static_cast<size_t>(out->numberoftetrahedra);
-    a.steiner_points = static_cast<size_t>(std::max(0, out->numberofpoints - in->numberofpoints));
-    return a;
-}
-
-// Runs TetGen in a forked child, so that a surface on which it does not finish
-// (seen: "pY" on the Menger sponge of the corpus) cannot hang solidkit, and a
-// crash inside it cannot take solidkit down. The child sends an Attempt back
-// through a pipe; after `timeout_s` it is killed.
-Attempt runTetgen(const CleanSurface& surface, const char* switches, double timeout_s) {
+TetgenAttempt runTetgen(TetgenAttemptFunction run, const CleanSurface& surface, const char* switches, double timeout_s) {
     int fds[2];
     if (::pipe(fds) != 0) throw Error(Errc::Internal, "pipe() failed for the TetGen cross-check");
     std::fflush(nullptr);
@@ -215,7 +107,10 @@ Attempt runTetgen(const CleanSurface& surface, const char* switches, double time
             ::dup2(null_fd, 1);
             ::dup2(null_fd, 2);
         }
-        const Attempt a = tetgenChild(surface, switches);
+        const TetgenSurface plain{&surface.points[0].x, surface.points.size(), surface.faces[0].data(),
+                                  surface.source.data(), surface.faces.size()};
+        TetgenAttempt a;
+        run(&plain, switches, &a);
         const char* p = reinterpret_cast<const char*>(&a);
         size_t left = sizeof a;
         while (left > 0) {
@@ -227,11 +122,11 @@ Attempt runTetgen(const CleanSurface& surface, const char* switches, double time
         ::_exit(0);
     }
     ::close(fds[1]);
-    Attempt a;
+    TetgenAttempt a;
     a.status = -2;
     std::string bytes;
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
-    while (bytes.size() < sizeof(Attempt)) {
+    while (bytes.size() < sizeof(TetgenAttempt)) {
         const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
         if (left.count() <= 0) break;
         pollfd pfd{fds[0], POLLIN, 0};
@@ -245,7 +140,7 @@ Attempt runTetgen(const CleanSurface& surface, const char* switches, double time
     }
     ::close(fds[0]);
     int wstatus = 0;
-    if (bytes.size() < sizeof(Attempt)) {
+    if (bytes.size() < sizeof(TetgenAttempt)) {
         ::kill(pid, SIGKILL);
         a.status = std::chrono::steady_clock::now() >= deadline ? -1 : -2;
     } else {
@@ -261,13 +156,14 @@ TetgenVolume tetgenVolume(const Mesh& mesh, const TetgenOptions& options) {
     const CleanSurface surface = cleanSurface(mesh, options.weld_tolerance);
     if (surface.faces.size() < 4) throw Error(Errc::Geometry, "the surface has fewer than four faces; TetGen needs a closed solid");
 
+    const auto run = reinterpret_cast<TetgenAttemptFunction>(pluginSymbol(kTetgenModule, kTetgenEntry));
     TetgenVolume result;
-    Attempt a = runTetgen(surface, "pYzQ", options.timeout_s);
+    TetgenAttempt a = runTetgen(run, surface, "pYzQ", options.timeout_s);
     result.surface_preserved = a.status == 0;
     if (a.status != 0 && a.status != 3) {
         // "Y" could not recover the surface unchanged (or not in time): let TetGen
         // add Steiner points on the boundary.
-        a = runTetgen(surface, "pzQ", options.timeout_s);
+        a = runTetgen(run, surface, "pzQ", options.timeout_s);
     }
     if (a.status == -1)
         throw Error(Errc::Geometry, "TetGen did not finish within " + std::to_string(static_cast<int>(options.timeout_s)) +
@@ -277,7 +173,7 @@ TetgenVolume tetgenVolume(const Mesh& mesh, const TetgenOptions& options) {
         // self-intersection, so the child usually dies (status -2) instead of
         // reporting code 3. Either way TetGen's detector ("d") says whether the
         // surface intersects itself, and which faces.
-        const Attempt d = runTetgen(surface, "pdzQ", options.timeout_s);
+        const TetgenAttempt d = runTetgen(run, surface, "pdzQ", options.timeout_s);
         if (d.status == 0 && d.intersecting > 0) {
             std::string message = "TetGen found a self-intersection: " + std::to_string(d.intersecting) +
                                   " intersecting triangles, among them";

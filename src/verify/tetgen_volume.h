@@ -1,6 +1,7 @@
 // The TetGen cross-check for mass properties: an independent route to the same
 // integrals, through a tetrahedral mesh of the solid instead of surface formulas.
-// The only code in solidkit that includes tetgen.h (AGPL-3.0; README "Licence").
+// TetGen (AGPL-3.0; README "Licence") is called from its own module,
+// tetgen_plugin.cpp, loaded only when the cross-check runs.
 #pragma once
 
 #include <cstddef>

@@ -160,6 +160,42 @@ TEST_F(Cli, FailedConvertWritesNothing) {
     EXPECT_EQ(entries, 0u) << "temporary files left behind";
 }
 
+// The OpenMesh module (binary STL) is opened on first use (core/base/plugin.h):
+// a copy of the executable in a folder without it starts, writes what needs
+// no module, and refuses a binary STL with exit 70 naming the module and the
+// folders searched, writing nothing; pointed at the build folder by
+// SOLIDKIT_PLUGIN_DIR, it writes the same bytes the built executable writes.
+TEST_F(Cli, AMissingModuleIsNamedAndNothingIsWritten) {
+    const fs::path lone = dir_ / "bin" / "solidkit";
+    fs::create_directories(lone.parent_path());
+    fs::copy_file(SOLIDKIT_BINARY, lone);
+    const std::string modules = fs::path(SOLIDKIT_BINARY).parent_path().string();
+    auto runCopy = [&](const std::string& env, const std::string& args) {
+        const std::string cmd = "env -u SOLIDKIT_PLUGIN_DIR " + env + " " + quote(lone.string()) + " " + args + " >" +
+                                quote((dir_ / "stdout").string()) + " 2>" + quote((dir_ / "stderr").string()) + " </dev/null";
+        const int raw = std::system(cmd.c_str());
+        Result r;
+        r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+        r.out = slurp(dir_ / "stdout");
+        r.err = slurp(dir_ / "stderr");
+        expectErrorForm(r, args);
+        return r;
+    };
+    const fs::path stl = dir_ / "cube.stl", ascii = dir_ / "cube_ascii.stl";
+    const Result refused = runCopy("", "convert " + quote(data("cube.obj")) + " -o " + quote(stl.string()));
+    EXPECT_EQ(refused.status, 70);
+    EXPECT_NE(refused.err.find("libsolidkit-openmesh.so: not found in " + lone.parent_path().string()), std::string::npos) << refused.err;
+    EXPECT_FALSE(fs::exists(stl));
+    EXPECT_EQ(runCopy("", "convert " + quote(data("cube.obj")) + " -o " + quote(ascii.string()) + " --ascii").status, 0);
+    EXPECT_EQ(runCopy("", "--version").status, 0);
+
+    ASSERT_EQ(runCopy("SOLIDKIT_PLUGIN_DIR=" + quote(modules), "convert " + quote(data("cube.obj")) + " -o " + quote(stl.string())).status, 0);
+    const fs::path reference = dir_ / "reference.stl";
+    ASSERT_EQ(run("convert " + quote(data("cube.obj")) + " -o " + quote(reference.string())).status, 0);
+    EXPECT_EQ(slurp(stl), slurp(reference));
+    EXPECT_EQ(fs::file_size(stl), 84u + 50u * 12u);  // binary STL: header, count, 12 triangles of 50 bytes
+}
+
 TEST_F(Cli, ConvertRefusesToOverwriteItsInput) {
     const fs::path in = file("in.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
     const Result r = run("convert " + quote(in.string()) + " -o " + quote(in.string()));
