@@ -262,7 +262,9 @@ if sk and tm and "error" not in sk and "error" not in tm:
         ratio = f"{b / a:.1f}x" if a and b else "n/a"
         print(f"| {label} | {secs(a)} | {secs(b)} | {ratio} |")
     row("read (`readMesh` / `trimesh.load`)", sk["read_median_s"], tm["read_median_s"])
-    row("compute (`solidMassProperties` + `principalFrame` / `mass_properties`)", sk["compute_median_s"], tm["compute_median_s"])
+    row("compute (`solidMassProperties` + `principalFrame` / `mass_properties`), every core", sk["compute_median_s"], tm["compute_median_s"])
+    if sk.get("compute_one_thread_median_s"):
+        row("compute, one thread", sk["compute_one_thread_median_s"], tm["compute_median_s"])
     row("read + compute", sk["read_median_s"] + sk["compute_median_s"], tm["read_median_s"] + tm["compute_median_s"])
     row("whole command (`solidkit massprops FILE` / `python -c` load + mass_properties)",
         cli.get("whole_median_s"), tm.get("whole_median_s"))
@@ -273,11 +275,14 @@ if sk and tm and "error" not in sk and "error" not in tm:
     print(f"| in the whole: process start-up and `import trimesh` | n/a | {secs(tm.get('whole_import_median_s'))} | |")
     print(f"| compute / read | {sk['compute_median_s'] / sk['read_median_s']:.2f} | "
           f"{tm['compute_median_s'] / tm['read_median_s']:.2f} | |")
+    if sk.get("compute_one_thread_median_s"):
+        print(f"| compute / read, one thread | {sk['compute_one_thread_median_s'] / sk['read_median_s']:.2f} | | |")
     print()
     def spread(label, times):
         return f"{label} {min(times):.3f}-{max(times):.3f} s" if times else f"{label} n/a"
     print("- spread of the timed runs (min-max): " + ", ".join([
         spread("solidkit read", sk.get("read_times_s")), spread("compute", sk.get("compute_times_s")),
+        spread("compute on one thread", sk.get("compute_one_thread_times_s")),
         spread("whole", cli.get("whole_times_s")), spread("trimesh read", tm.get("read_times_s")),
         spread("compute", tm.get("compute_times_s")), spread("whole", tm.get("whole_times_s"))]))
     print(f"- other load (cores busy with other work over 2 s before each block): solidkit {busy.get('solidkit')}, "

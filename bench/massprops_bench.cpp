@@ -5,14 +5,15 @@
 //
 // (a) read: solidkit::io::readMesh(path), path in, mesh in memory out (file I/O,
 //     parsing, building the mesh); destroying the mesh is not timed.
-// (b) compute: solidkit::solidMassProperties(positions, triangles, 1.0) (volume,
-//     area, centre of mass, covariance, inertia about the centre of mass) plus
-//     solidkit::principalFrame(inertia), on the mesh read once. No topology check
+// (b) compute: solidkit::solidMassProperties(positions, triangles, 1.0, threads)
+//     (volume, area, centre of mass, covariance, inertia about the centre of
+//     mass) plus solidkit::principalFrame(inertia), on the mesh read once, on
+//     every core (threads 0, as the command) and on one thread, in turns. No topology check
 //     and no weld: those belong to `solidkit massprops`, timed whole by the driver.
 // (c) checks, to explain the rest of the whole command: the closedness and
 //     orientation facts `solidkit massprops` establishes before it integrates,
-//     called as cli/cmd_massprops.cpp calls them (weld: weldPositions at 1e-9 of
-//     the bounding-box diagonal; topology: analyzeEdges over all triangles, and
+//     called as cli/cmd_massprops.cpp calls them, on every core (weld:
+//     weldPositions at 1e-9 of the bounding-box diagonal; topology: analyzeEdges over all triangles, and
 //     countFlippedTriangles only when they are inconsistent). A mirror of that
 //     command's path, not the command.
 // Each is run once untimed (warm-up: page cache, allocator), then N times timed
@@ -62,9 +63,9 @@ struct Computed {
     solidkit::PrincipalFrame frame;
 };
 
-Computed compute(const solidkit::Mesh& mesh) {
+Computed compute(const solidkit::Mesh& mesh, int threads) {
     Computed c;
-    c.solid = solidkit::solidMassProperties(mesh.positions, mesh.triangles, 1.0);
+    c.solid = solidkit::solidMassProperties(mesh.positions, mesh.triangles, 1.0, threads);
     c.frame = solidkit::principalFrame(c.solid.properties.inertia);
     return c;
 }
@@ -109,19 +110,22 @@ int main(int argc, char** argv) {
 
         // (b) the computation alone, on the mesh in memory.
         std::fprintf(stderr, "solidkit_massprops_bench: %s: compute ...\n", file.c_str());
-        Computed result = compute(mesh);
-        std::vector<double> compute_s;
-        for (int i = 0; i < repeat; ++i) {
-            const auto start = Clock::now();
-            Computed c = compute(mesh);
-            const auto stop = Clock::now();
-            compute_s.push_back(seconds(start, stop));
-            // Deterministic: every run must give the same bits.
-            if (c.solid.properties.volume != result.solid.properties.volume ||
-                !(c.solid.properties.inertia == result.solid.properties.inertia))
-                throw std::runtime_error("the computation gave different results on the same mesh");
-            result = c;
-        }
+        // On every core (as `solidkit massprops` runs it) and on one thread.
+        Computed result = compute(mesh, 0);
+        std::vector<double> compute_s, compute_one_s;
+        for (int i = 0; i < repeat; ++i)
+            for (const int threads : {0, 1}) {
+                const auto start = Clock::now();
+                Computed c = compute(mesh, threads);
+                const auto stop = Clock::now();
+                (threads == 0 ? compute_s : compute_one_s).push_back(seconds(start, stop));
+                // Deterministic: every run, on any thread count, must give the same bits.
+                if (c.solid.properties.volume != result.solid.properties.volume ||
+                    !(c.solid.properties.inertia == result.solid.properties.inertia) ||
+                    !(c.solid.properties.center_of_mass == result.solid.properties.center_of_mass))
+                    throw std::runtime_error("the computation gave different results on the same mesh");
+                result = c;
+            }
 
         // (c) the checks `solidkit massprops` runs besides (a) and (b).
         std::fprintf(stderr, "solidkit_massprops_bench: %s: checks ...\n", file.c_str());
@@ -132,9 +136,9 @@ int main(int argc, char** argv) {
         size_t flipped = 0;
         for (int i = 0; i <= repeat; ++i) {  // i == 0: warm-up
             const auto t0 = Clock::now();
-            const solidkit::Weld weld = solidkit::weldPositions(mesh.positions, tol);
+            const solidkit::Weld weld = solidkit::weldPositions(mesh.positions, tol, 0);
             const auto t1 = Clock::now();
-            const solidkit::EdgeFacts edges = solidkit::analyzeEdges(mesh.triangles, weld);
+            const solidkit::EdgeFacts edges = solidkit::analyzeEdges(mesh.triangles, weld, 0);
             flipped = edges.consistently_oriented ? 0 : solidkit::countFlippedTriangles(mesh.triangles, weld);
             const auto t2 = Clock::now();
             closed = edges.closed && edges.consistently_oriented;
@@ -155,6 +159,8 @@ int main(int argc, char** argv) {
                         {"read_times_s", read_s},
                         {"compute_median_s", median(compute_s)},
                         {"compute_times_s", compute_s},
+                        {"compute_one_thread_median_s", median(compute_one_s)},
+                        {"compute_one_thread_times_s", compute_one_s},
                         {"weld_median_s", median(weld_s)},
                         {"topology_median_s", median(topology_s)},
                         {"closed_and_oriented", closed},

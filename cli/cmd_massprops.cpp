@@ -37,6 +37,7 @@ struct MasspropsOptions {
     bool allow_open = false;
     double weld_rel = kDefaultRelTol;
     double verify_timeout_s = 60;
+    int threads = 0;
 };
 
 io::Json propertiesJson(const MassProperties& p) {
@@ -55,11 +56,11 @@ io::Json propertiesJson(const MassProperties& p) {
 // The solid check's facts the result depends on; throws Error{Geometry} unless
 // the surface is closed and consistently oriented or --allow-open was given.
 io::Json surfaceFacts(const Mesh& mesh, std::span<const uint32_t> subset, const Weld& weld, const std::string& what,
-                      bool allow_open, std::vector<std::string>& warnings) {
+                      bool allow_open, int threads, std::vector<std::string>& warnings) {
     std::vector<Triangle> triangles;
     triangles.reserve(subset.size());
     for (uint32_t t : subset) triangles.push_back(mesh.triangles[t]);
-    const SolidSurface s = solidSurface(mesh.positions, triangles, weld);
+    const SolidSurface s = solidSurface(mesh.positions, triangles, weld, threads);
     const EdgeFacts& e = s.edges;
     const size_t flipped = s.flipped_triangles;
     if (!s.solid) {
@@ -110,8 +111,8 @@ Body wholeBody(const Mesh& mesh, const Weld& weld, const MasspropsOptions& optio
     std::vector<uint32_t> all(mesh.triangles.size());
     for (size_t i = 0; i < all.size(); ++i) all[i] = static_cast<uint32_t>(i);
     Body body;
-    body.facts = surfaceFacts(mesh, all, weld, what, options.allow_open, warnings);
-    const SolidMass solid = solidMassProperties(mesh.positions, mesh.triangles, 1.0);
+    body.facts = surfaceFacts(mesh, all, weld, what, options.allow_open, options.threads, warnings);
+    const SolidMass solid = solidMassProperties(mesh.positions, mesh.triangles, 1.0, options.threads);
     body.outward = solid.outward;
     if (!body.outward)
         warnings.push_back(what + ": the surface is inside-out (negative signed volume); "
@@ -123,7 +124,7 @@ Body wholeBody(const Mesh& mesh, const Weld& weld, const MasspropsOptions& optio
     // Not within one body (crossingBodies' `within`): it needs the whole
     // self-intersection pass, most of check's 3.1 s on spot_loop4 against
     // 0.65 s for all of massprops (docs/massprops.md).
-    const CrossingBodies crossing = crossingBodies(mesh, weld);
+    const CrossingBodies crossing = crossingBodies(mesh, weld, options.threads);
     if (crossing.pairs > 0)
         warnings.push_back(what + ": its " + std::to_string(crossing.bodies) + " bodies cross one another (" +
                            std::to_string(crossing.pairs) +
@@ -162,10 +163,10 @@ Body partsBody(const Mesh& mesh, const Weld& weld, const MasspropsOptions& optio
     for (size_t p = 0; p < members.size(); ++p) {
         if (members[p].empty()) continue;
         const std::string what = options.input.path + ": part '" + mesh.parts[p].name + "'";
-        io::Json part_facts = surfaceFacts(mesh, members[p], weld, what, options.allow_open, warnings);
+        io::Json part_facts = surfaceFacts(mesh, members[p], weld, what, options.allow_open, options.threads, warnings);
         std::vector<Triangle> triangles;
         for (uint32_t t : members[p]) triangles.push_back(mesh.triangles[t]);
-        SolidMass solid = solidMassProperties(mesh.positions, triangles, 1.0);
+        SolidMass solid = solidMassProperties(mesh.positions, triangles, 1.0, options.threads);
         total_volume += solid.properties.volume;
         part_facts["outward"] = solid.outward;
         if (!solid.outward) warnings.push_back(what + ": inside-out (negative signed volume); reported with the orientation reversed");
@@ -226,14 +227,14 @@ int verifyWithTetgen(const Mesh& mesh, double tol, const Aabb& box, const MassPr
 }
 
 int runMassprops(const MasspropsOptions& options) {
-    const io::ReadResult read = readInput(options.input);
+    const io::ReadResult read = readInput(options.input, options.threads);
     const Mesh& mesh = read.mesh;
     if (mesh.triangles.empty())
         throw Error(Errc::Geometry, options.input.path + ": has no triangles; mass properties need a closed surface");
     std::vector<std::string> warnings = read.report.warnings;
     const Aabb box = bounds(mesh);
     const double tol = absoluteTolerance(box, options.weld_rel);
-    const Weld weld = weldPositions(mesh.positions, tol);
+    const Weld weld = weldPositions(mesh.positions, tol, options.threads);
 
     io::Json out;
     out["solidkit"] = header("massprops");
@@ -280,6 +281,7 @@ void registerMassprops(CLI::App& app, Action& action) {
         ->check(CLI::PositiveNumber)
         ->capture_default_str();
     addWeldToleranceOption(*cmd, options->weld_rel);
+    addThreadsOption(*cmd, options->threads, "threads for the weld, the topology, the integrals and the bodies' crossings");
     cmd->footer(helpFooter("solidkit massprops part.stl --density 7850 --verify tetgen | jq .mass"));
     cmd->callback([options, &action] { action = [options] { return runMassprops(*options); }; });
 }

@@ -10,9 +10,10 @@
 
 namespace solidkit {
 
-SolidSurface solidSurface(std::span<const Vec3> positions, std::span<const Triangle> triangles, const Weld& weld) {
+SolidSurface solidSurface(std::span<const Vec3> positions, std::span<const Triangle> triangles, const Weld& weld,
+                          int threads) {
     SolidSurface s;
-    s.edges = analyzeEdges(triangles, weld);
+    s.edges = analyzeEdges(triangles, weld, threads);
     // Flipped triangles are counted only for a message: a consistent surface has none.
     s.flipped_triangles = s.edges.consistently_oriented ? 0 : countFlippedTriangles(triangles, weld);
     s.solid = !triangles.empty() && s.edges.closed && s.edges.consistently_oriented;
@@ -24,14 +25,14 @@ SolidSurface solidSurface(std::span<const Vec3> positions, std::span<const Trian
     }
     // note: a closed, consistent surface facing inward has winding number -1
     // inside and a negative signed volume; turned, it bounds the same solid.
-    s.inward = signedVolume(positions, s.welded) < 0;
+    s.inward = signedVolume(positions, s.welded, threads) < 0;
     if (s.inward)
         for (Triangle& t : s.welded) std::swap(t[1], t[2]);
     return s;
 }
 
-SolidSurface solidSurface(const Mesh& mesh, double weld_tolerance) {
-    return solidSurface(mesh.positions, mesh.triangles, weldPositions(mesh.positions, weld_tolerance));
+SolidSurface solidSurface(const Mesh& mesh, double weld_tolerance, int threads) {
+    return solidSurface(mesh.positions, mesh.triangles, weldPositions(mesh.positions, weld_tolerance, threads), threads);
 }
 
 }  // namespace solidkit

@@ -27,10 +27,12 @@ struct SolidSurface {
     bool inward = false;  // when solid: the welded triangles faced inward (and `welded` is turned)
 };
 
-// The facts of `triangles` (indices into `positions`) under `weld`.
-SolidSurface solidSurface(std::span<const Vec3> positions, std::span<const Triangle> triangles, const Weld& weld);
+// The facts of `triangles` (indices into `positions`) under `weld`, on up to
+// `threads` threads (0: one per core): the same facts on any count.
+SolidSurface solidSurface(std::span<const Vec3> positions, std::span<const Triangle> triangles, const Weld& weld,
+                          int threads = 1);
 
 // The same for the whole mesh, welded at `weld_tolerance` (mesh units).
-SolidSurface solidSurface(const Mesh& mesh, double weld_tolerance);
+SolidSurface solidSurface(const Mesh& mesh, double weld_tolerance, int threads = 1);
 
 }  // namespace solidkit

@@ -8,7 +8,9 @@
 //    d/6 with d = u · (v × w), first moment d/24 (u + v + w) and second moment
 //    d/120 (u uᵀ + v vᵀ + w wᵀ + s sᵀ), s = u + v + w.
 // 3. The sums are compensated (Neumaier) over blocks of 64 triangles, so
-//    millions of small signed terms add up to nearly full double precision.
+//    millions of small signed terms add up to nearly full double precision;
+//    blocks make fixed runs of 32,768 triangles, summed on any number of
+//    threads and added in order, so the bits do not depend on the count.
 // 4. c = r + M₁/V; the covariance about c is C_r - V (c - r)(c - r)ᵀ; the
 //    inertia is trace(C)·I - C; the principal frame is its eigen-decomposition.
 #include "core/mass/mass.h"
@@ -16,6 +18,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <utility>
 #include <vector>
 
@@ -25,6 +28,64 @@
 #include "core/mass/symmetric_eigen.h"
 
 namespace solidkit {
+
+namespace {
+
+// Triangles per run of the sums: fixed, so that the runs, and so every sum,
+// are the same on any thread count.
+constexpr size_t kRun = size_t{1} << 15;
+// Within a run, terms are added plainly in blocks of kBlock triangles and the
+// block sums compensated (Neumaier): the error stays at the level of one
+// block's rounding (kBlock ulps at worst), at a fraction of the cost of
+// compensating each term. The runs' compensated sums are then added in order.
+constexpr size_t kBlock = 64;
+
+// The centre of the bounding box of the corners of triangles [0, n), where
+// corners(i) gives triangle i's three positions; nullopt when there are none.
+template <class Corners>
+std::optional<Vec3> referencePoint(size_t n, const Corners& corners, int threads) {
+    std::vector<Aabb> boxes((n + kRun - 1) / kRun);
+    parallelChunks(n, kRun, threads, [&](size_t begin, size_t end) {
+        Aabb& box = boxes[begin / kRun];
+        for (size_t i = begin; i < end; ++i)
+            for (const Vec3& p : corners(i)) box.grow(p);
+    });
+    Aabb box;
+    for (const Aabb& run : boxes)
+        if (!run.empty()) box.grow(run.lo), box.grow(run.hi);
+    if (box.empty()) return std::nullopt;
+    return (box.lo + box.hi) * 0.5;
+}
+
+// Σ terms over triangles [0, n), kSums sums at once: terms(i, block) adds
+// triangle i's kSums terms into block. Summed in the fixed runs and blocks
+// above, the runs on up to `threads` at once: the same bits on any count.
+template <size_t kSums, class Terms>
+std::array<double, kSums> runSums(size_t n, int threads, const Terms& terms) {
+    using Sums = std::array<CompensatedSum, kSums>;
+    std::vector<Sums> runs((n + kRun - 1) / kRun);
+    parallelChunks(n, kRun, threads, [&](size_t begin, size_t end) {
+        Sums& total = runs[begin / kRun];
+        std::array<double, kSums> block{};
+        size_t in_block = 0;
+        for (size_t i = begin; i < end; ++i) {
+            terms(i, block);
+            if (++in_block == kBlock) {
+                for (size_t k = 0; k < kSums; ++k) total[k].add(std::exchange(block[k], 0.0));
+                in_block = 0;
+            }
+        }
+        for (size_t k = 0; k < kSums; ++k) total[k].add(block[k]);
+    });
+    Sums total;
+    for (const Sums& run : runs)
+        for (size_t k = 0; k < kSums; ++k) total[k].add(run[k]);
+    std::array<double, kSums> out;
+    for (size_t k = 0; k < kSums; ++k) out[k] = total[k].value();
+    return out;
+}
+
+}  // namespace
 
 double signedVolume(std::span<const Vec3> positions, std::span<const Triangle> triangles, int threads) {
     return signedVolume(positions, triangles, {}, {}, threads);
@@ -40,93 +101,57 @@ double signedVolume(std::span<const Vec3> positions_a, std::span<const Triangle>
         const Triangle& t = first ? a[i] : b[i - a.size()];
         return std::array<Vec3, 3>{p[t[0]], p[t[1]], p[t[2]]};
     };
-    constexpr size_t kRun = size_t{1} << 15;  // fixed: the runs do not depend on the thread count
-    const size_t runs = (n + kRun - 1) / kRun;
-    std::vector<Aabb> boxes(runs);
-    parallelChunks(n, kRun, threads, [&](size_t begin, size_t end) {
-        Aabb& box = boxes[begin / kRun];
-        for (size_t i = begin; i < end; ++i)
-            for (const Vec3& p : corners(i)) box.grow(p);
+    const std::optional<Vec3> reference = referencePoint(n, corners, threads);
+    if (!reference) return 0;
+    const Vec3 r = *reference;
+    // integrateVolume's first sum, the same runs and blocks: the same number.
+    const std::array<double, 1> sum = runSums<1>(n, threads, [&](size_t i, std::array<double, 1>& block) {
+        const std::array<Vec3, 3> c = corners(i);
+        const Vec3 u = c[0] - r, v = c[1] - r, w = c[2] - r;
+        block[0] += dot(u, cross(v, w));
     });
-    Aabb box;
-    for (const Aabb& run : boxes)
-        if (!run.empty()) box.grow(run.lo), box.grow(run.hi);
-    if (box.empty()) return 0;
-    const Vec3 r = (box.lo + box.hi) * 0.5;
-    std::vector<CompensatedSum> sums(runs);
-    parallelChunks(n, kRun, threads, [&](size_t begin, size_t end) {
-        constexpr size_t kBlock = 64;  // as in integrateVolume
-        CompensatedSum& total = sums[begin / kRun];
-        double block = 0;
-        size_t in_block = 0;
-        for (size_t i = begin; i < end; ++i) {
-            const std::array<Vec3, 3> c = corners(i);
-            const Vec3 u = c[0] - r, v = c[1] - r, w = c[2] - r;
-            block += dot(u, cross(v, w)) / 6;
-            if (++in_block == kBlock) {
-                total.add(std::exchange(block, 0.0));
-                in_block = 0;
-            }
-        }
-        total.add(block);
-    });
-    CompensatedSum total;
-    for (const CompensatedSum& run : sums) total.add(run);
-    return total.value();
+    return sum[0] / 6;
 }
 
-VolumeIntegrals integrateVolume(std::span<const Vec3> positions, std::span<const Triangle> triangles) {
-    Aabb box;
-    for (const Triangle& t : triangles)
-        for (uint32_t v : t) box.grow(positions[v]);
-    if (box.empty()) return {};
-    const Vec3 r = (box.lo + box.hi) * 0.5;
+VolumeIntegrals integrateVolume(std::span<const Vec3> positions, std::span<const Triangle> triangles, int threads) {
+    auto corners = [&](size_t i) {
+        const Triangle& t = triangles[i];
+        return std::array<Vec3, 3>{positions[t[0]], positions[t[1]], positions[t[2]]};
+    };
+    const std::optional<Vec3> reference = referencePoint(triangles.size(), corners, threads);
+    if (!reference) return {};
+    const Vec3 r = *reference;
 
-    // Twelve sums: volume, |volume|, first moments x y z, second moments xx yy zz xy
-    // xz yz, and the surface area (one pass over the triangles serves both).
-    // note: terms are added plainly within blocks of kBlock triangles and the
-    // block sums compensated: the error stays at the level of a block's rounding
-    // (kBlock ulps at worst), at a fraction of the cost of compensating each term.
-    constexpr size_t kBlock = 64;
-    constexpr int kSums = 12;
-    CompensatedSum total[kSums];
-    double block[kSums] = {};
-    size_t in_block = 0;
-    for (const Triangle& t : triangles) {
-        const Vec3 u = positions[t[0]] - r, v = positions[t[1]] - r, w = positions[t[2]] - r;
+    // Twelve sums: 6 × volume, 6 × |volume|, 24 × first moments x y z, 120 ×
+    // second moments xx yy zz xy xz yz, and 2 × the surface area (one pass
+    // serves both). note: each sum's constant factor is divided out once at
+    // the end, not from every term: one rounding instead of one per triangle.
+    const std::array<double, 12> sum = runSums<12>(triangles.size(), threads, [&](size_t i, std::array<double, 12>& b) {
+        const std::array<Vec3, 3> c = corners(i);
+        const Vec3 u = c[0] - r, v = c[1] - r, w = c[2] - r;
         const double d = dot(u, cross(v, w));
         const Vec3 s = u + v + w;
-        const double f = d / 120;
-        block[0] += d / 6;
-        block[1] += std::fabs(d) / 6;
-        block[2] += d / 24 * s.x;
-        block[3] += d / 24 * s.y;
-        block[4] += d / 24 * s.z;
-        block[5] += f * (u.x * u.x + v.x * v.x + w.x * w.x + s.x * s.x);
-        block[6] += f * (u.y * u.y + v.y * v.y + w.y * w.y + s.y * s.y);
-        block[7] += f * (u.z * u.z + v.z * v.z + w.z * w.z + s.z * s.z);
-        block[8] += f * (u.x * u.y + v.x * v.y + w.x * w.y + s.x * s.y);
-        block[9] += f * (u.x * u.z + v.x * v.z + w.x * w.z + s.x * s.z);
-        block[10] += f * (u.y * u.z + v.y * v.z + w.y * w.z + s.y * s.z);
-        block[11] += 0.5 * length(cross(v - u, w - u));
-        if (++in_block == kBlock) {
-            for (int k = 0; k < kSums; ++k) total[k].add(std::exchange(block[k], 0.0));
-            in_block = 0;
-        }
-    }
-    for (int k = 0; k < kSums; ++k) total[k].add(block[k]);
-    CompensatedSum& vol = total[0];
-    CompensatedSum& abs_vol = total[1];
-    CompensatedSum* m1 = total + 2;
-    CompensatedSum* m2 = total + 5;
+        b[0] += d;
+        b[1] += std::fabs(d);
+        b[2] += d * s.x;
+        b[3] += d * s.y;
+        b[4] += d * s.z;
+        b[5] += d * (u.x * u.x + v.x * v.x + w.x * w.x + s.x * s.x);
+        b[6] += d * (u.y * u.y + v.y * v.y + w.y * w.y + s.y * s.y);
+        b[7] += d * (u.z * u.z + v.z * v.z + w.z * w.z + s.z * s.z);
+        b[8] += d * (u.x * u.y + v.x * v.y + w.x * w.y + s.x * s.y);
+        b[9] += d * (u.x * u.z + v.x * v.z + w.x * w.z + s.x * s.z);
+        b[10] += d * (u.y * u.z + v.y * v.z + w.y * w.z + s.y * s.z);
+        b[11] += length(cross(v - u, w - u));
+    });
     RawMoments moments;
     moments.reference = r;
-    moments.volume = vol.value();
-    moments.first = {m1[0].value(), m1[1].value(), m1[2].value()};
-    for (int k = 0; k < 6; ++k) moments.second[k] = m2[k].value();
+    moments.volume = sum[0] / 6;
+    moments.first = {sum[2] / 24, sum[3] / 24, sum[4] / 24};
+    for (int k = 0; k < 6; ++k) moments.second[k] = sum[5 + k] / 120;
     VolumeIntegrals out = integralsFromMoments(moments);
-    out.unsigned_sum = abs_vol.value();
-    out.area = total[11].value();
+    out.unsigned_sum = sum[1] / 6;
+    out.area = sum[11] / 2;
     return out;
 }
 
@@ -206,8 +231,9 @@ MassProperties massProperties(const VolumeIntegrals& integrals, double area, dou
     return p;
 }
 
-SolidMass solidMassProperties(std::span<const Vec3> positions, std::span<const Triangle> triangles, double density) {
-    VolumeIntegrals integrals = integrateVolume(positions, triangles);
+SolidMass solidMassProperties(std::span<const Vec3> positions, std::span<const Triangle> triangles, double density,
+                              int threads) {
+    VolumeIntegrals integrals = integrateVolume(positions, triangles, threads);
     if (enclosesNoVolume(integrals))
         throw Error(Errc::Geometry, "the surface encloses no volume (it is flat, or folds back onto itself); "
                                     "mass properties need a solid");

@@ -27,13 +27,14 @@ struct VolumeIntegrals {
 // not depend on where the mesh sits: moving it 1e6 units changes nothing but
 // the centre of mass, by the move. Degenerate triangles contribute nothing.
 // The result is meaningful for closed, consistently oriented surfaces; for
-// others it is the integral of the signed tetrahedra all the same.
-VolumeIntegrals integrateVolume(std::span<const Vec3> positions, std::span<const Triangle> triangles);
+// others it is the integral of the signed tetrahedra all the same. The
+// triangles are summed in fixed runs, on up to `threads` at once (0: one per
+// core): the same bits on any count.
+VolumeIntegrals integrateVolume(std::span<const Vec3> positions, std::span<const Triangle> triangles, int threads = 1);
 
 // The signed volume alone, from integrateVolume's reference point, at a
-// fraction of its cost: for reports that need no moments. The triangles are
-// summed in fixed runs (compensated, then added in order), the runs on up to
-// `threads` at once (0: one per core): the same number on any count.
+// fraction of its cost: for reports that need no moments. The same runs and
+// sums as integrateVolume's, so the same number as its `volume`.
 double signedVolume(std::span<const Vec3> positions, std::span<const Triangle> triangles, int threads = 1);
 
 // The signed volume of two triangle lists taken as one surface, `a` over
@@ -93,11 +94,13 @@ struct MassProperties {
 // inside-out surface (negative signed volume) is reversed: its properties are
 // those of the solid, and `outward` says it was reversed. Throws
 // Error{Geometry} when the surface encloses no volume (enclosesNoVolume).
+// `threads` as integrateVolume's.
 struct SolidMass {
     MassProperties properties;
     bool outward = true;
 };
-SolidMass solidMassProperties(std::span<const Vec3> positions, std::span<const Triangle> triangles, double density);
+SolidMass solidMassProperties(std::span<const Vec3> positions, std::span<const Triangle> triangles, double density,
+                              int threads = 1);
 
 // Scales density-1 integrals to `density`.
 MassProperties massProperties(const VolumeIntegrals& integrals, double area, double density);

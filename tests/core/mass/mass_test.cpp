@@ -118,6 +118,36 @@ TEST(Mass, SignedVolumeIsExactOnAnyThreadCountAndJoinsTwoLists) {
     EXPECT_EQ(signedVolume(m.positions, a, copy, b, 2), one);
 }
 
+TEST(Mass, IntegralsAreTheSameBitsOnAnyThreadCount) {
+    // About 159,000 triangles: five fixed runs of the sums, the last one short.
+    const double r = 1.7;
+    const int n = 400, stacks = 199;
+    Mesh m = shapes::uvSphere(r, n, stacks);
+    // Off the origin and tilted, so that no moment is zero by symmetry.
+    const Mat3 tilt = toMatrix(Quat{0.3, -0.2, 0.5, 0.8});
+    for (Vec3& p : m.positions) p = tilt * p + Vec3{3.25, -1.5, 0.75};
+    const VolumeIntegrals one = integrateVolume(m.positions, m.triangles, 1);
+    double sum = 0;
+    for (int i = 0; i < stacks; ++i) {
+        const double t0 = pi * i / stacks, t1 = pi * (i + 1) / stacks;
+        sum += (std::sin(t0) + std::sin(t1)) * std::sin(t1 - t0);
+    }
+    const double v = r * r * r * n * std::sin(2 * pi / n) / 6 * sum;
+    EXPECT_NEAR(one.volume, v, 1e-14 * v);
+    EXPECT_NEAR(length(one.center_of_mass - Vec3{3.25, -1.5, 0.75}), 0.0, 1e-14);
+    for (int threads : {2, 3, 0}) {
+        const VolumeIntegrals t = integrateVolume(m.positions, m.triangles, threads);
+        EXPECT_EQ(t.volume, one.volume) << threads;
+        EXPECT_EQ(t.unsigned_sum, one.unsigned_sum) << threads;
+        EXPECT_EQ(t.area, one.area) << threads;
+        for (int k = 0; k < 3; ++k) EXPECT_EQ(t.center_of_mass[k], one.center_of_mass[k]) << threads;
+        for (int i = 0; i < 3; ++i)
+            for (int j = 0; j < 3; ++j) EXPECT_EQ(t.covariance[i][j], one.covariance[i][j]) << threads;
+    }
+    // The volume alone is the same number from the cheaper pass.
+    EXPECT_EQ(signedVolume(m.positions, m.triangles, 2), one.volume);
+}
+
 // Regular n-gon prism: V = n/2 · r² · sin(2π/n) · h, centre at half height.
 TEST(Mass, PolyhedralCylinder) {
     const double r = 0.75, h = 2.5;
