@@ -1,10 +1,14 @@
 // Welding and edge incidence.
 //
 // Weld: positions are bucketed in a hash grid (open addressing, hash.h) whose
-// cells are a few tolerances wide; each vertex, in index order, looks in its
-// cell (and in a neighbour only when it lies within the tolerance of that
-// side) for a representative within tolerance and joins the lowest-indexed one
-// it finds, or becomes a representative itself. Cell coordinates are taken
+// cells are a few tolerances wide; a vertex looks in its cell (and in a
+// neighbour only when it lies within the tolerance of that side) for what is
+// within the tolerance. The rule runs in index order (each vertex joins the
+// lowest-indexed representative in reach, or becomes one), but it needs the
+// order only where different positions are in reach of one another: a vertex
+// with nothing in reach, or only copies of its own position, is decided on
+// its own, on every thread, and the ordered pass visits the rest (few, at a
+// weld tolerance: the points of near-misses). Cell coordinates are taken
 // relative to the box corner so they stay small whatever the origin.
 //
 // Edges, components and orientation classes read the edge index
@@ -87,50 +91,117 @@ Weld weldPositions(std::span<const Vec3> positions, double abs_tol, int threads)
     const double tol2 = abs_tol * abs_tol;
     constexpr uint32_t kNone = UINT32_MAX;
 
-    // Open-addressing table: cell -> most recent representative in it; `next`
-    // chains the earlier representatives of the same cell.
-    size_t capacity = 16;
-    while (capacity < 2 * n) capacity *= 2;
-    struct Slot {
+    // A position's cell, and the neighbours along each axis it lies within
+    // the tolerance of (from = -1, to = +1; a small margin covers the rounding
+    // of `offset`). A function of the position alone.
+    struct Place {
         CellKey key;
-        uint32_t head = kNone;
+        int from[3], to[3];
     };
-    std::vector<Slot> table(capacity);
-    std::vector<uint32_t> next(n, kNone);
-    const auto slotOf = [&](const CellKey& key) -> Slot& {
-        size_t h = CellHash{}(key) & (capacity - 1);
-        while (table[h].head != kNone && !(table[h].key == key)) h = (h + 1) & (capacity - 1);
-        return table[h];
-    };
-
-    Weld weld;
-    weld.representative.resize(n);
-    for (size_t i = 0; i < n; ++i) {
-        const Vec3 p = positions[i];
-        int64_t c[3], from[3], to[3];
+    const auto place = [&](const Vec3& p) {
+        Place out;
+        int64_t c[3];
         for (int k = 0; k < 3; ++k) {
             const double t = (p[k] - box.lo[k]) * inv;
             c[k] = static_cast<int64_t>(std::floor(t));
             const double offset = (t - static_cast<double>(c[k])) * cell;  // distance from the cell's low side
-            // A small margin covers the rounding of `offset`.
-            from[k] = offset < abs_tol * (1 + 1e-6) ? -1 : 0;
-            to[k] = cell - offset < abs_tol * (1 + 1e-6) ? 1 : 0;
+            out.from[k] = offset < abs_tol * (1 + 1e-6) ? -1 : 0;
+            out.to[k] = cell - offset < abs_tol * (1 + 1e-6) ? 1 : 0;
         }
-        uint32_t best = static_cast<uint32_t>(i);
-        for (int64_t dx = from[0]; dx <= to[0]; ++dx)
-            for (int64_t dy = from[1]; dy <= to[1]; ++dy)
-                for (int64_t dz = from[2]; dz <= to[2]; ++dz)
-                    for (uint32_t r = slotOf({c[0] + dx, c[1] + dy, c[2] + dz}).head; r != kNone; r = next[r])
-                        if (r < best && lengthSquared(positions[r] - p) < tol2) best = r;
-        weld.representative[i] = best;
-        if (best != i) {
-            ++weld.merged;
-        } else {
-            Slot& slot = slotOf({c[0], c[1], c[2]});
-            slot.key = {c[0], c[1], c[2]};
-            next[i] = slot.head;
-            slot.head = static_cast<uint32_t>(i);
+        out.key = {c[0], c[1], c[2]};
+        return out;
+    };
+
+    // 1. Every vertex's cell hash.
+    std::vector<uint64_t> hash(n);
+    parallelChunks(n, 1 << 16, threads, [&](size_t begin, size_t end) {
+        for (size_t i = begin; i < end; ++i) hash[i] = CellHash{}(place(positions[i]).key);
+    });
+
+    // 2. Every vertex in a table of cells: one open-addressing table per part
+    // (the cells split by their hash's high bits, a part per thread), each
+    // slot the last vertex of its cell, `next` chaining the earlier ones. A
+    // slot holds a vertex index only (4 bytes): its cell is that vertex's.
+    // note: a part below 2^16 vertices is not worth a thread.
+    const size_t parts = std::clamp<size_t>(n >> 16, 1, static_cast<size_t>(resolveThreads(threads)));
+    const auto partOf = [&](uint64_t h) { return parts == 1 ? 0 : static_cast<size_t>((h >> 32) % parts); };
+    std::vector<std::vector<uint32_t>> tables(parts);
+    std::vector<uint32_t> next(n, kNone);
+    const auto slotOf = [&](const std::vector<uint32_t>& table, uint64_t h, const CellKey& key) {
+        const size_t mask = table.size() - 1;
+        size_t s = h & mask;
+        while (table[s] != kNone && !(hash[table[s]] == h && place(positions[table[s]]).key == key)) s = (s + 1) & mask;
+        return s;
+    };
+    parallelChunks(parts, 1, threads, [&](size_t part, size_t) {
+        size_t count = 0;
+        for (size_t i = 0; i < n; ++i) count += partOf(hash[i]) == part;
+        size_t capacity = 16;
+        while (capacity < 2 * count) capacity *= 2;
+        std::vector<uint32_t>& table = tables[part];
+        table.assign(capacity, kNone);
+        for (size_t i = 0; i < n; ++i) {
+            if (partOf(hash[i]) != part) continue;
+            const size_t s = slotOf(table, hash[i], place(positions[i]).key);
+            next[i] = table[s];
+            table[s] = static_cast<uint32_t>(i);
         }
+    });
+    // Calls visit(j) for every vertex j in the cells a point at `where` looks into.
+    const auto forEachNear = [&](const Place& where, auto&& visit) {
+        const CellKey& c = where.key;
+        for (int64_t dx = where.from[0]; dx <= where.to[0]; ++dx)
+            for (int64_t dy = where.from[1]; dy <= where.to[1]; ++dy)
+                for (int64_t dz = where.from[2]; dz <= where.to[2]; ++dz) {
+                    const CellKey key{c.x + dx, c.y + dy, c.z + dz};
+                    const uint64_t h = CellHash{}(key);
+                    const std::vector<uint32_t>& table = tables[partOf(h)];
+                    for (uint32_t j = table[slotOf(table, h, key)]; j != kNone; j = next[j]) visit(j);
+                }
+    };
+
+    // 3. What each vertex has within the tolerance, on every thread: nothing
+    // (it is a representative), only positions equal to its own (it joins the
+    // first of them: none of those can have joined an earlier vertex, which
+    // would be in reach of this one too), or others (decided in step 4).
+    // Either way its decision depends only on vertices in its reach, which
+    // are of the same kind, so the kinds split the rule's one order cleanly.
+    Weld weld;
+    weld.representative.resize(n);
+    std::vector<char> general(n, 0);
+    parallelChunks(n, 1 << 14, threads, [&](size_t begin, size_t end) {
+        for (size_t i = begin; i < end; ++i) {
+            const Vec3 p = positions[i];
+            uint32_t first_equal = static_cast<uint32_t>(i);
+            bool apart = false;
+            forEachNear(place(p), [&](uint32_t j) {
+                const Vec3 q = positions[j];
+                if (q == p)
+                    first_equal = std::min(first_equal, j);
+                else if (lengthSquared(q - p) < tol2)
+                    apart = true;
+            });
+            weld.representative[i] = first_equal;
+            general[i] = apart;
+        }
+    });
+
+    // 4. The rule itself, in index order, for the vertices with others in
+    // reach: the lowest-indexed earlier representative in reach, or itself.
+    // (Its earlier general neighbours are decided by now; step 3 decided the
+    // rest.)
+    std::vector<char> representative(n, 0);
+    for (size_t i = 0; i < n; ++i) {
+        if (general[i]) {
+            const Vec3 p = positions[i];
+            uint32_t best = static_cast<uint32_t>(i);
+            forEachNear(place(p), [&](uint32_t j) {
+                if (j < best && representative[j] && lengthSquared(positions[j] - p) < tol2) best = j;
+            });
+            weld.representative[i] = best;
+        }
+        representative[i] = weld.representative[i] == i;
+        weld.merged += weld.representative[i] != i;
     }
     return weld;
 }

@@ -35,8 +35,9 @@ struct Weld {
 // representatives are in reach the lower index wins, not the nearer one. So
 // the result depends on nothing but the positions and their order. abs_tol ==
 // 0 welds exactly equal positions only (-0 equals +0), each onto its first
-// occurrence. Deterministic; O(n) expected (hash grid). `threads` (0: one per
-// core) serves the exact weld (abs_tol == 0), the same on any count.
+// occurrence. Deterministic; O(n) expected (hash grid). On up to `threads`
+// threads (0: one per core), the same on any count: only vertices with other
+// positions in reach wait for the index order (topology.cpp).
 Weld weldPositions(std::span<const Vec3> positions, double abs_tol, int threads = 1);
 
 // Number of distinct positions among the vertices that `triangles` reference

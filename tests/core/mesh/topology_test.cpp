@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
+#include <cmath>
 #include <map>
 #include <random>
 #include <utility>
@@ -96,6 +98,57 @@ TEST(Topology, WeldMatchesBruteForce) {
             if (r < best && lengthSquared(p[r] - p[i]) < tol * tol) best = r;
         if (best == i) reps.push_back(best);
         ASSERT_EQ(w.representative[i], best) << "seed " << kSeed << " point " << i;
+    }
+}
+
+// The rule on threads, on enough vertices for a part per thread: copies,
+// near copies (some in reach, some not) and fresh points, against the rule
+// computed plainly (a map of tolerance-sized cells, every neighbour scanned).
+TEST(Topology, WeldOnThreadsMatchesTheRuleInIndexOrder) {
+    constexpr unsigned kSeed = 11;
+    std::mt19937 rng(kSeed);
+    std::uniform_int_distribution<int> lattice(0, 59);
+    std::uniform_real_distribution<double> unit(0, 1), near(-0.2, 0.2);
+    std::vector<Vec3> p;
+    for (int i = 0; i < 150000; ++i) {
+        const double kind = unit(rng);
+        if (i > 0 && kind < 0.3) {
+            p.push_back(p[rng() % p.size()]);
+        } else if (i > 0 && kind < 0.4) {
+            const Vec3 q = p[rng() % p.size()];
+            p.push_back({q.x + near(rng), q.y + near(rng), q.z + near(rng)});
+        } else {
+            p.push_back({lattice(rng) + 0.5 * unit(rng), lattice(rng) + 0.5 * unit(rng), lattice(rng) + 0.5 * unit(rng)});
+        }
+    }
+    const double tol = 0.25;
+    std::map<std::array<int64_t, 3>, std::vector<uint32_t>> cells;  // representatives by cell of size tol
+    std::vector<uint32_t> expected(p.size());
+    size_t merged = 0;
+    for (uint32_t i = 0; i < p.size(); ++i) {
+        const std::array<int64_t, 3> c{static_cast<int64_t>(std::floor(p[i].x / tol)),
+                                       static_cast<int64_t>(std::floor(p[i].y / tol)),
+                                       static_cast<int64_t>(std::floor(p[i].z / tol))};
+        uint32_t best = i;
+        for (int64_t dx = -1; dx <= 1; ++dx)
+            for (int64_t dy = -1; dy <= 1; ++dy)
+                for (int64_t dz = -1; dz <= 1; ++dz) {
+                    const auto it = cells.find({c[0] + dx, c[1] + dy, c[2] + dz});
+                    if (it == cells.end()) continue;
+                    for (uint32_t r : it->second)
+                        if (r < best && lengthSquared(p[r] - p[i]) < tol * tol) best = r;
+                }
+        expected[i] = best;
+        if (best == i)
+            cells[c].push_back(i);
+        else
+            ++merged;
+    }
+    ASSERT_GT(merged, 45000u);
+    for (const int threads : {1, 2, 3}) {
+        const Weld w = weldPositions(p, tol, threads);
+        EXPECT_EQ(w.representative, expected) << "seed " << kSeed << ", " << threads << " threads";
+        EXPECT_EQ(w.merged, merged) << threads << " threads";
     }
 }
 
