@@ -89,8 +89,10 @@ struct Holders {
     std::optional<OmMesh> openmesh_mesh;
 };
 
-ReadCounts readSolidkit(const std::string& path, Holders& h) {
-    h.solidkit_mesh = solidkit::io::readMesh(path);
+ReadCounts readSolidkit(const std::string& path, int threads, Holders& h) {
+    solidkit::io::ReadOptions options;
+    options.threads = threads;
+    h.solidkit_mesh = solidkit::io::readMesh(path, options);
     const auto& r = *h.solidkit_mesh;
     return {r.mesh.positions.size(), r.mesh.triangles.size(), r.report.reader + "/" + r.report.encoding};
 }
@@ -120,8 +122,9 @@ nlohmann::ordered_json toJson(const Timing& t, const char* reader, uintmax_t byt
 
 int usage() {
     std::fprintf(stderr,
-                 "usage: solidkit_read_bench FILE... [--repeat N] [--no-openmesh]\n"
-                 "  times solidkit::io::readMesh and OpenMesh::IO::read_mesh on each FILE\n"
+                 "usage: solidkit_read_bench FILE... [--repeat N] [--no-openmesh] [--threads N]\n"
+                 "  times solidkit::io::readMesh (on N threads, default 0: one per core) and\n"
+                 "  OpenMesh::IO::read_mesh on each FILE\n"
                  "  (one warm-up, then N timed reads each, default 5) and prints one JSON\n"
                  "  line per file: bytes, triangles, median_s, mb_per_s, triangles_per_s.\n");
     return 2;
@@ -133,11 +136,15 @@ int main(int argc, char** argv) {
     std::vector<std::string> files;
     int repeat = 5;
     bool with_openmesh = true;
+    int threads = 0;
     for (int i = 1; i < argc; ++i) {
         const std::string arg = argv[i];
         if (arg == "--repeat" && i + 1 < argc) {
             repeat = std::atoi(argv[++i]);
             if (repeat < 1) return usage();
+        } else if (arg == "--threads" && i + 1 < argc) {
+            threads = std::atoi(argv[++i]);
+            if (threads < 0) return usage();
         } else if (arg == "--no-openmesh") {
             with_openmesh = false;
         } else if (arg == "-h" || arg == "--help") {
@@ -172,13 +179,14 @@ int main(int argc, char** argv) {
 
         Holders holders;
         std::fprintf(stderr, "solidkit_read_bench: %s: solidkit ...\n", file.c_str());
-        const Timing sk = timeReader({[&] { return readSolidkit(file, holders); },
+        const Timing sk = timeReader({[&] { return readSolidkit(file, threads, holders); },
                                       [&] { holders.solidkit_mesh.reset(); }},
                                      repeat);
         nlohmann::ordered_json line{{"file", std::filesystem::path(file).filename().string()},
                             {"format", format ? std::string(solidkit::io::formatName(*format)) : "?"},
                             {"bytes", bytes},
                             {"repeat", repeat},
+                            {"threads", threads},
                             {"solidkit", toJson(sk, "solidkit", bytes)}};
         if (openmesh_can) {
             std::fprintf(stderr, "solidkit_read_bench: %s: openmesh ...\n", file.c_str());

@@ -132,7 +132,7 @@ int runCheck(const CheckCommandOptions& options) {
         write = meshWriteOptions(options.fix, options.output_format, false, options.threads);  // binary: check has no --ascii
         if (options.fix == "-") throw Error(Errc::Usage, "--fix -: the report is on stdout; write the repaired mesh to a file");
     }
-    const io::ReadResult read = readInput(options.input);
+    const io::ReadResult read = readInput(options.input, options.threads);
     printWarnings(read.report.warnings);
     const Mesh& mesh = read.mesh;
     const double tol = absoluteTolerance(bounds(mesh), options.weld_rel);

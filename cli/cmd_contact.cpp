@@ -43,9 +43,9 @@ struct Parts {
 // warning (a physics engine would do the same with it); a flat part (its
 // points span fewer than three dimensions) is a flat polygon, a segment or a
 // point (convexShapeOf), with a warning, in its place among the parts.
-Parts readParts(const InputOptions& input, const std::string& label) {
+Parts readParts(const InputOptions& input, const std::string& label, int threads) {
     setErrorSubject(input.path);
-    io::ReadResult read = readInput(input);
+    io::ReadResult read = readInput(input, threads);
     printWarnings(read.report.warnings);
     const double tol = absoluteTolerance(bounds(read.mesh));
     PartHulls hulls = hullsOfParts(read.mesh, tol);
@@ -172,8 +172,8 @@ void warnExhausted(size_t exhausted) {
 int runPair(const ContactCommandOptions& options, const ContactOptions& contact_options) {
     const AffineMap pose_a = parsePoseOption(options.pose_a, "--pose-a");
     const AffineMap pose_b = parsePoseOption(options.pose_b, "--pose-b");
-    const Parts a = readParts(options.a, "A");
-    const Parts b = readParts(options.b, "B");
+    const Parts a = readParts(options.a, "A", options.threads);
+    const Parts b = readParts(options.b, "B", options.threads);
     size_t exhausted = 0;
     io::Json out;
     out["solidkit"] = header("contact");
@@ -192,8 +192,8 @@ int runPoses(const ContactCommandOptions& options, const ContactOptions& contact
     if (options.poses == "-" && (options.a.path == "-" || options.b.path == "-"))
         throw Error(Errc::Usage, "-: the poses and a mesh cannot both come from stdin; give one of them as a file");
     const AffineMap pose_a = parsePoseOption(options.pose_a, "--pose-a");
-    const Parts a = readParts(options.a, "A");
-    const Parts b = readParts(options.b, "B");
+    const Parts a = readParts(options.a, "A", options.threads);
+    const Parts b = readParts(options.b, "B", options.threads);
     const io::RecordFormat format = resolveRecordFormat(options.poses, options.poses_format);
     const std::vector<AffineMap> poses = io::parsePoses(io::readFileBytes(options.poses), format, options.poses);
     std::vector<std::string> lines(poses.size());
@@ -225,7 +225,7 @@ int runAllPairs(const ContactCommandOptions& options, const ContactOptions& cont
     if (!options.poses.empty() || !options.pose_b.empty())
         throw Error(Errc::Usage, "--all-pairs: the parts of A keep their places; give --poses and --pose-b only for A against B");
     const AffineMap pose = parsePoseOption(options.pose_a, "--pose-a");
-    const Parts a = readParts(options.a, "A");
+    const Parts a = readParts(options.a, "A", options.threads);
     const size_t n = a.shapes.size();
 
     const AllPairs found = allPairs(a.shapes, pose, options.margin, contact_options, options.threads);

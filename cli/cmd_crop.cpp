@@ -151,7 +151,7 @@ int runCrop(const CropCommandOptions& options) {
     }
 
     // The input: read last, so that the core's errors from here on name it.
-    io::ReadResult read = readInput(options.input);
+    io::ReadResult read = readInput(options.input, options.threads);
     printWarnings(read.report.warnings);
     Mesh& mesh = read.mesh;
     // Refused now rather than after the cut: the one write path refuses it too.

@@ -99,7 +99,7 @@ int runDecomposeByBones(const DecomposeCommandOptions& options) {
     const bool on_joints = write && (*write->format == io::Format::Gltf || *write->format == io::Format::Glb);
 
     const Clock::time_point start = Clock::now();
-    io::ReadResult read = readInput(options.input);
+    io::ReadResult read = readInput(options.input, options.threads);
     printWarnings(read.report.warnings);
     if (write) io::refuseInputOverwrite(options.output);
     const Mesh& mesh = read.mesh;
@@ -222,7 +222,7 @@ int runDecompose(const DecomposeCommandOptions& options) {
     }
 
     const Clock::time_point start = Clock::now();
-    io::ReadResult read = readInput(options.input);
+    io::ReadResult read = readInput(options.input, options.threads);
     printWarnings(read.report.warnings);
     // Refused now rather than after the work: the one write path refuses it too.
     if (write) io::refuseInputOverwrite(options.output);

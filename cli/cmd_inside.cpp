@@ -36,7 +36,7 @@ int runInside(const InsideOptions& options) {
         throw Error(Errc::Usage, "the mesh and the points cannot both come from stdin; give one of them as a file");
     const io::RecordFormat in_format = resolveRecordFormat(options.points, options.points_format);
 
-    const io::ReadResult read = readInput(options.input);
+    const io::ReadResult read = readInput(options.input, options.threads);
     printWarnings(read.report.warnings);
     const Mesh& mesh = read.mesh;
     const std::vector<Vec3> points = io::parsePoints(io::readFileBytes(options.points), in_format, options.points);

@@ -113,7 +113,7 @@ int runRaycast(const RaycastOptions& options) {
         throw Error(Errc::Usage, "-: the mesh and the rays cannot both come from stdin; give one of them as a file");
     const io::RecordFormat in_format = resolveRecordFormat(options.rays, options.rays_format);
 
-    const io::ReadResult read = readInput(options.input);
+    const io::ReadResult read = readInput(options.input, options.threads);
     printWarnings(read.report.warnings);
     const std::vector<Ray> rays = io::parseRays(io::readFileBytes(options.rays), in_format, options.rays);
 

@@ -60,7 +60,7 @@ Hulls readHulls(const ScoreCommandOptions& options, double tol) {
         for (const fs::path& f : files) {
             // Decision: one file is one hull, whatever parts it has.
             InputOptions one{f.string(), {}};
-            io::ReadResult read = readInput(one);
+            io::ReadResult read = readInput(one, options.threads);
             printWarnings(read.report.warnings);
             read.mesh.triangle_parts.clear();
             read.mesh.parts.clear();
@@ -81,7 +81,7 @@ Hulls readHulls(const ScoreCommandOptions& options, double tol) {
         out.input = io::Json{{"path", path}, {"kind", "folder"}, {"files", files.size()}};
         return out;
     }
-    io::ReadResult read = readInput(options.hulls);
+    io::ReadResult read = readInput(options.hulls, options.threads);
     printWarnings(read.report.warnings);
     out.parts = hullsOfParts(read.mesh, tol);
     if (out.parts.hulls.empty() && !out.parts.flat.empty())
@@ -100,7 +100,7 @@ int runScore(const ScoreCommandOptions& options) {
         throw Error(Errc::Usage, "MESH and HULLS: both are stdin; give at most one of them as -");
     const Clock::time_point start = Clock::now();
     std::vector<std::string> warnings;
-    io::ReadResult read = readInput(options.mesh);
+    io::ReadResult read = readInput(options.mesh, options.threads);
     printWarnings(read.report.warnings);
     const Aabb box = bounds(read.mesh);
     const double tol = absoluteTolerance(box, options.weld_rel);

@@ -389,7 +389,7 @@ int runSoft(const SoftOptions& given) {
     std::vector<PinRule> rules;
     for (const std::string& text : options.pins) rules.push_back(parsePin(text));
     const Vec3 gravity = vectorOption(options.gravity, "--gravity");
-    const io::ReadResult read = readInput(options.input);
+    const io::ReadResult read = readInput(options.input, options.threads);
     const Mesh& mesh = read.mesh;
     if (mesh.triangles.empty())
         throw Error(Errc::Geometry, options.input.path + ": has no triangles; a soft body needs a surface for its springs");

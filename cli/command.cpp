@@ -85,9 +85,10 @@ const std::string& errorSubject() { return subject(); }
 
 void setErrorSubject(const std::string& path) { subject() = path; }
 
-io::ReadResult readInput(const InputOptions& input) {
+io::ReadResult readInput(const InputOptions& input, int threads) {
     subject() = input.path == "-" ? "<stdin>" : input.path;
     io::ReadOptions options;
+    options.threads = threads;
     if (!input.format.empty()) options.format = io::parseFormat(input.format);
     return io::readMesh(input.path, options);
 }

@@ -67,8 +67,10 @@ io::WriteOptions meshWriteOptions(const std::string& output, const std::string& 
 // Format names for CLI11's IsMember.
 std::vector<std::string> formatNames();
 // Reads the command's input mesh, and makes its path the subject of the errors
-// the core raises about it (errorSubject).
-io::ReadResult readInput(const InputOptions& input);
+// the core raises about it (errorSubject). `threads` is the command's
+// --threads where it has one (0: one per core), for the readers that parse on
+// several (the mesh is the same on any number).
+io::ReadResult readInput(const InputOptions& input, int threads = 0);
 
 // The path of the input the command read ("<stdin>" for -), empty before any:
 // main.cpp puts it before a geometry or internal error's message, which the

@@ -16,12 +16,15 @@
 #include <cstring>
 #include <fstream>
 #include <iostream>
+#include <memory>
 #include <random>
 #include <system_error>
 
 #include "core/base/coordinate_range.h"
 #include "core/base/error.h"
+#include "core/base/parallel.h"
 #include "io/file_guard.h"
+#include "io/huge_pages.h"
 #include "io/readers.h"
 
 namespace solidkit::io {
@@ -123,6 +126,79 @@ std::string readRest(OpenInput& input, std::string bytes, const std::string& pat
     return bytes;
 }
 
+// Reads bytes [offset, offset + n) of `fd` into `out`; the count read (short
+// at the end of the file), or -1 on an error.
+int64_t readAt(int fd, char* out, size_t n, uint64_t offset) {
+    size_t done = 0;
+    while (done < n) {
+        const ssize_t got = ::pread(fd, out + done, n - done, static_cast<off_t>(offset + done));
+        if (got < 0 && errno == EINTR) continue;
+        if (got < 0) return -1;
+        if (got == 0) break;
+        done += static_cast<size_t>(got);
+    }
+    return static_cast<int64_t>(done);
+}
+
+// A mesh file's bytes, read whole: a buffer of the file's size, which the
+// read fills without writing it first (resizing a std::string zero-fills
+// every byte before the read writes it again), in huge pages where the kernel
+// gives them, in blocks read at once on up to `threads` threads (the copy out
+// of the page cache was a fifth of an OBJ read); or, for what grows as it is
+// read, a string.
+class InputBytes {
+public:
+    std::string_view view() const { return buffer_ ? std::string_view(buffer_.get(), size_) : std::string_view(grown_); }
+
+    static InputBytes read(OpenInput& input, const std::string& head, const std::string& path, int threads) {
+        InputBytes out;
+        const int fd = input.size && *input.size > head.size() ? ::open(path.c_str(), O_RDONLY | O_CLOEXEC) : -1;
+        if (fd < 0) {
+            out.grown_ = readRest(input, head, path);
+            return out;
+        }
+        const FileDescriptor closer{fd};
+        const auto size = static_cast<size_t>(*input.size);
+        out.buffer_.reset(new char[size]);  // note: default-initialised, not zeroed
+        out.size_ = size;
+        detail::adviseHugePages(out.buffer_.get(), size);
+        std::memcpy(out.buffer_.get(), head.data(), head.size());
+        constexpr size_t kBlock = size_t{16} << 20;
+        const size_t from = head.size(), rest = size - from;
+        // Per block: 0, the errno of a failed read, or -1 for a short one.
+        std::vector<int> outcome((rest + kBlock - 1) / kBlock, 0);
+        parallelChunks(rest, kBlock, threads, [&](size_t begin, size_t end) {
+            const int64_t got = readAt(fd, out.buffer_.get() + from + begin, end - begin, from + begin);
+            outcome[begin / kBlock] = got < 0 ? errno : static_cast<size_t>(got) != end - begin ? -1 : 0;
+        });
+        for (const int o : outcome) {
+            if (o > 0) detail::fail(path, std::string("read error (") + std::strerror(o) + ")", "check the file system");
+            if (o < 0) detail::fail(path, "read error (the file changed or shrank while it was read)", "check the file system");
+        }
+        // A file that grew while it was read: the rest too, as readRest reads it.
+        char more[1 << 16];
+        uint64_t offset = size;
+        for (int64_t got; (got = readAt(fd, more, sizeof more, offset)) > 0; offset += static_cast<uint64_t>(got)) {
+            if (out.buffer_) {
+                out.grown_.assign(out.buffer_.get(), size);
+                out.buffer_.reset();
+            }
+            out.grown_.append(more, static_cast<size_t>(got));
+        }
+        rememberInput(path);
+        return out;
+    }
+
+private:
+    struct FileDescriptor {
+        int fd;
+        ~FileDescriptor() { ::close(fd); }
+    };
+    std::unique_ptr<char[]> buffer_;
+    size_t size_ = 0;
+    std::string grown_;
+};
+
 }  // namespace
 
 std::string readFileBytes(const std::string& path) {
@@ -166,11 +242,11 @@ std::optional<Format> formatFromPath(const std::filesystem::path& path) {
 }
 
 ReadResult readMeshFromMemory(std::string_view bytes, Format format, const std::string& display_name,
-                              const std::filesystem::path& base_dir) {
+                              const std::filesystem::path& base_dir, int threads) {
     if (bytes.empty()) detail::fail(display_name, "is empty", "pass a non-empty mesh file");
     ReadResult result;
     switch (format) {
-        case Format::Obj: result = detail::readObj(bytes, display_name); break;
+        case Format::Obj: result = detail::readObj(bytes, display_name, {threads, 0}); break;
         case Format::Off: result = detail::readOff(bytes, display_name); break;
         case Format::Ply: result = detail::readPly(bytes, display_name); break;
         case Format::Stl: result = detail::readStl(bytes, display_name); break;
@@ -188,7 +264,7 @@ ReadResult readMesh(const std::string& path, const ReadOptions& options) {
         if (!options.format)
             throw Error(Errc::Usage, "-: stdin has no name to tell its format; pass --format (one of " + knownFormats() + ")");
         const std::string bytes = readFileBytes("-");
-        return readMeshFromMemory(bytes, *options.format, "<stdin>", std::filesystem::current_path());
+        return readMeshFromMemory(bytes, *options.format, "<stdin>", std::filesystem::current_path(), options.threads);
     }
     std::optional<Format> format = options.format ? options.format : formatFromPath(path);
     if (!format) {
@@ -207,9 +283,9 @@ ReadResult readMesh(const std::string& path, const ReadOptions& options) {
         if (!appendFrom(input.in, bytes, detail::kStlHeadBytes)) detail::fail(path, "read error", "check the file system");
         detail::checkStlSize(bytes, *input.size, path);
     }
-    bytes = readRest(input, std::move(bytes), path);
+    const InputBytes whole = InputBytes::read(input, bytes, path, options.threads);
     const std::filesystem::path dir = std::filesystem::path(path).parent_path();
-    return readMeshFromMemory(bytes, *format, path, dir.empty() ? std::filesystem::path(".") : dir);
+    return readMeshFromMemory(whole.view(), *format, path, dir.empty() ? std::filesystem::path(".") : dir, options.threads);
 }
 
 namespace {

@@ -43,6 +43,8 @@ std::vector<std::string_view> allFormatNames();
 
 struct ReadOptions {
     std::optional<Format> format;  // overrides the extension; required for "-" (stdin)
+    int threads = 0;               // for the readers that parse on several (OBJ); 0: one per core. The mesh
+                                   // and any error are the same on any number.
 };
 
 struct ReadReport {
@@ -79,7 +81,7 @@ ReadResult readMesh(const std::string& path, const ReadOptions& options = {});
 // Reads a mesh held in memory. `display_name` names it in messages; `base_dir`
 // resolves a glTF's external buffers (empty: external buffers are an error).
 ReadResult readMeshFromMemory(std::string_view bytes, Format format, const std::string& display_name,
-                              const std::filesystem::path& base_dir = {});
+                              const std::filesystem::path& base_dir = {}, int threads = 0);
 
 struct WriteOptions {
     std::optional<Format> format;  // overrides the extension; required for "-" (stdout)

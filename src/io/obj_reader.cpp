@@ -1,7 +1,7 @@
 // OBJ reader (Wavefront): solidkit's own, because OpenMesh 9 parses coordinates
 // as float32 and its read_mesh drops non-manifold faces.
 //
-// One pass over the bytes, line by line, std::from_chars for every number:
+// What it reads:
 //  - `v x y z [w]` positions (w and vertex colours ignored), `vt u [v]`, `vn x y z`;
 //  - `f` with `v`, `v/vt`, `v//vn`, `v/vt/vn` corners, 1-based or negative
 //    (relative to the elements defined so far) indices;
@@ -13,11 +13,31 @@
 // Mesh vertex i is the file's i-th `v`, so point clouds and indices survive; where
 // one position is used with several UV/normal combinations (seams), extra vertices
 // are appended. Polygons are triangulated after the whole file is read.
+//
+// How: the text is cut at line ends into ranges (a few MiB or more each; one
+// range for a small file), and every range is parsed on its own, on every
+// core, straight from a pointer: a line's first byte picks its statement,
+// std::from_chars parses each number (exact: correctly rounded to double). A
+// range knows neither the elements nor the lines before it, so it keeps what
+// depends on them apart: relative indices (resolved against its own counts,
+// finished when the ranges are joined), line numbers (its own, offset when
+// joined), `o`/`g` statements (by the count of faces before them), and its
+// first error (it stops there). The join walks the ranges in file order, so
+// the error reported is the first one in the file, as a reader of one line
+// after another would report it, and the mesh is the same bits whatever the
+// number of ranges (tests/io/obj_test.cpp reads files cut at every line).
 #include <algorithm>
+#include <atomic>
+#include <charconv>
 #include <cmath>
+#include <cstring>
+#include <optional>
+#include <utility>
 #include <unordered_map>
 
 #include "core/base/error.h"
+#include "core/base/parallel.h"
+#include "io/huge_pages.h"
 #include "io/polygons.h"
 #include "io/readers.h"
 #include "io/text_scan.h"
@@ -39,71 +59,215 @@ struct CornerEq {
     bool operator()(const Corner& a, const Corner& b) const { return a.v == b.v && a.vt == b.vt && a.vn == b.vn; }
 };
 
-class ObjParser {
-public:
-    explicit ObjParser(const std::string& name) : name_(name) {}
+// The three element lists a corner indexes.
+enum Member : uint8_t { kVertex, kUv, kNormal };
+constexpr const char* kSingular[] = {"vertex", "texture coordinate", "normal"};
+constexpr const char* kPlural[] = {"vertices", "texture coordinates", "normals"};
 
-    ReadResult parse(std::string_view bytes) {
-        LineCursor cursor(textOf(bytes, name_));
-        while (!cursor.atEnd()) {
-            const std::string_view line = cursor.next();
-            line_ = cursor.lineNumber();
-            Tokens tokens(line);
-            const std::string_view keyword = tokens.next();
-            if (keyword.empty() || keyword[0] == '#') continue;
-            if (keyword == "v") {
-                checkCount(positions_.size(), "vertices");
-                positions_.push_back(readVec3(tokens, "vertex"));
-            } else if (keyword == "f") {
-                readFace(tokens);
-            } else if (keyword == "vt") {
-                double u = 0, v = 0;
-                readNumber(tokens.next(), u, "texture coordinate");
-                const std::string_view tv = tokens.next();
-                if (!tv.empty()) readNumber(tv, v, "texture coordinate");
-                checkCount(uvs_.size(), "texture coordinates");
-                uvs_.push_back({u, v});
-            } else if (keyword == "vn") {
-                checkCount(normals_.size(), "normals");
-                normals_.push_back(readVec3(tokens, "normal"));
-            } else if (keyword == "o" || keyword == "g") {
-                std::string part(tokens.rest());
-                pending_part_ = part.empty() ? std::string(keyword == "o" ? "object" : "group") : part;
-                has_pending_part_ = true;
-            } else if (keyword == "l") {
-                ++line_statements_;
-            } else if (keyword == "p") {
-                ++point_statements_;
-            } else if (!isKnownStatement(keyword)) {
-                if (!isPrintable(keyword))
-                    fail(name_, "line " + std::to_string(line_) + " is not OBJ text (" + quoted(keyword) + ")",
-                         "is this a binary file with an .obj name?");
-                ++unknown_statements_;
+// A corner index given relative (negative): the range's own count at that
+// line plus `raw`, finished by adding the count of the ranges before (a
+// negative result reaches before the first element).
+struct Relative {
+    size_t corner;  // in the range's corner list; kDropped for a skipped short face's
+    uint32_t line;  // in the range
+    Member member;
+    int32_t raw;
+    int32_t local;  // the range's count + raw
+};
+constexpr size_t kDropped = SIZE_MAX;
+
+// `o` / `g`: the part the next face starts.
+struct PartStatement {
+    size_t faces_before;  // in the range
+    std::string name;
+};
+
+// The first error of a range: where, and the message's fact and fix.
+struct Failure {
+    uint32_t line;
+    std::string fact, fix;
+    const char* after_line = ": ";  // "line 7: <fact>", or "line 7 <fact>"
+};
+
+// One range of whole lines, parsed on its own.
+// note: a range holds at most kMaxRangeBytes, so its lines and corners fit in
+// 32 bits (every line is a byte at least, every corner two).
+struct Range {
+    std::string_view text;
+    uint32_t lines = 0;
+    std::vector<Vec3> positions;
+    std::vector<std::array<double, 2>> uvs;
+    std::vector<Vec3> normals;
+    std::vector<Corner> corners;
+    std::vector<uint32_t> face_ends;   // one past each face's last corner, in `corners` (faces are contiguous)
+    std::vector<uint32_t> face_lines;  // each face's line, in the range
+    std::vector<Relative> relative;
+    std::vector<PartStatement> parts;
+    int32_t max_index[3] = {-1, -1, -1};  // largest absolute (positive) index of each member
+    bool uses[3] = {false, false, false};  // some corner gives this member
+    size_t unknown_statements = 0;
+    size_t short_faces[3] = {0, 0, 0};  // `f` lines of 0, 1 and 2 corners, skipped
+    size_t line_statements = 0, point_statements = 0;
+    std::optional<Failure> failure;
+};
+
+constexpr size_t kMaxRangeBytes = size_t{1} << 26;  // 64 MiB
+// Below this a range is not worth a thread.
+constexpr size_t kMinRangeBytes = size_t{1} << 21;  // 2 MiB
+
+bool isKnownStatement(std::string_view k) {
+    return k == "usemtl" || k == "mtllib" || k == "s" || k == "vp" || k == "cstype" || k == "deg" || k == "curv" ||
+           k == "curv2" || k == "surf" || k == "parm" || k == "trim" || k == "hole" || k == "end" || k == "mg" ||
+           k == "lod" || k == "bevel" || k == "c_interp" || k == "d_interp" || k == "usemap" || k == "maplib" ||
+           k == "shadow_obj" || k == "trace_obj" || k == "ctech" || k == "stech";
+}
+
+bool isPrintable(std::string_view s) {
+    for (unsigned char c : s)
+        if (c < 32 || c == 127) return false;
+    return true;
+}
+
+// Thrown inside a range's parse at its first error (caught by parseRange).
+struct RangeError {};
+
+class RangeParser {
+public:
+    explicit RangeParser(Range& r) : r_(r) {}
+
+    void parse() {
+        reserve();
+        const char* p = r_.text.data();
+        const char* const end = p + r_.text.size();
+        try {
+            while (p < end) {
+                ++line_;
+                const char* eol = static_cast<const char*>(std::memchr(p, '\n', static_cast<size_t>(end - p)));
+                if (!eol) eol = end;
+                statement(p, eol);
+                p = eol + 1;
             }
+        } catch (const RangeError&) {
         }
-        return finish();
+        r_.lines = line_;
     }
 
 private:
-    static bool isKnownStatement(std::string_view k) {
-        return k == "usemtl" || k == "mtllib" || k == "s" || k == "vp" || k == "cstype" ||
-               k == "deg" || k == "curv" || k == "curv2" || k == "surf" || k == "parm" || k == "trim" || k == "hole" ||
-               k == "end" || k == "mg" || k == "lod" || k == "bevel" || k == "c_interp" || k == "d_interp" ||
-               k == "usemap" || k == "maplib" || k == "shadow_obj" || k == "trace_obj" || k == "ctech" || k == "stech";
-    }
-    static bool isPrintable(std::string_view s) {
-        for (unsigned char c : s)
-            if (c < 32 || c == 127) return false;
-        return true;
+    // Room for what the range holds, from the statements in 16 windows of
+    // 4 KiB spread over it, scaled to its size (and 10% more): files hold long
+    // runs of one statement (all `v`, then all `f`), and arrays grown by
+    // doubling copy themselves over and over.
+    void reserve() {
+        constexpr size_t kWindows = 16, kWindow = 4096;
+        size_t v = 0, vt = 0, vn = 0, faces = 0, corners = 0, sampled = 0;
+        const std::string_view text = r_.text;
+        for (size_t w = 0; w < kWindows; ++w) {
+            size_t at = text.size() * w / kWindows;
+            if (at > 0) at = text.find('\n', at - 1) + 1;  // the next whole line (npos + 1 is 0: none)
+            if (at == 0 && w > 0) break;
+            const size_t stop = std::min(text.size(), at + kWindow);
+            sampled += stop - at;
+            while (at < stop) {
+                size_t eol = text.find('\n', at);
+                if (eol == std::string_view::npos || eol > stop) eol = stop;
+                const std::string_view line = text.substr(at, eol - at);
+                if (line.size() > 2 && line[0] == 'v') {
+                    v += line[1] == ' ';
+                    vt += line[1] == 't';
+                    vn += line[1] == 'n';
+                } else if (line.size() > 2 && line[0] == 'f' && line[1] == ' ') {
+                    ++faces;
+                    for (size_t i = 1; i < line.size(); ++i) corners += isBlank(line[i - 1]) && !isBlank(line[i]);
+                }
+                at = eol + 1;
+            }
+        }
+        const double scale = 1.1 * static_cast<double>(text.size()) / static_cast<double>(std::max<size_t>(sampled, 1));
+        const auto scaled = [&](size_t n) { return static_cast<size_t>(static_cast<double>(n) * scale) + 16; };
+        reserveHuge(r_.positions, scaled(v));
+        reserveHuge(r_.uvs, scaled(vt));
+        reserveHuge(r_.normals, scaled(vn));
+        reserveHuge(r_.corners, scaled(corners));
+        reserveHuge(r_.face_ends, scaled(faces));
+        reserveHuge(r_.face_lines, scaled(faces));
     }
 
-    [[noreturn]] void lineError(const std::string& fact, const std::string& fix) {
-        fail(name_, "line " + std::to_string(line_) + ": " + fact, fix);
+    [[noreturn]] void lineError(std::string fact, std::string fix) {
+        r_.failure = Failure{line_, std::move(fact), std::move(fix)};
+        throw RangeError{};
     }
 
-    // Before adding one more element to `count` of them: OBJ indices are int32_t
-    // here, and mesh indices uint32_t.
-    void checkCount(size_t count, std::string_view what) { checkIndexLimit(count + 1, what, name_); }
+    // The statement on [p, eol): its keyword decides. The line is read from a
+    // pointer (at_ .. eol_), token by token, as Tokens reads it.
+    void statement(const char* p, const char* eol) {
+        at_ = p;
+        eol_ = eol;
+        const std::string_view keyword = token();
+        if (keyword.empty() || keyword[0] == '#') return;
+        if (keyword.size() == 1) {
+            switch (keyword[0]) {
+                case 'v': r_.positions.push_back(readVec3("vertex")); return;
+                case 'f': readFace(); return;
+                case 'o':
+                case 'g': {
+                    const std::string_view part = Tokens(std::string_view(at_, static_cast<size_t>(eol_ - at_))).rest();
+                    r_.parts.push_back({r_.face_ends.size(), part.empty() ? std::string(keyword[0] == 'o' ? "object" : "group")
+                                                                           : std::string(part)});
+                    return;
+                }
+                case 'l': ++r_.line_statements; return;
+                case 'p': ++r_.point_statements; return;
+                default: break;
+            }
+        } else if (keyword == "vt") {
+            const double u = number("texture coordinate");
+            double v = 0;
+            skipBlanks();
+            if (at_ < eol_) v = number("texture coordinate");
+            r_.uvs.push_back({u, v});
+            return;
+        } else if (keyword == "vn") {
+            r_.normals.push_back(readVec3("normal"));
+            return;
+        }
+        if (!isKnownStatement(keyword)) {
+            if (!isPrintable(keyword)) {
+                r_.failure = Failure{line_, "is not OBJ text (" + quoted(keyword) + ")",
+                                     "is this a binary file with an .obj name?", " "};
+                throw RangeError{};
+            }
+            ++r_.unknown_statements;
+        }
+    }
+
+    void skipBlanks() {
+        while (at_ < eol_ && isBlank(*at_)) ++at_;
+    }
+
+    // The next token of the line, or empty at its end.
+    std::string_view token() {
+        skipBlanks();
+        const char* start = at_;
+        while (at_ < eol_ && !isBlank(*at_)) ++at_;
+        return {start, static_cast<size_t>(at_ - start)};
+    }
+
+    // The next token as a finite double: std::from_chars straight from the
+    // line, the token's end checked after; anything else goes the way of
+    // readNumber for its message.
+    double number(const char* what) {
+        skipBlanks();
+        const char* b = at_;
+        if (b < eol_ && *b == '+') ++b;
+        double out = 0;
+        const auto [ptr, ec] = std::from_chars(b, eol_, out);
+        if (ec == std::errc() && ptr > b && (ptr == eol_ || isBlank(*ptr)) && std::isfinite(out)) {
+            at_ = ptr;
+            return out;
+        }
+        readNumber(token(), out, what);  // throws: the token is not a finite number
+        return out;
+    }
 
     void readNumber(std::string_view token, double& out, const char* what) {
         if (token.empty()) lineError(std::string(what) + " has too few numbers", "give x y z");
@@ -112,89 +276,289 @@ private:
             lineError(std::string(what) + " has a NaN or infinite value " + quoted(token), "fix or remove that line");
     }
 
-    Vec3 readVec3(Tokens& tokens, const char* what) {
+    Vec3 readVec3(const char* what) {
         Vec3 p;
-        readNumber(tokens.next(), p.x, what);
-        readNumber(tokens.next(), p.y, what);
-        readNumber(tokens.next(), p.z, what);
+        p.x = number(what);
+        p.y = number(what);
+        p.z = number(what);
         return p;
     }
 
-    // Resolves a 1-based or negative OBJ index against `count` elements so far.
-    int32_t resolve(std::string_view token, size_t count, const char* what) {
-        int32_t i = 0;
-        if (!parseInteger(token, i))
-            lineError(std::string("face has ") + quoted(token) + ", not an index (or one past 2^31)", "fix the line");
-        if (i == 0) lineError(std::string("face has ") + what + " index 0", "OBJ indices start at 1 (or are negative)");
-        if (i < 0) {
-            if (static_cast<uint64_t>(-static_cast<int64_t>(i)) > count)
-                lineError(std::string("face's relative ") + what + " index " + std::to_string(i) + " reaches before the first " + what,
-                          "only " + std::to_string(count) + " are defined above this line");
-            return static_cast<int32_t>(static_cast<int64_t>(count) + i);
+    // parseInteger's rule for all of [b, e) (a '+' skipped, then a decimal
+    // int32 with an optional '-'), inline: indices are most of a face.
+    static bool decimal(const char* b, const char* e, int32_t& out) {
+        if (b < e && *b == '+') ++b;
+        const bool negative = b < e && *b == '-';
+        if (negative) ++b;
+        if (b == e) return false;
+        int64_t v = 0;
+        for (; b < e; ++b) {
+            const auto d = static_cast<unsigned>(*b - '0');
+            if (d > 9) return false;
+            v = v * 10 + d;
+            if (v > int64_t{INT32_MAX} + 1) return false;
         }
+        if (!negative && v > INT32_MAX) return false;
+        out = static_cast<int32_t>(negative ? -v : v);
+        return true;
+    }
+
+    // Corner `corner`'s index of `member` from `token`: 1-based kept 0-based,
+    // negative kept relative to this range's count (a Relative entry).
+    int32_t index(std::string_view token, Member member, size_t corner) {
+        int32_t i = 0;
+        if (!decimal(token.data(), token.data() + token.size(), i))
+            lineError(std::string("face has ") + quoted(token) + ", not an index (or one past 2^31)", "fix the line");
+        if (i == 0)
+            lineError(std::string("face has ") + kSingular[member] + " index 0", "OBJ indices start at 1 (or are negative)");
+        face_uses_[member] = true;
+        if (i < 0) {
+            const size_t count = member == kVertex ? r_.positions.size() : member == kUv ? r_.uvs.size() : r_.normals.size();
+            // note: count < 2^31 in a range of kMaxRangeBytes, and i >= -2^31: no overflow.
+            const auto local = static_cast<int32_t>(static_cast<int64_t>(count) + i);
+            r_.relative.push_back({corner, line_, member, i, local});
+            return local;  // finished when the ranges are joined
+        }
+        face_max_[member] = std::max(face_max_[member], i - 1);
         return i - 1;  // forward references are checked once the file is read
     }
 
-    void readFace(Tokens& tokens) {
-        const size_t first = corners_.size();
-        for (std::string_view token = tokens.next(); !token.empty(); token = tokens.next()) {
-            Corner c{-1, -1, -1};
-            const size_t s1 = token.find('/');
-            c.v = resolve(token.substr(0, s1), positions_.size(), "vertex");
-            if (s1 != std::string_view::npos) {
-                const std::string_view rest = token.substr(s1 + 1);
-                const size_t s2 = rest.find('/');
-                const std::string_view vt = rest.substr(0, s2);
-                if (!vt.empty()) c.vt = resolve(vt, uvs_.size(), "texture coordinate");
-                if (s2 != std::string_view::npos && s2 + 1 < rest.size())
-                    c.vn = resolve(rest.substr(s2 + 1), normals_.size(), "normal");
+    // Most corners are `v`, `v/vt`, `v//vn` or `v/vt/vn` of positive indices:
+    // read in one go. False (nothing read) for anything else.
+    bool plainCorner(std::vector<Corner>& corners) {
+        const char* q = at_;
+        const auto digits = [&](int64_t& v) {
+            const char* start = q;
+            v = 0;
+            while (q < eol_ && static_cast<unsigned>(*q - '0') <= 9 && v <= INT32_MAX) v = v * 10 + (*q++ - '0');
+            return q > start && v >= 1 && v <= INT32_MAX;
+        };
+        int64_t index[3] = {0, 0, 0};
+        bool given[3] = {true, false, false};
+        if (!digits(index[kVertex])) return false;
+        if (q < eol_ && *q == '/') {
+            ++q;
+            if (q < eol_ && *q != '/') {
+                if (!digits(index[kUv])) return false;
+                given[kUv] = true;
             }
-            corners_.push_back(c);
+            if (q < eol_ && *q == '/') {
+                ++q;
+                if (!digits(index[kNormal])) return false;
+                given[kNormal] = true;
+            } else if (!given[kUv]) {
+                return false;
+            }
         }
-        const size_t corners = corners_.size() - first;
-        if (corners < 3) {
+        if (q < eol_ && !isBlank(*q)) return false;
+        Corner c{-1, -1, -1};
+        int32_t* field[3] = {&c.v, &c.vt, &c.vn};
+        for (int m = 0; m < 3; ++m) {
+            if (!given[m]) continue;
+            *field[m] = static_cast<int32_t>(index[m] - 1);
+            face_uses_[m] = true;
+            face_max_[m] = std::max(face_max_[m], *field[m]);
+        }
+        corners.push_back(c);
+        at_ = q;
+        return true;
+    }
+
+    void readFace() {
+        std::vector<Corner>& corners = r_.corners;
+        const size_t first = corners.size();
+        std::fill(std::begin(face_uses_), std::end(face_uses_), false);
+        std::fill(std::begin(face_max_), std::end(face_max_), -1);
+        for (;;) {
+            skipBlanks();
+            if (at_ == eol_) break;
+            if (plainCorner(corners)) continue;
+            // Anything else (relative indices, errors, odd slashes): split at its first two '/'.
+            const std::string_view token = this->token();
+            const char* const b = token.data();
+            const char* const e = b + token.size();
+            const size_t at = corners.size();
+            Corner c{-1, -1, -1};
+            const char* s1 = b;
+            while (s1 < e && *s1 != '/') ++s1;
+            c.v = index({b, static_cast<size_t>(s1 - b)}, kVertex, at);
+            if (s1 < e) {
+                const char* const r = s1 + 1;
+                const char* s2 = r;
+                while (s2 < e && *s2 != '/') ++s2;
+                if (s2 > r) c.vt = index({r, static_cast<size_t>(s2 - r)}, kUv, at);
+                if (s2 < e && s2 + 1 < e) c.vn = index({s2 + 1, static_cast<size_t>(e - s2 - 1)}, kNormal, at);
+            }
+            corners.push_back(c);
+        }
+        const size_t count = corners.size() - first;
+        if (count < 3) {
             // note: a point or a line segment, as `p` and `l` would write it (or
             // nothing at all): no surface to read, so it is skipped and counted, as
-            // assimp and trimesh skip it, not an error.
-            ++short_faces_[corners];
-            corners_.resize(first);
+            // assimp and trimesh skip it, not an error. Its relative indices are
+            // still checked when the ranges are joined (a reader of one line
+            // after another checks them as it reads them).
+            ++r_.short_faces[count];
+            for (auto it = r_.relative.rbegin(); it != r_.relative.rend() && it->corner != kDropped && it->corner >= first; ++it)
+                it->corner = kDropped;
+            corners.resize(first);
             return;
         }
-        for (size_t i = first; i < corners_.size(); ++i) {
-            const Corner& c = corners_[i];
-            has_attributes_ = has_attributes_ || c.vt >= 0 || c.vn >= 0;
-            max_vertex_ = std::max(max_vertex_, c.v);
-            max_vt_ = std::max(max_vt_, c.vt);
-            max_vn_ = std::max(max_vn_, c.vn);
+        r_.face_ends.push_back(static_cast<uint32_t>(corners.size()));
+        r_.face_lines.push_back(line_);
+        // Only faces kept count: a skipped segment's texture coordinates give the mesh none.
+        for (int m = 0; m < 3; ++m) {
+            r_.uses[m] = r_.uses[m] || face_uses_[m];
+            r_.max_index[m] = std::max(r_.max_index[m], face_max_[m]);
         }
-        // note: bounds the part ids (uint32_t, one part at most a face) too.
-        checkIndexLimit(face_ends_.size() + 1, "faces", name_);
-        face_ends_.push_back(corners_.size());
-        face_lines_.push_back(line_);
-        if (has_pending_part_) {
-            has_pending_part_ = false;
-            auto [it, inserted] = part_ids_.emplace(pending_part_, static_cast<uint32_t>(parts_.size()));
-            if (inserted) parts_.push_back(pending_part_);
-            current_part_ = it->second;
+    }
+
+    Range& r_;
+    uint32_t line_ = 0;
+    const char* at_ = nullptr;   // the line being read, from here
+    const char* eol_ = nullptr;  // to its end
+    bool face_uses_[3] = {false, false, false};  // of the face being read
+    int32_t face_max_[3] = {-1, -1, -1};
+};
+
+// The text cut into at most `ranges` ranges of whole lines, about as long as
+// one another.
+std::vector<Range> cut(std::string_view text, size_t ranges) {
+    std::vector<Range> out;
+    size_t begin = 0;
+    for (size_t k = 1; k <= ranges && begin < text.size(); ++k) {
+        size_t end = k == ranges ? text.size() : text.size() * k / ranges;
+        if (end <= begin) continue;
+        if (k < ranges) {
+            const size_t nl = text.find('\n', end - 1);
+            end = nl == std::string_view::npos ? text.size() : nl + 1;
         }
-        face_parts_.push_back(current_part_);
+        Range r;
+        r.text = text.substr(begin, end - begin);
+        out.push_back(std::move(r));
+        begin = end;
+    }
+    return out;
+}
+
+class ObjReader {
+public:
+    ObjReader(const std::string& name, const ObjSplit& split) : name_(name), split_(split) {}
+
+    ReadResult read(std::string_view bytes) {
+        const std::string_view text = textOf(bytes, name_);
+        const size_t threads = static_cast<size_t>(resolveThreads(split_.threads));
+        const size_t range_bytes = std::clamp<size_t>(split_.range_bytes, 1, kMaxRangeBytes);
+        size_t ranges = (text.size() + kMaxRangeBytes - 1) / kMaxRangeBytes;
+        // note: four ranges a thread, handed out as threads come free, even
+        // out what one statement costs against another (a `v` line is cheaper
+        // a byte than an `f` line, and files hold long runs of each).
+        if (split_.range_bytes > 0)
+            ranges = std::max(ranges, (text.size() + range_bytes - 1) / range_bytes);
+        else if (threads > 1)
+            ranges = std::max(ranges, std::min(4 * threads, text.size() / kMinRangeBytes));
+        ranges_ = cut(text, std::max<size_t>(ranges, 1));
+        parallelChunks(ranges_.size(), 1, split_.threads, [&](size_t r, size_t) { RangeParser(ranges_[r]).parse(); });
+        join();
+        return finish();
+    }
+
+private:
+    [[noreturn]] void lineError(size_t line, const std::string& fact, const std::string& fix) {
+        fail(name_, "line " + std::to_string(line) + ": " + fact, fix);
+    }
+
+    // The ranges as one file, in order: the first error in the file stops it.
+    void join() {
+        size_t count[3] = {0, 0, 0};  // elements before the range
+        size_t lines = 0, faces = 0, corners = 0;
+        for (Range& r : ranges_) {
+            for (const Relative& rel : r.relative) {
+                const int64_t global = static_cast<int64_t>(count[rel.member]) + rel.local;
+                if (global < 0)
+                    lineError(lines + rel.line,
+                              std::string("face's relative ") + kSingular[rel.member] + " index " + std::to_string(rel.raw) +
+                                  " reaches before the first " + kSingular[rel.member],
+                              "only " + std::to_string(global - rel.raw) + " are defined above this line");
+                if (rel.corner == kDropped) continue;
+                Corner& c = r.corners[rel.corner];
+                // note: below the count so far, which is checked below: fits in 32 bits.
+                (rel.member == kVertex ? c.v : rel.member == kUv ? c.vt : c.vn) = static_cast<int32_t>(global);
+            }
+            if (r.failure)
+                fail(name_, "line " + std::to_string(lines + r.failure->line) + r.failure->after_line + r.failure->fact,
+                     r.failure->fix);
+            count[kVertex] += r.positions.size();
+            count[kUv] += r.uvs.size();
+            count[kNormal] += r.normals.size();
+            for (int m = 0; m < 3; ++m) checkIndexLimit(count[m], kPlural[m], name_);
+            for (int m = 0; m < 3; ++m) max_index_[m] = std::max(max_index_[m], r.max_index[m]);
+            for (int m = 0; m < 3; ++m) uses_[m] = uses_[m] || r.uses[m];
+            for (const PartStatement& s : r.parts) parts_statements_.push_back({faces + s.faces_before, s.name});
+            range_lines_.push_back(lines);
+            range_faces_.push_back(faces);
+            range_corners_.push_back(corners);
+            lines += r.lines;
+            faces += r.face_ends.size();
+            corners += r.corners.size();
+            // note: bounds the part ids (uint32_t, one part at most a face) too.
+            checkIndexLimit(faces, "faces", name_);
+            unknown_statements_ += r.unknown_statements;
+            for (int k = 0; k < 3; ++k) short_faces_[k] += r.short_faces[k];
+            line_statements_ += r.line_statements;
+            point_statements_ += r.point_statements;
+        }
+        vertex_count_ = count[kVertex];
+        uv_count_ = count[kUv];
+        normal_count_ = count[kNormal];
+        face_count_ = faces;
+        corner_count_ = corners;
+    }
+
+    // Calls visit(line, corners, count) for every face in file order.
+    template <class Visit>
+    void forEachFace(Visit&& visit) const {
+        for (size_t r = 0; r < ranges_.size(); ++r) {
+            const Range& range = ranges_[r];
+            for (size_t f = 0, begin = 0; f < range.face_ends.size(); begin = range.face_ends[f++])
+                visit(range_lines_[r] + range.face_lines[f], range.corners.data() + begin, range.face_ends[f] - begin);
+        }
     }
 
     void checkForwardReferences() {
-        auto check = [&](int32_t max, size_t count, const char* what, const char* plural, auto member) {
-            if (max < static_cast<int64_t>(count)) return;
-            for (size_t f = 0, begin = 0; f < face_ends_.size(); begin = face_ends_[f++])
-                for (size_t i = begin; i < face_ends_[f]; ++i)
-                    if (corners_[i].*member >= static_cast<int64_t>(count)) {
-                        line_ = face_lines_[f];
-                        lineError(std::string("face indexes ") + what + " " + std::to_string(corners_[i].*member + 1) +
+        auto check = [&](Member member, size_t count, auto field) {
+            if (max_index_[member] < static_cast<int64_t>(count)) return;
+            forEachFace([&](size_t line, const Corner* c, size_t k) {
+                for (size_t i = 0; i < k; ++i)
+                    if (c[i].*field >= static_cast<int64_t>(count))
+                        lineError(line,
+                                  std::string("face indexes ") + kSingular[member] + " " + std::to_string(c[i].*field + 1) +
                                       " but the file defines " + std::to_string(count),
-                                  "fix the index or add the missing " + std::string(plural));
-                    }
+                                  "fix the index or add the missing " + std::string(kPlural[member]));
+            });
         };
-        check(max_vertex_, positions_.size(), "vertex", "vertices", &Corner::v);
-        check(max_vt_, uvs_.size(), "texture coordinate", "texture coordinates", &Corner::vt);
-        check(max_vn_, normals_.size(), "normal", "normals", &Corner::vn);
+        check(kVertex, vertex_count_, &Corner::v);
+        check(kUv, uv_count_, &Corner::vt);
+        check(kNormal, normal_count_, &Corner::vn);
+    }
+
+    // Each face's part: the name of the last `o`/`g` before it, parts numbered
+    // as their names first start a face; kNoPart before the first.
+    std::vector<uint32_t> faceParts(std::vector<std::string>& names) const {
+        std::vector<uint32_t> parts;
+        if (parts_statements_.empty()) return parts;
+        parts.assign(face_count_, kNoPart);
+        std::unordered_map<std::string, uint32_t> ids;
+        for (size_t s = 0; s < parts_statements_.size(); ++s) {
+            const size_t from = parts_statements_[s].faces_before;
+            const size_t to = s + 1 < parts_statements_.size() ? parts_statements_[s + 1].faces_before : face_count_;
+            if (to == from) continue;  // no face before the next statement: it names nothing
+            const auto [it, inserted] = ids.emplace(parts_statements_[s].name, static_cast<uint32_t>(names.size()));
+            if (inserted) names.push_back(parts_statements_[s].name);
+            std::fill(parts.begin() + static_cast<std::ptrdiff_t>(from), parts.begin() + static_cast<std::ptrdiff_t>(to),
+                      it->second);
+        }
+        return parts;
     }
 
     ReadResult finish() {
@@ -202,7 +566,7 @@ private:
         ReadResult result;
         result.report.reader = "solidkit";
         result.report.encoding = "ascii";
-        result.report.file_vertices = positions_.size();
+        result.report.file_vertices = vertex_count_;
         if (unknown_statements_ > 0)
             result.report.warnings.push_back(std::to_string(unknown_statements_) + " unrecognised OBJ statement(s) skipped");
         // note: one warning per kind, with the count: a scene can hold thousands.
@@ -217,99 +581,165 @@ private:
         skipped(short_faces_[0], "empty `f`", "", "");
         skipped(line_statements_, "`l`", "a polyline", "polylines");
         skipped(point_statements_, "`p`", "points", "points");
-        Mesh& mesh = result.mesh;
-        mesh.positions = std::move(positions_);
 
-        PolygonSoup soup;
-        soup.corners.reserve(corners_.size());
-        soup.offsets.reserve(face_ends_.size() + 1);
-        if (!has_attributes_) {
-            for (size_t f = 0, begin = 0; f < face_ends_.size(); begin = face_ends_[f++]) {
-                for (size_t i = begin; i < face_ends_[f]; ++i) soup.addCorner(static_cast<uint32_t>(corners_[i].v));
-                soup.endFace();
-            }
+        Mesh& mesh = result.mesh;
+        // One range's positions are moved, several copied into place on every core.
+        std::vector<size_t> range_positions;
+        for (size_t before = 0; const Range& r : ranges_) range_positions.push_back(std::exchange(before, before + r.positions.size()));
+        if (ranges_.size() == 1) {
+            mesh.positions = std::move(ranges_[0].positions);
         } else {
-            buildAttributeVertices(mesh, soup, result.report);
+            reserveHuge(mesh.positions, vertex_count_);
+            mesh.positions.resize(vertex_count_);
+            parallelChunks(ranges_.size(), 1, split_.threads, [&](size_t k, size_t) {
+                std::copy(ranges_[k].positions.begin(), ranges_[k].positions.end(),
+                          mesh.positions.begin() + static_cast<std::ptrdiff_t>(range_positions[k]));
+            });
         }
-        if (!parts_.empty()) {
+        // Each corner's mesh vertex: its `v`, or a seam copy (attributes).
+        std::vector<uint32_t> vertex(corner_count_);
+        adviseHugePages(vertex.data(), vertex.size() * sizeof(uint32_t));
+        if (uses_[kUv] || uses_[kNormal]) {
+            attributeVertices(mesh, vertex, result.report);
+        } else {
+            parallelChunks(ranges_.size(), 1, split_.threads, [&](size_t k, size_t) {
+                const Range& r = ranges_[k];
+                uint32_t* out = vertex.data() + range_corners_[k];
+                for (size_t i = 0; i < r.corners.size(); ++i) out[i] = static_cast<uint32_t>(r.corners[i].v);
+            });
+        }
+        std::vector<std::string> names;
+        std::vector<uint32_t> face_parts = faceParts(names);
+        if (!names.empty()) {
             // Faces before the first `o`/`g` form an unnamed part of their own.
-            for (uint32_t& p : face_parts_)
-                if (p == kNoPart) p = static_cast<uint32_t>(parts_.size());
-            for (const std::string& p : parts_) mesh.parts.push_back(Part{p});
-            if (face_parts_.size() > 0 && std::find(face_parts_.begin(), face_parts_.end(), parts_.size()) != face_parts_.end())
-                mesh.parts.push_back(Part{});
-            triangulateInto(soup, face_parts_, mesh, result.report);
+            bool unnamed = false;
+            for (uint32_t& part : face_parts)
+                if (part == kNoPart) part = static_cast<uint32_t>(names.size()), unnamed = true;
+            for (const std::string& n : names) mesh.parts.push_back(Part{n});
+            if (unnamed) mesh.parts.push_back(Part{});
         } else {
-            triangulateInto(soup, {}, mesh, result.report);
+            face_parts.clear();
         }
+        if (corner_count_ == 3 * face_count_) {
+            // Every face a triangle: the mesh's triangles as they stand.
+            reserveHuge(mesh.triangles, face_count_);
+            mesh.triangles.resize(face_count_);
+            parallelChunks(face_count_, size_t{1} << 16, split_.threads, [&](size_t begin, size_t end) {
+                for (size_t f = begin; f < end; ++f) mesh.triangles[f] = {vertex[3 * f], vertex[3 * f + 1], vertex[3 * f + 2]};
+            });
+            result.report.polygons += face_count_;  // as triangulateInto counts them
+            mesh.triangle_parts = std::move(face_parts);
+            return result;
+        }
+        PolygonSoup soup;
+        soup.corners = std::move(vertex);
+        soup.offsets.resize(face_count_ + 1);
+        parallelChunks(ranges_.size(), 1, split_.threads, [&](size_t k, size_t) {
+            const Range& r = ranges_[k];
+            size_t* offsets = soup.offsets.data() + range_faces_[k] + 1;
+            for (size_t f = 0; f < r.face_ends.size(); ++f) offsets[f] = range_corners_[k] + r.face_ends[f];
+        });
+        triangulateInto(soup, face_parts, mesh, result.report);
         return result;
     }
 
-    // One mesh vertex per distinct (v, vt, vn): vertex v keeps the first combination
-    // it is used with; every other combination gets an appended vertex.
-    void buildAttributeVertices(Mesh& mesh, PolygonSoup& soup, ReadReport& report) {
-        const size_t base = mesh.positions.size();
-        const bool with_uv = max_vt_ >= 0, with_normal = max_vn_ >= 0;
-        std::vector<Corner> first(base, Corner{-2, -2, -2});
-        std::unordered_map<Corner, uint32_t, CornerHash, CornerEq> extra;
-        if (with_uv) mesh.uvs.assign(base, {0.0, 0.0});
-        if (with_normal) mesh.normals.assign(base, Vec3{});
-        auto setAttributes = [&](size_t vertex, const Corner& c) {
-            // note: OBJ's v axis points up, solidkit's (glTF's) down.
-            if (with_uv && c.vt >= 0) mesh.uvs[vertex] = {uvs_[c.vt][0], 1.0 - uvs_[c.vt][1]};
-            if (with_normal && c.vn >= 0) mesh.normals[vertex] = normals_[c.vn];
+    // One mesh vertex per distinct (v, vt, vn): vertex v keeps the first
+    // combination it is used with (in file order); every other combination
+    // gets an appended vertex, numbered in the order it is first met. On every
+    // core: the first use of each vertex is a minimum (the same whatever the
+    // order it is found in), a corner is its vertex's when it matches that
+    // use, and only the others, the seams, are numbered in file order.
+    void attributeVertices(Mesh& mesh, std::vector<uint32_t>& vertex, ReadReport& report) {
+        // Element i of a list kept per range, `before` the counts ahead of each range.
+        const auto at = [&](const std::vector<size_t>& before, size_t i) {
+            const size_t k = static_cast<size_t>(std::upper_bound(before.begin(), before.end(), i) - before.begin()) - 1;
+            return std::pair{k, i - before[k]};
         };
-        for (size_t f = 0, begin = 0; f < face_ends_.size(); begin = face_ends_[f++]) {
-            for (size_t i = begin; i < face_ends_[f]; ++i) {
-                const Corner& c = corners_[i];
-                Corner& owner = first[c.v];
-                if (owner.v == -2) {
-                    owner = c;
-                    setAttributes(c.v, c);
-                    soup.addCorner(static_cast<uint32_t>(c.v));
-                } else if (CornerEq{}(owner, c)) {
-                    soup.addCorner(static_cast<uint32_t>(c.v));
-                } else {
-                    auto [it, inserted] = extra.emplace(c, static_cast<uint32_t>(mesh.positions.size()));
-                    if (inserted) {
-                        checkIndexLimit(mesh.positions.size() + 1, "vertices (seam copies included)", name_);
-                        mesh.positions.push_back(mesh.positions[c.v]);
-                        if (with_uv) mesh.uvs.push_back({0.0, 0.0});
-                        if (with_normal) mesh.normals.push_back(Vec3{});
-                        setAttributes(it->second, c);
-                    }
-                    soup.addCorner(it->second);
+        std::vector<size_t> range_uvs, range_normals;
+        for (size_t u = 0, n = 0; const Range& r : ranges_) {
+            range_uvs.push_back(std::exchange(u, u + r.uvs.size()));
+            range_normals.push_back(std::exchange(n, n + r.normals.size()));
+        }
+        const auto corner = [&](size_t g) -> const Corner& {
+            const auto [k, i] = at(range_corners_, g);
+            return ranges_[k].corners[i];
+        };
+        const size_t base = mesh.positions.size();
+        constexpr uint64_t kUnused = UINT64_MAX;
+        std::vector<uint64_t> first(base, kUnused);  // each vertex's first corner
+        parallelChunks(ranges_.size(), 1, split_.threads, [&](size_t k, size_t) {
+            const std::vector<Corner>& corners = ranges_[k].corners;
+            for (size_t i = 0; i < corners.size(); ++i) {
+                const uint64_t g = range_corners_[k] + i;
+                std::atomic_ref<uint64_t> slot(first[static_cast<size_t>(corners[i].v)]);
+                for (uint64_t seen = slot.load(std::memory_order_relaxed); g < seen && !slot.compare_exchange_weak(seen, g);) {
                 }
             }
-            soup.endFace();
+        });
+        constexpr uint32_t kSeam = UINT32_MAX;
+        parallelChunks(ranges_.size(), 1, split_.threads, [&](size_t k, size_t) {
+            const std::vector<Corner>& corners = ranges_[k].corners;
+            uint32_t* out = vertex.data() + range_corners_[k];
+            for (size_t i = 0; i < corners.size(); ++i) {
+                const Corner& c = corners[i];
+                const uint64_t owner = first[static_cast<size_t>(c.v)];
+                const bool own = owner == range_corners_[k] + i || CornerEq{}(corner(owner), c);
+                out[i] = own ? static_cast<uint32_t>(c.v) : kSeam;
+            }
+        });
+        const bool with_uv = uses_[kUv], with_normal = uses_[kNormal];
+        if (with_uv) mesh.uvs.assign(base, {0.0, 0.0});
+        if (with_normal) mesh.normals.assign(base, Vec3{});
+        auto setAttributes = [&](size_t v, const Corner& c) {
+            // note: OBJ's v axis points up, solidkit's (glTF's) down.
+            if (with_uv && c.vt >= 0) {
+                const auto [k, i] = at(range_uvs, static_cast<size_t>(c.vt));
+                mesh.uvs[v] = {ranges_[k].uvs[i][0], 1.0 - ranges_[k].uvs[i][1]};
+            }
+            if (with_normal && c.vn >= 0) {
+                const auto [k, i] = at(range_normals, static_cast<size_t>(c.vn));
+                mesh.normals[v] = ranges_[k].normals[i];
+            }
+        };
+        parallelChunks(base, size_t{1} << 16, split_.threads, [&](size_t begin, size_t end) {
+            for (size_t v = begin; v < end; ++v)
+                if (first[v] != kUnused) setAttributes(v, corner(first[v]));
+        });
+        std::unordered_map<Corner, uint32_t, CornerHash, CornerEq> extra;
+        for (size_t g = 0; g < vertex.size(); ++g) {
+            if (vertex[g] != kSeam) continue;
+            const Corner& c = corner(g);
+            auto [it, inserted] = extra.emplace(c, static_cast<uint32_t>(mesh.positions.size()));
+            if (inserted) {
+                checkIndexLimit(mesh.positions.size() + 1, "vertices (seam copies included)", name_);
+                mesh.positions.push_back(mesh.positions[c.v]);
+                if (with_uv) mesh.uvs.push_back({0.0, 0.0});
+                if (with_normal) mesh.normals.push_back(Vec3{});
+                setAttributes(it->second, c);
+            }
+            vertex[g] = it->second;
         }
         report.seam_vertices = mesh.positions.size() - base;
     }
 
-    const std::string& name_;
-    size_t line_ = 0;
-    std::vector<Vec3> positions_;
-    std::vector<std::array<double, 2>> uvs_;
-    std::vector<Vec3> normals_;
-    std::vector<Corner> corners_;
-    std::vector<size_t> face_ends_;
-    std::vector<size_t> face_lines_;
-    std::vector<uint32_t> face_parts_;
-    std::vector<std::string> parts_;
-    std::unordered_map<std::string, uint32_t> part_ids_;
-    std::string pending_part_;
-    bool has_pending_part_ = false;
     static constexpr uint32_t kNoPart = UINT32_MAX;
-    uint32_t current_part_ = kNoPart;
-    bool has_attributes_ = false;
-    int32_t max_vertex_ = -1, max_vt_ = -1, max_vn_ = -1;
+    const std::string& name_;
+    ObjSplit split_;
+    std::vector<Range> ranges_;
+    std::vector<size_t> range_lines_, range_faces_, range_corners_;  // before each range
+    std::vector<PartStatement> parts_statements_;
+    int32_t max_index_[3] = {-1, -1, -1};
+    bool uses_[3] = {false, false, false};
+    size_t vertex_count_ = 0, uv_count_ = 0, normal_count_ = 0, face_count_ = 0, corner_count_ = 0;
     size_t unknown_statements_ = 0;
-    size_t short_faces_[3] = {0, 0, 0};  // `f` lines of 0, 1 and 2 corners, skipped
+    size_t short_faces_[3] = {0, 0, 0};
     size_t line_statements_ = 0, point_statements_ = 0;
 };
 
 }  // namespace
 
-ReadResult readObj(std::string_view bytes, const std::string& name) { return ObjParser(name).parse(bytes); }
+ReadResult readObj(std::string_view bytes, const std::string& name, const ObjSplit& split) {
+    return ObjReader(name, split).read(bytes);
+}
 
 }  // namespace solidkit::io::detail

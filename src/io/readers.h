@@ -13,7 +13,15 @@
 
 namespace solidkit::io::detail {
 
-ReadResult readObj(std::string_view bytes, const std::string& name);
+// How the OBJ reader cuts its text into ranges parsed at once: on up to
+// `threads` threads (0: one per core), in ranges of `range_bytes` (0: a few MiB
+// at least, one per thread). The mesh and any error are the same for every
+// choice; tests cut small texts at every line to show it.
+struct ObjSplit {
+    int threads = 0;
+    size_t range_bytes = 0;
+};
+ReadResult readObj(std::string_view bytes, const std::string& name, const ObjSplit& split = {});
 ReadResult readOff(std::string_view bytes, const std::string& name);
 ReadResult readPly(std::string_view bytes, const std::string& name);
 ReadResult readStl(std::string_view bytes, const std::string& name);

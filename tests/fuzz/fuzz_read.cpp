@@ -5,14 +5,43 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
+#include <string>
 #include <string_view>
 
 #include "core/base/error.h"
 #include "io/mesh_io.h"
+#include "io/readers.h"
+
+namespace {
+
+// OBJ is parsed in ranges of lines at once (io/readers.h, ObjSplit): cut into
+// ranges of 7 bytes, the same bytes must read into the same mesh, or fail
+// with the same message.
+void expectTheSameInRanges(std::string_view bytes) {
+    using solidkit::io::detail::readObj;
+    std::string whole, cut;
+    solidkit::Mesh a, b;
+    try {
+        a = readObj(bytes, "fuzz", {1, bytes.size()}).mesh;
+    } catch (const solidkit::Error& e) {
+        whole = e.what();
+    }
+    try {
+        b = readObj(bytes, "fuzz", {1, 7}).mesh;
+    } catch (const solidkit::Error& e) {
+        cut = e.what();
+    }
+    if (whole != cut || a.positions != b.positions || a.triangles != b.triangles || a.uvs != b.uvs ||
+        a.normals != b.normals || a.triangle_parts != b.triangle_parts)
+        std::abort();
+}
+
+}  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     using solidkit::io::Format;
     const std::string_view bytes(reinterpret_cast<const char*>(data), size);
+    if constexpr (Format::SOLIDKIT_FUZZ_FORMAT == Format::Obj) expectTheSameInRanges(bytes);
     try {
         // An empty base_dir: external glTF buffers are refused, never looked up on disk.
         const auto result = solidkit::io::readMeshFromMemory(bytes, Format::SOLIDKIT_FUZZ_FORMAT, "fuzz");

@@ -1,6 +1,11 @@
 // OBJ reader: precision, every face kept, polygons, attributes, parts, errors.
 #include <gtest/gtest.h>
 
+#include <string>
+#include <vector>
+
+#include "core/base/error.h"
+#include "io/readers.h"
 #include "io_test_util.h"
 
 namespace solidkit {
@@ -9,6 +14,57 @@ namespace {
 using io::Format;
 using test::expectError;
 using test::readString;
+
+// A text that uses everything the reader knows, over a few hundred lines:
+// relative and absolute indices of all three lists, polygons, seams, parts
+// named before faces and before nothing, short faces, comments, CRLF, blank
+// lines, unknown and skipped statements.
+std::string everyStatement() {
+    std::string s = "# every statement\r\nmtllib m.mtl\n\n";
+    for (int block = 0; block < 12; ++block) {
+        const int b = block * 8;  // vertices before this block
+        for (int i = 0; i < 8; ++i)
+            s += "v " + std::to_string(block * 1.25 + i * 0.1) + " " + std::to_string(i % 3) + ".0625 " +
+                 std::to_string(-i) + "e-3\n";
+        s += "vt 0." + std::to_string(block) + " 0.5\nvt 0.25 0." + std::to_string(block) + "\nvn 0 0 1\n";
+        if (block % 3 == 0) s += "o part" + std::to_string(block % 2) + "\n";
+        if (block % 4 == 1) s += "g\n";
+        if (block == 5) s += "o named_but_empty\n";
+        s += "usemtl a\ns 1\n   \t\n";
+        s += "f " + std::to_string(b + 1) + " " + std::to_string(b + 2) + " " + std::to_string(b + 3) + "\n";
+        s += "f -8 -7 -5 -6\n";  // a quad, relative
+        s += "f " + std::to_string(b + 5) + "/1 " + std::to_string(b + 6) + "/-1 " + std::to_string(b + 7) + "/2/1\r\n";
+        s += "f -3//-1 -2//1 -1//-1\n";
+        s += "f 1 2\nf 3\nf\nl 1 2 3\np 4\nvp 0.5\nfrobnicate 3\n";
+        if (block > 0) s += "f " + std::to_string(b) + " " + std::to_string(b + 1) + " -1 -3 -5\n";  // a pentagon across blocks
+    }
+    return s;
+}
+
+void expectSameRead(const io::ReadResult& a, const io::ReadResult& b, const std::string& what) {
+    EXPECT_EQ(a.mesh.positions, b.mesh.positions) << what;
+    EXPECT_EQ(a.mesh.triangles, b.mesh.triangles) << what;
+    EXPECT_EQ(a.mesh.uvs, b.mesh.uvs) << what;
+    EXPECT_EQ(a.mesh.normals, b.mesh.normals) << what;
+    EXPECT_EQ(a.mesh.triangle_parts, b.mesh.triangle_parts) << what;
+    ASSERT_EQ(a.mesh.parts.size(), b.mesh.parts.size()) << what;
+    for (size_t i = 0; i < a.mesh.parts.size(); ++i) EXPECT_EQ(a.mesh.parts[i].name, b.mesh.parts[i].name) << what;
+    EXPECT_EQ(a.report.warnings, b.report.warnings) << what;
+    EXPECT_EQ(a.report.file_vertices, b.report.file_vertices) << what;
+    EXPECT_EQ(a.report.polygons, b.report.polygons) << what;
+    EXPECT_EQ(a.report.polygons_triangulated, b.report.polygons_triangulated) << what;
+    EXPECT_EQ(a.report.seam_vertices, b.report.seam_vertices) << what;
+}
+
+// The message of the error reading `text` in ranges of `range_bytes`, or "" when none.
+std::string errorOf(const std::string& text, size_t range_bytes, int threads) {
+    try {
+        io::detail::readObj(text, "cut.obj", {threads, range_bytes});
+    } catch (const Error& e) {
+        return e.what();
+    }
+    return "";
+}
 
 // OpenMesh would round this to 1000000.125; the file's digits must survive.
 TEST(ObjReader, KeepsFullDoublePrecision) {
@@ -159,6 +215,58 @@ TEST(ObjReader, SkippedFacesStartNoPartAndKeepIndexChecks) {
     expectError([] { readString("v 0 0 0\nv 1 0 0\nf 1 x\n", Format::Obj); }, Errc::InvalidInput,
                 "line 3: face has 'x', not an index");
     expectError([] { readString("v 0 0 0\nf 0 1\n", Format::Obj); }, Errc::InvalidInput, "index 0");
+}
+
+// The reader parses ranges of lines at once (readers.h, ObjSplit). Cut
+// anywhere, down to a range per line, it must read what one range reads.
+TEST(ObjReader, CutIntoRangesAnywhereItReadsTheSame) {
+    const std::string text = everyStatement();
+    const io::ReadResult whole = io::detail::readObj(text, "cut.obj", {1, text.size()});
+    // What the text holds, counted from how it was written: 96 vertices; per
+    // block a triangle, a quad, two attribute triangles, and a pentagon after the first.
+    EXPECT_EQ(whole.mesh.positions.size() - whole.report.seam_vertices, 96u);
+    EXPECT_EQ(whole.report.polygons, 12u * 4 + 11);
+    EXPECT_EQ(whole.mesh.triangles.size(), 12u * 5 + 11 * 3);
+    EXPECT_GT(whole.report.seam_vertices, 0u);
+    ASSERT_FALSE(whole.mesh.parts.empty());
+    for (const size_t range : {1, 2, 7, 40, 333, 4096})
+        for (const int threads : {1, 2, 3})
+            expectSameRead(io::detail::readObj(text, "cut.obj", {threads, range}), whole,
+                           "ranges of " + std::to_string(range) + " bytes, " + std::to_string(threads) + " threads");
+}
+
+// Cut anywhere, the error is the first one in the file, with its line.
+TEST(ObjReader, CutIntoRangesTheFirstErrorInTheFileIsReported) {
+    const std::string good = everyStatement();
+    size_t lines = 0;
+    for (const char c : good) lines += c == '\n';
+    const std::string at = "line " + std::to_string(lines + 1) + ": ";
+    struct Case {
+        std::string tail, message;
+    };
+    const std::vector<Case> cases = {
+        {"v 1 2 x\n", "cut.obj: " + at + "vertex has 'x', not a number; fix the line"},
+        {"f -1 -2 -100000\n", "cut.obj: " + at + "face's relative vertex index -100000 reaches before the first vertex; "
+                                                 "only 96 are defined above this line"},
+        // The relative index on that line comes before its bad token.
+        {"f -100000 x\n", "cut.obj: " + at + "face's relative vertex index -100000 reaches before the first vertex"},
+        {"f 1 -5000 \nv 1 2 x\n", "cut.obj: " + at + "face's relative vertex index -5000"},  // a short face's too
+        {"f 1 2 999\nv 1 2 x\n", "cut.obj: line " + std::to_string(lines + 2) + ": vertex has 'x'"},
+        {"f 1 2 999\n", "cut.obj: " + at + "face indexes vertex 999 but the file defines 96"},
+        {std::string("\x01\x02 3\n"), "cut.obj: line " + std::to_string(lines + 1) + " is not OBJ text ('?" "?')"},
+    };
+    for (const Case& c : cases) {
+        const std::string text = good + c.tail;
+        const std::string one = errorOf(text, text.size(), 1);
+        EXPECT_EQ(one.substr(0, c.message.size()), c.message) << c.tail;
+        // And with more text after it, some of it bad: whatever comes first, the cut changes nothing.
+        const std::string longer = text + good + "v 1 2 y\n";
+        for (const size_t range : {1, 5, 64, 1000})
+            for (const int threads : {1, 2}) {
+                EXPECT_EQ(errorOf(text, range, threads), one) << c.tail << " in ranges of " << range;
+                EXPECT_EQ(errorOf(longer, range, threads), errorOf(longer, longer.size(), 1)) << c.tail << " in ranges of " << range;
+            }
+    }
 }
 
 }  // namespace
