@@ -21,6 +21,8 @@
 #include <charconv>
 #include <cmath>
 #include <cstring>
+#include <utility>
+#include <vector>
 
 #include "core/base/error.h"
 #include "io/polygons.h"
@@ -245,6 +247,32 @@ void checkHeaderAgainstBody(const Header& header, std::string_view bytes, const 
 }
 
 // Values of one body, ASCII or binary, read in declaration order.
+template <class T>
+T load(const char* p) {
+    T v;
+    std::memcpy(&v, p, sizeof v);
+    return v;
+}
+
+// The binary value of `type` at `p` (its bytes reversed first when `swap`), as a double.
+inline double decode(Scalar type, const char* p, bool swap) {
+    unsigned char b[8];
+    const size_t n = sizeOf(type);
+    std::memcpy(b, p, n);
+    if (swap) std::reverse(b, b + n);
+    switch (type) {
+        case Scalar::I8: return static_cast<int8_t>(b[0]);
+        case Scalar::U8: return b[0];
+        case Scalar::I16: { int16_t v; std::memcpy(&v, b, 2); return v; }
+        case Scalar::U16: { uint16_t v; std::memcpy(&v, b, 2); return v; }
+        case Scalar::I32: { int32_t v; std::memcpy(&v, b, 4); return v; }
+        case Scalar::U32: { uint32_t v; std::memcpy(&v, b, 4); return v; }
+        case Scalar::F32: { float v; std::memcpy(&v, b, 4); return v; }
+        case Scalar::F64: { double v; std::memcpy(&v, b, 8); return v; }
+    }
+    return 0;
+}
+
 class BodyReader {
 public:
     BodyReader(std::string_view body, Encoding encoding, const std::string& name)
@@ -264,24 +292,16 @@ public:
         }
         const size_t n = sizeOf(type);
         if (remaining() < n) return false;
-        unsigned char b[8];
-        std::memcpy(b, p_, n);
+        out = decode(type, p_, swapped());
         p_ += n;
-        if ((encoding_ == Encoding::BinaryBE) == (std::endian::native == std::endian::little)) std::reverse(b, b + n);
-        switch (type) {
-            case Scalar::I8: out = static_cast<int8_t>(b[0]); break;
-            case Scalar::U8: out = b[0]; break;
-            case Scalar::I16: { int16_t v; std::memcpy(&v, b, 2); out = v; break; }
-            case Scalar::U16: { uint16_t v; std::memcpy(&v, b, 2); out = v; break; }
-            case Scalar::I32: { int32_t v; std::memcpy(&v, b, 4); out = v; break; }
-            case Scalar::U32: { uint32_t v; std::memcpy(&v, b, 4); out = v; break; }
-            case Scalar::F32: { float v; std::memcpy(&v, b, 4); out = v; break; }
-            case Scalar::F64: { double v; std::memcpy(&v, b, 8); out = v; break; }
-        }
         return true;
     }
 
     size_t remaining() const { return static_cast<size_t>(end_ - p_); }
+    const char* position() const { return p_; }
+    void skip(size_t n) { p_ += n; }  // n <= remaining()
+    // Binary: the body's byte order is not the machine's.
+    bool swapped() const { return (encoding_ == Encoding::BinaryBE) == (std::endian::native == std::endian::little); }
     // True when only blanks and line ends are left.
     bool onlyBlanksLeft() const {
         return std::all_of(p_, end_, [](char c) { return isBlank(c) || c == '\n'; });
@@ -345,6 +365,110 @@ void appendVertex(const std::vector<double>& row, const VertexLayout& layout, ui
     if (mesh.uvs.capacity() > 0) mesh.uvs.push_back({row[layout.u], 1.0 - row[layout.v]});
 }
 
+// Binary records of `element` read in bulk, where their layout allows it:
+// records of fixed size (no list: read in place, the vertex's coordinates
+// and attributes picked out), or faces whose one property is their list of
+// integer corner indices. Returns the first record it did not read; the
+// general loop reads from there, so a record that breaks a rule (a short
+// body, a NaN, an index out of range) is read, and reported, as it reads
+// any record.
+uint64_t readBinaryRecords(const Element& element, bool is_vertex, bool is_face, const VertexLayout& layout,
+                           uint64_t vertex_count, BodyReader& body, Mesh& mesh, PolygonSoup& soup) {
+    const bool swap = body.swapped();
+    const std::vector<Property>& properties = element.properties;
+    const bool fixed = std::none_of(properties.begin(), properties.end(), [](const Property& p) { return p.is_list; });
+    if (fixed) {
+        std::vector<size_t> offset(properties.size());
+        size_t size = 0;
+        for (size_t k = 0; k < properties.size(); ++k) offset[k] = std::exchange(size, size + sizeOf(properties[k].type));
+        if (size == 0) return element.count;  // records of nothing
+        if (body.remaining() / size < element.count) return 0;  // short: the general loop says where
+        const auto count = static_cast<size_t>(element.count);
+        const char* const records = body.position();
+        size_t r = 0;
+        if (is_vertex) {
+            const auto value = [&](const char* record, int k) {
+                return decode(properties[static_cast<size_t>(k)].type, record + offset[static_cast<size_t>(k)], swap);
+            };
+            const bool normals = mesh.normals.capacity() > 0, uvs = mesh.uvs.capacity() > 0;
+            const auto type = [&](int k) { return properties[static_cast<size_t>(k)].type; };
+            // note: the common layout, positions alone of one type in the machine's
+            // byte order, loaded as they are (the same values decode gives).
+            const auto plain = [&]<class T>(T) {
+                const size_t ox = offset[static_cast<size_t>(layout.x)], oy = offset[static_cast<size_t>(layout.y)],
+                             oz = offset[static_cast<size_t>(layout.z)];
+                for (; r < count; ++r) {
+                    const char* record = records + r * size;
+                    const Vec3 p{static_cast<double>(load<T>(record + ox)), static_cast<double>(load<T>(record + oy)),
+                                 static_cast<double>(load<T>(record + oz))};
+                    if (!isFinite(p)) break;
+                    mesh.positions.push_back(p);
+                }
+            };
+            if (!swap && !normals && !uvs && type(layout.x) == type(layout.y) && type(layout.x) == type(layout.z)) {
+                if (type(layout.x) == Scalar::F32) plain(float{});
+                if (type(layout.x) == Scalar::F64) plain(double{});
+            }
+            for (; r < count; ++r) {
+                const char* record = records + r * size;
+                const Vec3 p{value(record, layout.x), value(record, layout.y), value(record, layout.z)};
+                if (!isFinite(p)) break;
+                mesh.positions.push_back(p);
+                if (normals) mesh.normals.push_back({value(record, layout.nx), value(record, layout.ny), value(record, layout.nz)});
+                // note: PLY's v axis points up, solidkit's (glTF's) down (as appendVertex).
+                if (uvs) mesh.uvs.push_back({value(record, layout.u), 1.0 - value(record, layout.v)});
+            }
+        } else {
+            r = count;  // nothing to keep from these records
+        }
+        body.skip(r * size);
+        return r;
+    }
+    if (!is_face || properties.size() != 1) return 0;
+    const Property& list = properties[0];
+    if (list.type == Scalar::F32 || list.type == Scalar::F64) return 0;
+    const size_t count_bytes = sizeOf(list.count_type), index_bytes = sizeOf(list.type);
+    constexpr double kMostCorners = 64;  // beyond, the general loop
+    uint64_t r = 0;
+    const bool plain = !swap && list.count_type == Scalar::U8 && (list.type == Scalar::I32 || list.type == Scalar::U32) &&
+                       vertex_count <= INT32_MAX;
+    for (; r < element.count; ++r) {
+        if (body.remaining() < count_bytes) break;
+        const char* record = body.position();
+        // note: the common layout, triangles as a uchar count and 32-bit indices in
+        // the machine's byte order, loaded as they are.
+        if (plain && static_cast<unsigned char>(*record) == 3 && body.remaining() >= 13) {
+            uint32_t t[3];
+            std::memcpy(t, record + 1, sizeof t);
+            // An int32 index below zero is above 2^31 as uint32: out of range either way.
+            if (t[0] < vertex_count && t[1] < vertex_count && t[2] < vertex_count) {
+                soup.addCorner(t[0]);
+                soup.addCorner(t[1]);
+                soup.addCorner(t[2]);
+                soup.endFace();
+                body.skip(13);
+                continue;
+            }
+        }
+        const double n = decode(list.count_type, record, swap);
+        if (!(n >= 3 && n <= kMostCorners && n == std::floor(n))) break;
+        const auto corners = static_cast<size_t>(n);
+        if (body.remaining() - count_bytes < corners * index_bytes) break;
+        uint32_t index[64];
+        bool valid = true;
+        for (size_t i = 0; i < corners; ++i) {
+            const double v = decode(list.type, record + count_bytes + i * index_bytes, swap);
+            valid = valid && v >= 0 && v < static_cast<double>(vertex_count);
+            index[i] = valid ? static_cast<uint32_t>(v) : 0;
+        }
+        if (!valid) break;
+        for (size_t i = 0; i < corners; ++i) soup.addCorner(index[i]);
+        soup.endFace();
+        body.skip(count_bytes + corners * index_bytes);
+    }
+    return r;
+}
+
 ReadResult readPlyBody(std::string_view bytes, const Header& header, const std::string& name) {
     checkHeaderAgainstBody(header, bytes, name);
     ReadResult result;
@@ -382,8 +506,14 @@ ReadResult readPlyBody(std::string_view bytes, const Header& header, const std::
         }
         if (is_face && list < 0) fail(name, "face element has no vertex_indices list", "fix the header");
 
+        if (is_face && binary) {
+            soup.corners.reserve(soup.corners.size() + 3 * element.count);
+            soup.offsets.reserve(soup.offsets.size() + element.count);
+        }
         std::vector<double> row(element.properties.size());
-        for (uint64_t r = 0; r < element.count; ++r) {
+        const uint64_t bulk =
+            binary ? readBinaryRecords(element, is_vertex, is_face, layout, vertex_count, body, mesh, soup) : 0;
+        for (uint64_t r = bulk; r < element.count; ++r) {
             auto where = [&] { return element.name + " " + std::to_string(r); };
             // A body that ends here, at least `missing` bytes short of the current value and list.
             auto truncated = [&](uint64_t missing, size_t next_property) {

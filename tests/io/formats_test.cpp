@@ -1,7 +1,10 @@
 // OFF, PLY and STL readers: layouts, precision, and malformed input.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cstring>
+#include <limits>
 
 #include "io_test_util.h"
 
@@ -182,6 +185,55 @@ TEST(PlyReader, Float32BinaryKeepsEveryFace) {
     EXPECT_EQ(r.mesh.triangles.size(), 4u);
     EXPECT_EQ(r.mesh.positions.size(), 5u);
     EXPECT_EQ(r.mesh.triangles[2], (Triangle{0, 1, 4}));
+}
+
+// Binary records in the machine's byte order are read in bulk, the other
+// order value by value: the same mesh, and the same error at the same record,
+// from either (the bulk path hands a record that breaks a rule to the other).
+TEST(PlyReader, BothByteOrdersReadTheSameMeshAndTheSameErrors) {
+    // A 20 x 20 grid of float32 vertices, two triangles a cell (uchar count, int indices).
+    const auto file = [](bool big, int bad_face, int nan_vertex, bool cut) {
+        std::string bin = std::string("ply\nformat ") + (big ? "binary_big_endian" : "binary_little_endian") +
+                          " 1.0\nelement vertex 400\nproperty float x\nproperty float y\nproperty float z\n"
+                          "element face 722\nproperty list uchar int vertex_indices\nend_header\n";
+        auto putBytes = [&](auto v) {
+            char b[sizeof v];
+            std::memcpy(b, &v, sizeof v);
+            if (big) std::reverse(b, b + sizeof v);
+            bin.append(b, sizeof v);
+        };
+        for (int v = 0; v < 400; ++v) {
+            putBytes(v == nan_vertex ? std::numeric_limits<float>::quiet_NaN() : static_cast<float>(v % 20) * 0.25f);
+            putBytes(static_cast<float>(v / 20) * 0.5f);
+            putBytes(static_cast<float>(v % 7) * 0.125f);
+        }
+        for (int f = 0, row = 0; row < 19; ++row)
+            for (int col = 0; col < 19; ++col)
+                for (int half = 0; half < 2; ++half, ++f) {
+                    const int a = row * 20 + col;
+                    const std::array<int32_t, 3> t = half == 0 ? std::array<int32_t, 3>{a, a + 1, a + 21}
+                                                               : std::array<int32_t, 3>{a, a + 21, a + 20};
+                    putBytes(uint8_t{3});
+                    for (int k = 0; k < 3; ++k) putBytes(f == bad_face && k == 1 ? int32_t{-2} : t[static_cast<size_t>(k)]);
+                }
+        if (cut) bin.resize(bin.size() - 5);
+        return bin;
+    };
+    const auto little = readString(file(false, -1, -1, false), Format::Ply);
+    const auto big = readString(file(true, -1, -1, false), Format::Ply);
+    ASSERT_EQ(little.mesh.triangles.size(), 722u);
+    EXPECT_EQ(little.mesh.positions, big.mesh.positions);
+    EXPECT_EQ(little.mesh.triangles, big.mesh.triangles);
+    EXPECT_EQ(little.mesh.triangles[423], (Triangle{11 * 20 + 2, 11 * 20 + 2 + 21, 11 * 20 + 2 + 20}));
+    EXPECT_EQ(little.mesh.positions[37], (Vec3{17 * 0.25, 1 * 0.5, 2 * 0.125}));
+    for (const bool order : {false, true}) {
+        expectError([&] { readString(file(order, 500, -1, false), Format::Ply, "g.ply"); }, Errc::InvalidInput,
+                    "g.ply: face 500 indexes vertex -2 but the file has 400; fix the index");
+        expectError([&] { readString(file(order, -1, 123, false), Format::Ply, "g.ply"); }, Errc::InvalidInput,
+                    "g.ply: vertex 123 has a NaN or infinite coordinate");
+        expectError([&] { readString(file(order, -1, -1, true), Format::Ply, "g.ply"); }, Errc::InvalidInput,
+                    "inside face 721 of 722: at least 5 bytes short of what its header declares; the file is truncated");
+    }
 }
 
 TEST(PlyReader, PointCloud) {
