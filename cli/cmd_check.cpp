@@ -211,7 +211,7 @@ void registerCheck(CLI::App& app, Action& action) {
         ->capture_default_str();
     cmd->add_flag("--no-self-intersections", options->skip_self_intersections,
                   "skip the self-intersection pass (the slowest); then solid and self_intersection_free are null");
-    addThreadsOption(*cmd, options->threads, "threads for the self-intersection pass and writing --fix");
+    addThreadsOption(*cmd, options->threads, "threads for the weld, the self-intersection pass and writing --fix");
     cmd->add_option("--fix", options->fix,
                     "write a repaired mesh: vertices welded, degenerate and duplicate triangles dropped, pieces "
                     "oriented consistently and closed ones outward (a mesh that needs none of it is written unchanged)");

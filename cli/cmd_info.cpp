@@ -31,7 +31,9 @@ int runInfo(const InfoOptions& options) {
     const io::ReadReport& report = read.report;
     const Aabb box = bounds(mesh);
     const double tol = absoluteTolerance(box, options.weld_rel);
-    const Weld weld = weldPositions(mesh.positions, tol);
+    // note: info has no --threads; like the reader, the weld takes every core
+    // (the same weld on any count).
+    const Weld weld = weldPositions(mesh.positions, tol, 0);
 
     std::vector<uint32_t> all(mesh.triangles.size());
     for (size_t i = 0; i < all.size(); ++i) all[i] = static_cast<uint32_t>(i);

@@ -174,7 +174,7 @@ SolidCheck checkSolid(const Mesh& mesh, const SolidCheckOptions& options) {
     const size_t k_max = options.max_examples;
     SolidCheck out;
     out.weld_tolerance = options.weld_tolerance;
-    const Weld weld = weldPositions(mesh.positions, options.weld_tolerance);
+    const Weld weld = weldPositions(mesh.positions, options.weld_tolerance, options.threads);
     out.welded_vertices = weld.merged;
     const EdgeIndex index(mesh.triangles, weld.representative);
 

@@ -49,7 +49,7 @@ struct SolidCheckOptions {
     double weld_tolerance = 0;  // mesh units (absoluteTolerance of the relative one)
     size_t max_examples = 10;   // per finding
     bool self_intersections = true;  // the pass that costs most; off: not checked
-    int threads = 0;                 // for it: 0 is one per core; the result is the same on any count
+    int threads = 0;                 // for it and the weld: 0 is one per core; the result is the same on any count
 };
 
 struct SolidCheck {
