@@ -150,12 +150,7 @@ TEST(PlyReader, AsciiAndBinaryDoublesAreExact) {
                           " 1.0\nelement vertex 3\nproperty double x\nproperty double y\nproperty double z\n"
                           "property uchar flags\nelement face 1\nproperty list uchar uint vertex_indices\n"
                           "property float quality\nend_header\n";
-        auto putBytes = [&](auto v) {
-            char b[sizeof v];
-            std::memcpy(b, &v, sizeof v);
-            if (big) std::reverse(b, b + sizeof v);
-            bin.append(b, sizeof v);
-        };
+        auto putBytes = [&](auto v) { put(bin, v, big); };
         const double coords[9] = {1000000.1234567891, 0, 0, 0, 1, 0, 0, 0, 1};
         for (int v = 0; v < 3; ++v) {
             for (int k = 0; k < 3; ++k) putBytes(coords[v * 3 + k]);
@@ -196,12 +191,7 @@ TEST(PlyReader, BothByteOrdersReadTheSameMeshAndTheSameErrors) {
         std::string bin = std::string("ply\nformat ") + (big ? "binary_big_endian" : "binary_little_endian") +
                           " 1.0\nelement vertex 400\nproperty float x\nproperty float y\nproperty float z\n"
                           "element face 722\nproperty list uchar int vertex_indices\nend_header\n";
-        auto putBytes = [&](auto v) {
-            char b[sizeof v];
-            std::memcpy(b, &v, sizeof v);
-            if (big) std::reverse(b, b + sizeof v);
-            bin.append(b, sizeof v);
-        };
+        auto putBytes = [&](auto v) { put(bin, v, big); };
         for (int v = 0; v < 400; ++v) {
             putBytes(v == nan_vertex ? std::numeric_limits<float>::quiet_NaN() : static_cast<float>(v % 20) * 0.25f);
             putBytes(static_cast<float>(v / 20) * 0.5f);

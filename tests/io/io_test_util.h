@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cctype>
 #include <cstring>
 #include <filesystem>
@@ -35,6 +36,15 @@ template <class T>
 void put(std::string& s, T v) {
     char b[sizeof(T)];
     std::memcpy(b, &v, sizeof(T));
+    s.append(b, sizeof(T));
+}
+
+// The same with the bytes reversed when `big` (a big-endian file on this host).
+template <class T>
+void put(std::string& s, T v, bool big) {
+    char b[sizeof(T)];
+    std::memcpy(b, &v, sizeof(T));
+    if (big) std::reverse(b, b + sizeof(T));
     s.append(b, sizeof(T));
 }
 
