@@ -260,6 +260,10 @@ private:
         const char* b = at_;
         if (b < eol_ && *b == '+') ++b;
         double out = 0;
+        if (const char* end = shortDecimal(b, eol_, out)) {
+            at_ = end;
+            return out;
+        }
         const auto [ptr, ec] = std::from_chars(b, eol_, out);
         if (ec == std::errc() && ptr > b && (ptr == eol_ || isBlank(*ptr)) && std::isfinite(out)) {
             at_ = ptr;
@@ -267,6 +271,44 @@ private:
         }
         readNumber(token(), out, what);  // throws: the token is not a finite number
         return out;
+    }
+
+    // A plain decimal of at most 15 significant digits and 22 after the point
+    // ("-1.347764", "0.5", "12"), read as its digits m and divided by 10^k:
+    // both are exact doubles, so the one division rounds correctly, to the
+    // double std::from_chars gives (Clinger 1990's fast path). Returns the
+    // token's end, or null for anything else (an exponent, more digits, not a
+    // number), which std::from_chars then reads.
+    static const char* shortDecimal(const char* p, const char* end, double& out) {
+        static constexpr double kTen[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
+                                          1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+        const bool negative = p < end && *p == '-';
+        if (negative) ++p;
+        uint64_t m = 0;
+        int digits = 0, after = 0;
+        bool point = false, any = false;
+        for (; p < end; ++p) {
+            const auto d = static_cast<unsigned>(*p - '0');
+            if (d <= 9) {
+                any = true;
+                if (m == 0 && d == 0) {
+                    after += point;  // a leading zero is no significant digit, but it shifts the point
+                    continue;
+                }
+                if (++digits > 15) return nullptr;
+                m = m * 10 + d;
+                after += point;
+            } else if (*p == '.' && !point) {
+                point = true;
+            } else {
+                break;
+            }
+        }
+        if (!any || after > 22 || (p < end && !isBlank(*p))) return nullptr;
+        // note: m < 10^15 < 2^53 and 10^after (after <= 22) are exact doubles.
+        const double v = static_cast<double>(m) / kTen[after];
+        out = negative ? -v : v;
+        return p;
     }
 
     void readNumber(std::string_view token, double& out, const char* what) {

@@ -1,6 +1,8 @@
 // OBJ reader: precision, every face kept, polygons, attributes, parts, errors.
 #include <gtest/gtest.h>
 
+#include <charconv>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -215,6 +217,34 @@ TEST(ObjReader, SkippedFacesStartNoPartAndKeepIndexChecks) {
     expectError([] { readString("v 0 0 0\nv 1 0 0\nf 1 x\n", Format::Obj); }, Errc::InvalidInput,
                 "line 3: face has 'x', not an index");
     expectError([] { readString("v 0 0 0\nf 0 1\n", Format::Obj); }, Errc::InvalidInput, "index 0");
+}
+
+// Short decimals are read by their digits and one division (obj_reader.cpp);
+// every one must be the double std::from_chars gives, which rounds correctly.
+TEST(ObjReader, ShortDecimalsAreTheCorrectlyRoundedDouble) {
+    std::mt19937_64 rng(5);
+    std::string text;
+    std::vector<std::string> written;
+    for (int i = 0; i < 30000; ++i) {
+        const int digits = 1 + static_cast<int>(rng() % 17), point = static_cast<int>(rng() % (digits + 3));
+        std::string n = rng() % 2 ? "-" : "";
+        if (point > digits) n += "0." + std::string(static_cast<size_t>(point - digits), '0');
+        for (int d = 0; d < digits; ++d) {
+            if (d == digits - point) n += (d == 0 ? "0." : ".");
+            n += static_cast<char>('0' + rng() % 10);
+        }
+        written.push_back(n);
+        if (written.size() % 3 == 0) text += "v " + written[written.size() - 3] + " " + written[written.size() - 2] + " " + n + "\n";
+    }
+    const io::ReadResult r = readString(text, Format::Obj);
+    ASSERT_EQ(r.mesh.positions.size(), written.size() / 3);
+    for (size_t i = 0; i < r.mesh.positions.size(); ++i)
+        for (int k = 0; k < 3; ++k) {
+            const std::string& n = written[3 * i + static_cast<size_t>(k)];
+            double expected = 0;
+            ASSERT_EQ(std::from_chars(n.data(), n.data() + n.size(), expected).ec, std::errc()) << n;
+            EXPECT_EQ(r.mesh.positions[i][k], expected) << n;
+        }
 }
 
 // The reader parses ranges of lines at once (readers.h, ObjSplit). Cut
