@@ -90,8 +90,8 @@ struct Failure {
 };
 
 // One range of whole lines, parsed on its own.
-// note: a range holds at most kMaxRangeBytes, so its lines and corners fit in
-// 32 bits (every line is a byte at least, every corner two).
+// note: a range holds at most kMaxRangeBytes and the rest of the line it ends
+// in, so its lines fit in 32 bits (every line but the last is a byte at least).
 struct Range {
     std::string_view text;
     uint32_t lines = 0;
@@ -99,7 +99,7 @@ struct Range {
     std::vector<std::array<double, 2>> uvs;
     std::vector<Vec3> normals;
     std::vector<Corner> corners;
-    std::vector<uint32_t> face_ends;   // one past each face's last corner, in `corners` (faces are contiguous)
+    std::vector<size_t> face_ends;     // one past each face's last corner, in `corners` (faces are contiguous)
     std::vector<uint32_t> face_lines;  // each face's line, in the range
     std::vector<Relative> relative;
     std::vector<PartStatement> parts;
@@ -128,7 +128,7 @@ bool isPrintable(std::string_view s) {
     return true;
 }
 
-// Thrown inside a range's parse at its first error (caught by parseRange).
+// Thrown inside a range's parse at its first error (caught by RangeParser::parse).
 struct RangeError {};
 
 class RangeParser {
@@ -446,7 +446,7 @@ private:
             corners.resize(first);
             return;
         }
-        r_.face_ends.push_back(static_cast<uint32_t>(corners.size()));
+        r_.face_ends.push_back(corners.size());
         r_.face_lines.push_back(line_);
         // Only faces kept count: a skipped segment's texture coordinates give the mesh none.
         for (int m = 0; m < 3; ++m) {
@@ -522,7 +522,8 @@ private:
                               std::string("face's relative ") + kSingular[rel.member] + " index " + std::to_string(rel.raw) +
                                   " reaches before the first " + kSingular[rel.member],
                               "only " + std::to_string(global - rel.raw) + " are defined above this line");
-                if (rel.corner == kDropped) continue;
+                // note: the corner of a face that failed on a later token was never kept.
+                if (rel.corner == kDropped || rel.corner >= r.corners.size()) continue;
                 Corner& c = r.corners[rel.corner];
                 // note: below the count so far, which is checked below: fits in 32 bits.
                 (rel.member == kVertex ? c.v : rel.member == kUv ? c.vt : c.vn) = static_cast<int32_t>(global);

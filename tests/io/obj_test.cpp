@@ -280,6 +280,8 @@ TEST(ObjReader, CutIntoRangesTheFirstErrorInTheFileIsReported) {
                                                  "only 96 are defined above this line"},
         // The relative index on that line comes before its bad token.
         {"f -100000 x\n", "cut.obj: " + at + "face's relative vertex index -100000 reaches before the first vertex"},
+        // A relative index in reach, then a bad token in the same corner: the corner is never kept.
+        {"f 1 2 3/-1/x\n", "cut.obj: " + at + "face has 'x', not an index"},
         {"f 1 -5000 \nv 1 2 x\n", "cut.obj: " + at + "face's relative vertex index -5000"},  // a short face's too
         {"f 1 2 999\nv 1 2 x\n", "cut.obj: line " + std::to_string(lines + 2) + ": vertex has 'x'"},
         {"f 1 2 999\n", "cut.obj: " + at + "face indexes vertex 999 but the file defines 96"},
