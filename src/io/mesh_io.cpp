@@ -178,13 +178,15 @@ public:
         // A file that grew while it was read: the rest too, as readRest reads it.
         char more[1 << 16];
         uint64_t offset = size;
-        for (int64_t got; (got = readAt(fd, more, sizeof more, offset)) > 0; offset += static_cast<uint64_t>(got)) {
+        int64_t got = 0;
+        for (; (got = readAt(fd, more, sizeof more, offset)) > 0; offset += static_cast<uint64_t>(got)) {
             if (out.buffer_) {
                 out.grown_.assign(out.buffer_.get(), size);
                 out.buffer_.reset();
             }
             out.grown_.append(more, static_cast<size_t>(got));
         }
+        if (got < 0) detail::fail(path, std::string("read error (") + std::strerror(errno) + ")", "check the file system");
         rememberInput(path);
         return out;
     }
