@@ -59,6 +59,10 @@ elseif(SOLIDKIT_SANITIZE)
   target_compile_options(solidkit_flags INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
                                                   -fno-sanitize-recover=undefined)
   target_link_options(solidkit_flags INTERFACE -fsanitize=address,undefined)
+  # Executables link at fixed addresses here: UBSan's check data holds a
+  # million pointers, which a position-independent executable relocates at
+  # every start (half of the 90 ms each test process and each CLI run took).
+  target_link_options(solidkit_flags INTERFACE $<$<STREQUAL:$<TARGET_PROPERTY:TYPE>,EXECUTABLE>:-no-pie>)
 endif()
 # The libraries (src/core, src/sim, src/io, src/verify) link solidkit_library_flags.
 # Under the sanitizers in a Debug build they compile at -O1, ASan's advice for
@@ -122,7 +126,10 @@ set_target_properties(solidkit-openmesh PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${PR
                                                    CXX_VISIBILITY_PRESET hidden)
 add_dependencies(solidkit_io solidkit-openmesh)
 # tinygltf's own implementation, not solidkit's code: no warnings of ours.
-set_source_files_properties(src/io/tinygltf_impl.cpp PROPERTIES COMPILE_OPTIONS "-w")
+# Under the sanitizers it stays at -O0 (a third of its -O1 compile time, the
+# longest of the build; the tests read only small glTF files with it).
+set_source_files_properties(src/io/tinygltf_impl.cpp PROPERTIES COMPILE_OPTIONS
+                            "-w;$<$<AND:$<BOOL:${SOLIDKIT_SANITIZE}>,$<CONFIG:Debug>>:-O0>")
 # OpenMesh's headers warn under -Wconversion/-Wshadow; they are third-party.
 get_target_property(_om_inc OpenMeshCore INTERFACE_INCLUDE_DIRECTORIES)
 target_include_directories(solidkit-openmesh SYSTEM PRIVATE ${_om_inc})

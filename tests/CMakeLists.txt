@@ -65,6 +65,10 @@ endif()
 target_include_directories(solidkit_core_tests SYSTEM PRIVATE ${QHULL_R_INCLUDE_DIR})
 target_link_libraries(solidkit_core_tests PRIVATE ${QHULL_R_LIBRARY})
 target_include_directories(solidkit_core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+# GoogleTest and the standard headers every test file includes, parsed once per
+# executable instead of once per file (about 2 s of each file's compile).
+target_precompile_headers(solidkit_core_tests PRIVATE <gtest/gtest.h> <algorithm> <array> <cmath> <cstdint>
+                          <functional> <random> <string> <vector>)
 
 add_executable(solidkit_io_tests
   io/io_test_util.cpp
@@ -164,4 +168,13 @@ add_test(NAME gltf.khronos_validator
 # scripts/demo, the tour a new user runs, with the built binary.
 if(SOLIDKIT_TETGEN)
   add_test(NAME demo.tour COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/demo_test.sh $<TARGET_FILE:solidkit> ${PROJECT_SOURCE_DIR})
+endif()
+# These two judge what the files say (the validator's verdict, the tour's
+# steps), which does not depend on the build: `scripts/test --sanitize` leaves
+# them out (ctest -LE release_only), where they took a tenth of the pass. The
+# code they run is run under the sanitizers by the CLI tests (Assimp converts
+# the same files to GLB; the simulate and demo commands have tests of their own).
+set_tests_properties(gltf.khronos_validator PROPERTIES LABELS release_only)
+if(SOLIDKIT_TETGEN)
+  set_tests_properties(demo.tour PROPERTIES LABELS release_only)
 endif()
