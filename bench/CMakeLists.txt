@@ -55,3 +55,7 @@ target_link_libraries(solidkit_simulate_bench PRIVATE solidkit_sim solidkit_core
 # Process start-up (spawn to exit) of solidkit and of peers; driver: bench/startup.sh.
 add_executable(solidkit_startup_bench startup_bench.cpp)
 target_link_libraries(solidkit_startup_bench PRIVATE solidkit_flags)
+
+# The ray tree's memory, resident and held (RayTracer::bytes()); driver: bench/memory.sh.
+add_executable(solidkit_memory_bench memory_bench.cpp)
+target_link_libraries(solidkit_memory_bench PRIVATE solidkit_io solidkit_core solidkit_flags nlohmann_json::nlohmann_json)

@@ -118,7 +118,7 @@ int runRaycast(const RaycastOptions& options) {
     const std::vector<Ray> rays = io::parseRays(io::readFileBytes(options.rays), in_format, options.rays);
 
     const auto t0 = Clock::now();
-    BvhOptions bvh_options;
+    BvhOptions bvh_options = rayTreeOptions();
     bvh_options.spatial_splits = options.bvh == "sbvh";
     bvh_options.threads = options.threads;
     const RayTracer tracer(read.mesh.positions, read.mesh.triangles, bvh_options);
@@ -146,7 +146,8 @@ int runRaycast(const RaycastOptions& options) {
         OutputBuffer stats_line;
         OutputBuffer& all_or_stats = to_file ? stats_line : all;
         all_or_stats.text("{\"stats\":{\"rays\":").integer(rays.size()).text(",\"hits\":").integer(hit_total);
-        all_or_stats.text(",\"triangles\":").integer(read.mesh.triangles.size()).text(",\"bvh_nodes\":").integer(tracer.bvh().nodes.size());
+        all_or_stats.text(",\"triangles\":").integer(read.mesh.triangles.size()).text(",\"bvh_nodes\":").integer(tracer.binaryNodeCount());
+        all_or_stats.text(",\"tree_bytes\":").integer(tracer.bytes().total());
         all_or_stats.text(",\"build_s\":").number(build_s).text(",\"trace_s\":").number(trace_s).text(",\"rays_per_s\":").number(rate);
         all_or_stats.text(",\"threads\":").integer(static_cast<uint64_t>(resolveThreads(options.threads))).text("}}\n");
         if (to_file) {

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <cstring>
 #include <iostream>
+#include <malloc.h>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -93,6 +94,15 @@ int finish(int status) {
 int main(int argc, char** argv) {
     std::setlocale(LC_ALL, "C");
     std::ios::sync_with_stdio(false);
+#ifdef M_MMAP_THRESHOLD
+    // Every allocation of 1 MiB or more is a mapping of its own, given back to
+    // the system when it is freed. glibc's default moves that threshold up to
+    // the largest block freed so far (32 MiB at most), after which a command's
+    // large scratch arrays (a tree's build, a read's buffer) stay resident in
+    // the heap and in each thread's arena once freed: raycast on 1.5M triangles
+    // peaked at 228 MB, 175 MB with this (bench/README, "Memory").
+    mallopt(M_MMAP_THRESHOLD, 1 << 20);
+#endif
 
     CLI::App app{"solidkit: convex hulls, decomposition, cuts, mass properties and ray queries for 3D meshes"};
     app.set_version_flag("--version", std::string("solidkit ") + SOLIDKIT_VERSION);

@@ -65,6 +65,10 @@ RayTracer::RayTracer(std::span<const Vec3> positions, std::span<const Triangle> 
     for (const Triangle& tr : triangles)
         for (uint32_t v : tr)
             for (int a = 0; a < 3; ++a) float_corners_ = float_corners_ && double(static_cast<float>(positions[v][a])) == positions[v][a];
+    // The wide tree first, and the binary one freed before the corners are
+    // laid out: the three are never held at once.
+    binary_nodes_ = tree_.nodeCount();
+    tree_.collapseForRaysOnly();
     // Leaves index these arrays directly: entry i is triangle tree_.primitive(i).
     const std::vector<uint32_t>& order = tree_.bvh().order;
     if (float_corners_) {
@@ -82,7 +86,6 @@ RayTracer::RayTracer(std::span<const Vec3> positions, std::span<const Triangle> 
             double_tri_.push_back({positions[tr[0]], positions[tr[1]], positions[tr[2]], t});
         }
     }
-    tree_.collapseForRays();
 }
 
 void RayTracer::corners(uint32_t i, Vec3& a, Vec3& b, Vec3& c) const {

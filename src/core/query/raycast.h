@@ -35,12 +35,27 @@ struct RayContainment {
 inline constexpr Vec3 kContainmentProbe{0.8017837257372732, 0.5345224838248488, 0.2672612419124244};
 RayContainment containsByRay(const RayTracer& tracer, Vec3 p);
 
+// The tree options rays are traced with: the surface area heuristic with a
+// node visit costing 3 triangle tests, and leaves of up to 8. Rays walk the
+// eight-wide collapse of the tree, whose visit tests eight boxes at once, so
+// a binary node's cost of 1 (BvhOptions' default, right for the binary walks)
+// split too far: leaves of 1.8 triangles on average, wide nodes half full. On
+// spot_loop4 (1.5M triangles) this holds 64 bytes a triangle instead of 93
+// and traces incoherent rays faster (bench/README, "Memory").
+inline BvhOptions rayTreeOptions() {
+    BvhOptions options;
+    options.traversal_cost = 3.0;
+    options.max_leaf = 8;
+    return options;
+}
+
 class RayTracer {
 public:
     // Builds the triangle tree over `triangles` (indices into `positions`):
     // binned SAH, or the SBVH with options.spatial_splits. Degenerate triangles are
     // kept (they are never hit).
-    RayTracer(std::span<const Vec3> positions, std::span<const Triangle> triangles, const BvhOptions& options = {});
+    RayTracer(std::span<const Vec3> positions, std::span<const Triangle> triangles,
+              const BvhOptions& options = rayTreeOptions());
 
     // The nearest hit with t in [t_min, t_max]; on equal t, the lowest triangle index.
     std::optional<RayHit> closest(const Ray& ray) const;
@@ -60,9 +75,22 @@ public:
     void all(std::span<const Ray> rays, std::span<std::vector<RayHit>> out) const;
     void count(std::span<const Ray> rays, std::span<uint32_t> out) const;
 
-    // The binary tree under the eight-wide one that rays walk.
-    const Bvh& bvh() const { return tree_.bvh(); }
+    // The binary tree's node count (the tree is collapsed to the eight-wide
+    // one rays walk, and the binary nodes freed) and the wide tree's.
+    size_t binaryNodeCount() const { return binary_nodes_; }
+    size_t wideNodeCount() const { return tree_.wideNodeCount(); }
+    size_t slotCount() const { return tree_.slotCount(); }
     size_t triangleCount() const { return triangle_count_; }
+    // What the tracer holds, in bytes: the tree's arrays and the corners in
+    // tree order (`raycast --stats`; bench/memory.sh).
+    struct Bytes {
+        TriangleTree::Bytes tree;
+        size_t corners = 0;
+        size_t total() const { return tree.binary_nodes + tree.order + tree.wide_nodes + corners; }
+    };
+    Bytes bytes() const {
+        return {tree_.bytes(), float_tri_.capacity() * sizeof(FloatCorners) + double_tri_.capacity() * sizeof(DoubleCorners)};
+    }
 
 private:
     // A triangle's corners in tree order (by slot), and its index in the input.
@@ -88,6 +116,7 @@ private:
     std::vector<DoubleCorners> double_tri_;
     size_t triangle_count_ = 0;
     TriangleTree tree_;
+    size_t binary_nodes_ = 0;
 };
 
 }  // namespace solidkit

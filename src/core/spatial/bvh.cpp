@@ -30,6 +30,25 @@ inline void expand(Aabb& a, const Aabb& b) {
 
 Vec3 centre(const Aabb& b) { return (b.lo + b.hi) * 0.5; }
 
+// A primitive's box as the build keeps it: in float, rounded outward as a
+// node's box is (BvhNode::setBox), half the memory of the build's largest
+// array. Rounding outward commutes with the union (it is monotone), so every
+// node's box is the one the double boxes give.
+struct FloatBox {
+    float lo[3], hi[3];
+};
+FloatBox floatBox(const Aabb& b) {
+    BvhNode n;
+    n.setBox(b);
+    return {{n.lo[0], n.lo[1], n.lo[2]}, {n.hi[0], n.hi[1], n.hi[2]}};
+}
+inline void expand(Aabb& a, const FloatBox& b) {
+    for (int k = 0; k < 3; ++k) {
+        a.lo[k] = std::min(a.lo[k], static_cast<double>(b.lo[k]));
+        a.hi[k] = std::max(a.hi[k], static_cast<double>(b.hi[k]));
+    }
+}
+
 struct Bin {
     Aabb box;
     uint32_t count = 0;
@@ -95,9 +114,10 @@ using NodeVector = std::vector<BvhNode>;
 // Splits nodes of one hierarchy. The primitives' order, boxes and centroids are
 // shared arrays permuted in place; tasks own disjoint ranges of them, so
 // builders may run on different subtrees at once. Each builder has its own bins.
+template <class Box>
 class BinnedBuilder {
 public:
-    BinnedBuilder(std::vector<uint32_t>& order, std::vector<Aabb>& box_of, std::vector<Vec3>& centroid, const BvhOptions& options)
+    BinnedBuilder(std::vector<uint32_t>& order, std::vector<Box>& box_of, std::vector<Vec3>& centroid, const BvhOptions& options)
         : order_(order), box_of_(box_of), centroid_(centroid), options_(options), bins_(std::max<uint32_t>(2, options.bins)),
           bin_(3 * bins_), right_box_(bins_), right_count_(bins_) {}
 
@@ -182,7 +202,7 @@ public:
 
 private:
     std::vector<uint32_t>& order_;
-    std::vector<Aabb>& box_of_;
+    std::vector<Box>& box_of_;
     std::vector<Vec3>& centroid_;
     const BvhOptions& options_;
     uint32_t bins_;
@@ -196,20 +216,24 @@ private:
 constexpr size_t kSubtrees = 16;
 constexpr uint32_t kParallelMin = 4096;  // smaller nodes are not worth a task of their own
 
-}  // namespace
+inline void store(Aabb& out, const Aabb& b) { out = b; }
+inline void store(FloatBox& out, const Aabb& b) { out = floatBox(b); }
 
-Bvh buildBvh(std::span<const Aabb> boxes, const BvhOptions& options) {
+// buildBvh over n primitives whose boxes box(i) gives (an Aabb), kept as Box
+// (FloatBox or Aabb) while the tree is built.
+template <class Box, class BoxOf>
+Bvh buildWithBoxes(uint32_t n, BoxOf box, const BvhOptions& options) {
     Bvh bvh;
-    if (boxes.size() >= UINT32_MAX)
-        throw Error(Errc::Geometry, std::to_string(boxes.size()) + " primitives: more than a tree's 32-bit indices hold; split the input");
-    const auto n = static_cast<uint32_t>(boxes.size());
-    if (n == 0) return bvh;
     bvh.order.resize(n);
     // The primitives' boxes and centroids, permuted along with `order` so that
     // every pass over a node reads memory in sequence.
-    std::vector<Aabb> box_of(boxes.begin(), boxes.end());
+    std::vector<Box> box_of(n);
     std::vector<Vec3> centroid(n);
-    for (uint32_t i = 0; i < n; ++i) bvh.order[i] = i, centroid[i] = centre(boxes[i]);
+    for (uint32_t i = 0; i < n; ++i) {
+        const Aabb b = box(i);
+        bvh.order[i] = i, centroid[i] = centre(b);
+        store(box_of[i], b);
+    }
     Task root{0, 0, n, {}, {}};
     for (uint32_t i = 0; i < n; ++i) expand(root.box, box_of[i]), root.cbox.grow(centroid[i]);
     bvh.nodes.reserve(2 * n / std::max<uint32_t>(1, options.max_leaf) + 1);
@@ -217,7 +241,7 @@ Bvh buildBvh(std::span<const Aabb> boxes, const BvhOptions& options) {
 
     // 1. The top, serially: split the largest open node (the first of equals)
     //    until there are kSubtrees or none is large.
-    BinnedBuilder top(bvh.order, box_of, centroid, options);
+    BinnedBuilder<Box> top(bvh.order, box_of, centroid, options);
     std::vector<Task> open{root};
     for (;;) {
         size_t largest = 0;
@@ -237,16 +261,27 @@ Bvh buildBvh(std::span<const Aabb> boxes, const BvhOptions& options) {
     //    (their primitive ranges are disjoint).
     std::vector<NodeVector> local(open.size());
     parallelChunks(open.size(), 1, options.threads, [&](size_t begin, size_t end) {
-        BinnedBuilder builder(bvh.order, box_of, centroid, options);
+        BinnedBuilder<Box> builder(bvh.order, box_of, centroid, options);
         for (size_t i = begin; i < end; ++i) {
             Task t = open[i];
             t.node = 0;
+            // At most 2n - 1 nodes for n primitives: reserved, never grown
+            // (pages of it that no node reaches are never touched).
+            local[i].reserve(2 * size_t{t.end - t.begin} - 1);
             local[i].emplace_back();
             builder.subtree(t, local[i]);
         }
     });
     // 3. Stitch them in, in the order of `open`: a subtree's root replaces its
-    //    placeholder, the rest is appended with its child indices moved.
+    //    placeholder, the rest is appended with its child indices moved. The
+    //    builder's boxes and centroids go first, and the nodes are allocated
+    //    once at their size: the peak of the build is then the subtrees and
+    //    their copy, not also the doubling of a growing array.
+    std::vector<Box>().swap(box_of);
+    std::vector<Vec3>().swap(centroid);
+    size_t total = bvh.nodes.size();
+    for (const NodeVector& sub : local) total += sub.size() - 1;
+    bvh.nodes.reserve(total);
     for (size_t i = 0; i < open.size(); ++i) {
         const NodeVector& sub = local[i];
         const auto offset = static_cast<uint32_t>(bvh.nodes.size()) - 1;  // local index k >= 1 lands at offset + k
@@ -256,8 +291,41 @@ Bvh buildBvh(std::span<const Aabb> boxes, const BvhOptions& options) {
         };
         bvh.nodes[open[i].node] = moved(sub[0]);
         for (size_t k = 1; k < sub.size(); ++k) bvh.nodes.push_back(moved(sub[k]));
+        NodeVector().swap(local[i]);
     }
     return bvh;
+}
+
+// The boxes are kept in float while the tree is built when every one is
+// within float's range, in double otherwise (coordinates beyond 3.4e38,
+// which float would saturate, and the surface area heuristic with them).
+template <class BoxOf>
+Bvh buildBinned(size_t count, BoxOf box, const BvhOptions& options) {
+    if (count >= UINT32_MAX)
+        throw Error(Errc::Geometry, std::to_string(count) + " primitives: more than a tree's 32-bit indices hold; split the input");
+    const auto n = static_cast<uint32_t>(count);
+    if (n == 0) return {};
+    constexpr double kFloatMax = std::numeric_limits<float>::max();
+    bool in_float = true;
+    for (uint32_t i = 0; i < n && in_float; ++i) {
+        const Aabb b = box(i);
+        for (int k = 0; k < 3; ++k) in_float = in_float && std::abs(b.lo[k]) <= kFloatMax && std::abs(b.hi[k]) <= kFloatMax;
+    }
+    return in_float ? buildWithBoxes<FloatBox>(n, box, options) : buildWithBoxes<Aabb>(n, box, options);
+}
+
+}  // namespace
+
+Bvh buildBvh(std::span<const Aabb> boxes, const BvhOptions& options) {
+    return buildBinned(boxes.size(), [&](uint32_t i) { return boxes[i]; }, options);
+}
+
+Bvh buildBvh(std::span<const Vec3> positions, std::span<const std::array<uint32_t, 3>> triangles, const BvhOptions& options) {
+    return buildBinned(triangles.size(), [&](uint32_t i) {
+        Aabb b;
+        for (uint32_t v : triangles[i]) b.grow(positions[v]);
+        return b;
+    }, options);
 }
 
 namespace {

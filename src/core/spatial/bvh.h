@@ -67,6 +67,10 @@ struct Bvh {
 // whatever the number of threads. Throws Error{Geometry} for 2^32 - 1 boxes or
 // more (the tree's indices are 32-bit).
 Bvh buildBvh(std::span<const Aabb> boxes, const BvhOptions& options = {});
+// The same tree over triangles' bounding boxes (indices into positions), each
+// taken from its corners as the build needs it: no array of the boxes is held.
+Bvh buildBvh(std::span<const Vec3> positions, std::span<const std::array<uint32_t, 3>> triangles,
+             const BvhOptions& options = {});
 
 // A BVH over triangles with spatial splits (Stich, Friedrich and Dietrich 2009,
 // "Spatial splits in bounding volume hierarchies", the SBVH): where the best

@@ -12,10 +12,7 @@ TriangleTree::TriangleTree(std::span<const Vec3> positions, std::span<const std:
         bvh_ = buildSpatialBvh(positions, triangles, options);
         return;
     }
-    std::vector<Aabb> boxes(triangles.size());
-    for (size_t t = 0; t < triangles.size(); ++t)
-        for (uint32_t v : triangles[t]) boxes[t].grow(positions[v]);
-    bvh_ = buildBvh(boxes, options);
+    bvh_ = buildBvh(positions, triangles, options);
 }
 
 bool TriangleTree::expandPair(const TriangleTree& ta, const TriangleTree& tb, bool self, NodePair p, std::vector<NodePair>& out) {

@@ -75,6 +75,23 @@ public:
     // (the walk's state and the test's per-lane state then sit in one object,
     // a load fewer per triangle), so the test should be cheap to copy.
     void collapseForRays() { wide_ = WideTree(bvh_); }
+    // For a tree that only rays will walk (RayTracer): collapseForRays(), then
+    // the binary nodes freed (a third of the tree's memory). The slots and
+    // primitive() stay; every other query then finds nothing (empty()).
+    void collapseForRaysOnly() {
+        collapseForRays();
+        std::vector<BvhNode>().swap(bvh_.nodes);
+    }
+    // The bytes the tree holds (its arrays' capacities): the binary nodes, the
+    // slot order and the eight-wide nodes.
+    struct Bytes {
+        size_t binary_nodes = 0, order = 0, wide_nodes = 0;
+    };
+    Bytes bytes() const {
+        return {bvh_.nodes.capacity() * sizeof(BvhNode), bvh_.order.capacity() * sizeof(uint32_t),
+                wide_.nodes().capacity() * sizeof(WideTree::Node)};
+    }
+    size_t wideNodeCount() const { return wide_.nodes().size(); }
 
     // The nearest hit of each ray (on equal t, the lowest primitive index):
     // done(size_t ray, uint32_t slot, const Hit&), slot kNoSlot for none.

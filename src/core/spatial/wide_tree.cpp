@@ -2,6 +2,7 @@
 #include "core/spatial/wide_tree.h"
 
 #include <algorithm>
+#include <cassert>
 #include <iterator>
 
 namespace solidkit {
@@ -47,10 +48,11 @@ WideTree::WideTree(const Bvh& bvh) {
             self(self, sub, j, start + j * slice, std::min(slice, count - j * slice), b);
         }
     };
-    // The node for binary inner node b: its two children, then repeatedly the
-    // inner child of largest surface area replaced by its two, up to kWide.
-    auto makeWide = [&](uint32_t b, uint32_t id) {
-        uint32_t kids[kWide] = {binary[b].start, binary[b].start + 1};
+    // The children of the node for binary inner node b: its two, then
+    // repeatedly the inner child of largest surface area replaced by its two,
+    // up to kWide. Returns how many.
+    auto wideChildren = [&](uint32_t b, uint32_t (&kids)[kWide]) {
+        kids[0] = binary[b].start, kids[1] = binary[b].start + 1;
         int n = 2;
         while (n < kWide) {
             int best = -1;
@@ -66,6 +68,11 @@ WideTree::WideTree(const Bvh& bvh) {
             kids[best] = binary[inner].start;
             kids[n++] = binary[inner].start + 1;
         }
+        return n;
+    };
+    auto makeWide = [&](uint32_t b, uint32_t id) {
+        uint32_t kids[kWide];
+        const int n = wideChildren(b, kids);
         for (int k = 0; k < n; ++k) {
             const BvhNode& kid = binary[kids[k]];
             setBox(id, k, kid);
@@ -76,6 +83,42 @@ WideTree::WideTree(const Bvh& bvh) {
             }
         }
     };
+    // The nodes, counted first by the same choices: the array is allocated
+    // once, at its size (growing it by doubling held the old and the new
+    // array at once, a third more than the whole tree at its peak).
+    size_t planned = 1;
+    {
+        auto sliceNodes = [&](auto& self, uint32_t count) -> size_t {  // setLeaf's nodes for a leaf of `count`
+            if (count <= UINT16_MAX) return 0;
+            const uint32_t slice = (count + kWide - 1) / kWide;
+            size_t more = 1;
+            for (uint32_t j = 0; j < static_cast<uint32_t>(kWide) && j * slice < count; ++j)
+                more += self(self, std::min(slice, count - j * slice));
+            return more;
+        };
+        size_t& count = planned;
+        std::vector<uint32_t> inner;
+        if (binary[0].leaf()) {
+            count += sliceNodes(sliceNodes, binary[0].count);
+        } else {
+            inner.push_back(0);
+        }
+        while (!inner.empty()) {
+            const uint32_t b = inner.back();
+            inner.pop_back();
+            uint32_t kids[kWide];
+            const int n = wideChildren(b, kids);
+            for (int k = 0; k < n; ++k) {
+                if (binary[kids[k]].leaf()) {
+                    count += sliceNodes(sliceNodes, binary[kids[k]].count);
+                } else {
+                    inner.push_back(kids[k]);
+                    ++count;
+                }
+            }
+        }
+        nodes_.reserve(count);
+    }
     const uint32_t root = newNode();  // the root is always a node: a lone leaf is its only child
     if (binary[0].leaf()) {
         setBox(root, 0, binary[0]);
@@ -90,6 +133,7 @@ WideTree::WideTree(const Bvh& bvh) {
         nodes_[t.parent].child[t.slot] = static_cast<int32_t>(id);
         makeWide(t.binary, id);
     }
+    assert(nodes_.size() == planned);
 }
 
 }  // namespace solidkit

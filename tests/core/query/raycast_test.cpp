@@ -240,6 +240,9 @@ TEST(Raycast, DeepTreesSpillTheStack) {
         t.push_back({base, base + 1, base + 2});
     }
     const RayTracer tracer(p, t, BvhOptions{1, 2, 1.0});
+    // The tracer's tree is this one (the build is deterministic), collapsed
+    // and without its binary nodes.
+    const TriangleTree tree(p, t, BvhOptions{1, 2, 1.0});
     size_t depth = 0;
     {
         std::vector<std::pair<uint32_t, size_t>> stack{{0, 1}};
@@ -247,9 +250,10 @@ TEST(Raycast, DeepTreesSpillTheStack) {
             const auto [n, d] = stack.back();
             stack.pop_back();
             depth = std::max(depth, d);
-            if (!tracer.bvh().nodes[n].leaf()) stack.push_back({tracer.bvh().nodes[n].start, d + 1}), stack.push_back({tracer.bvh().nodes[n].start + 1, d + 1});
+            if (!tree.node(n).leaf()) stack.push_back({tree.node(n).start, d + 1}), stack.push_back({tree.node(n).start + 1, d + 1});
         }
     }
+    EXPECT_EQ(tracer.binaryNodeCount(), tree.nodeCount());
     EXPECT_GT(depth, 64u);
     const Ray along{{0, 0.1, 0}, {1, 0, 0}};
     EXPECT_EQ(tracer.count(along), 300u);
@@ -257,6 +261,23 @@ TEST(Raycast, DeepTreesSpillTheStack) {
     const auto first = tracer.closest(back);
     ASSERT_TRUE(first);
     EXPECT_EQ(first->triangle, 299u);
+}
+
+// The tracer keeps the eight-wide tree, the slot order and the corners, each
+// allocated at its size, and not the binary tree it was collapsed from.
+TEST(RayTracer, HoldsTheWideTreeAndCornersAtTheirSizes) {
+    const Mesh sphere = uvSphere(1.0, 200, 100);
+    const RayTracer tracer(sphere.positions, sphere.triangles);
+    const RayTracer::Bytes held = tracer.bytes();
+    EXPECT_EQ(held.tree.binary_nodes, 0u);
+    EXPECT_GT(tracer.binaryNodeCount(), 0u);
+    EXPECT_EQ(held.tree.wide_nodes, tracer.wideNodeCount() * sizeof(WideTree::Node));
+    EXPECT_EQ(held.tree.order, tracer.slotCount() * sizeof(uint32_t));
+    EXPECT_EQ(tracer.slotCount(), sphere.triangles.size());
+    // Every ray query still works on it.
+    const Ray down{{0.01, 0.02, 5}, {0, 0, -1}};
+    EXPECT_TRUE(tracer.any(down));
+    EXPECT_EQ(tracer.count(down), 2u);
 }
 
 // The closed meshes of the watertightness tests, in several placements.

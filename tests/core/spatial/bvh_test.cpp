@@ -48,6 +48,51 @@ TEST(Bvh, EveryPrimitiveOnceAndEveryBoxContained) {
     EXPECT_TRUE(buildBvh({}).nodes.empty());
 }
 
+// Every node's box is the tightest float box around what it holds: the union
+// of its primitives' double boxes rounded outward (the build keeps the boxes
+// in float; rounding outward commutes with the union). The tree over a
+// triangle mesh is the one over the triangles' boxes.
+TEST(Bvh, NodeBoxesAreTheRoundedUnionsOfTheirPrimitives) {
+    std::mt19937_64 rng(11);
+    std::uniform_real_distribution<double> u(-3, 3), s(0, 0.1);
+    std::vector<Vec3> positions;
+    std::vector<Triangle> triangles;
+    for (uint32_t t = 0; t < 20000; ++t) {
+        const Vec3 c{u(rng) * 1e3 + 0.1, u(rng), u(rng) * 1e-3};  // unequal scales, and no exact floats
+        for (int k = 0; k < 3; ++k) positions.push_back(c + Vec3{s(rng), s(rng), s(rng)});
+        triangles.push_back({3 * t, 3 * t + 1, 3 * t + 2});
+    }
+    std::vector<Aabb> boxes(triangles.size());
+    for (size_t t = 0; t < triangles.size(); ++t)
+        for (uint32_t v : triangles[t]) boxes[t].grow(positions[v]);
+    const Bvh bvh = buildBvh(positions, triangles);
+    const Bvh from_boxes = buildBvh(boxes);
+    EXPECT_EQ(bvh.order, from_boxes.order);
+    ASSERT_EQ(bvh.nodes.size(), from_boxes.nodes.size());
+    // Bottom up: each node's double union, then its float rounding.
+    std::vector<Aabb> held(bvh.nodes.size());
+    for (size_t i = bvh.nodes.size(); i-- > 0;) {
+        const BvhNode& n = bvh.nodes[i];
+        if (n.leaf()) {
+            for (uint32_t k = n.start; k < n.start + n.count; ++k) {
+                held[i].grow(boxes[bvh.order[k]].lo);
+                held[i].grow(boxes[bvh.order[k]].hi);
+            }
+        } else {
+            ASSERT_GT(n.start, i);
+            for (uint32_t c = n.start; c < n.start + 2; ++c) held[i].grow(held[c].lo), held[i].grow(held[c].hi);
+        }
+        BvhNode expected;
+        expected.setBox(held[i]);
+        for (int k = 0; k < 3; ++k) {
+            EXPECT_EQ(n.lo[k], expected.lo[k]) << "node " << i;
+            EXPECT_EQ(n.hi[k], expected.hi[k]) << "node " << i;
+            EXPECT_EQ(n.lo[k], from_boxes.nodes[i].lo[k]);
+            EXPECT_EQ(n.hi[k], from_boxes.nodes[i].hi[k]);
+        }
+    }
+}
+
 // Large enough to be cut into subtrees built in parallel: the same tree on one
 // thread and on three.
 TEST(Bvh, SameTreeOnAnyNumberOfThreads) {
