@@ -18,39 +18,41 @@
 namespace solidkit {
 namespace {
 
-bool overlap(const Aabb& a, const Aabb& b) {
-    return a.lo.x <= b.hi.x && b.lo.x <= a.hi.x && a.lo.y <= b.hi.y && b.lo.y <= a.hi.y && a.lo.z <= b.hi.z &&
-           b.lo.z <= a.hi.z;
-}
-
 // Exactly collinear corners: every axis-aligned projection is a segment.
 bool collinear(Vec3 a, Vec3 b, Vec3 c) {
     return orient2d(a.x, a.y, b.x, b.y, c.x, c.y) == 0 && orient2d(a.y, a.z, b.y, b.z, c.y, c.z) == 0 &&
            orient2d(a.z, a.x, b.z, b.x, c.z, c.x) == 0;
 }
 
-// The welded triangles, their boxes, and the tree over them.
+// The welded triangles (indices into the mesh's positions), the tree over
+// them, and each slot's box in float, rounded outward, in slot order: the walk
+// culls a candidate pair by those boxes, read in sequence, and reads the
+// corners only for the pairs left. A pair whose double boxes are apart may
+// meet in float; the exact test then finds no crossing, so what is found is
+// the same. 37 bytes a triangle besides the tree, where the corners and
+// double boxes kept 133.
 class WeldedTriangles {
 public:
-    WeldedTriangles(const Mesh& mesh, const Weld& weld, int threads) {
+    WeldedTriangles(const Mesh& mesh, const Weld& weld, int threads) : positions_(mesh.positions) {
         const size_t n = mesh.triangles.size();
-        corners_.resize(n);
         ids_.resize(n);
-        boxes_.resize(n);
         usable_.resize(n);
         for (size_t t = 0; t < n; ++t) {
-            for (int k = 0; k < 3; ++k) {
-                ids_[t][k] = weld.representative[mesh.triangles[t][k]];
-                corners_[t][k] = mesh.positions[ids_[t][k]];
-                boxes_[t].grow(corners_[t][k]);
-            }
+            for (int k = 0; k < 3; ++k) ids_[t][k] = weld.representative[mesh.triangles[t][k]];
             const auto& v = ids_[t];
-            usable_[t] = v[0] != v[1] && v[1] != v[2] && v[2] != v[0] && !collinear(corners_[t][0], corners_[t][1], corners_[t][2]);
+            usable_[t] = v[0] != v[1] && v[1] != v[2] && v[2] != v[0] &&
+                         !collinear(positions_[v[0]], positions_[v[1]], positions_[v[2]]);
         }
         BvhOptions options;
         options.bins = 8;  // a coarser build than for rays: pair culling needs tight boxes less
         options.threads = threads;  // the build's threads too: on one thread, one
-        tree_ = TriangleTree(boxes_, options);
+        tree_ = TriangleTree(positions_, ids_, options);
+        boxes_.resize(tree_.slotCount());
+        for (uint32_t slot = 0; slot < boxes_.size(); ++slot) {
+            Aabb b;
+            for (uint32_t v : ids_[tree_.primitive(slot)]) b.grow(positions_[v]);
+            boxes_[slot] = FloatBox::around(b);
+        }
     }
 
     const TriangleTree& tree() const { return tree_; }
@@ -58,18 +60,23 @@ public:
     // Every intersecting triangle pair under `start`, (lower, higher) index.
     void walk(TriangleTree::NodePair start, std::vector<TrianglePair>& found) const {
         tree_.selfPairs(start, [&](uint32_t i, uint32_t j) {
+            if (!boxes_[i].meets(boxes_[j])) return;
             const uint32_t s = tree_.primitive(i), t = tree_.primitive(j);
-            if (!usable_[s] || !usable_[t] || !overlap(boxes_[s], boxes_[t])) return;
-            if (trianglesIntersect(corners_[s], ids_[s], corners_[t], ids_[t])) found.push_back({std::min(s, t), std::max(s, t)});
+            if (!usable_[s] || !usable_[t]) return;
+            if (trianglesIntersect(corners(s), ids_[s], corners(t), ids_[t])) found.push_back({std::min(s, t), std::max(s, t)});
         });
     }
 
 private:
+    std::array<Vec3, 3> corners(uint32_t t) const {
+        return {positions_[ids_[t][0]], positions_[ids_[t][1]], positions_[ids_[t][2]]};
+    }
+
+    std::span<const Vec3> positions_;
     TriangleTree tree_;
-    std::vector<std::array<Vec3, 3>> corners_;
     std::vector<std::array<uint32_t, 3>> ids_;
-    std::vector<Aabb> boxes_;
-    std::vector<char> usable_;
+    std::vector<FloatBox> boxes_;  // by slot
+    std::vector<char> usable_;     // by triangle
 };
 
 }  // namespace

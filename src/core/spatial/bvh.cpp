@@ -31,17 +31,9 @@ inline void expand(Aabb& a, const Aabb& b) {
 Vec3 centre(const Aabb& b) { return (b.lo + b.hi) * 0.5; }
 
 // A primitive's box as the build keeps it: in float, rounded outward as a
-// node's box is (BvhNode::setBox), half the memory of the build's largest
-// array. Rounding outward commutes with the union (it is monotone), so every
-// node's box is the one the double boxes give.
-struct FloatBox {
-    float lo[3], hi[3];
-};
-FloatBox floatBox(const Aabb& b) {
-    BvhNode n;
-    n.setBox(b);
-    return {{n.lo[0], n.lo[1], n.lo[2]}, {n.hi[0], n.hi[1], n.hi[2]}};
-}
+// node's box is (FloatBox), half the memory of the build's largest array.
+// Rounding outward commutes with the union (it is monotone), so every node's
+// box is the one the double boxes give.
 inline void expand(Aabb& a, const FloatBox& b) {
     for (int k = 0; k < 3; ++k) {
         a.lo[k] = std::min(a.lo[k], static_cast<double>(b.lo[k]));
@@ -217,7 +209,7 @@ constexpr size_t kSubtrees = 16;
 constexpr uint32_t kParallelMin = 4096;  // smaller nodes are not worth a task of their own
 
 inline void store(Aabb& out, const Aabb& b) { out = b; }
-inline void store(FloatBox& out, const Aabb& b) { out = floatBox(b); }
+inline void store(FloatBox& out, const Aabb& b) { out = FloatBox::around(b); }
 
 // buildBvh over n primitives whose boxes box(i) gives (an Aabb), kept as Box
 // (FloatBox or Aabb) while the tree is built.

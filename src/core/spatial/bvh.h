@@ -24,13 +24,33 @@ struct BvhNode {
     uint32_t count = 0;  // leaf: how many primitives (> 0); inner: 0
     bool leaf() const { return count > 0; }
     Aabb box() const { return {{lo[0], lo[1], lo[2]}, {hi[0], hi[1], hi[2]}}; }
-    void setBox(const Aabb& b) {
+    void setBox(const Aabb& b) { roundOutward(b, lo, hi); }
+
+    // b's float box, rounded outward: every point of b is inside it. A
+    // double beyond float's range becomes float's largest value or infinity.
+    static void roundOutward(const Aabb& b, float (&lo)[3], float (&hi)[3]) {
         for (int k = 0; k < 3; ++k) {
             lo[k] = static_cast<float>(b.lo[k]);
             if (lo[k] > b.lo[k]) lo[k] = std::nextafter(lo[k], -std::numeric_limits<float>::infinity());
             hi[k] = static_cast<float>(b.hi[k]);
             if (hi[k] < b.hi[k]) hi[k] = std::nextafter(hi[k], std::numeric_limits<float>::infinity());
         }
+    }
+};
+
+// A box in float, rounded outward (BvhNode::roundOutward): half an Aabb's
+// memory, for the boxes a build or a pair walk keeps per primitive. Boxes
+// that meet in double meet here too (the reverse need not hold).
+struct FloatBox {
+    float lo[3], hi[3];
+    static FloatBox around(const Aabb& b) {
+        FloatBox f;
+        BvhNode::roundOutward(b, f.lo, f.hi);
+        return f;
+    }
+    bool meets(const FloatBox& o) const {
+        return lo[0] <= o.hi[0] && o.lo[0] <= hi[0] && lo[1] <= o.hi[1] && o.lo[1] <= hi[1] && lo[2] <= o.hi[2] &&
+               o.lo[2] <= hi[2];
     }
 };
 
