@@ -35,9 +35,7 @@ int runInfo(const InfoOptions& options) {
     // (the same weld on any count).
     const Weld weld = weldPositions(mesh.positions, tol, 0);
 
-    std::vector<uint32_t> all(mesh.triangles.size());
-    for (size_t i = 0; i < all.size(); ++i) all[i] = static_cast<uint32_t>(i);
-    const TopologySummary whole = summarizeTopology(mesh, weld, tol, all);
+    const TopologySummary whole = summarizeTriangles(mesh, weld, tol, mesh.triangles);
 
     io::Json out;
     out["solidkit"] = header("info");

@@ -55,11 +55,9 @@ io::Json propertiesJson(const MassProperties& p) {
 
 // The solid check's facts the result depends on; throws Error{Geometry} unless
 // the surface is closed and consistently oriented or --allow-open was given.
-io::Json surfaceFacts(const Mesh& mesh, std::span<const uint32_t> subset, const Weld& weld, const std::string& what,
+// `triangles`: the mesh's own, or a part's.
+io::Json surfaceFacts(const Mesh& mesh, std::span<const Triangle> triangles, const Weld& weld, const std::string& what,
                       bool allow_open, int threads, std::vector<std::string>& warnings) {
-    std::vector<Triangle> triangles;
-    triangles.reserve(subset.size());
-    for (uint32_t t : subset) triangles.push_back(mesh.triangles[t]);
     const SolidSurface s = solidSurface(mesh.positions, triangles, weld, threads);
     const EdgeFacts& e = s.edges;
     const size_t flipped = s.flipped_triangles;
@@ -108,10 +106,8 @@ struct Body {
 // The whole mesh as one body.
 Body wholeBody(const Mesh& mesh, const Weld& weld, const MasspropsOptions& options, std::vector<std::string>& warnings) {
     const std::string& what = options.input.path;
-    std::vector<uint32_t> all(mesh.triangles.size());
-    for (size_t i = 0; i < all.size(); ++i) all[i] = static_cast<uint32_t>(i);
     Body body;
-    body.facts = surfaceFacts(mesh, all, weld, what, options.allow_open, options.threads, warnings);
+    body.facts = surfaceFacts(mesh, mesh.triangles, weld, what, options.allow_open, options.threads, warnings);
     const SolidMass solid = solidMassProperties(mesh.positions, mesh.triangles, 1.0, options.threads);
     body.outward = solid.outward;
     if (!body.outward)
@@ -163,9 +159,10 @@ Body partsBody(const Mesh& mesh, const Weld& weld, const MasspropsOptions& optio
     for (size_t p = 0; p < members.size(); ++p) {
         if (members[p].empty()) continue;
         const std::string what = options.input.path + ": part '" + mesh.parts[p].name + "'";
-        io::Json part_facts = surfaceFacts(mesh, members[p], weld, what, options.allow_open, options.threads, warnings);
         std::vector<Triangle> triangles;
+        triangles.reserve(members[p].size());
         for (uint32_t t : members[p]) triangles.push_back(mesh.triangles[t]);
+        io::Json part_facts = surfaceFacts(mesh, triangles, weld, what, options.allow_open, options.threads, warnings);
         SolidMass solid = solidMassProperties(mesh.positions, triangles, 1.0, options.threads);
         total_volume += solid.properties.volume;
         part_facts["outward"] = solid.outward;

@@ -358,6 +358,11 @@ TopologySummary summarizeTopology(const Mesh& mesh, const Weld& weld, double wel
     std::vector<Triangle> triangles;
     triangles.reserve(subset.size());
     for (uint32_t t : subset) triangles.push_back(mesh.triangles[t]);
+    return summarizeTriangles(mesh, weld, weld_tolerance, triangles);
+}
+
+TopologySummary summarizeTriangles(const Mesh& mesh, const Weld& weld, double weld_tolerance,
+                                   std::span<const Triangle> triangles) {
     TopologySummary s;
     s.weld_tolerance = weld_tolerance;
     std::vector<char> used(mesh.positions.size(), 0);

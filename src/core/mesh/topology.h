@@ -103,6 +103,11 @@ TopologySummary summarizeTopology(const Mesh& mesh, double rel_tol);
 TopologySummary summarizeTopology(const Mesh& mesh, const Weld& weld, double weld_tolerance,
                                   std::span<const uint32_t> subset);
 
+// The same facts for `triangles` themselves (indices into mesh.positions):
+// the mesh's own, with no copy of them.
+TopologySummary summarizeTriangles(const Mesh& mesh, const Weld& weld, double weld_tolerance,
+                                   std::span<const Triangle> triangles);
+
 }  // namespace solidkit
 
 namespace solidkit {
