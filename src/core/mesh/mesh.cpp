@@ -28,6 +28,14 @@ Aabb bounds(const Mesh& mesh) {
     return box;
 }
 
+bool cornersAreFloats(std::span<const Vec3> positions, std::span<const Triangle> triangles) {
+    for (const Triangle& t : triangles)
+        for (uint32_t v : t)
+            for (int a = 0; a < 3; ++a)
+                if (double(static_cast<float>(positions[v][a])) != positions[v][a]) return false;
+    return true;
+}
+
 std::optional<std::string> findInvariantViolation(const Mesh& mesh) {
     const size_t n = mesh.positions.size();
     for (size_t i = 0; i < n; ++i)

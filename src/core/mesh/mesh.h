@@ -113,6 +113,11 @@ struct PolygonMesh {
 // Bounding box of the positions (all of them, referenced by a triangle or not).
 Aabb bounds(const Mesh& mesh);
 
+// Whether every coordinate of every corner of `triangles` is exactly a float
+// (a float32 file, or text that holds float values): such corners can be kept
+// in float and converted back to the same doubles.
+bool cornersAreFloats(std::span<const Vec3> positions, std::span<const Triangle> triangles);
+
 // First structural problem of `mesh`, or nullopt when it is well formed:
 // a triangle index past the positions, an attribute array of the wrong size,
 // a part id past `parts`, a joint index past `joint_names`, a non-finite value,

@@ -62,9 +62,7 @@ struct RayTracer::Test {
 
 RayTracer::RayTracer(std::span<const Vec3> positions, std::span<const Triangle> triangles, const BvhOptions& options)
     : triangle_count_(triangles.size()), tree_(positions, triangles, options) {
-    for (const Triangle& tr : triangles)
-        for (uint32_t v : tr)
-            for (int a = 0; a < 3; ++a) float_corners_ = float_corners_ && double(static_cast<float>(positions[v][a])) == positions[v][a];
+    float_corners_ = cornersAreFloats(positions, triangles);
     // The wide tree first, and the binary one freed before the corners are
     // laid out: the three are never held at once.
     binary_nodes_ = tree_.nodeCount();

@@ -33,12 +33,33 @@ void addOuter(Mat3& m, Vec3 a, Vec3 b) {
         for (int j = 0; j < 3; ++j) m[i][j] += a[i] * b[j];
 }
 
+// The hierarchy's tree: leaves of up to 8 triangles, a node visit costed as
+// 3 triangle tests. Every node carries a 128-byte expansion, so the binary
+// default (leaves of about 2) held 1.1 nodes a triangle.
+BvhOptions windingTreeOptions() {
+    BvhOptions options;
+    options.traversal_cost = 3.0;
+    options.max_leaf = 8;
+    return options;
+}
+
 }  // namespace
 
 WindingNumber::WindingNumber(std::span<const Vec3> positions, std::span<const Triangle> triangles, const WindingOptions& options)
-    : tree_(positions, triangles), beta_(options.beta) {
-    tri_.reserve(triangles.size());
-    for (uint32_t t : tree_.bvh().order) tri_.push_back({positions[triangles[t][0]], positions[triangles[t][1]], positions[triangles[t][2]]});
+    : tree_(positions, triangles, windingTreeOptions()), beta_(options.beta) {
+    float_corners_ = cornersAreFloats(positions, triangles);
+    const std::vector<uint32_t>& order = tree_.bvh().order;
+    if (float_corners_) {
+        float_tri_.reserve(order.size());
+        for (uint32_t t : order) {
+            FloatPacked& f = float_tri_.emplace_back();
+            for (int k = 0; k < 3; ++k)
+                for (int a = 0; a < 3; ++a) f.p[3 * k + a] = static_cast<float>(positions[triangles[t][k]][a]);
+        }
+    } else {
+        tri_.reserve(order.size());
+        for (uint32_t t : order) tri_.push_back({positions[triangles[t][0]], positions[triangles[t][1]], positions[triangles[t][2]]});
+    }
     dipole_.resize(tree_.nodeCount());
     std::vector<double> area(tree_.nodeCount(), 0);
     tree_.bottomUp([&](uint32_t i) {
@@ -47,7 +68,7 @@ WindingNumber::WindingNumber(std::span<const Vec3> positions, std::span<const Tr
         if (n.leaf()) {
             Vec3 weighted, unweighted;
             for (uint32_t k = n.start; k < n.start + n.count; ++k) {
-                const Packed& p = tri_[k];
+                const Packed p = corners(k);
                 const Vec3 an = cross(p.b - p.a, p.c - p.a) * 0.5;
                 const double a = length(an);
                 d.normal += an;
@@ -57,12 +78,14 @@ WindingNumber::WindingNumber(std::span<const Vec3> positions, std::span<const Tr
             }
             d.centre = area[i] > 0 ? weighted / area[i] : unweighted / static_cast<double>(n.count);
             for (uint32_t k = n.start; k < n.start + n.count; ++k) {
-                const Packed& p = tri_[k];
+                const Packed p = corners(k);
                 addOuter(d.moment, cross(p.b - p.a, p.c - p.a) * 0.5, (p.a + p.b + p.c) / 3.0 - d.centre);
             }
             d.radius = 0;
-            for (uint32_t k = n.start; k < n.start + n.count; ++k)
-                for (Vec3 c : {tri_[k].a, tri_[k].b, tri_[k].c}) d.radius = std::max(d.radius, length(c - d.centre));
+            for (uint32_t k = n.start; k < n.start + n.count; ++k) {
+                const Packed p = corners(k);
+                for (Vec3 c : {p.a, p.b, p.c}) d.radius = std::max(d.radius, length(c - d.centre));
+            }
         } else {
             const Dipole& l = dipole_[n.start];
             const Dipole& r = dipole_[n.start + 1];
@@ -102,7 +125,10 @@ double WindingNumber::at(Vec3 q) const {
             return false;
         }
         if (n.leaf()) {
-            for (uint32_t k = n.start; k < n.start + n.count; ++k) sum += solidAngle(tri_[k].a - q, tri_[k].b - q, tri_[k].c - q);
+            for (uint32_t k = n.start; k < n.start + n.count; ++k) {
+                const Packed p = corners(k);
+                sum += solidAngle(p.a - q, p.b - q, p.c - q);
+            }
             return false;
         }
         return true;
@@ -114,7 +140,10 @@ double WindingNumber::distance(Vec3 q, double limit) const {
     if (tree_.empty()) return kInf;
     const double bound = limit == kInf ? kInf : limit * limit * (1 + 1e-12) + 1e-300;
     const TriangleTree::Nearest near =
-        tree_.nearest(q, bound, [&](uint32_t k) { return pointTriangleDistanceSquared(q, tri_[k].a, tri_[k].b, tri_[k].c); });
+        tree_.nearest(q, bound, [&](uint32_t k) {
+            const Packed p = corners(k);
+            return pointTriangleDistanceSquared(q, p.a, p.b, p.c);
+        });
     if (near.slot != TriangleTree::kNoSlot) return std::sqrt(near.squared);
     return limit == kInf ? kInf : std::nextafter(limit, kInf);
 }

@@ -47,7 +47,20 @@ private:
     struct Packed {
         Vec3 a, b, c;
     };
-    std::vector<Packed> tri_;     // by slot (tree order)
+    // The corners by slot (tree order), in float when every one is exactly a
+    // float (cornersAreFloats: the same doubles back, half the memory), else
+    // in double.
+    struct FloatPacked {
+        float p[9];
+    };
+    Packed corners(uint32_t slot) const {
+        if (!float_corners_) return tri_[slot];
+        const float* p = float_tri_[slot].p;
+        return {{p[0], p[1], p[2]}, {p[3], p[4], p[5]}, {p[6], p[7], p[8]}};
+    }
+    bool float_corners_ = true;
+    std::vector<FloatPacked> float_tri_;
+    std::vector<Packed> tri_;
     std::vector<Dipole> dipole_;  // by tree node
     TriangleTree tree_;
     double beta_;
