@@ -176,17 +176,21 @@ SolidCheck checkSolid(const Mesh& mesh, const SolidCheckOptions& options) {
     out.weld_tolerance = options.weld_tolerance;
     const Weld weld = weldPositions(mesh.positions, options.weld_tolerance, options.threads);
     out.welded_vertices = weld.merged;
-    const EdgeIndex index(mesh.triangles, weld.representative);
-
-    findDegenerate(mesh, index, options.weld_tolerance, k_max, out);
-    const Components components = connectedComponents(mesh.triangles, weld);
-    out.components.resize(components.count);
-    const EdgeScan scan = scanEdges(index, components, k_max, out);
-    out.holes = index.boundaryPieces().count;
-    findNonmanifoldVertices(index, k_max, out);
-    findDuplicates(index, k_max, out);
-    summarizeComponents(mesh, index, components, scan, k_max, out);
-    out.t_junctions = findTJunctions(mesh, scan.boundary, options.weld_tolerance, k_max);
+    {
+        // The topology passes, in a scope of their own: the edge index and
+        // the components' tables are freed before the self-intersection pass
+        // builds its tree, which is check's peak.
+        const EdgeIndex index(mesh.triangles, weld.representative);
+        findDegenerate(mesh, index, options.weld_tolerance, k_max, out);
+        const Components components = connectedComponents(mesh.triangles, weld);
+        out.components.resize(components.count);
+        const EdgeScan scan = scanEdges(index, components, k_max, out);
+        out.holes = index.boundaryPieces().count;
+        findNonmanifoldVertices(index, k_max, out);
+        findDuplicates(index, k_max, out);
+        summarizeComponents(mesh, index, components, scan, k_max, out);
+        out.t_junctions = findTJunctions(mesh, scan.boundary, options.weld_tolerance, k_max);
+    }
     if (options.self_intersections) {
         out.self_intersections = findSelfIntersections(mesh, weld, k_max, options.threads);
         out.self_intersections_checked = true;
