@@ -40,8 +40,9 @@ RayContainment containsByRay(const RayTracer& tracer, Vec3 p);
 // eight-wide collapse of the tree, whose visit tests eight boxes at once, so
 // a binary node's cost of 1 (BvhOptions' default, right for the binary walks)
 // split too far: leaves of 1.8 triangles on average, wide nodes half full. On
-// spot_loop4 (1.5M triangles) this holds 64 bytes a triangle instead of 93
-// and traces incoherent rays faster (bench/README, "Memory").
+// spot_loop4 (1.5M triangles) this holds 64 bytes a triangle instead of 93,
+// builds in half the time, and traces rays at the same rate within this
+// machine's noise (bench/README, "Memory").
 inline BvhOptions rayTreeOptions() {
     BvhOptions options;
     options.traversal_cost = 3.0;
