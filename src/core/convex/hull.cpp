@@ -36,6 +36,9 @@ namespace solidkit {
 namespace {
 
 constexpr uint32_t kNone = UINT32_MAX;
+// A removed face's outside list is kept for its slot's next face when it
+// holds at most this many candidates' room, freed when it holds more.
+constexpr size_t kKeptOutside = 1024;
 
 std::string lengthText(double v) {
     char buf[32];
@@ -232,7 +235,12 @@ private:
             std::vector<Candidate>& out = faces_[f].outside;
             for (const Candidate& c : out)
                 if (c.index != q) assign(c);
-            out.clear();
+            // A reused slot keeps a small list's memory (no allocation when
+            // it fills again) but not a large one's: the first faces hold
+            // every point, and their slots would hold that much for good
+            // (74 MB of the hull of spot_loop4's vertices at its peak).
+            if (out.capacity() > kKeptOutside) std::vector<Candidate>().swap(out);
+            else out.clear();
             free_.push_back(f);
         }
     }
