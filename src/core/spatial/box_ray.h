@@ -35,20 +35,27 @@ inline float roundUp(double x) {
 //   component is in [1, 2). Scaling by a power of two is exact, so t_s = t·2^-s
 //   exactly, and 1/d_s is finite and at least 1/2 on that axis.
 // - The slab parameters (plane - o_f)·(1/d_s)_f are computed in float: the
-//   origin rounded to float (o_f), the inverse rounded. Each computed value x
-//   is within kRelative·|x| + margin of the exact one, where margin covers
-//   moving the origin: max over axes of |o - o_f| / |d_s|. Where d_s is exactly
-//   zero no margin is needed: rounding to nearest is monotone and the box planes
-//   are floats, so o_f is inside a slab whenever o is. x ↦ x ± (c|x| + m) is
-//   monotone, so widening the three-slab maximum and minimum is the same as
-//   widening each slab.
+//   origin rounded to float (o_f), the inverse rounded. Axis a's computed
+//   value x is within kRelative·|x| + margin[a] of the exact one, where
+//   margin[a] covers moving the origin on that axis: |o_a - o_f,a| / |d_s,a|,
+//   grown by 2^-19 of itself (below). Where d_s is exactly zero no margin is
+//   needed: rounding to nearest is monotone and the box planes are floats, so
+//   o_f is inside a slab whenever o is. Each axis's slab is widened by its own
+//   margin, then the three-slab maximum and minimum by the relative term
+//   (x ↦ x ± c|x| is monotone, so widening those is the same as widening each
+//   slab; the relative term of a value the margin moved towards 0 can fall
+//   short of the unmoved one's by c·margin[a], which the 2^-19 growth covers).
+//   The margin is per axis so that a direction nearly parallel to an axis
+//   (|d_s,a| of 1e-9) widens only its own slab, by a huge amount, and not
+//   every slab: one shared margin, the largest, made every box on the ray's
+//   way entered (bun_zipper's rays at 800 a second instead of millions).
 // - An axis with 0 < |d_s| < 2^-100 is left out of the test (its slabs are
 //   NaN, which never narrows the interval): its inverse would not fit in float.
 struct BoxRay {
     static constexpr float kRelative = 0x1p-20f;  // 3 roundings are ~2^-22.4; generous
     float origin[3] = {0, 0, 0}, inverse[3] = {1, 1, 1};
     bool negative[3] = {false, false, false};
-    float margin = 0;
+    float margin[3] = {0, 0, 0};
     double scale = 1;  // t_s = t · scale
 
     BoxRay() = default;
@@ -59,7 +66,6 @@ struct BoxRay {
         std::frexp(largest, &e);  // largest = m·2^e, m in [1/2, 1)
         const double to_scaled = std::ldexp(1.0, 1 - e);
         scale = std::ldexp(1.0, e - 1);
-        double m = 0;
         for (int a = 0; a < 3; ++a) {
             const double ds = d[a] * to_scaled;
             const double inv = 1.0 / ds;
@@ -67,11 +73,11 @@ struct BoxRay {
             inverse[a] = usable ? static_cast<float>(inv) : std::numeric_limits<float>::quiet_NaN();
             negative[a] = std::signbit(inv);
             origin[a] = static_cast<float>(ray.origin[a]);
-            if (ds != 0 && usable) m = std::max(m, std::fabs(ray.origin[a] - double(origin[a])) * std::fabs(inv));
+            const double m = ds != 0 && usable ? std::fabs(ray.origin[a] - double(origin[a])) * std::fabs(inv) : 0.0;
+            margin[a] = roundUp(m * (1 + 0x1p-19));
         }
-        margin = roundUp(m * (1 + 0x1p-40));
         if (!std::isfinite(origin[0]) || !std::isfinite(origin[1]) || !std::isfinite(origin[2]))
-            margin = std::numeric_limits<float>::infinity();  // beyond float: every box is entered
+            for (float& m : margin) m = std::numeric_limits<float>::infinity();  // beyond float: every box is entered
     }
     float lower(double t) const { return roundDown(t * scale); }
     float upper(double t) const { return roundUp(t * scale); }

@@ -391,5 +391,50 @@ TEST(TriangleTree, ClosestTiesGoToTheLowestIndex) {
     EXPECT_EQ(got, (std::vector<uint32_t>{0, 0}));
 }
 
+// A ray parallel to an axis (or nearly: a direction component of 1e-9) enters
+// only the boxes it meets. Outside a slab it is parallel to, its slab values
+// are infinite, and their relative widening (inf - inf) once made NaN, which
+// the walk's max and min read as an entry: such a ray visited every triangle
+// (bun_zipper at 400 rays a second). And one shared origin margin, the
+// largest over the axes, made a nearly parallel direction widen every slab
+// by |o - float(o)| / 1e-9. Here: a 100 x 100 grid of small triangles in
+// z = 0, a unit apart, and rays down z at cell centres that are not floats:
+// each may look at a few leaves near its cell, never at hundreds.
+TEST(TriangleTree, AxisParallelRaysEnterOnlyTheBoxesTheyMeet) {
+    Soup s;
+    constexpr int kSide = 100;
+    for (int i = 0; i < kSide; ++i)
+        for (int j = 0; j < kSide; ++j) {
+            const auto base = static_cast<uint32_t>(s.p.size());
+            const double x = i, y = j;
+            s.p.push_back({x - 0.2, y - 0.2, 0}), s.p.push_back({x + 0.2, y - 0.2, 0}), s.p.push_back({x, y + 0.2, 0});
+            s.t.push_back({base, base + 1, base + 2});
+        }
+    TriangleTree tree(s.p, s.t);
+    tree.collapseForRays();
+    struct Counting : Moller {
+        mutable size_t* tested;
+        bool operator()(int lane, uint32_t slot, double t_max, Hit& h) const {
+            ++*tested;
+            return hitTriangle(*ray[lane], tree.primitive(slot), t_max, h.t);
+        }
+    };
+    size_t tested = 0;
+    const Counting test{{s, tree}, &tested};
+    std::mt19937_64 rng(8);
+    std::uniform_int_distribution<int> cell(0, kSide - 1);
+    for (const Vec3 direction : {Vec3{0, 0, -1}, Vec3{0, 1e-9, -1}, Vec3{1e-9, 0, -1}, Vec3{1e-9, -1e-9, -1}})
+        for (int r = 0; r < 50; ++r) {
+            // 0.01 is no float: the origin's rounding sets the margins.
+            const Ray ray{{cell(rng) + 0.01, cell(rng) + 0.01, 1}, direction};
+            tested = 0;
+            uint32_t got = TriangleTree::kNoSlot;
+            tree.closestHits(std::span(&ray, 1), test, [&](size_t, uint32_t slot, const Hit&) { got = slot; });
+            EXPECT_NE(got, TriangleTree::kNoSlot) << "ray " << r;
+            EXPECT_LE(tested, 64u) << "ray " << r << " along (" << direction.x << ", " << direction.y << ", "
+                                   << direction.z << ") tested " << tested << " of " << s.t.size() << " triangles";
+        }
+}
+
 }  // namespace
 }  // namespace solidkit
