@@ -34,28 +34,27 @@ inline float roundUp(double x) {
 // - Scale: t is measured along d·2^s, with s chosen so that the largest
 //   component is in [1, 2). Scaling by a power of two is exact, so t_s = t·2^-s
 //   exactly, and 1/d_s is finite and at least 1/2 on that axis.
-// - The slab parameters (plane - o_f)·(1/d_s)_f are computed in float: the
-//   origin rounded to float (o_f), the inverse rounded. Axis a's computed
-//   value x is within kRelative·|x| + margin[a] of the exact one, where
-//   margin[a] covers moving the origin on that axis: |o_a - o_f,a| / |d_s,a|,
-//   grown by 2^-19 of itself (below). Where d_s is exactly zero no margin is
-//   needed: rounding to nearest is monotone and the box planes are floats, so
-//   o_f is inside a slab whenever o is. Each axis's slab is widened by its own
-//   margin, then the three-slab maximum and minimum by the relative term
-//   (x ↦ x ± c|x| is monotone, so widening those is the same as widening each
-//   slab; the relative term of a value the margin moved towards 0 can fall
-//   short of the unmoved one's by c·margin[a], which the 2^-19 growth covers).
-//   The margin is per axis so that a direction nearly parallel to an axis
-//   (|d_s,a| of 1e-9) widens only its own slab, by a huge amount, and not
-//   every slab: one shared margin, the largest, made every box on the ray's
-//   way entered (bun_zipper's rays at 800 a second instead of millions).
+// - The slab parameters (plane - o')·(1/d_s)_f are computed in float, the
+//   inverse rounded to float and the origin rounded to a float o' on the side
+//   that can only widen the slab: towards the far plane for the near one
+//   (o_near), towards the near plane for the far one (o_far). Then each
+//   computed value x is within kRelative·|x| of a value on the wide side of
+//   the exact one, and no error of the origin's rounding is left to add. (An
+//   earlier margin of |o - o_f| / |d_s| for a nearest rounding o_f widened
+//   every slab by millions for a direction 1e-9 off an axis: every box on
+//   the ray's way was entered.) Where d_s is exactly zero, o' is inside a
+//   slab whenever o is, the box planes being floats. x ↦ x ± c|x| is
+//   monotone, so widening the three-slab maximum and minimum is the same as
+//   widening each slab.
+// - A ray parallel to a slab it is outside of has an infinite value there,
+//   whose widening is NaN (inf - inf): the walk puts it second in max and min,
+//   which then keep it, and NaN enters no box (wide_tree.h).
 // - An axis with 0 < |d_s| < 2^-100 is left out of the test (its slabs are
 //   NaN, which never narrows the interval): its inverse would not fit in float.
 struct BoxRay {
     static constexpr float kRelative = 0x1p-20f;  // 3 roundings are ~2^-22.4; generous
-    float origin[3] = {0, 0, 0}, inverse[3] = {1, 1, 1};
+    float origin_near[3] = {0, 0, 0}, origin_far[3] = {0, 0, 0}, inverse[3] = {1, 1, 1};
     bool negative[3] = {false, false, false};
-    float margin[3] = {0, 0, 0};
     double scale = 1;  // t_s = t · scale
 
     BoxRay() = default;
@@ -66,18 +65,25 @@ struct BoxRay {
         std::frexp(largest, &e);  // largest = m·2^e, m in [1/2, 1)
         const double to_scaled = std::ldexp(1.0, 1 - e);
         scale = std::ldexp(1.0, e - 1);
+        bool beyond_float = false;
         for (int a = 0; a < 3; ++a) {
             const double ds = d[a] * to_scaled;
             const double inv = 1.0 / ds;
             const bool usable = ds == 0 || std::fabs(ds) >= 0x1p-100;
             inverse[a] = usable ? static_cast<float>(inv) : std::numeric_limits<float>::quiet_NaN();
             negative[a] = std::signbit(inv);
-            origin[a] = static_cast<float>(ray.origin[a]);
-            const double m = ds != 0 && usable ? std::fabs(ray.origin[a] - double(origin[a])) * std::fabs(inv) : 0.0;
-            margin[a] = roundUp(m * (1 + 0x1p-19));
+            // Moving +: the near plane is the low one, and its origin rounds up.
+            const float up = roundUp(ray.origin[a]), down = roundDown(ray.origin[a]);
+            origin_near[a] = negative[a] ? down : up;
+            origin_far[a] = negative[a] ? up : down;
+            beyond_float = beyond_float || !std::isfinite(up) || !std::isfinite(down);
         }
-        if (!std::isfinite(origin[0]) || !std::isfinite(origin[1]) || !std::isfinite(origin[2]))
-            for (float& m : margin) m = std::numeric_limits<float>::infinity();  // beyond float: every box is entered
+        if (beyond_float)  // every box is entered: t0 = -inf and t1 = +inf on every axis
+            for (int a = 0; a < 3; ++a) {
+                const float inf = std::numeric_limits<float>::infinity();
+                origin_near[a] = negative[a] ? -inf : inf;
+                origin_far[a] = negative[a] ? inf : -inf;
+            }
     }
     float lower(double t) const { return roundDown(t * scale); }
     float upper(double t) const { return roundUp(t * scale); }

@@ -126,36 +126,31 @@ bool WideTree::step(Walk& walk, Query& query, int lane) const {
     } else {
         const Node& w = nodes_[static_cast<size_t>(walk.current.child)];
         const BoxRay& r = walk.box;
-        const F4 ox = F4::splat(r.origin[0]), oy = F4::splat(r.origin[1]), oz = F4::splat(r.origin[2]);
+        const F4 nx = F4::splat(r.origin_near[0]), ny = F4::splat(r.origin_near[1]), nz = F4::splat(r.origin_near[2]);
+        const F4 fx = F4::splat(r.origin_far[0]), fy = F4::splat(r.origin_far[1]), fz = F4::splat(r.origin_far[2]);
         const F4 ix = F4::splat(r.inverse[0]), iy = F4::splat(r.inverse[1]), iz = F4::splat(r.inverse[2]);
-        const F4 mx = F4::splat(r.margin[0]), my = F4::splat(r.margin[1]), mz = F4::splat(r.margin[2]);
         const F4 relative = F4::splat(BoxRay::kRelative);
         const F4 lo = F4::splat(walk.t_lo), hi = F4::splat(walk.t_hi);
         const F4 minus_inf = F4::splat(-std::numeric_limits<float>::infinity());
         const F4 plus_inf = F4::splat(std::numeric_limits<float>::infinity());
-        const F4 largest = F4::splat(std::numeric_limits<float>::max());
-        const F4 lowest = F4::splat(-std::numeric_limits<float>::max());
         alignas(16) float near[W];
         unsigned mask = 0;
         for (int h = 0; h < W; h += 4) {
             const float* planes = &w.lo[0][0] + h;
             // NaN slabs (0 · inf: the origin in the plane of a slab the ray is
-            // parallel to) come first in max/min and so are ignored. Each
-            // axis is widened by its own margin (BoxRay).
-            F4 t0 = max(ix * (F4::load(planes + walk.near[0]) - ox) - mx, minus_inf);
-            t0 = max(iy * (F4::load(planes + walk.near[1]) - oy) - my, t0);
-            t0 = max(iz * (F4::load(planes + walk.near[2]) - oz) - mz, t0);
-            F4 t1 = min(ix * (F4::load(planes + walk.far[0]) - ox) + mx, plus_inf);
-            t1 = min(iy * (F4::load(planes + walk.far[1]) - oy) + my, t1);
-            t1 = min(iz * (F4::load(planes + walk.far[2]) - oz) + mz, t1);
-            // A ray parallel to a slab it is outside of has t0 = +inf or t1 =
-            // -inf there: the largest float keeps it a miss, where the
-            // relative widening of an infinity (inf - inf) would be NaN, which
-            // max and min turn into lo and hi, an entry.
-            t0 = min(t0, largest);
-            t1 = max(t1, lowest);
-            t0 = max(t0 - abs(t0) * relative, lo);
-            t1 = min(t1 + abs(t1) * relative, hi);
+            // parallel to) come first in max/min and so are ignored.
+            F4 t0 = max(ix * (F4::load(planes + walk.near[0]) - nx), minus_inf);
+            t0 = max(iy * (F4::load(planes + walk.near[1]) - ny), t0);
+            t0 = max(iz * (F4::load(planes + walk.near[2]) - nz), t0);
+            F4 t1 = min(ix * (F4::load(planes + walk.far[0]) - fx), plus_inf);
+            t1 = min(iy * (F4::load(planes + walk.far[1]) - fy), t1);
+            t1 = min(iz * (F4::load(planes + walk.far[2]) - fz), t1);
+            // The widened values come second: where a ray parallel to a slab
+            // is outside it (t0 = +inf or t1 = -inf) they are NaN, which max
+            // and min keep and no comparison passes, a miss. First, they
+            // returned lo and hi instead: an entry into every such box.
+            t0 = max(lo, t0 - abs(t0) * relative);
+            t1 = min(hi, t1 + abs(t1) * relative);
             mask |= lessEqual(t0, t1) << h;
             t0.store(near + h);
         }
