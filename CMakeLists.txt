@@ -89,6 +89,13 @@ add_library(solidkit_sim STATIC src/sim/rigid_spin.cpp src/sim/soft_body.cpp src
 target_include_directories(solidkit_sim PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(solidkit_sim PUBLIC solidkit_core PRIVATE solidkit_library_flags)
 
+# ---- src/render: ray-traced pictures, a library over the core ---------------
+# Like src/sim: the core and nothing above it (tests/check_layering.cmake); the
+# picture's PNG encoding is src/io's (png.cpp).
+add_library(solidkit_render STATIC src/render/render.cpp)
+target_include_directories(solidkit_render PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(solidkit_render PUBLIC solidkit_core PRIVATE solidkit_library_flags)
+
 # ---- src/io: the only code that sees OpenMesh (its module) or tinygltf -------
 add_library(solidkit_io STATIC
   src/io/mesh_io.cpp
@@ -108,6 +115,8 @@ add_library(solidkit_io STATIC
   src/io/gltf_writer.cpp
   src/io/gltf_json.cpp
   src/io/json.cpp
+  src/io/png.cpp
+  src/io/line_log.cpp
   src/io/tinygltf_impl.cpp
 )
 # It includes only these core folders, so it links only them (a reader's fuzz
@@ -177,9 +186,12 @@ add_executable(solidkit
   cli/cmd_score.cpp
   cli/cmd_contact.cpp
   cli/cmd_simulate.cpp
+  cli/cmd_render.cpp
+  cli/cmd_batch.cpp
+  cli/job_runner.cpp
   cli/query_output.cpp
 )
-target_link_libraries(solidkit PRIVATE solidkit_io solidkit_sim solidkit_core solidkit_flags CLI11::CLI11)
+target_link_libraries(solidkit PRIVATE solidkit_io solidkit_sim solidkit_render solidkit_core solidkit_flags CLI11::CLI11)
 # One translation unit per eight sources: each command's file spends most of
 # its compile time on CLI11's and nlohmann::json's headers (CLI11 2.1 is
 # header-only, and its validators are objects every unit builds), so the

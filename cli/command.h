@@ -26,6 +26,9 @@ inline constexpr int kExitInvalidInput = 3;
 inline constexpr int kExitGeometry = 4;
 inline constexpr int kExitOutputFailed = 5;
 inline constexpr int kExitInternal = 70;
+// batch, stopped by SIGINT or SIGTERM with its finished results kept: the
+// shell's 128 + SIGINT.
+inline constexpr int kExitInterrupted = 130;
 
 int exitCodeFor(Errc code);
 
@@ -122,5 +125,7 @@ void registerDecompose(CLI::App& app, Action& action);
 void registerScore(CLI::App& app, Action& action);
 void registerContact(CLI::App& app, Action& action);
 void registerSimulate(CLI::App& app, Action& action);
+void registerRender(CLI::App& app, Action& action);
+void registerBatch(CLI::App& app, Action& action);
 
 }  // namespace solidkit::cli

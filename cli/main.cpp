@@ -3,6 +3,7 @@
 // docs/conventions.md, "Errors and exit codes", and anything else is an
 // internal error (70).
 #include <cerrno>
+#include <cstdlib>
 #include <clocale>
 #include <cstdio>
 #include <cstring>
@@ -13,6 +14,7 @@
 #include <vector>
 
 #include "command.h"
+#include "core/base/parallel.h"
 
 namespace {
 
@@ -25,7 +27,7 @@ int fail(int status, std::string_view message) {
 
 // Every command, in the order `solidkit --help` lists them. Only the one a
 // run names is built (its options, checks and help): start-up is paid on
-// every call of a CI content check, and building all thirteen parsers took
+// every call of a CI content check, and building all fifteen parsers took
 // about 0.6 ms of every start (bench/README.md, "Start-up"). `solidkit
 // --help` (or no command) builds them all; `--version` alone builds none.
 struct CommandEntry {
@@ -39,7 +41,8 @@ constexpr CommandEntry kCommands[] = {
     {"check", registerCheck},     {"simplify-hull", registerSimplifyHull},
     {"crop", registerCrop},       {"decompose", registerDecompose},
     {"score", registerScore},     {"contact", registerContact},
-    {"simulate", registerSimulate},
+    {"simulate", registerSimulate}, {"render", registerRender},
+    {"batch", registerBatch},
 };
 
 // The command argv[1] names, or nullptr when it names none (an option, or
@@ -103,6 +106,16 @@ int main(int argc, char** argv) {
     // peaked at 228 MB, 175 MB with this (bench/README, "Memory").
     mallopt(M_MMAP_THRESHOLD, 1 << 20);
 #endif
+
+    // SOLIDKIT_THREADS: what a thread count of 0 (one per core) stands for
+    // (docs/command-line.md); batch gives each job its share of the cores so.
+    if (const char* text = std::getenv("SOLIDKIT_THREADS"); text && *text) {
+        char* end = nullptr;
+        const long threads = std::strtol(text, &end, 10);
+        if (*end != '\0' || threads < 1 || threads > 1024)
+            return fail(kExitUsage, std::string("SOLIDKIT_THREADS=") + text + ": not a thread count; give 1 to 1024, or unset it");
+        solidkit::setDefaultThreads(static_cast<int>(threads));
+    }
 
     CLI::App app{"solidkit: convex hulls, decomposition, cuts, mass properties and ray queries for 3D meshes"};
     app.set_version_flag("--version", std::string("solidkit ") + SOLIDKIT_VERSION);

@@ -104,6 +104,11 @@ endif()
 add_executable(solidkit_sim_tests sim/rigid_spin_test.cpp sim/soft_body_test.cpp sim/spring_body_test.cpp sim/spring_system_test.cpp)
 target_link_libraries(solidkit_sim_tests PRIVATE solidkit_sim solidkit_flags GTest::gtest_main)
 
+# src/render: the pictures, against what an orthographic picture must show.
+add_executable(solidkit_render_tests render/render_test.cpp)
+target_link_libraries(solidkit_render_tests PRIVATE solidkit_render solidkit_flags GTest::gtest_main)
+target_include_directories(solidkit_render_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+
 # The io and CLI test files build eight to a translation unit: GoogleTest's
 # and nlohmann::json's templates are most of each file's compile time. Names
 # local to one of their files must therefore be unique across its executable.
@@ -115,6 +120,7 @@ include(GoogleTest)
 set(_modules "SOLIDKIT_PLUGIN_DIR=${PROJECT_BINARY_DIR}")
 gtest_discover_tests(solidkit_core_tests DISCOVERY_TIMEOUT 60)
 gtest_discover_tests(solidkit_sim_tests DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(solidkit_render_tests DISCOVERY_TIMEOUT 60)
 gtest_discover_tests(solidkit_io_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "${_modules}")
 if(SOLIDKIT_TETGEN)
   gtest_discover_tests(solidkit_verify_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "${_modules}")
@@ -138,12 +144,16 @@ add_executable(solidkit_cli_tests
   cli/regressions_cli_test.cpp
   cli/assimp_cli_test.cpp
   cli/docs_cli_test.cpp
+  cli/render_cli_test.cpp
+  cli/batch_cli_test.cpp
 )
 target_link_libraries(solidkit_cli_tests PRIVATE solidkit_flags GTest::gtest_main nlohmann_json::nlohmann_json)
 target_compile_definitions(solidkit_cli_tests PRIVATE SOLIDKIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                       SOLIDKIT_BINARY="$<TARGET_FILE:solidkit>")
 add_dependencies(solidkit_cli_tests solidkit)
 set_target_properties(solidkit_cli_tests PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
+# stb_image's implementation (the test's own PNG decoder) stays in a unit of its own.
+set_source_files_properties(cli/render_cli_test.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 if(SOLIDKIT_TETGEN)
   target_compile_definitions(solidkit_cli_tests PRIVATE SOLIDKIT_HAVE_TETGEN=1)
 endif()

@@ -6,7 +6,7 @@
 #    declares (SOLIDKIT_CORE_FOLDERS);
 #  - OpenMP appears in base/parallel.cpp only, never in a header;
 #  - src/io and src/verify include nothing from cli/;
-#  - src/sim includes only the core and itself.
+#  - src/sim and src/render include only the core and themselves.
 # Run: cmake -DROOT=<repository> -P tests/check_layering.cmake
 file(STRINGS "${ROOT}/src/core/CMakeLists.txt" order_line REGEX "^set\\(SOLIDKIT_CORE_FOLDERS ")
 string(REGEX REPLACE "^set\\(SOLIDKIT_CORE_FOLDERS ([a-z_ ]+)\\).*$" "\\1" order "${order_line}")
@@ -32,7 +32,7 @@ foreach(rel IN LISTS core_files)
   foreach(line IN LISTS includes)
     if(line MATCHES "[<\"](OpenMesh/|tiny_gltf|CLI/|tetgen|nlohmann/)")
       list(APPEND offenders "src/core/${rel}: third-party header: ${line}")
-    elseif(line MATCHES "[<\"](io|verify|cli|sim)/")
+    elseif(line MATCHES "[<\"](io|verify|cli|sim|render)/")
       list(APPEND offenders "src/core/${rel}: includes a layer above the core: ${line}")
     elseif(line MATCHES "[<\"](omp\\.h|tbb/)" AND NOT rel STREQUAL "base/parallel.cpp")
       list(APPEND offenders "src/core/${rel}: ${line} (threads belong in src/core/base/parallel.cpp)")
@@ -66,8 +66,9 @@ macro(refuse_includes folders what)
     endif()
   endforeach()
 endmacro()
-refuse_includes("(io|verify|cli)" "src/sim includes a layer above it" src/sim)
-refuse_includes("cli" "includes cli/" src/io src/verify)
+refuse_includes("(io|verify|cli|render)" "src/sim includes a layer above it" src/sim)
+refuse_includes("(io|verify|cli|sim)" "src/render includes a layer above it" src/render)
+refuse_includes("(cli|render)" "includes cli/ or src/render" src/io src/verify)
 
 if(offenders)
   string(REPLACE ";" "\n" offenders "${offenders}")

@@ -12,6 +12,7 @@
 #include <regex>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace fs = std::filesystem;
 
@@ -38,6 +39,15 @@ inline std::string boxLines(const double lo[3], const double hi[3], int first = 
 inline std::string boxObj(double x0, double x1, int first = 1, const std::string& name = "") {
     const double lo[3] = {x0, 0, 0}, hi[3] = {x1, 1, 1};
     return (name.empty() ? "" : "o " + name + "\n") + boxLines(lo, hi, first);
+}
+
+// The JSON values of an NDJSON text, one a non-empty line.
+inline std::vector<nlohmann::json> ndjsonLines(const std::string& text) {
+    std::vector<nlohmann::json> out;
+    std::istringstream in(text);
+    for (std::string line; std::getline(in, line);)
+        if (!line.empty()) out.push_back(nlohmann::json::parse(line));
+    return out;
 }
 
 struct Result {

@@ -136,6 +136,7 @@ TEST_F(Contract, ReportOnAFullDeviceExitsFive) {
     const std::string m = p("m.obj");
     file("open.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
     ASSERT_EQ(run("check " + p("open.obj") + " --require closed").status, 1);
+    file("jobs.ndjson", "{\"command\": \"info\", \"input\": \"m.obj\"}\n");
     const std::vector<std::string> commands = {
         "info " + m,
         "massprops " + m,
@@ -156,6 +157,9 @@ TEST_F(Contract, ReportOnAFullDeviceExitsFive) {
         "contact " + m + " --all-pairs",
         "simulate rigid " + m + " --omega 1,0,0 --steps 2",
         "simulate soft " + m + " --steps 2",
+        "render " + m + " --size 40x30 -o " + p("picture.png"),
+        "batch " + p("jobs.ndjson") + " -o " + p("results.ndjson"),
+        "batch " + p("jobs.ndjson"),
         "--version",
         "hull --help",
     };
@@ -203,7 +207,7 @@ TEST_F(Contract, UnknownCommandIsNamed) {
         EXPECT_EQ(r.status, 2) << args;
         EXPECT_TRUE(r.out.empty()) << args << " printed " << r.out;
         EXPECT_NE(r.err.find("frobnicate: unknown command"), std::string::npos) << r.err;
-        for (const char* real : {"info", "convert", "hull", "simplify-hull", "massprops", "raycast", "inside", "check", "crop", "decompose", "score", "contact", "simulate"})
+        for (const char* real : {"info", "convert", "hull", "simplify-hull", "massprops", "raycast", "inside", "check", "crop", "decompose", "score", "contact", "simulate", "render", "batch"})
             EXPECT_NE(r.err.find(real), std::string::npos) << "the list lacks " << real << ": " << r.err;
     }
     const Result none = run("");

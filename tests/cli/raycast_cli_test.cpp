@@ -11,14 +11,6 @@
 
 namespace {
 
-std::vector<nlohmann::json> lines(const std::string& ndjson) {
-    std::vector<nlohmann::json> out;
-    std::istringstream in(ndjson);
-    for (std::string line; std::getline(in, line);)
-        if (!line.empty()) out.push_back(nlohmann::json::parse(line));
-    return out;
-}
-
 // Against the unit cube of data/cube.obj: one ray in through x = 0, one that
 // misses, one from the centre.
 const char* kRays = "# origin direction\n-1 0.5 0.25 1 0 0\n-1 2 0.5 1 0 0\n0.5 0.5 0.5 0 0 2\n";
@@ -27,7 +19,7 @@ TEST_F(Cli, RaycastClosestGivesTheHitRecord) {
     const Result r = run("raycast " + quote(data("cube.obj")) + " --rays - -q", file("rays.txt", kRays).string());
     ASSERT_EQ(r.status, 0) << r.err;
     EXPECT_TRUE(r.err.empty()) << r.err;  // -q: no summary
-    const auto j = lines(r.out);
+    const auto j = ndjsonLines(r.out);
     ASSERT_EQ(j.size(), 3u);
     EXPECT_EQ(j[0]["hit"], true);
     EXPECT_EQ(j[0]["t"], 1.0);
@@ -50,7 +42,7 @@ TEST_F(Cli, RaycastAnyAllCountAndFormats) {
     const Result count = run(base + "--count --output-format text");
     EXPECT_EQ(count.out, "2\n0\n1\n");
     const Result all = run(base + "--all");
-    const auto j = lines(all.out);
+    const auto j = ndjsonLines(all.out);
     ASSERT_EQ(j[0]["hits"].size(), 2u);
     EXPECT_EQ(j[0]["hits"][0]["t"], 1.0);
     EXPECT_EQ(j[0]["hits"][1]["t"], 2.0);
@@ -67,7 +59,7 @@ TEST_F(Cli, RaycastAnyAllCountAndFormats) {
     EXPECT_EQ(run(base + "--all --output-format f32").status, 2);
     EXPECT_EQ(run(base + "--any --count").status, 2);
     const Result stats = run(base + "--stats");
-    const auto s = lines(stats.out);
+    const auto s = ndjsonLines(stats.out);
     ASSERT_EQ(s.size(), 4u);
     EXPECT_EQ(s[3]["stats"]["rays"], 3);
     EXPECT_EQ(s[3]["stats"]["hits"], 2);
@@ -117,7 +109,7 @@ TEST_F(Cli, InsideByWindingAndByRay) {
     for (const char* method : {"winding", "ray"}) {
         const Result r = run("inside " + quote(data("cube.obj")) + " --points " + quote(pts.string()) + " --method " + method);
         ASSERT_EQ(r.status, 0) << method << ": " << r.err;
-        const auto j = lines(r.out);
+        const auto j = ndjsonLines(r.out);
         ASSERT_EQ(j.size(), 4u);
         EXPECT_EQ(j[0]["inside"], true) << method;
         EXPECT_NEAR(j[0]["winding"].get<double>(), 1.0, 1e-9) << method;
@@ -139,7 +131,7 @@ TEST_F(Cli, InsideOnAnOpenMesh) {
     const fs::path pts = file("c.xyz", "0.5 0.5 0.5\n");
     const Result w = run("inside " + quote(open.string()) + " --points " + quote(pts.string()));
     ASSERT_EQ(w.status, 0) << w.err;
-    EXPECT_NEAR(lines(w.out)[0]["winding"].get<double>(), 5.0 / 6.0, 1e-12);
+    EXPECT_NEAR(ndjsonLines(w.out)[0]["winding"].get<double>(), 5.0 / 6.0, 1e-12);
     const Result ray = run("inside " + quote(open.string()) + " --points " + quote(pts.string()) + " --method ray");
     EXPECT_EQ(ray.status, 4);
     EXPECT_NE(ray.err.find("boundary edges"), std::string::npos) << ray.err;
@@ -165,7 +157,7 @@ TEST_F(Cli, InsideOnAnInsideOutMesh) {
         const Result r = run("inside " + quote(inverted.string()) + " --points " + quote(pts.string()) + " --method " + method);
         ASSERT_EQ(r.status, 0) << method << ": " << r.err;
         EXPECT_NE(r.err.find("faces inward"), std::string::npos) << method << ": " << r.err;
-        const auto j = lines(r.out);
+        const auto j = ndjsonLines(r.out);
         ASSERT_EQ(j.size(), 4u);
         for (size_t i = 0; i < j.size(); ++i)
             EXPECT_EQ(j[i]["inside"].get<bool>(), j[i]["winding"].get<double>() > 0.5) << method << ", point " << i;
@@ -212,7 +204,7 @@ TEST_F(Cli, InsideByRayTracesTheWeldedMesh) {
     const fs::path pts = file("p.xyz", "0 -0.33333333333333331 0\n0 0 0\n3 0 0\n");
     const Result r = run("inside " + quote(mesh.string()) + " --points " + quote(pts.string()) + " --method ray");
     ASSERT_EQ(r.status, 0) << r.err;
-    const auto j = lines(r.out);
+    const auto j = ndjsonLines(r.out);
     ASSERT_EQ(j.size(), 3u);
     EXPECT_EQ(j[0]["inside"], true) << r.out;
     EXPECT_EQ(j[0]["winding"], 1) << r.out;
@@ -221,7 +213,7 @@ TEST_F(Cli, InsideByRayTracesTheWeldedMesh) {
     // The winding number agrees (it sums solid angles; a crack that thin changes it by ~1e-10).
     const Result w = run("inside " + quote(mesh.string()) + " --points " + quote(pts.string()));
     ASSERT_EQ(w.status, 0) << w.err;
-    EXPECT_EQ(lines(w.out)[0]["inside"], true);
+    EXPECT_EQ(ndjsonLines(w.out)[0]["inside"], true);
 }
 
 }  // namespace

@@ -16,13 +16,6 @@
 
 namespace {
 
-std::vector<nlohmann::json> lines(const std::string& out) {
-    std::vector<nlohmann::json> parsed;
-    std::istringstream in(out);
-    for (std::string line; std::getline(in, line);) parsed.push_back(nlohmann::json::parse(line));
-    return parsed;
-}
-
 class Simulate : public Cli {
 protected:
     void SetUp() override {
@@ -36,7 +29,7 @@ protected:
 TEST_F(Simulate, TheBoxStartsWithItsClosedFormMomentsAndEnergy) {
     const Result r = run("simulate rigid " + box_ + " --omega 5,0,0 --steps 10 --every 0");
     ASSERT_EQ(r.status, 0) << r.err;
-    const std::vector<nlohmann::json> out = lines(r.out);
+    const std::vector<nlohmann::json> out = ndjsonLines(r.out);
     ASSERT_EQ(out.size(), 1u) << r.out;
     const nlohmann::json& s = out[0]["summary"];
     EXPECT_EQ(out[0]["solidkit"]["command"], "simulate rigid");
@@ -55,7 +48,7 @@ TEST_F(Simulate, TheBoxStartsWithItsClosedFormMomentsAndEnergy) {
 TEST_F(Simulate, ASpinAboutTheLargestAxisStaysThere) {
     const Result r = run("simulate rigid " + box_ + " --omega 5,0.001,0.001 --dt 0.001 --duration 20 --every 0");
     ASSERT_EQ(r.status, 0) << r.err;
-    const nlohmann::json s = lines(r.out).back()["summary"];
+    const nlohmann::json s = ndjsonLines(r.out).back()["summary"];
     EXPECT_EQ(s["steps"], 20000);
     EXPECT_EQ(s["final_axis"]["axis"], 2);
     EXPECT_LT(s["final_axis"]["angle_degrees"].get<double>(), 0.05);
@@ -66,7 +59,7 @@ TEST_F(Simulate, AboutTheMiddleAxisItTumbles) {
     // The intermediate-axis theorem: a spin about the middle moment (y, 5) nudged by 1e-3 leaves it.
     const Result r = run("simulate rigid " + box_ + " --omega 0.001,5,0.001 --dt 0.001 --duration 10 --every 100");
     ASSERT_EQ(r.status, 0) << r.err;
-    const std::vector<nlohmann::json> out = lines(r.out);
+    const std::vector<nlohmann::json> out = ndjsonLines(r.out);
     // In the body's own axes ω turns over: its y component goes from +5 to
     // about -5 (in the world it stays along h, as the body flips about it).
     double lowest = 5;
@@ -80,17 +73,17 @@ TEST_F(Simulate, EulerGainsEnergyWhereRk4KeepsIt) {
     const Result rk4 = run("simulate rigid " + box_ + spin + " --integrator rk4");
     ASSERT_EQ(euler.status, 0) << euler.err;
     ASSERT_EQ(rk4.status, 0) << rk4.err;
-    const double e = lines(euler.out).back()["summary"]["final_energy_drift"].get<double>();
-    const double r = lines(rk4.out).back()["summary"]["final_energy_drift"].get<double>();
+    const double e = ndjsonLines(euler.out).back()["summary"]["final_energy_drift"].get<double>();
+    const double r = ndjsonLines(rk4.out).back()["summary"]["final_energy_drift"].get<double>();
     EXPECT_GT(e, 1e-3);
     EXPECT_LT(std::abs(r), 1e-6);
-    EXPECT_LT(std::abs(lines(euler.out).back()["summary"]["max_momentum_drift"].get<double>()), 1e-14);
+    EXPECT_LT(std::abs(ndjsonLines(euler.out).back()["summary"]["max_momentum_drift"].get<double>()), 1e-14);
 }
 
 TEST_F(Simulate, OneLinePerReportedStepThenTheSummary) {
     const Result r = run("simulate rigid " + box_ + " --omega 1,2,0.5 --dt 0.01 --steps 100 --every 10 --integrator splitting");
     ASSERT_EQ(r.status, 0) << r.err;
-    const std::vector<nlohmann::json> out = lines(r.out);
+    const std::vector<nlohmann::json> out = ndjsonLines(r.out);
     ASSERT_EQ(out.size(), 12u);
     for (size_t k = 0; k < 11; ++k) {
         EXPECT_EQ(out[k]["step"], 10 * k);
@@ -118,7 +111,7 @@ TEST_F(Simulate, TheAnimationTurnsTheMeshAboutItsCentreOfMass) {
     const std::string out = (dir_ / "spin.glb").string();
     const Result r = run("simulate rigid " + box_ + " --omega 1,2,0.5 --steps 50 --every 10 -o " + quote(out));
     ASSERT_EQ(r.status, 0) << r.err;
-    const nlohmann::json last = lines(r.out).back();
+    const nlohmann::json last = ndjsonLines(r.out).back();
     EXPECT_EQ(last["output"]["frames"], 6);
     const nlohmann::json g = glbJson(slurp(out));
     ASSERT_TRUE(g.is_object());
@@ -182,7 +175,7 @@ TEST_F(Simulate, AClothPinnedAtItsTopEdgeHangsAndSettles) {
     const Result r = run("simulate soft " + cloth + " --pin 'z>0.99' --springs edges+bending --k 200 --damping 0.5 "
                          "--dt 0.02 --duration 20 --every 0");
     ASSERT_EQ(r.status, 0) << r.err;
-    const nlohmann::json s = lines(r.out).back()["summary"];
+    const nlohmann::json s = ndjsonLines(r.out).back()["summary"];
     EXPECT_EQ(s["points"], 64);
     // 7 x 8 edges each way and 49 diagonals; a bending spring across every interior edge.
     EXPECT_EQ(s["spring_count"].get<int>() - s["bending_springs"].get<int>(), 2 * 7 * 8 + 49);
@@ -206,7 +199,7 @@ TEST_F(Simulate, TheImplicitStepIsTheSameBytesOnOneAndTwoThreads) {
         const Result r = run("simulate soft " + cloth + " --pin 'z>0.99' --springs edges+bending --k 500 --steps 3 --every 1" +
                              " --threads " + std::to_string(t) + " -o " + quote(anim.string()));
         ASSERT_EQ(r.status, 0) << r.err;
-        EXPECT_GT(lines(r.out).back()["summary"]["spring_count"].get<int>(), 16384);
+        EXPECT_GT(ndjsonLines(r.out).back()["summary"]["spring_count"].get<int>(), 16384);
         out[t - 1] = r.out;
         glb[t - 1] = slurp(anim);
     }
@@ -221,9 +214,9 @@ TEST_F(Simulate, ExplicitBlowsUpWhereImplicitDoesNotAndSaysSo) {
     const Result i = run("simulate soft " + cloth + args + " --solver implicit");
     ASSERT_EQ(e.status, 0) << e.err;
     ASSERT_EQ(i.status, 0) << i.err;
-    EXPECT_EQ(lines(e.out).back()["summary"]["finite"], false);
+    EXPECT_EQ(ndjsonLines(e.out).back()["summary"]["finite"], false);
     EXPECT_NE(e.err.find("blew up"), std::string::npos) << e.err;
-    EXPECT_EQ(lines(i.out).back()["summary"]["finite"], true);
+    EXPECT_EQ(ndjsonLines(i.out).back()["summary"]["finite"], true);
 }
 
 TEST_F(Simulate, TheSoftAnimationHasAMorphTargetPerFrame) {
@@ -231,7 +224,7 @@ TEST_F(Simulate, TheSoftAnimationHasAMorphTargetPerFrame) {
     const std::string out = (dir_ / "cloth.glb").string();
     const Result r = run("simulate soft " + cloth + " --pin 'z>0.99' --steps 20 --every 5 -o " + quote(out));
     ASSERT_EQ(r.status, 0) << r.err;
-    const std::vector<nlohmann::json> all = lines(r.out);
+    const std::vector<nlohmann::json> all = ndjsonLines(r.out);
     ASSERT_EQ(all.size(), 6u);  // steps 0, 5, 10, 15, 20 and the summary
     EXPECT_EQ(all.back()["output"]["frames"], 5);
     const nlohmann::json g = glbJson(slurp(out));
@@ -251,7 +244,7 @@ TEST_F(Simulate, ALatticeCarriesTheBoxAndItsAnimationIsTheMesh) {
     const Result r = run("simulate soft " + box_ + " --springs lattice --lattice 4 --k 5000 --pin 'z>2.99' "
                          "--steps 20 --every 0 -o " + quote(out));
     ASSERT_EQ(r.status, 0) << r.err;
-    const nlohmann::json last = lines(r.out).back();
+    const nlohmann::json last = ndjsonLines(r.out).back();
     const nlohmann::json& s = last["summary"];
     EXPECT_EQ(s["springs"], "lattice");
     EXPECT_EQ(s["lattice"]["cells"], nlohmann::json::parse("[1, 2, 3]"));

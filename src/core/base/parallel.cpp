@@ -20,8 +20,15 @@
 
 namespace solidkit {
 
+namespace {
+int g_default_threads = 0;  // 0: one per core
+}  // namespace
+
+void setDefaultThreads(int threads) { g_default_threads = std::max(0, threads); }
+
 int resolveThreads(int threads) {
     if (threads > 0) return threads;
+    if (g_default_threads > 0) return g_default_threads;
 #ifdef _OPENMP
     return std::max(1, omp_get_num_procs());
 #else

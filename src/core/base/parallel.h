@@ -17,7 +17,13 @@ namespace solidkit {
 // after that one may or may not have run, every chunk before it has run fully.
 void parallelChunks(size_t n, size_t chunk, int threads, const std::function<void(size_t begin, size_t end)>& body);
 
-// The number of threads `threads` stands for (0: one per core; always >= 1).
+// The number of threads `threads` stands for (0: one per core, or what
+// setDefaultThreads gave; always >= 1).
 int resolveThreads(int threads);
+
+// What a thread count of 0 stands for from now on: `threads` (>= 1), or one
+// per core again (0). For the front end, once at start-up (solidkit batch
+// gives each job its share of the cores this way); not thread-safe.
+void setDefaultThreads(int threads);
 
 }  // namespace solidkit

@@ -1,0 +1,398 @@
+// solidkit batch: many jobs from a manifest, on every core, each a solidkit
+// command run as its own process; one NDJSON result line per job as it
+// finishes, a summary at the end, and --resume after an interruption
+// (docs/batch.md).
+#include <signal.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <sstream>
+
+#include "command.h"
+#include "core/base/parallel.h"
+#include "io/file_guard.h"
+#include "io/line_log.h"
+#include "job_runner.h"
+#include "progress.h"
+
+namespace solidkit::cli {
+namespace {
+
+struct BatchOptions {
+    std::string manifest;
+    std::string manifest_format;  // empty: from the extension
+    std::string output = "-";
+    int jobs = 0;
+    bool resume = false;
+};
+
+// One line of the manifest.
+struct BatchJob {
+    size_t line = 0;  // 1-based, in the manifest
+    std::string id;
+    std::string command;
+    std::vector<std::string> inputs, args;
+    std::string output;  // empty: none
+    // What identifies the job in a results file: command, inputs, output, args.
+    std::string key() const {
+        return io::Json{{"command", command}, {"inputs", inputs}, {"output", output}, {"args", args}}.dump();
+    }
+};
+
+[[noreturn]] void manifestError(const std::string& manifest, size_t line, const std::string& fact, const std::string& fix) {
+    throw Error(Errc::InvalidInput, manifest + ": line " + std::to_string(line) + ": " + fact + "; " + fix);
+}
+
+// The words of a "command" field ("simulate rigid" is two).
+std::vector<std::string> words(const std::string& s) {
+    std::vector<std::string> out;
+    std::istringstream in(s);
+    for (std::string w; in >> w;) out.push_back(w);
+    return out;
+}
+
+void checkJob(const std::string& manifest, const BatchJob& job) {
+    const std::vector<std::string> command = words(job.command);
+    if (command.empty()) manifestError(manifest, job.line, "no command", "give \"command\", such as \"hull\"");
+    if (command[0] == "batch") manifestError(manifest, job.line, "a batch job cannot be a batch", "list the inner manifest's jobs here");
+    if (command[0][0] == '-')
+        manifestError(manifest, job.line, "command \"" + job.command + "\" is an option", "give a command, such as \"hull\"");
+}
+
+// A manifest line of NDJSON: {"command", "input" or "inputs", "output", "args", "id"}.
+BatchJob jobFromJson(const std::string& manifest, size_t line, const std::string& text) {
+    io::Json j;
+    try {
+        j = io::Json::parse(text);
+    } catch (const std::exception& e) {
+        manifestError(manifest, line, std::string("not JSON (") + e.what() + ")", "write one JSON object a line");
+    }
+    if (!j.is_object()) manifestError(manifest, line, "not a JSON object", "write one {\"command\": ..., \"input\": ...} a line");
+    BatchJob job;
+    job.line = line;
+    auto text_of = [&](const io::Json& v, const std::string& key) {
+        if (v.is_string()) return v.get<std::string>();
+        if (v.is_number()) return v.dump();
+        manifestError(manifest, line, "\"" + key + "\" holds " + std::string(v.type_name()), "give a string");
+    };
+    for (auto it = j.begin(); it != j.end(); ++it) {
+        const std::string& key = it.key();
+        const io::Json& v = it.value();
+        if (key == "command") {
+            job.command = text_of(v, key);
+        } else if (key == "id") {
+            job.id = text_of(v, key);
+        } else if (key == "input") {
+            job.inputs.push_back(text_of(v, key));
+        } else if (key == "output") {
+            job.output = text_of(v, key);
+        } else if (key == "inputs" || key == "args") {
+            if (!v.is_array()) manifestError(manifest, line, "\"" + key + "\" is not an array", "give a list of strings");
+            for (const io::Json& a : v) (key == "args" ? job.args : job.inputs).push_back(text_of(a, key));
+        } else {
+            manifestError(manifest, line, "unknown key \"" + key + "\"", "use command, input, inputs, output, args and id");
+        }
+    }
+    if (j.contains("input") && j.contains("inputs"))
+        manifestError(manifest, line, "both \"input\" and \"inputs\"", "give one of them");
+    checkJob(manifest, job);
+    return job;
+}
+
+// The fields of one CSV record (RFC 4180: quoted fields, "" for a quote).
+std::vector<std::string> csvFields(const std::string& manifest, size_t line, const std::string& text) {
+    std::vector<std::string> fields(1);
+    bool quoted = false;
+    for (size_t i = 0; i < text.size(); ++i) {
+        const char c = text[i];
+        if (quoted) {
+            if (c == '"' && i + 1 < text.size() && text[i + 1] == '"') fields.back() += '"', ++i;
+            else if (c == '"') quoted = false;
+            else fields.back() += c;
+        } else if (c == '"') {
+            quoted = true;
+        } else if (c == ',') {
+            fields.emplace_back();
+        } else if (c != '\r') {
+            fields.back() += c;
+        }
+    }
+    if (quoted) manifestError(manifest, line, "a quote is not closed", "close it, or write \"\" for a quote inside one");
+    return fields;
+}
+
+std::vector<BatchJob> readManifest(const BatchOptions& options) {
+    const std::string& path = options.manifest;
+    const std::string name = path == "-" ? "<stdin>" : path;
+    std::ifstream file;
+    std::istream* in = &std::cin;
+    if (path != "-") {
+        if (std::filesystem::is_directory(path)) throw Error(Errc::InvalidInput, path + ": is a folder; give a manifest file");
+        file.open(path, std::ios::binary);
+        if (!file) throw Error(Errc::InvalidInput, path + ": cannot be read; check that the manifest exists");
+        io::rememberInput(path);
+        in = &file;
+    } else {
+        io::rememberInput("-");
+    }
+    const bool csv = options.manifest_format.empty() ? path.size() > 4 && path.ends_with(".csv") : options.manifest_format == "csv";
+    std::vector<BatchJob> jobs;
+    std::vector<std::string> columns;
+    size_t line = 0;
+    for (std::string text; std::getline(*in, text);) {
+        ++line;
+        const size_t first = text.find_first_not_of(" \t\r");
+        if (first == std::string::npos || text[first] == '#') continue;  // blank lines and comments
+        if (!csv) {
+            jobs.push_back(jobFromJson(name, line, text));
+            continue;
+        }
+        std::vector<std::string> fields = csvFields(name, line, text);
+        if (columns.empty()) {  // the header
+            for (std::string& f : fields) {
+                if (f != "command" && f != "input" && f != "output" && f != "args" && f != "id")
+                    manifestError(name, line, "unknown column \"" + f + "\"", "name the columns command, input, output, args and id");
+                columns.push_back(f);
+            }
+            continue;
+        }
+        if (fields.size() != columns.size())
+            manifestError(name, line, std::to_string(fields.size()) + " fields under " + std::to_string(columns.size()) + " columns",
+                          "give one field a column (quote a field with a comma)");
+        BatchJob job;
+        job.line = line;
+        for (size_t c = 0; c < columns.size(); ++c) {
+            const std::string& f = fields[c];
+            if (columns[c] == "command") job.command = f;
+            if (columns[c] == "id") job.id = f;
+            if (columns[c] == "output") job.output = f;
+            if (columns[c] == "input") job.inputs = words(f);
+            if (columns[c] == "args") job.args = words(f);
+        }
+        checkJob(name, job);
+        jobs.push_back(std::move(job));
+    }
+    if (in->bad()) throw Error(Errc::InvalidInput, name + ": read failed; check the manifest");
+    if (jobs.empty()) throw Error(Errc::InvalidInput, name + ": no jobs; write one job a line");
+    return jobs;
+}
+
+// The results of an earlier run that --resume keeps: job key to its line.
+std::map<std::string, io::Json> earlierResults(const std::string& path) {
+    std::map<std::string, io::Json> done;
+    std::ifstream in(path, std::ios::binary);
+    for (std::string text; std::getline(in, text);) {
+        io::Json j = io::Json::parse(text, nullptr, false);
+        if (j.is_discarded() || !j.is_object() || !j.contains("command")) continue;  // a torn last line, say
+        BatchJob job;
+        job.command = j.value("command", "");
+        job.inputs = j.value("inputs", std::vector<std::string>{});
+        job.output = j["output"].is_string() ? j["output"].get<std::string>() : "";
+        job.args = j.value("args", std::vector<std::string>{});
+        done[job.key()] = std::move(j);
+    }
+    return done;
+}
+
+// The job's line of results: what it was, how it ended, its report.
+io::Json resultLine(const BatchJob& job, const JobEnd& end) {
+    io::Json j;
+    j["job"] = job.line;
+    if (!job.id.empty()) j["id"] = job.id;
+    j["command"] = job.command;
+    j["inputs"] = job.inputs;
+    j["output"] = job.output.empty() ? io::Json(nullptr) : io::Json(job.output);
+    j["args"] = job.args;
+    j["exit_code"] = end.exit_code;
+    j["seconds"] = end.seconds;
+    io::Json warnings = io::Json::array();
+    std::string error;
+    std::istringstream err(end.err);
+    for (std::string line; std::getline(err, line);) {
+        if (line.rfind("solidkit: warning: ", 0) == 0) warnings.push_back(line.substr(19));
+        if (line.rfind("solidkit: error: ", 0) == 0) error = line.substr(17);
+    }
+    // The job's report when its stdout is one JSON document; its size otherwise
+    // (NDJSON, or a mesh on stdout: give the job an output file to keep it).
+    io::Json report = io::Json::parse(end.out, nullptr, false);
+    if (!end.out.empty() && !report.is_discarded())
+        j["report"] = std::move(report);
+    else
+        j["stdout_bytes"] = end.out.size();
+    j["error"] = error.empty() ? io::Json(nullptr) : io::Json(error);
+    j["warnings"] = std::move(warnings);
+    return j;
+}
+
+volatile sig_atomic_t g_batch_signal = 0;
+void onBatchSignal(int signal) { g_batch_signal = signal; }
+
+int runBatch(const BatchOptions& options) {
+    if (options.resume && options.output == "-")
+        throw Error(Errc::Usage, "--resume: reads the results of the run before; give them with -o RESULTS.ndjson");
+    const std::vector<BatchJob> jobs = readManifest(options);
+    namespace fs = std::filesystem;
+    // Jobs run in the manifest's folder: its paths are relative to it.
+    const std::string folder =
+        options.manifest == "-" ? std::string() : fs::absolute(fs::path(options.manifest)).parent_path().string();
+    const std::map<std::string, io::Json> earlier =
+        options.resume && fs::exists(options.output) ? earlierResults(options.output) : std::map<std::string, io::Json>{};
+    io::LineLog results(options.output, options.resume);
+
+    const int slots = resolveThreads(options.jobs);
+    // Each job's commands take their share of the cores (SOLIDKIT_THREADS,
+    // docs/batch.md), so that `slots` jobs do not each start one thread per core.
+    const int job_threads = std::max(1, resolveThreads(0) / slots);
+    std::vector<size_t> pending;
+    std::map<int, size_t> exit_codes;
+    size_t skipped = 0;
+    for (size_t i = 0; i < jobs.size(); ++i) {
+        const auto it = earlier.find(jobs[i].key());
+        const bool finished = it != earlier.end() && it->second["exit_code"].is_number_integer() &&
+                              it->second["exit_code"].get<int>() <= 1 &&
+                              (jobs[i].output.empty() || fs::exists(fs::path(folder) / jobs[i].output));
+        if (finished) {
+            ++skipped;
+            ++exit_codes[it->second["exit_code"].get<int>()];
+        } else {
+            pending.push_back(i);
+        }
+    }
+
+    struct sigaction action {}, old_int {}, old_term {};
+    action.sa_handler = onBatchSignal;  // no SA_RESTART: the pool's wait returns at once
+    sigemptyset(&action.sa_mask);
+    sigaction(SIGINT, &action, &old_int);
+    sigaction(SIGTERM, &action, &old_term);
+    g_batch_signal = 0;
+
+    const Clock::time_point start = Clock::now();
+    ProgressBar bar("batch");
+    std::vector<io::Json> ended_jobs;
+    size_t next = 0, ran = 0;
+    bool forwarded = false;
+    {
+        JobPool pool(slots);
+        while (true) {
+            while (!g_batch_signal && next < pending.size() && !pool.full()) {
+                const BatchJob& job = jobs[pending[next++]];
+                JobLaunch launch;
+                for (const std::string& w : words(job.command)) launch.args.push_back(w);
+                launch.args.insert(launch.args.end(), job.inputs.begin(), job.inputs.end());
+                if (!job.output.empty()) {
+                    launch.args.push_back("-o");
+                    launch.args.push_back(job.output);
+                    // The output's folder is made, so that a manifest can name a tree of outputs.
+                    std::error_code ec;
+                    const fs::path target = fs::path(folder) / job.output;
+                    if (target.has_parent_path()) fs::create_directories(target.parent_path(), ec);
+                }
+                launch.args.insert(launch.args.end(), job.args.begin(), job.args.end());
+                launch.folder = folder;
+                launch.env = {"SOLIDKIT_THREADS=" + std::to_string(job_threads)};
+                pool.start(pending[next - 1], launch);
+            }
+            if (pool.running() == 0 && (g_batch_signal || next == pending.size())) break;
+            if (g_batch_signal && !forwarded) {
+                bar.clear();
+                // Ctrl-C reached the jobs from the terminal already; a signal sent
+                // to the batch alone is passed on.
+                pool.signalAll(g_batch_signal);
+                forwarded = true;
+            }
+            for (JobEnd& end : pool.wait(std::chrono::milliseconds(200))) {
+                if (end.signal != 0 && g_batch_signal) continue;  // interrupted: no result, --resume runs it again
+                const BatchJob& job = jobs[end.id];
+                io::Json line = resultLine(job, end);
+                if (end.signal != 0) line["signal"] = end.signal;  // it crashed: its own failure
+                results.line(line.dump());
+                ++exit_codes[end.exit_code];
+                ++ran;
+                ended_jobs.push_back(std::move(line));
+            }
+            const double elapsed = since(start);
+            const size_t done = ran + skipped;
+            const double rate = elapsed > 0 ? static_cast<double>(ran) / elapsed : 0;
+            std::string detail = std::to_string(done) + "/" + std::to_string(jobs.size()) + " jobs";
+            if (rate > 0) {
+                char text[96];
+                std::snprintf(text, sizeof text, ", %.2f a second, %.0fs left", rate,
+                              static_cast<double>(pending.size() - std::min(pending.size(), ran)) / rate);
+                detail += text;
+            }
+            bar.update("jobs", static_cast<double>(done) / static_cast<double>(jobs.size()), detail);
+        }
+    }
+    bar.clear();
+    sigaction(SIGINT, &old_int, nullptr);
+    sigaction(SIGTERM, &old_term, nullptr);
+
+    io::Json out;
+    out["solidkit"] = header("batch");
+    out["manifest"] = options.manifest;
+    out["results"] = options.output;
+    out["jobs"] = jobs.size();
+    out["ran"] = ran;
+    out["skipped"] = skipped;
+    out["not_run"] = pending.size() - ran;
+    out["interrupted"] = g_batch_signal != 0;
+    io::Json codes = io::Json::object();
+    bool all_ok = true;
+    for (const auto& [code, count] : exit_codes) {
+        codes[std::to_string(code)] = count;
+        all_ok = all_ok && code == 0;
+    }
+    out["exit_codes"] = std::move(codes);
+    io::Json failed = io::Json::array();
+    for (const io::Json& j : ended_jobs)
+        if (j["exit_code"] != 0)
+            failed.push_back({{"job", j["job"]}, {"command", j["command"]}, {"inputs", j["inputs"]},
+                              {"exit_code", j["exit_code"]}, {"error", j["error"]}});
+    out["failed"] = std::move(failed);
+    std::vector<const io::Json*> by_time;
+    for (const io::Json& j : ended_jobs) by_time.push_back(&j);
+    std::stable_sort(by_time.begin(), by_time.end(),
+                     [](const io::Json* a, const io::Json* b) { return (*a)["seconds"].get<double>() > (*b)["seconds"].get<double>(); });
+    io::Json slowest = io::Json::array();
+    for (size_t i = 0; i < std::min<size_t>(5, by_time.size()); ++i)
+        slowest.push_back({{"job", (*by_time[i])["job"]}, {"command", (*by_time[i])["command"]},
+                           {"inputs", (*by_time[i])["inputs"]}, {"seconds", (*by_time[i])["seconds"]}});
+    out["slowest"] = std::move(slowest);
+    out["seconds"] = since(start);
+    if (options.output == "-")
+        std::cout << io::Json{{"summary", out}}.dump() << '\n';
+    else
+        printJson(out);
+    if (g_batch_signal) {
+        std::cerr << "solidkit: warning: batch: interrupted; " << ran << " results kept, " << pending.size() - ran
+                  << " jobs not run (--resume runs them)\n";
+        return kExitInterrupted;
+    }
+    return all_ok ? kExitOk : kExitCheckFailed;
+}
+
+}  // namespace
+
+void registerBatch(CLI::App& app, Action& action) {
+    auto options = std::make_shared<BatchOptions>();
+    CLI::App* cmd = app.add_subcommand("batch", "Many solidkit jobs from a manifest, in parallel, one result line each");
+    cmd->add_option("MANIFEST", options->manifest, "jobs, one a line: NDJSON objects, or CSV with a header; - for stdin")->required();
+    cmd->add_option("--manifest-format", options->manifest_format, "ndjson or csv (default: csv for *.csv, else ndjson)")
+        ->check(CLI::IsMember({"ndjson", "csv"}));
+    cmd->add_option("-o,--output", options->output, "the results, one NDJSON line a job as it ends; - for stdout")
+        ->capture_default_str();
+    cmd->add_option("-j,--jobs", options->jobs, "jobs at once (0 to 1024; default 0: one per core)")
+        ->check(CLI::Range(0, 1024))
+        ->capture_default_str();
+    cmd->add_flag("--resume", options->resume,
+                  "keep the results already in -o's file and run only the jobs without one (or that failed, or whose output is gone)");
+    cmd->footer(helpFooter("solidkit batch assets.ndjson --jobs 2 -o results.ndjson"));
+    cmd->callback([options, &action] { action = [options] { return runBatch(*options); }; });
+}
+
+}  // namespace solidkit::cli
