@@ -117,6 +117,7 @@ add_library(solidkit_io STATIC
   src/io/json.cpp
   src/io/png.cpp
   src/io/line_log.cpp
+  src/io/manifest.cpp
   src/io/tinygltf_impl.cpp
 )
 # It includes only these core folders, so it links only them (a reader's fuzz

@@ -9,7 +9,9 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <iterator>
 #include <map>
+#include <optional>
 #include <memory>
 #include <sstream>
 
@@ -17,6 +19,7 @@
 #include "core/base/parallel.h"
 #include "io/file_guard.h"
 #include "io/line_log.h"
+#include "io/manifest.h"
 #include "job_runner.h"
 #include "progress.h"
 
@@ -31,171 +34,41 @@ struct BatchOptions {
     bool resume = false;
 };
 
-// One line of the manifest.
-struct BatchJob {
-    size_t line = 0;  // 1-based, in the manifest
-    std::string id;
-    std::string command;
-    std::vector<std::string> inputs, args;
-    std::string output;  // empty: none
-    // What identifies the job in a results file: command, inputs, output, args.
-    std::string key() const {
-        return io::Json{{"command", command}, {"inputs", inputs}, {"output", output}, {"args", args}}.dump();
-    }
-};
-
-[[noreturn]] void manifestError(const std::string& manifest, size_t line, const std::string& fact, const std::string& fix) {
-    throw Error(Errc::InvalidInput, manifest + ": line " + std::to_string(line) + ": " + fact + "; " + fix);
-}
+using BatchJob = io::ManifestJob;
 
 // The words of a "command" field ("simulate rigid" is two).
-std::vector<std::string> words(const std::string& s) {
+std::vector<std::string> commandWords(const std::string& s) {
     std::vector<std::string> out;
     std::istringstream in(s);
     for (std::string w; in >> w;) out.push_back(w);
     return out;
 }
 
-void checkJob(const std::string& manifest, const BatchJob& job) {
-    const std::vector<std::string> command = words(job.command);
-    if (command.empty()) manifestError(manifest, job.line, "no command", "give \"command\", such as \"hull\"");
-    if (command[0] == "batch") manifestError(manifest, job.line, "a batch job cannot be a batch", "list the inner manifest's jobs here");
-    if (command[0][0] == '-')
-        manifestError(manifest, job.line, "command \"" + job.command + "\" is an option", "give a command, such as \"hull\"");
-}
-
-// A manifest line of NDJSON: {"command", "input" or "inputs", "output", "args", "id"}.
-BatchJob jobFromJson(const std::string& manifest, size_t line, const std::string& text) {
-    io::Json j;
-    try {
-        j = io::Json::parse(text);
-    } catch (const std::exception& e) {
-        manifestError(manifest, line, std::string("not JSON (") + e.what() + ")", "write one JSON object a line");
-    }
-    if (!j.is_object()) manifestError(manifest, line, "not a JSON object", "write one {\"command\": ..., \"input\": ...} a line");
-    BatchJob job;
-    job.line = line;
-    auto text_of = [&](const io::Json& v, const std::string& key) {
-        if (v.is_string()) return v.get<std::string>();
-        if (v.is_number()) return v.dump();
-        manifestError(manifest, line, "\"" + key + "\" holds " + std::string(v.type_name()), "give a string");
-    };
-    for (auto it = j.begin(); it != j.end(); ++it) {
-        const std::string& key = it.key();
-        const io::Json& v = it.value();
-        if (key == "command") {
-            job.command = text_of(v, key);
-        } else if (key == "id") {
-            job.id = text_of(v, key);
-        } else if (key == "input") {
-            job.inputs.push_back(text_of(v, key));
-        } else if (key == "output") {
-            job.output = text_of(v, key);
-        } else if (key == "inputs" || key == "args") {
-            if (!v.is_array()) manifestError(manifest, line, "\"" + key + "\" is not an array", "give a list of strings");
-            for (const io::Json& a : v) (key == "args" ? job.args : job.inputs).push_back(text_of(a, key));
-        } else {
-            manifestError(manifest, line, "unknown key \"" + key + "\"", "use command, input, inputs, output, args and id");
-        }
-    }
-    if (j.contains("input") && j.contains("inputs"))
-        manifestError(manifest, line, "both \"input\" and \"inputs\"", "give one of them");
-    checkJob(manifest, job);
-    return job;
-}
-
-// The fields of one CSV record (RFC 4180: quoted fields, "" for a quote).
-std::vector<std::string> csvFields(const std::string& manifest, size_t line, const std::string& text) {
-    std::vector<std::string> fields(1);
-    bool quoted = false;
-    for (size_t i = 0; i < text.size(); ++i) {
-        const char c = text[i];
-        if (quoted) {
-            if (c == '"' && i + 1 < text.size() && text[i + 1] == '"') fields.back() += '"', ++i;
-            else if (c == '"') quoted = false;
-            else fields.back() += c;
-        } else if (c == '"') {
-            quoted = true;
-        } else if (c == ',') {
-            fields.emplace_back();
-        } else if (c != '\r') {
-            fields.back() += c;
-        }
-    }
-    if (quoted) manifestError(manifest, line, "a quote is not closed", "close it, or write \"\" for a quote inside one");
-    return fields;
-}
-
 std::vector<BatchJob> readManifest(const BatchOptions& options) {
     const std::string& path = options.manifest;
     const std::string name = path == "-" ? "<stdin>" : path;
-    std::ifstream file;
-    std::istream* in = &std::cin;
+    std::string text;
     if (path != "-") {
         if (std::filesystem::is_directory(path)) throw Error(Errc::InvalidInput, path + ": is a folder; give a manifest file");
-        file.open(path, std::ios::binary);
+        std::ifstream file(path, std::ios::binary);
         if (!file) throw Error(Errc::InvalidInput, path + ": cannot be read; check that the manifest exists");
         io::rememberInput(path);
-        in = &file;
+        text.assign(std::istreambuf_iterator<char>(file), {});
+        if (file.bad()) throw Error(Errc::InvalidInput, path + ": read failed; check the manifest");
     } else {
         io::rememberInput("-");
+        text.assign(std::istreambuf_iterator<char>(std::cin), {});
     }
     const bool csv = options.manifest_format.empty() ? path.size() > 4 && path.ends_with(".csv") : options.manifest_format == "csv";
-    std::vector<BatchJob> jobs;
-    std::vector<std::string> columns;
-    size_t line = 0;
-    for (std::string text; std::getline(*in, text);) {
-        ++line;
-        const size_t first = text.find_first_not_of(" \t\r");
-        if (first == std::string::npos || text[first] == '#') continue;  // blank lines and comments
-        if (!csv) {
-            jobs.push_back(jobFromJson(name, line, text));
-            continue;
-        }
-        std::vector<std::string> fields = csvFields(name, line, text);
-        if (columns.empty()) {  // the header
-            for (std::string& f : fields) {
-                if (f != "command" && f != "input" && f != "output" && f != "args" && f != "id")
-                    manifestError(name, line, "unknown column \"" + f + "\"", "name the columns command, input, output, args and id");
-                columns.push_back(f);
-            }
-            continue;
-        }
-        if (fields.size() != columns.size())
-            manifestError(name, line, std::to_string(fields.size()) + " fields under " + std::to_string(columns.size()) + " columns",
-                          "give one field a column (quote a field with a comma)");
-        BatchJob job;
-        job.line = line;
-        for (size_t c = 0; c < columns.size(); ++c) {
-            const std::string& f = fields[c];
-            if (columns[c] == "command") job.command = f;
-            if (columns[c] == "id") job.id = f;
-            if (columns[c] == "output") job.output = f;
-            if (columns[c] == "input") job.inputs = words(f);
-            if (columns[c] == "args") job.args = words(f);
-        }
-        checkJob(name, job);
-        jobs.push_back(std::move(job));
-    }
-    if (in->bad()) throw Error(Errc::InvalidInput, name + ": read failed; check the manifest");
-    if (jobs.empty()) throw Error(Errc::InvalidInput, name + ": no jobs; write one job a line");
-    return jobs;
+    return io::parseManifest(text, csv ? io::ManifestFormat::Csv : io::ManifestFormat::Ndjson, name);
 }
 
-// The results of an earlier run that --resume keeps: job key to its line.
-std::map<std::string, io::Json> earlierResults(const std::string& path) {
-    std::map<std::string, io::Json> done;
+// The results of an earlier run that --resume keeps: job key to exit code.
+std::map<std::string, std::optional<int>> earlierResults(const std::string& path) {
     std::ifstream in(path, std::ios::binary);
-    for (std::string text; std::getline(in, text);) {
-        io::Json j = io::Json::parse(text, nullptr, false);
-        if (j.is_discarded() || !j.is_object() || !j.contains("command")) continue;  // a torn last line, say
-        BatchJob job;
-        job.command = j.value("command", "");
-        job.inputs = j.value("inputs", std::vector<std::string>{});
-        job.output = j["output"].is_string() ? j["output"].get<std::string>() : "";
-        job.args = j.value("args", std::vector<std::string>{});
-        done[job.key()] = std::move(j);
-    }
+    const std::string text((std::istreambuf_iterator<char>(in)), {});
+    std::map<std::string, std::optional<int>> done;
+    for (io::EarlierResult& r : io::parseResults(text)) done[r.key] = r.exit_code;
     return done;
 }
 
@@ -240,8 +113,8 @@ int runBatch(const BatchOptions& options) {
     // Jobs run in the manifest's folder: its paths are relative to it.
     const std::string folder =
         options.manifest == "-" ? std::string() : fs::absolute(fs::path(options.manifest)).parent_path().string();
-    const std::map<std::string, io::Json> earlier =
-        options.resume && fs::exists(options.output) ? earlierResults(options.output) : std::map<std::string, io::Json>{};
+    const std::map<std::string, std::optional<int>> earlier =
+        options.resume && fs::exists(options.output) ? earlierResults(options.output) : std::map<std::string, std::optional<int>>{};
     io::LineLog results(options.output, options.resume);
 
     const int slots = resolveThreads(options.jobs);
@@ -253,12 +126,11 @@ int runBatch(const BatchOptions& options) {
     size_t skipped = 0;
     for (size_t i = 0; i < jobs.size(); ++i) {
         const auto it = earlier.find(jobs[i].key());
-        const bool finished = it != earlier.end() && it->second["exit_code"].is_number_integer() &&
-                              it->second["exit_code"].get<int>() <= 1 &&
+        const bool finished = it != earlier.end() && it->second && *it->second <= 1 &&
                               (jobs[i].output.empty() || fs::exists(fs::path(folder) / jobs[i].output));
         if (finished) {
             ++skipped;
-            ++exit_codes[it->second["exit_code"].get<int>()];
+            ++exit_codes[*it->second];
         } else {
             pending.push_back(i);
         }
@@ -282,7 +154,7 @@ int runBatch(const BatchOptions& options) {
             while (!g_batch_signal && next < pending.size() && !pool.full()) {
                 const BatchJob& job = jobs[pending[next++]];
                 JobLaunch launch;
-                for (const std::string& w : words(job.command)) launch.args.push_back(w);
+                for (const std::string& w : commandWords(job.command)) launch.args.push_back(w);
                 launch.args.insert(launch.args.end(), job.inputs.begin(), job.inputs.end());
                 if (!job.output.empty()) {
                     launch.args.push_back("-o");

@@ -19,3 +19,7 @@ foreach(kind IN ITEMS Rays Points Poses)
   target_link_libraries(fuzz_${name} PRIVATE solidkit_io solidkit_flags)
   target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
 endforeach()
+# And batch's manifest and results readers (io/manifest.h).
+add_executable(fuzz_manifest fuzz_manifest.cpp)
+target_link_libraries(fuzz_manifest PRIVATE solidkit_io solidkit_flags)
+target_link_options(fuzz_manifest PRIVATE -fsanitize=fuzzer)
