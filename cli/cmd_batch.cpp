@@ -126,7 +126,10 @@ int runBatch(const BatchOptions& options) {
     size_t skipped = 0;
     for (size_t i = 0; i < jobs.size(); ++i) {
         const auto it = earlier.find(jobs[i].key());
-        const bool finished = it != earlier.end() && it->second && *it->second <= 1 &&
+        // A job with a result line (an exit code: a crash has none) and its
+        // output is done, whatever its code: a job that fails on its input
+        // fails again, and a job whose failure left no output runs again.
+        const bool finished = it != earlier.end() && it->second &&
                               (jobs[i].output.empty() || fs::exists(fs::path(folder) / jobs[i].output));
         if (finished) {
             ++skipped;
@@ -262,7 +265,7 @@ void registerBatch(CLI::App& app, Action& action) {
         ->check(CLI::Range(0, 1024))
         ->capture_default_str();
     cmd->add_flag("--resume", options->resume,
-                  "keep the results already in -o's file and run only the jobs without one (or that failed, or whose output is gone)");
+                  "keep the results already in -o's file and run only the jobs without one, or whose output is gone");
     cmd->footer(helpFooter("solidkit batch assets.ndjson --jobs 2 -o results.ndjson"));
     cmd->callback([options, &action] { action = [options] { return runBatch(*options); }; });
 }

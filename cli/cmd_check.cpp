@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "command.h"
+#include "progress.h"
 #include "core/check/repair.h"
 #include "core/check/solid_check.h"
 #include "core/base/tolerance.h"
@@ -141,7 +142,11 @@ int runCheck(const CheckCommandOptions& options) {
     check_options.max_examples = options.max_examples;
     check_options.self_intersections = !options.skip_self_intersections;
     check_options.threads = options.threads;
+    ProgressBar bar("check");
+    if (bar.enabled())
+        check_options.progress = [&bar](std::string_view pass, double done) { bar.update(pass, done, ""); };
     const SolidCheck c = checkSolid(mesh, check_options);
+    bar.clear();
 
     bool passed = true;
     for (const std::string& p : required) passed = passed && holds(c, p);

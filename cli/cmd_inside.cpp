@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "command.h"
+#include "progress.h"
 #include "core/base/tolerance.h"
 #include "core/check/solid_surface.h"
 #include "core/query/batch.h"
@@ -61,8 +62,16 @@ int runInside(const InsideOptions& options) {
     const WindingNumber winding(mesh.positions, mesh.triangles);
     std::unique_ptr<RayTracer> tracer;
     if (by_ray) tracer = std::make_unique<RayTracer>(mesh.positions, surface.welded);
+    ProgressBar bar("inside");
+    BatchProgress progress;
+    if (bar.enabled())
+        progress = [&](size_t done) {
+            bar.update("classifying", static_cast<double>(done) / static_cast<double>(points.size()),
+                       std::to_string(done) + "/" + std::to_string(points.size()) + " points");
+        };
     const std::vector<PointClass> verdicts =
-        classifyPoints(Containment{winding, tracer.get(), surface.inward, tolerance}, points, options.threads);
+        classifyPoints(Containment{winding, tracer.get(), surface.inward, tolerance}, points, options.threads, progress);
+    bar.clear();
     OutputBuffer out;
     for (const PointClass& v : verdicts) {
         if (*out_format == io::RecordFormat::Ndjson) {

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "command.h"
+#include "progress.h"
 #include "core/base/parallel.h"
 #include "core/query/batch.h"
 #include "core/query/raycast.h"
@@ -125,7 +126,15 @@ int runRaycast(const RaycastOptions& options) {
     const auto t1 = Clock::now();
     // Trace, then write the records (in parallel chunks, each chunk's records
     // in its own buffer, joined in order).
-    const RayResults results = traceRays(tracer, rays, query, options.threads);
+    ProgressBar bar("raycast");
+    BatchProgress progress;
+    if (bar.enabled())
+        progress = [&](size_t done) {
+            bar.update("tracing", static_cast<double>(done) / static_cast<double>(rays.size()),
+                       std::to_string(done) + "/" + std::to_string(rays.size()) + " rays");
+        };
+    const RayResults results = traceRays(tracer, rays, query, options.threads, progress);
+    bar.clear();
     const auto t2 = Clock::now();
     const size_t chunks = (rays.size() + kChunk - 1) / kChunk;
     std::vector<OutputBuffer> parts(chunks);

@@ -24,6 +24,9 @@ public:
     void update(std::string_view stage, double fraction, std::string_view detail);
     // Clears the line (if drawn); later updates draw again.
     void clear();
+    // Whether the bar draws at all (stderr a terminal, by default): commands
+    // ask for progress reports only then.
+    bool enabled() const { return enabled_; }
 
 private:
     using Clock = std::chrono::steady_clock;

@@ -77,16 +77,18 @@ TEST_F(Batch, RunsEveryJobOnceAndKeepsEachReport) {
     EXPECT_EQ(s["failed"].size(), 2u);
     EXPECT_EQ(s["slowest"].size(), 4u);
 
-    // --resume: nothing left to run; with the hull's output gone, only the hull
-    // runs again, and the failed read (exit 3) too.
+    // --resume: nothing left to run (the failed read names no output: it is
+    // done, and would fail again); with the hull's output gone, the hull runs again.
     Result again = run("batch " + p("jobs.ndjson") + " --jobs 2 --resume -o " + p("results.ndjson"));
-    EXPECT_EQ(again.json()["skipped"], 3) << again.out;
-    EXPECT_EQ(again.json()["ran"], 1);
+    EXPECT_EQ(again.json()["skipped"], 4) << again.out;
+    EXPECT_EQ(again.json()["ran"], 0);
+    EXPECT_EQ(again.json()["exit_codes"], s["exit_codes"]);  // the kept jobs' codes
+    EXPECT_EQ(again.status, 1);
     fs::remove(dir_ / "out" / "deep" / "cube.hull.obj");
     again = run("batch " + p("jobs.ndjson") + " --jobs 1 --resume -o " + p("results.ndjson"));
-    EXPECT_EQ(again.json()["ran"], 2) << again.out;
-    EXPECT_EQ(again.json()["skipped"], 2);
-    EXPECT_EQ(results().size(), 7u);  // 4, then the read again, then it and the hull
+    EXPECT_EQ(again.json()["ran"], 1) << again.out;
+    EXPECT_EQ(again.json()["skipped"], 3);
+    EXPECT_EQ(results().size(), 5u);  // 4, then the hull again
     EXPECT_TRUE(fs::exists(dir_ / "out" / "deep" / "cube.hull.obj"));
     // Without --resume the results are replaced.
     ASSERT_EQ(run("batch " + p("jobs.ndjson") + " -o " + p("results.ndjson")).status, 1);

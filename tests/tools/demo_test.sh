@@ -16,17 +16,18 @@ SOLIDKIT_BIN="$solidkit" "$root/scripts/demo" "$work" >"$work/demo.log" 2>&1 || 
 }
 failed=0
 # One output per command of the tour (info, check, convert, massprops, hull,
-# simplify-hull, raycast, inside, render).
+# simplify-hull, raycast, inside, render, batch).
 for f in spot.obj.info.json spot.obj.check.json spot.glb spot.glb.convert.json spot.obj.massprops.json \
          spot.hull.obj spot.hull.json spot.physx-gpu.obj spot.physx-gpu.json rays.hits.ndjson points.inside.ndjson \
-         spot.render.hull.png spot.render.simplified.png spot.render.crop.png spot.render.decompose.png; do
+         spot.render.hull.png spot.render.simplified.png spot.render.crop.png spot.render.decompose.png \
+         batch.results.ndjson batch.summary.json batch/spot.obj.hull.obj; do
   if [ ! -s "$work/$f" ]; then
     echo "FAIL: the demo wrote no $f"
     failed=1
   fi
 done
 for step in "info:" "check:" "convert:" "massprops --verify tetgen:" "hull:" "simplify-hull --preset physx-gpu:" \
-            "raycast:" "inside:" "render:"; do
+            "raycast:" "inside:" "render:" "batch:"; do
   if ! grep -q "^$step" "$work/demo.log"; then
     echo "FAIL: the demo shows no '$step' step"
     failed=1

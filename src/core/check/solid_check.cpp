@@ -174,12 +174,18 @@ SolidCheck checkSolid(const Mesh& mesh, const SolidCheckOptions& options) {
     const size_t k_max = options.max_examples;
     SolidCheck out;
     out.weld_tolerance = options.weld_tolerance;
+    // The passes' shares of a typical run (spot_loop4: weld 0.1, topology 0.3, self-intersections 0.6).
+    auto pass = [&](std::string_view name, double done) {
+        if (options.progress) options.progress(name, done);
+    };
+    pass("weld", 0.0);
     const Weld weld = weldPositions(mesh.positions, options.weld_tolerance, options.threads);
     out.welded_vertices = weld.merged;
     {
         // The topology passes, in a scope of their own: the edge index and
         // the components' tables are freed before the self-intersection pass
         // builds its tree, which is check's peak.
+        pass("topology", 0.1);
         const EdgeIndex index(mesh.triangles, weld.representative);
         findDegenerate(mesh, index, options.weld_tolerance, k_max, out);
         const Components components = connectedComponents(mesh.triangles, weld);
@@ -192,6 +198,7 @@ SolidCheck checkSolid(const Mesh& mesh, const SolidCheckOptions& options) {
         out.t_junctions = findTJunctions(mesh, scan.boundary, options.weld_tolerance, k_max);
     }
     if (options.self_intersections) {
+        pass("self-intersections", 0.4);
         out.self_intersections = findSelfIntersections(mesh, weld, k_max, options.threads);
         out.self_intersections_checked = true;
     }

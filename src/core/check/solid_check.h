@@ -11,6 +11,8 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <functional>
+#include <string_view>
 #include <vector>
 
 #include "core/mesh/edge_index.h"
@@ -50,6 +52,10 @@ struct SolidCheckOptions {
     size_t max_examples = 10;   // per finding
     bool self_intersections = true;  // the pass that costs most; off: not checked
     int threads = 0;                 // for it and the weld: 0 is one per core; the result is the same on any count
+    // Called on the calling thread as each pass starts, with its name
+    // ("weld", "topology", "self-intersections") and the share of the
+    // passes done (for a progress display; optional).
+    std::function<void(std::string_view pass, double done)> progress = nullptr;
 };
 
 struct SolidCheck {

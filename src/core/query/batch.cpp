@@ -5,6 +5,8 @@
 // call, which walks several rays through the tree interleaved.
 #include "core/query/batch.h"
 
+#include <algorithm>
+
 #include "core/base/parallel.h"
 
 namespace solidkit {
@@ -50,22 +52,43 @@ size_t traceChunk(const RayTracer& tracer, std::span<const Ray> rays, RayQuery q
 
 }  // namespace
 
-RayResults traceRays(const RayTracer& tracer, std::span<const Ray> rays, RayQuery query, int threads) {
+namespace {
+
+// Runs body(begin, end) over [0, n) in parallel chunks of `chunk`, block by
+// block of kProgressBlock (a multiple of every chunk here, so the chunks are
+// the same as in one pass), reporting each block done. Without a progress
+// callback, one pass.
+void inBlocks(size_t n, size_t chunk, int threads, const BatchProgress& progress,
+              const std::function<void(size_t, size_t)>& body) {
+    static_assert(kProgressBlock % kRayChunk == 0 && kProgressBlock % kPointChunk == 0);
+    if (!progress) return parallelChunks(n, chunk, threads, body);
+    for (size_t block = 0; block < n; block += kProgressBlock) {
+        const size_t end = std::min(n, block + kProgressBlock);
+        parallelChunks(end - block, chunk, threads, [&](size_t b, size_t e) { body(block + b, block + e); });
+        progress(end);
+    }
+}
+
+}  // namespace
+
+RayResults traceRays(const RayTracer& tracer, std::span<const Ray> rays, RayQuery query, int threads,
+                     const BatchProgress& progress) {
     RayResults r;
     if (query == RayQuery::Closest) r.closest.resize(rays.size());
     else if (query == RayQuery::All) r.all.resize(rays.size());
     else r.count.resize(rays.size());
     std::vector<size_t> hits((rays.size() + kRayChunk - 1) / kRayChunk, 0);
-    parallelChunks(rays.size(), kRayChunk, threads, [&](size_t begin, size_t end) {
+    inBlocks(rays.size(), kRayChunk, threads, progress, [&](size_t begin, size_t end) {
         hits[begin / kRayChunk] = traceChunk(tracer, rays, query, begin, end, r);
     });
     for (size_t h : hits) r.hits += h;
     return r;
 }
 
-std::vector<PointClass> classifyPoints(const Containment& c, std::span<const Vec3> points, int threads) {
+std::vector<PointClass> classifyPoints(const Containment& c, std::span<const Vec3> points, int threads,
+                                       const BatchProgress& progress) {
     std::vector<PointClass> out(points.size());
-    parallelChunks(points.size(), kPointChunk, threads, [&](size_t begin, size_t end) {
+    inBlocks(points.size(), kPointChunk, threads, progress, [&](size_t begin, size_t end) {
         for (size_t i = begin; i < end; ++i) {
             const Vec3 p = points[i];
             PointClass& v = out[i];

@@ -5,6 +5,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <span>
 #include <vector>
@@ -31,9 +32,15 @@ struct RayResults {
     size_t hits = 0;                             // rays that hit anything
 };
 
+// How far a long batch has gone: called on the calling thread with the rays
+// (or points) done so far, after each block of kProgressBlock of them.
+using BatchProgress = std::function<void(size_t done)>;
+inline constexpr size_t kProgressBlock = size_t{1} << 18;
+
 // Traces `rays` for `query` on up to `threads` threads (0: one per core), in
-// the tracer's batches.
-RayResults traceRays(const RayTracer& tracer, std::span<const Ray> rays, RayQuery query, int threads);
+// the tracer's batches; the answers do not depend on `progress`.
+RayResults traceRays(const RayTracer& tracer, std::span<const Ray> rays, RayQuery query, int threads,
+                     const BatchProgress& progress = {});
 
 struct PointClass {
     bool inside = false;
@@ -55,6 +62,7 @@ struct Containment {
 };
 
 // The class of each point, on up to `threads` threads (0: one per core).
-std::vector<PointClass> classifyPoints(const Containment& containment, std::span<const Vec3> points, int threads);
+std::vector<PointClass> classifyPoints(const Containment& containment, std::span<const Vec3> points, int threads,
+                                       const BatchProgress& progress = {});
 
 }  // namespace solidkit
