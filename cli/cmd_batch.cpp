@@ -32,6 +32,7 @@ struct BatchOptions {
     std::string output = "-";
     int jobs = 0;
     bool resume = false;
+    bool dry_run = false;
 };
 
 using BatchJob = io::ManifestJob;
@@ -42,6 +43,18 @@ std::vector<std::string> commandWords(const std::string& s) {
     std::istringstream in(s);
     for (std::string w; in >> w;) out.push_back(w);
     return out;
+}
+
+// The job's arguments after the executable: COMMAND INPUTS... [-o OUTPUT] ARGS...
+std::vector<std::string> launchArgs(const BatchJob& job) {
+    std::vector<std::string> args = commandWords(job.command);
+    args.insert(args.end(), job.inputs.begin(), job.inputs.end());
+    if (!job.output.empty()) {
+        args.push_back("-o");
+        args.push_back(job.output);
+    }
+    args.insert(args.end(), job.args.begin(), job.args.end());
+    return args;
 }
 
 std::vector<BatchJob> readManifest(const BatchOptions& options) {
@@ -113,6 +126,11 @@ int runBatch(const BatchOptions& options) {
     // Jobs run in the manifest's folder: its paths are relative to it.
     const std::string folder =
         options.manifest == "-" ? std::string() : fs::absolute(fs::path(options.manifest)).parent_path().string();
+    if (options.dry_run) {  // each job's command line, and nothing run
+        for (const BatchJob& job : jobs)
+            std::cout << io::Json{{"job", job.line}, {"folder", folder}, {"args", launchArgs(job)}}.dump() << '\n';
+        return kExitOk;
+    }
     const std::map<std::string, std::optional<int>> earlier =
         options.resume && fs::exists(options.output) ? earlierResults(options.output) : std::map<std::string, std::optional<int>>{};
     io::LineLog results(options.output, options.resume);
@@ -157,17 +175,13 @@ int runBatch(const BatchOptions& options) {
             while (!g_batch_signal && next < pending.size() && !pool.full()) {
                 const BatchJob& job = jobs[pending[next++]];
                 JobLaunch launch;
-                for (const std::string& w : commandWords(job.command)) launch.args.push_back(w);
-                launch.args.insert(launch.args.end(), job.inputs.begin(), job.inputs.end());
+                launch.args = launchArgs(job);
                 if (!job.output.empty()) {
-                    launch.args.push_back("-o");
-                    launch.args.push_back(job.output);
                     // The output's folder is made, so that a manifest can name a tree of outputs.
                     std::error_code ec;
                     const fs::path target = fs::path(folder) / job.output;
                     if (target.has_parent_path()) fs::create_directories(target.parent_path(), ec);
                 }
-                launch.args.insert(launch.args.end(), job.args.begin(), job.args.end());
                 launch.folder = folder;
                 launch.env = {"SOLIDKIT_THREADS=" + std::to_string(job_threads)};
                 pool.start(pending[next - 1], launch);
@@ -266,6 +280,7 @@ void registerBatch(CLI::App& app, Action& action) {
         ->capture_default_str();
     cmd->add_flag("--resume", options->resume,
                   "keep the results already in -o's file and run only the jobs without one, or whose output is gone");
+    cmd->add_flag("--dry-run", options->dry_run, "print each job's command line as NDJSON and run nothing");
     cmd->footer(helpFooter("solidkit batch assets.ndjson --jobs 2 -o results.ndjson"));
     cmd->callback([options, &action] { action = [options] { return runBatch(*options); }; });
 }

@@ -153,6 +153,20 @@ TEST_F(Batch, InterruptedBatchesKeepTheirResultsAndResume) {
     EXPECT_EQ(results().size(), 3u);
 }
 
+// --dry-run: each job's command line as the batch would run it, and no job run.
+TEST_F(Batch, DryRunPrintsTheCommandLines) {
+    file("jobs.ndjson", "{\"command\": \"simulate rigid\", \"input\": \"cube.obj\", \"output\": \"o/spin.glb\", "
+                        "\"args\": [\"--omega\", \"1,0,0\", \"--steps\", 5]}\n");
+    const Result r = run("batch " + p("jobs.ndjson") + " --dry-run");
+    ASSERT_EQ(r.status, 0) << r.err;
+    const std::vector<nlohmann::json> lines = ndjsonLines(r.out);
+    ASSERT_EQ(lines.size(), 1u);
+    EXPECT_EQ(lines[0]["job"], 1);
+    EXPECT_EQ(lines[0]["args"], (nlohmann::json{"simulate", "rigid", "cube.obj", "-o", "o/spin.glb", "--omega", "1,0,0", "--steps", "5"}));
+    EXPECT_EQ(fs::path(lines[0]["folder"].get<std::string>()), fs::absolute(dir_));
+    EXPECT_FALSE(fs::exists(dir_ / "o"));
+}
+
 TEST_F(Batch, ManifestsThatCannotBeReadStopBeforeAnyJob) {
     const std::vector<std::pair<std::string, std::string>> cases = {
         {"{\"command\": \"info\", \"input\": \"cube.obj\"}\nnot json\n", "line 2"},

@@ -56,7 +56,7 @@ std::string shellQuote(const std::string& s) {
 // The command that reads `path` through the reader its folder names: a mesh
 // format (info --format F), or ray, point or pose records (raycast, inside,
 // contact against the shipped cube, the record format from the extension,
-// else text).
+// else text), or a batch manifest (batch --dry-run).
 std::string commandFor(const std::string& folder, const fs::path& path) {
     const std::string file = shellQuote(path.string());
     const std::string cube = shellQuote((fs::path(SOLIDKIT_SOURCE_DIR) / "data" / "cube.obj").string());
@@ -70,6 +70,8 @@ std::string commandFor(const std::string& folder, const fs::path& path) {
     if (folder.rfind("points", 0) == 0) return "inside " + cube + " --points " + file + " --points-format " + recordFormat();
     if (folder.rfind("poses", 0) == 0)
         return "contact " + cube + " " + cube + " --poses " + file + " --poses-format " + recordFormat();
+    if (folder == "manifest")  // batch's manifest, read and printed, nothing run
+        return "batch " + file + " --dry-run --manifest-format " + (path.extension() == ".csv" ? "csv" : "ndjson");
     return "info " + file + " --format " + folder;
 }
 
