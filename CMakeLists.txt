@@ -8,6 +8,15 @@ option(SOLIDKIT_TESTS "Build the test suite" ON)
 option(SOLIDKIT_BENCH "Build the benchmark helpers in bench/" OFF)
 option(SOLIDKIT_TETGEN "Build the TetGen cross-check (massprops --verify tetgen; TetGen is AGPL-3.0)" ON)
 option(SOLIDKIT_FUZZ "Build the libFuzzer targets in tests/fuzz (needs clang)" OFF)
+option(SOLIDKIT_PYTHON "Build the Python module solidkit._solidkit (python/, nanobind)" OFF)
+# `pip install .` (pyproject.toml) sets this: the core and the Python module
+# alone, so that the wheel needs none of the readers' and the CLI's packages.
+option(SOLIDKIT_PYTHON_ONLY "Build only the core and the Python module" OFF)
+if(SOLIDKIT_PYTHON_ONLY)
+  set(SOLIDKIT_PYTHON ON)
+  set(SOLIDKIT_TESTS OFF)
+  set(SOLIDKIT_TETGEN OFF)
+endif()
 if(SOLIDKIT_SANITIZE OR SOLIDKIT_FUZZ)
   set(_static_runtime_default OFF)
 else()
@@ -23,11 +32,17 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 # ---- dependencies, all from Debian packages installed by scripts/setup ------
+if(NOT SOLIDKIT_PYTHON_ONLY)
 find_package(OpenMesh REQUIRED)          # libopenmesh-dev: target OpenMeshCore
 find_path(TINYGLTF_INCLUDE_DIR tiny_gltf.h REQUIRED)  # libtinygltf-dev: compiled in (src/io/tinygltf_impl.cpp)
 find_package(CLI11 REQUIRED)             # libcli11-dev
 find_package(nlohmann_json 3 REQUIRED)   # nlohmann-json3-dev
+endif()
 find_package(Threads REQUIRED)
+# A Python module is a shared library: everything it links is position-independent.
+if(SOLIDKIT_PYTHON)
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+endif()
 
 # Warnings and sanitizers apply to solidkit's own targets only.
 add_library(solidkit_flags INTERFACE)
@@ -96,6 +111,7 @@ add_library(solidkit_render STATIC src/render/render.cpp)
 target_include_directories(solidkit_render PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(solidkit_render PUBLIC solidkit_core PRIVATE solidkit_library_flags)
 
+if(NOT SOLIDKIT_PYTHON_ONLY)
 # ---- src/io: the only code that sees OpenMesh (its module) or tinygltf -------
 add_library(solidkit_io STATIC
   src/io/mesh_io.cpp
@@ -219,6 +235,31 @@ install(TARGETS solidkit RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(TARGETS solidkit-openmesh LIBRARY DESTINATION lib/solidkit)
 if(SOLIDKIT_TETGEN)
   install(TARGETS solidkit-tetgen LIBRARY DESTINATION lib/solidkit)
+endif()
+
+endif()  # NOT SOLIDKIT_PYTHON_ONLY
+
+# ---- python/: the solidkit package's extension module (docs/python.md) -------
+# nanobind from the Python that builds it (pip, or scripts/test's venv:
+# -DPython_EXECUTABLE=...). The module goes to <build>/python/solidkit with the
+# package's Python files, so PYTHONPATH=<build>/python imports it uninstalled.
+if(SOLIDKIT_PYTHON)
+  find_package(Python 3.9 COMPONENTS Interpreter Development.Module REQUIRED)
+  execute_process(COMMAND "${Python_EXECUTABLE}" -m nanobind --cmake_dir OUTPUT_STRIP_TRAILING_WHITESPACE
+                  OUTPUT_VARIABLE nanobind_ROOT RESULT_VARIABLE _nb_found)
+  if(NOT _nb_found EQUAL 0)
+    message(FATAL_ERROR "nanobind: not installed for ${Python_EXECUTABLE}; pip install nanobind (scripts/test does)")
+  endif()
+  find_package(nanobind CONFIG REQUIRED)
+  nanobind_add_module(_solidkit NB_STATIC python/src/bindings.cpp)
+  target_link_libraries(_solidkit PRIVATE solidkit_core)
+  target_include_directories(_solidkit PRIVATE ${PROJECT_SOURCE_DIR}/src)
+  target_compile_definitions(_solidkit PRIVATE SOLIDKIT_VERSION="${PROJECT_VERSION}")
+  set_target_properties(_solidkit PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python/solidkit)
+  foreach(f __init__.py __init__.pyi _solidkit.pyi py.typed)
+    configure_file(python/solidkit/${f} ${PROJECT_BINARY_DIR}/python/solidkit/${f} COPYONLY)
+  endforeach()
+  install(TARGETS _solidkit LIBRARY DESTINATION solidkit)
 endif()
 
 if(SOLIDKIT_TESTS)

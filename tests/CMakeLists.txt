@@ -188,3 +188,11 @@ set_tests_properties(gltf.khronos_validator PROPERTIES LABELS release_only)
 if(SOLIDKIT_TETGEN)
   set_tests_properties(demo.tour PROPERTIES LABELS release_only)
 endif()
+
+# The Python package (python/tests) against closed forms and independent
+# tools, on the module this build made (SOLIDKIT_PYTHON: scripts/test's
+# release pass, in its venv).
+if(SOLIDKIT_PYTHON)
+  add_test(NAME python.bindings COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/python/tests)
+  set_tests_properties(python.bindings PROPERTIES ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python" LABELS release_only)
+endif()
