@@ -126,9 +126,18 @@ int runBatch(const BatchOptions& options) {
     // Jobs run in the manifest's folder: its paths are relative to it.
     const std::string folder =
         options.manifest == "-" ? std::string() : fs::absolute(fs::path(options.manifest)).parent_path().string();
-    if (options.dry_run) {  // each job's command line, and nothing run
-        for (const BatchJob& job : jobs)
-            std::cout << io::Json{{"job", job.line}, {"folder", folder}, {"args", launchArgs(job)}}.dump() << '\n';
+    if (options.dry_run) {  // each job as read, its command line, and nothing run
+        for (const BatchJob& job : jobs) {
+            io::Json line{{"job", job.line}};
+            if (!job.id.empty()) line["id"] = job.id;
+            line["command"] = job.command;
+            line["inputs"] = job.inputs;
+            line["output"] = job.output.empty() ? io::Json(nullptr) : io::Json(job.output);
+            line["args"] = job.args;
+            line["folder"] = folder;
+            line["argv"] = launchArgs(job);
+            std::cout << line.dump() << '\n';
+        }
         return kExitOk;
     }
     const std::map<std::string, std::optional<int>> earlier =
@@ -280,7 +289,7 @@ void registerBatch(CLI::App& app, Action& action) {
         ->capture_default_str();
     cmd->add_flag("--resume", options->resume,
                   "keep the results already in -o's file and run only the jobs without one, or whose output is gone");
-    cmd->add_flag("--dry-run", options->dry_run, "print each job's command line as NDJSON and run nothing");
+    cmd->add_flag("--dry-run", options->dry_run, "print each job and its command line as NDJSON, and run nothing");
     cmd->footer(helpFooter("solidkit batch assets.ndjson --jobs 2 -o results.ndjson"));
     cmd->callback([options, &action] { action = [options] { return runBatch(*options); }; });
 }

@@ -193,6 +193,7 @@ endif()
 # tools, on the module this build made (SOLIDKIT_PYTHON: scripts/test's
 # release pass, in its venv).
 if(SOLIDKIT_PYTHON)
-  add_test(NAME python.bindings COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/python/tests)
-  set_tests_properties(python.bindings PROPERTIES ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python" LABELS release_only)
+  add_test(NAME python.bindings COMMAND ${Python_EXECUTABLE} -m pytest -q -rs -p no:cacheprovider ${PROJECT_SOURCE_DIR}/python/tests)
+  set_tests_properties(python.bindings PROPERTIES
+    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;SOLIDKIT_BINARY=$<TARGET_FILE:solidkit>" LABELS release_only)
 endif()

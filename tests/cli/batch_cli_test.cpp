@@ -162,7 +162,11 @@ TEST_F(Batch, DryRunPrintsTheCommandLines) {
     const std::vector<nlohmann::json> lines = ndjsonLines(r.out);
     ASSERT_EQ(lines.size(), 1u);
     EXPECT_EQ(lines[0]["job"], 1);
-    EXPECT_EQ(lines[0]["args"], (nlohmann::json{"simulate", "rigid", "cube.obj", "-o", "o/spin.glb", "--omega", "1,0,0", "--steps", "5"}));
+    EXPECT_EQ(lines[0]["argv"], (nlohmann::json{"simulate", "rigid", "cube.obj", "-o", "o/spin.glb", "--omega", "1,0,0", "--steps", "5"}));
+    EXPECT_EQ(lines[0]["command"], "simulate rigid");
+    EXPECT_EQ(lines[0]["inputs"], (nlohmann::json{"cube.obj"}));
+    EXPECT_EQ(lines[0]["output"], "o/spin.glb");
+    EXPECT_EQ(lines[0]["args"], (nlohmann::json{"--omega", "1,0,0", "--steps", "5"}));
     EXPECT_EQ(fs::path(lines[0]["folder"].get<std::string>()), fs::absolute(dir_));
     EXPECT_FALSE(fs::exists(dir_ / "o"));
 }
