@@ -195,7 +195,7 @@ int runBatch(const BatchOptions& options) {
                 launch.env = {"SOLIDKIT_THREADS=" + std::to_string(job_threads)};
                 pool.start(pending[next - 1], launch);
             }
-            if (pool.running() == 0 && (g_batch_signal || next == pending.size())) break;
+            if (pool.idle() && (g_batch_signal || next == pending.size())) break;
             if (g_batch_signal && !forwarded) {
                 bar.clear();
                 // Ctrl-C reached the jobs from the terminal already; a signal sent

@@ -36,6 +36,8 @@ public:
     JobPool& operator=(const JobPool&) = delete;
 
     size_t running() const { return children_.size(); }
+    // No child running and no end left to hand back (a start that failed is one).
+    bool idle() const { return children_.empty() && failed_starts_.empty(); }
     bool full() const { return children_.size() >= static_cast<size_t>(slots_); }
 
     // Starts job `id`. A child that cannot be started (no process or pipe

@@ -15,7 +15,7 @@ from . import _solidkit
 from ._solidkit import Error, GeometryError, InputError, InternalError, UsageError
 
 __version__ = _solidkit.__version__
-__all__ = ["hull", "massprops", "raycast", "Error", "UsageError", "InputError", "GeometryError", "InternalError"]
+__all__ = ["hull", "massprops", "raycast", "inside", "Error", "UsageError", "InputError", "GeometryError", "InternalError"]
 
 
 def _rows3(a, what: str) -> np.ndarray:
@@ -67,4 +67,19 @@ def raycast(vertices, triangles=None, origins=None, directions=None, *, query: s
     for key in ("hit", "front"):
         if key in r:
             r[key] = r[key].view(np.bool_)
+    return r
+
+
+def inside(vertices, triangles=None, points=None, *, method: str = "winding", surface_tolerance: float = 1e-9,
+           threads: int = 0) -> dict:
+    """Points inside or outside a mesh, as `solidkit inside` classifies them: per point "inside" (bool),
+    "winding" and "on_surface" (bool, within surface_tolerance of the bounding-box diagonal); "warnings"."""
+    if hasattr(vertices, "faces") and points is None:
+        points, triangles = triangles, None  # inside(trimesh, points)
+    if points is None:
+        raise UsageError("inside: no points; give them, (n, 3)")
+    v, t = _mesh(vertices, triangles)
+    r = _solidkit.inside(v, t, _rows3(points, "points"), method, surface_tolerance, threads)
+    for key in ("inside", "on_surface"):
+        r[key] = r[key].view(np.bool_)
     return r

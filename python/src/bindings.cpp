@@ -15,6 +15,7 @@
 #include <nanobind/stl/string.h>
 
 #include <cmath>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -29,6 +30,7 @@
 #include "core/mesh/topology.h"
 #include "core/query/batch.h"
 #include "core/query/raycast.h"
+#include "core/query/winding.h"
 
 namespace nb = nanobind;
 using namespace solidkit;
@@ -272,6 +274,44 @@ nb::dict raycastArrays(const Rows3& vertices, const Index3& triangles, const Row
     return d;
 }
 
+// Points inside or outside, as `solidkit inside` classifies them: the winding
+// number (any mesh) or the ray test (closed meshes), on_surface within the
+// surface tolerance (a fraction of the bounding-box diagonal).
+nb::dict insideArrays(const Rows3& vertices, const Index3& triangles, const Rows3& query, const std::string& method,
+                      double surface_tolerance, int threads) {
+    if (method != "winding" && method != "ray") throw Error(Errc::Usage, "method \"" + method + "\": give winding or ray");
+    if (!(surface_tolerance >= 0 && surface_tolerance <= 1))
+        throw Error(Errc::Usage, "surface_tolerance " + std::to_string(surface_tolerance) + ": give a fraction from 0 to 1");
+    const Mesh m = mesh(vertices, triangles);
+    const std::vector<Vec3> p = points(query, "points");
+    std::vector<uint8_t> inside(p.size()), on_surface(p.size());
+    std::vector<double> winding(p.size());
+    bool inward = false;
+    {
+        nb::gil_scoped_release release;
+        const Aabb box = bounds(m);
+        const SolidSurface surface = solidSurface(m, absoluteTolerance(box, kDefaultRelTol), threads);
+        if (method == "ray" && !surface.solid)
+            throw Error(Errc::Geometry, "the mesh is not a closed, consistently oriented surface; method \"ray\" needs "
+                                        "one: use method \"winding\", which works on any mesh");
+        inward = surface.inward;
+        const WindingNumber number(m.positions, m.triangles);
+        std::unique_ptr<RayTracer> tracer;
+        if (method == "ray") tracer = std::make_unique<RayTracer>(m.positions, surface.welded);
+        const std::vector<PointClass> v =
+            classifyPoints(Containment{number, tracer.get(), surface.inward, absoluteTolerance(box, surface_tolerance)}, p, threads);
+        for (size_t i = 0; i < v.size(); ++i) inside[i] = v[i].inside, winding[i] = v[i].winding, on_surface[i] = v[i].on_surface;
+    }
+    nb::dict d;
+    d["inside"] = array<uint8_t>(std::move(inside), {p.size()});
+    d["winding"] = array<double>(std::move(winding), {p.size()});
+    d["on_surface"] = array<uint8_t>(std::move(on_surface), {p.size()});
+    nb::list warnings;
+    if (inward) warnings.append("the closed surface faces inward (negative signed volume); points are classified against it turned outward");
+    d["warnings"] = warnings;
+    return d;
+}
+
 }  // namespace
 
 NB_MODULE(_solidkit, m) {
@@ -300,4 +340,6 @@ NB_MODULE(_solidkit, m) {
           nb::arg("mass") = nb::none(), nb::arg("allow_open") = false, nb::arg("threads") = 0);
     m.def("raycast", &raycastArrays, nb::arg("vertices"), nb::arg("triangles"), nb::arg("origins"), nb::arg("directions"),
           nb::arg("query") = "closest", nb::arg("threads") = 0);
+    m.def("inside", &insideArrays, nb::arg("vertices"), nb::arg("triangles"), nb::arg("points"), nb::arg("method") = "winding",
+          nb::arg("surface_tolerance") = kDefaultRelTol, nb::arg("threads") = 0);
 }

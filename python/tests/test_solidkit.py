@@ -100,6 +100,28 @@ def test_rays_agree_with_brute_force():
     np.testing.assert_array_equal(anyhit, r["hit"])
 
 
+def test_inside_agrees_with_the_sphere_and_both_methods():
+    sphere = trimesh.creation.icosphere(subdivisions=4, radius=1.0)
+    rng = np.random.default_rng(5)
+    points = rng.uniform(-1.5, 1.5, size=(4000, 3))
+    r = np.linalg.norm(points, axis=1)
+    clear = np.abs(r - 1) > 0.01  # the icosphere's chords are within 0.002 of the sphere
+    for method in ("winding", "ray"):
+        got = solidkit.inside(sphere, points, method=method)
+        assert got["inside"].dtype == np.bool_
+        np.testing.assert_array_equal(got["inside"][clear], (r < 1)[clear])
+        assert not got["on_surface"][clear].any()
+    # The winding number: far clusters by their expansion, within 0.05 (docs/inside.md, "Method").
+    w = solidkit.inside(sphere.vertices, sphere.faces, points)["winding"]
+    np.testing.assert_allclose(w[clear], (r < 1)[clear].astype(float), atol=0.05)
+    # The corners are on the surface.
+    assert solidkit.inside(sphere, sphere.vertices[:20])["on_surface"].all()
+    # The ray test needs a closed surface; the winding number does not.
+    with pytest.raises(solidkit.GeometryError):
+        solidkit.inside(sphere.vertices, sphere.faces[1:], points, method="ray")
+    assert len(solidkit.inside(sphere.vertices, sphere.faces[1:], points)["inside"]) == len(points)
+
+
 def test_errors_carry_the_exit_code_classes():
     square = (np.array([[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0]], float), np.array([[0, 1, 2], [0, 2, 3]]))
     with pytest.raises(solidkit.GeometryError) as e:
