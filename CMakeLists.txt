@@ -32,11 +32,11 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 # ---- dependencies, all from Debian packages installed by scripts/setup ------
+find_package(nlohmann_json 3 REQUIRED)   # nlohmann-json3-dev (header-only; the reports, src/ops and src/io)
 if(NOT SOLIDKIT_PYTHON_ONLY)
 find_package(OpenMesh REQUIRED)          # libopenmesh-dev: target OpenMeshCore
 find_path(TINYGLTF_INCLUDE_DIR tiny_gltf.h REQUIRED)  # libtinygltf-dev: compiled in (src/io/tinygltf_impl.cpp)
 find_package(CLI11 REQUIRED)             # libcli11-dev
-find_package(nlohmann_json 3 REQUIRED)   # nlohmann-json3-dev
 endif()
 find_package(Threads REQUIRED)
 # A Python module is a shared library: everything it links is position-independent.
@@ -111,6 +111,24 @@ add_library(solidkit_render STATIC src/render/render.cpp)
 target_include_directories(solidkit_render PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(solidkit_render PUBLIC solidkit_core PRIVATE solidkit_library_flags)
 
+# ---- JSON: io::Json and its shortest round-trip output (src/io/json.h) --------
+# A library of its own, so that src/ops has the reports' JSON without the
+# readers and writers (and the Python module builds without them).
+add_library(solidkit_json STATIC src/io/json.cpp)
+target_include_directories(solidkit_json PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(solidkit_json PUBLIC solidkit_core_base nlohmann_json::nlohmann_json PRIVATE solidkit_library_flags)
+
+# ---- src/ops: each command's work on meshes in memory and its report --------
+# The computation, the verification of what it returns and the report's
+# fields, once, for the CLI (which reads, calls one, writes and prints) and
+# the Python module (which converts arrays, calls the same one and returns
+# the report as a dict). It includes the core and io/json.h only
+# (tests/check_layering.cmake).
+add_library(solidkit_ops STATIC src/ops/common.cpp src/ops/check.cpp src/ops/massprops.cpp src/ops/hull.cpp
+                                src/ops/crop.cpp src/ops/decompose.cpp src/ops/solid_input.cpp)
+target_include_directories(solidkit_ops PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(solidkit_ops PUBLIC solidkit_core solidkit_json PRIVATE solidkit_library_flags)
+
 if(NOT SOLIDKIT_PYTHON_ONLY)
 # ---- src/io: the only code that sees OpenMesh (its module) or tinygltf -------
 add_library(solidkit_io STATIC
@@ -130,7 +148,6 @@ add_library(solidkit_io STATIC
   src/io/gltf_scene.cpp
   src/io/gltf_writer.cpp
   src/io/gltf_json.cpp
-  src/io/json.cpp
   src/io/png.cpp
   src/io/line_log.cpp
   src/io/manifest.cpp
@@ -138,7 +155,7 @@ add_library(solidkit_io STATIC
 )
 # It includes only these core folders, so it links only them (a reader's fuzz
 # target builds no more of the core than the readers use).
-target_link_libraries(solidkit_io PUBLIC solidkit_core_base solidkit_core_mesh solidkit_core_query nlohmann_json::nlohmann_json
+target_link_libraries(solidkit_io PUBLIC solidkit_core_base solidkit_core_mesh solidkit_core_query solidkit_json
                                   PRIVATE solidkit_library_flags)
 target_include_directories(solidkit_io SYSTEM PRIVATE ${TINYGLTF_INCLUDE_DIR})
 # OpenMesh is in a module of its own (libsolidkit-openmesh.so), loaded on the
@@ -199,7 +216,6 @@ add_executable(solidkit
   cli/cmd_crop.cpp
   cli/cmd_decompose.cpp
   cli/progress.cpp
-  cli/solid_input.cpp
   cli/cmd_score.cpp
   cli/cmd_contact.cpp
   cli/cmd_simulate.cpp
@@ -208,7 +224,7 @@ add_executable(solidkit
   cli/job_runner.cpp
   cli/query_output.cpp
 )
-target_link_libraries(solidkit PRIVATE solidkit_io solidkit_sim solidkit_render solidkit_core solidkit_flags CLI11::CLI11)
+target_link_libraries(solidkit PRIVATE solidkit_ops solidkit_io solidkit_sim solidkit_render solidkit_core solidkit_flags CLI11::CLI11)
 # One translation unit per eight sources: each command's file spends most of
 # its compile time on CLI11's and nlohmann::json's headers (CLI11 2.1 is
 # header-only, and its validators are objects every unit builds), so the
@@ -252,7 +268,7 @@ if(SOLIDKIT_PYTHON)
   endif()
   find_package(nanobind CONFIG REQUIRED)
   nanobind_add_module(_solidkit NB_STATIC python/src/bindings.cpp)
-  target_link_libraries(_solidkit PRIVATE solidkit_core)
+  target_link_libraries(_solidkit PRIVATE solidkit_ops solidkit_core)
   target_include_directories(_solidkit PRIVATE ${PROJECT_SOURCE_DIR}/src)
   target_compile_definitions(_solidkit PRIVATE SOLIDKIT_VERSION="${PROJECT_VERSION}")
   set_target_properties(_solidkit PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python/solidkit)

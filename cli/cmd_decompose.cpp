@@ -10,17 +10,16 @@
 #include "command.h"
 #include "convex_output.h"
 #include "progress.h"
-#include "solid_input.h"
 #include "core/base/tolerance.h"
 #include "core/check/solid_surface.h"
 #include "core/convex/hull.h"
 #include "core/decompose/bones.h"
 #include "core/decompose/decompose.h"
-#include "core/decompose/remesh.h"
-#include "core/decompose/score.h"
 #include "core/mass/mass.h"
 #include "core/mesh/topology.h"
 #include "io/file_guard.h"
+#include "ops/decompose.h"
+#include "ops/hull.h"
 
 namespace solidkit::cli {
 namespace {
@@ -56,28 +55,10 @@ void appendHull(Mesh& out, const ConvexPolyhedron& c, const std::string& name) {
     out.parts.push_back(Part{name});
 }
 
-std::string hullName(size_t i) {
-    char name[32];
-    std::snprintf(name, sizeof name, "hull_%03zu", i);
-    return name;
-}
-
 // The per-hull limits --preset and --max-vertices-per-hull ask for (the
 // smaller vertex limit where both give one).
 HullBudget requestedHullBudget(const DecomposeCommandOptions& options) {
-    HullBudget budget;
-    if (!options.preset.empty()) {
-        // note: CLI11 has already checked the name against the presets' list.
-        budget = *engineBudget(options.preset);
-    }
-    if (options.max_vertices_per_hull) {
-        if (*options.max_vertices_per_hull < 4)
-            throw Error(Errc::Usage, "--max-vertices-per-hull " + std::to_string(*options.max_vertices_per_hull) +
-                                         ": a hull has at least 4 vertices; give 4 or more");
-        budget.max_vertices = budget.max_vertices == 0 ? *options.max_vertices_per_hull
-                                                       : std::min(budget.max_vertices, *options.max_vertices_per_hull);
-    }
-    return budget;
+    return ops::hullBudgetFor(options.preset, options.max_vertices_per_hull, "max_vertices_per_hull", ops::Caller::Cli);
 }
 
 // ---------------------------------------------------------------------------
@@ -186,7 +167,7 @@ int runDecomposeByBones(const DecomposeCommandOptions& options) {
                    {"planes", b.hull->faceCount()},
                    {"volume", volume(*b.hull)},
                    {"simplified", b.simplified}};
-        if (options.details) addHullDetails(j, *b.hull);
+        if (options.details) ops::addHullDetails(j, *b.hull);
         joints.push_back(std::move(j));
     }
     io::Json out;
@@ -214,11 +195,22 @@ int runDecomposeByBones(const DecomposeCommandOptions& options) {
 
 int runDecompose(const DecomposeCommandOptions& options) {
     if (options.by_bones) return runDecomposeByBones(options);
-    const HullBudget budget = requestedHullBudget(options);
+    ops::DecomposeRequest request;
+    request.concavity = options.concavity;
+    request.concavity_abs = options.concavity_abs;
+    request.max_hulls = options.max_hulls;
+    request.max_vertices_per_hull = options.max_vertices_per_hull;
+    request.preset = options.preset;
+    request.weld_rel = options.weld_rel;
+    request.preprocess = options.preprocess;
+    request.details = options.details;
+    request.threads = options.threads;
+    ops::decomposeBudget(request);  // usage errors before the input is read
     std::optional<io::WriteOptions> write;
     if (!options.output.empty()) {
         write = meshWriteOptions(options.output, options.output_format, options.ascii, options.threads);
         write->colour_parts = true;  // glTF: a colour per hull, so a viewer shows them apart
+        request.float32_output = io::storesFloat32(*write->format, *write);
     }
 
     const Clock::time_point start = Clock::now();
@@ -226,82 +218,20 @@ int runDecompose(const DecomposeCommandOptions& options) {
     printWarnings(read.report.warnings);
     // Refused now rather than after the work: the one write path refuses it too.
     if (write) io::refuseInputOverwrite(options.output);
-    Mesh& mesh = read.mesh;
-    if (mesh.triangles.empty())
-        throw Error(Errc::Geometry, "no triangles: a decomposition splits a solid; give a closed mesh, not a point cloud");
-    const Aabb box = bounds(mesh);
-    const double tol = absoluteTolerance(box, options.weld_rel);
-
-    // --preprocess (docs/decompose.md, "Preprocessing"): the input as it is
-    // when it is a closed, consistently oriented surface (judged after the
-    // weld as `check` judges it; the weld's positions are then made exact, each
-    // vertex moved onto its representative, so that the cuts, which work on
-    // exact points, see the surface closed too; exactly equal positions are
-    // tried first), otherwise (or always, with `on`) the closed surface that
-    // the winding number says it encloses, rebuilt on a grid.
-    const double unit = concavityUnit(box);
-    const double concavity_threshold = options.concavity_abs ? *options.concavity_abs / unit : options.concavity;
-    std::vector<std::string> warnings;
-    // --preprocess (docs/decompose.md, "Preprocessing"): cli/solid_input.h.
-    // Decision: the rebuild's cell is kPreprocessCellFraction of the concavity
-    // threshold in mesh units, so that the rebuild moves the surface by well
-    // under what the decomposition tolerates (measured in docs/decompose.md).
-    SolidInputOptions solid_options;
-    solid_options.preprocess = options.preprocess;
-    solid_options.cell = kPreprocessCellFraction * concavity_threshold * unit;
-    solid_options.threshold = concavity_threshold * unit;
-    solid_options.weld_tolerance = tol;
-    solid_options.threads = options.threads;
-    solid_options.purpose = "a decomposition splits a solid";
-    solid_options.verb = "decomposed";
-    SolidInput prepared = solidInput(mesh, solid_options, warnings);
-    const Mesh& solid = prepared.solid;
-    io::Json& preprocess = prepared.preprocess;
-    const double preprocess_s = preprocess["seconds"].get<double>();
     const double read_s = since(start);
 
-    DecomposeOptions decompose_options;
-    decompose_options.concavity = concavity_threshold;
-    decompose_options.unit = unit;
-    decompose_options.max_hulls = options.max_hulls;
-    decompose_options.hull_budget = budget;
-    decompose_options.threads = options.threads;
     ProgressBar bar("decompose");
-    decompose_options.progress = [&bar](const DecomposeProgress& p) {
+    request.progress = [&bar](const DecomposeProgress& p) {
         static constexpr const char* kStage[] = {"split", "merge", "measure"};
         const char* what = p.stage == DecomposeProgress::Stage::Split ? " pieces" : p.stage == DecomposeProgress::Stage::Merge ? " pairs" : " hulls";
         bar.update(kStage[static_cast<int>(p.stage)], p.total == 0 ? 1.0 : static_cast<double>(p.done) / static_cast<double>(p.total),
                    std::to_string(p.done) + "/" + std::to_string(p.total) + what);
     };
-    const Clock::time_point t_decompose = Clock::now();
-    Decomposition d = decompose(solid, decompose_options);
-    const double decompose_s = since(t_decompose);
+    const ops::DecomposeResult result = ops::decomposeMesh(read.mesh, request);
     bar.clear();
-    if (d.depth_limited > 0)
-        warnings.push_back(std::to_string(d.depth_limited) + " pieces are still above the concavity after " +
-                           std::to_string(decompose_options.max_depth) + " cuts along their branch; they are kept as they are");
-
-    // What is written: for formats that store float32, each hull's corners
-    // rounded and pushed outward past the rounding (simplify-hull's outer
-    // rule), so that a written hull still holds its part.
-    const bool float32_output = write && io::storesFloat32(*write->format, *write);
-    if (float32_output) {
-        SimplifyOptions f32;
-        f32.float32_corners = true;
-        for (DecomposedHull& h : d.hulls) h.hull = simplifyHull(convexHull(h.hull.vertices()), SimplifyMode::Outer, {}, f32).polyhedron;
-    }
-
-    // Verified on what the user receives: the fraction of the input's surface
-    // samples that some written hull holds (within the weld tolerance).
-    ConcavityOptions sampling;
-    sampling.unit = unit;
-    // note: score's definition (surfaceCover), so that the two report the same.
-    std::vector<ConvexPolyhedron> written_hulls;
-    for (const DecomposedHull& h : d.hulls) written_hulls.push_back(h.hull);
-    const double coverage = surfaceCover(solid, written_hulls, tol, sampling, options.threads).coverage;
 
     Mesh output;
-    for (size_t i = 0; i < d.hulls.size(); ++i) appendHull(output, d.hulls[i].hull, hullName(i));
+    for (size_t i = 0; i < result.hulls.size(); ++i) appendHull(output, result.hulls[i], result.names[i]);
     io::WriteReport written;
     if (write) {
         written = io::writeMesh(output, options.output, *write);
@@ -309,52 +239,21 @@ int runDecompose(const DecomposeCommandOptions& options) {
             warn(std::string(io::formatName(*write->format)) + " cannot hold " + dropped + ": dropped");
         printWarnings(written.warnings);
     }
-    printWarnings(warnings);
+    printWarnings(result.warnings);
     if (options.output == "-") return kExitOk;  // the mesh went to stdout; the report stays off it
 
-    io::Json hulls = io::Json::array();
-    double worst = 0, outside = 0;
-    size_t total_vertices = 0;
-    for (size_t i = 0; i < d.hulls.size(); ++i) {
-        const DecomposedHull& h = d.hulls[i];
-        const double v = volume(h.hull);
-        worst = std::max(worst, h.concavity.value());
-        outside += v - h.part_volume;
-        total_vertices += h.hull.vertices().size();
-        io::Json j{{"name", hullName(i)},
-                   {"vertices", h.hull.vertices().size()},
-                   {"planes", h.hull.faceCount()},
-                   {"volume", v},
-                   {"concavity", h.concavity.value() / unit},
-                   {"pieces", h.pieces.size()},
-                   {"simplified", h.simplified}};
-        if (options.details) addHullDetails(j, h.hull);
-        hulls.push_back(std::move(j));
-    }
     io::Json out;
     out["solidkit"] = header("decompose");
     out["input"] = inputJson(options.input, read.report);
     out["output"] = write ? io::Json{{"path", options.output}, {"format", io::formatName(written.format)}, {"encoding", written.encoding}}
                           : io::Json(nullptr);
-    out["unit"] = unit;
-    out["concavity_threshold"] = decompose_options.concavity;
-    out["input_volume"] = d.input_volume;
-    out["hull_count"] = d.hulls.size();
-    out["concavity"] = worst / unit;
-    out["coverage"] = coverage;
-    out["volume_outside"] = outside;
-    out["total_vertices"] = total_vertices;
-    out["splits"] = d.splits;
-    out["merges"] = d.merges;
-    out["refined"] = d.refined;
-    out["inside_others"] = d.inside_others;
-    out["hulls"] = std::move(hulls);
-    out["preprocess"] = std::move(preprocess);
-    out["seconds"] = io::Json{{"read", read_s - preprocess_s}, {"preprocess", preprocess_s}, {"decompose", decompose_s},
-                              {"split", d.seconds.split}, {"merge", d.seconds.merge}, {"measure", d.seconds.finish},
-                              {"total", since(start)}};
+    ops::appendFields(out, result.report);
+    io::Json& seconds = out["seconds"];
+    seconds = io::Json{{"read", read_s}, {"preprocess", seconds["preprocess"]}, {"decompose", seconds["decompose"]},
+                       {"split", seconds["split"]}, {"merge", seconds["merge"]}, {"measure", seconds["measure"]},
+                       {"total", since(start)}};
     out["dropped"] = written.dropped;
-    out["warnings"] = warnings;
+    out["warnings"] = result.warnings;
     printJson(out);
     return kExitOk;
 }

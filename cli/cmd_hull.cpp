@@ -4,8 +4,7 @@
 
 #include "command.h"
 #include "convex_output.h"
-#include "core/convex/hull.h"
-#include "core/base/tolerance.h"
+#include "ops/hull.h"
 
 namespace solidkit::cli {
 namespace {
@@ -21,9 +20,6 @@ struct HullCommandOptions {
     double rel_tol = kDefaultRelTol;
 };
 
-// (n, d) as [nx, ny, nz, d]; adding 0.0 turns -0 into 0.
-io::Json planeJson(const Plane& p) { return io::Json::array({p.n.x + 0.0, p.n.y + 0.0, p.n.z + 0.0, p.d + 0.0}); }
-
 int runHull(const HullCommandOptions& options) {
     std::optional<io::WriteOptions> write;
     if (!options.output.empty()) {
@@ -35,53 +31,16 @@ int runHull(const HullCommandOptions& options) {
     const io::ReadResult read = readInput(options.input);
     printWarnings(read.report.warnings);
     const std::vector<Vec3>& points = read.mesh.positions;
-    const ConvexHull hull = convexHull(points, HullOptions{options.rel_tol});
-    const ConvexPolyhedron& c = hull.polyhedron;
-
-    // The verification pass: no input point may be above a face plane by more
-    // than the tolerance. A failure here is solidkit's bug, not the input's.
-    Aabb box;
-    for (const Vec3& p : points) box.grow(p);
-    const double tolerance = absoluteTolerance(box, options.rel_tol);
-    const double outside = maxOutsideDistance(c, points);
-    if (!(outside <= tolerance))
-        throw Error(Errc::Internal, options.input.path + ": an input point is " + std::to_string(outside) +
-                                        " outside the hull, beyond the tolerance " + std::to_string(tolerance) +
-                                        "; please report this input");
-
-    const std::vector<Triangle> triangles = triangulateFaces(c.boundary);
+    const VerifiedHull verified = verifiedHull(points, HullOptions{options.rel_tol});
     io::WriteReport written;
-    if (write) written = writeConvex(c, options.output, *write, options.polygons);
+    if (write) written = writeConvex(verified.hull.polyhedron, options.output, *write, options.polygons);
     if (options.output == "-") return kExitOk;  // the mesh went to stdout; the report stays off it
 
     io::Json out;
     out["solidkit"] = header("hull");
     out["input"] = inputJson(options.input, read.report);
     out["output"] = write ? convexOutputJson(options.output, written, options.polygons) : io::Json(nullptr);
-    out["points"] = points.size();
-    out["vertices"] = c.vertices().size();
-    out["faces"] = options.polygons ? c.faceCount() : triangles.size();
-    out["planes"] = c.faceCount();
-    out["triangles"] = triangles.size();
-    out["volume"] = volume(c);
-    out["area"] = area(c);
-    out["tolerance"] = tolerance;
-    out["max_outside_distance"] = outside;
-    out["max_outside_distance_rel"] = box.diagonal() > 0 ? outside / box.diagonal() : 0.0;
-    if (options.details) {
-        out["vertex_sources"] = hull.source;
-        io::Json planes = io::Json::array();
-        for (const Plane& p : c.planes) planes.push_back(planeJson(p));
-        out["face_planes"] = std::move(planes);
-        if (!options.polygons) {
-            // Which plane each output triangle lies in (triangles come face by face).
-            std::vector<uint32_t> plane_of;
-            plane_of.reserve(triangles.size());
-            for (uint32_t f = 0; f < c.faceCount(); ++f)
-                plane_of.insert(plane_of.end(), c.boundary.face(f).size() - 2, f);
-            out["triangle_planes"] = plane_of;
-        }
-    }
+    ops::appendFields(out, ops::hullReport(verified, points.size(), options.polygons, options.details));
     printJson(out);
     return kExitOk;
 }

@@ -7,8 +7,8 @@
 #include <optional>
 
 #include "command.h"
-#include "convex_output.h"
-#include "solid_input.h"
+#include "ops/hull.h"
+#include "ops/solid_input.h"
 #include "core/base/tolerance.h"
 #include "core/check/solid_surface.h"
 #include "core/decompose/decompose.h"
@@ -107,15 +107,15 @@ int runScore(const ScoreCommandOptions& options) {
     // MESH as decompose prepares it (cli/solid_input.h), an open one rebuilt
     // as decompose rebuilds it at its default threshold: a decomposition is
     // scored against the surface it was made from.
-    SolidInputOptions solid_options;
+    ops::SolidInputOptions solid_options;
     solid_options.preprocess = options.preprocess;
     solid_options.threshold = DecomposeOptions{}.concavity * concavityUnit(box);
-    solid_options.cell = kPreprocessCellFraction * solid_options.threshold;
+    solid_options.cell = ops::kPreprocessCellFraction * solid_options.threshold;
     solid_options.weld_tolerance = tol;
     solid_options.threads = options.threads;
     solid_options.purpose = "a score measures hulls against a solid";
     solid_options.verb = "scored";
-    SolidInput prepared = solidInput(read.mesh, solid_options, warnings);
+    ops::SolidInput prepared = ops::solidInput(read.mesh, solid_options, warnings);
     const Mesh& solid = prepared.solid;
     // Its time goes with the others in "seconds" (the rest of the report is the same on every run).
     const double preprocess_s = prepared.preprocess["seconds"].get<double>();
@@ -171,7 +171,7 @@ int runScore(const ScoreCommandOptions& options) {
                    {"concavity", f.concavity.value() / unit},
                    {"part_vertices", hulls.parts.part_vertices[i]},
                    {"convex", static_cast<bool>(hulls.parts.convex[i])}};
-        if (options.details) addHullDetails(j, h[i]);
+        if (options.details) ops::addHullDetails(j, h[i]);
         per_hull.push_back(std::move(j));
     }
     const auto relative = [](double x, double to) { return to > 0 ? x / to : 0.0; };

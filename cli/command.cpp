@@ -134,24 +134,4 @@ std::vector<double> parseNumbers(const std::string& text, size_t count, const st
     return values;
 }
 
-SurfaceFaults surfaceFaults(const EdgeFacts& e, size_t flipped) {
-    SurfaceFaults out;
-    out.counts = std::to_string(e.boundary_edges) + " boundary edges, " + std::to_string(e.nonmanifold_edges) +
-                 " non-manifold edges, " + std::to_string(flipped) + " flipped triangles";
-    std::vector<std::string> fixes;
-    if (e.boundary_edges > 0) fixes.push_back("close the holes");
-    if (e.nonmanifold_edges > 0)
-        fixes.push_back("separate the surfaces that meet at the non-manifold edges (each edge of a solid has two triangles)");
-    if (flipped > 0) {
-        fixes.push_back("fix the winding of the flipped triangles (solidkit check --fix does)");
-    } else if (!e.consistently_oriented && e.nonmanifold_edges == 0) {
-        // Misoriented edges that no flipped triangle explains: a surface that cannot be oriented.
-        out.counts += ", " + std::to_string(e.misoriented_edges) + " edges used twice in one direction";
-        fixes.push_back("make the surface orientable (it is one-sided)");
-    }
-    if (fixes.empty()) fixes.push_back("close it (solidkit check says where)");
-    for (size_t i = 0; i < fixes.size(); ++i) out.fixes += (i == 0 ? "" : i + 1 == fixes.size() ? " and " : ", ") + fixes[i];
-    return out;
-}
-
 }  // namespace solidkit::cli

@@ -14,6 +14,7 @@
 #include "core/mesh/topology.h"
 #include "io/json.h"
 #include "io/mesh_io.h"
+#include "ops/common.h"
 
 namespace solidkit::cli {
 
@@ -35,9 +36,9 @@ int exitCodeFor(Errc code);
 // The exit-code table, for --help footers.
 std::string exitCodesHelp();
 
-// Seconds of the steady clock since `start`: the `seconds` of a report.
-using Clock = std::chrono::steady_clock;
-inline double since(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
+// Seconds of the steady clock since `start` (src/ops/common.h).
+using ops::Clock;
+using ops::since;
 
 // The action a subcommand leaves behind once its options are parsed.
 using Action = std::function<int()>;
@@ -84,15 +85,9 @@ const std::string& errorSubject();
 // second input, or a folder of them: score's HULLS).
 void setErrorSubject(const std::string& path);
 
-// Why a surface is not a closed, consistently oriented one, in the words every
-// command's refusal uses: the counts ("3 boundary edges, 0 non-manifold
-// edges, 2 flipped triangles", and the edges used twice one way where no
-// flipped triangle explains them), and a fix for each count that is not
-// zero, joined ("close the holes and fix the winding ...").
-struct SurfaceFaults {
-    std::string counts, fixes;
-};
-SurfaceFaults surfaceFaults(const EdgeFacts& edges, size_t flipped_triangles);
+// Why a surface is not a solid, in the words every refusal uses (src/ops/common.h).
+using ops::SurfaceFaults;
+using ops::surfaceFaults;
 
 // Footer of a subcommand's --help: an example and the exit codes.
 std::string helpFooter(std::string_view example);

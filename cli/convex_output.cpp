@@ -30,12 +30,4 @@ io::Json convexOutputJson(const std::string& output, const io::WriteReport& writ
                     {"encoding", written.encoding}, {"faces", polygons ? "polygons" : "triangles"}};
 }
 
-void addHullDetails(io::Json& j, const ConvexPolyhedron& c) {
-    io::Json corners = io::Json::array(), planes = io::Json::array();
-    for (const Vec3& x : c.vertices()) corners.push_back(io::Json::array({x.x, x.y, x.z}));
-    for (const Plane& p : c.planes) planes.push_back(io::Json::array({p.n.x, p.n.y, p.n.z, p.d}));
-    j["corners"] = std::move(corners);
-    j["hull_planes"] = std::move(planes);
-}
-
 }  // namespace solidkit::cli

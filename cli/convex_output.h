@@ -1,6 +1,6 @@
-// What the commands that write convex polyhedra share (hull, simplify-hull;
-// decompose and score for a hull's details): writing one as triangles or as
-// its convex polygon faces, and its corners and planes in a report. (Errors name the input in main.cpp, for every command.)
+// What the commands that write convex polyhedra share (hull, simplify-hull):
+// writing one as triangles or as its convex polygon faces, and the output's
+// entry in the report. (Errors name the input in main.cpp, for every command.)
 #pragma once
 
 #include <string>
@@ -18,10 +18,6 @@ io::WriteOptions convexWriteOptions(const std::string& output, const std::string
 // Writes c to `output`: its faces as polygons, or fanned into triangles
 // (triangulateFaces). Warnings go to stderr.
 io::WriteReport writeConvex(const ConvexPolyhedron& c, const std::string& output, const io::WriteOptions& options, bool polygons);
-
-// A hull's corners and planes into a report's entry j, for --json:
-// "corners" [[x, y, z], ...] and "hull_planes" [[nx, ny, nz, d], ...] (outward).
-void addHullDetails(io::Json& j, const ConvexPolyhedron& c);
 
 // {"path", "format", "encoding", "faces": "polygons" | "triangles"}.
 io::Json convexOutputJson(const std::string& output, const io::WriteReport& written, bool polygons);

@@ -6,7 +6,10 @@
 #    declares (SOLIDKIT_CORE_FOLDERS);
 #  - OpenMP appears in base/parallel.cpp only, never in a header;
 #  - src/io and src/verify include nothing from cli/;
-#  - src/sim and src/render include only the core and themselves.
+#  - src/sim and src/render include only the core and themselves;
+#  - src/ops includes the core, itself and io/json.h, nothing else of src/io,
+#    and nothing of cli/, src/sim, src/render or src/verify; src/io and
+#    src/verify include nothing of src/ops.
 # Run: cmake -DROOT=<repository> -P tests/check_layering.cmake
 file(STRINGS "${ROOT}/src/core/CMakeLists.txt" order_line REGEX "^set\\(SOLIDKIT_CORE_FOLDERS ")
 string(REGEX REPLACE "^set\\(SOLIDKIT_CORE_FOLDERS ([a-z_ ]+)\\).*$" "\\1" order "${order_line}")
@@ -32,7 +35,7 @@ foreach(rel IN LISTS core_files)
   foreach(line IN LISTS includes)
     if(line MATCHES "[<\"](OpenMesh/|tiny_gltf|CLI/|tetgen|nlohmann/)")
       list(APPEND offenders "src/core/${rel}: third-party header: ${line}")
-    elseif(line MATCHES "[<\"](io|verify|cli|sim|render)/")
+    elseif(line MATCHES "[<\"](io|verify|cli|sim|render|ops)/")
       list(APPEND offenders "src/core/${rel}: includes a layer above the core: ${line}")
     elseif(line MATCHES "[<\"](omp\\.h|tbb/)" AND NOT rel STREQUAL "base/parallel.cpp")
       list(APPEND offenders "src/core/${rel}: ${line} (threads belong in src/core/base/parallel.cpp)")
@@ -66,9 +69,21 @@ macro(refuse_includes folders what)
     endif()
   endforeach()
 endmacro()
-refuse_includes("(io|verify|cli|render)" "src/sim includes a layer above it" src/sim)
-refuse_includes("(io|verify|cli|sim)" "src/render includes a layer above it" src/render)
-refuse_includes("(cli|render)" "includes cli/ or src/render" src/io src/verify)
+refuse_includes("(io|verify|cli|render|ops)" "src/sim includes a layer above it" src/sim)
+refuse_includes("(io|verify|cli|sim|ops)" "src/render includes a layer above it" src/render)
+refuse_includes("(cli|render|ops)" "includes cli/, src/render or src/ops" src/io src/verify)
+refuse_includes("(cli|render|sim|verify)" "src/ops includes a layer it may not" src/ops)
+# src/ops: of src/io, the JSON alone.
+file(GLOB_RECURSE ops_files "${ROOT}/src/ops/*")
+foreach(f IN LISTS ops_files)
+  file(STRINGS "${f}" hits REGEX "^[ \t]*#[ \t]*include[ \t]*\"io/")
+  foreach(hit IN LISTS hits)
+    if(NOT hit MATCHES "\"io/json\\.h\"")
+      file(RELATIVE_PATH rel "${ROOT}" "${f}")
+      list(APPEND offenders "${rel}: src/ops includes src/io beyond io/json.h: ${hit}")
+    endif()
+  endforeach()
+endforeach()
 
 if(offenders)
   string(REPLACE ";" "\n" offenders "${offenders}")

@@ -462,4 +462,19 @@ ConvexHull convexHull(std::span<const Vec3> points, const HullOptions& options) 
     return Merger(points, hull).run();
 }
 
+VerifiedHull verifiedHull(std::span<const Vec3> points, const HullOptions& options) {
+    // note: not an aggregate initialiser around convexHull, which throws for
+    // flat input: with GCC 12 that freed a member twice (a double free, seen here).
+    VerifiedHull out;
+    out.hull = convexHull(points, options);
+    for (const Vec3& p : points) out.box.grow(p);
+    out.tolerance = absoluteTolerance(out.box, options.rel_tol);
+    out.max_outside = maxOutsideDistance(out.hull.polyhedron, points);
+    if (!(out.max_outside <= out.tolerance))
+        throw Error(Errc::Internal, "an input point is " + std::to_string(out.max_outside) +
+                                        " outside the hull, beyond the tolerance " + std::to_string(out.tolerance) +
+                                        "; please report this input");
+    return out;
+}
+
 }  // namespace solidkit

@@ -67,4 +67,16 @@ struct ConvexHull {
 // where the input repeats a corner, its first occurrence is its source.
 ConvexHull convexHull(std::span<const Vec3> points, const HullOptions& options = {});
 
+// The hull with its verification, as `hull` and solidkit.hull return it: no
+// input point may be above a face plane by more than the tolerance
+// (absoluteTolerance of the points' box and options.rel_tol). A failure is
+// solidkit's bug, not the input's: Error{Internal}.
+struct VerifiedHull {
+    ConvexHull hull;
+    Aabb box;                   // of the points
+    double tolerance = 0;       // mesh units
+    double max_outside = 0;     // the farthest any point is above a face plane (<= tolerance)
+};
+VerifiedHull verifiedHull(std::span<const Vec3> points, const HullOptions& options = {});
+
 }  // namespace solidkit

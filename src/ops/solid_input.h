@@ -11,7 +11,7 @@
 #include "core/mesh/mesh.h"
 #include "io/json.h"
 
-namespace solidkit::cli {
+namespace solidkit::ops {
 
 // The rebuild's grid step as a fraction of the concavity threshold (mesh
 // units): see "Preprocessing" in docs/decompose.md for the measurements behind it.
@@ -37,4 +37,4 @@ struct SolidInput {
 // surface) go to `warnings`.
 SolidInput solidInput(const Mesh& mesh, const SolidInputOptions& options, std::vector<std::string>& warnings);
 
-}  // namespace solidkit::cli
+}  // namespace solidkit::ops

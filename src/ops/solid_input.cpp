@@ -1,9 +1,9 @@
-#include "solid_input.h"
+#include "ops/solid_input.h"
 
 #include <chrono>
 #include <cstdio>
 
-#include "command.h"
+#include "ops/common.h"
 #include "core/base/error.h"
 #include "core/check/solid_check.h"
 #include "core/check/solid_surface.h"
@@ -13,7 +13,7 @@
 #include "core/mass/mass.h"
 #include "core/mesh/topology.h"
 
-namespace solidkit::cli {
+namespace solidkit::ops {
 
 SolidInput solidInput(const Mesh& mesh, const SolidInputOptions& options, std::vector<std::string>& warnings) {
     const Clock::time_point t_pre = Clock::now();
@@ -122,4 +122,4 @@ SolidInput solidInput(const Mesh& mesh, const SolidInputOptions& options, std::v
     return out;
 }
 
-}  // namespace solidkit::cli
+}  // namespace solidkit::ops
