@@ -15,7 +15,8 @@ from . import _solidkit
 from ._solidkit import Error, GeometryError, InputError, InternalError, UsageError
 
 __version__ = _solidkit.__version__
-__all__ = ["hull", "massprops", "raycast", "inside", "Error", "UsageError", "InputError", "GeometryError", "InternalError"]
+__all__ = ["hull", "simplify_hull", "massprops", "check", "crop", "decompose", "raycast", "inside",
+           "Error", "UsageError", "InputError", "GeometryError", "InternalError"]
 
 
 def _rows3(a, what: str) -> np.ndarray:
@@ -48,11 +49,70 @@ def hull(points, tolerance: float = 1e-9) -> dict:
     return _solidkit.hull(_rows3(points, "points"), tolerance)
 
 
+def simplify_hull(points, *, max_vertices: int | None = None, max_planes: int | None = None,
+                  max_faces_per_vertex: int | None = None, max_error: float | None = None, mode: str | None = None,
+                  preset: str | None = None) -> dict:
+    """A hull of `points` within a budget, as `solidkit simplify-hull --json` reports it: inner (corners are
+    input points; the default) or outer (contains every point; the default for a plane budget alone);
+    `max_error` a fraction of the bounding-box diagonal; `preset` "physx", "physx-gpu" or "jolt".
+    The hull itself under "mesh" ({"vertices", "triangles"})."""
+    if hasattr(points, "vertices"):
+        points = points.vertices
+    return _solidkit.simplify_hull(_rows3(points, "points"), max_vertices, max_planes, max_faces_per_vertex, max_error,
+                                   mode, preset)
+
+
 def massprops(vertices, triangles=None, *, density: float | None = None, mass: float | None = None,
-              allow_open: bool = False, threads: int = 0) -> dict:
+              allow_open: bool = False, weld_tolerance: float = 1e-9, threads: int = 0) -> dict:
     """Volume, centre of mass, inertia and principal axes of a closed mesh, as `solidkit massprops` reports them."""
     v, t = _mesh(vertices, triangles)
-    return _solidkit.massprops(v, t, density, mass, allow_open, threads)
+    return _solidkit.massprops(v, t, density, mass, allow_open, weld_tolerance, threads)
+
+
+def check(vertices, triangles=None, *, require: str = "solid", max_examples: int = 10, self_intersections: bool = True,
+          weld_tolerance: float = 1e-9, threads: int = 0) -> dict:
+    """Is the mesh a solid? `solidkit check`'s report: every finding counted and located ("checks"),
+    "components", "verdicts", "solid", and "passed" (every property of `require` holds). It raises nothing
+    for a mesh that fails: read "passed"."""
+    v, t = _mesh(vertices, triangles)
+    return _solidkit.check(v, t, require, max_examples, self_intersections, weld_tolerance, threads)
+
+
+def _convex(c):
+    """(points, triangles or None) of a convex given as points, (points, triangles) or a trimesh.Trimesh."""
+    if c is None:
+        return None, None
+    if hasattr(c, "vertices") and hasattr(c, "faces"):
+        return _mesh(c, None)
+    if isinstance(c, tuple) and len(c) == 2:
+        return _mesh(*c)
+    return _rows3(c, "convex"), None
+
+
+def crop(vertices, triangles=None, *, planes=None, box=None, with_convex=None, subtract=None, keep: str = "below",
+         allow_open: bool = False, quantize: int = 0, weld_tolerance: float = 1e-9, threads: int = 0) -> dict:
+    """Cut a closed mesh with closed caps, as `solidkit crop --json` reports it: by `planes` ((k, 4): keep
+    n·x + d <= 0), a `box` ((2, 3): low and high corners), the hull of `with_convex` (points, (points,
+    triangles) or a trimesh.Trimesh), or `subtract` a convex (the rest as closed pieces). `keep`: below,
+    above or both. The pieces under "mesh": "vertices", "triangles", "triangle_parts" (each triangle's index
+    into "part_names": "below", "below.cap", "above", ...)."""
+    v, t = _mesh(vertices, triangles)
+    if with_convex is not None and subtract is not None:
+        raise UsageError("with_convex and subtract: give one of them")
+    p = None if planes is None else np.ascontiguousarray(planes, dtype=np.float64).reshape(-1, 4)
+    b = None if box is None else _rows3(np.asarray(box, dtype=np.float64).reshape(-1, 3), "box")
+    cp, ct = _convex(subtract if subtract is not None else with_convex)
+    return _solidkit.crop(v, t, p, b, cp, ct, subtract is not None, keep, allow_open, quantize, weld_tolerance, threads)
+
+
+def decompose(vertices, triangles=None, *, concavity: float = 0.05, concavity_abs: float | None = None,
+              max_hulls: int = 0, max_vertices_per_hull: int | None = None, preset: str | None = None,
+              preprocess: str = "auto", weld_tolerance: float = 1e-9, threads: int = 0) -> dict:
+    """Approximate convex decomposition, as `solidkit decompose --json` reports it; each entry of "hulls"
+    carries its hull under "mesh" ({"vertices", "triangles"}) beside its "corners" and "hull_planes"."""
+    v, t = _mesh(vertices, triangles)
+    return _solidkit.decompose(v, t, concavity, concavity_abs, max_hulls, max_vertices_per_hull, preset, preprocess,
+                               weld_tolerance, threads)
 
 
 def raycast(vertices, triangles=None, origins=None, directions=None, *, query: str = "closest", threads: int = 0) -> dict:

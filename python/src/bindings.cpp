@@ -3,8 +3,10 @@
 // (m, 3) triangles (the Python package converts what it is given, a
 // trimesh.Trimesh included), checks them as the readers check a file
 // (finite coordinates in the exact predicates' range, indices in range),
-// releases the GIL for the work, and returns a dict with the field names of
-// the command's JSON report; arrays come back as NumPy arrays.
+// releases the GIL for the work, and returns the command's JSON report as a
+// dict: the same code builds it for both (src/ops), so the field names are
+// the same by construction. Arrays of numbers come back as NumPy arrays, and
+// meshes as {"vertices": (n, 3) float64, "triangles": (m, 3) uint32}.
 //
 // Errors are the CLI's, as Python exceptions of the same class as its exit
 // codes: UsageError (2), InputError (3), GeometryError (4), InternalError (70),
@@ -26,11 +28,15 @@
 #include "core/check/solid_surface.h"
 #include "core/convex/convex.h"
 #include "core/convex/hull.h"
-#include "core/mass/mass.h"
 #include "core/mesh/topology.h"
 #include "core/query/batch.h"
 #include "core/query/raycast.h"
 #include "core/query/winding.h"
+#include "ops/check.h"
+#include "ops/crop.h"
+#include "ops/decompose.h"
+#include "ops/hull.h"
+#include "ops/massprops.h"
 
 namespace nb = nanobind;
 using namespace solidkit;
@@ -95,111 +101,269 @@ nb::ndarray<nb::numpy, T> array(std::vector<T>&& values, std::initializer_list<s
     return nb::ndarray<nb::numpy, T>(held->data(), shape, owner);
 }
 
-nb::ndarray<nb::numpy, double> vec3(Vec3 v) { return array<double>({v.x, v.y, v.z}, {3}); }
+// A number array of JSON (every element a number, or every element an array
+// of the same length of numbers): its shape (1 or 2 dimensions) and whether
+// every number is an integer; nullopt for anything else (empty included).
+struct NumberArray {
+    std::vector<size_t> shape;
+    bool integers = true;
+};
 
-nb::ndarray<nb::numpy, double> mat3(const Mat3& m) {
-    std::vector<double> out;
-    for (int r = 0; r < 3; ++r)
-        for (int c = 0; c < 3; ++c) out.push_back(m[r][c]);
-    return array<double>(std::move(out), {3, 3});
+std::optional<NumberArray> numberArray(const io::Json& a) {
+    if (a.empty()) return std::nullopt;
+    NumberArray out;
+    auto visit = [&out](const io::Json& x) {
+        if (!x.is_number()) return false;
+        out.integers = out.integers && !x.is_number_float();
+        return true;
+    };
+    if (a.front().is_array()) {
+        const size_t cols = a.front().size();
+        if (cols == 0) return std::nullopt;
+        for (const io::Json& row : a) {
+            if (!row.is_array() || row.size() != cols) return std::nullopt;
+            for (const io::Json& x : row)
+                if (!visit(x)) return std::nullopt;
+        }
+        out.shape = {a.size(), cols};
+    } else {
+        for (const io::Json& x : a)
+            if (!visit(x)) return std::nullopt;
+        out.shape = {a.size()};
+    }
+    return out;
 }
+
+template <class T>
+nb::object numbers(const io::Json& a, const NumberArray& shape) {
+    std::vector<T> values;
+    auto take = [&values](const io::Json& x) { values.push_back(x.get<T>()); };
+    for (const io::Json& x : a) {
+        if (x.is_array()) {
+            for (const io::Json& y : x) take(y);
+        } else {
+            take(x);
+        }
+    }
+    if (shape.shape.size() == 1) return nb::cast(array<T>(std::move(values), {shape.shape[0]}));
+    return nb::cast(array<T>(std::move(values), {shape.shape[0], shape.shape[1]}));
+}
+
+// A report as Python objects: objects as dicts (in the report's order),
+// arrays of numbers as NumPy arrays (int64 where every number is an
+// integer, else float64), other arrays as lists, null as None.
+nb::object toPython(const io::Json& j) {
+    switch (j.type()) {
+        case io::Json::value_t::object: {
+            nb::dict d;
+            for (auto it = j.begin(); it != j.end(); ++it) d[nb::str(it.key().c_str(), it.key().size())] = toPython(it.value());
+            return d;
+        }
+        case io::Json::value_t::array: {
+            if (const std::optional<NumberArray> shape = numberArray(j))
+                return shape->integers ? numbers<int64_t>(j, *shape) : numbers<double>(j, *shape);
+            nb::list l;
+            for (const io::Json& x : j) l.append(toPython(x));
+            return l;
+        }
+        case io::Json::value_t::string: {
+            const std::string& text = j.get_ref<const std::string&>();
+            return nb::str(text.c_str(), text.size());
+        }
+        case io::Json::value_t::boolean: return nb::bool_(j.get<bool>());
+        case io::Json::value_t::number_integer: return nb::int_(j.get<int64_t>());
+        case io::Json::value_t::number_unsigned: return nb::int_(j.get<uint64_t>());
+        case io::Json::value_t::number_float: return nb::float_(j.get<double>());
+        default: return nb::none();
+    }
+}
+
+nb::list warningsList(const std::vector<std::string>& warnings) {
+    nb::list out;
+    for (const std::string& w : warnings) out.append(w);
+    return out;
+}
+
+// {"vertices": (n, 3) float64, "triangles": (m, 3) uint32}.
+nb::dict meshArrays(std::span<const Vec3> positions, std::span<const Triangle> triangles) {
+    std::vector<double> corners;
+    corners.reserve(3 * positions.size());
+    for (const Vec3& v : positions) corners.insert(corners.end(), {v.x, v.y, v.z});
+    std::vector<uint32_t> tri;
+    tri.reserve(3 * triangles.size());
+    for (const Triangle& t : triangles) tri.insert(tri.end(), t.begin(), t.end());
+    nb::dict m;
+    m["vertices"] = array<double>(std::move(corners), {positions.size(), 3});
+    m["triangles"] = array<uint32_t>(std::move(tri), {triangles.size(), 3});
+    return m;
+}
+
+nb::dict convexArrays(const ConvexPolyhedron& c) { return meshArrays(c.vertices(), triangulateFaces(c.boundary)); }
 
 nb::dict hullArrays(const Rows3& input, double tolerance) {
     const std::vector<Vec3> p = points(input, "points");
-    std::optional<ConvexHull> hull;
-    std::vector<Triangle> triangles;
-    double outside = 0, tol = 0;
+    std::optional<VerifiedHull> hull;
+    io::Json report;
     {
         nb::gil_scoped_release release;
-        hull = convexHull(p, HullOptions{tolerance});
-        triangles = triangulateFaces(hull->polyhedron.boundary);
-        Aabb box;
-        for (const Vec3& q : p) box.grow(q);
-        tol = absoluteTolerance(box, tolerance);
-        outside = maxOutsideDistance(hull->polyhedron, p);
+        hull = verifiedHull(p, HullOptions{tolerance});
+        report = ops::hullReport(*hull, p.size(), false, true);
     }
-    const ConvexPolyhedron& c = hull->polyhedron;
-    if (!(outside <= tol))
-        throw Error(Errc::Internal, "an input point is " + std::to_string(outside) + " outside the hull, beyond the tolerance " +
-                                        std::to_string(tol) + "; please report this input");
-    std::vector<double> corners;
-    for (const Vec3& v : c.vertices()) corners.insert(corners.end(), {v.x, v.y, v.z});
-    std::vector<uint32_t> tri;
-    for (const Triangle& t : triangles) tri.insert(tri.end(), t.begin(), t.end());
-    std::vector<double> planes;
-    for (const Plane& pl : c.planes) planes.insert(planes.end(), {pl.n.x + 0.0, pl.n.y + 0.0, pl.n.z + 0.0, pl.d + 0.0});
-    nb::dict d;
-    d["points"] = p.size();
-    d["vertices"] = c.vertices().size();
-    d["faces"] = triangles.size();
-    d["planes"] = c.faceCount();
-    d["triangles"] = triangles.size();
-    d["volume"] = volume(c);
-    d["area"] = area(c);
-    d["tolerance"] = tol;
-    d["max_outside_distance"] = outside;
-    d["vertex_sources"] = array<uint32_t>(std::vector<uint32_t>(hull->source), {hull->source.size()});
-    d["face_planes"] = array<double>(std::move(planes), {c.planes.size(), 4});
-    nb::dict m;
-    m["vertices"] = array<double>(std::move(corners), {c.vertices().size(), 3});
-    m["triangles"] = array<uint32_t>(std::move(tri), {triangles.size(), 3});
-    d["mesh"] = m;
+    nb::dict d = nb::cast<nb::dict>(toPython(report));
+    d["mesh"] = convexArrays(hull->hull.polyhedron);
+    return d;
+}
+
+nb::dict simplifyHullArrays(const Rows3& input, std::optional<size_t> max_vertices, std::optional<size_t> max_planes,
+                            std::optional<size_t> max_faces_per_vertex, std::optional<double> max_error,
+                            std::optional<std::string> mode, std::optional<std::string> preset) {
+    ops::SimplifyRequest request;
+    request.max_vertices = max_vertices;
+    request.max_planes = max_planes;
+    request.max_faces_per_vertex = max_faces_per_vertex;
+    request.max_error_rel = max_error;
+    request.mode = mode.value_or("");
+    request.preset = preset.value_or("");
+    request.details = true;
+    request.caller = ops::Caller::Python;
+    ops::simplifyPlan(request);
+    const std::vector<Vec3> p = points(input, "points");
+    std::optional<ops::SimplifyResult> result;
+    {
+        nb::gil_scoped_release release;
+        result = ops::simplifyHullOf(p, request);
+    }
+    nb::dict d = nb::cast<nb::dict>(toPython(result->report));
+    d["mesh"] = convexArrays(result->result.polyhedron);
     return d;
 }
 
 nb::dict masspropsArrays(const Rows3& vertices, const Index3& triangles, std::optional<double> density, std::optional<double> mass_total,
-                   bool allow_open, int threads) {
-    if (density && mass_total) throw Error(Errc::Usage, "density and mass: give one of them; the other follows from the volume");
-    if (density && !(*density > 0 && std::isfinite(*density)))
-        throw Error(Errc::Usage, "density " + std::to_string(*density) + ": not a positive number; give one");
-    if (mass_total && !(*mass_total > 0 && std::isfinite(*mass_total)))
-        throw Error(Errc::Usage, "mass " + std::to_string(*mass_total) + ": not a positive number; give one");
+                         bool allow_open, double weld_tolerance, int threads) {
+    ops::MassRequest request;
+    request.density = density;
+    request.mass = mass_total;
+    request.allow_open = allow_open;
+    request.weld_rel = weld_tolerance;
+    request.threads = threads;
+    request.caller = ops::Caller::Python;
     const Mesh m = mesh(vertices, triangles);
-    if (m.triangles.empty()) throw Error(Errc::InvalidInput, "triangles: none; mass properties need a closed surface");
-    SolidSurface surface;
-    SolidMass solid;
+    std::optional<ops::MassResult> result;
     {
         nb::gil_scoped_release release;
-        const double tol = absoluteTolerance(bounds(m), kDefaultRelTol);
-        const Weld weld = weldPositions(m.positions, tol, threads);
-        surface = solidSurface(m.positions, m.triangles, weld, threads);
-        solid = solidMassProperties(m.positions, m.triangles, 1.0, threads);
+        result = ops::massPropertiesOf(m, request);
     }
-    nb::list warnings;
-    if (!surface.solid) {
-        const std::string fact = "not a closed, consistently oriented surface (" + std::to_string(surface.edges.boundary_edges) +
-                                 " boundary edges, " + std::to_string(surface.edges.nonmanifold_edges) + " non-manifold edges, " +
-                                 std::to_string(surface.flipped_triangles) + " flipped triangles)";
-        if (!allow_open)
-            throw Error(Errc::Geometry, "the mesh is " + fact + "; mass properties need a solid: close it, or pass allow_open=True");
-        warnings.append("the mesh is " + fact + "; computed anyway (allow_open): the result is not a solid's");
+    nb::dict d = nb::cast<nb::dict>(toPython(result->report));
+    d["warnings"] = warningsList(result->warnings);
+    return d;
+}
+
+nb::dict checkArrays(const Rows3& vertices, const Index3& triangles, const std::string& require, size_t max_examples,
+                     bool self_intersections, double weld_tolerance, int threads) {
+    ops::CheckRequest request;
+    request.require = require;
+    request.max_examples = max_examples;
+    request.self_intersections = self_intersections;
+    request.weld_rel = weld_tolerance;
+    request.threads = threads;
+    request.caller = ops::Caller::Python;
+    ops::requiredProperties(request);
+    const Mesh m = mesh(vertices, triangles);
+    io::Json report;
+    {
+        nb::gil_scoped_release release;
+        report = ops::checkMesh(m, request).report;
     }
-    if (!solid.outward) warnings.append("the surface is inside-out (negative signed volume); properties are given with the orientation reversed");
-    const double volume_1 = solid.properties.volume;
-    const double rho = mass_total ? *mass_total / volume_1 : density.value_or(1.0);
-    const MassProperties p = withDensity(solid.properties, rho);
-    const PrincipalFrame frame = principalFrame(p.inertia);
-    nb::dict d;
-    d["volume"] = p.volume;
-    d["area"] = p.area;
-    d["density"] = p.density;
-    d["mass"] = p.mass;
-    d["center_of_mass"] = vec3(p.center_of_mass);
-    d["inertia"] = mat3(p.inertia);
-    d["covariance"] = mat3(p.covariance);
-    d["principal_moments"] = vec3(frame.moments);
-    nb::dict axes;
-    axes["matrix"] = mat3(frame.axes);
-    axes["quaternion"] = array<double>({frame.rotation.x, frame.rotation.y, frame.rotation.z, frame.rotation.w}, {4});
-    d["principal_axes"] = axes;
-    nb::dict facts;
-    facts["closed"] = surface.edges.closed;
-    facts["consistently_oriented"] = surface.edges.consistently_oriented;
-    facts["boundary_edges"] = surface.edges.boundary_edges;
-    facts["nonmanifold_edges"] = surface.edges.nonmanifold_edges;
-    facts["flipped_triangles"] = surface.flipped_triangles;
-    d["facts"] = facts;
-    d["warnings"] = warnings;
+    return nb::cast<nb::dict>(toPython(report));
+}
+
+using Planes = nb::ndarray<const double, nb::shape<-1, 4>, nb::c_contig, nb::device::cpu>;
+
+nb::dict cropArrays(const Rows3& vertices, const Index3& triangles, std::optional<Planes> planes, std::optional<Rows3> box,
+                    std::optional<Rows3> convex_points, std::optional<Index3> convex_triangles, bool subtract,
+                    const std::string& keep, bool allow_open, int quantize, double weld_tolerance, int threads) {
+    ops::CropRequest request;
+    if (planes) {
+        const double* v = planes->data();
+        for (size_t i = 0; i < planes->shape(0); ++i) {
+            const Plane p{{v[4 * i], v[4 * i + 1], v[4 * i + 2]}, v[4 * i + 3]};
+            for (double x : {p.n.x, p.n.y, p.n.z, p.d})
+                if (!std::isfinite(x)) throw Error(Errc::Usage, "planes: row " + std::to_string(i) + " is not finite; give finite nx, ny, nz, d");
+            if (p.n == Vec3{0, 0, 0}) throw Error(Errc::Usage, "planes: row " + std::to_string(i) + " has a zero normal; give a nonzero nx, ny, nz");
+            request.planes.push_back(p);
+        }
+    }
+    if (box) {
+        if (box->shape(0) != 2) throw Error(Errc::Usage, "box: " + std::to_string(box->shape(0)) + " rows; give (2, 3): the low corner, the high one");
+        const std::vector<Vec3> corners = points(*box, "box");
+        const std::vector<Plane> six = ops::boxPlanes(corners[0], corners[1], ops::Caller::Python);
+        request.planes.insert(request.planes.end(), six.begin(), six.end());
+    }
+    std::vector<std::string> warnings;
+    if (convex_points) {
+        if (subtract && (planes || box))
+            throw Error(Errc::Usage, "subtract: removes a convex and does not combine with planes or box; subtract first, then crop the result");
+        Mesh convex;
+        convex.positions = points(*convex_points, subtract ? "subtract" : "with_convex");
+        if (convex_triangles) convex = mesh(*convex_points, *convex_triangles);
+        const std::vector<Plane> hull = ops::convexPlanes(convex, subtract ? "subtract" : "with_convex", warnings);
+        request.planes.insert(request.planes.end(), hull.begin(), hull.end());
+    }
+    if (request.planes.empty()) throw Error(Errc::Usage, "crop: nothing to cut by; give planes, box, with_convex or subtract");
+    request.keep = keep;
+    request.subtract = subtract;
+    request.allow_open = allow_open;
+    request.quantize = quantize;
+    if (quantize < 0 || quantize > 5) throw Error(Errc::Usage, "quantize " + std::to_string(quantize) + ": give 0 (planes as given) or 1 to 5");
+    request.weld_rel = weld_tolerance;
+    request.details = true;
+    request.threads = threads;
+    request.caller = ops::Caller::Python;
+    Mesh m = mesh(vertices, triangles);
+    std::optional<ops::CropResult> result;
+    {
+        nb::gil_scoped_release release;
+        result = ops::cropMesh(std::move(m), request);
+    }
+    warnings.insert(warnings.end(), result->warnings.begin(), result->warnings.end());
+    nb::dict d = nb::cast<nb::dict>(toPython(result->report));
+    const Mesh& out = result->output;
+    nb::dict arrays = meshArrays(out.positions, out.triangles);
+    std::vector<uint32_t> parts(out.triangle_parts);
+    arrays["triangle_parts"] = array<uint32_t>(std::move(parts), {out.triangles.size()});
+    nb::list names;
+    for (const Part& p : out.parts) names.append(p.name);
+    arrays["part_names"] = names;
+    d["mesh"] = arrays;
+    d["warnings"] = warningsList(warnings);
+    return d;
+}
+
+nb::dict decomposeArrays(const Rows3& vertices, const Index3& triangles, double concavity, std::optional<double> concavity_abs,
+                         size_t max_hulls, std::optional<size_t> max_vertices_per_hull, std::optional<std::string> preset,
+                         const std::string& preprocess, double weld_tolerance, int threads) {
+    ops::DecomposeRequest request;
+    request.concavity = concavity;
+    request.concavity_abs = concavity_abs;
+    request.max_hulls = max_hulls;
+    request.max_vertices_per_hull = max_vertices_per_hull;
+    request.preset = preset.value_or("");
+    request.preprocess = preprocess;
+    request.weld_rel = weld_tolerance;
+    request.details = true;
+    request.threads = threads;
+    request.caller = ops::Caller::Python;
+    ops::decomposeBudget(request);
+    const Mesh m = mesh(vertices, triangles);
+    std::optional<ops::DecomposeResult> result;
+    {
+        nb::gil_scoped_release release;
+        result = ops::decomposeMesh(m, request);
+    }
+    nb::dict d = nb::cast<nb::dict>(toPython(result->report));
+    nb::list hulls = nb::cast<nb::list>(d["hulls"]);
+    for (size_t i = 0; i < result->hulls.size(); ++i) nb::cast<nb::dict>(hulls[i])["mesh"] = convexArrays(result->hulls[i]);
+    d["warnings"] = warningsList(result->warnings);
     return d;
 }
 
@@ -336,8 +500,23 @@ NB_MODULE(_solidkit, m) {
         }
     });
     m.def("hull", &hullArrays, nb::arg("points"), nb::arg("tolerance") = kDefaultRelTol);
+    m.def("simplify_hull", &simplifyHullArrays, nb::arg("points"), nb::arg("max_vertices") = nb::none(),
+          nb::arg("max_planes") = nb::none(), nb::arg("max_faces_per_vertex") = nb::none(), nb::arg("max_error") = nb::none(),
+          nb::arg("mode") = nb::none(), nb::arg("preset") = nb::none());
     m.def("massprops", &masspropsArrays, nb::arg("vertices"), nb::arg("triangles"), nb::arg("density") = nb::none(),
-          nb::arg("mass") = nb::none(), nb::arg("allow_open") = false, nb::arg("threads") = 0);
+          nb::arg("mass") = nb::none(), nb::arg("allow_open") = false, nb::arg("weld_tolerance") = kDefaultRelTol,
+          nb::arg("threads") = 0);
+    m.def("check", &checkArrays, nb::arg("vertices"), nb::arg("triangles"), nb::arg("require") = "solid",
+          nb::arg("max_examples") = 10, nb::arg("self_intersections") = true, nb::arg("weld_tolerance") = kDefaultRelTol,
+          nb::arg("threads") = 0);
+    m.def("crop", &cropArrays, nb::arg("vertices"), nb::arg("triangles"), nb::arg("planes") = nb::none(), nb::arg("box") = nb::none(),
+          nb::arg("convex_points") = nb::none(), nb::arg("convex_triangles") = nb::none(), nb::arg("subtract") = false,
+          nb::arg("keep") = "below", nb::arg("allow_open") = false, nb::arg("quantize") = 0,
+          nb::arg("weld_tolerance") = kDefaultRelTol, nb::arg("threads") = 0);
+    m.def("decompose", &decomposeArrays, nb::arg("vertices"), nb::arg("triangles"), nb::arg("concavity") = 0.05,
+          nb::arg("concavity_abs") = nb::none(), nb::arg("max_hulls") = 0, nb::arg("max_vertices_per_hull") = nb::none(),
+          nb::arg("preset") = nb::none(), nb::arg("preprocess") = "auto", nb::arg("weld_tolerance") = kDefaultRelTol,
+          nb::arg("threads") = 0);
     m.def("raycast", &raycastArrays, nb::arg("vertices"), nb::arg("triangles"), nb::arg("origins"), nb::arg("directions"),
           nb::arg("query") = "closest", nb::arg("threads") = 0);
     m.def("inside", &insideArrays, nb::arg("vertices"), nb::arg("triangles"), nb::arg("points"), nb::arg("method") = "winding",

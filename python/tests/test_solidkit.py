@@ -25,7 +25,7 @@ def test_box_mass_properties_in_closed_form():
     np.testing.assert_allclose(r["inertia"], expected, rtol=1e-13, atol=1e-13)
     np.testing.assert_allclose(r["center_of_mass"], [0, 0, 0], atol=1e-15)
     np.testing.assert_allclose(np.sort(r["principal_moments"]), np.sort(np.diag(expected)), rtol=1e-12)
-    assert r["facts"]["closed"] and r["facts"]["consistently_oriented"]
+    assert r["closed"] and r["consistently_oriented"] and r["outward"]
     # Mass instead of density: the same body, scaled.
     assert solidkit.massprops(box, mass=5.0)["density"] == pytest.approx(5.0 / 6.0, rel=1e-14)
 

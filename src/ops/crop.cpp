@@ -4,6 +4,7 @@
 
 #include "core/convex/halfspace.h"
 #include "core/convex/hull.h"
+#include "core/convex/simplify_hull.h"
 #include "core/cut/plane_cut.h"
 #include "core/mass/mass.h"
 #include "core/mesh/topology.h"
@@ -170,11 +171,16 @@ CropResult cropMesh(Mesh mesh, const CropRequest& request) {
     // positions (no parts, UVs, normals or skin, which planes cannot hold) is
     // cut as a solid held by its planes (halfspace.h): exact connectivity,
     // convex pieces. Convex: closed, and its volume is its hull's to 1e-12.
+    // Only where three faces meet at every corner (a box, a prism): where
+    // more do (a sphere's hull), the rounded planes do not meet in one point
+    // but in several a rounding apart, which would be written as corners a
+    // rounding apart (degenerate triangles, edges that touch) after a clip
+    // that costs in proportion to them; such an input takes the mesh path.
     bool convex_path = false;
     if (closed_in && !mesh.hasParts() && !mesh.hasUvs() && !mesh.hasNormals() && !mesh.hasSkin() && mayBeConvex(mesh, tol)) {
         const ConvexHull hull = convexHull(mesh.positions);
         const double hull_volume = volume(hull.polyhedron);
-        convex_path = std::fabs(hull_volume - volumeOf(mesh)) <= 1e-12 * hull_volume;
+        convex_path = std::fabs(hull_volume - volumeOf(mesh)) <= 1e-12 * hull_volume && maxFacesPerVertex(hull.polyhedron) <= 3;
         if (convex_path) solid = convexFromHull(hull);
     }
     Crop crop = convex_path ? cropConvex(solid, planes, cut_options, cut_options.float32_positions ? 0x1p-22 : kDefaultRelTol)

@@ -2,6 +2,7 @@
 // commands (`check --require solid`, `massprops`) and by volumes from geometry
 // (half a cube, a box inside a cube, inclusion-exclusion for convex cuts).
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 #include "cli_fixture.h"
@@ -253,6 +254,42 @@ TEST_F(Cli, CropOfAConvexInputTakesTheConvexPath) {
     ASSERT_EQ(mesh.status, 0) << mesh.err;
     EXPECT_EQ(mesh.json()["path"], "mesh");
     EXPECT_NEAR(mesh.json()["volume_kept"].get<double>(), 1.0 / 6.0, 1e-15);
+}
+
+// A convex mesh where more than three faces meet at a corner (a UV sphere:
+// `slices` at each pole, six at every other corner) takes the mesh path and
+// gives closed pieces: through the planes, each such corner would come out
+// as several corners a rounding apart (a regression: the convex path wrote
+// degenerate triangles and touching edges here, and took 18 s on 5,120
+// triangles).
+TEST_F(Cli, CropOfASphereWhereManyFacesMeetGivesClosedPieces) {
+    const int slices = 24, stacks = 12;
+    std::string obj = "v 0 0 1\n";
+    for (int i = 1; i < stacks; ++i)
+        for (int j = 0; j < slices; ++j) {
+            const double theta = M_PI * i / stacks, phi = 2 * M_PI * j / slices;
+            char line[96];
+            std::snprintf(line, sizeof line, "v %.17g %.17g %.17g\n", std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi),
+                          std::cos(theta));
+            obj += line;
+        }
+    obj += "v 0 0 -1\n";
+    const auto ring = [&](int i, int j) { return 2 + (i - 1) * slices + (j % slices); };  // OBJ indices from 1
+    const int south = 2 + (stacks - 1) * slices;
+    auto face = [&obj](int a, int b, int c) { obj += "f " + std::to_string(a) + " " + std::to_string(b) + " " + std::to_string(c) + "\n"; };
+    for (int j = 0; j < slices; ++j) face(1, ring(1, j), ring(1, j + 1));
+    for (int i = 1; i + 1 < stacks; ++i)
+        for (int j = 0; j < slices; ++j) face(ring(i, j), ring(i + 1, j), ring(i + 1, j + 1)), face(ring(i, j), ring(i + 1, j + 1), ring(i, j + 1));
+    for (int j = 0; j < slices; ++j) face(south, ring(stacks - 1, j + 1), ring(stacks - 1, j));
+    const fs::path in = file("sphere.obj", obj), out = dir_ / "below.obj";
+    const Result r = run("crop " + quote(in.string()) + " --plane 0.1,0.2,1,-0.3 -o " + quote(out.string()));
+    ASSERT_EQ(r.status, 0) << r.err;
+    const nlohmann::json j = r.json();
+    EXPECT_EQ(j["path"], "mesh");
+    EXPECT_EQ(j["closed"], true);
+    EXPECT_TRUE(j["warnings"].empty()) << j["warnings"];
+    const Result check = run("check " + quote(out.string()) + " --require solid,no_degenerate_triangles");
+    EXPECT_EQ(check.status, 0) << check.out;
 }
 
 TEST_F(Cli, CropQuantizeRoundsEveryPlaneToSmallIntegers) {
