@@ -63,14 +63,8 @@ int runInside(const InsideOptions& options) {
     std::unique_ptr<RayTracer> tracer;
     if (by_ray) tracer = std::make_unique<RayTracer>(mesh.positions, surface.welded);
     ProgressBar bar("inside");
-    BatchProgress progress;
-    if (bar.enabled())
-        progress = [&](size_t done) {
-            bar.update("classifying", static_cast<double>(done) / static_cast<double>(points.size()),
-                       std::to_string(done) + "/" + std::to_string(points.size()) + " points");
-        };
-    const std::vector<PointClass> verdicts =
-        classifyPoints(Containment{winding, tracer.get(), surface.inward, tolerance}, points, options.threads, progress);
+    const std::vector<PointClass> verdicts = classifyPoints(Containment{winding, tracer.get(), surface.inward, tolerance}, points,
+                                                            options.threads, bar.counter("classifying", points.size(), "points"));
     bar.clear();
     OutputBuffer out;
     for (const PointClass& v : verdicts) {

@@ -127,13 +127,7 @@ int runRaycast(const RaycastOptions& options) {
     // Trace, then write the records (in parallel chunks, each chunk's records
     // in its own buffer, joined in order).
     ProgressBar bar("raycast");
-    BatchProgress progress;
-    if (bar.enabled())
-        progress = [&](size_t done) {
-            bar.update("tracing", static_cast<double>(done) / static_cast<double>(rays.size()),
-                       std::to_string(done) + "/" + std::to_string(rays.size()) + " rays");
-        };
-    const RayResults results = traceRays(tracer, rays, query, options.threads, progress);
+    const RayResults results = traceRays(tracer, rays, query, options.threads, bar.counter("tracing", rays.size(), "rays"));
     bar.clear();
     const auto t2 = Clock::now();
     const size_t chunks = (rays.size() + kChunk - 1) / kChunk;

@@ -45,4 +45,12 @@ void ProgressBar::clear() {
     drawn_ = false;
 }
 
+std::function<void(size_t)> ProgressBar::counter(std::string stage, size_t total, std::string unit) {
+    if (!enabled_) return {};
+    return [this, stage = std::move(stage), total, unit = std::move(unit)](size_t done) {
+        update(stage, total == 0 ? 1.0 : static_cast<double>(done) / static_cast<double>(total),
+               std::to_string(done) + "/" + std::to_string(total) + " " + unit);
+    };
+}
+
 }  // namespace solidkit::cli

@@ -5,6 +5,8 @@
 #pragma once
 
 #include <chrono>
+#include <cstddef>
+#include <functional>
 #include <string>
 #include <string_view>
 
@@ -24,6 +26,10 @@ public:
     void update(std::string_view stage, double fraction, std::string_view detail);
     // Clears the line (if drawn); later updates draw again.
     void clear();
+    // A count's progress (the core's BatchProgress): "<done>/<total> <unit>"
+    // in `stage`; an empty function when the bar does not draw, so that the
+    // work makes no calls. The bar must outlive it.
+    std::function<void(size_t done)> counter(std::string stage, size_t total, std::string unit);
     // Whether the bar draws at all (stderr a terminal, by default): commands
     // ask for progress reports only then.
     bool enabled() const { return enabled_; }

@@ -81,15 +81,21 @@ private:
 
 }  // namespace
 
-Finding<TrianglePair> findSelfIntersections(const Mesh& mesh, const Weld& weld, size_t max_examples, int threads) {
+Finding<TrianglePair> findSelfIntersections(const Mesh& mesh, const Weld& weld, size_t max_examples, int threads,
+                                            const std::function<void(double done)>& progress) {
     Finding<TrianglePair> out;
     const WeldedTriangles welded(mesh, weld, threads);
     if (welded.tree().empty()) return out;
     const std::vector<TriangleTree::NodePair> tasks = welded.tree().selfPairTasks(64);
     std::vector<std::vector<TrianglePair>> found(tasks.size());
-    parallelChunks(tasks.size(), 1, threads, [&](size_t begin, size_t end) {
-        for (size_t i = begin; i < end; ++i) welded.walk(tasks[i], found[i]);
-    });
+    const size_t round = progress ? std::max<size_t>(1, (tasks.size() + 15) / 16) : tasks.size();
+    for (size_t first = 0; first < tasks.size(); first += round) {
+        const size_t last = std::min(tasks.size(), first + round);
+        parallelChunks(last - first, 1, threads, [&](size_t begin, size_t end) {
+            for (size_t i = first + begin; i < first + end; ++i) welded.walk(tasks[i], found[i]);
+        });
+        if (progress) progress(static_cast<double>(last) / static_cast<double>(tasks.size()));
+    }
     std::vector<TrianglePair> all;
     for (const auto& f : found) all.insert(all.end(), f.begin(), f.end());
     std::sort(all.begin(), all.end());

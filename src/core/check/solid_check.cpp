@@ -199,7 +199,9 @@ SolidCheck checkSolid(const Mesh& mesh, const SolidCheckOptions& options) {
     }
     if (options.self_intersections) {
         pass("self-intersections", 0.4);
-        out.self_intersections = findSelfIntersections(mesh, weld, k_max, options.threads);
+        std::function<void(double)> within;
+        if (options.progress) within = [&](double done) { pass("self-intersections", 0.4 + 0.6 * done); };
+        out.self_intersections = findSelfIntersections(mesh, weld, k_max, options.threads, within);
         out.self_intersections_checked = true;
     }
     out.edges_closed_by_weld = edgesClosedByWeld(mesh, weld, out.boundary_edges.count);

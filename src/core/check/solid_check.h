@@ -108,7 +108,11 @@ SolidCheck checkSolid(const Mesh& mesh, const SolidCheckOptions& options);
 
 // The self-intersection pass alone, on the triangles welded by `weld`:
 // degenerate triangles (welded corners, or exactly collinear) are skipped.
-Finding<TrianglePair> findSelfIntersections(const Mesh& mesh, const Weld& weld, size_t max_examples, int threads = 0);
+// `progress`, when given, is called on the calling thread with the share of
+// the pass done, after each of about 16 rounds of its tasks (without it the
+// tasks run in one round, which balances the threads best).
+Finding<TrianglePair> findSelfIntersections(const Mesh& mesh, const Weld& weld, size_t max_examples, int threads = 0,
+                                            const std::function<void(double done)>& progress = {});
 
 // Bodies that cross one another: connected components (connectedComponents
 // on `weld`) some triangles of which intersect triangles of another. Then the

@@ -223,5 +223,34 @@ TEST(SolidCheck, EveryDefectAtOnce) {
     EXPECT_FALSE(c.closed() || c.manifold() || c.oriented() || c.outward() || c.solid());
 }
 
+// The progress hook: the passes in order, the share of the work never going
+// back, reaching 1 within the self-intersection pass (called there after
+// each round of its tasks), and the same findings as without it.
+TEST(SolidCheck, ProgressRisesToOneThroughTheSelfIntersectionPass) {
+    Mesh m = uvSphere(1.0, 64, 32);
+    Mesh other = uvSphere(1.0, 64, 32);
+    for (Vec3& p : other.positions) p = p + Vec3{0.7, 0.1, 0.05};
+    append(m, other);
+    SolidCheckOptions options;
+    options.threads = 2;
+    const SolidCheck quiet = checkSolid(m, options);
+    std::vector<std::pair<std::string, double>> calls;
+    options.progress = [&calls](std::string_view pass, double done) { calls.emplace_back(std::string(pass), done); };
+    const SolidCheck told = checkSolid(m, options);
+    ASSERT_GE(calls.size(), 4u);
+    EXPECT_EQ(calls.front().first, "weld");
+    EXPECT_EQ(calls.back().first, "self-intersections");
+    EXPECT_DOUBLE_EQ(calls.back().second, 1.0);
+    size_t within = 0;
+    for (size_t i = 1; i < calls.size(); ++i) {
+        EXPECT_GE(calls[i].second, calls[i - 1].second) << calls[i].first;
+        within += calls[i].first == "self-intersections";
+    }
+    EXPECT_GE(within, 3u);  // the pass's start and rounds within it
+    EXPECT_GT(quiet.self_intersections.count, 0u);
+    EXPECT_EQ(told.self_intersections.count, quiet.self_intersections.count);
+    EXPECT_EQ(told.self_intersections.examples, quiet.self_intersections.examples);
+}
+
 }  // namespace
 }  // namespace solidkit
