@@ -66,6 +66,11 @@ def run_on_ray(manifest: str, results: str = "-", *, address: Optional[str] = No
 
     start = time.monotonic()
     manifest = os.path.abspath(manifest) if manifest != "-" else manifest
+    # A relative path ("build/solidkit") is the caller's: each job runs in its
+    # own folder, where it would name nothing. A bare name is looked up on
+    # each worker's PATH.
+    if os.sep in executable and not os.path.isabs(executable):
+        executable = os.path.abspath(executable)
     jobs = _dry_run(executable, manifest)
     kept: dict[str, int] = {}
     if resume and results != "-" and os.path.exists(results):
