@@ -5,6 +5,7 @@
 #include <memory>
 
 #include "command.h"
+#include "progress.h"
 #include "io/png.h"
 #include "query_output.h"
 #include "render/render.h"
@@ -172,7 +173,10 @@ int runRender(const RenderCommandOptions& options) {
             layer.style = options.overlay_style == "edges" ? render::LayerStyle::Edges : render::LayerStyle::Translucent;
         }
     }
+    ProgressBar bar("render");
+    ro.progress = bar.counter("tracing", static_cast<size_t>(ro.height), "rows");
     const render::Rendered picture = render::render(layers, ro);
+    bar.clear();
     const std::string png = io::encodePng(picture.image.width, picture.image.height, picture.image.rgba);
     writeOutput(options.output, png);
     if (to_stdout) return kExitOk;  // the picture went to stdout; the report stays off it

@@ -7,6 +7,7 @@
 #include <optional>
 
 #include "command.h"
+#include "progress.h"
 #include "ops/hull.h"
 #include "ops/solid_input.h"
 #include "core/base/tolerance.h"
@@ -115,6 +116,10 @@ int runScore(const ScoreCommandOptions& options) {
     solid_options.threads = options.threads;
     solid_options.purpose = "a score measures hulls against a solid";
     solid_options.verb = "scored";
+    // The stages' shares of a typical run (spot_loop4 against its 64-corner
+    // hull: preprocess 2.2 s, fit 3.3, coverage 0.4, hausdorff 1.5).
+    ProgressBar bar("score");
+    bar.update("preprocess", 0.0, "");
     ops::SolidInput prepared = ops::solidInput(read.mesh, solid_options, warnings);
     const Mesh& solid = prepared.solid;
     // Its time goes with the others in "seconds" (the rest of the report is the same on every run).
@@ -143,17 +148,22 @@ int runScore(const ScoreCommandOptions& options) {
     sampling.unit = options.concavity_unit ? *options.concavity_unit : concavityUnit(box);
     const double unit = sampling.unit;
     Clock::time_point t = Clock::now();
+    bar.update("fit", 0.3, "");
     const std::vector<HullFit> fits = hullFits(solid, h, sampling, options.threads);
     const double fit_s = since(t);
     t = Clock::now();
+    bar.update("coverage", 0.75, "");
     const SurfaceCover cover = surfaceCover(solid, h, tol, sampling, options.threads);
     const double cover_s = since(t);
     t = Clock::now();
+    bar.update("hausdorff", 0.8, "");
     const double to_solid = hullsToSolid(solid, h, sampling, options.threads);
     const double to_solid_s = since(t);
     t = Clock::now();
+    bar.update("overlap", 1.0, "");
     const HullOverlap overlap = hullOverlap(h, options.threads);
     const double overlap_s = since(t);
+    bar.clear();
 
     io::Json per_hull = io::Json::array();
     double worst = 0, outside = 0;

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "command.h"
+#include "progress.h"
 #include "core/base/tolerance.h"
 #include "core/check/solid_surface.h"
 #include "core/mass/mass.h"
@@ -196,10 +197,14 @@ int runRigid(const RigidOptions& options) {
                                          {"momentum_drift", momentum_drift}}));
     };
     report(0);
+    ProgressBar bar("simulate");
+    const auto tick = bar.counter("rigid", static_cast<size_t>(steps), "steps");
     for (long long s = 1; s <= steps; ++s) {
         q = spin.step(q, run.dt, integrator);
         report(s);
+        if (tick) tick(static_cast<size_t>(s));
     }
+    bar.clear();
 
     io::Json summary{{"integrator", options.integrator},
                      {"dt", run.dt},
@@ -447,13 +452,17 @@ int runSoft(const SoftOptions& given) {
     };
     report(0);
     sim::SoftStepper stepper(step_options);
+    ProgressBar bar("simulate");
+    const auto tick = bar.counter("soft", static_cast<size_t>(steps), "steps");
     for (long long s = 1; s <= steps; ++s) {
         last_report = stepper.step(body, run.dt);
         cg_total += last_report.cg_iterations;
         cg_most = std::max(cg_most, last_report.cg_iterations);
         cg_worst = std::max(cg_worst, last_report.cg_residual);
         report(s);
+        if (tick) tick(static_cast<size_t>(s));
     }
+    bar.clear();
     const sim::SoftEnergy e = sim::energyOf(body);
     bool finite = true;
     for (const Vec3& p : body.positions) finite = finite && std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z);

@@ -21,10 +21,13 @@ ProgressBar::ProgressBar(std::string label, bool enabled)
 
 ProgressBar::~ProgressBar() { clear(); }
 
+bool ProgressBar::due(Clock::time_point now) const {
+    return enabled_ && !(now - start_ < kFirstDraw || (drawn_ && now - last_ < kRedraw));
+}
+
 void ProgressBar::update(std::string_view stage, double fraction, std::string_view detail) {
-    if (!enabled_) return;
     const Clock::time_point now = Clock::now();
-    if (now - start_ < kFirstDraw || (drawn_ && now - last_ < kRedraw)) return;
+    if (!due(now)) return;
     last_ = now;
     fraction = std::clamp(fraction, 0.0, 1.0);
     const int filled = static_cast<int>(fraction * kWidth + 0.5);
@@ -47,9 +50,16 @@ void ProgressBar::clear() {
 
 std::function<void(size_t)> ProgressBar::counter(std::string stage, size_t total, std::string unit) {
     if (!enabled_) return {};
-    return [this, stage = std::move(stage), total, unit = std::move(unit)](size_t done) {
+    return [this, stage = std::move(stage), total, unit = std::move(unit), begun = Clock::now()](size_t done) {
+        const Clock::time_point now = Clock::now();
+        if (!due(now)) return;  // before any formatting: a loop may call this at every step
+        const double seconds = std::chrono::duration<double>(now - begun).count();
+        const double rate = seconds > 0 ? static_cast<double>(done) / seconds : 0;
+        char pace[64] = "";
+        if (rate > 0 && done < total)
+            std::snprintf(pace, sizeof pace, ", %.3g a second, %.0fs left", rate, static_cast<double>(total - done) / rate);
         update(stage, total == 0 ? 1.0 : static_cast<double>(done) / static_cast<double>(total),
-               std::to_string(done) + "/" + std::to_string(total) + " " + unit);
+               std::to_string(done) + "/" + std::to_string(total) + " " + unit + pace);
     };
 }
 

@@ -26,9 +26,11 @@ public:
     void update(std::string_view stage, double fraction, std::string_view detail);
     // Clears the line (if drawn); later updates draw again.
     void clear();
-    // A count's progress (the core's BatchProgress): "<done>/<total> <unit>"
-    // in `stage`; an empty function when the bar does not draw, so that the
-    // work makes no calls. The bar must outlive it.
+    // A count's progress (the core's BatchProgress): "<done>/<total> <unit>,
+    // <rate> a second, <N>s left" in `stage`, the rate since the counter was
+    // made; an empty function when the bar does not draw, so that the work
+    // makes no calls. Cheap between redraws (a clock read). The bar must
+    // outlive it.
     std::function<void(size_t done)> counter(std::string stage, size_t total, std::string unit);
     // Whether the bar draws at all (stderr a terminal, by default): commands
     // ask for progress reports only then.
@@ -36,6 +38,7 @@ public:
 
 private:
     using Clock = std::chrono::steady_clock;
+    bool due(Clock::time_point now) const;  // whether an update now would draw
     std::string label_;
     bool enabled_;
     bool drawn_ = false;

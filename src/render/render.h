@@ -32,6 +32,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <span>
 #include <vector>
 
@@ -82,6 +83,9 @@ struct RenderOptions {
     std::array<float, 4> background{1, 1, 1, 1};  // RGBA in [0, 1]; alpha 0 is transparent
     double margin = 0.05;                         // of the picture's width and height, on each side, in [0, 0.45]
     int threads = 0;                              // 0: one per core; the pixels are the same for any count
+    // Called on the calling thread with the rows done, after each of 16
+    // rounds of rows (optional: without it the rows run in one round).
+    std::function<void(size_t rows_done)> progress;
 };
 inline constexpr int kMaxSide = 8192;
 inline constexpr int kMaxSamples = 8;

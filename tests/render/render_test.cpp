@@ -147,6 +147,13 @@ TEST(Render, PixelsDoNotDependOnTheThreadCount) {
     EXPECT_EQ(one.covered_pixels, two.covered_pixels);
     o.threads = 0;
     EXPECT_EQ(render(layers, o).image.rgba, one.image.rgba);
+    // In rounds, for a progress display: the same pixels, the rows counted up to all of them.
+    std::vector<size_t> done;
+    o.progress = [&done](size_t rows) { done.push_back(rows); };
+    EXPECT_EQ(render(layers, o).image.rgba, one.image.rgba);
+    ASSERT_GE(done.size(), 8u);
+    EXPECT_TRUE(std::is_sorted(done.begin(), done.end()));
+    EXPECT_EQ(done.back(), 120u);
 }
 
 // Crease edges: a cube's faces meet at 90 degrees, each face's diagonal is
