@@ -26,6 +26,25 @@ def _rows3(a, what: str) -> np.ndarray:
     return out
 
 
+def _count(value, what: str, optional: bool = False):
+    """A count the C++ side takes as an unsigned or an int: a non-negative integer (None where optional)."""
+    if value is None and optional:
+        return None
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 0:
+        raise UsageError(f"{what} {value!r}: not a count; give an integer 0 or more")
+    return int(value)
+
+
+def _planes(planes):
+    """float64 (k, 4) rows n, d; one plane may be given as four numbers."""
+    p = np.asarray(planes, dtype=np.float64)
+    if p.ndim == 1 and p.size == 4:
+        p = p.reshape(1, 4)
+    if p.ndim != 2 or p.shape[1] != 4:
+        raise UsageError(f"planes: an array of shape {p.shape}; give (k, 4): nx, ny, nz, d a row")
+    return np.ascontiguousarray(p)
+
+
 def _mesh(vertices, triangles):
     """(float64 (n, 3), uint32 (m, 3)) from arrays, or from a trimesh.Trimesh given as `vertices`."""
     if triangles is None:
@@ -58,15 +77,16 @@ def simplify_hull(points, *, max_vertices: int | None = None, max_planes: int | 
     The hull itself under "mesh" ({"vertices", "triangles"})."""
     if hasattr(points, "vertices"):
         points = points.vertices
-    return _solidkit.simplify_hull(_rows3(points, "points"), max_vertices, max_planes, max_faces_per_vertex, max_error,
-                                   mode, preset)
+    return _solidkit.simplify_hull(_rows3(points, "points"), _count(max_vertices, "max_vertices", True),
+                                   _count(max_planes, "max_planes", True),
+                                   _count(max_faces_per_vertex, "max_faces_per_vertex", True), max_error, mode, preset)
 
 
 def massprops(vertices, triangles=None, *, density: float | None = None, mass: float | None = None,
               allow_open: bool = False, weld_tolerance: float = 1e-9, threads: int = 0) -> dict:
     """Volume, centre of mass, inertia and principal axes of a closed mesh, as `solidkit massprops` reports them."""
     v, t = _mesh(vertices, triangles)
-    return _solidkit.massprops(v, t, density, mass, allow_open, weld_tolerance, threads)
+    return _solidkit.massprops(v, t, density, mass, allow_open, weld_tolerance, _count(threads, "threads"))
 
 
 def check(vertices, triangles=None, *, require: str = "solid", max_examples: int = 10, self_intersections: bool = True,
@@ -75,7 +95,8 @@ def check(vertices, triangles=None, *, require: str = "solid", max_examples: int
     "components", "verdicts", "solid", and "passed" (every property of `require` holds). It raises nothing
     for a mesh that fails: read "passed"."""
     v, t = _mesh(vertices, triangles)
-    return _solidkit.check(v, t, require, max_examples, self_intersections, weld_tolerance, threads)
+    return _solidkit.check(v, t, require, _count(max_examples, "max_examples"), self_intersections, weld_tolerance,
+                           _count(threads, "threads"))
 
 
 def _convex(c):
@@ -99,10 +120,11 @@ def crop(vertices, triangles=None, *, planes=None, box=None, with_convex=None, s
     v, t = _mesh(vertices, triangles)
     if with_convex is not None and subtract is not None:
         raise UsageError("with_convex and subtract: give one of them")
-    p = None if planes is None else np.ascontiguousarray(planes, dtype=np.float64).reshape(-1, 4)
+    p = None if planes is None else _planes(planes)
     b = None if box is None else _rows3(np.asarray(box, dtype=np.float64).reshape(-1, 3), "box")
     cp, ct = _convex(subtract if subtract is not None else with_convex)
-    return _solidkit.crop(v, t, p, b, cp, ct, subtract is not None, keep, allow_open, quantize, weld_tolerance, threads)
+    return _solidkit.crop(v, t, p, b, cp, ct, subtract is not None, keep, allow_open, _count(quantize, "quantize"),
+                          weld_tolerance, _count(threads, "threads"))
 
 
 def decompose(vertices, triangles=None, *, concavity: float = 0.05, concavity_abs: float | None = None,
@@ -111,8 +133,9 @@ def decompose(vertices, triangles=None, *, concavity: float = 0.05, concavity_ab
     """Approximate convex decomposition, as `solidkit decompose --json` reports it; each entry of "hulls"
     carries its hull under "mesh" ({"vertices", "triangles"}) beside its "corners" and "hull_planes"."""
     v, t = _mesh(vertices, triangles)
-    return _solidkit.decompose(v, t, concavity, concavity_abs, max_hulls, max_vertices_per_hull, preset, preprocess,
-                               weld_tolerance, threads)
+    return _solidkit.decompose(v, t, concavity, concavity_abs, _count(max_hulls, "max_hulls"),
+                               _count(max_vertices_per_hull, "max_vertices_per_hull", True), preset, preprocess,
+                               weld_tolerance, _count(threads, "threads"))
 
 
 def raycast(vertices, triangles=None, origins=None, directions=None, *, query: str = "closest", threads: int = 0) -> dict:
@@ -123,7 +146,8 @@ def raycast(vertices, triangles=None, origins=None, directions=None, *, query: s
     if origins is None or directions is None:
         raise UsageError("raycast: origins and directions are missing; give both, (n, 3) each")
     v, t = _mesh(vertices, triangles)
-    r = _solidkit.raycast(v, t, _rows3(origins, "origins"), _rows3(directions, "directions"), query, threads)
+    r = _solidkit.raycast(v, t, _rows3(origins, "origins"), _rows3(directions, "directions"), query,
+                          _count(threads, "threads"))
     for key in ("hit", "front"):
         if key in r:
             r[key] = r[key].view(np.bool_)
@@ -139,7 +163,7 @@ def inside(vertices, triangles=None, points=None, *, method: str = "winding", su
     if points is None:
         raise UsageError("inside: no points; give them, (n, 3)")
     v, t = _mesh(vertices, triangles)
-    r = _solidkit.inside(v, t, _rows3(points, "points"), method, surface_tolerance, threads)
+    r = _solidkit.inside(v, t, _rows3(points, "points"), method, surface_tolerance, _count(threads, "threads"))
     for key in ("inside", "on_surface"):
         r[key] = r[key].view(np.bool_)
     return r

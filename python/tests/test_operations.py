@@ -206,3 +206,27 @@ def test_reports_are_the_commands(tmp_path):
         del hull["mesh"]
     del d["seconds"], command["seconds"], d["preprocess"]["seconds"], command["preprocess"]["seconds"]
     same(d, command)
+
+
+def test_bad_arguments_are_usage_errors():
+    box = trimesh.creation.box()
+    calls = [
+        lambda: solidkit.crop(box, planes=[[0, 0, 1]]),               # three numbers a plane
+        lambda: solidkit.crop(box, planes=[[0, 0, 0, 1]]),            # a zero normal
+        lambda: solidkit.crop(box, box=[[1, 1, 1], [0, 0, 0]]),       # low above high
+        lambda: solidkit.crop(box, planes=[0, 0, 1, 0], keep="sideways"),
+        lambda: solidkit.crop(box, planes=[0, 0, 1, 0], quantize=9),
+        lambda: solidkit.simplify_hull(box, max_vertices=-1),
+        lambda: solidkit.simplify_hull(box, max_vertices=8, mode="middle"),
+        lambda: solidkit.decompose(box, max_hulls=-2),
+        lambda: solidkit.decompose(box, preprocess="maybe"),
+        lambda: solidkit.check(box, max_examples=-1),
+        lambda: solidkit.check(box, require="closed", threads=1.5),
+        lambda: solidkit.massprops(box, density=-1.0),
+    ]
+    for i, call in enumerate(calls):
+        with pytest.raises(solidkit.UsageError) as e:
+            call()
+        assert e.value.exit_code == 2, i
+    # One plane may be given as its four numbers.
+    assert solidkit.crop(box, planes=[0, 0, 1, 0])["volume_kept"] == pytest.approx(0.5, rel=1e-15)
