@@ -64,6 +64,7 @@ struct Face {
     uint32_t neighbour[3];  // across edge v[i] -> v[(i + 1) % 3]
     Vec3 normal;            // (v1 - v0) × (v2 - v0) in floating point
     Vec3 permanent;         // the same products in absolute value, summed: the error bound's scale
+    double coarse_bound;    // the error bound for any point of the input's box (side(): tried first)
     bool alive = true;
     Vec3 origin;            // the position of v[0]
     uint32_t farthest = kNone;      // the outside point highest above this face
@@ -110,9 +111,16 @@ private:
     // floating-point value is beyond its error bound (almost always), else from
     // the exact predicate. `height` is the floating-point value, which ranks the
     // points above one face.
+    //
+    // First against the face's coarse bound, the error bound with each |q - origin|
+    // component replaced by the input box's extent on that axis, which is at least
+    // as large (rounding is monotone): one comparison settles almost every point,
+    // and only those within it of the plane pay for the bound of their own offset.
     int side(const Face& f, Vec3 q, double& height) const {
         const Vec3 w = q - f.origin;
         height = dot(f.normal, w);
+        if (height > f.coarse_bound) return 1;
+        if (height < -f.coarse_bound) return -1;
         const double bound =
             kOrientBound * (std::fabs(w.x) * f.permanent.x + std::fabs(w.y) * f.permanent.y + std::fabs(w.z) * f.permanent.z);
         if (height > bound) return 1;
@@ -122,6 +130,9 @@ private:
 
     void seed() {
         const auto n = static_cast<uint32_t>(p_.size());  // below 2^31: checked in triangulatedHull
+        Aabb box;
+        for (const Vec3& q : p_) box.grow(q);
+        extent_ = box.hi - box.lo;  // every |q - origin| component is at most this, rounded (monotone)
         auto [a, b, c, d] = hullSeed(p_, HullOptions{.rel_tol = rel_tol_});
         if (orient3d(p_[a], p_[b], p_[c], p_[d]) > 0) std::swap(b, c);  // d below (a, b, c): faces point outward
 
@@ -158,6 +169,7 @@ private:
         f.normal = cross(u, w);
         f.permanent = {std::fabs(u.y * w.z) + std::fabs(u.z * w.y), std::fabs(u.z * w.x) + std::fabs(u.x * w.z),
                        std::fabs(u.x * w.y) + std::fabs(u.y * w.x)};
+        f.coarse_bound = kOrientBound * (extent_.x * f.permanent.x + extent_.y * f.permanent.y + extent_.z * f.permanent.z);
         f.alive = true;
         f.farthest = kNone;
         f.farthest_height = 0;
@@ -265,6 +277,7 @@ private:
 
     std::span<const Vec3> p_;
     double rel_tol_;
+    Vec3 extent_{};  // the input box's side lengths
     std::vector<Face> faces_;
     std::vector<uint32_t> mark_;
     uint32_t epoch_ = 0;
