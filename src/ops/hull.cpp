@@ -112,7 +112,9 @@ SimplifyResult simplifyHullOf(std::span<const Vec3> points, const SimplifyReques
     if (request.max_error_rel) budget.max_error = *request.max_error_rel * diag;
 
     // note: not an aggregate initialiser around convexHull, which throws for
-    // flat input: with GCC 12 that freed a member twice (a double free, seen here).
+    // flat input: GCC 12.2 then destroys an earlier member twice when its
+    // default member initialiser allocates (PolygonMesh's face_offsets{0}):
+    // a double free, seen here and reproduced in a ten-line program.
     SimplifyResult out;
     out.full = convexHull(points);
     const ConvexHull& full = out.full;

@@ -477,7 +477,9 @@ ConvexHull convexHull(std::span<const Vec3> points, const HullOptions& options) 
 
 VerifiedHull verifiedHull(std::span<const Vec3> points, const HullOptions& options) {
     // note: not an aggregate initialiser around convexHull, which throws for
-    // flat input: with GCC 12 that freed a member twice (a double free, seen here).
+    // flat input: GCC 12.2 then destroys an earlier member twice when its
+    // default member initialiser allocates (PolygonMesh's face_offsets{0}):
+    // a double free, seen here and reproduced in a ten-line program.
     VerifiedHull out;
     out.hull = convexHull(points, options);
     for (const Vec3& p : points) out.box.grow(p);
