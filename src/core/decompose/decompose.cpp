@@ -948,7 +948,9 @@ Decomposition decompose(const Mesh& solid, const DecomposeOptions& options) {
     std::vector<Group> groups;
     for (uint32_t i = 0; i < finals.size(); ++i) {
         out.piece_volumes.push_back(finals[i].volume);
-        groups.push_back({{}, boxOf(finals[i].hull), {i}});
+        Group& g = groups.emplace_back();  // not an aggregate initialiser: see the merge below
+        g.box = boxOf(finals[i].hull);
+        g.pieces = {i};
     }
     parallelChunks(groups.size(), 1, threads, [&](size_t begin, size_t end) {
         for (size_t i = begin; i < end; ++i) groups[i].m = mergeHull(finals[i].hull, measure);
@@ -1048,7 +1050,12 @@ Decomposition decompose(const Mesh& solid, const DecomposeOptions& options) {
         merged_hulls.erase(key);
         costs.erase(it);
         if (!take) continue;  // the estimate was wrong: keep them apart
-        Group g{mergeHull(std::move(merged), measure), {}, groups[a].pieces};
+        // note: members assigned one by one, not in an aggregate initialiser
+        // whose later member (the pieces' copy) could throw after the hull is
+        // built: GCC 12.2 would destroy the hull twice (src/ops/hull.cpp).
+        Group g;
+        g.m = mergeHull(std::move(merged), measure);
+        g.pieces = groups[a].pieces;
         g.box = boxOf(g.m.hull);
         g.pieces.insert(g.pieces.end(), groups[b].pieces.begin(), groups[b].pieces.end());
         std::sort(g.pieces.begin(), g.pieces.end());
