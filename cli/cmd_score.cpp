@@ -105,7 +105,7 @@ int runScore(const ScoreCommandOptions& options) {
     printWarnings(read.report.warnings);
     const Aabb box = bounds(read.mesh);
     const double tol = absoluteTolerance(box, options.weld_rel);
-    // MESH as decompose prepares it (cli/solid_input.h), an open one rebuilt
+    // MESH as decompose prepares it (src/ops/solid_input.h), an open one rebuilt
     // as decompose rebuilds it at its default threshold: a decomposition is
     // scored against the surface it was made from.
     ops::SolidInputOptions solid_options;
