@@ -24,6 +24,7 @@
 
 #include "core/base/coordinate_range.h"
 #include "core/base/error.h"
+#include "core/base/parallel.h"
 #include "core/base/tolerance.h"
 #include "core/check/solid_surface.h"
 #include "core/convex/convex.h"
@@ -64,11 +65,24 @@ PyObject* classFor(Errc code) {
     return g_internal;
 }
 
-std::vector<Vec3> points(const Rows3& a, const char* what) {
+// The rows as points, checked as the readers check a file's coordinates. On
+// `threads` (rays and queries come by the million): each chunk notes its
+// first bad row, and the first of all is reported, as one thread would.
+std::vector<Vec3> points(const Rows3& a, const char* what, int threads = 1) {
     std::vector<Vec3> out(a.shape(0));
     const double* d = a.data();
-    for (size_t i = 0; i < out.size(); ++i) {
-        out[i] = {d[3 * i], d[3 * i + 1], d[3 * i + 2]};
+    constexpr size_t kChunk = 1 << 16;
+    std::vector<size_t> first_bad((out.size() + kChunk - 1) / kChunk, SIZE_MAX);
+    parallelChunks(out.size(), kChunk, threads, [&](size_t begin, size_t end) {
+        for (size_t i = begin; i < end; ++i) {
+            out[i] = {d[3 * i], d[3 * i + 1], d[3 * i + 2]};
+            if (first_bad[begin / kChunk] == SIZE_MAX &&
+                !(inCoordinateRange(out[i].x) && inCoordinateRange(out[i].y) && inCoordinateRange(out[i].z)))
+                first_bad[begin / kChunk] = i;
+        }
+    });
+    for (size_t i : first_bad) {
+        if (i == SIZE_MAX) continue;
         for (int k = 0; k < 3; ++k)
             if (!inCoordinateRange(out[i][k]))
                 throw Error(Errc::InvalidInput, std::string(what) + ": row " + std::to_string(i) + " holds " +
@@ -378,12 +392,13 @@ nb::dict raycastArrays(const Rows3& vertices, const Index3& triangles, const Row
         throw Error(Errc::Usage, "origins and directions: " + std::to_string(origins.shape(0)) + " and " +
                                      std::to_string(directions.shape(0)) + " rows; give one direction a ray");
     const Mesh m = mesh(vertices, triangles);
-    const std::vector<Vec3> o = points(origins, "origins"), dir = points(directions, "directions");
+    const std::vector<Vec3> o = points(origins, "origins", threads), dir = points(directions, "directions", threads);
     std::vector<Ray> rays(o.size());
-    for (size_t i = 0; i < rays.size(); ++i) {
+    parallelChunks(rays.size(), 1 << 16, threads, [&](size_t begin, size_t end) {
+        for (size_t i = begin; i < end; ++i) rays[i] = Ray{o[i], dir[i]};
+    });
+    for (size_t i = 0; i < rays.size(); ++i)
         if (dir[i] == Vec3{0, 0, 0}) throw Error(Errc::InvalidInput, "directions: row " + std::to_string(i) + " is zero; give a direction");
-        rays[i] = Ray{o[i], dir[i]};
-    }
     const size_t n = rays.size();
     nb::dict d;
     if (q == RayQuery::Closest) {
@@ -396,14 +411,16 @@ nb::dict raycastArrays(const Rows3& vertices, const Index3& triangles, const Row
             const RayTracer tracer(m.positions, m.triangles);
             const RayResults r = traceRays(tracer, rays, q, threads);
             hits = r.hits;
-            for (size_t i = 0; i < n; ++i) {
-                const std::optional<RayHit>& h = r.closest[i];
-                if (!h) continue;
-                const Vec3 p = rays[i].origin + rays[i].direction * h->t;
-                hit[i] = 1, front[i] = h->front, t[i] = h->t, triangle[i] = h->triangle;
-                for (int k = 0; k < 3; ++k) point[3 * i + k] = p[k], normal[3 * i + k] = h->normal[k];
-                uv[2 * i] = h->u, uv[2 * i + 1] = h->v;
-            }
+            parallelChunks(n, 1 << 16, threads, [&](size_t begin, size_t end) {
+                for (size_t i = begin; i < end; ++i) {
+                    const std::optional<RayHit>& h = r.closest[i];
+                    if (!h) continue;
+                    const Vec3 p = rays[i].origin + rays[i].direction * h->t;
+                    hit[i] = 1, front[i] = h->front, t[i] = h->t, triangle[i] = h->triangle;
+                    for (int k = 0; k < 3; ++k) point[3 * i + k] = p[k], normal[3 * i + k] = h->normal[k];
+                    uv[2 * i] = h->u, uv[2 * i + 1] = h->v;
+                }
+            });
         }
         // Booleans as uint8 (the package views them as bool): std::vector<bool> holds bits.
         auto as_bool = [](std::vector<uint8_t>&& v, size_t count) {
@@ -447,7 +464,7 @@ nb::dict insideArrays(const Rows3& vertices, const Index3& triangles, const Rows
     if (!(surface_tolerance >= 0 && surface_tolerance <= 1))
         throw Error(Errc::Usage, "surface_tolerance " + std::to_string(surface_tolerance) + ": give a fraction from 0 to 1");
     const Mesh m = mesh(vertices, triangles);
-    const std::vector<Vec3> p = points(query, "points");
+    const std::vector<Vec3> p = points(query, "points", threads);
     std::vector<uint8_t> inside(p.size()), on_surface(p.size());
     std::vector<double> winding(p.size());
     bool inward = false;
