@@ -6,7 +6,8 @@
 // (a) read: solidkit::io::readMesh(FILE), once (reported, not part of core_s);
 // (b) core: solidkit::convexHull(positions): the exact triangulated hull plus the
 //     coplanar merge into the canonical polyhedron, the computation `solidkit
-//     hull` runs; one untimed warm-up, then N timed runs (default 3), median;
+//     hull` runs, on every core (SOLIDKIT_THREADS=N for N threads, as the
+//     command takes it); one untimed warm-up, then N timed runs (default 3), median;
 // (c) verify: maxOutsideDistance over every input point (the report's check).
 // The hull's fan triangles are written to OUT as an OBJ (the harness measures
 // them). The last stdout line is JSON: {"core_s", "core_times_s", "verify_s",
@@ -55,11 +56,13 @@ int main(int argc, char** argv) {
         const solidkit::io::ReadResult read = solidkit::io::readMesh(file);
         const auto r1 = Clock::now();
         const std::vector<solidkit::Vec3>& points = read.mesh.positions;
-        solidkit::ConvexHull hull = solidkit::convexHull(points);
+        const char* threads_env = std::getenv("SOLIDKIT_THREADS");
+        const solidkit::HullOptions options{solidkit::kDefaultRelTol, threads_env ? std::atoi(threads_env) : 0};
+        solidkit::ConvexHull hull = solidkit::convexHull(points, options);
         std::vector<double> times;
         for (int i = 0; i < repeat; ++i) {
             const auto start = Clock::now();
-            solidkit::ConvexHull h = solidkit::convexHull(points);
+            solidkit::ConvexHull h = solidkit::convexHull(points, options);
             const auto stop = Clock::now();
             times.push_back(seconds(start, stop));
             if (h.polyhedron.boundary.corners != hull.polyhedron.boundary.corners) throw std::runtime_error("the hull changed between runs");
@@ -75,6 +78,7 @@ int main(int argc, char** argv) {
                                          {"core_times_s", times},
                                          {"verify_s", seconds(v0, v1)},
                                          {"read_s", seconds(r0, r1)},
+                                         {"threads", options.threads},
                                          {"points", points.size()},
                                          {"vertices", hull.source.size()},
                                          {"planes", hull.polyhedron.faceCount()},

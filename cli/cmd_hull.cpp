@@ -18,6 +18,7 @@ struct HullCommandOptions {
     bool ascii = false;
     bool details = false;       // --json: per-vertex input indices and per-face planes
     double rel_tol = kDefaultRelTol;
+    int threads = 0;
 };
 
 int runHull(const HullCommandOptions& options) {
@@ -31,7 +32,7 @@ int runHull(const HullCommandOptions& options) {
     const io::ReadResult read = readInput(options.input);
     printWarnings(read.report.warnings);
     const std::vector<Vec3>& points = read.mesh.positions;
-    const VerifiedHull verified = verifiedHull(points, HullOptions{options.rel_tol});
+    const VerifiedHull verified = verifiedHull(points, HullOptions{options.rel_tol, options.threads});
     io::WriteReport written;
     if (write) written = writeConvex(verified.hull.polyhedron, options.output, *write, options.polygons);
     if (options.output == "-") return kExitOk;  // the mesh went to stdout; the report stays off it
@@ -62,6 +63,7 @@ void registerHull(CLI::App& app, Action& action) {
                     "refuse input flatter than this fraction of the bounding-box diagonal; the verification bound")
         ->check(CLI::Range(0.0, 1e-3))
         ->capture_default_str();
+    addThreadsOption(*cmd, options->threads, "threads for handing large conflict lists to new faces (the same hull on any count)");
     cmd->footer(helpFooter("solidkit hull scan.ply -o hull.obj --polygons"));
     cmd->callback([options, &action] { action = [options] { return runHull(*options); }; });
 }

@@ -60,12 +60,12 @@ def _mesh(vertices, triangles):
     return v, np.ascontiguousarray(t, dtype=np.uint32)
 
 
-def hull(points, tolerance: float = 1e-9) -> dict:
+def hull(points, tolerance: float = 1e-9, *, threads: int = 0) -> dict:
     """The exact convex hull of `points` ((n, 3), or a mesh's vertices), as `solidkit hull --json` reports it,
-    with the hull itself under "mesh" ({"vertices", "triangles"})."""
+    with the hull itself under "mesh" ({"vertices", "triangles"}). The same hull on any thread count."""
     if hasattr(points, "vertices"):
         points = points.vertices
-    return _solidkit.hull(_rows3(points, "points"), tolerance)
+    return _solidkit.hull(_rows3(points, "points"), tolerance, _count(threads, "threads"))
 
 
 def simplify_hull(points, *, max_vertices: int | None = None, max_planes: int | None = None,

@@ -214,13 +214,13 @@ nb::dict meshArrays(std::span<const Vec3> positions, std::span<const Triangle> t
 
 nb::dict convexArrays(const ConvexPolyhedron& c) { return meshArrays(c.vertices(), triangulateFaces(c.boundary)); }
 
-nb::dict hullArrays(const Rows3& input, double tolerance) {
-    const std::vector<Vec3> p = points(input, "points");
+nb::dict hullArrays(const Rows3& input, double tolerance, int threads) {
+    const std::vector<Vec3> p = points(input, "points", threads);
     std::optional<VerifiedHull> hull;
     io::Json report;
     {
         nb::gil_scoped_release release;
-        hull = verifiedHull(p, HullOptions{tolerance});
+        hull = verifiedHull(p, HullOptions{tolerance, threads});
         report = ops::hullReport(*hull, p.size(), false, true);
     }
     nb::dict d = nb::cast<nb::dict>(toPython(report));
@@ -516,7 +516,7 @@ NB_MODULE(_solidkit, m) {
             PyErr_SetString(classFor(e.code()), e.what());
         }
     });
-    m.def("hull", &hullArrays, nb::arg("points"), nb::arg("tolerance") = kDefaultRelTol);
+    m.def("hull", &hullArrays, nb::arg("points"), nb::arg("tolerance") = kDefaultRelTol, nb::arg("threads") = 0);
     m.def("simplify_hull", &simplifyHullArrays, nb::arg("points"), nb::arg("max_vertices") = nb::none(),
           nb::arg("max_planes") = nb::none(), nb::arg("max_faces_per_vertex") = nb::none(), nb::arg("max_error") = nb::none(),
           nb::arg("mode") = nb::none(), nb::arg("preset") = nb::none());

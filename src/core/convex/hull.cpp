@@ -30,6 +30,7 @@
 
 #include "core/base/csr.h"
 #include "core/base/error.h"
+#include "core/base/parallel.h"
 #include "core/exact/predicates.h"
 
 namespace solidkit {
@@ -39,6 +40,9 @@ constexpr uint32_t kNone = UINT32_MAX;
 // A removed face's outside list is kept for its slot's next face when it
 // holds at most this many candidates' room, freed when it holds more.
 constexpr size_t kKeptOutside = 1024;
+// Candidates handed to new faces at once from which the work is split over
+// the threads (below it, one thread: the split's lists cost more than it saves).
+constexpr size_t kParallelAssign = 1 << 15;
 
 std::string lengthText(double v) {
     char buf[32];
@@ -87,7 +91,8 @@ bool offLine(Vec3 pa, Vec3 pb, Vec3 pq) {
 
 class Builder {
 public:
-    Builder(std::span<const Vec3> points, double rel_tol) : p_(points), rel_tol_(rel_tol) {}
+    Builder(std::span<const Vec3> points, double rel_tol, int threads)
+        : p_(points), rel_tol_(rel_tol), threads_(resolveThreads(threads)) {}
 
     HullTriangulation run() {
         seed();
@@ -146,8 +151,56 @@ private:
         }
         fan_.assign(n, kNone);
         created_ = {0, 1, 2, 3};
-        for (uint32_t i = 0; i < n; ++i)
-            if (i != a && i != b && i != c && i != d) assign({p_[i], i});
+        assignAll(n, [&](size_t begin, size_t end, auto take) {
+            for (auto i = static_cast<uint32_t>(begin); i < end; ++i)
+                if (i != a && i != b && i != c && i != d) take(Candidate{p_[i], i});
+        });
+    }
+
+    // Hands `count` candidates to the faces of created_, as assign() does one
+    // by one in order: walk(begin, end, take) calls take(candidate) for the
+    // candidates [begin, end) of the sequence, in order. Large batches go out
+    // in contiguous ranges, one per thread, each into lists of its own that
+    // are then appended in range order: each face's list, and its farthest
+    // point (the highest, ties to the lowest index), are those of the
+    // one-thread order.
+    template <class Walk>
+    void assignAll(size_t count, Walk walk) {
+        if (threads_ == 1 || count < kParallelAssign) {
+            walk(size_t{0}, count, [this](const Candidate& c) { assign(c); });
+            return;
+        }
+        const size_t parts = static_cast<size_t>(threads_);
+        const size_t faces = created_.size();
+        std::vector<std::vector<Candidate>> lists(parts * faces);
+        struct Best {
+            uint32_t index = kNone;
+            double height = 0;
+        };
+        std::vector<Best> best(parts * faces);
+        parallelChunks(parts, 1, threads_, [&](size_t part, size_t) {
+            walk(count * part / parts, count * (part + 1) / parts, [&](const Candidate& c) {
+                for (size_t j = 0; j < faces; ++j) {
+                    double h;
+                    if (side(faces_[created_[j]], c.p, h) <= 0) continue;
+                    lists[part * faces + j].push_back(c);
+                    Best& b = best[part * faces + j];
+                    if (b.index == kNone || h > b.height || (h == b.height && c.index < b.index)) b = {c.index, h};
+                    return;
+                }
+            });
+        });
+        for (size_t j = 0; j < faces; ++j) {
+            Face& f = faces_[created_[j]];
+            for (size_t part = 0; part < parts; ++part) {
+                const std::vector<Candidate>& l = lists[part * faces + j];
+                f.outside.insert(f.outside.end(), l.begin(), l.end());
+                const Best& b = best[part * faces + j];
+                if (b.index != kNone &&
+                    (f.farthest == kNone || b.height > f.farthest_height || (b.height == f.farthest_height && b.index < f.farthest)))
+                    f.farthest = b.index, f.farthest_height = b.height;
+            }
+        }
     }
 
     // A face (a, b, c), in a recycled slot when one is free (its outside list
@@ -243,10 +296,27 @@ private:
         }
         // The removed faces' points go to the new faces; only then are the removed
         // slots free (so no list is copied to a side buffer on the way).
+        size_t moving = 0;
+        for (uint32_t f : visible_) moving += faces_[f].outside.size();
+        if (threads_ > 1 && moving >= kParallelAssign) {
+            // The visible faces' lists, one after the other, as one sequence.
+            std::vector<size_t> first(visible_.size() + 1, 0);
+            for (size_t i = 0; i < visible_.size(); ++i) first[i + 1] = first[i] + faces_[visible_[i]].outside.size();
+            assignAll(moving, [&](size_t begin, size_t end, auto take) {
+                size_t i = static_cast<size_t>(std::upper_bound(first.begin(), first.end(), begin) - first.begin()) - 1;
+                for (size_t k = begin; k < end; ++i) {
+                    const std::vector<Candidate>& list = faces_[visible_[i]].outside;
+                    const size_t stop = std::min(end, first[i + 1]);
+                    for (; k < stop; ++k)
+                        if (list[k - first[i]].index != q) take(list[k - first[i]]);
+                }
+            });
+        }
         for (uint32_t f : visible_) {
             std::vector<Candidate>& out = faces_[f].outside;
-            for (const Candidate& c : out)
-                if (c.index != q) assign(c);
+            if (!(threads_ > 1 && moving >= kParallelAssign))
+                for (const Candidate& c : out)
+                    if (c.index != q) assign(c);
             // A reused slot keeps a small list's memory (no allocation when
             // it fills again) but not a large one's: the first faces hold
             // every point, and their slots would hold that much for good
@@ -277,6 +347,7 @@ private:
 
     std::span<const Vec3> p_;
     double rel_tol_;
+    int threads_;
     Vec3 extent_{};  // the input box's side lengths
     std::vector<Face> faces_;
     std::vector<uint32_t> mark_;
@@ -467,7 +538,7 @@ HullTriangulation triangulatedHull(std::span<const Vec3> points, const HullOptio
     checkPointCount(points.size());
     for (const Vec3& p : points)
         if (!isFinite(p)) throw Error(Errc::Geometry, "a point is not finite; the hull needs finite coordinates");
-    return Builder(points, options.rel_tol).run();
+    return Builder(points, options.rel_tol, options.threads).run();
 }
 
 ConvexHull convexHull(std::span<const Vec3> points, const HullOptions& options) {

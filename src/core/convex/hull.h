@@ -16,6 +16,10 @@ namespace solidkit {
 struct HullOptions {
     // Inputs flatter than rel_tol × bounding-box diagonal are refused (see convexHull).
     double rel_tol = kDefaultRelTol;
+    // Threads for handing large conflict lists to the new faces (the seed's
+    // every point, the first cones' lists): 0 is one per core. The hull is
+    // the same on any count (each face's list keeps the one-thread order).
+    int threads = 1;
 };
 
 // The hull as the construction leaves it: triangles over input indices,

@@ -226,6 +226,33 @@ TEST(Hull, ShuffledCloudGivesTheSameHull) {
     }
 }
 
+// On several threads the large conflict lists are handed out in ranges, one
+// per thread (HullOptions::threads): the same hull, to the order of its
+// corners and faces, on 1, 2 and 3 threads, for clouds large enough that the
+// seed's and the first cones' lists take that path (a ball, a sphere's
+// surface, a grid with its coplanar faces).
+TEST(Hull, TheSameHullOnAnyThreadCount) {
+    std::mt19937 rng(5);
+    std::normal_distribution<double> g;
+    std::uniform_real_distribution<double> u(-1, 1);
+    std::vector<std::vector<Vec3>> clouds(3);
+    while (clouds[0].size() < 150000) {
+        const Vec3 p{u(rng), u(rng), u(rng)};
+        if (dot(p, p) <= 1) clouds[0].push_back(p);
+    }
+    for (int i = 0; i < 60000; ++i) clouds[1].push_back(normalized(Vec3{g(rng), g(rng), g(rng)}));
+    for (int i = 0; i < 64000; ++i) clouds[2].push_back({double(i % 40), double((i / 40) % 40), double(i / 1600)});
+    for (const std::vector<Vec3>& p : clouds) {
+        const ConvexHull one = convexHull(p, HullOptions{kDefaultRelTol, 1});
+        for (int threads : {2, 3}) {
+            const ConvexHull many = convexHull(p, HullOptions{kDefaultRelTol, threads});
+            EXPECT_EQ(many.source, one.source) << threads;
+            EXPECT_EQ(many.polyhedron.boundary.corners, one.polyhedron.boundary.corners) << threads;
+            EXPECT_EQ(many.polyhedron.boundary.face_offsets, one.polyhedron.boundary.face_offsets) << threads;
+        }
+    }
+}
+
 // A translation that keeps every coordinate exact (a dyadic grid moved by a
 // power-of-two multiple) changes no decision: same faces, moved.
 TEST(Hull, ExactTranslationKeepsTheCombinatorics) {
