@@ -35,6 +35,13 @@ def _count(value, what: str, optional: bool = False):
     return int(value)
 
 
+def _fraction(value, what: str, high: float = 1.0) -> float:
+    """A tolerance given as a fraction of the bounding-box diagonal, from 0 to `high` (the command's range)."""
+    if isinstance(value, bool) or not isinstance(value, (int, float, np.floating, np.integer)) or not 0 <= value <= high:
+        raise UsageError(f"{what} {value!r}: give a fraction of the bounding-box diagonal from 0 to {high:g}")
+    return float(value)
+
+
 def _planes(planes):
     """float64 (k, 4) rows n, d; one plane may be given as four numbers."""
     p = np.asarray(planes, dtype=np.float64)
@@ -65,7 +72,7 @@ def hull(points, tolerance: float = 1e-9, *, threads: int = 0) -> dict:
     with the hull itself under "mesh" ({"vertices", "triangles"}). The same hull on any thread count."""
     if hasattr(points, "vertices"):
         points = points.vertices
-    return _solidkit.hull(_rows3(points, "points"), tolerance, _count(threads, "threads"))
+    return _solidkit.hull(_rows3(points, "points"), _fraction(tolerance, "tolerance", 1e-3), _count(threads, "threads"))
 
 
 def simplify_hull(points, *, max_vertices: int | None = None, max_planes: int | None = None,
@@ -86,7 +93,8 @@ def massprops(vertices, triangles=None, *, density: float | None = None, mass: f
               allow_open: bool = False, weld_tolerance: float = 1e-9, threads: int = 0) -> dict:
     """Volume, centre of mass, inertia and principal axes of a closed mesh, as `solidkit massprops` reports them."""
     v, t = _mesh(vertices, triangles)
-    return _solidkit.massprops(v, t, density, mass, allow_open, weld_tolerance, _count(threads, "threads"))
+    return _solidkit.massprops(v, t, density, mass, allow_open, _fraction(weld_tolerance, "weld_tolerance"),
+                               _count(threads, "threads"))
 
 
 def check(vertices, triangles=None, *, require: str = "solid", max_examples: int = 10, self_intersections: bool = True,
@@ -95,8 +103,8 @@ def check(vertices, triangles=None, *, require: str = "solid", max_examples: int
     "components", "verdicts", "solid", and "passed" (every property of `require` holds). It raises nothing
     for a mesh that fails: read "passed"."""
     v, t = _mesh(vertices, triangles)
-    return _solidkit.check(v, t, require, _count(max_examples, "max_examples"), self_intersections, weld_tolerance,
-                           _count(threads, "threads"))
+    return _solidkit.check(v, t, require, _count(max_examples, "max_examples"), self_intersections,
+                           _fraction(weld_tolerance, "weld_tolerance"), _count(threads, "threads"))
 
 
 def _convex(c):
@@ -124,7 +132,7 @@ def crop(vertices, triangles=None, *, planes=None, box=None, with_convex=None, s
     b = None if box is None else _rows3(np.asarray(box, dtype=np.float64).reshape(-1, 3), "box")
     cp, ct = _convex(subtract if subtract is not None else with_convex)
     return _solidkit.crop(v, t, p, b, cp, ct, subtract is not None, keep, allow_open, _count(quantize, "quantize"),
-                          weld_tolerance, _count(threads, "threads"))
+                          _fraction(weld_tolerance, "weld_tolerance"), _count(threads, "threads"))
 
 
 def decompose(vertices, triangles=None, *, concavity: float = 0.05, concavity_abs: float | None = None,
@@ -135,7 +143,7 @@ def decompose(vertices, triangles=None, *, concavity: float = 0.05, concavity_ab
     v, t = _mesh(vertices, triangles)
     return _solidkit.decompose(v, t, concavity, concavity_abs, _count(max_hulls, "max_hulls"),
                                _count(max_vertices_per_hull, "max_vertices_per_hull", True), preset, preprocess,
-                               weld_tolerance, _count(threads, "threads"))
+                               _fraction(weld_tolerance, "weld_tolerance"), _count(threads, "threads"))
 
 
 def raycast(vertices, triangles=None, origins=None, directions=None, *, query: str = "closest", threads: int = 0) -> dict:

@@ -223,6 +223,9 @@ def test_bad_arguments_are_usage_errors():
         lambda: solidkit.check(box, max_examples=-1),
         lambda: solidkit.check(box, require="closed", threads=1.5),
         lambda: solidkit.massprops(box, density=-1.0),
+        lambda: solidkit.massprops(box, weld_tolerance=-1e-9),
+        lambda: solidkit.check(box, weld_tolerance=2.0),
+        lambda: solidkit.hull(box, tolerance=0.5),
     ]
     for i, call in enumerate(calls):
         with pytest.raises(solidkit.UsageError) as e:
