@@ -305,34 +305,28 @@ Rendered render(std::span<const Layer> layers, const RenderOptions& options) {
     const int n = options.samples;
     const float weight = 1.f / static_cast<float>(n * n);
     const auto& bg = options.background;
-    const size_t rows = static_cast<size_t>(options.height);
-    const size_t round = options.progress ? std::max<size_t>(1, (rows + 15) / 16) : rows;
-    for (size_t first = 0; first < rows; first += round) {
-        const size_t last = std::min(rows, first + round);
-        parallelChunks(last - first, 4, options.threads, [&](size_t begin, size_t end) {
-            for (size_t row = first + begin; row < first + end; ++row) {
-                uint8_t* px = image.rgba.data() + row * static_cast<size_t>(options.width) * 4;
-                for (int col = 0; col < options.width; ++col, px += 4) {
-                    Rgba sum;
-                    bool met = false;
-                    for (int j = 0; j < n; ++j)
-                        for (int i = 0; i < n; ++i) {
-                            const Rgba s = scene.sample(col + (i + 0.5) / n, static_cast<double>(row) + (j + 0.5) / n, met);
-                            sum.r += s.r, sum.g += s.g, sum.b += s.b, sum.a += s.a;
-                        }
-                    const float a = sum.a * weight;
-                    if (met) ++covered[row];
-                    if (a > 0) {
-                        px[0] = toByte(sum.r * weight / a), px[1] = toByte(sum.g * weight / a), px[2] = toByte(sum.b * weight / a);
-                    } else {
-                        px[0] = toByte(bg[0]), px[1] = toByte(bg[1]), px[2] = toByte(bg[2]);
+    parallelRounds(static_cast<size_t>(options.height), 4, options.threads, [&](size_t begin, size_t end) {
+        for (size_t row = begin; row < end; ++row) {
+            uint8_t* px = image.rgba.data() + row * static_cast<size_t>(options.width) * 4;
+            for (int col = 0; col < options.width; ++col, px += 4) {
+                Rgba sum;
+                bool met = false;
+                for (int j = 0; j < n; ++j)
+                    for (int i = 0; i < n; ++i) {
+                        const Rgba s = scene.sample(col + (i + 0.5) / n, static_cast<double>(row) + (j + 0.5) / n, met);
+                        sum.r += s.r, sum.g += s.g, sum.b += s.b, sum.a += s.a;
                     }
-                    px[3] = toByte(a);
+                const float a = sum.a * weight;
+                if (met) ++covered[row];
+                if (a > 0) {
+                    px[0] = toByte(sum.r * weight / a), px[1] = toByte(sum.g * weight / a), px[2] = toByte(sum.b * weight / a);
+                } else {
+                    px[0] = toByte(bg[0]), px[1] = toByte(bg[1]), px[2] = toByte(bg[2]);
                 }
+                px[3] = toByte(a);
             }
-        });
-        if (options.progress) options.progress(last);
-    }
+        }
+    }, options.progress);
     for (size_t c : covered) out.covered_pixels += c;
     return out;
 }

@@ -63,4 +63,14 @@ void parallelChunks(size_t n, size_t chunk, int threads, const std::function<voi
     if (failure) std::rethrow_exception(failure);
 }
 
+void parallelRounds(size_t n, size_t chunk, int threads, const std::function<void(size_t, size_t)>& body,
+                    const std::function<void(size_t)>& after, size_t rounds) {
+    const size_t round = after ? std::max<size_t>(1, (n + rounds - 1) / std::max<size_t>(1, rounds)) : std::max<size_t>(1, n);
+    for (size_t first = 0; first < n; first += round) {
+        const size_t last = std::min(n, first + round);
+        parallelChunks(last - first, chunk, threads, [&](size_t begin, size_t end) { body(first + begin, first + end); });
+        if (after) after(last);
+    }
+}
+
 }  // namespace solidkit

@@ -17,6 +17,14 @@ namespace solidkit {
 // after that one may or may not have run, every chunk before it has run fully.
 void parallelChunks(size_t n, size_t chunk, int threads, const std::function<void(size_t begin, size_t end)>& body);
 
+// parallelChunks in rounds, for a progress display: with `after` given, [0, n)
+// runs in `rounds` consecutive ranges, each split as parallelChunks splits
+// it, and after(done) is called on the calling thread once each range has
+// run (`done` the items run so far); without it, in one range. `body` gets
+// indices of [0, n) as parallelChunks gives them.
+void parallelRounds(size_t n, size_t chunk, int threads, const std::function<void(size_t begin, size_t end)>& body,
+                    const std::function<void(size_t done)>& after, size_t rounds = 16);
+
 // The number of threads `threads` stands for (0: one per core, or what
 // setDefaultThreads gave; always >= 1).
 int resolveThreads(int threads);

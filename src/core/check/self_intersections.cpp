@@ -88,14 +88,11 @@ Finding<TrianglePair> findSelfIntersections(const Mesh& mesh, const Weld& weld, 
     if (welded.tree().empty()) return out;
     const std::vector<TriangleTree::NodePair> tasks = welded.tree().selfPairTasks(64);
     std::vector<std::vector<TrianglePair>> found(tasks.size());
-    const size_t round = progress ? std::max<size_t>(1, (tasks.size() + 15) / 16) : tasks.size();
-    for (size_t first = 0; first < tasks.size(); first += round) {
-        const size_t last = std::min(tasks.size(), first + round);
-        parallelChunks(last - first, 1, threads, [&](size_t begin, size_t end) {
-            for (size_t i = first + begin; i < first + end; ++i) welded.walk(tasks[i], found[i]);
-        });
-        if (progress) progress(static_cast<double>(last) / static_cast<double>(tasks.size()));
-    }
+    std::function<void(size_t)> after;
+    if (progress) after = [&](size_t done) { progress(static_cast<double>(done) / static_cast<double>(tasks.size())); };
+    parallelRounds(tasks.size(), 1, threads, [&](size_t begin, size_t end) {
+        for (size_t i = begin; i < end; ++i) welded.walk(tasks[i], found[i]);
+    }, after);
     std::vector<TrianglePair> all;
     for (const auto& f : found) all.insert(all.end(), f.begin(), f.end());
     std::sort(all.begin(), all.end());

@@ -147,5 +147,27 @@ TEST(ResolveThreads, ZeroIsOnePerCore) {
     EXPECT_EQ(resolveThreads(0), cores);
 }
 
+
+// In rounds: every index once, the rounds' counts rising to n on the calling
+// thread; without `after`, one pass and no call.
+TEST(ParallelRounds, VisitsEveryIndexOnceAndCountsTheRounds) {
+    for (int threads : {1, 2}) {
+        std::vector<int> seen(1000, 0);
+        std::vector<size_t> done;
+        parallelRounds(seen.size(), 7, threads, [&](size_t b, size_t e) {
+            for (size_t i = b; i < e; ++i) ++seen[i];
+        }, [&done](size_t d) { done.push_back(d); });
+        EXPECT_EQ(std::count(seen.begin(), seen.end(), 1), 1000) << threads;
+        EXPECT_EQ(done.size(), 16u);
+        EXPECT_TRUE(std::is_sorted(done.begin(), done.end()));
+        EXPECT_EQ(done.back(), 1000u);
+    }
+    std::vector<int> seen(10, 0);
+    parallelRounds(seen.size(), 1, 2, [&](size_t b, size_t e) {
+        for (size_t i = b; i < e; ++i) ++seen[i];
+    }, {});
+    EXPECT_EQ(std::count(seen.begin(), seen.end(), 1), 10);
+}
+
 }  // namespace
 }  // namespace solidkit
