@@ -17,6 +17,7 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <random>
 #include <system_error>
 
@@ -126,9 +127,9 @@ std::string readRest(OpenInput& input, std::string bytes, const std::string& pat
     return bytes;
 }
 
-// Reads bytes [offset, offset + n) of `fd` into `out`; the count read (short
-// at the end of the file), or -1 on an error.
-int64_t readAt(int fd, char* out, size_t n, uint64_t offset) {
+}  // namespace
+
+int64_t detail::readAt(int fd, char* out, size_t n, uint64_t offset) {
     size_t done = 0;
     while (done < n) {
         const ssize_t got = ::pread(fd, out + done, n - done, static_cast<off_t>(offset + done));
@@ -139,6 +140,8 @@ int64_t readAt(int fd, char* out, size_t n, uint64_t offset) {
     }
     return static_cast<int64_t>(done);
 }
+
+namespace {
 
 // A mesh file's bytes, read whole: a buffer of the file's size, which the
 // read fills without writing it first (resizing a std::string zero-fills
@@ -168,7 +171,7 @@ public:
         // Per block: 0, the errno of a failed read, or -1 for a short one.
         std::vector<int> outcome((rest + kBlock - 1) / kBlock, 0);
         parallelChunks(rest, kBlock, threads, [&](size_t begin, size_t end) {
-            const int64_t got = readAt(fd, out.buffer_.get() + from + begin, end - begin, from + begin);
+            const int64_t got = detail::readAt(fd, out.buffer_.get() + from + begin, end - begin, from + begin);
             outcome[begin / kBlock] = got < 0 ? errno : static_cast<size_t>(got) != end - begin ? -1 : 0;
         });
         for (const int o : outcome) {
@@ -179,7 +182,7 @@ public:
         char more[1 << 16];
         uint64_t offset = size;
         int64_t got = 0;
-        for (; (got = readAt(fd, more, sizeof more, offset)) > 0; offset += static_cast<uint64_t>(got)) {
+        for (; (got = detail::readAt(fd, more, sizeof more, offset)) > 0; offset += static_cast<uint64_t>(got)) {
             if (out.buffer_) {
                 out.grown_.assign(out.buffer_.get(), size);
                 out.buffer_.reset();
@@ -243,6 +246,36 @@ std::optional<Format> formatFromPath(const std::filesystem::path& path) {
     return parseFormat(ext);
 }
 
+namespace {
+
+// What every read ends with, whichever way it read its bytes.
+ReadResult finishRead(ReadResult result, Format format, const std::string& display_name) {
+    result.report.format = format;
+    detail::validateRead(result.mesh, display_name);
+    return result;
+}
+
+// An OBJ file of `size` bytes (more than none) read by blocks
+// (detail::readObjFile); unset when the file grew while it was read, which
+// the whole read takes in as it goes.
+std::optional<ReadResult> readObjByBlocks(const std::string& path, uint64_t size, int threads) {
+    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd < 0) detail::fail(path, std::string("cannot be opened (") + std::strerror(errno) + ")", "check its permissions");
+    struct Closer {
+        int fd;
+        ~Closer() { ::close(fd); }
+    } const closer{fd};
+    ReadResult result = detail::readObjFile(fd, size, path, {threads, 0, 0});
+    char more = 0;
+    const int64_t got = detail::readAt(fd, &more, 1, size);
+    if (got < 0) detail::fail(path, std::string("read error (") + std::strerror(errno) + ")", "check the file system");
+    if (got > 0) return std::nullopt;
+    rememberInput(path);
+    return finishRead(std::move(result), Format::Obj, path);
+}
+
+}  // namespace
+
 ReadResult readMeshFromMemory(std::string_view bytes, Format format, const std::string& display_name,
                               const std::filesystem::path& base_dir, int threads) {
     if (bytes.empty()) detail::fail(display_name, "is empty", "pass a non-empty mesh file");
@@ -256,9 +289,7 @@ ReadResult readMeshFromMemory(std::string_view bytes, Format format, const std::
         case Format::Glb: result = detail::readGltf(bytes, format, display_name, base_dir); break;
         case Format::Xyz: result = detail::readXyz(bytes, display_name); break;
     }
-    result.report.format = format;
-    detail::validateRead(result.mesh, display_name);
-    return result;
+    return finishRead(std::move(result), format, display_name);
 }
 
 ReadResult readMesh(const std::string& path, const ReadOptions& options) {
@@ -277,6 +308,10 @@ ReadResult readMesh(const std::string& path, const ReadOptions& options) {
                      "pass --format (one of " + knownFormats() + ")");
     }
     OpenInput input = openInput(path);
+    // note: an OBJ file is parsed as it is read, a block at a time on each
+    // thread, and never held whole (readObjFile).
+    if (*format == Format::Obj && input.size && *input.size > 0)
+        if (std::optional<ReadResult> read = readObjByBlocks(path, *input.size, options.threads)) return std::move(*read);
     std::string bytes;
     // note: a binary STL's size follows from its first 84 bytes; a file that
     // disagrees (200 MB of zeros declaring no triangles) is refused before the

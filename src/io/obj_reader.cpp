@@ -16,7 +16,8 @@
 //
 // How: the text is cut at line ends into ranges (a few MiB or more each; one
 // range for a small file), and every range is parsed on its own, on every
-// core, straight from a pointer: a line's first byte picks its statement,
+// core, straight from a pointer (a file's range a block at a time, read into
+// the range's own buffer: the whole text is never held, readObjFile): a line's first byte picks its statement,
 // std::from_chars parses each number (exact: correctly rounded to double). A
 // range knows neither the elements nor the lines before it, so it keeps what
 // depends on them apart: relative indices (resolved against its own counts,
@@ -30,7 +31,9 @@
 #include <atomic>
 #include <charconv>
 #include <cmath>
+#include <cerrno>
 #include <cstring>
+#include <numeric>
 #include <optional>
 #include <utility>
 #include <unordered_map>
@@ -93,7 +96,7 @@ struct Failure {
 // note: a range holds at most kMaxRangeBytes and the rest of the line it ends
 // in, so its lines fit in 32 bits (every line but the last is a byte at least).
 struct Range {
-    std::string_view text;
+    uint64_t begin = 0, end = 0;  // of the text: bytes [begin, end) of the source
     uint32_t lines = 0;
     std::vector<Vec3> positions;
     std::vector<std::array<double, 2>> uvs;
@@ -109,6 +112,34 @@ struct Range {
     size_t short_faces[3] = {0, 0, 0};  // `f` lines of 0, 1 and 2 corners, skipped
     size_t line_statements = 0, point_statements = 0;
     std::optional<Failure> failure;
+    int read_error = 0;  // errno of a failed read of the range; -1: the file ended before it
+};
+
+// The text the ranges are cut from: bytes in memory, or a file of `size`
+// bytes read `block` bytes at a time (readObjFile). `begin` skips a UTF-8
+// byte-order mark.
+struct Source {
+    std::string_view bytes;
+    int fd = -1;
+    uint64_t size = 0;
+    size_t block = size_t{1} << 18;
+    uint64_t begin = 0;
+
+    uint64_t end() const { return fd < 0 ? bytes.size() : size; }
+    // Bytes [at, at + n) (fewer at the end), through `buffer` for a file;
+    // empty after a failed read, with `error` set as Range::read_error.
+    std::string_view window(uint64_t at, size_t n, std::string& buffer, int& error) const {
+        at = std::min(at, end());
+        n = static_cast<size_t>(std::min<uint64_t>(n, end() - at));
+        if (fd < 0) return bytes.substr(static_cast<size_t>(at), n);
+        buffer.resize(n);
+        const int64_t got = readAt(fd, buffer.data(), n, at);
+        if (got != static_cast<int64_t>(n)) {
+            error = got < 0 ? errno : -1;
+            return {};
+        }
+        return buffer;
+    }
 };
 
 constexpr size_t kMaxRangeBytes = size_t{1} << 26;  // 64 MiB
@@ -133,26 +164,64 @@ struct RangeError {};
 
 class RangeParser {
 public:
-    explicit RangeParser(Range& r) : r_(r) {}
+    RangeParser(Range& r, const Source& source) : r_(r), source_(source) {}
 
     void parse() {
-        reserve();
-        const char* p = r_.text.data();
-        const char* const end = p + r_.text.size();
         try {
-            while (p < end) {
-                ++line_;
-                const char* eol = static_cast<const char*>(std::memchr(p, '\n', static_cast<size_t>(end - p)));
-                if (!eol) eol = end;
-                statement(p, eol);
-                p = eol + 1;
-            }
+            reserve();
+            if (source_.fd < 0)
+                lines(source_.bytes.data() + r_.begin, source_.bytes.data() + r_.end);
+            else
+                blocks();
         } catch (const RangeError&) {
         }
         r_.lines = line_;
     }
 
 private:
+    // The whole lines of [p, end) (the last one may lack its '\n' only at the
+    // end of the text).
+    void lines(const char* p, const char* const end) {
+        while (p < end) {
+            ++line_;
+            const char* eol = static_cast<const char*>(std::memchr(p, '\n', static_cast<size_t>(end - p)));
+            if (!eol) eol = end;
+            statement(p, eol);
+            p = eol + 1;
+        }
+    }
+
+    // A file's range a block at a time: each read lands after the unfinished
+    // line the last block ended in (moved to the buffer's start), and the
+    // block's whole lines are parsed. A line longer than the buffer doubles it.
+    void blocks() {
+        std::string buffer(source_.block, '\0');
+        uint64_t at = r_.begin;
+        size_t carry = 0;
+        for (;;) {
+            if (carry == buffer.size()) buffer.resize(2 * buffer.size());
+            const auto want = static_cast<size_t>(std::min<uint64_t>(buffer.size() - carry, r_.end - at));
+            const int64_t got = readAt(source_.fd, buffer.data() + carry, want, at);
+            if (got != static_cast<int64_t>(want)) {
+                r_.read_error = got < 0 ? errno : -1;
+                throw RangeError{};
+            }
+            at += want;
+            const char* const begin = buffer.data();
+            const char* const stop = begin + carry + want;
+            const bool last = at == r_.end;
+            const char* whole = stop;  // the end of the block's whole lines
+            if (!last) {
+                const void* nl = memrchr(begin, '\n', carry + want);
+                whole = nl ? static_cast<const char*>(nl) + 1 : begin;
+            }
+            lines(begin, whole);
+            if (last) return;
+            carry = static_cast<size_t>(stop - whole);
+            std::memmove(buffer.data(), whole, carry);
+        }
+    }
+
     // Room for what the range holds, from the statements in 16 windows of
     // 4 KiB spread over it, scaled to its size (and 10% more): files hold long
     // runs of one statement (all `v`, then all `f`), and arrays grown by
@@ -160,12 +229,20 @@ private:
     void reserve() {
         constexpr size_t kWindows = 16, kWindow = 4096;
         size_t v = 0, vt = 0, vn = 0, faces = 0, corners = 0, sampled = 0;
-        const std::string_view text = r_.text;
+        const uint64_t range = r_.end - r_.begin;
+        std::string buffer;
         for (size_t w = 0; w < kWindows; ++w) {
-            size_t at = text.size() * w / kWindows;
-            if (at > 0) at = text.find('\n', at - 1) + 1;  // the next whole line (npos + 1 is 0: none)
-            if (at == 0 && w > 0) break;
-            const size_t stop = std::min(text.size(), at + kWindow);
+            // A window from the first whole line at or after its place (none
+            // when a line runs through all of it).
+            const uint64_t place = r_.begin + range * w / kWindows;
+            if (w > 0 && place == r_.begin) continue;  // a range of few bytes: the first window has them
+            const uint64_t from = w == 0 ? place : place - 1;
+            const std::string_view text = source_.window(from, kWindow, buffer, r_.read_error);
+            if (r_.read_error != 0) throw RangeError{};
+            size_t at = w == 0 ? 0 : text.find('\n') + 1;  // npos + 1 is 0: none
+            if (at == 0 && w > 0) continue;
+            const size_t stop = static_cast<size_t>(std::min<uint64_t>(text.size(), r_.end - from));
+            if (at >= stop) continue;
             sampled += stop - at;
             while (at < stop) {
                 size_t eol = text.find('\n', at);
@@ -182,7 +259,7 @@ private:
                 at = eol + 1;
             }
         }
-        const double scale = 1.1 * static_cast<double>(text.size()) / static_cast<double>(std::max<size_t>(sampled, 1));
+        const double scale = 1.1 * static_cast<double>(range) / static_cast<double>(std::max<size_t>(sampled, 1));
         const auto scaled = [&](size_t n) { return static_cast<size_t>(static_cast<double>(n) * scale) + 16; };
         reserveHuge(r_.positions, scaled(v));
         reserveHuge(r_.uvs, scaled(vt));
@@ -456,6 +533,7 @@ private:
     }
 
     Range& r_;
+    const Source& source_;
     uint32_t line_ = 0;
     const char* at_ = nullptr;   // the line being read, from here
     const char* eol_ = nullptr;  // to its end
@@ -465,18 +543,34 @@ private:
 
 // The text cut into at most `ranges` ranges of whole lines, about as long as
 // one another.
-std::vector<Range> cut(std::string_view text, size_t ranges) {
-    std::vector<Range> out;
-    size_t begin = 0;
-    for (size_t k = 1; k <= ranges && begin < text.size(); ++k) {
-        size_t end = k == ranges ? text.size() : text.size() * k / ranges;
-        if (end <= begin) continue;
-        if (k < ranges) {
-            const size_t nl = text.find('\n', end - 1);
-            end = nl == std::string_view::npos ? text.size() : nl + 1;
+// The first '\n' at or after `at`, plus one (the end when there is none).
+// False after a failed read, with `error` set.
+bool lineEnd(const Source& source, uint64_t& at, int& error) {
+    std::string buffer;
+    constexpr size_t kWindow = size_t{1} << 16;
+    for (; at < source.end(); at += kWindow) {
+        const std::string_view text = source.window(at, kWindow, buffer, error);
+        if (error != 0) return false;
+        if (const size_t nl = text.find('\n'); nl != std::string_view::npos) {
+            at += nl + 1;
+            return true;
         }
+    }
+    at = source.end();
+    return true;
+}
+
+std::vector<Range> cut(const Source& source, size_t ranges, int& error) {
+    std::vector<Range> out;
+    const uint64_t first = source.begin, length = source.end() - first;
+    uint64_t begin = first;
+    for (size_t k = 1; k <= ranges && begin < source.end(); ++k) {
+        uint64_t end = k == ranges ? source.end() : first + length * k / ranges;
+        if (end <= begin) continue;
+        if (k < ranges && (--end, !lineEnd(source, end, error))) return {};
         Range r;
-        r.text = text.substr(begin, end - begin);
+        r.begin = begin;
+        r.end = end;
         out.push_back(std::move(r));
         begin = end;
     }
@@ -487,25 +581,45 @@ class ObjReader {
 public:
     ObjReader(const std::string& name, const ObjSplit& split) : name_(name), split_(split) {}
 
-    ReadResult read(std::string_view bytes) {
-        const std::string_view text = textOf(bytes, name_);
+    ReadResult read(Source source) {
+        {
+            // What textOf refuses (UTF-16, UTF-32) it tells from the first 64
+            // bytes; a byte-order mark is skipped.
+            std::string buffer;
+            int error = 0;
+            const std::string_view head = source.window(0, 64, buffer, error);
+            readFailure(error);
+            source.begin = head.size() - textOf(head, name_).size();
+        }
+        const uint64_t length = source.end() - source.begin;
         const size_t threads = static_cast<size_t>(resolveThreads(split_.threads));
         const size_t range_bytes = std::clamp<size_t>(split_.range_bytes, 1, kMaxRangeBytes);
-        size_t ranges = (text.size() + kMaxRangeBytes - 1) / kMaxRangeBytes;
+        auto ranges = static_cast<size_t>((length + kMaxRangeBytes - 1) / kMaxRangeBytes);
         // note: four ranges a thread, handed out as threads come free, even
         // out what one statement costs against another (a `v` line is cheaper
         // a byte than an `f` line, and files hold long runs of each).
         if (split_.range_bytes > 0)
-            ranges = std::max(ranges, (text.size() + range_bytes - 1) / range_bytes);
+            ranges = std::max(ranges, static_cast<size_t>((length + range_bytes - 1) / range_bytes));
         else if (threads > 1)
-            ranges = std::max(ranges, std::min(4 * threads, text.size() / kMinRangeBytes));
-        ranges_ = cut(text, std::max<size_t>(ranges, 1));
-        parallelChunks(ranges_.size(), 1, split_.threads, [&](size_t r, size_t) { RangeParser(ranges_[r]).parse(); });
+            ranges = std::max(ranges, static_cast<size_t>(std::min<uint64_t>(4 * threads, length / kMinRangeBytes)));
+        int error = 0;
+        ranges_ = cut(source, std::max<size_t>(ranges, 1), error);
+        readFailure(error);
+        parallelChunks(ranges_.size(), 1, split_.threads, [&](size_t r, size_t) { RangeParser(ranges_[r], source).parse(); });
+        // A read that failed anywhere is the error, before any line's: what
+        // was read is not the file.
+        for (const Range& r : ranges_) readFailure(r.read_error);
         join();
         return finish();
     }
 
 private:
+    // A failed read (Range::read_error) as the error; nothing for 0.
+    void readFailure(int error) const {
+        if (error > 0) fail(name_, std::string("read error (") + std::strerror(error) + ")", "check the file system");
+        if (error < 0) fail(name_, "read error (the file changed or shrank while it was read)", "check the file system");
+    }
+
     [[noreturn]] void lineError(size_t line, const std::string& fact, const std::string& fix) {
         fail(name_, "line " + std::to_string(line) + ": " + fact, fix);
     }
@@ -639,17 +753,19 @@ private:
                           mesh.positions.begin() + static_cast<std::ptrdiff_t>(range_positions[k]));
             });
         }
-        // Each corner's mesh vertex: its `v`, or a seam copy (attributes).
-        std::vector<uint32_t> vertex(corner_count_);
-        adviseHugePages(vertex.data(), vertex.size() * sizeof(uint32_t));
-        if (uses_[kUv] || uses_[kNormal]) {
-            attributeVertices(mesh, vertex, result.report);
+        // Each corner's mesh vertex: its `v`, or a seam copy (attributes),
+        // written straight into the triangles when every face is one (the
+        // corners are the triangles' in order), else into the soup's corners.
+        const bool triangles = corner_count_ == 3 * face_count_;
+        std::vector<uint32_t> vertex;
+        if (triangles) {
+            reserveHuge(mesh.triangles, face_count_);
+            mesh.triangles.resize(face_count_);
+            cornerVertices(mesh, [&](size_t g) -> uint32_t& { return mesh.triangles[g / 3][g % 3]; }, result.report);
         } else {
-            parallelChunks(ranges_.size(), 1, split_.threads, [&](size_t k, size_t) {
-                const Range& r = ranges_[k];
-                uint32_t* out = vertex.data() + range_corners_[k];
-                for (size_t i = 0; i < r.corners.size(); ++i) out[i] = static_cast<uint32_t>(r.corners[i].v);
-            });
+            vertex.resize(corner_count_);
+            adviseHugePages(vertex.data(), vertex.size() * sizeof(uint32_t));
+            cornerVertices(mesh, [&](size_t g) -> uint32_t& { return vertex[g]; }, result.report);
         }
         std::vector<std::string> names;
         std::vector<uint32_t> face_parts = faceParts(names);
@@ -663,13 +779,7 @@ private:
         } else {
             face_parts.clear();
         }
-        if (corner_count_ == 3 * face_count_) {
-            // Every face a triangle: the mesh's triangles as they stand.
-            reserveHuge(mesh.triangles, face_count_);
-            mesh.triangles.resize(face_count_);
-            parallelChunks(face_count_, size_t{1} << 16, split_.threads, [&](size_t begin, size_t end) {
-                for (size_t f = begin; f < end; ++f) mesh.triangles[f] = {vertex[3 * f], vertex[3 * f + 1], vertex[3 * f + 2]};
-            });
+        if (triangles) {
             result.report.polygons += face_count_;  // as triangulateInto counts them
             mesh.triangle_parts = std::move(face_parts);
             return result;
@@ -692,7 +802,21 @@ private:
     // core: the first use of each vertex is a minimum (the same whatever the
     // order it is found in), a corner is its vertex's when it matches that
     // use, and only the others, the seams, are numbered in file order.
-    void attributeVertices(Mesh& mesh, std::vector<uint32_t>& vertex, ReadReport& report) {
+    // Sets slot(g), corner g's mesh vertex, for every corner g.
+    template <class Slot>
+    void cornerVertices(Mesh& mesh, const Slot& slot, ReadReport& report) {
+        if (uses_[kUv] || uses_[kNormal]) {
+            attributeVertices(mesh, slot, report);
+            return;
+        }
+        parallelChunks(ranges_.size(), 1, split_.threads, [&](size_t k, size_t) {
+            const Range& r = ranges_[k];
+            for (size_t i = 0; i < r.corners.size(); ++i) slot(range_corners_[k] + i) = static_cast<uint32_t>(r.corners[i].v);
+        });
+    }
+
+    template <class Slot>
+    void attributeVertices(Mesh& mesh, const Slot& slot, ReadReport& report) {
         // Element i of a list kept per range, `before` the counts ahead of each range.
         const auto at = [&](const std::vector<size_t>& before, size_t i) {
             const size_t k = static_cast<size_t>(std::upper_bound(before.begin(), before.end(), i) - before.begin()) - 1;
@@ -714,25 +838,39 @@ private:
             const std::vector<Corner>& corners = ranges_[k].corners;
             for (size_t i = 0; i < corners.size(); ++i) {
                 const uint64_t g = range_corners_[k] + i;
-                std::atomic_ref<uint64_t> slot(first[static_cast<size_t>(corners[i].v)]);
-                for (uint64_t seen = slot.load(std::memory_order_relaxed); g < seen && !slot.compare_exchange_weak(seen, g);) {
+                std::atomic_ref<uint64_t> earliest(first[static_cast<size_t>(corners[i].v)]);
+                for (uint64_t seen = earliest.load(std::memory_order_relaxed); g < seen && !earliest.compare_exchange_weak(seen, g);) {
                 }
             }
         });
         constexpr uint32_t kSeam = UINT32_MAX;
+        std::vector<size_t> range_seams(ranges_.size(), 0);  // corners that are no vertex's own, per range
         parallelChunks(ranges_.size(), 1, split_.threads, [&](size_t k, size_t) {
             const std::vector<Corner>& corners = ranges_[k].corners;
-            uint32_t* out = vertex.data() + range_corners_[k];
+            const size_t before = range_corners_[k];
+            size_t seams = 0;
             for (size_t i = 0; i < corners.size(); ++i) {
                 const Corner& c = corners[i];
                 const uint64_t owner = first[static_cast<size_t>(c.v)];
-                const bool own = owner == range_corners_[k] + i || CornerEq{}(corner(owner), c);
-                out[i] = own ? static_cast<uint32_t>(c.v) : kSeam;
+                const bool own = owner == before + i || CornerEq{}(corner(owner), c);
+                slot(before + i) = own ? static_cast<uint32_t>(c.v) : kSeam;
+                seams += !own;
             }
+            range_seams[k] = seams;
         });
+        // Room for every seam copy at once: grown one at a time, the arrays
+        // copied themselves whole (a third of a textured read).
+        const size_t seams = std::accumulate(range_seams.begin(), range_seams.end(), size_t{0});
+        mesh.positions.reserve(base + seams);
         const bool with_uv = uses_[kUv], with_normal = uses_[kNormal];
-        if (with_uv) mesh.uvs.assign(base, {0.0, 0.0});
-        if (with_normal) mesh.normals.assign(base, Vec3{});
+        if (with_uv) {
+            reserveHuge(mesh.uvs, base + seams);
+            mesh.uvs.assign(base, {0.0, 0.0});
+        }
+        if (with_normal) {
+            reserveHuge(mesh.normals, base + seams);
+            mesh.normals.assign(base, Vec3{});
+        }
         auto setAttributes = [&](size_t v, const Corner& c) {
             // note: OBJ's v axis points up, solidkit's (glTF's) down.
             if (with_uv && c.vt >= 0) {
@@ -749,8 +887,9 @@ private:
                 if (first[v] != kUnused) setAttributes(v, corner(first[v]));
         });
         std::unordered_map<Corner, uint32_t, CornerHash, CornerEq> extra;
-        for (size_t g = 0; g < vertex.size(); ++g) {
-            if (vertex[g] != kSeam) continue;
+        for (size_t g = 0, left = seams; g < corner_count_ && left > 0; ++g) {
+            if (slot(g) != kSeam) continue;
+            --left;
             const Corner& c = corner(g);
             auto [it, inserted] = extra.emplace(c, static_cast<uint32_t>(mesh.positions.size()));
             if (inserted) {
@@ -760,7 +899,7 @@ private:
                 if (with_normal) mesh.normals.push_back(Vec3{});
                 setAttributes(it->second, c);
             }
-            vertex[g] = it->second;
+            slot(g) = it->second;
         }
         report.seam_vertices = mesh.positions.size() - base;
     }
@@ -782,7 +921,17 @@ private:
 }  // namespace
 
 ReadResult readObj(std::string_view bytes, const std::string& name, const ObjSplit& split) {
-    return ObjReader(name, split).read(bytes);
+    Source source;
+    source.bytes = bytes;
+    return ObjReader(name, split).read(source);
+}
+
+ReadResult readObjFile(int fd, uint64_t size, const std::string& name, const ObjSplit& split) {
+    Source source;
+    source.fd = fd;
+    source.size = size;
+    if (split.block_bytes > 0) source.block = split.block_bytes;
+    return ObjReader(name, split).read(source);
 }
 
 }  // namespace solidkit::io::detail

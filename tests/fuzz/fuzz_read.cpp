@@ -2,6 +2,9 @@
 // satisfies the Mesh invariants or fail with solidkit::Error. Anything else (a
 // crash, a sanitizer report, another exception, a broken invariant) is a bug.
 // Built once per format with SOLIDKIT_FUZZ_FORMAT set (tests/fuzz/CMakeLists.txt).
+#include <sys/mman.h>
+#include <unistd.h>
+
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
@@ -14,13 +17,15 @@
 
 namespace {
 
-// OBJ is parsed in ranges of lines at once (io/readers.h, ObjSplit): cut into
-// ranges of 7 bytes, the same bytes must read into the same mesh, or fail
-// with the same message.
+// OBJ is parsed in ranges of lines at once (io/readers.h, ObjSplit), and a
+// file a block at a time: cut into ranges of 7 bytes, and read from a file
+// (a memfd: no disk) in blocks of 5 bytes, the same bytes must read into the
+// same mesh, or fail with the same message.
 void expectTheSameInRanges(std::string_view bytes) {
     using solidkit::io::detail::readObj;
-    std::string whole, cut;
-    solidkit::Mesh a, b;
+    using solidkit::io::detail::readObjFile;
+    std::string whole, cut, blocks;
+    solidkit::Mesh a, b, c;
     try {
         a = readObj(bytes, "fuzz", {1, bytes.size()}).mesh;
     } catch (const solidkit::Error& e) {
@@ -31,9 +36,20 @@ void expectTheSameInRanges(std::string_view bytes) {
     } catch (const solidkit::Error& e) {
         cut = e.what();
     }
-    if (whole != cut || a.positions != b.positions || a.triangles != b.triangles || a.uvs != b.uvs ||
-        a.normals != b.normals || a.triangle_parts != b.triangle_parts)
-        std::abort();
+    auto same = [&](const solidkit::Mesh& x) {
+        return a.positions == x.positions && a.triangles == x.triangles && a.uvs == x.uvs && a.normals == x.normals &&
+               a.triangle_parts == x.triangle_parts;
+    };
+    if (whole != cut || !same(b)) std::abort();
+    const int fd = memfd_create("fuzz", MFD_CLOEXEC);
+    if (fd < 0 || write(fd, bytes.data(), bytes.size()) != static_cast<ssize_t>(bytes.size())) std::abort();
+    try {
+        c = readObjFile(fd, bytes.size(), "fuzz", {1, 7, 5}).mesh;
+    } catch (const solidkit::Error& e) {
+        blocks = e.what();
+    }
+    close(fd);
+    if (whole != blocks || !same(c)) std::abort();
 }
 
 }  // namespace

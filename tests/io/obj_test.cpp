@@ -1,7 +1,13 @@
 // OBJ reader: precision, every face kept, polygons, attributes, parts, errors.
 #include <gtest/gtest.h>
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <charconv>
+#include <filesystem>
+#include <fstream>
+#include <optional>
 #include <random>
 #include <string>
 #include <vector>
@@ -66,6 +72,28 @@ std::string errorOf(const std::string& text, size_t range_bytes, int threads) {
         return e.what();
     }
     return "";
+}
+
+// `text` as a file, read by readObjFile with `split` (its size as given, or
+// the file's); the error's message for an error.
+struct FileRead {
+    std::optional<io::ReadResult> read;
+    std::string error;
+};
+FileRead readAsFile(const std::string& text, const io::detail::ObjSplit& split, std::optional<uint64_t> size = {}) {
+    const std::filesystem::path path = test::makeTempDir() / "cut.obj";
+    std::ofstream(path, std::ios::binary) << text;
+    const int fd = ::open(path.c_str(), O_RDONLY);
+    EXPECT_GE(fd, 0);
+    FileRead out;
+    try {
+        out.read = io::detail::readObjFile(fd, size.value_or(text.size()), "cut.obj", split);
+    } catch (const Error& e) {
+        out.error = e.what();
+    }
+    ::close(fd);
+    std::filesystem::remove_all(path.parent_path());
+    return out;
 }
 
 // OpenMesh would round this to 1000000.125; the file's digits must survive.
@@ -265,6 +293,40 @@ TEST(ObjReader, CutIntoRangesAnywhereItReadsTheSame) {
                            "ranges of " + std::to_string(range) + " bytes, " + std::to_string(threads) + " threads");
 }
 
+// A file is read a block at a time into each range's buffer (readObjFile):
+// whatever the block, down to a byte (every line longer than it), and the
+// ranges, it reads what the text in memory reads; a byte-order mark and a
+// last line without its end included.
+TEST(ObjReader, ReadFromAFileInBlocksOfAnySizeItReadsTheSame) {
+    for (const std::string& text : {everyStatement(), "\xEF\xBB\xBF" + everyStatement() + "f 1 2 3"}) {
+        const io::ReadResult whole = io::detail::readObj(text, "cut.obj", {1, text.size()});
+        for (const size_t block : {1, 2, 5, 13, 64, 4096})
+            for (const size_t range : {0, 7, 333})
+                for (const int threads : {1, 2}) {
+                    const FileRead r = readAsFile(text, {threads, range, block});
+                    const std::string what = "blocks of " + std::to_string(block) + ", ranges of " + std::to_string(range) +
+                                             ", " + std::to_string(threads) + " threads";
+                    ASSERT_TRUE(r.read) << what << ": " << r.error;
+                    expectSameRead(*r.read, whole, what);
+                }
+    }
+}
+
+// A file shorter than the size it was opened with (it shrank while it was
+// read) is a read error, not a mesh of what was left; UTF-16 text is refused
+// from the file's first bytes as from memory.
+TEST(ObjReader, AFileThatShrankOrIsUtf16IsAnErrorFromBlocksToo) {
+    const std::string text = everyStatement();
+    for (const size_t block : {5, 4096}) {
+        const FileRead r = readAsFile(text, {2, 64, block}, text.size() + 100);
+        EXPECT_EQ(r.error, "cut.obj: read error (the file changed or shrank while it was read); check the file system")
+            << "blocks of " << block;
+    }
+    const std::string utf16("\xFF\xFEv\0 \0" "1\0", 8);
+    EXPECT_EQ(readAsFile(utf16, {}).error, errorOf(utf16, utf16.size(), 1));
+    EXPECT_NE(errorOf(utf16, utf16.size(), 1), "");
+}
+
 // Cut anywhere, the error is the first one in the file, with its line.
 TEST(ObjReader, CutIntoRangesTheFirstErrorInTheFileIsReported) {
     const std::string good = everyStatement();
@@ -298,6 +360,11 @@ TEST(ObjReader, CutIntoRangesTheFirstErrorInTheFileIsReported) {
                 EXPECT_EQ(errorOf(text, range, threads), one) << c.tail << " in ranges of " << range;
                 EXPECT_EQ(errorOf(longer, range, threads), errorOf(longer, longer.size(), 1)) << c.tail << " in ranges of " << range;
             }
+        // Read from a file a block at a time, the same.
+        for (const size_t block : {3, 4096}) {
+            EXPECT_EQ(readAsFile(text, {2, 64, block}).error, one) << c.tail << " in blocks of " << block;
+            EXPECT_EQ(readAsFile(longer, {2, 64, block}).error, errorOf(longer, longer.size(), 1)) << c.tail << " in blocks of " << block;
+        }
     }
 }
 
