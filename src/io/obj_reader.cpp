@@ -350,39 +350,33 @@ private:
         return out;
     }
 
-    // A plain decimal of at most 15 significant digits and 22 after the point
-    // ("-1.347764", "0.5", "12"), read as its digits m and divided by 10^k:
-    // both are exact doubles, so the one division rounds correctly, to the
-    // double std::from_chars gives (Clinger 1990's fast path). Returns the
-    // token's end, or null for anything else (an exponent, more digits, not a
-    // number), which std::from_chars then reads.
+    // A plain decimal ("-1.347764", "0.5", "12") of at most 19 digits, at
+    // most 22 of them after the point, whose digits m are at most 2^53: m
+    // and 10^k (k <= 22) are exact doubles, so the one division m / 10^k
+    // rounds correctly, to the double std::from_chars gives (Clinger 1990's
+    // fast path). Returns the token's end, or null for anything else (an
+    // exponent, more digits, m above 2^53, not a number), which
+    // std::from_chars then reads. The digits before and after the point are
+    // read by two plain loops: no test but the digit's in either.
     static const char* shortDecimal(const char* p, const char* end, double& out) {
         static constexpr double kTen[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
                                           1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+        constexpr uint64_t kExact = uint64_t{1} << 53;
         const bool negative = p < end && *p == '-';
         if (negative) ++p;
+        const char* const first = p;
         uint64_t m = 0;
-        int digits = 0, after = 0;
-        bool point = false, any = false;
-        for (; p < end; ++p) {
-            const auto d = static_cast<unsigned>(*p - '0');
-            if (d <= 9) {
-                any = true;
-                if (m == 0 && d == 0) {
-                    after += point;  // a leading zero is no significant digit, but it shifts the point
-                    continue;
-                }
-                if (++digits > 15) return nullptr;
-                m = m * 10 + d;
-                after += point;
-            } else if (*p == '.' && !point) {
-                point = true;
-            } else {
-                break;
-            }
+        // note: 19 digits or fewer fit in 64 bits (below 10^19); longer runs
+        // are refused below, before m is used, so wrapping on them is harmless.
+        for (unsigned d = 0; p < end && (d = static_cast<unsigned>(*p - '0')) <= 9; ++p) m = m * 10 + d;
+        const char* const point = p;
+        if (p < end && *p == '.') {
+            ++p;
+            for (unsigned d = 0; p < end && (d = static_cast<unsigned>(*p - '0')) <= 9; ++p) m = m * 10 + d;
         }
-        if (!any || after > 22 || (p < end && !isBlank(*p))) return nullptr;
-        // note: m < 10^15 < 2^53 and 10^after (after <= 22) are exact doubles.
+        const auto after = static_cast<size_t>(p == point ? 0 : p - point - 1);
+        const auto digits = static_cast<size_t>(point - first) + after;
+        if (digits == 0 || digits > 19 || after > 22 || m > kExact || (p < end && !isBlank(*p))) return nullptr;
         const double v = static_cast<double>(m) / kTen[after];
         out = negative ? -v : v;
         return p;

@@ -262,8 +262,15 @@ TEST(ObjReader, ShortDecimalsAreTheCorrectlyRoundedDouble) {
             n += static_cast<char>('0' + rng() % 10);
         }
         written.push_back(n);
-        if (written.size() % 3 == 0) text += "v " + written[written.size() - 3] + " " + written[written.size() - 2] + " " + n + "\n";
     }
+    // At and past the fast path's edges: digits of 2^53 and 2^53 + 1, 19
+    // and 20 digits, 22 and 23 after the point.
+    for (const char* n : {"9007199254740992", "9007199254740993", "-0.9007199254740993", "900719925474099.3",
+                          "1234567890123456789", "12345678901234567890", "0.0000000000000000000001",
+                          "0.00000000000000000000001", "1.", "-.5", "0.", "5.000000000000000000000"})
+        written.push_back(n);
+    while (written.size() % 3 != 0) written.push_back("1");
+    for (size_t i = 0; i < written.size(); i += 3) text += "v " + written[i] + " " + written[i + 1] + " " + written[i + 2] + "\n";
     const io::ReadResult r = readString(text, Format::Obj);
     ASSERT_EQ(r.mesh.positions.size(), written.size() / 3);
     for (size_t i = 0; i < r.mesh.positions.size(); ++i)
