@@ -29,6 +29,7 @@
 // number of ranges (tests/io/obj_test.cpp reads files cut at every line).
 #include <algorithm>
 #include <atomic>
+#include <bit>
 #include <charconv>
 #include <cmath>
 #include <cerrno>
@@ -182,6 +183,7 @@ private:
     // The whole lines of [p, end) (the last one may lack its '\n' only at the
     // end of the text).
     void lines(const char* p, const char* const end) {
+        text_end_ = end;
         while (p < end) {
             ++line_;
             const char* eol = static_cast<const char*>(std::memchr(p, '\n', static_cast<size_t>(end - p)));
@@ -337,7 +339,7 @@ private:
         const char* b = at_;
         if (b < eol_ && *b == '+') ++b;
         double out = 0;
-        if (const char* end = shortDecimal(b, eol_, out)) {
+        if (const char* end = shortDecimal(b, eol_, text_end_, out)) {
             at_ = end;
             return out;
         }
@@ -357,8 +359,9 @@ private:
     // fast path). Returns the token's end, or null for anything else (an
     // exponent, more digits, m above 2^53, not a number), which
     // std::from_chars then reads. The digits before and after the point are
-    // read by two plain loops: no test but the digit's in either.
-    static const char* shortDecimal(const char* p, const char* end, double& out) {
+    // two runs, each read eight bytes at once (leadingDigits) where it is
+    // shorter than 8, else by a plain loop.
+    static const char* shortDecimal(const char* p, const char* end, const char* text_end, double& out) {
         static constexpr double kTen[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
                                           1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
         constexpr uint64_t kExact = uint64_t{1} << 53;
@@ -368,11 +371,20 @@ private:
         uint64_t m = 0;
         // note: 19 digits or fewer fit in 64 bits (below 10^19); longer runs
         // are refused below, before m is used, so wrapping on them is harmless.
-        for (unsigned d = 0; p < end && (d = static_cast<unsigned>(*p - '0')) <= 9; ++p) m = m * 10 + d;
+        const auto run = [&] {  // a run of digits: eight bytes at once where it is under 8 long
+            static constexpr uint64_t kPower[] = {1, 10, 100, 1000, 10000, 100000, 1000000, 10000000};
+            if (const int n = leadingDigits(p, text_end); n > 0) {
+                m = m * kPower[n] + digitsValue(p, n);
+                p += n;
+                return;
+            }
+            for (unsigned d = 0; p < end && (d = static_cast<unsigned>(*p - '0')) <= 9; ++p) m = m * 10 + d;
+        };
+        run();
         const char* const point = p;
         if (p < end && *p == '.') {
             ++p;
-            for (unsigned d = 0; p < end && (d = static_cast<unsigned>(*p - '0')) <= 9; ++p) m = m * 10 + d;
+            run();
         }
         const auto after = static_cast<size_t>(p == point ? 0 : p - point - 1);
         const auto digits = static_cast<size_t>(point - first) + after;
@@ -436,6 +448,36 @@ private:
         return i - 1;  // forward references are checked once the file is read
     }
 
+    // The digits at q, read eight bytes at once where eight are left in the
+    // text (a line's '\n' ends a run, so they may reach past it): how many
+    // of them start it, 0 to 7 (8 digits, or fewer than 8 bytes left: 0, and
+    // the digit loop reads them). Per byte, c is a digit when its high nibble
+    // is 3 and c + 6 keeps it (c <= '9'); a carry out of a byte reaches only
+    // the bytes after it, which the count does not read.
+    static int leadingDigits(const char* q, const char* text_end) {
+        if (text_end - q < 8) return 0;
+        uint64_t chunk = 0;
+        std::memcpy(&chunk, q, 8);
+        constexpr uint64_t kHigh = 0xF0F0F0F0F0F0F0F0, kThree = 0x3030303030303030, kSix = 0x0606060606060606;
+        const uint64_t not_digit = ((chunk & kHigh) ^ kThree) | (((chunk + kSix) & kHigh) ^ kThree);
+        if (not_digit == 0) return 0;
+        return std::countr_zero(not_digit) / 8;
+    }
+
+    // The value of the n (1 to 7) digits at q, eight bytes read at once: each
+    // byte less '0' (no borrow: every digit byte is at least '0', and the
+    // bytes past them are shifted out), moved to the top so the rest are
+    // leading zeros, then pairs, fours and eights combined by multiplies.
+    static uint32_t digitsValue(const char* q, int n) {
+        uint64_t chunk = 0;
+        std::memcpy(&chunk, q, 8);
+        uint64_t x = (chunk - 0x3030303030303030) << (8 * (8 - n));
+        x = (x * 10 + (x >> 8)) & 0x00FF00FF00FF00FF;
+        x = (x * 100 + (x >> 16)) & 0x0000FFFF0000FFFF;
+        x = (x * 10000 + (x >> 32)) & 0x00000000FFFFFFFF;
+        return static_cast<uint32_t>(x);
+    }
+
     // Most corners are `v`, `v/vt`, `v//vn` or `v/vt/vn` of positive indices:
     // read in one go. False (nothing read) for anything else.
     bool plainCorner(std::vector<Corner>& corners) {
@@ -443,6 +485,10 @@ private:
         const auto digits = [&](int64_t& v) {
             const char* start = q;
             v = 0;
+            if (const int n = leadingDigits(q, text_end_); n > 0) {
+                v = static_cast<int64_t>(digitsValue(q, n));
+                q += n;
+            }
             while (q < eol_ && static_cast<unsigned>(*q - '0') <= 9 && v <= INT32_MAX) v = v * 10 + (*q++ - '0');
             return q > start && v >= 1 && v <= INT32_MAX;
         };
@@ -529,6 +575,7 @@ private:
     Range& r_;
     const Source& source_;
     uint32_t line_ = 0;
+    const char* text_end_ = nullptr;  // of the text lines() reads: bytes before it may be read
     const char* at_ = nullptr;   // the line being read, from here
     const char* eol_ = nullptr;  // to its end
     bool face_uses_[3] = {false, false, false};  // of the face being read

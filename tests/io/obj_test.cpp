@@ -180,6 +180,29 @@ TEST(ObjReader, IndexPastVertexListNamesTheLine) {
                 "bad.obj: line 5: face indexes vertex 9 but the file defines 3");
 }
 
+// Indices of 1 to 10 digits, read eight bytes at once mid-line and digit by
+// digit near the text's end (fewer than 8 bytes left), with each member's
+// slash after them: the index the error names is the one written.
+TEST(ObjReader, IndicesOfAnyLengthReadAsWritten) {
+    std::string index = "1";
+    for (int digits = 1; digits <= 10; ++digits, index += static_cast<char>('0' + digits % 10)) {
+        if (std::stoll(index) > 2147483647) break;
+        for (const std::string& corners : {"1 2 " + index + " 3", "1/1 2/1 " + index + "/1", "1//1 2//1 " + index + "//1 3//1"})
+        for (const char* after : {"", "\n", "\n# a line after it, so that eight bytes are left past the face\n"}) {
+            const std::string face = "f " + corners + after;
+            const std::string text = "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvn 0 0 1\n" + face;
+            const std::string message = std::stoll(index) <= 3 ? "" : "face indexes vertex " + index + " but the file defines 3";
+            if (message.empty()) {
+                EXPECT_NO_THROW(readString(text, Format::Obj)) << face;
+            } else {
+                expectError([&] { readString(text, Format::Obj, "bad.obj"); }, Errc::InvalidInput, "line 6: " + message);
+            }
+        }
+    }
+    expectError([] { readString("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 2147483648 3\n", Format::Obj); }, Errc::InvalidInput,
+                "face has '2147483648', not an index (or one past 2^31)");
+}
+
 TEST(ObjReader, RelativeIndexBeforeFirstVertex) {
     expectError([] { readString("v 0 0 0\nf -1 -2 -3\n", Format::Obj); }, Errc::InvalidInput, "line 2");
 }
