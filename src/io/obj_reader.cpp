@@ -482,7 +482,7 @@ private:
     // read in one go. False (nothing read) for anything else.
     bool plainCorner(std::vector<Corner>& corners) {
         const char* q = at_;
-        const auto digits = [&](int64_t& v) {
+        const auto digits = [&](int64_t& v) __attribute__((always_inline)) {
             const char* start = q;
             v = 0;
             if (const int n = leadingDigits(q, text_end_); n > 0) {
@@ -884,6 +884,27 @@ private:
                 }
             }
         });
+        // Each used vertex's own texture coordinate and normal: those of its
+        // first corner, looked up once a vertex (a corner's is then one read
+        // of this array, not a search for another corner in another range).
+        struct Attributes {
+            int32_t vt, vn;
+            bool operator==(const Attributes& o) const { return vt == o.vt && vn == o.vn; }  // note: inline, where std::array's called memcmp
+        };
+        constexpr Attributes kNone = {INT32_MIN, INT32_MIN};  // no corner has it
+        std::vector<Attributes> own_attributes(base);
+        adviseHugePages(own_attributes.data(), base * sizeof(Attributes));
+        parallelChunks(base, size_t{1} << 16, split_.threads, [&](size_t begin, size_t end) {
+            for (size_t v = begin; v < end; ++v) {
+                if (first[v] == kUnused) {
+                    own_attributes[v] = kNone;
+                    continue;
+                }
+                const Corner& c = corner(first[v]);
+                own_attributes[v] = {c.vt, c.vn};
+            }
+        });
+        first = {};
         constexpr uint32_t kSeam = UINT32_MAX;
         std::vector<size_t> range_seams(ranges_.size(), 0);  // corners that are no vertex's own, per range
         parallelChunks(ranges_.size(), 1, split_.threads, [&](size_t k, size_t) {
@@ -892,8 +913,7 @@ private:
             size_t seams = 0;
             for (size_t i = 0; i < corners.size(); ++i) {
                 const Corner& c = corners[i];
-                const uint64_t owner = first[static_cast<size_t>(c.v)];
-                const bool own = owner == before + i || CornerEq{}(corner(owner), c);
+                const bool own = own_attributes[static_cast<size_t>(c.v)] == Attributes{c.vt, c.vn};
                 slot(before + i) = own ? static_cast<uint32_t>(c.v) : kSeam;
                 seams += !own;
             }
@@ -912,20 +932,20 @@ private:
             reserveHuge(mesh.normals, base + seams);
             mesh.normals.assign(base, Vec3{});
         }
-        auto setAttributes = [&](size_t v, const Corner& c) {
+        auto setAttributes = [&](size_t v, int32_t vt, int32_t vn) {
             // note: OBJ's v axis points up, solidkit's (glTF's) down.
-            if (with_uv && c.vt >= 0) {
-                const auto [k, i] = at(range_uvs, static_cast<size_t>(c.vt));
+            if (with_uv && vt >= 0) {
+                const auto [k, i] = at(range_uvs, static_cast<size_t>(vt));
                 mesh.uvs[v] = {ranges_[k].uvs[i][0], 1.0 - ranges_[k].uvs[i][1]};
             }
-            if (with_normal && c.vn >= 0) {
-                const auto [k, i] = at(range_normals, static_cast<size_t>(c.vn));
+            if (with_normal && vn >= 0) {
+                const auto [k, i] = at(range_normals, static_cast<size_t>(vn));
                 mesh.normals[v] = ranges_[k].normals[i];
             }
         };
         parallelChunks(base, size_t{1} << 16, split_.threads, [&](size_t begin, size_t end) {
             for (size_t v = begin; v < end; ++v)
-                if (first[v] != kUnused) setAttributes(v, corner(first[v]));
+                if (own_attributes[v] != kNone) setAttributes(v, own_attributes[v].vt, own_attributes[v].vn);
         });
         std::unordered_map<Corner, uint32_t, CornerHash, CornerEq> extra;
         for (size_t g = 0, left = seams; g < corner_count_ && left > 0; ++g) {
@@ -938,7 +958,7 @@ private:
                 mesh.positions.push_back(mesh.positions[c.v]);
                 if (with_uv) mesh.uvs.push_back({0.0, 0.0});
                 if (with_normal) mesh.normals.push_back(Vec3{});
-                setAttributes(it->second, c);
+                setAttributes(it->second, c.vt, c.vn);
             }
             slot(g) = it->second;
         }
