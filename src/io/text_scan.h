@@ -1,9 +1,11 @@
 // Internal to src/io: the small, fast text scanning the own readers share.
-// Numbers are parsed with std::from_chars: exact (correctly rounded to double),
-// locale-independent, and several times faster than iostreams.
+// Numbers are parsed exactly (correctly rounded to double) and independently
+// of the locale: plain decimals by Clinger's fast path (shortDecimal), the
+// rest with std::from_chars.
 #pragma once
 
 #include <algorithm>
+#include <bit>
 #include <charconv>
 #include <cstdint>
 #include <cstring>
@@ -117,13 +119,89 @@ private:
     const char* end_;
 };
 
+// The digits at q, read eight bytes at once where eight are left in the
+// text (a line's '\n' ends a run, so they may reach past it): how many
+// of them start it, 0 to 7 (8 digits, or fewer than 8 bytes left: 0, and
+// the digit loop reads them). Per byte, c is a digit when its high nibble
+// is 3 and c + 6 keeps it (c <= '9'); a carry out of a byte reaches only
+// the bytes after it, which the count does not read.
+inline int leadingDigits(const char* q, const char* text_end) {
+    if (text_end - q < 8) return 0;
+    uint64_t chunk = 0;
+    std::memcpy(&chunk, q, 8);
+    constexpr uint64_t kHigh = 0xF0F0F0F0F0F0F0F0, kThree = 0x3030303030303030, kSix = 0x0606060606060606;
+    const uint64_t not_digit = ((chunk & kHigh) ^ kThree) | (((chunk + kSix) & kHigh) ^ kThree);
+    if (not_digit == 0) return 0;
+    return std::countr_zero(not_digit) / 8;
+}
+
+// The value of the n (1 to 7) digits at q, eight bytes read at once: each
+// byte less '0' (no borrow: every digit byte is at least '0', and the
+// bytes past them are shifted out), moved to the top so the rest are
+// leading zeros, then pairs, fours and eights combined by multiplies.
+inline uint32_t digitsValue(const char* q, int n) {
+    uint64_t chunk = 0;
+    std::memcpy(&chunk, q, 8);
+    uint64_t x = (chunk - 0x3030303030303030) << (8 * (8 - n));
+    x = (x * 10 + (x >> 8)) & 0x00FF00FF00FF00FF;
+    x = (x * 100 + (x >> 16)) & 0x0000FFFF0000FFFF;
+    x = (x * 10000 + (x >> 32)) & 0x00000000FFFFFFFF;
+    return static_cast<uint32_t>(x);
+}
+
+// A plain decimal ("-1.347764", "0.5", "12") of at most 19 digits, at
+// most 22 of them after the point, whose digits m are at most 2^53: m
+// and 10^k (k <= 22) are exact doubles, so the one division m / 10^k
+// rounds correctly, to the double std::from_chars gives (Clinger 1990's
+// fast path). Returns the token's end, or null for anything else (an
+// exponent, more digits, m above 2^53, not a number), which
+// std::from_chars then reads. The digits before and after the point are
+// two runs, each read eight bytes at once (leadingDigits) where it is
+// shorter than 8, else by a plain loop. Bytes up to `text_end` may be read;
+// the byte at `end`, where it is before text_end, must be no digit (a line's
+// '\n'), so that no run reaches past the token.
+inline const char* shortDecimal(const char* p, const char* end, const char* text_end, double& out) {
+    static constexpr double kTen[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
+                                      1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+    constexpr uint64_t kExact = uint64_t{1} << 53;
+    const bool negative = p < end && *p == '-';
+    if (negative) ++p;
+    const char* const first = p;
+    uint64_t m = 0;
+    // note: 19 digits or fewer fit in 64 bits (below 10^19); longer runs
+    // are refused below, before m is used, so wrapping on them is harmless.
+    const auto run = [&] {  // a run of digits: eight bytes at once where it is under 8 long
+        static constexpr uint64_t kPower[] = {1, 10, 100, 1000, 10000, 100000, 1000000, 10000000};
+        if (const int n = leadingDigits(p, text_end); n > 0) {
+            m = m * kPower[n] + digitsValue(p, n);
+            p += n;
+            return;
+        }
+        for (unsigned d = 0; p < end && (d = static_cast<unsigned>(*p - '0')) <= 9; ++p) m = m * 10 + d;
+    };
+    run();
+    const char* const point = p;
+    if (p < end && *p == '.') {
+        ++p;
+        run();
+    }
+    const auto after = static_cast<size_t>(p == point ? 0 : p - point - 1);
+    const auto digits = static_cast<size_t>(point - first) + after;
+    if (digits == 0 || digits > 19 || after > 22 || m > kExact || (p < end && !isBlank(*p))) return nullptr;
+    const double v = static_cast<double>(m) / kTen[after];
+    out = negative ? -v : v;
+    return p;
+}
+
 // Parses all of `token` as a double (a leading '+' allowed). False when the
 // token is not a number or has trailing characters. NaN and infinity parse;
-// callers reject them with the line number.
+// callers reject them with the line number. A plain decimal takes the fast
+// path (shortDecimal), anything else std::from_chars.
 inline bool parseDouble(std::string_view token, double& out) {
     const char* b = token.data();
     const char* e = b + token.size();
     if (b < e && *b == '+') ++b;
+    if (shortDecimal(b, e, e, out)) return true;  // note: it stops only at a blank or at e, and the token has none
     auto [ptr, ec] = std::from_chars(b, e, out);
     return ec == std::errc() && ptr == e && b < e;
 }

@@ -3,8 +3,13 @@
 
 #include <algorithm>
 #include <array>
+#include <charconv>
+#include <cmath>
 #include <cstring>
 #include <limits>
+#include <random>
+#include <string>
+#include <vector>
 
 #include "io_test_util.h"
 
@@ -18,6 +23,50 @@ using test::readString;
 using test::put;
 
 // ---- OFF --------------------------------------------------------------------
+
+// Every text reader's numbers go through parseDouble (text_scan.h), plain
+// decimals by its fast path: random decimals of 1 to 19 digits with the
+// point anywhere, and the fast path's edges, read by OFF, ASCII PLY and XYZ
+// as std::from_chars reads them.
+TEST(TextReaders, DecimalsAreTheCorrectlyRoundedDouble) {
+    std::mt19937_64 rng(11);
+    std::vector<std::string> numbers;
+    for (int i = 0; i < 6000; ++i) {
+        const int digits = 1 + static_cast<int>(rng() % 19), point = static_cast<int>(rng() % (digits + 3));
+        std::string n = rng() % 2 ? "-" : (rng() % 4 == 0 ? "+" : "");
+        if (point > digits) n += "0." + std::string(static_cast<size_t>(point - digits), '0');
+        for (int d = 0; d < digits; ++d) {
+            if (d == digits - point) n += (d == 0 ? "0." : ".");
+            n += static_cast<char>('0' + rng() % 10);
+        }
+        numbers.push_back(n);
+    }
+    for (const char* n : {"9007199254740992", "9007199254740993", "-0.9007199254740993", "1234567890123456789",
+                          "12345678901234567890", "0.0000000000000000000001", "0.00000000000000000000001", "1.", "-.5",
+                          "-0", "1e5", "2.5E-3"})
+        numbers.push_back(n);
+    while (numbers.size() % 3 != 0) numbers.push_back("7");
+    const size_t n = numbers.size() / 3;
+    std::string rows;
+    for (size_t i = 0; i < n; ++i) rows += numbers[3 * i] + " " + numbers[3 * i + 1] + " " + numbers[3 * i + 2] + "\n";
+    const std::string off = "OFF\n" + std::to_string(n) + " 0 0\n" + rows;
+    const std::string ply = "ply\nformat ascii 1.0\nelement vertex " + std::to_string(n) +
+                            "\nproperty double x\nproperty double y\nproperty double z\nelement face 0\n"
+                            "property list uchar int vertex_indices\nend_header\n" + rows;
+    for (const auto& [text, format] : {std::pair{off, Format::Off}, std::pair{ply, Format::Ply}, std::pair{rows, Format::Xyz}}) {
+        const auto r = readString(text, format);
+        ASSERT_EQ(r.mesh.positions.size(), n) << static_cast<int>(format);
+        for (size_t i = 0; i < n; ++i)
+            for (int k = 0; k < 3; ++k) {
+                std::string_view digits = numbers[3 * i + static_cast<size_t>(k)];
+                if (digits[0] == '+') digits.remove_prefix(1);
+                double expected = 0;
+                ASSERT_EQ(std::from_chars(digits.data(), digits.data() + digits.size(), expected).ec, std::errc()) << digits;
+                ASSERT_EQ(r.mesh.positions[i][k], expected) << digits << " read as " << static_cast<int>(format);
+                ASSERT_EQ(std::signbit(r.mesh.positions[i][k]), std::signbit(expected)) << digits;
+            }
+    }
+}
 
 TEST(OffReader, ReadsPolygonsCommentsAndDoubles) {
     const auto r = readString("OFF\n# a comment\n5 2 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n0.1234567890123456789 0 1\n"
