@@ -29,22 +29,8 @@ using test::put;
 // point anywhere, and the fast path's edges, read by OFF, ASCII PLY and XYZ
 // as std::from_chars reads them.
 TEST(TextReaders, DecimalsAreTheCorrectlyRoundedDouble) {
-    std::mt19937_64 rng(11);
-    std::vector<std::string> numbers;
-    for (int i = 0; i < 6000; ++i) {
-        const int digits = 1 + static_cast<int>(rng() % 19), point = static_cast<int>(rng() % (digits + 3));
-        std::string n = rng() % 2 ? "-" : (rng() % 4 == 0 ? "+" : "");
-        if (point > digits) n += "0." + std::string(static_cast<size_t>(point - digits), '0');
-        for (int d = 0; d < digits; ++d) {
-            if (d == digits - point) n += (d == 0 ? "0." : ".");
-            n += static_cast<char>('0' + rng() % 10);
-        }
-        numbers.push_back(n);
-    }
-    for (const char* n : {"9007199254740992", "9007199254740993", "-0.9007199254740993", "1234567890123456789",
-                          "12345678901234567890", "0.0000000000000000000001", "0.00000000000000000000001", "1.", "-.5",
-                          "-0", "1e5", "2.5E-3"})
-        numbers.push_back(n);
+    std::vector<std::string> numbers = test::fastPathDecimals(6000, 11, 19, true);
+    for (const char* n : {"1e5", "2.5E-3"}) numbers.push_back(n);  // and two for std::from_chars
     while (numbers.size() % 3 != 0) numbers.push_back("7");
     const size_t n = numbers.size() / 3;
     std::string rows;

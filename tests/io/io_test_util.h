@@ -8,6 +8,7 @@
 #include <cstring>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "core/base/error.h"
 #include "io/mesh_io.h"
@@ -63,5 +64,13 @@ inline std::string paramName(const ::testing::TestParamInfo<std::string>& info) 
 
 // A fresh empty folder under the system temporary directory.
 std::filesystem::path makeTempDir();
+
+// `count` random plain decimals ("-0.0012", "431.5", "7"), seeded: 1 to
+// `max_digits` digits each, the point anywhere among them or before them
+// (up to two zeros after it), half negative, and a '+' on some of the rest
+// when `plus_signs`; then the exact fast path's edges (2^53 and 2^53 + 1,
+// 19 and 20 digits, 22 and 23 after the point, "1.", "-.5", "-0"), the
+// parsers' shortDecimal.
+std::vector<std::string> fastPathDecimals(size_t count, uint64_t seed, int max_digits, bool plus_signs);
 
 }  // namespace solidkit::test

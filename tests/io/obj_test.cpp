@@ -273,25 +273,8 @@ TEST(ObjReader, SkippedFacesStartNoPartAndKeepIndexChecks) {
 // Short decimals are read by their digits and one division (obj_reader.cpp);
 // every one must be the double std::from_chars gives, which rounds correctly.
 TEST(ObjReader, ShortDecimalsAreTheCorrectlyRoundedDouble) {
-    std::mt19937_64 rng(5);
     std::string text;
-    std::vector<std::string> written;
-    for (int i = 0; i < 30000; ++i) {
-        const int digits = 1 + static_cast<int>(rng() % 17), point = static_cast<int>(rng() % (digits + 3));
-        std::string n = rng() % 2 ? "-" : "";
-        if (point > digits) n += "0." + std::string(static_cast<size_t>(point - digits), '0');
-        for (int d = 0; d < digits; ++d) {
-            if (d == digits - point) n += (d == 0 ? "0." : ".");
-            n += static_cast<char>('0' + rng() % 10);
-        }
-        written.push_back(n);
-    }
-    // At and past the fast path's edges: digits of 2^53 and 2^53 + 1, 19
-    // and 20 digits, 22 and 23 after the point.
-    for (const char* n : {"9007199254740992", "9007199254740993", "-0.9007199254740993", "900719925474099.3",
-                          "1234567890123456789", "12345678901234567890", "0.0000000000000000000001",
-                          "0.00000000000000000000001", "1.", "-.5", "0.", "5.000000000000000000000"})
-        written.push_back(n);
+    std::vector<std::string> written = test::fastPathDecimals(30000, 5, 17, false);
     while (written.size() % 3 != 0) written.push_back("1");
     for (size_t i = 0; i < written.size(); i += 3) text += "v " + written[i] + " " + written[i + 1] + " " + written[i + 2] + "\n";
     const io::ReadResult r = readString(text, Format::Obj);
