@@ -125,7 +125,7 @@ private:
 // the digit loop reads them). Per byte, c is a digit when its high nibble
 // is 3 and c + 6 keeps it (c <= '9'); a carry out of a byte reaches only
 // the bytes after it, which the count does not read.
-inline int leadingDigits(const char* q, const char* text_end) {
+[[gnu::always_inline]] inline int leadingDigits(const char* q, const char* text_end) {
     if (text_end - q < 8) return 0;
     uint64_t chunk = 0;
     std::memcpy(&chunk, q, 8);
@@ -139,7 +139,7 @@ inline int leadingDigits(const char* q, const char* text_end) {
 // byte less '0' (no borrow: every digit byte is at least '0', and the
 // bytes past them are shifted out), moved to the top so the rest are
 // leading zeros, then pairs, fours and eights combined by multiplies.
-inline uint32_t digitsValue(const char* q, int n) {
+[[gnu::always_inline]] inline uint32_t digitsValue(const char* q, int n) {
     uint64_t chunk = 0;
     std::memcpy(&chunk, q, 8);
     uint64_t x = (chunk - 0x3030303030303030) << (8 * (8 - n));
@@ -160,7 +160,7 @@ inline uint32_t digitsValue(const char* q, int n) {
 // shorter than 8, else by a plain loop. Bytes up to `text_end` may be read;
 // the byte at `end`, where it is before text_end, must be no digit (a line's
 // '\n'), so that no run reaches past the token.
-inline const char* shortDecimal(const char* p, const char* end, const char* text_end, double& out) {
+[[gnu::always_inline]] inline const char* shortDecimal(const char* p, const char* end, const char* text_end, double& out) {
     static constexpr double kTen[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
                                       1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
     constexpr uint64_t kExact = uint64_t{1} << 53;
@@ -170,7 +170,7 @@ inline const char* shortDecimal(const char* p, const char* end, const char* text
     uint64_t m = 0;
     // note: 19 digits or fewer fit in 64 bits (below 10^19); longer runs
     // are refused below, before m is used, so wrapping on them is harmless.
-    const auto run = [&] {  // a run of digits: eight bytes at once where it is under 8 long
+    const auto run = [&]() __attribute__((always_inline)) {  // a run of digits: eight bytes at once where it is under 8 long
         static constexpr uint64_t kPower[] = {1, 10, 100, 1000, 10000, 100000, 1000000, 10000000};
         if (const int n = leadingDigits(p, text_end); n > 0) {
             m = m * kPower[n] + digitsValue(p, n);
