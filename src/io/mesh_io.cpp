@@ -282,7 +282,7 @@ ReadResult readMeshFromMemory(std::string_view bytes, Format format, const std::
     ReadResult result;
     switch (format) {
         case Format::Obj: result = detail::readObj(bytes, display_name, {threads, 0}); break;
-        case Format::Off: result = detail::readOff(bytes, display_name); break;
+        case Format::Off: result = detail::readOff(bytes, display_name, {threads, 0, 0}); break;
         case Format::Ply: result = detail::readPly(bytes, display_name); break;
         case Format::Stl: result = detail::readStl(bytes, display_name); break;
         case Format::Gltf:

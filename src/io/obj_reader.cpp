@@ -548,7 +548,7 @@ std::vector<Range> cut(const Source& source, size_t ranges, int& error) {
 
 class ObjReader {
 public:
-    ObjReader(const std::string& name, const ObjSplit& split) : name_(name), split_(split) {}
+    ObjReader(const std::string& name, const TextSplit& split) : name_(name), split_(split) {}
 
     ReadResult read(Source source) {
         {
@@ -895,7 +895,7 @@ private:
 
     static constexpr uint32_t kNoPart = UINT32_MAX;
     const std::string& name_;
-    ObjSplit split_;
+    TextSplit split_;
     std::vector<Range> ranges_;
     std::vector<size_t> range_lines_, range_faces_, range_corners_;  // before each range
     std::vector<PartStatement> parts_statements_;
@@ -909,13 +909,13 @@ private:
 
 }  // namespace
 
-ReadResult readObj(std::string_view bytes, const std::string& name, const ObjSplit& split) {
+ReadResult readObj(std::string_view bytes, const std::string& name, const TextSplit& split) {
     Source source;
     source.bytes = bytes;
     return ObjReader(name, split).read(source);
 }
 
-ReadResult readObjFile(int fd, uint64_t size, const std::string& name, const ObjSplit& split) {
+ReadResult readObjFile(int fd, uint64_t size, const std::string& name, const TextSplit& split) {
     Source source;
     source.fd = fd;
     source.size = size;

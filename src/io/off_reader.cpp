@@ -11,8 +11,13 @@
 // than three corners (points, line segments) are skipped with a warning.
 #include <algorithm>
 #include <cmath>
+#include <optional>
+#include <vector>
+
+#include "core/base/parallel.h"
 
 #include "core/base/error.h"
+#include "io/huge_pages.h"
 #include "io/polygons.h"
 #include "io/readers.h"
 #include "io/text_scan.h"
@@ -95,65 +100,121 @@ OffCounts readOffHeader(std::string_view bytes, LineCursor& cursor, const std::s
     return {nv, nf, left};
 }
 
-// `nv` vertex lines `x y z [...]` into `mesh.positions`.
-void readOffVertices(LineCursor& cursor, int64_t nv, const std::string& name, Mesh& mesh) {
-    mesh.positions.reserve(static_cast<size_t>(nv));
-    for (int64_t i = 0; i < nv; ++i) {
-        const std::string_view line = nextContentLine(cursor);
-        if (line.empty())
-            fail(name, "ends after " + std::to_string(i) + " of " + std::to_string(nv) + " vertices",
-                 "the file is truncated or its header is wrong");
+// The body after the header, cut at line ends into ranges parsed at once,
+// on every core (as the OBJ reader's; TextSplit): the records (content
+// lines: something besides blanks and a `#` comment) are the nv vertices,
+// then the nf faces, then anything, which is ignored. A first pass counts
+// each range's records and lines, so that each range then knows the index of
+// its first record (a vertex goes straight to its slot) and its first line
+// (for messages); each range keeps its own faces and its first error, and
+// the ranges are joined in file order, so the mesh and the error are those
+// of a reader of one line after another (tests/io/formats_test.cpp cuts
+// files at every line).
+struct OffFailure {
+    size_t line;  // in the file
+    std::string fact, fix;
+};
+
+struct OffRange {
+    std::string_view text;
+    size_t records = 0, lines = 0;                    // first pass (every range but the last)
+    size_t seen = 0;                                  // records parsed, up to the last face
+    size_t first_record = 0, first_line = 0;          // of the text before it
+    PolygonSoup faces;                                // its faces' corners (every face, short ones left out)
+    std::vector<uint32_t> sizes;                      // each kept face's corner count
+    size_t short_faces = 0;
+    std::optional<OffFailure> failure;
+};
+
+// Whether a line is a record: its first non-blank character is there and
+// is not `#` (then the part before any `#` is not all blanks).
+bool isRecord(std::string_view line) {
+    size_t i = 0;
+    while (i < line.size() && isBlank(line[i])) ++i;
+    return i < line.size() && line[i] != '#';
+}
+
+// A record's content: the part before a `#`.
+std::string_view content(std::string_view line) {
+    const size_t hash = line.find('#');
+    return hash == std::string_view::npos ? line : line.substr(0, hash);
+}
+
+// Thrown inside a range's parse at its first error (caught by parseRange).
+struct OffRangeError {};
+
+class OffRangeParser {
+public:
+    OffRangeParser(OffRange& r, const OffCounts& counts, Mesh& mesh) : r_(r), counts_(counts), mesh_(mesh) {}
+
+    // `faces`: at most how many of the range's records are faces.
+    void parse(size_t faces) {
+        LineCursor cursor(r_.text);
+        size_t record = r_.first_record;
+        const auto nv = static_cast<size_t>(counts_.vertices), end = nv + static_cast<size_t>(counts_.faces);
+        // note: a face "3 a b c" takes 8 bytes of text and 12 here: bounded by the text.
+        r_.faces.corners.reserve(std::min(3 * faces, r_.text.size() / 2));
+        r_.faces.offsets.reserve(faces + 1);
+        try {
+            // The vertices, then the faces: a loop each, no test of which a record is.
+            const size_t vertices_end = std::min(nv, end);
+            while (record < vertices_end && !cursor.atEnd()) {
+                const std::string_view line = cursor.next();
+                if (!isRecord(line)) continue;
+                line_ = r_.first_line + cursor.lineNumber();
+                vertex(content(line), record++);
+            }
+            while (record < end && !cursor.atEnd()) {
+                const std::string_view line = cursor.next();
+                if (!isRecord(line)) continue;
+                line_ = r_.first_line + cursor.lineNumber();
+                face(content(line));
+                ++record;
+            }
+        } catch (const OffRangeError&) {
+            return;  // the range's failure is the error: what it saw counts no more
+        }
+        r_.seen = record - r_.first_record;
+    }
+
+private:
+    [[noreturn]] void lineError(std::string fact, std::string fix) {
+        r_.failure = OffFailure{line_, std::move(fact), std::move(fix)};
+        throw OffRangeError{};
+    }
+
+    [[gnu::always_inline]] void vertex(std::string_view line, size_t index) {
         Tokens tokens(line);
         Vec3 p;
         for (int k = 0; k < 3; ++k) {
             const std::string_view t = tokens.next();
             double value = 0;
-            if (t.empty()) lineError(cursor, name, "vertex has fewer than 3 coordinates", "give x y z");
-            if (!parseDouble(t, value))
-                lineError(cursor, name, "vertex has " + quoted(t) + ", not a number", "fix the line");
-            if (!std::isfinite(value))
-                lineError(cursor, name, "vertex has a NaN or infinite coordinate", "fix or remove that vertex");
+            if (t.empty()) lineError("vertex has fewer than 3 coordinates", "give x y z");
+            if (!parseDouble(t, value)) lineError("vertex has " + quoted(t) + ", not a number", "fix the line");
+            if (!std::isfinite(value)) lineError("vertex has a NaN or infinite coordinate", "fix or remove that vertex");
             p[k] = value;
         }
-        mesh.positions.push_back(p);
+        mesh_.positions[index] = p;
     }
-}
 
-// The face lines `k i0 .. ik-1 [colour]` into `soup`, each index below the
-// header's `counts.vertices`; returns how many faces had fewer than three corners
-// (skipped).
-size_t readOffFaces(LineCursor& cursor, const OffCounts& counts, const std::string& name, PolygonSoup& soup) {
-    const int64_t nv = counts.vertices, nf = counts.faces;
-    // note: a face "3 a b c" takes 8 bytes of text and 12 here: bounded by the file.
-    soup.corners.reserve(std::min(static_cast<size_t>(nf) * 3, static_cast<size_t>(counts.bytes_left / 2)));
-    soup.offsets.reserve(static_cast<size_t>(nf) + 1);
-    size_t short_faces = 0;
-    for (int64_t f = 0; f < nf; ++f) {
-        const std::string_view line = nextContentLine(cursor);
-        if (line.empty())
-            fail(name, "ends after " + std::to_string(f) + " of " + std::to_string(nf) + " faces",
-                 "the file is truncated or its header is wrong");
+    // `k i0 .. ik-1 [colour]`, each index below the vertex count.
+    void face(std::string_view line) {
+        const int64_t nv = counts_.vertices;
         Tokens tokens(line);
         int64_t k = 0;
         const std::string_view kt = tokens.next();
-        if (!parseInteger(kt, k))
-            lineError(cursor, name, "face starts with " + quoted(kt) + ", not a corner count", "fix the line");
-        if (k < 0)
-            lineError(cursor, name, "face has " + std::to_string(k) + " corners",
-                      "give a corner count of three or more");
+        if (!parseInteger(kt, k)) lineError("face starts with " + quoted(kt) + ", not a corner count", "fix the line");
+        if (k < 0) lineError("face has " + std::to_string(k) + " corners", "give a corner count of three or more");
+        PolygonSoup& soup = r_.faces;
         const size_t first = soup.corners.size();
         for (int64_t c = 0; c < k; ++c) {
             const std::string_view t = tokens.next();
             int64_t v = 0;
             if (t.empty())
-                lineError(cursor, name,
-                          "face declares " + std::to_string(k) + " corners but lists " + std::to_string(c),
-                          "fix the line");
-            if (!parseInteger(t, v))
-                lineError(cursor, name, "face has " + quoted(t) + ", not a vertex index", "fix the line");
+                lineError("face declares " + std::to_string(k) + " corners but lists " + std::to_string(c), "fix the line");
+            if (!parseInteger(t, v)) lineError("face has " + quoted(t) + ", not a vertex index", "fix the line");
             if (v < 0 || v >= nv)
-                lineError(cursor, name,
-                          "face indexes vertex " + std::to_string(v) + " but the file has " + std::to_string(nv) +
+                lineError("face indexes vertex " + std::to_string(v) + " but the file has " + std::to_string(nv) +
                               " (0-based)",
                           "fix the index");
             soup.addCorner(static_cast<uint32_t>(v));
@@ -162,34 +223,126 @@ size_t readOffFaces(LineCursor& cursor, const OffCounts& counts, const std::stri
             // note: a point or a line segment, not a surface: skipped and counted,
             // as OBJ's one- and two-corner `f` lines are.
             soup.corners.resize(first);
-            ++short_faces;
-            continue;
+            ++r_.short_faces;
+            return;
         }
         soup.endFace();
     }
-    return short_faces;
+
+    OffRange& r_;
+    const OffCounts& counts_;
+    Mesh& mesh_;
+    size_t line_ = 0;
+};
+
+void warnShortFaces(size_t short_faces, ReadReport& report) {
+    if (short_faces > 0)
+        report.warnings.push_back("skipped " + std::to_string(short_faces) + " face" + (short_faces == 1 ? "" : "s") +
+                                  " with fewer than three corners (points or line segments): solidkit reads surfaces");
+}
+
+// Below this a range is not worth a thread (as the OBJ reader's).
+constexpr size_t kMinOffRangeBytes = size_t{1} << 21;
+
+std::vector<OffRange> cutOff(std::string_view text, const TextSplit& split) {
+    const size_t threads = static_cast<size_t>(resolveThreads(split.threads));
+    size_t ranges = 1;
+    if (split.range_bytes > 0)
+        ranges = std::max<size_t>(1, (text.size() + split.range_bytes - 1) / split.range_bytes);
+    else if (threads > 1)
+        ranges = std::max<size_t>(1, std::min(4 * threads, text.size() / kMinOffRangeBytes));
+    std::vector<OffRange> out;
+    size_t begin = 0;
+    for (size_t k = 1; k <= ranges && begin < text.size(); ++k) {
+        size_t end = k == ranges ? text.size() : text.size() * k / ranges;
+        if (end <= begin) continue;
+        if (k < ranges) {
+            const size_t nl = text.find('\n', end - 1);
+            end = nl == std::string_view::npos ? text.size() : nl + 1;
+        }
+        OffRange r;
+        r.text = text.substr(begin, end - begin);
+        out.push_back(std::move(r));
+        begin = end;
+    }
+    if (out.empty()) out.emplace_back();  // no body: one empty range
+    return out;
 }
 
 }  // namespace
 
-ReadResult readOff(std::string_view file, const std::string& name) {
+ReadResult readOff(std::string_view file, const std::string& name, const TextSplit& split) {
     const std::string_view bytes = textOf(file, name);
     LineCursor cursor(bytes);
     const OffCounts counts = readOffHeader(bytes, cursor, name);
+    const size_t header_lines = cursor.lineNumber();
+    const std::string_view body = bytes.substr(static_cast<size_t>(cursor.position() - bytes.data()));
 
     ReadResult result;
     result.report.reader = "solidkit";
     result.report.encoding = "ascii";
     Mesh& mesh = result.mesh;
-    readOffVertices(cursor, counts.vertices, name, mesh);
+    const auto nv = static_cast<size_t>(counts.vertices), nf = static_cast<size_t>(counts.faces);
+
+    std::vector<OffRange> ranges = cutOff(body, split);
+    // The last range's records and lines are nobody's start: not counted
+    // (one range, one pass).
+    parallelChunks(ranges.size() - 1, 1, split.threads, [&](size_t k, size_t) {
+        LineCursor lines(ranges[k].text);
+        while (!lines.atEnd()) ranges[k].records += isRecord(lines.next());
+        ranges[k].lines = lines.lineNumber();
+    });
+    for (size_t k = 1, lines = header_lines; k < ranges.size() + 1; ++k) {
+        OffRange& r = ranges[k - 1];
+        r.first_line = lines;
+        lines += r.lines;
+        if (k < ranges.size()) ranges[k].first_record = r.first_record + r.records;
+    }
+    // note: the header's check bounds nv by the file's bytes.
+    reserveHuge(mesh.positions, nv);
+    mesh.positions.resize(nv);
+    parallelChunks(ranges.size(), 1, split.threads, [&](size_t k, size_t) {
+        const OffRange& r = ranges[k];
+        if (r.first_record >= nv + nf) return;
+        // The range's records that are faces, at most (the last range's are not counted).
+        const size_t to = k + 1 < ranges.size() ? r.first_record + r.records : nv + nf;
+        const size_t faces = to > nv ? std::min(to, nv + nf) - std::max(r.first_record, nv) : 0;
+        OffRangeParser(ranges[k], counts, mesh).parse(faces);
+    });
+    size_t records = 0;
+    for (const OffRange& r : ranges) {
+        if (r.failure) fail(name, "line " + std::to_string(r.failure->line) + ": " + r.failure->fact, r.failure->fix);
+        records += r.seen;
+    }
+    if (records < nv)
+        fail(name, "ends after " + std::to_string(records) + " of " + std::to_string(nv) + " vertices",
+             "the file is truncated or its header is wrong");
+    if (records < nv + nf)
+        fail(name, "ends after " + std::to_string(records - nv) + " of " + std::to_string(nf) + " faces",
+             "the file is truncated or its header is wrong");
     result.report.file_vertices = mesh.positions.size();
 
+    // The ranges' faces in file order (one range's as they are).
     PolygonSoup soup;
-    const size_t short_faces = readOffFaces(cursor, counts, name, soup);
-    if (short_faces > 0)
-        result.report.warnings.push_back("skipped " + std::to_string(short_faces) + " face" +
-                                         (short_faces == 1 ? "" : "s") +
-                                         " with fewer than three corners (points or line segments): solidkit reads surfaces");
+    if (ranges.size() == 1) {
+        soup = std::move(ranges.front().faces);
+        warnShortFaces(ranges.front().short_faces, result.report);
+        triangulateInto(soup, {}, mesh, result.report);
+        return result;
+    }
+    size_t corners = 0, faces = 0, short_faces = 0;
+    for (const OffRange& r : ranges) corners += r.faces.corners.size(), faces += r.faces.faces(), short_faces += r.short_faces;
+    soup.corners.resize(corners);
+    soup.offsets.resize(faces + 1);
+    for (size_t k = 0, c = 0, f = 0; k < ranges.size(); ++k) {
+        const PolygonSoup& part = ranges[k].faces;
+        std::copy(part.corners.begin(), part.corners.end(), soup.corners.begin() + static_cast<std::ptrdiff_t>(c));
+        for (size_t i = 1; i < part.offsets.size(); ++i) soup.offsets[f + i] = c + part.offsets[i];
+        c += part.corners.size();
+        f += part.faces();
+        ranges[k].faces = {};
+    }
+    warnShortFaces(short_faces, result.report);
     triangulateInto(soup, {}, mesh, result.report);
     return result;
 }

@@ -13,29 +13,29 @@
 
 namespace solidkit::io::detail {
 
-// How the OBJ reader cuts its text into ranges parsed at once: on up to
+// How the OBJ and OFF readers cut their text into ranges parsed at once: on up to
 // `threads` threads (0: one per core), in ranges of `range_bytes` (0: a few MiB
 // at least, one per thread). The mesh and any error are the same for every
 // choice; tests cut small texts at every line to show it.
 // A file's ranges are read a block of `block_bytes` at a time (0: 256 KiB;
 // a line longer than a block grows it).
-struct ObjSplit {
+struct TextSplit {
     int threads = 0;
     size_t range_bytes = 0;
     size_t block_bytes = 0;
 };
-ReadResult readObj(std::string_view bytes, const std::string& name, const ObjSplit& split = {});
+ReadResult readObj(std::string_view bytes, const std::string& name, const TextSplit& split = {});
 // The same read of an OBJ file's first `size` bytes, from `fd` (open for
 // reading, a regular file), never held whole: each range is read a block at
 // a time into a buffer of its own, parsed and dropped, so the text costs no
 // fresh memory (a buffer of the file's size is zeroed by the kernel and
 // written once more by the copy out of the page cache: a fifth of the read).
 // A read error, or a file shorter than `size`, is an error naming `name`.
-ReadResult readObjFile(int fd, uint64_t size, const std::string& name, const ObjSplit& split = {});
+ReadResult readObjFile(int fd, uint64_t size, const std::string& name, const TextSplit& split = {});
 // Reads bytes [offset, offset + n) of `fd` into `out`: the count read (short
 // at the end of the file), or -1 on an error (errno says which).
 int64_t readAt(int fd, char* out, size_t n, uint64_t offset);
-ReadResult readOff(std::string_view bytes, const std::string& name);
+ReadResult readOff(std::string_view bytes, const std::string& name, const TextSplit& split = {});
 ReadResult readPly(std::string_view bytes, const std::string& name);
 ReadResult readStl(std::string_view bytes, const std::string& name);
 // How many first bytes of an STL file checkStlSize looks at (and readStl decides by).

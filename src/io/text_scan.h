@@ -9,6 +9,7 @@
 #include <charconv>
 #include <cstdint>
 #include <cstring>
+#include <limits>
 #include <string>
 #include <string_view>
 #include <system_error>
@@ -206,11 +207,25 @@ inline bool parseDouble(std::string_view token, double& out) {
     return ec == std::errc() && ptr == e && b < e;
 }
 
+// Parses all of `token` as an Int (a leading '+' allowed); false when it is
+// not one, has trailing characters or is out of Int's range. A token of up
+// to 18 plain digits is read by a loop (indices, counts: most of a face),
+// anything else by std::from_chars.
 template <class Int>
 bool parseInteger(std::string_view token, Int& out) {
     const char* b = token.data();
     const char* e = b + token.size();
     if (b < e && *b == '+') ++b;
+    if (e - b > 0 && e - b <= 18) {
+        uint64_t v = 0;
+        const char* p = b;
+        for (unsigned d = 0; p < e && (d = static_cast<unsigned>(*p - '0')) <= 9; ++p) v = v * 10 + d;
+        if (p == e) {  // note: 18 digits fit in 64 bits; the range is Int's
+            if (v > static_cast<uint64_t>(std::numeric_limits<Int>::max())) return false;
+            out = static_cast<Int>(v);
+            return true;
+        }
+    }
     auto [ptr, ec] = std::from_chars(b, e, out);
     return ec == std::errc() && ptr == e && b < e;
 }

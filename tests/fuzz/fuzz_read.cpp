@@ -17,11 +17,11 @@
 
 namespace {
 
-// OBJ is parsed in ranges of lines at once (io/readers.h, ObjSplit), and a
+// OBJ is parsed in ranges of lines at once (io/readers.h, TextSplit), and a
 // file a block at a time: cut into ranges of 7 bytes, and read from a file
 // (a memfd: no disk) in blocks of 5 bytes, the same bytes must read into the
 // same mesh, or fail with the same message.
-void expectTheSameInRanges(std::string_view bytes) {
+[[maybe_unused]] void expectTheSameInRanges(std::string_view bytes) {
     using solidkit::io::detail::readObj;
     using solidkit::io::detail::readObjFile;
     std::string whole, cut, blocks;
@@ -52,12 +52,32 @@ void expectTheSameInRanges(std::string_view bytes) {
     if (whole != blocks || !same(c)) std::abort();
 }
 
+// OFF's body is parsed in ranges too: in ranges of 7 bytes, the same mesh
+// or the same message.
+[[maybe_unused]] void expectTheSameOffInRanges(std::string_view bytes) {
+    using solidkit::io::detail::readOff;
+    std::string whole, cut;
+    solidkit::Mesh a, b;
+    try {
+        a = readOff(bytes, "fuzz", {1, bytes.size(), 0}).mesh;
+    } catch (const solidkit::Error& e) {
+        whole = e.what();
+    }
+    try {
+        b = readOff(bytes, "fuzz", {1, 7, 0}).mesh;
+    } catch (const solidkit::Error& e) {
+        cut = e.what();
+    }
+    if (whole != cut || a.positions != b.positions || a.triangles != b.triangles) std::abort();
+}
+
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     using solidkit::io::Format;
     const std::string_view bytes(reinterpret_cast<const char*>(data), size);
     if constexpr (Format::SOLIDKIT_FUZZ_FORMAT == Format::Obj) expectTheSameInRanges(bytes);
+    if constexpr (Format::SOLIDKIT_FUZZ_FORMAT == Format::Off) expectTheSameOffInRanges(bytes);
     try {
         // An empty base_dir: external glTF buffers are refused, never looked up on disk.
         const auto result = solidkit::io::readMeshFromMemory(bytes, Format::SOLIDKIT_FUZZ_FORMAT, "fuzz");

@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include "core/base/error.h"
+#include "io/readers.h"
 #include "io_test_util.h"
 
 namespace solidkit {
@@ -81,6 +83,9 @@ TEST(OffReader, Errors) {
                 "has 3000000000 vertices, more than the 2147483647 solidkit's 32-bit indices allow");
     expectError([] { readString("PLY\n", Format::Off); }, Errc::InvalidInput, "OFF header");
     expectError([] { readString("OFF\n1 0 0\nnan 0 0\n", Format::Off); }, Errc::InvalidInput, "NaN");
+    // A comment where the face should be; nothing after the counts at all.
+    expectError([] { readString("OFF\n0 1 0\n# no face\n", Format::Off); }, Errc::InvalidInput, "ends after 0 of 1 faces");
+    EXPECT_TRUE(readString("OFF\n0 0 0", Format::Off).mesh.positions.empty());
 }
 
 // Faces of one or two corners (points, line segments) and empty ones are
@@ -93,6 +98,97 @@ TEST(OffReader, FacesOfFewerThanThreeCornersAreSkippedWithAWarning) {
                   "skipped 3 faces with fewer than three corners (points or line segments): solidkit reads surfaces"}));
     expectError([] { readString("OFF\n2 1 0\n0 0 0\n1 0 0\n2 0 5\n", Format::Off); }, Errc::InvalidInput,
                 "face indexes vertex 5 but the file has 2");
+}
+
+// An OFF text of every kind of line: comments (whole and trailing), blank
+// and CRLF lines, colour values, triangles, quads and pentagons, short faces,
+// and lines after the last face (ignored).
+std::string everyOffLine() {
+    std::string s = "OFF\n# generated\n\n";
+    const int rows = 10, columns = 6;
+    s += std::to_string(rows * columns) + " " + std::to_string((rows - 1) * (columns - 1) + 3) + " 0\n";
+    for (int i = 0; i < rows * columns; ++i) {
+        s += std::to_string(i % columns) + ".25 " + std::to_string(i / columns) + " " + std::to_string(i * 0.001);
+        s += i % 7 == 0 ? "   # a vertex\r\n" : i % 5 == 0 ? " 255 0 0\n\n" : "\n";
+        if (i % 11 == 0) s += "# between vertices\n   \t\n";
+    }
+    for (int r = 0; r + 1 < rows; ++r)
+        for (int c = 0; c + 1 < columns; ++c) {
+            const int a = r * columns + c, b = a + 1, d = a + columns, e = d + 1;
+            if ((r + c) % 3 == 0) s += "4 " + std::to_string(a) + " " + std::to_string(b) + " " + std::to_string(e) + " " + std::to_string(d) + "\n";
+            else if ((r + c) % 3 == 1) s += "3 " + std::to_string(a) + " " + std::to_string(b) + " " + std::to_string(e) + " 0 0 255 # t\n";
+            else s += "5 " + std::to_string(a) + " " + std::to_string(b) + " " + std::to_string(e) + " " + std::to_string(d) + " " + std::to_string(a) + "\n\n";
+        }
+    s += "2 0 1\n1 4\n0\n";
+    s += "3 0 1 2\nthis line is past the last face\n";
+    return s;
+}
+
+std::string offError(const std::string& text, size_t range_bytes, int threads) {
+    try {
+        io::detail::readOff(text, "cut.off", {threads, range_bytes, 0});
+    } catch (const Error& e) {
+        return e.what();
+    }
+    return "";
+}
+
+// The OFF body is parsed in ranges of lines at once (readers.h, TextSplit):
+// cut anywhere, down to a range per line, it reads what one range reads,
+// and its error is the first one in the file, with its line.
+TEST(OffReader, CutIntoRangesAnywhereItReadsTheSameAndTheFirstError) {
+    const std::string text = everyOffLine();
+    const io::ReadResult whole = io::detail::readOff(text, "cut.off", {1, text.size(), 0});
+    EXPECT_EQ(whole.mesh.positions.size(), 60u);
+    EXPECT_EQ(whole.report.warnings.size(), 1u);
+    ASSERT_GT(whole.mesh.triangles.size(), 45u);
+    for (const size_t range : {1, 2, 7, 40, 333, 4096})
+        for (const int threads : {1, 2, 3}) {
+            const io::ReadResult r = io::detail::readOff(text, "cut.off", {threads, range, 0});
+            const std::string what = "ranges of " + std::to_string(range) + " bytes, " + std::to_string(threads) + " threads";
+            EXPECT_EQ(r.mesh.positions, whole.mesh.positions) << what;
+            EXPECT_EQ(r.mesh.triangles, whole.mesh.triangles) << what;
+            EXPECT_EQ(r.report.warnings, whole.report.warnings) << what;
+            EXPECT_EQ(r.report.polygons_triangulated, whole.report.polygons_triangulated) << what;
+        }
+    // Each error at its line, with a later error and the truncation after it:
+    // whatever the cut, the first one is reported.
+    const size_t vertex_line = 5;  // "0.25 0 0   # a vertex"
+    std::vector<std::string> lines;
+    for (size_t at = 0; at < text.size();) {
+        const size_t nl = text.find('\n', at);
+        lines.push_back(text.substr(at, nl - at + 1));
+        at = nl + 1;
+    }
+    ASSERT_EQ(lines[vertex_line - 1].substr(0, 4), "0.25");
+    auto with = [&](size_t line, const std::string& replacement) {
+        std::vector<std::string> copy = lines;
+        copy[line - 1] = replacement;
+        std::string out;
+        for (const std::string& l : copy) out += l;
+        return out;
+    };
+    const size_t face_line =
+        static_cast<size_t>(std::find(lines.begin(), lines.end(), "4 0 1 7 6\n") - lines.begin()) + 1;  // the first face
+    ASSERT_LE(face_line, lines.size());
+    const std::vector<std::pair<std::string, std::string>> cases = {
+        {with(vertex_line, "1 2 x\n"), "cut.off: line 5: vertex has 'x', not a number; fix the line"},
+        {with(vertex_line, "1 2\n"), "cut.off: line 5: vertex has fewer than 3 coordinates"},
+        {with(face_line, "3 0 1 60\n"), "cut.off: line " + std::to_string(face_line) + ": face indexes vertex 60 but the file has 60 (0-based)"},
+        {with(face_line, "4 0 1 2\n"), "cut.off: line " + std::to_string(face_line) + ": face declares 4 corners but lists 3"},
+        {with(face_line, "-1 0 1 2\n"), "cut.off: line " + std::to_string(face_line) + ": face has -1 corners"},
+        {text.substr(0, text.find("2 0 1\n")), "cut.off: ends after "},
+    };
+    for (const auto& [bad, message] : cases) {
+        const std::string one = offError(bad, bad.size(), 1);
+        EXPECT_EQ(one.substr(0, message.size()), message);
+        const std::string later = bad.substr(0, bad.find("2 0 1\n"));  // and the truncation after it
+        for (const size_t range : {1, 5, 64, 1000})
+            for (const int threads : {1, 2}) {
+                EXPECT_EQ(offError(bad, range, threads), one) << message << " in ranges of " << range;
+                EXPECT_EQ(offError(later, range, threads), offError(later, later.size(), 1)) << message << " in ranges of " << range;
+            }
+    }
 }
 
 // ---- PLY --------------------------------------------------------------------

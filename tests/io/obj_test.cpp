@@ -80,7 +80,7 @@ struct FileRead {
     std::optional<io::ReadResult> read;
     std::string error;
 };
-FileRead readAsFile(const std::string& text, const io::detail::ObjSplit& split, std::optional<uint64_t> size = {}) {
+FileRead readAsFile(const std::string& text, const io::detail::TextSplit& split, std::optional<uint64_t> size = {}) {
     const std::filesystem::path path = test::makeTempDir() / "cut.obj";
     std::ofstream(path, std::ios::binary) << text;
     const int fd = ::open(path.c_str(), O_RDONLY);
@@ -288,7 +288,7 @@ TEST(ObjReader, ShortDecimalsAreTheCorrectlyRoundedDouble) {
         }
 }
 
-// The reader parses ranges of lines at once (readers.h, ObjSplit). Cut
+// The reader parses ranges of lines at once (readers.h, TextSplit). Cut
 // anywhere, down to a range per line, it must read what one range reads.
 TEST(ObjReader, CutIntoRangesAnywhereItReadsTheSame) {
     const std::string text = everyStatement();
