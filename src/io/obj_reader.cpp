@@ -833,23 +833,22 @@ private:
             }
         });
         first = {};
-        constexpr uint32_t kSeam = UINT32_MAX;
-        std::vector<size_t> range_seams(ranges_.size(), 0);  // corners that are no vertex's own, per range
+        // The corners that are no vertex's own, per range, in file order.
+        std::vector<std::vector<uint64_t>> range_seams(ranges_.size());
         parallelChunks(ranges_.size(), 1, split_.threads, [&](size_t k, size_t) {
             const std::vector<Corner>& corners = ranges_[k].corners;
             const size_t before = range_corners_[k];
-            size_t seams = 0;
             for (size_t i = 0; i < corners.size(); ++i) {
                 const Corner& c = corners[i];
                 const bool own = own_attributes[static_cast<size_t>(c.v)] == Attributes{c.vt, c.vn};
-                slot(before + i) = own ? static_cast<uint32_t>(c.v) : kSeam;
-                seams += !own;
+                slot(before + i) = static_cast<uint32_t>(c.v);
+                if (!own) range_seams[k].push_back(before + i);
             }
-            range_seams[k] = seams;
         });
         // Room for every seam copy at once: grown one at a time, the arrays
         // copied themselves whole (a third of a textured read).
-        const size_t seams = std::accumulate(range_seams.begin(), range_seams.end(), size_t{0});
+        size_t seams = 0;
+        for (const std::vector<uint64_t>& list : range_seams) seams += list.size();
         mesh.positions.reserve(base + seams);
         const bool with_uv = uses_[kUv], with_normal = uses_[kNormal];
         if (with_uv) {
@@ -876,19 +875,19 @@ private:
                 if (own_attributes[v] != kNone) setAttributes(v, own_attributes[v].vt, own_attributes[v].vn);
         });
         std::unordered_map<Corner, uint32_t, CornerHash, CornerEq> extra;
-        for (size_t g = 0, left = seams; g < corner_count_ && left > 0; ++g) {
-            if (slot(g) != kSeam) continue;
-            --left;
-            const Corner& c = corner(g);
-            auto [it, inserted] = extra.emplace(c, static_cast<uint32_t>(mesh.positions.size()));
-            if (inserted) {
-                checkIndexLimit(mesh.positions.size() + 1, "vertices (seam copies included)", name_);
-                mesh.positions.push_back(mesh.positions[c.v]);
-                if (with_uv) mesh.uvs.push_back({0.0, 0.0});
-                if (with_normal) mesh.normals.push_back(Vec3{});
-                setAttributes(it->second, c.vt, c.vn);
+        for (const std::vector<uint64_t>& list : range_seams) {
+            for (const uint64_t g : list) {
+                const Corner& c = corner(g);
+                auto [it, inserted] = extra.emplace(c, static_cast<uint32_t>(mesh.positions.size()));
+                if (inserted) {
+                    checkIndexLimit(mesh.positions.size() + 1, "vertices (seam copies included)", name_);
+                    mesh.positions.push_back(mesh.positions[c.v]);
+                    if (with_uv) mesh.uvs.push_back({0.0, 0.0});
+                    if (with_normal) mesh.normals.push_back(Vec3{});
+                    setAttributes(it->second, c.vt, c.vn);
+                }
+                slot(g) = it->second;
             }
-            slot(g) = it->second;
         }
         report.seam_vertices = mesh.positions.size() - base;
     }
