@@ -1,6 +1,7 @@
 // Internal to src/io: one function per reader and writer, dispatched by mesh_io.cpp.
-// Each reader gets the whole file in memory and throws Error{InvalidInput}
-// naming `name` (the file as the user gave it) on malformed data.
+// Each reader gets the whole file in memory (but readObjFile, which reads an
+// OBJ file a block at a time) and throws Error{InvalidInput} naming `name`
+// (the file as the user gave it) on malformed data.
 #pragma once
 
 #include <cstdint>
