@@ -249,9 +249,9 @@ std::optional<Format> formatFromPath(const std::filesystem::path& path) {
 namespace {
 
 // What every read ends with, whichever way it read its bytes.
-ReadResult finishRead(ReadResult result, Format format, const std::string& display_name) {
+ReadResult finishRead(ReadResult result, Format format, const std::string& display_name, int threads) {
     result.report.format = format;
-    detail::validateRead(result.mesh, display_name);
+    detail::validateRead(result.mesh, display_name, threads);
     return result;
 }
 
@@ -271,7 +271,7 @@ std::optional<ReadResult> readObjByBlocks(const std::string& path, uint64_t size
     if (got < 0) detail::fail(path, std::string("read error (") + std::strerror(errno) + ")", "check the file system");
     if (got > 0) return std::nullopt;
     rememberInput(path);
-    return finishRead(std::move(result), Format::Obj, path);
+    return finishRead(std::move(result), Format::Obj, path, threads);
 }
 
 }  // namespace
@@ -289,7 +289,7 @@ ReadResult readMeshFromMemory(std::string_view bytes, Format format, const std::
         case Format::Glb: result = detail::readGltf(bytes, format, display_name, base_dir); break;
         case Format::Xyz: result = detail::readXyz(bytes, display_name); break;
     }
-    return finishRead(std::move(result), format, display_name);
+    return finishRead(std::move(result), format, display_name, threads);
 }
 
 ReadResult readMesh(const std::string& path, const ReadOptions& options) {
@@ -509,10 +509,18 @@ void fail(const std::string& name, const std::string& fact, const std::string& f
     throw Error(Errc::InvalidInput, name + ": " + fact + (fix.empty() ? "" : "; " + fix));
 }
 
-void validateRead(const Mesh& mesh, const std::string& name) {
+void validateRead(const Mesh& mesh, const std::string& name, int threads) {
     checkIndexLimit(mesh.positions.size(), "vertices", name);
     checkIndexLimit(mesh.triangles.size(), "triangles", name);
-    for (size_t i = 0; i < mesh.positions.size(); ++i) {
+    // The first vertex that breaks a rule, found on every thread; its message below.
+    const size_t first = parallelFindFirst(mesh.positions.size(), size_t{1} << 16, threads, [&](size_t begin, size_t end) {
+        for (; begin < end; ++begin) {
+            const Vec3& p = mesh.positions[begin];
+            if (!isFinite(p) || !inCoordinateRange(p.x) || !inCoordinateRange(p.y) || !inCoordinateRange(p.z)) break;
+        }
+        return begin;
+    });
+    for (size_t i = first; i < mesh.positions.size(); ++i) {
         const Vec3& p = mesh.positions[i];
         if (!isFinite(p))
             fail(name, "vertex " + std::to_string(i + 1) + " has a NaN or infinite coordinate",
@@ -531,7 +539,7 @@ void validateRead(const Mesh& mesh, const std::string& name) {
                  "rescale the mesh, or round such coordinates to 0");
         }
     }
-    if (auto problem = findInvariantViolation(mesh)) throw Error(Errc::Internal, name + ": reader produced " + *problem);
+    if (auto problem = findInvariantViolation(mesh, threads)) throw Error(Errc::Internal, name + ": reader produced " + *problem);
 }
 
 }  // namespace detail

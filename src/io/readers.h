@@ -74,8 +74,9 @@ bool roundsInFloat32(const Mesh& mesh);
 // Checks the invariants readers promise (finite positions inside the coordinate
 // range of core/base/coordinate_range.h, at most kMaxMeshElements vertices and
 // triangles, indices in range) and throws Error{InvalidInput} naming `name` when
-// one is broken.
-void validateRead(const Mesh& mesh, const std::string& name);
+// one is broken. On up to `threads` threads (0: one per core); the vertex or
+// problem named is the first, on any count.
+void validateRead(const Mesh& mesh, const std::string& name, int threads = 1);
 
 // The most vertices, and the most triangles, a mesh solidkit reads may have:
 // 2^31 - 1. Indices are uint32_t, and the bit left over keeps signed index

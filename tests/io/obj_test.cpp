@@ -203,6 +203,17 @@ TEST(ObjReader, IndicesOfAnyLengthReadAsWritten) {
                 "face has '2147483648', not an index (or one past 2^31)");
 }
 
+// The read's last check (validateRead: every coordinate within the range
+// solidkit computes exactly) runs on every thread and names the first vertex.
+TEST(ObjReader, TheFirstVertexOutsideTheRangeIsNamedOnAnyThreadCount) {
+    std::string text;
+    for (int i = 0; i < 150000; ++i)
+        text += i == 99999 ? "v 0 1e200 0\n" : i == 140000 ? "v 1e-90 0 0\n" : "v 0.5 0.25 " + std::to_string(i) + "\n";
+    for (const int threads : {1, 2, 3})
+        expectError([&] { io::readMeshFromMemory(text, Format::Obj, "far.obj", {}, threads); }, Errc::InvalidInput,
+                    "far.obj: vertex 100000 has coordinate 1e+200, outside the range solidkit computes exactly");
+}
+
 TEST(ObjReader, RelativeIndexBeforeFirstVertex) {
     expectError([] { readString("v 0 0 0\nf -1 -2 -3\n", Format::Obj); }, Errc::InvalidInput, "line 2");
 }

@@ -63,6 +63,18 @@ void parallelChunks(size_t n, size_t chunk, int threads, const std::function<voi
     if (failure) std::rethrow_exception(failure);
 }
 
+size_t parallelFindFirst(size_t n, size_t chunk, int threads, const std::function<size_t(size_t, size_t)>& first_in) {
+    std::atomic<size_t> first{n};
+    parallelChunks(n, chunk, threads, [&](size_t begin, size_t end) {
+        if (begin > first.load(std::memory_order_relaxed)) return;  // no index here can be lower
+        const size_t found = first_in(begin, end);
+        if (found >= end) return;
+        for (size_t seen = first.load(std::memory_order_relaxed); found < seen && !first.compare_exchange_weak(seen, found);) {
+        }
+    });
+    return first.load();
+}
+
 void parallelRounds(size_t n, size_t chunk, int threads, const std::function<void(size_t, size_t)>& body,
                     const std::function<void(size_t)>& after, size_t rounds) {
     const size_t round = after ? std::max<size_t>(1, (n + rounds - 1) / std::max<size_t>(1, rounds)) : std::max<size_t>(1, n);

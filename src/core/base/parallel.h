@@ -25,6 +25,12 @@ void parallelChunks(size_t n, size_t chunk, int threads, const std::function<voi
 void parallelRounds(size_t n, size_t chunk, int threads, const std::function<void(size_t begin, size_t end)>& body,
                     const std::function<void(size_t done)>& after, size_t rounds = 16);
 
+// The lowest index of [0, n) that fails a check, or n when none does:
+// first_in(begin, end) returns the first failing index of [begin, end), or
+// end; [0, n) goes to it in chunks of `chunk` on up to `threads` threads
+// (chunks after a failure found are skipped). The same answer on any count.
+size_t parallelFindFirst(size_t n, size_t chunk, int threads, const std::function<size_t(size_t begin, size_t end)>& first_in);
+
 // The number of threads `threads` stands for (0: one per core, or what
 // setDefaultThreads gave; always >= 1).
 int resolveThreads(int threads);

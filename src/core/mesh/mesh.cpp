@@ -5,6 +5,8 @@
 #include <cmath>
 #include <unordered_map>
 
+#include "core/base/parallel.h"
+
 namespace solidkit {
 
 AffineMap operator*(const AffineMap& a, const AffineMap& b) { return {a.linear * b.linear, a.linear * b.offset + a.offset}; }
@@ -36,11 +38,26 @@ bool cornersAreFloats(std::span<const Vec3> positions, std::span<const Triangle>
     return true;
 }
 
-std::optional<std::string> findInvariantViolation(const Mesh& mesh) {
+std::optional<std::string> findInvariantViolation(const Mesh& mesh, int threads) {
+    constexpr size_t kChunk = size_t{1} << 16;
     const size_t n = mesh.positions.size();
-    for (size_t i = 0; i < n; ++i)
-        if (!isFinite(mesh.positions[i])) return "position " + std::to_string(i) + " is not finite";
-    for (size_t t = 0; t < mesh.triangles.size(); ++t)
+    if (const size_t i = parallelFindFirst(n, kChunk, threads,
+                                           [&](size_t begin, size_t end) {
+                                               while (begin < end && isFinite(mesh.positions[begin])) ++begin;
+                                               return begin;
+                                           });
+        i < n)
+        return "position " + std::to_string(i) + " is not finite";
+    const size_t triangles = mesh.triangles.size();
+    if (const size_t t = parallelFindFirst(triangles, kChunk, threads,
+                                           [&](size_t begin, size_t end) {
+                                               for (; begin < end; ++begin) {
+                                                   const Triangle& tri = mesh.triangles[begin];
+                                                   if (tri[0] >= n || tri[1] >= n || tri[2] >= n) break;
+                                               }
+                                               return begin;
+                                           });
+        t < triangles)
         for (uint32_t v : mesh.triangles[t])
             if (v >= n)
                 return "triangle " + std::to_string(t) + " indexes vertex " + std::to_string(v) + " of " +

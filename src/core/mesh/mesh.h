@@ -122,7 +122,9 @@ bool cornersAreFloats(std::span<const Vec3> positions, std::span<const Triangle>
 // a triangle index past the positions, an attribute array of the wrong size,
 // a part id past `parts`, a joint index past `joint_names`, a non-finite value,
 // a skeleton not one entry per joint name, or whose parents do not form trees.
-std::optional<std::string> findInvariantViolation(const Mesh& mesh);
+// Positions, triangles and part ids are scanned on up to `threads` threads
+// (0: one per core); the problem found is the same on any count.
+std::optional<std::string> findInvariantViolation(const Mesh& mesh, int threads = 1);
 
 // The triangle indices of each part, in order (size == parts.size(); empty
 // when the mesh has no part ids).

@@ -10,6 +10,7 @@
 #include <atomic>
 #include <mutex>
 #include <new>
+#include <random>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -167,6 +168,27 @@ TEST(ParallelRounds, VisitsEveryIndexOnceAndCountsTheRounds) {
         for (size_t i = b; i < e; ++i) ++seen[i];
     }, {});
     EXPECT_EQ(std::count(seen.begin(), seen.end(), 1), 10);
+}
+
+// The lowest failing index, whatever the threads and the chunks, against a
+// plain scan of the same seeded sets; none at all gives n.
+TEST(ParallelFindFirst, TheLowestFailingIndexOnAnyThreadCount) {
+    std::mt19937 rng(3);
+    for (int trial = 0; trial < 200; ++trial) {
+        const size_t n = rng() % 5000;
+        std::vector<char> bad(n, 0);
+        const size_t failures = rng() % 4;
+        for (size_t k = 0; k < failures && n > 0; ++k) bad[rng() % n] = 1;
+        const size_t expected = static_cast<size_t>(std::find(bad.begin(), bad.end(), 1) - bad.begin());
+        for (const int threads : {1, 2, 5})
+            for (const size_t chunk : {1, 7, 64, 100000}) {
+                const size_t got = parallelFindFirst(n, chunk, threads, [&](size_t b, size_t e) {
+                    while (b < e && !bad[b]) ++b;
+                    return b;
+                });
+                ASSERT_EQ(got, expected) << "n " << n << ", " << threads << " threads, chunks of " << chunk;
+            }
+    }
 }
 
 }  // namespace

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
+
 namespace solidkit {
 namespace {
 
@@ -20,6 +22,22 @@ TEST(Mesh, InvariantViolationsAreFound) {
     m.triangles.pop_back();
     m.uvs.resize(2);
     EXPECT_TRUE(findInvariantViolation(m).has_value());
+}
+
+// Scanned on several threads, the problem named is the first one: the lowest
+// bad triangle, and a bad position before any bad triangle.
+TEST(Mesh, TheFirstInvariantViolationOnAnyThreadCount) {
+    Mesh m;
+    m.positions.assign(300000, Vec3{0, 0, 0});
+    m.triangles.assign(400000, Triangle{0, 1, 2});
+    m.triangles[350000] = {0, 300000, 2};
+    m.triangles[200001] = {300001, 1, 2};
+    for (const int threads : {1, 2, 4})
+        EXPECT_EQ(findInvariantViolation(m, threads), "triangle 200001 indexes vertex 300001 of 300000") << threads;
+    m.positions[250000].y = std::numeric_limits<double>::quiet_NaN();
+    m.positions[123456].x = std::numeric_limits<double>::infinity();
+    for (const int threads : {1, 2, 4})
+        EXPECT_EQ(findInvariantViolation(m, threads), "position 123456 is not finite") << threads;
 }
 
 // append() zero-fills attributes one side lacks, keeps parts apart and remaps
