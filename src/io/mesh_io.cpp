@@ -143,6 +143,12 @@ int64_t detail::readAt(int fd, char* out, size_t n, uint64_t offset) {
 
 namespace {
 
+// Closes a file descriptor when it goes.
+struct FileDescriptor {
+    int fd;
+    ~FileDescriptor() { ::close(fd); }
+};
+
 // A mesh file's bytes, read whole: a buffer of the file's size, which the
 // read fills without writing it first (resizing a std::string zero-fills
 // every byte before the read writes it again), in huge pages where the kernel
@@ -195,10 +201,6 @@ public:
     }
 
 private:
-    struct FileDescriptor {
-        int fd;
-        ~FileDescriptor() { ::close(fd); }
-    };
     std::unique_ptr<char[]> buffer_;
     size_t size_ = 0;
     std::string grown_;
@@ -261,10 +263,7 @@ ReadResult finishRead(ReadResult result, Format format, const std::string& displ
 std::optional<ReadResult> readObjByBlocks(const std::string& path, uint64_t size, int threads) {
     const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
     if (fd < 0) detail::fail(path, std::string("cannot be opened (") + std::strerror(errno) + ")", "check its permissions");
-    struct Closer {
-        int fd;
-        ~Closer() { ::close(fd); }
-    } const closer{fd};
+    const FileDescriptor closer{fd};
     ReadResult result = detail::readObjFile(fd, size, path, {threads, 0, 0});
     char more = 0;
     const int64_t got = detail::readAt(fd, &more, 1, size);

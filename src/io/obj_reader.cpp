@@ -143,10 +143,6 @@ struct Source {
     }
 };
 
-constexpr size_t kMaxRangeBytes = size_t{1} << 26;  // 64 MiB
-// Below this a range is not worth a thread.
-constexpr size_t kMinRangeBytes = size_t{1} << 21;  // 2 MiB
-
 bool isKnownStatement(std::string_view k) {
     return k == "usemtl" || k == "mtllib" || k == "s" || k == "vp" || k == "cstype" || k == "deg" || k == "curv" ||
            k == "curv2" || k == "surf" || k == "parm" || k == "trim" || k == "hole" || k == "end" || k == "mg" ||
@@ -560,19 +556,8 @@ public:
             readFailure(error);
             source.begin = head.size() - textOf(head, name_).size();
         }
-        const uint64_t length = source.end() - source.begin;
-        const size_t threads = static_cast<size_t>(resolveThreads(split_.threads));
-        const size_t range_bytes = std::clamp<size_t>(split_.range_bytes, 1, kMaxRangeBytes);
-        auto ranges = static_cast<size_t>((length + kMaxRangeBytes - 1) / kMaxRangeBytes);
-        // note: four ranges a thread, handed out as threads come free, even
-        // out what one statement costs against another (a `v` line is cheaper
-        // a byte than an `f` line, and files hold long runs of each).
-        if (split_.range_bytes > 0)
-            ranges = std::max(ranges, static_cast<size_t>((length + range_bytes - 1) / range_bytes));
-        else if (threads > 1)
-            ranges = std::max(ranges, static_cast<size_t>(std::min<uint64_t>(4 * threads, length / kMinRangeBytes)));
         int error = 0;
-        ranges_ = cut(source, std::max<size_t>(ranges, 1), error);
+        ranges_ = cut(source, rangeCount(source.end() - source.begin, split_), error);
         readFailure(error);
         parallelChunks(ranges_.size(), 1, split_.threads, [&](size_t r, size_t) { RangeParser(ranges_[r], source).parse(); });
         // A read that failed anywhere is the error, before any line's: what

@@ -241,16 +241,8 @@ void warnShortFaces(size_t short_faces, ReadReport& report) {
                                   " with fewer than three corners (points or line segments): solidkit reads surfaces");
 }
 
-// Below this a range is not worth a thread (as the OBJ reader's).
-constexpr size_t kMinOffRangeBytes = size_t{1} << 21;
-
 std::vector<OffRange> cutOff(std::string_view text, const TextSplit& split) {
-    const size_t threads = static_cast<size_t>(resolveThreads(split.threads));
-    size_t ranges = 1;
-    if (split.range_bytes > 0)
-        ranges = std::max<size_t>(1, (text.size() + split.range_bytes - 1) / split.range_bytes);
-    else if (threads > 1)
-        ranges = std::max<size_t>(1, std::min(4 * threads, text.size() / kMinOffRangeBytes));
+    const size_t ranges = rangeCount(text.size(), split);
     std::vector<OffRange> out;
     size_t begin = 0;
     for (size_t k = 1; k <= ranges && begin < text.size(); ++k) {

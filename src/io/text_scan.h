@@ -14,9 +14,32 @@
 #include <string_view>
 #include <system_error>
 
+#include "core/base/parallel.h"
 #include "io/readers.h"
 
 namespace solidkit::io::detail {
+
+// The ranges of lines the OBJ reader and the OFF body are cut into
+// (TextSplit): at most kMaxRangeBytes each (the OBJ reader counts a range's
+// lines in 32 bits); with several threads, four ranges a thread, handed out
+// as threads come free, which evens out what one line costs against another
+// (a `v` line is cheaper a byte than an `f` line, and files hold long runs of
+// each), but none under kMinRangeBytes, below which a range is not worth a
+// thread; split.range_bytes, where given, for tests.
+constexpr size_t kMaxRangeBytes = size_t{1} << 26;  // 64 MiB
+constexpr size_t kMinRangeBytes = size_t{1} << 21;  // 2 MiB
+
+inline size_t rangeCount(uint64_t length, const TextSplit& split) {
+    const size_t threads = static_cast<size_t>(resolveThreads(split.threads));
+    auto ranges = static_cast<size_t>((length + kMaxRangeBytes - 1) / kMaxRangeBytes);
+    if (split.range_bytes > 0) {
+        const size_t range_bytes = std::clamp<size_t>(split.range_bytes, 1, kMaxRangeBytes);
+        ranges = std::max(ranges, static_cast<size_t>((length + range_bytes - 1) / range_bytes));
+    } else if (threads > 1) {
+        ranges = std::max(ranges, static_cast<size_t>(std::min<uint64_t>(4 * threads, length / kMinRangeBytes)));
+    }
+    return std::max<size_t>(ranges, 1);
+}
 
 inline bool isBlank(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; }
 
